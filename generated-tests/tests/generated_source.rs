@@ -1,0 +1,54 @@
+//! The generated modules as a reviewer sees them: an insta snapshot of every
+//! mechanism's module (committed; CI runs with INSTA_UPDATE=no and fails on a
+//! mismatch), and generation twice gives identical bytes.
+
+use generated_tests::yaml_path;
+
+const MECHANISMS: [&str; 6] = [
+    "four_bar",
+    "planar_gough_stewart",
+    "coop_arms_rigid",
+    "coop_arms_contacts",
+    "stewart_gough_6ups",
+    "panda",
+];
+
+/// Generate as `mechgen generate mechanisms/NAME.yaml` does, with the header
+/// naming the file relative to the workspace.
+fn generate(name: &str) -> String {
+    let text = std::fs::read_to_string(yaml_path(name)).expect("readable");
+    let source = format!("mechanisms/{name}.yaml");
+    let m = mechgen::frontend::parse_mechanism(&source, &text).unwrap_or_else(|d| panic!("{d}"));
+    mechgen::generate(&m).expect("generates").source
+}
+
+#[test]
+fn every_generated_module_matches_its_snapshot() {
+    for name in MECHANISMS {
+        insta::assert_snapshot!(name, generate(name));
+    }
+}
+
+#[test]
+fn generation_is_deterministic() {
+    for name in MECHANISMS {
+        assert_eq!(generate(name), generate(name), "{name}");
+    }
+}
+
+#[test]
+fn the_list_covers_every_file_of_the_folder() {
+    let dir = yaml_path("x").parent().unwrap().to_path_buf();
+    let mut found: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| {
+            let p = e.ok()?.path();
+            (p.extension()? == "yaml")
+                .then(|| p.file_stem().unwrap().to_string_lossy().into_owned())
+        })
+        .collect();
+    found.sort();
+    let mut listed: Vec<String> = MECHANISMS.iter().map(|s| s.to_string()).collect();
+    listed.sort();
+    assert_eq!(found, listed);
+}

@@ -1,0 +1,183 @@
+//! The scalar type of generated kinematics.
+//!
+//! Generated code is generic over [`Real`] (`fn f<T: Real>(q: &[T; N]) -> ...`) so one
+//! source serves `f32` (single-precision FPUs such as a Cortex-M4F) and `f64`. Every
+//! transcendental goes through [`libm`], so the trait works in `no_std`.
+//!
+//! The trait is not sealed: a user may implement it for their own scalar (a dual
+//! number for automatic differentiation, a fixed-point type), as long as every
+//! function is total (no panic on any input).
+
+use core::fmt::Debug;
+use core::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
+
+/// A real scalar: `f32` or `f64` (or a user type with the same total behaviour).
+///
+/// The functions follow IEEE 754 / C99 semantics as implemented by `libm`: they never
+/// panic, a NaN argument gives NaN except where noted ([`Real::max`] and [`Real::min`]
+/// return the other argument when one is NaN, like C's `fmax`/`fmin`).
+pub trait Real:
+    Copy
+    + PartialEq
+    + PartialOrd
+    + Debug
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + AddAssign
+    + SubAssign
+    + MulAssign
+    + DivAssign
+    + Default
+    + 'static
+{
+    /// 0.
+    const ZERO: Self;
+    /// 1.
+    const ONE: Self;
+    /// 2.
+    const TWO: Self;
+    /// π.
+    const PI: Self;
+    /// Machine epsilon: the distance from 1 to the next larger number.
+    const EPSILON: Self;
+    /// Not a number.
+    const NAN: Self;
+    /// Positive infinity (used as the "non-finite" marker of [`crate::Singular`]).
+    const INFINITY: Self;
+    /// The default absolute tolerance of the loop-closure solver
+    /// ([`crate::SolveOptions::default`]): `1e-12` for `f64`, `1e-5` for `f32`.
+    const DEFAULT_TOLERANCE: Self;
+
+    /// Converts from `f64` (for `f32`: an `as` cast, rounding to nearest).
+    fn from_f64(v: f64) -> Self;
+    /// Converts to `f64` (exact for `f32` and `f64`).
+    fn to_f64(self) -> f64;
+
+    /// Sine (radians).
+    fn sin(self) -> Self;
+    /// Cosine (radians).
+    fn cos(self) -> Self;
+    /// `(sin, cos)` at once.
+    fn sin_cos(self) -> (Self, Self);
+    /// Tangent (radians).
+    fn tan(self) -> Self;
+    /// Square root (NaN for a negative argument).
+    fn sqrt(self) -> Self;
+    /// Four-quadrant arc tangent of `self / x` (`self` is y), in (−π, π].
+    fn atan2(self, x: Self) -> Self;
+    /// Arc sine, in [−π/2, π/2] (NaN outside [−1, 1]).
+    fn asin(self) -> Self;
+    /// Arc cosine, in [0, π] (NaN outside [−1, 1]).
+    fn acos(self) -> Self;
+    /// Absolute value.
+    fn abs(self) -> Self;
+    /// `true` unless the value is NaN or ±∞.
+    fn is_finite(self) -> bool;
+    /// `true` if the value is NaN.
+    fn is_nan(self) -> bool;
+    /// The larger of two values (the other one if either is NaN).
+    fn max(self, other: Self) -> Self;
+    /// The smaller of two values (the other one if either is NaN).
+    fn min(self, other: Self) -> Self;
+    /// `sqrt(self² + other²)` without undue overflow or underflow.
+    fn hypot(self, other: Self) -> Self;
+    /// The magnitude of `self` with the sign of `sign`.
+    fn copysign(self, sign: Self) -> Self;
+}
+
+macro_rules! impl_real {
+    ($t:ty, $tol:expr, $sin:ident, $cos:ident, $sincos:ident, $tan:ident, $sqrt:ident,
+     $atan2:ident, $asin:ident, $acos:ident, $fabs:ident, $fmax:ident, $fmin:ident,
+     $hypot:ident, $copysign:ident) => {
+        impl Real for $t {
+            const ZERO: Self = 0.0;
+            const ONE: Self = 1.0;
+            const TWO: Self = 2.0;
+            const PI: Self = core::f64::consts::PI as $t;
+            const EPSILON: Self = <$t>::EPSILON;
+            const NAN: Self = <$t>::NAN;
+            const INFINITY: Self = <$t>::INFINITY;
+            const DEFAULT_TOLERANCE: Self = $tol;
+
+            #[inline]
+            fn from_f64(v: f64) -> Self {
+                v as $t
+            }
+            #[inline]
+            fn to_f64(self) -> f64 {
+                self as f64
+            }
+            #[inline]
+            fn sin(self) -> Self {
+                libm::$sin(self)
+            }
+            #[inline]
+            fn cos(self) -> Self {
+                libm::$cos(self)
+            }
+            #[inline]
+            fn sin_cos(self) -> (Self, Self) {
+                libm::$sincos(self)
+            }
+            #[inline]
+            fn tan(self) -> Self {
+                libm::$tan(self)
+            }
+            #[inline]
+            fn sqrt(self) -> Self {
+                libm::$sqrt(self)
+            }
+            #[inline]
+            fn atan2(self, x: Self) -> Self {
+                libm::$atan2(self, x)
+            }
+            #[inline]
+            fn asin(self) -> Self {
+                libm::$asin(self)
+            }
+            #[inline]
+            fn acos(self) -> Self {
+                libm::$acos(self)
+            }
+            #[inline]
+            fn abs(self) -> Self {
+                libm::$fabs(self)
+            }
+            #[inline]
+            fn is_finite(self) -> bool {
+                <$t>::is_finite(self)
+            }
+            #[inline]
+            fn is_nan(self) -> bool {
+                <$t>::is_nan(self)
+            }
+            #[inline]
+            fn max(self, other: Self) -> Self {
+                libm::$fmax(self, other)
+            }
+            #[inline]
+            fn min(self, other: Self) -> Self {
+                libm::$fmin(self, other)
+            }
+            #[inline]
+            fn hypot(self, other: Self) -> Self {
+                libm::$hypot(self, other)
+            }
+            #[inline]
+            fn copysign(self, sign: Self) -> Self {
+                libm::$copysign(self, sign)
+            }
+        }
+    };
+}
+
+impl_real!(
+    f64, 1e-12, sin, cos, sincos, tan, sqrt, atan2, asin, acos, fabs, fmax, fmin, hypot, copysign
+);
+impl_real!(
+    f32, 1e-5, sinf, cosf, sincosf, tanf, sqrtf, atan2f, asinf, acosf, fabsf, fmaxf, fminf, hypotf,
+    copysignf
+);

@@ -1,0 +1,424 @@
+#![allow(clippy::needless_range_loop)]
+
+use std::cell::RefCell;
+use std::f64::consts::PI;
+
+use mechgen_runtime::{
+    reduced_jacobian, reduced_jacobian_lstsq, solve_closure, ClosureSolution, Matrix, SolveError,
+    SolveOptions, MAX_BACKTRACKS,
+};
+
+const L1: f64 = 1.0;
+const L2: f64 = 0.7;
+
+/// A 2-link planar closure: the tip of links L1, L2 (joint angles q) must meet the
+/// point p: the intersection of the circles |x| = L1 and |x − p| = L2.
+fn two_link(p: [f64; 2]) -> impl Fn(&[f64; 2]) -> ([f64; 2], Matrix<f64, 2, 2>) {
+    move |q: &[f64; 2]| {
+        let (s1, c1) = q[0].sin_cos();
+        let (s12, c12) = (q[0] + q[1]).sin_cos();
+        let c = [L1 * c1 + L2 * c12 - p[0], L1 * s1 + L2 * s12 - p[1]];
+        let j = [
+            [-L1 * s1 - L2 * s12, -L2 * s12],
+            [L1 * c1 + L2 * c12, L2 * c12],
+        ];
+        (c, j)
+    }
+}
+
+#[test]
+fn two_link_converges_quadratically() {
+    let p = [1.2, 0.5];
+    let f = two_link(p);
+    let history = RefCell::new(Vec::new());
+    let sol = solve_closure(
+        |q: &[f64; 2]| {
+            let (c, j) = f(q);
+            history
+                .borrow_mut()
+                .push((c[0] * c[0] + c[1] * c[1]).sqrt());
+            (c, j)
+        },
+        &[0.2, 1.0],
+        &SolveOptions::default(),
+    )
+    .unwrap();
+    assert!(sol.residual <= 1e-12);
+    let (c, _) = f(&sol.passive);
+    assert!(c[0].abs() < 1e-12 && c[1].abs() < 1e-12);
+    // Close to the solution, each full step squares the error.
+    let h = history.borrow();
+    assert!(sol.iterations >= 2 && sol.iterations <= 8, "{h:?}");
+    let mut checked = 0;
+    for w in h.windows(2) {
+        if w[0] < 1e-2 && w[1] > 1e-14 {
+            assert!(w[1] <= 10.0 * w[0] * w[0], "not quadratic: {h:?}");
+            checked += 1;
+        }
+    }
+    assert!(checked >= 1, "{h:?}");
+    // The elbow angle has the law-of-cosines value.
+    let d2 = p[0] * p[0] + p[1] * p[1];
+    let cos_q2 = (d2 - L1 * L1 - L2 * L2) / (2.0 * L1 * L2);
+    assert!((sol.passive[1].cos() - cos_q2).abs() < 1e-12);
+}
+
+#[test]
+fn exact_warm_start_takes_no_step() {
+    let q: [f64; 2] = [0.3, 0.9];
+    let p = [
+        L1 * q[0].cos() + L2 * (q[0] + q[1]).cos(),
+        L1 * q[0].sin() + L2 * (q[0] + q[1]).sin(),
+    ];
+    let sol = solve_closure(two_link(p), &q, &SolveOptions::default()).unwrap();
+    assert_eq!(sol.iterations, 0);
+    assert_eq!(sol.passive, q);
+}
+
+#[test]
+fn poor_warm_starts_do_not_diverge() {
+    let p = [0.9, -0.8];
+    let mut ok = 0;
+    let mut total = 0;
+    for i in 0..12 {
+        for k in 0..12 {
+            let q0 = [-PI + i as f64 * 0.5, -PI + k as f64 * 0.5 + 0.01];
+            total += 1;
+            match solve_closure(two_link(p), &q0, &SolveOptions::default()) {
+                Ok(s) => {
+                    assert!(s.residual <= 1e-12 && s.passive.iter().all(|v| v.is_finite()));
+                    ok += 1;
+                }
+                Err(SolveError::NonFinite) => panic!("finite problem gave NonFinite"),
+                Err(_) => {}
+            }
+        }
+    }
+    assert!(ok * 10 >= total * 9, "only {ok} of {total} converged");
+}
+
+#[test]
+fn nan_warm_start_is_non_finite() {
+    let r = solve_closure(
+        two_link([1.0, 0.5]),
+        &[f64::NAN, 0.0],
+        &SolveOptions::default(),
+    );
+    assert_eq!(r, Err(SolveError::NonFinite));
+    let r = solve_closure(
+        two_link([1.0, 0.5]),
+        &[0.0, f64::INFINITY],
+        &SolveOptions::default(),
+    );
+    assert_eq!(r, Err(SolveError::NonFinite));
+    // A residual that is NaN (e.g. a NaN active joint inside the closure).
+    let r = solve_closure(
+        |_: &[f64; 2]| ([f64::NAN, 0.0], [[1.0, 0.0], [0.0, 1.0]]),
+        &[0.0, 0.0],
+        &SolveOptions::default(),
+    );
+    assert_eq!(r, Err(SolveError::NonFinite));
+    // A NaN Jacobian.
+    let r = solve_closure(
+        |q: &[f64; 2]| ([q[0] - 1.0, q[1]], [[f64::NAN, 0.0], [0.0, 1.0]]),
+        &[0.0, 0.0],
+        &SolveOptions::default(),
+    );
+    assert_eq!(r, Err(SolveError::NonFinite));
+}
+
+#[test]
+fn unreachable_target_fails_in_bounded_time() {
+    // |p| = 3 > L1 + L2: the circles do not meet.
+    let f = two_link([3.0, 0.0]);
+    let calls = RefCell::new(0u32);
+    let opts = SolveOptions::default();
+    let r = solve_closure(
+        |q: &[f64; 2]| {
+            *calls.borrow_mut() += 1;
+            f(q)
+        },
+        &[0.4, 0.4],
+        &opts,
+    );
+    match r {
+        Err(SolveError::NoConvergence { residual, .. }) => {
+            // Never below the true minimum distance |p| − L1 − L2.
+            assert!(
+                (3.0 - L1 - L2 - 1e-12..2.0).contains(&residual),
+                "{residual}"
+            )
+        }
+        Err(SolveError::Singular { .. }) => {}
+        other => panic!("expected failure, got {other:?}"),
+    }
+    assert!(*calls.borrow() <= opts.max_iterations * (MAX_BACKTRACKS + 1) + 1);
+}
+
+#[test]
+fn singular_jacobian_is_reported() {
+    // c(q) = [q0² + q1² + 1, 0]: never zero, and J is rank 1 everywhere.
+    let r = solve_closure(
+        |q: &[f64; 2]| {
+            (
+                [q[0] * q[0] + q[1] * q[1] + 1.0, 0.0],
+                [[2.0 * q[0], 2.0 * q[1]], [0.0, 0.0]],
+            )
+        },
+        &[0.5, 0.5],
+        &SolveOptions::default(),
+    );
+    assert!(
+        matches!(
+            r,
+            Err(SolveError::Singular {
+                iteration: 0,
+                pivot: 1,
+                ..
+            })
+        ),
+        "{r:?}"
+    );
+}
+
+#[test]
+fn iteration_limit() {
+    let opts = SolveOptions {
+        max_iterations: 0,
+        tolerance: 1e-12,
+    };
+    let r = solve_closure(two_link([1.2, 0.5]), &[0.2, 1.0], &opts);
+    assert!(matches!(
+        r,
+        Err(SolveError::NoConvergence { iterations: 0, .. })
+    ));
+    let opts = SolveOptions {
+        max_iterations: 2,
+        tolerance: 1e-12,
+    };
+    let r = solve_closure(two_link([1.2, 0.5]), &[0.2, 1.0], &opts);
+    assert!(
+        matches!(r, Err(SolveError::NoConvergence { iterations: 2, .. })),
+        "{r:?}"
+    );
+    // NaN tolerance: never satisfied, still bounded.
+    let opts = SolveOptions {
+        max_iterations: 5,
+        tolerance: f64::NAN,
+    };
+    assert!(solve_closure(two_link([1.2, 0.5]), &[0.2, 1.0], &opts).is_err());
+}
+
+#[test]
+fn gauss_newton_consistent_and_inconsistent() {
+    // Three residuals in two unknowns: the 2-link closure plus the (redundant) law of
+    // cosines; consistent, so Gauss–Newton converges quadratically to c = 0.
+    let p = [1.2, 0.5];
+    let d2 = p[0] * p[0] + p[1] * p[1];
+    let g = move |q: &[f64; 2], extra: f64| {
+        let (c2, j2) = two_link(p)(q);
+        let c = [
+            c2[0],
+            c2[1],
+            L1 * L2 * 2.0 * q[1].cos() + L1 * L1 + L2 * L2 - d2 + extra,
+        ];
+        let j = [j2[0], j2[1], [0.0, -2.0 * L1 * L2 * q[1].sin()]];
+        (c, j)
+    };
+    let sol: ClosureSolution<f64, 2> = solve_closure(
+        |q: &[f64; 2]| g(q, 0.0),
+        &[0.2, 1.0],
+        &SolveOptions::default(),
+    )
+    .unwrap();
+    assert!(sol.residual <= 1e-12 && sol.iterations <= 10);
+    // Inconsistent (the third equation is off by 0.1): stops at the least-squares
+    // point with NoConvergence, long before the iteration limit.
+    let r = solve_closure(
+        |q: &[f64; 2]| g(q, 0.1),
+        &[0.2, 1.0],
+        &SolveOptions::default(),
+    );
+    match r {
+        Err(SolveError::NoConvergence { residual, .. }) => assert!(residual > 1e-3),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn no_passive_joints_only_evaluates() {
+    let r = solve_closure(
+        |_: &[f64; 0]| ([0.0, 0.0, 0.0], [[]; 3]),
+        &[],
+        &SolveOptions::default(),
+    );
+    assert_eq!(
+        r,
+        Ok(ClosureSolution {
+            passive: [],
+            residual: 0.0,
+            iterations: 0
+        })
+    );
+    let r = solve_closure(
+        |_: &[f64; 0]| ([3.0, 4.0], [[]; 2]),
+        &[],
+        &SolveOptions::default(),
+    );
+    assert_eq!(
+        r,
+        Err(SolveError::NoConvergence {
+            residual: 5.0,
+            iterations: 0
+        })
+    );
+}
+
+#[test]
+fn f32_two_link() {
+    let p = [1.2f32, 0.5];
+    let f = |q: &[f32; 2]| {
+        let (s1, c1) = q[0].sin_cos();
+        let (s12, c12) = (q[0] + q[1]).sin_cos();
+        let (l1, l2) = (L1 as f32, L2 as f32);
+        (
+            [l1 * c1 + l2 * c12 - p[0], l1 * s1 + l2 * s12 - p[1]],
+            [
+                [-l1 * s1 - l2 * s12, -l2 * s12],
+                [l1 * c1 + l2 * c12, l2 * c12],
+            ],
+        )
+    };
+    let sol = solve_closure(f, &[0.2f32, 1.0], &SolveOptions::default()).unwrap();
+    assert!(sol.residual <= 1e-5);
+    assert_eq!(SolveOptions::<f32>::default().tolerance, 1e-5);
+    assert_eq!(SolveOptions::<f64>::default().max_iterations, 50);
+}
+
+// The four-bar linkage of paper-mechanisms.md §1: θ1 active, θ2, θ3, θ4 passive,
+// closure = full pose at E (r = 3).
+const FB: (f64, f64, f64, f64, f64) = (1.0, 1.2, 1.4, 0.6, 1.4);
+
+fn four_bar_jacobians(t1: f64, p: &[f64; 3]) -> ([f64; 3], Matrix<f64, 3, 1>, Matrix<f64, 3, 3>) {
+    let (l0, l1, l2, l3, l4) = FB;
+    let (t2, t3, t4) = (p[0], p[1], p[2]);
+    let (s1, c1) = t1.sin_cos();
+    let (s13, c13) = (t1 + t3).sin_cos();
+    let (s2, c2) = t2.sin_cos();
+    let (s24, c24) = (t2 + t4).sin_cos();
+    let e1 = [
+        -l0 / 2.0 + l1 * c1 + (l3 + l4) * c13,
+        l1 * s1 + (l3 + l4) * s13,
+    ];
+    let e2 = [l0 / 2.0 + l2 * c2 + l4 * c24, l2 * s2 + l4 * s24];
+    let c = [e1[0] - e2[0], e1[1] - e2[1], (t1 + t3) - (t2 + t4)];
+    let j_ca = [
+        [-l1 * s1 - (l3 + l4) * s13],
+        [l1 * c1 + (l3 + l4) * c13],
+        [1.0],
+    ];
+    let j_cp = [
+        [l2 * s2 + l4 * s24, -(l3 + l4) * s13, l4 * s24],
+        [-l2 * c2 - l4 * c24, (l3 + l4) * c13, -l4 * c24],
+        [-1.0, 1.0, -1.0],
+    ];
+    (c, j_ca, j_cp)
+}
+
+fn wrap(a: f64) -> f64 {
+    a.rem_euclid(2.0 * PI)
+}
+
+#[test]
+fn four_bar_matches_the_spec() {
+    let t1 = 1.5;
+    let sol = solve_closure(
+        |p: &[f64; 3]| {
+            let (c, _, j) = four_bar_jacobians(t1, p);
+            (c, j)
+        },
+        &[1.7, 5.0, 4.8],
+        &SolveOptions::default(),
+    )
+    .unwrap();
+    // The spec's 5-digit values (θ2 = 1.81408, θ3 = 5.05617, θ4 = 4.74197,
+    // φ = 6.55617) are off by up to 6e-5; the values below come from an independent
+    // computation (bisection on |J4 − B2| = l2 over φ, in Python), and agree with
+    // the spec's to 1e-4.
+    let spec = [1.81408, 5.05617, 4.74197];
+    let exact = [1.8141419408849881, 5.056159829956427, 4.742017889071439];
+    for k in 0..3 {
+        assert!(
+            (wrap(sol.passive[k]) - exact[k]).abs() < 1e-12,
+            "{:?}",
+            sol.passive
+        );
+        assert!(
+            (wrap(sol.passive[k]) - spec[k]).abs() < 1e-4,
+            "{:?}",
+            sol.passive
+        );
+    }
+    assert!((t1 + wrap(sol.passive[1]) - 6.556159829956427).abs() < 1e-12);
+
+    // J̄ = dφ/dθ1 (eq. 8) against a central difference of the solved closure.
+    let (_, j_ca, j_cp) = four_bar_jacobians(t1, &sol.passive);
+    let j_ma = [[1.0]];
+    let j_mp = [[0.0, 1.0, 0.0]];
+    let jbar = reduced_jacobian(&j_ca, &j_cp, &j_ma, &j_mp).unwrap();
+    let phi = |t: f64| {
+        let s = solve_closure(
+            |p: &[f64; 3]| {
+                let (c, _, j) = four_bar_jacobians(t, p);
+                (c, j)
+            },
+            &sol.passive,
+            &SolveOptions::default(),
+        )
+        .unwrap();
+        t + s.passive[1]
+    };
+    let h = 1e-6;
+    let fd = (phi(t1 + h) - phi(t1 - h)) / (2.0 * h);
+    assert!((jbar[0][0] - fd).abs() < 1e-7, "{} vs {fd}", jbar[0][0]);
+
+    // The general form agrees when n_p = r (K = 0).
+    let (jbar2, c) =
+        reduced_jacobian_lstsq::<f64, 1, 1, 3, 3, 0>(&j_ca, &j_cp, &j_ma, &j_mp).unwrap();
+    assert!((jbar2[0][0] - jbar[0][0]).abs() < 1e-12);
+    assert_eq!(c.len(), 0);
+}
+
+#[test]
+fn four_bar_toggle_is_singular() {
+    // At the toggle θ1 = 0.722734 J_cp loses rank; slightly beyond it the closure has
+    // no solution. The solver must fail cleanly (no hang, no NaN).
+    let r = solve_closure(
+        |p: &[f64; 3]| {
+            let (c, _, j) = four_bar_jacobians(0.6, p);
+            (c, j)
+        },
+        &[1.8, 5.0, 4.7],
+        &SolveOptions::default(),
+    );
+    assert!(
+        matches!(
+            r,
+            Err(SolveError::NoConvergence { .. }) | Err(SolveError::Singular { .. })
+        ),
+        "{r:?}"
+    );
+}
+
+#[test]
+fn rigid_grasp_reduced_jacobian_is_identity_map() {
+    // n_p = 0: J̄ = J_ma and C = J_ca (paper-mechanisms.md, rigid grasp).
+    let j_ca = [[1.0, 2.0], [3.0, 4.0], [5.0, 6.0]];
+    let j_ma = [[7.0, 8.0]];
+    let j_cp: Matrix<f64, 3, 0> = [[], [], []];
+    let j_mp: Matrix<f64, 1, 0> = [[]];
+    let (jbar, c) =
+        reduced_jacobian_lstsq::<f64, 1, 2, 0, 3, 3>(&j_ca, &j_cp, &j_ma, &j_mp).unwrap();
+    assert_eq!(jbar, j_ma);
+    assert_eq!(c, j_ca);
+}

@@ -1,0 +1,64 @@
+//! The reduced Jacobian J̄ = J_ma − J_mp J_cp⁻¹ J_ca (eq. 8), and the general
+//! case n_p < r: J̄ = J_ma − J_mp J_cp⁺ J_ca with C = (I − J_cp J_cp⁺) J_ca
+//! (paper-mechanisms.md), computed numerically as the interpreter's reference.
+
+use super::evaluate::Partitions;
+use nalgebra::DMatrix;
+
+/// J_cp is singular (or not of full column rank) here: an actuator singularity.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SingularJcp {
+    /// Smallest singular value of J_cp.
+    pub sigma_min: f64,
+}
+
+#[derive(Clone, Debug)]
+pub struct Reduced {
+    /// J̄, twist rows × active joints.
+    pub jbar: DMatrix<f64>,
+    /// C, r × n_a (zero when n_p = r).
+    pub consistency: DMatrix<f64>,
+    /// X = J_cp⁺ J_ca, so that θ̇_p = −X θ̇_a (eq. 7).
+    pub passive_rate: DMatrix<f64>,
+}
+
+/// Relative tolerance below which σ_min(J_cp) counts as zero.
+pub const RANK_TOLERANCE: f64 = 1e-10;
+
+pub fn reduced_jacobian(p: &Partitions) -> Result<Reduced, SingularJcp> {
+    let (r, np) = p.jcp.shape();
+    let x = if np == 0 {
+        DMatrix::zeros(0, p.jca.ncols())
+    } else {
+        let sv = p.jcp.singular_values();
+        let smax = sv.max();
+        let smin = sv.min();
+        if np > r || !(smin > RANK_TOLERANCE * smax.max(1.0)) {
+            return Err(SingularJcp {
+                sigma_min: if np > r { 0.0 } else { smin },
+            });
+        }
+        if np == r {
+            p.jcp
+                .clone()
+                .lu()
+                .solve(&p.jca)
+                .ok_or(SingularJcp { sigma_min: smin })?
+        } else {
+            // Least squares through the normal equations' Cholesky would lose
+            // digits; QR keeps them: J_cp = Q R, X = R⁻¹ Qᵀ J_ca.
+            let qr = p.jcp.clone().qr();
+            let qt_b = qr.q().transpose() * &p.jca;
+            qr.r()
+                .solve_upper_triangular(&qt_b)
+                .ok_or(SingularJcp { sigma_min: smin })?
+        }
+    };
+    let jbar = &p.jma - &p.jmp * &x;
+    let consistency = &p.jca - &p.jcp * &x;
+    Ok(Reduced {
+        jbar,
+        consistency,
+        passive_rate: x,
+    })
+}

@@ -1,0 +1,197 @@
+//! `mechgen check FILE...`: mobility, assumptions, assembly at home and the
+//! singularity margins there, as text or JSON.
+
+use super::json::Json;
+use crate::analysis::{self, Assembly, Configuration, Evaluator};
+use crate::model::mobility::Mobility;
+use crate::model::{JointKind, Mechanism};
+use std::fmt::Write;
+
+/// Everything `check` reports for one valid file.
+pub struct Report {
+    pub mechanism: Mechanism,
+    pub mobility: Mobility,
+    pub assembly: Assembly,
+    pub home: Configuration,
+    /// n − rank J_c at home: the instantaneous mobility.
+    pub instantaneous_mobility: isize,
+}
+
+/// Analyse a checked mechanism; the error is a message for the user.
+pub fn analyse(m: &Mechanism) -> Result<Report, String> {
+    let mobility = Mobility::of(m);
+    let ev = Evaluator::new(m).map_err(|e| e.0)?;
+    let assembly = analysis::assemble(&ev, &m.home(), &analysis::closure_of_rows(m)).map_err(|e| {
+        let closure = &m.closures[e.closure.min(m.closures.len().saturating_sub(1))];
+        let chains: Vec<&str> = closure.chains.iter().map(|&c| m.chains[c].name.as_str()).collect();
+        format!(
+            "{}:{}:{}: error: the mechanism cannot be assembled near its home: closure of [{}] misses in `{}` by {:.3e} (residual {:.3e} at home, {:.3e} after polishing)\n  = help: correct the `home` values (they choose the assembly mode), or check the lengths of the chains",
+            m.source,
+            closure.span.line,
+            closure.span.col,
+            chains.join(", "),
+            e.worst_row,
+            e.worst_value,
+            e.residual_before,
+            e.residual_after
+        )
+    })?;
+    let home = analysis::configuration(&ev, m, &assembly.q);
+    let instantaneous_mobility = m.joints.len() as isize - home.margins.constraint_rank as isize;
+    Ok(Report {
+        mechanism: m.clone(),
+        mobility,
+        assembly,
+        home,
+        instantaneous_mobility,
+    })
+}
+
+fn kind(k: JointKind) -> &'static str {
+    match k {
+        JointKind::Revolute => "revolute",
+        JointKind::Prismatic => "prismatic",
+    }
+}
+
+fn list(v: &[f64]) -> String {
+    let items: Vec<String> = v.iter().map(|x| format!("{x:.6}")).collect();
+    format!("[{}]", items.join(", "))
+}
+
+impl Report {
+    pub fn text(&self) -> String {
+        let m = &self.mechanism;
+        let mo = &self.mobility;
+        let mut s = String::new();
+        let _ = writeln!(s, "{}: {} ({}) ok", m.source, m.name, m.space.as_str());
+        let joints: Vec<String> = m
+            .joints
+            .iter()
+            .map(|j| {
+                format!(
+                    "{} ({}, {})",
+                    j.name,
+                    kind(j.kind),
+                    if j.actuated { "active" } else { "passive" }
+                )
+            })
+            .collect();
+        let _ = writeln!(s, "  joints    {}", joints.join(", "));
+        let _ = writeln!(
+            s,
+            "  counts    n = {}, n_a = {}, n_p = {}, r = {}, n_e = {}, n_t = {}",
+            mo.n, mo.n_active, mo.n_passive, mo.r, mo.n_e, mo.n_t
+        );
+        let assumption = if mo.assumption3() {
+            "Assumption 3 holds (n_a = n_e, n_p = r): eq. (7)-(8)".to_string()
+        } else {
+            format!(
+                "Assumption 3 does not hold (n_a = {} != n_e = {}): the general case, J_cp+ and C",
+                mo.n_active, mo.n_e
+            )
+        };
+        let _ = writeln!(s, "  class     {}; {assumption}", mo.class());
+        let _ = writeln!(
+            s,
+            "  mobility  Gruebler-Kutzbach {} ({} moving links); n - rank J_c at home = {}; redundancy left to the null space: {}",
+            mo.gruebler, mo.links, self.instantaneous_mobility, mo.redundancy
+        );
+        let a = &self.assembly;
+        let _ = writeln!(
+            s,
+            "  home      residual {:.3e} as written, {:.3e} assembled ({} iterations)",
+            a.residual_before, a.residual_after, a.iterations
+        );
+        for (i, j) in m.joints.iter().enumerate() {
+            if (a.q[i] - j.home).abs() > 1e-12 {
+                let _ = writeln!(s, "            {} {} -> {:.9}", j.name, j.home, a.q[i]);
+            }
+        }
+        for &(i, from, to) in &a.corrected_active {
+            let _ = writeln!(
+                s,
+                "            note: active joint {} corrected from {from} to {to:.9} to close the loops",
+                m.joints[i].name
+            );
+        }
+        let mg = &self.home.margins;
+        let jcp = match mg.jcp_sigma_min {
+            Some(v) => format!("{v:.6}"),
+            None => "none (no passive joints)".into(),
+        };
+        let _ = writeln!(
+            s,
+            "  margins   rank J_c = {}, sigma_min(J_cp) = {jcp}, sigma(J_bar task) = {}, manipulability = {:.6}, condition = {:.4}",
+            mg.constraint_rank,
+            list(&mg.jbar_singular_values),
+            mg.manipulability,
+            mg.condition
+        );
+        s
+    }
+
+    pub fn json(&self) -> Json {
+        let m = &self.mechanism;
+        let mo = &self.mobility;
+        let a = &self.assembly;
+        let mg = &self.home.margins;
+        Json::obj(vec![
+            ("file", Json::str(&m.source)),
+            ("name", Json::str(&m.name)),
+            ("space", Json::str(m.space.as_str())),
+            (
+                "joints",
+                Json::Arr(
+                    m.joints
+                        .iter()
+                        .map(|j| {
+                            Json::obj(vec![
+                                ("name", Json::str(&j.name)),
+                                ("type", Json::str(kind(j.kind))),
+                                ("actuated", Json::Bool(j.actuated)),
+                            ])
+                        })
+                        .collect(),
+                ),
+            ),
+            ("n", Json::Num(mo.n as f64)),
+            ("n_a", Json::Num(mo.n_active as f64)),
+            ("n_p", Json::Num(mo.n_passive as f64)),
+            ("r", Json::Num(mo.r as f64)),
+            ("n_e", Json::Num(mo.n_e as f64)),
+            ("n_t", Json::Num(mo.n_t as f64)),
+            ("class", Json::str(mo.class())),
+            ("assumption3", Json::Bool(mo.assumption3())),
+            ("redundancy", Json::Num(mo.redundancy as f64)),
+            ("gruebler", Json::Num(mo.gruebler as f64)),
+            (
+                "instantaneous_mobility",
+                Json::Num(self.instantaneous_mobility as f64),
+            ),
+            ("home_residual_before", Json::Num(a.residual_before)),
+            ("home_residual", Json::Num(a.residual_after)),
+            (
+                "home",
+                Json::Obj(
+                    m.joints
+                        .iter()
+                        .zip(&a.q)
+                        .map(|(j, &v)| (j.name.clone(), Json::Num(v)))
+                        .collect(),
+                ),
+            ),
+            ("constraint_rank", Json::Num(mg.constraint_rank as f64)),
+            (
+                "jcp_sigma_min",
+                mg.jcp_sigma_min.map_or(Json::Null, Json::Num),
+            ),
+            (
+                "jbar_singular_values",
+                Json::nums(mg.jbar_singular_values.iter().copied()),
+            ),
+            ("manipulability", Json::Num(mg.manipulability)),
+            ("condition", Json::Num(mg.condition)),
+        ])
+    }
+}

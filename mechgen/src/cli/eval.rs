@@ -1,0 +1,206 @@
+//! `mechgen eval FILE [--set NAME=VALUE]... [--json]`: the kinematics at one
+//! configuration, in the JSON contract of eval-json.md.
+
+use super::json::Json;
+use crate::analysis::{self, Evaluator};
+use crate::model::{Mechanism, Space};
+use nalgebra::DMatrix;
+
+/// The evaluation and whether it is a success (`solved`).
+pub struct Evaluation {
+    pub json: Json,
+    pub solved: bool,
+}
+
+fn matrix(rows: Vec<String>, cols: Vec<String>, m: &DMatrix<f64>) -> Json {
+    Json::obj(vec![
+        ("rows", Json::strs(rows)),
+        ("cols", Json::strs(cols)),
+        (
+            "data",
+            Json::Arr(
+                (0..m.nrows())
+                    .map(|i| Json::nums((0..m.ncols()).map(|j| m[(i, j)])))
+                    .collect(),
+            ),
+        ),
+    ])
+}
+
+/// Parse `NAME=VALUE` settings against the joint names.
+pub fn parse_sets(m: &Mechanism, sets: &[String]) -> Result<Vec<(usize, f64)>, String> {
+    sets.iter()
+        .map(|s| {
+            let (name, value) = s
+                .split_once('=')
+                .ok_or_else(|| format!("--set {s}: expected NAME=VALUE"))?;
+            let i = m
+                .joints
+                .iter()
+                .position(|j| j.name == name.trim())
+                .ok_or_else(|| {
+                    let names: Vec<&str> = m.joints.iter().map(|j| j.name.as_str()).collect();
+                    format!(
+                        "--set {s}: no joint `{name}`; the joints are {}",
+                        names.join(", ")
+                    )
+                })?;
+            let v: f64 = value
+                .trim()
+                .parse()
+                .map_err(|_| format!("--set {s}: `{value}` is not a number"))?;
+            if !v.is_finite() {
+                return Err(format!("--set {s}: the value must be finite"));
+            }
+            Ok((i, v))
+        })
+        .collect()
+}
+
+pub fn evaluate(m: &Mechanism, sets: &[(usize, f64)]) -> Result<Evaluation, String> {
+    let ev = Evaluator::new(m).map_err(|e| e.0)?;
+    let home = analysis::assemble(&ev, &m.home(), &analysis::closure_of_rows(m))
+        .map(|a| a.q)
+        .unwrap_or_else(|_| m.home());
+    let mut q = home;
+    for &(i, v) in sets {
+        q[i] = v;
+    }
+    let set_passive = sets.iter().filter(|(i, _)| !m.joints[*i].actuated).count();
+    let all_passive_set = ev.passive.iter().all(|p| sets.iter().any(|(i, _)| i == p));
+    let mut error = None;
+    if set_passive > 0 && !(all_passive_set && sets.len() >= m.joints.len()) {
+        return Err(
+            "--set either active joints only (the passive ones are solved), or every joint (evaluated as given)"
+                .into(),
+        );
+    }
+    if !sets.is_empty() && set_passive == 0 {
+        match analysis::solve_passive(&ev, &q) {
+            Ok((solved, _, _)) => q = solved,
+            Err(residual) => {
+                error = Some(format!(
+                    "the loop-closure solver did not converge from home (residual {residual:.3e}): these active values may not be reachable"
+                ))
+            }
+        }
+    }
+    let c = analysis::configuration(&ev, m, &q);
+    let residual = c.numbers.residual.norm();
+    let names: Vec<String> = m.joints.iter().map(|j| j.name.clone()).collect();
+    let pick = |idx: &[usize]| -> Vec<String> { idx.iter().map(|&i| names[i].clone()).collect() };
+    let tw: Vec<String> = m
+        .space
+        .twist_names()
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let task = &c.numbers.poses[m.end_effector];
+    let pose = match m.space {
+        Space::Planar => Json::obj(vec![
+            ("x", Json::Num(task[0])),
+            ("y", Json::Num(task[1])),
+            ("phi", Json::Num(task[2])),
+        ]),
+        Space::Spatial => Json::obj(vec![
+            ("position", Json::nums(task[..3].iter().copied())),
+            (
+                "rotation",
+                Json::Arr(
+                    task[3..12]
+                        .chunks(3)
+                        .map(|r| Json::nums(r.iter().copied()))
+                        .collect(),
+                ),
+            ),
+        ]),
+    };
+    let stacked_rows: Vec<String> = m
+        .chains
+        .iter()
+        .flat_map(|ch| tw.iter().map(move |t| format!("{}.{t}", ch.name)))
+        .collect();
+    let constraint_rows = ev.kinematics.constraint_rows.clone();
+    let mut pairs: Vec<(&str, Json)> = vec![
+        ("name", Json::str(&m.name)),
+        ("space", Json::str(m.space.as_str())),
+        (
+            "joints",
+            Json::Obj(
+                names
+                    .iter()
+                    .cloned()
+                    .zip(q.iter().map(|&v| Json::Num(v)))
+                    .collect(),
+            ),
+        ),
+        ("active", Json::strs(pick(&ev.active))),
+        ("passive", Json::strs(pick(&ev.passive))),
+        ("solved", Json::Bool(error.is_none())),
+        ("residual", Json::Num(residual)),
+    ];
+    if let Some(e) = &error {
+        pairs.push(("error", Json::str(e)));
+    }
+    pairs.push(("pose", pose));
+    pairs.push((
+        "stacked_jacobian",
+        matrix(stacked_rows, names.clone(), &c.numbers.stacked_jacobian),
+    ));
+    pairs.push((
+        "constraint_jacobian",
+        matrix(
+            constraint_rows.clone(),
+            names.clone(),
+            &c.numbers.constraint_jacobian,
+        ),
+    ));
+    pairs.push((
+        "manipulator_jacobian",
+        matrix(tw.clone(), names.clone(), &c.numbers.manipulator_jacobian),
+    ));
+    match &c.reduced {
+        Ok(r) => {
+            pairs.push((
+                "reduced_jacobian",
+                matrix(tw.clone(), pick(&ev.active), &r.jbar),
+            ));
+            pairs.push((
+                "consistency",
+                matrix(constraint_rows, pick(&ev.active), &r.consistency),
+            ));
+        }
+        Err(e) => {
+            pairs.push(("reduced_jacobian", Json::Null));
+            pairs.push((
+                "reduced_jacobian_error",
+                Json::str(format!(
+                    "J_cp is singular here (sigma_min = {:.3e}): an actuator singularity",
+                    e.sigma_min
+                )),
+            ));
+            pairs.push(("consistency", Json::Null));
+        }
+    }
+    let mg = &c.margins;
+    pairs.push((
+        "singularity",
+        Json::obj(vec![
+            (
+                "jcp_sigma_min",
+                mg.jcp_sigma_min.map_or(Json::Null, Json::Num),
+            ),
+            (
+                "jbar_singular_values",
+                Json::nums(mg.jbar_singular_values.iter().copied()),
+            ),
+            ("manipulability", Json::Num(mg.manipulability)),
+            ("condition", Json::Num(mg.condition)),
+            ("constraint_rank", Json::Num(mg.constraint_rank as f64)),
+        ]),
+    ));
+    Ok(Evaluation {
+        json: Json::obj(pairs),
+        solved: error.is_none(),
+    })
+}

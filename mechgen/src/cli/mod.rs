@@ -1,0 +1,146 @@
+//! The `mechgen` command: `check`, `generate`, `eval`.
+
+pub mod check;
+pub mod eval;
+pub mod json;
+
+use crate::frontend;
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "mechgen",
+    version,
+    about = "A compiler for constrained robot mechanisms"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Check mechanism files: mobility, assumptions, assembly at home, singularity margins.
+    Check {
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Print one JSON object per file (a JSON list).
+        #[arg(long)]
+        json: bool,
+    },
+    /// Print (or write) the generated Rust module of a mechanism.
+    Generate {
+        file: PathBuf,
+        /// Write to this file instead of standard output (only when it changed).
+        #[arg(short, long)]
+        out: Option<PathBuf>,
+    },
+    /// Evaluate the kinematics at one configuration (eval-json.md).
+    Eval {
+        file: PathBuf,
+        /// Set a joint: NAME=VALUE (repeatable).
+        #[arg(long = "set", value_name = "NAME=VALUE")]
+        sets: Vec<String>,
+        /// Print JSON (the contract of eval-json.md); the default is JSON too, pretty text is not offered.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// Read and check a file, printing its diagnostics on failure.
+pub fn load(path: &std::path::Path) -> Option<crate::model::Mechanism> {
+    match frontend::load_mechanism(path) {
+        Ok(m) => Some(m),
+        Err(d) => {
+            eprintln!("{d}");
+            None
+        }
+    }
+}
+
+pub fn run(cli: Cli) -> ExitCode {
+    match cli.command {
+        Command::Check { files, json } => {
+            let mut ok = true;
+            let mut reports = Vec::new();
+            for f in &files {
+                let Some(m) = load(f) else {
+                    ok = false;
+                    continue;
+                };
+                match check::analyse(&m) {
+                    Ok(r) => {
+                        if json {
+                            reports.push(r.json());
+                        } else {
+                            println!("{}", r.text());
+                        }
+                    }
+                    Err(e) => {
+                        eprintln!("{e}");
+                        ok = false;
+                    }
+                }
+            }
+            if json {
+                println!("{}", json::Json::Arr(reports));
+            }
+            if ok {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::FAILURE
+            }
+        }
+        Command::Generate { file, out } => {
+            let Some(m) = load(&file) else {
+                return ExitCode::FAILURE;
+            };
+            match crate::generate(&m) {
+                Ok(g) => match out {
+                    Some(path) => match crate::codegen::builder::write_if_changed(&path, &g.source)
+                    {
+                        Ok(()) => ExitCode::SUCCESS,
+                        Err(e) => {
+                            eprintln!("{e}");
+                            ExitCode::FAILURE
+                        }
+                    },
+                    None => {
+                        print!("{}", g.source);
+                        ExitCode::SUCCESS
+                    }
+                },
+                Err(e) => {
+                    eprintln!("error: {}: {e}", m.source);
+                    ExitCode::FAILURE
+                }
+            }
+        }
+        Command::Eval {
+            file,
+            sets,
+            json: _,
+        } => {
+            let Some(m) = load(&file) else {
+                return ExitCode::FAILURE;
+            };
+            let result = eval::parse_sets(&m, &sets).and_then(|s| eval::evaluate(&m, &s));
+            match result {
+                Ok(e) => {
+                    println!("{}", e.json);
+                    if e.solved {
+                        ExitCode::SUCCESS
+                    } else {
+                        ExitCode::FAILURE
+                    }
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::FAILURE
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,201 @@
+//! The `build.rs` facade, in the style of prost-build: name the mechanism
+//! files, and the builder writes one module per file to `OUT_DIR` (only when
+//! its bytes changed), tells cargo to rerun when a file changes, and returns
+//! every front-end error as one readable error.
+//!
+//! ```no_run
+//! // build.rs
+//! fn main() {
+//!     if let Err(e) = mechgen::Builder::new().mechanism("four_bar.yaml").compile() {
+//!         eprintln!("{e}");
+//!         std::process::exit(1);
+//!     }
+//! }
+//! ```
+//! and in the crate: `mechgen_runtime::include_mechanism!("four_bar");`.
+
+use super::{generate, GenerateError};
+use crate::frontend::{self, diagnostic::Diagnostics};
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+#[derive(Default, Debug, Clone)]
+pub struct Builder {
+    files: Vec<PathBuf>,
+    out_dir: Option<PathBuf>,
+    index: Option<String>,
+    cargo: bool,
+}
+
+/// Everything that went wrong, for all files at once.
+#[derive(Debug)]
+pub enum BuildError {
+    /// Problems in the files: each with its `file:line:column`.
+    Invalid(Diagnostics),
+    /// A valid file whose mechanism cannot be generated.
+    Generate { file: String, error: GenerateError },
+    Io {
+        path: PathBuf,
+        error: std::io::Error,
+    },
+    /// `OUT_DIR` is not set and no output folder was given.
+    NoOutDir,
+}
+
+impl fmt::Display for BuildError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            BuildError::Invalid(d) => write!(f, "{d}"),
+            BuildError::Generate { file, error } => write!(f, "error: {file}: {error}"),
+            BuildError::Io { path, error } => write!(f, "error: {}: {error}", path.display()),
+            BuildError::NoOutDir => write!(
+                f,
+                "error: OUT_DIR is not set: call the builder from build.rs, or give it .out_dir(...)"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for BuildError {}
+
+impl Builder {
+    pub fn new() -> Self {
+        Builder {
+            cargo: true,
+            ..Default::default()
+        }
+    }
+
+    /// Add one mechanism file.
+    pub fn mechanism(mut self, path: impl AsRef<Path>) -> Self {
+        self.files.push(path.as_ref().to_path_buf());
+        self
+    }
+
+    /// Add every `*.yaml` file of a folder, in name order.
+    pub fn mechanisms_in(mut self, dir: impl AsRef<Path>) -> Result<Self, BuildError> {
+        let dir = dir.as_ref();
+        let entries = std::fs::read_dir(dir).map_err(|error| BuildError::Io {
+            path: dir.to_path_buf(),
+            error,
+        })?;
+        let mut found: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|x| x == "yaml" || x == "yml"))
+            .collect();
+        found.sort();
+        if self.cargo {
+            println!("cargo:rerun-if-changed={}", dir.display());
+        }
+        self.files.extend(found);
+        Ok(self)
+    }
+
+    /// Write to this folder instead of `OUT_DIR`.
+    pub fn out_dir(mut self, dir: impl AsRef<Path>) -> Self {
+        self.out_dir = Some(dir.as_ref().to_path_buf());
+        self
+    }
+
+    /// Also write a file of this name that includes every generated module,
+    /// for `include!(concat!(env!("OUT_DIR"), "/<name>"))`.
+    pub fn index(mut self, file_name: &str) -> Self {
+        self.index = Some(file_name.to_string());
+        self
+    }
+
+    /// Do not print `cargo:` lines (outside build scripts).
+    pub fn quiet(mut self) -> Self {
+        self.cargo = false;
+        self
+    }
+
+    /// Read, check and generate every file; write the modules.
+    pub fn compile(self) -> Result<Vec<PathBuf>, BuildError> {
+        let out = match &self.out_dir {
+            Some(d) => d.clone(),
+            None => std::env::var_os("OUT_DIR")
+                .map(PathBuf::from)
+                .ok_or(BuildError::NoOutDir)?,
+        };
+        let mut problems = Diagnostics::default();
+        let mut mechanisms = Vec::new();
+        for path in &self.files {
+            if self.cargo {
+                println!("cargo:rerun-if-changed={}", path.display());
+            }
+            let shown = display_name(path);
+            let text = match std::fs::read_to_string(path) {
+                Ok(t) => t,
+                Err(error) => {
+                    return Err(BuildError::Io {
+                        path: path.clone(),
+                        error,
+                    })
+                }
+            };
+            match frontend::parse_mechanism(&shown, &text) {
+                Ok(m) => mechanisms.push(m),
+                Err(d) => {
+                    problems.items.extend(d.items);
+                    problems.sources.extend(d.sources);
+                }
+            }
+        }
+        if !problems.items.is_empty() {
+            return Err(BuildError::Invalid(problems));
+        }
+        std::fs::create_dir_all(&out).map_err(|error| BuildError::Io {
+            path: out.clone(),
+            error,
+        })?;
+        let mut written = Vec::new();
+        let mut index = String::new();
+        for m in &mechanisms {
+            let generated = generate(m).map_err(|error| BuildError::Generate {
+                file: m.source.clone(),
+                error,
+            })?;
+            let path = out.join(format!("{}.rs", generated.name));
+            write_if_changed(&path, &generated.source)?;
+            index.push_str(&format!(
+                "include!(concat!(env!(\"OUT_DIR\"), \"/{}.rs\"));\n",
+                generated.name
+            ));
+            written.push(path);
+        }
+        if let Some(name) = &self.index {
+            write_if_changed(&out.join(name), &index)?;
+        }
+        Ok(written)
+    }
+}
+
+/// The path as a reader should see it in messages and headers: relative to
+/// the crate being built when it lies inside it, never absolute otherwise
+/// (absolute paths would make the output depend on the machine).
+fn display_name(path: &Path) -> String {
+    let base = std::env::var_os("CARGO_MANIFEST_DIR").map(PathBuf::from);
+    let rel = base
+        .as_deref()
+        .and_then(|b| path.strip_prefix(b).ok())
+        .unwrap_or(path);
+    if rel.is_absolute() {
+        rel.file_name()
+            .map(|f| f.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    } else {
+        rel.to_string_lossy().replace('\\', "/")
+    }
+}
+
+/// Write only when the bytes differ, so that cargo does not rebuild for nothing.
+pub fn write_if_changed(path: &Path, contents: &str) -> Result<(), BuildError> {
+    if std::fs::read(path).is_ok_and(|old| old == contents.as_bytes()) {
+        return Ok(());
+    }
+    std::fs::write(path, contents).map_err(|error| BuildError::Io {
+        path: path.to_path_buf(),
+        error,
+    })
+}

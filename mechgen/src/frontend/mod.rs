@@ -1,0 +1,87 @@
+//! The front end: a mechanism file (mechanism-format.md) read and checked into a
+//! [`Mechanism`](crate::model::Mechanism), or every problem found, with
+//! `file:line:column`, a snippet and a hint ([`diagnostic::Diagnostics`]).
+//!
+//! Stages: [`yaml::parse_yaml`] (the only YAML reader of mechgen) builds a tree
+//! that keeps duplicate keys and positions; [`lower`] checks the fields and
+//! builds the model, with [`params`], [`repeat`], [`joints`] and [`chains`];
+//! numbers go through mechgen's own expression reader, [`expr`].
+//!
+//! # Runtime parameters (a field added to format 1)
+//!
+//! A parameter may be written
+//!
+//! ```yaml
+//! parameters:
+//!   l1: 1.2                                # compile-time: folded into the code
+//!   l2: { value: 1.4, runtime: true }      # runtime: a field of the generated `Params`
+//! ```
+//!
+//! A runtime parameter stays symbolic: the generated code takes it in its
+//! parameter struct (for calibration), with `value` as the default. Plain
+//! `k: 1.2` (or `runtime: false`) is a compile-time parameter. A parameter
+//! defined from a runtime one (`l3: l2 / 2`) follows it. Runtime parameters may
+//! appear in chain elements (`translate`, `rotate`, `origin`); joint axes and
+//! the values of `for` must be known when generating code, while `home` and
+//! `limits` are computed at the defaults. List parameters cannot be runtime.
+//!
+//! Names of parameters, joints and chains are identifiers (letters, digits, `_`)
+//! that are not Rust keywords, since generated code uses them.
+
+pub mod chains;
+pub mod diagnostic;
+pub mod expr;
+pub mod fields;
+pub mod joints;
+pub mod lower;
+pub mod params;
+pub mod repeat;
+pub mod suggest;
+pub mod yaml;
+
+use diagnostic::{Diagnostic, Diagnostics, Span};
+
+/// Read and check a mechanism file. `source` is the name to show in messages (a relative path as the user gave it).
+pub fn parse_mechanism(
+    source: &str,
+    text: &str,
+) -> Result<crate::model::Mechanism, diagnostic::Diagnostics> {
+    let root = match yaml::parse_yaml(text) {
+        Ok(root) => root,
+        Err(errors) => {
+            let items = errors
+                .into_iter()
+                .map(|e| Diagnostic {
+                    file: source.to_string(),
+                    span: e.span,
+                    message: e.message,
+                    hint: e.hint,
+                })
+                .collect();
+            return Err(Diagnostics::from_items(source, text, items));
+        }
+    };
+    lower::lower(source, &root).map_err(|items| Diagnostics::from_items(source, text, items))
+}
+
+/// Same, reading the file from disk (an unreadable file is one Diagnostic at 1:1).
+pub fn load_mechanism(
+    path: &std::path::Path,
+) -> Result<crate::model::Mechanism, diagnostic::Diagnostics> {
+    let source = path.display().to_string();
+    match std::fs::read_to_string(path) {
+        Ok(text) => parse_mechanism(&source, &text),
+        Err(e) => {
+            let d = Diagnostic::new(
+                source.clone(),
+                Span::start(),
+                format!("cannot read `{source}`: {e}"),
+            )
+            .with_hint("check the path; mechanism files are UTF-8 text");
+            Err(Diagnostics {
+                items: vec![d],
+                sources: Vec::new(),
+            })
+        }
+    }
+}

@@ -1,0 +1,348 @@
+//! The expression graph: hash-consed, so equal subexpressions are one node.
+//!
+//! Nodes are created through the smart constructors of [`Graph`], which fold
+//! constants and apply the algebraic identities (x·0, x·1, x+0, −(−x), …)
+//! before a node is interned. Operands always have smaller ids than the node
+//! that uses them, so id order is a topological order: emitting nodes in id
+//! order is correct and deterministic (no hash order ever reaches the output).
+
+use std::collections::HashMap;
+
+/// A node of the graph.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Id(pub u32);
+
+impl Id {
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// An operation. Constants are stored by their bits so that `Op` can be hashed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Op {
+    Const(u64),
+    /// Joint variable θ_i.
+    Joint(u32),
+    /// Runtime parameter, by index into `Mechanism::parameters`.
+    Param(u32),
+    Add(Id, Id),
+    Sub(Id, Id),
+    Mul(Id, Id),
+    Div(Id, Id),
+    Neg(Id),
+    Sin(Id),
+    Cos(Id),
+    Sqrt(Id),
+    Atan2(Id, Id),
+}
+
+impl Op {
+    /// The operands, in order.
+    pub fn operands(&self) -> impl Iterator<Item = Id> {
+        let (a, b) = match *self {
+            Op::Const(_) | Op::Joint(_) | Op::Param(_) => (None, None),
+            Op::Neg(a) | Op::Sin(a) | Op::Cos(a) | Op::Sqrt(a) => (Some(a), None),
+            Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) | Op::Atan2(a, b) => {
+                (Some(a), Some(b))
+            }
+        };
+        a.into_iter().chain(b)
+    }
+}
+
+/// Constants this close to 0 or ±1 are snapped to them: rotations by ±π/2 then
+/// keep their zero/one structure instead of carrying 6e-17 through the code.
+const SNAP: f64 = 1e-15;
+
+#[derive(Default, Clone, Debug)]
+pub struct Graph {
+    nodes: Vec<Op>,
+    index: HashMap<Op, Id>,
+}
+
+impl Graph {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    pub fn op(&self, id: Id) -> Op {
+        self.nodes[id.index()]
+    }
+
+    pub fn len(&self) -> usize {
+        self.nodes.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+
+    fn intern(&mut self, op: Op) -> Id {
+        if let Some(&id) = self.index.get(&op) {
+            return id;
+        }
+        let id = Id(self.nodes.len() as u32);
+        self.nodes.push(op);
+        self.index.insert(op, id);
+        id
+    }
+
+    /// The constant value of a node, if it is one.
+    pub fn value(&self, id: Id) -> Option<f64> {
+        match self.op(id) {
+            Op::Const(bits) => Some(f64::from_bits(bits)),
+            _ => None,
+        }
+    }
+
+    pub fn constant(&mut self, v: f64) -> Id {
+        // -0.0 and 0.0 are one constant.
+        let v = if v == 0.0 { 0.0 } else { v };
+        self.intern(Op::Const(v.to_bits()))
+    }
+
+    /// A constant entry of a rotation matrix, snapped to 0 or ±1 when within
+    /// rounding of them.
+    pub fn rotation_entry(&mut self, v: f64) -> Id {
+        let snapped = if v.abs() < SNAP {
+            0.0
+        } else if (v - 1.0).abs() < SNAP {
+            1.0
+        } else if (v + 1.0).abs() < SNAP {
+            -1.0
+        } else {
+            v
+        };
+        self.constant(snapped)
+    }
+
+    pub fn zero(&mut self) -> Id {
+        self.constant(0.0)
+    }
+
+    pub fn one(&mut self) -> Id {
+        self.constant(1.0)
+    }
+
+    pub fn joint(&mut self, i: usize) -> Id {
+        self.intern(Op::Joint(i as u32))
+    }
+
+    pub fn param(&mut self, i: usize) -> Id {
+        self.intern(Op::Param(i as u32))
+    }
+
+    pub fn add(&mut self, a: Id, b: Id) -> Id {
+        match (self.value(a), self.value(b)) {
+            (Some(x), Some(y)) => return self.constant(x + y),
+            (Some(x), None) if x == 0.0 => return b,
+            (None, Some(y)) if y == 0.0 => return a,
+            _ => {}
+        }
+        // a + (−b) = a − b; (−a) + b = b − a.
+        if let Op::Neg(nb) = self.op(b) {
+            return self.sub(a, nb);
+        }
+        if let Op::Neg(na) = self.op(a) {
+            return self.sub(b, na);
+        }
+        let (a, b) = if a <= b { (a, b) } else { (b, a) };
+        self.intern(Op::Add(a, b))
+    }
+
+    pub fn sub(&mut self, a: Id, b: Id) -> Id {
+        if a == b {
+            return self.zero();
+        }
+        match (self.value(a), self.value(b)) {
+            (Some(x), Some(y)) => return self.constant(x - y),
+            (None, Some(y)) if y == 0.0 => return a,
+            (Some(x), None) if x == 0.0 => return self.neg(b),
+            _ => {}
+        }
+        if let Op::Neg(nb) = self.op(b) {
+            return self.add(a, nb);
+        }
+        self.intern(Op::Sub(a, b))
+    }
+
+    pub fn mul(&mut self, a: Id, b: Id) -> Id {
+        match (self.value(a), self.value(b)) {
+            (Some(x), Some(y)) => return self.constant(x * y),
+            (Some(x), _) | (_, Some(x)) if x == 0.0 => return self.zero(),
+            (Some(x), None) if x == 1.0 => return b,
+            (None, Some(y)) if y == 1.0 => return a,
+            (Some(x), None) if x == -1.0 => return self.neg(b),
+            (None, Some(y)) if y == -1.0 => return self.neg(a),
+            _ => {}
+        }
+        // Signs move outwards, so that −(a·b) is shared with a·b.
+        match (self.op(a), self.op(b)) {
+            (Op::Neg(x), Op::Neg(y)) => return self.mul(x, y),
+            (Op::Neg(x), _) => {
+                let m = self.mul(x, b);
+                return self.neg(m);
+            }
+            (_, Op::Neg(y)) => {
+                let m = self.mul(a, y);
+                return self.neg(m);
+            }
+            _ => {}
+        }
+        let (a, b) = if a <= b { (a, b) } else { (b, a) };
+        self.intern(Op::Mul(a, b))
+    }
+
+    pub fn div(&mut self, a: Id, b: Id) -> Id {
+        match (self.value(a), self.value(b)) {
+            (Some(x), Some(y)) if y != 0.0 => return self.constant(x / y),
+            (Some(x), None) if x == 0.0 => return self.zero(),
+            (None, Some(y)) if y == 1.0 => return a,
+            (None, Some(y)) if y != 0.0 => {
+                let inv = self.constant(1.0 / y);
+                return self.mul(a, inv);
+            }
+            _ => {}
+        }
+        self.intern(Op::Div(a, b))
+    }
+
+    pub fn neg(&mut self, a: Id) -> Id {
+        if let Some(x) = self.value(a) {
+            return self.constant(-x);
+        }
+        match self.op(a) {
+            Op::Neg(x) => x,
+            Op::Sub(x, y) => self.sub(y, x),
+            _ => self.intern(Op::Neg(a)),
+        }
+    }
+
+    pub fn sin(&mut self, a: Id) -> Id {
+        if let Some(x) = self.value(a) {
+            return self.rotation_entry(x.sin());
+        }
+        if let Op::Neg(x) = self.op(a) {
+            let s = self.sin(x);
+            return self.neg(s);
+        }
+        self.intern(Op::Sin(a))
+    }
+
+    pub fn cos(&mut self, a: Id) -> Id {
+        if let Some(x) = self.value(a) {
+            return self.rotation_entry(x.cos());
+        }
+        if let Op::Neg(x) = self.op(a) {
+            return self.cos(x);
+        }
+        self.intern(Op::Cos(a))
+    }
+
+    pub fn sqrt(&mut self, a: Id) -> Id {
+        if let Some(x) = self.value(a) {
+            return self.constant(x.sqrt());
+        }
+        self.intern(Op::Sqrt(a))
+    }
+
+    pub fn atan2(&mut self, y: Id, x: Id) -> Id {
+        if let (Some(y), Some(x)) = (self.value(y), self.value(x)) {
+            return self.constant(y.atan2(x));
+        }
+        self.intern(Op::Atan2(y, x))
+    }
+
+    /// Σ terms, folded left in the order given.
+    pub fn sum(&mut self, terms: &[Id]) -> Id {
+        let mut acc = self.zero();
+        for &t in terms {
+            acc = self.add(acc, t);
+        }
+        acc
+    }
+
+    /// Σ a_i b_i.
+    pub fn dot(&mut self, a: &[Id], b: &[Id]) -> Id {
+        let products: Vec<Id> = a.iter().zip(b).map(|(&x, &y)| self.mul(x, y)).collect();
+        self.sum(&products)
+    }
+
+    /// The nodes reachable from `outputs`, in id (topological) order.
+    pub fn reachable(&self, outputs: &[Id]) -> Vec<Id> {
+        let mut seen = vec![false; self.nodes.len()];
+        let mut stack: Vec<Id> = outputs.to_vec();
+        while let Some(id) = stack.pop() {
+            if std::mem::replace(&mut seen[id.index()], true) {
+                continue;
+            }
+            stack.extend(self.op(id).operands());
+        }
+        (0..self.nodes.len())
+            .filter(|&i| seen[i])
+            .map(|i| Id(i as u32))
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn identities_fold() {
+        let mut g = Graph::new();
+        let x = g.joint(0);
+        let zero = g.zero();
+        let one = g.one();
+        assert_eq!(g.mul(x, zero), zero);
+        assert_eq!(g.mul(one, x), x);
+        assert_eq!(g.add(x, zero), x);
+        let nx = g.neg(x);
+        assert_eq!(g.neg(nx), x);
+        assert_eq!(g.sub(x, x), zero);
+        let two = g.constant(2.0);
+        let three = g.constant(3.0);
+        assert_eq!(g.value(g.clone().mul(two, three)), Some(6.0));
+    }
+
+    #[test]
+    fn equal_subexpressions_are_one_node() {
+        let mut g = Graph::new();
+        let (x, y) = (g.joint(0), g.joint(1));
+        let a = g.add(x, y);
+        let b = g.add(y, x);
+        assert_eq!(a, b);
+        let s1 = g.sin(a);
+        let s2 = g.sin(b);
+        assert_eq!(s1, s2);
+        let before = g.len();
+        let m1 = g.mul(s1, x);
+        let m2 = g.mul(x, s2);
+        assert_eq!(m1, m2);
+        assert_eq!(g.len(), before + 1);
+    }
+
+    #[test]
+    fn rotation_entries_snap() {
+        let mut g = Graph::new();
+        let c = g.rotation_entry((std::f64::consts::FRAC_PI_2).cos());
+        assert_eq!(g.value(c), Some(0.0));
+        let half = g.constant(std::f64::consts::FRAC_PI_2);
+        let s = g.sin(half);
+        assert_eq!(g.value(s), Some(1.0));
+    }
+
+    #[test]
+    fn reachable_is_topological_and_drops_dead_nodes() {
+        let mut g = Graph::new();
+        let (x, y) = (g.joint(0), g.joint(1));
+        let dead = g.mul(x, y);
+        let live = g.add(x, y);
+        let out = g.sin(live);
+        let r = g.reachable(&[out]);
+        assert!(!r.contains(&dead));
+        assert_eq!(r, vec![x, y, live, out]);
+    }
+}

@@ -1,0 +1,256 @@
+//! The kinematics of a mechanism as graph nodes: chain poses, per-chain and
+//! stacked Jacobians, the constraint residual and the constraint and
+//! manipulator Jacobians (paper eq. 1–4, 16–24, 39–44, 52–56).
+
+use super::frames::{cross, Frame, JointFrame, Mat3, Orientation, Vec3};
+use super::graph::{Graph, Id};
+use super::lower::LowerError;
+use crate::model::{Constrain, JointKind, Mechanism, Space};
+
+/// A matrix of nodes, as a list of rows.
+pub type NodeMatrix = Vec<Vec<Id>>;
+
+/// The pose of a chain's end frame.
+#[derive(Clone, Debug)]
+pub enum Pose {
+    /// `[x, y, phi]`, with phi the angle sum of the chain (not wrapped).
+    Planar {
+        x: Id,
+        y: Id,
+        phi: Id,
+    },
+    Spatial {
+        position: Vec3,
+        rotation: Mat3,
+    },
+}
+
+impl Pose {
+    /// The pose as a flat list: planar `[x, y, phi]`, spatial `[p; rows of R]`.
+    pub fn flat(&self) -> Vec<Id> {
+        match self {
+            Pose::Planar { x, y, phi } => vec![*x, *y, *phi],
+            Pose::Spatial { position, rotation } => {
+                let mut v = position.to_vec();
+                v.extend(rotation.iter().flatten());
+                v
+            }
+        }
+    }
+}
+
+/// One chain: its end-frame pose (eq. 1) and its Jacobian `S J_i` (eq. 16–17),
+/// columns for the chain's joints in element order.
+#[derive(Clone, Debug)]
+pub struct ChainKinematics {
+    pub name: String,
+    pub joints: Vec<usize>,
+    pub pose: Pose,
+    pub jacobian: NodeMatrix,
+}
+
+/// Everything the generator and the interpreter evaluate, over one graph.
+#[derive(Clone, Debug)]
+pub struct Kinematics {
+    pub graph: Graph,
+    pub space: Space,
+    pub chains: Vec<ChainKinematics>,
+    pub end_effector: usize,
+    /// c(θ) (eq. 2): per closure, per extra chain k, reference chain minus chain k.
+    pub residual: Vec<Id>,
+    /// Labels of the residual rows, also the rows of J_c: `chain1-chain2.x`.
+    pub constraint_rows: Vec<String>,
+    /// J (eq. 22): chain blocks of rows, one column per joint of θ.
+    pub stacked_jacobian: NodeMatrix,
+    /// J_c = Ã J (eq. 24), Ã = [I −I 0 …; I 0 −I …] per closure.
+    pub constraint_jacobian: NodeMatrix,
+    /// J_m = A† J (eq. 24): the end-effector chain's rows.
+    pub manipulator_jacobian: NodeMatrix,
+}
+
+impl Kinematics {
+    pub fn build(m: &Mechanism) -> Result<Self, LowerError> {
+        let mut g = Graph::new();
+        let planar = m.space == Space::Planar;
+        let tw = m.space.twist_dim();
+        let n = m.joints.len();
+        let mut chains = Vec::with_capacity(m.chains.len());
+        let mut ends = Vec::with_capacity(m.chains.len());
+        for chain in &m.chains {
+            let mut frame = Frame::identity(&mut g, planar);
+            let mut joint_frames = Vec::new();
+            for element in &chain.elements {
+                frame.apply(&mut g, element, &m.joints, &mut joint_frames)?;
+            }
+            let suffix = frame.suffix_sums(&mut g);
+            let jacobian = chain_jacobian(&mut g, &suffix, &joint_frames, planar);
+            let position = suffix[0];
+            let pose = match &frame.orientation {
+                Orientation::Planar(angle) => Pose::Planar {
+                    x: position[0],
+                    y: position[1],
+                    phi: angle.node(&mut g),
+                },
+                Orientation::Spatial(rotation) => Pose::Spatial {
+                    position,
+                    rotation: *rotation,
+                },
+            };
+            ends.push(End {
+                orientation: frame.orientation,
+                position,
+            });
+            chains.push(ChainKinematics {
+                name: chain.name.clone(),
+                joints: joint_frames.iter().map(|f| f.joint).collect(),
+                pose,
+                jacobian,
+            });
+        }
+
+        let zero = g.zero();
+        let mut stacked = vec![vec![zero; n]; tw * chains.len()];
+        for (ci, chain) in chains.iter().enumerate() {
+            for (col, &j) in chain.joints.iter().enumerate() {
+                for row in 0..tw {
+                    stacked[ci * tw + row][j] = chain.jacobian[row][col];
+                }
+            }
+        }
+
+        let mut residual = Vec::new();
+        let mut constraint_rows = Vec::new();
+        let mut constraint_jacobian = Vec::new();
+        for closure in &m.closures {
+            let reference = closure.chains[0];
+            for &k in &closure.chains[1..] {
+                let rows = closure.rows(m.space);
+                let c = closure_residual(&mut g, &ends[reference], &ends[k], closure.constrain);
+                for (&row, value) in rows.iter().zip(c) {
+                    residual.push(value);
+                    constraint_rows.push(format!(
+                        "{}-{}.{}",
+                        chains[reference].name,
+                        chains[k].name,
+                        m.space.twist_names()[row]
+                    ));
+                    let jr: Vec<Id> = (0..n)
+                        .map(|j| {
+                            let a = stacked[reference * tw + row][j];
+                            let b = stacked[k * tw + row][j];
+                            g.sub(a, b)
+                        })
+                        .collect();
+                    constraint_jacobian.push(jr);
+                }
+            }
+        }
+        let ee = m.end_effector;
+        let manipulator_jacobian = stacked[ee * tw..(ee + 1) * tw].to_vec();
+        Ok(Kinematics {
+            graph: g,
+            space: m.space,
+            chains,
+            end_effector: ee,
+            residual,
+            constraint_rows,
+            stacked_jacobian: stacked,
+            constraint_jacobian,
+            manipulator_jacobian,
+        })
+    }
+
+    /// The task-frame pose: the end-effector chain's end frame.
+    pub fn task_pose(&self) -> &Pose {
+        &self.chains[self.end_effector].pose
+    }
+}
+
+/// The end frame of a chain, for the closure residual.
+struct End {
+    orientation: Orientation,
+    position: Vec3,
+}
+
+/// Columns of the geometric Jacobian: revolute `[ω × (p_E − p_j); ω]`,
+/// prismatic `[u; 0]` (eq. 16–17, 39–41), reduced by S (eq. 15) in the plane.
+/// p_E − p_j is the suffix sum of the chain's steps after the joint.
+fn chain_jacobian(
+    g: &mut Graph,
+    suffix: &[Vec3],
+    joints: &[JointFrame],
+    planar: bool,
+) -> NodeMatrix {
+    let tw = if planar { 3 } else { 6 };
+    let zero = g.zero();
+    let one = g.one();
+    let mut jac = vec![vec![zero; joints.len()]; tw];
+    for (col, jf) in joints.iter().enumerate() {
+        let d = suffix[jf.step];
+        let column: Vec<Id> = match jf.kind {
+            JointKind::Revolute => {
+                if planar {
+                    vec![g.neg(d[1]), d[0], one]
+                } else {
+                    let lin = cross(g, jf.axis, d);
+                    lin.into_iter().chain(jf.axis).collect()
+                }
+            }
+            JointKind::Prismatic => {
+                if planar {
+                    vec![jf.axis[0], jf.axis[1], zero]
+                } else {
+                    jf.axis.into_iter().chain([zero; 3]).collect()
+                }
+            }
+        };
+        for (row, v) in column.into_iter().enumerate() {
+            jac[row][col] = v;
+        }
+    }
+    jac
+}
+
+/// Reference frame minus frame k: position differences, and for a pose the
+/// orientation error, planar wrapped to (−π, π] by atan2 of the sine and
+/// cosine of the difference (from the angle sums' own sin and cos), spatial
+/// the vector of the skew part of R_ref R_kᵀ (whose derivative at a closed
+/// loop is ω_ref − ω_k, so that ∂c/∂θ is exactly the J_c rows of eq. 24).
+fn closure_residual(g: &mut Graph, a: &End, b: &End, constrain: Constrain) -> Vec<Id> {
+    let (pa, pb) = (a.position, b.position);
+    match (&a.orientation, &b.orientation) {
+        (Orientation::Planar(fa), Orientation::Planar(fb)) => {
+            let mut c = vec![g.sub(pa[0], pb[0]), g.sub(pa[1], pb[1])];
+            if constrain == Constrain::Pose {
+                let (na, nb) = (fa.node(g), fb.node(g));
+                let (sa, ca, sb, cb) = (g.sin(na), g.cos(na), g.sin(nb), g.cos(nb));
+                // sin(a − b) = s_a c_b − c_a s_b, cos(a − b) = c_a c_b + s_a s_b.
+                let (sacb, casb) = (g.mul(sa, cb), g.mul(ca, sb));
+                let (cacb, sasb) = (g.mul(ca, cb), g.mul(sa, sb));
+                let s = g.sub(sacb, casb);
+                let co = g.add(cacb, sasb);
+                c.push(g.atan2(s, co));
+            }
+            c
+        }
+        (Orientation::Spatial(ra), Orientation::Spatial(rb)) => {
+            let mut c: Vec<Id> = (0..3).map(|k| g.sub(pa[k], pb[k])).collect();
+            if constrain == Constrain::Pose {
+                // M = R_a R_bᵀ: M_ij = row_i(R_a) · row_j(R_b).
+                let mut mm = [[g.zero(); 3]; 3];
+                for (i, row) in mm.iter_mut().enumerate() {
+                    for (j, e) in row.iter_mut().enumerate() {
+                        *e = g.dot(&ra[i], &rb[j]);
+                    }
+                }
+                let half = g.constant(0.5);
+                for (i, j) in [(2, 1), (0, 2), (1, 0)] {
+                    let d = g.sub(mm[i][j], mm[j][i]);
+                    c.push(g.mul(half, d));
+                }
+            }
+            c
+        }
+        _ => unreachable!("one mechanism has one space"),
+    }
+}

@@ -1,0 +1,61 @@
+//! Operation counts of a set of outputs, as printed in generated headers.
+
+use super::graph::{Graph, Id, Op};
+use std::fmt;
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct OpCount {
+    pub add: usize,
+    pub mul: usize,
+    pub div: usize,
+    /// sin/cos pairs of one argument count once, as one `sin_cos`.
+    pub sin_cos: usize,
+    pub sqrt: usize,
+    pub atan2: usize,
+}
+
+impl OpCount {
+    /// Count the operations needed for `outputs` (negations are free: they
+    /// fold into the adds and multiplies that use them).
+    pub fn of(graph: &Graph, outputs: &[Id]) -> OpCount {
+        let mut c = OpCount::default();
+        let nodes = graph.reachable(outputs);
+        let mut trig_args: Vec<Id> = Vec::new();
+        for id in nodes {
+            match graph.op(id) {
+                Op::Add(..) | Op::Sub(..) => c.add += 1,
+                Op::Mul(..) => c.mul += 1,
+                Op::Div(..) => c.div += 1,
+                Op::Sqrt(_) => c.sqrt += 1,
+                Op::Atan2(..) => c.atan2 += 1,
+                Op::Sin(a) | Op::Cos(a) => trig_args.push(a),
+                Op::Const(_) | Op::Joint(_) | Op::Param(_) | Op::Neg(_) => {}
+            }
+        }
+        trig_args.sort();
+        trig_args.dedup();
+        c.sin_cos = trig_args.len();
+        c
+    }
+
+    pub fn plus(self, o: OpCount) -> OpCount {
+        OpCount {
+            add: self.add + o.add,
+            mul: self.mul + o.mul,
+            div: self.div + o.div,
+            sin_cos: self.sin_cos + o.sin_cos,
+            sqrt: self.sqrt + o.sqrt,
+            atan2: self.atan2 + o.atan2,
+        }
+    }
+}
+
+impl fmt::Display for OpCount {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} add, {} mul, {} div, {} sin_cos, {} sqrt, {} atan2",
+            self.add, self.mul, self.div, self.sin_cos, self.sqrt, self.atan2
+        )
+    }
+}

@@ -1,0 +1,21 @@
+//! mechgen: a compiler for constrained robot mechanisms.
+//!
+//! The pipeline, one folder a stage:
+//! - [`frontend`]: the YAML format read into a checked [`model::Mechanism`], with
+//!   `file:line:column` diagnostics;
+//! - [`model`]: the mechanism model and its analysis (mobility, class, assembly
+//!   at home, singularity margins);
+//! - [`ir`]: the symbolic IR of the kinematics (hash-consed expression graph) and
+//!   its interpreter;
+//! - [`codegen`]: Rust source from the IR, and the `build.rs` facade.
+//!
+//! The code that runs on a controller lives apart, in `mechgen-runtime`.
+
+pub mod analysis;
+pub mod cli;
+pub mod codegen;
+pub mod frontend;
+pub mod ir;
+pub mod model;
+
+pub use codegen::{generate, Builder};

@@ -1,0 +1,103 @@
+//! Expressions for numbers of the format (`l0 / 2`, `deg(15)`, `b[i]`), once
+//! parsed and resolved. Compile-time parameters are already numbers here.
+
+/// The functions of the expression language (mechanism-format.md, `parameters`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Func {
+    Sqrt,
+    Sin,
+    Cos,
+    Tan,
+    Asin,
+    Acos,
+    Atan2,
+    Deg,
+}
+
+impl Func {
+    pub fn name(self) -> &'static str {
+        match self {
+            Func::Sqrt => "sqrt",
+            Func::Sin => "sin",
+            Func::Cos => "cos",
+            Func::Tan => "tan",
+            Func::Asin => "asin",
+            Func::Acos => "acos",
+            Func::Atan2 => "atan2",
+            Func::Deg => "deg",
+        }
+    }
+
+    pub fn arity(self) -> usize {
+        match self {
+            Func::Atan2 => 2,
+            _ => 1,
+        }
+    }
+
+    pub fn apply(self, args: &[f64]) -> f64 {
+        match self {
+            Func::Sqrt => args[0].sqrt(),
+            Func::Sin => args[0].sin(),
+            Func::Cos => args[0].cos(),
+            Func::Tan => args[0].tan(),
+            Func::Asin => args[0].asin(),
+            Func::Acos => args[0].acos(),
+            Func::Atan2 => args[0].atan2(args[1]),
+            Func::Deg => args[0].to_radians(),
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BinOp {
+    Add,
+    Sub,
+    Mul,
+    Div,
+    Pow,
+}
+
+/// A resolved expression.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Expr {
+    Num(f64),
+    /// A runtime parameter, by index into `Mechanism::parameters`.
+    Param(usize),
+    Neg(Box<Expr>),
+    Bin(BinOp, Box<Expr>, Box<Expr>),
+    Call(Func, Vec<Expr>),
+}
+
+impl Expr {
+    /// The value, with runtime parameters at `params[i]`.
+    pub fn eval(&self, params: &[f64]) -> f64 {
+        match self {
+            Expr::Num(v) => *v,
+            Expr::Param(i) => params[*i],
+            Expr::Neg(a) => -a.eval(params),
+            Expr::Bin(op, a, b) => {
+                let (a, b) = (a.eval(params), b.eval(params));
+                match op {
+                    BinOp::Add => a + b,
+                    BinOp::Sub => a - b,
+                    BinOp::Mul => a * b,
+                    BinOp::Div => a / b,
+                    BinOp::Pow => a.powf(b),
+                }
+            }
+            Expr::Call(f, args) => {
+                let vals: Vec<f64> = args.iter().map(|a| a.eval(params)).collect();
+                f.apply(&vals)
+            }
+        }
+    }
+
+    /// The number, when no runtime parameter is involved.
+    pub fn as_const(&self) -> Option<f64> {
+        match self {
+            Expr::Num(v) => Some(*v),
+            _ => None,
+        }
+    }
+}

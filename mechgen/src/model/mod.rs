@@ -1,0 +1,220 @@
+//! The mechanism model: what a YAML file means once the front end has read and
+//! checked it (paper.md Sec. 2: chains opened at their loops, plus closures).
+//!
+//! Everything here is resolved: names are indices, `universal` and `spherical`
+//! joints are already expanded into revolutes, `include` and `repeat` are
+//! flattened, and compile-time parameters are folded into numbers. Only
+//! parameters marked `runtime: true` stay symbolic, as [`Expr::Param`].
+
+pub mod expr;
+pub mod mobility;
+
+pub use expr::{Expr, Func};
+
+use crate::frontend::diagnostic::Span;
+
+/// `planar` (posture `[x, y, phi]`) or `spatial` (position and rotation).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Space {
+    Planar,
+    Spatial,
+}
+
+impl Space {
+    /// Rows of a twist: `[xdot, ydot, phidot]` (the paper's `S J`, eq. 15) or
+    /// `[vx, vy, vz, wx, wy, wz]` (eq. 4).
+    pub fn twist_dim(self) -> usize {
+        match self {
+            Space::Planar => 3,
+            Space::Spatial => 6,
+        }
+    }
+
+    /// Names of the twist rows, as `mechgen eval` labels them.
+    pub fn twist_names(self) -> &'static [&'static str] {
+        match self {
+            Space::Planar => &["x", "y", "phi"],
+            Space::Spatial => &["vx", "vy", "vz", "wx", "wy", "wz"],
+        }
+    }
+
+    /// Names of the task components of the format (`task:`), by twist row.
+    pub fn task_names(self) -> &'static [&'static str] {
+        match self {
+            Space::Planar => &["x", "y", "phi"],
+            Space::Spatial => &["x", "y", "z", "rx", "ry", "rz"],
+        }
+    }
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Space::Planar => "planar",
+            Space::Spatial => "spatial",
+        }
+    }
+}
+
+/// A named constant of the file. Compile-time parameters are folded into the
+/// expressions that use them; runtime parameters become a field of the generated
+/// parameter struct (for calibration) and keep `value` as their default.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Parameter {
+    pub name: String,
+    pub value: f64,
+    pub runtime: bool,
+    pub span: Span,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointKind {
+    Revolute,
+    Prismatic,
+}
+
+/// One scalar joint variable θ_i (after `universal`/`spherical` expansion).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Joint {
+    pub name: String,
+    pub kind: JointKind,
+    /// Active (actuated) or passive.
+    pub actuated: bool,
+    /// Unit axis in the joint's own frame.
+    pub axis: [f64; 3],
+    pub limits: Option<(f64, f64)>,
+    /// Home value as written; for passive joints a seed that assembly polishes.
+    pub home: f64,
+    pub span: Span,
+}
+
+/// A rotation element of a chain, kept in the form the user wrote so that the
+/// symbolic IR can keep the zero/one structure of principal-axis rotations.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Rotation {
+    /// Planar rotation about z by an angle.
+    Planar(Expr),
+    /// R = Rz(y) Ry(p) Rx(r), the URDF convention.
+    Rpy([Expr; 3]),
+    /// Rotation about a unit axis (already normalised when the axis is
+    /// constant) by an angle.
+    AxisAngle { axis: [Expr; 3], angle: Expr },
+    /// The smallest rotation taking the current z axis onto this direction.
+    ZAlong([Expr; 3]),
+}
+
+/// One element of a chain; elements right-multiply the current transform.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Element {
+    /// `translate: [x, y]` (z = 0 in planar space) or `[x, y, z]`.
+    Translate([Expr; 3]),
+    Rotate(Rotation),
+    /// A rotation about, or translation along, the joint's axis by θ_i.
+    Joint(usize),
+}
+
+/// A chain from the base frame to its end frame, `include`s flattened.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Chain {
+    pub name: String,
+    pub elements: Vec<Element>,
+    pub span: Span,
+}
+
+impl Chain {
+    /// The joints of this chain in element order (the columns of `S J_i`).
+    pub fn joints(&self) -> Vec<usize> {
+        self.elements
+            .iter()
+            .filter_map(|e| match e {
+                Element::Joint(j) => Some(*j),
+                _ => None,
+            })
+            .collect()
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Constrain {
+    /// All posture components: 3 equations per extra chain (planar), 6 (spatial).
+    Pose,
+    /// The origin only: 2 per extra chain (planar), 3 (spatial).
+    Position,
+}
+
+/// End frames of `chains` coincide; the first chain is the reference (A† = [I 0 …]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Closure {
+    pub chains: Vec<usize>,
+    pub constrain: Constrain,
+    pub span: Span,
+}
+
+impl Closure {
+    /// Number of constraint equations this closure contributes to r.
+    pub fn equations(&self, space: Space) -> usize {
+        let per_chain = match (self.constrain, space) {
+            (Constrain::Pose, s) => s.twist_dim(),
+            (Constrain::Position, Space::Planar) => 2,
+            (Constrain::Position, Space::Spatial) => 3,
+        };
+        per_chain * (self.chains.len().saturating_sub(1))
+    }
+
+    /// Twist rows constrained per extra chain.
+    pub fn rows(&self, space: Space) -> Vec<usize> {
+        match (self.constrain, space) {
+            (Constrain::Pose, s) => (0..s.twist_dim()).collect(),
+            (Constrain::Position, Space::Planar) => vec![0, 1],
+            (Constrain::Position, Space::Spatial) => vec![0, 1, 2],
+        }
+    }
+}
+
+/// A checked mechanism: the input of analysis and of the symbolic IR.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mechanism {
+    pub name: String,
+    pub description: Option<String>,
+    /// The file as the user named it (relative), for messages and headers.
+    pub source: String,
+    pub space: Space,
+    pub parameters: Vec<Parameter>,
+    /// In declaration order: the joint vector θ.
+    pub joints: Vec<Joint>,
+    pub chains: Vec<Chain>,
+    pub closures: Vec<Closure>,
+    /// Index of the chain whose end frame is the task frame.
+    pub end_effector: usize,
+    /// Controlled twist rows (indices into [`Space::twist_names`]), ascending.
+    pub task: Vec<usize>,
+}
+
+impl Mechanism {
+    /// Indices of the active joints θ_a, in declaration order.
+    pub fn active(&self) -> Vec<usize> {
+        (0..self.joints.len())
+            .filter(|&i| self.joints[i].actuated)
+            .collect()
+    }
+
+    /// Indices of the passive joints θ_p, in declaration order.
+    pub fn passive(&self) -> Vec<usize> {
+        (0..self.joints.len())
+            .filter(|&i| !self.joints[i].actuated)
+            .collect()
+    }
+
+    /// r: the number of constraint equations c(θ) = 0 (eq. 2).
+    pub fn constraint_count(&self) -> usize {
+        self.closures.iter().map(|c| c.equations(self.space)).sum()
+    }
+
+    /// Runtime parameters, in declaration order (the generated `Params` struct).
+    pub fn runtime_parameters(&self) -> Vec<&Parameter> {
+        self.parameters.iter().filter(|p| p.runtime).collect()
+    }
+
+    /// Home values of the joint vector, as written.
+    pub fn home(&self) -> Vec<f64> {
+        self.joints.iter().map(|j| j.home).collect()
+    }
+}

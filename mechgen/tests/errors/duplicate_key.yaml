@@ -1,0 +1,13 @@
+# The same joint twice, and the same field twice: reported, never merged.
+# expect: 10 "q"
+# expect: 13 "name"
+format: 1
+name: arm
+space: planar
+joints:
+  q: { type: revolute, actuated: true }
+  r: { type: revolute, actuated: true }
+  q: { type: prismatic, actuated: true }
+chains:
+  c: [{ joint: q }, { joint: r }]
+name: arm2

@@ -1,0 +1,2 @@
+# Nothing but comments.
+# expect: 1 "#"

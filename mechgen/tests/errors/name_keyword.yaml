@@ -1,0 +1,10 @@
+# A Rust keyword cannot be a module name; a joint name must be an identifier.
+# expect: 4 "struct"
+# expect: 7 "2q"
+format: 1
+name: struct
+space: planar
+joints:
+  2q: { type: revolute, actuated: true }
+chains:
+  c: [{ joint: 2q }]

@@ -1,0 +1,9 @@
+# The name becomes a Rust module.
+# expect: 4 "FourBar"
+format: 1
+name: FourBar
+space: planar
+joints:
+  q: { type: revolute, actuated: true }
+chains:
+  c: [{ joint: q }]

@@ -1,0 +1,14 @@
+# Names in a repeat block carry its variable; `{j}` is not it.
+# expect: 10 "base"
+# expect: 13 "j{j}"
+format: 1
+name: legs
+space: planar
+repeat:
+  - for: { i: [1, 2] }
+    joints:
+      base: { type: revolute, actuated: true }
+      j{i}: { type: revolute, actuated: true }
+    chains:
+      j{j}:
+        - joint: j{i}

@@ -1,0 +1,11 @@
+# Anchors and aliases are not part of the format.
+# expect: 8 "&rev"
+# expect: 9 "*rev"
+format: 1
+name: arm
+space: planar
+joints:
+  q1: { type: &rev revolute, actuated: true }
+  q2: { type: *rev, actuated: true }
+chains:
+  c: [{ joint: q1 }, { joint: q2 }]

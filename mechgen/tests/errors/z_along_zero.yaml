@@ -1,0 +1,11 @@
+# `z_along` needs a direction.
+# expect: 10 "[0, 0, 0]"
+format: 1
+name: arm
+space: spatial
+joints:
+  q: { type: revolute, actuated: true }
+chains:
+  c:
+    - rotate: { z_along: [0, 0, 0] }
+    - joint: q

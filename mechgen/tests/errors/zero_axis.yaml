@@ -1,0 +1,11 @@
+# An axis needs a direction.
+# expect: 9 "[0, 0, a - 1]"
+format: 1
+name: arm
+space: spatial
+parameters:
+  a: 1
+joints:
+  q: { type: revolute, actuated: true, axis: [0, 0, a - 1] }
+chains:
+  c: [{ joint: q }]
