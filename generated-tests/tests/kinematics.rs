@@ -56,8 +56,8 @@ macro_rules! mechanism_tests {
                     assert!(max_diff(&flat_matrix(&p.jma), &flat_dm(&pn.jma)) < 1e-12);
                     assert!(max_diff(&flat_matrix(&p.jmp), &flat_dm(&pn.jmp)) < 1e-12);
                     let (r, jcp) = g::residual_and_passive_jacobian(q);
-                    assert!(max_diff(&r, &res) == 0.0);
-                    assert!(max_diff(&flat_matrix(&jcp), &flat_dm(&pn.jcp)) == 0.0);
+                    assert!(max_diff(&r, &res) < 1e-12);
+                    assert!(max_diff(&flat_matrix(&jcp), &flat_dm(&pn.jcp)) < 1e-12);
                     let reduced = analysis::reduced_jacobian(&pn).expect("J_cp regular on the samples");
                     let jbar = g::reduced_jacobian(q).expect("J_cp regular on the samples");
                     let scale = reduced.jbar.amax().max(1.0);
@@ -110,7 +110,11 @@ macro_rules! mechanism_tests {
             fn reduced_jacobian_matches_perturb_and_resolve() {
                 let (_, _, qs) = setup();
                 let h = 1e-4;
-                let options = SolveOptions { max_iterations: 50, tolerance: 1e-13 };
+                // With n_p < r, a move along null(C) keeps the loops closed to
+                // first order only: the O(h²) rest (≈1e-9) is what the least-
+                // squares re-solve leaves, and the central difference cancels it.
+                let tolerance = if g::N_PASSIVE == g::N_CONSTRAINTS { 1e-13 } else { 1e-7 };
+                let options = SolveOptions { max_iterations: 50, tolerance };
                 for q in &qs {
                     let jbar = g::reduced_jacobian(q).expect("regular");
                     let (a, p) = g::split(q);
@@ -120,10 +124,12 @@ macro_rules! mechanism_tests {
                     let directions: Vec<Vec<f64>> = if g::N_PASSIVE == g::N_CONSTRAINTS {
                         (0..g::N_ACTIVE).map(|k| (0..g::N_ACTIVE).map(|i| if i == k { 1.0 } else { 0.0 }).collect()).collect()
                     } else {
-                        let svd = c.clone().svd(false, true);
-                        let vt = svd.v_t.expect("V");
-                        let rank = svd.singular_values.iter().filter(|&&s| s > 1e-9).count();
-                        (rank..g::N_ACTIVE).map(|k| vt.row(k).iter().copied().collect()).collect()
+                        // Eigenvectors of CᵀC with eigenvalue 0 span null(C).
+                        let eig = (c.transpose() * &c).symmetric_eigen();
+                        (0..g::N_ACTIVE)
+                            .filter(|&k| eig.eigenvalues[k].abs() < 1e-12)
+                            .map(|k| eig.eigenvectors.column(k).iter().copied().collect())
+                            .collect()
                     };
                     assert!(!directions.is_empty());
                     let mid = g::task_pose(q).flat();

@@ -177,7 +177,21 @@ impl Graph {
             (None, Some(y)) if y == -1.0 => return self.neg(a),
             _ => {}
         }
-        // Signs move outwards, so that −(a·b) is shared with a·b.
+        // Signs move outwards, so that −(a·b) is shared with a·b and a
+        // negative factor becomes a subtraction: a − 0.3·b, not a + −0.3·b.
+        match (self.value(a), self.value(b)) {
+            (Some(x), None) if x < 0.0 => {
+                let k = self.constant(-x);
+                let m = self.mul(k, b);
+                return self.neg(m);
+            }
+            (None, Some(y)) if y < 0.0 => {
+                let k = self.constant(-y);
+                let m = self.mul(a, k);
+                return self.neg(m);
+            }
+            _ => {}
+        }
         match (self.op(a), self.op(b)) {
             (Op::Neg(x), Op::Neg(y)) => return self.mul(x, y),
             (Op::Neg(x), _) => {

@@ -1,5 +1,5 @@
 # A chain made by `repeat` that has the name of a top-level chain.
-# expect: 16 "leg{i}"
+# expect: 15:7
 format: 1
 name: legs
 space: planar

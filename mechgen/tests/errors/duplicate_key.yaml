@@ -1,6 +1,6 @@
 # The same joint twice, and the same field twice: reported, never merged.
-# expect: 10 "q"
-# expect: 13 "name"
+# expect: 10:3
+# expect: 13:1
 format: 1
 name: arm
 space: planar

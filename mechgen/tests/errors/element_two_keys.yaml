@@ -1,6 +1,6 @@
 # A chain element has one key; and a bare name is not an element.
-# expect: 10 "joint"
-# expect: 11 "q"
+# expect: 12:7
+# expect: 13:7
 format: 1
 name: arm
 space: planar

@@ -1,2 +1,2 @@
 # Nothing but comments.
-# expect: 1 "#"
+# expect: 1:1

@@ -1,5 +1,5 @@
 # The end-effector is a chain.
-# expect: 15 "chian2"
+# expect: 15:15
 format: 1
 name: loop
 space: planar

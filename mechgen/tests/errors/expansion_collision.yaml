@@ -1,5 +1,5 @@
 # A joint named like a part of a universal joint.
-# expect: 8 "u_x"
+# expect: 8:3
 format: 1
 name: arm
 space: spatial

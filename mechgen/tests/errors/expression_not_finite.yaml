@@ -1,7 +1,7 @@
 # Expressions that are not finite numbers.
-# expect: 7 "1 / 0"
-# expect: 8 "sqrt(-1)"
-# expect: 11 "acos(2)"
+# expect: 9:10
+# expect: 10:6
+# expect: 13:30
 format: 1
 name: arm
 space: planar

@@ -1,7 +1,7 @@
 # Expressions that do not parse; the column points inside the (quoted) scalar.
-# expect: 9 "*"
-# expect: 12 "("
-# expect: 13 "sine"
+# expect: 9:13
+# expect: 13:22
+# expect: 14:21
 format: 1
 name: arm
 space: planar
@@ -12,3 +12,4 @@ joints:
 chains:
   c: [{ translate: ["(l1 + 1", 0] }, { joint: q }]
   d: [{ translate: [sine(1), 0] }]
+end_effector: c

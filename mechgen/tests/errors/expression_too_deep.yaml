@@ -1,5 +1,5 @@
 # An expression nested deeper than the expression reader accepts.
-# expect: 8 "(" 64
+# expect: 8:70
 format: 1
 name: deep
 space: planar

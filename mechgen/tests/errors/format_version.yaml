@@ -1,5 +1,5 @@
 # A format this mechgen does not read.
-# expect: 3 "2"
+# expect: 3:9
 format: 2
 name: arm
 space: planar

@@ -1,6 +1,6 @@
 # A home outside the limits, and an active joint whose default home 0 is.
-# expect: 7 "3.5"
-# expect: 8 "q4"
+# expect: 8:68
+# expect: 9:3
 format: 1
 name: arm
 space: planar

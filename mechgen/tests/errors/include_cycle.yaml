@@ -1,5 +1,5 @@
 # Chains that include each other.
-# expect: 10 "c"
+# expect: 10:3
 format: 1
 name: tree
 space: planar

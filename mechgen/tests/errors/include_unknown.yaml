@@ -1,5 +1,5 @@
 # `include` of a chain that does not exist.
-# expect: 11 "bse"
+# expect: 11:16
 format: 1
 name: tree
 space: planar

@@ -1,5 +1,5 @@
 # A chain passes through each joint once.
-# expect: 12 "q1" 
+# expect: 12:14
 format: 1
 name: arm
 space: planar

@@ -1,5 +1,5 @@
 # Limits with lo >= hi.
-# expect: 7 "[1, -1]"
+# expect: 7:48
 format: 1
 name: arm
 space: planar

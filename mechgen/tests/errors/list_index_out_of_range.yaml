@@ -1,5 +1,5 @@
 # `b[i]` counts from 1 and stops at the list's length.
-# expect: 14 "i + 1"
+# expect: 14:26
 format: 1
 name: legs
 space: planar

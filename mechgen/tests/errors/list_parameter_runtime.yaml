@@ -1,5 +1,5 @@
 # List parameters cannot be runtime parameters.
-# expect: 7 "[1, 2]"
+# expect: 7:15
 format: 1
 name: arm
 space: planar

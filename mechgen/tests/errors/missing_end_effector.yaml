@@ -1,5 +1,5 @@
 # Several chains and no closure: which one is the task frame?
-# expect: 3 "format"
+# expect: 3:1
 format: 1
 name: tree
 space: planar

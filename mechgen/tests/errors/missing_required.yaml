@@ -1,5 +1,5 @@
 # No `format` and no `space`.
-# expect: 3 "name"
+# expect: 3:1
 name: arm
 joints:
   q: { type: revolute, actuated: true }

@@ -1,6 +1,6 @@
 # A Rust keyword cannot be a module name; a joint name must be an identifier.
-# expect: 4 "struct"
-# expect: 7 "2q"
+# expect: 5:7
+# expect: 8:3
 format: 1
 name: struct
 space: planar

@@ -1,5 +1,5 @@
 # The name becomes a Rust module.
-# expect: 4 "FourBar"
+# expect: 4:7
 format: 1
 name: FourBar
 space: planar

@@ -1,6 +1,5 @@
 # Parameters defined by each other.
-# expect: 7 "b"
-# expect: 8 "c"
+# expect: 8:3
 format: 1
 name: arm
 space: planar

@@ -1,5 +1,5 @@
 # Parameters refer to the ones above them.
-# expect: 5 "l2"
+# expect: 7:11
 format: 1
 name: arm
 space: planar

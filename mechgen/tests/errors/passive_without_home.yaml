@@ -1,6 +1,6 @@
 # Passive joints need a home (it seeds the closure solver).
-# expect: 8 "theta2"
-# expect: 9 "u"
+# expect: 9:3
+# expect: 10:3
 format: 1
 name: loop
 space: spatial

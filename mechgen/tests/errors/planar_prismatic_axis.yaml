@@ -1,5 +1,5 @@
 # In planar space a prismatic joint slides in the xy-plane.
-# expect: 7 "[1, 0, 1]"
+# expect: 7:47
 format: 1
 name: arm
 space: planar

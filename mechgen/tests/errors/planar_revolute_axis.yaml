@@ -1,5 +1,5 @@
 # In planar space a revolute turns about z.
-# expect: 7 "x"
+# expect: 7:41
 format: 1
 name: arm
 space: planar

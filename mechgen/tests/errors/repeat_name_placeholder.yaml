@@ -1,6 +1,6 @@
 # Names in a repeat block carry its variable; `{j}` is not it.
-# expect: 10 "base"
-# expect: 13 "j{j}"
+# expect: 10:7
+# expect: 13:7
 format: 1
 name: legs
 space: planar

@@ -1,5 +1,5 @@
 # The planar `rotate: angle` in a spatial mechanism.
-# expect: 10 "pi / 2"
+# expect: 10:15
 format: 1
 name: arm
 space: spatial

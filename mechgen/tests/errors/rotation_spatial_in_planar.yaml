@@ -1,6 +1,6 @@
 # Spatial rotation forms (and `origin`) in a planar mechanism.
-# expect: 10 "{ rpy"
-# expect: 11 "origin"
+# expect: 11:15
+# expect: 12:7
 format: 1
 name: arm
 space: planar

@@ -1,5 +1,5 @@
 # One mechanism per file.
-# expect: 10 "---"
+# expect: 10:1
 format: 1
 name: arm
 space: planar

@@ -1,11 +1,11 @@
 # Several independent problems in one file, all reported, in line order.
-# expect: 6 "FourBar"
-# expect: 12 "sqrt(-2)"
-# expect: 13 "hoem"
-# expect: 14 "x"
-# expect: 17 "theta5"
-# expect: 22 "chain3"
-# expect: 23 "z"
+# expect: 10:7
+# expect: 14:7
+# expect: 17:29
+# expect: 18:35
+# expect: 23:14
+# expect: 27:22
+# expect: 28:8
 format: 1
 name: FourBar
 space: planar

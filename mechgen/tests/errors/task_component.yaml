@@ -1,6 +1,6 @@
 # `z` is not a component of planar space; `phy` is a misspelling.
-# expect: 10 "z"
-# expect: 10 "phy"
+# expect: 11:11
+# expect: 11:14
 format: 1
 name: arm
 space: planar

@@ -1,5 +1,5 @@
 # `translate` takes [x, y] in planar space and [x, y, z] in spatial space.
-# expect: 10 "[1, 0, 0]"
+# expect: 10:18
 format: 1
 name: arm
 space: planar

@@ -1,5 +1,5 @@
 # A chain uses a joint that is not declared.
-# expect: 11 "theta5"
+# expect: 12:14
 format: 1
 name: arm
 space: planar

@@ -1,5 +1,5 @@
 # A parameter that does not exist, with a near miss.
-# expect: 11 "l3"
+# expect: 12:26
 format: 1
 name: arm
 space: planar

@@ -1,6 +1,6 @@
 # The home of a universal joint is a list of 2 angles, of a spherical 3.
-# expect: 7 "0"
-# expect: 8 "[0, 0]"
+# expect: 8:31
+# expect: 9:31
 format: 1
 name: arm
 space: spatial

@@ -1,5 +1,5 @@
 # A misspelt field of a joint.
-# expect: 12 "axsi"
+# expect: 12:29
 format: 1
 name: four_bar
 space: planar

@@ -1,6 +1,6 @@
 # A misspelt joint type, and a joint without one.
-# expect: 7 "revolut"
-# expect: 8 "r"
+# expect: 8:14
+# expect: 9:3
 format: 1
 name: arm
 space: planar

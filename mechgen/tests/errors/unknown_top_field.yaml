@@ -1,7 +1,7 @@
 # A misspelt top-level field (not reported again as missing), and one that is
 # nothing like any field.
-# expect: 5 "spce"
-# expect: 11 "colour"
+# expect: 6:1
+# expect: 12:1
 format: 1
 spce: planar
 name: arm

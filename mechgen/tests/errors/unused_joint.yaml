@@ -1,5 +1,5 @@
 # A joint declared but used in no chain.
-# expect: 8 "spare"
+# expect: 8:3
 format: 1
 name: arm
 space: planar

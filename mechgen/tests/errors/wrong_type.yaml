@@ -1,7 +1,7 @@
 # Values of the wrong shape.
-# expect: 9 "{ lo"
-# expect: 10 "[0, 1]"
-# expect: 13 "1.5"
+# expect: 9:48
+# expect: 10:46
+# expect: 13:18
 format: 1
 name: arm
 space: planar

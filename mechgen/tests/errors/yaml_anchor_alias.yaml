@@ -1,6 +1,6 @@
 # Anchors and aliases are not part of the format.
-# expect: 8 "&rev"
-# expect: 9 "*rev"
+# expect: 8:15
+# expect: 9:15
 format: 1
 name: arm
 space: planar

@@ -1,5 +1,5 @@
 # A flow list that is never closed.
-# expect: 7 "}"
+# expect: 7:55
 format: 1
 name: arm
 space: planar

@@ -1,5 +1,5 @@
 # Tags are not part of the format.
-# expect: 3 "!!int"
+# expect: 3:9
 format: !!int 1
 name: arm
 space: planar

@@ -1,5 +1,5 @@
 # `z_along` needs a direction.
-# expect: 10 "[0, 0, 0]"
+# expect: 10:26
 format: 1
 name: arm
 space: spatial

@@ -1,5 +1,5 @@
 # An axis needs a direction.
-# expect: 9 "[0, 0, a - 1]"
+# expect: 9:46
 format: 1
 name: arm
 space: spatial
