@@ -175,6 +175,21 @@ macro_rules! mechanism_tests {
             }
 
             #[test]
+            fn the_model_is_the_module() {
+                use mechgen_runtime::Mechanism;
+                let (_, _, qs) = setup();
+                let model = g::Model;
+                assert_eq!(<g::Model as Mechanism<f64, { g::N }, { g::N_ACTIVE }, { g::N_PASSIVE }, { g::N_CONSTRAINTS }, { g::TWIST }, { g::N_TASK }>>::NAME, stringify!($m));
+                for q in &qs {
+                    assert_eq!(model.task_pose(q), g::task_pose(q));
+                    assert_eq!(model.reduced_jacobian(q), g::reduced_jacobian(q));
+                    assert_eq!(model.passive_constraint_jacobian(q), g::partitions(q).jcp);
+                    let (a, p) = model.split(q);
+                    assert_eq!(&model.joints(&a, &p), q);
+                }
+            }
+
+            #[test]
             fn f32_matches_f64() {
                 let (_, _, qs) = setup();
                 for q in &qs {

@@ -52,6 +52,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod lu;
+pub mod mechanism;
 pub mod matrix;
 pub mod newton;
 pub mod pose;
@@ -65,6 +66,7 @@ pub use matrix::{
     all_finite, column, dot, identity, mat_add, mat_mul, mat_scale, mat_sub, mat_sub_mul, mat_vec,
     max_abs, norm, transpose, vec_max_abs, zeros, Matrix,
 };
+pub use mechanism::{Mechanism, Posture};
 pub use pose::{Pose2, Pose3, Space};
 pub use newton::{solve_closure, ClosureSolution, SolveError, SolveOptions, MAX_BACKTRACKS};
 pub use qr::{left_null_space, lstsq, lstsq_with_null};

@@ -464,6 +464,7 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
 
     let items = constants(m, k, inputs.home);
     let params = params_struct(m);
+    let model = model_impl(m);
     let doc = m
         .description
         .clone()
@@ -482,6 +483,7 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
             #items
             #params
             #(#fns)*
+            #model
         }
     };
     Ok(ModuleParts {
@@ -612,6 +614,88 @@ fn constants(m: &Mechanism, k: &Kinematics, home: &[f64]) -> TokenStream {
         #[inline]
         pub fn home<T: Real>() -> [T; N] {
             HOME.map(T::from_f64)
+        }
+    }
+}
+
+/// `Model`: this module as a `mechgen_runtime::Mechanism`, so that control
+/// laws and simulators are written once for every mechanism.
+fn model_impl(m: &Mechanism) -> TokenStream {
+    let has_params = !m.runtime_parameters().is_empty();
+    let (def, ty, pass) = if has_params {
+        (
+            quote! {
+                /// This mechanism as a [`::mechgen_runtime::Mechanism`], with its
+                /// runtime parameters.
+                #[derive(Clone, Copy, Debug, PartialEq)]
+                pub struct Model<T> {
+                    pub params: Params<T>,
+                }
+            },
+            quote! { Model<T> },
+            quote! { , &self.params },
+        )
+    } else {
+        (
+            quote! {
+                /// This mechanism as a [`::mechgen_runtime::Mechanism`].
+                #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+                pub struct Model;
+            },
+            quote! { Model },
+            quote! {},
+        )
+    };
+    let pose = match m.space {
+        Space::Planar => quote! { ::mechgen_runtime::Pose2<T> },
+        Space::Spatial => quote! { ::mechgen_runtime::Pose3<T> },
+    };
+    let name = &m.name;
+    quote! {
+        #def
+
+        impl<T: Real> ::mechgen_runtime::Mechanism<T, N, N_ACTIVE, N_PASSIVE, N_CONSTRAINTS, TWIST, N_TASK> for #ty {
+            type Pose = #pose;
+            const NAME: &'static str = #name;
+            const SPACE: ::mechgen_runtime::Space = SPACE;
+            const JOINT_NAMES: [&'static str; N] = JOINT_NAMES;
+            const ACTIVE: [usize; N_ACTIVE] = ACTIVE;
+            const PASSIVE: [usize; N_PASSIVE] = PASSIVE;
+            const TASK: [usize; N_TASK] = TASK;
+            const LIMITS: [Option<(f64, f64)>; N] = LIMITS;
+
+            fn joints(&self, active: &[T; N_ACTIVE], passive: &[T; N_PASSIVE]) -> [T; N] {
+                joints(active, passive)
+            }
+            fn split(&self, q: &[T; N]) -> ([T; N_ACTIVE], [T; N_PASSIVE]) {
+                split(q)
+            }
+            fn home(&self) -> [T; N] {
+                home()
+            }
+            fn task_pose(&self, q: &[T; N]) -> Self::Pose {
+                task_pose(q #pass)
+            }
+            fn constraint_residual(&self, q: &[T; N]) -> [T; N_CONSTRAINTS] {
+                constraint_residual(q #pass)
+            }
+            fn reduced_jacobian(&self, q: &[T; N]) -> Result<Matrix<T, TWIST, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
+                reduced_jacobian(q #pass)
+            }
+            fn consistency(&self, q: &[T; N]) -> Result<Matrix<T, N_CONSTRAINTS, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
+                consistency(q #pass)
+            }
+            fn passive_constraint_jacobian(&self, q: &[T; N]) -> Matrix<T, N_CONSTRAINTS, N_PASSIVE> {
+                residual_and_passive_jacobian(q #pass).1
+            }
+            fn solve_closure(
+                &self,
+                active: &[T; N_ACTIVE],
+                warm_start: &[T; N_PASSIVE],
+                options: &::mechgen_runtime::SolveOptions<T>,
+            ) -> Result<::mechgen_runtime::ClosureSolution<T, N_PASSIVE>, ::mechgen_runtime::SolveError<T>> {
+                solve_closure(active, warm_start, options #pass)
+            }
         }
     }
 }

@@ -55,6 +55,9 @@ pub fn read_chains(ctx: &mut Ctx, decls: Vec<ChainDecl>, joints: &JointTable) ->
     };
     // names first: includes may refer to chains further down
     let mut accepted: Vec<&ChainDecl> = Vec::new();
+    // duplicates: their elements are still read (for their own problems, and so
+    // that their joints count as used)
+    let mut rejected: Vec<&ChainDecl> = Vec::new();
     for d in &decls {
         ctx.copy = d.copy.clone();
         let span = d.key.span;
@@ -79,9 +82,6 @@ pub fn read_chains(ctx: &mut Ctx, decls: Vec<ChainDecl>, joints: &JointTable) ->
                 continue;
             }
         }
-        if !check_name(ctx, &d.name, span, "chain") {
-            continue;
-        }
         if let Some(&i) = t.by_name.get(&d.name) {
             let line = t.chains.get(i).map_or(0, |c| c.span.line);
             ctx.err(
@@ -89,7 +89,12 @@ pub fn read_chains(ctx: &mut Ctx, decls: Vec<ChainDecl>, joints: &JointTable) ->
                 format!("duplicate chain `{}`", d.name),
                 Some(format!("`{}` is already defined at line {line}", d.name)),
             );
+            rejected.push(d);
             continue;
+        }
+        if !check_name(ctx, &d.name, span, "chain") {
+            // still known by name: uses of it are not reported as undefined
+            t.broken.insert(t.chains.len());
         }
         t.by_name.insert(d.name.clone(), t.chains.len());
         t.chains.push(Chain {
@@ -109,6 +114,10 @@ pub fn read_chains(ctx: &mut Ctx, decls: Vec<ChainDecl>, joints: &JointTable) ->
             t.broken.insert(ci);
         }
         raws.push(r);
+    }
+    for d in rejected {
+        ctx.copy = d.copy.clone();
+        read_elements(ctx, d, joints, &mut t);
     }
     ctx.copy = None;
     flatten(ctx, &mut t, &raws, &accepted, joints);

@@ -50,15 +50,19 @@ pub struct ExprError {
     pub len: usize,
     pub message: String,
     pub hint: Option<String>,
+    /// For a cycle among parameters: its members (indices into the parameters,
+    /// sorted), so that the cycle is reported once.
+    pub cycle: Vec<usize>,
 }
 
 impl ExprError {
-    fn new(offset: usize, len: usize, message: impl Into<String>) -> ExprError {
+    pub fn new(offset: usize, len: usize, message: impl Into<String>) -> ExprError {
         ExprError {
             offset,
             len: len.max(1),
             message: message.into(),
             hint: None,
+            cycle: Vec::new(),
         }
     }
 
@@ -611,14 +615,18 @@ impl Env<'_> {
                 path.iter()
                     .filter_map(|&i| self.params.get(i).map(|p| p.name.as_str())),
             );
-            return ExprError::new(
+            let mut members: Vec<usize> = path.clone();
+            members.push(here);
+            members.sort_unstable();
+            members.dedup();
+            let mut e = ExprError::new(
                 offset,
                 len,
                 format!("cycle among parameters: {}", names.join(" -> ")),
             )
-            .hint(
-                "a parameter is defined by numbers and the parameters above it; break the cycle",
-            );
+            .hint("a parameter is defined by numbers and the parameters above it; break the cycle");
+            e.cycle = members;
+            return e;
         }
         let line = self.params.get(idx).map_or(0, |p| p.line);
         ExprError::new(

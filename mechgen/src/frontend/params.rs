@@ -141,6 +141,7 @@ pub fn read_parameters(ctx: &mut Ctx, node: Option<&Node>) -> Vec<Parameter> {
         })
         .collect();
 
+    let mut cycles: Vec<Vec<usize>> = Vec::new();
     for (k, (name, key, def)) in defs.iter().enumerate() {
         let env = Env {
             params: &ctx.params,
@@ -180,12 +181,11 @@ pub fn read_parameters(ctx: &mut Ctx, node: Option<&Node>) -> Vec<Parameter> {
                             ok = false;
                             errors.push((
                                 *node,
-                                vec![expr::ExprError {
-                                    offset: ast.offset,
-                                    len: ast.len,
-                                    message: format!("the elements of list parameter `{name}` must not depend on runtime parameters"),
-                                    hint: None,
-                                }],
+                                vec![expr::ExprError::new(
+                                    ast.offset,
+                                    ast.len,
+                                    format!("the elements of list parameter `{name}` must not depend on runtime parameters"),
+                                )],
                             ));
                         }
                         Err(es) => {
@@ -197,7 +197,9 @@ pub fn read_parameters(ctx: &mut Ctx, node: Option<&Node>) -> Vec<Parameter> {
                 ok.then_some((ParamValue::List(vals), false, *key))
             }
         };
-        for (node, es) in errors {
+        for (node, mut es) in errors {
+            es.retain(|e| e.cycle.is_empty() || !cycles.contains(&e.cycle));
+            cycles.extend(es.iter().filter(|e| !e.cycle.is_empty()).map(|e| e.cycle.clone()));
             ctx.expr_errors(node, es);
         }
         let Some((value, runtime, _node)) = value else {

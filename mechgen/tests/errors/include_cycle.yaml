@@ -1,5 +1,5 @@
 # Chains that include each other.
-# expect: 10:3
+# expect: 10:18
 format: 1
 name: tree
 space: planar

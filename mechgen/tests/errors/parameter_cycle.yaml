@@ -1,5 +1,5 @@
 # Parameters defined by each other.
-# expect: 8:3
+# expect: 7:6
 format: 1
 name: arm
 space: planar

@@ -1,0 +1,130 @@
+//! The interface every generated module implements (through its `Model`
+//! type), so that control laws, simulators and benchmarks are written once,
+//! generic over the mechanism, instead of copied per mechanism.
+
+use crate::lu::Singular;
+use crate::matrix::Matrix;
+use crate::newton::{ClosureSolution, SolveError, SolveOptions};
+use crate::pose::{Pose2, Pose3, Space};
+use crate::real::Real;
+
+/// A task-frame posture whose error against a desired one is a twist-shaped
+/// vector of `TW` components (3 planar, 6 spatial).
+pub trait Posture<T: Real, const TW: usize>: Copy {
+    /// The error `desired ⊖ self`, component by twist row: planar
+    /// `[x_d − x, y_d − y, wrap(φ_d − φ)]` (the angle on the circle, in
+    /// (−π, π]); spatial `[p_d − p; rotation vector of R_d Rᵀ]` (the
+    /// orientation error of Sec. 2 as a rotation log).
+    fn error_to(&self, desired: &Self) -> [T; TW];
+}
+
+impl<T: Real> Posture<T, 3> for Pose2<T> {
+    fn error_to(&self, d: &Self) -> [T; 3] {
+        let e = d.phi - self.phi;
+        [d.x - self.x, d.y - self.y, e.sin().atan2(e.cos())]
+    }
+}
+
+impl<T: Real> Posture<T, 6> for Pose3<T> {
+    fn error_to(&self, d: &Self) -> [T; 6] {
+        // M = R_d Rᵀ; log(M) = θ/(2 sin θ) vee(M − Mᵀ), θ = acos((tr M − 1)/2).
+        let mut m = [[T::ZERO; 3]; 3];
+        for (i, row) in m.iter_mut().enumerate() {
+            for (j, e) in row.iter_mut().enumerate() {
+                for k in 0..3 {
+                    *e += d.rotation[i][k] * self.rotation[j][k];
+                }
+            }
+        }
+        let v = [m[2][1] - m[1][2], m[0][2] - m[2][0], m[1][0] - m[0][1]];
+        let s = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt() / T::TWO; // sin θ
+        let c = (m[0][0] + m[1][1] + m[2][2] - T::ONE) / T::TWO; // cos θ
+        let theta = s.atan2(c);
+        // θ / (2 sin θ) → 1/2 as θ → 0; near π the axis comes from M + I.
+        let k = if s > T::from_f64(1e-6) {
+            theta / (T::TWO * s)
+        } else if c > T::ZERO {
+            T::from_f64(0.5)
+        } else {
+            return near_pi(&m, theta, self, d);
+        };
+        [
+            d.position[0] - self.position[0],
+            d.position[1] - self.position[1],
+            d.position[2] - self.position[2],
+            k * v[0],
+            k * v[1],
+            k * v[2],
+        ]
+    }
+}
+
+/// The rotation vector of M (θ ≈ π): the axis is the largest column of M + I.
+fn near_pi<T: Real>(m: &Matrix<T, 3, 3>, theta: T, p: &Pose3<T>, d: &Pose3<T>) -> [T; 6] {
+    let mut best = 0;
+    for i in 1..3 {
+        if m[i][i] > m[best][best] {
+            best = i;
+        }
+    }
+    let mut axis = [T::ZERO; 3];
+    for (i, a) in axis.iter_mut().enumerate() {
+        *a = m[i][best] + if i == best { T::ONE } else { T::ZERO };
+    }
+    let n = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
+    let n = if n > T::ZERO { n } else { T::ONE };
+    [
+        d.position[0] - p.position[0],
+        d.position[1] - p.position[1],
+        d.position[2] - p.position[2],
+        theta * axis[0] / n,
+        theta * axis[1] / n,
+        theta * axis[2] / n,
+    ]
+}
+
+/// A generated mechanism: θ (N joints), θ_a (NA), θ_p (NP), r (R constraint
+/// equations), twists of TW rows and NT task components. Implemented by the
+/// `Model` type of every generated module.
+pub trait Mechanism<T: Real, const N: usize, const NA: usize, const NP: usize, const R: usize, const TW: usize, const NT: usize> {
+    /// The task-frame posture: [`Pose2`] or [`Pose3`].
+    type Pose: Posture<T, TW>;
+    /// The module's name.
+    const NAME: &'static str;
+    /// Planar or spatial.
+    const SPACE: Space;
+    /// Joint names, in the order of θ.
+    const JOINT_NAMES: [&'static str; N];
+    /// Indices of θ_a in θ.
+    const ACTIVE: [usize; NA];
+    /// Indices of θ_p in θ.
+    const PASSIVE: [usize; NP];
+    /// The controlled twist rows.
+    const TASK: [usize; NT];
+    /// Joint limits, where the file gives them.
+    const LIMITS: [Option<(f64, f64)>; N];
+
+    /// θ from θ_a and θ_p.
+    fn joints(&self, active: &[T; NA], passive: &[T; NP]) -> [T; N];
+    /// θ_a and θ_p from θ.
+    fn split(&self, q: &[T; N]) -> ([T; NA], [T; NP]);
+    /// The assembled home configuration.
+    fn home(&self) -> [T; N];
+    /// The task-frame pose (eq. 1).
+    fn task_pose(&self, q: &[T; N]) -> Self::Pose;
+    /// c(θ) (eq. 2).
+    fn constraint_residual(&self, q: &[T; N]) -> [T; R];
+    /// J̄ (eq. 8, or the general case).
+    fn reduced_jacobian(&self, q: &[T; N]) -> Result<Matrix<T, TW, NA>, Singular<T>>;
+    /// C = (I − J_cp J_cp⁺) J_ca (zero when n_p = r).
+    fn consistency(&self, q: &[T; N]) -> Result<Matrix<T, R, NA>, Singular<T>>;
+    /// J_cp (for the actuator-singularity margin).
+    fn passive_constraint_jacobian(&self, q: &[T; N]) -> Matrix<T, R, NP>;
+    /// The passive joints from the active ones (eq. 2, 5, 7).
+    fn solve_closure(
+        &self,
+        active: &[T; NA],
+        warm_start: &[T; NP],
+        options: &SolveOptions<T>,
+    ) -> Result<ClosureSolution<T, NP>, SolveError<T>>;
+}
