@@ -1,10 +1,11 @@
 //! `mechanism!("path/to/file.yaml")` expands to the same module the build.rs
-//! facade writes. The path is relative to the crate's `CARGO_MANIFEST_DIR`.
-//! Front-end errors become compile errors whose message carries
-//! `file:line:column`.
+//! facade writes. Like `include_str!`, the path is relative to the source file
+//! that invokes the macro (to `CARGO_MANIFEST_DIR` where the compiler does not
+//! say which file that is). Front-end errors become compile errors whose
+//! message carries `file:line:column`.
 //!
 //! ```ignore
-//! mechgen_macros::mechanism!("mechanisms/four_bar.yaml");
+//! mechgen_macros::mechanism!("../mechanisms/four_bar.yaml");
 //! let q = four_bar::home::<f64>();
 //! ```
 
@@ -25,18 +26,36 @@ pub fn mechanism(input: TokenStream) -> TokenStream {
 
 fn expand(lit: &LitStr) -> Result<proc_macro2::TokenStream, String> {
     let rel = lit.value();
-    let base = std::env::var("CARGO_MANIFEST_DIR")
-        .map_err(|_| "CARGO_MANIFEST_DIR is not set: mechanism! runs under cargo".to_string())?;
-    let path = std::path::Path::new(&base).join(&rel);
-    let text = std::fs::read_to_string(&path)
-        .map_err(|e| format!("{rel}: cannot read {}: {e}", path.display()))?;
-    let m = mechgen::frontend::parse_mechanism(&rel, &text).map_err(|d| d.to_string())?;
+    let base = match proc_macro::Span::call_site().local_file() {
+        Some(file) => file.parent().map(|d| d.to_path_buf()).unwrap_or_default(),
+        None => std::env::var("CARGO_MANIFEST_DIR")
+            .map(std::path::PathBuf::from)
+            .map_err(|_| {
+                "CARGO_MANIFEST_DIR is not set: mechanism! runs under cargo".to_string()
+            })?,
+    };
+    let path = base.join(&rel);
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        format!("{rel}: cannot read the mechanism file ({e}); the path is relative to the file that invokes mechanism!")
+    })?;
+    // The compiler prints its own `error: ` before the message.
+    let m = mechgen::frontend::parse_mechanism(&rel, &text).map_err(|d| {
+        let text = d.to_string();
+        text.strip_prefix("error: ")
+            .map(str::to_string)
+            .unwrap_or(text)
+    })?;
     let generated = mechgen::generate(&m).map_err(|e| format!("{rel}: {e}"))?;
     let module: proc_macro2::TokenStream = generated
         .source
         .parse()
         .map_err(|e| format!("internal error: generated code does not tokenize: {e}"))?;
-    let tracked = path.to_string_lossy().into_owned();
+    // include_str! resolves relative paths against the invoking file: give it
+    // an absolute one (it only reaches the compiler, never the output).
+    let tracked = std::fs::canonicalize(&path)
+        .unwrap_or(path)
+        .to_string_lossy()
+        .into_owned();
     Ok(quote! {
         // Rebuild when the file changes.
         const _: &str = include_str!(#tracked);

@@ -108,11 +108,21 @@ impl Report {
                 let _ = writeln!(s, "            {} {} -> {:.9}", j.name, j.home, a.q[i]);
             }
         }
-        for &(i, from, to) in &a.corrected_active {
+        if !a.corrected_active.is_empty() {
+            let largest = a
+                .corrected_active
+                .iter()
+                .map(|&(_, from, to)| (to - from).abs())
+                .fold(0.0, f64::max);
+            let names: Vec<&str> = a
+                .corrected_active
+                .iter()
+                .map(|&(i, _, _)| m.joints[i].name.as_str())
+                .collect();
             let _ = writeln!(
                 s,
-                "            note: active joint {} corrected from {from} to {to:.9} to close the loops",
-                m.joints[i].name
+                "            note: the passive joints alone cannot close this home; active joints {} moved by at most {largest:.3e} (the smallest change that closes the loops)",
+                names.join(", ")
             );
         }
         let mg = &self.home.margins;

@@ -1,0 +1,3 @@
+mechgen_macros::mechanism!("no_such_file.yaml");
+
+fn main() {}

@@ -1,0 +1,3 @@
+mechgen_macros::mechanism!("misspelt_field.yaml");
+
+fn main() {}
