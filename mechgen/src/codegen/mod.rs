@@ -88,7 +88,7 @@ pub fn generate(m: &Mechanism) -> Result<Generated, GenerateError> {
     for (name, count, plus) in &parts.functions {
         header.push_str(&format!("//   {name}: {count}"));
         if let Some(p) = plus {
-            header.push_str(&format!(" + {p}"));
+            header.push_str(&format!(" ({p})"));
         }
         header.push('\n');
     }

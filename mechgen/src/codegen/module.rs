@@ -382,17 +382,19 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
     let step_count = count_of("residual_and_passive_jacobian");
     let pass = &gen.param_pass;
     let param_arg = &gen.param_arg;
-    let (solve_x, solve_note) = if np == 0 {
-        (quote! {}, None)
+    let (solve_x, solve_cost, solve_note) = if np == 0 {
+        (quote! {}, OpCount::default(), None)
     } else if np == r {
         (
             quote! { let x = ::mechgen_runtime::lu_solve(&jcp, &jca)?; },
-            Some(format!("lu_solve::<{np}, {na}>")),
+            OpCount::lu_solve(np, na),
+            Some(format!("lu_solve {np}×{np}, {na} right sides")),
         )
     } else {
         (
             quote! { let x = ::mechgen_runtime::lstsq(&jcp, &jca)?; },
-            Some(format!("lstsq::<{r}, {np}, {na}>")),
+            OpCount::lstsq(r, np, na),
+            Some(format!("lstsq {r}×{np}, {na} right sides (estimated)")),
         )
     };
     let (jbar_value, c_value) = if np == 0 {
@@ -403,11 +405,21 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
             quote! { ::mechgen_runtime::mat_sub_mul(&jca, &jcp, &x) },
         )
     };
-    let matmul_note = |what: &str| solve_note.as_ref().map(|s| format!("{s} and {what}"));
+    let with_solve = |rows: usize, what: &str| match &solve_note {
+        Some(s) => (
+            partitions_count
+                .plus(solve_cost)
+                .plus(OpCount::sub_mul(rows, np, na)),
+            Some(format!("including {s} and {what}")),
+        ),
+        None => (partitions_count, None),
+    };
+    let (jbar_count, jbar_note) = with_solve(tw, "J_ma − J_mp·X");
+    let (c_count, c_note) = with_solve(r, "J_ca − J_cp·X");
     functions.push(Function {
         name: "reduced_jacobian".into(),
-        count: partitions_count,
-        plus: matmul_note(&format!("J_mp·X ({tw}×{np}·{np}×{na})")),
+        count: jbar_count,
+        plus: jbar_note,
         tokens: quote! {
             /// The reduced Jacobian J̄ = J_ma − J_mp J_cp⁻¹ J_ca (eq. 8): task-frame
             /// twist per active joint rate; with n_p < r, J_cp⁺ in place of J_cp⁻¹
@@ -423,8 +435,8 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
     });
     functions.push(Function {
         name: "consistency".into(),
-        count: partitions_count,
-        plus: matmul_note(&format!("J_cp·X ({r}×{np}·{np}×{na})")),
+        count: c_count,
+        plus: c_note,
         tokens: quote! {
             /// The consistency matrix C = (I − J_cp J_cp⁺) J_ca of the general case:
             /// admissible active rates satisfy C θ̇_a = 0. Zero when n_p = r.
@@ -440,7 +452,11 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
     functions.push(Function {
         name: "solve_closure".into(),
         count: step_count,
-        plus: Some("per Newton step, with the runtime's solve".into()),
+        plus: Some(match np {
+            0 => "once: nothing to solve without passive joints".to_string(),
+            _ if np == r => format!("per Newton step, plus lu_solve {np}×{np}, 1 right side"),
+            _ => format!("per Gauss–Newton step, plus lstsq {r}×{np}, 1 right side"),
+        }),
         tokens: quote! {
             /// The passive joints from the active ones: Newton's method on
             /// c(θ_a, θ_p) = 0 over θ_p from a warm start (eq. 2, 5, 7), bounded by

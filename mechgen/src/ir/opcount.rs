@@ -38,6 +38,47 @@ impl OpCount {
         c
     }
 
+    /// The runtime's `lu_solve` of an n×n system with m right sides, dense
+    /// (partial pivoting; comparisons not counted).
+    pub fn lu_solve(n: usize, m: usize) -> OpCount {
+        let s1 = n * n.saturating_sub(1) / 2; // Σ (n − k − 1)
+        let s2 = n.saturating_sub(1) * n * (2 * n).saturating_sub(1) / 6; // Σ (n − k − 1)²
+        OpCount {
+            add: s2 + 2 * m * s1,
+            mul: s1 + s2 + 2 * m * s1,
+            div: n + n * m,
+            ..Default::default()
+        }
+    }
+
+    /// a − b·c with b r×k and c k×n (the J_ma − J_mp X step).
+    pub fn sub_mul(r: usize, k: usize, n: usize) -> OpCount {
+        OpCount {
+            add: r * k * n,
+            mul: r * k * n,
+            ..Default::default()
+        }
+    }
+
+    /// The runtime's Householder least squares of an r×p system with m right
+    /// sides (an estimate: reflections applied to the remaining columns).
+    pub fn lstsq(r: usize, p: usize, m: usize) -> OpCount {
+        let mut c = OpCount::default();
+        for k in 0..p {
+            let len = r - k;
+            let cols = p - k - 1 + m;
+            c.add += len + 2 * len * cols;
+            c.mul += len + 2 * len * cols;
+            c.sqrt += 1;
+            c.div += 1;
+        }
+        // back substitution
+        c.add += m * p * p.saturating_sub(1) / 2;
+        c.mul += m * p * p.saturating_sub(1) / 2;
+        c.div += m * p;
+        c
+    }
+
     pub fn plus(self, o: OpCount) -> OpCount {
         OpCount {
             add: self.add + o.add,
