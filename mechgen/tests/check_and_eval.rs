@@ -1,0 +1,229 @@
+//! `mechgen check` and `mechgen eval` on the paper's mechanisms: the numbers
+//! they report (r, n_e, class, home, margins) and the JSON contract of
+//! eval-json.md, through the real binary.
+
+use mechgen::cli::check::analyse;
+use serde_json::Value;
+use std::path::Path;
+use std::process::Command;
+
+fn root() -> &'static Path {
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+}
+
+fn load(name: &str) -> mechgen::model::Mechanism {
+    let path = root().join("mechanisms").join(format!("{name}.yaml"));
+    mechgen::frontend::load_mechanism(&path).unwrap_or_else(|d| panic!("{d}"))
+}
+
+fn mechgen(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_mechgen"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("runs");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn counts_agree_with_the_paper() {
+    // (name, n, n_a, n_p, r, n_e, n_t, assumption 3)
+    let expected = [
+        ("four_bar", 4, 1, 3, 3, 1, 1, true),
+        ("planar_gough_stewart", 9, 3, 6, 6, 3, 3, true),
+        ("coop_arms_rigid", 6, 6, 0, 3, 3, 3, false),
+        ("coop_arms_contacts", 8, 6, 2, 3, 5, 3, false),
+        ("stewart_gough_6ups", 36, 6, 30, 30, 6, 6, true),
+        ("panda", 7, 7, 0, 0, 7, 6, true),
+    ];
+    for (name, n, na, np, r, ne, nt, a3) in expected {
+        let rep = analyse(&load(name)).expect("valid");
+        let m = rep.mobility;
+        assert_eq!(
+            (m.n, m.n_active, m.n_passive, m.r, m.n_e, m.n_t),
+            (n, na, np, r, ne, nt),
+            "{name}"
+        );
+        assert_eq!(m.assumption3(), a3, "{name}");
+        assert_eq!(m.gruebler, ne, "{name}: Gruebler-Kutzbach");
+        assert_eq!(rep.instantaneous_mobility, ne, "{name}: n - rank J_c");
+        assert!(rep.assembly.residual_after < 1e-12, "{name} assembles");
+    }
+    // The redundancy of the general case (paper-mechanisms.md): G square for
+    // the rigid grasp, two degrees left with point contacts.
+    assert_eq!(
+        analyse(&load("coop_arms_rigid"))
+            .unwrap()
+            .mobility
+            .redundancy,
+        0
+    );
+    assert_eq!(
+        analyse(&load("coop_arms_contacts"))
+            .unwrap()
+            .mobility
+            .redundancy,
+        2
+    );
+}
+
+#[test]
+fn four_bar_home_is_the_closed_form() {
+    let rep = analyse(&load("four_bar")).unwrap();
+    let q = &rep.assembly.q;
+    // Sec. 3.2.1 at θ1 = 1.5 (see generated-tests/tests/four_bar_closed_form.rs).
+    let closed = [1.8141419408849886, 5.056159829956427, 4.742017889071439];
+    for k in 0..3 {
+        assert!((q[1 + k] - closed[k]).abs() < 1e-10);
+    }
+    // paper-mechanisms.md's digits, which are off by up to 7e-5.
+    for (k, v) in [1.81408, 5.05617, 4.74197].into_iter().enumerate() {
+        assert!((q[1 + k] - v).abs() < 1e-4);
+    }
+    let mg = &rep.home.margins;
+    assert!(mg.jcp_sigma_min.unwrap() > 0.1);
+    assert_eq!(mg.jbar_singular_values.len(), 1);
+    assert!((mg.condition - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn check_prints_every_report_and_json() {
+    let files: Vec<String> = [
+        "four_bar",
+        "planar_gough_stewart",
+        "coop_arms_rigid",
+        "coop_arms_contacts",
+    ]
+    .iter()
+    .map(|n| format!("mechanisms/{n}.yaml"))
+    .collect();
+    let mut args = vec!["check"];
+    args.extend(files.iter().map(String::as_str));
+    let (ok, out, err) = mechgen(&args);
+    assert!(ok, "{err}");
+    for f in &files {
+        assert!(out.contains(&format!("{f}: ")), "report for {f}");
+    }
+    assert_eq!(out.matches("  margins ").count(), 4);
+    args.push("--json");
+    let (ok, out, _) = mechgen(&args);
+    assert!(ok);
+    let v: Value = serde_json::from_str(&out).expect("valid JSON");
+    let reports = v.as_array().unwrap();
+    assert_eq!(reports.len(), 4);
+    assert_eq!(reports[1]["r"], 6.0);
+    assert_eq!(reports[1]["n_e"], 3.0);
+    assert_eq!(reports[3]["class"], "redundant, over-actuated");
+}
+
+#[test]
+fn check_fails_on_a_broken_file_with_its_position() {
+    let dir = std::env::temp_dir().join(format!("mechgen-check-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.yaml");
+    std::fs::write(&bad, "format: 1\nname: bad\nspace: planar\njoints:\n  a: { type: revolute, actuated: true, home: 0 }\nchains:\n  c:\n    - joint: b\n").unwrap();
+    let (ok, _, err) = mechgen(&["check", bad.to_str().unwrap()]);
+    assert!(!ok);
+    assert!(err.contains("bad.yaml:8:"), "{err}");
+}
+
+#[test]
+fn eval_follows_the_json_contract() {
+    let (ok, out, err) = mechgen(&[
+        "eval",
+        "mechanisms/four_bar.yaml",
+        "--set",
+        "theta1=1.2",
+        "--json",
+    ]);
+    assert!(ok, "{err}");
+    let v: Value = serde_json::from_str(&out).expect("JSON");
+    assert_eq!(v["name"], "four_bar");
+    assert_eq!(v["space"], "planar");
+    assert_eq!(v["solved"], true);
+    assert!(v["residual"].as_f64().unwrap() < 1e-12);
+    assert_eq!(v["joints"]["theta1"], 1.2);
+    assert_eq!(v["active"], serde_json::json!(["theta1"]));
+    assert_eq!(
+        v["passive"],
+        serde_json::json!(["theta2", "theta3", "theta4"])
+    );
+    for key in [
+        "stacked_jacobian",
+        "constraint_jacobian",
+        "manipulator_jacobian",
+        "reduced_jacobian",
+        "consistency",
+    ] {
+        let m = &v[key];
+        let rows = m["rows"].as_array().unwrap().len();
+        let cols = m["cols"].as_array().unwrap().len();
+        let data = m["data"].as_array().unwrap();
+        assert_eq!(data.len(), rows, "{key}");
+        assert!(
+            data.iter().all(|r| r.as_array().unwrap().len() == cols),
+            "{key}"
+        );
+    }
+    assert_eq!(v["stacked_jacobian"]["rows"][3], "chain2.x");
+    assert_eq!(
+        v["reduced_jacobian"]["rows"],
+        serde_json::json!(["x", "y", "phi"])
+    );
+    // φ = θ1 + θ3 and J̄'s φ row against the interpreter's own difference quotient.
+    let phi = v["pose"]["phi"].as_f64().unwrap();
+    assert!((phi - 1.2 - v["joints"]["theta3"].as_f64().unwrap()).abs() < 1e-12);
+    let (_, out2, _) = mechgen(&[
+        "eval",
+        "mechanisms/four_bar.yaml",
+        "--set",
+        "theta1=1.2000001",
+    ]);
+    let v2: Value = serde_json::from_str(&out2).unwrap();
+    let fd = (v2["pose"]["phi"].as_f64().unwrap() - phi) / 1e-7;
+    assert!((fd - v["reduced_jacobian"]["data"][2][0].as_f64().unwrap()).abs() < 1e-5);
+    let s = &v["singularity"];
+    assert!(s["jcp_sigma_min"].as_f64().unwrap() > 0.0);
+    assert!(s["manipulability"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn eval_spatial_pose_and_unreachable_values() {
+    let (ok, out, _) = mechgen(&[
+        "eval",
+        "mechanisms/stewart_gough_6ups.yaml",
+        "--set",
+        "d1=1.2",
+    ]);
+    assert!(ok);
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["pose"]["position"].as_array().unwrap().len(), 3);
+    assert_eq!(v["pose"]["rotation"].as_array().unwrap().len(), 3);
+    // A crank angle the four-bar cannot reach: not solved, error set, non-zero exit.
+    let (ok, out, _) = mechgen(&["eval", "mechanisms/four_bar.yaml", "--set", "theta1=0.2"]);
+    assert!(!ok);
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["solved"], false);
+    assert!(v["error"].as_str().unwrap().contains("did not converge"));
+    // Every joint given: evaluated as given, the residual tells how far off.
+    let (ok, out, _) = mechgen(&[
+        "eval",
+        "mechanisms/four_bar.yaml",
+        "--set",
+        "theta1=1.5",
+        "--set",
+        "theta2=1.8",
+        "--set",
+        "theta3=5.0",
+        "--set",
+        "theta4=4.7",
+    ]);
+    assert!(ok);
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert!(v["residual"].as_f64().unwrap() > 1e-3);
+    assert_eq!(v["joints"]["theta2"], 1.8);
+}
