@@ -388,13 +388,15 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
         (
             quote! { let x = ::mechgen_runtime::lu_solve(&jcp, &jca)?; },
             OpCount::lu_solve(np, na),
-            Some(format!("lu_solve {np}×{np}, {na} right sides")),
+            Some(format!("lu_solve {np}×{np} with {na} right-hand sides")),
         )
     } else {
         (
             quote! { let x = ::mechgen_runtime::lstsq(&jcp, &jca)?; },
             OpCount::lstsq(r, np, na),
-            Some(format!("lstsq {r}×{np}, {na} right sides (estimated)")),
+            Some(format!(
+                "lstsq {r}×{np} with {na} right-hand sides (estimated)"
+            )),
         )
     };
     let (jbar_value, c_value) = if np == 0 {
@@ -454,8 +456,8 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
         count: step_count,
         plus: Some(match np {
             0 => "once: nothing to solve without passive joints".to_string(),
-            _ if np == r => format!("per Newton step, plus lu_solve {np}×{np}, 1 right side"),
-            _ => format!("per Gauss–Newton step, plus lstsq {r}×{np}, 1 right side"),
+            _ if np == r => format!("per Newton step, plus lu_solve {np}×{np}"),
+            _ => format!("per Gauss–Newton step, plus lstsq {r}×{np}"),
         }),
         tokens: quote! {
             /// The passive joints from the active ones: Newton's method on
@@ -529,6 +531,21 @@ fn constants(m: &Mechanism, k: &Kinematics, home: &[f64]) -> TokenStream {
         .map(|j| format_ident!("{}", j.name.to_uppercase()))
         .collect();
     let indices = (0..m.joints.len()).map(lit);
+    // Straight-line (un)packing of θ: constant indices, no bounds checks left.
+    let assemble: Vec<TokenStream> = (0..m.joints.len())
+        .map(|i| match active.iter().position(|&a| a == i) {
+            Some(k) => {
+                let k = lit(k);
+                quote! { active[#k] }
+            }
+            None => {
+                let k = lit(passive.iter().position(|&p| p == i).unwrap_or(0));
+                quote! { passive[#k] }
+            }
+        })
+        .collect();
+    let act_idx: Vec<Literal> = active.iter().map(|&i| lit(i)).collect();
+    let pas_idx: Vec<Literal> = passive.iter().map(|&i| lit(i)).collect();
     let act = active.iter().map(|&i| &upper[i]);
     let pas = passive.iter().map(|&i| &upper[i]);
     let home = home.iter().map(|&v| signed(v));
@@ -610,20 +627,13 @@ fn constants(m: &Mechanism, k: &Kinematics, home: &[f64]) -> TokenStream {
         /// θ from θ_a and θ_p.
         #[inline]
         pub fn joints<T: Real>(active: &[T; N_ACTIVE], passive: &[T; N_PASSIVE]) -> [T; N] {
-            let mut q = [T::ZERO; N];
-            for (k, &i) in ACTIVE.iter().enumerate() {
-                q[i] = active[k];
-            }
-            for (k, &i) in PASSIVE.iter().enumerate() {
-                q[i] = passive[k];
-            }
-            q
+            [#(#assemble),*]
         }
 
         /// θ_a and θ_p from θ.
         #[inline]
         pub fn split<T: Real>(q: &[T; N]) -> ([T; N_ACTIVE], [T; N_PASSIVE]) {
-            (ACTIVE.map(|i| q[i]), PASSIVE.map(|i| q[i]))
+            ([#(q[#act_idx]),*], [#(q[#pas_idx]),*])
         }
 
         /// [`HOME`] in the scalar type.
