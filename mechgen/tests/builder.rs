@@ -1,0 +1,75 @@
+//! The build.rs facade: one file per mechanism, written only when its bytes
+//! change, an index, and every front-end problem of every file in one error.
+
+use std::path::{Path, PathBuf};
+
+fn mechanisms() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../mechanisms")
+}
+
+fn temp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("mechgen-builder-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn writes_each_module_once_and_only_when_changed() {
+    let out = temp("out");
+    let build = || {
+        mechgen::Builder::new()
+            .quiet()
+            .mechanism(mechanisms().join("four_bar.yaml"))
+            .mechanism(mechanisms().join("panda.yaml"))
+            .out_dir(&out)
+            .index("all.rs")
+            .compile()
+            .expect("builds")
+    };
+    let written = build();
+    assert_eq!(written.len(), 2);
+    let four_bar = out.join("four_bar.rs");
+    let text = std::fs::read_to_string(&four_bar).unwrap();
+    assert!(text.contains("pub mod four_bar"));
+    let index = std::fs::read_to_string(out.join("all.rs")).unwrap();
+    assert!(index.contains("/four_bar.rs\"));") && index.contains("/panda.rs\"));"));
+    // Mark the file, rebuild: unchanged bytes are not rewritten.
+    let before = std::fs::metadata(&four_bar).unwrap().modified().unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(20));
+    build();
+    let after = std::fs::metadata(&four_bar).unwrap().modified().unwrap();
+    assert_eq!(before, after, "rewritten although nothing changed");
+    // A stale file is replaced.
+    std::fs::write(&four_bar, "stale").unwrap();
+    build();
+    assert_eq!(std::fs::read_to_string(&four_bar).unwrap(), text);
+}
+
+#[test]
+fn reports_every_problem_of_every_file() {
+    let dir = temp("bad");
+    let a = dir.join("a.yaml");
+    let b = dir.join("b.yaml");
+    std::fs::write(
+        &a,
+        "format: 1\nname: a\nspace: planer\njoints: {}\nchains: {}\n",
+    )
+    .unwrap();
+    std::fs::write(
+        &b,
+        "format: 2\nname: b\nspace: planar\njoints: {}\nchains: {}\n",
+    )
+    .unwrap();
+    let err = mechgen::Builder::new()
+        .quiet()
+        .mechanism(&a)
+        .mechanism(&b)
+        .out_dir(dir.join("out"))
+        .compile()
+        .expect_err("invalid");
+    let text = err.to_string();
+    assert!(text.contains("a.yaml:3:"), "{text}");
+    assert!(text.contains("b.yaml:1:"), "{text}");
+    assert!(!dir.join("out").join("a.rs").exists());
+}
