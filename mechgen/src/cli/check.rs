@@ -47,6 +47,23 @@ pub fn analyse(m: &Mechanism) -> Result<Report, String> {
     })
 }
 
+/// The singularity measures at a configuration, as `check` and `eval` print them.
+pub fn margins_json(mg: &crate::analysis::Margins) -> Json {
+    Json::obj(vec![
+        (
+            "jcp_sigma_min",
+            mg.jcp_sigma_min.map_or(Json::Null, Json::Num),
+        ),
+        (
+            "jbar_singular_values",
+            Json::nums(mg.jbar_singular_values.iter().copied()),
+        ),
+        ("manipulability", Json::Num(mg.manipulability)),
+        ("condition", Json::Num(mg.condition)),
+        ("constraint_rank", Json::Num(mg.constraint_rank as f64)),
+    ])
+}
+
 fn kind(k: JointKind) -> &'static str {
     match k {
         JointKind::Revolute => "revolute",
@@ -191,17 +208,7 @@ impl Report {
                         .collect(),
                 ),
             ),
-            ("constraint_rank", Json::Num(mg.constraint_rank as f64)),
-            (
-                "jcp_sigma_min",
-                mg.jcp_sigma_min.map_or(Json::Null, Json::Num),
-            ),
-            (
-                "jbar_singular_values",
-                Json::nums(mg.jbar_singular_values.iter().copied()),
-            ),
-            ("manipulability", Json::Num(mg.manipulability)),
-            ("condition", Json::Num(mg.condition)),
+            ("margins", margins_json(mg)),
         ])
     }
 }

@@ -182,23 +182,7 @@ pub fn evaluate(m: &Mechanism, sets: &[(usize, f64)]) -> Result<Evaluation, Stri
             pairs.push(("consistency", Json::Null));
         }
     }
-    let mg = &c.margins;
-    pairs.push((
-        "singularity",
-        Json::obj(vec![
-            (
-                "jcp_sigma_min",
-                mg.jcp_sigma_min.map_or(Json::Null, Json::Num),
-            ),
-            (
-                "jbar_singular_values",
-                Json::nums(mg.jbar_singular_values.iter().copied()),
-            ),
-            ("manipulability", Json::Num(mg.manipulability)),
-            ("condition", Json::Num(mg.condition)),
-            ("constraint_rank", Json::Num(mg.constraint_rank as f64)),
-        ]),
-    ));
+    pairs.push(("singularity", super::check::margins_json(&c.margins)));
     Ok(Evaluation {
         json: Json::obj(pairs),
         solved: error.is_none(),
