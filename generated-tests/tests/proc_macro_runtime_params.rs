@@ -39,9 +39,11 @@ fn other_parameters_match_the_interpreter_at_those_values() {
     let m = mechgen::frontend::load_mechanism(std::path::Path::new(path))
         .unwrap_or_else(|d| panic!("{d}"));
     let mut ev = Evaluator::new(&m).unwrap();
-    let mut p = cal::Params::<f64>::default();
-    p.l1 = 1.25;
-    p.l3 = 0.58;
+    let p = cal::Params::<f64> {
+        l1: 1.25,
+        l3: 0.58,
+        ..Default::default()
+    };
     let index = |name: &str| m.parameters.iter().position(|x| x.name == name).unwrap();
     ev.params[index("l1")] = 1.25;
     ev.params[index("l3")] = 0.58;

@@ -21,12 +21,17 @@ fn corpus_dir() -> PathBuf {
 fn expected_positions(text: &str) -> Vec<(usize, usize)> {
     let mut out = Vec::new();
     for line in text.lines() {
-        let Some(rest) = line.strip_prefix("# expect: ") else { continue };
+        let Some(rest) = line.strip_prefix("# expect: ") else {
+            continue;
+        };
         let (l, c) = rest
             .trim()
             .split_once(':')
             .unwrap_or_else(|| panic!("bad expectation line `{line}`"));
-        out.push((l.parse().expect("line number"), c.parse().expect("column number")));
+        out.push((
+            l.parse().expect("line number"),
+            c.parse().expect("column number"),
+        ));
     }
     out.sort_unstable();
     out
@@ -56,7 +61,11 @@ fn check(path: &Path) -> Outcome {
     if want.is_empty() {
         problems.push("no `# expect: LINE:COL` comment".to_string());
     }
-    let mut got: Vec<(usize, usize)> = diags.items.iter().map(|d| (d.span.line, d.span.col)).collect();
+    let mut got: Vec<(usize, usize)> = diags
+        .items
+        .iter()
+        .map(|d| (d.span.line, d.span.col))
+        .collect();
     got.sort_unstable();
     if got != want {
         problems.push(format!("positions: expected {want:?}, got {got:?}"));
@@ -105,7 +114,11 @@ fn every_broken_file_gives_its_expected_diagnostics() {
         .filter(|p| p.extension().is_some_and(|e| e == "yaml"))
         .collect();
     files.sort();
-    assert!(files.len() >= 25, "the corpus has only {} files", files.len());
+    assert!(
+        files.len() >= 25,
+        "the corpus has only {} files",
+        files.len()
+    );
 
     let mut failures = Vec::new();
     let mut several = false;
@@ -118,7 +131,13 @@ fn every_broken_file_gives_its_expected_diagnostics() {
         }
     }
     assert!(several, "no corpus file has several independent problems");
-    assert!(failures.is_empty(), "{} of {} corpus files fail:\n\n{}", failures.len(), files.len(), failures.join("\n\n"));
+    assert!(
+        failures.is_empty(),
+        "{} of {} corpus files fail:\n\n{}",
+        failures.len(),
+        files.len(),
+        failures.join("\n\n")
+    );
 }
 
 #[test]
@@ -126,17 +145,28 @@ fn no_expectation_without_its_file() {
     for e in fs::read_dir(corpus_dir()).unwrap() {
         let p = e.unwrap().path();
         if p.extension().is_some_and(|x| x == "stderr") {
-            assert!(p.with_extension("yaml").exists(), "{} has no .yaml", p.display());
+            assert!(
+                p.with_extension("yaml").exists(),
+                "{} has no .yaml",
+                p.display()
+            );
         }
     }
 }
 
 #[test]
 fn an_unreadable_file_is_one_diagnostic_at_1_1() {
-    let d = mechgen::frontend::load_mechanism(Path::new("tests/errors/does-not-exist.yaml")).unwrap_err();
+    let d = mechgen::frontend::load_mechanism(Path::new("tests/errors/does-not-exist.yaml"))
+        .unwrap_err();
     assert_eq!(d.items.len(), 1);
     assert_eq!((d.items[0].span.line, d.items[0].span.col), (1, 1));
     let s = d.to_string();
-    assert!(s.starts_with("error: cannot read `tests/errors/does-not-exist.yaml`"), "{s}");
-    assert!(s.ends_with("error: 1 problem in tests/errors/does-not-exist.yaml\n"), "{s}");
+    assert!(
+        s.starts_with("error: cannot read `tests/errors/does-not-exist.yaml`"),
+        "{s}"
+    );
+    assert!(
+        s.ends_with("error: 1 problem in tests/errors/does-not-exist.yaml\n"),
+        "{s}"
+    );
 }

@@ -94,7 +94,11 @@ fn rpy(r: f64, p: f64, y: f64) -> [[f64; 3]; 3] {
     let ry = rot(axis_angle([0.0, 1.0, 0.0], p));
     let rz = rot(axis_angle([0.0, 0.0, 1.0], y));
     let m = mul(&rz, &mul(&ry, &rx));
-    [[m[0][0], m[0][1], m[0][2]], [m[1][0], m[1][1], m[1][2]], [m[2][0], m[2][1], m[2][2]]]
+    [
+        [m[0][0], m[0][1], m[0][2]],
+        [m[1][0], m[1][1], m[1][2]],
+        [m[2][0], m[2][1], m[2][2]],
+    ]
 }
 
 fn ev(e: &Expr, m: &Mechanism) -> f64 {
@@ -109,9 +113,10 @@ fn chain_end(m: &Mechanism, chain: usize, q: &[f64]) -> M4 {
             Element::Translate(v) => trans([ev(&v[0], m), ev(&v[1], m), ev(&v[2], m)]),
             Element::Rotate(Rotation::Planar(a)) => rot(axis_angle([0.0, 0.0, 1.0], ev(a, m))),
             Element::Rotate(Rotation::Rpy(v)) => rot(rpy(ev(&v[0], m), ev(&v[1], m), ev(&v[2], m))),
-            Element::Rotate(Rotation::AxisAngle { axis, angle }) => {
-                rot(axis_angle([ev(&axis[0], m), ev(&axis[1], m), ev(&axis[2], m)], ev(angle, m)))
-            }
+            Element::Rotate(Rotation::AxisAngle { axis, angle }) => rot(axis_angle(
+                [ev(&axis[0], m), ev(&axis[1], m), ev(&axis[2], m)],
+                ev(angle, m),
+            )),
             Element::Rotate(Rotation::ZAlong(d)) => {
                 let d = [ev(&d[0], m), ev(&d[1], m), ev(&d[2], m)];
                 let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
@@ -131,7 +136,9 @@ fn chain_end(m: &Mechanism, chain: usize, q: &[f64]) -> M4 {
                 let jt = &m.joints[*j];
                 match jt.kind {
                     JointKind::Revolute => rot(axis_angle(jt.axis, q[*j])),
-                    JointKind::Prismatic => trans([jt.axis[0] * q[*j], jt.axis[1] * q[*j], jt.axis[2] * q[*j]]),
+                    JointKind::Prismatic => {
+                        trans([jt.axis[0] * q[*j], jt.axis[1] * q[*j], jt.axis[2] * q[*j]])
+                    }
                 }
             }
         };
@@ -204,7 +211,10 @@ fn four_bar_is_the_papers() {
         m.chains[0].elements[0],
         Element::Translate([Expr::Num(-0.5), Expr::Num(0.0), Expr::Num(0.0)])
     );
-    assert_eq!(m.chains[0].elements[4], Element::Translate([Expr::Num(2.0), Expr::Num(0.0), Expr::Num(0.0)]));
+    assert_eq!(
+        m.chains[0].elements[4],
+        Element::Translate([Expr::Num(2.0), Expr::Num(0.0), Expr::Num(0.0)])
+    );
     assert_eq!(m.closures.len(), 1);
     assert_eq!(m.closures[0].chains, [0, 1]);
     assert_eq!(m.closures[0].constrain, Constrain::Pose);
@@ -219,14 +229,21 @@ fn four_bar_is_the_papers() {
 #[test]
 fn planar_gough_stewart_closes_at_home() {
     let m = load("planar_gough_stewart.yaml");
-    assert_eq!(names(&m), ["theta1", "d2", "theta3", "theta4", "d5", "theta6", "theta7", "d8", "theta9"]);
+    assert_eq!(
+        names(&m),
+        ["theta1", "d2", "theta3", "theta4", "d5", "theta6", "theta7", "d8", "theta9"]
+    );
     assert_eq!(m.active(), [1, 4, 7]);
     assert_eq!(m.joints[1].kind, JointKind::Prismatic);
     assert_eq!(m.joints[1].axis, [1.0, 0.0, 0.0]);
     assert_eq!(m.constraint_count(), 6);
     assert_eq!(m.task, [0, 1, 2]);
     let q = m.home();
-    assert!(closure_residual(&m, &q) < 1e-12, "{}", closure_residual(&m, &q));
+    assert!(
+        closure_residual(&m, &q) < 1e-12,
+        "{}",
+        closure_residual(&m, &q)
+    );
     let t = chain_end(&m, m.end_effector, &q);
     assert!(t[0][3].abs() < 1e-12 && t[1][3].abs() < 1e-12);
     assert!(wrap(t[1][0].atan2(t[0][0])).abs() < 1e-12);
@@ -234,7 +251,8 @@ fn planar_gough_stewart_closes_at_home() {
     for (k, &j) in m.active().iter().enumerate() {
         let b = [90.0f64, 210.0, 330.0][k].to_radians();
         let g = [30.0f64, 150.0, 270.0][k].to_radians();
-        let d = ((0.5 * g.cos() - 2.0 * b.cos()).powi(2) + (0.5 * g.sin() - 2.0 * b.sin()).powi(2)).sqrt();
+        let d = ((0.5 * g.cos() - 2.0 * b.cos()).powi(2) + (0.5 * g.sin() - 2.0 * b.sin()).powi(2))
+            .sqrt();
         assert!((q[j] - d).abs() < 1e-12);
     }
 }
@@ -251,7 +269,10 @@ fn cooperating_arms_close_at_home() {
     assert!((t[0][3]).abs() < 1e-6 && (t[1][3] - 1.5).abs() < 1e-6);
 
     let c = load("coop_arms_contacts.yaml");
-    assert_eq!(names(&c), ["q11", "q12", "q13", "q21", "q22", "q23", "w1", "w2"]);
+    assert_eq!(
+        names(&c),
+        ["q11", "q12", "q13", "q21", "q22", "q23", "w1", "w2"]
+    );
     assert_eq!(c.joints.len(), 8);
     assert_eq!(c.passive(), [6, 7]);
     assert_eq!(c.constraint_count(), 3);
@@ -265,11 +286,18 @@ fn stewart_gough_is_written_once_with_repeat() {
     let m = load("stewart_gough_6ups.yaml");
     assert_eq!(m.space, Space::Spatial);
     assert_eq!(m.joints.len(), 36);
-    assert_eq!(&names(&m)[..7], ["u1_x", "u1_y", "d1", "s1_x", "s1_y", "s1_z", "u2_x"]);
+    assert_eq!(
+        &names(&m)[..7],
+        ["u1_x", "u1_y", "d1", "s1_x", "s1_y", "s1_z", "u2_x"]
+    );
     assert_eq!(names(&m)[35], "s6_z");
     let chains: Vec<&str> = m.chains.iter().map(|c| c.name.as_str()).collect();
     assert_eq!(chains, ["leg1", "leg2", "leg3", "leg4", "leg5", "leg6"]);
-    let active: Vec<&str> = m.active().iter().map(|&i| m.joints[i].name.as_str()).collect();
+    let active: Vec<&str> = m
+        .active()
+        .iter()
+        .map(|&i| m.joints[i].name.as_str())
+        .collect();
     assert_eq!(active, ["d1", "d2", "d3", "d4", "d5", "d6"]);
     assert_eq!(m.constraint_count(), 30);
     assert_eq!(m.task, [0, 1, 2, 3, 4, 5]);
@@ -282,17 +310,31 @@ fn stewart_gough_is_written_once_with_repeat() {
         }
     }
     let q = m.home();
-    assert!(closure_residual(&m, &q) < 1e-12, "{}", closure_residual(&m, &q));
+    assert!(
+        closure_residual(&m, &q) < 1e-12,
+        "{}",
+        closure_residual(&m, &q)
+    );
     let t = chain_end(&m, 0, &q);
-    let want = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 1.0]];
+    let want = [
+        [1.0, 0.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0, 0.0],
+        [0.0, 0.0, 1.0, 1.0],
+    ];
     for i in 0..3 {
         for j in 0..4 {
-            assert!((t[i][j] - want[i][j]).abs() < 1e-12, "T[{i}][{j}] = {}", t[i][j]);
+            assert!(
+                (t[i][j] - want[i][j]).abs() < 1e-12,
+                "T[{i}][{j}] = {}",
+                t[i][j]
+            );
         }
     }
     // list parameters are not model parameters; leg 3 used b[3] = 105 degrees
     assert_eq!(m.parameters.len(), 3);
-    let Element::Translate(v) = &m.chains[2].elements[0] else { panic!() };
+    let Element::Translate(v) = &m.chains[2].elements[0] else {
+        panic!()
+    };
     assert!((ev(&v[0], &m) - 105f64.to_radians().cos()).abs() < 1e-15);
 }
 
@@ -309,8 +351,14 @@ fn panda_is_serial() {
     assert_eq!(m.joints[5].limits, Some((-0.0175, 3.7525)));
     assert_eq!(m.home(), [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]);
     // `origin` is translate then rotate rpy
-    assert_eq!(m.chains[0].elements[0], Element::Translate([Expr::Num(0.0), Expr::Num(0.0), Expr::Num(0.333)]));
-    assert!(matches!(m.chains[0].elements[1], Element::Rotate(Rotation::Rpy(_))));
+    assert_eq!(
+        m.chains[0].elements[0],
+        Element::Translate([Expr::Num(0.0), Expr::Num(0.0), Expr::Num(0.333)])
+    );
+    assert!(matches!(
+        m.chains[0].elements[1],
+        Element::Rotate(Rotation::Rpy(_))
+    ));
     // flange pose at home, from the modified-DH parameters of the Panda
     let t = chain_end(&m, 0, &m.home());
     let want = [
@@ -320,7 +368,11 @@ fn panda_is_serial() {
     ];
     for i in 0..3 {
         for j in 0..4 {
-            assert!((t[i][j] - want[i][j]).abs() < 1e-9, "T[{i}][{j}] = {}", t[i][j]);
+            assert!(
+                (t[i][j] - want[i][j]).abs() < 1e-9,
+                "T[{i}][{j}] = {}",
+                t[i][j]
+            );
         }
     }
 }
@@ -335,7 +387,10 @@ fn defaults() {
     assert_eq!(m.joints[0].axis, [0.0, 0.0, 1.0]);
     assert_eq!(m.joints[1].axis, [1.0, 0.0, 0.0]);
     assert!(m.joints[0].actuated && !m.joints[1].actuated);
-    assert_eq!(m.joints[0].home, 0.0, "an active joint without home starts at 0");
+    assert_eq!(
+        m.joints[0].home, 0.0,
+        "an active joint without home starts at 0"
+    );
     assert_eq!(m.joints[0].limits, None);
     assert_eq!(m.end_effector, 0, "the one chain of a serial mechanism");
     assert_eq!(m.task, [0, 1, 2]);
@@ -371,7 +426,10 @@ fn universal_and_spherical_expand() {
     assert_eq!(m.joints[0].axis, [1.0, 0.0, 0.0]);
     assert_eq!(m.joints[1].axis, [0.0, 1.0, 0.0]);
     assert_eq!(m.joints[4].axis, [0.0, 0.0, 1.0]);
-    assert!(m.joints[0].actuated && m.joints[1].actuated, "actuated applies to every part");
+    assert!(
+        m.joints[0].actuated && m.joints[1].actuated,
+        "actuated applies to every part"
+    );
     assert!(!m.joints[2].actuated);
     assert_eq!(m.joints[1].limits, Some((-1.0, 1.0)));
     assert_eq!(m.home(), [0.1, 0.2, 0.3, 0.4, 0.5]);
@@ -425,7 +483,14 @@ fn rotations_in_their_four_forms() {
     );
     let e = &m.chains[0].elements;
     assert_eq!(e.len(), 8);
-    assert_eq!(e[0], Element::Rotate(Rotation::Rpy([Expr::Num(0.1), Expr::Num(0.2), Expr::Num(0.3)])));
+    assert_eq!(
+        e[0],
+        Element::Rotate(Rotation::Rpy([
+            Expr::Num(0.1),
+            Expr::Num(0.2),
+            Expr::Num(0.3)
+        ]))
+    );
     assert_eq!(
         e[1],
         Element::Rotate(Rotation::AxisAngle {
@@ -436,18 +501,41 @@ fn rotations_in_their_four_forms() {
     );
     assert_eq!(
         e[2],
-        Element::Rotate(Rotation::AxisAngle { axis: [Expr::Num(1.0), Expr::Num(0.0), Expr::Num(0.0)], angle: Expr::Num(1.0) })
+        Element::Rotate(Rotation::AxisAngle {
+            axis: [Expr::Num(1.0), Expr::Num(0.0), Expr::Num(0.0)],
+            angle: Expr::Num(1.0)
+        })
     );
-    assert_eq!(e[3], Element::Rotate(Rotation::ZAlong([Expr::Num(1.0), Expr::Num(0.0), Expr::Num(1.0)])));
-    assert_eq!(e[4], Element::Rotate(Rotation::Rpy([Expr::Num(0.0), Expr::Num(0.0), Expr::Num(1.0)])));
-    assert_eq!(e[5], Element::Translate([Expr::Num(1.0), Expr::Num(2.0), Expr::Num(3.0)]));
+    assert_eq!(
+        e[3],
+        Element::Rotate(Rotation::ZAlong([
+            Expr::Num(1.0),
+            Expr::Num(0.0),
+            Expr::Num(1.0)
+        ]))
+    );
+    assert_eq!(
+        e[4],
+        Element::Rotate(Rotation::Rpy([
+            Expr::Num(0.0),
+            Expr::Num(0.0),
+            Expr::Num(1.0)
+        ]))
+    );
+    assert_eq!(
+        e[5],
+        Element::Translate([Expr::Num(1.0), Expr::Num(2.0), Expr::Num(3.0)])
+    );
     assert_eq!(m.joints[0].axis, [0.0, 1.0, 0.0]);
     assert_eq!(m.joints[1].axis, [0.0, 1.0, 0.0]);
 
     let m = parse(
         "format: 1\nname: rot\nspace: planar\njoints:\n  a: { type: revolute, actuated: true }\nchains:\n  c: [{ rotate: deg(90) }, { joint: a }]\n",
     );
-    assert_eq!(m.chains[0].elements[0], Element::Rotate(Rotation::Planar(Expr::Num(std::f64::consts::FRAC_PI_2))));
+    assert_eq!(
+        m.chains[0].elements[0],
+        Element::Rotate(Rotation::Planar(Expr::Num(std::f64::consts::FRAC_PI_2)))
+    );
 }
 
 #[test]
@@ -455,16 +543,36 @@ fn runtime_parameters_stay_symbolic() {
     let m = parse(
         "format: 1\nname: cal\nspace: planar\nparameters:\n  l0: 1.0\n  l1: { value: 1.2, runtime: true }\n  l2: { value: 3, runtime: false }\n  half: l1 / 2\n  l3: { value: l0 * 2, runtime: true }\njoints:\n  a: { type: revolute, actuated: true, limits: [-l1, l1], home: half }\nchains:\n  c:\n    - joint: a\n    - translate: [l1, l0 + l2]\n    - translate: [half, l3]\n",
     );
-    let p: Vec<(&str, f64, bool)> = m.parameters.iter().map(|p| (p.name.as_str(), p.value, p.runtime)).collect();
-    assert_eq!(p, [("l0", 1.0, false), ("l1", 1.2, true), ("l2", 3.0, false), ("half", 0.6, false), ("l3", 2.0, true)]);
+    let p: Vec<(&str, f64, bool)> = m
+        .parameters
+        .iter()
+        .map(|p| (p.name.as_str(), p.value, p.runtime))
+        .collect();
+    assert_eq!(
+        p,
+        [
+            ("l0", 1.0, false),
+            ("l1", 1.2, true),
+            ("l2", 3.0, false),
+            ("half", 0.6, false),
+            ("l3", 2.0, true)
+        ]
+    );
     assert_eq!(m.runtime_parameters().len(), 2);
     assert_eq!(m.joints[0].home, 0.6, "home at the runtime default");
     assert_eq!(m.joints[0].limits, Some((-1.2, 1.2)));
-    assert_eq!(m.chains[0].elements[1], Element::Translate([Expr::Param(1), Expr::Num(4.0), Expr::Num(0.0)]));
+    assert_eq!(
+        m.chains[0].elements[1],
+        Element::Translate([Expr::Param(1), Expr::Num(4.0), Expr::Num(0.0)])
+    );
     assert_eq!(
         m.chains[0].elements[2],
         Element::Translate([
-            Expr::Bin(BinOp::Div, Box::new(Expr::Param(1)), Box::new(Expr::Num(2.0))),
+            Expr::Bin(
+                BinOp::Div,
+                Box::new(Expr::Param(1)),
+                Box::new(Expr::Num(2.0))
+            ),
             Expr::Param(4),
             Expr::Num(0.0)
         ])
@@ -473,7 +581,10 @@ fn runtime_parameters_stay_symbolic() {
     let e = parse_err(
         "format: 1\nname: cal\nspace: planar\nparameters:\n  b: { value: [1, 2], runtime: true }\njoints:\n  a: { type: revolute, actuated: true }\nchains:\n  c: [{ joint: a }]\n",
     );
-    assert!(e.contains("list parameter `b` cannot be a runtime parameter"), "{e}");
+    assert!(
+        e.contains("list parameter `b` cannot be a runtime parameter"),
+        "{e}"
+    );
     // an axis must be known when generating code
     let e = parse_err(
         "format: 1\nname: cal\nspace: spatial\nparameters:\n  k: { value: 1, runtime: true }\njoints:\n  a: { type: revolute, actuated: true, axis: [k, 0, 0] }\nchains:\n  c: [{ joint: a }]\n",
@@ -486,8 +597,14 @@ fn numbers_are_expressions_everywhere() {
     let m = parse(
         "format: 1\nname: n\nspace: planar\nparameters:\n  a: 2\n  b: a^2 + 1e-3\n  c: '-2^2'\n  d: .5\njoints:\n  q: { type: revolute, actuated: true, home: \"atan2(1, 1)\" }\nchains:\n  c: [{ translate: [b, c] }, { translate: [d, sqrt(16)] }, { joint: q }]\n",
     );
-    assert_eq!(m.chains[0].elements[0], Element::Translate([Expr::Num(4.001), Expr::Num(-4.0), Expr::Num(0.0)]));
-    assert_eq!(m.chains[0].elements[1], Element::Translate([Expr::Num(0.5), Expr::Num(4.0), Expr::Num(0.0)]));
+    assert_eq!(
+        m.chains[0].elements[0],
+        Element::Translate([Expr::Num(4.001), Expr::Num(-4.0), Expr::Num(0.0)])
+    );
+    assert_eq!(
+        m.chains[0].elements[1],
+        Element::Translate([Expr::Num(0.5), Expr::Num(4.0), Expr::Num(0.0)])
+    );
     assert!((m.joints[0].home - std::f64::consts::FRAC_PI_4).abs() < 1e-15);
 }
 

@@ -33,7 +33,9 @@ pub fn reduced_jacobian(p: &Partitions) -> Result<Reduced, SingularJcp> {
         let sv = p.jcp.singular_values();
         let smax = sv.max();
         let smin = sv.min();
-        if np > r || !(smin > RANK_TOLERANCE * smax.max(1.0)) {
+        // NaN singular values fail the test too.
+        let regular = smin > RANK_TOLERANCE * smax.max(1.0);
+        if np > r || !regular {
             return Err(SingularJcp {
                 sigma_min: if np > r { 0.0 } else { smin },
             });

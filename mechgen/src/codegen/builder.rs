@@ -4,12 +4,10 @@
 //! every front-end error as one readable error.
 //!
 //! ```no_run
-//! // build.rs
-//! fn main() {
-//!     if let Err(e) = mechgen::Builder::new().mechanism("four_bar.yaml").compile() {
-//!         eprintln!("{e}");
-//!         std::process::exit(1);
-//!     }
+//! // build.rs, in `fn main()`:
+//! if let Err(e) = mechgen::Builder::new().mechanism("four_bar.yaml").compile() {
+//!     eprintln!("{e}");
+//!     std::process::exit(1);
 //! }
 //! ```
 //! and in the crate: `mechgen_runtime::include_mechanism!("four_bar");`.

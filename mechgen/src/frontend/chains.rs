@@ -6,7 +6,7 @@ use std::collections::{HashMap, HashSet};
 use crate::model::{Chain, Element, Expr, Rotation, Space};
 
 use super::diagnostic::Span;
-use super::fields::{check_name, Copy, Ctx};
+use super::fields::{check_name, placeholder_ok, Copy, Ctx};
 use super::joints::JointTable;
 use super::suggest;
 use super::yaml::Node;
@@ -62,23 +62,9 @@ pub fn read_chains(ctx: &mut Ctx, decls: Vec<ChainDecl>, joints: &JointTable) ->
         ctx.copy = d.copy.clone();
         let span = d.key.span;
         if let Some(c) = &d.copy {
-            if !d
-                .key
-                .text()
-                .unwrap_or("")
-                .contains(&format!("{{{}}}", c.var))
-            {
-                ctx.err(
-                    span,
-                    format!(
-                        "chain `{}` in a repeat block has no `{{{}}}` in its name",
-                        d.name, c.var
-                    ),
-                    Some(format!(
-                        "every copy would declare `{}`: write `{}{{{}}}`",
-                        d.name, d.name, c.var
-                    )),
-                );
+            if !placeholder_ok(ctx, d.key, c, "chain") && t.by_name.contains_key(&d.name) {
+                // reported for the first copy, which defined it
+                rejected.push(d);
                 continue;
             }
         }
@@ -211,9 +197,23 @@ fn read_element(
                     .to_string(),
             ),
         );
-        return;
     }
-    let (k, v) = &entries[0];
+    // every key is still read: its own problems, and the joints it uses
+    for (k, v) in entries {
+        read_entry(ctx, k, v, d, joints, t, out);
+    }
+}
+
+fn read_entry(
+    ctx: &mut Ctx,
+    k: &Node,
+    v: &Node,
+    d: &ChainDecl,
+    joints: &JointTable,
+    t: &mut ChainTable,
+    out: &mut Vec<Raw>,
+) {
+    let chain = &d.name;
     let Some(kind) = ctx.key_text(k, &format!("chain `{chain}`")) else {
         return;
     };

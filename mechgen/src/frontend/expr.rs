@@ -24,6 +24,13 @@ use super::suggest;
 /// Deepest nesting of parentheses, calls and unary operators accepted.
 pub const MAX_EXPR_DEPTH: usize = 64;
 
+/// Most binary operators in one expression.
+pub const MAX_OPERATORS: usize = 256;
+
+/// Most nodes of a resolved expression (runtime parameters are substituted,
+/// so expressions can grow).
+pub const MAX_NODES: usize = 2_000;
+
 /// Longest expression text accepted, in characters.
 pub const MAX_EXPR_LEN: usize = 4096;
 
@@ -256,9 +263,28 @@ struct ExprParser {
     pos: usize,
     /// Length of the text in characters: the position of "the end".
     end: usize,
+    /// Binary operators so far (they nest the tree too).
+    ops: usize,
 }
 
 impl ExprParser {
+    fn count_op(&mut self) -> Result<(), ExprError> {
+        self.ops += 1;
+        if self.ops > MAX_OPERATORS {
+            let at = self
+                .toks
+                .get(self.pos.saturating_sub(1))
+                .map_or(0, |t| t.offset);
+            return Err(ExprError::new(
+                at,
+                1,
+                format!("expression with more than {MAX_OPERATORS} operators"),
+            )
+            .hint("split it into parameters"));
+        }
+        Ok(())
+    }
+
     fn peek(&self) -> Option<&Token> {
         self.toks.get(self.pos)
     }
@@ -292,6 +318,7 @@ impl ExprParser {
             _ => None,
         }) {
             self.bump();
+            self.count_op()?;
             let rhs = self.term(depth)?;
             lhs = join(op, lhs, rhs);
         }
@@ -306,6 +333,7 @@ impl ExprParser {
             _ => None,
         }) {
             self.bump();
+            self.count_op()?;
             let rhs = self.unary(depth)?;
             lhs = join(op, lhs, rhs);
         }
@@ -330,7 +358,7 @@ impl ExprParser {
             if !neg {
                 return Ok(inner);
             }
-            let len = inner.offset + inner.len - at;
+            let len = (inner.offset + inner.len).saturating_sub(at);
             return Ok(Ast {
                 kind: AstKind::Neg(Box::new(inner)),
                 offset: at,
@@ -344,6 +372,7 @@ impl ExprParser {
         let base = self.atom(depth)?;
         if self.peek_sym('^') {
             self.bump();
+            self.count_op()?;
             let exp = self.unary(depth + 1)?;
             return Ok(join(BinOp::Pow, base, exp));
         }
@@ -468,6 +497,9 @@ impl ExprParser {
                 Err(match c {
                     ',' => e.hint("a comma only separates function arguments: `atan2(y, x)`"),
                     ')' | ']' => e.hint("something is missing before it"),
+                    '*' | '/' | '^' => {
+                        e.hint("a number or a name is missing between the two operators")
+                    }
                     _ => e,
                 })
             }
@@ -503,7 +535,12 @@ pub fn parse_expr(text: &str) -> Result<Ast, ExprError> {
             "expected a number or an expression, found nothing",
         ));
     }
-    let mut p = ExprParser { toks, pos: 0, end };
+    let mut p = ExprParser {
+        toks,
+        pos: 0,
+        end,
+        ops: 0,
+    };
     let ast = p.expr(0)?;
     if let Some(t) = p.peek() {
         let e = ExprError::new(
@@ -648,6 +685,14 @@ pub fn resolve(ast: &Ast, env: &Env) -> Result<Expr, Vec<ExprError>> {
     let e = resolve_node(ast, env, &mut errors);
     match e {
         Some(e) if errors.is_empty() => {
+            if e.as_const().is_none() && too_big(&e, &mut 0, 0) {
+                return Err(vec![ExprError::new(
+                    ast.offset,
+                    ast.len,
+                    format!("this expression grows past {MAX_NODES} terms once runtime parameters are substituted"),
+                )
+                .hint("define fewer parameters in terms of runtime parameters, or make some of them compile-time")]);
+            }
             if e.as_const().is_none() {
                 let v = eval_with(&e, env.defaults);
                 if !v.is_finite() {
@@ -669,6 +714,21 @@ pub fn resolve(ast: &Ast, env: &Env) -> Result<Expr, Vec<ExprError>> {
 pub fn read(text: &str, env: &Env) -> Result<Expr, Vec<ExprError>> {
     let ast = parse_expr(text).map_err(|e| vec![e])?;
     resolve(&ast, env)
+}
+
+/// More than [`MAX_NODES`] nodes, or deeper than twice [`MAX_OPERATORS`]: the walk
+/// stops as soon as either is exceeded.
+fn too_big(e: &Expr, count: &mut usize, depth: usize) -> bool {
+    *count += 1;
+    if *count > MAX_NODES || depth > 2 * MAX_OPERATORS {
+        return true;
+    }
+    match e {
+        Expr::Num(_) | Expr::Param(_) => false,
+        Expr::Neg(a) => too_big(a, count, depth + 1),
+        Expr::Bin(_, a, b) => too_big(a, count, depth + 1) || too_big(b, count, depth + 1),
+        Expr::Call(_, args) => args.iter().any(|a| too_big(a, count, depth + 1)),
+    }
 }
 
 fn eval_with(e: &Expr, defaults: &[f64]) -> f64 {
@@ -707,6 +767,7 @@ fn not_finite(ast: &Ast, why: String) -> ExprError {
         ast.len,
         format!("this does not evaluate to a finite number: {why}"),
     )
+    .hint("every number of a mechanism file must be finite; check the operands")
 }
 
 fn resolve_node(ast: &Ast, env: &Env, errors: &mut Vec<ExprError>) -> Option<Expr> {
@@ -749,7 +810,10 @@ fn resolve_node(ast: &Ast, env: &Env, errors: &mut Vec<ExprError>) -> Option<Exp
                         values.len()
                     )
                 };
-                errors.push(ExprError::new(index.offset, index.len, msg));
+                errors.push(
+                    ExprError::new(index.offset, index.len, msg)
+                        .hint(format!("`{name}[1]` to `{name}[{}]` exist", values.len())),
+                );
                 return None;
             }
             values.get(k as usize - 1).map(|v| Expr::Num(*v))

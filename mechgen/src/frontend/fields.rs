@@ -157,7 +157,13 @@ impl<'a> Ctx<'a> {
                 self.err(
                     node.span,
                     format!("expected {expected} for {what}, got {}", node.describe()),
-                    None,
+                    if expected.contains("number") {
+                        Some(
+                            "write one number or expression, such as `1.5` or `l1 / 2`".to_string(),
+                        )
+                    } else {
+                        None
+                    },
                 );
                 None
             }
@@ -177,7 +183,7 @@ impl<'a> Ctx<'a> {
                 self.err(
                     node.span,
                     format!("expected a list of {n} numbers {form} for {what}, got {got}"),
-                    None,
+                    Some(format!("write a list in brackets: `{form}`")),
                 );
                 return None;
             }
@@ -190,7 +196,7 @@ impl<'a> Ctx<'a> {
                     items.len(),
                     plural(items.len(), "number")
                 ),
-                None,
+                Some(format!("write {n} numbers: `{form}`")),
             );
             return None;
         }
@@ -249,7 +255,7 @@ impl<'a> Ctx<'a> {
         }
         let hint = suggest::did_you_mean(&text, options.iter().copied())
             .unwrap_or_else(|| format!("{what} is {expected}"));
-        self.err(node.span, format!("unknown {what} `{text}`"), Some(hint));
+        self.err(node.span, format!("unknown {what}: `{text}`"), Some(hint));
         None
     }
 
@@ -457,4 +463,40 @@ pub fn substitute(name: &str, copy: Option<&Copy>) -> String {
         Some(c) => name.replace(&format!("{{{}}}", c.var), &c.text()),
         None => name.to_string(),
     }
+}
+
+/// Checks that a name in a repeat block carries the block's variable (`{i}`)
+/// and no other placeholder; reports and returns false if not.
+pub fn placeholder_ok(ctx: &mut Ctx, key: &Node, copy: &Copy, what: &str) -> bool {
+    let raw = key.text().unwrap_or("");
+    let want = format!("{{{}}}", copy.var);
+    let mut rest = raw;
+    while let Some(open) = rest.find('{') {
+        let after = &rest[open + 1..];
+        let Some(close) = after.find('}') else { break };
+        let ph = &after[..close];
+        if ph != copy.var {
+            ctx.err(
+                key.span,
+                format!("unknown placeholder `{{{ph}}}` in {what} name `{raw}`"),
+                Some(format!(
+                    "this repeat block's variable is `{}`: write `{want}`",
+                    copy.var
+                )),
+            );
+            return false;
+        }
+        rest = &after[close + 1..];
+    }
+    if !raw.contains(&want) {
+        ctx.err(
+            key.span,
+            format!("{what} `{raw}` in a repeat block has no `{want}` in its name"),
+            Some(format!(
+                "every copy would declare `{raw}`: write `{raw}{want}`"
+            )),
+        );
+        return false;
+    }
+    true
 }

@@ -7,7 +7,7 @@ use std::collections::HashMap;
 use crate::model::{Joint, JointKind, Space};
 
 use super::diagnostic::Span;
-use super::fields::{check_name, format_number, Copy, Ctx};
+use super::fields::{check_name, format_number, placeholder_ok, Copy, Ctx};
 use super::suggest;
 use super::yaml::Node;
 
@@ -49,7 +49,17 @@ impl JointTable {
 }
 
 fn fmt_list(v: &[f64]) -> String {
-    let parts: Vec<String> = v.iter().map(|x| format_number(*x)).collect();
+    let parts: Vec<String> = v
+        .iter()
+        .map(|x| {
+            if x.fract() == 0.0 {
+                format_number(*x)
+            } else {
+                let s = format!("{x:.4}");
+                s.trim_end_matches('0').trim_end_matches('.').to_string()
+            }
+        })
+        .collect();
     format!("[{}]", parts.join(", "))
 }
 
@@ -150,28 +160,10 @@ fn read_one(
     let name = d.name.clone();
     let span = d.key.span;
     if let Some(c) = &d.copy {
-        if !d
-            .key
-            .text()
-            .unwrap_or("")
-            .contains(&format!("{{{}}}", c.var))
-        {
-            ctx.err(
-                span,
-                format!(
-                    "joint `{name}` in a repeat block has no `{{{}}}` in its name",
-                    c.var
-                ),
-                Some(format!(
-                    "every copy would declare `{name}`: write `{name}{{{}}}`",
-                    c.var
-                )),
-            );
+        if !placeholder_ok(ctx, d.key, c, "joint") && t.by_name.contains_key(&name) {
+            // reported for the first copy, which declared it
             return;
         }
-    }
-    if !check_name(ctx, &name, span, "joint") {
-        return;
     }
     if let Some(&e) = t.by_name.get(&name) {
         let line = t.entries.get(e).map_or(0, |x| x.span.line);
@@ -182,22 +174,34 @@ fn read_one(
         );
         return;
     }
+    // a joint in error is still known by name, so that its uses are not
+    // reported as undefined
+    let register = |t: &mut JointTable| {
+        let entry = t.entries.len();
+        t.entries.push(JointEntry {
+            name: name.clone(),
+            type_name: "",
+            parts: Vec::new(),
+            span,
+        });
+        t.by_name.insert(name.clone(), entry);
+        entry
+    };
+    if !check_name(ctx, &name, span, "joint") {
+        register(t);
+        return;
+    }
     if let Some((line, what)) = taken.get(&name) {
         ctx.err(
             span,
             format!("joint `{name}` collides with {what} (line {line})"),
             Some("rename one of them".to_string()),
         );
+        t.part_of.remove(&name);
+        register(t);
         return;
     }
-    let entry = t.entries.len();
-    t.entries.push(JointEntry {
-        name: name.clone(),
-        type_name: "",
-        parts: Vec::new(),
-        span,
-    });
-    t.by_name.insert(name.clone(), entry);
+    let entry = register(t);
     taken.insert(name.clone(), (span.line, format!("joint `{name}`")));
 
     let ctxname = format!("joint `{name}`");
@@ -222,11 +226,8 @@ fn read_one(
         );
         return;
     };
-    let Some(type_name) = ctx.keyword(
-        type_node,
-        &format!("the type of joint `{name}`"),
-        JOINT_TYPES,
-    ) else {
+    let Some(type_name) = ctx.keyword(type_node, &format!("type for joint `{name}`"), JOINT_TYPES)
+    else {
         return;
     };
     if let Some(e) = t.entries.get_mut(entry) {
@@ -360,7 +361,9 @@ fn read_one(
                                     format_number(lo),
                                     format_number(hi)
                                 ),
-                                None,
+                                Some(
+                                    "move `home` inside the limits, or widen `limits`".to_string(),
+                                ),
                             );
                             ok = false;
                         }
@@ -380,7 +383,11 @@ fn read_one(
                                 Some(v) => {
                                     home[k] = v;
                                     if !in_limits(v, limits) {
-                                        ctx.err(it.span, format!("the home {} of joint `{name}` is outside its limits", format_number(v)), None);
+                                        ctx.err(
+                                            it.span,
+                                            format!("the home {} of joint `{name}` is outside its limits", format_number(v)),
+                                            Some("move `home` inside the limits, or widen `limits`".to_string()),
+                                        );
                                         ok = false;
                                     }
                                 }

@@ -295,7 +295,12 @@ fn chain_ref(ctx: &mut Ctx, n: &Node, chains: &ChainTable, what: &str) -> Option
                     format!("the chains are {}", suggest::one_of(&names))
                 }
             });
-            ctx.err(n.span, format!("{what} `{t}` is not a chain"), Some(hint));
+            let msg = if what == "end_effector" {
+                format!("end_effector `{t}` is not a chain")
+            } else {
+                format!("undefined chain `{t}` in {what}")
+            };
+            ctx.err(n.span, msg, Some(hint));
             None
         }
     }
@@ -362,7 +367,7 @@ fn read_closures(ctx: &mut Ctx, node: Option<&Node>, chains: &ChainTable) -> Vec
         let mut ids: Vec<usize> = Vec::new();
         let mut ok = true;
         for n in names {
-            match chain_ref(ctx, n, chains, "closure chain") {
+            match chain_ref(ctx, n, chains, "a closure") {
                 Some(i) => {
                     if ids.contains(&i) {
                         ctx.err(
@@ -423,10 +428,10 @@ fn read_end_effector(
                 ctx.err(
                     Span::new(root.line, root.col, 1),
                     format!("missing `end_effector`: there are {k} chains and no closure"),
-                    Some(
-                        "name the chain whose end frame is the task frame: `end_effector: chain1`"
-                            .to_string(),
-                    ),
+                    Some(format!(
+                        "name the chain whose end frame is the task frame: `end_effector: {}`",
+                        chains.chains.first().map_or("chain1", |c| c.name.as_str())
+                    )),
                 );
             }
             None

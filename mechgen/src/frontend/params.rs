@@ -199,7 +199,11 @@ pub fn read_parameters(ctx: &mut Ctx, node: Option<&Node>) -> Vec<Parameter> {
         };
         for (node, mut es) in errors {
             es.retain(|e| e.cycle.is_empty() || !cycles.contains(&e.cycle));
-            cycles.extend(es.iter().filter(|e| !e.cycle.is_empty()).map(|e| e.cycle.clone()));
+            cycles.extend(
+                es.iter()
+                    .filter(|e| !e.cycle.is_empty())
+                    .map(|e| e.cycle.clone()),
+            );
             ctx.expr_errors(node, es);
         }
         let Some((value, runtime, _node)) = value else {

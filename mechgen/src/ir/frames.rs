@@ -87,9 +87,8 @@ impl Frame {
         let zero = g.zero();
         let mut sums = vec![[zero; 3]; self.steps.len() + 1];
         for i in (0..self.steps.len()).rev() {
-            for k in 0..3 {
-                sums[i][k] = g.add(self.steps[i][k], sums[i + 1][k]);
-            }
+            let next = sums[i + 1];
+            sums[i] = [0, 1, 2].map(|k| g.add(self.steps[i][k], next[k]));
         }
         sums
     }

@@ -136,8 +136,8 @@ impl Graph {
     pub fn add(&mut self, a: Id, b: Id) -> Id {
         match (self.value(a), self.value(b)) {
             (Some(x), Some(y)) => return self.constant(x + y),
-            (Some(x), None) if x == 0.0 => return b,
-            (None, Some(y)) if y == 0.0 => return a,
+            (Some(0.0), None) => return b,
+            (None, Some(0.0)) => return a,
             _ => {}
         }
         // a + (−b) = a − b; (−a) + b = b − a.
@@ -157,8 +157,8 @@ impl Graph {
         }
         match (self.value(a), self.value(b)) {
             (Some(x), Some(y)) => return self.constant(x - y),
-            (None, Some(y)) if y == 0.0 => return a,
-            (Some(x), None) if x == 0.0 => return self.neg(b),
+            (None, Some(0.0)) => return a,
+            (Some(0.0), None) => return self.neg(b),
             _ => {}
         }
         if let Op::Neg(nb) = self.op(b) {
@@ -171,10 +171,10 @@ impl Graph {
         match (self.value(a), self.value(b)) {
             (Some(x), Some(y)) => return self.constant(x * y),
             (Some(x), _) | (_, Some(x)) if x == 0.0 => return self.zero(),
-            (Some(x), None) if x == 1.0 => return b,
-            (None, Some(y)) if y == 1.0 => return a,
-            (Some(x), None) if x == -1.0 => return self.neg(b),
-            (None, Some(y)) if y == -1.0 => return self.neg(a),
+            (Some(1.0), None) => return b,
+            (None, Some(1.0)) => return a,
+            (Some(-1.0), None) => return self.neg(b),
+            (None, Some(-1.0)) => return self.neg(a),
             _ => {}
         }
         // Signs move outwards, so that −(a·b) is shared with a·b and a
@@ -211,8 +211,8 @@ impl Graph {
     pub fn div(&mut self, a: Id, b: Id) -> Id {
         match (self.value(a), self.value(b)) {
             (Some(x), Some(y)) if y != 0.0 => return self.constant(x / y),
-            (Some(x), None) if x == 0.0 => return self.zero(),
-            (None, Some(y)) if y == 1.0 => return a,
+            (Some(0.0), None) => return self.zero(),
+            (None, Some(1.0)) => return a,
             (None, Some(y)) if y != 0.0 => {
                 let inv = self.constant(1.0 / y);
                 return self.mul(a, inv);
@@ -318,7 +318,8 @@ mod tests {
         assert_eq!(g.sub(x, x), zero);
         let two = g.constant(2.0);
         let three = g.constant(3.0);
-        assert_eq!(g.value(g.clone().mul(two, three)), Some(6.0));
+        let six = g.mul(two, three);
+        assert_eq!(g.value(six), Some(6.0));
     }
 
     #[test]

@@ -41,7 +41,7 @@ fn power(g: &mut Graph, a: Id, b: Id) -> Result<Id, LowerError> {
         return Ok(g.constant(x.powf(y)));
     }
     match g.value(b) {
-        Some(y) if y == 0.5 => Ok(g.sqrt(a)),
+        Some(0.5) => Ok(g.sqrt(a)),
         Some(y) if y.fract() == 0.0 && (0.0..=16.0).contains(&y) => {
             let mut acc = g.one();
             for _ in 0..(y as usize) {

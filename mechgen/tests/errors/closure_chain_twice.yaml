@@ -1,7 +1,7 @@
 # A closure names each chain once.
 # expect: 13:22
 format: 1
-name: loop
+name: linkage
 space: planar
 joints:
   a: { type: revolute, actuated: true }

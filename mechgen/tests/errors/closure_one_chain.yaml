@@ -1,7 +1,7 @@
 # A closure joins two or more chains.
 # expect: 12:13
 format: 1
-name: loop
+name: linkage
 space: planar
 joints:
   a: { type: revolute, actuated: true }

@@ -14,3 +14,4 @@ repeat:
     chains:
       leg{i}:
         - joint: j{i}
+end_effector: leg1

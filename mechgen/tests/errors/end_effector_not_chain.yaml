@@ -1,7 +1,7 @@
 # The end-effector is a chain.
 # expect: 15:15
 format: 1
-name: loop
+name: linkage
 space: planar
 joints:
   a: { type: revolute, actuated: true }

@@ -8,3 +8,4 @@ joints:
 chains:
   b: [{ joint: a }, { include: c }]
   c: [{ include: b }]
+end_effector: c

@@ -10,3 +10,4 @@ chains:
   tip:
     - include: bse
     - translate: [1, 0]
+end_effector: tip

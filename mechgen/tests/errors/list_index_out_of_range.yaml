@@ -13,3 +13,4 @@ repeat:
       leg{i}:
         - translate: ["b[i + 1]", 0]
         - joint: j{i}
+end_effector: leg1

@@ -2,7 +2,7 @@
 # expect: 9:3
 # expect: 10:3
 format: 1
-name: loop
+name: linkage
 space: spatial
 joints:
   theta1: { type: revolute, actuated: true }

@@ -1,5 +1,5 @@
 # In planar space a revolute turns about z.
-# expect: 7:41
+# expect: 7:46
 format: 1
 name: arm
 space: planar

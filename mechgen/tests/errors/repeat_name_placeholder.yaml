@@ -11,4 +11,5 @@ repeat:
       j{i}: { type: revolute, actuated: true }
     chains:
       j{j}:
+        - joint: base
         - joint: j{i}
