@@ -290,7 +290,10 @@ fn check_one(text: &str) -> Result<bool, String> {
         Ok(v) => v,
         Err(_) => return Err("the front end panicked".to_string()),
     };
-    let Err(d) = r else { return Ok(false) };
+    let d = match r {
+        Ok(m) => return check_back_end(&m).map(|()| false),
+        Err(d) => d,
+    };
     if d.items.is_empty() {
         return Err("an error without any diagnostic".to_string());
     }
@@ -326,6 +329,25 @@ fn check_one(text: &str) -> Result<bool, String> {
         return Err("rendering lost the location".to_string());
     }
     Ok(true)
+}
+
+/// How many accepted inputs go on through analysis and code generation (they
+/// cost far more than a rejection; the first ones are enough to find panics).
+const BACK_END_BUDGET: usize = 150;
+
+static BACK_END_RUNS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
+/// A file the front end accepts must not make `check` or `generate` panic.
+fn check_back_end(m: &mechgen::model::Mechanism) -> Result<(), String> {
+    use std::sync::atomic::Ordering;
+    if BACK_END_RUNS.fetch_add(1, Ordering::Relaxed) >= BACK_END_BUDGET {
+        return Ok(());
+    }
+    panic::catch_unwind(panic::AssertUnwindSafe(|| {
+        let _ = mechgen::cli::check::analyse(m);
+        let _ = mechgen::generate(m);
+    }))
+    .map_err(|_| "check or generate panicked on a file the front end accepted".to_string())
 }
 
 #[test]
@@ -370,6 +392,11 @@ fn the_front_end_never_panics_and_always_points_inside_the_input() {
         }
         panic!("{msg}");
     }
+    let accepted = BACK_END_RUNS.load(std::sync::atomic::Ordering::Relaxed);
+    assert!(
+        accepted >= 20,
+        "only {accepted} accepted inputs reached the back end"
+    );
     // the mutations must mostly break the files, or the test tests little
     assert!(
         errors * 2 > cases,
