@@ -52,8 +52,8 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod lu;
-pub mod mechanism;
 pub mod matrix;
+pub mod mechanism;
 pub mod newton;
 pub mod pose;
 pub mod qr;
@@ -67,8 +67,8 @@ pub use matrix::{
     max_abs, norm, transpose, vec_max_abs, zeros, Matrix,
 };
 pub use mechanism::{Mechanism, Posture};
-pub use pose::{Pose2, Pose3, Space};
 pub use newton::{solve_closure, ClosureSolution, SolveError, SolveOptions, MAX_BACKTRACKS};
+pub use pose::{Pose2, Pose3, Space};
 pub use qr::{left_null_space, lstsq, lstsq_with_null};
 pub use real::Real;
 pub use reduced::{reduced_jacobian, reduced_jacobian_lstsq, ReducedJacobianError};

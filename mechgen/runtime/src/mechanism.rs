@@ -86,7 +86,16 @@ fn near_pi<T: Real>(m: &Matrix<T, 3, 3>, theta: T, p: &Pose3<T>, d: &Pose3<T>) -
 /// A generated mechanism: θ (N joints), θ_a (NA), θ_p (NP), r (R constraint
 /// equations), twists of TW rows and NT task components. Implemented by the
 /// `Model` type of every generated module.
-pub trait Mechanism<T: Real, const N: usize, const NA: usize, const NP: usize, const R: usize, const TW: usize, const NT: usize> {
+pub trait Mechanism<
+    T: Real,
+    const N: usize,
+    const NA: usize,
+    const NP: usize,
+    const R: usize,
+    const TW: usize,
+    const NT: usize,
+>
+{
     /// The task-frame posture: [`Pose2`] or [`Pose3`].
     type Pose: Posture<T, TW>;
     /// The module's name.
