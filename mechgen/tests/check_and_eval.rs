@@ -132,6 +132,26 @@ fn check_fails_on_a_broken_file_with_its_position() {
 }
 
 #[test]
+fn check_refuses_an_under_actuated_mechanism() {
+    let dir = std::env::temp_dir().join(format!("mechgen-under-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("under.yaml");
+    // Two 2R arms meeting at a point (r = 2) with four passive joints.
+    std::fs::write(
+        &file,
+        "format: 1\nname: under\nspace: planar\njoints:\n  a: { type: revolute, actuated: true, home: 0.5 }\n  b: { type: revolute, home: 0.1 }\n  c: { type: revolute, home: 0.1 }\n  d: { type: revolute, home: 0.1 }\n  e: { type: revolute, home: 0.1 }\nchains:\n  l: [{ joint: a }, { translate: [1, 0] }, { joint: b }, { translate: [1, 0] }]\n  r: [{ translate: [1.5, 0] }, { joint: c }, { translate: [1, 0] }, { joint: d }, { translate: [1, 0] }, { joint: e }]\nclosures:\n  - { chains: [l, r], constrain: position }\n",
+    )
+    .unwrap();
+    let (ok, _, err) = mechgen(&["check", file.to_str().unwrap()]);
+    assert!(!ok);
+    assert!(
+        err.contains("under.yaml:6:3: error: 4 passive joints but only 2 constraint equations"),
+        "{err}"
+    );
+    assert!(err.contains("make 2 more joints active"), "{err}");
+}
+
+#[test]
 fn eval_follows_the_json_contract() {
     let (ok, out, err) = mechgen(&[
         "eval",

@@ -20,6 +20,25 @@ pub struct Report {
 /// Analyse a checked mechanism; the error is a message for the user.
 pub fn analyse(m: &Mechanism) -> Result<Report, String> {
     let mobility = Mobility::of(m);
+    if mobility.n_passive > mobility.r {
+        let first = m
+            .joints
+            .iter()
+            .find(|j| !j.actuated)
+            .map(|j| j.span)
+            .unwrap_or_default();
+        return Err(format!(
+            "{}:{}:{}: error: {} passive joints but only {} constraint equations: the active joints do not determine the passive ones (n_a = {} < n_e = {})\n  = help: make {} more joints active (`actuated: true`), or close more loops",
+            m.source,
+            first.line,
+            first.col,
+            mobility.n_passive,
+            mobility.r,
+            mobility.n_active,
+            mobility.n_e,
+            mobility.n_passive - mobility.r
+        ));
+    }
     let ev = Evaluator::new(m).map_err(|e| e.0)?;
     let assembly = analysis::assemble(&ev, &m.home(), &analysis::closure_of_rows(m)).map_err(|e| {
         let closure = &m.closures[e.closure.min(m.closures.len().saturating_sub(1))];
