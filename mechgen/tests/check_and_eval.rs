@@ -132,6 +132,30 @@ fn check_fails_on_a_broken_file_with_its_position() {
 }
 
 #[test]
+fn check_refuses_a_mechanism_that_cannot_be_assembled() {
+    let text = std::fs::read_to_string(root().join("mechanisms/four_bar.yaml")).unwrap();
+    // A rocker of 5 m cannot reach the coupler: no assembly near home.
+    let broken = text.replace("l2: 1.4", "l2: 5.0");
+    assert_ne!(broken, text);
+    let m = mechgen::frontend::parse_mechanism("long_rocker.yaml", &broken).expect("valid file");
+    let err = analyse(&m).err().expect("refused");
+    let closure_line = broken
+        .lines()
+        .position(|l| l.contains("- chains: [chain1, chain2]"))
+        .unwrap()
+        + 1;
+    assert!(
+        err.starts_with(&format!("long_rocker.yaml:{closure_line}:")),
+        "{err}"
+    );
+    assert!(err.contains("cannot be assembled near its home"), "{err}");
+    assert!(
+        err.contains("chain1-chain2."),
+        "names the rows that miss: {err}"
+    );
+}
+
+#[test]
 fn check_refuses_an_under_actuated_mechanism() {
     let dir = std::env::temp_dir().join(format!("mechgen-under-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
