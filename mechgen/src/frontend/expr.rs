@@ -694,7 +694,7 @@ pub fn resolve(ast: &Ast, env: &Env) -> Result<Expr, Vec<ExprError>> {
                 .hint("define fewer parameters in terms of runtime parameters, or make some of them compile-time")]);
             }
             if e.as_const().is_none() {
-                let v = eval_with(&e, env.defaults);
+                let v = e.eval(env.defaults);
                 if !v.is_finite() {
                     return Err(vec![ExprError::new(
                         ast.offset,
@@ -728,36 +728,6 @@ fn too_big(e: &Expr, count: &mut usize, depth: usize) -> bool {
         Expr::Neg(a) => too_big(a, count, depth + 1),
         Expr::Bin(_, a, b) => too_big(a, count, depth + 1) || too_big(b, count, depth + 1),
         Expr::Call(_, args) => args.iter().any(|a| too_big(a, count, depth + 1)),
-    }
-}
-
-fn eval_with(e: &Expr, defaults: &[f64]) -> f64 {
-    match e {
-        Expr::Num(v) => *v,
-        Expr::Param(i) => defaults.get(*i).copied().unwrap_or(f64::NAN),
-        Expr::Neg(a) => -eval_with(a, defaults),
-        Expr::Bin(op, a, b) => {
-            let (a, b) = (eval_with(a, defaults), eval_with(b, defaults));
-            bin(*op, a, b)
-        }
-        Expr::Call(f, args) => {
-            let vals: Vec<f64> = args.iter().map(|a| eval_with(a, defaults)).collect();
-            if vals.len() == f.arity() {
-                f.apply(&vals)
-            } else {
-                f64::NAN
-            }
-        }
-    }
-}
-
-fn bin(op: BinOp, a: f64, b: f64) -> f64 {
-    match op {
-        BinOp::Add => a + b,
-        BinOp::Sub => a - b,
-        BinOp::Mul => a * b,
-        BinOp::Div => a / b,
-        BinOp::Pow => a.powf(b),
     }
 }
 
@@ -831,7 +801,7 @@ fn resolve_node(ast: &Ast, env: &Env, errors: &mut Vec<ExprError>) -> Option<Exp
             let (ra, rb) = (ra?, rb?);
             match (&ra, &rb) {
                 (Expr::Num(x), Expr::Num(y)) => {
-                    let v = bin(*op, *x, *y);
+                    let v = op.apply(*x, *y);
                     if !v.is_finite() {
                         let why = match op {
                             BinOp::Div if *y == 0.0 => "division by zero".to_string(),

@@ -58,6 +58,18 @@ pub enum BinOp {
     Pow,
 }
 
+impl BinOp {
+    pub fn apply(self, a: f64, b: f64) -> f64 {
+        match self {
+            BinOp::Add => a + b,
+            BinOp::Sub => a - b,
+            BinOp::Mul => a * b,
+            BinOp::Div => a / b,
+            BinOp::Pow => a.powf(b),
+        }
+    }
+}
+
 /// A resolved expression.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Expr {
@@ -70,25 +82,21 @@ pub enum Expr {
 }
 
 impl Expr {
-    /// The value, with runtime parameters at `params[i]`.
+    /// The value, with runtime parameters at `params[i]` (NaN for a missing
+    /// parameter or a call with the wrong number of arguments).
     pub fn eval(&self, params: &[f64]) -> f64 {
         match self {
             Expr::Num(v) => *v,
-            Expr::Param(i) => params[*i],
+            Expr::Param(i) => params.get(*i).copied().unwrap_or(f64::NAN),
             Expr::Neg(a) => -a.eval(params),
-            Expr::Bin(op, a, b) => {
-                let (a, b) = (a.eval(params), b.eval(params));
-                match op {
-                    BinOp::Add => a + b,
-                    BinOp::Sub => a - b,
-                    BinOp::Mul => a * b,
-                    BinOp::Div => a / b,
-                    BinOp::Pow => a.powf(b),
-                }
-            }
+            Expr::Bin(op, a, b) => op.apply(a.eval(params), b.eval(params)),
             Expr::Call(f, args) => {
                 let vals: Vec<f64> = args.iter().map(|a| a.eval(params)).collect();
-                f.apply(&vals)
+                if vals.len() == f.arity() {
+                    f.apply(&vals)
+                } else {
+                    f64::NAN
+                }
             }
         }
     }
