@@ -17,5 +17,6 @@ pub mod codegen;
 pub mod frontend;
 pub mod ir;
 pub mod model;
+pub mod sim;
 
 pub use codegen::{generate, Builder};

@@ -1,8 +1,10 @@
-//! The `mechgen` command: `check`, `generate`, `eval`.
+//! The `mechgen` command: `check`, `generate`, `eval`, `simulate`,
+//! `singularities`, `draw`, `paper`.
 
 pub mod check;
 pub mod eval;
 pub mod json;
+pub mod simulate;
 
 use crate::frontend;
 use clap::{Parser, Subcommand};
@@ -47,6 +49,45 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Simulate the kinematic control law (eq. 9/26/46/60) and write a CSV and SVG plots.
+    Simulate(simulate::SimulateArgs),
+    /// Scan one or two active joints for singularities (actuator, end-effector, structural).
+    Singularities {
+        file: PathBuf,
+        /// JOINT=LO:HI:N (once or twice).
+        #[arg(long = "scan", value_name = "JOINT=LO:HI:N", required = true)]
+        scans: Vec<String>,
+        /// The SVG of the margins (default NAME_singularities.svg).
+        #[arg(long)]
+        plot: Option<PathBuf>,
+    },
+    /// Draw a planar mechanism at a configuration (SVG).
+    Draw {
+        file: PathBuf,
+        /// Set an active joint: NAME=VALUE (repeatable).
+        #[arg(long = "set", value_name = "NAME=VALUE")]
+        sets: Vec<String>,
+        #[arg(short, long)]
+        out: PathBuf,
+    },
+    /// Reproduce the paper's Section 6 (Fig. 4, 5, 6) and the 6-UPS run: figures, CSVs and index.md.
+    Paper {
+        #[arg(long)]
+        out: PathBuf,
+        /// The folder of the mechanism files (default ./mechanisms).
+        #[arg(long)]
+        mechanisms: Option<PathBuf>,
+    },
+}
+
+fn done(r: Result<(), String>) -> ExitCode {
+    match r {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
 }
 
 /// Read and check a file, printing its diagnostics on failure.
@@ -62,6 +103,14 @@ pub fn load(path: &std::path::Path) -> Option<crate::model::Mechanism> {
 
 pub fn run(cli: Cli) -> ExitCode {
     match cli.command {
+        Command::Simulate(a) => done(simulate::run_simulate(&a)),
+        Command::Singularities { file, scans, plot } => {
+            done(simulate::run_singularities(&file, &scans, plot.as_deref()))
+        }
+        Command::Draw { file, sets, out } => done(simulate::run_draw(&file, &sets, &out)),
+        Command::Paper { out, mechanisms } => {
+            done(simulate::run_paper(mechanisms.as_deref(), &out))
+        }
         Command::Check { files, json } => {
             let mut ok = true;
             let mut reports = Vec::new();

@@ -1,0 +1,350 @@
+//! The control law over a generated module (`no_std`, no heap, static sizes):
+//! a thin wrapper that takes the numbers from a [`Mechanism`] and calls the
+//! slice core [`constrained_step`] with stack storage.
+
+use super::law::{constrained_step, limit_scale, null_basis, DlsParams, Status, Work};
+use super::objective::{joint_limit_measure, obstacle_distance, tangent_gradient};
+use crate::mechanism::{Mechanism, Posture};
+use crate::newton::SolveOptions;
+use crate::pose::{Pose2, Pose3};
+use crate::real::Real;
+
+/// The task-frame origin of a pose (for the obstacle distance).
+pub trait Origin<T> {
+    /// `[x, y, z]` of the origin (`z = 0` in the plane).
+    fn origin(&self) -> [T; 3];
+}
+
+impl<T: Real> Origin<T> for Pose2<T> {
+    fn origin(&self) -> [T; 3] {
+        [self.x, self.y, T::ZERO]
+    }
+}
+
+impl<T: Real> Origin<T> for Pose3<T> {
+    fn origin(&self) -> [T; 3] {
+        self.position
+    }
+}
+
+/// Weights `K̄` of the objectives of eq. (61) (0: not used).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Objectives<T> {
+    /// Manipulability `√det(J̄_task J̄_taskᵀ)`.
+    pub manipulability: T,
+    /// The joint-limit measure.
+    pub joint_limits: T,
+    /// Distance of the task-frame origin from the obstacle points.
+    pub obstacles: T,
+    /// Central-difference step for the gradients through the closure solve.
+    pub step: T,
+}
+
+impl<T: Real> Default for Objectives<T> {
+    fn default() -> Self {
+        Objectives {
+            manipulability: T::ZERO,
+            joint_limits: T::ZERO,
+            obstacles: T::ZERO,
+            step: T::from_f64(1e-5).max(T::EPSILON.sqrt() * T::from_f64(4.0)),
+        }
+    }
+}
+
+/// A controller for task size `NT`: `u = G⁺[ẋ_d + K e; 0] + (I − G⁺G) ū`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Controller<T, const NT: usize> {
+    /// The diagonal of K (s⁻¹).
+    pub gains: [T; NT],
+    /// Damping and saturation.
+    pub dls: DlsParams<T>,
+    /// ū of eq. (61).
+    pub objectives: Objectives<T>,
+    /// Options of the closure solves of the gradients.
+    pub solve: SolveOptions<T>,
+}
+
+/// Why the controller gave no rates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ControlError<T> {
+    /// J_cp is singular here (actuator singularity): J̄ does not exist.
+    ActuatorSingular {
+        /// The pivot (or σ) that vanished.
+        pivot: T,
+    },
+    /// Non-finite numbers reached the controller.
+    NotFinite,
+}
+
+/// One step's output.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Output<T, const NA: usize, const NT: usize> {
+    /// θ̇_a.
+    pub rates: [T; NA],
+    /// The task error e (task components of `desired ⊖ actual`).
+    pub error: [T; NT],
+    /// Damping / saturation / rank.
+    pub status: Status<T>,
+}
+
+impl<T: Real, const NT: usize> Controller<T, NT> {
+    /// Proportional plus feedforward with gains `k` (eq. 9, 26, 46, 60).
+    pub fn new(gains: [T; NT]) -> Self {
+        Controller {
+            gains,
+            dls: DlsParams::default(),
+            objectives: Objectives::default(),
+            solve: SolveOptions::default(),
+        }
+    }
+
+    /// θ̇_a at `q` (an assembled configuration) for the desired pose and its
+    /// task-velocity feedforward `ẋ_d` (task components). `obstacles` are
+    /// used when `objectives.obstacles > 0`.
+    #[allow(clippy::type_complexity)]
+    pub fn step<
+        M,
+        const N: usize,
+        const NA: usize,
+        const NP: usize,
+        const R: usize,
+        const TW: usize,
+    >(
+        &self,
+        m: &M,
+        q: &[T; N],
+        desired: &M::Pose,
+        feedforward: &[T; NT],
+        obstacles: &[[T; 3]],
+    ) -> Result<Output<T, NA, NT>, ControlError<T>>
+    where
+        M: Mechanism<T, N, NA, NP, R, TW, NT>,
+        M::Pose: Origin<T>,
+    {
+        let pose = m.task_pose(q);
+        let e_full = pose.error_to(desired);
+        let mut error = [T::ZERO; NT];
+        let mut rhs = [T::ZERO; NT];
+        for i in 0..NT {
+            let row = M::TASK[i];
+            error[i] = if row < TW { e_full[row] } else { T::ZERO };
+            rhs[i] = feedforward[i] + self.gains[i] * error[i];
+        }
+        let jbar = m
+            .reduced_jacobian(q)
+            .map_err(|s| ControlError::ActuatorSingular { pivot: s.magnitude })?;
+        let c = m
+            .consistency(q)
+            .map_err(|s| ControlError::ActuatorSingular { pivot: s.magnitude })?;
+        let mut jt = [[T::ZERO; NA]; NT];
+        for i in 0..NT {
+            let row = M::TASK[i];
+            if row < TW {
+                jt[i] = jbar[row];
+            }
+        }
+        let c_rank = R.saturating_sub(NP);
+        let (qa, qp) = m.split(q);
+
+        let mut basis = [[T::ZERO; NA]; NA];
+        let mut g = [[T::ZERO; NA]; NA];
+        let mut v = [[T::ZERO; NA]; NA];
+        let mut w = [[T::ZERO; NA]; NA];
+        let mut a = [[T::ZERO; NA]; NT];
+        let mut vecs = [[T::ZERO; NA]; 3];
+
+        let o = &self.objectives;
+        let mut ubar = [T::ZERO; NA];
+        let mut use_ubar = false;
+        if o.joint_limits != T::ZERO {
+            let mut lo = [T::NAN; NA];
+            let mut hi = [T::NAN; NA];
+            for i in 0..NA {
+                if let Some((l, h)) = M::LIMITS[M::ACTIVE[i] % N] {
+                    lo[i] = T::from_f64(l);
+                    hi[i] = T::from_f64(h);
+                }
+            }
+            let mut grad = [T::ZERO; NA];
+            joint_limit_measure(&qa, &lo, &hi, &mut grad);
+            for i in 0..NA {
+                ubar[i] += o.joint_limits * grad[i];
+            }
+            use_ubar = true;
+        }
+        if o.manipulability != T::ZERO || (o.obstacles != T::ZERO && !obstacles.is_empty()) {
+            let (k, _) = null_basis(
+                c.as_flattened(),
+                R,
+                NA,
+                c_rank,
+                self.dls.rank_tolerance,
+                basis.as_flattened_mut(),
+                g.as_flattened_mut(),
+                v.as_flattened_mut(),
+            );
+            let mut buf = [T::ZERO; NA];
+            let mut grad = [T::ZERO; NA];
+            // A perturbation along null(C) leaves the manifold by O(h²) when
+            // n_p < r: the closure is solved to 100 h² there (the error this
+            // brings into f is O(h²), into the central difference O(h)).
+            let grad_opts = SolveOptions {
+                max_iterations: self.solve.max_iterations,
+                tolerance: self
+                    .solve
+                    .tolerance
+                    .max(T::from_f64(100.0) * o.step * o.step),
+            };
+            let solve = |x: &[T]| -> Option<[T; N]> {
+                let mut act = [T::ZERO; NA];
+                act.copy_from_slice(x);
+                let sol = m.solve_closure(&act, &qp, &grad_opts).ok()?;
+                Some(m.joints(&act, &sol.passive))
+            };
+            if o.manipulability != T::ZERO {
+                let ok = tangent_gradient(
+                    &qa,
+                    basis.as_flattened(),
+                    k,
+                    NA,
+                    o.step,
+                    &mut buf,
+                    &mut grad,
+                    |x| {
+                        let qq = solve(x)?;
+                        let jb = m.reduced_jacobian(&qq).ok()?;
+                        let mut jtt = [[T::ZERO; NA]; NT];
+                        for i in 0..NT {
+                            if M::TASK[i] < TW {
+                                jtt[i] = jb[M::TASK[i]];
+                            }
+                        }
+                        let mut work = [[T::ZERO; NA]; NA];
+                        let mut work2 = [[T::ZERO; NA]; NA];
+                        let mut sv = [T::ZERO; NA];
+                        Some(manipulability_slices(&jtt, &mut sv, &mut work, &mut work2))
+                    },
+                );
+                if ok {
+                    for i in 0..NA {
+                        ubar[i] += o.manipulability * grad[i];
+                    }
+                    use_ubar = true;
+                }
+            }
+            if o.obstacles != T::ZERO && !obstacles.is_empty() {
+                let ok = tangent_gradient(
+                    &qa,
+                    basis.as_flattened(),
+                    k,
+                    NA,
+                    o.step,
+                    &mut buf,
+                    &mut grad,
+                    |x| {
+                        let qq = solve(x)?;
+                        Some(obstacle_distance(&[m.task_pose(&qq).origin()], obstacles))
+                    },
+                );
+                if ok {
+                    for i in 0..NA {
+                        ubar[i] += o.obstacles * grad[i];
+                    }
+                    use_ubar = true;
+                }
+            }
+        }
+
+        let mut work = Work {
+            basis: basis.as_flattened_mut(),
+            gram: g.as_flattened_mut(),
+            v: v.as_flattened_mut(),
+            w: w.as_flattened_mut(),
+            a: a.as_flattened_mut(),
+            vecs: vecs.as_flattened_mut(),
+        };
+        let mut rates = [T::ZERO; NA];
+        let status = constrained_step(
+            jt.as_flattened(),
+            NT,
+            NA,
+            c.as_flattened(),
+            R,
+            c_rank,
+            &rhs,
+            if use_ubar { &ubar[..] } else { &[] },
+            &self.dls,
+            &mut work,
+            &mut rates,
+        );
+        if !status.ok {
+            return Err(ControlError::NotFinite);
+        }
+        Ok(Output {
+            rates,
+            error,
+            status,
+        })
+    }
+}
+
+fn manipulability_slices<T: Real, const NA: usize, const NT: usize>(
+    j: &[[T; NA]; NT],
+    sv: &mut [T; NA],
+    g: &mut [[T; NA]; NA],
+    v: &mut [[T; NA]; NA],
+) -> T {
+    use super::linalg::{gram, sym_eigen};
+    gram(j.as_flattened(), NT, NA, NA, g.as_flattened_mut(), NA);
+    sym_eigen(g.as_flattened_mut(), v.as_flattened_mut(), NA, NA);
+    let k = NT.min(NA);
+    let mut p = T::ONE;
+    for i in 0..k {
+        sv[i] = g[i][i].max(T::ZERO).sqrt();
+        p *= sv[i];
+    }
+    p
+}
+
+/// One explicit Euler step of `θ̇_a = u` for a generated mechanism with the
+/// joint-limit handling of the simulator (the increment is scaled so that
+/// every limited active joint stays inside its limits) and the passive
+/// joints from the closure solve: the new θ and the scale applied.
+pub fn euler_step<
+    T: Real,
+    M,
+    const N: usize,
+    const NA: usize,
+    const NP: usize,
+    const R: usize,
+    const TW: usize,
+    const NT: usize,
+>(
+    m: &M,
+    q: &[T; N],
+    rates: &[T; NA],
+    dt: T,
+    solve: &SolveOptions<T>,
+) -> Option<([T; N], T)>
+where
+    M: Mechanism<T, N, NA, NP, R, TW, NT>,
+{
+    let (qa, qp) = m.split(q);
+    let mut lo = [-T::INFINITY; NA];
+    let mut hi = [T::INFINITY; NA];
+    let mut dq = [T::ZERO; NA];
+    for i in 0..NA {
+        if let Some((l, h)) = M::LIMITS[M::ACTIVE[i] % N] {
+            lo[i] = T::from_f64(l);
+            hi[i] = T::from_f64(h);
+        }
+        dq[i] = rates[i] * dt;
+    }
+    let s = limit_scale(&qa, &dq, &lo, &hi);
+    let mut next = qa;
+    for i in 0..NA {
+        next[i] += s * dq[i];
+    }
+    let sol = m.solve_closure(&next, &qp, solve).ok()?;
+    Some((m.joints(&next, &sol.passive), s))
+}

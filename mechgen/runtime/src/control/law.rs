@@ -1,0 +1,369 @@
+//! The one numeric core of the control laws (eq. 9, 26, 46, 59–60 and the
+//! general case of `paper-mechanisms.md`), over slices.
+//!
+//! With `G = [J̄_task; C]` the controller wants
+//! `θ̇_a = G⁺ [ẋ_d + K e; 0] + (I − G⁺ G) ū`.
+//! It is computed without forming `G⁺` and without choosing rows of `C`:
+//!
+//! 1. `N` (n_a×k): an orthonormal basis of the null space of `C` (the active
+//!    velocities that keep the passive rates solvable, `C θ̇_a = 0`), from the
+//!    eigenvectors of `CᵀC`; `rank C` is the structural `r − n_p` (capped by the
+//!    numerical rank). When `n_p = r`, `C = 0` and `N = I`.
+//! 2. `A = J̄_task N` and the eigen-decomposition `AᵀA = W S² Wᵀ`.
+//! 3. `z = Σ_i w_i (w_iᵀ Aᵀ rhs) / (s_i² + λ²) + Σ_i ρ_i w_i (w_iᵀ Nᵀ ū)`,
+//!    `ρ_i = λ² / (s_i² + λ²)` (1 for the null directions of `A`), and
+//!    `θ̇_a = N z`.
+//!
+//! With `λ = 0` this is exactly `G⁺[rhs; 0] + (I − G⁺G) ū` (the minimum-norm
+//! solution of `C u = 0, J̄ u = rhs` is `N A⁺ rhs`, and `N (I − A⁺A) Nᵀ` is the
+//! projector on `null C ∩ null J̄`); for a square invertible `J̄_task` it is
+//! `J̄⁻¹ rhs` (eq. 9, 26, 46).
+//!
+//! # Damping rule
+//!
+//! With `σ_min` the smallest of the `min(n_t, k)` singular values of `A`
+//! (= σ_min(J̄_task) when `n_p = r`):
+//! `λ² = 0` if `σ_min ≥ ε`, else `λ² = (1 − (σ_min/ε)²) λ_max²`
+//! (Nakamura–Hanafusa / Maciejewski–Klein). A direction whose `s_i² + λ²` is
+//! below `(tol · max(s_1, 1))²` is treated as a null direction: it gets no
+//! task component, so no pivot that vanishes is ever divided by.
+//!
+//! # Rate saturation
+//!
+//! If some `|θ̇_a,i|` exceeds `max_rate`, the whole vector is scaled down by the
+//! same factor (its direction, hence `C θ̇_a = 0` and the task direction, are
+//! kept) and the status says so.
+
+use super::linalg::{gram, sym_eigen};
+use crate::real::Real;
+
+/// Parameters of the damped, constrained least-squares step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DlsParams<T> {
+    /// ε: below this σ_min the step is damped.
+    pub epsilon: T,
+    /// λ_max: the damping at σ_min = 0. Zero gives the plain pseudo-inverse.
+    pub lambda_max: T,
+    /// Relative tolerance for the numerical rank of `C` and `A`.
+    pub rank_tolerance: T,
+    /// Largest joint rate allowed, per joint (`INFINITY`: no limit).
+    pub max_rate: T,
+}
+
+impl<T: Real> Default for DlsParams<T> {
+    fn default() -> Self {
+        DlsParams {
+            epsilon: T::from_f64(1e-2),
+            lambda_max: T::from_f64(5e-2),
+            rank_tolerance: T::from_f64(1e-9).max(T::EPSILON * T::from_f64(1e3)),
+            max_rate: T::INFINITY,
+        }
+    }
+}
+
+/// What the controller did at one step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Status<T> {
+    /// Smallest singular value of the task map `A = J̄_task N`.
+    pub sigma_min: T,
+    /// Damping λ applied (0: none).
+    pub lambda: T,
+    /// The step was damped (`λ > 0`).
+    pub damping: bool,
+    /// Rank of `C` used (number of consistency constraints).
+    pub constraint_rank: usize,
+    /// Number of task directions used (`< min(n_t, k)`: rank deficient).
+    pub task_rank: usize,
+    /// The rates (or, in the simulator, the step) were scaled down.
+    pub saturated: bool,
+    /// The scale factor applied (1: none).
+    pub scale: T,
+    /// `false` when the inputs were inconsistent or not finite: the rates are zero.
+    pub ok: bool,
+}
+
+impl<T: Real> Status<T> {
+    fn failed() -> Self {
+        Status {
+            sigma_min: T::ZERO,
+            lambda: T::ZERO,
+            damping: false,
+            constraint_rank: 0,
+            task_rank: 0,
+            saturated: false,
+            scale: T::ZERO,
+            ok: false,
+        }
+    }
+}
+
+/// The damping rule: `λ²` for a given `σ_min` (see the module docs).
+pub fn damping_squared<T: Real>(sigma_min: T, p: &DlsParams<T>) -> T {
+    use core::cmp::Ordering::{Greater, Less};
+    let below = sigma_min.partial_cmp(&p.epsilon) == Some(Less);
+    let positive = p.epsilon.partial_cmp(&T::ZERO) == Some(Greater);
+    if !below || !positive {
+        return T::ZERO;
+    }
+    let r = sigma_min.max(T::ZERO) / p.epsilon;
+    (T::ONE - r * r) * p.lambda_max * p.lambda_max
+}
+
+/// Length of the flat scratch slice [`Work::split`] needs.
+pub const fn scratch_len(na: usize, nt: usize) -> usize {
+    4 * na * na + nt * na + 3 * na
+}
+
+/// Caller-provided storage of [`constrained_step`]: four `na`×`na` matrices,
+/// one `nt`×`na` and three `na`-vectors (row-major, stride `na`).
+pub struct Work<'a, T> {
+    /// N, the null-space basis of C (columns `0..k`).
+    pub basis: &'a mut [T],
+    /// Gram matrices / eigenvalues.
+    pub gram: &'a mut [T],
+    /// Eigenvectors of CᵀC.
+    pub v: &'a mut [T],
+    /// Eigenvectors of AᵀA.
+    pub w: &'a mut [T],
+    /// A = J̄_task N.
+    pub a: &'a mut [T],
+    /// Three vectors of `na`.
+    pub vecs: &'a mut [T],
+}
+
+impl<'a, T> Work<'a, T> {
+    /// Cut one flat slice of at least [`scratch_len`]`(na, nt)` values into the
+    /// pieces; `None` when it is too short.
+    pub fn split(s: &'a mut [T], na: usize, nt: usize) -> Option<Self> {
+        if s.len() < scratch_len(na, nt) {
+            return None;
+        }
+        let (basis, rest) = s.split_at_mut(na * na);
+        let (gram, rest) = rest.split_at_mut(na * na);
+        let (v, rest) = rest.split_at_mut(na * na);
+        let (w, rest) = rest.split_at_mut(na * na);
+        let (a, vecs) = rest.split_at_mut(nt * na);
+        Some(Work {
+            basis,
+            gram,
+            v,
+            w,
+            a,
+            vecs,
+        })
+    }
+
+    fn fits(&self, na: usize, nt: usize) -> bool {
+        self.basis.len() >= na * na
+            && self.gram.len() >= na * na
+            && self.v.len() >= na * na
+            && self.w.len() >= na * na
+            && self.a.len() >= nt * na
+            && self.vecs.len() >= 3 * na
+    }
+}
+
+/// An orthonormal basis of the null space of `C` (`rc`×`na`) into the columns
+/// `0..k` of `basis` (stride `na`), `k = na − rank`, `rank = min(c_rank,
+/// numerical rank)`. `gram` and `v` are `na`×`na` work. Returns `(k, rank)`.
+#[allow(clippy::too_many_arguments)]
+pub fn null_basis<T: Real>(
+    c: &[T],
+    rc: usize,
+    na: usize,
+    c_rank: usize,
+    tolerance: T,
+    basis: &mut [T],
+    gram_work: &mut [T],
+    v: &mut [T],
+) -> (usize, usize) {
+    let mut rank_c = 0;
+    if rc > 0 && c_rank > 0 {
+        gram(c, rc, na, na, gram_work, na);
+        sym_eigen(gram_work, v, na, na);
+        let top = gram_work[0].max(T::ZERO).sqrt().max(T::ONE);
+        let tol = tolerance * top;
+        let numerical = (0..na)
+            .filter(|&i| gram_work[i * na + i] > tol * tol)
+            .count();
+        rank_c = c_rank.min(numerical).min(na);
+        for i in 0..na {
+            for jj in 0..na {
+                basis[i * na + jj] = if jj + rank_c < na {
+                    v[i * na + jj + rank_c]
+                } else {
+                    T::ZERO
+                };
+            }
+        }
+    } else {
+        for i in 0..na {
+            for jj in 0..na {
+                basis[i * na + jj] = if i == jj { T::ONE } else { T::ZERO };
+            }
+        }
+    }
+    (na - rank_c, rank_c)
+}
+
+/// `θ̇_a = G⁺ [rhs; 0] + (I − G⁺ G) ū`, damped (module docs).
+///
+/// * `j`: `J̄_task`, `nt`×`na` row-major;
+/// * `c`: `C`, `rc`×`na` row-major (may be empty with `rc = 0`);
+/// * `c_rank`: the structural rank of `C`, `r − n_p` (0 when `n_p = r`);
+/// * `rhs`: `ẋ_d + K e` (`nt`); `ubar`: `ū` (`na`, or empty for none);
+/// * `work`: storage for `na`, `nt`; `u`: `na` outputs.
+///
+/// Wrong sizes or non-finite inputs give zero rates and `ok = false`.
+#[allow(clippy::too_many_arguments)]
+pub fn constrained_step<T: Real>(
+    j: &[T],
+    nt: usize,
+    na: usize,
+    c: &[T],
+    rc: usize,
+    c_rank: usize,
+    rhs: &[T],
+    ubar: &[T],
+    p: &DlsParams<T>,
+    work: &mut Work<'_, T>,
+    u: &mut [T],
+) -> Status<T> {
+    if u.len() < na {
+        return Status::failed();
+    }
+    for x in u.iter_mut().take(na) {
+        *x = T::ZERO;
+    }
+    let sizes_ok = j.len() >= nt * na
+        && c.len() >= rc * na
+        && rhs.len() >= nt
+        && (ubar.is_empty() || ubar.len() >= na)
+        && work.fits(na, nt);
+    let finite = j.iter().take(nt * na).all(|x| x.is_finite())
+        && c.iter().take(rc * na).all(|x| x.is_finite())
+        && rhs.iter().take(nt).all(|x| x.is_finite())
+        && ubar.iter().take(na).all(|x| x.is_finite());
+    if !sizes_ok || !finite || na == 0 {
+        return Status::failed();
+    }
+    let Work {
+        basis,
+        gram: g,
+        v,
+        w,
+        a,
+        vecs,
+    } = work;
+    let (b, rest) = vecs.split_at_mut(na);
+    let (ub, z) = rest.split_at_mut(na);
+
+    // 1. N: null space of C.
+    let (k, rank_c) = null_basis(c, rc, na, c_rank, p.rank_tolerance, basis, g, v);
+
+    // 2. A = J̄ N (nt×k, stride na); AᵀA = W S² Wᵀ.
+    for i in 0..nt {
+        for jj in 0..k {
+            let mut acc = T::ZERO;
+            for l in 0..na {
+                acc += j[i * na + l] * basis[l * na + jj];
+            }
+            a[i * na + jj] = acc;
+        }
+    }
+    gram(a, nt, k, na, g, na);
+    sym_eigen(g, w, k, na);
+    let m = nt.min(k);
+    let s2 = |i: usize, g: &[T]| g[i * na + i].max(T::ZERO);
+    let sigma_min = if m > 0 { s2(m - 1, g).sqrt() } else { T::ZERO };
+    let lambda2 = damping_squared(sigma_min, p);
+    let top = if k > 0 {
+        s2(0, g).sqrt().max(T::ONE)
+    } else {
+        T::ONE
+    };
+    let floor = (p.rank_tolerance * top) * (p.rank_tolerance * top);
+
+    // 3. b = Aᵀ rhs, ub = Nᵀ ū, z, u = N z.
+    for jj in 0..k {
+        let mut acc = T::ZERO;
+        for i in 0..nt {
+            acc += a[i * na + jj] * rhs[i];
+        }
+        b[jj] = acc;
+        let mut acc = T::ZERO;
+        if !ubar.is_empty() {
+            for l in 0..na {
+                acc += basis[l * na + jj] * ubar[l];
+            }
+        }
+        ub[jj] = acc;
+        z[jj] = T::ZERO;
+    }
+    let mut task_rank = 0;
+    for i in 0..k {
+        let mut wb = T::ZERO;
+        let mut wu = T::ZERO;
+        for l in 0..k {
+            wb += w[l * na + i] * b[l];
+            wu += w[l * na + i] * ub[l];
+        }
+        let d = s2(i, g) + lambda2;
+        let (task, rho) = if i < m && s2(i, g) > floor && d > floor {
+            task_rank += 1;
+            (wb / d, lambda2 / d)
+        } else {
+            (T::ZERO, T::ONE)
+        };
+        let coef = task + rho * wu;
+        for l in 0..k {
+            z[l] += coef * w[l * na + i];
+        }
+    }
+    let mut peak = T::ZERO;
+    for i in 0..na {
+        let mut acc = T::ZERO;
+        for jj in 0..k {
+            acc += basis[i * na + jj] * z[jj];
+        }
+        u[i] = acc;
+        peak = peak.max(acc.abs());
+    }
+    let mut scale = T::ONE;
+    if peak > p.max_rate {
+        scale = p.max_rate / peak;
+        for x in u.iter_mut().take(na) {
+            *x *= scale;
+        }
+    }
+    Status {
+        sigma_min,
+        lambda: lambda2.sqrt(),
+        damping: lambda2 > T::ZERO,
+        constraint_rank: rank_c,
+        task_rank,
+        saturated: scale < T::ONE,
+        scale,
+        ok: true,
+    }
+}
+
+/// The largest `s ∈ [0, 1]` such that `q + s·dq` stays inside the limits
+/// (`lo[i] ≤ q_i + s dq_i ≤ hi[i]`; infinite bounds for unlimited joints).
+/// A joint already outside its limits and moving further out gives `s = 0`.
+pub fn limit_scale<T: Real>(q: &[T], dq: &[T], lo: &[T], hi: &[T]) -> T {
+    let mut s = T::ONE;
+    for i in 0..q.len().min(dq.len()).min(lo.len()).min(hi.len()) {
+        let next = q[i] + dq[i];
+        if dq[i] > T::ZERO && next > hi[i] {
+            s = s.min(((hi[i] - q[i]) / dq[i]).max(T::ZERO));
+        } else if dq[i] < T::ZERO && next < lo[i] {
+            s = s.min(((lo[i] - q[i]) / dq[i]).max(T::ZERO));
+        }
+    }
+    if s.is_nan() {
+        T::ZERO
+    } else {
+        s
+    }
+}

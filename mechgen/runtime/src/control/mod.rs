@@ -1,0 +1,26 @@
+//! Kinematic control of constrained mechanisms (paper Sec. 2–4, eq. 9, 26,
+//! 46, 59–62), written once:
+//!
+//! * [`law`]: the numeric core over slices with caller-provided storage and
+//!   sizes as arguments (no allocation): the damped, constrained least-squares
+//!   step `θ̇_a = G⁺[ẋ_d + K e; 0] + (I − G⁺G) ū` (which is `J̄⁻¹(K e + ẋ_d)`
+//!   for a square task Jacobian), its damping rule and rate saturation, and the
+//!   joint-limit step scaling;
+//! * [`objective`]: the objectives of eq. (61) and their gradients;
+//! * [`generic`]: the const-generic wrapper over any generated
+//!   [`Mechanism`](crate::Mechanism) (embedded use, `f32` or `f64`);
+//! * [`linalg`]: the slice linear algebra (symmetric Jacobi eigen-solver).
+//!
+//! The `mechgen simulate` command feeds the interpreter's numbers into the
+//! same [`law::constrained_step`].
+
+pub mod generic;
+pub mod law;
+pub mod linalg;
+pub mod objective;
+
+pub use generic::{euler_step, ControlError, Controller, Objectives, Origin, Output};
+pub use law::{
+    constrained_step, damping_squared, limit_scale, null_basis, scratch_len, DlsParams, Status,
+    Work,
+};

@@ -1,0 +1,119 @@
+//! Objective functions of eq. (61) and their gradients, over slices.
+//!
+//! `ū = Σ_f K̄_f (∂f/∂θ_a)ᵀ` with the objectives of Sec. 4.4:
+//! manipulability `√det(J̄ J̄ᵀ)`, distance from obstacle points, and the
+//! joint-limit measure. The joint-limit gradient is analytic; the other two
+//! depend on θ_a through the closure solve, so the back ends take them by
+//! central differences through that solve ([`tangent_gradient`]), along an
+//! orthonormal basis of the admissible active velocities (the null space of
+//! `C`, all of `R^{n_a}` when `n_p = r`): only those components reach the
+//! controller anyway, since `ū` is projected onto `null C ∩ null J̄`.
+
+use super::linalg::singular_values_into;
+use crate::real::Real;
+
+/// The joint-limit measure `f = −1/(2n) Σ ((θ_i − θ̄_i)/(θ_M,i − θ_m,i))²` over
+/// the `n` joints that have finite limits (`lo < hi`), and its gradient into
+/// `grad` (zero for unlimited joints).
+pub fn joint_limit_measure<T: Real>(q: &[T], lo: &[T], hi: &[T], grad: &mut [T]) -> T {
+    let count = q
+        .iter()
+        .zip(lo.iter().zip(hi.iter()))
+        .filter(|(_, (l, h))| l.is_finite() && h.is_finite() && *h > *l)
+        .count();
+    for g in grad.iter_mut() {
+        *g = T::ZERO;
+    }
+    if count == 0 {
+        return T::ZERO;
+    }
+    let n = T::from_f64(count as f64);
+    let mut f = T::ZERO;
+    for i in 0..q.len().min(lo.len()).min(hi.len()).min(grad.len()) {
+        let (l, h) = (lo[i], hi[i]);
+        if !(l.is_finite() && h.is_finite() && h > l) {
+            continue;
+        }
+        let mid = (l + h) / T::TWO;
+        let range = h - l;
+        let x = (q[i] - mid) / range;
+        f -= x * x / (T::TWO * n);
+        grad[i] = -(q[i] - mid) / (range * range * n);
+    }
+    f
+}
+
+/// Manipulability `Π σ_i = √det(J Jᵀ)` of `J` (`m`×`n`, row-major) from its
+/// `min(m, n)` singular values; `work` holds `2n² + n` values.
+pub fn manipulability_of<T: Real>(j: &[T], m: usize, n: usize, work: &mut [T]) -> T {
+    if work.len() < 2 * n * n + n || j.len() < m * n {
+        return T::NAN;
+    }
+    let (sv, rest) = work.split_at_mut(n);
+    let k = singular_values_into(j, m, n, n, sv, rest);
+    let mut p = T::ONE;
+    for s in sv.iter().take(k) {
+        p *= *s;
+    }
+    p
+}
+
+/// The smallest distance from any of the points `p` to any obstacle point.
+pub fn obstacle_distance<T: Real>(points: &[[T; 3]], obstacles: &[[T; 3]]) -> T {
+    let mut best = T::INFINITY;
+    for p in points {
+        for o in obstacles {
+            let d = ((p[0] - o[0]) * (p[0] - o[0])
+                + (p[1] - o[1]) * (p[1] - o[1])
+                + (p[2] - o[2]) * (p[2] - o[2]))
+                .sqrt();
+            best = best.min(d);
+        }
+    }
+    best
+}
+
+/// `grad = Σ_j (f(x + h n_j) − f(x − h n_j)) / (2h) · n_j` over the columns
+/// `0..k` of `basis` (`na`×`na`, stride `na`): the central-difference gradient
+/// of `f` projected on their span. `buf` is `na` work. Returns `false` (and a
+/// zero gradient) if `f` fails (`None`, e.g. the closure solve) or is not finite.
+#[allow(clippy::too_many_arguments)]
+pub fn tangent_gradient<T: Real, F: FnMut(&[T]) -> Option<T>>(
+    x: &[T],
+    basis: &[T],
+    k: usize,
+    na: usize,
+    h: T,
+    buf: &mut [T],
+    grad: &mut [T],
+    mut f: F,
+) -> bool {
+    for g in grad.iter_mut().take(na) {
+        *g = T::ZERO;
+    }
+    if x.len() < na || buf.len() < na || grad.len() < na || basis.len() < na * na {
+        return false;
+    }
+    for jj in 0..k.min(na) {
+        let mut value = [T::ZERO; 2];
+        for (side, sign) in [T::ONE, -T::ONE].into_iter().enumerate() {
+            for i in 0..na {
+                buf[i] = x[i] + sign * h * basis[i * na + jj];
+            }
+            match f(&buf[..na]) {
+                Some(v) if v.is_finite() => value[side] = v,
+                _ => {
+                    for g in grad.iter_mut().take(na) {
+                        *g = T::ZERO;
+                    }
+                    return false;
+                }
+            }
+        }
+        let d = (value[0] - value[1]) / (T::TWO * h);
+        for i in 0..na {
+            grad[i] += d * basis[i * na + jj];
+        }
+    }
+    true
+}

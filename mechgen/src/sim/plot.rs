@@ -1,0 +1,298 @@
+//! SVG figures of a run (plotters, SVG back end): posture against reference,
+//! error (log scale available), joints, closure residual; a stacked-panel
+//! helper the scan and the paper figures share.
+
+use super::run::Run;
+use plotters::prelude::*;
+use std::path::Path;
+
+/// One line of a panel.
+#[derive(Clone, Debug)]
+pub struct Series {
+    pub name: String,
+    pub points: Vec<(f64, f64)>,
+    /// Draw as the reference (black, thicker).
+    pub reference: bool,
+}
+
+impl Series {
+    pub fn new(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Series {
+            name: name.into(),
+            points,
+            reference: false,
+        }
+    }
+}
+
+/// One chart of a figure.
+#[derive(Clone, Debug)]
+pub struct Panel {
+    pub title: String,
+    pub y_label: String,
+    pub log_y: bool,
+    pub series: Vec<Series>,
+}
+
+fn err<E: std::fmt::Display>(e: E) -> String {
+    e.to_string()
+}
+
+/// At most `max` points, evenly picked (first and last kept).
+fn thin(points: &[(f64, f64)], max: usize) -> Vec<(f64, f64)> {
+    if points.len() <= max {
+        return points.to_vec();
+    }
+    let step = points.len() as f64 / max as f64;
+    let mut v: Vec<(f64, f64)> = (0..max)
+        .map(|i| points[(i as f64 * step) as usize])
+        .collect();
+    v.push(points[points.len() - 1]);
+    v
+}
+
+fn range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values.filter(|v| v.is_finite() && (!log || *v > 0.0)) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() {
+        return if log { (1e-16, 1.0) } else { (-1.0, 1.0) };
+    }
+    if log {
+        (lo / 2.0, hi * 2.0)
+    } else {
+        let pad = ((hi - lo) * 0.05).max(1e-9 * hi.abs().max(1.0));
+        (lo - pad, hi + pad)
+    }
+}
+
+/// Panels stacked vertically in one SVG, sharing the x label.
+pub fn write_panels(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    panels: &[Panel],
+) -> Result<(), String> {
+    let height = 60 + 300 * panels.len() as u32;
+    let root = SVGBackend::new(path, (900, height)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let root = root.titled(title, ("sans-serif", 22)).map_err(err)?;
+    let areas = root.split_evenly((panels.len().max(1), 1));
+    for (panel, area) in panels.iter().zip(areas.iter()) {
+        let (x0, x1) = range(
+            panel
+                .series
+                .iter()
+                .flat_map(|s| s.points.iter().map(|p| p.0)),
+            false,
+        );
+        let (y0, y1) = range(
+            panel
+                .series
+                .iter()
+                .flat_map(|s| s.points.iter().map(|p| p.1)),
+            panel.log_y,
+        );
+        let mut b = ChartBuilder::on(area);
+        b.caption(&panel.title, ("sans-serif", 16))
+            .margin(10)
+            .x_label_area_size(40)
+            .y_label_area_size(80);
+        macro_rules! draw {
+            ($chart:expr) => {{
+                let mut chart = $chart;
+                chart
+                    .configure_mesh()
+                    .x_desc(x_label)
+                    .y_desc(panel.y_label.as_str())
+                    .y_label_formatter(&|v| format_tick(*v, panel.log_y))
+                    .draw()
+                    .map_err(err)?;
+                let mut colour = 0;
+                for s in &panel.series {
+                    let pts: Vec<(f64, f64)> = thin(&s.points, 1500)
+                        .into_iter()
+                        .filter(|p| p.1.is_finite() && (!panel.log_y || p.1 > 0.0))
+                        .collect();
+                    let style = if s.reference {
+                        ShapeStyle::from(&BLACK).stroke_width(2)
+                    } else {
+                        colour += 1;
+                        ShapeStyle::from(&Palette99::pick(colour - 1)).stroke_width(2)
+                    };
+                    chart
+                        .draw_series(LineSeries::new(pts, style))
+                        .map_err(err)?
+                        .label(s.name.as_str())
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+                }
+                chart
+                    .configure_series_labels()
+                    .position(SeriesLabelPosition::UpperRight)
+                    .background_style(WHITE.mix(0.8))
+                    .border_style(BLACK)
+                    .draw()
+                    .map_err(err)?;
+            }};
+        }
+        if panel.log_y {
+            draw!(b
+                .build_cartesian_2d(x0..x1, (y0..y1).log_scale())
+                .map_err(err)?);
+        } else {
+            draw!(b.build_cartesian_2d(x0..x1, y0..y1).map_err(err)?);
+        }
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+fn format_tick(v: f64, log: bool) -> String {
+    if log {
+        format!("{v:.0e}")
+    } else if v.abs() < 1e-12 {
+        "0".into()
+    } else if v.abs() < 1e-3 || v.abs() >= 1e4 {
+        format!("{v:.0e}")
+    } else {
+        let s = format!("{v:.4}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    }
+}
+
+fn unit(name: &str) -> &'static str {
+    match name {
+        "phi" | "rx" | "ry" | "rz" => "rad",
+        _ => "m",
+    }
+}
+
+/// The figures of a run into `dir` as `{prefix}_*.svg`; returns the files written.
+pub fn run_figures(
+    run: &Run,
+    dir: &Path,
+    prefix: &str,
+    log_error: bool,
+) -> Result<Vec<String>, String> {
+    let mut files = Vec::new();
+    let t = |f: &dyn Fn(&super::run::Sample) -> f64| -> Vec<(f64, f64)> {
+        run.samples.iter().map(|s| (s.t, f(s))).collect()
+    };
+    // Posture vs reference, one panel per task component.
+    let panels: Vec<Panel> = run
+        .task_names
+        .iter()
+        .enumerate()
+        .map(|(i, c)| Panel {
+            title: format!("{c}: reference and actual"),
+            y_label: format!("{c} [{}]", unit(c)),
+            log_y: false,
+            series: vec![
+                Series {
+                    name: format!("{c}_d (reference)"),
+                    points: t(&|s| s.desired[i]),
+                    reference: true,
+                },
+                Series::new(format!("{c} (actual)"), t(&|s| s.actual[i])),
+            ],
+        })
+        .collect();
+    let f = format!("{prefix}_posture.svg");
+    write_panels(
+        &dir.join(&f),
+        &format!("{}: task posture", run.name),
+        "t [s]",
+        &panels,
+    )?;
+    files.push(f);
+    // Error.
+    let series: Vec<Series> = run
+        .task_names
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            Series::new(
+                format!("{}e_{c}", if log_error { "|" } else { "" })
+                    + if log_error { "|" } else { "" },
+                t(&|s| {
+                    if log_error {
+                        s.error[i].abs()
+                    } else {
+                        s.error[i]
+                    }
+                }),
+            )
+        })
+        .collect();
+    let f = format!("{prefix}_error.svg");
+    write_panels(
+        &dir.join(&f),
+        &format!("{}: tracking error", run.name),
+        "t [s]",
+        &[Panel {
+            title: if log_error {
+                "|e| (log scale)".into()
+            } else {
+                "e".into()
+            },
+            y_label: "error [m, rad]".into(),
+            log_y: log_error,
+            series,
+        }],
+    )?;
+    files.push(f);
+    // Joints.
+    let series: Vec<Series> = run
+        .joint_names
+        .iter()
+        .enumerate()
+        .map(|(i, j)| Series::new(j.clone(), t(&|s| s.q[i])))
+        .collect();
+    let rates: Vec<Series> = run
+        .active_names
+        .iter()
+        .enumerate()
+        .map(|(i, j)| Series::new(format!("d{j}/dt"), t(&|s| s.u[i])))
+        .collect();
+    let f = format!("{prefix}_joints.svg");
+    write_panels(
+        &dir.join(&f),
+        &format!("{}: joints", run.name),
+        "t [s]",
+        &[
+            Panel {
+                title: "joint values θ".into(),
+                y_label: "θ [rad, m]".into(),
+                log_y: false,
+                series,
+            },
+            Panel {
+                title: "active rates u = dθ_a/dt".into(),
+                y_label: "u [rad/s, m/s]".into(),
+                log_y: false,
+                series: rates,
+            },
+        ],
+    )?;
+    files.push(f);
+    // Closure residual.
+    let f = format!("{prefix}_residual.svg");
+    write_panels(
+        &dir.join(&f),
+        &format!("{}: closure residual", run.name),
+        "t [s]",
+        &[Panel {
+            title: format!("‖c(θ)‖ ({:?})", run.method),
+            y_label: "‖c(θ)‖₂".into(),
+            log_y: true,
+            series: vec![Series::new(
+                "closure residual",
+                t(&|s| s.residual.max(1e-17)),
+            )],
+        }],
+    )?;
+    files.push(f);
+    Ok(files)
+}
