@@ -51,6 +51,7 @@
 // provable, and the code mirrors the equations.
 #![allow(clippy::needless_range_loop)]
 
+pub mod block;
 pub mod control;
 pub mod lu;
 pub mod matrix;

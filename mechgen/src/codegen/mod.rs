@@ -1,6 +1,7 @@
 //! Code generation: Rust source for a mechanism, formatted and deterministic.
 
 pub mod builder;
+pub mod elimination;
 pub mod emit;
 pub mod module;
 

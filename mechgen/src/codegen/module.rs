@@ -382,24 +382,76 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
     let step_count = count_of("residual_and_passive_jacobian");
     let pass = &gen.param_pass;
     let param_arg = &gen.param_arg;
-    let (solve_x, solve_cost, solve_note) = if np == 0 {
+    // The structured elimination of J_cp (elimination.rs), where it needs no
+    // more operations than the dense lu_solve and J_mp·X; both counts go into
+    // the header.
+    let plan = if np > 0 && np <= r {
+        super::elimination::plan(&k.graph, &jcp, &jca, &jmp)
+    } else {
+        None
+    };
+    let structured = plan
+        .as_ref()
+        .filter(|p| super::elimination::flops(p.structured) <= super::elimination::flops(p.dense));
+    let (solve_x, solve_cost, solve_note) = if let Some(p) = structured {
+        (
+            quote! { let x = solve_jcp(&jcp, &jca)?; },
+            p.structured,
+            Some(format!(
+                "solve_jcp, the structured elimination of J_cp {r}×{np} with {na} right-hand sides ({} ops with J_mp·X over its nonzero terms; the dense {} and J_mp·X: {} ops),",
+                super::elimination::flops(p.structured),
+                if np == r { "lu_solve" } else { "lstsq" },
+                super::elimination::flops(p.dense)
+            )),
+        )
+    } else if np == 0 {
         (quote! {}, OpCount::default(), None)
     } else if np == r {
         (
             quote! { let x = ::mechgen_runtime::lu_solve(&jcp, &jca)?; },
             OpCount::lu_solve(np, na),
-            Some(format!("lu_solve {np}×{np} with {na} right-hand sides")),
+            Some(match &plan {
+                Some(p) => format!(
+                    "lu_solve {np}×{np} with {na} right-hand sides ({} ops with J_mp·X; the structured elimination: {})",
+                    super::elimination::flops(p.dense),
+                    super::elimination::flops(p.structured)
+                ),
+                None => format!("lu_solve {np}×{np} with {na} right-hand sides"),
+            }),
         )
     } else {
         (
             quote! { let x = ::mechgen_runtime::lstsq(&jcp, &jca)?; },
             OpCount::lstsq(r, np, na),
-            Some(format!(
-                "lstsq {r}×{np} with {na} right-hand sides (estimated)"
-            )),
+            Some(match &plan {
+                Some(p) => format!(
+                    "lstsq {r}×{np} with {na} right-hand sides (estimated; {} ops with J_mp·X; the structured elimination: {})",
+                    super::elimination::flops(p.dense),
+                    super::elimination::flops(p.structured)
+                ),
+                None => format!("lstsq {r}×{np} with {na} right-hand sides (estimated)"),
+            }),
         )
     };
-    let (jbar_value, c_value) = if np == 0 {
+    let (jbar_value, c_value) = if let Some(p) = structured {
+        let jbar = &p.jbar;
+        (
+            quote! {{
+                let jbar: Matrix<T, TWIST, N_ACTIVE> = #jbar;
+                if !::mechgen_runtime::all_finite(&jbar) {
+                    return Err(::mechgen_runtime::Singular::non_finite());
+                }
+                jbar
+            }},
+            quote! {{
+                let c = ::mechgen_runtime::mat_sub_mul(&jca, &jcp, &x);
+                if !::mechgen_runtime::all_finite(&c) {
+                    return Err(::mechgen_runtime::Singular::non_finite());
+                }
+                c
+            }},
+        )
+    } else if np == 0 {
         (quote! { jma }, quote! { jca })
     } else {
         (
@@ -416,13 +468,30 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
         ),
         None => (partitions_count, None),
     };
-    let (jbar_count, jbar_note) = with_solve(tw, "J_ma − J_mp·X");
-    let (c_count, c_note) = with_solve(r, "J_ca − J_cp·X");
+    let (jbar_count, jbar_note) = match (structured, &solve_note) {
+        // The structured count already holds the nonzero J_mp·X products.
+        (Some(p), Some(s)) => (
+            partitions_count.plus(p.structured),
+            Some(format!("including {s} and J_ma − J_mp·X")),
+        ),
+        _ => with_solve(tw, "J_ma − J_mp·X"),
+    };
+    let (c_count, c_note) = match (structured, &solve_note) {
+        (Some(p), Some(s)) => (
+            partitions_count
+                .plus(p.solve)
+                .plus(OpCount::sub_mul(r, np, na)),
+            Some(format!("including {s} and J_ca − J_cp·X")),
+        ),
+        _ => with_solve(r, "J_ca − J_cp·X"),
+    };
+    let solve_fn = structured.map(|p| p.function.clone()).unwrap_or_default();
     functions.push(Function {
         name: "reduced_jacobian".into(),
         count: jbar_count,
         plus: jbar_note,
         tokens: quote! {
+            #solve_fn
             /// The reduced Jacobian J̄ = J_ma − J_mp J_cp⁻¹ J_ca (eq. 8): task-frame
             /// twist per active joint rate; with n_p < r, J_cp⁺ in place of J_cp⁻¹
             /// (the general case). An error, with the pivot, where J_cp is singular
