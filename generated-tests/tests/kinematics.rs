@@ -62,6 +62,9 @@ macro_rules! mechanism_tests {
                     let jbar = g::reduced_jacobian(q).expect("J_cp regular on the samples");
                     let scale = reduced.jbar.amax().max(1.0);
                     assert!(max_diff(&flat_matrix(&jbar), &flat_dm(&reduced.jbar)) < 1e-12 * scale, "J_bar");
+                    let (pose, jbar2) = g::task_pose_and_reduced_jacobian(q).expect("regular");
+                    assert_eq!(pose, g::task_pose(q));
+                    assert_eq!(jbar2, jbar, "the fused function computes the same J_bar");
                     let c = g::consistency(q).expect("regular");
                     assert!(max_diff(&flat_matrix(&c), &flat_dm(&reduced.consistency)) < 1e-12 * scale, "C");
                 }

@@ -292,16 +292,14 @@ macro_rules! suite {
             $jobs.push(job(name, "task_pose+reduced_jacobian", "generated", move |iters| {
                 for k in 0..iters {
                     let q = bb(&qs[(k % n) as usize]);
-                    bb(g::task_pose(q));
-                    let _ = bb(g::reduced_jacobian(q));
+                    let _ = bb(g::task_pose_and_reduced_jacobian(q));
                 }
             }));
             let qs = qs32.clone();
             $jobs.push(job(name, "task_pose+reduced_jacobian_f32", "generated", move |iters| {
                 for k in 0..iters {
                     let q = bb(&qs[(k % n) as usize]);
-                    bb(g::task_pose(q));
-                    let _ = bb(g::reduced_jacobian(q));
+                    let _ = bb(g::task_pose_and_reduced_jacobian(q));
                 }
             }));
             let (qs, dm) = (qs_clone(&configs), dm.clone());
@@ -446,16 +444,16 @@ fn panda_k_jobs(jobs: &mut Vec<Job>) {
     jobs.push(job("panda", "fk+jacobian", "generated", move |iters| {
         for k in 0..iters {
             let q = bb(&q1[(k % n) as usize]);
-            bb(g::task_pose(q));
-            bb(g::stacked_jacobian(q));
+            // One body: the pose and J̄ = J_m share the arm's trigonometry.
+            let _ = bb(g::task_pose_and_reduced_jacobian(q));
         }
     }));
     let q2: Vec<[f32; 7]> = qs.iter().map(|q| q.map(|v| v as f32)).collect();
     jobs.push(job("panda", "fk+jacobian_f32", "generated", move |iters| {
         for k in 0..iters {
             let q = bb(&q2[(k % n) as usize]);
-            bb(g::task_pose(q));
-            bb(g::stacked_jacobian(q));
+            // One body: the pose and J̄ = J_m share the arm's trigonometry.
+            let _ = bb(g::task_pose_and_reduced_jacobian(q));
         }
     }));
     let q3 = qs.clone();

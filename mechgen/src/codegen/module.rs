@@ -316,8 +316,14 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
     let jcp = select_columns(&k.constraint_jacobian, &passive);
     let jma = select_columns(&k.manipulator_jacobian, &active);
     let jmp = select_columns(&k.manipulator_jacobian, &passive);
-    {
-        let mut outputs = flat(&jca);
+    // `partitions`, and `task_pose_and_partitions` with the task pose in the
+    // same body (for `task_pose_and_reduced_jacobian`).
+    let mut pose_partitions_extra = OpCount::default();
+    for with_pose in [false, true] {
+        let pose = k.task_pose();
+        let mut outputs = if with_pose { pose.flat() } else { Vec::new() };
+        let at = outputs.len();
+        outputs.extend(flat(&jca));
         outputs.extend(flat(&jcp));
         outputs.extend(flat(&jma));
         outputs.extend(flat(&jmp));
@@ -325,25 +331,49 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
             statements,
             outputs: e,
         } = gen.body(&outputs)?;
-        let (a, b, c) = (r * na, r * na + r * np, r * na + r * np + tw * na);
-        let vjca = matrix_literal(&e[..a], r, na);
+        let (a, b, c) = (
+            at + r * na,
+            at + r * na + r * np,
+            at + r * na + r * np + tw * na,
+        );
+        let vjca = matrix_literal(&e[at..a], r, na);
         let vjcp = matrix_literal(&e[a..b], r, np);
         let vjma = matrix_literal(&e[b..c], tw, na);
         let vjmp = matrix_literal(&e[c..], tw, np);
+        let parts = quote! { Partitions { jca: #vjca, jcp: #vjcp, jma: #vjma, jmp: #vjmp } };
         let param_arg = &gen.param_arg;
-        functions.push(Function {
-            name: "partitions".into(),
-            count: gen.count(&outputs),
-            plus: None,
-            tokens: quote! {
-                /// The active/passive partitions of J_c and J_m (eq. 5–6).
-                #[inline]
-                pub fn partitions<T: Real>(q: &[T; N] #param_arg) -> Partitions<T> {
-                    #(#statements)*
-                    Partitions { jca: #vjca, jcp: #vjcp, jma: #vjma, jmp: #vjmp }
-                }
-            },
-        });
+        let count = gen.count(&outputs);
+        if with_pose {
+            let (ty, value) = pose_value(pose, &e[..at]);
+            pose_partitions_extra = count.saturating_sub(count_of_partitions(&functions));
+            functions.push(Function {
+                name: "task_pose_and_partitions".into(),
+                count,
+                plus: None,
+                tokens: quote! {
+                    /// The task-frame pose and the partitions together, sharing their terms.
+                    #[inline]
+                    pub fn task_pose_and_partitions<T: Real>(q: &[T; N] #param_arg) -> (#ty, Partitions<T>) {
+                        #(#statements)*
+                        (#value, #parts)
+                    }
+                },
+            });
+        } else {
+            functions.push(Function {
+                name: "partitions".into(),
+                count,
+                plus: None,
+                tokens: quote! {
+                    /// The active/passive partitions of J_c and J_m (eq. 5–6).
+                    #[inline]
+                    pub fn partitions<T: Real>(q: &[T; N] #param_arg) -> Partitions<T> {
+                        #(#statements)*
+                        #parts
+                    }
+                },
+            });
+        }
     }
     {
         let mut outputs = k.residual.clone();
@@ -452,7 +482,17 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
             }},
         )
     } else if np == 0 {
-        (quote! { jma }, quote! { jca })
+        // Nothing to solve: J̄ = J_ma and C = J_ca, checked like the solves'
+        // results so that a NaN input is an error here too.
+        let checked = |m: TokenStream| {
+            quote! {{
+                if !::mechgen_runtime::all_finite(&#m) {
+                    return Err(::mechgen_runtime::Singular::non_finite());
+                }
+                #m
+            }}
+        };
+        (checked(quote! { jma }), checked(quote! { jca }))
     } else {
         (
             quote! { ::mechgen_runtime::mat_sub_mul(&jma, &jmp, &x) },
@@ -486,6 +526,26 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
         _ => with_solve(r, "J_ca − J_cp·X"),
     };
     let solve_fn = structured.map(|p| p.function.clone()).unwrap_or_default();
+    let pose_ty = match m.space {
+        Space::Planar => quote! { ::mechgen_runtime::Pose2<T> },
+        Space::Spatial => quote! { ::mechgen_runtime::Pose3<T> },
+    };
+    functions.push(Function {
+        name: "task_pose_and_reduced_jacobian".into(),
+        count: jbar_count.plus(pose_partitions_extra),
+        plus: jbar_note.clone(),
+        tokens: quote! {
+            /// The task-frame pose and J̄ together (eq. 1 and 8), sharing their
+            /// terms: what a control step needs, for the price of little more
+            /// than [`reduced_jacobian`].
+            #[inline]
+            pub fn task_pose_and_reduced_jacobian<T: Real>(q: &[T; N] #param_arg) -> Result<(#pose_ty, Matrix<T, TWIST, N_ACTIVE>), ::mechgen_runtime::Singular<T>> {
+                let (pose, Partitions { jca, jcp, jma, jmp }) = task_pose_and_partitions(q #pass);
+                #solve_x
+                Ok((pose, #jbar_value))
+            }
+        },
+    });
     functions.push(Function {
         name: "reduced_jacobian".into(),
         count: jbar_count,
@@ -504,19 +564,36 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
             }
         },
     });
+    let (c_count, c_note, c_body) = if np == r && np > 0 {
+        // I − J_cp J_cp⁻¹ = 0: nothing to compute.
+        (
+            OpCount::default(),
+            Some("zero by construction: n_p = r".to_string()),
+            quote! { Ok([[T::ZERO; N_ACTIVE]; N_CONSTRAINTS]) },
+        )
+    } else {
+        (
+            c_count,
+            c_note,
+            quote! {
+                let Partitions { jca, jcp, jma, jmp } = partitions(q #pass);
+                let _ = (jma, jmp);
+                #solve_x
+                Ok(#c_value)
+            },
+        )
+    };
     functions.push(Function {
         name: "consistency".into(),
         count: c_count,
         plus: c_note,
         tokens: quote! {
             /// The consistency matrix C = (I − J_cp J_cp⁺) J_ca of the general case:
-            /// admissible active rates satisfy C θ̇_a = 0. Zero when n_p = r.
+            /// admissible active rates satisfy C θ̇_a = 0. Exactly zero when
+            /// n_p = r (then J_cp J_cp⁻¹ = I).
             #[inline]
             pub fn consistency<T: Real>(q: &[T; N] #param_arg) -> Result<Matrix<T, N_CONSTRAINTS, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
-                let Partitions { jca, jcp, jma, jmp } = partitions(q #pass);
-                let _ = (jma, jmp);
-                #solve_x
-                Ok(#c_value)
+                #c_body
             }
         },
     });
@@ -793,6 +870,14 @@ fn model_impl(m: &Mechanism) -> TokenStream {
             }
         }
     }
+}
+
+fn count_of_partitions(functions: &[Function]) -> OpCount {
+    functions
+        .iter()
+        .find(|f| f.name == "partitions")
+        .map(|f| f.count)
+        .unwrap_or_default()
 }
 
 fn signed(v: f64) -> TokenStream {

@@ -79,6 +79,18 @@ impl OpCount {
         c
     }
 
+    /// What `self` needs beyond `o`, entry by entry.
+    pub fn saturating_sub(self, o: OpCount) -> OpCount {
+        OpCount {
+            add: self.add.saturating_sub(o.add),
+            mul: self.mul.saturating_sub(o.mul),
+            div: self.div.saturating_sub(o.div),
+            sin_cos: self.sin_cos.saturating_sub(o.sin_cos),
+            sqrt: self.sqrt.saturating_sub(o.sqrt),
+            atan2: self.atan2.saturating_sub(o.atan2),
+        }
+    }
+
     pub fn plus(self, o: OpCount) -> OpCount {
         OpCount {
             add: self.add + o.add,
