@@ -196,8 +196,8 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
                     .max(T::from_f64(100.0) * o.step * o.step),
             };
             let solve = |x: &[T]| -> Option<[T; N]> {
-                let mut act = [T::ZERO; NA];
-                act.copy_from_slice(x);
+                // `x` has NA values (tangent_gradient's `buf[..NA]`); `None` otherwise.
+                let act = <[T; NA]>::try_from(x).ok()?;
                 let sol = m.solve_closure(&act, &qp, &grad_opts).ok()?;
                 Some(m.joints(&act, &sol.passive))
             };

@@ -34,7 +34,7 @@
 //! same factor (its direction, hence `C θ̇_a = 0` and the task direction, are
 //! kept) and the status says so.
 
-use super::linalg::{gram, sym_eigen};
+use super::linalg::{add, at, fits, gram, put, sym_eigen};
 use crate::real::Real;
 
 /// Parameters of the damped, constrained least-squares step.
@@ -110,8 +110,12 @@ pub fn damping_squared<T: Real>(sigma_min: T, p: &DlsParams<T>) -> T {
 }
 
 /// Length of the flat scratch slice [`Work::split`] needs.
+/// (Saturating: sizes whose storage cannot exist give `usize::MAX`.)
 pub const fn scratch_len(na: usize, nt: usize) -> usize {
-    4 * na * na + nt * na + 3 * na
+    let nn = na.saturating_mul(na);
+    nn.saturating_mul(4)
+        .saturating_add(nt.saturating_mul(na))
+        .saturating_add(na.saturating_mul(3))
 }
 
 /// Caller-provided storage of [`constrained_step`]: four `na`×`na` matrices,
@@ -138,11 +142,13 @@ impl<'a, T> Work<'a, T> {
         if s.len() < scratch_len(na, nt) {
             return None;
         }
-        let (basis, rest) = s.split_at_mut(na * na);
-        let (gram, rest) = rest.split_at_mut(na * na);
-        let (v, rest) = rest.split_at_mut(na * na);
-        let (w, rest) = rest.split_at_mut(na * na);
-        let (a, vecs) = rest.split_at_mut(nt * na);
+        // No product overflows: scratch_len did not saturate.
+        let (nn, tn) = (na.checked_mul(na)?, nt.checked_mul(na)?);
+        let (basis, rest) = s.split_at_mut_checked(nn)?;
+        let (gram, rest) = rest.split_at_mut_checked(nn)?;
+        let (v, rest) = rest.split_at_mut_checked(nn)?;
+        let (w, rest) = rest.split_at_mut_checked(nn)?;
+        let (a, vecs) = rest.split_at_mut_checked(tn)?;
         Some(Work {
             basis,
             gram,
@@ -154,18 +160,24 @@ impl<'a, T> Work<'a, T> {
     }
 
     fn fits(&self, na: usize, nt: usize) -> bool {
-        self.basis.len() >= na * na
-            && self.gram.len() >= na * na
-            && self.v.len() >= na * na
-            && self.w.len() >= na * na
-            && self.a.len() >= nt * na
-            && self.vecs.len() >= 3 * na
+        let (Some(nn), Some(tn), Some(n3)) =
+            (na.checked_mul(na), nt.checked_mul(na), na.checked_mul(3))
+        else {
+            return false;
+        };
+        self.basis.len() >= nn
+            && self.gram.len() >= nn
+            && self.v.len() >= nn
+            && self.w.len() >= nn
+            && self.a.len() >= tn
+            && self.vecs.len() >= n3
     }
 }
 
 /// An orthonormal basis of the null space of `C` (`rc`×`na`) into the columns
 /// `0..k` of `basis` (stride `na`), `k = na − rank`, `rank = min(c_rank,
-/// numerical rank)`. `gram` and `v` are `na`×`na` work. Returns `(k, rank)`.
+/// numerical rank)`. `gram` and `v` are `na`×`na` work. Returns `(k, rank)`;
+/// `(0, 0)`, with nothing written, when a slice is too short for the sizes.
 #[allow(clippy::too_many_arguments)]
 pub fn null_basis<T: Real>(
     c: &[T],
@@ -177,33 +189,40 @@ pub fn null_basis<T: Real>(
     gram_work: &mut [T],
     v: &mut [T],
 ) -> (usize, usize) {
+    let uses_c = rc > 0 && c_rank > 0;
+    let square = |x: &[T]| fits(x.len(), na, na, na);
+    if !square(basis) || (uses_c && !(fits(c.len(), rc, na, na) && square(gram_work) && square(v)))
+    {
+        return (0, 0);
+    }
     let mut rank_c = 0;
-    if rc > 0 && c_rank > 0 {
+    if uses_c {
         gram(c, rc, na, na, gram_work, na);
         sym_eigen(gram_work, v, na, na);
-        let top = gram_work[0].max(T::ZERO).sqrt().max(T::ONE);
+        let top = at(gram_work, 0).max(T::ZERO).sqrt().max(T::ONE);
         let tol = tolerance * top;
         let numerical = (0..na)
-            .filter(|&i| gram_work[i * na + i] > tol * tol)
+            .filter(|&i| at(gram_work, i * na + i) > tol * tol)
             .count();
         rank_c = c_rank.min(numerical).min(na);
         for i in 0..na {
             for jj in 0..na {
-                basis[i * na + jj] = if jj + rank_c < na {
-                    v[i * na + jj + rank_c]
+                let x = if jj + rank_c < na {
+                    at(v, i * na + jj + rank_c)
                 } else {
                     T::ZERO
                 };
+                put(basis, i * na + jj, x);
             }
         }
     } else {
         for i in 0..na {
             for jj in 0..na {
-                basis[i * na + jj] = if i == jj { T::ONE } else { T::ZERO };
+                put(basis, i * na + jj, if i == jj { T::ONE } else { T::ZERO });
             }
         }
     }
-    (na - rank_c, rank_c)
+    (na.saturating_sub(rank_c), rank_c)
 }
 
 /// `θ̇_a = G⁺ [rhs; 0] + (I − G⁺ G) ū`, damped (module docs).
@@ -235,13 +254,16 @@ pub fn constrained_step<T: Real>(
     for x in u.iter_mut().take(na) {
         *x = T::ZERO;
     }
-    let sizes_ok = j.len() >= nt * na
-        && c.len() >= rc * na
+    let (Some(jn), Some(cn)) = (nt.checked_mul(na), rc.checked_mul(na)) else {
+        return Status::failed();
+    };
+    let sizes_ok = j.len() >= jn
+        && c.len() >= cn
         && rhs.len() >= nt
         && (ubar.is_empty() || ubar.len() >= na)
         && work.fits(na, nt);
-    let finite = j.iter().take(nt * na).all(|x| x.is_finite())
-        && c.iter().take(rc * na).all(|x| x.is_finite())
+    let finite = j.iter().take(jn).all(|x| x.is_finite())
+        && c.iter().take(cn).all(|x| x.is_finite())
         && rhs.iter().take(nt).all(|x| x.is_finite())
         && ubar.iter().take(na).all(|x| x.is_finite());
     if !sizes_ok || !finite || na == 0 {
@@ -255,8 +277,13 @@ pub fn constrained_step<T: Real>(
         a,
         vecs,
     } = work;
-    let (b, rest) = vecs.split_at_mut(na);
-    let (ub, z) = rest.split_at_mut(na);
+    // Checked by `work.fits` above: these never fail.
+    let Some((b, rest)) = vecs.split_at_mut_checked(na) else {
+        return Status::failed();
+    };
+    let Some((ub, z)) = rest.split_at_mut_checked(na) else {
+        return Status::failed();
+    };
 
     // 1. N: null space of C.
     let (k, rank_c) = null_basis(c, rc, na, c_rank, p.rank_tolerance, basis, g, v);
@@ -266,15 +293,15 @@ pub fn constrained_step<T: Real>(
         for jj in 0..k {
             let mut acc = T::ZERO;
             for l in 0..na {
-                acc += j[i * na + l] * basis[l * na + jj];
+                acc += at(j, i * na + l) * at(basis, l * na + jj);
             }
-            a[i * na + jj] = acc;
+            put(a, i * na + jj, acc);
         }
     }
     gram(a, nt, k, na, g, na);
     sym_eigen(g, w, k, na);
     let m = nt.min(k);
-    let s2 = |i: usize, g: &[T]| g[i * na + i].max(T::ZERO);
+    let s2 = |i: usize, g: &[T]| at(g, i * na + i).max(T::ZERO);
     let sigma_min = if m > 0 { s2(m - 1, g).sqrt() } else { T::ZERO };
     let lambda2 = damping_squared(sigma_min, p);
     let top = if k > 0 {
@@ -288,25 +315,25 @@ pub fn constrained_step<T: Real>(
     for jj in 0..k {
         let mut acc = T::ZERO;
         for i in 0..nt {
-            acc += a[i * na + jj] * rhs[i];
+            acc += at(a, i * na + jj) * at(rhs, i);
         }
-        b[jj] = acc;
+        put(b, jj, acc);
         let mut acc = T::ZERO;
         if !ubar.is_empty() {
             for l in 0..na {
-                acc += basis[l * na + jj] * ubar[l];
+                acc += at(basis, l * na + jj) * at(ubar, l);
             }
         }
-        ub[jj] = acc;
-        z[jj] = T::ZERO;
+        put(ub, jj, acc);
+        put(z, jj, T::ZERO);
     }
     let mut task_rank = 0;
     for i in 0..k {
         let mut wb = T::ZERO;
         let mut wu = T::ZERO;
         for l in 0..k {
-            wb += w[l * na + i] * b[l];
-            wu += w[l * na + i] * ub[l];
+            wb += at(w, l * na + i) * at(b, l);
+            wu += at(w, l * na + i) * at(ub, l);
         }
         let d = s2(i, g) + lambda2;
         let (task, rho) = if i < m && s2(i, g) > floor && d > floor {
@@ -317,16 +344,16 @@ pub fn constrained_step<T: Real>(
         };
         let coef = task + rho * wu;
         for l in 0..k {
-            z[l] += coef * w[l * na + i];
+            add(z, l, coef * at(w, l * na + i));
         }
     }
     let mut peak = T::ZERO;
     for i in 0..na {
         let mut acc = T::ZERO;
         for jj in 0..k {
-            acc += basis[i * na + jj] * z[jj];
+            acc += at(basis, i * na + jj) * at(z, jj);
         }
-        u[i] = acc;
+        put(u, i, acc);
         peak = peak.max(acc.abs());
     }
     let mut scale = T::ONE;
@@ -353,12 +380,12 @@ pub fn constrained_step<T: Real>(
 /// A joint already outside its limits and moving further out gives `s = 0`.
 pub fn limit_scale<T: Real>(q: &[T], dq: &[T], lo: &[T], hi: &[T]) -> T {
     let mut s = T::ONE;
-    for i in 0..q.len().min(dq.len()).min(lo.len()).min(hi.len()) {
-        let next = q[i] + dq[i];
-        if dq[i] > T::ZERO && next > hi[i] {
-            s = s.min(((hi[i] - q[i]) / dq[i]).max(T::ZERO));
-        } else if dq[i] < T::ZERO && next < lo[i] {
-            s = s.min(((lo[i] - q[i]) / dq[i]).max(T::ZERO));
+    for (((&q, &dq), &lo), &hi) in q.iter().zip(dq).zip(lo).zip(hi) {
+        let next = q + dq;
+        if dq > T::ZERO && next > hi {
+            s = s.min(((hi - q) / dq).max(T::ZERO));
+        } else if dq < T::ZERO && next < lo {
+            s = s.min(((lo - q) / dq).max(T::ZERO));
         }
     }
     if s.is_nan() {

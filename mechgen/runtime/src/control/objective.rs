@@ -9,7 +9,7 @@
 //! `C`, all of `R^{n_a}` when `n_p = r`): only those components reach the
 //! controller anyway, since `ū` is projected onto `null C ∩ null J̄`.
 
-use super::linalg::singular_values_into;
+use super::linalg::{add, at, singular_values_into};
 use crate::real::Real;
 
 /// The joint-limit measure `f = −1/(2n) Σ ((θ_i − θ̄_i)/(θ_M,i − θ_m,i))²` over
@@ -29,16 +29,15 @@ pub fn joint_limit_measure<T: Real>(q: &[T], lo: &[T], hi: &[T], grad: &mut [T])
     }
     let n = T::from_f64(count as f64);
     let mut f = T::ZERO;
-    for i in 0..q.len().min(lo.len()).min(hi.len()).min(grad.len()) {
-        let (l, h) = (lo[i], hi[i]);
+    for (((&qi, &l), &h), g) in q.iter().zip(lo).zip(hi).zip(grad.iter_mut()) {
         if !(l.is_finite() && h.is_finite() && h > l) {
             continue;
         }
         let mid = (l + h) / T::TWO;
         let range = h - l;
-        let x = (q[i] - mid) / range;
+        let x = (qi - mid) / range;
         f -= x * x / (T::TWO * n);
-        grad[i] = -(q[i] - mid) / (range * range * n);
+        *g = -(qi - mid) / (range * range * n);
     }
     f
 }
@@ -46,10 +45,18 @@ pub fn joint_limit_measure<T: Real>(q: &[T], lo: &[T], hi: &[T], grad: &mut [T])
 /// Manipulability `Π σ_i = √det(J Jᵀ)` of `J` (`m`×`n`, row-major) from its
 /// `min(m, n)` singular values; `work` holds `2n² + n` values.
 pub fn manipulability_of<T: Real>(j: &[T], m: usize, n: usize, work: &mut [T]) -> T {
-    if work.len() < 2 * n * n + n || j.len() < m * n {
+    let need = n
+        .checked_mul(n)
+        .and_then(|nn| nn.checked_mul(2))
+        .and_then(|x| x.checked_add(n));
+    let fits =
+        need.is_some_and(|x| work.len() >= x) && m.checked_mul(n).is_some_and(|x| j.len() >= x);
+    if !fits {
         return T::NAN;
     }
-    let (sv, rest) = work.split_at_mut(n);
+    let Some((sv, rest)) = work.split_at_mut_checked(n) else {
+        return T::NAN;
+    };
     let k = singular_values_into(j, m, n, n, sv, rest);
     let mut p = T::ONE;
     for s in sv.iter().take(k) {
@@ -91,17 +98,25 @@ pub fn tangent_gradient<T: Real, F: FnMut(&[T]) -> Option<T>>(
     for g in grad.iter_mut().take(na) {
         *g = T::ZERO;
     }
-    if x.len() < na || buf.len() < na || grad.len() < na || basis.len() < na * na {
+    let basis_fits = na.checked_mul(na).is_some_and(|nn| basis.len() >= nn);
+    if x.len() < na || buf.len() < na || grad.len() < na || !basis_fits {
         return false;
     }
+    let (Some(x), Some(buf)) = (x.get(..na), buf.get_mut(..na)) else {
+        return false;
+    };
     for jj in 0..k.min(na) {
         let mut value = [T::ZERO; 2];
         for (side, sign) in [T::ONE, -T::ONE].into_iter().enumerate() {
-            for i in 0..na {
-                buf[i] = x[i] + sign * h * basis[i * na + jj];
+            for (i, (b, &xi)) in buf.iter_mut().zip(x).enumerate() {
+                *b = xi + sign * h * at(basis, i * na + jj);
             }
-            match f(&buf[..na]) {
-                Some(v) if v.is_finite() => value[side] = v,
+            match f(buf) {
+                Some(v) if v.is_finite() => {
+                    if let Some(s) = value.get_mut(side) {
+                        *s = v;
+                    }
+                }
                 _ => {
                     for g in grad.iter_mut().take(na) {
                         *g = T::ZERO;
@@ -112,7 +127,7 @@ pub fn tangent_gradient<T: Real, F: FnMut(&[T]) -> Option<T>>(
         }
         let d = (value[0] - value[1]) / (T::TWO * h);
         for i in 0..na {
-            grad[i] += d * basis[i * na + jj];
+            add(grad, i, d * at(basis, i * na + jj));
         }
     }
     true

@@ -1,0 +1,223 @@
+//! Zero allocation, proven: a counting `#[global_allocator]` wraps the system
+//! allocator, and every generated function of every mechanism of
+//! `mechanisms/` (FK, every Jacobian, `reduced_jacobian`, `consistency`,
+//! `solve_closure`, the `Model` trait methods) and a control step (the
+//! example's `u = J̄_task⁻¹ K e` and the runtime's `Controller::step`) run, in
+//! `f32` and `f64`, with the allocation count asserted to be zero. The
+//! counter is per thread (the test harness allocates on its own threads), and
+//! a positive control proves that it does count.
+
+use generated_tests::{configurations, interpreter};
+use mechgen_firmware_example::control::{control_step, lu_control_step};
+use mechgen_runtime::{Mechanism, Real, SolveOptions};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::hint::black_box;
+
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn bump() {
+    // `try_with`: no panic while the thread is being torn down.
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        bump();
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        bump();
+        unsafe { System.alloc_zeroed(layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        bump();
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// The allocations (on this thread) made by `f`; its result is dropped after
+/// counting.
+fn allocations_in<R>(f: impl FnOnce() -> R) -> usize {
+    let before = ALLOCATIONS.with(|c| c.get());
+    let r = black_box(f());
+    let n = ALLOCATIONS.with(|c| c.get()) - before;
+    drop(r);
+    n
+}
+
+#[test]
+fn the_counter_counts() {
+    assert_eq!(allocations_in(|| black_box(1.0f64).sin()), 0);
+    assert!(allocations_in(|| vec![1u8; 16]) >= 1, "a Vec is counted");
+    assert!(
+        allocations_in(|| Box::new(black_box(3u64))) >= 1,
+        "a Box is counted"
+    );
+    assert!(
+        allocations_in(|| format!("{}", black_box(42))) >= 1,
+        "a String is counted"
+    );
+    let mut v: Vec<u8> = Vec::with_capacity(1);
+    assert!(
+        allocations_in(|| v.extend_from_slice(&[0; 64])) >= 1,
+        "a realloc is counted"
+    );
+}
+
+macro_rules! zero_alloc {
+    ($m:ident, seed = $seed:expr, poses = [$($pose:ident),* $(,)?], chains = [$($jac:ident),* $(,)?]) => {
+        mod $m {
+            use super::*;
+            use mechanisms::$m as g;
+
+            /// Every generated function at `q`, the closure solve from a
+            /// perturbed warm start and a control step toward the task pose
+            /// at `other`.
+            fn exercise<T: Real>(q: &[T; g::N], other: &[T; g::N]) {
+                black_box(g::chain_poses(q));
+                black_box(g::task_pose(q));
+                $(black_box(g::$pose(q));)*
+                black_box(g::constraint_residual(q));
+                $(black_box(g::$jac(q));)*
+                black_box(g::stacked_jacobian(q));
+                black_box(g::constraint_jacobian(q));
+                black_box(g::manipulator_jacobian(q));
+                black_box(g::partitions(q));
+                black_box(g::residual_and_passive_jacobian(q));
+                assert!(black_box(g::reduced_jacobian(q)).is_ok());
+                assert!(black_box(g::consistency(q)).is_ok());
+                let (a, p) = g::split(q);
+                black_box(g::joints(&a, &p));
+                black_box(g::home::<T>());
+                let mut warm = p;
+                for (k, w) in warm.iter_mut().enumerate() {
+                    *w += T::from_f64(1e-3 * ((k % 3) as f64 - 1.0));
+                }
+                let options = SolveOptions::default();
+                let sol = black_box(g::solve_closure(&a, &warm, &options));
+                assert!(sol.is_ok(), "{sol:?}");
+                // The trait methods, through the trait.
+                let model = g::Model;
+                black_box(model.task_pose(q));
+                black_box(model.constraint_residual(q));
+                black_box(model.passive_constraint_jacobian(q));
+                black_box(model.reduced_jacobian(q).is_ok());
+                black_box(model.consistency(q).is_ok());
+                black_box(model.solve_closure(&a, &warm, &options).is_ok());
+                // A control step (closure solve, J̄, u = J̄_task⁻¹ K e).
+                let desired = g::task_pose(other);
+                let gains = [T::ONE; g::N_TASK];
+                let step = black_box(lu_control_step(&model, &a, &warm, &desired, &gains, &options));
+                assert!(step.is_ok(), "{step:?}");
+                // The runtime's control law (mechgen_runtime::control::Controller).
+                let step = black_box(control_step(&model, &a, &warm, &desired, &gains, &options));
+                assert!(step.is_ok(), "{step:?}");
+            }
+
+            #[test]
+            fn no_allocation() {
+                // Sampling allocates: outside the counted region.
+                let (m, ev) = interpreter(stringify!($m));
+                let qs: Vec<[f64; g::N]> = configurations(&m, &ev, 4, $seed)
+                    .into_iter()
+                    .map(|q| q.try_into().expect("N joints"))
+                    .collect();
+                let q32: Vec<[f32; g::N]> = qs.iter().map(|q| q.map(|x| x as f32)).collect();
+                let n = allocations_in(|| {
+                    for i in 0..qs.len() {
+                        let j = (i + 1) % qs.len();
+                        exercise::<f64>(&qs[i], &qs[j]);
+                        exercise::<f32>(&q32[i], &q32[j]);
+                    }
+                });
+                assert_eq!(n, 0, "{} allocated {n} times", stringify!($m));
+            }
+        }
+    };
+}
+
+zero_alloc!(
+    four_bar,
+    seed = 11,
+    poses = [pose_chain1, pose_chain2],
+    chains = [jacobian_chain1, jacobian_chain2]
+);
+zero_alloc!(
+    planar_gough_stewart,
+    seed = 12,
+    poses = [pose_leg1, pose_leg2, pose_leg3],
+    chains = [jacobian_leg1, jacobian_leg2, jacobian_leg3]
+);
+zero_alloc!(
+    coop_arms_rigid,
+    seed = 13,
+    poses = [pose_arm1, pose_arm2],
+    chains = [jacobian_arm1, jacobian_arm2]
+);
+zero_alloc!(
+    coop_arms_contacts,
+    seed = 14,
+    poses = [pose_arm1, pose_arm2],
+    chains = [jacobian_arm1, jacobian_arm2]
+);
+zero_alloc!(
+    stewart_gough_6ups,
+    seed = 15,
+    poses = [pose_leg1, pose_leg2, pose_leg3, pose_leg4, pose_leg5, pose_leg6],
+    chains = [
+        jacobian_leg1,
+        jacobian_leg2,
+        jacobian_leg3,
+        jacobian_leg4,
+        jacobian_leg5,
+        jacobian_leg6
+    ]
+);
+zero_alloc!(
+    panda,
+    seed = 16,
+    poses = [pose_arm],
+    chains = [jacobian_arm]
+);
+
+/// Every `*.yaml` of `mechanisms/` has its `zero_alloc!` line above.
+#[test]
+fn every_mechanism_is_covered() {
+    let covered = [
+        "four_bar",
+        "planar_gough_stewart",
+        "coop_arms_rigid",
+        "coop_arms_contacts",
+        "stewart_gough_6ups",
+        "panda",
+    ];
+    let dir = generated_tests::yaml_path("x")
+        .parent()
+        .expect("folder")
+        .to_path_buf();
+    for entry in std::fs::read_dir(&dir).expect("mechanisms/") {
+        let path = entry.expect("entry").path();
+        if path.extension().is_some_and(|x| x == "yaml" || x == "yml") {
+            let name = path
+                .file_stem()
+                .expect("name")
+                .to_string_lossy()
+                .into_owned();
+            assert!(
+                covered.contains(&name.as_str()),
+                "{name}.yaml has no zero_alloc! line here"
+            );
+        }
+    }
+}
