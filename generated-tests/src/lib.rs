@@ -14,6 +14,35 @@ pub fn yaml_path(name: &str) -> PathBuf {
         .join(format!("{name}.yaml"))
 }
 
+/// The names of every mechanism file of `mechanisms/`, sorted.
+pub fn mechanism_names() -> Vec<String> {
+    let dir = yaml_path("x").parent().expect("folder").to_path_buf();
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .expect("mechanisms/")
+        .filter_map(|e| {
+            let p = e.ok()?.path();
+            let ext = p.extension()?;
+            if ext != "yaml" && ext != "yml" {
+                return None;
+            }
+            Some(p.file_stem()?.to_string_lossy().into_owned())
+        })
+        .collect();
+    names.sort();
+    names
+}
+
+/// Fails, naming the file, when a mechanism of `mechanisms/` is missing from
+/// `covered` (a test file's list of its per-mechanism tests).
+pub fn assert_covers_every_mechanism(covered: &[&str], what: &str) {
+    for name in mechanism_names() {
+        assert!(
+            covered.contains(&name.as_str()),
+            "{name}.yaml has no {what} line here"
+        );
+    }
+}
+
 /// The checked model and its interpreter.
 pub fn interpreter(name: &str) -> (Mechanism, Evaluator) {
     let path = yaml_path(name);

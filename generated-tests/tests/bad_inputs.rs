@@ -314,30 +314,15 @@ bad_inputs!(
 /// Every `*.yaml` of `mechanisms/` has its `bad_inputs!` line above.
 #[test]
 fn every_mechanism_is_covered() {
-    let covered = [
-        "four_bar",
-        "planar_gough_stewart",
-        "coop_arms_rigid",
-        "coop_arms_contacts",
-        "stewart_gough_6ups",
-        "panda",
-    ];
-    let dir = generated_tests::yaml_path("x")
-        .parent()
-        .expect("folder")
-        .to_path_buf();
-    for entry in std::fs::read_dir(&dir).expect("mechanisms/") {
-        let path = entry.expect("entry").path();
-        if path.extension().is_some_and(|x| x == "yaml" || x == "yml") {
-            let name = path
-                .file_stem()
-                .expect("name")
-                .to_string_lossy()
-                .into_owned();
-            assert!(
-                covered.contains(&name.as_str()),
-                "{name}.yaml has no bad_inputs! line here"
-            );
-        }
-    }
+    generated_tests::assert_covers_every_mechanism(
+        &[
+            "four_bar",
+            "planar_gough_stewart",
+            "coop_arms_rigid",
+            "coop_arms_contacts",
+            "stewart_gough_6ups",
+            "panda",
+        ],
+        "bad_inputs!",
+    );
 }

@@ -38,17 +38,5 @@ fn generation_is_deterministic() {
 
 #[test]
 fn the_list_covers_every_file_of_the_folder() {
-    let dir = yaml_path("x").parent().unwrap().to_path_buf();
-    let mut found: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .filter_map(|e| {
-            let p = e.ok()?.path();
-            (p.extension()? == "yaml")
-                .then(|| p.file_stem().unwrap().to_string_lossy().into_owned())
-        })
-        .collect();
-    found.sort();
-    let mut listed: Vec<String> = MECHANISMS.iter().map(|s| s.to_string()).collect();
-    listed.sort();
-    assert_eq!(found, listed);
+    generated_tests::assert_covers_every_mechanism(&MECHANISMS, "MECHANISMS");
 }
