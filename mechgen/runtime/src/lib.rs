@@ -69,7 +69,9 @@ pub use matrix::{
     max_abs, norm, transpose, vec_max_abs, zeros, Matrix,
 };
 pub use mechanism::{Mechanism, Posture};
-pub use newton::{solve_closure, ClosureSolution, SolveError, SolveOptions, MAX_BACKTRACKS};
+pub use newton::{
+    solve_closure, solve_closure_with, ClosureSolution, SolveError, SolveOptions, MAX_BACKTRACKS,
+};
 pub use pose::{Pose2, Pose3, Space};
 pub use qr::{left_null_space, lstsq, lstsq_with_null};
 pub use real::Real;

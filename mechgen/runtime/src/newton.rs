@@ -143,12 +143,29 @@ fn newton_step<T: Real, const NP: usize, const R: usize>(
 /// Returns as soon as `‖c‖₂ ≤ options.tolerance`. At most
 /// `options.max_iterations × (MAX_BACKTRACKS + 1) + 1` evaluations.
 pub fn solve_closure<T: Real, const NP: usize, const R: usize, F>(
-    mut residual_and_jacobian: F,
+    residual_and_jacobian: F,
     warm_start: &[T; NP],
     options: &SolveOptions<T>,
 ) -> Result<ClosureSolution<T, NP>, SolveError<T>>
 where
     F: FnMut(&[T; NP]) -> ([T; R], Matrix<T, R, NP>),
+{
+    solve_closure_with(residual_and_jacobian, newton_step, warm_start, options)
+}
+
+/// [`solve_closure`] with the Newton step `Δ` (`J_cp Δ = −c`, least squares
+/// when `NP < R`) computed by `step(J_cp, c)`: the generator passes the
+/// structured elimination it emits for the mechanism's J_cp, instead of the
+/// dense solve.
+pub fn solve_closure_with<T: Real, const NP: usize, const R: usize, F, S>(
+    mut residual_and_jacobian: F,
+    mut step: S,
+    warm_start: &[T; NP],
+    options: &SolveOptions<T>,
+) -> Result<ClosureSolution<T, NP>, SolveError<T>>
+where
+    F: FnMut(&[T; NP]) -> ([T; R], Matrix<T, R, NP>),
+    S: FnMut(&Matrix<T, R, NP>, &[T; R]) -> Result<[T; NP], Singular<T>>,
 {
     const {
         assert!(
@@ -189,7 +206,7 @@ where
                 iterations: iteration,
             });
         }
-        let step = match newton_step(&jac, &c) {
+        let delta = match step(&jac, &c) {
             Ok(s) => s,
             Err(e) if e.is_non_finite() => return Err(SolveError::NonFinite),
             Err(e) => {
@@ -205,7 +222,7 @@ where
         let mut any_finite = false;
         for _ in 0..=MAX_BACKTRACKS {
             let mut trial = theta;
-            for (t, &s) in trial.iter_mut().zip(step.iter()) {
+            for (t, &s) in trial.iter_mut().zip(delta.iter()) {
                 *t += lambda * s;
             }
             let (ct, jt) = residual_and_jacobian(&trial);

@@ -85,9 +85,50 @@ fn lit(v: usize) -> Literal {
 
 /// Plan the structured solve for J_cp (r × n_p, r = n_p), J_ca (r × n_a) and
 /// J_mp (tw × n_p); `None` if J_cp is structurally singular.
+pub fn plan(g: &Graph, jcp: &NodeMatrix, jca: &NodeMatrix, jmp: &NodeMatrix) -> Option<Plan> {
+    plan_named(g, jcp, jca, jmp, &Solve::jcp())
+}
+
+/// The generated function's name, doc and the constant naming its number of
+/// right-hand sides.
+pub struct Solve {
+    pub name: &'static str,
+    pub doc: &'static str,
+    pub columns: TokenStream,
+}
+
+impl Solve {
+    /// `solve_jcp`: X = J_cp⁻¹ J_ca, for J̄ and C.
+    pub fn jcp() -> Solve {
+        Solve {
+            name: "solve_jcp",
+            doc: " X = J_cp⁻¹ J_ca (eq. 7; J_cp⁺ J_ca when n_p < r)",
+            columns: quote! { N_ACTIVE },
+        }
+    }
+
+    /// `solve_newton`: J_cp Δ = b for one right-hand side, the Newton step of
+    /// `solve_closure` (b = −c).
+    pub fn newton() -> Solve {
+        Solve {
+            name: "solve_newton",
+            doc:
+                " Δ = J_cp⁻¹ b (J_cp⁺ b when n_p < r), one Newton step of [`solve_closure`] (eq. 5)",
+            columns: quote! { 1 },
+        }
+    }
+}
+
+/// [`plan`] for the right-hand sides `jca` and the function described by `solve`.
 // Index loops over rows and right-hand-side columns mirror the elimination.
 #[allow(clippy::needless_range_loop)]
-pub fn plan(g: &Graph, jcp: &NodeMatrix, jca: &NodeMatrix, jmp: &NodeMatrix) -> Option<Plan> {
+pub fn plan_named(
+    g: &Graph,
+    jcp: &NodeMatrix,
+    jca: &NodeMatrix,
+    jmp: &NodeMatrix,
+    solve: &Solve,
+) -> Option<Plan> {
     let rows = jcp.len();
     let n = jcp.first().map_or(0, |r| r.len());
     let na = jca.first().map_or(0, |r| r.len());
@@ -375,8 +416,11 @@ pub fn plan(g: &Graph, jcp: &NodeMatrix, jca: &NodeMatrix, jmp: &NodeMatrix) -> 
         }
         rows_x.push(quote! { [#(#row),*] });
     }
+    let name = format_ident!("{}", solve.name);
+    let columns = &solve.columns;
+    let doc = format!("{} by the structured", solve.doc);
     let function = quote! {
-        /// X = J_cp⁻¹ J_ca (eq. 7; J_cp⁺ J_ca when n_p < r) by the structured
+        #[doc = #doc]
         /// elimination of this mechanism: over the structurally nonzero
         /// entries only, in a fixed column order, straight-line (partial
         /// pivoting when n_p = r, Givens rotations when n_p < r). The error, with
@@ -386,10 +430,10 @@ pub fn plan(g: &Graph, jcp: &NodeMatrix, jca: &NodeMatrix, jmp: &NodeMatrix) -> 
         /// once this is inlined.
         #[inline(always)]
         #[allow(unused_mut, unused_assignments)]
-        pub fn solve_jcp<T: Real>(
+        pub fn #name<T: Real>(
             jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
-            jca: &Matrix<T, N_CONSTRAINTS, N_ACTIVE>,
-        ) -> Result<Matrix<T, N_PASSIVE, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
+            jca: &Matrix<T, N_CONSTRAINTS, #columns>,
+        ) -> Result<Matrix<T, N_PASSIVE, #columns>, ::mechgen_runtime::Singular<T>> {
             #(#stmts)*
             Ok([#(#rows_x),*])
         }

@@ -597,15 +597,63 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
             }
         },
     });
+    // The Newton step through the same structured elimination, with the
+    // residual as its one right-hand side, where that is cheaper than the
+    // runtime's dense solve.
+    let residual_column: NodeMatrix = k.residual.iter().map(|&id| vec![id]).collect();
+    let newton = if np > 0 && np <= r {
+        super::elimination::plan_named(
+            &k.graph,
+            &jcp,
+            &residual_column,
+            &Vec::new(),
+            &super::elimination::Solve::newton(),
+        )
+        .filter(|p| super::elimination::flops(p.solve) <= super::elimination::flops(p.dense))
+    } else {
+        None
+    };
+    let dense_step = if np == r { "lu_solve" } else { "lstsq" };
+    let (solver, step_note, newton_fn) = match &newton {
+        Some(p) => (
+            quote! {
+                ::mechgen_runtime::solve_closure_with(
+                    |passive: &[T; N_PASSIVE]| residual_and_passive_jacobian(&joints(active, passive) #pass),
+                    |jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>, c: &[T; N_CONSTRAINTS]| {
+                        solve_newton(jcp, &c.map(|v| [-v])).map(|x| x.map(|row| row[0]))
+                    },
+                    warm_start,
+                    options,
+                )
+            },
+            format!(
+                "per Newton step, plus solve_newton: {} ops (the dense {dense_step}: {})",
+                super::elimination::flops(p.solve),
+                super::elimination::flops(p.dense)
+            ),
+            p.function.clone(),
+        ),
+        None => (
+            quote! {
+                ::mechgen_runtime::solve_closure(
+                    |passive: &[T; N_PASSIVE]| residual_and_passive_jacobian(&joints(active, passive) #pass),
+                    warm_start,
+                    options,
+                )
+            },
+            match np {
+                0 => "once: nothing to solve without passive joints".to_string(),
+                _ => format!("per Newton step, plus {dense_step} {r}×{np}"),
+            },
+            quote! {},
+        ),
+    };
     functions.push(Function {
         name: "solve_closure".into(),
         count: step_count,
-        plus: Some(match np {
-            0 => "once: nothing to solve without passive joints".to_string(),
-            _ if np == r => format!("per Newton step, plus lu_solve {np}×{np}"),
-            _ => format!("per Gauss–Newton step, plus lstsq {r}×{np}"),
-        }),
+        plus: Some(step_note),
         tokens: quote! {
+            #newton_fn
             /// The passive joints from the active ones: Newton's method on
             /// c(θ_a, θ_p) = 0 over θ_p from a warm start (eq. 2, 5, 7), bounded by
             /// `options`; the solution with its residual and iteration count, or
@@ -617,11 +665,7 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
                 options: &::mechgen_runtime::SolveOptions<T>
                 #param_arg
             ) -> Result<::mechgen_runtime::ClosureSolution<T, N_PASSIVE>, ::mechgen_runtime::SolveError<T>> {
-                ::mechgen_runtime::solve_closure(
-                    |passive: &[T; N_PASSIVE]| residual_and_passive_jacobian(&joints(active, passive) #pass),
-                    warm_start,
-                    options,
-                )
+                #solver
             }
         },
     });
