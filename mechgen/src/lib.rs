@@ -12,11 +12,11 @@
 //! The code that runs on a controller lives apart, in `mechgen-runtime`.
 
 pub mod analysis;
-pub mod cli;
 pub mod codegen;
 pub mod frontend;
 pub mod ir;
 pub mod model;
-pub mod sim;
+pub mod prepare;
 
 pub use codegen::{generate, Builder};
+pub use prepare::{prepare, Prepared};

@@ -344,7 +344,7 @@ fn check_back_end(m: &mechgen::model::Mechanism) -> Result<(), String> {
         return Ok(());
     }
     panic::catch_unwind(panic::AssertUnwindSafe(|| {
-        let _ = mechgen::cli::check::analyse(m);
+        let _ = mechgen::prepare(m);
         let _ = mechgen::generate(m);
     }))
     .map_err(|_| "check or generate panicked on a file the front end accepted".to_string())

@@ -61,6 +61,20 @@ impl Diagnostic {
         self.hint = Some(hint.into());
         self
     }
+
+    /// `file:line:col: error: message` (and `  = help: hint` on the next
+    /// line): the compiler-style form for one problem without its snippet.
+    pub fn located(&self) -> String {
+        let mut s = format!(
+            "{}:{}:{}: error: {}",
+            self.file, self.span.line, self.span.col, self.message
+        );
+        if let Some(hint) = &self.hint {
+            s.push_str("\n  = help: ");
+            s.push_str(hint);
+        }
+        s
+    }
 }
 
 /// `error: message` and ` --> file:line:col` (and the hint), without the snippet.

@@ -2,13 +2,13 @@
 //! they report (r, n_e, class, home, margins) and the JSON contract of
 //! eval-json.md, through the real binary.
 
-use mechgen::cli::check::analyse;
+use mechgen_cli::cli::check::analyse;
 use serde_json::Value;
 use std::path::Path;
 use std::process::Command;
 
 fn root() -> &'static Path {
-    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
 }
 
 fn load(name: &str) -> mechgen::model::Mechanism {

@@ -2,72 +2,26 @@
 //! singularity margins there, as text or JSON.
 
 use super::json::Json;
-use crate::analysis::{self, Assembly, Configuration, Evaluator};
-use crate::model::mobility::Mobility;
-use crate::model::{JointKind, Mechanism};
+use mechgen::model::{JointKind, Mechanism};
 use std::fmt::Write;
 
-/// Everything `check` reports for one valid file.
-pub struct Report {
-    pub mechanism: Mechanism,
-    pub mobility: Mobility,
-    pub assembly: Assembly,
-    pub home: Configuration,
-    /// n − rank J_c at home: the instantaneous mobility.
-    pub instantaneous_mobility: isize,
+/// Everything `check` reports for one valid file: the prepare stage's result.
+pub struct Report(pub mechgen::Prepared);
+
+impl std::ops::Deref for Report {
+    type Target = mechgen::Prepared;
+    fn deref(&self) -> &mechgen::Prepared {
+        &self.0
+    }
 }
 
 /// Analyse a checked mechanism; the error is a message for the user.
 pub fn analyse(m: &Mechanism) -> Result<Report, String> {
-    let mobility = Mobility::of(m);
-    if mobility.n_passive > mobility.r {
-        let first = m
-            .joints
-            .iter()
-            .find(|j| !j.actuated)
-            .map(|j| j.span)
-            .unwrap_or_default();
-        return Err(format!(
-            "{}:{}:{}: error: {} passive joints but only {} constraint equations: the active joints do not determine the passive ones (n_a = {} < n_e = {})\n  = help: make {} more joints active (`actuated: true`), or close more loops",
-            m.source,
-            first.line,
-            first.col,
-            mobility.n_passive,
-            mobility.r,
-            mobility.n_active,
-            mobility.n_e,
-            mobility.n_passive - mobility.r
-        ));
-    }
-    let ev = Evaluator::new(m).map_err(|e| e.0)?;
-    let assembly = analysis::assemble(&ev, &m.home(), &analysis::closure_of_rows(m)).map_err(|e| {
-        let closure = &m.closures[e.closure.min(m.closures.len().saturating_sub(1))];
-        let chains: Vec<&str> = closure.chains.iter().map(|&c| m.chains[c].name.as_str()).collect();
-        format!(
-            "{}:{}:{}: error: the mechanism cannot be assembled near its home: closure of [{}] misses in `{}` by {:.3e} (residual {:.3e} at home, {:.3e} after polishing)\n  = help: correct the `home` values (they choose the assembly mode), or check the lengths of the chains",
-            m.source,
-            closure.span.line,
-            closure.span.col,
-            chains.join(", "),
-            e.worst_row,
-            e.worst_value,
-            e.residual_before,
-            e.residual_after
-        )
-    })?;
-    let home = analysis::configuration(&ev, m, &assembly.q);
-    let instantaneous_mobility = m.joints.len() as isize - home.margins.constraint_rank as isize;
-    Ok(Report {
-        mechanism: m.clone(),
-        mobility,
-        assembly,
-        home,
-        instantaneous_mobility,
-    })
+    mechgen::prepare(m).map(Report).map_err(|d| d.located())
 }
 
 /// The singularity measures at a configuration, as `check` and `eval` print them.
-pub fn margins_json(mg: &crate::analysis::Margins) -> Json {
+pub fn margins_json(mg: &mechgen::analysis::Margins) -> Json {
     Json::obj(vec![
         (
             "jcp_sigma_min",

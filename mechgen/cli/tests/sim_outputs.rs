@@ -6,7 +6,7 @@ use std::process::Command;
 
 fn mechanism(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../mechanisms")
+        .join("../../mechanisms")
         .join(format!("{name}.yaml"))
 }
 

@@ -15,7 +15,7 @@
 
 use super::model::SimModel;
 use super::plot::{write_panels, Panel, Series};
-use crate::analysis::{self, singularity};
+use mechgen::analysis::{self, singularity};
 use std::path::Path;
 
 /// One scanned joint.
@@ -239,7 +239,7 @@ fn close_others(model: &SimModel, fixed: usize, mut q: Vec<f64>) -> Option<Vec<f
         if c.norm() <= 1e-13 {
             break;
         }
-        let j = crate::analysis::evaluate::columns(&model.ev.constraint_jacobian(&q), &vars);
+        let j = mechgen::analysis::evaluate::columns(&model.ev.constraint_jacobian(&q), &vars);
         let step = j.pseudo_inverse(1e-12).ok()? * c;
         for (k, &i) in vars.iter().enumerate() {
             q[i] -= step[k];

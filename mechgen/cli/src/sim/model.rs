@@ -1,9 +1,9 @@
 //! The interpreter back end of the control laws: the numbers of
-//! [`crate::analysis`] (sizes known at run time) fed into the same slice core
+//! [`mechgen::analysis`] (sizes known at run time) fed into the same slice core
 //! as the generated code uses (`mechgen_runtime::control`).
 
-use crate::analysis::{self, Evaluator};
-use crate::model::{Element, JointKind, Mechanism, Rotation, Space};
+use mechgen::analysis::{self, Evaluator};
+use mechgen::model::{Element, JointKind, Mechanism, Rotation, Space};
 use mechgen_runtime::control::{
     constrained_step, null_basis, objective, scratch_len, DlsParams, Status, Work,
 };
@@ -83,20 +83,14 @@ pub struct ControlOut {
 
 impl SimModel {
     pub fn load(path: &std::path::Path) -> Result<SimModel, String> {
-        let m = crate::frontend::load_mechanism(path).map_err(|d| d.to_string())?;
+        let m = mechgen::frontend::load_mechanism(path).map_err(|d| d.to_string())?;
         SimModel::new(m)
     }
 
     pub fn new(m: Mechanism) -> Result<SimModel, String> {
-        let ev = Evaluator::new(&m).map_err(|e| e.0)?;
-        let home = analysis::assemble(&ev, &m.home(), &analysis::closure_of_rows(&m))
-            .map(|a| a.q)
-            .map_err(|e| {
-                format!(
-                    "{}: does not assemble at home (residual {:.3e})",
-                    m.name, e.residual_after
-                )
-            })?;
+        let prepared = mechgen::prepare(&m).map_err(|d| d.located())?;
+        let home = prepared.assembly.q;
+        let ev = prepared.evaluator;
         let (mut lo, mut hi) = (Vec::new(), Vec::new());
         for &i in &ev.active {
             let (l, h) = m.joints[i]
@@ -198,7 +192,7 @@ impl SimModel {
             return f64::INFINITY;
         }
         let jc = self.ev.constraint_jacobian(q);
-        let jcp = crate::analysis::evaluate::columns(&jc, &self.ev.passive);
+        let jcp = mechgen::analysis::evaluate::columns(&jc, &self.ev.passive);
         if jcp.ncols() > jcp.nrows() {
             return 0.0;
         }

@@ -198,7 +198,7 @@ pub fn default_mechanisms() -> PathBuf {
     if local.join("four_bar.yaml").exists() {
         local
     } else {
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../mechanisms")
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../mechanisms")
     }
 }
 

@@ -2,7 +2,7 @@
 //! redundant contacts variant of the cooperating arms (two degrees of
 //! redundancy): the null-space motion improves the objective, the task is kept.
 
-use mechgen::sim::{simulate, ControlConfig, Method, Reference, SimConfig, SimModel};
+use mechgen_cli::sim::{simulate, ControlConfig, Method, Reference, SimConfig, SimModel};
 use std::path::Path;
 
 fn load(text: &str, tag: &str) -> SimModel {
@@ -15,12 +15,12 @@ fn load(text: &str, tag: &str) -> SimModel {
 
 fn coop_text() -> String {
     std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../mechanisms/coop_arms_contacts.yaml"),
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../mechanisms/coop_arms_contacts.yaml"),
     )
     .unwrap()
 }
 
-fn run(m: &SimModel, cfg: &SimConfig) -> mechgen::sim::Run {
+fn run(m: &SimModel, cfg: &SimConfig) -> mechgen_cli::sim::Run {
     let r = Reference::hold(true, &m.pose(&m.home));
     let run = simulate(m, &r, cfg, &m.home);
     assert!(run.failure.is_none(), "{:?}", run.failure);

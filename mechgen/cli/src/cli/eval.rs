@@ -2,8 +2,8 @@
 //! configuration, in the JSON contract of eval-json.md.
 
 use super::json::Json;
-use crate::analysis::{self, Evaluator};
-use crate::model::{Mechanism, Space};
+use mechgen::analysis;
+use mechgen::model::{Mechanism, Space};
 use nalgebra::DMatrix;
 
 /// The evaluation and whether it is a success (`solved`).
@@ -58,11 +58,9 @@ pub fn parse_sets(m: &Mechanism, sets: &[String]) -> Result<Vec<(usize, f64)>, S
 }
 
 pub fn evaluate(m: &Mechanism, sets: &[(usize, f64)]) -> Result<Evaluation, String> {
-    let ev = Evaluator::new(m).map_err(|e| e.0)?;
-    let home = analysis::assemble(&ev, &m.home(), &analysis::closure_of_rows(m))
-        .map(|a| a.q)
-        .unwrap_or_else(|_| m.home());
-    let mut q = home;
+    let prepared = mechgen::prepare(m).map_err(|d| d.located())?;
+    let ev = &prepared.evaluator;
+    let mut q = prepared.assembly.q.clone();
     for &(i, v) in sets {
         q[i] = v;
     }
@@ -76,7 +74,7 @@ pub fn evaluate(m: &Mechanism, sets: &[(usize, f64)]) -> Result<Evaluation, Stri
         );
     }
     if !sets.is_empty() && set_passive == 0 {
-        match analysis::solve_passive(&ev, &q) {
+        match analysis::solve_passive(ev, &q) {
             Ok((solved, _, _)) => q = solved,
             Err(residual) => {
                 error = Some(format!(
@@ -85,7 +83,7 @@ pub fn evaluate(m: &Mechanism, sets: &[(usize, f64)]) -> Result<Evaluation, Stri
             }
         }
     }
-    let c = analysis::configuration(&ev, m, &q);
+    let c = analysis::configuration(ev, m, &q);
     let residual = c.numbers.residual.norm();
     let names: Vec<String> = m.joints.iter().map(|j| j.name.clone()).collect();
     let pick = |idx: &[usize]| -> Vec<String> { idx.iter().map(|&i| names[i].clone()).collect() };

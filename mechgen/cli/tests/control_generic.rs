@@ -46,9 +46,10 @@ fn four_bar_f64_generic_matches_interpreter() {
     };
     let out = c.step(&m, &q, &desired, &[0.1], &[]).unwrap();
     // The interpreter back end, same law, same numbers.
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../mechanisms/four_bar.yaml");
-    let sim = mechgen::sim::SimModel::load(&path).unwrap();
-    let cfg = mechgen::sim::ControlConfig::new(vec![50.0]);
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../mechanisms/four_bar.yaml");
+    let sim = mechgen_cli::sim::SimModel::load(&path).unwrap();
+    let cfg = mechgen_cli::sim::ControlConfig::new(vec![50.0]);
     let o = sim.control(&cfg, &q, &[0.0, 0.0, 6.7], &[0.1]).unwrap();
     println!("generated {} interpreter {}", out.rates[0], o.u[0]);
     assert!((out.rates[0] - o.u[0]).abs() < 1e-9 * o.u[0].abs().max(1.0));
@@ -92,9 +93,9 @@ fn coop_contacts_generic_redundant_step() {
     assert!(diff > 1e-6);
     // The interpreter back end computes the same ū (to the finite-difference error).
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../mechanisms/coop_arms_contacts.yaml");
-    let sim = mechgen::sim::SimModel::load(&path).unwrap();
-    let mut cfg = mechgen::sim::ControlConfig::new(vec![50.0, 50.0, 1.0]);
+        .join("../../mechanisms/coop_arms_contacts.yaml");
+    let sim = mechgen_cli::sim::SimModel::load(&path).unwrap();
+    let mut cfg = mechgen_cli::sim::ControlConfig::new(vec![50.0, 50.0, 1.0]);
     cfg.objectives.manipulability = 1.0;
     let o = sim
         .control(&cfg, &q, &[desired.x, desired.y, desired.phi], &[0.0; 3])

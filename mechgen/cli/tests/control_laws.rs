@@ -1,15 +1,15 @@
 //! The control laws through the interpreter back end: decay rates, tracking,
 //! closure residual, joint limits, redundancy, damping near the toggles.
 
-use mechgen::sim::paper::{cases, fit_rate, settled_after, tracking};
-use mechgen::sim::{
+use mechgen_cli::sim::paper::{cases, fit_rate, settled_after, tracking};
+use mechgen_cli::sim::{
     decay_rate, simulate, ControlConfig, Method, Reference, Signal, SimConfig, SimModel,
 };
 use std::path::Path;
 
 fn model(name: &str) -> SimModel {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../mechanisms")
+        .join("../../mechanisms")
         .join(format!("{name}.yaml"));
     SimModel::load(&path).expect("loads")
 }
@@ -272,10 +272,10 @@ fn eq7_drift_is_reported() {
 
 #[test]
 fn decay_rate_of_exact_exponential() {
-    let samples: Vec<mechgen::sim::Sample> = (0..100)
+    let samples: Vec<mechgen_cli::sim::Sample> = (0..100)
         .map(|i| {
             let t = i as f64 * 0.01;
-            mechgen::sim::Sample {
+            mechgen_cli::sim::Sample {
                 t,
                 desired: vec![0.0],
                 actual: vec![0.0],

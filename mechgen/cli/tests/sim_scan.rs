@@ -1,12 +1,12 @@
 //! The singularity scan finds the four-bar toggles (paper-mechanisms.md §1).
 
-use mechgen::sim::scan::{plot_1d, scan_1d, Axis, Kind};
-use mechgen::sim::SimModel;
+use mechgen_cli::sim::scan::{plot_1d, scan_1d, Axis, Kind};
+use mechgen_cli::sim::SimModel;
 use std::path::Path;
 
 fn model(name: &str) -> SimModel {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../mechanisms")
+        .join("../../mechanisms")
         .join(format!("{name}.yaml"));
     SimModel::load(&path).expect("loads")
 }

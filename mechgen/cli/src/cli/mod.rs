@@ -6,8 +6,8 @@ pub mod eval;
 pub mod json;
 pub mod simulate;
 
-use crate::frontend;
 use clap::{Parser, Subcommand};
+use mechgen::frontend;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -91,7 +91,7 @@ fn done(r: Result<(), String>) -> ExitCode {
 }
 
 /// Read and check a file, printing its diagnostics on failure.
-pub fn load(path: &std::path::Path) -> Option<crate::model::Mechanism> {
+pub fn load(path: &std::path::Path) -> Option<mechgen::model::Mechanism> {
     match frontend::load_mechanism(path) {
         Ok(m) => Some(m),
         Err(d) => {
@@ -146,16 +146,17 @@ pub fn run(cli: Cli) -> ExitCode {
             let Some(m) = load(&file) else {
                 return ExitCode::FAILURE;
             };
-            match crate::generate(&m) {
+            match mechgen::generate(&m) {
                 Ok(g) => match out {
-                    Some(path) => match crate::codegen::builder::write_if_changed(&path, &g.source)
-                    {
-                        Ok(()) => ExitCode::SUCCESS,
-                        Err(e) => {
-                            eprintln!("{e}");
-                            ExitCode::FAILURE
+                    Some(path) => {
+                        match mechgen::codegen::builder::write_if_changed(&path, &g.source) {
+                            Ok(()) => ExitCode::SUCCESS,
+                            Err(e) => {
+                                eprintln!("{e}");
+                                ExitCode::FAILURE
+                            }
                         }
-                    },
+                    }
                     None => {
                         print!("{}", g.source);
                         ExitCode::SUCCESS
