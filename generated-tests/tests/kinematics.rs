@@ -11,10 +11,8 @@ use mechgen_runtime::SolveOptions;
 use nalgebra::DMatrix;
 
 /// Numbers of the interpreter as a flat row-major list.
-fn flat_dm(m: &DMatrix<f64>) -> Vec<f64> {
-    (0..m.nrows())
-        .flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)]))
-        .collect()
+fn flat_dm(m: &analysis::Dense) -> Vec<f64> {
+    m.as_slice().to_vec()
 }
 
 macro_rules! mechanism_tests {

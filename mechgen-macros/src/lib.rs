@@ -8,23 +8,68 @@
 //! mechgen_macros::mechanism!("../mechanisms/four_bar.yaml");
 //! let q = four_bar::home::<f64>();
 //! ```
+//!
+//! The generator's settings follow the path as `name = "value"` pairs:
+//! `runtime_path`, `visibility` and `functions` (comma-separated), e.g.
+//! `mechanism!("four_bar.yaml", visibility = "pub(crate)", functions = "task_pose")`.
 
 use proc_macro::TokenStream;
 use quote::quote;
-use syn::{parse_macro_input, LitStr};
+use syn::parse::{Parse, ParseStream};
+use syn::{parse_macro_input, Ident, LitStr, Token};
+
+/// The macro's arguments: the file, then settings.
+struct Args {
+    file: LitStr,
+    settings: mechgen::Settings,
+}
+
+impl Parse for Args {
+    fn parse(input: ParseStream) -> syn::Result<Args> {
+        let file: LitStr = input.parse()?;
+        let mut settings = mechgen::Settings::new();
+        while !input.is_empty() {
+            input.parse::<Token![,]>()?;
+            if input.is_empty() {
+                break;
+            }
+            let key: Ident = input.parse()?;
+            input.parse::<Token![=]>()?;
+            let value: LitStr = input.parse()?;
+            settings = match key.to_string().as_str() {
+                "runtime_path" => settings.runtime_path(&value.value()),
+                "visibility" => settings.visibility(&value.value()),
+                "functions" => settings.functions(
+                    value
+                        .value()
+                        .split(',')
+                        .map(|f| f.trim().to_string())
+                        .filter(|f| !f.is_empty()),
+                ),
+                other => {
+                    return Err(syn::Error::new(
+                        key.span(),
+                        format!("unknown setting `{other}`: the settings are runtime_path, visibility and functions"),
+                    ))
+                }
+            };
+        }
+        Ok(Args { file, settings })
+    }
+}
 
 #[proc_macro]
 pub fn mechanism(input: TokenStream) -> TokenStream {
-    let lit = parse_macro_input!(input as LitStr);
-    match expand(&lit) {
+    let args = parse_macro_input!(input as Args);
+    match expand(&args.file, &args.settings) {
         Ok(tokens) => tokens.into(),
-        Err(message) => syn::Error::new(lit.span(), message)
+        Err(message) => syn::Error::new(args.file.span(), message)
             .to_compile_error()
             .into(),
     }
 }
 
-fn expand(lit: &LitStr) -> Result<proc_macro2::TokenStream, String> {
+fn expand(lit: &LitStr, settings: &mechgen::Settings) -> Result<proc_macro2::TokenStream, String> {
     let rel = lit.value();
     let base = match proc_macro::Span::call_site().local_file() {
         Some(file) => file.parent().map(|d| d.to_path_buf()).unwrap_or_default(),
@@ -45,11 +90,8 @@ fn expand(lit: &LitStr) -> Result<proc_macro2::TokenStream, String> {
             .map(str::to_string)
             .unwrap_or(text)
     })?;
-    let generated = mechgen::generate(&m).map_err(|e| format!("{rel}: {e}"))?;
-    let module: proc_macro2::TokenStream = generated
-        .source
-        .parse()
-        .map_err(|e| format!("internal error: generated code does not tokenize: {e}"))?;
+    let module =
+        mechgen::codegen::generate_tokens(&m, settings).map_err(|e| format!("{rel}: {e}"))?;
     // include_str! resolves relative paths against the invoking file: give it
     // an absolute one (it only reaches the compiler, never the output).
     let tracked = std::fs::canonicalize(&path)

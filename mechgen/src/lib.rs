@@ -18,5 +18,5 @@ pub mod ir;
 pub mod model;
 pub mod prepare;
 
-pub use codegen::{generate, Builder};
+pub use codegen::{generate, generate_with, Builder, Settings};
 pub use prepare::{prepare, Prepared};

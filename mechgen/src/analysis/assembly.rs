@@ -5,13 +5,14 @@
 //! closes a home that is already within [`ACTIVE_CLOSE`], and says so.
 
 use super::evaluate::{columns, Evaluator};
-use nalgebra::DVector;
 
 /// A residual this small counts as assembled.
 pub const ASSEMBLED: f64 = 1e-10;
 /// How far a home may miss where only active joints can close it.
 pub const ACTIVE_CLOSE: f64 = 1e-6;
 const MAX_ITERATIONS: usize = 200;
+/// Singular values below this fraction of σ_max are dropped from J_c⁺.
+const PSEUDO_INVERSE_CUTOFF: f64 = 1e-12;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Assembly {
@@ -140,13 +141,14 @@ fn levenberg_marquardt(ev: &Evaluator, q: &mut [f64], vars: &[usize]) -> usize {
         let jt = j.transpose();
         let g = &jt * &c;
         let h = &jt * &j;
+        let minus_g: Vec<f64> = g.iter().map(|v| -v).collect();
         let mut improved = false;
         for _ in 0..20 {
             let mut a = h.clone();
             for k in 0..vars.len() {
                 a[(k, k)] += mu * (1.0 + h[(k, k)]);
             }
-            let Some(step) = a.cholesky().map(|ch| ch.solve(&(-&g))) else {
+            let Some(step) = a.cholesky_solve(&minus_g) else {
                 mu *= 10.0;
                 continue;
             };
@@ -178,10 +180,8 @@ fn gauss_newton_min_norm(ev: &Evaluator, q: &mut [f64], vars: &[usize]) -> usize
             return it;
         }
         let j = columns(&ev.constraint_jacobian(q), vars);
-        let Ok(pinv) = j.pseudo_inverse(1e-12) else {
-            return it;
-        };
-        let step = -(pinv * c);
+        let minus_c: Vec<f64> = c.iter().map(|v| -v).collect();
+        let step = j.min_norm_solve(&minus_c, PSEUDO_INVERSE_CUTOFF);
         let trial = moved(q, vars, &step);
         if ev.residual(&trial).norm() >= ev.residual(q).norm() {
             return it + 1;
@@ -191,7 +191,7 @@ fn gauss_newton_min_norm(ev: &Evaluator, q: &mut [f64], vars: &[usize]) -> usize
     20
 }
 
-fn moved(q: &[f64], vars: &[usize], step: &DVector<f64>) -> Vec<f64> {
+fn moved(q: &[f64], vars: &[usize], step: &[f64]) -> Vec<f64> {
     let mut t = q.to_vec();
     for (k, &v) in vars.iter().enumerate() {
         t[v] += step[k];

@@ -1,10 +1,10 @@
 //! Numbers at one configuration, through the IR interpreter: the poses, c(θ),
 //! J, J_c, J_m and their active/passive partitions (eq. 2–6, 22–24).
 
+use super::dense::Dense;
 use crate::ir::lower::LowerError;
 use crate::ir::{Id, Kinematics, NodeMatrix, Tape};
 use crate::model::Mechanism;
-use nalgebra::{DMatrix, DVector};
 
 /// The interpreter of one mechanism: its kinematics and one tape per quantity.
 #[derive(Clone, Debug)]
@@ -27,10 +27,10 @@ pub struct Numbers {
     pub q: Vec<f64>,
     /// Flat pose of every chain (see [`crate::ir::Pose::flat`]).
     pub poses: Vec<Vec<f64>>,
-    pub residual: DVector<f64>,
-    pub stacked_jacobian: DMatrix<f64>,
-    pub constraint_jacobian: DMatrix<f64>,
-    pub manipulator_jacobian: DMatrix<f64>,
+    pub residual: Dense,
+    pub stacked_jacobian: Dense,
+    pub constraint_jacobian: Dense,
+    pub manipulator_jacobian: Dense,
 }
 
 impl Evaluator {
@@ -59,13 +59,13 @@ impl Evaluator {
         self.active.len() + self.passive.len()
     }
 
-    pub fn residual(&self, q: &[f64]) -> DVector<f64> {
-        DVector::from_vec(self.residual.eval(q, &self.params))
+    pub fn residual(&self, q: &[f64]) -> Dense {
+        Dense::column(self.residual.eval(q, &self.params))
     }
 
-    pub fn constraint_jacobian(&self, q: &[f64]) -> DMatrix<f64> {
+    pub fn constraint_jacobian(&self, q: &[f64]) -> Dense {
         let r = self.kinematics.residual.len();
-        DMatrix::from_row_slice(
+        Dense::from_row_slice(
             r,
             self.joint_count(),
             &self.constraint.eval(q, &self.params),
@@ -75,7 +75,7 @@ impl Evaluator {
     pub fn at(&self, q: &[f64]) -> Numbers {
         let n = self.joint_count();
         let tw = self.kinematics.space.twist_dim();
-        let rows = |t: &Tape, r: usize| DMatrix::from_row_slice(r, n, &t.eval(q, &self.params));
+        let rows = |t: &Tape, r: usize| Dense::from_row_slice(r, n, &t.eval(q, &self.params));
         Numbers {
             q: q.to_vec(),
             poses: self.poses.iter().map(|t| t.eval(q, &self.params)).collect(),
@@ -88,8 +88,8 @@ impl Evaluator {
 }
 
 /// The columns `cols` of `m`.
-pub fn columns(m: &DMatrix<f64>, cols: &[usize]) -> DMatrix<f64> {
-    DMatrix::from_fn(m.nrows(), cols.len(), |i, j| m[(i, cols[j])])
+pub fn columns(m: &Dense, cols: &[usize]) -> Dense {
+    m.columns(cols)
 }
 
 impl Numbers {
@@ -106,8 +106,8 @@ impl Numbers {
 
 #[derive(Clone, Debug)]
 pub struct Partitions {
-    pub jca: DMatrix<f64>,
-    pub jcp: DMatrix<f64>,
-    pub jma: DMatrix<f64>,
-    pub jmp: DMatrix<f64>,
+    pub jca: Dense,
+    pub jcp: Dense,
+    pub jma: Dense,
+    pub jmp: Dense,
 }

@@ -2,11 +2,13 @@
 //! the reduced Jacobian, assembly at home and singularity margins.
 
 pub mod assembly;
+pub mod dense;
 pub mod evaluate;
 pub mod reduced;
 pub mod singularity;
 
 pub use assembly::{assemble, close_all_joints, solve_passive, Assembly, AssemblyError};
+pub use dense::Dense;
 pub use evaluate::{Evaluator, Numbers, Partitions};
 pub use reduced::{reduced_jacobian, Reduced, SingularJcp};
 pub use singularity::{margins, Margins};

@@ -2,8 +2,8 @@
 //! case n_p < r: J̄ = J_ma − J_mp J_cp⁺ J_ca with C = (I − J_cp J_cp⁺) J_ca
 //! (paper-mechanisms.md), computed numerically as the interpreter's reference.
 
+use super::dense::Dense;
 use super::evaluate::Partitions;
-use nalgebra::DMatrix;
 
 /// J_cp is singular (or not of full column rank) here: an actuator singularity.
 #[derive(Clone, Debug, PartialEq)]
@@ -15,11 +15,11 @@ pub struct SingularJcp {
 #[derive(Clone, Debug)]
 pub struct Reduced {
     /// J̄, twist rows × active joints.
-    pub jbar: DMatrix<f64>,
+    pub jbar: Dense,
     /// C, r × n_a (zero when n_p = r).
-    pub consistency: DMatrix<f64>,
+    pub consistency: Dense,
     /// X = J_cp⁺ J_ca, so that θ̇_p = −X θ̇_a (eq. 7).
-    pub passive_rate: DMatrix<f64>,
+    pub passive_rate: Dense,
 }
 
 /// Relative tolerance below which σ_min(J_cp) counts as zero.
@@ -28,11 +28,16 @@ pub const RANK_TOLERANCE: f64 = 1e-10;
 pub fn reduced_jacobian(p: &Partitions) -> Result<Reduced, SingularJcp> {
     let (r, np) = p.jcp.shape();
     let x = if np == 0 {
-        DMatrix::zeros(0, p.jca.ncols())
+        Dense::zeros(0, p.jca.ncols())
     } else {
         let sv = p.jcp.singular_values();
-        let smax = sv.max();
-        let smin = sv.min();
+        let smax = sv.first().copied().unwrap_or(0.0);
+        // NaN input gives NaN singular values, sorted first by total_cmp.
+        let smin = if sv.iter().any(|s| s.is_nan()) {
+            f64::NAN
+        } else {
+            sv.last().copied().unwrap_or(0.0)
+        };
         // NaN singular values fail the test too.
         let regular = smin > RANK_TOLERANCE * smax.max(1.0);
         if np > r || !regular {
@@ -42,22 +47,18 @@ pub fn reduced_jacobian(p: &Partitions) -> Result<Reduced, SingularJcp> {
         }
         if np == r {
             p.jcp
-                .clone()
-                .lu()
-                .solve(&p.jca)
+                .lu_solve(&p.jca)
                 .ok_or(SingularJcp { sigma_min: smin })?
         } else {
             // Least squares through the normal equations' Cholesky would lose
             // digits; QR keeps them: J_cp = Q R, X = R⁻¹ Qᵀ J_ca.
-            let qr = p.jcp.clone().qr();
-            let qt_b = qr.q().transpose() * &p.jca;
-            qr.r()
-                .solve_upper_triangular(&qt_b)
+            p.jcp
+                .qr_solve(&p.jca)
                 .ok_or(SingularJcp { sigma_min: smin })?
         }
     };
-    let jbar = &p.jma - &p.jmp * &x;
-    let consistency = &p.jca - &p.jcp * &x;
+    let jbar = &p.jma - &(&p.jmp * &x);
+    let consistency = &p.jca - &(&p.jcp * &x);
     Ok(Reduced {
         jbar,
         consistency,

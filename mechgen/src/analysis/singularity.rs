@@ -3,9 +3,9 @@
 //! task rows of J̄ (end-effector singularity), manipulability √det(J̄ J̄ᵀ) and
 //! the condition number.
 
+use super::dense::Dense;
 use super::evaluate::Partitions;
 use super::reduced::{Reduced, RANK_TOLERANCE};
-use nalgebra::DMatrix;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Margins {
@@ -21,32 +21,23 @@ pub struct Margins {
     pub condition: f64,
 }
 
-pub fn singular_values(m: &DMatrix<f64>) -> Vec<f64> {
-    if m.nrows() == 0 || m.ncols() == 0 {
-        return Vec::new();
-    }
-    let mut sv: Vec<f64> = m.singular_values().iter().copied().collect();
-    sv.sort_by(|a, b| b.total_cmp(a));
-    sv
+/// The singular values, descending.
+pub fn singular_values(m: &Dense) -> Vec<f64> {
+    m.singular_values()
 }
 
-pub fn rank(m: &DMatrix<f64>) -> usize {
+pub fn rank(m: &Dense) -> usize {
     let sv = singular_values(m);
     let top = sv.first().copied().unwrap_or(0.0).max(1.0);
     sv.iter().filter(|&&s| s > RANK_TOLERANCE * top).count()
 }
 
 /// The task rows of J̄.
-pub fn task_rows(jbar: &DMatrix<f64>, task: &[usize]) -> DMatrix<f64> {
-    DMatrix::from_fn(task.len(), jbar.ncols(), |i, j| jbar[(task[i], j)])
+pub fn task_rows(jbar: &Dense, task: &[usize]) -> Dense {
+    jbar.rows(task)
 }
 
-pub fn margins(
-    jc: &DMatrix<f64>,
-    p: &Partitions,
-    reduced: Option<&Reduced>,
-    task: &[usize],
-) -> Margins {
+pub fn margins(jc: &Dense, p: &Partitions, reduced: Option<&Reduced>, task: &[usize]) -> Margins {
     let jcp_sigma_min = (p.jcp.ncols() > 0).then(|| {
         if p.jcp.ncols() > p.jcp.nrows() {
             0.0

@@ -12,7 +12,7 @@
 //! ```
 //! and in the crate: `mechgen_runtime::include_mechanism!("four_bar");`.
 
-use super::{generate, GenerateError};
+use super::{generate_with, GenerateError, Settings};
 use crate::frontend::{self, diagnostic::Diagnostics};
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -23,6 +23,7 @@ pub struct Builder {
     out_dir: Option<PathBuf>,
     index: Option<String>,
     cargo: bool,
+    settings: Settings,
 }
 
 /// Everything that went wrong, for all files at once.
@@ -102,6 +103,13 @@ impl Builder {
         self
     }
 
+    /// The generator [`Settings`] for every module (runtime path,
+    /// visibility, functions).
+    pub fn settings(mut self, settings: Settings) -> Self {
+        self.settings = settings;
+        self
+    }
+
     /// Do not print `cargo:` lines (outside build scripts).
     pub fn quiet(mut self) -> Self {
         self.cargo = false;
@@ -150,10 +158,11 @@ impl Builder {
         let mut written = Vec::new();
         let mut index = String::new();
         for m in &mechanisms {
-            let generated = generate(m).map_err(|error| BuildError::Generate {
-                file: m.source.clone(),
-                error,
-            })?;
+            let generated =
+                generate_with(m, &self.settings).map_err(|error| BuildError::Generate {
+                    file: m.source.clone(),
+                    error,
+                })?;
             let path = out.join(format!("{}.rs", generated.name));
             write_if_changed(&path, &generated.source)?;
             index.push_str(&format!(

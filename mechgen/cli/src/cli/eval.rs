@@ -3,8 +3,8 @@
 
 use super::json::Json;
 use mechgen::analysis;
+use mechgen::analysis::Dense;
 use mechgen::model::{Mechanism, Space};
-use nalgebra::DMatrix;
 
 /// The evaluation and whether it is a success (`solved`).
 pub struct Evaluation {
@@ -12,7 +12,7 @@ pub struct Evaluation {
     pub solved: bool,
 }
 
-fn matrix(rows: Vec<String>, cols: Vec<String>, m: &DMatrix<f64>) -> Json {
+fn matrix(rows: Vec<String>, cols: Vec<String>, m: &Dense) -> Json {
     Json::obj(vec![
         ("rows", Json::strs(rows)),
         ("cols", Json::strs(cols)),

@@ -2,13 +2,13 @@
 //! [`mechgen::analysis`] (sizes known at run time) fed into the same slice core
 //! as the generated code uses (`mechgen_runtime::control`).
 
+use mechgen::analysis::Dense;
 use mechgen::analysis::{self, Evaluator};
 use mechgen::model::{Element, JointKind, Mechanism, Rotation, Space};
 use mechgen_runtime::control::{
     constrained_step, null_basis, objective, scratch_len, DlsParams, Status, Work,
 };
 use mechgen_runtime::{Pose2, Pose3, Posture};
-use nalgebra::DMatrix;
 
 /// A mechanism ready to simulate: the model, its interpreter and the assembled home.
 pub struct SimModel {
@@ -431,12 +431,6 @@ fn a3(p: &[f64]) -> Pose3<f64> {
     }
 }
 
-pub fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
-    let mut v = Vec::with_capacity(m.nrows() * m.ncols());
-    for i in 0..m.nrows() {
-        for j in 0..m.ncols() {
-            v.push(m[(i, j)]);
-        }
-    }
-    v
+pub fn row_major(m: &Dense) -> Vec<f64> {
+    m.as_slice().to_vec()
 }

@@ -179,8 +179,8 @@ pub fn measure(model: &SimModel, value: f64, q: Option<Vec<f64>>) -> Point {
                 &mut g,
                 &mut v,
             );
-            let n = nalgebra::DMatrix::from_fn(na, k, |i, j| basis[i * na + j]);
-            jt = &jt * n;
+            let n = mechgen::analysis::Dense::from_fn(na, k, |i, j| basis[i * na + j]);
+            jt = &jt * &n;
         }
         let sv = singularity::singular_values(&jt);
         jbar_sigma_min = sv.last().copied().unwrap_or(0.0);
@@ -240,7 +240,7 @@ fn close_others(model: &SimModel, fixed: usize, mut q: Vec<f64>) -> Option<Vec<f
             break;
         }
         let j = mechgen::analysis::evaluate::columns(&model.ev.constraint_jacobian(&q), &vars);
-        let step = j.pseudo_inverse(1e-12).ok()? * c;
+        let step = j.min_norm_solve(c.as_slice(), 1e-12);
         for (k, &i) in vars.iter().enumerate() {
             q[i] -= step[k];
         }
