@@ -70,3 +70,27 @@ fn other_parameters_match_the_interpreter_at_those_values() {
         ) > 1e-3
     );
 }
+
+/// The runtime under another path, as a controller that re-exports it has.
+pub(crate) use ::mechgen_runtime as rt_alias;
+
+/// The macro's settings: a private module with only `task_pose` (and what it
+/// calls), reaching the runtime through `crate::rt_alias`, compiles and
+/// agrees with the full module.
+mod selected {
+    mechgen_macros::mechanism!(
+        "../../mechanisms/four_bar.yaml",
+        visibility = "pub(crate)",
+        functions = "task_pose",
+        runtime_path = "crate::rt_alias"
+    );
+}
+
+#[test]
+fn macro_settings_select_functions() {
+    let q = four_bar::home::<f64>();
+    assert_eq!(
+        selected::four_bar::task_pose(&q).flat(),
+        four_bar::task_pose(&q).flat()
+    );
+}

@@ -112,7 +112,7 @@ pub(crate) fn with_runtime_path(tokens: TokenStream, runtime: &TokenStream) -> T
             (TokenTree::Punct(a), Some(TokenTree::Punct(b)), Some(TokenTree::Ident(id)))
                 if a.as_char() == ':' && b.as_char() == ':' && id == "mechgen_runtime"
                     // not the tail of a longer path such as `x::mechgen_runtime`
-                    && !matches!(out.last(), Some(TokenTree::Ident(_)))
+                    && !matches!(out.last(), Some(TokenTree::Ident(p)) if !is_keyword(p))
         );
         if is_prefix {
             out.extend(runtime.clone());
@@ -131,6 +131,16 @@ pub(crate) fn with_runtime_path(tokens: TokenStream, runtime: &TokenStream) -> T
         i += 1;
     }
     out.into_iter().collect()
+}
+
+/// Keywords that may stand before a path (`use ::x`, `for ::x::T`, `dyn ::x::T`).
+fn is_keyword(id: &proc_macro2::Ident) -> bool {
+    [
+        "use", "for", "impl", "dyn", "as", "in", "return", "mut", "pub", "where", "let", "const",
+        "static", "type",
+    ]
+    .iter()
+    .any(|k| id == k)
 }
 
 /// Keeps the functions in `keep`, and transitively those they call; drops the
