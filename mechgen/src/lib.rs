@@ -14,6 +14,7 @@
 pub mod analysis;
 pub mod cli;
 pub mod codegen;
+pub mod errors;
 pub mod frontend;
 pub mod ir;
 pub mod model;

@@ -1,18 +1,18 @@
 //! The Panda through the `k` crate (openrr), loaded from the same URDF
-//! (`../shared/data/panda_arm.urdf`): forward kinematics and the 6×7 geometric
+//! (`mechanisms/urdf/panda_arm.urdf`, vendored with its licence note): forward kinematics and the 6×7 geometric
 //! Jacobian. The URDF's `panda_joint8` is the fixed flange joint (z + 0.107),
 //! so the serial chain ends at the same frame as the generated `panda`
 //! module's end frame (the flange).
 
 use std::path::PathBuf;
 
-/// The URDF, found relative to this crate (`/work/shared/data` beside the
-/// workspace), or at `$MECHGEN_PANDA_URDF`.
+/// The URDF vendored in the repository (`mechanisms/urdf/`), or at
+/// `$MECHGEN_PANDA_URDF`.
 pub fn urdf_path() -> PathBuf {
     if let Ok(p) = std::env::var("MECHGEN_PANDA_URDF") {
         return PathBuf::from(p);
     }
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/panda_arm.urdf")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../mechanisms/urdf/panda_arm.urdf")
 }
 
 pub struct PandaK {

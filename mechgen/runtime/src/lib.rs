@@ -53,6 +53,7 @@
 
 pub mod block;
 pub mod control;
+pub mod error;
 pub mod lu;
 pub mod matrix;
 pub mod mechanism;
@@ -63,6 +64,7 @@ pub mod real;
 pub mod reduced;
 pub mod svd;
 
+pub use error::MechanismError;
 pub use lu::{determinant, lu_solve, Singular};
 pub use matrix::{
     all_finite, column, dot, identity, mat_add, mat_mul, mat_scale, mat_sub, mat_sub_mul, mat_vec,

@@ -31,11 +31,25 @@ pub struct Pose3<T> {
 }
 
 /// Include a module that `mechgen::Builder` wrote to `OUT_DIR` from a build
-/// script, by mechanism name: `mechgen_runtime::include_mechanism!("four_bar");`
-/// defines `mod four_bar`.
+/// script, by mechanism name (the file's `name:`):
+/// `mechgen_runtime::include_mechanism!("four_bar");` defines `mod four_bar`.
+///
+/// The builder declares every module it wrote to the compiler
+/// (`cfg(mechgen_module = "NAME")`, and their list in `MECHGEN_MODULES`), so
+/// a name it did not write (a file stem, a typo) is a compile error that names
+/// the modules it did write, instead of a missing file in `OUT_DIR`.
 #[macro_export]
 macro_rules! include_mechanism {
     ($name:literal) => {
+        #[cfg(mechgen_module = $name)]
         include!(concat!(env!("OUT_DIR"), "/", $name, ".rs"));
+        #[cfg(not(mechgen_module = $name))]
+        compile_error!(concat!(
+            "include_mechanism!(",
+            stringify!($name),
+            "): mechgen::Builder wrote no module of that name; the modules it wrote: ",
+            env!("MECHGEN_MODULES"),
+            " (a module is named by its file's `name:`, not by the file name)"
+        ));
     };
 }

@@ -172,13 +172,7 @@ pub fn evaluate(m: &Mechanism, sets: &[(usize, f64)]) -> Result<Evaluation, Stri
         }
         Err(e) => {
             pairs.push(("reduced_jacobian", Json::Null));
-            pairs.push((
-                "reduced_jacobian_error",
-                Json::str(format!(
-                    "J_cp is singular here (sigma_min = {:.3e}): an actuator singularity",
-                    e.sigma_min
-                )),
-            ));
+            pairs.push(("reduced_jacobian_error", Json::str(e.to_string())));
             pairs.push(("consistency", Json::Null));
         }
     }

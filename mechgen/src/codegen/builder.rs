@@ -54,7 +54,16 @@ impl fmt::Display for BuildError {
     }
 }
 
-impl std::error::Error for BuildError {}
+impl std::error::Error for BuildError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            BuildError::Invalid(d) => Some(d),
+            BuildError::Generate { error, .. } => Some(error),
+            BuildError::Io { error, .. } => Some(error),
+            BuildError::NoOutDir => None,
+        }
+    }
+}
 
 impl Builder {
     pub fn new() -> Self {
@@ -148,6 +157,7 @@ impl Builder {
             error,
         })?;
         let mut written = Vec::new();
+        let mut names = Vec::new();
         let mut index = String::new();
         for m in &mechanisms {
             let generated = generate(m).map_err(|error| BuildError::Generate {
@@ -161,9 +171,15 @@ impl Builder {
                 generated.name
             ));
             written.push(path);
+            names.push(generated.name);
         }
         if let Some(name) = &self.index {
             write_if_changed(&out.join(name), &index)?;
+        }
+        if self.cargo {
+            for line in super::declare::cargo_lines(&names) {
+                println!("{line}");
+            }
         }
         Ok(written)
     }

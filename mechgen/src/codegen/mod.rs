@@ -1,6 +1,7 @@
 //! Code generation: Rust source for a mechanism, formatted and deterministic.
 
 pub mod builder;
+pub mod declare;
 pub mod elimination;
 pub mod emit;
 pub mod module;
@@ -11,6 +12,7 @@ use crate::analysis::{self, AssemblyError, Evaluator};
 use crate::ir::lower::LowerError;
 use crate::model::mobility::{Actuation, Mobility};
 use crate::model::Mechanism;
+use emit::NonFiniteConstant;
 use std::fmt;
 
 /// The version written into every generated header.
@@ -33,22 +35,26 @@ pub enum GenerateError {
 impl fmt::Display for GenerateError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            GenerateError::Lower(e) => write!(f, "{}", e.0),
-            GenerateError::Assembly(e) => write!(
-                f,
-                "the mechanism cannot be assembled near its home: `{}` misses by {:.3e} (residual {:.3e} before, {:.3e} after polishing)",
-                e.worst_row, e.worst_value, e.residual_before, e.residual_after
-            ),
+            GenerateError::Lower(e) => write!(f, "{e}"),
+            GenerateError::Assembly(e) => write!(f, "{e}"),
             GenerateError::UnderActuated { n_passive, r } => write!(
                 f,
                 "{n_passive} passive joints but only {r} constraint equations: the active joints do not determine the passive ones (make more joints active)"
             ),
-            GenerateError::NonFinite(v) => write!(f, "a constant of the kinematics is {v}"),
+            GenerateError::NonFinite(v) => write!(f, "{}", NonFiniteConstant(*v)),
         }
     }
 }
 
-impl std::error::Error for GenerateError {}
+impl std::error::Error for GenerateError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            GenerateError::Lower(e) => Some(e),
+            GenerateError::Assembly(e) => Some(e),
+            GenerateError::UnderActuated { .. } | GenerateError::NonFinite(_) => None,
+        }
+    }
+}
 
 /// A generated module: its formatted source and the operation counts.
 pub struct Generated {

@@ -130,12 +130,8 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
             error[i] = if row < TW { e_full[row] } else { T::ZERO };
             rhs[i] = feedforward[i] + self.gains[i] * error[i];
         }
-        let jbar = m
-            .reduced_jacobian(q)
-            .map_err(|s| ControlError::ActuatorSingular { pivot: s.magnitude })?;
-        let c = m
-            .consistency(q)
-            .map_err(|s| ControlError::ActuatorSingular { pivot: s.magnitude })?;
+        let jbar = m.reduced_jacobian(q)?;
+        let c = m.consistency(q)?;
         let mut jt = [[T::ZERO; NA]; NT];
         for i in 0..NT {
             let row = M::TASK[i];
