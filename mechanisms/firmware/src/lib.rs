@@ -21,9 +21,9 @@
 //! let jbar = four_bar::reduced_jacobian(&four_bar::joints(&active, &step.closure.passive)).unwrap();
 //! assert!((jbar[2][0] * step.rates[0] - 0.1).abs() < 1e-4);
 //! ```
-#![no_std]
 // No `unsafe` block anywhere; `#[no_mangle]` (which the `unsafe_code` lint flags) is the only
 // unsafe-adjacent attribute, needed to export the functions.
+#![no_std]
 
 mechgen_runtime::include_mechanism!("four_bar");
 mechgen_runtime::include_mechanism!("planar_gough_stewart");

@@ -51,7 +51,7 @@ fn lower_in(ctx: &mut Ctx, root: &Node) -> Option<Mechanism> {
                 "a mechanism file is a mapping of fields (`format: 1`, `name: ...`, ...), got {}",
                 root.describe()
             ),
-            Some("see mechanism-format.md for the fields".to_string()),
+            Some("see docs/format.md or `mechgen help format` for the fields".to_string()),
         );
         return None;
     }

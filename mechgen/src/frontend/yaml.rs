@@ -399,7 +399,7 @@ pub fn parse_yaml(text: &str) -> Result<Node, Vec<YamlError>> {
         None => Err(vec![YamlError::new(
             Span::start(),
             "the file is empty",
-            Some("a mechanism file is a mapping that starts with `format: 1`; see mechanism-format.md"),
+            Some("a mechanism file is a mapping that starts with `format: 1`; see docs/format.md or `mechgen help format`"),
         )]),
     }
 }
