@@ -1,8 +1,9 @@
 //! The `mechgen` command: `check`, `generate`, `eval`, `simulate`,
-//! `singularities`, `draw`, `paper`.
+//! `singularities`, `draw`, `paper`, `format`.
 
 pub mod check;
 pub mod eval;
+pub mod format_help;
 pub mod json;
 pub mod simulate;
 
@@ -78,6 +79,9 @@ pub enum Command {
         #[arg(long)]
         mechanisms: Option<PathBuf>,
     },
+    /// Where the mechanism format is documented (docs/format.md), and a one-screen summary.
+    #[command(long_about = format_help::SUMMARY)]
+    Format,
 }
 
 fn done(r: Result<(), String>) -> ExitCode {
@@ -103,6 +107,10 @@ pub fn load(path: &std::path::Path) -> Option<crate::model::Mechanism> {
 
 pub fn run(cli: Cli) -> ExitCode {
     match cli.command {
+        Command::Format => {
+            print!("{}", format_help::SUMMARY);
+            ExitCode::SUCCESS
+        }
         Command::Simulate(a) => done(simulate::run_simulate(&a)),
         Command::Singularities { file, scans, plot } => {
             done(simulate::run_singularities(&file, &scans, plot.as_deref()))
