@@ -3,10 +3,10 @@
 
 // build.rs
 fn main() {
-    if let Err(e) = mechgen::Builder::new()
+    let result = mechgen::Builder::new()
         .mechanism("../four_bar.yaml")
-        .compile()
-    {
+        .compile();
+    if let Err(e) = result {
         eprintln!("{e}"); // every problem, as file:line:column
         std::process::exit(1);
     }

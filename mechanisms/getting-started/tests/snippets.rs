@@ -196,7 +196,7 @@ fn the_check_finds_a_snippet_that_is_not_in_a_crate() {
         .find(|(p, _)| p == "mechanisms/getting-started/build.rs")
         .unwrap()
         .1;
-    let snippet = "// build.rs\nfn main() {\n    if let Err(e) = mechgen::Builder::new().mechanism(\"four_bar.yaml\").compile() {\n";
+    let snippet = "// build.rs\nfn main() {\n    let result = mechgen::Builder::new()\n        .mechanism(\"four_bar.yaml\")\n";
     let s = sections(snippet, "//");
     assert_eq!(s.len(), 1);
     assert_eq!(s[0].0.as_deref(), Some("build.rs"));
