@@ -10,6 +10,8 @@ use crate::codegen::builder::BuildError;
 use crate::codegen::emit::NonFiniteConstant;
 use crate::codegen::GenerateError;
 use crate::frontend::diagnostic::Diagnostics;
+use crate::frontend::expr::ExprError;
+use crate::frontend::yaml::YamlError;
 use crate::ir::lower::LowerError;
 use std::fmt;
 
@@ -53,6 +55,32 @@ impl fmt::Display for SingularJcp {
 
 impl std::error::Error for SingularJcp {}
 
+/// `hint` after the message, as the diagnostics print it.
+fn with_hint(f: &mut fmt::Formatter<'_>, hint: &Option<String>) -> fmt::Result {
+    match hint {
+        Some(h) => write!(f, " (help: {h})"),
+        None => Ok(()),
+    }
+}
+
+impl fmt::Display for ExprError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "character {}: {}", self.offset + 1, self.message)?;
+        with_hint(f, &self.hint)
+    }
+}
+
+impl std::error::Error for ExprError {}
+
+impl fmt::Display for YamlError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}: {}", self.span.line, self.span.col, self.message)?;
+        with_hint(f, &self.hint)
+    }
+}
+
+impl std::error::Error for YamlError {}
+
 impl From<LowerError> for GenerateError {
     fn from(e: LowerError) -> Self {
         GenerateError::Lower(e)
@@ -81,6 +109,27 @@ impl From<Diagnostics> for BuildError {
 mod tests {
     use super::*;
     use std::error::Error;
+
+    /// What `Box<dyn Error + Send + Sync>` and `anyhow::Error` require.
+    fn host_error<E: Error + Send + Sync + 'static>() {}
+
+    #[test]
+    fn every_error_is_a_host_error() {
+        host_error::<BuildError>();
+        host_error::<GenerateError>();
+        host_error::<Diagnostics>();
+        host_error::<crate::frontend::diagnostic::Diagnostic>();
+        host_error::<LowerError>();
+        host_error::<AssemblyError>();
+        host_error::<NonFiniteConstant>();
+        host_error::<SingularJcp>();
+        host_error::<ExprError>();
+        host_error::<YamlError>();
+        let e = crate::frontend::expr::parse_expr("1 +").unwrap_err();
+        assert!(e.to_string().starts_with("character "), "{e}");
+        let y = crate::frontend::yaml::parse_yaml("a: [1").unwrap_err();
+        assert!(y[0].to_string().contains(": invalid YAML"), "{}", y[0]);
+    }
 
     #[test]
     fn errors_convert_and_keep_their_source() {

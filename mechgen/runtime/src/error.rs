@@ -111,6 +111,21 @@ mod tests {
     use super::*;
     use std::string::ToString;
 
+    /// What `Box<dyn Error + Send + Sync>` and `anyhow::Error` require.
+    fn host_error<E: Error + Send + Sync + 'static>() {}
+
+    #[test]
+    fn every_error_is_a_host_error_in_f32_and_f64() {
+        host_error::<Singular<f32>>();
+        host_error::<Singular<f64>>();
+        host_error::<crate::ReducedJacobianError<f64>>();
+        host_error::<SolveError<f32>>();
+        host_error::<SolveError<f64>>();
+        host_error::<ControlError<f64>>();
+        host_error::<MechanismError<f32>>();
+        host_error::<MechanismError<f64>>();
+    }
+
     #[test]
     fn each_error_converts_and_keeps_its_source() {
         let s = Singular {

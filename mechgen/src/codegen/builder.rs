@@ -111,7 +111,9 @@ impl Builder {
         self
     }
 
-    /// Do not print `cargo:` lines (outside build scripts).
+    /// Do not print `cargo:` lines (outside build scripts). Without them the
+    /// modules are not declared to the compiler, so `include_mechanism!`
+    /// refuses them: include the written files with `include!` instead.
     pub fn quiet(mut self) -> Self {
         self.cargo = false;
         self
