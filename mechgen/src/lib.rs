@@ -13,6 +13,7 @@
 
 pub mod analysis;
 pub mod codegen;
+pub mod errors;
 pub mod frontend;
 pub mod ir;
 pub mod model;

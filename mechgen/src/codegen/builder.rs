@@ -55,7 +55,16 @@ impl fmt::Display for BuildError {
     }
 }
 
-impl std::error::Error for BuildError {}
+impl std::error::Error for BuildError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            BuildError::Invalid(d) => Some(d),
+            BuildError::Generate { error, .. } => Some(error),
+            BuildError::Io { error, .. } => Some(error),
+            BuildError::NoOutDir => None,
+        }
+    }
+}
 
 impl Builder {
     pub fn new() -> Self {
@@ -110,7 +119,9 @@ impl Builder {
         self
     }
 
-    /// Do not print `cargo:` lines (outside build scripts).
+    /// Do not print `cargo:` lines (outside build scripts). Without them the
+    /// modules are not declared to the compiler, so `include_mechanism!`
+    /// refuses them: include the written files with `include!` instead.
     pub fn quiet(mut self) -> Self {
         self.cargo = false;
         self
@@ -156,6 +167,7 @@ impl Builder {
             error,
         })?;
         let mut written = Vec::new();
+        let mut names = Vec::new();
         let mut index = String::new();
         for m in &mechanisms {
             let generated =
@@ -170,9 +182,15 @@ impl Builder {
                 generated.name
             ));
             written.push(path);
+            names.push(generated.name);
         }
         if let Some(name) = &self.index {
             write_if_changed(&out.join(name), &index)?;
+        }
+        if self.cargo {
+            for line in super::declare::cargo_lines(&names) {
+                println!("{line}");
+            }
         }
         Ok(written)
     }

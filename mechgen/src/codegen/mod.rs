@@ -1,6 +1,7 @@
 //! Code generation: Rust source for a mechanism, formatted and deterministic.
 
 pub mod builder;
+pub mod declare;
 pub mod elimination;
 pub mod emit;
 pub mod module;
@@ -11,6 +12,7 @@ pub use settings::{Settings, SettingsError};
 
 use crate::frontend::diagnostic::Diagnostic;
 use crate::model::Mechanism;
+use emit::NonFiniteConstant;
 use std::fmt;
 
 /// The version written into every generated header.
@@ -34,14 +36,22 @@ impl fmt::Display for GenerateError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             GenerateError::Prepare(d) => write!(f, "{}", d.located()),
-            GenerateError::NonFinite(v) => write!(f, "a constant of the kinematics is {v}"),
+            GenerateError::NonFinite(v) => write!(f, "{}", NonFiniteConstant(*v)),
             GenerateError::Settings(e) => write!(f, "{e}"),
             GenerateError::Internal(e) => write!(f, "internal error: {e}"),
         }
     }
 }
 
-impl std::error::Error for GenerateError {}
+impl std::error::Error for GenerateError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            GenerateError::Prepare(d) => Some(d),
+            GenerateError::Settings(e) => Some(e),
+            GenerateError::NonFinite(_) | GenerateError::Internal(_) => None,
+        }
+    }
+}
 
 /// A generated module: its formatted source and the operation counts.
 pub struct Generated {
