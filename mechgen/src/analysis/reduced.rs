@@ -30,15 +30,16 @@ pub fn reduced_jacobian(p: &Partitions) -> Result<Reduced, SingularJcp> {
     let x = if np == 0 {
         DMatrix::zeros(0, p.jca.ncols())
     } else {
+        // more passive joints than equations (also r = 0: no SVD of an empty J_cp)
+        if np > r {
+            return Err(SingularJcp { sigma_min: 0.0 });
+        }
         let sv = p.jcp.singular_values();
         let smax = sv.max();
         let smin = sv.min();
         // NaN singular values fail the test too.
-        let regular = smin > RANK_TOLERANCE * smax.max(1.0);
-        if np > r || !regular {
-            return Err(SingularJcp {
-                sigma_min: if np > r { 0.0 } else { smin },
-            });
+        if smin <= RANK_TOLERANCE * smax.max(1.0) || smin.is_nan() {
+            return Err(SingularJcp { sigma_min: smin });
         }
         if np == r {
             p.jcp
