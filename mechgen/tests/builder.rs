@@ -73,3 +73,24 @@ fn reports_every_problem_of_every_file() {
     assert!(text.contains("b.yaml:1:"), "{text}");
     assert!(!dir.join("out").join("a.rs").exists());
 }
+
+#[test]
+fn deny_warnings_refuses_a_file_that_check_warns_about() {
+    let corpus = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/errors");
+    let build = |deny: bool| {
+        let b = mechgen::Builder::new()
+            .quiet()
+            .mechanism(corpus.join("lint_lengths.yaml"))
+            .out_dir(temp(if deny { "deny" } else { "warn" }));
+        if deny {
+            b.deny_warnings().compile()
+        } else {
+            b.compile()
+        }
+    };
+    // a warning alone does not stop the build
+    assert_eq!(build(false).expect("builds").len(), 1);
+    let text = build(true).expect_err("denied").to_string();
+    assert!(text.contains("lint_lengths.yaml:18:18"), "{text}");
+    assert!(text.contains("span a factor of"), "{text}");
+}

@@ -12,6 +12,8 @@
 use std::fs;
 use std::path::{Path, PathBuf};
 
+use mechgen::analysis::lints;
+use mechgen::frontend::diagnostic::Diagnostics;
 use mechgen::frontend::parse_mechanism;
 
 fn corpus_dir() -> PathBuf {
@@ -79,7 +81,13 @@ fn check(path: &Path) -> Outcome {
         }
     }
 
-    let rendered = diags.to_string();
+    compare_with_stderr(path, &diags.to_string(), &mut problems);
+    Outcome { name, problems }
+}
+
+/// The rendered output against the file's `.stderr` (written to `.stderr.new`
+/// for review when it differs or is missing).
+fn compare_with_stderr(path: &Path, rendered: &str, problems: &mut Vec<String>) {
     let stderr = path.with_extension("stderr");
     let new = path.with_extension("stderr.new");
     match fs::read_to_string(&stderr) {
@@ -87,7 +95,7 @@ fn check(path: &Path) -> Outcome {
             let _ = fs::remove_file(&new);
         }
         Ok(expected) => {
-            fs::write(&new, &rendered).unwrap();
+            fs::write(&new, rendered).unwrap();
             problems.push(format!(
                 "output differs from {}; the actual output is in {}\n--- expected\n{expected}--- actual\n{rendered}",
                 stderr.display(),
@@ -95,7 +103,7 @@ fn check(path: &Path) -> Outcome {
             ));
         }
         Err(_) => {
-            fs::write(&new, &rendered).unwrap();
+            fs::write(&new, rendered).unwrap();
             problems.push(format!(
                 "no {}; review {} and rename it\n{rendered}",
                 stderr.display(),
@@ -103,17 +111,30 @@ fn check(path: &Path) -> Outcome {
             ));
         }
     }
-    Outcome { name, problems }
 }
 
-#[test]
-fn every_broken_file_gives_its_expected_diagnostics() {
+/// Files of the corpus: the broken ones, or the `lint_*` ones (valid files
+/// that `check` warns about, and their `_clean` twins that it does not).
+fn corpus_files(lints: bool) -> Vec<PathBuf> {
     let mut files: Vec<PathBuf> = fs::read_dir(corpus_dir())
         .unwrap()
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "yaml"))
+        .filter(|p| {
+            p.file_name()
+                .unwrap()
+                .to_string_lossy()
+                .starts_with("lint_")
+                == lints
+        })
         .collect();
     files.sort();
+    files
+}
+
+#[test]
+fn every_broken_file_gives_its_expected_diagnostics() {
+    let files = corpus_files(false);
     assert!(
         files.len() >= 25,
         "the corpus has only {} files",
@@ -168,5 +189,112 @@ fn an_unreadable_file_is_one_diagnostic_at_1_1() {
     assert!(
         s.ends_with("error: 1 problem in tests/errors/does-not-exist.yaml\n"),
         "{s}"
+    );
+}
+
+/// The warnings of one `lint_*` file: where `# expect:` says, as its
+/// `.stderr` shows them; none at all for a `_clean` file.
+fn check_lints(path: &Path) -> Vec<String> {
+    let name = path.file_name().unwrap().to_string_lossy().to_string();
+    let text = fs::read_to_string(path).unwrap();
+    let source = format!("tests/errors/{name}");
+    let m = match parse_mechanism(&source, &text) {
+        Ok(m) => m,
+        Err(d) => return vec![format!("refused, but it should be valid:\n{d}")],
+    };
+    let warnings = lints::warnings(&source, &text, &m);
+    let clean = name.ends_with("_clean.yaml");
+    let mut problems = Vec::new();
+    if clean {
+        let d = Diagnostics::from_items(&source, &text, warnings);
+        if !d.is_empty() {
+            problems.push(format!("a clean file has warnings:\n{}", d.as_warnings()));
+        }
+        return problems;
+    }
+    let want = expected_positions(&text);
+    let mut got: Vec<(usize, usize)> = warnings.iter().map(|d| (d.span.line, d.span.col)).collect();
+    got.sort_unstable();
+    if want.is_empty() || got != want {
+        problems.push(format!("positions: expected {want:?}, got {got:?}"));
+    }
+    if warnings
+        .iter()
+        .any(|d| d.hint.as_deref().is_none_or(str::is_empty))
+    {
+        problems.push("a warning without a hint".to_string());
+    }
+    let d = Diagnostics::from_items(&source, &text, warnings);
+    compare_with_stderr(path, &d.as_warnings().to_string(), &mut problems);
+    problems
+}
+
+#[test]
+fn every_lint_fires_on_its_file_and_not_on_its_clean_twin() {
+    let files = corpus_files(true);
+    let mut failures = Vec::new();
+    let mut kinds = 0;
+    for f in &files {
+        let name = f.file_name().unwrap().to_string_lossy().to_string();
+        if !name.ends_with("_clean.yaml") {
+            kinds += 1;
+            let twin = f.with_file_name(name.replace(".yaml", "_clean.yaml"));
+            assert!(twin.exists(), "{name} has no clean twin {}", twin.display());
+        }
+        let problems = check_lints(f);
+        if !problems.is_empty() {
+            failures.push(format!("{name}:\n  {}", problems.join("\n  ")));
+        }
+    }
+    // degrees, lengths, shared joint, assembly mode
+    assert!(kinds >= 4, "only {kinds} lint files");
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
+
+#[test]
+fn the_lints_are_quiet_on_the_project_mechanisms() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../mechanisms");
+    let mut files: Vec<PathBuf> = fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "yaml"))
+        .collect();
+    files.sort();
+    assert_eq!(files.len(), 6, "the six mechanisms of mechanisms/");
+    for f in files {
+        let text = fs::read_to_string(&f).unwrap();
+        let name = f.file_name().unwrap().to_string_lossy().to_string();
+        let m = parse_mechanism(&name, &text).unwrap_or_else(|d| panic!("{d}"));
+        let w = Diagnostics::from_items(&name, &text, lints::warnings(&name, &text, &m));
+        assert!(w.is_empty(), "{}", w.as_warnings());
+    }
+}
+
+#[test]
+fn warnings_are_errors_when_denied() {
+    let path = corpus_dir().join("lint_degrees.yaml");
+    let run = |deny: bool| {
+        let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_mechgen"));
+        cmd.arg("check").arg(&path);
+        if deny {
+            cmd.arg("--deny-warnings");
+        }
+        cmd.output().unwrap()
+    };
+    let warned = run(false);
+    let stderr = String::from_utf8_lossy(&warned.stderr);
+    assert!(warned.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("warning: a `rotate` angle is 90"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("warning: 5 warnings in"), "{stderr}");
+    let denied = run(true);
+    let stderr = String::from_utf8_lossy(&denied.stderr);
+    assert!(!denied.status.success());
+    assert!(stderr.contains("error: a `rotate` angle is 90"), "{stderr}");
+    assert!(
+        stderr.contains("warnings are errors (--deny-warnings)"),
+        "{stderr}"
     );
 }

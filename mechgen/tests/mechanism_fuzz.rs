@@ -515,13 +515,13 @@ fn run_case(seed: u64) -> Result<Outcome, String> {
 
 fn back_end(m: &Mechanism, text: &str, rng: &mut Rng) -> Result<Outcome, String> {
     let mut out = Outcome::default();
-    let _ = lints::lints(SOURCE, text, m, None);
     let checked = mechgen::cli::check::analyse(m);
     let generated = mechgen::generate(m);
     match (&checked, &generated) {
         (Ok(report), Ok(g)) => {
             let _ = (report.text(), report.json().to_string());
             let _ = lints::lints(SOURCE, text, m, Some(&report.assembly.q));
+            let _ = lints::warnings(SOURCE, text, m);
             if !g.source.contains("pub mod fuzz") {
                 return Err("the generated source has no module `fuzz`".into());
             }

@@ -29,14 +29,26 @@ use crate::frontend::repeat::read_repeat;
 use crate::frontend::yaml::{parse_yaml, Node};
 use crate::model::{Element, JointKind, Mechanism};
 
+use super::{assemble, closure_of_rows, Evaluator};
+
 /// Largest ratio of the longest to the shortest non-zero translation.
 pub const LENGTH_SPAN: f64 = 100.0;
 /// How far (radians; for prismatic joints, times the longest translation)
 /// the assembled home may be from the written one.
 pub const HOME_MOVE: f64 = 0.05;
 
-/// Every warning for a valid mechanism `m` read from `text`. `assembled` is
-/// the polished home (from [`assemble`](super::assemble)), when there is one.
+/// Every warning for a valid mechanism `m` read from `text` (named `source`
+/// in the messages), in line order. Assembles the home for the last lint;
+/// when it cannot be assembled, that lint is left to `check`'s error.
+pub fn warnings(source: &str, text: &str, m: &Mechanism) -> Vec<Diagnostic> {
+    let assembled = Evaluator::new(m)
+        .ok()
+        .and_then(|ev| assemble(&ev, &m.home(), &closure_of_rows(m)).ok())
+        .map(|a| a.q);
+    lints(source, text, m, assembled.as_deref())
+}
+
+/// The warnings, given the polished home (from [`assemble`]) if there is one.
 pub fn lints(
     source: &str,
     text: &str,

@@ -27,32 +27,17 @@ fn matrix(rows: Vec<String>, cols: Vec<String>, m: &DMatrix<f64>) -> Json {
     ])
 }
 
-/// Parse `NAME=VALUE` settings against the joint names.
+/// Parse `NAME=VALUE` settings against the joint names; the values are
+/// expressions of the format ([`read_setting`](super::set_value::read_setting)),
+/// and a value outside the joint's limits is warned about on standard error.
 pub fn parse_sets(m: &Mechanism, sets: &[String]) -> Result<Vec<(usize, f64)>, String> {
     sets.iter()
         .map(|s| {
-            let (name, value) = s
-                .split_once('=')
-                .ok_or_else(|| format!("--set {s}: expected NAME=VALUE"))?;
-            let i = m
-                .joints
-                .iter()
-                .position(|j| j.name == name.trim())
-                .ok_or_else(|| {
-                    let names: Vec<&str> = m.joints.iter().map(|j| j.name.as_str()).collect();
-                    format!(
-                        "--set {s}: no joint `{name}`; the joints are {}",
-                        names.join(", ")
-                    )
-                })?;
-            let v: f64 = value
-                .trim()
-                .parse()
-                .map_err(|_| format!("--set {s}: `{value}` is not a number"))?;
-            if !v.is_finite() {
-                return Err(format!("--set {s}: the value must be finite"));
+            let set = super::set_value::read_setting(m, s)?;
+            if let Some(w) = &set.warning {
+                eprintln!("warning: {w}");
             }
-            Ok((i, v))
+            Ok((set.joint, set.value))
         })
         .collect()
 }

@@ -4,7 +4,9 @@
 pub mod check;
 pub mod eval;
 pub mod json;
+pub mod set_value;
 pub mod simulate;
+pub mod warnings;
 
 use crate::frontend;
 use clap::{Parser, Subcommand};
@@ -31,6 +33,9 @@ pub enum Command {
         /// Print one JSON object per file (a JSON list).
         #[arg(long)]
         json: bool,
+        /// Make the warnings (angles that look like degrees, mixed units, ...) errors.
+        #[arg(long)]
+        deny_warnings: bool,
     },
     /// Print (or write) the generated Rust module of a mechanism.
     Generate {
@@ -111,7 +116,11 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Paper { out, mechanisms } => {
             done(simulate::run_paper(mechanisms.as_deref(), &out))
         }
-        Command::Check { files, json } => {
+        Command::Check {
+            files,
+            json,
+            deny_warnings,
+        } => {
             let mut ok = true;
             let mut reports = Vec::new();
             for f in &files {
@@ -119,6 +128,7 @@ pub fn run(cli: Cli) -> ExitCode {
                     ok = false;
                     continue;
                 };
+                ok &= warnings::print_warnings(f, &m, deny_warnings);
                 match check::analyse(&m) {
                     Ok(r) => {
                         if json {

@@ -13,7 +13,9 @@
 //! and in the crate: `mechgen_runtime::include_mechanism!("four_bar");`.
 
 use super::{generate, GenerateError};
+use crate::analysis::lints;
 use crate::frontend::{self, diagnostic::Diagnostics};
+use crate::model::Mechanism;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -23,6 +25,7 @@ pub struct Builder {
     out_dir: Option<PathBuf>,
     index: Option<String>,
     cargo: bool,
+    deny_warnings: bool,
 }
 
 /// Everything that went wrong, for all files at once.
@@ -108,6 +111,14 @@ impl Builder {
         self
     }
 
+    /// Make the warnings of `mechgen check` (angles in degrees, mixed units,
+    /// ...: [`lints`](crate::analysis::lints)) errors; without it they are
+    /// printed as `cargo:warning=` lines.
+    pub fn deny_warnings(mut self) -> Self {
+        self.deny_warnings = true;
+        self
+    }
+
     /// Read, check and generate every file; write the modules.
     pub fn compile(self) -> Result<Vec<PathBuf>, BuildError> {
         let out = match &self.out_dir {
@@ -133,7 +144,10 @@ impl Builder {
                 }
             };
             match frontend::parse_mechanism(&shown, &text) {
-                Ok(m) => mechanisms.push(m),
+                Ok(m) => {
+                    self.warnings(&shown, &text, &m, &mut problems);
+                    mechanisms.push(m)
+                }
                 Err(d) => {
                     problems.items.extend(d.items);
                     problems.sources.extend(d.sources);
@@ -166,6 +180,21 @@ impl Builder {
             write_if_changed(&out.join(name), &index)?;
         }
         Ok(written)
+    }
+}
+
+impl Builder {
+    /// The lints of one file: problems when denied, else `cargo:warning=`.
+    fn warnings(&self, file: &str, text: &str, m: &Mechanism, problems: &mut Diagnostics) {
+        let items = lints::warnings(file, text, m);
+        if self.deny_warnings {
+            problems.extend(Diagnostics::from_items(file, text, items));
+        } else if self.cargo {
+            for d in items {
+                let (l, c) = (d.span.line, d.span.col);
+                println!("cargo:warning={file}:{l}:{c}: {}", d.message);
+            }
+        }
     }
 }
 

@@ -209,10 +209,15 @@ fn printable(line: &str) -> (String, Vec<usize>) {
     (out, cols)
 }
 
-fn render_one(f: &mut fmt::Formatter<'_>, d: &Diagnostic, source: Option<&str>) -> fmt::Result {
+fn render_one(
+    f: &mut fmt::Formatter<'_>,
+    d: &Diagnostic,
+    source: Option<&str>,
+    level: &str,
+) -> fmt::Result {
     let line_no = d.span.line.to_string();
     let pad = " ".repeat(line_no.len());
-    writeln!(f, "error: {}", d.message)?;
+    writeln!(f, "{level}: {}", d.message)?;
     writeln!(f, "{pad}--> {}:{}:{}", d.file, d.span.line, d.span.col)?;
     if let Some(text) = source {
         let lines = source_lines(text);
@@ -245,22 +250,45 @@ fn render_one(f: &mut fmt::Formatter<'_>, d: &Diagnostic, source: Option<&str>) 
     Ok(())
 }
 
-/// Every problem with its snippet, in file/line/column order, then a count line
-/// per file (`error: 3 problems in mechanisms/four_bar.yaml`).
-impl fmt::Display for Diagnostics {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+impl Diagnostics {
+    /// Every item with its snippet, in file/line/column order, then a count
+    /// line per file, each headed `level` (`error`, `warning`).
+    fn render(&self, f: &mut fmt::Formatter<'_>, level: &str, nouns: [&str; 2]) -> fmt::Result {
         let mut sorted = self.clone();
         sorted.sort();
         for d in &sorted.items {
-            render_one(f, d, self.source(&d.file))?;
+            render_one(f, d, self.source(&d.file), level)?;
             writeln!(f)?;
         }
         for file in sorted.file_order() {
             let n = sorted.items.iter().filter(|d| d.file == file).count();
-            let noun = if n == 1 { "problem" } else { "problems" };
-            writeln!(f, "error: {n} {noun} in {file}")?;
+            let noun = nouns[usize::from(n != 1)];
+            writeln!(f, "{level}: {n} {noun} in {file}")?;
         }
         Ok(())
+    }
+
+    /// The same items shown as warnings (`warning: …`, `warning: 2 warnings
+    /// in FILE`), for `mechgen check`'s lints.
+    pub fn as_warnings(&self) -> Warnings<'_> {
+        Warnings(self)
+    }
+}
+
+/// Every problem with its snippet, in file/line/column order, then a count line
+/// per file (`error: 3 problems in mechanisms/four_bar.yaml`).
+impl fmt::Display for Diagnostics {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.render(f, "error", ["problem", "problems"])
+    }
+}
+
+/// [`Diagnostics`] displayed as warnings ([`Diagnostics::as_warnings`]).
+pub struct Warnings<'a>(&'a Diagnostics);
+
+impl fmt::Display for Warnings<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.0.render(f, "warning", ["warning", "warnings"])
     }
 }
 

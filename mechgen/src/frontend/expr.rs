@@ -217,7 +217,11 @@ fn lex(text: &str) -> Result<Vec<Token>, ExprError> {
                     j - start,
                     format!("a number followed by a name: `{s}{name}`"),
                 )
-                .hint(format!("write the multiplication out: `{s} * {name}`")));
+                .hint(suggest::number_then_name(
+                    &s,
+                    &name,
+                    FUNCTIONS.iter().any(|f| f.name() == name),
+                )));
             }
             out.push(Token {
                 tok: Tok::Num(v),

@@ -64,6 +64,17 @@ where
     nearest(word, candidates).map(|c| format!("did you mean `{c}`?"))
 }
 
+/// The hint for a number written against a name (`60deg`, `2pi`, `3l1`): a
+/// function is called on the number (`deg(60)`), anything else multiplied
+/// (`2 * pi`).
+pub fn number_then_name(number: &str, name: &str, is_function: bool) -> String {
+    if is_function {
+        format!("call the function on the number: `{name}({number})`")
+    } else {
+        format!("write the multiplication out: `{number} * {name}`")
+    }
+}
+
 /// A list of names for a hint: `a`, `b` or `c`.
 pub fn one_of(names: &[&str]) -> String {
     let quoted: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
@@ -169,5 +180,7 @@ mod tests {
         assert_eq!(to_snake_case("type").as_deref(), Some("type_mechanism"));
         assert!(is_rust_keyword("fn"));
         assert_eq!(one_of(&["a", "b", "c"]), "`a`, `b` or `c`");
+        assert!(number_then_name("60", "deg", true).ends_with("`deg(60)`"));
+        assert!(number_then_name("2", "pi", false).ends_with("`2 * pi`"));
     }
 }

@@ -1,0 +1,170 @@
+//! `--set NAME=VALUE` of `eval` and `draw`: the value is an expression of the
+//! format's language (`pi/2`, `deg(30)`, `l1 / 2` with the file's scalar
+//! parameters), read by the front end's expression reader. A bad expression
+//! is shown with a caret under the problem; a value outside the joint's
+//! `limits` is accepted with a warning.
+
+use crate::frontend::diagnostic::{Diagnostic, Diagnostics, Span};
+use crate::frontend::expr::{self, Env, ParamSlot, ParamValue};
+use crate::model::{Expr, Mechanism};
+
+/// One `--set`: the joint, its value, and a warning for the user if any.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Setting {
+    pub joint: usize,
+    pub value: f64,
+    pub warning: Option<String>,
+}
+
+/// Where the messages about a `--set` point: the argument, as a one-line
+/// source named `--set`.
+const SOURCE: &str = "--set";
+
+fn positioned(arg: &str, col: usize, len: usize, message: String, hint: Option<String>) -> String {
+    let mut d = Diagnostic::new(SOURCE, Span::new(1, col, len), message);
+    d.hint = hint;
+    let shown = Diagnostics::from_items(SOURCE, arg, vec![d]).to_string();
+    // the caller prefixes `error: `; the count line says nothing for one value
+    let shown = shown.strip_prefix("error: ").unwrap_or(&shown);
+    shown
+        .trim_end()
+        .trim_end_matches("error: 1 problem in --set")
+        .trim_end()
+        .to_string()
+}
+
+/// Reads `NAME=VALUE` against the joints and the parameters of `m`.
+pub fn read_setting(m: &Mechanism, arg: &str) -> Result<Setting, String> {
+    let Some((name, value)) = arg.split_once('=') else {
+        return Err(format!(
+            "--set {arg}: expected NAME=VALUE (a joint and a number or expression)"
+        ));
+    };
+    let joint = m
+        .joints
+        .iter()
+        .position(|j| j.name == name.trim())
+        .ok_or_else(|| {
+            let names: Vec<&str> = m.joints.iter().map(|j| j.name.as_str()).collect();
+            let near = crate::frontend::suggest::did_you_mean(name.trim(), names.iter().copied())
+                .map(|h| format!(" ({h})"))
+                .unwrap_or_default();
+            format!(
+                "--set {arg}: no joint `{}`{near}; the joints are {}",
+                name.trim(),
+                names.join(", ")
+            )
+        })?;
+    let slots: Vec<ParamSlot> = m
+        .parameters
+        .iter()
+        .map(|p| ParamSlot {
+            name: p.name.clone(),
+            value: Some(ParamValue::Scalar(Expr::Num(p.value))),
+            line: p.span.line,
+        })
+        .collect();
+    let deps = vec![Vec::new(); slots.len()];
+    let env = Env {
+        params: &slots,
+        visible: slots.len(),
+        deps: &deps,
+        var: None,
+        defaults: &[],
+    };
+    // columns in `arg`: the value starts after `NAME=` (and its blanks)
+    let start =
+        name.chars().count() + 1 + (value.chars().count() - value.trim_start().chars().count());
+    let text = value.trim();
+    let v = match expr::read(text, &env) {
+        Ok(e) => e.as_const().unwrap_or(f64::NAN),
+        Err(errors) => {
+            let e = errors.into_iter().next();
+            let (offset, len, message, hint) = match e {
+                Some(e) => (e.offset, e.len, e.message, e.hint),
+                None => (0, text.chars().count(), "not a number".to_string(), None),
+            };
+            return Err(positioned(arg, start + offset + 1, len, message, hint));
+        }
+    };
+    if !v.is_finite() {
+        return Err(positioned(
+            arg,
+            start + 1,
+            text.chars().count(),
+            format!("the value of `{}` must be finite, got {v}", name.trim()),
+            None,
+        ));
+    }
+    let j = &m.joints[joint];
+    let warning = j.limits.and_then(|(lo, hi)| {
+        (v < lo || v > hi).then(|| {
+            format!(
+                "--set {arg}: {v} is outside the limits [{lo}, {hi}] of `{}`; evaluated anyway",
+                j.name
+            )
+        })
+    });
+    Ok(Setting {
+        joint,
+        value: v,
+        warning,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn four_bar() -> Mechanism {
+        let text = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../mechanisms/four_bar.yaml"
+        ))
+        .unwrap();
+        crate::frontend::parse_mechanism("four_bar.yaml", &text).unwrap()
+    }
+
+    #[test]
+    fn expressions_of_the_format() {
+        let m = four_bar();
+        let v = |arg: &str| read_setting(&m, arg).unwrap().value;
+        assert_eq!(v("theta1=1.25"), 1.25);
+        assert!((v("theta1=pi/2") - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+        assert!((v("theta1 = deg(90)") - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+        // parameters of the file: l1 = 1.2, l3 = 0.6
+        assert!((v("theta1=l1 + l3") - 1.8).abs() < 1e-15);
+        assert_eq!(read_setting(&m, "theta2=2").unwrap().joint, 1);
+    }
+
+    #[test]
+    fn a_bad_expression_is_shown_where_it_is_wrong() {
+        let m = four_bar();
+        let e = read_setting(&m, "theta1=pi/2x").unwrap_err();
+        assert!(e.starts_with("a number followed by a name: `2x`"), "{e}");
+        assert!(e.contains("--> --set:1:11"), "{e}");
+        assert!(e.contains("1 | theta1=pi/2x\n  |           ^^"), "{e}");
+        let e = read_setting(&m, "theta1=l9").unwrap_err();
+        assert!(e.contains("--> --set:1:8"), "{e}");
+        assert!(read_setting(&m, "theta1=1/0")
+            .unwrap_err()
+            .contains("finite"));
+        let e = read_setting(&m, "theta=1").unwrap_err();
+        assert!(e.contains("no joint `theta`"), "{e}");
+    }
+
+    #[test]
+    fn outside_the_limits_is_a_warning() {
+        let m = four_bar();
+        // theta1 has limits [0.72, 2.27]
+        let s = read_setting(&m, "theta1=deg(30)").unwrap();
+        let w = s.warning.expect("a warning");
+        assert!(
+            w.contains("outside the limits [0.72, 2.27] of `theta1`"),
+            "{w}"
+        );
+        assert_eq!(read_setting(&m, "theta1=1.5").unwrap().warning, None);
+        // no limits, no warning
+        assert_eq!(read_setting(&m, "theta2=100").unwrap().warning, None);
+    }
+}
