@@ -17,6 +17,7 @@
 //! `MECHGEN_FUZZ_SEED=<seed> MECHGEN_FUZZ_MECHANISMS=1`. The long run:
 //! `MECHGEN_FUZZ_MECHANISMS=100000 cargo test --release -p mechgen --test mechanism_fuzz -- --nocapture`.
 
+use std::f64::consts::{PI, TAU};
 use std::fmt::Write;
 use std::panic;
 use std::sync::{mpsc, Mutex};
@@ -446,7 +447,11 @@ fn closing(spatial: bool, from: &[f64], to: &[f64]) -> Vec<String> {
                 "{{ translate: {} }}",
                 list(&[c * dx + s * dy, -s * dx + c * dy])
             ),
-            format!("{{ rotate: {:?} }}", to[2] - from[2]),
+            // planar angles close modulo 2π: the difference in (−π, π]
+            format!(
+                "{{ rotate: {:?} }}",
+                PI - (PI - (to[2] - from[2])).rem_euclid(TAU)
+            ),
         ];
     }
     let r = |p: &[f64], i: usize, j: usize| p[3 + 3 * i + j];
@@ -520,8 +525,11 @@ fn back_end(m: &Mechanism, text: &str, rng: &mut Rng) -> Result<Outcome, String>
     match (&checked, &generated) {
         (Ok(report), Ok(g)) => {
             let _ = (report.text(), report.json().to_string());
-            let _ = lints::lints(SOURCE, text, m, Some(&report.assembly.q));
-            let _ = lints::warnings(SOURCE, text, m);
+            // every angle of these files is in radians, below 2π
+            let warnings = lints::lints(SOURCE, text, m, Some(&report.assembly.q));
+            if let Some(d) = warnings.iter().find(|d| d.message.contains("degrees")) {
+                return Err(format!("a false degrees warning: {}", d.message));
+            }
             if !g.source.contains("pub mod fuzz") {
                 return Err("the generated source has no module `fuzz`".into());
             }
@@ -617,7 +625,7 @@ fn random_valid_mechanisms_go_through_check_generate_and_the_interpreter() {
                 break;
             }
         }
-        if (k + 1) % 10_000 == 0 {
+        if (k + 1) % 1000 == 0 {
             eprintln!(
                 "{} cases, {generated} generated, {refused} refused, {:.1} s",
                 k + 1,
