@@ -186,6 +186,9 @@ impl Builder {
 impl Builder {
     /// The lints of one file: problems when denied, else `cargo:warning=`.
     fn warnings(&self, file: &str, text: &str, m: &Mechanism, problems: &mut Diagnostics) {
+        if !self.deny_warnings && !self.cargo {
+            return;
+        }
         let items = lints::warnings(file, text, m);
         if self.deny_warnings {
             problems.extend(Diagnostics::from_items(file, text, items));
