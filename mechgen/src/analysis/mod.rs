@@ -4,6 +4,7 @@
 pub mod assembly;
 pub mod dense;
 pub mod evaluate;
+pub mod lints;
 pub mod reduced;
 pub mod singularity;
 

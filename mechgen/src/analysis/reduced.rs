@@ -30,6 +30,10 @@ pub fn reduced_jacobian(p: &Partitions) -> Result<Reduced, SingularJcp> {
     let x = if np == 0 {
         Dense::zeros(0, p.jca.ncols())
     } else {
+        // more passive joints than equations (also r = 0: no SVD of an empty J_cp)
+        if np > r {
+            return Err(SingularJcp { sigma_min: 0.0 });
+        }
         let sv = p.jcp.singular_values();
         let smax = sv.first().copied().unwrap_or(0.0);
         // NaN input gives NaN singular values, sorted first by total_cmp.
@@ -39,11 +43,8 @@ pub fn reduced_jacobian(p: &Partitions) -> Result<Reduced, SingularJcp> {
             sv.last().copied().unwrap_or(0.0)
         };
         // NaN singular values fail the test too.
-        let regular = smin > RANK_TOLERANCE * smax.max(1.0);
-        if np > r || !regular {
-            return Err(SingularJcp {
-                sigma_min: if np > r { 0.0 } else { smin },
-            });
+        if smin <= RANK_TOLERANCE * smax.max(1.0) || smin.is_nan() {
+            return Err(SingularJcp { sigma_min: smin });
         }
         if np == r {
             p.jcp

@@ -13,7 +13,9 @@
 //! and in the crate: `mechgen_runtime::include_mechanism!("four_bar");`.
 
 use super::{generate_with, GenerateError, Settings};
+use crate::analysis::lints;
 use crate::frontend::{self, diagnostic::Diagnostics};
+use crate::model::Mechanism;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -24,6 +26,7 @@ pub struct Builder {
     index: Option<String>,
     cargo: bool,
     settings: Settings,
+    deny_warnings: bool,
 }
 
 /// Everything that went wrong, for all files at once.
@@ -127,6 +130,14 @@ impl Builder {
         self
     }
 
+    /// Make the warnings of `mechgen check` (angles in degrees, mixed units,
+    /// ...: [`lints`](crate::analysis::lints)) errors; without it they are
+    /// printed as `cargo:warning=` lines.
+    pub fn deny_warnings(mut self) -> Self {
+        self.deny_warnings = true;
+        self
+    }
+
     /// Read, check and generate every file; write the modules.
     pub fn compile(self) -> Result<Vec<PathBuf>, BuildError> {
         let out = match &self.out_dir {
@@ -152,7 +163,10 @@ impl Builder {
                 }
             };
             match frontend::parse_mechanism(&shown, &text) {
-                Ok(m) => mechanisms.push(m),
+                Ok(m) => {
+                    self.warnings(&shown, &text, &m, &mut problems);
+                    mechanisms.push(m)
+                }
                 Err(d) => {
                     problems.items.extend(d.items);
                     problems.sources.extend(d.sources);
@@ -193,6 +207,24 @@ impl Builder {
             }
         }
         Ok(written)
+    }
+}
+
+impl Builder {
+    /// The lints of one file: problems when denied, else `cargo:warning=`.
+    fn warnings(&self, file: &str, text: &str, m: &Mechanism, problems: &mut Diagnostics) {
+        if !self.deny_warnings && !self.cargo {
+            return;
+        }
+        let items = lints::warnings(file, text, m);
+        if self.deny_warnings {
+            problems.extend(Diagnostics::from_items(file, text, items));
+        } else if self.cargo {
+            for d in items {
+                let (l, c) = (d.span.line, d.span.col);
+                println!("cargo:warning={file}:{l}:{c}: {}", d.message);
+            }
+        }
     }
 }
 
