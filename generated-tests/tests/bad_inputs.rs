@@ -69,6 +69,20 @@ fn check_solve<T: Real, const NP: usize>(
             assert!(*iteration <= options.max_iterations)
         }
         Err(SolveError::NonFinite) => {}
+        Err(SolveError::BranchChanged {
+            residual,
+            iterations,
+            at_start,
+            at_solution,
+        }) => {
+            assert!(*iterations <= options.max_iterations);
+            assert!(*residual <= options.tolerance);
+            // Reported only when the invariant's sign really differs.
+            assert!(
+                !(*at_start * *at_solution > T::ZERO),
+                "{at_start:?} {at_solution:?}"
+            );
+        }
     }
 }
 
@@ -192,9 +206,9 @@ macro_rules! bad_inputs {
                 a = a64.map(T::from_f64);
                 for options in [
                     SolveOptions::<T>::default(),
-                    SolveOptions { max_iterations: 1000, tolerance: T::ZERO },
-                    SolveOptions { max_iterations: u32::MAX, tolerance: -T::ONE },
-                    SolveOptions { max_iterations: u32::MAX, tolerance: T::NAN },
+                    SolveOptions { max_iterations: 1000, tolerance: T::ZERO, ..Default::default() },
+                    SolveOptions { max_iterations: u32::MAX, tolerance: -T::ONE, ..Default::default() },
+                    SolveOptions { max_iterations: u32::MAX, tolerance: T::NAN, ..Default::default() },
                 ] {
                     let r = g::solve_closure(&a, &p, &options);
                     check_solve(&r, &options);
@@ -211,7 +225,7 @@ macro_rules! bad_inputs {
                 }
                 // An unusable option set on an assembled configuration: still bounded.
                 let (a, p) = g::split(&home::<T>());
-                let options = SolveOptions { max_iterations: u32::MAX, tolerance: T::NAN };
+                let options = SolveOptions { max_iterations: u32::MAX, tolerance: T::NAN, ..Default::default() };
                 check_solve(&g::solve_closure(&a, &p, &options), &options);
             }
 

@@ -117,7 +117,7 @@ macro_rules! mechanism_tests {
                 // first order only: the O(h²) rest (≈1e-9) is what the least-
                 // squares re-solve leaves, and the central difference cancels it.
                 let tolerance = if g::N_PASSIVE == g::N_CONSTRAINTS { 1e-13 } else { 1e-7 };
-                let options = SolveOptions { max_iterations: 50, tolerance };
+                let options = SolveOptions { max_iterations: 50, tolerance, ..Default::default() };
                 for q in &qs {
                     let jbar = g::reduced_jacobian(q).expect("regular");
                     let (a, p) = g::split(q);

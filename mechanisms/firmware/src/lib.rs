@@ -58,6 +58,8 @@ pub mod status {
     pub const NON_FINITE: i32 = 5;
     /// The task rows of `J̄` are singular (a task singularity).
     pub const TASK_SINGULAR: i32 = 6;
+    /// The closure converged on another assembly mode than the warm start's.
+    pub const CLOSURE_BRANCH_CHANGED: i32 = 7;
 }
 
 /// The status code of a closure error.
@@ -66,6 +68,7 @@ pub fn closure_status(e: &SolveError<f32>) -> i32 {
         SolveError::NonFinite => status::CLOSURE_NON_FINITE,
         SolveError::Singular { .. } => status::CLOSURE_SINGULAR,
         SolveError::NoConvergence { .. } => status::CLOSURE_NO_CONVERGENCE,
+        SolveError::BranchChanged { .. } => status::CLOSURE_BRANCH_CHANGED,
     }
 }
 

@@ -141,11 +141,21 @@ fn fourbar<T: Real>(t1: T, p: &[T; 3]) -> ([T; 3], Matrix<T, 3, 3>) {
 }
 #[inline(never)]
 pub fn closure(t1: f64, w: &[f64; 3]) -> Result<ClosureSolution<f64, 3>, SolveError<f64>> {
-    solve_closure(|p: &[f64; 3]| fourbar(t1, p), w, &SolveOptions::default())
+    solve_closure(
+        |p: &[f64; 3]| fourbar(t1, p),
+        w,
+        &[true; 3],
+        &SolveOptions::default(),
+    )
 }
 #[inline(never)]
 pub fn closuref(t1: f32, w: &[f32; 3]) -> Result<ClosureSolution<f32, 3>, SolveError<f32>> {
-    solve_closure(|p: &[f32; 3]| fourbar(t1, p), w, &SolveOptions::default())
+    solve_closure(
+        |p: &[f32; 3]| fourbar(t1, p),
+        w,
+        &[true; 3],
+        &SolveOptions::default(),
+    )
 }
 #[inline(never)]
 pub fn closure_gn(w: &[f64; 2]) -> Result<ClosureSolution<f64, 2>, SolveError<f64>> {
@@ -158,6 +168,7 @@ pub fn closure_gn(w: &[f64; 2]) -> Result<ClosureSolution<f64, 2>, SolveError<f6
             )
         },
         w,
+        &[true; 2],
         &SolveOptions::default(),
     )
 }
@@ -165,6 +176,7 @@ pub fn closure_gn(w: &[f64; 2]) -> Result<ClosureSolution<f64, 2>, SolveError<f6
 pub fn closure0() -> Result<ClosureSolution<f64, 0>, SolveError<f64>> {
     solve_closure(
         |_: &[f64; 0]| ([1.0, 2.0], [[], []]),
+        &[],
         &[],
         &SolveOptions::default(),
     )

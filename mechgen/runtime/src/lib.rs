@@ -9,7 +9,8 @@
 //! * [`lu_solve`]: `J_cp⁻¹ J_ca` for `n_p = r` (eq. 7–8);
 //! * [`lstsq_with_null`]: `J_cp⁺ J_ca` and `C = Q₂ᵀ J_ca` for `n_p < r`;
 //! * [`svd()`], [`singular_values`]: singularity analysis (Sec. 2, 4.5, eq. 62);
-//! * [`solve_closure`]: Newton on the closure `c(θ_a, θ_p) = 0` (eq. 5/7);
+//! * [`solve_closure`]: Newton on the closure `c(θ_a, θ_p) = 0` (eq. 5/7), on the
+//!   warm start's assembly mode ([`same_branch`]);
 //! * [`reduced_jacobian`], [`reduced_jacobian_lstsq`]: `J̄` (eq. 8).
 //!
 //! No allocation, no `unsafe`, and no panic on any input: every index comes from a
@@ -36,11 +37,13 @@
 //!     (c, j)
 //! }
 //!
-//! let sol = solve_closure(|q| closure([1.2, 0.5], q), &[0.2, 1.0], &SolveOptions::default())
+//! // Both passive joints are angles: wrapped to within π of the warm start.
+//! let revolute = [true, true];
+//! let sol = solve_closure(|q| closure([1.2, 0.5], q), &[0.2, 1.0], &revolute, &SolveOptions::default())
 //!     .expect("reachable");
 //! assert!(sol.residual <= 1e-12);
 //! // The same source in f32:
-//! let sol32 = solve_closure(|q| closure([1.2f32, 0.5], q), &[0.2, 1.0], &SolveOptions::default());
+//! let sol32 = solve_closure(|q| closure([1.2f32, 0.5], q), &[0.2, 1.0], &revolute, &SolveOptions::default());
 //! assert!(sol32.is_ok());
 //! ```
 
@@ -70,7 +73,8 @@ pub use matrix::{
 };
 pub use mechanism::{Mechanism, Posture};
 pub use newton::{
-    solve_closure, solve_closure_with, ClosureSolution, SolveError, SolveOptions, MAX_BACKTRACKS,
+    same_branch, solve_closure, solve_closure_with, ClosureSolution, SolveError, SolveOptions,
+    DEFAULT_MAX_STEP, MAX_BACKTRACKS,
 };
 pub use pose::{Pose2, Pose3, Space};
 pub use qr::{left_null_space, lstsq, lstsq_with_null};

@@ -7,14 +7,39 @@
 //! backtracking line search halves the step up to [`MAX_BACKTRACKS`] times until the
 //! residual norm decreases, so a poor warm start does not diverge. Every loop is
 //! bounded; NaN or ±∞ gives [`SolveError::NonFinite`], never a hang or a NaN result.
+//!
+//! # Staying on the warm start's assembly mode
+//!
+//! A closure has several solutions for the same active joints (assembly modes:
+//! elbow up/down, the four-bar's mirror image). The solver keeps the one the
+//! warm start is on, or says it could not:
+//!
+//! * **Bounded steps**: every Newton step is scaled down so that no joint moves
+//!   by more than [`SolveOptions::max_step`] (radians or metres) in one step.
+//! * **No multi-turn jumps**: every iterate's revolute joints (the `revolute`
+//!   mask the generated code passes) are wrapped to within π of the warm start;
+//!   the closure is 2π-periodic in them, so the residual does not change.
+//! * **Branch invariant** ([`same_branch`]), checked after every solve that took
+//!   a step: for `n_p = r` the sign of det J_cp at the solution must equal its
+//!   sign at the warm start (it changes only through an actuator singularity,
+//!   where assembly modes meet); for `n_p < r` the analogue is the sign of
+//!   det(J_w^T J_cp), `J_w` the warm start's J_cp: with `J_w = Q₁R` it is the
+//!   orientation of J_cp's columns seen in the warm start's column space
+//!   (det(Q₁^T J_cp) / det R), positive at the warm start, and it reduces to the
+//!   det J_cp test when `n_p = r`. A converged solve that fails it returns
+//!   [`SolveError::BranchChanged`], never a silent success.
 
-use crate::lu::{lu_solve, Singular};
+use crate::lu::{determinant, lu_solve, Singular};
 use crate::matrix::{all_finite, norm, vec_max_abs, zeros, Matrix};
 use crate::qr::lstsq;
 use crate::Real;
 
 /// The most times one Newton step is halved by the line search.
 pub const MAX_BACKTRACKS: u32 = 8;
+
+/// The default bound of one Newton step per joint, [`SolveOptions::max_step`]:
+/// 0.5 rad (29°) or 0.5 m.
+pub const DEFAULT_MAX_STEP: f64 = 0.5;
 
 /// Options of [`solve_closure`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -24,15 +49,20 @@ pub struct SolveOptions<T> {
     /// Success when the Euclidean norm of the residual `c` is at most this (absolute,
     /// in the residual's units: metres and radians for a pose closure).
     pub tolerance: T,
+    /// The step clamp: a Newton step in which some joint would move by more than
+    /// this (radians for revolute, metres for prismatic joints) is scaled down
+    /// to it, before the line search. `T::INFINITY` disables the clamp.
+    pub max_step: T,
 }
 
 impl<T: Real> Default for SolveOptions<T> {
     /// 50 iterations, tolerance [`Real::DEFAULT_TOLERANCE`] (`1e-12` for `f64`, `1e-5`
-    /// for `f32`).
+    /// for `f32`), steps of at most [`DEFAULT_MAX_STEP`].
     fn default() -> Self {
         SolveOptions {
             max_iterations: 50,
             tolerance: T::DEFAULT_TOLERANCE,
+            max_step: T::from_f64(DEFAULT_MAX_STEP),
         }
     }
 }
@@ -75,6 +105,21 @@ pub enum SolveError<T> {
         /// Steps taken.
         iterations: u32,
     },
+    /// The residual reached the tolerance, but on another assembly mode than the
+    /// warm start's: the branch invariant ([`same_branch`]) changed sign, i.e.
+    /// the iterates crossed (or jumped over) an actuator singularity. The
+    /// solution is not returned as a success: warm-start closer (by continuation
+    /// in the active joints), or accept the other mode explicitly.
+    BranchChanged {
+        /// `‖c‖₂` at the other mode's solution (at most the tolerance).
+        residual: T,
+        /// Steps taken.
+        iterations: u32,
+        /// The invariant at the warm start: det J_cp (`n_p = r`), det(J_w^T J_w) (`n_p < r`).
+        at_start: T,
+        /// The invariant at the solution: det J_cp, or det(J_w^T J_cp).
+        at_solution: T,
+    },
 }
 
 impl<T: Real> core::fmt::Display for SolveError<T> {
@@ -95,6 +140,15 @@ impl<T: Real> core::fmt::Display for SolveError<T> {
             } => write!(
                 f,
                 "closure did not converge: residual {residual:?} after {iterations} iterations"
+            ),
+            SolveError::BranchChanged {
+                residual,
+                iterations,
+                at_start,
+                at_solution,
+            } => write!(
+                f,
+                "closure converged on another assembly mode (residual {residual:?} after {iterations} iterations): the branch invariant went from {at_start:?} at the warm start to {at_solution:?}"
             ),
         }
     }
@@ -140,17 +194,99 @@ fn newton_step<T: Real, const NP: usize, const R: usize>(
 /// [`SolveError::NoConvergence`] at the least-squares point). `NP = 0` only evaluates
 /// the residual. The generator calls this function for every mechanism.
 ///
+/// `revolute[i]` says that passive joint `i` is an angle (wrapped to within π
+/// of `warm_start[i]`); the solution stays on the warm start's assembly mode or
+/// the result is [`SolveError::BranchChanged`] (see the module documentation).
+///
 /// Returns as soon as `‖c‖₂ ≤ options.tolerance`. At most
 /// `options.max_iterations × (MAX_BACKTRACKS + 1) + 1` evaluations.
 pub fn solve_closure<T: Real, const NP: usize, const R: usize, F>(
     residual_and_jacobian: F,
     warm_start: &[T; NP],
+    revolute: &[bool; NP],
     options: &SolveOptions<T>,
 ) -> Result<ClosureSolution<T, NP>, SolveError<T>>
 where
     F: FnMut(&[T; NP]) -> ([T; R], Matrix<T, R, NP>),
 {
-    solve_closure_with(residual_and_jacobian, newton_step, warm_start, options)
+    solve_closure_with(
+        residual_and_jacobian,
+        newton_step,
+        warm_start,
+        revolute,
+        options,
+    )
+}
+
+/// The branch invariant of the module documentation, between the warm start's
+/// J_cp `start` and J_cp at a solution `end`: `(same, at_start, at_solution)`,
+/// with `same` true when the two values are non-zero and of one sign. For
+/// `n_p = r` the values are det J_cp at both ends; for `n_p < r`, det(J_wᵀ J_w)
+/// and det(J_wᵀ J_cp) with `J_w = start`.
+pub fn same_branch<T: Real, const NP: usize, const R: usize>(
+    start: &Matrix<T, R, NP>,
+    end: &Matrix<T, R, NP>,
+) -> (bool, T, T) {
+    let (a, b) = if NP == R {
+        (square_determinant(start), square_determinant(end))
+    } else {
+        (gram_determinant(start, start), gram_determinant(start, end))
+    };
+    let same = (a > T::ZERO && b > T::ZERO) || (a < T::ZERO && b < T::ZERO);
+    (same, a, b)
+}
+
+/// det of an `R`×`NP` matrix with `R == NP` (1 otherwise; not called then).
+fn square_determinant<T: Real, const NP: usize, const R: usize>(j: &Matrix<T, R, NP>) -> T {
+    let mut a = zeros::<T, NP, NP>();
+    for (dst, src) in a.iter_mut().zip(j.iter()) {
+        *dst = *src;
+    }
+    determinant(&a)
+}
+
+/// det(aᵀ b) for `R`×`NP` matrices.
+fn gram_determinant<T: Real, const NP: usize, const R: usize>(
+    a: &Matrix<T, R, NP>,
+    b: &Matrix<T, R, NP>,
+) -> T {
+    let mut g = zeros::<T, NP, NP>();
+    for (ra, rb) in a.iter().zip(b.iter()) {
+        for (gi, &ai) in g.iter_mut().zip(ra.iter()) {
+            for (gij, &bj) in gi.iter_mut().zip(rb.iter()) {
+                *gij += ai * bj;
+            }
+        }
+    }
+    determinant(&g)
+}
+
+/// `theta` with its revolute entries wrapped to within π of `reference`.
+fn wrapped<T: Real, const NP: usize>(
+    mut theta: [T; NP],
+    reference: &[T; NP],
+    revolute: &[bool; NP],
+) -> [T; NP] {
+    for ((t, &w), &rev) in theta.iter_mut().zip(reference.iter()).zip(revolute.iter()) {
+        let d = *t - w;
+        if rev && d.abs() > T::PI {
+            let (s, c) = d.sin_cos();
+            *t = w + s.atan2(c);
+        }
+    }
+    theta
+}
+
+/// `delta` scaled so that no entry exceeds `max_step` in magnitude.
+fn clamped<T: Real, const NP: usize>(mut delta: [T; NP], max_step: T) -> [T; NP] {
+    let largest = vec_max_abs(&delta);
+    if largest > max_step {
+        let scale = max_step / largest;
+        for d in delta.iter_mut() {
+            *d *= scale;
+        }
+    }
+    delta
 }
 
 /// [`solve_closure`] with the Newton step `Δ` (`J_cp Δ = −c`, least squares
@@ -161,6 +297,7 @@ pub fn solve_closure_with<T: Real, const NP: usize, const R: usize, F, S>(
     mut residual_and_jacobian: F,
     mut step: S,
     warm_start: &[T; NP],
+    revolute: &[bool; NP],
     options: &SolveOptions<T>,
 ) -> Result<ClosureSolution<T, NP>, SolveError<T>>
 where
@@ -183,6 +320,7 @@ where
     if !res.is_finite() || !all_finite(&jac) {
         return Err(SolveError::NonFinite);
     }
+    let start_jac = jac;
     if NP == 0 {
         return if res <= tol {
             Ok(ClosureSolution {
@@ -198,16 +336,34 @@ where
         };
     }
 
-    for iteration in 0..options.max_iterations {
-        if res <= tol {
+    let solved = |theta: [T; NP], jac: &Matrix<T, R, NP>, res: T, iterations: u32| {
+        if iterations == 0 {
             return Ok(ClosureSolution {
                 passive: theta,
                 residual: res,
-                iterations: iteration,
+                iterations,
             });
         }
+        match same_branch(&start_jac, jac) {
+            (true, _, _) => Ok(ClosureSolution {
+                passive: theta,
+                residual: res,
+                iterations,
+            }),
+            (false, at_start, at_solution) => Err(SolveError::BranchChanged {
+                residual: res,
+                iterations,
+                at_start,
+                at_solution,
+            }),
+        }
+    };
+    for iteration in 0..options.max_iterations {
+        if res <= tol {
+            return solved(theta, &jac, res, iteration);
+        }
         let delta = match step(&jac, &c) {
-            Ok(s) => s,
+            Ok(s) => clamped(s, options.max_step),
             Err(e) if e.is_non_finite() => return Err(SolveError::NonFinite),
             Err(e) => {
                 return Err(SolveError::Singular {
@@ -225,6 +381,7 @@ where
             for (t, &s) in trial.iter_mut().zip(delta.iter()) {
                 *t += lambda * s;
             }
+            let trial = wrapped(trial, warm_start, revolute);
             let (ct, jt) = residual_and_jacobian(&trial);
             let rt = norm(&ct);
             if rt.is_finite() && all_finite(&jt) && vec_max_abs(&trial).is_finite() {
@@ -252,11 +409,7 @@ where
         }
     }
     if res <= tol {
-        Ok(ClosureSolution {
-            passive: theta,
-            residual: res,
-            iterations: options.max_iterations,
-        })
+        solved(theta, &jac, res, options.max_iterations)
     } else {
         Err(SolveError::NoConvergence {
             residual: res,

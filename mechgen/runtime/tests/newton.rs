@@ -8,6 +8,11 @@ use mechgen_runtime::{
     SolveOptions, MAX_BACKTRACKS,
 };
 
+/// Every passive joint of these closures is an angle.
+fn all_revolute<const N: usize>() -> [bool; N] {
+    [true; N]
+}
+
 const L1: f64 = 1.0;
 const L2: f64 = 0.7;
 
@@ -40,6 +45,7 @@ fn two_link_converges_quadratically() {
             (c, j)
         },
         &[0.2, 1.0],
+        &all_revolute(),
         &SolveOptions::default(),
     )
     .unwrap();
@@ -70,7 +76,7 @@ fn exact_warm_start_takes_no_step() {
         L1 * q[0].cos() + L2 * (q[0] + q[1]).cos(),
         L1 * q[0].sin() + L2 * (q[0] + q[1]).sin(),
     ];
-    let sol = solve_closure(two_link(p), &q, &SolveOptions::default()).unwrap();
+    let sol = solve_closure(two_link(p), &q, &all_revolute(), &SolveOptions::default()).unwrap();
     assert_eq!(sol.iterations, 0);
     assert_eq!(sol.passive, q);
 }
@@ -84,9 +90,26 @@ fn poor_warm_starts_do_not_diverge() {
         for k in 0..12 {
             let q0 = [-PI + i as f64 * 0.5, -PI + k as f64 * 0.5 + 0.01];
             total += 1;
-            match solve_closure(two_link(p), &q0, &SolveOptions::default()) {
+            // det J = L1 L2 sin q1 picks the elbow (the branch).
+            let elbow = q0[1].sin().signum();
+            match solve_closure(two_link(p), &q0, &all_revolute(), &SolveOptions::default()) {
                 Ok(s) => {
                     assert!(s.residual <= 1e-12 && s.passive.iter().all(|v| v.is_finite()));
+                    assert_eq!(s.passive[1].sin().signum(), elbow, "{q0:?} -> {s:?}");
+                    for k in 0..2 {
+                        assert!((s.passive[k] - q0[k]).abs() <= PI, "{q0:?} -> {s:?}");
+                    }
+                    ok += 1;
+                }
+                Err(SolveError::BranchChanged {
+                    residual,
+                    at_start,
+                    at_solution,
+                    ..
+                }) => {
+                    assert!(residual <= 1e-12);
+                    assert!(at_start * at_solution <= 0.0);
+                    assert_eq!(at_start.signum(), elbow);
                     ok += 1;
                 }
                 Err(SolveError::NonFinite) => panic!("finite problem gave NonFinite"),
@@ -98,16 +121,162 @@ fn poor_warm_starts_do_not_diverge() {
 }
 
 #[test]
+fn the_other_elbow_is_reported_not_returned() {
+    // The two solutions of the 2-link closure for p = (1.2, 0.5) are mirror
+    // images about the line to p: q1 = ±acos((|p|² − L1² − L2²) / 2 L1 L2).
+    let p = [1.2, 0.5];
+    let d2 = p[0] * p[0] + p[1] * p[1];
+    let q1 = ((d2 - L1 * L1 - L2 * L2) / (2.0 * L1 * L2)).acos();
+    let q0 = |e: f64| p[1].atan2(p[0]) - (L2 * (e * q1).sin()).atan2(L1 + L2 * q1.cos());
+    let up = [q0(1.0), q1];
+    let down = [q0(-1.0), -q1];
+    let solve =
+        |w: &[f64; 2]| solve_closure(two_link(p), w, &all_revolute(), &SolveOptions::default());
+    // Warm starts near each mode converge to it.
+    let s = solve(&[up[0] + 0.1, up[1] - 0.1]).unwrap();
+    assert!((s.passive[0] - up[0]).abs() < 1e-10 && (s.passive[1] - up[1]).abs() < 1e-10);
+    let s = solve(&[down[0] - 0.1, down[1] + 0.1]).unwrap();
+    assert!((s.passive[0] - down[0]).abs() < 1e-10 && (s.passive[1] - down[1]).abs() < 1e-10);
+    // Warm starts over the whole torus: every success keeps the warm start's
+    // elbow (the sign of det J = L1 L2 sin q1), and some Newton paths end on
+    // the other elbow, which must be reported.
+    let mut reported = 0;
+    for i in 0..30 {
+        for k in 0..30 {
+            let w = [-PI + 0.21 * i as f64, -PI + 0.21 * k as f64 + 0.005];
+            match solve(&w) {
+                Ok(s) => assert_eq!(
+                    s.passive[1].sin().signum(),
+                    w[1].sin().signum(),
+                    "{w:?} -> {s:?}"
+                ),
+                Err(SolveError::BranchChanged {
+                    at_start,
+                    at_solution,
+                    ..
+                }) => {
+                    assert_eq!(at_start.signum(), w[1].sin().signum());
+                    assert!(at_start * at_solution < 0.0);
+                    reported += 1;
+                }
+                Err(_) => {}
+            }
+        }
+    }
+    println!("{reported} of 900 warm starts crossed");
+    assert!(reported > 0, "no warm start crossed the singularity");
+}
+
+#[test]
+fn steps_are_clamped_and_angles_stay_within_pi() {
+    // c(q) = sin(q) − 0.5 near q = 0.2 is nearly flat where cos q ≈ 0: the plain
+    // Newton step from q = 1.5 is 28 rad (several turns). With the clamp every
+    // evaluated point is within max_step · iterations and the result within π.
+    let seen = RefCell::new(Vec::new());
+    let f = |q: &[f64; 1]| {
+        seen.borrow_mut().push(q[0]);
+        ([q[0].sin() - 0.5], [[q[0].cos()]])
+    };
+    let opts = SolveOptions::default();
+    let s = solve_closure(f, &[1.5], &[true], &opts).unwrap();
+    assert!((s.passive[0] - PI / 6.0).abs() < 1e-12, "{s:?}");
+    let seen = seen.borrow();
+    for w in seen.windows(2) {
+        assert!((w[1] - w[0]).abs() <= opts.max_step + 1e-15, "{seen:?}");
+    }
+    // Without the clamp the first step goes far; the result is still wrapped
+    // to within π of the warm start, and for a prismatic joint it is not.
+    let free = SolveOptions {
+        max_step: f64::INFINITY,
+        ..opts
+    };
+    let r = solve_closure(
+        |q: &[f64; 1]| ([q[0].sin() - 0.5], [[q[0].cos()]]),
+        &[1.5],
+        &[true],
+        &free,
+    );
+    if let Ok(s) = r {
+        assert!((s.passive[0] - 1.5).abs() <= PI, "{s:?}");
+    }
+    let lin = solve_closure(
+        |q: &[f64; 1]| ([q[0] - 10.0], [[1.0]]),
+        &[0.0],
+        &[false],
+        &free,
+    )
+    .unwrap();
+    assert_eq!(lin.passive[0], 10.0);
+    let lin = solve_closure(
+        |q: &[f64; 1]| ([q[0] - 10.0], [[1.0]]),
+        &[0.0],
+        &[false],
+        &opts,
+    )
+    .unwrap();
+    assert!(
+        (lin.passive[0] - 10.0).abs() < 1e-12 && lin.iterations == 20,
+        "{lin:?}"
+    );
+}
+
+#[test]
+fn four_bar_mirror_warm_start_is_reported() {
+    // The four-bar at θ1 = 1.5: home's mode (exact values below) and its mirror
+    // about the line B1 B2... reached from a warm start on the other side of the
+    // actuator singularity: det J_cp has the other sign there.
+    let t1 = 1.5;
+    let f = |p: &[f64; 3]| {
+        let (c, _, j) = four_bar_jacobians(t1, p);
+        (c, j)
+    };
+    let home = [1.8141419408849881, 5.056159829956427, 4.742017889071439];
+    let (_, _, j_home) = four_bar_jacobians(t1, &home);
+    let mut found_other = 0;
+    for i in 0..24 {
+        for k in 0..24 {
+            let w = [i as f64 * PI / 12.0, k as f64 * PI / 12.0, home[2]];
+            let (_, _, jw) = four_bar_jacobians(t1, &w);
+            let (same_start, ..) = mechgen_runtime::same_branch(&j_home, &jw);
+            match solve_closure(f, &w, &all_revolute(), &SolveOptions::default()) {
+                Ok(s) => {
+                    let (_, _, js) = four_bar_jacobians(t1, &s.passive);
+                    let (same, ..) = mechgen_runtime::same_branch(&jw, &js);
+                    assert!(same, "{w:?} -> {s:?}");
+                    let home_mode = (0..3).all(|k| (wrap(s.passive[k]) - home[k]).abs() < 1e-9);
+                    assert_eq!(home_mode, same_start, "{w:?} -> {s:?}");
+                    if !home_mode {
+                        found_other += 1;
+                    }
+                }
+                Err(SolveError::BranchChanged {
+                    at_start,
+                    at_solution,
+                    ..
+                }) => {
+                    assert!(at_start * at_solution < 0.0)
+                }
+                Err(_) => {}
+            }
+        }
+    }
+    // Warm starts on the mirror side converge to the mirror mode, never to home's.
+    assert!(found_other > 0);
+}
+
+#[test]
 fn nan_warm_start_is_non_finite() {
     let r = solve_closure(
         two_link([1.0, 0.5]),
         &[f64::NAN, 0.0],
+        &all_revolute(),
         &SolveOptions::default(),
     );
     assert_eq!(r, Err(SolveError::NonFinite));
     let r = solve_closure(
         two_link([1.0, 0.5]),
         &[0.0, f64::INFINITY],
+        &all_revolute(),
         &SolveOptions::default(),
     );
     assert_eq!(r, Err(SolveError::NonFinite));
@@ -115,6 +284,7 @@ fn nan_warm_start_is_non_finite() {
     let r = solve_closure(
         |_: &[f64; 2]| ([f64::NAN, 0.0], [[1.0, 0.0], [0.0, 1.0]]),
         &[0.0, 0.0],
+        &all_revolute(),
         &SolveOptions::default(),
     );
     assert_eq!(r, Err(SolveError::NonFinite));
@@ -122,6 +292,7 @@ fn nan_warm_start_is_non_finite() {
     let r = solve_closure(
         |q: &[f64; 2]| ([q[0] - 1.0, q[1]], [[f64::NAN, 0.0], [0.0, 1.0]]),
         &[0.0, 0.0],
+        &all_revolute(),
         &SolveOptions::default(),
     );
     assert_eq!(r, Err(SolveError::NonFinite));
@@ -139,6 +310,7 @@ fn unreachable_target_fails_in_bounded_time() {
             f(q)
         },
         &[0.4, 0.4],
+        &all_revolute(),
         &opts,
     );
     match r {
@@ -166,6 +338,7 @@ fn singular_jacobian_is_reported() {
             )
         },
         &[0.5, 0.5],
+        &all_revolute(),
         &SolveOptions::default(),
     );
     assert!(
@@ -186,8 +359,9 @@ fn iteration_limit() {
     let opts = SolveOptions {
         max_iterations: 0,
         tolerance: 1e-12,
+        ..Default::default()
     };
-    let r = solve_closure(two_link([1.2, 0.5]), &[0.2, 1.0], &opts);
+    let r = solve_closure(two_link([1.2, 0.5]), &[0.2, 1.0], &all_revolute(), &opts);
     assert!(matches!(
         r,
         Err(SolveError::NoConvergence { iterations: 0, .. })
@@ -195,8 +369,9 @@ fn iteration_limit() {
     let opts = SolveOptions {
         max_iterations: 2,
         tolerance: 1e-12,
+        ..Default::default()
     };
-    let r = solve_closure(two_link([1.2, 0.5]), &[0.2, 1.0], &opts);
+    let r = solve_closure(two_link([1.2, 0.5]), &[0.2, 1.0], &all_revolute(), &opts);
     assert!(
         matches!(r, Err(SolveError::NoConvergence { iterations: 2, .. })),
         "{r:?}"
@@ -205,8 +380,9 @@ fn iteration_limit() {
     let opts = SolveOptions {
         max_iterations: 5,
         tolerance: f64::NAN,
+        ..Default::default()
     };
-    assert!(solve_closure(two_link([1.2, 0.5]), &[0.2, 1.0], &opts).is_err());
+    assert!(solve_closure(two_link([1.2, 0.5]), &[0.2, 1.0], &all_revolute(), &opts).is_err());
 }
 
 #[test]
@@ -228,6 +404,7 @@ fn gauss_newton_consistent_and_inconsistent() {
     let sol: ClosureSolution<f64, 2> = solve_closure(
         |q: &[f64; 2]| g(q, 0.0),
         &[0.2, 1.0],
+        &all_revolute(),
         &SolveOptions::default(),
     )
     .unwrap();
@@ -237,6 +414,7 @@ fn gauss_newton_consistent_and_inconsistent() {
     let r = solve_closure(
         |q: &[f64; 2]| g(q, 0.1),
         &[0.2, 1.0],
+        &all_revolute(),
         &SolveOptions::default(),
     );
     match r {
@@ -250,6 +428,7 @@ fn no_passive_joints_only_evaluates() {
     let r = solve_closure(
         |_: &[f64; 0]| ([0.0, 0.0, 0.0], [[]; 3]),
         &[],
+        &all_revolute(),
         &SolveOptions::default(),
     );
     assert_eq!(
@@ -263,6 +442,7 @@ fn no_passive_joints_only_evaluates() {
     let r = solve_closure(
         |_: &[f64; 0]| ([3.0, 4.0], [[]; 2]),
         &[],
+        &all_revolute(),
         &SolveOptions::default(),
     );
     assert_eq!(
@@ -289,7 +469,7 @@ fn f32_two_link() {
             ],
         )
     };
-    let sol = solve_closure(f, &[0.2f32, 1.0], &SolveOptions::default()).unwrap();
+    let sol = solve_closure(f, &[0.2f32, 1.0], &all_revolute(), &SolveOptions::default()).unwrap();
     assert!(sol.residual <= 1e-5);
     assert_eq!(SolveOptions::<f32>::default().tolerance, 1e-5);
     assert_eq!(SolveOptions::<f64>::default().max_iterations, 50);
@@ -338,6 +518,7 @@ fn four_bar_matches_the_spec() {
             (c, j)
         },
         &[1.7, 5.0, 4.8],
+        &all_revolute(),
         &SolveOptions::default(),
     )
     .unwrap();
@@ -373,6 +554,7 @@ fn four_bar_matches_the_spec() {
                 (c, j)
             },
             &sol.passive,
+            &all_revolute(),
             &SolveOptions::default(),
         )
         .unwrap();
@@ -399,6 +581,7 @@ fn four_bar_toggle_is_singular() {
             (c, j)
         },
         &[1.8, 5.0, 4.7],
+        &all_revolute(),
         &SolveOptions::default(),
     );
     assert!(

@@ -2,6 +2,7 @@
 //! the reduced Jacobian, assembly at home and singularity margins.
 
 pub mod assembly;
+pub mod continuation;
 pub mod evaluate;
 pub mod reduced;
 pub mod singularity;

@@ -15,6 +15,9 @@ pub struct Report {
     pub home: Configuration,
     /// n − rank J_c at home: the instantaneous mobility.
     pub instantaneous_mobility: isize,
+    /// Set when polishing moved home to another assembly mode, or far
+    /// (`analysis::continuation::home_moved`): a warning, not a refusal.
+    pub home_warning: Option<String>,
 }
 
 /// Analyse a checked mechanism; the error is a message for the user.
@@ -57,12 +60,14 @@ pub fn analyse(m: &Mechanism) -> Result<Report, String> {
     })?;
     let home = analysis::configuration(&ev, m, &assembly.q);
     let instantaneous_mobility = m.joints.len() as isize - home.margins.constraint_rank as isize;
+    let home_warning = analysis::continuation::home_moved(&ev, m, &m.home(), &assembly.q);
     Ok(Report {
         mechanism: m.clone(),
         mobility,
         assembly,
         home,
         instantaneous_mobility,
+        home_warning,
     })
 }
 
@@ -100,7 +105,18 @@ impl Report {
         let m = &self.mechanism;
         let mo = &self.mobility;
         let mut s = String::new();
-        let _ = writeln!(s, "{}: {} ({}) ok", m.source, m.name, m.space.as_str());
+        let verdict = if self.home_warning.is_some() {
+            "ok, with a warning"
+        } else {
+            "ok"
+        };
+        let _ = writeln!(
+            s,
+            "{}: {} ({}) {verdict}",
+            m.source,
+            m.name,
+            m.space.as_str()
+        );
         let joints: Vec<String> = m
             .joints
             .iter()
@@ -143,6 +159,9 @@ impl Report {
             if (a.q[i] - j.home).abs() > 1e-12 {
                 let _ = writeln!(s, "            {} {} -> {:.9}", j.name, j.home, a.q[i]);
             }
+        }
+        if let Some(w) = &self.home_warning {
+            let _ = writeln!(s, "            warning: {w}");
         }
         if !a.corrected_active.is_empty() {
             let largest = a
@@ -226,6 +245,10 @@ impl Report {
                         .map(|(j, &v)| (j.name.clone(), Json::Num(v)))
                         .collect(),
                 ),
+            ),
+            (
+                "home_warning",
+                self.home_warning.as_ref().map_or(Json::Null, Json::str),
             ),
             ("margins", margins_json(mg)),
         ])

@@ -58,30 +58,43 @@ pub fn parse_sets(m: &Mechanism, sets: &[String]) -> Result<Vec<(usize, f64)>, S
 }
 
 pub fn evaluate(m: &Mechanism, sets: &[(usize, f64)]) -> Result<Evaluation, String> {
+    evaluate_from(m, sets, &[])
+}
+
+/// [`evaluate`] starting from home with the `from` values (`--from`): the
+/// loops are closed there (on the mode of that warm start), and active
+/// `sets` are then reached by continuation (see `analysis::continuation`).
+pub fn evaluate_from(
+    m: &Mechanism,
+    sets: &[(usize, f64)],
+    from: &[(usize, f64)],
+) -> Result<Evaluation, String> {
     let ev = Evaluator::new(m).map_err(|e| e.0)?;
     let home = analysis::assemble(&ev, &m.home(), &analysis::closure_of_rows(m))
         .map(|a| a.q)
         .unwrap_or_else(|_| m.home());
-    let mut q = home;
-    for &(i, v) in sets {
-        q[i] = v;
-    }
     let set_passive = sets.iter().filter(|(i, _)| !m.joints[*i].actuated).count();
     let all_passive_set = ev.passive.iter().all(|p| sets.iter().any(|(i, _)| i == p));
-    let mut error = None;
     if set_passive > 0 && !(all_passive_set && sets.len() >= m.joints.len()) {
         return Err(
             "--set either active joints only (the passive ones are solved), or every joint (evaluated as given)"
                 .into(),
         );
     }
-    if !sets.is_empty() && set_passive == 0 {
-        match analysis::solve_passive(&ev, &q) {
-            Ok((solved, _, _)) => q = solved,
-            Err(residual) => {
-                error = Some(format!(
-                    "the loop-closure solver did not converge from home (residual {residual:.3e}): these active values may not be reachable"
-                ))
+    let (mut q, mut error) = match super::eval_path::start(&ev, m, home, from) {
+        Ok(q) => (q, None),
+        Err((q, e)) => (q, Some(e)),
+    };
+    if set_passive > 0 {
+        for &(i, v) in sets {
+            q[i] = v;
+        }
+    } else if !sets.is_empty() && error.is_none() {
+        match super::eval_path::reach(&ev, m, &q, sets, !from.is_empty()) {
+            Ok(reached) => q = reached,
+            Err((reached, e)) => {
+                q = reached;
+                error = Some(e);
             }
         }
     }

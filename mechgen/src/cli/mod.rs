@@ -3,6 +3,7 @@
 
 pub mod check;
 pub mod eval;
+pub mod eval_path;
 pub mod json;
 pub mod simulate;
 
@@ -45,6 +46,11 @@ pub enum Command {
         /// Set a joint: NAME=VALUE (repeatable).
         #[arg(long = "set", value_name = "NAME=VALUE")]
         sets: Vec<String>,
+        /// Start from here instead of home: NAME=VALUE (repeatable; any joints, the
+        /// others keep home's values). It picks the assembly mode: the loops are
+        /// closed there first, then followed to the `--set` values.
+        #[arg(long = "from", value_name = "NAME=VALUE")]
+        from: Vec<String>,
         /// Print JSON (the contract of eval-json.md); the default is JSON too, pretty text is not offered.
         #[arg(long)]
         json: bool,
@@ -170,12 +176,17 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Eval {
             file,
             sets,
+            from,
             json: _,
         } => {
             let Some(m) = load(&file) else {
                 return ExitCode::FAILURE;
             };
-            let result = eval::parse_sets(&m, &sets).and_then(|s| eval::evaluate(&m, &s));
+            let result = eval::parse_sets(&m, &sets).and_then(|s| {
+                let from =
+                    eval::parse_sets(&m, &from).map_err(|e| e.replacen("--set", "--from", 1))?;
+                eval::evaluate_from(&m, &s, &from)
+            });
             match result {
                 Ok(e) => {
                     println!("{}", e.json);

@@ -623,6 +623,7 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
                         solve_newton(jcp, &c.map(|v| [-v])).map(|x| x.map(|row| row[0]))
                     },
                     warm_start,
+                    &PASSIVE_REVOLUTE,
                     options,
                 )
             },
@@ -638,6 +639,7 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
                 ::mechgen_runtime::solve_closure(
                     |passive: &[T; N_PASSIVE]| residual_and_passive_jacobian(&joints(active, passive) #pass),
                     warm_start,
+                    &PASSIVE_REVOLUTE,
                     options,
                 )
             },
@@ -648,16 +650,27 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
             quote! {},
         ),
     };
+    let passive_revolute = m
+        .passive()
+        .into_iter()
+        .map(|i| m.joints[i].kind == crate::model::JointKind::Revolute);
     functions.push(Function {
         name: "solve_closure".into(),
         count: step_count,
         plus: Some(step_note),
         tokens: quote! {
             #newton_fn
+            /// Which passive joints are angles: [`solve_closure`] keeps them
+            /// within π of the warm start.
+            pub const PASSIVE_REVOLUTE: [bool; N_PASSIVE] = [#(#passive_revolute),*];
             /// The passive joints from the active ones: Newton's method on
             /// c(θ_a, θ_p) = 0 over θ_p from a warm start (eq. 2, 5, 7), bounded by
             /// `options`; the solution with its residual and iteration count, or
-            /// a typed error.
+            /// a typed error. It stays on the warm start's assembly mode: steps of
+            /// at most `options.max_step`, revolute joints within π of the warm
+            /// start, and `SolveError::BranchChanged` when the sign of det J_cp
+            /// (det(J_wᵀ J_cp) when n_p < r) differs between the warm start and
+            /// the solution.
             #[inline]
             pub fn solve_closure<T: Real>(
                 active: &[T; N_ACTIVE],

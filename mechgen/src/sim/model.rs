@@ -166,7 +166,18 @@ impl SimModel {
     /// `warm` (a full θ). Over-actuated mechanisms (n_p < r) whose active values
     /// drifted off the constraint manifold are closed by the smallest change of
     /// all joints (the step's consistency drift, O(h⁵) for RK4).
+    ///
+    /// When n_p = r the passive joints are followed from `warm` (closed) by
+    /// continuation on its assembly mode (`analysis::continuation`), so a
+    /// large step in `qa` never lands on another mode; `Err` is then the
+    /// residual where the path stopped.
     pub fn solve(&self, qa: &[f64], warm: &[f64]) -> Result<Vec<f64>, f64> {
+        if self.c_rank() == 0 && self.residual(warm) <= analysis::assembly::ASSEMBLED {
+            let revolute = analysis::continuation::revolute_mask(&self.m);
+            return analysis::continuation::continue_to(&self.ev, &revolute, warm, qa)
+                .map(|r| r.q)
+                .map_err(|s| s.residual);
+        }
         let mut q = warm.to_vec();
         for (k, &i) in self.ev.active.iter().enumerate() {
             q[i] = qa[k];

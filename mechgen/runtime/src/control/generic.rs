@@ -189,11 +189,11 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
             // n_p < r: the closure is solved to 100 h² there (the error this
             // brings into f is O(h²), into the central difference O(h)).
             let grad_opts = SolveOptions {
-                max_iterations: self.solve.max_iterations,
                 tolerance: self
                     .solve
                     .tolerance
                     .max(T::from_f64(100.0) * o.step * o.step),
+                ..self.solve
             };
             let solve = |x: &[T]| -> Option<[T; N]> {
                 // `x` has NA values (tangent_gradient's `buf[..NA]`); `None` otherwise.
