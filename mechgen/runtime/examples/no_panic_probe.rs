@@ -144,7 +144,7 @@ pub fn closure(t1: f64, w: &[f64; 3]) -> Result<ClosureSolution<f64, 3>, SolveEr
     solve_closure(
         |p: &[f64; 3]| fourbar(t1, p),
         w,
-        &[true; 3],
+        &PassiveJoints::revolute([true; 3]),
         &SolveOptions::default(),
     )
 }
@@ -153,7 +153,7 @@ pub fn closuref(t1: f32, w: &[f32; 3]) -> Result<ClosureSolution<f32, 3>, SolveE
     solve_closure(
         |p: &[f32; 3]| fourbar(t1, p),
         w,
-        &[true; 3],
+        &PassiveJoints::revolute([true; 3]),
         &SolveOptions::default(),
     )
 }
@@ -168,7 +168,7 @@ pub fn closure_gn(w: &[f64; 2]) -> Result<ClosureSolution<f64, 2>, SolveError<f6
             )
         },
         w,
-        &[true; 2],
+        &PassiveJoints::revolute([true; 2]),
         &SolveOptions::default(),
     )
 }
@@ -177,7 +177,7 @@ pub fn closure0() -> Result<ClosureSolution<f64, 0>, SolveError<f64>> {
     solve_closure(
         |_: &[f64; 0]| ([1.0, 2.0], [[], []]),
         &[],
-        &[],
+        &PassiveJoints::revolute([]),
         &SolveOptions::default(),
     )
 }

@@ -25,7 +25,7 @@
 //! # How generated code uses it
 //!
 //! ```
-//! use mechgen_runtime::{solve_closure, Matrix, Real, SolveOptions};
+//! use mechgen_runtime::{solve_closure, Matrix, PassiveJoints, Real, SolveOptions};
 //!
 //! /// A 2-link loop: the tip of links 1.0 and 0.7 (passive angles q) meets `p`.
 //! fn closure<T: Real>(p: [T; 2], q: &[T; 2]) -> ([T; 2], Matrix<T, 2, 2>) {
@@ -38,7 +38,7 @@
 //! }
 //!
 //! // Both passive joints are angles: wrapped to within π of the warm start.
-//! let revolute = [true, true];
+//! let revolute = PassiveJoints::revolute([true, true]);
 //! let sol = solve_closure(|q| closure([1.2, 0.5], q), &[0.2, 1.0], &revolute, &SolveOptions::default())
 //!     .expect("reachable");
 //! assert!(sol.residual <= 1e-12);
@@ -73,8 +73,8 @@ pub use matrix::{
 };
 pub use mechanism::{Mechanism, Posture};
 pub use newton::{
-    same_branch, solve_closure, solve_closure_with, ClosureSolution, SolveError, SolveOptions,
-    DEFAULT_MAX_STEP, MAX_BACKTRACKS,
+    same_branch, solve_closure, solve_closure_with, ClosureSolution, PassiveJoints, SolveError,
+    SolveOptions, DEFAULT_MAX_STEP, MAX_BACKTRACKS,
 };
 pub use pose::{Pose2, Pose3, Space};
 pub use qr::{left_null_space, lstsq, lstsq_with_null};

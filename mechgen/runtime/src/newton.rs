@@ -22,7 +22,9 @@
 //! * **Branch invariant** ([`same_branch`]), checked after every solve that took
 //!   a step: for `n_p = r` the sign of det J_cp at the solution must equal its
 //!   sign at the warm start (it changes only through an actuator singularity,
-//!   where assembly modes meet); for `n_p < r` the analogue is the sign of
+//!   where assembly modes meet), per diagonal block of J_cp's block-triangular
+//!   form ([`PassiveJoints`]: loops solved in sequence each keep their sign);
+//!   for `n_p < r` the analogue is the sign of
 //!   det(J_w^T J_cp), `J_w` the warm start's J_cp: with `J_w = Q₁R` it is the
 //!   orientation of J_cp's columns seen in the warm start's column space
 //!   (det(Q₁^T J_cp) / det R), positive at the warm start, and it reduces to the
@@ -63,6 +65,34 @@ impl<T: Real> Default for SolveOptions<T> {
             max_iterations: 50,
             tolerance: T::DEFAULT_TOLERANCE,
             max_step: T::from_f64(DEFAULT_MAX_STEP),
+        }
+    }
+}
+
+/// What the solver knows of the passive joints (the generated code passes
+/// its `PASSIVE` constant).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PassiveJoints<const NP: usize, const R: usize> {
+    /// `revolute[i]`: passive joint `i` is an angle, kept within π of the warm start.
+    pub revolute: [bool; NP],
+    /// The diagonal block of J_cp's block-triangular form (a loop, or a group
+    /// of loops solved together) that each passive joint (column) belongs to,
+    /// numbered from 0. For `n_p = r`, det J_cp is the product of the blocks'
+    /// determinants and each of them changes sign only at an actuator
+    /// singularity, so the branch invariant is checked per block: a jump of
+    /// two loops at once (det J_cp keeps its sign) is seen too.
+    pub column_block: [usize; NP],
+    /// The block of each constraint row (as many rows as columns per block).
+    pub row_block: [usize; R],
+}
+
+impl<const NP: usize, const R: usize> PassiveJoints<NP, R> {
+    /// J_cp taken as one block, with the given revolute mask.
+    pub const fn revolute(revolute: [bool; NP]) -> Self {
+        PassiveJoints {
+            revolute,
+            column_block: [0; NP],
+            row_block: [0; R],
         }
     }
 }
@@ -115,6 +145,8 @@ pub enum SolveError<T> {
         residual: T,
         /// Steps taken.
         iterations: u32,
+        /// The block of J_cp ([`PassiveJoints::column_block`]) whose sign changed.
+        block: usize,
         /// The invariant at the warm start: det J_cp (`n_p = r`), det(J_w^T J_w) (`n_p < r`).
         at_start: T,
         /// The invariant at the solution: det J_cp, or det(J_w^T J_cp).
@@ -144,11 +176,12 @@ impl<T: Real> core::fmt::Display for SolveError<T> {
             SolveError::BranchChanged {
                 residual,
                 iterations,
+                block,
                 at_start,
                 at_solution,
             } => write!(
                 f,
-                "closure converged on another assembly mode (residual {residual:?} after {iterations} iterations): the branch invariant went from {at_start:?} at the warm start to {at_solution:?}"
+                "closure converged on another assembly mode (residual {residual:?} after {iterations} iterations): the branch invariant of block {block} went from {at_start:?} at the warm start to {at_solution:?}"
             ),
         }
     }
@@ -194,16 +227,17 @@ fn newton_step<T: Real, const NP: usize, const R: usize>(
 /// [`SolveError::NoConvergence`] at the least-squares point). `NP = 0` only evaluates
 /// the residual. The generator calls this function for every mechanism.
 ///
-/// `revolute[i]` says that passive joint `i` is an angle (wrapped to within π
-/// of `warm_start[i]`); the solution stays on the warm start's assembly mode or
-/// the result is [`SolveError::BranchChanged`] (see the module documentation).
+/// `passive.revolute[i]` says that passive joint `i` is an angle (wrapped to
+/// within π of `warm_start[i]`); the solution stays on the warm start's
+/// assembly mode or the result is [`SolveError::BranchChanged`] (see the
+/// module documentation).
 ///
 /// Returns as soon as `‖c‖₂ ≤ options.tolerance`. At most
 /// `options.max_iterations × (MAX_BACKTRACKS + 1) + 1` evaluations.
 pub fn solve_closure<T: Real, const NP: usize, const R: usize, F>(
     residual_and_jacobian: F,
     warm_start: &[T; NP],
-    revolute: &[bool; NP],
+    passive: &PassiveJoints<NP, R>,
     options: &SolveOptions<T>,
 ) -> Result<ClosureSolution<T, NP>, SolveError<T>>
 where
@@ -213,34 +247,70 @@ where
         residual_and_jacobian,
         newton_step,
         warm_start,
-        revolute,
+        passive,
         options,
     )
 }
 
 /// The branch invariant of the module documentation, between the warm start's
-/// J_cp `start` and J_cp at a solution `end`: `(same, at_start, at_solution)`,
-/// with `same` true when the two values are non-zero and of one sign. For
-/// `n_p = r` the values are det J_cp at both ends; for `n_p < r`, det(J_wᵀ J_w)
-/// and det(J_wᵀ J_cp) with `J_w = start`.
+/// J_cp `start` and J_cp at a solution `end`: `Ok(())` when it holds, else
+/// `Err((block, at_start, at_solution))`. For `n_p = r` the values are the
+/// determinants of each diagonal block of J_cp (`passive`'s blocks; one block:
+/// det J_cp) at both ends, which must be non-zero and of one sign; for
+/// `n_p < r`, det(J_wᵀ J_w) and det(J_wᵀ J_cp) with `J_w = start`.
 pub fn same_branch<T: Real, const NP: usize, const R: usize>(
     start: &Matrix<T, R, NP>,
     end: &Matrix<T, R, NP>,
-) -> (bool, T, T) {
-    let (a, b) = if NP == R {
-        (square_determinant(start), square_determinant(end))
-    } else {
-        (gram_determinant(start, start), gram_determinant(start, end))
-    };
-    let same = (a > T::ZERO && b > T::ZERO) || (a < T::ZERO && b < T::ZERO);
-    (same, a, b)
+    passive: &PassiveJoints<NP, R>,
+) -> Result<(), (usize, T, T)> {
+    let differ = |a: T, b: T| !((a > T::ZERO && b > T::ZERO) || (a < T::ZERO && b < T::ZERO));
+    if NP < R {
+        let (a, b) = (gram_determinant(start, start), gram_determinant(start, end));
+        return if differ(a, b) { Err((0, a, b)) } else { Ok(()) };
+    }
+    for block in 0..NP {
+        if !passive.column_block.contains(&block) {
+            continue;
+        }
+        let a = block_determinant(start, passive, block);
+        let b = block_determinant(end, passive, block);
+        if differ(a, b) {
+            return Err((block, a, b));
+        }
+    }
+    Ok(())
 }
 
-/// det of an `R`×`NP` matrix with `R == NP` (1 otherwise; not called then).
-fn square_determinant<T: Real, const NP: usize, const R: usize>(j: &Matrix<T, R, NP>) -> T {
+/// det of the diagonal block `block` of a square J_cp: its rows and columns
+/// gathered in order into the top-left corner of an identity. A block with
+/// more rows than columns (an inconsistent `passive`) gathers only as many.
+fn block_determinant<T: Real, const NP: usize, const R: usize>(
+    j: &Matrix<T, R, NP>,
+    passive: &PassiveJoints<NP, R>,
+    block: usize,
+) -> T {
     let mut a = zeros::<T, NP, NP>();
-    for (dst, src) in a.iter_mut().zip(j.iter()) {
-        *dst = *src;
+    for (k, row) in a.iter_mut().enumerate() {
+        row[k] = T::ONE;
+    }
+    let mut dst_row = 0;
+    for (src, &rb) in j.iter().zip(passive.row_block.iter()) {
+        if rb != block {
+            continue;
+        }
+        let Some(dst) = a.get_mut(dst_row) else {
+            break;
+        };
+        let mut dst_col = 0;
+        for (&v, &cb) in src.iter().zip(passive.column_block.iter()) {
+            if cb == block {
+                if let Some(d) = dst.get_mut(dst_col) {
+                    *d = v;
+                }
+                dst_col += 1;
+            }
+        }
+        dst_row += 1;
     }
     determinant(&a)
 }
@@ -297,7 +367,7 @@ pub fn solve_closure_with<T: Real, const NP: usize, const R: usize, F, S>(
     mut residual_and_jacobian: F,
     mut step: S,
     warm_start: &[T; NP],
-    revolute: &[bool; NP],
+    passive: &PassiveJoints<NP, R>,
     options: &SolveOptions<T>,
 ) -> Result<ClosureSolution<T, NP>, SolveError<T>>
 where
@@ -344,15 +414,16 @@ where
                 iterations,
             });
         }
-        match same_branch(&start_jac, jac) {
-            (true, _, _) => Ok(ClosureSolution {
+        match same_branch(&start_jac, jac, passive) {
+            Ok(()) => Ok(ClosureSolution {
                 passive: theta,
                 residual: res,
                 iterations,
             }),
-            (false, at_start, at_solution) => Err(SolveError::BranchChanged {
+            Err((block, at_start, at_solution)) => Err(SolveError::BranchChanged {
                 residual: res,
                 iterations,
+                block,
                 at_start,
                 at_solution,
             }),
@@ -381,7 +452,7 @@ where
             for (t, &s) in trial.iter_mut().zip(delta.iter()) {
                 *t += lambda * s;
             }
-            let trial = wrapped(trial, warm_start, revolute);
+            let trial = wrapped(trial, warm_start, &passive.revolute);
             let (ct, jt) = residual_and_jacobian(&trial);
             let rt = norm(&ct);
             if rt.is_finite() && all_finite(&jt) && vec_max_abs(&trial).is_finite() {

@@ -4,13 +4,13 @@ use std::cell::RefCell;
 use std::f64::consts::PI;
 
 use mechgen_runtime::{
-    reduced_jacobian, reduced_jacobian_lstsq, solve_closure, ClosureSolution, Matrix, SolveError,
-    SolveOptions, MAX_BACKTRACKS,
+    reduced_jacobian, reduced_jacobian_lstsq, solve_closure, ClosureSolution, Matrix,
+    PassiveJoints, SolveError, SolveOptions, MAX_BACKTRACKS,
 };
 
-/// Every passive joint of these closures is an angle.
-fn all_revolute<const N: usize>() -> [bool; N] {
-    [true; N]
+/// Every passive joint of these closures is an angle; J_cp is one block.
+fn all_revolute<const N: usize, const R: usize>() -> PassiveJoints<N, R> {
+    PassiveJoints::revolute([true; N])
 }
 
 const L1: f64 = 1.0;
@@ -178,7 +178,7 @@ fn steps_are_clamped_and_angles_stay_within_pi() {
         ([q[0].sin() - 0.5], [[q[0].cos()]])
     };
     let opts = SolveOptions::default();
-    let s = solve_closure(f, &[1.5], &[true], &opts).unwrap();
+    let s = solve_closure(f, &[1.5], &PassiveJoints::revolute([true]), &opts).unwrap();
     assert!((s.passive[0] - PI / 6.0).abs() < 1e-12, "{s:?}");
     let seen = seen.borrow();
     for w in seen.windows(2) {
@@ -193,7 +193,7 @@ fn steps_are_clamped_and_angles_stay_within_pi() {
     let r = solve_closure(
         |q: &[f64; 1]| ([q[0].sin() - 0.5], [[q[0].cos()]]),
         &[1.5],
-        &[true],
+        &PassiveJoints::revolute([true]),
         &free,
     );
     if let Ok(s) = r {
@@ -202,7 +202,7 @@ fn steps_are_clamped_and_angles_stay_within_pi() {
     let lin = solve_closure(
         |q: &[f64; 1]| ([q[0] - 10.0], [[1.0]]),
         &[0.0],
-        &[false],
+        &PassiveJoints::revolute([false]),
         &free,
     )
     .unwrap();
@@ -210,7 +210,7 @@ fn steps_are_clamped_and_angles_stay_within_pi() {
     let lin = solve_closure(
         |q: &[f64; 1]| ([q[0] - 10.0], [[1.0]]),
         &[0.0],
-        &[false],
+        &PassiveJoints::revolute([false]),
         &opts,
     )
     .unwrap();
@@ -237,12 +237,14 @@ fn four_bar_mirror_warm_start_is_reported() {
         for k in 0..24 {
             let w = [i as f64 * PI / 12.0, k as f64 * PI / 12.0, home[2]];
             let (_, _, jw) = four_bar_jacobians(t1, &w);
-            let (same_start, ..) = mechgen_runtime::same_branch(&j_home, &jw);
+            let same_start = mechgen_runtime::same_branch(&j_home, &jw, &all_revolute()).is_ok();
             match solve_closure(f, &w, &all_revolute(), &SolveOptions::default()) {
                 Ok(s) => {
                     let (_, _, js) = four_bar_jacobians(t1, &s.passive);
-                    let (same, ..) = mechgen_runtime::same_branch(&jw, &js);
-                    assert!(same, "{w:?} -> {s:?}");
+                    assert!(
+                        mechgen_runtime::same_branch(&jw, &js, &all_revolute()).is_ok(),
+                        "{w:?} -> {s:?}"
+                    );
                     let home_mode = (0..3).all(|k| (wrap(s.passive[k]) - home[k]).abs() < 1e-9);
                     assert_eq!(home_mode, same_start, "{w:?} -> {s:?}");
                     if !home_mode {
@@ -604,4 +606,41 @@ fn rigid_grasp_reduced_jacobian_is_identity_map() {
         reduced_jacobian_lstsq::<f64, 1, 2, 0, 3, 3>(&j_ca, &j_cp, &j_ma, &j_mp).unwrap();
     assert_eq!(jbar, j_ma);
     assert_eq!(c, j_ca);
+}
+
+#[test]
+fn two_loops_flipping_together_are_seen_per_block() {
+    // Two independent 2-link loops (rows 0-1: joints 0-1, rows 2-3: joints 2-3).
+    // Both elbows flipped: det J_cp = det J1 det J2 keeps its sign, but each
+    // block's changes.
+    let j = |e: f64| -> Matrix<f64, 2, 2> { two_link([1.2, 0.5])(&[0.3, e]).1 };
+    let stack = |a: Matrix<f64, 2, 2>, b: Matrix<f64, 2, 2>| -> Matrix<f64, 4, 4> {
+        let mut m = [[0.0; 4]; 4];
+        for i in 0..2 {
+            for k in 0..2 {
+                m[i][k] = a[i][k];
+                m[i + 2][k + 2] = b[i][k];
+            }
+        }
+        m
+    };
+    let (up, down) = (stack(j(1.0), j(1.0)), stack(j(-1.0), j(-1.0)));
+    let one = PassiveJoints::<4, 4>::revolute([true; 4]);
+    assert!(mechgen_runtime::same_branch(&up, &down, &one).is_ok());
+    let two = PassiveJoints {
+        revolute: [true; 4],
+        column_block: [0, 0, 1, 1],
+        row_block: [0, 0, 1, 1],
+    };
+    match mechgen_runtime::same_branch(&up, &down, &two) {
+        Err((0, a, b)) => assert!(a * b < 0.0),
+        other => panic!("{other:?}"),
+    }
+    assert!(mechgen_runtime::same_branch(&up, &up, &two).is_ok());
+    // Only the second loop flipped: block 1.
+    let half = stack(j(1.0), j(-1.0));
+    assert!(matches!(
+        mechgen_runtime::same_branch(&up, &half, &two),
+        Err((1, ..))
+    ));
 }

@@ -1,5 +1,6 @@
 //! Code generation: Rust source for a mechanism, formatted and deterministic.
 
+pub mod blocks;
 pub mod builder;
 pub mod elimination;
 pub mod emit;

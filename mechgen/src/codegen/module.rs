@@ -623,7 +623,7 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
                         solve_newton(jcp, &c.map(|v| [-v])).map(|x| x.map(|row| row[0]))
                     },
                     warm_start,
-                    &PASSIVE_REVOLUTE,
+                    &PASSIVE_JOINTS,
                     options,
                 )
             },
@@ -639,7 +639,7 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
                 ::mechgen_runtime::solve_closure(
                     |passive: &[T; N_PASSIVE]| residual_and_passive_jacobian(&joints(active, passive) #pass),
                     warm_start,
-                    &PASSIVE_REVOLUTE,
+                    &PASSIVE_JOINTS,
                     options,
                 )
             },
@@ -654,23 +654,37 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
         .passive()
         .into_iter()
         .map(|i| m.joints[i].kind == crate::model::JointKind::Revolute);
+    let (row_block, column_block) =
+        super::blocks::blocks(&super::elimination::pattern(&k.graph, &jcp), np)
+            .unwrap_or_else(|| (vec![0; r], vec![0; np]));
+    let (row_block, column_block) = (
+        row_block.into_iter().map(lit),
+        column_block.into_iter().map(lit),
+    );
     functions.push(Function {
         name: "solve_closure".into(),
         count: step_count,
         plus: Some(step_note),
         tokens: quote! {
             #newton_fn
-            /// Which passive joints are angles: [`solve_closure`] keeps them
-            /// within π of the warm start.
-            pub const PASSIVE_REVOLUTE: [bool; N_PASSIVE] = [#(#passive_revolute),*];
+            /// What [`solve_closure`] knows of the passive joints: which are
+            /// angles (kept within π of the warm start), and the diagonal
+            /// blocks of J_cp (loops solved in sequence), each of which keeps
+            /// the sign of its determinant on one assembly mode.
+            pub const PASSIVE_JOINTS: ::mechgen_runtime::PassiveJoints<N_PASSIVE, N_CONSTRAINTS> =
+                ::mechgen_runtime::PassiveJoints {
+                    revolute: [#(#passive_revolute),*],
+                    column_block: [#(#column_block),*],
+                    row_block: [#(#row_block),*],
+                };
             /// The passive joints from the active ones: Newton's method on
             /// c(θ_a, θ_p) = 0 over θ_p from a warm start (eq. 2, 5, 7), bounded by
             /// `options`; the solution with its residual and iteration count, or
             /// a typed error. It stays on the warm start's assembly mode: steps of
             /// at most `options.max_step`, revolute joints within π of the warm
             /// start, and `SolveError::BranchChanged` when the sign of det J_cp
-            /// (det(J_wᵀ J_cp) when n_p < r) differs between the warm start and
-            /// the solution.
+            /// (per block of [`PASSIVE_JOINTS`]; det(J_wᵀ J_cp) when n_p < r) differs
+            /// between the warm start and the solution.
             #[inline]
             pub fn solve_closure<T: Real>(
                 active: &[T; N_ACTIVE],
