@@ -104,7 +104,7 @@ pub fn configurations(m: &Mechanism, ev: &Evaluator, count: usize, seed: u64) ->
             };
             target[a] = rng.uniform(lo, hi);
         }
-        if let Some(q) = continue_to(ev, &home, &target) {
+        if let Some(q) = continue_to(m, ev, &home, &target) {
             out.push(q);
         }
     }
@@ -112,9 +112,17 @@ pub fn configurations(m: &Mechanism, ev: &Evaluator, count: usize, seed: u64) ->
     out
 }
 
-/// Move the active joints from `home` to those of `target` in small steps,
-/// closing the loops after each.
-fn continue_to(ev: &Evaluator, home: &[f64], target: &[f64]) -> Option<Vec<f64>> {
+/// Move the active joints from `home` to those of `target`, closing the loops
+/// on the way: by the CLI's continuation on home's assembly mode when
+/// n_p = r, else in eight steps closed by the smallest change of all joints.
+fn continue_to(m: &Mechanism, ev: &Evaluator, home: &[f64], target: &[f64]) -> Option<Vec<f64>> {
+    if ev.passive.len() == ev.kinematics.residual.len() {
+        let joints = analysis::continuation::Passive::of(m, ev);
+        let active: Vec<f64> = ev.active.iter().map(|&a| target[a]).collect();
+        return analysis::continuation::continue_to(ev, &joints, home, &active)
+            .ok()
+            .map(|r| r.q);
+    }
     const STEPS: usize = 8;
     let mut q = home.to_vec();
     for s in 1..=STEPS {
@@ -122,11 +130,7 @@ fn continue_to(ev: &Evaluator, home: &[f64], target: &[f64]) -> Option<Vec<f64>>
         for &a in &ev.active {
             q[a] = home[a] + t * (target[a] - home[a]);
         }
-        q = if ev.passive.len() == ev.kinematics.residual.len() {
-            analysis::solve_passive(ev, &q).ok()?.0
-        } else {
-            analysis::close_all_joints(ev, &q).ok()?
-        };
+        q = analysis::close_all_joints(ev, &q).ok()?;
     }
     Some(q)
 }

@@ -252,7 +252,14 @@ fn eval_spatial_pose_and_unreachable_values() {
     assert!(!ok);
     let v: Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["solved"], false);
-    assert!(v["error"].as_str().unwrap().contains("did not converge"));
+    // The path from home stops at the toggle; the message quotes the JSON's residual.
+    let error = v["error"].as_str().unwrap();
+    assert!(error.contains("could not be followed from home"), "{error}");
+    let residual = v["residual"].as_f64().unwrap();
+    assert!(
+        error.contains(&format!("residual {residual:.3e}")),
+        "{error}"
+    );
     // Every joint given: evaluated as given, the residual tells how far off.
     let (ok, out, _) = mechgen(&[
         "eval",

@@ -4,11 +4,12 @@
 //!
 //! The corrector is the runtime's Newton (`mechgen_runtime::newton`) on
 //! dynamic sizes: steps of at most [`MAX_STEP`] per joint, revolute joints
-//! wrapped to within π of the warm start, and the branch invariant
-//! sign det(J_refᵀ J_cp) > 0 after the solve, where J_ref is J_cp at the
-//! configuration the step starts from (for n_p = r: the sign of det J_cp is
-//! kept; it changes only through an actuator singularity, where assembly
-//! modes meet). The path ([`continue_to`]) moves the active joints along the
+//! wrapped to within π of the warm start, and the branch invariant after
+//! the solve against J_ref, J_cp at the configuration the step starts from:
+//! for n_p = r the sign of the determinant of every diagonal block of J_cp's
+//! block-triangular form (one per loop solved in sequence; each changes only
+//! through an actuator singularity, where assembly modes meet), for n_p < r
+//! sign det(J_refᵀ J_cp) > 0. The path ([`continue_to`]) moves the active joints along the
 //! straight line to the target in steps of at most [`MAX_ACTIVE_STEP`],
 //! predicts the passive joints with the tangent −J_cp⁺ J_ca Δθ_a (eq. 7),
 //! corrects, and halves the step when the corrector fails or the branch
@@ -26,7 +27,11 @@ pub const MAX_ACTIVE_STEP: f64 = 0.05;
 pub const MIN_FRACTION: f64 = 1e-7;
 /// The residual a corrector must reach.
 pub const TOLERANCE: f64 = 1e-12;
-const MAX_ITERATIONS: usize = 50;
+/// Newton steps of a standalone solve ([`solve_on_branch`]).
+pub const MAX_ITERATIONS: usize = 50;
+/// Newton steps of the corrector after the tangent predictor: it converges
+/// quadratically from there, so more steps mean the path step is too long.
+const CORRECTOR_ITERATIONS: usize = 8;
 const MAX_BACKTRACKS: usize = 8;
 /// The most path steps (the halving bound makes the count finite anyway).
 const MAX_PATH_STEPS: usize = 200_000;
@@ -55,12 +60,56 @@ impl Failure {
     }
 }
 
-/// Which joints of θ are angles (wrapped within π of the warm start).
-pub fn revolute_mask(m: &Mechanism) -> Vec<bool> {
-    m.joints
-        .iter()
-        .map(|j| j.kind == JointKind::Revolute)
-        .collect()
+/// What the solves know of the joints: which are angles (wrapped within π
+/// of the warm start), and the diagonal blocks of J_cp (rows and passive
+/// columns, as in the generated `PASSIVE_JOINTS`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Passive {
+    /// Per joint of θ.
+    pub revolute: Vec<bool>,
+    pub row_block: Vec<usize>,
+    pub column_block: Vec<usize>,
+}
+
+impl Passive {
+    pub fn of(m: &Mechanism, ev: &Evaluator) -> Passive {
+        let np = ev.passive.len();
+        let r = ev.kinematics.residual.len();
+        let (row_block, column_block) =
+            crate::codegen::blocks::of_passive(&ev.kinematics, &ev.passive)
+                .unwrap_or_else(|| (vec![0; r], vec![0; np]));
+        Passive {
+            revolute: m
+                .joints
+                .iter()
+                .map(|j| j.kind == JointKind::Revolute)
+                .collect(),
+            row_block,
+            column_block,
+        }
+    }
+
+    /// The branch invariant between J_cp at a reference and at a solution:
+    /// the smallest over the blocks of det(B_ref) · det(B), or
+    /// det(J_refᵀ J_cp) when n_p < r; positive on the reference's mode.
+    pub fn invariant(&self, reference: &DMatrix<f64>, jcp: &DMatrix<f64>) -> f64 {
+        let n = jcp.ncols();
+        if n == 0 {
+            return 1.0;
+        }
+        if jcp.nrows() != n {
+            return (reference.transpose() * jcp).determinant();
+        }
+        let block = |j: &DMatrix<f64>, b: usize| -> f64 {
+            let rows: Vec<usize> = (0..n).filter(|&i| self.row_block[i] == b).collect();
+            let cols: Vec<usize> = (0..n).filter(|&k| self.column_block[k] == b).collect();
+            DMatrix::from_fn(rows.len(), cols.len(), |i, k| j[(rows[i], cols[k])]).determinant()
+        };
+        (0..n)
+            .filter(|b| self.column_block.contains(b))
+            .map(|b| block(reference, b) * block(jcp, b))
+            .fold(f64::INFINITY, f64::min)
+    }
 }
 
 /// J_cp at θ.
@@ -68,37 +117,14 @@ pub fn passive_jacobian(ev: &Evaluator, q: &[f64]) -> DMatrix<f64> {
     columns(&ev.constraint_jacobian(q), &ev.passive)
 }
 
-/// The branch invariant between J_cp at a reference and at a solution:
-/// det(J_refᵀ J_cp), positive on the reference's assembly mode (= det J_ref ·
-/// det J_cp when n_p = r).
-pub fn branch_invariant(reference: &DMatrix<f64>, jcp: &DMatrix<f64>) -> f64 {
-    if reference.ncols() == 0 {
-        return 1.0;
-    }
-    (reference.transpose() * jcp).determinant()
-}
-
-/// The sign of det J_cp at θ (n_p = r), or 0 when it is not square or singular.
-pub fn det_sign(ev: &Evaluator, q: &[f64]) -> f64 {
-    let j = passive_jacobian(ev, q);
-    if j.nrows() != j.ncols() || j.ncols() == 0 {
-        return 0.0;
-    }
-    let d = j.determinant();
-    if d == 0.0 || !d.is_finite() {
-        0.0
-    } else {
-        d.signum()
-    }
-}
-
 /// The passive joints of `warm` solved for its active ones, on the mode of
 /// `reference` (a J_cp; `None`: the warm start's own).
 pub fn solve_on_branch(
     ev: &Evaluator,
-    revolute: &[bool],
+    joints: &Passive,
     warm: &[f64],
     reference: Option<&DMatrix<f64>>,
+    max_iterations: usize,
 ) -> Result<(Vec<f64>, f64), Failure> {
     let passive = &ev.passive;
     let own;
@@ -112,7 +138,7 @@ pub fn solve_on_branch(
     let mut q = warm.to_vec();
     let mut c = ev.residual(&q);
     let mut res = c.norm();
-    for _ in 0..MAX_ITERATIONS {
+    for _ in 0..max_iterations {
         if res <= TOLERANCE || !res.is_finite() {
             break;
         }
@@ -129,7 +155,7 @@ pub fn solve_on_branch(
         for _ in 0..=MAX_BACKTRACKS {
             let mut trial = q.clone();
             for (k, &p) in passive.iter().enumerate() {
-                trial[p] = wrap_near(trial[p] + lambda * delta[k], warm[p], revolute[p]);
+                trial[p] = wrap_near(trial[p] + lambda * delta[k], warm[p], joints.revolute[p]);
             }
             let ct = ev.residual(&trial);
             let rt = ct.norm();
@@ -147,7 +173,7 @@ pub fn solve_on_branch(
     if res > TOLERANCE || !res.is_finite() {
         return Err(Failure::NoConvergence { q, residual: res });
     }
-    if branch_invariant(reference, &passive_jacobian(ev, &q)) > 0.0 {
+    if joints.invariant(reference, &passive_jacobian(ev, &q)) > 0.0 {
         Ok((q, res))
     } else {
         Err(Failure::BranchChanged { q, residual: res })
@@ -156,6 +182,14 @@ pub fn solve_on_branch(
 
 /// Δ with J_cp Δ = −c (least squares when n_p < r); `None` when singular.
 fn newton_step(j: &DMatrix<f64>, c: &DVector<f64>) -> Option<DVector<f64>> {
+    if j.is_square() {
+        let lu = j.clone().full_piv_lu();
+        let u = lu.u().diagonal().abs();
+        if j.ncols() == 0 || u.min() <= 1e-13 * u.max().max(1.0) {
+            return None;
+        }
+        return lu.solve(&(-c));
+    }
     let svd = j.clone().svd(true, true);
     let smax = svd.singular_values.max();
     let smin = svd.singular_values.min();
@@ -204,7 +238,7 @@ pub struct Stopped {
 /// (one per active joint) along the straight line in the active joints.
 pub fn continue_to(
     ev: &Evaluator,
-    revolute: &[bool],
+    joints: &Passive,
     start: &[f64],
     target: &[f64],
 ) -> Result<Reached, Stopped> {
@@ -230,14 +264,24 @@ pub fn continue_to(
             .map(|(a, b)| if s >= 1.0 { *b } else { a + s * (b - a) })
             .collect()
     };
+    let mut jc = ev.constraint_jacobian(&q);
     while s < 1.0 && steps < MAX_PATH_STEPS {
         let next = (s + h).min(1.0);
-        let reference = passive_jacobian(ev, &q);
-        let predicted = predict(ev, &q, &reference, &at(next));
-        match solve_on_branch(ev, revolute, &predicted, Some(&reference)) {
+        let reference = columns(&jc, &ev.passive);
+        let predicted = predict(ev, &q, &jc, &reference, &at(next));
+        match solve_on_branch(
+            ev,
+            joints,
+            &predicted,
+            Some(&reference),
+            CORRECTOR_ITERATIONS,
+        ) {
             Ok((solved, _)) => {
                 q = solved;
                 s = next;
+                if s < 1.0 {
+                    jc = ev.constraint_jacobian(&q);
+                }
                 steps += 1;
                 h = (2.0 * h).min(h_max);
             }
@@ -272,7 +316,13 @@ pub fn continue_to(
 
 /// θ with the active joints at `active` and the passive ones moved along the
 /// tangent of the closure, Δθ_p = −J_cp⁺ J_ca Δθ_a (eq. 7).
-fn predict(ev: &Evaluator, q: &[f64], jcp: &DMatrix<f64>, active: &[f64]) -> Vec<f64> {
+fn predict(
+    ev: &Evaluator,
+    q: &[f64],
+    jc: &DMatrix<f64>,
+    jcp: &DMatrix<f64>,
+    active: &[f64],
+) -> Vec<f64> {
     let mut out = q.to_vec();
     let da = DVector::from_iterator(
         active.len(),
@@ -284,9 +334,8 @@ fn predict(ev: &Evaluator, q: &[f64], jcp: &DMatrix<f64>, active: &[f64]) -> Vec
     if jcp.ncols() == 0 {
         return out;
     }
-    let jca = columns(&ev.constraint_jacobian(q), &ev.active);
-    let rhs = -(jca * da);
-    if let Ok(dp) = jcp.clone().svd(true, true).solve(&rhs, 1e-12) {
+    let rhs = -(columns(jc, &ev.active) * da);
+    if let Some(dp) = newton_step(jcp, &(-rhs)) {
         if dp.iter().all(|v| v.is_finite()) {
             for (k, &p) in ev.passive.iter().enumerate() {
                 out[p] += dp[k];
@@ -318,7 +367,7 @@ pub fn home_moved(
         .iter()
         .map(|&p| (p, (polished[p] - written[p]).abs()))
         .fold((ev.passive[0], 0.0), |a, b| if b.1 > a.1 { b } else { a });
-    let invariant = branch_invariant(
+    let invariant = Passive::of(m, ev).invariant(
         &passive_jacobian(ev, written),
         &passive_jacobian(ev, polished),
     );

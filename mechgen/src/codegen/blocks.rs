@@ -5,7 +5,26 @@
 //! together); det J_cp is the product of the blocks' determinants, so the
 //! runtime checks the branch sign per block (`mechgen_runtime::PassiveJoints`).
 
+use crate::ir::Kinematics;
 use std::collections::BTreeSet;
+
+/// [`blocks`] of J_cp, the columns `passive` of the constraint Jacobian
+/// (entries that fold to the constant 0 are structural zeros).
+pub fn of_passive(k: &Kinematics, passive: &[usize]) -> Option<(Vec<usize>, Vec<usize>)> {
+    let pattern: Vec<BTreeSet<usize>> = k
+        .constraint_jacobian
+        .iter()
+        .map(|row| {
+            passive
+                .iter()
+                .enumerate()
+                .filter(|&(_, &c)| k.graph.value(row[c]) != Some(0.0))
+                .map(|(j, _)| j)
+                .collect()
+        })
+        .collect();
+    blocks(&pattern, passive.len())
+}
 
 /// `(row_block, column_block)` for a square pattern (row i's nonzero
 /// columns), blocks numbered in order of their first column; `None` when the

@@ -67,7 +67,7 @@ fn is_zero(g: &Graph, id: Id) -> bool {
     g.value(id) == Some(0.0)
 }
 
-pub(super) fn pattern(g: &Graph, m: &NodeMatrix) -> Vec<BTreeSet<usize>> {
+fn pattern(g: &Graph, m: &NodeMatrix) -> Vec<BTreeSet<usize>> {
     m.iter()
         .map(|row| {
             row.iter()

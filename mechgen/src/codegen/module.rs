@@ -655,8 +655,7 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
         .into_iter()
         .map(|i| m.joints[i].kind == crate::model::JointKind::Revolute);
     let (row_block, column_block) =
-        super::blocks::blocks(&super::elimination::pattern(&k.graph, &jcp), np)
-            .unwrap_or_else(|| (vec![0; r], vec![0; np]));
+        super::blocks::of_passive(k, &m.passive()).unwrap_or_else(|| (vec![0; r], vec![0; np]));
     let (row_block, column_block) = (
         row_block.into_iter().map(lit),
         column_block.into_iter().map(lit),

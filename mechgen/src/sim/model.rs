@@ -18,6 +18,8 @@ pub struct SimModel {
     /// Limits of the active joints (±∞ where none).
     pub lo: Vec<f64>,
     pub hi: Vec<f64>,
+    /// Revolute joints and J_cp's blocks, for the branch-preserving solves.
+    pub joints: analysis::continuation::Passive,
 }
 
 /// The local numbers the controller needs at one configuration.
@@ -105,12 +107,14 @@ impl SimModel {
             lo.push(l);
             hi.push(h);
         }
+        let joints = analysis::continuation::Passive::of(&m, &ev);
         Ok(SimModel {
             m,
             ev,
             home,
             lo,
             hi,
+            joints,
         })
     }
 
@@ -173,8 +177,7 @@ impl SimModel {
     /// residual where the path stopped.
     pub fn solve(&self, qa: &[f64], warm: &[f64]) -> Result<Vec<f64>, f64> {
         if self.c_rank() == 0 && self.residual(warm) <= analysis::assembly::ASSEMBLED {
-            let revolute = analysis::continuation::revolute_mask(&self.m);
-            return analysis::continuation::continue_to(&self.ev, &revolute, warm, qa)
+            return analysis::continuation::continue_to(&self.ev, &self.joints, warm, qa)
                 .map(|r| r.q)
                 .map_err(|s| s.residual);
         }
