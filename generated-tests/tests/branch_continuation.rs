@@ -722,3 +722,52 @@ fn four_bar_eval_sweep_and_the_same_residual_in_message_and_json() {
         assert!((e.q[k + 1] - want[k]).abs() < 1e-8, "{:?} vs {want:?}", e.q);
     }
 }
+
+#[test]
+fn check_warns_when_polishing_moves_home_to_another_mode_or_far() {
+    use mechgen::analysis::continuation::home_moved;
+    use mechgen::analysis::Evaluator;
+    let m: Mechanism =
+        mechgen::frontend::load_mechanism(&generated_tests::yaml_path("four_bar")).unwrap();
+    let ev = Evaluator::new(&m).unwrap();
+    let full = |s: f64| -> Vec<f64> {
+        let p = four_bar_closed(1.5, s).unwrap();
+        vec![1.5, p[0], p[1], p[2]]
+    };
+    let home = mechanisms::four_bar::home::<f64>().to_vec();
+    let s = if (home[1] - full(1.0)[1]).abs() < 1e-9 {
+        1.0
+    } else {
+        -1.0
+    };
+    // Written on the mirror mode, polished onto home's: another mode.
+    let w = home_moved(&ev, &m, &full(-s), &full(s)).expect("a warning");
+    assert!(w.contains("another assembly mode"), "{w}");
+    // Written close to the polished home: nothing to say.
+    let mut near = full(s);
+    near[2] += 1e-4;
+    assert_eq!(home_moved(&ev, &m, &near, &full(s)), None);
+    // The file of mechanisms/ itself: its written home is within 1e-4.
+    let report = mechgen::cli::check::analyse(&m).unwrap();
+    assert_eq!(report.home_warning, None);
+    assert!(report.text().lines().next().unwrap().ends_with(" ok"));
+    // A file whose written home is 2.1 rad from where polishing takes it.
+    let far = mechgen::frontend::load_mechanism(
+        &PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fixtures/four_bar_far_home.yaml"),
+    )
+    .unwrap();
+    let report = mechgen::cli::check::analyse(&far).unwrap();
+    let w = report.home_warning.clone().expect("a warning");
+    assert!(w.contains("moved `theta4` by 2.142e0"), "{w}");
+    let text = report.text();
+    assert!(
+        text.lines().next().unwrap().ends_with("ok, with a warning"),
+        "{text}"
+    );
+    assert!(text.contains(&format!("warning: {w}")));
+    assert_eq!(
+        field(&report.json(), "home_warning"),
+        &Json::Str(w),
+        "the JSON carries the same warning"
+    );
+}
