@@ -74,12 +74,13 @@ fn check_solve<T: Real, const NP: usize>(
             iterations,
             at_start,
             at_solution,
+            ..
         }) => {
             assert!(*iterations <= options.max_iterations);
             assert!(*residual <= options.tolerance);
             // Reported only when the invariant's sign really differs.
             assert!(
-                !(*at_start * *at_solution > T::ZERO),
+                *at_start * *at_solution <= T::ZERO || (*at_start * *at_solution).is_nan(),
                 "{at_start:?} {at_solution:?}"
             );
         }

@@ -9,6 +9,8 @@
 //! means: the closed form of home's mode, unwrapped along a fine path
 //! (0.005 rad steps) from home, so an answer 2π off the path fails too.
 
+#![allow(clippy::needless_range_loop)] // index loops mirror the legs and joints
+
 use mechgen::cli::eval;
 use mechgen::cli::json::Json;
 use mechgen::model::Mechanism;
