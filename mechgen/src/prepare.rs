@@ -24,6 +24,9 @@ pub struct Prepared {
     pub home: Configuration,
     /// n − rank J_c at home: the instantaneous mobility.
     pub instantaneous_mobility: isize,
+    /// Set when polishing moved home to another assembly mode, or far
+    /// ([`analysis::continuation::home_moved`]): a warning, not a refusal.
+    pub home_warning: Option<String>,
 }
 
 /// Mobility, IR, assembled home and margins of a checked mechanism, or the
@@ -78,7 +81,9 @@ pub fn prepare(m: &Mechanism) -> Result<Prepared, Diagnostic> {
         })?;
     let home = analysis::configuration(&evaluator, m, &assembly.q);
     let instantaneous_mobility = m.joints.len() as isize - home.margins.constraint_rank as isize;
+    let home_warning = analysis::continuation::home_moved(&evaluator, m, &m.home(), &assembly.q);
     Ok(Prepared {
+        home_warning,
         mechanism: m.clone(),
         mobility,
         evaluator,

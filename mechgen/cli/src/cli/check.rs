@@ -54,7 +54,18 @@ impl Report {
         let m = &self.mechanism;
         let mo = &self.mobility;
         let mut s = String::new();
-        let _ = writeln!(s, "{}: {} ({}) ok", m.source, m.name, m.space.as_str());
+        let verdict = if self.home_warning.is_some() {
+            "ok, with a warning"
+        } else {
+            "ok"
+        };
+        let _ = writeln!(
+            s,
+            "{}: {} ({}) {verdict}",
+            m.source,
+            m.name,
+            m.space.as_str()
+        );
         let joints: Vec<String> = m
             .joints
             .iter()
@@ -97,6 +108,9 @@ impl Report {
             if (a.q[i] - j.home).abs() > 1e-12 {
                 let _ = writeln!(s, "            {} {} -> {:.9}", j.name, j.home, a.q[i]);
             }
+        }
+        if let Some(w) = &self.home_warning {
+            let _ = writeln!(s, "            warning: {w}");
         }
         if !a.corrected_active.is_empty() {
             let largest = a
@@ -180,6 +194,10 @@ impl Report {
                         .map(|(j, &v)| (j.name.clone(), Json::Num(v)))
                         .collect(),
                 ),
+            ),
+            (
+                "home_warning",
+                self.home_warning.as_ref().map_or(Json::Null, Json::str),
             ),
             ("margins", margins_json(mg)),
         ])

@@ -18,6 +18,8 @@ pub struct SimModel {
     /// Limits of the active joints (±∞ where none).
     pub lo: Vec<f64>,
     pub hi: Vec<f64>,
+    /// Revolute joints and J_cp's blocks, for the branch-preserving solves.
+    pub joints: analysis::continuation::Passive,
 }
 
 /// The local numbers the controller needs at one configuration.
@@ -99,12 +101,14 @@ impl SimModel {
             lo.push(l);
             hi.push(h);
         }
+        let joints = analysis::continuation::Passive::of(&m, &ev);
         Ok(SimModel {
             m,
             ev,
             home,
             lo,
             hi,
+            joints,
         })
     }
 
@@ -160,7 +164,17 @@ impl SimModel {
     /// `warm` (a full θ). Over-actuated mechanisms (n_p < r) whose active values
     /// drifted off the constraint manifold are closed by the smallest change of
     /// all joints (the step's consistency drift, O(h⁵) for RK4).
+    ///
+    /// When n_p = r the passive joints are followed from `warm` (closed) by
+    /// continuation on its assembly mode (`analysis::continuation`), so a
+    /// large step in `qa` never lands on another mode; `Err` is then the
+    /// residual where the path stopped.
     pub fn solve(&self, qa: &[f64], warm: &[f64]) -> Result<Vec<f64>, f64> {
+        if self.c_rank() == 0 && self.residual(warm) <= analysis::assembly::ASSEMBLED {
+            return analysis::continuation::continue_to(&self.ev, &self.joints, warm, qa)
+                .map(|r| r.q)
+                .map_err(|s| s.residual);
+        }
         let mut q = warm.to_vec();
         for (k, &i) in self.ev.active.iter().enumerate() {
             q[i] = qa[k];
