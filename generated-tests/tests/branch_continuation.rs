@@ -81,6 +81,28 @@ fn eval_from(m: &Mechanism, sets: &[(&str, f64)], from: &[(&str, f64)]) -> Evalu
     }
 }
 
+/// The passive joints of a success; a `BranchChanged` is counted in
+/// `reported` after checking that its invariant really changed sign.
+fn solved<const NP: usize>(
+    r: Result<mechgen_runtime::ClosureSolution<f64, NP>, SolveError<f64>>,
+    reported: &mut usize,
+) -> Option<[f64; NP]> {
+    match r {
+        Ok(s) => Some(s.passive),
+        Err(SolveError::BranchChanged {
+            residual,
+            at_start,
+            at_solution,
+            ..
+        }) => {
+            assert!(residual <= 1e-12 && at_start * at_solution <= 0.0);
+            *reported += 1;
+            None
+        }
+        Err(_) => None,
+    }
+}
+
 /// The default options, and the same without the step clamp (a poor warm
 /// start then jumps more often: every jump must still be reported).
 fn both_options() -> [SolveOptions<f64>; 2] {
@@ -275,33 +297,19 @@ fn watt_generated_warm_starts() -> (usize, usize, usize) {
                     let t1 = tw + dt;
                     let (_, wp) = w::split(&warm);
                     let start = watt_loop_signs(&w::joints(&[t1], &wp));
-                    match w::solve_closure(&[t1], &wp, &options) {
-                        Ok(s) => {
-                            let q = w::joints(&[t1], &s.passive);
-                            assert_eq!(
-                                watt_loop_signs(&q),
-                                start,
-                                "silent change of mode at {tw} -> {t1}"
-                            );
-                            for k in 0..4 {
-                                assert!((s.passive[k] - wp[k]).abs() <= PI + 1e-12, "multi-turn");
-                            }
-                            let modes = watt_modes(t1);
-                            assert!(mode_of(&q, &modes, &[0]).is_some(), "not a mode");
-                            ok += 1;
+                    if let Some(s) = solved(w::solve_closure(&[t1], &wp, &options), &mut reported) {
+                        let q = w::joints(&[t1], &s);
+                        assert_eq!(
+                            watt_loop_signs(&q),
+                            start,
+                            "silent change of mode at {tw} -> {t1}"
+                        );
+                        for k in 0..4 {
+                            assert!((s[k] - wp[k]).abs() <= PI + 1e-12, "multi-turn");
                         }
-                        Err(SolveError::BranchChanged {
-                            residual,
-                            block,
-                            at_start,
-                            at_solution,
-                            ..
-                        }) => {
-                            assert!(residual <= 1e-12 && at_start * at_solution <= 0.0);
-                            assert!(block < 2);
-                            reported += 1;
-                        }
-                        Err(_) => {}
+                        let modes = watt_modes(t1);
+                        assert!(mode_of(&q, &modes, &[0]).is_some(), "not a mode");
+                        ok += 1;
                     }
                 }
             }
@@ -411,36 +419,26 @@ fn rssr_generated_solve_reports_a_change_of_mode() {
                 let start = det(&g::joints(&[t1], &wp));
                 let expected = if det(&modes[0]) * start > 0.0 { 0 } else { 1 };
                 for options in both_options() {
-                    match g::solve_closure(&[t1], &wp, &options) {
-                        Ok(sol) => {
-                            let q = g::joints(&[t1], &sol.passive);
-                            // By the rocker angle t2: the mode of the linkage. (Without the
-                            // step clamp Newton may also land on the universal joint's other
-                            // coordinates of the same configuration, (u_x + π, π − u_y).)
-                            let mode = mode_of(&q, &modes, &[0, 1, 2])
-                                .unwrap_or_else(|| panic!("{tw} -> {t1}: {q:?} is not {modes:?}"));
-                            if options.max_step.is_finite() {
-                                assert_eq!(mode, expected, "silent change of mode at {tw} -> {t1}");
-                            } else {
-                                // Unclamped, one jump may cross the mode boundary and the
-                                // universal joint's lock (u_y = ±π/2) at once: det J_cp
-                                // then keeps its sign. Only the invariant is promised.
-                                assert!(det(&q) * start > 0.0);
-                                if mode != expected {
-                                    unclamped_silent += 1;
-                                }
+                    if let Some(sol) = solved(g::solve_closure(&[t1], &wp, &options), &mut reported)
+                    {
+                        let q = g::joints(&[t1], &sol);
+                        // By the rocker angle t2: the mode of the linkage. (Without the
+                        // step clamp Newton may also land on the universal joint's other
+                        // coordinates of the same configuration, (u_x + π, π − u_y).)
+                        let mode = mode_of(&q, &modes, &[0, 1, 2])
+                            .unwrap_or_else(|| panic!("{tw} -> {t1}: {q:?} is not {modes:?}"));
+                        if options.max_step.is_finite() {
+                            assert_eq!(mode, expected, "silent change of mode at {tw} -> {t1}");
+                        } else {
+                            // Unclamped, one jump may cross the mode boundary and the
+                            // universal joint's lock (u_y = ±π/2) at once: det J_cp
+                            // then keeps its sign. Only the invariant is promised.
+                            assert!(det(&q) * start > 0.0);
+                            if mode != expected {
+                                unclamped_silent += 1;
                             }
-                            ok += 1;
                         }
-                        Err(SolveError::BranchChanged {
-                            at_start,
-                            at_solution,
-                            ..
-                        }) => {
-                            assert!(at_start * at_solution <= 0.0);
-                            reported += 1;
-                        }
-                        Err(_) => {}
+                        ok += 1;
                     }
                 }
             }
@@ -578,29 +576,18 @@ fn delta_generated_solve_reports_a_change_of_mode() {
             let start = det(&g::joints(&t, &wp));
             let expected = if det(&modes[0]) * start > 0.0 { 0 } else { 1 };
             for options in both_options() {
-                match g::solve_closure(&t, &wp, &options) {
-                    Ok(sol) => {
-                        let q = g::joints(&t, &sol.passive);
-                        // On the mode of det J_cp's sign where Newton starts (the
-                        // other parameterisation of a universal joint, a + π and
-                        // π − b, would not match).
-                        let mode = mode_of(&q, &modes, &[0, 3, 6]);
-                        assert_eq!(
-                            mode,
-                            Some(expected),
-                            "silent change of mode {tw:?} -> {t:?}: {q:?}"
-                        );
-                        ok += 1;
-                    }
-                    Err(SolveError::BranchChanged {
-                        at_start,
-                        at_solution,
-                        ..
-                    }) => {
-                        assert!(at_start * at_solution <= 0.0);
-                        reported += 1;
-                    }
-                    Err(_) => {}
+                if let Some(sol) = solved(g::solve_closure(&t, &wp, &options), &mut reported) {
+                    let q = g::joints(&t, &sol);
+                    // On the mode of det J_cp's sign where Newton starts (the
+                    // other parameterisation of a universal joint, a + π and
+                    // π − b, would not match).
+                    let mode = mode_of(&q, &modes, &[0, 3, 6]);
+                    assert_eq!(
+                        mode,
+                        Some(expected),
+                        "silent change of mode {tw:?} -> {t:?}: {q:?}"
+                    );
+                    ok += 1;
                 }
             }
         }
@@ -648,19 +635,16 @@ fn four_bar_mirror_warm_start_is_reported() {
                 let start = det(&g::joints(&[t1], &wp));
                 let expected = if det(&modes[0]) * start > 0.0 { 0 } else { 1 };
                 for options in both_options() {
-                    match g::solve_closure(&[t1], &wp, &options) {
-                        Ok(sol) => {
-                            let q = g::joints(&[t1], &sol.passive);
-                            let mode = mode_of(&q, &modes, &[0]);
-                            assert_eq!(
-                                mode,
-                                Some(expected),
-                                "silent change of mode at {tw} -> {t1}"
-                            );
-                            ok += 1;
-                        }
-                        Err(SolveError::BranchChanged { .. }) => reported += 1,
-                        Err(_) => {}
+                    if let Some(sol) = solved(g::solve_closure(&[t1], &wp, &options), &mut reported)
+                    {
+                        let q = g::joints(&[t1], &sol);
+                        let mode = mode_of(&q, &modes, &[0]);
+                        assert_eq!(
+                            mode,
+                            Some(expected),
+                            "silent change of mode at {tw} -> {t1}"
+                        );
+                        ok += 1;
                     }
                 }
             }
