@@ -119,7 +119,7 @@ mod tests {
     fn four_bar() -> Mechanism {
         let text = std::fs::read_to_string(concat!(
             env!("CARGO_MANIFEST_DIR"),
-            "/../mechanisms/four_bar.yaml"
+            "/../../mechanisms/four_bar.yaml"
         ))
         .unwrap();
         mechgen::frontend::parse_mechanism("four_bar.yaml", &text).unwrap()
