@@ -8,8 +8,8 @@
 use crate::analysis::{AssemblyError, SingularJcp};
 use crate::codegen::builder::BuildError;
 use crate::codegen::emit::NonFiniteConstant;
-use crate::codegen::GenerateError;
-use crate::frontend::diagnostic::Diagnostics;
+use crate::codegen::{GenerateError, SettingsError};
+use crate::frontend::diagnostic::{Diagnostic, Diagnostics};
 use crate::frontend::expr::ExprError;
 use crate::frontend::yaml::YamlError;
 use crate::ir::lower::LowerError;
@@ -81,15 +81,15 @@ impl fmt::Display for YamlError {
 
 impl std::error::Error for YamlError {}
 
-impl From<LowerError> for GenerateError {
-    fn from(e: LowerError) -> Self {
-        GenerateError::Lower(e)
+impl From<Diagnostic> for GenerateError {
+    fn from(d: Diagnostic) -> Self {
+        GenerateError::Prepare(d)
     }
 }
 
-impl From<AssemblyError> for GenerateError {
-    fn from(e: AssemblyError) -> Self {
-        GenerateError::Assembly(e)
+impl From<SettingsError> for GenerateError {
+    fn from(e: SettingsError) -> Self {
+        GenerateError::Settings(e)
     }
 }
 
@@ -118,7 +118,8 @@ mod tests {
         host_error::<BuildError>();
         host_error::<GenerateError>();
         host_error::<Diagnostics>();
-        host_error::<crate::frontend::diagnostic::Diagnostic>();
+        host_error::<Diagnostic>();
+        host_error::<SettingsError>();
         host_error::<LowerError>();
         host_error::<AssemblyError>();
         host_error::<NonFiniteConstant>();
@@ -140,11 +141,15 @@ mod tests {
             worst_value: 0.2,
             closure: 0,
         };
-        let g = GenerateError::from(assembly.clone());
-        assert_eq!(g.to_string(), assembly.to_string());
+        assert!(assembly
+            .to_string()
+            .contains("`chain1-chain2.x` misses by 2.000e-1"));
+        let settings = SettingsError("`crate::` is not a path".into());
+        let g = GenerateError::from(settings.clone());
+        assert_eq!(g.to_string(), settings.to_string());
         assert_eq!(
             g.source().map(|s| s.to_string()),
-            Some(assembly.to_string())
+            Some(settings.to_string())
         );
         let boxed: Box<dyn Error> = Box::new(BuildError::Generate {
             file: "a.yaml".into(),
@@ -157,8 +162,6 @@ mod tests {
         assert!(boxed.source().is_some_and(|s| s.is::<GenerateError>()));
         let invalid = BuildError::from(Diagnostics::default());
         assert!(invalid.source().is_some_and(|s| s.is::<Diagnostics>()));
-        assert!(GenerateError::UnderActuated { n_passive: 2, r: 1 }
-            .source()
-            .is_none());
+        assert!(GenerateError::Internal("x".into()).source().is_none());
     }
 }

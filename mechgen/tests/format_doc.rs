@@ -1,6 +1,6 @@
 //! `docs/format.md` is the user's reference of the format: every YAML block
 //! in it is a complete mechanism file that the front end accepts, `check`
-//! assembles and the generator compiles, its examples together use every
+//! assembles (the prepare stage of `check`) and the generator compiles, its examples together use every
 //! construct it documents, and it names every top-level key and function.
 
 use std::path::Path;
@@ -38,9 +38,12 @@ fn every_yaml_example_is_a_valid_mechanism() {
         let shown = format!("docs/format.md:{line}");
         let m = mechgen::frontend::parse_mechanism(&shown, text)
             .unwrap_or_else(|d| panic!("{shown}: the example is refused:\n{d}"));
-        let report = mechgen::cli::check::analyse(&m)
+        let prepared = mechgen::prepare(&m)
             .unwrap_or_else(|e| panic!("{shown}: check refuses the example: {e}"));
-        assert!(report.text().contains(" ok"), "{shown}: {}", report.text());
+        assert!(
+            prepared.assembly.residual_after < 1e-9,
+            "{shown}: not assembled"
+        );
         mechgen::generate(&m).unwrap_or_else(|e| panic!("{shown}: cannot generate: {e}"));
         names.push(m.name.clone());
     }

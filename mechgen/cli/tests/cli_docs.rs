@@ -8,7 +8,7 @@ use std::path::Path;
 use std::process::Command;
 
 fn root() -> &'static Path {
-    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
 }
 
 fn mechgen(args: &[&str]) -> (bool, String) {
@@ -27,7 +27,7 @@ fn mechgen(args: &[&str]) -> (bool, String) {
 fn format_and_help_format_point_to_the_reference() {
     let (ok, text) = mechgen(&["format"]);
     assert!(ok);
-    assert_eq!(text, mechgen::cli::format_help::SUMMARY);
+    assert_eq!(text, mechgen_cli::cli::format_help::SUMMARY);
     for doc in ["docs/format.md", "docs/method.md", "docs/eval-json.md"] {
         assert!(text.contains(doc), "{doc}");
         assert!(root().join(doc).is_file(), "{doc} exists");
@@ -41,7 +41,7 @@ fn format_and_help_format_point_to_the_reference() {
 
 #[test]
 fn the_summary_example_is_a_valid_file() {
-    let example: String = mechgen::cli::format_help::SUMMARY
+    let example: String = mechgen_cli::cli::format_help::SUMMARY
         .lines()
         .skip_while(|l| !l.starts_with("  format: 1"))
         .take_while(|l| !l.is_empty())
