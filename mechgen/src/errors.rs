@@ -118,7 +118,8 @@ mod tests {
         host_error::<BuildError>();
         host_error::<GenerateError>();
         host_error::<Diagnostics>();
-        host_error::<crate::frontend::diagnostic::Diagnostic>();
+        host_error::<Diagnostic>();
+        host_error::<SettingsError>();
         host_error::<LowerError>();
         host_error::<AssemblyError>();
         host_error::<NonFiniteConstant>();
@@ -133,6 +134,23 @@ mod tests {
 
     #[test]
     fn errors_convert_and_keep_their_source() {
+        let assembly = AssemblyError {
+            residual_before: 0.5,
+            residual_after: 0.25,
+            worst_row: "chain1-chain2.x".into(),
+            worst_value: 0.2,
+            closure: 0,
+        };
+        assert!(assembly
+            .to_string()
+            .contains("`chain1-chain2.x` misses by 2.000e-1"));
+        let settings = SettingsError("`crate::` is not a path".into());
+        let g = GenerateError::from(settings.clone());
+        assert_eq!(g.to_string(), settings.to_string());
+        assert_eq!(
+            g.source().map(|s| s.to_string()),
+            Some(settings.to_string())
+        );
         let refused = Diagnostic::new(
             "a.yaml",
             crate::frontend::diagnostic::Span::new(3, 5, 1),
