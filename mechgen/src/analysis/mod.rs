@@ -3,6 +3,7 @@
 
 pub mod assembly;
 pub mod evaluate;
+pub mod nonholonomic;
 pub mod reduced;
 pub mod singularity;
 

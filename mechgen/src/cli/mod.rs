@@ -4,6 +4,7 @@
 pub mod check;
 pub mod eval;
 pub mod json;
+pub mod mobile;
 pub mod simulate;
 
 use crate::frontend;
@@ -115,6 +116,14 @@ pub fn run(cli: Cli) -> ExitCode {
             let mut ok = true;
             let mut reports = Vec::new();
             for f in &files {
+                if let Some(r) = mobile::check(f) {
+                    match r {
+                        Ok((_, j)) if json => reports.push(j),
+                        Ok((text, _)) => println!("{text}"),
+                        Err(()) => ok = false,
+                    }
+                    continue;
+                }
                 let Some(m) = load(f) else {
                     ok = false;
                     continue;
@@ -143,6 +152,9 @@ pub fn run(cli: Cli) -> ExitCode {
             }
         }
         Command::Generate { file, out } => {
+            if let Some(code) = mobile::generate(&file, out.as_deref()) {
+                return code;
+            }
             let Some(m) = load(&file) else {
                 return ExitCode::FAILURE;
             };

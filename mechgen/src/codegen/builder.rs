@@ -13,7 +13,7 @@
 //! and in the crate: `mechgen_runtime::include_mechanism!("four_bar");`.
 
 use super::{generate, GenerateError};
-use crate::frontend::{self, diagnostic::Diagnostics};
+use crate::frontend::{self, diagnostic::Diagnostics, wheels::Parsed};
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -117,6 +117,7 @@ impl Builder {
                 .ok_or(BuildError::NoOutDir)?,
         };
         let mut problems = Diagnostics::default();
+        // holonomic mechanisms (Ok) and mobile robots (Err), in file order
         let mut mechanisms = Vec::new();
         for path in &self.files {
             if self.cargo {
@@ -132,8 +133,9 @@ impl Builder {
                     })
                 }
             };
-            match frontend::parse_mechanism(&shown, &text) {
-                Ok(m) => mechanisms.push(m),
+            match frontend::wheels::parse_file(&shown, &text) {
+                Ok(Parsed::Mechanism(m)) => mechanisms.push(Ok(m)),
+                Ok(Parsed::Mobile(r)) => mechanisms.push(Err(r)),
                 Err(d) => {
                     problems.items.extend(d.items);
                     problems.sources.extend(d.sources);
@@ -150,8 +152,12 @@ impl Builder {
         let mut written = Vec::new();
         let mut index = String::new();
         for m in &mechanisms {
-            let generated = generate(m).map_err(|error| BuildError::Generate {
-                file: m.source.clone(),
+            let (generated, source) = match m {
+                Ok(m) => (generate(m), &m.source),
+                Err(r) => (super::nonholonomic::generate_mobile(r), &r.source),
+            };
+            let generated = generated.map_err(|error| BuildError::Generate {
+                file: source.clone(),
                 error,
             })?;
             let path = out.join(format!("{}.rs", generated.name));

@@ -4,6 +4,7 @@ pub mod builder;
 pub mod elimination;
 pub mod emit;
 pub mod module;
+pub mod nonholonomic;
 
 pub use builder::Builder;
 

@@ -29,11 +29,11 @@ pub struct ModuleParts {
     pub functions: Vec<(String, OpCount, Option<String>)>,
 }
 
-fn lit(v: usize) -> Literal {
+pub(crate) fn lit(v: usize) -> Literal {
     Literal::usize_unsuffixed(v)
 }
 
-fn flat(m: &NodeMatrix) -> Vec<Id> {
+pub(crate) fn flat(m: &NodeMatrix) -> Vec<Id> {
     m.iter().flatten().copied().collect()
 }
 
@@ -45,7 +45,7 @@ fn select_columns(m: &NodeMatrix, cols: &[usize]) -> NodeMatrix {
 }
 
 /// `[[a, b], [c, d]]` from a flat list of expressions, row by row.
-fn matrix_literal(exprs: &[TokenStream], rows: usize, cols: usize) -> TokenStream {
+pub(crate) fn matrix_literal(exprs: &[TokenStream], rows: usize, cols: usize) -> TokenStream {
     if cols == 0 {
         let rows = lit(rows);
         return quote! { [[]; #rows] };
@@ -924,7 +924,7 @@ fn count_of_partitions(functions: &[Function]) -> OpCount {
         .unwrap_or_default()
 }
 
-fn signed(v: f64) -> TokenStream {
+pub(crate) fn signed(v: f64) -> TokenStream {
     let l = Literal::f64_unsuffixed(v.abs());
     if v < 0.0 {
         quote! { -#l }

@@ -81,57 +81,10 @@ fn lower_in(ctx: &mut Ctx, root: &Node) -> Option<Mechanism> {
         );
     }
 
-    // format
     if let Some(n) = f.get("format") {
-        match n.text() {
-            Some("1") => {}
-            Some(t) if !t.is_empty() => {
-                let v = ctx.number(n, "`format`", false);
-                if v != Some(1.0) && v.is_some() {
-                    ctx.err(
-                        n.span,
-                        format!("unsupported format `{t}`"),
-                        Some("this mechgen reads format 1: write `format: 1`".to_string()),
-                    );
-                }
-            }
-            _ => {
-                ctx.err(
-                    n.span,
-                    format!("expected `1` for `format`, got {}", n.describe()),
-                    Some("write `format: 1`".to_string()),
-                );
-            }
-        }
+        read_format(ctx, n);
     }
-
-    // name
-    let mut name = String::new();
-    if let Some(n) = f.get("name") {
-        if let Some(t) = ctx.scalar_text(n, "`name`", "a snake_case name") {
-            if !suggest::is_snake_case(&t) {
-                let hint = match suggest::to_snake_case(&t) {
-                    Some(s) => format!("the name becomes a Rust module: try `{s}`"),
-                    None => "the name becomes a Rust module: lowercase letters, digits and `_`, starting with a letter".to_string(),
-                };
-                ctx.err(
-                    n.span,
-                    format!("the name `{t}` is not snake_case"),
-                    Some(hint),
-                );
-            } else if suggest::is_rust_keyword(&t) {
-                ctx.err(
-                    n.span,
-                    format!("the name `{t}` is a Rust keyword"),
-                    Some(format!(
-                        "the name becomes a Rust module: try `{t}_mechanism`"
-                    )),
-                );
-            } else {
-                name = t;
-            }
-        }
-    }
+    let name = f.get("name").map(|n| read_name(ctx, n)).unwrap_or_default();
 
     let description = f
         .get("description")
@@ -280,6 +233,58 @@ fn lower_in(ctx: &mut Ctx, root: &Node) -> Option<Mechanism> {
         end_effector: end_effector?,
         task: task?,
     })
+}
+
+/// `format: 1`.
+pub fn read_format(ctx: &mut Ctx, n: &Node) {
+    match n.text() {
+        Some("1") => {}
+        Some(t) if !t.is_empty() => {
+            let v = ctx.number(n, "`format`", false);
+            if v != Some(1.0) && v.is_some() {
+                ctx.err(
+                    n.span,
+                    format!("unsupported format `{t}`"),
+                    Some("this mechgen reads format 1: write `format: 1`".to_string()),
+                );
+            }
+        }
+        _ => {
+            ctx.err(
+                n.span,
+                format!("expected `1` for `format`, got {}", n.describe()),
+                Some("write `format: 1`".to_string()),
+            );
+        }
+    }
+}
+
+/// `name:`, a snake_case name that is not a Rust keyword (empty when in error).
+pub fn read_name(ctx: &mut Ctx, n: &Node) -> String {
+    if let Some(t) = ctx.scalar_text(n, "`name`", "a snake_case name") {
+        if !suggest::is_snake_case(&t) {
+            let hint = match suggest::to_snake_case(&t) {
+                Some(s) => format!("the name becomes a Rust module: try `{s}`"),
+                None => "the name becomes a Rust module: lowercase letters, digits and `_`, starting with a letter".to_string(),
+            };
+            ctx.err(
+                n.span,
+                format!("the name `{t}` is not snake_case"),
+                Some(hint),
+            );
+        } else if suggest::is_rust_keyword(&t) {
+            ctx.err(
+                n.span,
+                format!("the name `{t}` is a Rust keyword"),
+                Some(format!(
+                    "the name becomes a Rust module: try `{t}_mechanism`"
+                )),
+            );
+        } else {
+            return t;
+        }
+    }
+    String::new()
 }
 
 fn chain_ref(ctx: &mut Ctx, n: &Node, chains: &ChainTable, what: &str) -> Option<usize> {

@@ -37,6 +37,7 @@ pub mod lower;
 pub mod params;
 pub mod repeat;
 pub mod suggest;
+pub mod wheels;
 pub mod yaml;
 
 use diagnostic::{Diagnostic, Diagnostics, Span};

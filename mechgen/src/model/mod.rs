@@ -7,6 +7,7 @@
 //! parameters marked `runtime: true` stay symbolic, as [`Expr::Param`].
 
 pub mod expr;
+pub mod mobile;
 pub mod mobility;
 
 pub use expr::{Expr, Func};
