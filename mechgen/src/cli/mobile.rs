@@ -3,12 +3,16 @@
 //! `simulate` tracks a reference with the input–output linearising law.
 
 use super::json::Json;
+use super::simulate::SimulateArgs;
 use crate::analysis::nonholonomic::report;
 use crate::codegen::nonholonomic::generate_mobile;
 use crate::frontend::wheels::{is_mobile, lower_mobile};
 use crate::frontend::{diagnostic::Diagnostics, yaml::parse_yaml};
 use crate::ir::nonholonomic::build;
 use crate::model::mobile::MobileRobot;
+use crate::sim::mobile::{
+    fit_rate, simulate_mobile, write_mobile_outputs, MobileCase, MobileSim, PathShape,
+};
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -91,4 +95,50 @@ pub fn generate(path: &Path, out: Option<&Path>) -> Option<ExitCode> {
             ExitCode::FAILURE
         }
     })
+}
+
+/// `mechgen simulate` of a mobile robot: `--reference circle(R,omega)` (the
+/// default, `circle(1,0.3)`) or `eight(a,omega)`, `--gain k`, from home with
+/// an initial error of (−0.3, 0.2) m.
+pub fn simulate(sim: &MobileSim, a: &SimulateArgs) -> Result<(), String> {
+    let reference = if a.reference == "hold" {
+        "circle(1,0.3)"
+    } else {
+        a.reference.as_str()
+    };
+    let gain: f64 = a
+        .gain
+        .trim()
+        .parse()
+        .map_err(|_| format!("--gain {}: one positive number for a mobile robot", a.gain))?;
+    if !(gain > 0.0 && a.dt > 0.0 && a.duration > 0.0) {
+        return Err("--gain, --dt and --duration must be positive".into());
+    }
+    let case = MobileCase {
+        path: PathShape::parse(reference)?,
+        gain,
+        offset: [-0.3, 0.2],
+        duration: a.duration,
+        dt: a.dt,
+    };
+    let run = simulate_mobile(sim, &case);
+    let files = write_mobile_outputs(sim, &run, &a.out, &sim.robot.name)?;
+    println!(
+        "{}: {} steps, RK4, u = D⁺(ṗ_d + K e) (input-output linearisation)",
+        sim.robot.name,
+        run.samples.len()
+    );
+    for (c, name) in run.task_names.iter().enumerate() {
+        let last = run.samples.last().map_or(f64::NAN, |s| s.error[c]);
+        println!(
+            "  {name}: gain {gain}, fitted decay rate {}, final error {last:.3e}",
+            fit_rate(&run, c).map_or("–".into(), |r| format!("{r:.4}"))
+        );
+    }
+    println!("  max |A θ̇| {:.3e}", run.max_residual);
+    println!("  wrote {}", files.join(", "));
+    match &run.failure {
+        Some(f) => Err(f.clone()),
+        None => Ok(()),
+    }
 }

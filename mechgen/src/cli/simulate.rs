@@ -85,6 +85,9 @@ fn parse_point(s: &str) -> Result<[f64; 3], String> {
 }
 
 pub fn run_simulate(a: &SimulateArgs) -> Result<(), String> {
+    if let Some(sim) = crate::sim::mobile::MobileSim::load(&a.file) {
+        return super::mobile::simulate(&sim?, a);
+    }
     let model = SimModel::load(&a.file)?;
     let home_pose = model.pose(&model.home);
     let reference = Reference::parse(&a.reference, model.planar(), &home_pose)?;

@@ -7,6 +7,7 @@
 
 pub mod csv;
 pub mod draw;
+pub mod mobile;
 pub mod model;
 pub mod paper;
 pub mod plot;

@@ -301,6 +301,7 @@ pub fn paper(mechanisms: &Path, out: &Path) -> Result<Vec<Outcome>, String> {
         md,
         "\n![four_bar_singularities.svg](four_bar_singularities.svg)\n"
     );
+    md.push_str(&super::mobile::paper_mobile(mechanisms, out)?);
     std::fs::write(out.join("index.md"), md).map_err(|e| e.to_string())?;
     Ok(outcomes)
 }

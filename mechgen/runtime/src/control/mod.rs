@@ -9,7 +9,9 @@
 //! * [`objective`]: the objectives of eq. (61) and their gradients;
 //! * [`generic`]: the const-generic wrapper over any generated
 //!   [`Mechanism`](crate::Mechanism) (embedded use, `f32` or `f64`);
-//! * [`linalg`]: the slice linear algebra (symmetric Jacobi eigen-solver).
+//! * [`linalg`]: the slice linear algebra (symmetric Jacobi eigen-solver);
+//! * [`tracking`]: nonholonomic robots (Sec. 5): input–output linearisation
+//!   of a point off the axle (De Luca, Oriolo & Samson 1998).
 //!
 //! The `mechgen simulate` command feeds the interpreter's numbers into the
 //! same [`law::constrained_step`].
@@ -18,6 +20,7 @@ pub mod generic;
 pub mod law;
 pub mod linalg;
 pub mod objective;
+pub mod tracking;
 
 pub use generic::{euler_step, ControlError, Controller, Objectives, Origin, Output};
 pub use law::{
