@@ -12,7 +12,7 @@
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use mechgen::frontend::parse_mechanism;
+use mechgen::frontend::wheels::parse_file;
 
 fn corpus_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/errors")
@@ -47,7 +47,7 @@ fn check(path: &Path) -> Outcome {
     let mut problems = Vec::new();
     let text = fs::read_to_string(path).unwrap();
     let source = format!("tests/errors/{name}");
-    let diags = match parse_mechanism(&source, &text) {
+    let diags = match parse_file(&source, &text) {
         Ok(_) => {
             return Outcome {
                 name,
