@@ -26,7 +26,7 @@ fn robot(name: &str) -> MobileRobot {
     match parse_file(&format!("mechanisms/mobile/{name}.yaml"), &text)
         .unwrap_or_else(|d| panic!("{d}"))
     {
-        Parsed::Mobile(r) => r,
+        Parsed::Mobile(r) => *r,
         Parsed::Mechanism(_) => panic!("{name}: not mobile"),
     }
 }
@@ -137,9 +137,9 @@ fn the_generated_model_agrees_with_finite_differences_of_simulated_motion() {
             let q: [f64; g::N] = w[1].q.clone().try_into().unwrap();
             let u: [f64; g::N_INPUTS] = w[1].u.clone().try_into().unwrap();
             let v = g::velocity(&q, &u);
-            for i in 0..g::N {
+            for (i, vi) in v.iter().enumerate() {
                 let fd = (w[2].q[i] - w[0].q[i]) / (2.0 * h);
-                worst = worst.max((fd - v[i]).abs() / (1.0 + v[i].abs()));
+                worst = worst.max((fd - vi).abs() / (1.0 + vi.abs()));
             }
         }
         assert!(worst < 1e-5, "{name}: finite differences off by {worst:e}");

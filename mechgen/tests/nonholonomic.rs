@@ -4,6 +4,8 @@
 //! from the CSV of `mechgen simulate`, `check` through the binary, and the
 //! mobile front end under mutation (no panic, positioned errors).
 
+#![allow(clippy::needless_range_loop)] // matrix entries read best by index
+
 use mechgen::analysis::nonholonomic::{accessibility, bracket, report};
 use mechgen::frontend::wheels::{parse_file, Parsed};
 use mechgen::ir::nonholonomic::{build, samples, values, MobileModel};
@@ -22,7 +24,7 @@ fn file(rel: &str) -> PathBuf {
 fn robot(rel: &str) -> MobileRobot {
     let text = std::fs::read_to_string(file(rel)).expect("readable");
     match parse_file(rel, &text).unwrap_or_else(|d| panic!("{d}")) {
-        Parsed::Mobile(r) => r,
+        Parsed::Mobile(r) => *r,
         Parsed::Mechanism(_) => panic!("{rel} is not a mobile robot"),
     }
 }

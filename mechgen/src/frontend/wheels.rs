@@ -44,7 +44,7 @@ pub enum Parsed {
     /// Holonomic: chains and closures.
     Mechanism(Mechanism),
     /// With a `mobile_base`.
-    Mobile(MobileRobot),
+    Mobile(Box<MobileRobot>),
 }
 
 /// Whether the file's top level has a `mobile_base` field.
@@ -57,7 +57,7 @@ pub fn is_mobile(root: &Node) -> bool {
 pub fn parse_file(source: &str, text: &str) -> Result<Parsed, Diagnostics> {
     match super::yaml::parse_yaml(text) {
         Ok(root) if is_mobile(&root) => lower_mobile(source, &root)
-            .map(Parsed::Mobile)
+            .map(|r| Parsed::Mobile(Box::new(r)))
             .map_err(|items| Diagnostics::from_items(source, text, items)),
         _ => super::parse_mechanism(source, text).map(Parsed::Mechanism),
     }

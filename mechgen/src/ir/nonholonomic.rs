@@ -373,14 +373,14 @@ pub fn build(robot: &MobileRobot) -> Result<MobileModel, LowerError> {
 
     // A(θ): wheels (world frame), then the explicit rows
     let mut pfaffian = Vec::new();
-    for w in 0..wheels.len() {
+    for (w, wheel) in wheels.iter().enumerate() {
         let body = b.no_slip_row(w);
         let world = b.world_row(&body);
         let z = b.g.zero();
         let mut row = vec![z; n];
         row[..3].copy_from_slice(&world);
-        if let (WheelKind::Caster, Some(v)) = (wheels[w].kind, wheels[w].variable) {
-            row[v] = b.g.constant(-wheels[w].offset);
+        if let (WheelKind::Caster, Some(v)) = (wheel.kind, wheel.variable) {
+            row[v] = b.g.constant(-wheel.offset);
         }
         pfaffian.push(row);
     }

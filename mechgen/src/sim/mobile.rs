@@ -121,7 +121,7 @@ impl MobileSim {
     pub fn load(path: &Path) -> Option<Result<MobileSim, String>> {
         let text = std::fs::read_to_string(path).ok()?;
         match parse_file(&path.display().to_string(), &text) {
-            Ok(Parsed::Mobile(r)) => Some(MobileSim::new(r)),
+            Ok(Parsed::Mobile(r)) => Some(MobileSim::new(*r)),
             Ok(Parsed::Mechanism(_)) => None,
             Err(d) => {
                 let root = crate::frontend::yaml::parse_yaml(&text).ok()?;
@@ -296,8 +296,11 @@ pub fn write_mobile_outputs(
     Ok(files)
 }
 
-/// The body's outline and wheels at configuration q, as world line segments.
-fn robot_lines(sim: &MobileSim, q: &[f64]) -> (Vec<(f64, f64)>, Vec<[(f64, f64); 2]>) {
+/// A polyline in the world plane.
+type Polyline = Vec<(f64, f64)>;
+
+/// The body's outline and wheels at configuration q, as world polylines.
+fn robot_lines(sim: &MobileSim, q: &[f64]) -> (Polyline, Vec<Polyline>) {
     let (x, y, phi) = (q[0], q[1], q[2]);
     let world = |bx: f64, by: f64| {
         (
@@ -332,7 +335,7 @@ fn robot_lines(sim: &MobileSim, q: &[f64]) -> (Vec<(f64, f64)>, Vec<[(f64, f64);
             let a = w.orientation + w.variable.map_or(0.0, |v| q[v]);
             let (cx, cy) = (w.position[0], w.position[1]);
             let (dx, dy) = (w.radius * a.cos(), w.radius * a.sin());
-            [world(cx - dx, cy - dy), world(cx + dx, cy + dy)]
+            vec![world(cx - dx, cy - dy), world(cx + dx, cy + dy)]
         })
         .collect();
     (outline, wheels)

@@ -83,7 +83,8 @@ mod tests {
         let (s, c, b) = (0.4f64.sin(), 0.4f64.cos(), 0.5);
         let d = [[c, -b * s], [s, b * c]];
         let u = point_tracking(&d, &[1.0, 2.0], &[1.5, 1.0], &[0.1, -0.2], &[2.0, 3.0]).unwrap();
-        let want = [0.1 + 2.0 * 0.5, -0.2 + 3.0 * -1.0];
+        // ṗ_d + K (p_d − p) = [0.1 + 2 · 0.5, −0.2 + 3 · (−1)]
+        let want = [1.1, -3.2];
         for i in 0..2 {
             let got = d[i][0] * u[0] + d[i][1] * u[1];
             assert!((got - want[i]).abs() < 1e-12, "{got} vs {}", want[i]);
