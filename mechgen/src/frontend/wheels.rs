@@ -133,15 +133,6 @@ fn read_robot(ctx: &mut Ctx, root: &Node) -> Option<MobileRobot> {
     if has_arm {
         ctx.diags.truncate(before);
     }
-    if let Some(m) = &arm {
-        if !m.closures.is_empty() {
-            ctx.err(
-                m.closures[0].span,
-                "the arm of a mobile base is serial: no closures",
-                Some("remove `closures`; the arm's chain starts at the body frame".to_string()),
-            );
-        }
-    }
     let base = f.get("mobile_base")?;
     read_base(ctx, base, name, description, arm)
 }
