@@ -15,6 +15,7 @@ use std::path::{Path, PathBuf};
 use mechgen::analysis::lints;
 use mechgen::frontend::diagnostic::Diagnostics;
 use mechgen::frontend::parse_mechanism;
+use mechgen::frontend::wheels::parse_file;
 
 fn corpus_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/errors")
@@ -49,7 +50,7 @@ fn check(path: &Path) -> Outcome {
     let mut problems = Vec::new();
     let text = fs::read_to_string(path).unwrap();
     let source = format!("tests/errors/{name}");
-    let diags = match parse_mechanism(&source, &text) {
+    let diags = match parse_file(&source, &text) {
         Ok(_) => {
             return Outcome {
                 name,

@@ -6,6 +6,7 @@ pub mod continuation;
 pub mod dense;
 pub mod evaluate;
 pub mod lints;
+pub mod nonholonomic;
 pub mod reduced;
 pub mod singularity;
 

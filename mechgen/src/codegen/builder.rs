@@ -14,7 +14,7 @@
 
 use super::{generate_with, GenerateError, Settings};
 use crate::analysis::lints;
-use crate::frontend::{self, diagnostic::Diagnostics};
+use crate::frontend::{self, diagnostic::Diagnostics, wheels::Parsed};
 use crate::model::Mechanism;
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -147,6 +147,7 @@ impl Builder {
                 .ok_or(BuildError::NoOutDir)?,
         };
         let mut problems = Diagnostics::default();
+        // holonomic mechanisms (Ok) and mobile robots (Err), in file order
         let mut mechanisms = Vec::new();
         for path in &self.files {
             if self.cargo {
@@ -162,11 +163,12 @@ impl Builder {
                     })
                 }
             };
-            match frontend::parse_mechanism(&shown, &text) {
-                Ok(m) => {
+            match frontend::wheels::parse_file(&shown, &text) {
+                Ok(Parsed::Mechanism(m)) => {
                     self.warnings(&shown, &text, &m, &mut problems);
-                    mechanisms.push(m)
+                    mechanisms.push(Ok(m))
                 }
+                Ok(Parsed::Mobile(r)) => mechanisms.push(Err(r)),
                 Err(d) => {
                     problems.items.extend(d.items);
                     problems.sources.extend(d.sources);
@@ -184,11 +186,14 @@ impl Builder {
         let mut names = Vec::new();
         let mut index = String::new();
         for m in &mechanisms {
-            let generated =
-                generate_with(m, &self.settings).map_err(|error| BuildError::Generate {
-                    file: m.source.clone(),
-                    error,
-                })?;
+            let (generated, source) = match m {
+                Ok(m) => (generate_with(m, &self.settings), &m.source),
+                Err(r) => (super::nonholonomic::generate_mobile(r), &r.source),
+            };
+            let generated = generated.map_err(|error| BuildError::Generate {
+                file: source.clone(),
+                error,
+            })?;
             let path = out.join(format!("{}.rs", generated.name));
             write_if_changed(&path, &generated.source)?;
             index.push_str(&format!(

@@ -6,6 +6,7 @@ pub mod declare;
 pub mod elimination;
 pub mod emit;
 pub mod module;
+pub mod nonholonomic;
 pub mod settings;
 
 pub use builder::Builder;

@@ -1,0 +1,144 @@
+//! The commands on a file with a `mobile_base` (docs/nonholonomic.md):
+//! `check` prints the nonholonomic analysis, `generate` the module,
+//! `simulate` tracks a reference with the input–output linearising law.
+
+use super::json::Json;
+use super::simulate::SimulateArgs;
+use crate::sim::mobile::{
+    fit_rate, simulate_mobile, write_mobile_outputs, MobileCase, MobileSim, PathShape,
+};
+use mechgen::analysis::nonholonomic::report;
+use mechgen::codegen::nonholonomic::generate_mobile;
+use mechgen::frontend::wheels::{is_mobile, lower_mobile};
+use mechgen::frontend::{diagnostic::Diagnostics, yaml::parse_yaml};
+use mechgen::ir::nonholonomic::build;
+use mechgen::model::mobile::MobileRobot;
+use std::path::Path;
+use std::process::ExitCode;
+
+/// `None` when the file is not a mobile robot (or unreadable: the holonomic
+/// path reports that); else the robot or its diagnostics, printed.
+pub fn load_mobile(path: &Path) -> Option<Result<MobileRobot, ()>> {
+    let text = std::fs::read_to_string(path).ok()?;
+    let root = parse_yaml(&text).ok()?;
+    if !is_mobile(&root) {
+        return None;
+    }
+    let source = path.display().to_string();
+    Some(lower_mobile(&source, &root).map_err(|items| {
+        eprintln!("{}", Diagnostics::from_items(&source, &text, items));
+    }))
+}
+
+/// `mechgen check` of one mobile robot: `None` if the file is not one, else
+/// its text and JSON reports, or `Err` (already printed).
+pub fn check(path: &Path) -> Option<Result<(String, Json), ()>> {
+    let Ok(robot) = load_mobile(path)? else {
+        return Some(Err(()));
+    };
+    let model = match build(&robot) {
+        Ok(m) => m,
+        Err(e) => {
+            eprintln!("error: {}: {}", robot.source, e.0);
+            return Some(Err(()));
+        }
+    };
+    let r = report(&robot, &model);
+    let text = format!(
+        "{}: {} (mobile, nonholonomic model θ̇ = Ã(θ) u) ok\n{}",
+        robot.source,
+        robot.name,
+        r.text(&robot, &model)
+    );
+    let a = &r.accessibility;
+    let opt = |v: Option<usize>| v.map_or(Json::Null, |v| Json::Num(v as f64));
+    let json = Json::obj(vec![
+        ("file", Json::str(robot.source.clone())),
+        ("name", Json::str(robot.name.clone())),
+        ("kind", Json::str("mobile")),
+        ("coordinates", Json::strs(&model.names)),
+        ("inputs", Json::strs(&model.inputs)),
+        ("rows", Json::Num(r.rows as f64)),
+        ("rank_a", Json::Num(r.rank_a as f64)),
+        ("degree_of_mobility", opt(r.mobility)),
+        ("degree_of_steerability", opt(r.steerability)),
+        ("holonomic", Json::Bool(a.holonomic())),
+        ("distribution_rank", Json::Num(a.distribution as f64)),
+        ("involutive_closure_rank", Json::Num(a.with_brackets as f64)),
+        ("accessibility_rank", Json::Num(a.accessibility as f64)),
+        ("max_a_annihilator", Json::Num(r.max_a_annihilator)),
+    ]);
+    Some(Ok((text, json)))
+}
+
+/// `mechgen generate` of a mobile robot: `None` if the file is not one.
+pub fn generate(path: &Path, out: Option<&Path>) -> Option<ExitCode> {
+    let Ok(robot) = load_mobile(path)? else {
+        return Some(ExitCode::FAILURE);
+    };
+    Some(match generate_mobile(&robot) {
+        Ok(g) => match out {
+            Some(p) => match mechgen::codegen::builder::write_if_changed(p, &g.source) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("{e}");
+                    ExitCode::FAILURE
+                }
+            },
+            None => {
+                print!("{}", g.source);
+                ExitCode::SUCCESS
+            }
+        },
+        Err(e) => {
+            eprintln!("error: {}: {e}", robot.source);
+            ExitCode::FAILURE
+        }
+    })
+}
+
+/// `mechgen simulate` of a mobile robot: `--reference circle(R,omega)` (the
+/// default, `circle(1,0.3)`) or `eight(a,omega)`, `--gain k`, from home with
+/// an initial error of (−0.3, 0.2) m.
+pub fn simulate(sim: &MobileSim, a: &SimulateArgs) -> Result<(), String> {
+    let reference = if a.reference == "hold" {
+        "circle(1,0.3)"
+    } else {
+        a.reference.as_str()
+    };
+    let gain: f64 = a
+        .gain
+        .trim()
+        .parse()
+        .map_err(|_| format!("--gain {}: one positive number for a mobile robot", a.gain))?;
+    if !(gain > 0.0 && a.dt > 0.0 && a.duration > 0.0) {
+        return Err("--gain, --dt and --duration must be positive".into());
+    }
+    let case = MobileCase {
+        path: PathShape::parse(reference)?,
+        gain,
+        offset: [-0.3, 0.2],
+        duration: a.duration,
+        dt: a.dt,
+    };
+    let run = simulate_mobile(sim, &case);
+    let files = write_mobile_outputs(sim, &run, &a.out, &sim.robot.name)?;
+    println!(
+        "{}: {} steps, RK4, u = D⁺(ṗ_d + K e) (input-output linearisation)",
+        sim.robot.name,
+        run.samples.len()
+    );
+    for (c, name) in run.task_names.iter().enumerate() {
+        let last = run.samples.last().map_or(f64::NAN, |s| s.error[c]);
+        println!(
+            "  {name}: gain {gain}, fitted decay rate {}, final error {last:.3e}",
+            fit_rate(&run, c).map_or("–".into(), |r| format!("{r:.4}"))
+        );
+    }
+    println!("  max |A θ̇| {:.3e}", run.max_residual);
+    println!("  wrote {}", files.join(", "));
+    match &run.failure {
+        Some(f) => Err(f.clone()),
+        None => Ok(()),
+    }
+}
