@@ -19,4 +19,4 @@ pub mod ir;
 pub mod model;
 pub mod sim;
 
-pub use codegen::{generate, Builder};
+pub use codegen::{generate, generate_with, Builder, Trig};

@@ -5,6 +5,7 @@
 //! `paper.md` (Kinematic control of constrained robotic systems):
 //!
 //! * [`Real`]: the scalar trait (`f32`, `f64`), transcendentals through `libm`;
+//! * [`trig`]: batched, vectorisable `sin_cos` over `[T; K]` (f32 in f32 arithmetic);
 //! * [`matrix`]: `Matrix<T, R, C> = [[T; C]; R]` (row-major) and small helpers;
 //! * [`lu_solve`]: `J_cp⁻¹ J_ca` for `n_p = r` (eq. 7–8);
 //! * [`lstsq_with_null`]: `J_cp⁺ J_ca` and `C = Q₂ᵀ J_ca` for `n_p < r`;
@@ -62,6 +63,7 @@ pub mod qr;
 pub mod real;
 pub mod reduced;
 pub mod svd;
+pub mod trig;
 
 pub use lu::{determinant, lu_solve, Singular};
 pub use matrix::{

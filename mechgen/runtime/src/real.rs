@@ -2,7 +2,10 @@
 //!
 //! Generated code is generic over [`Real`] (`fn f<T: Real>(q: &[T; N]) -> ...`) so one
 //! source serves `f32` (single-precision FPUs such as a Cortex-M4F) and `f64`. Every
-//! transcendental goes through [`libm`], so the trait works in `no_std`.
+//! transcendental goes through [`libm`], so the trait works in `no_std`, except the
+//! `f32` sine and cosine, which use the `f32`-native kernel of [`crate::trig`] (libm's
+//! `sinf`/`cosf` compute in `f64`, soft-float on a single-precision FPU), and
+//! [`Real::sin_cos_batch`], which uses [`crate::trig`] for both.
 //!
 //! The trait is not sealed: a user may implement it for their own scalar (a dual
 //! number for automatic differentiation, a fixed-point type), as long as every
@@ -62,6 +65,17 @@ pub trait Real:
     fn cos(self) -> Self;
     /// `(sin, cos)` at once.
     fn sin_cos(self) -> (Self, Self);
+    /// `(sin, cos)` of every lane of `x` at once ([`crate::trig`]: a vectorisable
+    /// routine for `f32` and `f64`; this default calls [`Real::sin_cos`] per lane).
+    #[inline]
+    fn sin_cos_batch<const K: usize>(x: [Self; K]) -> ([Self; K], [Self; K]) {
+        let mut s = [Self::ZERO; K];
+        let mut c = [Self::ZERO; K];
+        for i in 0..K {
+            (s[i], c[i]) = x[i].sin_cos();
+        }
+        (s, c)
+    }
     /// Tangent (radians).
     fn tan(self) -> Self;
     /// Square root (NaN for a negative argument).
@@ -89,7 +103,7 @@ pub trait Real:
 }
 
 macro_rules! impl_real {
-    ($t:ty, $tol:expr, $sin:ident, $cos:ident, $sincos:ident, $tan:ident, $sqrt:ident,
+    ($t:ty, $tol:expr, $batch:path, $sin:ident, $cos:ident, $sincos:ident, $tan:ident, $sqrt:ident,
      $atan2:ident, $asin:ident, $acos:ident, $fabs:ident, $fmax:ident, $fmin:ident,
      $hypot:ident, $copysign:ident) => {
         impl Real for $t {
@@ -112,15 +126,19 @@ macro_rules! impl_real {
             }
             #[inline]
             fn sin(self) -> Self {
-                libm::$sin(self)
+                $sin(self)
             }
             #[inline]
             fn cos(self) -> Self {
-                libm::$cos(self)
+                $cos(self)
             }
             #[inline]
             fn sin_cos(self) -> (Self, Self) {
-                libm::$sincos(self)
+                $sincos(self)
+            }
+            #[inline]
+            fn sin_cos_batch<const K: usize>(x: [Self; K]) -> ([Self; K], [Self; K]) {
+                $batch(x)
             }
             #[inline]
             fn tan(self) -> Self {
@@ -174,10 +192,60 @@ macro_rules! impl_real {
     };
 }
 
+use libm::{cos, sin, sincos};
+
+/// `sinf` through the f32-native [`crate::trig`] kernel (libm's `sinf` computes in `f64`).
+#[inline]
+fn sin_f32(x: f32) -> f32 {
+    crate::trig::sin_cos_f32([x]).0[0]
+}
+
+/// `cosf` through the f32-native [`crate::trig`] kernel.
+#[inline]
+fn cos_f32(x: f32) -> f32 {
+    crate::trig::sin_cos_f32([x]).1[0]
+}
+
+/// `sincosf` through the f32-native [`crate::trig`] kernel.
+#[inline]
+fn sin_cos_f32(x: f32) -> (f32, f32) {
+    let (s, c) = crate::trig::sin_cos_f32([x]);
+    (s[0], c[0])
+}
+
 impl_real!(
-    f64, 1e-12, sin, cos, sincos, tan, sqrt, atan2, asin, acos, fabs, fmax, fmin, hypot, copysign
+    f64,
+    1e-12,
+    crate::trig::sin_cos_f64,
+    sin,
+    cos,
+    sincos,
+    tan,
+    sqrt,
+    atan2,
+    asin,
+    acos,
+    fabs,
+    fmax,
+    fmin,
+    hypot,
+    copysign
 );
 impl_real!(
-    f32, 1e-5, sinf, cosf, sincosf, tanf, sqrtf, atan2f, asinf, acosf, fabsf, fmaxf, fminf, hypotf,
+    f32,
+    1e-5,
+    crate::trig::sin_cos_f32,
+    sin_f32,
+    cos_f32,
+    sin_cos_f32,
+    tanf,
+    sqrtf,
+    atan2f,
+    asinf,
+    acosf,
+    fabsf,
+    fmaxf,
+    fminf,
+    hypotf,
     copysignf
 );

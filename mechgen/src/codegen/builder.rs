@@ -12,7 +12,7 @@
 //! ```
 //! and in the crate: `mechgen_runtime::include_mechanism!("four_bar");`.
 
-use super::{generate, GenerateError};
+use super::{generate_with, GenerateError, Trig};
 use crate::frontend::{self, diagnostic::Diagnostics};
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -23,6 +23,7 @@ pub struct Builder {
     out_dir: Option<PathBuf>,
     index: Option<String>,
     cargo: bool,
+    trig: Trig,
 }
 
 /// Everything that went wrong, for all files at once.
@@ -62,6 +63,12 @@ impl Builder {
             cargo: true,
             ..Default::default()
         }
+    }
+
+    /// How the generated code computes sines and cosines (default [`Trig::Batched`]).
+    pub fn trig(mut self, trig: Trig) -> Self {
+        self.trig = trig;
+        self
     }
 
     /// Add one mechanism file.
@@ -150,7 +157,7 @@ impl Builder {
         let mut written = Vec::new();
         let mut index = String::new();
         for m in &mechanisms {
-            let generated = generate(m).map_err(|error| BuildError::Generate {
+            let generated = generate_with(m, self.trig).map_err(|error| BuildError::Generate {
                 file: m.source.clone(),
                 error,
             })?;

@@ -3,6 +3,7 @@
 //! function are shared), dead nodes are never emitted, and `sin`/`cos` of one
 //! argument become one `sin_cos`.
 
+use super::Trig;
 use crate::ir::{Graph, Id, Op};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
@@ -11,6 +12,7 @@ use quote::{format_ident, quote};
 pub struct Names<'a> {
     pub joints: &'a [String],
     pub params: &'a [String],
+    pub trig: Trig,
 }
 
 /// The statements of a function body and the expressions of its outputs.
@@ -30,7 +32,18 @@ const ATOM: u8 = 4;
 pub struct NonFiniteConstant(pub f64);
 
 pub fn emit(graph: &Graph, outputs: &[Id], names: &Names) -> Result<Body, NonFiniteConstant> {
-    let order = graph.reachable(outputs);
+    let mut order = graph.reachable(outputs);
+    // Batched: the arguments of each sin_cos batch, by depth.
+    let batches = match names.trig {
+        Trig::Batched => batch_by_depth(graph, &mut order),
+        Trig::Libm => Vec::new(),
+    };
+    let mut batch_of = vec![usize::MAX; graph.len()];
+    for (b, args) in batches.iter().enumerate() {
+        for a in args {
+            batch_of[a.index()] = b;
+        }
+    }
     let mut uses = vec![0usize; graph.len()];
     for &id in &order {
         for o in graph.op(id).operands() {
@@ -83,19 +96,34 @@ pub fn emit(graph: &Graph, outputs: &[Id], names: &Names) -> Result<Body, NonFin
             }
             Op::Sin(a) | Op::Cos(a) => {
                 let paired = has_sin[a.index()] && has_cos[a.index()];
+                if trig_names[a.index()].is_none() && batch_of[a.index()] != usize::MAX {
+                    let args = &batches[batch_of[a.index()]];
+                    let mut sines = Vec::new();
+                    let mut cosines = Vec::new();
+                    let mut angles = Vec::new();
+                    for &arg in args {
+                        let (s, c) = trig_idents(graph, arg, names, &mut trig);
+                        sines.push(if has_sin[arg.index()] {
+                            quote! { #s }
+                        } else {
+                            quote! { _ }
+                        });
+                        cosines.push(if has_cos[arg.index()] {
+                            quote! { #c }
+                        } else {
+                            quote! { _ }
+                        });
+                        angles.push(operand(&exprs, arg, ADD));
+                        trig_names[arg.index()] = Some((s, c));
+                    }
+                    statements.push(quote! {
+                        let ([#(#sines),*], [#(#cosines),*]) = T::sin_cos_batch([#(#angles),*]);
+                    });
+                }
                 let (s, c) = match &trig_names[a.index()] {
                     Some(pair) => pair.clone(),
                     None => {
-                        let (s, c) = match graph.op(a) {
-                            Op::Joint(j) => (
-                                format_ident!("s_{}", names.joints[j as usize]),
-                                format_ident!("c_{}", names.joints[j as usize]),
-                            ),
-                            _ => {
-                                trig += 1;
-                                (format_ident!("s{}", trig), format_ident!("c{}", trig))
-                            }
-                        };
+                        let (s, c) = trig_idents(graph, a, names, &mut trig);
                         let arg = operand(&exprs, a, ATOM);
                         if paired {
                             statements.push(quote! { let (#s, #c) = #arg.sin_cos(); });
@@ -155,6 +183,53 @@ pub fn emit(graph: &Graph, outputs: &[Id], names: &Names) -> Result<Body, NonFin
         statements,
         outputs,
     })
+}
+
+/// `s_theta1`/`c_theta1` for a joint angle, else `s3`/`c3` (numbered).
+fn trig_idents(graph: &Graph, arg: Id, names: &Names, trig: &mut usize) -> (Ident, Ident) {
+    match graph.op(arg) {
+        Op::Joint(j) => (
+            format_ident!("s_{}", names.joints[j as usize]),
+            format_ident!("c_{}", names.joints[j as usize]),
+        ),
+        _ => {
+            *trig += 1;
+            (format_ident!("s{}", trig), format_ident!("c{}", trig))
+        }
+    }
+}
+
+/// Reorders `order` (topological) by trigonometric depth — a sin/cos node is one
+/// deeper than its argument, any other node as deep as its deepest operand — with
+/// the sin/cos nodes first within a depth. The result is still topological, and
+/// every depth opens with all its sines and cosines. Returns the distinct
+/// arguments of each depth's sin/cos nodes, in their first order of use.
+fn batch_by_depth(graph: &Graph, order: &mut [Id]) -> Vec<Vec<Id>> {
+    let mut depth = vec![0usize; graph.len()];
+    for &id in order.iter() {
+        let op = graph.op(id);
+        depth[id.index()] = match op {
+            Op::Sin(a) | Op::Cos(a) => depth[a.index()] + 1,
+            _ => op.operands().map(|o| depth[o.index()]).max().unwrap_or(0),
+        };
+    }
+    let is_trig = |id: &Id| matches!(graph.op(*id), Op::Sin(_) | Op::Cos(_));
+    order.sort_by_key(|id| (depth[id.index()], !is_trig(id)));
+    let mut batches: Vec<Vec<Id>> = Vec::new();
+    let mut seen = vec![false; graph.len()];
+    for &id in order.iter() {
+        if let Op::Sin(a) | Op::Cos(a) = graph.op(id) {
+            let level = depth[id.index()] - 1;
+            if batches.len() <= level {
+                batches.resize(level + 1, Vec::new());
+            }
+            if !std::mem::replace(&mut seen[a.index()], true) {
+                batches[level].push(a);
+            }
+        }
+    }
+    batches.retain(|b| !b.is_empty());
+    batches
 }
 
 /// `T::ZERO`, `T::ONE` or `T::from_f64(v)`.

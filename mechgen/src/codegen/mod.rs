@@ -4,8 +4,10 @@ pub mod builder;
 pub mod elimination;
 pub mod emit;
 pub mod module;
+pub mod trig;
 
 pub use builder::Builder;
+pub use trig::Trig;
 
 use crate::analysis::{self, AssemblyError, Evaluator};
 use crate::ir::lower::LowerError;
@@ -56,8 +58,13 @@ pub struct Generated {
     pub source: String,
 }
 
-/// Generate the module of a checked mechanism.
+/// Generate the module of a checked mechanism (batched trigonometry).
 pub fn generate(m: &Mechanism) -> Result<Generated, GenerateError> {
+    generate_with(m, Trig::default())
+}
+
+/// Generate the module of a checked mechanism with the given trigonometry.
+pub fn generate_with(m: &Mechanism, trig: Trig) -> Result<Generated, GenerateError> {
     let mobility = Mobility::of(m);
     if mobility.actuation == Actuation::UnderActuated && mobility.n_passive > mobility.r {
         return Err(GenerateError::UnderActuated {
@@ -72,6 +79,7 @@ pub fn generate(m: &Mechanism) -> Result<Generated, GenerateError> {
         mechanism: m,
         kinematics: &ev.kinematics,
         home: &assembly.q,
+        trig,
     })
     .map_err(|e| GenerateError::NonFinite(e.0))?;
     let file: syn::File = syn::parse2(parts.module).map_err(|e| {

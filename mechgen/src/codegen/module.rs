@@ -13,6 +13,8 @@ pub struct Inputs<'a> {
     pub mechanism: &'a Mechanism,
     pub kinematics: &'a Kinematics,
     pub home: &'a [f64],
+    /// How sines and cosines are computed.
+    pub trig: super::Trig,
 }
 
 /// A generated function: its items and the operation count for the header.
@@ -75,6 +77,7 @@ impl Gen<'_> {
             &Names {
                 joints: &self.joint_names,
                 params: &self.param_names,
+                trig: self.inputs.trig,
             },
         )
     }
