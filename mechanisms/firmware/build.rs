@@ -7,6 +7,7 @@ fn main() {
         .mechanism("../four_bar.yaml")
         .mechanism("../planar_gough_stewart.yaml")
         .mechanism("../stewart_gough_6ups.yaml")
+        .mechanism("../panda.yaml")
         .compile();
     if let Err(e) = result {
         eprintln!("{e}");

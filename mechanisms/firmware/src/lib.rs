@@ -28,6 +28,7 @@
 mechgen_runtime::include_mechanism!("four_bar");
 mechgen_runtime::include_mechanism!("planar_gough_stewart");
 mechgen_runtime::include_mechanism!("stewart_gough_6ups");
+mechgen_runtime::include_mechanism!("panda");
 
 pub mod control;
 
@@ -319,6 +320,23 @@ exports!(
     residual_and_passive_jacobian = mg_stewart_gough_6ups_residual_and_passive_jacobian_f32,
     consistency = mg_stewart_gough_6ups_consistency_f32,
 );
+exports!(
+    panda,
+    flat = flat3,
+    unflat = pose3,
+    width = 12,
+    task_pose = mg_panda_task_pose_f32,
+    constraint_residual = mg_panda_constraint_residual_f32,
+    stacked_jacobian = mg_panda_stacked_jacobian_f32,
+    reduced_jacobian = mg_panda_reduced_jacobian_f32,
+    solve_closure = mg_panda_solve_closure_f32,
+    control_step = mg_panda_control_step_f32,
+    chain_poses = mg_panda_chain_poses_f32,
+    constraint_jacobian = mg_panda_constraint_jacobian_f32,
+    manipulator_jacobian = mg_panda_manipulator_jacobian_f32,
+    residual_and_passive_jacobian = mg_panda_residual_and_passive_jacobian_f32,
+    consistency = mg_panda_consistency_f32,
+);
 
 /// The negative control of `scripts/check-no-panic.sh`: an indexing panic path
 /// (`panic_bounds_check`), which the check must find. Never built by default.
@@ -356,6 +374,15 @@ pub mod demo {
         let home = stewart_gough_6ups::home::<f32>();
         let (a, p) = stewart_gough_6ups::split(&home);
         let mut d = flat3(&stewart_gough_6ups::task_pose(&home));
+        d[2] += 0.01;
+        (a, p, d, [2.0; 6])
+    }
+
+    /// Panda (serial, no passive joints): `(active, passive, desired, gains)`.
+    pub fn panda_inputs() -> ([f32; 7], [f32; 0], [f32; 12], [f32; 6]) {
+        let home = panda::home::<f32>();
+        let (a, p) = panda::split(&home);
+        let mut d = flat3(&panda::task_pose(&home));
         d[2] += 0.01;
         (a, p, d, [2.0; 6])
     }

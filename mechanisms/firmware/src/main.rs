@@ -16,8 +16,8 @@ use mechgen_firmware_example as fw;
 /// from the optimiser (so nothing is folded away), through function pointers
 /// (so every exported function is kept as its own symbol). Returns the
 /// status codes.
-fn control_loop_once() -> [i32; 3] {
-    let mut status = [0; 3];
+fn control_loop_once() -> [i32; 4] {
+    let mut status = [0; 4];
 
     let (a, mut p, d, k) = black_box(fw::demo::four_bar_inputs());
     let mut u = [0.0f32; 1];
@@ -38,6 +38,12 @@ fn control_loop_once() -> [i32; 3] {
     let step =
         black_box(fw::mg_stewart_gough_6ups_control_step_f32 as extern "C" fn(_, _, _, _, _) -> _);
     status[2] = step(&a, &mut p, &d, &k, &mut u);
+    black_box((p, u));
+
+    let (a, mut p, d, k) = black_box(fw::demo::panda_inputs());
+    let mut u = [0.0f32; 7];
+    let step = black_box(fw::mg_panda_control_step_f32 as extern "C" fn(_, _, _, _, _) -> _);
+    status[3] = step(&a, &mut p, &d, &k, &mut u);
     black_box((p, u));
 
     keep_the_other_exports();
@@ -119,6 +125,20 @@ fn keep_the_other_exports() {
         mg_stewart_gough_6ups_residual_and_passive_jacobian_f32,
         mg_stewart_gough_6ups_consistency_f32
     );
+    keep!(
+        panda,
+        12,
+        mg_panda_task_pose_f32,
+        mg_panda_constraint_residual_f32,
+        mg_panda_stacked_jacobian_f32,
+        mg_panda_reduced_jacobian_f32,
+        mg_panda_solve_closure_f32,
+        mg_panda_chain_poses_f32,
+        mg_panda_constraint_jacobian_f32,
+        mg_panda_manipulator_jacobian_f32,
+        mg_panda_residual_and_passive_jacobian_f32,
+        mg_panda_consistency_f32
+    );
     #[cfg(feature = "inject-panic")]
     black_box(black_box(
         fw::mg_injected_panic_f32 as extern "C" fn(_, _) -> _,
@@ -149,9 +169,9 @@ extern crate std;
 fn main() {
     let status = control_loop_once();
     std::println!(
-        "control step status (four_bar, planar_gough_stewart, stewart_gough_6ups): {status:?}"
+        "control step status (four_bar, planar_gough_stewart, stewart_gough_6ups, panda): {status:?}"
     );
-    if status != [0; 3] {
+    if status != [0; 4] {
         std::process::exit(1);
     }
 }
