@@ -1,5 +1,6 @@
 //! Generates the synthetic growth families (src/families.rs) into OUT_DIR,
-//! so that `bench-growth` can time their evaluation.
+//! so that `bench-growth` can time their evaluation, and the four-bar and the
+//! Panda with libm trigonometry (src/trig_paths.rs).
 
 #[path = "src/families.rs"]
 mod families;
@@ -31,4 +32,25 @@ fn main() {
         .unwrap();
     }
     std::fs::write(out.join("growth.rs"), index).expect("write");
+    libm_trig(&out);
+}
+
+/// The four-bar and the Panda generated with `Trig::Libm` (one `sin_cos` per
+/// angle), for src/trig_paths.rs: the batched and the libm trigonometry side by side.
+fn libm_trig(out: &std::path::Path) {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../mechanisms");
+    let mut index = String::new();
+    for name in ["four_bar", "panda"] {
+        let path = dir.join(format!("{name}.yaml"));
+        println!("cargo:rerun-if-changed={}", path.display());
+        let m = mechgen::frontend::load_mechanism(&path).unwrap_or_else(|d| panic!("{d}"));
+        let g = mechgen::generate_with(&m, mechgen::Trig::Libm).expect("generates");
+        std::fs::write(out.join(format!("libm_trig_{name}.rs")), g.source).expect("write");
+        writeln!(
+            index,
+            "include!(concat!(env!(\"OUT_DIR\"), \"/libm_trig_{name}.rs\"));"
+        )
+        .unwrap();
+    }
+    std::fs::write(out.join("libm_trig.rs"), index).expect("write");
 }

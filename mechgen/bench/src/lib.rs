@@ -17,6 +17,7 @@ pub mod growth;
 pub mod interp;
 pub mod panda_k;
 pub mod timing;
+pub mod trig_paths;
 
 use mechgen_runtime::{Pose2, Pose3};
 use nalgebra::{DMatrix, Isometry3};
@@ -493,5 +494,6 @@ pub fn all_jobs() -> Vec<Job> {
     suite!(jobs, stewart_gough_6ups, pose3, lu);
     suite!(jobs, panda, pose3);
     panda_k_jobs(&mut jobs);
+    trig_paths::jobs(&mut jobs);
     jobs
 }

@@ -29,6 +29,10 @@ fn every_method_agrees_with_the_generated_code() {
             "{m}"
         );
     }
+    assert!(
+        jobs.iter().filter(|j| j.method == "libm").count() == 2,
+        "the libm-trigonometry variants (four-bar, Panda) were checked"
+    );
     assert!(jobs.iter().any(|j| j.method == "k"), "the k comparison ran");
 }
 

@@ -3,6 +3,8 @@
 //! to 2¹²·π/2 and in the integer fallback beyond, the libm fallback for huge f64,
 //! NaN for non-finite angles.
 
+#![allow(clippy::needless_range_loop)]
+
 mod common;
 
 use common::Rng;
@@ -64,7 +66,7 @@ fn div_f(a: Dd, d: f64) -> Dd {
 
 /// π/2 as four doubles (212 bits).
 const PIO2: [f64; 4] = [
-    1.5707963267948966,
+    core::f64::consts::FRAC_PI_2,
     6.123233995736766e-17,
     -1.4973849048591698e-33,
     5.562271104316826e-50,
