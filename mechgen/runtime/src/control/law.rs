@@ -5,6 +5,8 @@
 //! `θ̇_a = G⁺ [ẋ_d + K e; 0] + (I − G⁺ G) ū`.
 //! It is computed without forming `G⁺` and without choosing rows of `C`:
 //!
+//! 0. When `C = 0` (`c_rank = 0`) and `J̄_task` is square, [`super::square`]
+//!    inverts it directly, unless σ_min might be below ε (then on to 1.).
 //! 1. `N` (n_a×k): an orthonormal basis of the null space of `C` (the active
 //!    velocities that keep the passive rates solvable, `C θ̇_a = 0`), from the
 //!    eigenvectors of `CᵀC`; `rank C` is the structural `r − n_p` (capped by the
@@ -35,6 +37,7 @@
 //! kept) and the status says so.
 
 use super::linalg::{add, at, fits, gram, put, sym_eigen};
+use super::square::square_step;
 use crate::real::Real;
 
 /// Parameters of the damped, constrained least-squares step.
@@ -285,6 +288,23 @@ pub fn constrained_step<T: Real>(
         return Status::failed();
     };
 
+    // C = 0 and J̄_task square: one inverse, unless σ_min may be below ε.
+    if c_rank == 0 && nt == na {
+        if let Some(sigma_min) = square_step(j, na, rhs, p, a, g, b, z, u) {
+            let status = Status {
+                sigma_min,
+                lambda: T::ZERO,
+                damping: false,
+                constraint_rank: 0,
+                task_rank: na,
+                saturated: false,
+                scale: T::ONE,
+                ok: true,
+            };
+            return saturate(u, na, p, status);
+        }
+    }
+
     // 1. N: null space of C.
     let (k, rank_c) = null_basis(c, rc, na, c_rank, p.rank_tolerance, basis, g, v);
 
@@ -347,15 +367,29 @@ pub fn constrained_step<T: Real>(
             add(z, l, coef * at(w, l * na + i));
         }
     }
-    let mut peak = T::ZERO;
     for i in 0..na {
         let mut acc = T::ZERO;
         for jj in 0..k {
             acc += at(basis, i * na + jj) * at(z, jj);
         }
         put(u, i, acc);
-        peak = peak.max(acc.abs());
     }
+    let status = Status {
+        sigma_min,
+        lambda: lambda2.sqrt(),
+        damping: lambda2 > T::ZERO,
+        constraint_rank: rank_c,
+        task_rank,
+        saturated: false,
+        scale: T::ONE,
+        ok: true,
+    };
+    saturate(u, na, p, status)
+}
+
+/// Rate saturation (module docs): scales `u` down to `max_rate` if needed.
+fn saturate<T: Real>(u: &mut [T], na: usize, p: &DlsParams<T>, status: Status<T>) -> Status<T> {
+    let peak = u.iter().take(na).fold(T::ZERO, |peak, x| peak.max(x.abs()));
     let mut scale = T::ONE;
     if peak > p.max_rate {
         scale = p.max_rate / peak;
@@ -364,14 +398,9 @@ pub fn constrained_step<T: Real>(
         }
     }
     Status {
-        sigma_min,
-        lambda: lambda2.sqrt(),
-        damping: lambda2 > T::ZERO,
-        constraint_rank: rank_c,
-        task_rank,
         saturated: scale < T::ONE,
         scale,
-        ok: true,
+        ..status
     }
 }
 

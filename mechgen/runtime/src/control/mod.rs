@@ -18,6 +18,7 @@ pub mod generic;
 pub mod law;
 pub mod linalg;
 pub mod objective;
+mod square;
 
 pub use generic::{euler_step, ControlError, Controller, Objectives, Origin, Output};
 pub use law::{
