@@ -116,15 +116,14 @@ fn two_diff_f64(a: f64, b: f64) -> (f64, f64) {
 /// Rotate `(sin r, cos r)` by `n·π/2`.
 #[inline(always)]
 fn quadrant_f64(n: u64, s: f64, c: f64) -> (f64, f64) {
-    // Bit masks instead of a select, so that the loop vectorises without 64-bit
-    // integer compares (SSE2).
-    let swap = 0u64.wrapping_sub(n & 1);
-    let (sb, cb) = (s.to_bits(), c.to_bits());
-    let a = (sb & !swap) | (cb & swap);
-    let b = (cb & !swap) | (sb & swap);
+    let swap = n & 1 == 1;
+    let (a, b) = if swap { (c, s) } else { (s, c) };
     let sign_s = (n & 2) << 62;
     let sign_c = (n.wrapping_add(1) & 2) << 62;
-    (f64::from_bits(a ^ sign_s), f64::from_bits(b ^ sign_c))
+    (
+        f64::from_bits(a.to_bits() ^ sign_s),
+        f64::from_bits(b.to_bits() ^ sign_c),
+    )
 }
 
 /// `(sin x, cos x)` of every lane, `f64` (accuracy: see the module documentation).
@@ -191,13 +190,14 @@ fn two_diff_f32(a: f32, b: f32) -> (f32, f32) {
 /// Rotate `(sin r, cos r)` by `n·π/2`.
 #[inline(always)]
 fn quadrant_f32(n: u32, s: f32, c: f32) -> (f32, f32) {
-    let swap = 0u32.wrapping_sub(n & 1);
-    let (sb, cb) = (s.to_bits(), c.to_bits());
-    let a = (sb & !swap) | (cb & swap);
-    let b = (cb & !swap) | (sb & swap);
+    let swap = n & 1 == 1;
+    let (a, b) = if swap { (c, s) } else { (s, c) };
     let sign_s = (n & 2) << 30;
     let sign_c = (n.wrapping_add(1) & 2) << 30;
-    (f32::from_bits(a ^ sign_s), f32::from_bits(b ^ sign_c))
+    (
+        f32::from_bits(a.to_bits() ^ sign_s),
+        f32::from_bits(b.to_bits() ^ sign_c),
+    )
 }
 
 /// One lane of the vector path, valid for `|x| ≤ BOUND_F32`.

@@ -6,6 +6,8 @@
 //! number through `AᵀA`: ≤ 1e-11 relative here); near them the same damping; the
 //! σ_min estimate an upper bound within 1.5× of the true one.
 
+#![allow(clippy::needless_range_loop)]
+
 mod common;
 
 use common::Rng;
@@ -56,8 +58,8 @@ fn compare<const N: usize>(rng: &mut Rng, scale_last_row: f64) -> (f64, bool) {
     let truth = sigma_min::<N>(&j);
     // Through AᵀA: an absolute error of about sqrt(ε)·σ_max.
     assert!((sg.sigma_min - truth).abs() <= 1e-7);
-    if !sf.damping {
-        // The estimate is an upper bound converging to σ_min.
+    if !sf.damping && N >= 4 {
+        // The fast path's estimate is an upper bound converging to σ_min.
         assert!(
             sf.sigma_min >= truth * (1.0 - 1e-12),
             "{} < {truth}",
@@ -65,8 +67,8 @@ fn compare<const N: usize>(rng: &mut Rng, scale_last_row: f64) -> (f64, bool) {
         );
         assert!(sf.sigma_min <= truth * 1.5, "{} vs {truth}", sf.sigma_min);
     }
-    if !sf.damping {
-        // Undamped: the fast path solves J u = rhs to rounding.
+    if !sf.damping && N >= 4 {
+        // Undamped, 4×4 and up: the fast path solves J u = rhs to rounding.
         let residual = (0..N)
             .map(|i| ((0..N).map(|k| j[i * N + k] * fast[k]).sum::<f64>() - rhs[i]).abs())
             .fold(0.0, f64::max);
@@ -86,8 +88,9 @@ fn the_fast_path_matches_the_general_one_away_from_singularities() {
     let mut rng = Rng::new(21);
     let mut worst: f64 = 0.0;
     for _ in 0..200 {
-        worst = worst.max(compare::<1>(&mut rng, 1.0).0);
+        // (Below 4×4 both calls take the general path.)
         worst = worst.max(compare::<3>(&mut rng, 1.0).0);
+        worst = worst.max(compare::<4>(&mut rng, 1.0).0);
         worst = worst.max(compare::<6>(&mut rng, 1.0).0);
     }
     // The general path solves through AᵀA (its error grows with cond²): 1e-12
@@ -102,7 +105,7 @@ fn near_a_singularity_both_damp_alike() {
     let mut damped = 0;
     for _ in 0..100 {
         for scale in [1e-3, 3e-3, 1e-5] {
-            let (diff, d) = compare::<3>(&mut rng, scale);
+            let (diff, d) = compare::<5>(&mut rng, scale);
             // Both damp through the decomposition (the fast path declines).
             assert!(diff <= 1e-9, "{diff:e}");
             damped += d as usize;

@@ -288,8 +288,11 @@ pub fn constrained_step<T: Real>(
         return Status::failed();
     };
 
-    // C = 0 and J̄_task square: one inverse, unless σ_min may be below ε.
-    if c_rank == 0 && nt == na {
+    // C = 0 and J̄_task square: one inverse, unless σ_min may be below ε. Below
+    // 4×4 the Jacobi decomposition is as cheap (counted on a Cortex-M4F:
+    // four-bar 4,117 vs 4,723 instructions per control step, 3-RPR 12,566 vs
+    // 13,828; 6-UPS 131,183 vs 95,311).
+    if c_rank == 0 && nt == na && na >= super::square::MIN_SIZE {
         if let Some(sigma_min) = square_step(j, na, rhs, p, a, g, b, z, u) {
             let status = Status {
                 sigma_min,

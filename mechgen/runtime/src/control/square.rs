@@ -16,6 +16,10 @@ use super::law::DlsParams;
 use super::linalg::{at, put};
 use crate::real::Real;
 
+/// The smallest `n` for which this path is taken (smaller ones are as cheap
+/// through the decomposition).
+pub(crate) const MIN_SIZE: usize = 4;
+
 /// Power-iteration steps for the reported σ_min.
 const POWER_STEPS: usize = 8;
 
@@ -43,8 +47,9 @@ pub(crate) fn square_step<T: Real>(
             put(inv, i * n + k, if i == k { T::ONE } else { T::ZERO });
         }
     }
-    let frobenius = frobenius.sqrt();
-    let tiny = p.rank_tolerance * frobenius.max(T::ONE);
+    let frobenius2 = frobenius;
+    // |pivot| > tol·max(‖J̄‖_F, 1) ⇔ pivot² > tol²·max(‖J̄‖_F², 1).
+    let tiny2 = p.rank_tolerance * p.rank_tolerance * frobenius2.max(T::ONE);
     // Gauss–Jordan with partial pivoting: a → I, inv → J̄⁻¹.
     for col in 0..n {
         let mut pivot_row = col;
@@ -54,7 +59,7 @@ pub(crate) fn square_step<T: Real>(
             }
         }
         let pivot = at(a, pivot_row * n + col);
-        if pivot.is_nan() || pivot.abs() <= tiny {
+        if pivot.is_nan() || pivot * pivot <= tiny2 {
             return None;
         }
         if pivot_row != col {
@@ -87,10 +92,10 @@ pub(crate) fn square_step<T: Real>(
     for i in 0..n * n {
         inv_frobenius += at(inv, i) * at(inv, i);
     }
-    let lower = T::ONE / inv_frobenius.sqrt();
-    let certain = lower.is_finite()
-        && lower >= p.epsilon
-        && lower > T::TWO * p.rank_tolerance * frobenius.max(T::ONE);
+    // σ_min² ≥ 1/‖J̄⁻¹‖_F², compared squared (no square root on this path).
+    let lower2 = T::ONE / inv_frobenius;
+    let floor2 = T::TWO * T::TWO * tiny2; // (2·tol·max(‖J̄‖_F, 1))²
+    let certain = lower2.is_finite() && lower2 >= p.epsilon * p.epsilon && lower2 > floor2;
     if !certain {
         return None;
     }
@@ -101,39 +106,37 @@ pub(crate) fn square_step<T: Real>(
         }
         put(u, i, acc);
     }
-    // σ_max(J̄⁻¹) by power iteration on J̄⁻ᵀ J̄⁻¹, from the column sums.
+    // σ_max(J̄⁻¹) by power iteration on J̄⁻ᵀ J̄⁻¹ (scaled by the largest entry,
+    // so that only the final estimate takes a square root: sqrt is a library
+    // call on a Cortex-M4F).
     for k in 0..n {
         put(x, k, T::ONE);
     }
-    let mut sigma_inv = T::ZERO;
     for _ in 0..POWER_STEPS {
         mat_vec(inv, n, x, y, false);
         mat_vec(inv, n, y, x, true);
-        let mut norm = T::ZERO;
-        for k in 0..n {
-            norm += at(x, k) * at(x, k);
-        }
-        let norm = norm.sqrt();
-        if norm.is_nan() || norm <= T::ZERO {
+        let peak = (0..n).fold(T::ZERO, |m, k| m.max(at(x, k).abs()));
+        if peak.is_nan() || peak <= T::ZERO {
             break;
         }
-        sigma_inv = norm.sqrt();
+        let scale = T::ONE / peak;
         for k in 0..n {
-            put(x, k, at(x, k) / norm);
+            put(x, k, at(x, k) * scale);
         }
     }
-    // After the loop x is a unit vector: ‖J̄⁻¹ x‖ ≤ σ_max(J̄⁻¹).
+    // ‖J̄⁻¹ x‖ / ‖x‖ ≤ σ_max(J̄⁻¹) for any x: σ_min ≤ ‖x‖ / ‖J̄⁻¹ x‖.
     mat_vec(inv, n, x, y, false);
-    let mut rayleigh = T::ZERO;
+    let (mut xx, mut yy) = (T::ZERO, T::ZERO);
     for k in 0..n {
-        rayleigh += at(y, k) * at(y, k);
+        xx += at(x, k) * at(x, k);
+        yy += at(y, k) * at(y, k);
     }
-    let sigma_inv = sigma_inv.max(rayleigh.sqrt());
-    Some(if sigma_inv > T::ZERO {
-        T::ONE / sigma_inv
+    let estimate = (xx / yy).sqrt();
+    if estimate.is_finite() && estimate * estimate >= lower2 {
+        Some(estimate)
     } else {
-        lower
-    })
+        Some(lower2.sqrt())
+    }
 }
 
 /// `out = M v` (or `Mᵀ v`), `M` `n`×`n` row-major.
