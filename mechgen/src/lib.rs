@@ -19,5 +19,5 @@ pub mod ir;
 pub mod model;
 pub mod prepare;
 
-pub use codegen::{generate, generate_with, Builder, Settings};
+pub use codegen::{generate, generate_with, Builder, Settings, Trig};
 pub use prepare::{prepare, Prepared};

@@ -12,7 +12,7 @@
 //! ```
 //! and in the crate: `mechgen_runtime::include_mechanism!("four_bar");`.
 
-use super::{generate_with, GenerateError, Settings};
+use super::{generate_with, GenerateError, Settings, Trig};
 use crate::analysis::lints;
 use crate::frontend::{self, diagnostic::Diagnostics, wheels::Parsed};
 use crate::model::Mechanism;
@@ -75,6 +75,12 @@ impl Builder {
             cargo: true,
             ..Default::default()
         }
+    }
+
+    /// How the generated code computes sines and cosines (default [`Trig::Batched`]).
+    pub fn trig(mut self, trig: Trig) -> Self {
+        self.settings = self.settings.trig(trig);
+        self
     }
 
     /// Add one mechanism file.

@@ -8,9 +8,11 @@ pub mod emit;
 pub mod module;
 pub mod nonholonomic;
 pub mod settings;
+pub mod trig;
 
 pub use builder::Builder;
 pub use settings::{Settings, SettingsError};
+pub use trig::Trig;
 
 use crate::frontend::diagnostic::Diagnostic;
 use crate::model::Mechanism;
@@ -108,6 +110,7 @@ fn generate_file(m: &Mechanism, settings: &Settings) -> Result<(syn::File, Count
         mechanism: m,
         kinematics: &prepared.evaluator.kinematics,
         home: &prepared.assembly.q,
+        trig: settings.trig,
     })
     .map_err(|e| GenerateError::NonFinite(e.0))?;
     let runtime = settings.runtime_tokens().map_err(GenerateError::Settings)?;

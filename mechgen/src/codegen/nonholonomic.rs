@@ -27,6 +27,7 @@ impl Gen<'_> {
             &Names {
                 joints: &self.model.names,
                 params: &[],
+                trig: super::Trig::default(),
             },
         )
     }

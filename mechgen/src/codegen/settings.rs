@@ -1,8 +1,10 @@
 //! What a user may choose about the generated module, taken alike by
 //! [`generate_with`](super::generate_with), [`Builder`](super::Builder) and
 //! the proc macro: the path of the runtime crate (as prost-build's
-//! `prost_path`), the module's visibility, and which functions to emit.
+//! `prost_path`), the module's visibility, which functions to emit, and how
+//! sines and cosines are computed ([`Trig`]).
 
+use super::Trig;
 use proc_macro2::{TokenStream, TokenTree};
 use std::collections::BTreeSet;
 
@@ -12,6 +14,8 @@ pub struct Settings {
     runtime_path: String,
     visibility: String,
     functions: Option<BTreeSet<String>>,
+    /// How the generated code computes sines and cosines.
+    pub(crate) trig: Trig,
 }
 
 impl Default for Settings {
@@ -20,6 +24,7 @@ impl Default for Settings {
             runtime_path: "::mechgen_runtime".into(),
             visibility: "pub".into(),
             functions: None,
+            trig: Trig::default(),
         }
     }
 }
@@ -66,6 +71,13 @@ impl Settings {
         S: Into<String>,
     {
         self.functions = Some(names.into_iter().map(Into::into).collect());
+        self
+    }
+
+    /// How generated code computes sines and cosines: batched through the
+    /// runtime's kernel (default) or one libm call per angle.
+    pub fn trig(mut self, trig: Trig) -> Settings {
+        self.trig = trig;
         self
     }
 

@@ -20,6 +20,7 @@ pub mod generic;
 pub mod law;
 pub mod linalg;
 pub mod objective;
+mod square;
 pub mod tracking;
 
 pub use generic::{euler_step, ControlError, Controller, Objectives, Origin, Output};
