@@ -304,6 +304,29 @@ bad_inputs!(
     }
 );
 bad_inputs!(
+    five_bar,
+    unassemblable = |a| {
+        // Cranks splayed apart: their tips are 2.99 apart, more than 1.4 + 1.4.
+        a[0] = 3.0;
+        a[1] = 0.1;
+        true
+    }
+);
+bad_inputs!(
+    slider_crank,
+    unassemblable = |_| {
+        // r + e < l: the crank turns fully, every angle is assembled.
+        false
+    }
+);
+bad_inputs!(
+    six_bar_watt,
+    unassemblable = |_| {
+        // Both loops are Grashof for every crank angle.
+        false
+    }
+);
+bad_inputs!(
     panda,
     unassemblable = |_| {
         // A serial arm: every configuration is assembled.
@@ -322,6 +345,9 @@ fn every_mechanism_is_covered() {
             "coop_arms_contacts",
             "stewart_gough_6ups",
             "panda",
+            "five_bar",
+            "slider_crank",
+            "six_bar_watt",
         ],
         "bad_inputs!",
     );

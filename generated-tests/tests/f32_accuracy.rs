@@ -131,6 +131,9 @@ fn f32_against_f64_over_the_workspace() {
         measure!(coop_arms_contacts, seed = 24),
         measure!(stewart_gough_6ups, seed = 25),
         measure!(panda, seed = 26),
+        measure!(five_bar, seed = 27),
+        measure!(slider_crank, seed = 28),
+        measure!(six_bar_watt, seed = 29),
     ];
     println!("\nf32 vs f64, {SAMPLES} seeded configurations per mechanism: max relative error ‖x₃₂ − x₆₄‖∞ / ‖x₆₄‖∞ (max absolute error)\n");
     print!("| mechanism |");

@@ -64,3 +64,84 @@ fn home_matches_paper_mechanisms() {
         assert!((home[1 + k] - stated[k]).abs() < 1e-4);
     }
 }
+
+/// The generated closed form (Remark 2) on home's branch against Sec. 3.2.1
+/// over the whole range between the toggles, θ1 ∈ [0.7228, 2.2783].
+#[test]
+fn generated_closed_form_equals_the_papers_formulas() {
+    for i in 0..=2000 {
+        let t1 = 0.7228 + (2.2783 - 0.7228) * i as f64 / 2000.0;
+        let cf = g::solve_closure_closed_form(&[t1], &g::BRANCH).expect("inside");
+        let exact = closed_form(t1);
+        for k in 0..3 {
+            assert!(
+                wrapped(cf[k], exact[k]) < 1e-12,
+                "theta1 = {t1}: passive {k} = {} vs Sec. 3.2.1 {}",
+                cf[k],
+                exact[k]
+            );
+        }
+    }
+}
+
+/// The other branch is the other assembly mode: the joint between rocker and
+/// coupler (θ4's, at P) mirrored in the line from the crank tip A to the
+/// rocker's pivot B, with the loop closed.
+#[test]
+fn the_other_branch_is_the_mirror_image() {
+    let other_branch = [g::BRANCH[0].other()];
+    for i in 0..=200 {
+        let t1 = 0.7228 + (2.2783 - 0.7228) * i as f64 / 200.0;
+        let home = g::solve_closure_closed_form(&[t1], &g::BRANCH).expect("inside");
+        let other = g::solve_closure_closed_form(&[t1], &other_branch).expect("inside");
+        let residual = g::constraint_residual(&g::joints(&[t1], &other));
+        assert!(residual.iter().all(|r| r.abs() < 1e-12), "{residual:?}");
+        let a = [-0.5 + 1.2 * t1.cos(), 1.2 * t1.sin()];
+        let b = [0.5, 0.0];
+        let p = |t2: f64| [0.5 + 1.4 * t2.cos(), 1.4 * t2.sin()];
+        let (ph, po) = (p(home[0]), p(other[0]));
+        // Reflect ph in the line a-b.
+        let (ux, uy) = (b[0] - a[0], b[1] - a[1]);
+        let n = (ux * ux + uy * uy).sqrt();
+        let (ux, uy) = (ux / n, uy / n);
+        let (rx, ry) = (ph[0] - a[0], ph[1] - a[1]);
+        let along = rx * ux + ry * uy;
+        let mirror = [a[0] + 2.0 * along * ux - rx, a[1] + 2.0 * along * uy - ry];
+        assert!((mirror[0] - po[0]).abs() < 1e-12 && (mirror[1] - po[1]).abs() < 1e-12);
+        // A different configuration, away from the toggles.
+        if (0.8..2.2).contains(&t1) {
+            assert!((ph[0] - po[0]).hypot(ph[1] - po[1]) > 1e-2);
+        }
+    }
+}
+
+/// Outside the toggles: the typed error, its margin (the argument of the
+/// square root) negative, and positive just inside; it crosses zero at the
+/// actuator singularities θ1 = 0.722734 and 2.278381.
+#[test]
+fn outside_the_toggles_is_the_typed_error_with_a_negative_margin() {
+    for t1 in [0.0, 0.5, 0.7227, 2.2784, 2.5, 3.0] {
+        let e = g::solve_closure_closed_form(&[t1], &g::BRANCH).expect_err("outside");
+        assert_eq!(e.dyad, 0);
+        assert!(e.margin < 0.0, "theta1 = {t1}: {e:?}");
+        // The other branch meets the same circles: the same error.
+        let o = g::solve_closure_closed_form(&[t1], &[g::BRANCH[0].other()]).expect_err("outside");
+        assert_eq!(o, e);
+    }
+    for t1 in [0.7228, 1.5, 2.2783] {
+        assert!(g::solve_closure_closed_form(&[t1], &g::BRANCH).is_ok());
+    }
+    // The margin's zero is the toggle: bisect on the error.
+    let toggle = |mut inside: f64, mut outside: f64| {
+        for _ in 0..60 {
+            let m = 0.5 * (inside + outside);
+            match g::solve_closure_closed_form(&[m], &g::BRANCH) {
+                Ok(_) => inside = m,
+                Err(_) => outside = m,
+            }
+        }
+        inside
+    };
+    assert!((toggle(1.5, 0.5) - 0.722734).abs() < 1e-6);
+    assert!((toggle(1.5, 2.5) - 2.278381).abs() < 1e-6);
+}

@@ -4,13 +4,16 @@
 
 use generated_tests::yaml_path;
 
-const MECHANISMS: [&str; 6] = [
+const MECHANISMS: [&str; 9] = [
     "four_bar",
     "planar_gough_stewart",
     "coop_arms_rigid",
     "coop_arms_contacts",
     "stewart_gough_6ups",
     "panda",
+    "five_bar",
+    "slider_crank",
+    "six_bar_watt",
 ];
 
 /// Generate as `mechgen generate mechanisms/NAME.yaml` does, with the header

@@ -244,3 +244,19 @@ mechanism_tests!(
     ]
 );
 mechanism_tests!(panda, seed = 6, chains = [jacobian_arm]);
+mechanism_tests!(five_bar, seed = 7, chains = [jacobian_left, jacobian_right]);
+mechanism_tests!(
+    slider_crank,
+    seed = 8,
+    chains = [jacobian_crank, jacobian_slider]
+);
+mechanism_tests!(
+    six_bar_watt,
+    seed = 9,
+    chains = [
+        jacobian_crank,
+        jacobian_rocker,
+        jacobian_ternary,
+        jacobian_output
+    ]
+);

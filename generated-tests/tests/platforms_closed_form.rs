@@ -52,6 +52,16 @@ fn six_ups_legs_and_inverse_jacobian() {
         }
         let err = (inverse * jbar - Matrix6::identity()).amax();
         assert!(err < 1e-9, "J_inv J_bar - I = {err}");
+        // The generated closed form: the same legs and rows, and J⁻¹ J̄ = I.
+        let (legs, jinv) = ups::inverse_kinematics_and_jacobian(&pose);
+        assert_eq!(legs, ups::inverse_kinematics(&pose));
+        let generated = Matrix6::from_fn(|i, j| jinv[i][j]);
+        for i in 0..6 {
+            assert!((legs[i] - q[d[i]]).abs() < 1e-12, "leg {i}");
+        }
+        assert!((generated - inverse).amax() < 1e-12);
+        let err = (generated * jbar - Matrix6::identity()).amax();
+        assert!(err < 1e-12, "generated J_inv J_bar - I = {err}");
     }
 }
 
@@ -84,5 +94,65 @@ fn three_rpr_legs_and_inverse_jacobian() {
         }
         let err = (inverse * jbar - Matrix3::identity()).amax();
         assert!(err < 1e-9, "J_inv J_bar - I = {err}");
+        let (legs, jinv) = rpr::inverse_kinematics_and_jacobian(&pose);
+        assert_eq!(legs, rpr::inverse_kinematics(&pose));
+        let generated = Matrix3::from_fn(|i, j| jinv[i][j]);
+        for i in 0..3 {
+            assert!((legs[i] - q[d[i]]).abs() < 1e-12, "leg {i}");
+        }
+        assert!((generated - inverse).amax() < 1e-12);
+        let err = (generated * jbar - Matrix3::identity()).amax();
+        assert!(err < 1e-12, "generated J_inv J_bar - I = {err}");
+    }
+}
+
+/// Inverse kinematics of poses away from home, then the loops closed by
+/// Newton from home at those leg lengths: the residual is zero and the
+/// platform is at the pose asked for.
+#[test]
+fn inverse_kinematics_then_the_closure_gives_the_pose() {
+    use mechgen_runtime::{Pose2, Pose3, SolveOptions};
+    let options = SolveOptions::default();
+    for k in 0..10 {
+        let t = k as f64 / 10.0;
+        let pose = Pose2 {
+            x: 0.15 * t,
+            y: -0.1 * t,
+            phi: 0.2 * t,
+        };
+        let legs = rpr::inverse_kinematics(&pose);
+        let (_, home) = rpr::split(&rpr::home::<f64>());
+        let sol = rpr::solve_closure(&legs, &home, &options).expect("closes");
+        let q = rpr::joints(&legs, &sol.passive);
+        let got = rpr::task_pose(&q);
+        assert!(rpr::constraint_residual(&q).iter().all(|r| r.abs() < 1e-12));
+        assert!((got.x - pose.x).abs() < 1e-10 && (got.y - pose.y).abs() < 1e-10);
+        // phi is the leg's angle sum: equal modulo 2π.
+        let dphi = got.phi - pose.phi;
+        assert!(
+            dphi.sin().atan2(dphi.cos()).abs() < 1e-10,
+            "phi {} vs {}",
+            got.phi,
+            pose.phi
+        );
+
+        // 6-UPS: lifted, shifted and turned about z by a small angle.
+        let (c, s) = ((0.1 * t).cos(), (0.1 * t).sin());
+        let pose = Pose3 {
+            position: [0.05 * t, -0.03 * t, 1.0 + 0.1 * t],
+            rotation: [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]],
+        };
+        let legs = ups::inverse_kinematics(&pose);
+        let (_, home) = ups::split(&ups::home::<f64>());
+        let sol = ups::solve_closure(&legs, &home, &options).expect("closes");
+        let q = ups::joints(&legs, &sol.passive);
+        let got = ups::task_pose(&q);
+        assert!(ups::constraint_residual(&q).iter().all(|r| r.abs() < 1e-12));
+        for i in 0..3 {
+            assert!((got.position[i] - pose.position[i]).abs() < 1e-10);
+            for j in 0..3 {
+                assert!((got.rotation[i][j] - pose.rotation[i][j]).abs() < 1e-10);
+            }
+        }
     }
 }

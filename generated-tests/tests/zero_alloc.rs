@@ -185,6 +185,29 @@ zero_alloc!(
     ]
 );
 zero_alloc!(
+    five_bar,
+    seed = 17,
+    poses = [pose_left, pose_right],
+    chains = [jacobian_left, jacobian_right]
+);
+zero_alloc!(
+    slider_crank,
+    seed = 18,
+    poses = [pose_crank, pose_slider],
+    chains = [jacobian_crank, jacobian_slider]
+);
+zero_alloc!(
+    six_bar_watt,
+    seed = 19,
+    poses = [pose_crank, pose_rocker, pose_ternary, pose_output],
+    chains = [
+        jacobian_crank,
+        jacobian_rocker,
+        jacobian_ternary,
+        jacobian_output
+    ]
+);
+zero_alloc!(
     panda,
     seed = 16,
     poses = [pose_arm],
@@ -202,6 +225,9 @@ fn every_mechanism_is_covered() {
             "coop_arms_contacts",
             "stewart_gough_6ups",
             "panda",
+            "five_bar",
+            "slider_crank",
+            "six_bar_watt",
         ],
         "zero_alloc!",
     );

@@ -39,6 +39,9 @@ fn counts_agree_with_the_paper() {
         ("coop_arms_contacts", 8, 6, 2, 3, 5, 3, false),
         ("stewart_gough_6ups", 36, 6, 30, 30, 6, 6, true),
         ("panda", 7, 7, 0, 0, 7, 6, true),
+        ("five_bar", 4, 2, 2, 2, 2, 2, true),
+        ("slider_crank", 3, 1, 2, 2, 1, 1, true),
+        ("six_bar_watt", 5, 1, 4, 4, 1, 1, true),
     ];
     for (name, n, na, np, r, ne, nt, a3) in expected {
         let rep = analyse(&load(name)).expect("valid");

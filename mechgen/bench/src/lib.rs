@@ -10,6 +10,7 @@
 //! `bench-summary` (median of batches) and `benches/kinematics.rs`
 //! (criterion) run. Nothing here is timed under `cargo test`.
 
+pub mod closed_form;
 pub mod control;
 pub mod dynamic;
 pub mod families;
@@ -493,5 +494,6 @@ pub fn all_jobs() -> Vec<Job> {
     suite!(jobs, stewart_gough_6ups, pose3, lu);
     suite!(jobs, panda, pose3);
     panda_k_jobs(&mut jobs);
+    closed_form::jobs(&mut jobs);
     jobs
 }

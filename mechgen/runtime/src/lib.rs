@@ -52,6 +52,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod block;
+pub mod closed_form;
 pub mod control;
 pub mod lu;
 pub mod matrix;
@@ -63,6 +64,7 @@ pub mod real;
 pub mod reduced;
 pub mod svd;
 
+pub use closed_form::{Branch, OutsideWorkspace};
 pub use lu::{determinant, lu_solve, Singular};
 pub use matrix::{
     all_finite, column, dot, identity, mat_add, mat_mul, mat_scale, mat_sub, mat_sub_mul, mat_vec,

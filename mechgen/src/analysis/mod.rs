@@ -2,7 +2,9 @@
 //! the reduced Jacobian, assembly at home and singularity margins.
 
 pub mod assembly;
+pub mod assur;
 pub mod evaluate;
+pub mod platform;
 pub mod reduced;
 pub mod singularity;
 

@@ -174,6 +174,7 @@ impl Report {
             mg.manipulability,
             mg.condition
         );
+        s.push_str(&super::loops::text(m, &a.q));
         s
     }
 

@@ -4,6 +4,7 @@
 pub mod check;
 pub mod eval;
 pub mod json;
+pub mod loops;
 pub mod simulate;
 
 use crate::frontend;

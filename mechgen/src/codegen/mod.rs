@@ -1,9 +1,11 @@
 //! Code generation: Rust source for a mechanism, formatted and deterministic.
 
 pub mod builder;
+pub mod closed_form;
 pub mod elimination;
 pub mod emit;
 pub mod module;
+pub mod platform;
 
 pub use builder::Builder;
 

@@ -670,6 +670,11 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
         },
     });
 
+    // The closed form of Remark 2 beside Newton, where every loop has one.
+    functions.extend(super::closed_form::function(m, inputs.home)?);
+    // The closed-form inverse kinematics of a parallel platform.
+    functions.extend(super::platform::functions(m)?);
+
     let items = constants(m, k, inputs.home);
     let params = params_struct(m);
     let model = model_impl(m);
