@@ -327,6 +327,14 @@ bad_inputs!(
     }
 );
 bad_inputs!(
+    delta,
+    unassemblable = |_| {
+        // The forearms reach every pair of elbow positions within the limits
+        // tried here: no move is certain to be unassemblable.
+        false
+    }
+);
+bad_inputs!(
     panda,
     unassemblable = |_| {
         // A serial arm: every configuration is assembled.
@@ -348,6 +356,7 @@ fn every_mechanism_is_covered() {
             "five_bar",
             "slider_crank",
             "six_bar_watt",
+            "delta",
         ],
         "bad_inputs!",
     );

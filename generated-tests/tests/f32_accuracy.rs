@@ -134,6 +134,7 @@ fn f32_against_f64_over_the_workspace() {
         measure!(five_bar, seed = 27),
         measure!(slider_crank, seed = 28),
         measure!(six_bar_watt, seed = 29),
+        measure!(delta, seed = 30),
     ];
     println!("\nf32 vs f64, {SAMPLES} seeded configurations per mechanism: max relative error ‖x₃₂ − x₆₄‖∞ / ‖x₆₄‖∞ (max absolute error)\n");
     print!("| mechanism |");

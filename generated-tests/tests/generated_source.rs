@@ -4,7 +4,7 @@
 
 use generated_tests::yaml_path;
 
-const MECHANISMS: [&str; 9] = [
+const MECHANISMS: [&str; 10] = [
     "four_bar",
     "planar_gough_stewart",
     "coop_arms_rigid",
@@ -14,6 +14,7 @@ const MECHANISMS: [&str; 9] = [
     "five_bar",
     "slider_crank",
     "six_bar_watt",
+    "delta",
 ];
 
 /// Generate as `mechgen generate mechanisms/NAME.yaml` does, with the header

@@ -260,3 +260,8 @@ mechanism_tests!(
         jacobian_output
     ]
 );
+mechanism_tests!(
+    delta,
+    seed = 10,
+    chains = [jacobian_leg1, jacobian_leg2, jacobian_leg3]
+);

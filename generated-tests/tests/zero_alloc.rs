@@ -208,6 +208,12 @@ zero_alloc!(
     ]
 );
 zero_alloc!(
+    delta,
+    seed = 20,
+    poses = [pose_leg1, pose_leg2, pose_leg3],
+    chains = [jacobian_leg1, jacobian_leg2, jacobian_leg3]
+);
+zero_alloc!(
     panda,
     seed = 16,
     poses = [pose_arm],
@@ -228,6 +234,7 @@ fn every_mechanism_is_covered() {
             "five_bar",
             "slider_crank",
             "six_bar_watt",
+            "delta",
         ],
         "zero_alloc!",
     );

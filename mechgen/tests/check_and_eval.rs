@@ -42,6 +42,7 @@ fn counts_agree_with_the_paper() {
         ("five_bar", 4, 2, 2, 2, 2, 2, true),
         ("slider_crank", 3, 1, 2, 2, 1, 1, true),
         ("six_bar_watt", 5, 1, 4, 4, 1, 1, true),
+        ("delta", 15, 3, 12, 12, 3, 3, true),
     ];
     for (name, n, na, np, r, ne, nt, a3) in expected {
         let rep = analyse(&load(name)).expect("valid");

@@ -2,8 +2,9 @@
 //! the passive angles, the task pose and J̄, by the generated
 //! `solve_closure_closed_form` and `task_pose_and_reduced_jacobian`, against
 //! the same written by hand in vector form (circle–circle intersection, then
-//! the velocity of the coupler from the rocker's circle). Checked to agree
-//! before timing.
+//! the velocity of the coupler from the rocker's circle); and the 6-UPS's
+//! closed-form inverse kinematics (leg lengths and inverse Jacobian from the
+//! platform pose). Checked before timing.
 
 use super::{check, job, max_diff_wrapped, Job, CONFIGS};
 use mechanisms::four_bar as g;
@@ -49,8 +50,9 @@ fn flat(v: ([f64; 3], [f64; 3], [f64; 3])) -> Vec<f64> {
     v.0.into_iter().chain(v.1).chain(v.2).collect()
 }
 
-/// The two jobs, after the check.
+/// The jobs, after the checks.
 pub fn jobs(jobs: &mut Vec<Job>) {
+    six_ups_inverse_kinematics(jobs);
     let t1s: Vec<f64> = (0..CONFIGS)
         .map(|i| 0.8 + 1.4 * i as f64 / CONFIGS as f64)
         .collect();
@@ -82,4 +84,45 @@ pub fn jobs(jobs: &mut Vec<Job>) {
             bb(four_bar_by_hand(bb(t1s[i % CONFIGS]), sigma));
         }
     }));
+}
+
+/// The 6-UPS's legs and J⁻¹ from the pose: the legs equal the active joints
+/// of assembled configurations and J⁻¹ J̄ = I, then timed.
+fn six_ups_inverse_kinematics(jobs: &mut Vec<Job>) {
+    use mechanisms::stewart_gough_6ups as ups;
+    let (m, ev) = generated_tests::interpreter("stewart_gough_6ups");
+    let qs: Vec<[f64; ups::N]> = generated_tests::configurations(&m, &ev, CONFIGS, 7)
+        .iter()
+        .map(|q| core::array::from_fn(|i| q[i]))
+        .collect();
+    let poses: Vec<_> = qs.iter().map(ups::task_pose).collect();
+    for (q, pose) in qs.iter().zip(&poses) {
+        let (legs, jinv) = ups::inverse_kinematics_and_jacobian(pose);
+        check(
+            "stewart_gough_6ups inverse_kinematics",
+            generated_tests::max_diff(&legs, &ups::split(q).0),
+        );
+        let jbar = ups::reduced_jacobian(q).expect("regular");
+        let product = mechgen_runtime::mat_mul(&jinv, &jbar);
+        let identity: mechgen_runtime::Matrix<f64, 6, 6> = mechgen_runtime::identity();
+        check(
+            "stewart_gough_6ups J_inv J_bar = I",
+            generated_tests::max_diff(
+                &generated_tests::flat_matrix(&product),
+                &generated_tests::flat_matrix(&identity),
+            ),
+        );
+    }
+    jobs.push(job(
+        "stewart_gough_6ups",
+        "inverse_kinematics_and_jacobian",
+        "generated",
+        move |iters| {
+            for i in 0..iters as usize {
+                bb(ups::inverse_kinematics_and_jacobian(
+                    bb(&poses[i % CONFIGS]),
+                ));
+            }
+        },
+    ));
 }

@@ -150,8 +150,11 @@ impl Tf {
     fn then(self, g: &mut Graph, b: Tf) -> Tf {
         let r = rot(g, self.angle, b.t);
         Tf {
-            angle: g.add(self.angle, b.angle),
-            t: [g.add(self.t[0], r[0]), g.add(self.t[1], r[1])],
+            angle: add_folded(g, self.angle, b.angle),
+            t: [
+                add_folded(g, self.t[0], r[0]),
+                add_folded(g, self.t[1], r[1]),
+            ],
         }
     }
 
@@ -163,6 +166,21 @@ impl Tf {
             t: neg2(g, r),
         }
     }
+}
+
+/// a + b, with a constant a folded into the constant term of b = c + x.
+fn add_folded(g: &mut Graph, a: Id, b: Id) -> Id {
+    if let (Some(k), (Some(x), c)) = (g.value(a), split_constant(g, b)) {
+        if c != 0.0 {
+            let kc = g.constant((k + c).abs());
+            return if k + c < 0.0 {
+                g.sub(x, kc)
+            } else {
+                g.add(kc, x)
+            };
+        }
+    }
+    g.add(a, b)
 }
 
 /// An unknown joint of a loop: x = sign·θ_joint is its variable in the cycle.
@@ -311,6 +329,9 @@ fn platform_reason(m: &Mechanism, chains: usize) -> Option<String> {
     let modes = match (m.space, chains) {
         (Space::Spatial, 6) => " (up to 40 real assembly modes for a 6-6 Gough-Stewart platform)",
         (Space::Planar, 3) => " (up to 6 real assembly modes for a 3-RPR platform)",
+        (Space::Spatial, 3) => {
+            " (a Delta robot's is a three-sphere intersection: not recognised here)"
+        }
         _ => "",
     };
     (chains > 2).then(|| {
