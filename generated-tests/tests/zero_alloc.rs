@@ -239,3 +239,53 @@ fn every_mechanism_is_covered() {
         "zero_alloc!",
     );
 }
+
+/// The closed-form closures and the platforms' closed-form inverse
+/// kinematics allocate nothing either, f32 and f64.
+#[test]
+fn closed_forms_allocate_nothing() {
+    use mechanisms::{
+        five_bar, four_bar, planar_gough_stewart, six_bar_watt, slider_crank, stewart_gough_6ups,
+    };
+    let rpr_pose = planar_gough_stewart::task_pose(&planar_gough_stewart::home::<f64>());
+    let ups_pose = stewart_gough_6ups::task_pose(&stewart_gough_6ups::home::<f64>());
+    let n = allocations_in(|| {
+        std::hint::black_box(four_bar::solve_closure_closed_form(
+            &[1.2],
+            &four_bar::BRANCH,
+        ))
+        .ok();
+        std::hint::black_box(four_bar::solve_closure_closed_form(
+            &[1.2f32],
+            &four_bar::BRANCH,
+        ))
+        .ok();
+        std::hint::black_box(four_bar::solve_closure_closed_form(
+            &[0.1],
+            &four_bar::BRANCH,
+        ))
+        .err();
+        std::hint::black_box(five_bar::solve_closure_closed_form(
+            &[2.0, 1.1],
+            &five_bar::BRANCH,
+        ))
+        .ok();
+        std::hint::black_box(slider_crank::solve_closure_closed_form(
+            &[0.3],
+            &slider_crank::BRANCH,
+        ))
+        .ok();
+        std::hint::black_box(six_bar_watt::solve_closure_closed_form(
+            &[0.3],
+            &six_bar_watt::BRANCH,
+        ))
+        .ok();
+        std::hint::black_box(planar_gough_stewart::inverse_kinematics_and_jacobian(
+            &rpr_pose,
+        ));
+        std::hint::black_box(stewart_gough_6ups::inverse_kinematics_and_jacobian(
+            &ups_pose,
+        ));
+    });
+    assert_eq!(n, 0, "allocated {n} times");
+}

@@ -78,7 +78,11 @@ impl ClosedForm {
     pub fn eval(&self, active: &[f64], plus: &[bool]) -> Result<Vec<f64>, (usize, f64)> {
         let inputs = inputs(active, plus);
         let margins = Tape::new(&self.graph, &self.margins).eval(&inputs, &[]);
-        if let Some((k, &mk)) = margins.iter().enumerate().find(|(_, m)| !(**m >= 0.0)) {
+        if let Some((k, &mk)) = margins
+            .iter()
+            .enumerate()
+            .find(|(_, m)| m.is_nan() || **m < 0.0)
+        {
             return Err((k, mk));
         }
         Ok(Tape::new(&self.graph, &self.passive).eval(&inputs, &[]))
