@@ -185,6 +185,35 @@ zero_alloc!(
     ]
 );
 zero_alloc!(
+    five_bar,
+    seed = 17,
+    poses = [pose_left, pose_right],
+    chains = [jacobian_left, jacobian_right]
+);
+zero_alloc!(
+    slider_crank,
+    seed = 18,
+    poses = [pose_crank, pose_slider],
+    chains = [jacobian_crank, jacobian_slider]
+);
+zero_alloc!(
+    six_bar_watt,
+    seed = 19,
+    poses = [pose_crank, pose_rocker, pose_ternary, pose_output],
+    chains = [
+        jacobian_crank,
+        jacobian_rocker,
+        jacobian_ternary,
+        jacobian_output
+    ]
+);
+zero_alloc!(
+    delta,
+    seed = 20,
+    poses = [pose_leg1, pose_leg2, pose_leg3],
+    chains = [jacobian_leg1, jacobian_leg2, jacobian_leg3]
+);
+zero_alloc!(
     panda,
     seed = 16,
     poses = [pose_arm],
@@ -202,7 +231,61 @@ fn every_mechanism_is_covered() {
             "coop_arms_contacts",
             "stewart_gough_6ups",
             "panda",
+            "five_bar",
+            "slider_crank",
+            "six_bar_watt",
+            "delta",
         ],
         "zero_alloc!",
     );
+}
+
+/// The closed-form closures and the platforms' closed-form inverse
+/// kinematics allocate nothing either, f32 and f64.
+#[test]
+fn closed_forms_allocate_nothing() {
+    use mechanisms::{
+        five_bar, four_bar, planar_gough_stewart, six_bar_watt, slider_crank, stewart_gough_6ups,
+    };
+    let rpr_pose = planar_gough_stewart::task_pose(&planar_gough_stewart::home::<f64>());
+    let ups_pose = stewart_gough_6ups::task_pose(&stewart_gough_6ups::home::<f64>());
+    let n = allocations_in(|| {
+        std::hint::black_box(four_bar::solve_closure_closed_form(
+            &[1.2],
+            &four_bar::BRANCH,
+        ))
+        .ok();
+        std::hint::black_box(four_bar::solve_closure_closed_form(
+            &[1.2f32],
+            &four_bar::BRANCH,
+        ))
+        .ok();
+        std::hint::black_box(four_bar::solve_closure_closed_form(
+            &[0.1],
+            &four_bar::BRANCH,
+        ))
+        .err();
+        std::hint::black_box(five_bar::solve_closure_closed_form(
+            &[2.0, 1.1],
+            &five_bar::BRANCH,
+        ))
+        .ok();
+        std::hint::black_box(slider_crank::solve_closure_closed_form(
+            &[0.3],
+            &slider_crank::BRANCH,
+        ))
+        .ok();
+        std::hint::black_box(six_bar_watt::solve_closure_closed_form(
+            &[0.3],
+            &six_bar_watt::BRANCH,
+        ))
+        .ok();
+        std::hint::black_box(planar_gough_stewart::inverse_kinematics_and_jacobian(
+            &rpr_pose,
+        ));
+        std::hint::black_box(stewart_gough_6ups::inverse_kinematics_and_jacobian(
+            &ups_pose,
+        ));
+    });
+    assert_eq!(n, 0, "allocated {n} times");
 }

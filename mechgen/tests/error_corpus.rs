@@ -261,7 +261,7 @@ fn the_lints_are_quiet_on_the_project_mechanisms() {
         .filter(|p| p.extension().is_some_and(|e| e == "yaml"))
         .collect();
     files.sort();
-    assert_eq!(files.len(), 6, "the six mechanisms of mechanisms/");
+    assert!(files.len() >= 6, "the mechanisms of mechanisms/");
     for f in files {
         let text = fs::read_to_string(&f).unwrap();
         let name = f.file_name().unwrap().to_string_lossy().to_string();

@@ -10,6 +10,7 @@
 //! `bench-summary` (median of batches) and `benches/kinematics.rs`
 //! (criterion) run. Nothing here is timed under `cargo test`.
 
+pub mod closed_form;
 pub mod control;
 pub mod dynamic;
 pub mod families;
@@ -495,5 +496,6 @@ pub fn all_jobs() -> Vec<Job> {
     suite!(jobs, panda, pose3);
     panda_k_jobs(&mut jobs);
     trig_paths::jobs(&mut jobs);
+    closed_form::jobs(&mut jobs);
     jobs
 }

@@ -56,6 +56,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod block;
+pub mod closed_form;
 pub mod control;
 pub mod error;
 pub mod lu;
@@ -69,6 +70,7 @@ pub mod reduced;
 pub mod svd;
 pub mod trig;
 
+pub use closed_form::{Branch, OutsideWorkspace};
 pub use error::MechanismError;
 pub use lu::{determinant, lu_solve, Singular};
 pub use matrix::{

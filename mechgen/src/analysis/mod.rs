@@ -2,11 +2,13 @@
 //! the reduced Jacobian, assembly at home and singularity margins.
 
 pub mod assembly;
+pub mod assur;
 pub mod continuation;
 pub mod dense;
 pub mod evaluate;
 pub mod lints;
 pub mod nonholonomic;
+pub mod platform;
 pub mod reduced;
 pub mod singularity;
 

@@ -2,11 +2,13 @@
 
 pub mod blocks;
 pub mod builder;
+pub mod closed_form;
 pub mod declare;
 pub mod elimination;
 pub mod emit;
 pub mod module;
 pub mod nonholonomic;
+pub mod platform;
 pub mod settings;
 pub mod trig;
 

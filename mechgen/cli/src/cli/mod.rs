@@ -6,6 +6,7 @@ pub mod eval;
 pub mod eval_path;
 pub mod format_help;
 pub mod json;
+pub mod loops;
 pub mod mobile;
 pub mod set_value;
 pub mod simulate;
