@@ -7,6 +7,7 @@
 //!   at home, singularity margins);
 //! - [`ir`]: the symbolic IR of the kinematics (hash-consed expression graph) and
 //!   its interpreter;
+//! - [`import`]: URDF robots written as mechanism files;
 //! - [`codegen`]: Rust source from the IR, and the `build.rs` facade.
 //!
 //! The code that runs on a controller lives apart, in `mechgen-runtime`.
@@ -15,6 +16,7 @@ pub mod analysis;
 pub mod cli;
 pub mod codegen;
 pub mod frontend;
+pub mod import;
 pub mod ir;
 pub mod model;
 pub mod sim;

@@ -1,8 +1,9 @@
 //! The `mechgen` command: `check`, `generate`, `eval`, `simulate`,
-//! `singularities`, `draw`, `paper`.
+//! `singularities`, `draw`, `paper`, `import`.
 
 pub mod check;
 pub mod eval;
+pub mod import;
 pub mod json;
 pub mod simulate;
 
@@ -70,6 +71,8 @@ pub enum Command {
         #[arg(short, long)]
         out: PathBuf,
     },
+    /// Import a robot description (URDF) as a mechanism file.
+    Import(import::ImportArgs),
     /// Reproduce the paper's Section 6 (Fig. 4, 5, 6) and the 6-UPS run: figures, CSVs and index.md.
     Paper {
         #[arg(long)]
@@ -103,6 +106,7 @@ pub fn load(path: &std::path::Path) -> Option<crate::model::Mechanism> {
 
 pub fn run(cli: Cli) -> ExitCode {
     match cli.command {
+        Command::Import(a) => import::run_import(&a),
         Command::Simulate(a) => done(simulate::run_simulate(&a)),
         Command::Singularities { file, scans, plot } => {
             done(simulate::run_singularities(&file, &scans, plot.as_deref()))

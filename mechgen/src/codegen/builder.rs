@@ -11,15 +11,23 @@
 //! }
 //! ```
 //! and in the crate: `mechgen_runtime::include_mechanism!("four_bar");`.
+//!
+//! A URDF robot is generated without a committed YAML file by
+//! [`Builder::urdf`] (the module is named after the robot), or, with closures
+//! and overrides, by a small mechanism file that imports it
+//! (`imports: [{ urdf: robot.urdf, tips: [...] }]`, see
+//! [`crate::frontend::imports`]).
 
 use super::{generate, GenerateError};
 use crate::frontend::{self, diagnostic::Diagnostics};
+use crate::import::{import_urdf, UrdfOptions};
 use std::fmt;
 use std::path::{Path, PathBuf};
 
 #[derive(Default, Debug, Clone)]
 pub struct Builder {
     files: Vec<PathBuf>,
+    urdfs: Vec<(PathBuf, UrdfOptions)>,
     out_dir: Option<PathBuf>,
     index: Option<String>,
     cargo: bool,
@@ -67,6 +75,12 @@ impl Builder {
     /// Add one mechanism file.
     pub fn mechanism(mut self, path: impl AsRef<Path>) -> Self {
         self.files.push(path.as_ref().to_path_buf());
+        self
+    }
+
+    /// Add a URDF robot, imported as by `mechgen import urdf` (one chain per tip).
+    pub fn urdf(mut self, path: impl AsRef<Path>, options: UrdfOptions) -> Self {
+        self.urdfs.push((path.as_ref().to_path_buf(), options));
         self
     }
 
@@ -118,7 +132,12 @@ impl Builder {
         };
         let mut problems = Diagnostics::default();
         let mut mechanisms = Vec::new();
-        for path in &self.files {
+        let sources = self
+            .files
+            .iter()
+            .map(|p| (p, None))
+            .chain(self.urdfs.iter().map(|(p, o)| (p, Some(o))));
+        for (path, urdf) in sources {
             if self.cargo {
                 println!("cargo:rerun-if-changed={}", path.display());
             }
@@ -132,12 +151,16 @@ impl Builder {
                     })
                 }
             };
-            match frontend::parse_mechanism(&shown, &text) {
+            let dir = path.parent().unwrap_or(Path::new(""));
+            let parsed = match urdf {
+                None => frontend::parse_mechanism_in(&shown, &text, dir),
+                Some(options) => import_urdf(&shown, &text, options).and_then(|yaml| {
+                    frontend::parse_mechanism_in(&format!("{shown} (imported)"), &yaml, dir)
+                }),
+            };
+            match parsed {
                 Ok(m) => mechanisms.push(m),
-                Err(d) => {
-                    problems.items.extend(d.items);
-                    problems.sources.extend(d.sources);
-                }
+                Err(d) => problems.extend(d),
             }
         }
         if !problems.items.is_empty() {

@@ -32,6 +32,7 @@ pub mod chains;
 pub mod diagnostic;
 pub mod expr;
 pub mod fields;
+pub mod imports;
 pub mod joints;
 pub mod lower;
 pub mod params;
@@ -41,11 +42,35 @@ pub mod yaml;
 
 use diagnostic::{Diagnostic, Diagnostics, Span};
 
-/// Read and check a mechanism file. `source` is the name to show in messages (a relative path as the user gave it).
+/// Read and check a mechanism file. `source` is the name to show in messages
+/// (a relative path as the user gave it); `imports` are found beside it.
 pub fn parse_mechanism(
     source: &str,
     text: &str,
 ) -> Result<crate::model::Mechanism, diagnostic::Diagnostics> {
+    let dir = std::path::Path::new(source)
+        .parent()
+        .unwrap_or(std::path::Path::new(""));
+    parse_mechanism_in(source, text, dir)
+}
+
+/// Same, with the folder that the file's `imports` are relative to.
+pub fn parse_mechanism_in(
+    source: &str,
+    text: &str,
+    dir: &std::path::Path,
+) -> Result<crate::model::Mechanism, diagnostic::Diagnostics> {
+    let root = read_tree(source, text, dir, 0)?;
+    lower::lower(source, &root).map_err(|items| Diagnostics::from_items(source, text, items))
+}
+
+/// The YAML tree of a file with its imports merged in ([`imports`]).
+fn read_tree(
+    source: &str,
+    text: &str,
+    dir: &std::path::Path,
+    depth: usize,
+) -> Result<yaml::Node, diagnostic::Diagnostics> {
     let root = match yaml::parse_yaml(text) {
         Ok(root) => root,
         Err(errors) => {
@@ -61,7 +86,7 @@ pub fn parse_mechanism(
             return Err(Diagnostics::from_items(source, text, items));
         }
     };
-    lower::lower(source, &root).map_err(|items| Diagnostics::from_items(source, text, items))
+    imports::resolve(source, text, dir, root, depth)
 }
 
 /// Same, reading the file from disk (an unreadable file is one Diagnostic at 1:1).
@@ -70,7 +95,11 @@ pub fn load_mechanism(
 ) -> Result<crate::model::Mechanism, diagnostic::Diagnostics> {
     let source = path.display().to_string();
     match std::fs::read_to_string(path) {
-        Ok(text) => parse_mechanism(&source, &text),
+        Ok(text) => parse_mechanism_in(
+            &source,
+            &text,
+            path.parent().unwrap_or(std::path::Path::new("")),
+        ),
         Err(e) => {
             let d = Diagnostic::new(
                 source.clone(),

@@ -1,0 +1,34 @@
+# Baxter's two arms holding one object with a rigid grasp (paper Sec. 4, H = 0),
+# straight from the vendored URDF: the import gives the chains `left_gripper`
+# and `right_gripper` (sharing `torso`), this file adds the object and the
+# closure, and makes six joints of the right arm passive (the overrides), so
+# that n_p = r = 6 and the right arm follows the left through the closure.
+format: 1
+name: baxter_grasp
+description: Baxter (imported from baxter.urdf) holding an object with both grippers
+space: spatial
+imports:
+  - urdf: baxter.urdf
+    tips: [left_gripper, right_gripper]
+    home: { left_s0: -0.6, left_s1: -0.3, left_e0: -0.4, left_e1: 1.6, left_w0: 0.4, left_w1: 0.6, left_w2: 0 }
+overrides:
+  right_s0: { actuated: false, home: 0.6 }
+  right_s1: { actuated: false, home: -0.3 }
+  right_e0: { actuated: false, home: 0.4 }
+  right_e1: { actuated: false, home: 1.6 }
+  right_w0: { actuated: false, home: -0.4 }
+  right_w1: { actuated: false, home: 0.6 }
+parameters:
+  reach: 0.15                  # gripper to the object frame, along the gripper's z axis
+chains:
+  object_left:
+    - include: left_gripper
+    - translate: [0, 0, reach]
+  object_right:
+    - include: right_gripper
+    - translate: [0, 0, reach]
+    - rotate: { axis: x, angle: pi }   # the same frame, seen from the other gripper
+closures:
+  - chains: [object_left, object_right]
+    constrain: pose
+end_effector: object_left

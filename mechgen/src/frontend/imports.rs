@@ -1,0 +1,356 @@
+//! File-level imports and joint overrides (fields added to format 1), resolved
+//! on the YAML tree before it is lowered:
+//!
+//! ```yaml
+//! imports:
+//!   - file: arms.yaml                      # a mechanism file: its parameters, joints, chains, repeats
+//!   - urdf: ../urdf/baxter.urdf            # or a URDF robot, imported as by `mechgen import urdf`
+//!     tips: [left_gripper, right_gripper]  # required for `urdf`
+//!     base: torso                          # optional
+//!     home: { left_s0: 0.3 }               # optional
+//! overrides:                               # per imported (or own) joint: actuated, home, limits
+//!   right_w2: { actuated: false, home: 0.1 }
+//! ```
+//!
+//! Paths are relative to the importing file. Each imported file is checked on
+//! its own first (its problems are reported in it); its `parameters`,
+//! `joints`, `chains` and `repeat` then come before the importing file's own,
+//! in import order, so that the importing file's chains can `include` the
+//! imported chains and its closures can name them. Its `name`, `space` (which
+//! must match), `closures`, `end_effector` and `task` are not taken.
+
+use super::diagnostic::{Diagnostic, Diagnostics, Span};
+use super::suggest;
+use super::yaml::{Node, NodeKind};
+use crate::import::{import_urdf, UrdfOptions};
+use std::path::Path;
+
+/// Imports nested deeper than this are refused (a cycle of imports ends here).
+const MAX_DEPTH: usize = 8;
+
+/// The merged tree of `root`, or every problem (in this file or an imported one).
+pub fn resolve(
+    file: &str,
+    text: &str,
+    dir: &Path,
+    root: Node,
+    depth: usize,
+) -> Result<Node, Diagnostics> {
+    let Some(entries) = root.as_map() else {
+        return Ok(root);
+    };
+    let imports = entries.iter().find(|(k, _)| k.text() == Some("imports"));
+    let overrides = entries.iter().find(|(k, _)| k.text() == Some("overrides"));
+    if imports.is_none() && overrides.is_none() {
+        return Ok(root);
+    }
+    let fail = |items: Vec<Diagnostic>| Diagnostics::from_items(file, text, items);
+    let err = |span: Span, message: String, hint: &str| {
+        fail(vec![Diagnostic::new(file, span, message).with_hint(hint)])
+    };
+    if depth >= MAX_DEPTH {
+        return Err(err(
+            root.span,
+            format!("imports nested deeper than {MAX_DEPTH} files"),
+            "check for a file that imports itself",
+        ));
+    }
+    let own_space = field(entries, "space")
+        .and_then(Node::text)
+        .map(str::to_string);
+    let mut merged: Vec<(Node, Node)> = Vec::new();
+    let mut problems = Diagnostics::new();
+    for item in imports.map(|(_, v)| list(v)).unwrap_or_default() {
+        match import_one(file, text, dir, item, depth) {
+            Ok(imported) => {
+                if let (Some(theirs), Some(ours)) =
+                    (field(&imported, "space").and_then(Node::text), &own_space)
+                {
+                    if theirs != ours {
+                        problems.extend(err(
+                            item.span,
+                            format!("this import is a {theirs} mechanism, the file is {ours}"),
+                            "import mechanisms of the same space",
+                        ));
+                        continue;
+                    }
+                }
+                for section in ["parameters", "joints", "chains", "repeat"] {
+                    if let Some(v) = field(&imported, section) {
+                        merge_section(&mut merged, section, v);
+                    }
+                }
+            }
+            Err(d) => problems.extend(d),
+        }
+    }
+    if !problems.is_empty() {
+        return Err(problems);
+    }
+    let mut out: Vec<(Node, Node)> = Vec::new();
+    for (k, v) in entries {
+        match k.text() {
+            Some("imports" | "overrides") => {}
+            Some(s @ ("parameters" | "joints" | "chains" | "repeat")) => {
+                merge_section(&mut merged, s, v)
+            }
+            _ => out.push((k.clone(), v.clone())),
+        }
+    }
+    if let Some((_, o)) = overrides {
+        apply_overrides(file, &mut merged, o).map_err(fail)?;
+    }
+    // merged sections take the place of the file's own, after `space`
+    let at = out
+        .iter()
+        .position(|(k, _)| k.text() == Some("space"))
+        .map(|i| i + 1)
+        .unwrap_or(out.len());
+    for (i, entry) in merged.into_iter().enumerate() {
+        out.insert(at + i, entry);
+    }
+    Ok(Node {
+        kind: NodeKind::Map(out),
+        span: root.span,
+    })
+}
+
+fn field<'n>(entries: &'n [(Node, Node)], name: &str) -> Option<&'n Node> {
+    entries
+        .iter()
+        .find(|(k, _)| k.text() == Some(name))
+        .map(|(_, v)| v)
+}
+
+fn list(node: &Node) -> Vec<&Node> {
+    match node.as_seq() {
+        Some(items) => items.iter().collect(),
+        None => vec![node],
+    }
+}
+
+/// Appends the entries of `value` (a mapping or a list) to the section `name` of `merged`.
+fn merge_section(merged: &mut Vec<(Node, Node)>, name: &str, value: &Node) {
+    let slot = match merged.iter().position(|(k, _)| k.text() == Some(name)) {
+        Some(i) => i,
+        None => {
+            let key = Node {
+                kind: NodeKind::Scalar(super::yaml::Scalar {
+                    text: name.to_string(),
+                    quoted: false,
+                    text_col: None,
+                }),
+                span: value.span,
+            };
+            let empty = match value.kind {
+                NodeKind::Seq(_) => NodeKind::Seq(Vec::new()),
+                _ => NodeKind::Map(Vec::new()),
+            };
+            merged.push((
+                key,
+                Node {
+                    kind: empty,
+                    span: value.span,
+                },
+            ));
+            merged.len() - 1
+        }
+    };
+    match (&mut merged[slot].1.kind, &value.kind) {
+        (NodeKind::Map(into), NodeKind::Map(from)) => into.extend(from.iter().cloned()),
+        (NodeKind::Seq(into), NodeKind::Seq(from)) => into.extend(from.iter().cloned()),
+        // a section of the wrong shape: keep the file's own, for the lowering to report
+        (into, from) => *into = from.clone(),
+    }
+}
+
+/// Reads, checks and resolves one `imports` entry; returns its top-level entries.
+fn import_one(
+    file: &str,
+    text: &str,
+    dir: &Path,
+    item: &Node,
+    depth: usize,
+) -> Result<Vec<(Node, Node)>, Diagnostics> {
+    let fail = |span: Span, message: String, hint: &str| {
+        Diagnostics::from_items(
+            file,
+            text,
+            vec![Diagnostic::new(file, span, message).with_hint(hint)],
+        )
+    };
+    let Some(entries) = item.as_map() else {
+        return Err(fail(
+            item.span,
+            format!("an import is a mapping, got {}", item.describe()),
+            "write `- file: arms.yaml` or `- urdf: robot.urdf` with `tips: [LINK]`",
+        ));
+    };
+    let known = ["file", "urdf", "tips", "base", "home"];
+    for (k, _) in entries {
+        let key = k.text().unwrap_or_default();
+        if !known.contains(&key) {
+            let hint = suggest::did_you_mean(key, known.iter().copied())
+                .unwrap_or_else(|| format!("an import has {}", suggest::one_of(&known)));
+            return Err(fail(
+                k.span,
+                format!("unknown field `{key}` in an import"),
+                &hint,
+            ));
+        }
+    }
+    let (path_node, is_urdf) = match (field(entries, "file"), field(entries, "urdf")) {
+        (Some(p), None) => (p, false),
+        (None, Some(p)) => (p, true),
+        _ => {
+            return Err(fail(
+                item.span,
+                "an import names one `file` or one `urdf`".to_string(),
+                "write `- file: arms.yaml` or `- urdf: robot.urdf`",
+            ))
+        }
+    };
+    let rel = path_node.text().unwrap_or_default();
+    let path = dir.join(rel);
+    let shown = shown_path(file, rel);
+    let source = std::fs::read_to_string(&path).map_err(|e| {
+        fail(
+            path_node.span,
+            format!("cannot read the import `{rel}`: {e}"),
+            "paths are relative to the importing file",
+        )
+    })?;
+    let (shown, source) = if is_urdf {
+        let texts = |key: &str| {
+            field(entries, key)
+                .map(list)
+                .unwrap_or_default()
+                .into_iter()
+                .filter_map(Node::text)
+                .map(str::to_string)
+                .collect::<Vec<_>>()
+        };
+        let mut options = UrdfOptions {
+            tips: texts("tips"),
+            base: texts("base").into_iter().next(),
+            ..Default::default()
+        };
+        for (k, v) in field(entries, "home")
+            .and_then(Node::as_map)
+            .unwrap_or_default()
+        {
+            let value = v.text().and_then(|t| t.parse::<f64>().ok());
+            match (k.text(), value) {
+                (Some(name), Some(value)) => options.home.push((name.to_string(), value)),
+                _ => {
+                    return Err(fail(
+                        v.span,
+                        "a `home` of an import is a number".to_string(),
+                        "write `home: { joint: 0.5 }`",
+                    ))
+                }
+            }
+        }
+        if options.tips.is_empty() {
+            return Err(fail(
+                item.span,
+                format!("the URDF import `{rel}` has no `tips`"),
+                "write `tips: [LINK, ...]`: one chain per tip link",
+            ));
+        }
+        let yaml = import_urdf(&shown, &source, &options)?;
+        (format!("{shown} (imported)"), yaml)
+    } else {
+        (shown, source)
+    };
+    let sub = path.parent().unwrap_or(dir);
+    let root = super::read_tree(&shown, &source, sub, depth + 1)?;
+    // checked on its own, so that its problems are reported in it
+    super::lower::lower(&shown, &root)
+        .map_err(|items| Diagnostics::from_items(&shown, &source, items))?;
+    Ok(root.as_map().map(<[_]>::to_vec).unwrap_or_default())
+}
+
+/// The import's path as messages show it: beside the importing file's name.
+fn shown_path(file: &str, rel: &str) -> String {
+    let joined = Path::new(file)
+        .parent()
+        .map(|p| p.join(rel))
+        .unwrap_or_else(|| rel.into());
+    joined.to_string_lossy().replace('\\', "/")
+}
+
+/// `overrides: { joint: { actuated, home, limits } }`: replaces those fields of the joints.
+fn apply_overrides(
+    file: &str,
+    merged: &mut [(Node, Node)],
+    overrides: &Node,
+) -> Result<(), Vec<Diagnostic>> {
+    let bad = |span: Span, message: String, hint: String| {
+        vec![Diagnostic::new(file, span, message).with_hint(hint)]
+    };
+    let Some(entries) = overrides.as_map() else {
+        return Err(bad(
+            overrides.span,
+            format!(
+                "`overrides` is a mapping of joint names, got {}",
+                overrides.describe()
+            ),
+            "write `overrides: { q1: { actuated: false } }`".to_string(),
+        ));
+    };
+    let joints = merged
+        .iter_mut()
+        .find(|(k, _)| k.text() == Some("joints"))
+        .and_then(|(_, v)| match &mut v.kind {
+            NodeKind::Map(m) => Some(m),
+            _ => None,
+        });
+    let Some(joints) = joints else {
+        return Err(bad(
+            overrides.span,
+            "`overrides` without joints to override".to_string(),
+            "import a file with joints first".to_string(),
+        ));
+    };
+    for (name_node, fields) in entries {
+        let name = name_node.text().unwrap_or_default();
+        let names: Vec<String> = joints
+            .iter()
+            .filter_map(|(k, _)| k.text().map(str::to_string))
+            .collect();
+        let Some((_, joint)) = joints.iter_mut().find(|(k, _)| k.text() == Some(name)) else {
+            let hint = suggest::did_you_mean(name, names.iter().map(String::as_str))
+                .unwrap_or_else(|| {
+                    "overrides name joints of the file or of its imports".to_string()
+                });
+            return Err(bad(
+                name_node.span,
+                format!("override of an unknown joint `{name}`"),
+                hint,
+            ));
+        };
+        let (Some(new), NodeKind::Map(old)) = (fields.as_map(), &mut joint.kind) else {
+            return Err(bad(
+                fields.span,
+                format!("the override of `{name}` is a mapping"),
+                "write `{ actuated: false, home: 0.3 }`".to_string(),
+            ));
+        };
+        for (k, v) in new {
+            let key = k.text().unwrap_or_default();
+            if !["actuated", "home", "limits"].contains(&key) {
+                return Err(bad(
+                    k.span,
+                    format!("`{key}` cannot be overridden"),
+                    "an override sets `actuated`, `home` or `limits`".to_string(),
+                ));
+            }
+            match old.iter_mut().find(|(ok, _)| ok.text() == Some(key)) {
+                Some((_, ov)) => *ov = v.clone(),
+                None => old.push((k.clone(), v.clone())),
+            }
+        }
+    }
+    Ok(())
+}
