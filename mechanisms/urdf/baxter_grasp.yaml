@@ -10,14 +10,14 @@ space: spatial
 imports:
   - urdf: baxter.urdf
     tips: [left_gripper, right_gripper]
-    home: { left_s0: -0.6, left_s1: -0.3, left_e0: -0.4, left_e1: 1.6, left_w0: 0.4, left_w1: 0.6, left_w2: 0 }
+    home: { left_s0: 0.463199, left_s1: -0.042764, left_e0: -0.404168, left_e1: 1.618381, left_w0: -0.288199, left_w1: 1.42799, left_w2: -0.917817, right_w2: 0.80746 }
 overrides:
-  right_s0: { actuated: false, home: 0.6 }
-  right_s1: { actuated: false, home: -0.3 }
-  right_e0: { actuated: false, home: 0.4 }
-  right_e1: { actuated: false, home: 1.6 }
-  right_w0: { actuated: false, home: -0.4 }
-  right_w1: { actuated: false, home: 0.6 }
+  right_s0: { actuated: false, home: -0.4051465544 }
+  right_s1: { actuated: false, home: 0.0873737875 }
+  right_e0: { actuated: false, home: 0.426067909 }
+  right_e1: { actuated: false, home: 1.8141688488 }
+  right_w0: { actuated: false, home: 0.37479678 }
+  right_w1: { actuated: false, home: 1.1242683602 }
 parameters:
   reach: 0.15                  # gripper to the object frame, along the gripper's z axis
 chains:

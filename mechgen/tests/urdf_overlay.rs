@@ -1,0 +1,202 @@
+//! Closures over imported robots: `baxter_grasp.yaml` imports the Baxter URDF
+//! (two arms on one torso), makes six joints of the right arm passive with an
+//! `overrides` block and adds a rigid-grasp closure; it passes `check` and
+//! `simulate` through the binary. Also a `file:` import and the overlay's errors.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> &'static Path {
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+}
+
+fn mechgen(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_mechgen"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("runs");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+const GRASP: &str = "mechanisms/urdf/baxter_grasp.yaml";
+
+#[test]
+fn the_two_arm_grasp_passes_check() {
+    let (ok, out, err) = mechgen(&["check", GRASP]);
+    assert!(ok, "{err}");
+    assert!(
+        out.contains("n = 14, n_a = 8, n_p = 6, r = 6, n_e = 8, n_t = 6"),
+        "{out}"
+    );
+    assert!(
+        out.contains("right_s0 (revolute, passive)") && out.contains("right_w2 (revolute, active)"),
+        "{out}"
+    );
+    assert!(out.contains("Assumption 3 holds"), "{out}");
+    let assembled: f64 = out
+        .split("as written, ")
+        .nth(1)
+        .and_then(|s| s.split_whitespace().next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("{out}"));
+    assert!(assembled < 1e-12, "{out}");
+}
+
+#[test]
+fn the_two_arm_grasp_is_simulated() {
+    let dir = scratch("grasp_sim");
+    let (ok, out, err) = mechgen(&[
+        "simulate",
+        GRASP,
+        "--reference",
+        "x=step(0,0.05,0.05)",
+        "--duration",
+        "0.4",
+        "--dt",
+        "0.001",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let field = |after: &str| -> f64 {
+        out.split(after)
+            .nth(1)
+            .and_then(|s| {
+                s.split(|c: char| c == ',' || c.is_whitespace() || c == ';')
+                    .find(|t| !t.is_empty())
+            })
+            .and_then(|s| s.parse().ok())
+            .unwrap_or_else(|| panic!("`{after}` in {out}"))
+    };
+    let rate = field("x: gain 50, fitted decay rate ");
+    assert!((rate - 50.0).abs() < 2.5, "decay rate {rate}: {out}");
+    assert!(field("max closure residual ") < 1e-10, "{out}");
+    let settled: f64 = out
+        .split("max |e| for t ≥ ")
+        .nth(1)
+        .and_then(|s| s.split(": ").nth(1))
+        .and_then(|s| s.split_whitespace().next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("{out}"));
+    assert!(settled < 1e-6, "{out}");
+    let csv = std::fs::read_to_string(dir.join("baxter_grasp.csv")).unwrap();
+    assert!(csv.lines().count() > 400, "one row a step");
+}
+
+/// Writes `files` into a scratch folder and checks the first.
+fn check_files(name: &str, files: &[(&str, &str)]) -> (bool, String, String) {
+    let dir = scratch(name);
+    for (f, text) in files {
+        std::fs::write(dir.join(f), text).unwrap();
+    }
+    let path = dir.join(files[0].0);
+    mechgen(&["check", path.to_str().unwrap()])
+}
+
+const ARM: &str = "format: 1
+name: arm
+space: planar
+joints:
+  q1: { type: revolute, actuated: true, home: 0.5 }
+  q2: { type: revolute, actuated: true, home: 1.0 }
+chains:
+  arm:
+    - joint: q1
+    - translate: [1, 0]
+    - joint: q2
+    - translate: [1, 0]
+end_effector: arm
+";
+
+#[test]
+fn a_file_import_gives_its_chains_to_the_overlay() {
+    // a second arm and a closure: a planar five-bar made of two imported arms, one joint passive each
+    let overlay = "format: 1
+name: five_bar
+space: planar
+imports:
+  - file: arm.yaml
+overrides:
+  q2: { actuated: false, home: 1.2 }
+joints:
+  p1: { type: revolute, actuated: true, home: 2.6 }
+  p2: { type: revolute, home: -1.2 }
+chains:
+  other:
+    - translate: [1, 0]
+    - joint: p1
+    - translate: [1, 0]
+    - joint: p2
+    - translate: [1, 0]
+closures:
+  - chains: [arm, other]
+    constrain: position
+end_effector: arm
+task: [x, y]
+";
+    let (ok, out, err) = check_files(
+        "file_import",
+        &[("five_bar.yaml", overlay), ("arm.yaml", ARM)],
+    );
+    assert!(ok, "{err}");
+    assert!(out.contains("q1 (revolute, active), q2 (revolute, passive), p1 (revolute, active), p2 (revolute, passive)"), "{out}");
+    assert!(out.contains("n = 4, n_a = 2, n_p = 2, r = 2"), "{out}");
+}
+
+#[test]
+fn an_override_of_an_unknown_joint_names_its_line() {
+    let overlay = "format: 1
+name: bad
+space: planar
+imports:
+  - file: arm.yaml
+overrides:
+  q3: { actuated: false }
+chains: {}
+end_effector: arm
+";
+    let (ok, _, err) = check_files("bad_override", &[("bad.yaml", overlay), ("arm.yaml", ARM)]);
+    assert!(!ok);
+    assert!(err.contains("override of an unknown joint `q3`"), "{err}");
+    assert!(err.contains("bad.yaml:7:3"), "{err}");
+    assert!(
+        err.contains("did you mean `q1`?") || err.contains("did you mean `q2`?"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_broken_import_is_reported_in_its_own_file() {
+    let overlay = "format: 1\nname: top\nspace: planar\nimports:\n  - file: arm.yaml\nchains: {}\nend_effector: arm\n";
+    let broken = ARM.replace(
+        "type: revolute, actuated: true, home: 0.5",
+        "type: revolut, actuated: true, home: 0.5",
+    );
+    let (ok, _, err) = check_files(
+        "broken_import",
+        &[("top.yaml", overlay), ("arm.yaml", &broken)],
+    );
+    assert!(!ok);
+    assert!(err.contains("arm.yaml:5:"), "{err}");
+    let (ok, _, err) = check_files(
+        "missing_import",
+        &[("top.yaml", &overlay.replace("arm.yaml", "nowhere.yaml"))],
+    );
+    assert!(!ok);
+    assert!(
+        err.contains("cannot read the import `nowhere.yaml`") && err.contains("top.yaml:5:"),
+        "{err}"
+    );
+}
