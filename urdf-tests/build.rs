@@ -22,7 +22,10 @@ fn main() {
         };
         builder = builder.urdf(format!("../mechanisms/urdf/{file}"), options);
     }
-    let result = builder.index("robots.rs").compile();
+    let result = builder
+        .mechanism("../mechanisms/urdf/baxter_grasp.yaml")
+        .index("robots.rs")
+        .compile();
     if let Err(e) = result {
         eprintln!("{e}");
         std::process::exit(1);
