@@ -93,6 +93,12 @@ fn the_two_arm_grasp_is_simulated() {
     assert!(settled < 1e-6, "{out}");
     let csv = std::fs::read_to_string(dir.join("baxter_grasp.csv")).unwrap();
     assert!(csv.lines().count() > 400, "one row a step");
+    // the spatial drawing of the run (parsed in spatial_draw.rs for `mechgen draw`)
+    let svg = std::fs::read_to_string(dir.join("baxter_grasp_drawing.svg")).unwrap();
+    assert!(
+        svg.contains("front (x, z)") && svg.matches("<circle").count() >= 5 * 14 * 3,
+        "five instants, 14 joints, three views"
+    );
 }
 
 /// Writes `files` into a scratch folder and checks the first.

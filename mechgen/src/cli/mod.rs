@@ -62,12 +62,15 @@ pub enum Command {
         #[arg(long)]
         plot: Option<PathBuf>,
     },
-    /// Draw a planar mechanism at a configuration (SVG).
+    /// Draw a mechanism at a configuration (SVG; spatial ones in orthographic projection).
     Draw {
         file: PathBuf,
         /// Set an active joint: NAME=VALUE (repeatable).
         #[arg(long = "set", value_name = "NAME=VALUE")]
         sets: Vec<String>,
+        /// The projection of a spatial mechanism: three views (top, front, side) or one isometric view.
+        #[arg(long, value_enum, default_value_t)]
+        view: crate::sim::spatial_draw::View,
         #[arg(short, long)]
         out: PathBuf,
     },
@@ -111,7 +114,12 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Singularities { file, scans, plot } => {
             done(simulate::run_singularities(&file, &scans, plot.as_deref()))
         }
-        Command::Draw { file, sets, out } => done(simulate::run_draw(&file, &sets, &out)),
+        Command::Draw {
+            file,
+            sets,
+            out,
+            view,
+        } => done(simulate::run_draw(&file, &sets, &out, view)),
         Command::Paper { out, mechanisms } => {
             done(simulate::run_paper(mechanisms.as_deref(), &out))
         }

@@ -213,7 +213,12 @@ pub fn run_singularities(file: &Path, scans: &[String], plot: Option<&Path>) -> 
     Ok(())
 }
 
-pub fn run_draw(file: &Path, sets: &[String], out: &Path) -> Result<(), String> {
+pub fn run_draw(
+    file: &Path,
+    sets: &[String],
+    out: &Path,
+    view: crate::sim::spatial_draw::View,
+) -> Result<(), String> {
     let model = SimModel::load(file)?;
     let s = super::eval::parse_sets(&model.m, sets)?;
     if s.iter().any(|(i, _)| !model.m.joints[*i].actuated) {
@@ -233,7 +238,18 @@ pub fn run_draw(file: &Path, sets: &[String], out: &Path) -> Result<(), String> 
     } else {
         sets.join(", ")
     };
-    draw::draw(&model, &[(label, q)], &[], out, &model.m.name)?;
+    if model.planar() {
+        draw::draw(&model, &[(label, q)], &[], out, &model.m.name)?;
+    } else {
+        crate::sim::spatial_draw::draw_spatial(
+            &model,
+            &[(label, q)],
+            &[],
+            out,
+            &model.m.name,
+            view,
+        )?;
+    }
     println!("wrote {}", out.display());
     Ok(())
 }

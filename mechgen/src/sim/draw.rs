@@ -4,6 +4,7 @@
 
 use super::model::SimModel;
 use super::run::Run;
+use super::spatial_draw::{draw_spatial, View};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -160,7 +161,8 @@ pub fn draw(
     Ok(())
 }
 
-/// The mechanism at `instants` evenly spread over the run, and the task path.
+/// The mechanism at `instants` evenly spread over the run, and the task path
+/// (spatial mechanisms: in three orthographic views).
 pub fn draw_run(model: &SimModel, run: &Run, out: &Path, instants: usize) -> Result<(), String> {
     let n = run.samples.len();
     if n == 0 {
@@ -184,6 +186,18 @@ pub fn draw_run(model: &SimModel, run: &Run, out: &Path, instants: usize) -> Res
             )
         })
         .collect();
+    let title = format!("{}: mechanism and task-frame path", run.name);
+    if !model.planar() {
+        let path: Vec<[f64; 3]> = run
+            .samples
+            .iter()
+            .map(|s| {
+                let p = model.pose(&s.q);
+                [p[0], p[1], p[2]]
+            })
+            .collect();
+        return draw_spatial(model, &qs, &path, out, &title, View::Three);
+    }
     let path: Vec<(f64, f64)> = run
         .samples
         .iter()
@@ -192,11 +206,5 @@ pub fn draw_run(model: &SimModel, run: &Run, out: &Path, instants: usize) -> Res
             (p[0], p[1])
         })
         .collect();
-    draw(
-        model,
-        &qs,
-        &path,
-        out,
-        &format!("{}: mechanism and task-frame path", run.name),
-    )
+    draw(model, &qs, &path, out, &title)
 }

@@ -13,6 +13,7 @@ pub mod plot;
 pub mod reference;
 pub mod run;
 pub mod scan;
+pub mod spatial_draw;
 
 pub use model::{ControlConfig, Objectives, SimModel};
 pub use reference::{Reference, Signal};

@@ -140,7 +140,7 @@ pub fn tracking(samples: &[Sample], after: f64, nt: usize) -> Vec<f64> {
         .collect()
 }
 
-/// The CSV, the figures and (planar) the drawing of a run into `dir`.
+/// The CSV, the figures and the drawing of a run into `dir`.
 pub fn write_outputs(
     model: &SimModel,
     run: &Run,
@@ -153,11 +153,9 @@ pub fn write_outputs(
     std::fs::write(dir.join(&csv), to_csv(run)).map_err(|e| e.to_string())?;
     let mut files = vec![csv];
     files.extend(run_figures(run, dir, prefix, log_error)?);
-    if model.planar() {
-        let f = format!("{prefix}_drawing.svg");
-        draw_run(model, run, &dir.join(&f), 5)?;
-        files.push(f);
-    }
+    let f = format!("{prefix}_drawing.svg");
+    draw_run(model, run, &dir.join(&f), 5)?;
+    files.push(f);
     Ok(files)
 }
 

@@ -1,0 +1,238 @@
+//! Drawings of spatial mechanisms (plotters, SVG), in orthographic
+//! projection: three views (top x–y, front x–z, side y–z) or one isometric
+//! view. Each chain is a polyline from the base frame through its joints
+//! (circles) to its end frame, the base frame is a triangle, the task-frame
+//! origin a cross, and for a run the mechanism at a few instants with the path
+//! of the task frame, as in the planar drawings.
+
+use super::model::SimModel;
+use crate::model::{Element, Expr, JointKind, Rotation};
+use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+use plotters::prelude::*;
+use std::path::Path;
+
+/// How a spatial mechanism is projected.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum View {
+    /// Top (x, y), front (x, z) and side (y, z), side by side.
+    #[default]
+    Three,
+    /// One isometric view, looking at the origin from (1, 1, 1).
+    Iso,
+}
+
+/// One panel: its title and the orthographic projection onto its plane.
+struct Panel {
+    title: &'static str,
+    axes: (&'static str, &'static str),
+    project: fn(&[f64; 3]) -> (f64, f64),
+}
+
+fn panels(view: View) -> Vec<Panel> {
+    match view {
+        View::Three => vec![
+            Panel {
+                title: "top (x, y)",
+                axes: ("x [m]", "y [m]"),
+                project: |p| (p[0], p[1]),
+            },
+            Panel {
+                title: "front (x, z)",
+                axes: ("x [m]", "z [m]"),
+                project: |p| (p[0], p[2]),
+            },
+            Panel {
+                title: "side (y, z)",
+                axes: ("y [m]", "z [m]"),
+                project: |p| (p[1], p[2]),
+            },
+        ],
+        View::Iso => vec![Panel {
+            title: "isometric",
+            axes: ("(y - x)/sqrt 2 [m]", "(2z - x - y)/sqrt 6 [m]"),
+            project: |p| {
+                (
+                    (p[1] - p[0]) / 2f64.sqrt(),
+                    (2.0 * p[2] - p[0] - p[1]) / 6f64.sqrt(),
+                )
+            },
+        }],
+    }
+}
+
+fn err<E: std::fmt::Display>(e: E) -> String {
+    e.to_string()
+}
+
+fn vec3(v: &[Expr; 3], params: &[f64]) -> Vector3<f64> {
+    Vector3::new(v[0].eval(params), v[1].eval(params), v[2].eval(params))
+}
+
+/// A chain element's rotation (mechanism-format.md: rpy is Rz(y) Ry(p) Rx(r)).
+fn rotation(rot: &Rotation, params: &[f64]) -> Matrix3<f64> {
+    match rot {
+        Rotation::Planar(a) => {
+            *Rotation3::from_axis_angle(&Vector3::z_axis(), a.eval(params)).matrix()
+        }
+        Rotation::Rpy(rpy) => {
+            let v = vec3(rpy, params);
+            *Rotation3::from_euler_angles(v[0], v[1], v[2]).matrix()
+        }
+        Rotation::AxisAngle { axis, angle } => *Rotation3::from_axis_angle(
+            &Unit::new_normalize(vec3(axis, params)),
+            angle.eval(params),
+        )
+        .matrix(),
+        Rotation::ZAlong(d) => Rotation3::rotation_between(&Vector3::z(), &vec3(d, params))
+            .unwrap_or_else(|| Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI))
+            .into_inner(),
+    }
+}
+
+/// Per chain: the base-frame origin, every joint's position and the end-frame origin, at θ.
+pub fn spatial_points(model: &SimModel, q: &[f64]) -> Vec<Vec<[f64; 3]>> {
+    let params = &model.ev.params;
+    model
+        .m
+        .chains
+        .iter()
+        .map(|ch| {
+            let (mut r, mut p) = (Matrix3::identity(), Vector3::zeros());
+            let mut pts = vec![[0.0; 3]];
+            for e in &ch.elements {
+                match e {
+                    Element::Translate(t) => p += r * vec3(t, params),
+                    Element::Rotate(rot) => r *= rotation(rot, params),
+                    Element::Joint(j) => {
+                        let joint = &model.m.joints[*j];
+                        let axis = Vector3::from(joint.axis);
+                        pts.push([p[0], p[1], p[2]]);
+                        match joint.kind {
+                            JointKind::Revolute => {
+                                r *= Rotation3::from_axis_angle(&Unit::new_normalize(axis), q[*j])
+                                    .matrix()
+                            }
+                            JointKind::Prismatic => p += r * axis * q[*j],
+                        }
+                    }
+                }
+            }
+            pts.push([p[0], p[1], p[2]]);
+            pts
+        })
+        .collect()
+}
+
+/// Draw the mechanism at the configurations `qs` (coloured by instant when
+/// several), with the task-frame path `path`, into `out`.
+pub fn draw_spatial(
+    model: &SimModel,
+    qs: &[(String, Vec<f64>)],
+    path: &[[f64; 3]],
+    out: &Path,
+    title: &str,
+    view: View,
+) -> Result<(), String> {
+    let shapes: Vec<Vec<Vec<[f64; 3]>>> =
+        qs.iter().map(|(_, q)| spatial_points(model, q)).collect();
+    let frames: Vec<[f64; 3]> = qs
+        .iter()
+        .map(|(_, q)| {
+            let p = model.pose(q);
+            [p[0], p[1], p[2]]
+        })
+        .collect();
+    let all: Vec<[f64; 3]> = shapes
+        .iter()
+        .flatten()
+        .flatten()
+        .chain(path)
+        .copied()
+        .collect();
+    if all.is_empty() || all.iter().flatten().any(|v| !v.is_finite()) {
+        return Err("nothing finite to draw".into());
+    }
+    let panels = panels(view);
+    let side = 460u32;
+    let root = SVGBackend::new(out, (side * panels.len() as u32, side + 40)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let root = root.titled(title, ("sans-serif", 20)).map_err(err)?;
+    let areas = root.split_evenly((1, panels.len()));
+    for (panel, area) in panels.iter().zip(&areas) {
+        let flat: Vec<(f64, f64)> = all.iter().map(panel.project).collect();
+        let (mut x0, mut x1, mut y0, mut y1) = (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        );
+        for (x, y) in &flat {
+            (x0, x1, y0, y1) = (x0.min(*x), x1.max(*x), y0.min(*y), y1.max(*y));
+        }
+        // equal aspect: the same span on both axes, around the middle
+        let span = 1.2 * (x1 - x0).max(y1 - y0).max(0.1);
+        let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+        let mut chart = ChartBuilder::on(area)
+            .caption(panel.title, ("sans-serif", 16))
+            .margin(10)
+            .x_label_area_size(35)
+            .y_label_area_size(50)
+            .build_cartesian_2d(
+                cx - span / 2.0..cx + span / 2.0,
+                cy - span / 2.0..cy + span / 2.0,
+            )
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc(panel.axes.0)
+            .y_desc(panel.axes.1)
+            .draw()
+            .map_err(err)?;
+        if !path.is_empty() {
+            let style = ShapeStyle::from(&RGBColor(200, 30, 30)).stroke_width(1);
+            chart
+                .draw_series(LineSeries::new(path.iter().map(panel.project), style))
+                .map_err(err)?;
+        }
+        chart
+            .draw_series(std::iter::once(TriangleMarker::new(
+                (panel.project)(&[0.0; 3]),
+                8,
+                RGBColor(90, 90, 90).filled(),
+            )))
+            .map_err(err)?;
+        let n = shapes.len();
+        for (k, chains) in shapes.iter().enumerate() {
+            let colour = if n > 1 {
+                Palette99::pick(k).to_rgba()
+            } else {
+                RGBColor(30, 30, 30).to_rgba()
+            };
+            let style = ShapeStyle::from(&colour).stroke_width(2);
+            for pts in chains {
+                let line: Vec<(f64, f64)> = pts.iter().map(panel.project).collect();
+                chart
+                    .draw_series(LineSeries::new(line.clone(), style))
+                    .map_err(err)?;
+                // the joints (not the base origin nor the end frame)
+                let joints = &line[1..line.len() - 1];
+                chart
+                    .draw_series(
+                        joints
+                            .iter()
+                            .map(|&p| Circle::new(p, 3, ShapeStyle::from(&colour).stroke_width(1))),
+                    )
+                    .map_err(err)?;
+            }
+            chart
+                .draw_series(std::iter::once(Cross::new(
+                    (panel.project)(&frames[k]),
+                    6,
+                    ShapeStyle::from(&BLACK).stroke_width(2),
+                )))
+                .map_err(err)?;
+        }
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}

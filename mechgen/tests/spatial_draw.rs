@@ -1,0 +1,185 @@
+//! Drawings of spatial mechanisms: the points drawn are the interpreter's
+//! chain ends (an independent walk of the chain elements), and `mechgen draw`
+//! writes an SVG for the Panda, the 6-UPS and an imported tree (Baxter), checked
+//! by parsing it: one circle per joint per view, one polyline per chain per view,
+//! the view titles.
+
+use mechgen::model::Element;
+use mechgen::sim::spatial_draw::spatial_points;
+use mechgen::sim::SimModel;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> &'static Path {
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn mechgen(args: &[&str]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_mechgen"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// The imported Baxter tree (two arms sharing the torso), written to a scratch file.
+fn baxter_tree(name: &str) -> PathBuf {
+    let dir = scratch(name);
+    let path = dir.join("baxter.yaml");
+    mechgen(&[
+        "import",
+        "urdf",
+        "mechanisms/urdf/baxter.urdf",
+        "--tip",
+        "left_gripper",
+        "--tip",
+        "right_gripper",
+        "-o",
+        path.to_str().unwrap(),
+    ]);
+    path
+}
+
+#[test]
+fn the_drawn_chain_ends_are_the_interpreters_poses() {
+    for path in [
+        root().join("mechanisms/panda.yaml"),
+        root().join("mechanisms/stewart_gough_6ups.yaml"),
+        baxter_tree("tree_points"),
+    ] {
+        let model = SimModel::load(&path).unwrap();
+        // home and a moved configuration (the passive joints as they are: any θ has chain ends)
+        let mut moved = model.home.clone();
+        for (i, v) in moved.iter_mut().enumerate() {
+            *v += 0.1 * (i as f64 + 1.0).sin();
+        }
+        for q in [&model.home, &moved] {
+            let numbers = model.ev.at(q);
+            let pts = spatial_points(&model, q);
+            assert_eq!(pts.len(), model.m.chains.len());
+            for (c, chain) in pts.iter().enumerate() {
+                let end = chain.last().unwrap();
+                for k in 0..3 {
+                    assert!(
+                        (end[k] - numbers.poses[c][k]).abs() < 1e-12,
+                        "{}: chain {c}",
+                        path.display()
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// Joints drawn per view: every joint element of every chain.
+fn joint_count(path: &Path) -> usize {
+    let model = SimModel::load(path).unwrap();
+    model
+        .m
+        .chains
+        .iter()
+        .map(|c| {
+            c.elements
+                .iter()
+                .filter(|e| matches!(e, Element::Joint(_)))
+                .count()
+        })
+        .sum()
+}
+
+fn check_svg(svg: &Path, joints: usize, chains: usize, titles: &[&str]) {
+    let text = std::fs::read_to_string(svg).unwrap();
+    let doc = roxmltree::Document::parse(&text).expect("the SVG is XML");
+    assert_eq!(doc.root_element().tag_name().name(), "svg");
+    let count = |tag: &str| {
+        doc.descendants()
+            .filter(|n| n.tag_name().name() == tag)
+            .count()
+    };
+    let views = titles.len();
+    assert_eq!(
+        count("circle"),
+        joints * views,
+        "{}: one circle per joint per view",
+        svg.display()
+    );
+    // the chains, plus the grid lines and axes of each view
+    assert!(count("polyline") >= chains * views, "{}", svg.display());
+    let texts: Vec<&str> = doc.descendants().filter_map(|n| n.text()).collect();
+    for t in titles {
+        assert!(
+            texts.iter().any(|x| x.contains(t)),
+            "{}: no `{t}`",
+            svg.display()
+        );
+    }
+    // every coordinate is a number
+    for n in doc
+        .descendants()
+        .filter(|n| n.tag_name().name() == "circle")
+    {
+        for a in ["cx", "cy"] {
+            assert!(n.attribute(a).unwrap().parse::<f64>().unwrap().is_finite());
+        }
+    }
+}
+
+#[test]
+fn draw_writes_three_views_of_the_panda() {
+    let dir = scratch("draw_panda");
+    let svg = dir.join("panda.svg");
+    let file = root().join("mechanisms/panda.yaml");
+    mechgen(&[
+        "draw",
+        file.to_str().unwrap(),
+        "--set",
+        "q2=0.3",
+        "-o",
+        svg.to_str().unwrap(),
+    ]);
+    check_svg(
+        &svg,
+        joint_count(&file),
+        1,
+        &["top (x, y)", "front (x, z)", "side (y, z)"],
+    );
+}
+
+#[test]
+fn draw_writes_an_isometric_view_of_the_6ups() {
+    let dir = scratch("draw_6ups");
+    let svg = dir.join("ups.svg");
+    let file = root().join("mechanisms/stewart_gough_6ups.yaml");
+    mechgen(&[
+        "draw",
+        file.to_str().unwrap(),
+        "--view",
+        "iso",
+        "-o",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(joint_count(&file), 36);
+    check_svg(&svg, 36, 6, &["isometric"]);
+}
+
+#[test]
+fn draw_writes_the_imported_tree() {
+    let file = baxter_tree("tree_draw");
+    let svg = file.with_extension("svg");
+    mechgen(&["draw", file.to_str().unwrap(), "-o", svg.to_str().unwrap()]);
+    assert_eq!(joint_count(&file), 14);
+    check_svg(&svg, 14, 3, &["top (x, y)", "front (x, z)", "side (y, z)"]);
+}
