@@ -72,9 +72,9 @@ fn the_drawn_chain_ends_are_the_interpreters_poses() {
             assert_eq!(pts.len(), model.m.chains.len());
             for (c, chain) in pts.iter().enumerate() {
                 let end = chain.last().unwrap();
-                for k in 0..3 {
+                for (k, x) in end.iter().enumerate() {
                     assert!(
-                        (end[k] - numbers.poses[c][k]).abs() < 1e-12,
+                        (x - numbers.poses[c][k]).abs() < 1e-12,
                         "{}: chain {c}",
                         path.display()
                     );

@@ -4,24 +4,14 @@
 //! the active joints move, and J̄ predicts the object's motion (central
 //! differences of the solved poses).
 
+use mechgen_runtime::Pose3;
 use urdf_tests::baxter_grasp as g;
 
-fn object_frames(q: &[f64; g::N]) -> ([f64; 3], [f64; 3], [[f64; 3]; 3], [[f64; 3]; 3]) {
+/// The object frame as held by the left and by the right gripper.
+fn object_frames(q: &[f64; g::N]) -> (Pose3<f64>, Pose3<f64>) {
     let poses = g::chain_poses(q);
-    let left = g::CHAIN_NAMES
-        .iter()
-        .position(|c| *c == "object_left")
-        .unwrap();
-    let right = g::CHAIN_NAMES
-        .iter()
-        .position(|c| *c == "object_right")
-        .unwrap();
-    (
-        poses[left].position,
-        poses[right].position,
-        poses[left].rotation,
-        poses[right].rotation,
-    )
+    let at = |name: &str| g::CHAIN_NAMES.iter().position(|c| *c == name).unwrap();
+    (poses[at("object_left")], poses[at("object_right")])
 }
 
 fn solved(active: &[f64; g::N_ACTIVE]) -> [f64; g::N] {
@@ -38,14 +28,14 @@ fn the_closure_holds_after_moving_the_active_joints() {
         let mut a = home_active;
         a[k] += 0.02;
         let q = solved(&a);
-        let (pl, pr, rl, rr) = object_frames(&q);
+        let (l, r) = object_frames(&q);
         for i in 0..3 {
             assert!(
-                (pl[i] - pr[i]).abs() < 1e-11,
+                (l.position[i] - r.position[i]).abs() < 1e-11,
                 "position {i} after moving active {k}"
             );
             for j in 0..3 {
-                assert!((rl[i][j] - rr[i][j]).abs() < 1e-11);
+                assert!((l.rotation[i][j] - r.rotation[i][j]).abs() < 1e-11);
             }
         }
     }
@@ -60,14 +50,14 @@ fn the_reduced_jacobian_matches_perturb_and_resolve() {
         let (mut ap, mut am) = (a0, a0);
         ap[k] += h;
         am[k] -= h;
-        let (pp, _, _, _) = object_frames(&solved(&ap));
-        let (pm, _, _, _) = object_frames(&solved(&am));
-        for i in 0..3 {
-            let fd = (pp[i] - pm[i]) / (2.0 * h);
+        let (pp, _) = object_frames(&solved(&ap));
+        let (pm, _) = object_frames(&solved(&am));
+        for (i, row) in jbar.iter().take(3).enumerate() {
+            let fd = (pp.position[i] - pm.position[i]) / (2.0 * h);
             assert!(
-                (jbar[i][k] - fd).abs() < 1e-6,
+                (row[k] - fd).abs() < 1e-6,
                 "J_bar[{i}][{k}] = {} against {fd}",
-                jbar[i][k]
+                row[k]
             );
         }
     }

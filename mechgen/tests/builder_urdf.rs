@@ -1,0 +1,87 @@
+//! `Builder::urdf`: a module straight from a URDF (no YAML written), and a
+//! broken URDF as one `BuildError::Invalid` with its line.
+
+use mechgen::codegen::builder::BuildError;
+use mechgen::import::UrdfOptions;
+use std::path::{Path, PathBuf};
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn robot() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/urdf/two_links.urdf")
+}
+
+fn options() -> UrdfOptions {
+    UrdfOptions {
+        tips: vec!["tool".into()],
+        ..Default::default()
+    }
+}
+
+#[test]
+fn a_module_is_generated_from_a_urdf() {
+    let out = scratch("builder_urdf");
+    let written = mechgen::Builder::new()
+        .quiet()
+        .urdf(robot(), options())
+        .out_dir(&out)
+        .compile()
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(written, vec![out.join("test_bot.rs")]);
+    let code = std::fs::read_to_string(&written[0]).unwrap();
+    assert!(
+        code.contains("pub mod test_bot"),
+        "{}",
+        &code[..400.min(code.len())]
+    );
+    assert!(code.contains(
+        "pub const JOINT_NAMES: [&str; N] = [\"shoulder_pitch\", \"elbow\", \"slide\"];"
+    ));
+    // the same bytes as generating the imported YAML
+    let yaml = mechgen::import::import_urdf(
+        &written[0].display().to_string(),
+        &std::fs::read_to_string(robot()).unwrap(),
+        &options(),
+    )
+    .unwrap();
+    let m = mechgen::frontend::parse_mechanism("x.yaml", &yaml).unwrap();
+    let direct = mechgen::generate(&m).unwrap().source;
+    let body = |s: &str| {
+        s.lines()
+            .filter(|l| !l.starts_with("//"))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    assert_eq!(body(&direct), body(&code));
+}
+
+#[test]
+fn a_broken_urdf_is_one_error_with_its_line() {
+    let dir = scratch("builder_urdf_broken");
+    let path = dir.join("broken.urdf");
+    let text = std::fs::read_to_string(robot())
+        .unwrap()
+        .replace("type=\"continuous\"", "type=\"contnuous\"");
+    std::fs::write(&path, text).unwrap();
+    let result = mechgen::Builder::new()
+        .quiet()
+        .urdf(&path, options())
+        .out_dir(&dir)
+        .compile();
+    match result {
+        Err(BuildError::Invalid(d)) => {
+            let shown = d.to_string();
+            assert!(
+                shown.contains("joint `elbow` has an unknown type `contnuous`"),
+                "{shown}"
+            );
+            assert!(shown.contains("broken.urdf:19:3"), "{shown}");
+        }
+        other => panic!("expected Invalid, got {other:?}"),
+    }
+}
