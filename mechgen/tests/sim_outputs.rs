@@ -255,11 +255,13 @@ fn draw_command() {
     ]);
     assert!(ok, "{stdout}\n{stderr}");
     check_svg(&out, &["theta1=1.2", "x [m]"]);
-    let (ok, _, stderr) = mechgen(&[
+    // a spatial mechanism: three orthographic views (tests/spatial_draw.rs checks them)
+    let (ok, stdout, stderr) = mechgen(&[
         "draw",
         mechanism("stewart_gough_6ups").to_str().unwrap(),
         "-o",
         out.to_str().unwrap(),
     ]);
-    assert!(!ok && stderr.contains("planar"));
+    assert!(ok, "{stdout}\n{stderr}");
+    check_svg(&out, &["top (x, y)", "front (x, z)", "side (y, z)"]);
 }

@@ -7,32 +7,16 @@
 use mechgen::model::Element;
 use mechgen::sim::spatial_draw::spatial_points;
 use mechgen::sim::SimModel;
+mod common;
+
+use common::{root, scratch};
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-fn root() -> &'static Path {
-    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
+/// Runs the binary, which must succeed; its standard output.
 fn mechgen(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_mechgen"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
+    let (ok, out, err) = common::mechgen(args);
+    assert!(ok, "{err}");
+    out
 }
 
 /// The imported Baxter tree (two arms sharing the torso), written to a scratch file.

@@ -2,33 +2,9 @@
 //! names, fixed joints folded, limits, home, trees through `include`) and
 //! every refusal, each naming the element and its line, with a non-zero exit.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
-fn root() -> &'static Path {
-    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
-}
-
-fn mechgen(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_mechgen"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-/// A scratch folder of this test (under target/), emptied.
-fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use common::{mechgen, refused, root, scratch};
 
 const TEST_ROBOT: &str = "mechgen/tests/urdf/two_links.urdf";
 
@@ -227,61 +203,42 @@ fn an_unknown_joint_type_is_refused_with_a_suggestion() {
 
 #[test]
 fn a_tip_that_does_not_exist_is_refused() {
-    let (ok, _, err) = mechgen(&["import", "urdf", TEST_ROBOT, "--tip", "tol"]);
-    assert!(!ok);
-    assert!(
-        err.contains("--tip `tol`: the robot `TestBot` has no link of that name"),
-        "{err}"
-    );
-    assert!(err.contains("did you mean `tool`?"), "{err}");
-    assert!(
-        err.contains(&format!("two_links.urdf:{}:", line_of("<robot"))),
-        "{err}"
-    );
+    let at = format!("two_links.urdf:{}:", line_of("<robot"));
+    let args = ["import", "urdf", TEST_ROBOT, "--tip", "tol"];
+    let message = "--tip `tol`: the robot `TestBot` has no link of that name";
+    refused(&args, &[message, "did you mean `tool`?", &at]);
 }
 
 #[test]
 fn a_floating_joint_on_the_path_is_refused() {
-    let (ok, _, err) = mechgen(&["import", "urdf", TEST_ROBOT, "--tip", "drone"]);
-    assert!(!ok);
-    assert!(
-        err.contains("joint `free` on the path to `drone` is a floating joint"),
-        "{err}"
-    );
-    assert!(
-        err.contains(&format!("two_links.urdf:{}:3", line_of("name=\"free\""))),
-        "{err}"
+    let at = format!("two_links.urdf:{}:3", line_of("name=\"free\""));
+    let args = ["import", "urdf", TEST_ROBOT, "--tip", "drone"];
+    refused(
+        &args,
+        &[
+            "joint `free` on the path to `drone` is a floating joint",
+            &at,
+        ],
     );
 }
 
 #[test]
 fn a_mimic_joint_on_the_path_is_refused_by_name() {
-    let (ok, _, err) = mechgen(&[
-        "import",
-        "urdf",
-        "mechanisms/urdf/panda.urdf",
-        "--tip",
-        "panda_rightfinger",
-    ]);
-    assert!(!ok);
-    assert!(err.contains("joint `panda_finger_joint2` on the path to `panda_rightfinger` mimics `panda_finger_joint1`"), "{err}");
-    assert!(err.contains("panda.urdf:"), "{err}");
+    let panda = "mechanisms/urdf/panda.urdf";
+    let message = "joint `panda_finger_joint2` on the path to `panda_rightfinger` mimics `panda_finger_joint1`";
+    refused(
+        &["import", "urdf", panda, "--tip", "panda_rightfinger"],
+        &[message, "panda.urdf:"],
+    );
     // the other finger, not a mimic joint, is imported
-    let (ok, _, err) = mechgen(&[
-        "import",
-        "urdf",
-        "mechanisms/urdf/panda.urdf",
-        "--tip",
-        "panda_leftfinger",
-    ]);
+    let (ok, _, err) = mechgen(&["import", "urdf", panda, "--tip", "panda_leftfinger"]);
     assert!(ok, "{err}");
 }
 
 #[test]
 fn a_home_for_an_unknown_joint_is_refused() {
-    let (ok, _, err) = mechgen(&[
+    let args = [
         "import", "urdf", TEST_ROBOT, "--tip", "tool", "--home", "elbw=1",
-    ]);
-    assert!(!ok);
-    assert!(err.contains("--home `elbw`"), "{err}");
+    ];
+    refused(&args, &["--home `elbw`", "did you mean `elbow`?"]);
 }

@@ -1,0 +1,42 @@
+//! Helpers of the URDF, overlay and drawing tests: the repository root, the
+//! `mechgen` binary run from it, scratch folders, and refusals (each test
+//! binary uses a part of them).
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+pub fn root() -> &'static Path {
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+}
+
+/// Runs the binary from the repository root: (success, stdout, stderr).
+pub fn mechgen(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_mechgen"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("runs");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// A scratch folder of this test (under target/), emptied.
+pub fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Asserts that `stderr` of a failed run contains every one of `expected`.
+pub fn refused(args: &[&str], expected: &[&str]) {
+    let (ok, _, err) = mechgen(args);
+    assert!(!ok, "refused: {args:?}");
+    for e in expected {
+        assert!(err.contains(e), "`{e}` in {err}");
+    }
+}
