@@ -21,19 +21,8 @@ fn mechgen(args: &[&str]) -> String {
 
 /// The imported Baxter tree (two arms sharing the torso), written to a scratch file.
 fn baxter_tree(name: &str) -> PathBuf {
-    let dir = scratch(name);
-    let path = dir.join("baxter.yaml");
-    mechgen(&[
-        "import",
-        "urdf",
-        "mechanisms/urdf/baxter.urdf",
-        "--tip",
-        "left_gripper",
-        "--tip",
-        "right_gripper",
-        "-o",
-        path.to_str().unwrap(),
-    ]);
+    let path = scratch(name).join("baxter.yaml");
+    common::import_baxter_tree(&path);
     path
 }
 

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{mechgen, refused, root, scratch};
+use common::{import_baxter_tree, mechgen, refused, root, scratch};
 
 const TEST_ROBOT: &str = "mechgen/tests/urdf/two_links.urdf";
 
@@ -52,18 +52,7 @@ fn importing_twice_gives_the_same_bytes() {
     let dir = scratch("import_twice");
     let (a, b) = (dir.join("a.yaml"), dir.join("b.yaml"));
     for out in [&a, &b] {
-        let (ok, _, err) = mechgen(&[
-            "import",
-            "urdf",
-            "mechanisms/urdf/baxter.urdf",
-            "--tip",
-            "left_gripper",
-            "--tip",
-            "right_gripper",
-            "-o",
-            out.to_str().unwrap(),
-        ]);
-        assert!(ok, "{err}");
+        import_baxter_tree(out);
     }
     let (a, b) = (std::fs::read(a).unwrap(), std::fs::read(b).unwrap());
     assert!(a.len() > 1000);
@@ -104,106 +93,77 @@ fn two_tips_share_their_prefix_through_include() {
     assert_eq!(m.chains.len(), 3);
 }
 
-/// Writes a broken variant of the test robot and imports it: the exit status and the message.
-fn broken(name: &str, from: &str, to: &str, tip: &str) -> String {
+/// Imports the test robot with `from` replaced by `to` (to tip `tool`): it
+/// is refused, and the message has every one of `expected`.
+fn broken(name: &str, (from, to): (&str, &str), expected: &[&str]) {
     let text = std::fs::read_to_string(root().join(TEST_ROBOT)).unwrap();
     assert!(text.contains(from), "{from}");
-    let dir = scratch(name);
-    let path = dir.join("robot.urdf");
+    let path = scratch(name).join("robot.urdf");
     std::fs::write(&path, text.replacen(from, to, 1)).unwrap();
-    let (ok, _, err) = mechgen(&["import", "urdf", path.to_str().unwrap(), "--tip", tip]);
-    assert!(!ok, "a broken URDF is refused");
-    err
+    refused(
+        &["import", "urdf", path.to_str().unwrap(), "--tip", "tool"],
+        expected,
+    );
 }
 
-/// The line of the first occurrence of `what` in the test robot.
-fn line_of(what: &str) -> usize {
+/// `robot.urdf:LINE:COL` of the first line of the test robot with `what`.
+fn at(what: &str, col: &str) -> String {
     let text = std::fs::read_to_string(root().join(TEST_ROBOT)).unwrap();
-    text.lines().position(|l| l.contains(what)).unwrap() + 1
+    let line = text.lines().position(|l| l.contains(what)).unwrap() + 1;
+    format!("robot.urdf:{line}:{col}")
 }
 
 #[test]
 fn malformed_xml_names_its_line() {
-    let err = broken(
+    // the unclosed <child> is found where its joint closes, the line after the axis
+    let axis = at("<axis xyz=\"0 0 -1\"/>", "");
+    let line: usize = axis.split(':').nth(1).unwrap().parse().unwrap();
+    let edit = ("<child link=\"l2\"/>", "<child link=\"l2\">");
+    broken(
         "bad_xml",
-        "<child link=\"l2\"/>",
-        "<child link=\"l2\">",
-        "tool",
-    );
-    assert!(err.contains("malformed XML"), "{err}");
-    // the unclosed <child> is found where its parent joint closes
-    assert!(
-        err.contains(&format!(
-            "robot.urdf:{}:",
-            line_of("<axis xyz=\"0 0 -1\"/>") + 1
-        )),
-        "{err}"
+        edit,
+        &["malformed XML", &format!("robot.urdf:{}:", line + 1)],
     );
 }
 
 #[test]
 fn a_missing_link_names_the_joint_and_its_line() {
-    let err = broken(
-        "missing_link",
-        "<child link=\"l2\"/>",
-        "<child link=\"l9\"/>",
-        "tool",
-    );
-    assert!(
-        err.contains("joint `elbow` names a missing link `l9` as its child"),
-        "{err}"
-    );
-    assert!(
-        err.contains(&format!("robot.urdf:{}:3", line_of("name=\"elbow\""))),
-        "{err}"
-    );
+    let edit = ("<child link=\"l2\"/>", "<child link=\"l9\"/>");
+    let message = "joint `elbow` names a missing link `l9` as its child";
+    broken("missing_link", edit, &[message, &at("name=\"elbow\"", "3")]);
 }
 
 #[test]
 fn a_joint_cycle_is_refused_with_its_joints() {
     // l1's parent becomes l3: shoulder-pitch's child is l1, so l1 -> l2 -> l3 -> l1
-    let err = broken(
-        "cycle",
+    let edit = (
         "<parent link=\"base\"/>\n    <child link=\"l1\"/>",
         "<parent link=\"l3\"/>\n    <child link=\"l1\"/>",
-        "tool",
     );
-    assert!(err.contains("form a cycle"), "{err}");
-    assert!(
-        err.contains("`shoulder-pitch`") && err.contains("`elbow`") && err.contains("`slide`"),
-        "{err}"
-    );
-    assert!(
-        err.contains(&format!(
-            "robot.urdf:{}:3",
-            line_of("name=\"shoulder-pitch\"")
-        )),
-        "{err}"
+    let joints = ["`shoulder-pitch`", "`elbow`", "`slide`"];
+    let line = at("name=\"shoulder-pitch\"", "3");
+    broken(
+        "cycle",
+        edit,
+        &["form a cycle", joints[0], joints[1], joints[2], &line],
     );
 }
 
 #[test]
 fn an_unknown_joint_type_is_refused_with_a_suggestion() {
-    let err = broken(
+    let edit = ("type=\"prismatic\"", "type=\"prismatc\"");
+    let message = "joint `slide` has an unknown type `prismatc`";
+    let line = at("name=\"slide\"", "3");
+    broken(
         "unknown_type",
-        "type=\"prismatic\"",
-        "type=\"prismatc\"",
-        "tool",
-    );
-    assert!(
-        err.contains("joint `slide` has an unknown type `prismatc`"),
-        "{err}"
-    );
-    assert!(err.contains("did you mean `prismatic`?"), "{err}");
-    assert!(
-        err.contains(&format!("robot.urdf:{}:3", line_of("name=\"slide\""))),
-        "{err}"
+        edit,
+        &[message, "did you mean `prismatic`?", &line],
     );
 }
 
 #[test]
 fn a_tip_that_does_not_exist_is_refused() {
-    let at = format!("two_links.urdf:{}:", line_of("<robot"));
+    let at = at("<robot", "").replace("robot.urdf", "two_links.urdf");
     let args = ["import", "urdf", TEST_ROBOT, "--tip", "tol"];
     let message = "--tip `tol`: the robot `TestBot` has no link of that name";
     refused(&args, &[message, "did you mean `tool`?", &at]);
@@ -211,7 +171,7 @@ fn a_tip_that_does_not_exist_is_refused() {
 
 #[test]
 fn a_floating_joint_on_the_path_is_refused() {
-    let at = format!("two_links.urdf:{}:3", line_of("name=\"free\""));
+    let at = at("name=\"free\"", "3").replace("robot.urdf", "two_links.urdf");
     let args = ["import", "urdf", TEST_ROBOT, "--tip", "drone"];
     refused(
         &args,

@@ -40,3 +40,17 @@ pub fn refused(args: &[&str], expected: &[&str]) {
         assert!(err.contains(e), "`{e}` in {err}");
     }
 }
+
+/// `mechgen import urdf` of the vendored Baxter, both grippers (a tree), into `out`.
+pub fn import_baxter_tree(out: &Path) {
+    let tips = ["--tip", "left_gripper", "--tip", "right_gripper"];
+    let (ok, _, err) = mechgen(
+        &[
+            &["import", "urdf", "mechanisms/urdf/baxter.urdf"][..],
+            &tips,
+            &["-o", out.to_str().unwrap()],
+        ]
+        .concat(),
+    );
+    assert!(ok, "{err}");
+}
