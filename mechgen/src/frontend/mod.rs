@@ -5,7 +5,10 @@
 //! Stages: [`yaml::parse_yaml`] (the only YAML reader of mechgen) builds a tree
 //! that keeps duplicate keys and positions; [`lower`] checks the fields and
 //! builds the model, with [`params`], [`repeat`], [`joints`] and [`chains`];
-//! numbers go through mechgen's own expression reader, [`expr`].
+//! numbers go through mechgen's own expression reader, [`expr`]. Before
+//! lowering, [`imports`] merges the files (mechanism files or URDF robots)
+//! named in `imports:` and applies `overrides:` (fields added to format 1,
+//! `docs/urdf.md`).
 //!
 //! # Runtime parameters (a field added to format 1)
 //!
