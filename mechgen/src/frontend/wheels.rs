@@ -55,11 +55,20 @@ pub fn is_mobile(root: &Node) -> bool {
 
 /// Read and check a file of either kind.
 pub fn parse_file(source: &str, text: &str) -> Result<Parsed, Diagnostics> {
+    parse_file_in(source, text, std::path::Path::new(""))
+}
+
+/// [`parse_file`] with the folder that a mechanism's `imports:` are relative to.
+pub fn parse_file_in(
+    source: &str,
+    text: &str,
+    dir: &std::path::Path,
+) -> Result<Parsed, Diagnostics> {
     match super::yaml::parse_yaml(text) {
         Ok(root) if is_mobile(&root) => lower_mobile(source, &root)
             .map(|r| Parsed::Mobile(Box::new(r)))
             .map_err(|items| Diagnostics::from_items(source, text, items)),
-        _ => super::parse_mechanism(source, text).map(Parsed::Mechanism),
+        _ => super::parse_mechanism_in(source, text, dir).map(Parsed::Mechanism),
     }
 }
 

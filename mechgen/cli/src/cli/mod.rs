@@ -1,10 +1,11 @@
 //! The `mechgen` command: `check`, `generate`, `eval`, `simulate`,
-//! `singularities`, `draw`, `paper`, `format`.
+//! `singularities`, `draw`, `paper`, `format`, `import`.
 
 pub mod check;
 pub mod eval;
 pub mod eval_path;
 pub mod format_help;
+pub mod import;
 pub mod json;
 pub mod loops;
 pub mod mobile;
@@ -75,15 +76,20 @@ pub enum Command {
         #[arg(long)]
         plot: Option<PathBuf>,
     },
-    /// Draw a planar mechanism at a configuration (SVG).
+    /// Draw a mechanism at a configuration (SVG; spatial ones in orthographic projection).
     Draw {
         file: PathBuf,
         /// Set an active joint: NAME=VALUE (repeatable).
         #[arg(long = "set", value_name = "NAME=VALUE")]
         sets: Vec<String>,
+        /// The projection of a spatial mechanism: three views (top, front, side) or one isometric view.
+        #[arg(long, value_enum, default_value_t)]
+        view: crate::sim::spatial_draw::View,
         #[arg(short, long)]
         out: PathBuf,
     },
+    /// Import a robot description (URDF) as a mechanism file.
+    Import(import::ImportArgs),
     /// Reproduce the paper's Section 6 (Fig. 4, 5, 6) and the 6-UPS run: figures, CSVs and index.md.
     Paper {
         #[arg(long)]
@@ -124,11 +130,17 @@ pub fn run(cli: Cli) -> ExitCode {
             print!("{}", format_help::SUMMARY);
             ExitCode::SUCCESS
         }
+        Command::Import(a) => import::run_import(&a),
         Command::Simulate(a) => done(simulate::run_simulate(&a)),
         Command::Singularities { file, scans, plot } => {
             done(simulate::run_singularities(&file, &scans, plot.as_deref()))
         }
-        Command::Draw { file, sets, out } => done(simulate::run_draw(&file, &sets, &out)),
+        Command::Draw {
+            file,
+            sets,
+            out,
+            view,
+        } => done(simulate::run_draw(&file, &sets, &out, view)),
         Command::Paper { out, mechanisms } => {
             done(simulate::run_paper(mechanisms.as_deref(), &out))
         }

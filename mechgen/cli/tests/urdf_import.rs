@@ -1,0 +1,204 @@
+//! `mechgen import urdf` through the binary: what it writes (deterministic,
+//! names, fixed joints folded, limits, home, trees through `include`) and
+//! every refusal, each naming the element and its line, with a non-zero exit.
+
+mod common;
+
+use common::{import_baxter_tree, mechgen, refused, root, scratch};
+
+const TEST_ROBOT: &str = "mechgen/tests/urdf/two_links.urdf";
+
+#[test]
+fn a_small_robot_is_imported_with_names_limits_home_and_folded_fixed_joints() {
+    let (ok, yaml, err) = mechgen(&[
+        "import",
+        "urdf",
+        TEST_ROBOT,
+        "--tip",
+        "tool",
+        "--home",
+        "slide=0.05",
+    ]);
+    assert!(ok, "{err}");
+    // the URDF name `shoulder-pitch` is made an identifier, and says so
+    assert!(yaml.contains("  shoulder_pitch: { type: revolute, actuated: true, axis: y, limits: [-1, 2], home: 0.5 }   # URDF revolute joint `shoulder-pitch`, renamed"), "{yaml}");
+    // continuous: no limits, home 0, the axis as written
+    assert!(
+        yaml.contains("  elbow: { type: revolute, actuated: true, axis: [0, 0, -1], home: 0 }"),
+        "{yaml}"
+    );
+    // prismatic with the URDF default axis x and the given home
+    assert!(
+        yaml.contains(
+            "  slide: { type: prismatic, actuated: true, axis: x, limits: [0, 0.2], home: 0.05 }"
+        ),
+        "{yaml}"
+    );
+    // the fixed tool joint is an origin element, with its URDF names in a comment
+    assert!(yaml.contains("    - origin: { xyz: [0, 0, 0.1], rpy: [0, 0, 1.5707963267948966] }   # fixed joint `tool_joint`: `l3` -> `tool`"), "{yaml}");
+    assert!(yaml.contains("name: test_bot\n"), "{yaml}");
+    assert!(
+        !yaml.contains("free"),
+        "the floating joint is off the path: {yaml}"
+    );
+    // and it is a valid mechanism
+    let m = mechgen::frontend::parse_mechanism("imported.yaml", &yaml)
+        .unwrap_or_else(|d| panic!("{d}"));
+    assert_eq!(m.joints.len(), 3);
+}
+
+#[test]
+fn importing_twice_gives_the_same_bytes() {
+    let dir = scratch("import_twice");
+    let (a, b) = (dir.join("a.yaml"), dir.join("b.yaml"));
+    for out in [&a, &b] {
+        import_baxter_tree(out);
+    }
+    let (a, b) = (std::fs::read(a).unwrap(), std::fs::read(b).unwrap());
+    assert!(a.len() > 1000);
+    assert_eq!(a, b);
+    let (_, stdout, _) = mechgen(&[
+        "import",
+        "urdf",
+        "mechanisms/urdf/baxter.urdf",
+        "--tip",
+        "left_gripper",
+        "--tip",
+        "right_gripper",
+    ]);
+    assert_eq!(stdout.as_bytes(), &a[..], "-o and standard output agree");
+}
+
+#[test]
+fn two_tips_share_their_prefix_through_include() {
+    let (ok, yaml, err) = mechgen(&[
+        "import",
+        "urdf",
+        "mechanisms/urdf/baxter.urdf",
+        "--tip",
+        "left_gripper",
+        "--tip",
+        "right_gripper",
+    ]);
+    assert!(ok, "{err}");
+    // the paths part at `torso`: a chain of its own, included by both arms
+    assert!(
+        yaml.contains("  torso:   # URDF link `torso`, from `base`"),
+        "{yaml}"
+    );
+    assert_eq!(yaml.matches("    - include: torso\n").count(), 2, "{yaml}");
+    let m =
+        mechgen::frontend::parse_mechanism("baxter.yaml", &yaml).unwrap_or_else(|d| panic!("{d}"));
+    assert_eq!(m.joints.len(), 14);
+    assert_eq!(m.chains.len(), 3);
+}
+
+/// Imports the test robot with `from` replaced by `to` (to tip `tool`): it
+/// is refused, and the message has every one of `expected`.
+fn broken(name: &str, (from, to): (&str, &str), expected: &[&str]) {
+    let text = std::fs::read_to_string(root().join(TEST_ROBOT)).unwrap();
+    assert!(text.contains(from), "{from}");
+    let path = scratch(name).join("robot.urdf");
+    std::fs::write(&path, text.replacen(from, to, 1)).unwrap();
+    refused(
+        &["import", "urdf", path.to_str().unwrap(), "--tip", "tool"],
+        expected,
+    );
+}
+
+/// `robot.urdf:LINE:COL` of the first line of the test robot with `what`.
+fn at(what: &str, col: &str) -> String {
+    let text = std::fs::read_to_string(root().join(TEST_ROBOT)).unwrap();
+    let line = text.lines().position(|l| l.contains(what)).unwrap() + 1;
+    format!("robot.urdf:{line}:{col}")
+}
+
+#[test]
+fn malformed_xml_names_its_line() {
+    // the unclosed <child> is found where its joint closes, the line after the axis
+    let axis = at("<axis xyz=\"0 0 -1\"/>", "");
+    let line: usize = axis.split(':').nth(1).unwrap().parse().unwrap();
+    let edit = ("<child link=\"l2\"/>", "<child link=\"l2\">");
+    broken(
+        "bad_xml",
+        edit,
+        &["malformed XML", &format!("robot.urdf:{}:", line + 1)],
+    );
+}
+
+#[test]
+fn a_missing_link_names_the_joint_and_its_line() {
+    let edit = ("<child link=\"l2\"/>", "<child link=\"l9\"/>");
+    let message = "joint `elbow` names a missing link `l9` as its child";
+    broken("missing_link", edit, &[message, &at("name=\"elbow\"", "3")]);
+}
+
+#[test]
+fn a_joint_cycle_is_refused_with_its_joints() {
+    // l1's parent becomes l3: shoulder-pitch's child is l1, so l1 -> l2 -> l3 -> l1
+    let edit = (
+        "<parent link=\"base\"/>\n    <child link=\"l1\"/>",
+        "<parent link=\"l3\"/>\n    <child link=\"l1\"/>",
+    );
+    let joints = ["`shoulder-pitch`", "`elbow`", "`slide`"];
+    let line = at("name=\"shoulder-pitch\"", "3");
+    broken(
+        "cycle",
+        edit,
+        &["form a cycle", joints[0], joints[1], joints[2], &line],
+    );
+}
+
+#[test]
+fn an_unknown_joint_type_is_refused_with_a_suggestion() {
+    let edit = ("type=\"prismatic\"", "type=\"prismatc\"");
+    let message = "joint `slide` has an unknown type `prismatc`";
+    let line = at("name=\"slide\"", "3");
+    broken(
+        "unknown_type",
+        edit,
+        &[message, "did you mean `prismatic`?", &line],
+    );
+}
+
+#[test]
+fn a_tip_that_does_not_exist_is_refused() {
+    let at = at("<robot", "").replace("robot.urdf", "two_links.urdf");
+    let args = ["import", "urdf", TEST_ROBOT, "--tip", "tol"];
+    let message = "--tip `tol`: the robot `TestBot` has no link of that name";
+    refused(&args, &[message, "did you mean `tool`?", &at]);
+}
+
+#[test]
+fn a_floating_joint_on_the_path_is_refused() {
+    let at = at("name=\"free\"", "3").replace("robot.urdf", "two_links.urdf");
+    let args = ["import", "urdf", TEST_ROBOT, "--tip", "drone"];
+    refused(
+        &args,
+        &[
+            "joint `free` on the path to `drone` is a floating joint",
+            &at,
+        ],
+    );
+}
+
+#[test]
+fn a_mimic_joint_on_the_path_is_refused_by_name() {
+    let panda = "mechanisms/urdf/panda.urdf";
+    let message = "joint `panda_finger_joint2` on the path to `panda_rightfinger` mimics `panda_finger_joint1`";
+    refused(
+        &["import", "urdf", panda, "--tip", "panda_rightfinger"],
+        &[message, "panda.urdf:"],
+    );
+    // the other finger, not a mimic joint, is imported
+    let (ok, _, err) = mechgen(&["import", "urdf", panda, "--tip", "panda_leftfinger"]);
+    assert!(ok, "{err}");
+}
+
+#[test]
+fn a_home_for_an_unknown_joint_is_refused() {
+    let args = [
+        "import", "urdf", TEST_ROBOT, "--tip", "tool", "--home", "elbw=1",
+    ];
+    refused(&args, &["--home `elbw`", "did you mean `elbow`?"]);
+}
