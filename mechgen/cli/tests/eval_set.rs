@@ -39,9 +39,18 @@ fn an_expression_gives_the_same_evaluation_as_its_number() {
         ),
         "{err}"
     );
+    // 0.6 lies past the toggle at 0.7227: the continuation from home stops
+    // there and says so (solved: false, non-zero exit).
     let v: Value = serde_json::from_str(&out).unwrap();
-    assert!((v["joints"]["theta1"].as_f64().unwrap() - 0.6).abs() < 1e-15);
-    assert_eq!(ok, v["solved"] == true);
+    assert_eq!(v["solved"], false, "{out}");
+    assert!(!ok);
+    assert!(
+        v["error"]
+            .as_str()
+            .unwrap()
+            .contains("actuator singularity"),
+        "{out}"
+    );
 }
 
 #[test]

@@ -185,7 +185,7 @@ fn newton_step(j: &Dense, c: &Dense) -> Option<Vec<f64>> {
     let sv = j.singular_values();
     let smax = sv.first().copied().unwrap_or(0.0);
     let smin = sv.last().copied().unwrap_or(0.0);
-    if j.ncols() == 0 || j.ncols() > j.nrows() || !(smin > 1e-13 * smax.max(1.0)) {
+    if j.ncols() == 0 || j.ncols() > j.nrows() || smin.is_nan() || smin <= 1e-13 * smax.max(1.0) {
         return None;
     }
     let minus_c: Vec<f64> = c.iter().map(|v| -v).collect();
