@@ -94,3 +94,21 @@ fn macro_settings_select_functions() {
         four_bar::task_pose(&q).flat()
     );
 }
+
+/// A wheeled robot through the proc macro: the same module as build.rs writes.
+mod wheeled {
+    mechgen_macros::mechanism!("../../mechanisms/mobile/unicycle.yaml");
+}
+
+#[test]
+fn macro_expands_a_wheeled_robot() {
+    let q = mechanisms::unicycle::home::<f64>();
+    assert_eq!(
+        wheeled::unicycle::annihilator(&q),
+        mechanisms::unicycle::annihilator(&q)
+    );
+    assert_eq!(
+        wheeled::unicycle::velocity(&q, &[0.5, -0.2]),
+        mechanisms::unicycle::velocity(&q, &[0.5, -0.2])
+    );
+}

@@ -289,3 +289,46 @@ fn closed_forms_allocate_nothing() {
     });
     assert_eq!(n, 0, "allocated {n} times");
 }
+
+/// The wheeled robots of `mechanisms/mobile/` (paper Sec. 5): every generated
+/// function and a tracking step of the runtime allocate nothing, in f32 and
+/// f64.
+macro_rules! mobile_zero_alloc {
+    ($test:ident, $m:ident) => {
+        #[test]
+        fn $test() {
+            use mechanisms::$m as g;
+            fn run<T: Real>() -> usize {
+                let q = g::home::<T>();
+                let u = [T::from_f64(0.3); g::N_INPUTS];
+                allocations_in(|| {
+                    let a = g::pfaffian(black_box(&q));
+                    let at = g::annihilator(black_box(&q));
+                    let v = g::velocity(black_box(&q), &u);
+                    let w = g::wheel_speeds(black_box(&q), &u);
+                    let s = g::wheel_speed_matrix(black_box(&q));
+                    let p = g::tracking_point(black_box(&q));
+                    let d = g::tracking_jacobian(black_box(&q));
+                    let x = g::task_pose(black_box(&q));
+                    let j = g::task_jacobian(black_box(&q));
+                    let pd = [p[0] + T::from_f64(0.1), p[1]];
+                    let step = mechgen_runtime::control::tracking::point_tracking(
+                        &d,
+                        &p,
+                        &pd,
+                        &[T::ZERO, T::ZERO],
+                        &[T::ONE, T::ONE],
+                    );
+                    black_box((a, at, v, w, s, x, j, step.is_ok()))
+                })
+            }
+            assert_eq!(run::<f64>(), 0, "f64");
+            assert_eq!(run::<f32>(), 0, "f32");
+        }
+    };
+}
+
+mobile_zero_alloc!(car_like_allocates_nothing, car_like);
+mobile_zero_alloc!(differential_drive_allocates_nothing, differential_drive);
+mobile_zero_alloc!(mobile_manipulator_allocates_nothing, mobile_manipulator);
+mobile_zero_alloc!(unicycle_allocates_nothing, unicycle);

@@ -84,14 +84,23 @@ fn expand(lit: &LitStr, settings: &mechgen::Settings) -> Result<proc_macro2::Tok
         format!("{rel}: cannot read the mechanism file ({e}); the path is relative to the file that invokes mechanism!")
     })?;
     // The compiler prints its own `error: ` before the message.
-    let m = mechgen::frontend::parse_mechanism(&rel, &text).map_err(|d| {
+    let parsed = mechgen::frontend::wheels::parse_file(&rel, &text).map_err(|d| {
         let text = d.to_string();
         text.strip_prefix("error: ")
             .map(str::to_string)
             .unwrap_or(text)
     })?;
-    let module =
-        mechgen::codegen::generate_tokens(&m, settings).map_err(|e| format!("{rel}: {e}"))?;
+    let module = match parsed {
+        mechgen::frontend::wheels::Parsed::Mechanism(m) => {
+            mechgen::codegen::generate_tokens(&m, settings)
+        }
+        // A wheeled robot (paper Sec. 5): its own module; the settings
+        // apply to holonomic mechanisms only.
+        mechgen::frontend::wheels::Parsed::Mobile(r) => {
+            mechgen::codegen::nonholonomic::generate_mobile_tokens(&r)
+        }
+    }
+    .map_err(|e| format!("{rel}: {e}"))?;
     // include_str! resolves relative paths against the invoking file: give it
     // an absolute one (it only reaches the compiler, never the output).
     let tracked = std::fs::canonicalize(&path)

@@ -6,6 +6,8 @@
 
 use mechgen_runtime::{Matrix, MechanismError, Real};
 
+pub mod docs_snippets;
+
 // src/lib.rs
 mechgen_runtime::include_mechanism!("four_bar");
 

@@ -4,7 +4,7 @@
 
 use mechgen::import::UrdfOptions;
 
-/// (URDF file in ../mechanisms/urdf, tip links).
+/// (URDF file in ../../mechanisms/urdf, tip links).
 pub const ROBOTS: &[(&str, &[&str])] = &[
     ("panda_arm.urdf", &["panda_link8"]),
     ("ur5_robot.urdf", &["tool0"]),
@@ -20,10 +20,10 @@ fn main() {
             tips: tips.iter().map(|t| t.to_string()).collect(),
             ..Default::default()
         };
-        builder = builder.urdf(format!("../mechanisms/urdf/{file}"), options);
+        builder = builder.urdf(format!("../../mechanisms/urdf/{file}"), options);
     }
     let result = builder
-        .mechanism("../mechanisms/urdf/baxter_grasp.yaml")
+        .mechanism("../../mechanisms/urdf/baxter_grasp.yaml")
         .index("robots.rs")
         .compile();
     if let Err(e) = result {

@@ -36,7 +36,7 @@ struct Generated<'a> {
 /// Returns the number of (chain, configuration) pairs compared and the largest difference.
 fn compare(g: &Generated) -> (usize, f64) {
     let path = format!(
-        "{}/../mechanisms/urdf/{}",
+        "{}/../../mechanisms/urdf/{}",
         env!("CARGO_MANIFEST_DIR"),
         g.urdf
     );
