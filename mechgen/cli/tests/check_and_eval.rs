@@ -4,29 +4,13 @@
 
 use mechgen_cli::cli::check::analyse;
 use serde_json::Value;
-use std::path::Path;
-use std::process::Command;
 
-fn root() -> &'static Path {
-    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
-}
+mod common;
+use common::{mechgen, root};
 
 fn load(name: &str) -> mechgen::model::Mechanism {
     let path = root().join("mechanisms").join(format!("{name}.yaml"));
     mechgen::frontend::load_mechanism(&path).unwrap_or_else(|d| panic!("{d}"))
-}
-
-fn mechgen(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_mechgen"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 #[test]

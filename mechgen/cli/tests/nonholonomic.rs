@@ -11,11 +11,9 @@ use mechgen::frontend::wheels::{parse_file, Parsed};
 use mechgen::ir::nonholonomic::{build, samples, values, MobileModel};
 use mechgen::model::mobile::MobileRobot;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+mod common;
+use common::{mechgen, root};
 
 fn file(rel: &str) -> PathBuf {
     root().join(rel)
@@ -242,19 +240,6 @@ fn wheel_speeds_roll_without_slipping() {
             }
         }
     }
-}
-
-fn mechgen(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_mechgen"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 #[test]
