@@ -2,17 +2,10 @@
 //! closure residual, joint limits, redundancy, damping near the toggles.
 
 use mechgen_cli::sim::paper::{cases, fit_rate, settled_after, tracking};
-use mechgen_cli::sim::{
-    decay_rate, simulate, ControlConfig, Method, Reference, Signal, SimConfig, SimModel,
-};
-use std::path::Path;
+use mechgen_cli::sim::{decay_rate, simulate, ControlConfig, Method, Reference, Signal, SimConfig};
 
-fn model(name: &str) -> SimModel {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../mechanisms")
-        .join(format!("{name}.yaml"));
-    SimModel::load(&path).expect("loads")
-}
+mod common;
+use common::model;
 
 #[test]
 fn four_bar_sine_decays_at_k_phi() {

@@ -1,15 +1,9 @@
 //! The singularity scan finds the four-bar toggles (paper-mechanisms.md §1).
 
 use mechgen_cli::sim::scan::{plot_1d, scan_1d, Axis, Kind};
-use mechgen_cli::sim::SimModel;
-use std::path::Path;
 
-fn model(name: &str) -> SimModel {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../mechanisms")
-        .join(format!("{name}.yaml"));
-    SimModel::load(&path).expect("loads")
-}
+mod common;
+use common::model;
 
 #[test]
 fn four_bar_toggles_to_1e_6() {

@@ -76,25 +76,11 @@ pub fn generate(path: &Path, out: Option<&Path>) -> Option<ExitCode> {
     let Ok(robot) = load_mobile(path)? else {
         return Some(ExitCode::FAILURE);
     };
-    Some(match generate_mobile(&robot) {
-        Ok(g) => match out {
-            Some(p) => match mechgen::codegen::builder::write_if_changed(p, &g.source) {
-                Ok(()) => ExitCode::SUCCESS,
-                Err(e) => {
-                    eprintln!("{e}");
-                    ExitCode::FAILURE
-                }
-            },
-            None => {
-                print!("{}", g.source);
-                ExitCode::SUCCESS
-            }
-        },
-        Err(e) => {
-            eprintln!("error: {}: {e}", robot.source);
-            ExitCode::FAILURE
-        }
-    })
+    Some(super::write_generated(
+        generate_mobile(&robot),
+        &robot.source,
+        out,
+    ))
 }
 
 /// `mechgen simulate` of a mobile robot: `--reference circle(R,omega)` (the

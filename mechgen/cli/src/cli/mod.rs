@@ -195,27 +195,7 @@ pub fn run(cli: Cli) -> ExitCode {
             let Some(m) = load(&file) else {
                 return ExitCode::FAILURE;
             };
-            match mechgen::generate(&m) {
-                Ok(g) => match out {
-                    Some(path) => {
-                        match mechgen::codegen::builder::write_if_changed(&path, &g.source) {
-                            Ok(()) => ExitCode::SUCCESS,
-                            Err(e) => {
-                                eprintln!("{e}");
-                                ExitCode::FAILURE
-                            }
-                        }
-                    }
-                    None => {
-                        print!("{}", g.source);
-                        ExitCode::SUCCESS
-                    }
-                },
-                Err(e) => {
-                    eprintln!("error: {}: {e}", m.source);
-                    ExitCode::FAILURE
-                }
-            }
+            write_generated(mechgen::generate(&m), &m.source, out.as_deref())
         }
         Command::Eval {
             file,
@@ -245,6 +225,34 @@ pub fn run(cli: Cli) -> ExitCode {
                     ExitCode::FAILURE
                 }
             }
+        }
+    }
+}
+
+/// `mechgen generate`'s output: the module written to `out` (only when its
+/// bytes changed) or printed, or the error of `source`.
+pub fn write_generated(
+    generated: Result<mechgen::codegen::Generated, mechgen::codegen::GenerateError>,
+    source: &str,
+    out: Option<&std::path::Path>,
+) -> ExitCode {
+    match generated {
+        Ok(g) => match out {
+            Some(path) => match mechgen::codegen::builder::write_if_changed(path, &g.source) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("{e}");
+                    ExitCode::FAILURE
+                }
+            },
+            None => {
+                print!("{}", g.source);
+                ExitCode::SUCCESS
+            }
+        },
+        Err(e) => {
+            eprintln!("error: {source}: {e}");
+            ExitCode::FAILURE
         }
     }
 }

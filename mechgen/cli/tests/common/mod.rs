@@ -1,5 +1,5 @@
-//! Helpers of the URDF, overlay and drawing tests: the repository root, the
-//! `mechgen` binary run from it, scratch folders, and refusals (each test
+//! Helpers of the command's tests: the repository root, a mechanism's
+//! simulator model, the `mechgen` binary run from it, scratch folders, and refusals (each test
 //! binary uses a part of them).
 #![allow(dead_code)]
 
@@ -8,6 +8,12 @@ use std::process::Command;
 
 pub fn root() -> &'static Path {
     Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+}
+
+/// The simulator's model of `mechanisms/NAME.yaml`.
+pub fn model(name: &str) -> mechgen_cli::sim::SimModel {
+    let path = root().join("mechanisms").join(format!("{name}.yaml"));
+    mechgen_cli::sim::SimModel::load(&path).expect("loads")
 }
 
 /// Runs the binary from the repository root: (success, stdout, stderr).
