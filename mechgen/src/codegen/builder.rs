@@ -189,6 +189,11 @@ impl Builder {
                 }
             };
             let dir = path.parent().unwrap_or(Path::new(""));
+            if self.cargo && urdf.is_none() {
+                for dependency in frontend::imports::dependencies(&text, dir) {
+                    println!("cargo:rerun-if-changed={}", dependency.display());
+                }
+            }
             let parsed = match urdf {
                 None => frontend::wheels::parse_file_in(&shown, &text, dir),
                 Some(options) => import_urdf(&shown, &text, options).and_then(|yaml| {

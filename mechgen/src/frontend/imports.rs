@@ -354,3 +354,85 @@ fn apply_overrides(
     }
     Ok(())
 }
+
+/// The files that the mechanism file `text` (in the folder `dir`) imports,
+/// directly or through other imports, for `cargo:rerun-if-changed`. Files
+/// that cannot be read or parsed are listed but not followed: reading the
+/// mechanism reports them.
+pub fn dependencies(text: &str, dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut found = Vec::new();
+    collect_dependencies(text, dir, 0, &mut found);
+    found
+}
+
+fn collect_dependencies(text: &str, dir: &Path, depth: usize, found: &mut Vec<std::path::PathBuf>) {
+    let Ok(root) = super::yaml::parse_yaml(text) else {
+        return;
+    };
+    let Some(imports) = root.as_map().and_then(|e| field(e, "imports")) else {
+        return;
+    };
+    for item in list(imports) {
+        let Some(entries) = item.as_map() else {
+            continue;
+        };
+        let (rel, is_urdf) = match (field(entries, "file"), field(entries, "urdf")) {
+            (Some(p), _) => (p, false),
+            (None, Some(p)) => (p, true),
+            (None, None) => continue,
+        };
+        let Some(rel) = rel.text() else {
+            continue;
+        };
+        // a cycle of imports (refused when reading) ends at a file seen before
+        let path = dir.join(rel);
+        let path = std::fs::canonicalize(&path).unwrap_or(path);
+        if found.contains(&path) {
+            continue;
+        }
+        found.push(path.clone());
+        if !is_urdf && depth + 1 < MAX_DEPTH {
+            if let Ok(text) = std::fs::read_to_string(&path) {
+                let inner = path.parent().unwrap_or(Path::new(""));
+                collect_dependencies(&text, inner, depth + 1, found);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::dependencies;
+
+    #[test]
+    fn dependencies_follow_nested_imports_once() {
+        let dir = std::env::temp_dir().join(format!("mechgen-deps-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("sub")).unwrap();
+        let dir = std::fs::canonicalize(dir).unwrap();
+        std::fs::write(
+            dir.join("sub/arms.yaml"),
+            "imports:\n  - urdf: robot.urdf\n    tips: [tool]\n  - file: ../top.yaml\n",
+        )
+        .unwrap();
+        std::fs::write(dir.join("sub/robot.urdf"), "<robot/>").unwrap();
+        let top = "imports:\n  - file: sub/arms.yaml\n  - urdf: other.urdf\n";
+        std::fs::write(dir.join("top.yaml"), top).unwrap();
+        let found = dependencies(top, &dir);
+        let expected = [
+            dir.join("sub/arms.yaml"),
+            dir.join("sub/robot.urdf"),
+            dir.join("top.yaml"),
+            dir.join("other.urdf"),
+        ];
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert_eq!(found, expected);
+    }
+
+    #[test]
+    fn the_vendored_grasp_depends_on_its_urdf() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../mechanisms/urdf");
+        let text = std::fs::read_to_string(dir.join("baxter_grasp.yaml")).unwrap();
+        let urdf = std::fs::canonicalize(dir.join("baxter.urdf")).unwrap();
+        assert_eq!(dependencies(&text, &dir), [urdf]);
+    }
+}
