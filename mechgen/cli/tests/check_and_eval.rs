@@ -109,6 +109,42 @@ fn check_prints_every_report_and_json() {
 }
 
 #[test]
+fn check_json_carries_the_lint_warnings_with_their_positions() {
+    let (ok, out, err) = mechgen(&[
+        "check",
+        "--json",
+        "mechgen/tests/errors/lint_degrees.yaml",
+        "mechgen/tests/errors/lint_degrees_clean.yaml",
+    ]);
+    assert!(ok, "{err}");
+    let v: Value = serde_json::from_str(&out).expect("valid JSON");
+    let warnings = v[0]["warnings"].as_array().expect("a warnings array");
+    // the same five warnings as on standard error, in the same order
+    let positions: Vec<(f64, f64)> = warnings
+        .iter()
+        .map(|w| (w["line"].as_f64().unwrap(), w["column"].as_f64().unwrap()))
+        .collect();
+    assert_eq!(
+        positions,
+        [
+            (13.0, 9.0),
+            (15.0, 50.0),
+            (15.0, 56.0),
+            (15.0, 68.0),
+            (19.0, 15.0)
+        ]
+    );
+    assert_eq!(
+        err.matches("warning: ").count(),
+        warnings.len() + 1,
+        "{err}"
+    );
+    assert!(warnings[0]["message"].as_str().unwrap().contains("`tilt`"));
+    assert!(warnings[0]["hint"].as_str().unwrap().contains("deg(45)"));
+    assert_eq!(v[1]["warnings"], serde_json::json!([]));
+}
+
+#[test]
 fn check_fails_on_a_broken_file_with_its_position() {
     let dir = std::env::temp_dir().join(format!("mechgen-check-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

@@ -146,7 +146,8 @@ impl Report {
         s
     }
 
-    pub fn json(&self) -> Json {
+    /// The report as JSON, with the file's lint `warnings` (a JSON array).
+    pub fn json(&self, warnings: Json) -> Json {
         let m = &self.mechanism;
         let mo = &self.mobility;
         let a = &self.assembly;
@@ -201,6 +202,7 @@ impl Report {
                 self.home_warning.as_ref().map_or(Json::Null, Json::str),
             ),
             ("margins", margins_json(mg)),
+            ("warnings", warnings),
         ])
     }
 }

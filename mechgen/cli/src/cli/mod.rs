@@ -164,11 +164,12 @@ pub fn run(cli: Cli) -> ExitCode {
                     ok = false;
                     continue;
                 };
-                ok &= warnings::print_warnings(f, &m, deny_warnings);
+                let lints = warnings::file_warnings(f, &m);
+                ok &= warnings::print_warnings(&lints, &m, deny_warnings);
                 match check::analyse(&m) {
                     Ok(r) => {
                         if json {
-                            reports.push(r.json());
+                            reports.push(r.json(warnings::warnings_json(&lints)));
                         } else {
                             println!("{}", r.text());
                         }

@@ -1,6 +1,7 @@
 //! The warnings of `mechgen check` ([`lints`](mechgen::analysis::lints)),
 //! printed with their snippets, or with `--deny-warnings` reported as errors.
 
+use super::json::Json;
 use mechgen::analysis::lints;
 use mechgen::frontend::diagnostic::Diagnostics;
 use mechgen::model::Mechanism;
@@ -13,10 +14,9 @@ pub fn file_warnings(path: &Path, m: &Mechanism) -> Diagnostics {
     Diagnostics::from_items(&m.source, &text, items)
 }
 
-/// Prints the warnings of a file on standard error; false when
+/// Prints the warnings `w` of the file of `m` on standard error; false when
 /// `deny_warnings` turns them into errors.
-pub fn print_warnings(path: &Path, m: &Mechanism, deny_warnings: bool) -> bool {
-    let w = file_warnings(path, m);
+pub fn print_warnings(w: &Diagnostics, m: &Mechanism, deny_warnings: bool) -> bool {
     if w.is_empty() {
         return true;
     }
@@ -28,4 +28,23 @@ pub fn print_warnings(path: &Path, m: &Mechanism, deny_warnings: bool) -> bool {
         eprint!("{}", w.as_warnings());
         true
     }
+}
+
+/// The warnings as `check --json` reports them: one object per warning with
+/// `file`, `line`, `column`, `message` and `hint` (null when there is none).
+pub fn warnings_json(w: &Diagnostics) -> Json {
+    Json::Arr(
+        w.items
+            .iter()
+            .map(|d| {
+                Json::obj(vec![
+                    ("file", Json::str(&d.file)),
+                    ("line", Json::Num(d.span.line as f64)),
+                    ("column", Json::Num(d.span.col as f64)),
+                    ("message", Json::str(&d.message)),
+                    ("hint", d.hint.as_ref().map_or(Json::Null, Json::str)),
+                ])
+            })
+            .collect(),
+    )
 }
