@@ -525,7 +525,12 @@ fn back_end(m: &Mechanism, text: &str, rng: &mut Rng) -> Result<Outcome, String>
     let generated = mechgen::generate(m);
     match (&checked, &generated) {
         (Ok(report), Ok(g)) => {
-            let _ = (report.text(), report.json().to_string());
+            let _ = (
+                report.text(),
+                report
+                    .json(mechgen_cli::cli::json::Json::Arr(Vec::new()))
+                    .to_string(),
+            );
             // every angle of these files is in radians, below 2π
             let warnings = lints::lints(SOURCE, text, m, Some(&report.assembly.q));
             if let Some(d) = warnings.iter().find(|d| d.message.contains("degrees")) {
