@@ -2,8 +2,9 @@
 //! constraint residual, the partitions, J̄ and the closure solve.
 
 use super::emit::{emit, Body, Names, NonFiniteConstant};
+use super::plan::{CountLine, ModulePlan, Sizes};
 use crate::ir::opcount::OpCount;
-use crate::ir::{Id, Kinematics, NodeMatrix, Pose};
+use crate::ir::{Graph, Id, Kinematics, NodeMatrix};
 use crate::model::{Mechanism, Space};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
@@ -28,7 +29,7 @@ pub struct Function {
 
 pub struct ModuleParts {
     pub module: TokenStream,
-    pub functions: Vec<(String, OpCount, Option<String>)>,
+    pub functions: Vec<CountLine>,
 }
 
 pub(crate) fn lit(v: usize) -> Literal {
@@ -37,13 +38,6 @@ pub(crate) fn lit(v: usize) -> Literal {
 
 pub(crate) fn flat(m: &NodeMatrix) -> Vec<Id> {
     m.iter().flatten().copied().collect()
-}
-
-/// Rows of `m`, columns `cols`.
-fn select_columns(m: &NodeMatrix, cols: &[usize]) -> NodeMatrix {
-    m.iter()
-        .map(|row| cols.iter().map(|&c| row[c]).collect())
-        .collect()
 }
 
 /// `[[a, b], [c, d]]` from a flat list of expressions, row by row.
@@ -59,652 +53,392 @@ pub(crate) fn matrix_literal(exprs: &[TokenStream], rows: usize, cols: usize) ->
     quote! { [#(#rows),*] }
 }
 
-struct Gen<'a> {
-    inputs: &'a Inputs<'a>,
+/// How the graph outputs of a function become its return value.
+pub(crate) enum Shape {
+    /// A pose: planar `[x, y, phi]`, spatial `[p; rows of R]`.
+    Pose(Space),
+    /// `[T; len]`, the length named by `len_ty`.
+    Vector { len: usize, len_ty: TokenStream },
+    /// `Matrix<T, rows_ty, cols_ty>`, `rows` × `cols`.
+    Matrix {
+        rows: usize,
+        cols: usize,
+        rows_ty: TokenStream,
+        cols_ty: TokenStream,
+    },
+    /// `[S; len_ty]`, one value of shape `S` per entry.
+    Array { of: Vec<Shape>, len_ty: TokenStream },
+    /// `(A, B, …)`.
+    Tuple(Vec<Shape>),
+    /// `Partitions { jca, jcp, jma, jmp }` (eq. 5–6).
+    Partitions(Sizes),
+}
+
+impl Shape {
+    pub fn matrix(rows: usize, cols: usize, rows_ty: TokenStream, cols_ty: TokenStream) -> Shape {
+        Shape::Matrix {
+            rows,
+            cols,
+            rows_ty,
+            cols_ty,
+        }
+    }
+
+    /// The number of graph outputs it takes.
+    fn len(&self) -> usize {
+        match self {
+            Shape::Pose(Space::Planar) => 3,
+            Shape::Pose(Space::Spatial) => 12,
+            Shape::Vector { len, .. } => *len,
+            Shape::Matrix { rows, cols, .. } => rows * cols,
+            Shape::Array { of, .. } | Shape::Tuple(of) => of.iter().map(Shape::len).sum(),
+            Shape::Partitions(s) => (s.r + s.tw) * (s.na + s.np),
+        }
+    }
+
+    fn ty(&self) -> TokenStream {
+        match self {
+            Shape::Pose(space) => pose_type(*space),
+            Shape::Vector { len_ty, .. } => quote! { [T; #len_ty] },
+            Shape::Matrix {
+                rows_ty, cols_ty, ..
+            } => quote! { Matrix<T, #rows_ty, #cols_ty> },
+            Shape::Array { of, len_ty } => {
+                let one = of.first().map(Shape::ty).unwrap_or_default();
+                quote! { [#one; #len_ty] }
+            }
+            Shape::Tuple(of) => {
+                let tys = of.iter().map(Shape::ty);
+                quote! { (#(#tys),*) }
+            }
+            Shape::Partitions(_) => quote! { Partitions<T> },
+        }
+    }
+
+    /// The value from the expressions of its outputs, in order.
+    fn value(&self, e: &[TokenStream]) -> TokenStream {
+        match self {
+            Shape::Pose(Space::Planar) => {
+                let (x, y, phi) = (&e[0], &e[1], &e[2]);
+                quote! { ::mechgen_runtime::Pose2 { x: #x, y: #y, phi: #phi } }
+            }
+            Shape::Pose(Space::Spatial) => {
+                let (p, r) = (&e[..3], matrix_literal(&e[3..], 3, 3));
+                quote! { ::mechgen_runtime::Pose3 { position: [#(#p),*], rotation: #r } }
+            }
+            Shape::Vector { .. } => quote! { [#(#e),*] },
+            Shape::Matrix { rows, cols, .. } => matrix_literal(e, *rows, *cols),
+            Shape::Array { of, .. } => {
+                let values = split_values(of, e);
+                quote! { [#(#values),*] }
+            }
+            Shape::Tuple(of) => {
+                let values = split_values(of, e);
+                quote! { (#(#values),*) }
+            }
+            Shape::Partitions(s) => {
+                let parts = [(s.r, s.na), (s.r, s.np), (s.tw, s.na), (s.tw, s.np)]
+                    .map(|(rows, cols)| Shape::matrix(rows, cols, quote! {}, quote! {}));
+                let [jca, jcp, jma, jmp] = split_values(&parts, e)
+                    .try_into()
+                    .unwrap_or_else(|_| unreachable!("four partitions"));
+                quote! { Partitions { jca: #jca, jcp: #jcp, jma: #jma, jmp: #jmp } }
+            }
+        }
+    }
+}
+
+/// The values of consecutive shapes over one list of expressions.
+fn split_values(shapes: &[Shape], e: &[TokenStream]) -> Vec<TokenStream> {
+    let mut at = 0;
+    shapes
+        .iter()
+        .map(|s| {
+            let v = s.value(&e[at..at + s.len()]);
+            at += s.len();
+            v
+        })
+        .collect()
+}
+
+/// `Pose2<T>` or `Pose3<T>`.
+pub(crate) fn pose_type(space: Space) -> TokenStream {
+    match space {
+        Space::Planar => quote! { ::mechgen_runtime::Pose2<T> },
+        Space::Spatial => quote! { ::mechgen_runtime::Pose3<T> },
+    }
+}
+
+/// A function of θ computing graph outputs in one straight-line body.
+pub(crate) struct GraphFn {
+    pub name: String,
+    /// Doc lines, each with its leading space.
+    pub doc: Vec<String>,
+    pub outputs: Vec<Id>,
+    pub shape: Shape,
+}
+
+impl GraphFn {
+    pub fn new(name: impl Into<String>, doc: &[&str], outputs: Vec<Id>, shape: Shape) -> GraphFn {
+        GraphFn {
+            name: name.into(),
+            doc: doc.iter().map(|d| d.to_string()).collect(),
+            outputs,
+            shape,
+        }
+    }
+}
+
+/// What every emitter of this module reads.
+pub(crate) struct Gen<'a> {
+    pub inputs: &'a Inputs<'a>,
     joint_names: Vec<String>,
     param_names: Vec<String>,
     /// `p: &Params<T>` when the mechanism has runtime parameters.
-    param_arg: TokenStream,
+    pub param_arg: TokenStream,
     /// `, p` to pass them on.
-    param_pass: TokenStream,
+    pub param_pass: TokenStream,
 }
 
-impl Gen<'_> {
-    fn body(&self, outputs: &[Id]) -> Result<Body, NonFiniteConstant> {
-        emit(
-            &self.inputs.kinematics.graph,
-            outputs,
-            &Names {
-                joints: &self.joint_names,
-                params: &self.param_names,
-                trig: self.inputs.trig,
+impl<'a> Gen<'a> {
+    fn new(inputs: &'a Inputs<'a>) -> Gen<'a> {
+        let m = inputs.mechanism;
+        let has_params = !m.runtime_parameters().is_empty();
+        Gen {
+            inputs,
+            joint_names: m.joints.iter().map(|j| j.name.clone()).collect(),
+            param_names: m.parameters.iter().map(|p| p.name.clone()).collect(),
+            param_arg: if has_params {
+                quote! { , p: &Params<T> }
+            } else {
+                quote! {}
             },
-        )
+            param_pass: if has_params {
+                quote! { , p }
+            } else {
+                quote! {}
+            },
+        }
     }
 
-    fn count(&self, outputs: &[Id]) -> OpCount {
-        OpCount::of(&self.inputs.kinematics.graph, outputs)
+    fn graph_fn(&self, f: &GraphFn) -> Result<Function, NonFiniteConstant> {
+        let names = Names {
+            joints: &self.joint_names,
+            params: &self.param_names,
+            trig: self.inputs.trig,
+        };
+        graph_fn(&self.inputs.kinematics.graph, &names, f, &self.param_arg)
     }
+}
 
-    /// A function of θ returning a matrix of nodes.
-    fn matrix_fn(
-        &self,
-        name: &str,
-        doc: &str,
-        m: &NodeMatrix,
-        rows: TokenStream,
-        cols: TokenStream,
-        ncols: usize,
-    ) -> Result<Function, NonFiniteConstant> {
-        let outputs = flat(m);
-        let Body {
-            statements,
-            outputs: exprs,
-        } = self.body(&outputs)?;
-        let value = matrix_literal(&exprs, m.len(), ncols);
-        let ident = Ident::new(name, Span::call_site());
-        let param_arg = &self.param_arg;
-        let tokens = quote! {
-            #[doc = #doc]
+/// `pub fn name<T: Real>(q: &[T; N] [, p]) -> Shape`, one straight-line body
+/// over `graph` (also the emitter of the mobile robots' functions).
+pub(crate) fn graph_fn(
+    graph: &Graph,
+    names: &Names,
+    f: &GraphFn,
+    param_arg: &TokenStream,
+) -> Result<Function, NonFiniteConstant> {
+    let Body {
+        statements,
+        outputs,
+    } = emit(graph, &f.outputs, names)?;
+    let (ret, value) = (f.shape.ty(), f.shape.value(&outputs));
+    let ident = Ident::new(&f.name, Span::call_site());
+    let doc = &f.doc;
+    Ok(Function {
+        name: f.name.clone(),
+        count: OpCount::of(graph, &f.outputs),
+        plus: None,
+        tokens: quote! {
+            #(#[doc = #doc])*
             #[inline]
-            pub fn #ident<T: Real>(q: &[T; N] #param_arg) -> Matrix<T, #rows, #cols> {
+            pub fn #ident<T: Real>(q: &[T; N] #param_arg) -> #ret {
                 #(#statements)*
                 #value
             }
-        };
-        Ok(Function {
-            name: name.into(),
-            count: self.count(&outputs),
-            plus: None,
-            tokens,
-        })
-    }
-
-    fn pose_fn(&self, name: &str, doc: &str, pose: &Pose) -> Result<Function, NonFiniteConstant> {
-        let outputs = pose.flat();
-        let Body {
-            statements,
-            outputs: e,
-        } = self.body(&outputs)?;
-        let (ret, value) = pose_value(pose, &e);
-        let ident = Ident::new(name, Span::call_site());
-        let param_arg = &self.param_arg;
-        Ok(Function {
-            name: name.into(),
-            count: self.count(&outputs),
-            plus: None,
-            tokens: quote! {
-                #[doc = #doc]
-                #[inline]
-                pub fn #ident<T: Real>(q: &[T; N] #param_arg) -> #ret {
-                    #(#statements)*
-                    #value
-                }
-            },
-        })
-    }
-
-    /// All chain poses at once, sharing their terms (for drawing and tests).
-    fn chain_poses_fn(&self, poses: &[&Pose]) -> Result<Function, NonFiniteConstant> {
-        let outputs: Vec<Id> = poses.iter().flat_map(|p| p.flat()).collect();
-        let Body {
-            statements,
-            outputs: e,
-        } = self.body(&outputs)?;
-        let mut values = Vec::new();
-        let mut ret = quote! {};
-        let mut at = 0;
-        for pose in poses {
-            let len = pose.flat().len();
-            let (r, v) = pose_value(pose, &e[at..at + len]);
-            at += len;
-            ret = r;
-            values.push(v);
-        }
-        let param_arg = &self.param_arg;
-        Ok(Function {
-            name: "chain_poses".into(),
-            count: self.count(&outputs),
-            plus: None,
-            tokens: quote! {
-                /// The end-frame pose of every chain, in chain order (eq. 1).
-                #[inline]
-                pub fn chain_poses<T: Real>(q: &[T; N] #param_arg) -> [#ret; N_CHAINS] {
-                    #(#statements)*
-                    [#(#values),*]
-                }
-            },
-        })
-    }
+        },
+    })
 }
 
-/// The pose type and its constructor from the flat outputs.
-fn pose_value(pose: &Pose, e: &[TokenStream]) -> (TokenStream, TokenStream) {
-    match pose {
-        Pose::Planar { .. } => {
-            let (x, y, phi) = (&e[0], &e[1], &e[2]);
-            (
-                quote! { ::mechgen_runtime::Pose2<T> },
-                quote! { ::mechgen_runtime::Pose2 { x: #x, y: #y, phi: #phi } },
+/// The chain poses and the task pose (eq. 1).
+fn pose_functions(m: &Mechanism, k: &Kinematics) -> Vec<GraphFn> {
+    let mut fns: Vec<GraphFn> = k
+        .chains
+        .iter()
+        .map(|chain| {
+            let doc = format!(
+                " Pose of the end frame of chain `{}` in the base frame (eq. 1).",
+                chain.name
+            );
+            GraphFn::new(
+                format!("pose_{}", chain.name),
+                &[&doc],
+                chain.pose.flat(),
+                Shape::Pose(m.space),
             )
-        }
-        Pose::Spatial { .. } => {
-            let (p, r) = (&e[..3], matrix_literal(&e[3..], 3, 3));
-            (
-                quote! { ::mechgen_runtime::Pose3<T> },
-                quote! { ::mechgen_runtime::Pose3 { position: [#(#p),*], rotation: #r } },
-            )
-        }
+        })
+        .collect();
+    fns.push(GraphFn::new(
+        "chain_poses",
+        &[" The end-frame pose of every chain, in chain order (eq. 1)."],
+        k.chains.iter().flat_map(|c| c.pose.flat()).collect(),
+        Shape::Array {
+            of: k.chains.iter().map(|_| Shape::Pose(m.space)).collect(),
+            len_ty: quote! { N_CHAINS },
+        },
+    ));
+    let doc = format!(
+        " Pose of the task frame: the end frame of chain `{}` (eq. 1).",
+        k.chains[k.end_effector].name
+    );
+    fns.push(GraphFn::new(
+        "task_pose",
+        &[&doc],
+        k.task_pose().flat(),
+        Shape::Pose(m.space),
+    ));
+    fns
+}
+
+/// The residual, the Jacobians and the partitions (eq. 2–6, 16–24).
+fn jacobian_functions(m: &Mechanism, k: &Kinematics, plan: &ModulePlan) -> Vec<GraphFn> {
+    let s = plan.sizes;
+    let residual = || Shape::Vector {
+        len: s.r,
+        len_ty: quote! { N_CONSTRAINTS },
+    };
+    let mut fns = vec![GraphFn::new(
+        "constraint_residual",
+        &[
+            " The constraint residual c(θ) (eq. 2): per closure, the reference",
+            " chain's end frame minus each other chain's, in the order of",
+            " [`CONSTRAINT_ROWS`]; planar angles wrapped to (−π, π], spatial",
+            " orientation as the vector of the skew part of R_ref R_kᵀ.",
+        ],
+        k.residual.clone(),
+        residual(),
+    )];
+    for chain in &k.chains {
+        let cols = chain.joints.len();
+        let names: Vec<&str> = chain
+            .joints
+            .iter()
+            .map(|&j| m.joints[j].name.as_str())
+            .collect();
+        let doc = format!(
+            " Jacobian `S J` of chain `{}` (eq. 16–17, 39–41): its end-frame twist per joint rate, columns {names:?}.",
+            chain.name
+        );
+        let c = lit(cols);
+        fns.push(GraphFn::new(
+            format!("jacobian_{}", chain.name),
+            &[&doc],
+            flat(&chain.jacobian),
+            Shape::matrix(s.tw, cols, quote! { TWIST }, quote! { #c }),
+        ));
     }
+    let nch = lit(k.chains.len() * s.tw);
+    let n_cols =
+        |rows: usize, rows_ty: TokenStream| Shape::matrix(rows, s.n, rows_ty, quote! { N });
+    fns.push(GraphFn::new(
+        "stacked_jacobian",
+        &[" The stacked Jacobian J (eq. 22, 42, 52): chain blocks of `TWIST` rows, one column per joint."],
+        flat(&k.stacked_jacobian),
+        n_cols(k.chains.len() * s.tw, quote! { #nch }),
+    ));
+    fns.push(GraphFn::new(
+        "constraint_jacobian",
+        &[" The constraint Jacobian J_c = Ã J (eq. 3, 24), Ã = [I −I 0 …; I 0 −I …] per closure."],
+        flat(&k.constraint_jacobian),
+        n_cols(s.r, quote! { N_CONSTRAINTS }),
+    ));
+    fns.push(GraphFn::new(
+        "manipulator_jacobian",
+        &[" The manipulator Jacobian J_m = A† J (eq. 4, 24): the task-frame chain's rows."],
+        flat(&k.manipulator_jacobian),
+        n_cols(s.tw, quote! { TWIST }),
+    ));
+    // Partitions (eq. 5–6), one body so that J_c and J_m share their terms,
+    // and again with the task pose (for `task_pose_and_reduced_jacobian`).
+    let p = &plan.partitions;
+    let parts: Vec<Id> = [&p.jca, &p.jcp, &p.jma, &p.jmp]
+        .into_iter()
+        .flat_map(flat)
+        .collect();
+    fns.push(GraphFn::new(
+        "partitions",
+        &[" The active/passive partitions of J_c and J_m (eq. 5–6)."],
+        parts.clone(),
+        Shape::Partitions(s),
+    ));
+    fns.push(GraphFn::new(
+        "task_pose_and_partitions",
+        &[" The task-frame pose and the partitions together, sharing their terms."],
+        k.task_pose().flat().into_iter().chain(parts).collect(),
+        Shape::Tuple(vec![Shape::Pose(m.space), Shape::Partitions(s)]),
+    ));
+    fns.push(GraphFn::new(
+        "residual_and_passive_jacobian",
+        &[
+            " c(θ) and J_cp = ∂c/∂θ_p together, sharing their terms: one",
+            " Newton step of [`solve_closure`] (eq. 2, 5).",
+        ],
+        k.residual.iter().copied().chain(flat(&p.jcp)).collect(),
+        Shape::Tuple(vec![
+            residual(),
+            Shape::matrix(s.r, s.np, quote! { N_CONSTRAINTS }, quote! { N_PASSIVE }),
+        ]),
+    ));
+    fns
+}
+
+/// The count of the function named `name` among `functions`.
+pub(crate) fn count_of(functions: &[Function], name: &str) -> OpCount {
+    functions
+        .iter()
+        .find(|f| f.name == name)
+        .map(|f| f.count)
+        .unwrap_or_default()
 }
 
 pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
-    let m = inputs.mechanism;
-    let k = inputs.kinematics;
-    let gen = Gen {
-        inputs,
-        joint_names: m.joints.iter().map(|j| j.name.clone()).collect(),
-        param_names: m.parameters.iter().map(|p| p.name.clone()).collect(),
-        param_arg: if m.runtime_parameters().is_empty() {
-            quote! {}
-        } else {
-            quote! { , p: &Params<T> }
-        },
-        param_pass: if m.runtime_parameters().is_empty() {
-            quote! {}
-        } else {
-            quote! { , p }
-        },
-    };
-    let (active, passive) = (m.active(), m.passive());
-    let (n, na, np, r) = (
-        m.joints.len(),
-        active.len(),
-        passive.len(),
-        k.residual.len(),
-    );
-    let tw = m.space.twist_dim();
-    let mut functions: Vec<Function> = Vec::new();
-
-    for chain in &k.chains {
-        functions.push(gen.pose_fn(
-            &format!("pose_{}", chain.name),
-            &format!(
-                " Pose of the end frame of chain `{}` in the base frame (eq. 1).",
-                chain.name
-            ),
-            &chain.pose,
-        )?);
-    }
+    let (m, k) = (inputs.mechanism, inputs.kinematics);
+    let gen = Gen::new(inputs);
+    let plan = ModulePlan::new(m, k);
+    let mut functions = Vec::new();
+    for f in pose_functions(m, k)
+        .iter()
+        .chain(&jacobian_functions(m, k, &plan))
     {
-        let poses: Vec<&Pose> = k.chains.iter().map(|c| &c.pose).collect();
-        functions.push(gen.chain_poses_fn(&poses)?);
+        functions.push(gen.graph_fn(f)?);
     }
-    functions.push(gen.pose_fn(
-        "task_pose",
-        &format!(
-            " Pose of the task frame: the end frame of chain `{}` (eq. 1).",
-            k.chains[k.end_effector].name
-        ),
-        k.task_pose(),
-    )?);
-    {
-        let outputs = k.residual.clone();
-        let Body {
-            statements,
-            outputs: e,
-        } = gen.body(&outputs)?;
-        let param_arg = &gen.param_arg;
-        functions.push(Function {
-            name: "constraint_residual".into(),
-            count: gen.count(&outputs),
-            plus: None,
-            tokens: quote! {
-                /// The constraint residual c(θ) (eq. 2): per closure, the reference
-                /// chain's end frame minus each other chain's, in the order of
-                /// [`CONSTRAINT_ROWS`]; planar angles wrapped to (−π, π], spatial
-                /// orientation as the vector of the skew part of R_ref R_kᵀ.
-                #[inline]
-                pub fn constraint_residual<T: Real>(q: &[T; N] #param_arg) -> [T; N_CONSTRAINTS] {
-                    #(#statements)*
-                    [#(#e),*]
-                }
-            },
-        });
-    }
-    for chain in &k.chains {
-        let cols = chain.joints.len();
-        let c = lit(cols);
-        functions.push(gen.matrix_fn(
-            &format!("jacobian_{}", chain.name),
-            &format!(
-                " Jacobian `S J` of chain `{}` (eq. 16–17, 39–41): its end-frame twist per joint rate, columns {:?}.",
-                chain.name,
-                chain.joints.iter().map(|&j| m.joints[j].name.as_str()).collect::<Vec<_>>()
-            ),
-            &chain.jacobian,
-            quote! { TWIST },
-            quote! { #c },
-            cols,
-        )?);
-    }
-    let nch = lit(k.chains.len() * tw);
-    functions.push(gen.matrix_fn(
-        "stacked_jacobian",
-        " The stacked Jacobian J (eq. 22, 42, 52): chain blocks of `TWIST` rows, one column per joint.",
-        &k.stacked_jacobian,
-        quote! { #nch },
-        quote! { N },
-        n,
-    )?);
-    functions.push(gen.matrix_fn(
-        "constraint_jacobian",
-        " The constraint Jacobian J_c = Ã J (eq. 3, 24), Ã = [I −I 0 …; I 0 −I …] per closure.",
-        &k.constraint_jacobian,
-        quote! { N_CONSTRAINTS },
-        quote! { N },
-        n,
-    )?);
-    functions.push(gen.matrix_fn(
-        "manipulator_jacobian",
-        " The manipulator Jacobian J_m = A† J (eq. 4, 24): the task-frame chain's rows.",
-        &k.manipulator_jacobian,
-        quote! { TWIST },
-        quote! { N },
-        n,
-    )?);
-
-    // Partitions (eq. 5–6), one body so that J_c and J_m share their terms.
-    let jca = select_columns(&k.constraint_jacobian, &active);
-    let jcp = select_columns(&k.constraint_jacobian, &passive);
-    let jma = select_columns(&k.manipulator_jacobian, &active);
-    let jmp = select_columns(&k.manipulator_jacobian, &passive);
-    // `partitions`, and `task_pose_and_partitions` with the task pose in the
-    // same body (for `task_pose_and_reduced_jacobian`).
-    let mut pose_partitions_extra = OpCount::default();
-    for with_pose in [false, true] {
-        let pose = k.task_pose();
-        let mut outputs = if with_pose { pose.flat() } else { Vec::new() };
-        let at = outputs.len();
-        outputs.extend(flat(&jca));
-        outputs.extend(flat(&jcp));
-        outputs.extend(flat(&jma));
-        outputs.extend(flat(&jmp));
-        let Body {
-            statements,
-            outputs: e,
-        } = gen.body(&outputs)?;
-        let (a, b, c) = (
-            at + r * na,
-            at + r * na + r * np,
-            at + r * na + r * np + tw * na,
-        );
-        let vjca = matrix_literal(&e[at..a], r, na);
-        let vjcp = matrix_literal(&e[a..b], r, np);
-        let vjma = matrix_literal(&e[b..c], tw, na);
-        let vjmp = matrix_literal(&e[c..], tw, np);
-        let parts = quote! { Partitions { jca: #vjca, jcp: #vjcp, jma: #vjma, jmp: #vjmp } };
-        let param_arg = &gen.param_arg;
-        let count = gen.count(&outputs);
-        if with_pose {
-            let (ty, value) = pose_value(pose, &e[..at]);
-            pose_partitions_extra = count.saturating_sub(count_of_partitions(&functions));
-            functions.push(Function {
-                name: "task_pose_and_partitions".into(),
-                count,
-                plus: None,
-                tokens: quote! {
-                    /// The task-frame pose and the partitions together, sharing their terms.
-                    #[inline]
-                    pub fn task_pose_and_partitions<T: Real>(q: &[T; N] #param_arg) -> (#ty, Partitions<T>) {
-                        #(#statements)*
-                        (#value, #parts)
-                    }
-                },
-            });
-        } else {
-            functions.push(Function {
-                name: "partitions".into(),
-                count,
-                plus: None,
-                tokens: quote! {
-                    /// The active/passive partitions of J_c and J_m (eq. 5–6).
-                    #[inline]
-                    pub fn partitions<T: Real>(q: &[T; N] #param_arg) -> Partitions<T> {
-                        #(#statements)*
-                        #parts
-                    }
-                },
-            });
-        }
-    }
-    {
-        let mut outputs = k.residual.clone();
-        outputs.extend(flat(&jcp));
-        let Body {
-            statements,
-            outputs: e,
-        } = gen.body(&outputs)?;
-        let res = &e[..r];
-        let vjcp = matrix_literal(&e[r..], r, np);
-        let param_arg = &gen.param_arg;
-        functions.push(Function {
-            name: "residual_and_passive_jacobian".into(),
-            count: gen.count(&outputs),
-            plus: None,
-            tokens: quote! {
-                /// c(θ) and J_cp = ∂c/∂θ_p together, sharing their terms: one
-                /// Newton step of [`solve_closure`] (eq. 2, 5).
-                #[inline]
-                pub fn residual_and_passive_jacobian<T: Real>(q: &[T; N] #param_arg) -> ([T; N_CONSTRAINTS], Matrix<T, N_CONSTRAINTS, N_PASSIVE>) {
-                    #(#statements)*
-                    ([#(#res),*], #vjcp)
-                }
-            },
-        });
-    }
-
-    let count_of = |name: &str| {
-        functions
-            .iter()
-            .find(|f| f.name == name)
-            .map(|f| f.count)
-            .unwrap_or_default()
-    };
-    let partitions_count = count_of("partitions");
-    let step_count = count_of("residual_and_passive_jacobian");
-    let pass = &gen.param_pass;
-    let param_arg = &gen.param_arg;
-    // The structured elimination of J_cp (elimination.rs), where it needs no
-    // more operations than the dense lu_solve and J_mp·X; both counts go into
-    // the header.
-    let plan = if np > 0 && np <= r {
-        super::elimination::plan(&k.graph, &jcp, &jca, &jmp)
-    } else {
-        None
-    };
-    let structured = plan
-        .as_ref()
-        .filter(|p| super::elimination::flops(p.structured) <= super::elimination::flops(p.dense));
-    let (solve_x, solve_cost, solve_note) = if let Some(p) = structured {
-        (
-            quote! { let x = solve_jcp(&jcp, &jca)?; },
-            p.structured,
-            Some(format!(
-                "solve_jcp, the structured elimination of J_cp {r}×{np} with {na} right-hand sides ({} ops with J_mp·X over its nonzero terms; the dense {} and J_mp·X: {} ops),",
-                super::elimination::flops(p.structured),
-                if np == r { "lu_solve" } else { "lstsq" },
-                super::elimination::flops(p.dense)
-            )),
-        )
-    } else if np == 0 {
-        (quote! {}, OpCount::default(), None)
-    } else if np == r {
-        (
-            quote! { let x = ::mechgen_runtime::lu_solve(&jcp, &jca)?; },
-            OpCount::lu_solve(np, na),
-            Some(match &plan {
-                Some(p) => format!(
-                    "lu_solve {np}×{np} with {na} right-hand sides ({} ops with J_mp·X; the structured elimination: {})",
-                    super::elimination::flops(p.dense),
-                    super::elimination::flops(p.structured)
-                ),
-                None => format!("lu_solve {np}×{np} with {na} right-hand sides"),
-            }),
-        )
-    } else {
-        (
-            quote! { let x = ::mechgen_runtime::lstsq(&jcp, &jca)?; },
-            OpCount::lstsq(r, np, na),
-            Some(match &plan {
-                Some(p) => format!(
-                    "lstsq {r}×{np} with {na} right-hand sides (estimated; {} ops with J_mp·X; the structured elimination: {})",
-                    super::elimination::flops(p.dense),
-                    super::elimination::flops(p.structured)
-                ),
-                None => format!("lstsq {r}×{np} with {na} right-hand sides (estimated)"),
-            }),
-        )
-    };
-    let (jbar_value, c_value) = if let Some(p) = structured {
-        let jbar = &p.jbar;
-        (
-            quote! {{
-                let jbar: Matrix<T, TWIST, N_ACTIVE> = #jbar;
-                if !::mechgen_runtime::all_finite(&jbar) {
-                    return Err(::mechgen_runtime::Singular::non_finite());
-                }
-                jbar
-            }},
-            quote! {{
-                let c = ::mechgen_runtime::mat_sub_mul(&jca, &jcp, &x);
-                if !::mechgen_runtime::all_finite(&c) {
-                    return Err(::mechgen_runtime::Singular::non_finite());
-                }
-                c
-            }},
-        )
-    } else if np == 0 {
-        // Nothing to solve: J̄ = J_ma and C = J_ca, checked like the solves'
-        // results so that a NaN input is an error here too.
-        let checked = |m: TokenStream| {
-            quote! {{
-                if !::mechgen_runtime::all_finite(&#m) {
-                    return Err(::mechgen_runtime::Singular::non_finite());
-                }
-                #m
-            }}
-        };
-        (checked(quote! { jma }), checked(quote! { jca }))
-    } else {
-        (
-            quote! { ::mechgen_runtime::mat_sub_mul(&jma, &jmp, &x) },
-            quote! { ::mechgen_runtime::mat_sub_mul(&jca, &jcp, &x) },
-        )
-    };
-    let with_solve = |rows: usize, what: &str| match &solve_note {
-        Some(s) => (
-            partitions_count
-                .plus(solve_cost)
-                .plus(OpCount::sub_mul(rows, np, na)),
-            Some(format!("including {s} and {what}")),
-        ),
-        None => (partitions_count, None),
-    };
-    let (jbar_count, jbar_note) = match (structured, &solve_note) {
-        // The structured count already holds the nonzero J_mp·X products.
-        (Some(p), Some(s)) => (
-            partitions_count.plus(p.structured),
-            Some(format!("including {s} and J_ma − J_mp·X")),
-        ),
-        _ => with_solve(tw, "J_ma − J_mp·X"),
-    };
-    let (c_count, c_note) = match (structured, &solve_note) {
-        (Some(p), Some(s)) => (
-            partitions_count
-                .plus(p.solve)
-                .plus(OpCount::sub_mul(r, np, na)),
-            Some(format!("including {s} and J_ca − J_cp·X")),
-        ),
-        _ => with_solve(r, "J_ca − J_cp·X"),
-    };
-    let solve_fn = structured.map(|p| p.function.clone()).unwrap_or_default();
-    let pose_ty = match m.space {
-        Space::Planar => quote! { ::mechgen_runtime::Pose2<T> },
-        Space::Spatial => quote! { ::mechgen_runtime::Pose3<T> },
-    };
-    functions.push(Function {
-        name: "task_pose_and_reduced_jacobian".into(),
-        count: jbar_count.plus(pose_partitions_extra),
-        plus: jbar_note.clone(),
-        tokens: quote! {
-            /// The task-frame pose and J̄ together (eq. 1 and 8), sharing their
-            /// terms: what a control step needs, for the price of little more
-            /// than [`reduced_jacobian`].
-            #[inline]
-            pub fn task_pose_and_reduced_jacobian<T: Real>(q: &[T; N] #param_arg) -> Result<(#pose_ty, Matrix<T, TWIST, N_ACTIVE>), ::mechgen_runtime::Singular<T>> {
-                let (pose, Partitions { jca, jcp, jma, jmp }) = task_pose_and_partitions(q #pass);
-                #solve_x
-                Ok((pose, #jbar_value))
-            }
-        },
-    });
-    functions.push(Function {
-        name: "reduced_jacobian".into(),
-        count: jbar_count,
-        plus: jbar_note,
-        tokens: quote! {
-            #solve_fn
-            /// The reduced Jacobian J̄ = J_ma − J_mp J_cp⁻¹ J_ca (eq. 8): task-frame
-            /// twist per active joint rate; with n_p < r, J_cp⁺ in place of J_cp⁻¹
-            /// (the general case). An error, with the pivot, where J_cp is singular
-            /// (an actuator singularity), never a NaN.
-            #[inline]
-            pub fn reduced_jacobian<T: Real>(q: &[T; N] #param_arg) -> Result<Matrix<T, TWIST, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
-                let Partitions { jca, jcp, jma, jmp } = partitions(q #pass);
-                #solve_x
-                Ok(#jbar_value)
-            }
-        },
-    });
-    let (c_count, c_note, c_body) = if np == r && np > 0 {
-        // I − J_cp J_cp⁻¹ = 0: nothing to compute.
-        (
-            OpCount::default(),
-            Some("zero by construction: n_p = r".to_string()),
-            quote! { Ok([[T::ZERO; N_ACTIVE]; N_CONSTRAINTS]) },
-        )
-    } else {
-        (
-            c_count,
-            c_note,
-            quote! {
-                let Partitions { jca, jcp, jma, jmp } = partitions(q #pass);
-                let _ = (jma, jmp);
-                #solve_x
-                Ok(#c_value)
-            },
-        )
-    };
-    functions.push(Function {
-        name: "consistency".into(),
-        count: c_count,
-        plus: c_note,
-        tokens: quote! {
-            /// The consistency matrix C = (I − J_cp J_cp⁺) J_ca of the general case:
-            /// admissible active rates satisfy C θ̇_a = 0. Exactly zero when
-            /// n_p = r (then J_cp J_cp⁻¹ = I).
-            #[inline]
-            pub fn consistency<T: Real>(q: &[T; N] #param_arg) -> Result<Matrix<T, N_CONSTRAINTS, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
-                #c_body
-            }
-        },
-    });
-    // The Newton step through the same structured elimination, with the
-    // residual as its one right-hand side, where that is cheaper than the
-    // runtime's dense solve.
-    let residual_column: NodeMatrix = k.residual.iter().map(|&id| vec![id]).collect();
-    let newton = if np > 0 && np <= r {
-        super::elimination::plan_named(
-            &k.graph,
-            &jcp,
-            &residual_column,
-            &Vec::new(),
-            &super::elimination::Solve::newton(),
-        )
-        .filter(|p| super::elimination::flops(p.solve) <= super::elimination::flops(p.dense))
-    } else {
-        None
-    };
-    let dense_step = if np == r { "lu_solve" } else { "lstsq" };
-    let (solver, step_note, newton_fn) = match &newton {
-        Some(p) => (
-            quote! {
-                ::mechgen_runtime::solve_closure_with(
-                    |passive: &[T; N_PASSIVE]| residual_and_passive_jacobian(&joints(active, passive) #pass),
-                    |jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>, c: &[T; N_CONSTRAINTS]| {
-                        solve_newton(jcp, &c.map(|v| [-v])).map(|x| x.map(|row| row[0]))
-                    },
-                    warm_start,
-                    &PASSIVE_JOINTS,
-                    options,
-                )
-            },
-            format!(
-                "per Newton step, plus solve_newton: {} ops (the dense {dense_step}: {})",
-                super::elimination::flops(p.solve),
-                super::elimination::flops(p.dense)
-            ),
-            p.function.clone(),
-        ),
-        None => (
-            quote! {
-                ::mechgen_runtime::solve_closure(
-                    |passive: &[T; N_PASSIVE]| residual_and_passive_jacobian(&joints(active, passive) #pass),
-                    warm_start,
-                    &PASSIVE_JOINTS,
-                    options,
-                )
-            },
-            match np {
-                0 => "once: nothing to solve without passive joints".to_string(),
-                _ => format!("per Newton step, plus {dense_step} {r}×{np}"),
-            },
-            quote! {},
-        ),
-    };
-    let passive_revolute = m
-        .passive()
-        .into_iter()
-        .map(|i| m.joints[i].kind == crate::model::JointKind::Revolute);
-    let (row_block, column_block) =
-        super::blocks::of_passive(k, &m.passive()).unwrap_or_else(|| (vec![0; r], vec![0; np]));
-    let (row_block, column_block) = (
-        row_block.into_iter().map(lit),
-        column_block.into_iter().map(lit),
-    );
-    functions.push(Function {
-        name: "solve_closure".into(),
-        count: step_count,
-        plus: Some(step_note),
-        tokens: quote! {
-            #newton_fn
-            /// What [`solve_closure`] knows of the passive joints: which are
-            /// angles (kept within π of the warm start), and the diagonal
-            /// blocks of J_cp (loops solved in sequence), each of which keeps
-            /// the sign of its determinant on one assembly mode.
-            pub const PASSIVE_JOINTS: ::mechgen_runtime::PassiveJoints<N_PASSIVE, N_CONSTRAINTS> =
-                ::mechgen_runtime::PassiveJoints {
-                    revolute: [#(#passive_revolute),*],
-                    column_block: [#(#column_block),*],
-                    row_block: [#(#row_block),*],
-                };
-            /// The passive joints from the active ones: Newton's method on
-            /// c(θ_a, θ_p) = 0 over θ_p from a warm start (eq. 2, 5, 7), bounded by
-            /// `options`; the solution with its residual and iteration count, or
-            /// a typed error. It stays on the warm start's assembly mode: steps of
-            /// at most `options.max_step`, revolute joints within π of the warm
-            /// start, and `SolveError::BranchChanged` when the sign of det J_cp
-            /// (per block of [`PASSIVE_JOINTS`]; det(J_wᵀ J_cp) when n_p < r) differs
-            /// between the warm start and the solution.
-            #[inline]
-            pub fn solve_closure<T: Real>(
-                active: &[T; N_ACTIVE],
-                warm_start: &[T; N_PASSIVE],
-                options: &::mechgen_runtime::SolveOptions<T>
-                #param_arg
-            ) -> Result<::mechgen_runtime::ClosureSolution<T, N_PASSIVE>, ::mechgen_runtime::SolveError<T>> {
-                #solver
-            }
-        },
-    });
-
+    functions.extend(super::reduced::functions(&gen, &plan, &functions));
     // The closed form of Remark 2 beside Newton, where every loop has one.
     functions.extend(super::closed_form::function(m, inputs.home, inputs.trig)?);
     // The closed-form inverse kinematics of a parallel platform.
     functions.extend(super::platform::functions(m, inputs.trig)?);
+    Ok(ModuleParts {
+        module: module_tokens(m, k, inputs.home, &functions),
+        functions: functions
+            .into_iter()
+            .map(|f| CountLine {
+                name: f.name,
+                count: f.count,
+                note: f.plus,
+            })
+            .collect(),
+    })
+}
 
-    let items = constants(m, k, inputs.home);
+/// `pub mod name { … }` around the constants and the functions.
+fn module_tokens(
+    m: &Mechanism,
+    k: &Kinematics,
+    home: &[f64],
+    functions: &[Function],
+) -> TokenStream {
+    let items = constants(m, k, home);
     let params = params_struct(m);
     let model = model_impl(m);
     let doc = m
@@ -714,8 +448,8 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
     let doc = format!(" {doc}");
     let src_doc = format!(" Generated by mechgen from `{}`.", m.source);
     let name = Ident::new(&m.name, Span::call_site());
-    let fns: Vec<&TokenStream> = functions.iter().map(|f| &f.tokens).collect();
-    let module = quote! {
+    let fns = functions.iter().map(|f| &f.tokens);
+    quote! {
         #[doc = #doc]
         #[doc = ""]
         #[doc = #src_doc]
@@ -727,14 +461,7 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
             #(#fns)*
             #model
         }
-    };
-    Ok(ModuleParts {
-        module,
-        functions: functions
-            .into_iter()
-            .map(|f| (f.name, f.count, f.plus))
-            .collect(),
-    })
+    }
 }
 
 fn constants(m: &Mechanism, k: &Kinematics, home: &[f64]) -> TokenStream {
@@ -948,14 +675,6 @@ fn model_impl(m: &Mechanism) -> TokenStream {
             }
         }
     }
-}
-
-fn count_of_partitions(functions: &[Function]) -> OpCount {
-    functions
-        .iter()
-        .find(|f| f.name == "partitions")
-        .map(|f| f.count)
-        .unwrap_or_default()
 }
 
 pub(crate) fn signed(v: f64) -> TokenStream {

@@ -1,0 +1,247 @@
+//! The functions through the J_cp solve, emitted from the plan: J̄ with and
+//! without the task pose (eq. 8), the consistency matrix C of the general
+//! case, and the closure solve (eq. 2, 5, 7).
+
+use super::module::{count_of, lit, pose_type, Function, Gen};
+use super::plan::{JcpStrategy, ModulePlan, NewtonStrategy, Sizes};
+use crate::model::JointKind;
+use proc_macro2::TokenStream;
+use quote::quote;
+
+/// `task_pose_and_reduced_jacobian`, `reduced_jacobian`, `consistency` and
+/// `solve_closure`, after the graph functions in `before`.
+pub(crate) fn functions(gen: &Gen, plan: &ModulePlan, before: &[Function]) -> Vec<Function> {
+    let partitions = count_of(before, "partitions");
+    let pose_extra = count_of(before, "task_pose_and_partitions").saturating_sub(partitions);
+    let (count, note) = plan.jcp.reduced_count(plan.sizes, partitions);
+    let solve = Solve::of(&plan.jcp);
+    let (pass, param_arg) = (&gen.param_pass, &gen.param_arg);
+    let pose_ty = pose_type(gen.inputs.mechanism.space);
+    let Solve { x, jbar, .. } = &solve;
+    let solve_fn = match &plan.jcp {
+        JcpStrategy::Structured(e) => e.function.clone(),
+        _ => quote! {},
+    };
+    vec![
+        Function {
+            name: "task_pose_and_reduced_jacobian".into(),
+            count: count.plus(pose_extra),
+            plus: note.clone(),
+            tokens: quote! {
+                /// The task-frame pose and J̄ together (eq. 1 and 8), sharing their
+                /// terms: what a control step needs, for the price of little more
+                /// than [`reduced_jacobian`].
+                #[inline]
+                pub fn task_pose_and_reduced_jacobian<T: Real>(q: &[T; N] #param_arg) -> Result<(#pose_ty, Matrix<T, TWIST, N_ACTIVE>), ::mechgen_runtime::Singular<T>> {
+                    let (pose, Partitions { jca, jcp, jma, jmp }) = task_pose_and_partitions(q #pass);
+                    #x
+                    Ok((pose, #jbar))
+                }
+            },
+        },
+        Function {
+            name: "reduced_jacobian".into(),
+            count,
+            plus: note,
+            tokens: quote! {
+                #solve_fn
+                /// The reduced Jacobian J̄ = J_ma − J_mp J_cp⁻¹ J_ca (eq. 8): task-frame
+                /// twist per active joint rate; with n_p < r, J_cp⁺ in place of J_cp⁻¹
+                /// (the general case). An error, with the pivot, where J_cp is singular
+                /// (an actuator singularity), never a NaN.
+                #[inline]
+                pub fn reduced_jacobian<T: Real>(q: &[T; N] #param_arg) -> Result<Matrix<T, TWIST, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
+                    let Partitions { jca, jcp, jma, jmp } = partitions(q #pass);
+                    #x
+                    Ok(#jbar)
+                }
+            },
+        },
+        consistency(gen, plan, &solve, partitions),
+        solve_closure(gen, plan, count_of(before, "residual_and_passive_jacobian")),
+    ]
+}
+
+/// The tokens of one J_cp strategy: `let x = …;` and the values of J̄ and C
+/// over `jca`, `jcp`, `jma`, `jmp` and `x`.
+struct Solve {
+    x: TokenStream,
+    jbar: TokenStream,
+    c: TokenStream,
+}
+
+impl Solve {
+    fn of(strategy: &JcpStrategy) -> Solve {
+        let dense = |x| Solve {
+            x,
+            jbar: quote! { ::mechgen_runtime::mat_sub_mul(&jma, &jmp, &x) },
+            c: quote! { ::mechgen_runtime::mat_sub_mul(&jca, &jcp, &x) },
+        };
+        match strategy {
+            JcpStrategy::Structured(e) => Solve {
+                x: quote! { let x = solve_jcp(&jcp, &jca)?; },
+                jbar: finite(
+                    quote! { let jbar: Matrix<T, TWIST, N_ACTIVE> = },
+                    &e.jbar,
+                    quote! { jbar },
+                ),
+                c: finite(
+                    quote! { let c = },
+                    &quote! { ::mechgen_runtime::mat_sub_mul(&jca, &jcp, &x) },
+                    quote! { c },
+                ),
+            },
+            // Nothing to solve: J̄ = J_ma and C = J_ca, checked like the solves'
+            // results so that a NaN input is an error here too.
+            JcpStrategy::NoPassive => Solve {
+                x: quote! {},
+                jbar: checked(quote! { jma }),
+                c: checked(quote! { jca }),
+            },
+            JcpStrategy::DenseLu { .. } => {
+                dense(quote! { let x = ::mechgen_runtime::lu_solve(&jcp, &jca)?; })
+            }
+            JcpStrategy::LeastSquares { .. } => {
+                dense(quote! { let x = ::mechgen_runtime::lstsq(&jcp, &jca)?; })
+            }
+        }
+    }
+}
+
+/// `{ let v = value; if !all_finite(&v) { return Err(…) } v }`.
+fn finite(bind: TokenStream, value: &TokenStream, v: TokenStream) -> TokenStream {
+    quote! {{
+        #bind #value;
+        if !::mechgen_runtime::all_finite(&#v) {
+            return Err(::mechgen_runtime::Singular::non_finite());
+        }
+        #v
+    }}
+}
+
+/// `{ if !all_finite(&m) { return Err(…) } m }`.
+fn checked(m: TokenStream) -> TokenStream {
+    quote! {{
+        if !::mechgen_runtime::all_finite(&#m) {
+            return Err(::mechgen_runtime::Singular::non_finite());
+        }
+        #m
+    }}
+}
+
+/// C = (I − J_cp J_cp⁺) J_ca; zero by construction when n_p = r.
+fn consistency(
+    gen: &Gen,
+    plan: &ModulePlan,
+    solve: &Solve,
+    partitions: crate::ir::opcount::OpCount,
+) -> Function {
+    let Sizes { np, r, .. } = plan.sizes;
+    let (count, note) = plan.jcp.consistency_count(plan.sizes, partitions);
+    let (pass, param_arg) = (&gen.param_pass, &gen.param_arg);
+    let Solve { x, c, .. } = solve;
+    let body = if np == r && np > 0 {
+        // I − J_cp J_cp⁻¹ = 0: nothing to compute.
+        quote! { Ok([[T::ZERO; N_ACTIVE]; N_CONSTRAINTS]) }
+    } else {
+        quote! {
+            let Partitions { jca, jcp, jma, jmp } = partitions(q #pass);
+            let _ = (jma, jmp);
+            #x
+            Ok(#c)
+        }
+    };
+    Function {
+        name: "consistency".into(),
+        count,
+        plus: note,
+        tokens: quote! {
+            /// The consistency matrix C = (I − J_cp J_cp⁺) J_ca of the general case:
+            /// admissible active rates satisfy C θ̇_a = 0. Exactly zero when
+            /// n_p = r (then J_cp J_cp⁻¹ = I).
+            #[inline]
+            pub fn consistency<T: Real>(q: &[T; N] #param_arg) -> Result<Matrix<T, N_CONSTRAINTS, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
+                #body
+            }
+        },
+    }
+}
+
+/// `PASSIVE_JOINTS` and `solve_closure` (with `solve_newton` when structured).
+fn solve_closure(gen: &Gen, plan: &ModulePlan, step: crate::ir::opcount::OpCount) -> Function {
+    let (m, k) = (gen.inputs.mechanism, gen.inputs.kinematics);
+    let (pass, param_arg) = (&gen.param_pass, &gen.param_arg);
+    let (solver, newton_fn) = match &plan.newton {
+        NewtonStrategy::Structured(e) => (
+            quote! {
+                ::mechgen_runtime::solve_closure_with(
+                    |passive: &[T; N_PASSIVE]| residual_and_passive_jacobian(&joints(active, passive) #pass),
+                    |jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>, c: &[T; N_CONSTRAINTS]| {
+                        solve_newton(jcp, &c.map(|v| [-v])).map(|x| x.map(|row| row[0]))
+                    },
+                    warm_start,
+                    &PASSIVE_JOINTS,
+                    options,
+                )
+            },
+            e.function.clone(),
+        ),
+        NewtonStrategy::Dense => (
+            quote! {
+                ::mechgen_runtime::solve_closure(
+                    |passive: &[T; N_PASSIVE]| residual_and_passive_jacobian(&joints(active, passive) #pass),
+                    warm_start,
+                    &PASSIVE_JOINTS,
+                    options,
+                )
+            },
+            quote! {},
+        ),
+    };
+    let passive = m.passive();
+    let passive_revolute = passive
+        .iter()
+        .map(|&i| m.joints[i].kind == JointKind::Revolute);
+    let (r, np) = (plan.sizes.r, plan.sizes.np);
+    let (row_block, column_block) =
+        super::blocks::of_passive(k, &passive).unwrap_or_else(|| (vec![0; r], vec![0; np]));
+    let (row_block, column_block) = (
+        row_block.into_iter().map(lit),
+        column_block.into_iter().map(lit),
+    );
+    Function {
+        name: "solve_closure".into(),
+        count: step,
+        plus: Some(plan.newton.note(plan.sizes)),
+        tokens: quote! {
+            #newton_fn
+            /// What [`solve_closure`] knows of the passive joints: which are
+            /// angles (kept within π of the warm start), and the diagonal
+            /// blocks of J_cp (loops solved in sequence), each of which keeps
+            /// the sign of its determinant on one assembly mode.
+            pub const PASSIVE_JOINTS: ::mechgen_runtime::PassiveJoints<N_PASSIVE, N_CONSTRAINTS> =
+                ::mechgen_runtime::PassiveJoints {
+                    revolute: [#(#passive_revolute),*],
+                    column_block: [#(#column_block),*],
+                    row_block: [#(#row_block),*],
+                };
+            /// The passive joints from the active ones: Newton's method on
+            /// c(θ_a, θ_p) = 0 over θ_p from a warm start (eq. 2, 5, 7), bounded by
+            /// `options`; the solution with its residual and iteration count, or
+            /// a typed error. It stays on the warm start's assembly mode: steps of
+            /// at most `options.max_step`, revolute joints within π of the warm
+            /// start, and `SolveError::BranchChanged` when the sign of det J_cp
+            /// (per block of [`PASSIVE_JOINTS`]; det(J_wᵀ J_cp) when n_p < r) differs
+            /// between the warm start and the solution.
+            #[inline]
+            pub fn solve_closure<T: Real>(
+                active: &[T; N_ACTIVE],
+                warm_start: &[T; N_PASSIVE],
+                options: &::mechgen_runtime::SolveOptions<T>
+                #param_arg
+            ) -> Result<::mechgen_runtime::ClosureSolution<T, N_PASSIVE>, ::mechgen_runtime::SolveError<T>> {
+                #solver
+            }
+        },
+    }
+}
