@@ -5,42 +5,18 @@
 use mechgen::analysis::{self, Evaluator};
 use mechgen::model::{JointKind, Mechanism};
 use mechgen_runtime::{Pose2, Pose3};
-use std::path::PathBuf;
+use mechgen_test_support::{yaml_path, Rng};
 
-/// The YAML file of a mechanism of `mechanisms/`.
-pub fn yaml_path(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../mechanisms")
-        .join(format!("{name}.yaml"))
-}
-
-/// The names of every mechanism file of `mechanisms/`, sorted.
-pub fn mechanism_names() -> Vec<String> {
-    let dir = yaml_path("x").parent().expect("folder").to_path_buf();
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .expect("mechanisms/")
-        .filter_map(|e| {
-            let p = e.ok()?.path();
-            let ext = p.extension()?;
-            if ext != "yaml" && ext != "yml" {
-                return None;
-            }
-            Some(p.file_stem()?.to_string_lossy().into_owned())
-        })
-        .collect();
-    names.sort();
-    names
-}
-
-/// Fails, naming the file, when a mechanism of `mechanisms/` is missing from
-/// `covered` (a test file's list of its per-mechanism tests).
-pub fn assert_covers_every_mechanism(covered: &[&str], what: &str) {
-    for name in mechanism_names() {
-        assert!(
-            covered.contains(&name.as_str()),
-            "{name}.yaml has no {what} line here"
-        );
-    }
+/// `mechanisms::for_each_mechanism!(generated_tests::covered)` at the root
+/// of a test file whose per-mechanism macro writes `mod NAME { … }`: a
+/// compile error ("unresolved import `self::NAME`") names the mechanism of
+/// `mechanisms/` that has no line in that file.
+#[macro_export]
+macro_rules! covered {
+    ($m:ident) => {
+        #[allow(unused_imports)]
+        use self::$m as _;
+    };
 }
 
 /// The checked model and its interpreter.
@@ -49,27 +25,6 @@ pub fn interpreter(name: &str) -> (Mechanism, Evaluator) {
     let m = mechgen::frontend::load_mechanism(&path).unwrap_or_else(|d| panic!("{d}"));
     let ev = Evaluator::new(&m).expect("lowers");
     (m, ev)
-}
-
-/// xorshift64*: seeded, reproducible.
-pub struct Rng(u64);
-
-impl Rng {
-    pub fn new(seed: u64) -> Rng {
-        Rng(seed.max(1))
-    }
-
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
-    }
-
-    /// Uniform in [lo, hi).
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
 }
 
 /// Assembled configurations spread over the workspace around home: the
@@ -102,7 +57,7 @@ pub fn configurations(m: &Mechanism, ev: &Evaluator, count: usize, seed: u64) ->
                 }
                 None => (home[a] - span, home[a] + span),
             };
-            target[a] = rng.uniform(lo, hi);
+            target[a] = rng.range(lo, hi);
         }
         if let Some(q) = continue_to(m, ev, &home, &target) {
             out.push(q);

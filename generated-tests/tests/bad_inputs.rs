@@ -357,22 +357,6 @@ bad_inputs!(
     }
 );
 
-/// Every `*.yaml` of `mechanisms/` has its `bad_inputs!` line above.
-#[test]
-fn every_mechanism_is_covered() {
-    generated_tests::assert_covers_every_mechanism(
-        &[
-            "four_bar",
-            "planar_gough_stewart",
-            "coop_arms_rigid",
-            "coop_arms_contacts",
-            "stewart_gough_6ups",
-            "panda",
-            "five_bar",
-            "slider_crank",
-            "six_bar_watt",
-            "delta",
-        ],
-        "bad_inputs!",
-    );
-}
+// Every mechanism of `mechanisms/` has its `bad_inputs!` line above (else the
+// build fails naming it).
+mechanisms::for_each_mechanism!(generated_tests::covered);

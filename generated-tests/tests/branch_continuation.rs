@@ -552,18 +552,18 @@ fn delta_generated_solve_reports_a_change_of_mode() {
         [t[0], p[0], p[1], t[1], p[2], p[3], t[2], p[4], p[5]]
     };
     let det = |q: &[f64; 9]| determinant(&g::partitions(q).jcp);
-    let mut rng = generated_tests::Rng::new(11);
+    let mut rng = mechgen_test_support::Rng::new(11);
     let (mut ok, mut reported) = (0, 0);
     for _ in 0..200 {
         let tw = [
-            rng.uniform(-0.3, 0.9),
-            rng.uniform(-0.3, 0.9),
-            rng.uniform(-0.3, 0.9),
+            rng.range(-0.3, 0.9),
+            rng.range(-0.3, 0.9),
+            rng.range(-0.3, 0.9),
         ];
         let t = [
-            rng.uniform(-0.3, 0.9),
-            rng.uniform(-0.3, 0.9),
-            rng.uniform(-0.3, 0.9),
+            rng.range(-0.3, 0.9),
+            rng.range(-0.3, 0.9),
+            rng.range(-0.3, 0.9),
         ];
         for below in [true, false] {
             let warm = full(&tw, below);
@@ -657,7 +657,7 @@ fn four_bar_mirror_warm_start_is_reported() {
 #[test]
 fn four_bar_eval_sweep_and_the_same_residual_in_message_and_json() {
     let m: Mechanism =
-        mechgen::frontend::load_mechanism(&generated_tests::yaml_path("four_bar")).unwrap();
+        mechgen::frontend::load_mechanism(&mechgen_test_support::yaml_path("four_bar")).unwrap();
     let targets: Vec<Vec<f64>> = (0..=30)
         .map(|k| vec![0.73 + (2.27 - 0.73) * k as f64 / 30.0])
         .collect();
@@ -714,7 +714,7 @@ fn check_warns_when_polishing_moves_home_to_another_mode_or_far() {
     use mechgen::analysis::continuation::home_moved;
     use mechgen::analysis::Evaluator;
     let m: Mechanism =
-        mechgen::frontend::load_mechanism(&generated_tests::yaml_path("four_bar")).unwrap();
+        mechgen::frontend::load_mechanism(&mechgen_test_support::yaml_path("four_bar")).unwrap();
     let ev = Evaluator::new(&m).unwrap();
     let full = |s: f64| -> Vec<f64> {
         let p = four_bar_closed(1.5, s).unwrap();

@@ -124,18 +124,15 @@ macro_rules! measure {
 
 #[test]
 fn f32_against_f64_over_the_workspace() {
-    let rows = [
-        measure!(four_bar, seed = 21),
-        measure!(planar_gough_stewart, seed = 22),
-        measure!(coop_arms_rigid, seed = 23),
-        measure!(coop_arms_contacts, seed = 24),
-        measure!(stewart_gough_6ups, seed = 25),
-        measure!(panda, seed = 26),
-        measure!(five_bar, seed = 27),
-        measure!(slider_crank, seed = 28),
-        measure!(six_bar_watt, seed = 29),
-        measure!(delta, seed = 30),
-    ];
+    let mut rows = Vec::new();
+    macro_rules! row {
+        ($m:ident) => {
+            // seeds 21, 22, … in the order of `mechanisms::MECHANISMS`
+            let seed = 21 + rows.len() as u64;
+            rows.push(measure!($m, seed = seed));
+        };
+    }
+    mechanisms::for_each_mechanism!(row);
     println!("\nf32 vs f64, {SAMPLES} seeded configurations per mechanism: max relative error ‖x₃₂ − x₆₄‖∞ / ‖x₆₄‖∞ (max absolute error)\n");
     print!("| mechanism |");
     for f in FUNCTIONS {

@@ -263,3 +263,7 @@ mechanism_tests!(
     seed = 10,
     chains = [jacobian_leg1, jacobian_leg2, jacobian_leg3]
 );
+
+// Every mechanism of `mechanisms/` has its `mechanism_tests!` line above
+// (else the build fails naming it).
+mechanisms::for_each_mechanism!(generated_tests::covered);

@@ -9,20 +9,10 @@ use mechgen::model::mobile::MobileRobot;
 use mechgen_cli::sim::mobile::{simulate_mobile, MobileCase, MobileSim, PathShape};
 use mechgen_runtime::control::tracking::point_tracking;
 
-const ROBOTS: [&str; 4] = [
-    "car_like",
-    "differential_drive",
-    "mobile_manipulator",
-    "unicycle",
-];
-
-fn yaml(name: &str) -> std::path::PathBuf {
-    std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join(format!("../mechanisms/mobile/{name}.yaml"))
-}
+use mechanisms::MOBILE_ROBOTS as ROBOTS;
 
 fn robot(name: &str) -> MobileRobot {
-    let text = std::fs::read_to_string(yaml(name)).expect("readable");
+    let text = mechgen_test_support::yaml_source(&format!("mobile/{name}"));
     match parse_file(&format!("mechanisms/mobile/{name}.yaml"), &text)
         .unwrap_or_else(|d| panic!("{d}"))
     {
@@ -190,20 +180,5 @@ fn every_mobile_module_matches_its_snapshot() {
     for name in ROBOTS {
         insta::assert_snapshot!(format!("mobile_{name}"), generate(name));
         assert_eq!(generate(name), generate(name), "{name}: deterministic");
-    }
-}
-
-#[test]
-fn the_list_covers_every_mobile_file() {
-    let dir = yaml("x").parent().unwrap().to_path_buf();
-    for e in std::fs::read_dir(dir).unwrap() {
-        let p = e.unwrap().path();
-        if p.extension().is_some_and(|x| x == "yaml") {
-            let stem = p.file_stem().unwrap().to_string_lossy().into_owned();
-            assert!(
-                ROBOTS.contains(&stem.as_str()),
-                "{stem}.yaml is not in ROBOTS"
-            );
-        }
     }
 }

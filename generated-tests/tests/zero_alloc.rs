@@ -220,25 +220,9 @@ zero_alloc!(
     chains = [jacobian_arm]
 );
 
-/// Every `*.yaml` of `mechanisms/` has its `zero_alloc!` line above.
-#[test]
-fn every_mechanism_is_covered() {
-    generated_tests::assert_covers_every_mechanism(
-        &[
-            "four_bar",
-            "planar_gough_stewart",
-            "coop_arms_rigid",
-            "coop_arms_contacts",
-            "stewart_gough_6ups",
-            "panda",
-            "five_bar",
-            "slider_crank",
-            "six_bar_watt",
-            "delta",
-        ],
-        "zero_alloc!",
-    );
-}
+// Every mechanism of `mechanisms/` has its `zero_alloc!` line above (else the
+// build fails naming it).
+mechanisms::for_each_mechanism!(generated_tests::covered);
 
 /// The closed-form closures and the platforms' closed-form inverse
 /// kinematics allocate nothing either, f32 and f64.

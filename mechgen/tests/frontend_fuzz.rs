@@ -12,8 +12,7 @@ use std::path::PathBuf;
 use mechgen::frontend::diagnostic::source_lines;
 use mechgen::frontend::parse_mechanism;
 
-mod fuzz_rng;
-use fuzz_rng::Rng;
+use mechgen_test_support::Rng;
 
 const TOKENS: &[&str] = &[
     "[",
@@ -339,7 +338,7 @@ fn the_front_end_never_panics_and_always_points_inside_the_input() {
         .unwrap_or(8000);
     let seeds = seeds();
     assert!(seeds.len() >= 6, "the mechanism files were not found");
-    let mut rng = Rng(seed | 1);
+    let mut rng = Rng::new(seed);
     let mut failures: Vec<(String, String)> = Vec::new();
     let mut errors = 0usize;
     for case in 0..cases {
@@ -492,7 +491,7 @@ fn the_expression_reader_never_panics() {
         var: Some(("i", 2.0)),
         defaults: &defaults,
     };
-    let mut rng = Rng(0x0123_4567_89ab_cdef);
+    let mut rng = Rng::new(0x0123_4567_89ab_cdef);
     let mut ok = 0;
     for _ in 0..20_000 {
         let n = 1 + rng.below(12);

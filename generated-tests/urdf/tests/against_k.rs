@@ -4,19 +4,7 @@
 //! URDF, at 200 seeded random configurations within the joint limits, to 1e-12.
 
 use mechgen_runtime::Pose3;
-
-/// A small deterministic generator (SplitMix64), uniform in [0, 1).
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
+use mechgen_test_support::Rng;
 
 const SAMPLES: usize = 200;
 const TOL: f64 = 1e-12;
@@ -35,13 +23,11 @@ struct Generated<'a> {
 
 /// Returns the number of (chain, configuration) pairs compared and the largest difference.
 fn compare(g: &Generated) -> (usize, f64) {
-    let path = format!(
-        "{}/../../mechanisms/urdf/{}",
-        env!("CARGO_MANIFEST_DIR"),
-        g.urdf
-    );
+    let path = mechgen_test_support::mechanisms_dir()
+        .join("urdf")
+        .join(g.urdf);
     let robot = k::Chain::<f64>::from_urdf_file(&path).expect("k reads the URDF");
-    let mut rng = Rng(0x5EED ^ g.urdf.len() as u64);
+    let mut rng = Rng::new(0x5EED ^ g.urdf.len() as u64);
     let (mut compared, mut worst) = (0, 0.0f64);
     for (c, chain) in g.chain_names.iter().enumerate() {
         let node = robot
@@ -60,7 +46,7 @@ fn compare(g: &Generated) -> (usize, f64) {
                 .iter()
                 .map(|l| {
                     let (lo, hi) = l.unwrap_or((-std::f64::consts::PI, std::f64::consts::PI));
-                    lo + (hi - lo) * rng.next()
+                    rng.range(lo, hi)
                 })
                 .collect();
             let qk: Vec<f64> = g.chain_joints[c].iter().map(|&i| q[i]).collect();

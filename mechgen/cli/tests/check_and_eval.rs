@@ -6,11 +6,11 @@ use mechgen_cli::cli::check::analyse;
 use serde_json::Value;
 
 mod common;
-use common::{mechgen, root};
+use common::mechgen;
 
 fn load(name: &str) -> mechgen::model::Mechanism {
-    let path = root().join("mechanisms").join(format!("{name}.yaml"));
-    mechgen::frontend::load_mechanism(&path).unwrap_or_else(|d| panic!("{d}"))
+    mechgen::frontend::load_mechanism(&mechgen_test_support::yaml_path(name))
+        .unwrap_or_else(|d| panic!("{d}"))
 }
 
 #[test]
@@ -28,6 +28,9 @@ fn counts_agree_with_the_paper() {
         ("six_bar_watt", 5, 1, 4, 4, 1, 1, true),
         ("delta", 15, 3, 12, 12, 3, 3, true),
     ];
+    let mut names: Vec<&str> = expected.iter().map(|e| e.0).collect();
+    names.sort_unstable();
+    assert_eq!(names, mechanisms::MECHANISMS, "one row per mechanism");
     for (name, n, na, np, r, ne, nt, a3) in expected {
         let rep = analyse(&load(name)).expect("valid");
         let m = rep.mobility;
@@ -121,7 +124,7 @@ fn check_fails_on_a_broken_file_with_its_position() {
 
 #[test]
 fn check_refuses_a_mechanism_that_cannot_be_assembled() {
-    let text = std::fs::read_to_string(root().join("mechanisms/four_bar.yaml")).unwrap();
+    let text = mechgen_test_support::yaml_source("four_bar");
     // A rocker of 5 m cannot reach the coupler: no assembly near home.
     let broken = text.replace("l2: 1.4", "l2: 5.0");
     assert_ne!(broken, text);

@@ -46,8 +46,7 @@ fn four_bar_f64_generic_matches_interpreter() {
     };
     let out = c.step(&m, &q, &desired, &[0.1], &[]).unwrap();
     // The interpreter back end, same law, same numbers.
-    let path =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../mechanisms/four_bar.yaml");
+    let path = mechgen_test_support::yaml_path("four_bar");
     let sim = mechgen_cli::sim::SimModel::load(&path).unwrap();
     let cfg = mechgen_cli::sim::ControlConfig::new(vec![50.0]);
     let o = sim.control(&cfg, &q, &[0.0, 0.0, 6.7], &[0.1]).unwrap();
@@ -92,8 +91,7 @@ fn coop_contacts_generic_redundant_step() {
     println!("null-space contribution |Δu|₁ = {diff:e}");
     assert!(diff > 1e-6);
     // The interpreter back end computes the same ū (to the finite-difference error).
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../mechanisms/coop_arms_contacts.yaml");
+    let path = mechgen_test_support::yaml_path("coop_arms_contacts");
     let sim = mechgen_cli::sim::SimModel::load(&path).unwrap();
     let mut cfg = mechgen_cli::sim::ControlConfig::new(vec![50.0, 50.0, 1.0]);
     cfg.objectives.manipulability = 1.0;

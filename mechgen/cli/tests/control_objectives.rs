@@ -3,7 +3,6 @@
 //! redundancy): the null-space motion improves the objective, the task is kept.
 
 use mechgen_cli::sim::{simulate, ControlConfig, Method, Reference, SimConfig, SimModel};
-use std::path::Path;
 
 fn load(text: &str, tag: &str) -> SimModel {
     let dir = std::env::temp_dir().join(format!("mechgen-objectives-{tag}-{}", std::process::id()));
@@ -14,10 +13,7 @@ fn load(text: &str, tag: &str) -> SimModel {
 }
 
 fn coop_text() -> String {
-    std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../mechanisms/coop_arms_contacts.yaml"),
-    )
-    .unwrap()
+    mechgen_test_support::yaml_source("coop_arms_contacts")
 }
 
 fn run(m: &SimModel, cfg: &SimConfig) -> mechgen_cli::sim::Run {

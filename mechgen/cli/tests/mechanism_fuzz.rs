@@ -28,9 +28,7 @@ use mechgen::analysis::Evaluator;
 use mechgen::frontend::parse_mechanism;
 use mechgen::model::Mechanism;
 
-#[path = "../../tests/fuzz_rng/mod.rs"]
-mod fuzz_rng;
-use fuzz_rng::Rng;
+use mechgen_test_support::Rng;
 
 const DEFAULT_CASES: usize = 100;
 /// The longest one case may take (debug build, shared machine) before it
@@ -504,7 +502,7 @@ struct Outcome {
 
 /// One case, start to end; `Err` is a finding.
 fn run_case(seed: u64) -> Result<Outcome, String> {
-    let mut rng = Rng(seed | 1);
+    let mut rng = Rng::new(seed | 1);
     let mut case = random_case(&mut rng);
     case.close_at_home()?;
     let noise: Vec<f64> = (0..case.joints.iter().map(JointDecl::scalars).sum())
@@ -679,7 +677,9 @@ fn the_cases_the_fuzzer_found_stay_fixed() {
         let text = std::fs::read_to_string(&f).unwrap();
         let m = parse_mechanism(SOURCE, &text)
             .unwrap_or_else(|d| panic!("{}: refused by the front end:\n{d}", f.display()));
-        let r = panic::catch_unwind(panic::AssertUnwindSafe(|| back_end(&m, &text, &mut Rng(1))));
+        let r = panic::catch_unwind(panic::AssertUnwindSafe(|| {
+            back_end(&m, &text, &mut Rng::new(1))
+        }));
         match r {
             Ok(Ok(_)) => {}
             Ok(Err(e)) => panic!("{}: {e}", f.display()),

@@ -4,11 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn mechanism(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../mechanisms")
-        .join(format!("{name}.yaml"))
-}
+use mechgen_test_support::yaml_path as mechanism;
 
 fn out_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("mechgen-sim-outputs-{name}-{}", std::process::id()));

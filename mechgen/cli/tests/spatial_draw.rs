@@ -9,7 +9,8 @@ use mechgen_cli::sim::spatial_draw::spatial_points;
 use mechgen_cli::sim::SimModel;
 mod common;
 
-use common::{root, scratch};
+use common::scratch;
+use mechgen_test_support::yaml_path;
 use std::path::{Path, PathBuf};
 
 /// Runs the binary, which must succeed; its standard output.
@@ -29,8 +30,8 @@ fn baxter_tree(name: &str) -> PathBuf {
 #[test]
 fn the_drawn_chain_ends_are_the_interpreters_poses() {
     for path in [
-        root().join("mechanisms/panda.yaml"),
-        root().join("mechanisms/stewart_gough_6ups.yaml"),
+        yaml_path("panda"),
+        yaml_path("stewart_gough_6ups"),
         baxter_tree("tree_points"),
     ] {
         let model = SimModel::load(&path).unwrap();
@@ -114,7 +115,7 @@ fn check_svg(svg: &Path, joints: usize, chains: usize, titles: &[&str]) {
 fn draw_writes_three_views_of_the_panda() {
     let dir = scratch("draw_panda");
     let svg = dir.join("panda.svg");
-    let file = root().join("mechanisms/panda.yaml");
+    let file = yaml_path("panda");
     mechgen(&[
         "draw",
         file.to_str().unwrap(),
@@ -135,7 +136,7 @@ fn draw_writes_three_views_of_the_panda() {
 fn draw_writes_an_isometric_view_of_the_6ups() {
     let dir = scratch("draw_6ups");
     let svg = dir.join("ups.svg");
-    let file = root().join("mechanisms/stewart_gough_6ups.yaml");
+    let file = yaml_path("stewart_gough_6ups");
     mechgen(&[
         "draw",
         file.to_str().unwrap(),

@@ -10,7 +10,7 @@
 
 mod common;
 
-use common::Rng;
+use common::{RandomMatrices, Rng};
 use mechgen_runtime::control::law::{constrained_step, scratch_len, DlsParams, Work};
 use mechgen_runtime::control::Status;
 use mechgen_runtime::singular_values;

@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{assert_mat_close, Rng};
+use common::{assert_mat_close, RandomMatrices, Rng};
 use mechgen_runtime::{determinant, lu_solve, mat_mul, Matrix, Singular};
 
 #[test]

@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{assert_mat_close, Rng};
+use common::{assert_mat_close, RandomMatrices, Rng};
 use mechgen_runtime::{
     identity, left_null_space, lstsq, lstsq_with_null, lu_solve, mat_mul, mat_sub, transpose,
     Matrix,

@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{assert_mat_close, diag, Rng};
+use common::{assert_mat_close, diag, RandomMatrices, Rng};
 use mechgen_runtime::{
     condition, determinant, identity, manipulability, mat_mul, singular_values, svd, transpose,
     Matrix, Svd,

@@ -7,7 +7,7 @@
 
 mod common;
 
-use common::Rng;
+use common::{RandomMatrices, Rng};
 use mechgen_runtime::trig::{sin_cos_f32, sin_cos_f64};
 use mechgen_runtime::Real;
 

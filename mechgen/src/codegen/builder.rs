@@ -11,6 +11,10 @@
 //! }
 //! ```
 //! and in the crate: `mechgen_runtime::include_mechanism!("four_bar");`.
+//! With [`Builder::index`] the builder also writes one file that includes
+//! every module and lists them: `MECHANISMS`, `MOBILE_ROBOTS` and the macros
+//! `for_each_mechanism!(m)` (→ `m!(four_bar); m!(panda); …`) and
+//! `for_each_mobile_robot!(m)`, for tests and benches that cover every file.
 //!
 //! A URDF robot is generated without a committed YAML file by
 //! [`Builder::urdf`] (the module is named after the robot), or, with closures
@@ -129,7 +133,13 @@ impl Builder {
     }
 
     /// Also write a file of this name that includes every generated module,
-    /// for `include!(concat!(env!("OUT_DIR"), "/<name>"))`.
+    /// for `include!(concat!(env!("OUT_DIR"), "/<name>"))`, with
+    /// `pub const MECHANISMS: &[&str]` and `pub const MOBILE_ROBOTS: &[&str]`
+    /// (the module names, sorted) and two exported macros that call a macro
+    /// once per module: `for_each_mechanism!(m)` expands to `m!(four_bar);
+    /// m!(panda); …`, `for_each_mechanism!(m, ARGS)` to `m!(four_bar, ARGS);
+    /// …`, and `for_each_mobile_robot!` likewise (`docs/builder.md`). Include
+    /// one index per crate (the macros are `#[macro_export]`ed at its root).
     pub fn index(mut self, file_name: &str) -> Self {
         self.index = Some(file_name.to_string());
         self
@@ -216,7 +226,7 @@ impl Builder {
         })?;
         let mut written = Vec::new();
         let mut names = Vec::new();
-        let mut index = String::new();
+        let mut mobile = Vec::new();
         for m in &mechanisms {
             let (generated, source) = match m {
                 Ok(m) => (generate_with(m, &self.settings), &m.source),
@@ -228,15 +238,12 @@ impl Builder {
             })?;
             let path = out.join(format!("{}.rs", generated.name));
             write_if_changed(&path, &generated.source)?;
-            index.push_str(&format!(
-                "include!(concat!(env!(\"OUT_DIR\"), \"/{}.rs\"));\n",
-                generated.name
-            ));
             written.push(path);
+            mobile.push(m.is_err());
             names.push(generated.name);
         }
         if let Some(name) = &self.index {
-            write_if_changed(&out.join(name), &index)?;
+            write_if_changed(&out.join(name), &index_source(&names, &mobile))?;
         }
         if self.cargo {
             for line in super::declare::cargo_lines(&names) {
@@ -263,6 +270,60 @@ impl Builder {
             }
         }
     }
+}
+
+/// The index: an `include!` of every module, the lists `MECHANISMS` and
+/// `MOBILE_ROBOTS` of their names (sorted) and the macros
+/// `for_each_mechanism!` / `for_each_mobile_robot!`, which call a macro once
+/// per module with its name (and whatever follows the macro's name).
+fn index_source(names: &[String], mobile: &[bool]) -> String {
+    let mut out = String::new();
+    for name in names {
+        out.push_str(&format!(
+            "include!(concat!(env!(\"OUT_DIR\"), \"/{name}.rs\"));\n"
+        ));
+    }
+    for (robots, list, each, what) in [
+        (
+            false,
+            "MECHANISMS",
+            "for_each_mechanism",
+            "holonomic mechanism",
+        ),
+        (
+            true,
+            "MOBILE_ROBOTS",
+            "for_each_mobile_robot",
+            "mobile robot",
+        ),
+    ] {
+        let mut of_kind: Vec<&str> = names
+            .iter()
+            .zip(mobile)
+            .filter(|(_, &m)| m == robots)
+            .map(|(n, _)| n.as_str())
+            .collect();
+        of_kind.sort_unstable();
+        let quoted: Vec<String> = of_kind.iter().map(|n| format!("{n:?}")).collect();
+        out.push_str(&format!(
+            "\n/// The module name of every {what} of this index, sorted.\n\
+             pub const {list}: &[&str] = &[{}];\n",
+            quoted.join(", ")
+        ));
+        let calls: String = of_kind
+            .iter()
+            .map(|n| format!("        $($callback)::+!({n} $(, $($args)*)?);\n"))
+            .collect();
+        out.push_str(&format!(
+            "\n/// `{each}!(m)` calls `m!(NAME)` once per {what} of this index\n\
+             /// (sorted; `NAME` is the module's name); `{each}!(m, ARGS)` calls\n\
+             /// `m!(NAME, ARGS)`.\n\
+             #[macro_export]\n\
+             macro_rules! {each} {{\n    \
+             ($($callback:ident)::+ $(, $($args:tt)*)?) => {{\n{calls}    }};\n}}\n"
+        ));
+    }
+    out
 }
 
 /// The path as a reader should see it in messages and headers: relative to

@@ -117,11 +117,7 @@ mod tests {
     use super::*;
 
     fn four_bar() -> Mechanism {
-        let text = std::fs::read_to_string(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../mechanisms/four_bar.yaml"
-        ))
-        .unwrap();
+        let text = mechgen_test_support::yaml_source("four_bar");
         mechgen::frontend::parse_mechanism("four_bar.yaml", &text).unwrap()
     }
 

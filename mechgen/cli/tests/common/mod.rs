@@ -12,8 +12,7 @@ pub fn root() -> &'static Path {
 
 /// The simulator's model of `mechanisms/NAME.yaml`.
 pub fn model(name: &str) -> mechgen_cli::sim::SimModel {
-    let path = root().join("mechanisms").join(format!("{name}.yaml"));
-    mechgen_cli::sim::SimModel::load(&path).expect("loads")
+    mechgen_cli::sim::SimModel::load(&mechgen_test_support::yaml_path(name)).expect("loads")
 }
 
 /// Runs the binary from the repository root: (success, stdout, stderr).

@@ -1,28 +1,30 @@
-//! Shared test helpers: a seeded xorshift generator and matrix comparisons.
+//! Shared test helpers: random matrices from the workspace's seeded test
+//! generator (`mechgen/test-support/src/rng.rs`, included by path: the
+//! runtime has no std dev-dependency) and matrix comparisons.
 #![allow(dead_code)]
 
 use mechgen_runtime::Matrix;
 
-/// xorshift64* with a fixed seed: reproducible "random" matrices.
-pub struct Rng(u64);
+#[path = "../../../test-support/src/rng.rs"]
+mod rng;
+pub use rng::Rng;
 
-impl Rng {
-    pub fn new(seed: u64) -> Self {
-        Rng(seed.max(1))
-    }
-    pub fn next_u64(&mut self) -> u64 {
-        let mut x = self.0;
-        x ^= x >> 12;
-        x ^= x << 25;
-        x ^= x >> 27;
-        self.0 = x;
-        x.wrapping_mul(0x2545_F491_4F6C_DD1D)
-    }
+/// Random matrices from the shared seeded generator.
+pub trait RandomMatrices {
     /// Uniform in [-1, 1).
-    pub fn uniform(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    fn uniform(&mut self) -> f64;
+    fn matrix<const R: usize, const C: usize>(&mut self) -> Matrix<f64, R, C>;
+    /// A well-conditioned square matrix: random plus `n` on the diagonal.
+    fn well_conditioned<const N: usize>(&mut self) -> Matrix<f64, N, N>;
+    /// A random orthogonal matrix: a product of Givens rotations.
+    fn orthogonal<const N: usize>(&mut self) -> Matrix<f64, N, N>;
+}
+
+impl RandomMatrices for Rng {
+    fn uniform(&mut self) -> f64 {
+        self.range(-1.0, 1.0)
     }
-    pub fn matrix<const R: usize, const C: usize>(&mut self) -> Matrix<f64, R, C> {
+    fn matrix<const R: usize, const C: usize>(&mut self) -> Matrix<f64, R, C> {
         let mut m = [[0.0; C]; R];
         for row in m.iter_mut() {
             for x in row.iter_mut() {
@@ -31,16 +33,14 @@ impl Rng {
         }
         m
     }
-    /// A well-conditioned square matrix: random plus `n` on the diagonal.
-    pub fn well_conditioned<const N: usize>(&mut self) -> Matrix<f64, N, N> {
+    fn well_conditioned<const N: usize>(&mut self) -> Matrix<f64, N, N> {
         let mut m = self.matrix::<N, N>();
         for i in 0..N {
             m[i][i] += N as f64 + 1.0;
         }
         m
     }
-    /// A random orthogonal matrix: a product of Givens rotations.
-    pub fn orthogonal<const N: usize>(&mut self) -> Matrix<f64, N, N> {
+    fn orthogonal<const N: usize>(&mut self) -> Matrix<f64, N, N> {
         let mut q = mechgen_runtime::identity::<f64, N>();
         for _ in 0..3 {
             for p in 0..N {
