@@ -265,14 +265,7 @@ impl DynamicModel {
         }
         let jcp = jc.select_columns(&self.passive);
         let jmp = jm.select_columns(&self.passive);
-        let x = if jcp.nrows() == jcp.ncols() {
-            jcp.lu().solve(&jca)?
-        } else {
-            let qr = jcp.qr();
-            let qtb = qr.q().transpose() * &jca;
-            qr.r().solve_upper_triangular(&qtb)?
-        };
-        Some(jma - jmp * x)
+        crate::jbar::reduced_jacobian(&jca, jcp, jma, &jmp)
     }
 
     /// c(θ) (eq. 2) from the chains' end poses, in the generated row order:
@@ -335,13 +328,7 @@ impl DynamicModel {
             if c.norm() <= tol {
                 return Some((q, it));
             }
-            let step = if jcp.nrows() == jcp.ncols() {
-                jcp.lu().solve(&(-c))?
-            } else {
-                let qr = jcp.qr();
-                let qtb = qr.q().transpose() * (-c);
-                qr.r().solve_upper_triangular(&qtb)?
-            };
+            let step = crate::jbar::newton_step(jcp, c.as_slice())?;
             for (k, &p) in self.passive.iter().enumerate() {
                 q[p] += step[k];
             }

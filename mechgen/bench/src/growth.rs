@@ -154,17 +154,9 @@ pub fn scalar_floor_ns(o: &Ops, p: &Primitives) -> f64 {
 /// The generated source of each mechanism of `mechanisms/` (generated again,
 /// in-process), by name.
 pub fn mechanism_sources() -> Vec<(String, String)> {
-    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../mechanisms");
     let mut out = Vec::new();
-    for name in [
-        "four_bar",
-        "planar_gough_stewart",
-        "coop_arms_rigid",
-        "coop_arms_contacts",
-        "stewart_gough_6ups",
-        "panda",
-    ] {
-        let text = std::fs::read_to_string(dir.join(format!("{name}.yaml"))).expect("readable");
+    for &name in mechanisms::MECHANISMS {
+        let text = mechgen_test_support::yaml_source(name);
         let m = mechgen::frontend::parse_mechanism(&format!("mechanisms/{name}.yaml"), &text)
             .unwrap_or_else(|d| panic!("{d}"));
         out.push((

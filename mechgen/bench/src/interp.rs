@@ -6,7 +6,7 @@
 use mechgen::analysis::Evaluator;
 use mechgen::ir::{Id, NodeMatrix, Tape};
 use mechgen::model::Mechanism;
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 
 pub struct Interpreter {
     pub ev: Evaluator,
@@ -90,14 +90,7 @@ impl Interpreter {
         let jca = DMatrix::from_row_slice(r, na, &o[..a]);
         let jcp = DMatrix::from_row_slice(r, np, &o[a..b]);
         let jmp = DMatrix::from_row_slice(tw, np, &o[c..]);
-        let x = if r == np {
-            jcp.lu().solve(&jca)?
-        } else {
-            let qr = jcp.qr();
-            let qtb = qr.q().transpose() * &jca;
-            qr.r().solve_upper_triangular(&qtb)?
-        };
-        Some(jma - jmp * x)
+        crate::jbar::reduced_jacobian(&jca, jcp, jma, &jmp)
     }
 
     /// Newton on the closure from the passive values of `q` (the step tape:
@@ -114,18 +107,12 @@ impl Interpreter {
         for it in 0..max_iter {
             self.step
                 .eval_into(&q, &self.params, &mut self.scratch, &mut self.out);
-            let c = DVector::from_column_slice(&self.out[..r]);
-            if c.norm() <= tol {
+            let c = &self.out[..r];
+            if c.iter().map(|x| x * x).sum::<f64>().sqrt() <= tol {
                 return Some((q, it));
             }
             let jcp = DMatrix::from_row_slice(r, np, &self.out[r..]);
-            let step = if r == np {
-                jcp.lu().solve(&(-c))?
-            } else {
-                let qr = jcp.qr();
-                let qtb = qr.q().transpose() * (-c);
-                qr.r().solve_upper_triangular(&qtb)?
-            };
+            let step = crate::jbar::newton_step(jcp, c)?;
             for (k, &p) in passive.iter().enumerate() {
                 q[p] += step[k];
             }

@@ -11,11 +11,13 @@
 //! (criterion) run. Nothing here is timed under `cargo test`.
 
 pub mod closed_form;
+pub mod compare;
 pub mod control;
 pub mod dynamic;
 pub mod families;
 pub mod growth;
 pub mod interp;
+pub mod jbar;
 pub mod panda_k;
 pub mod timing;
 pub mod trig_paths;

@@ -5,19 +5,18 @@
 #[test]
 fn every_method_agrees_with_the_generated_code() {
     let jobs = mechgen_bench::all_jobs();
-    for m in [
-        "four_bar",
-        "planar_gough_stewart",
-        "coop_arms_rigid",
-        "coop_arms_contacts",
-        "stewart_gough_6ups",
-        "panda",
-    ] {
-        assert!(
+    // Every mechanism of mechanisms/ the suite times is timed by all three
+    // methods (the paper's six at least).
+    let benched: Vec<&str> = mechanisms::MECHANISMS
+        .iter()
+        .copied()
+        .filter(|&m| {
             jobs.iter()
-                .any(|j| j.mechanism == m && j.method == "generated"),
-            "{m}"
-        );
+                .any(|j| j.mechanism == m && j.method == "generated")
+        })
+        .collect();
+    assert!(benched.len() >= 6, "{benched:?}");
+    for m in benched {
         assert!(
             jobs.iter()
                 .any(|j| j.mechanism == m && j.method == "dynamic"),

@@ -20,7 +20,7 @@ fn main() {
         let start = mechgen_bench::timing::now_ns();
         let n = mechgen_bench::growth::mechanism_sources().len();
         t.push((mechgen_bench::timing::now_ns() - start) * 1e-6);
-        assert_eq!(n, 6);
+        assert_eq!(n, mechanisms::MECHANISMS.len());
     }
     println!(
         "{{\"all_mechanisms_generate_ms\":{:.1}}}",
