@@ -46,7 +46,7 @@ pub fn assert_covers_every_mechanism(covered: &[&str], what: &str) {
 /// The checked model and its interpreter.
 pub fn interpreter(name: &str) -> (Mechanism, Evaluator) {
     let path = yaml_path(name);
-    let m = mechgen::frontend::load_mechanism(&path).unwrap_or_else(|d| panic!("{d}"));
+    let m = mechgen::load_mechanism(&path).unwrap_or_else(|d| panic!("{d}"));
     let ev = Evaluator::new(&m).expect("lowers");
     (m, ev)
 }
@@ -117,9 +117,9 @@ pub fn configurations(m: &Mechanism, ev: &Evaluator, count: usize, seed: u64) ->
 /// n_p = r, else in eight steps closed by the smallest change of all joints.
 fn continue_to(m: &Mechanism, ev: &Evaluator, home: &[f64], target: &[f64]) -> Option<Vec<f64>> {
     if ev.passive.len() == ev.kinematics.residual.len() {
-        let joints = analysis::continuation::Passive::of(m, ev);
+        let joints = analysis::Passive::of(m, ev);
         let active: Vec<f64> = ev.active.iter().map(|&a| target[a]).collect();
-        return analysis::continuation::continue_to(ev, &joints, home, &active)
+        return analysis::continue_to(ev, &joints, home, &active)
             .ok()
             .map(|r| r.q);
     }

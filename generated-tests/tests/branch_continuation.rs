@@ -26,7 +26,7 @@ fn fixture(name: &str) -> Mechanism {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("fixtures")
         .join(format!("{name}.yaml"));
-    mechgen::frontend::load_mechanism(&path).unwrap_or_else(|d| panic!("{d}"))
+    mechgen::load_mechanism(&path).unwrap_or_else(|d| panic!("{d}"))
 }
 
 fn field<'a>(json: &'a Json, key: &str) -> &'a Json {
@@ -656,8 +656,7 @@ fn four_bar_mirror_warm_start_is_reported() {
 
 #[test]
 fn four_bar_eval_sweep_and_the_same_residual_in_message_and_json() {
-    let m: Mechanism =
-        mechgen::frontend::load_mechanism(&generated_tests::yaml_path("four_bar")).unwrap();
+    let m: Mechanism = mechgen::load_mechanism(&generated_tests::yaml_path("four_bar")).unwrap();
     let targets: Vec<Vec<f64>> = (0..=30)
         .map(|k| vec![0.73 + (2.27 - 0.73) * k as f64 / 30.0])
         .collect();
@@ -711,10 +710,9 @@ fn four_bar_eval_sweep_and_the_same_residual_in_message_and_json() {
 
 #[test]
 fn check_warns_when_polishing_moves_home_to_another_mode_or_far() {
-    use mechgen::analysis::continuation::home_moved;
+    use mechgen::analysis::home_moved;
     use mechgen::analysis::Evaluator;
-    let m: Mechanism =
-        mechgen::frontend::load_mechanism(&generated_tests::yaml_path("four_bar")).unwrap();
+    let m: Mechanism = mechgen::load_mechanism(&generated_tests::yaml_path("four_bar")).unwrap();
     let ev = Evaluator::new(&m).unwrap();
     let full = |s: f64| -> Vec<f64> {
         let p = four_bar_closed(1.5, s).unwrap();
@@ -738,7 +736,7 @@ fn check_warns_when_polishing_moves_home_to_another_mode_or_far() {
     assert_eq!(report.home_warning, None);
     assert!(report.text().lines().next().unwrap().ends_with(" ok"));
     // A file whose written home is 2.1 rad from where polishing takes it.
-    let far = mechgen::frontend::load_mechanism(
+    let far = mechgen::load_mechanism(
         &PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fixtures/four_bar_far_home.yaml"),
     )
     .unwrap();

@@ -22,7 +22,7 @@ const MECHANISMS: [&str; 10] = [
 fn generate(name: &str) -> String {
     let text = std::fs::read_to_string(yaml_path(name)).expect("readable");
     let source = format!("mechanisms/{name}.yaml");
-    let m = mechgen::frontend::parse_mechanism(&source, &text).unwrap_or_else(|d| panic!("{d}"));
+    let m = mechgen::parse_mechanism(&source, &text).unwrap_or_else(|d| panic!("{d}"));
     mechgen::generate(&m).expect("generates").source
 }
 

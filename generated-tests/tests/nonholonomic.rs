@@ -3,9 +3,9 @@
 //! against finite differences of a simulated motion, a control step of the
 //! runtime's tracking law in f32 and f64, and snapshots of the modules.
 
-use mechgen::frontend::wheels::{parse_file, Parsed};
-use mechgen::ir::nonholonomic::{build, samples, values};
-use mechgen::model::mobile::MobileRobot;
+use mechgen::mobile::{build, samples, values};
+use mechgen::mobile::{parse_file, Parsed};
+use mechgen::model::MobileRobot;
 use mechgen_cli::sim::mobile::{simulate_mobile, MobileCase, MobileSim, PathShape};
 use mechgen_runtime::control::tracking::point_tracking;
 
@@ -180,7 +180,7 @@ fn a_control_step_in_f32_and_f64() {
 }
 
 fn generate(name: &str) -> String {
-    mechgen::codegen::nonholonomic::generate_mobile(&robot(name))
+    mechgen::mobile::generate_mobile(&robot(name))
         .expect("generates")
         .source
 }

@@ -36,8 +36,7 @@ fn other_parameters_match_the_interpreter_at_those_values() {
         env!("CARGO_MANIFEST_DIR"),
         "/fixtures/four_bar_calibrated.yaml"
     );
-    let m = mechgen::frontend::load_mechanism(std::path::Path::new(path))
-        .unwrap_or_else(|d| panic!("{d}"));
+    let m = mechgen::load_mechanism(std::path::Path::new(path)).unwrap_or_else(|d| panic!("{d}"));
     let mut ev = Evaluator::new(&m).unwrap();
     let p = cal::Params::<f64> {
         l1: 1.25,

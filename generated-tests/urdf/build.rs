@@ -2,7 +2,7 @@
 //! as a controller's build.rs would, and the two-arm grasp overlay that imports
 //! the Baxter URDF.
 
-use mechgen::import::UrdfOptions;
+use mechgen::UrdfOptions;
 
 /// (URDF file in ../../mechanisms/urdf, tip links).
 pub const ROBOTS: &[(&str, &[&str])] = &[

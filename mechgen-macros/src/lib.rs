@@ -84,21 +84,17 @@ fn expand(lit: &LitStr, settings: &mechgen::Settings) -> Result<proc_macro2::Tok
         format!("{rel}: cannot read the mechanism file ({e}); the path is relative to the file that invokes mechanism!")
     })?;
     // The compiler prints its own `error: ` before the message.
-    let parsed = mechgen::frontend::wheels::parse_file(&rel, &text).map_err(|d| {
+    let parsed = mechgen::mobile::parse_file(&rel, &text).map_err(|d| {
         let text = d.to_string();
         text.strip_prefix("error: ")
             .map(str::to_string)
             .unwrap_or(text)
     })?;
     let module = match parsed {
-        mechgen::frontend::wheels::Parsed::Mechanism(m) => {
-            mechgen::codegen::generate_tokens(&m, settings)
-        }
+        mechgen::mobile::Parsed::Mechanism(m) => mechgen::generate_tokens(&m, settings),
         // A wheeled robot (paper Sec. 5): its own module; the settings
         // apply to holonomic mechanisms only.
-        mechgen::frontend::wheels::Parsed::Mobile(r) => {
-            mechgen::codegen::nonholonomic::generate_mobile_tokens(&r)
-        }
+        mechgen::mobile::Parsed::Mobile(r) => mechgen::mobile::generate_mobile_tokens(&r),
     }
     .map_err(|e| format!("{rel}: {e}"))?;
     // include_str! resolves relative paths against the invoking file: give it

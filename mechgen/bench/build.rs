@@ -21,8 +21,7 @@ fn main() {
         );
     for (name, text) in all {
         let source = format!("growth/{name}.yaml");
-        let m = mechgen::frontend::parse_mechanism(&source, &text)
-            .unwrap_or_else(|d| panic!("{name}: {d}"));
+        let m = mechgen::parse_mechanism(&source, &text).unwrap_or_else(|d| panic!("{name}: {d}"));
         let g = mechgen::generate(&m).unwrap_or_else(|e| panic!("{name}: {e}"));
         std::fs::write(out.join(format!("{name}.rs")), g.source).expect("write");
         writeln!(
@@ -43,7 +42,7 @@ fn libm_trig(out: &std::path::Path) {
     for name in ["four_bar", "panda"] {
         let path = dir.join(format!("{name}.yaml"));
         println!("cargo:rerun-if-changed={}", path.display());
-        let m = mechgen::frontend::load_mechanism(&path).unwrap_or_else(|d| panic!("{d}"));
+        let m = mechgen::load_mechanism(&path).unwrap_or_else(|d| panic!("{d}"));
         let g = mechgen::generate_with(&m, &mechgen::Settings::new().trig(mechgen::Trig::Libm))
             .expect("generates");
         std::fs::write(out.join(format!("libm_trig_{name}.rs")), g.source).expect("write");

@@ -1,8 +1,8 @@
 //! `Builder::urdf`: a module straight from a URDF (no YAML written), and a
 //! broken URDF as one `BuildError::Invalid` with its line.
 
-use mechgen::codegen::builder::BuildError;
-use mechgen::import::UrdfOptions;
+use mechgen::BuildError;
+use mechgen::UrdfOptions;
 use std::path::{Path, PathBuf};
 
 fn scratch(name: &str) -> PathBuf {
@@ -43,13 +43,13 @@ fn a_module_is_generated_from_a_urdf() {
         "pub const JOINT_NAMES: [&str; N] = [\"shoulder_pitch\", \"elbow\", \"slide\"];"
     ));
     // the same bytes as generating the imported YAML
-    let yaml = mechgen::import::import_urdf(
+    let yaml = mechgen::import_urdf(
         &written[0].display().to_string(),
         &std::fs::read_to_string(robot()).unwrap(),
         &options(),
     )
     .unwrap();
-    let m = mechgen::frontend::parse_mechanism("x.yaml", &yaml).unwrap();
+    let m = mechgen::parse_mechanism("x.yaml", &yaml).unwrap();
     let direct = mechgen::generate(&m).unwrap().source;
     let body = |s: &str| {
         s.lines()

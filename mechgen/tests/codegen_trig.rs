@@ -10,7 +10,7 @@ use std::path::Path;
 fn load(name: &str) -> mechgen::model::Mechanism {
     let path = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../mechanisms"))
         .join(format!("{name}.yaml"));
-    mechgen::frontend::load_mechanism(&path).unwrap_or_else(|d| panic!("{d}"))
+    mechgen::load_mechanism(&path).unwrap_or_else(|d| panic!("{d}"))
 }
 
 const ALL: [&str; 6] = [

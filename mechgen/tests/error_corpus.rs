@@ -12,10 +12,10 @@
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use mechgen::analysis::lints;
-use mechgen::frontend::diagnostic::Diagnostics;
-use mechgen::frontend::parse_mechanism;
-use mechgen::frontend::wheels::parse_file;
+use mechgen::analysis;
+use mechgen::mobile::parse_file;
+use mechgen::parse_mechanism;
+use mechgen::Diagnostics;
 
 fn corpus_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/errors")
@@ -178,8 +178,7 @@ fn no_expectation_without_its_file() {
 
 #[test]
 fn an_unreadable_file_is_one_diagnostic_at_1_1() {
-    let d = mechgen::frontend::load_mechanism(Path::new("tests/errors/does-not-exist.yaml"))
-        .unwrap_err();
+    let d = mechgen::load_mechanism(Path::new("tests/errors/does-not-exist.yaml")).unwrap_err();
     assert_eq!(d.items.len(), 1);
     assert_eq!((d.items[0].span.line, d.items[0].span.col), (1, 1));
     let s = d.to_string();
@@ -203,7 +202,7 @@ fn check_lints(path: &Path) -> Vec<String> {
         Ok(m) => m,
         Err(d) => return vec![format!("refused, but it should be valid:\n{d}")],
     };
-    let warnings = lints::warnings(&source, &text, &m);
+    let warnings = analysis::warnings(&source, &text, &m);
     let clean = name.ends_with("_clean.yaml");
     let mut problems = Vec::new();
     if clean {
@@ -266,7 +265,7 @@ fn the_lints_are_quiet_on_the_project_mechanisms() {
         let text = fs::read_to_string(&f).unwrap();
         let name = f.file_name().unwrap().to_string_lossy().to_string();
         let m = parse_mechanism(&name, &text).unwrap_or_else(|d| panic!("{d}"));
-        let w = Diagnostics::from_items(&name, &text, lints::warnings(&name, &text, &m));
+        let w = Diagnostics::from_items(&name, &text, analysis::warnings(&name, &text, &m));
         assert!(w.is_empty(), "{}", w.as_warnings());
     }
 }

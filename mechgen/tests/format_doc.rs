@@ -1,7 +1,8 @@
 //! `docs/format.md` is the user's reference of the format: every YAML block
 //! in it is a complete mechanism file that the front end accepts, `check`
 //! assembles (the prepare stage of `check`) and the generator compiles, its examples together use every
-//! construct it documents, and it names every top-level key and function.
+//! construct it documents (that it names every top-level key and function
+//! is a unit test of the front end, `src/internal_tests.rs`).
 
 use std::path::Path;
 
@@ -36,7 +37,7 @@ fn every_yaml_example_is_a_valid_mechanism() {
     let mut names = Vec::new();
     for (line, text) in &blocks {
         let shown = format!("docs/format.md:{line}");
-        let m = mechgen::frontend::parse_mechanism(&shown, text)
+        let m = mechgen::parse_mechanism(&shown, text)
             .unwrap_or_else(|d| panic!("{shown}: the example is refused:\n{d}"));
         let prepared = mechgen::prepare(&m)
             .unwrap_or_else(|e| panic!("{shown}: check refuses the example: {e}"));
@@ -89,36 +90,6 @@ fn the_examples_use_every_construct() {
         "sqrt(",
     ] {
         assert!(all.contains(construct), "no example uses `{construct}`");
-    }
-}
-
-#[test]
-fn the_reference_names_every_key_and_function() {
-    let doc = format_md();
-    for key in mechgen::frontend::lower::TOP_FIELDS {
-        assert!(
-            doc.contains(&format!("| `{key}` |")),
-            "top-level key `{key}` is not in the table"
-        );
-    }
-    for f in mechgen::frontend::expr::FUNCTIONS {
-        assert!(
-            doc.contains(&format!("`{}(", f.name())),
-            "function `{}` is not documented",
-            f.name()
-        );
-    }
-    for element in ["translate", "rotate", "origin", "joint", "include"] {
-        assert!(
-            doc.contains(&format!("| `{element}` |")),
-            "element `{element}`"
-        );
-    }
-    for field in ["type", "actuated", "axis", "limits", "home"] {
-        assert!(
-            doc.contains(&format!("| `{field}` |")),
-            "joint field `{field}`"
-        );
     }
 }
 

@@ -9,8 +9,8 @@ use std::fs;
 use std::panic;
 use std::path::PathBuf;
 
-use mechgen::frontend::diagnostic::source_lines;
-use mechgen::frontend::parse_mechanism;
+use mechgen::parse_mechanism;
+use mechgen::source_lines;
 
 mod fuzz_rng;
 use fuzz_rng::Rng;
@@ -455,71 +455,4 @@ fn edge_inputs() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("more than 10000 elements"), "{e}");
-}
-
-#[test]
-fn the_expression_reader_never_panics() {
-    use mechgen::frontend::expr::{read, Env, ParamSlot, ParamValue};
-    use mechgen::model::Expr;
-    const PIECES: &[&str] = &[
-        "1", "0", "2.5", ".5", "1e3", "1e-3", "1e", "9e999", "pi", "i", "k", "b", "b[", "]", "l",
-        "(", ")", "+", "-", "*", "/", "^", ",", " ", "sqrt(", "sin(", "cos(", "tan(", "asin(",
-        "acos(", "atan2(", "deg(", "foo(", "{i}", "=", "é", "**", "..",
-    ];
-    let params = vec![
-        ParamSlot {
-            name: "l".into(),
-            value: Some(ParamValue::Scalar(Expr::Num(1.5))),
-            line: 1,
-        },
-        ParamSlot {
-            name: "b".into(),
-            value: Some(ParamValue::List(vec![1.0, 2.0, 3.0])),
-            line: 2,
-        },
-        ParamSlot {
-            name: "k".into(),
-            value: Some(ParamValue::Scalar(Expr::Param(0))),
-            line: 3,
-        },
-    ];
-    let deps = vec![Vec::new(); 3];
-    let defaults = [0.5];
-    let env = Env {
-        params: &params,
-        visible: 3,
-        deps: &deps,
-        var: Some(("i", 2.0)),
-        defaults: &defaults,
-    };
-    let mut rng = Rng(0x0123_4567_89ab_cdef);
-    let mut ok = 0;
-    for _ in 0..20_000 {
-        let n = 1 + rng.below(12);
-        let text: String = (0..n).map(|_| *rng.pick(PIECES)).collect();
-        let len = text.chars().count();
-        let r = panic::catch_unwind(|| read(&text, &env));
-        match r {
-            Err(_) => panic!("the expression reader panicked on {text:?}"),
-            Ok(Ok(e)) => {
-                ok += 1;
-                assert!(
-                    e.eval(&defaults).is_finite(),
-                    "{text:?} gave a non-finite value"
-                );
-            }
-            Ok(Err(errs)) => {
-                assert!(!errs.is_empty(), "{text:?}: an error without a message");
-                for e in errs {
-                    assert!(
-                        e.offset <= len && e.len >= 1,
-                        "{text:?}: error at {}+{} outside the text",
-                        e.offset,
-                        e.len
-                    );
-                }
-            }
-        }
-    }
-    assert!(ok > 100, "only {ok} random expressions were valid");
 }

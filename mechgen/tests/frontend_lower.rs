@@ -5,9 +5,9 @@
 
 use std::path::PathBuf;
 
-use mechgen::frontend::parse_mechanism;
-use mechgen::model::expr::BinOp;
+use mechgen::model::BinOp;
 use mechgen::model::{Constrain, Element, Expr, JointKind, Mechanism, Rotation, Space};
+use mechgen::parse_mechanism;
 
 fn mechanisms_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../mechanisms")

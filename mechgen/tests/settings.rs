@@ -7,7 +7,7 @@ use std::path::Path;
 
 fn four_bar() -> mechgen::model::Mechanism {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../mechanisms/four_bar.yaml");
-    mechgen::frontend::load_mechanism(&path).unwrap_or_else(|d| panic!("{d}"))
+    mechgen::load_mechanism(&path).unwrap_or_else(|d| panic!("{d}"))
 }
 
 /// The code lines (doc comments and the header are prose).

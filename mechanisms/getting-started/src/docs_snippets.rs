@@ -26,7 +26,7 @@
 //!
 //! ```no_run
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
-//! use mechgen::import::UrdfOptions;
+//! use mechgen::UrdfOptions;
 //! let options = UrdfOptions { tips: vec!["tool0".into()], ..Default::default() };
 //! mechgen::Builder::new()
 //!     .urdf("robots/ur5_robot.urdf", options)        // module `ur5`, named after the robot

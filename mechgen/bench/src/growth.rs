@@ -165,7 +165,7 @@ pub fn mechanism_sources() -> Vec<(String, String)> {
         "panda",
     ] {
         let text = std::fs::read_to_string(dir.join(format!("{name}.yaml"))).expect("readable");
-        let m = mechgen::frontend::parse_mechanism(&format!("mechanisms/{name}.yaml"), &text)
+        let m = mechgen::parse_mechanism(&format!("mechanisms/{name}.yaml"), &text)
             .unwrap_or_else(|d| panic!("{d}"));
         out.push((
             name.to_string(),
@@ -257,7 +257,7 @@ pub fn time_generation(name: &str, text: &str, runs: usize) -> (f64, String) {
     let mut source = String::new();
     for _ in 0..runs {
         let t = crate::timing::now_ns();
-        let m = mechgen::frontend::parse_mechanism(&format!("growth/{name}.yaml"), text)
+        let m = mechgen::parse_mechanism(&format!("growth/{name}.yaml"), text)
             .unwrap_or_else(|d| panic!("{d}"));
         source = mechgen::generate(&m).expect("generates").source;
         times.push((crate::timing::now_ns() - t) * 1e-6);

@@ -10,7 +10,7 @@ use common::{mechgen, root};
 
 fn load(name: &str) -> mechgen::model::Mechanism {
     let path = root().join("mechanisms").join(format!("{name}.yaml"));
-    mechgen::frontend::load_mechanism(&path).unwrap_or_else(|d| panic!("{d}"))
+    mechgen::load_mechanism(&path).unwrap_or_else(|d| panic!("{d}"))
 }
 
 #[test]
@@ -125,7 +125,7 @@ fn check_refuses_a_mechanism_that_cannot_be_assembled() {
     // A rocker of 5 m cannot reach the coupler: no assembly near home.
     let broken = text.replace("l2: 1.4", "l2: 5.0");
     assert_ne!(broken, text);
-    let m = mechgen::frontend::parse_mechanism("long_rocker.yaml", &broken).expect("valid file");
+    let m = mechgen::parse_mechanism("long_rocker.yaml", &broken).expect("valid file");
     let err = analyse(&m).err().expect("refused");
     let closure_line = broken
         .lines()

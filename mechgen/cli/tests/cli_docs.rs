@@ -48,8 +48,7 @@ fn the_summary_example_is_a_valid_file() {
         .map(|l| format!("{}\n", &l[2..]))
         .collect();
     assert!(example.starts_with("format: 1 "), "{example}");
-    let m =
-        mechgen::frontend::parse_mechanism("summary", &example).unwrap_or_else(|d| panic!("{d}"));
+    let m = mechgen::parse_mechanism("summary", &example).unwrap_or_else(|d| panic!("{d}"));
     assert_eq!((m.name.as_str(), m.joints.len()), ("two_link", 2));
 }
 

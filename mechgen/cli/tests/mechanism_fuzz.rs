@@ -23,10 +23,10 @@ use std::panic;
 use std::sync::{mpsc, Mutex};
 use std::time::{Duration, Instant};
 
-use mechgen::analysis::lints;
+use mechgen::analysis;
 use mechgen::analysis::Evaluator;
-use mechgen::frontend::parse_mechanism;
 use mechgen::model::Mechanism;
+use mechgen::parse_mechanism;
 
 #[path = "../../tests/fuzz_rng/mod.rs"]
 mod fuzz_rng;
@@ -527,7 +527,7 @@ fn back_end(m: &Mechanism, text: &str, rng: &mut Rng) -> Result<Outcome, String>
         (Ok(report), Ok(g)) => {
             let _ = (report.text(), report.json().to_string());
             // every angle of these files is in radians, below 2π
-            let warnings = lints::lints(SOURCE, text, m, Some(&report.assembly.q));
+            let warnings = analysis::lints(SOURCE, text, m, Some(&report.assembly.q));
             if let Some(d) = warnings.iter().find(|d| d.message.contains("degrees")) {
                 return Err(format!("a false degrees warning: {}", d.message));
             }

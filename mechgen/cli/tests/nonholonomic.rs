@@ -6,10 +6,10 @@
 
 #![allow(clippy::needless_range_loop)] // matrix entries read best by index
 
-use mechgen::analysis::nonholonomic::{accessibility, bracket, report};
-use mechgen::frontend::wheels::{parse_file, Parsed};
-use mechgen::ir::nonholonomic::{build, samples, values, MobileModel};
-use mechgen::model::mobile::MobileRobot;
+use mechgen::mobile::{accessibility, bracket, report};
+use mechgen::mobile::{build, samples, values, MobileModel};
+use mechgen::mobile::{parse_file, Parsed};
+use mechgen::model::MobileRobot;
 use std::path::{Path, PathBuf};
 
 mod common;

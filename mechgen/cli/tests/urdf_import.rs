@@ -42,8 +42,7 @@ fn a_small_robot_is_imported_with_names_limits_home_and_folded_fixed_joints() {
         "the floating joint is off the path: {yaml}"
     );
     // and it is a valid mechanism
-    let m = mechgen::frontend::parse_mechanism("imported.yaml", &yaml)
-        .unwrap_or_else(|d| panic!("{d}"));
+    let m = mechgen::parse_mechanism("imported.yaml", &yaml).unwrap_or_else(|d| panic!("{d}"));
     assert_eq!(m.joints.len(), 3);
 }
 
@@ -87,8 +86,7 @@ fn two_tips_share_their_prefix_through_include() {
         "{yaml}"
     );
     assert_eq!(yaml.matches("    - include: torso\n").count(), 2, "{yaml}");
-    let m =
-        mechgen::frontend::parse_mechanism("baxter.yaml", &yaml).unwrap_or_else(|d| panic!("{d}"));
+    let m = mechgen::parse_mechanism("baxter.yaml", &yaml).unwrap_or_else(|d| panic!("{d}"));
     assert_eq!(m.joints.len(), 14);
     assert_eq!(m.chains.len(), 3);
 }

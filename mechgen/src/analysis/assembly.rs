@@ -14,12 +14,16 @@ const MAX_ITERATIONS: usize = 200;
 /// Singular values below this fraction of σ_max are dropped from J_c⁺.
 const PSEUDO_INVERSE_CUTOFF: f64 = 1e-12;
 
+/// The home configuration assembled: the passive `home` values polished so that c(θ) = 0 (eq. 5), active joints kept.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Assembly {
     /// The polished home configuration.
     pub q: Vec<f64>,
+    /// max |c(θ)| at home as written.
     pub residual_before: f64,
+    /// max |c(θ)| at the polished home.
     pub residual_after: f64,
+    /// Iterations of the closure solve.
     pub iterations: usize,
     /// Active joints moved to close the loops: (joint index, from, to).
     pub corrected_active: Vec<(usize, f64, f64)>,
@@ -28,15 +32,19 @@ pub struct Assembly {
 /// The mechanism does not close near its home.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AssemblyError {
+    /// max |c(θ)| at home as written.
     pub residual_before: f64,
+    /// max |c(θ)| after polishing.
     pub residual_after: f64,
     /// The constraint row that misses most, as `chain1-chain2.x`.
     pub worst_row: String,
+    /// The value of that row.
     pub worst_value: f64,
     /// Index of the closure that row belongs to.
     pub closure: usize,
 }
 
+/// Assemble home `q0`: the passive joints solved for c(θ) = 0 (eq. 5), or the closure that does not close (`closure_of_rows` maps each constraint row to its closure).
 pub fn assemble(
     ev: &Evaluator,
     home: &[f64],

@@ -72,6 +72,8 @@ pub struct ClosedForm {
     pub margins: Vec<Id>,
 }
 
+/// The closed form evaluated numerically, for the tests against Newton.
+#[cfg(test)]
 impl ClosedForm {
     /// Evaluate at the active joints with the given branch signs: θ_p, or the
     /// first dyad whose margin is negative with that margin.

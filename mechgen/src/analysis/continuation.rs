@@ -40,17 +40,29 @@ const MAX_PATH_STEPS: usize = 200_000;
 #[derive(Clone, Debug, PartialEq)]
 pub enum Failure {
     /// Newton could not reach the tolerance; `q` is the best point reached.
-    NoConvergence { q: Vec<f64>, residual: f64 },
+    NoConvergence {
+        /// The best configuration reached.
+        q: Vec<f64>,
+        /// max |c(θ)| there.
+        residual: f64,
+    },
     /// It converged, on another assembly mode (the invariant changed sign).
-    BranchChanged { q: Vec<f64>, residual: f64 },
+    BranchChanged {
+        /// The configuration reached.
+        q: Vec<f64>,
+        /// max |c(θ)| there.
+        residual: f64,
+    },
 }
 
 impl Failure {
+    /// The configuration reached (the best one when Newton did not converge).
     pub fn q(&self) -> &[f64] {
         match self {
             Failure::NoConvergence { q, .. } | Failure::BranchChanged { q, .. } => q,
         }
     }
+    /// max |c(θ)| there.
     pub fn residual(&self) -> f64 {
         match self {
             Failure::NoConvergence { residual, .. } | Failure::BranchChanged { residual, .. } => {
@@ -67,11 +79,14 @@ impl Failure {
 pub struct Passive {
     /// Per joint of θ.
     pub revolute: Vec<bool>,
+    /// Per constraint row: its diagonal block of J_cp.
     pub row_block: Vec<usize>,
+    /// Per passive column: its diagonal block of J_cp.
     pub column_block: Vec<usize>,
 }
 
 impl Passive {
+    /// The joints of `m` as the solves see them.
     pub fn of(m: &Mechanism, ev: &Evaluator) -> Passive {
         let np = ev.passive.len();
         let r = ev.kinematics.residual.len();
@@ -210,7 +225,9 @@ fn wrap_near(v: f64, reference: f64, revolute: bool) -> f64 {
 /// A configuration reached by continuation.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Reached {
+    /// The configuration reached.
     pub q: Vec<f64>,
+    /// max |c(θ)| there.
     pub residual: f64,
     /// Path steps accepted.
     pub steps: usize,
@@ -347,7 +364,7 @@ pub const HOME_MOVE_WARNING: f64 = 0.2;
 /// Why the polished home may not be the configuration the file meant: it is
 /// on another assembly mode than the written home (the branch invariant of
 /// J_cp changed sign), or a passive joint moved by more than
-/// [`HOME_MOVE_WARNING`]. `None` when neither.
+/// `HOME_MOVE_WARNING` (0.2 rad or m). `None` when neither.
 pub fn home_moved(
     ev: &Evaluator,
     m: &Mechanism,

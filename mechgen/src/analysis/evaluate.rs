@@ -9,8 +9,11 @@ use crate::model::Mechanism;
 /// The interpreter of one mechanism: its kinematics and one tape per quantity.
 #[derive(Clone, Debug)]
 pub struct Evaluator {
+    /// The IR of the kinematics (graph, poses and Jacobians as nodes).
     pub kinematics: Kinematics,
+    /// Indices of the active joints θ_a in θ.
     pub active: Vec<usize>,
+    /// Indices of the passive joints θ_p in θ.
     pub passive: Vec<usize>,
     /// Default values of the runtime parameters, by parameter index.
     pub params: Vec<f64>,
@@ -24,16 +27,22 @@ pub struct Evaluator {
 /// The kinematic quantities at one θ.
 #[derive(Clone, Debug)]
 pub struct Numbers {
+    /// The joint values θ.
     pub q: Vec<f64>,
     /// Flat pose of every chain (see [`crate::ir::Pose::flat`]).
     pub poses: Vec<Vec<f64>>,
+    /// c(θ), r × 1 (eq. 5).
     pub residual: Dense,
+    /// The stacked Jacobian of the chains, (twist rows · chains) × n (eq. 2).
     pub stacked_jacobian: Dense,
+    /// J_c = ∂c/∂θ, r × n (eq. 5).
     pub constraint_jacobian: Dense,
+    /// J_m, the task frame's Jacobian, twist rows × n (eq. 3).
     pub manipulator_jacobian: Dense,
 }
 
 impl Evaluator {
+    /// The interpreter of `m`, or why its kinematics cannot be built.
     pub fn new(m: &Mechanism) -> Result<Evaluator, LowerError> {
         let kinematics = Kinematics::build(m)?;
         let g = &kinematics.graph;
@@ -55,14 +64,16 @@ impl Evaluator {
         })
     }
 
-    pub fn joint_count(&self) -> usize {
+    pub(crate) fn joint_count(&self) -> usize {
         self.active.len() + self.passive.len()
     }
 
+    /// c(θ) (eq. 5), with the default runtime parameters.
     pub fn residual(&self, q: &[f64]) -> Dense {
         Dense::column(self.residual.eval(q, &self.params))
     }
 
+    /// J_c(θ), r × n (eq. 5).
     pub fn constraint_jacobian(&self, q: &[f64]) -> Dense {
         let r = self.kinematics.residual.len();
         Dense::from_row_slice(
@@ -72,6 +83,7 @@ impl Evaluator {
         )
     }
 
+    /// Every quantity at θ = `q`.
     pub fn at(&self, q: &[f64]) -> Numbers {
         let n = self.joint_count();
         let tw = self.kinematics.space.twist_dim();
@@ -104,10 +116,15 @@ impl Numbers {
     }
 }
 
+/// The active/passive partitions of J_c and J_m (eq. 5–6).
 #[derive(Clone, Debug)]
 pub struct Partitions {
+    /// J_ca, r × n_a.
     pub jca: Dense,
+    /// J_cp, r × n_p.
     pub jcp: Dense,
+    /// J_ma, twist rows × n_a.
     pub jma: Dense,
+    /// J_mp, twist rows × n_p.
     pub jmp: Dense,
 }

@@ -1,34 +1,46 @@
 //! Numeric analysis through the IR interpreter: evaluation at a configuration,
 //! the reduced Jacobian, assembly at home and singularity margins.
 
-pub mod assembly;
-pub mod assur;
-pub mod continuation;
-pub mod dense;
-pub mod evaluate;
-pub mod lints;
-pub mod nonholonomic;
-pub mod platform;
-pub mod reduced;
-pub mod singularity;
+pub(crate) mod assembly;
+pub(crate) mod assur;
+pub(crate) mod continuation;
+pub(crate) mod dense;
+pub(crate) mod evaluate;
+pub(crate) mod lints;
+pub(crate) mod loops;
+pub(crate) mod nonholonomic;
+pub(crate) mod platform;
+pub(crate) mod reduced;
+pub(crate) mod singularity;
 
-pub use assembly::{assemble, close_all_joints, solve_passive, Assembly, AssemblyError};
+pub use assembly::{assemble, close_all_joints, solve_passive, Assembly, AssemblyError, ASSEMBLED};
+pub use continuation::{
+    continue_to, home_moved, passive_jacobian, solve_on_branch, Failure, Passive, Reached, Stopped,
+    MAX_ITERATIONS as BRANCH_MAX_ITERATIONS,
+};
 pub use dense::Dense;
-pub use evaluate::{Evaluator, Numbers, Partitions};
+pub use evaluate::{columns, Evaluator, Numbers, Partitions};
+pub use lints::{lints, warnings};
+pub use loops::loops_text;
 pub use reduced::{reduced_jacobian, Reduced, SingularJcp};
-pub use singularity::{margins, Margins};
+pub use singularity::{margins, singular_values, task_rows, Margins};
 
 use crate::model::Mechanism;
 
 /// Everything known about a mechanism at one configuration.
 #[derive(Clone, Debug)]
 pub struct Configuration {
+    /// Poses, c(θ) and the Jacobians.
     pub numbers: Numbers,
+    /// J_ca, J_cp, J_ma, J_mp.
     pub partitions: Partitions,
+    /// J̄ (eq. 8), or σ_min(J_cp) where J_cp is singular.
     pub reduced: Result<Reduced, SingularJcp>,
+    /// The singularity margins.
     pub margins: Margins,
 }
 
+/// Everything about `m` at θ = `q`.
 pub fn configuration(ev: &Evaluator, m: &Mechanism, q: &[f64]) -> Configuration {
     let numbers = ev.at(q);
     let partitions = numbers.partitions(&ev.active, &ev.passive);

@@ -37,7 +37,7 @@ impl Accessibility {
         self.n - self.accessibility
     }
 
-    pub fn verdict(&self) -> &'static str {
+    pub(crate) fn verdict(&self) -> &'static str {
         if self.holonomic() {
             "holonomic (Δ is involutive: the constraints integrate)"
         } else if self.accessibility == self.n {
@@ -51,17 +51,23 @@ impl Accessibility {
 /// The whole report of `mechgen check` for a mobile robot.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Report {
+    /// Configuration variables n.
     pub n: usize,
+    /// Inputs n_u (columns of Ã).
     pub n_inputs: usize,
     /// Rows of A and their generic rank.
     pub rows: usize,
+    /// Generic rank of A.
     pub rank_a: usize,
     /// δ_m, δ_s and the maneuverability δ_M = δ_m + δ_s (wheels only).
     pub mobility: Option<usize>,
+    /// The degree of steerability δ_s (wheels only).
     pub steerability: Option<usize>,
+    /// The accessibility rank test (Lie brackets of the columns of Ã).
     pub accessibility: Accessibility,
     /// max |A Ã| over the sampled configurations.
     pub max_a_annihilator: f64,
+    /// How Ã was built, in words.
     pub construction: String,
 }
 

@@ -12,6 +12,7 @@ pub struct SingularJcp {
     pub sigma_min: f64,
 }
 
+/// The reduced Jacobian J̄ = J_ma − J_mp J_cp⁻¹ J_ca (eq. 8) and its by-products.
 #[derive(Clone, Debug)]
 pub struct Reduced {
     /// J̄, twist rows × active joints.
@@ -25,6 +26,7 @@ pub struct Reduced {
 /// Relative tolerance below which σ_min(J_cp) counts as zero.
 pub const RANK_TOLERANCE: f64 = 1e-10;
 
+/// J̄ (eq. 8; with n_p < r the least-squares X and the consistency rows C of the general case), or [`SingularJcp`] when J_cp has rank below n_p.
 pub fn reduced_jacobian(p: &Partitions) -> Result<Reduced, SingularJcp> {
     let (r, np) = p.jcp.shape();
     let x = if np == 0 {

@@ -7,6 +7,7 @@ use super::dense::Dense;
 use super::evaluate::Partitions;
 use super::reduced::{Reduced, RANK_TOLERANCE};
 
+/// The singularity margins at one configuration: actuator singularity (σ_min(J_cp)) and end-effector singularity (the singular values of J̄_task).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Margins {
     /// Numerical rank of J_c.
@@ -37,6 +38,7 @@ pub fn task_rows(jbar: &Dense, task: &[usize]) -> Dense {
     jbar.rows(task)
 }
 
+/// The margins from J_c, the partitions and J̄ (if it exists), for the task rows `task`.
 pub fn margins(jc: &Dense, p: &Partitions, reduced: Option<&Reduced>, task: &[usize]) -> Margins {
     let jcp_sigma_min = (p.jcp.ncols() > 0).then(|| {
         if p.jcp.ncols() > p.jcp.nrows() {

@@ -26,6 +26,7 @@ use crate::model::Mechanism;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
+/// The `build.rs` facade, in the style of prost-build: mechanism files (and URDF robots) in, one generated module each in `OUT_DIR` (written only when changed, with `cargo:rerun-if-changed`), and an optional index.
 #[derive(Default, Debug, Clone)]
 pub struct Builder {
     files: Vec<PathBuf>,
@@ -43,9 +44,17 @@ pub enum BuildError {
     /// Problems in the files: each with its `file:line:column`.
     Invalid(Diagnostics),
     /// A valid file whose mechanism cannot be generated.
-    Generate { file: String, error: GenerateError },
+    Generate {
+        /// The file.
+        file: String,
+        /// Why it cannot be generated.
+        error: GenerateError,
+    },
+    /// A file could not be read or written.
     Io {
+        /// The file.
         path: PathBuf,
+        /// What the operating system said.
         error: std::io::Error,
     },
     /// `OUT_DIR` is not set and no output folder was given.
@@ -78,6 +87,7 @@ impl std::error::Error for BuildError {
 }
 
 impl Builder {
+    /// A builder with no files and the default [`Settings`].
     pub fn new() -> Self {
         Builder {
             cargo: true,

@@ -59,8 +59,6 @@ pub struct Plan {
     pub solve: OpCount,
     /// The work of the dense path.
     pub dense: OpCount,
-    /// Elimination steps (= n_p) and the row swaps considered.
-    pub swaps: usize,
 }
 
 fn is_zero(g: &Graph, id: Id) -> bool {
@@ -147,7 +145,6 @@ pub fn plan_named(
 
     let mut stmts: Vec<TokenStream> = Vec::new();
     let mut count = OpCount::default();
-    let mut swaps = 0usize;
 
     // Finiteness and scale, read from the inputs; each row's nonzero entries
     // are loaded into locals only when the elimination first reaches the row,
@@ -282,7 +279,6 @@ pub fn plan_named(
                     let swap = #cc.abs() > #pc.abs();
                     #(#sw)*
                 });
-                swaps += 1;
             }
             stmts.push(check);
             count.div += 1;
@@ -468,6 +464,5 @@ pub fn plan_named(
         structured: count,
         solve,
         dense: dense_count(rows, n, na, tw),
-        swaps,
     })
 }

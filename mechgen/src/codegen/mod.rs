@@ -1,16 +1,16 @@
 //! Code generation: Rust source for a mechanism, formatted and deterministic.
 
-pub mod blocks;
-pub mod builder;
-pub mod closed_form;
-pub mod declare;
-pub mod elimination;
-pub mod emit;
-pub mod module;
-pub mod nonholonomic;
-pub mod platform;
-pub mod settings;
-pub mod trig;
+pub(crate) mod blocks;
+pub(crate) mod builder;
+pub(crate) mod closed_form;
+pub(crate) mod declare;
+pub(crate) mod elimination;
+pub(crate) mod emit;
+pub(crate) mod module;
+pub(crate) mod nonholonomic;
+pub(crate) mod platform;
+pub(crate) mod settings;
+pub(crate) mod trig;
 
 pub use builder::Builder;
 pub use settings::{Settings, SettingsError};
@@ -61,7 +61,9 @@ impl std::error::Error for GenerateError {
 
 /// A generated module: its formatted source and the operation counts.
 pub struct Generated {
+    /// The mechanism's name (the module's name).
     pub name: String,
+    /// The formatted module, with its header.
     pub source: String,
 }
 

@@ -15,7 +15,9 @@ use std::fmt;
 /// A position in a source file, 1-based line and column.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct Span {
+    /// Line, from 1.
     pub line: usize,
+    /// Column in characters, from 1.
     pub col: usize,
     /// Length in characters of the highlighted text on that line (at least 1).
     pub len: usize,
@@ -40,14 +42,18 @@ impl Span {
 /// One problem in one file.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Diagnostic {
+    /// The file as the user named it.
     pub file: String,
+    /// Where in the file.
     pub span: Span,
+    /// What is wrong.
     pub message: String,
     /// What to do about it.
     pub hint: Option<String>,
 }
 
 impl Diagnostic {
+    /// A problem without a hint.
     pub fn new(file: impl Into<String>, span: Span, message: impl Into<String>) -> Diagnostic {
         Diagnostic {
             file: file.into(),
@@ -57,7 +63,7 @@ impl Diagnostic {
         }
     }
 
-    pub fn with_hint(mut self, hint: impl Into<String>) -> Diagnostic {
+    pub(crate) fn with_hint(mut self, hint: impl Into<String>) -> Diagnostic {
         self.hint = Some(hint.into());
         self
     }
@@ -98,13 +104,14 @@ impl std::error::Error for Diagnostic {}
 /// All problems found in one or more files; displays them one after another.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Diagnostics {
+    /// The problems, in the order [`Diagnostics::sort`] leaves them.
     pub items: Vec<Diagnostic>,
     /// Source text by file name, for the snippets.
     pub sources: Vec<(String, String)>,
 }
 
 impl Diagnostics {
-    pub fn new() -> Diagnostics {
+    pub(crate) fn new() -> Diagnostics {
         Diagnostics::default()
     }
 
@@ -116,10 +123,6 @@ impl Diagnostics {
         };
         d.sort();
         d
-    }
-
-    pub fn push(&mut self, d: Diagnostic) {
-        self.items.push(d);
     }
 
     /// Registers the text of `file` so that its problems show a snippet.
@@ -137,12 +140,9 @@ impl Diagnostics {
         self.items.extend(other.items);
     }
 
+    /// No problem at all.
     pub fn is_empty(&self) -> bool {
         self.items.is_empty()
-    }
-
-    pub fn len(&self) -> usize {
-        self.items.len()
     }
 
     /// Orders the problems by file (in order of first appearance), line, column.

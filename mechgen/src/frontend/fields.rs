@@ -283,7 +283,6 @@ impl<'a> Ctx<'a> {
         };
         let mut out = Fields {
             entries: Vec::new(),
-            span: node.span,
             suggested: Vec::new(),
         };
         for (k, v) in entries {
@@ -372,7 +371,6 @@ impl<'a> Ctx<'a> {
 /// Known fields of a mapping, first occurrence of each.
 pub struct Fields<'n> {
     pub entries: Vec<(String, &'n Node, &'n Node)>,
-    pub span: Span,
     /// Valid names suggested for unknown keys (not reported again as missing).
     pub suggested: Vec<String>,
 }

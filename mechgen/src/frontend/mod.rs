@@ -31,18 +31,18 @@
 //! Names of parameters, joints and chains are identifiers (letters, digits, `_`)
 //! that are not Rust keywords, since generated code uses them.
 
-pub mod chains;
-pub mod diagnostic;
-pub mod expr;
-pub mod fields;
-pub mod imports;
-pub mod joints;
-pub mod lower;
-pub mod params;
-pub mod repeat;
-pub mod suggest;
-pub mod wheels;
-pub mod yaml;
+pub(crate) mod chains;
+pub(crate) mod diagnostic;
+pub(crate) mod expr;
+pub(crate) mod fields;
+pub(crate) mod imports;
+pub(crate) mod joints;
+pub(crate) mod lower;
+pub(crate) mod params;
+pub(crate) mod repeat;
+pub(crate) mod suggest;
+pub(crate) mod wheels;
+pub(crate) mod yaml;
 
 use diagnostic::{Diagnostic, Diagnostics, Span};
 

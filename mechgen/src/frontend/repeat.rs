@@ -15,7 +15,6 @@ pub struct Block<'n> {
     pub values: Vec<f64>,
     pub joints: Option<&'n Node>,
     pub chains: Option<&'n Node>,
-    pub span: super::diagnostic::Span,
 }
 
 const BLOCK_FIELDS: &[&str] = &["for", "joints", "chains"];
@@ -103,7 +102,6 @@ pub fn read_repeat<'n>(ctx: &mut Ctx, node: Option<&'n Node>) -> Vec<Block<'n>> 
             values,
             joints: f.get("joints"),
             chains: f.get("chains"),
-            span: item.span,
         });
     }
     out

@@ -16,8 +16,8 @@
 //! coupled joint by hand or choose another tip). The output depends only on
 //! the URDF text and the options, so importing twice gives the same bytes.
 
-pub mod tree;
-pub mod urdf;
+pub(crate) mod tree;
+pub(crate) mod urdf;
 
 use crate::frontend::diagnostic::{Diagnostic, Diagnostics};
 use crate::frontend::suggest;

@@ -13,7 +13,7 @@ use std::collections::HashMap;
 pub struct Id(pub u32);
 
 impl Id {
-    pub fn index(self) -> usize {
+    pub(crate) fn index(self) -> usize {
         self.0 as usize
     }
 }
@@ -55,6 +55,7 @@ impl Op {
 /// keep their zero/one structure instead of carrying 6e-17 through the code.
 const SNAP: f64 = 1e-15;
 
+/// The hash-consed expression graph over the joint variables and runtime parameters: each node is an operation on earlier nodes, built once.
 #[derive(Default, Clone, Debug)]
 pub struct Graph {
     nodes: Vec<Op>,
@@ -62,20 +63,16 @@ pub struct Graph {
 }
 
 impl Graph {
-    pub fn new() -> Self {
+    pub(crate) fn new() -> Self {
         Self::default()
     }
 
-    pub fn op(&self, id: Id) -> Op {
+    pub(crate) fn op(&self, id: Id) -> Op {
         self.nodes[id.index()]
     }
 
-    pub fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         self.nodes.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.nodes.is_empty()
     }
 
     fn intern(&mut self, op: Op) -> Id {
@@ -96,7 +93,7 @@ impl Graph {
         }
     }
 
-    pub fn constant(&mut self, v: f64) -> Id {
+    pub(crate) fn constant(&mut self, v: f64) -> Id {
         // -0.0 and 0.0 are one constant.
         let v = if v == 0.0 { 0.0 } else { v };
         self.intern(Op::Const(v.to_bits()))
@@ -117,23 +114,23 @@ impl Graph {
         self.constant(snapped)
     }
 
-    pub fn zero(&mut self) -> Id {
+    pub(crate) fn zero(&mut self) -> Id {
         self.constant(0.0)
     }
 
-    pub fn one(&mut self) -> Id {
+    pub(crate) fn one(&mut self) -> Id {
         self.constant(1.0)
     }
 
-    pub fn joint(&mut self, i: usize) -> Id {
+    pub(crate) fn joint(&mut self, i: usize) -> Id {
         self.intern(Op::Joint(i as u32))
     }
 
-    pub fn param(&mut self, i: usize) -> Id {
+    pub(crate) fn param(&mut self, i: usize) -> Id {
         self.intern(Op::Param(i as u32))
     }
 
-    pub fn add(&mut self, a: Id, b: Id) -> Id {
+    pub(crate) fn add(&mut self, a: Id, b: Id) -> Id {
         match (self.value(a), self.value(b)) {
             (Some(x), Some(y)) => return self.constant(x + y),
             (Some(0.0), None) => return b,
@@ -151,7 +148,7 @@ impl Graph {
         self.intern(Op::Add(a, b))
     }
 
-    pub fn sub(&mut self, a: Id, b: Id) -> Id {
+    pub(crate) fn sub(&mut self, a: Id, b: Id) -> Id {
         if a == b {
             return self.zero();
         }
@@ -167,7 +164,7 @@ impl Graph {
         self.intern(Op::Sub(a, b))
     }
 
-    pub fn mul(&mut self, a: Id, b: Id) -> Id {
+    pub(crate) fn mul(&mut self, a: Id, b: Id) -> Id {
         match (self.value(a), self.value(b)) {
             (Some(x), Some(y)) => return self.constant(x * y),
             (Some(x), _) | (_, Some(x)) if x == 0.0 => return self.zero(),
@@ -208,7 +205,7 @@ impl Graph {
         self.intern(Op::Mul(a, b))
     }
 
-    pub fn div(&mut self, a: Id, b: Id) -> Id {
+    pub(crate) fn div(&mut self, a: Id, b: Id) -> Id {
         match (self.value(a), self.value(b)) {
             (Some(x), Some(y)) if y != 0.0 => return self.constant(x / y),
             (Some(0.0), None) => return self.zero(),
@@ -222,7 +219,7 @@ impl Graph {
         self.intern(Op::Div(a, b))
     }
 
-    pub fn neg(&mut self, a: Id) -> Id {
+    pub(crate) fn neg(&mut self, a: Id) -> Id {
         if let Some(x) = self.value(a) {
             return self.constant(-x);
         }
@@ -233,7 +230,7 @@ impl Graph {
         }
     }
 
-    pub fn sin(&mut self, a: Id) -> Id {
+    pub(crate) fn sin(&mut self, a: Id) -> Id {
         if let Some(x) = self.value(a) {
             return self.rotation_entry(x.sin());
         }
@@ -244,7 +241,7 @@ impl Graph {
         self.intern(Op::Sin(a))
     }
 
-    pub fn cos(&mut self, a: Id) -> Id {
+    pub(crate) fn cos(&mut self, a: Id) -> Id {
         if let Some(x) = self.value(a) {
             return self.rotation_entry(x.cos());
         }
@@ -254,14 +251,14 @@ impl Graph {
         self.intern(Op::Cos(a))
     }
 
-    pub fn sqrt(&mut self, a: Id) -> Id {
+    pub(crate) fn sqrt(&mut self, a: Id) -> Id {
         if let Some(x) = self.value(a) {
             return self.constant(x.sqrt());
         }
         self.intern(Op::Sqrt(a))
     }
 
-    pub fn atan2(&mut self, y: Id, x: Id) -> Id {
+    pub(crate) fn atan2(&mut self, y: Id, x: Id) -> Id {
         if let (Some(y), Some(x)) = (self.value(y), self.value(x)) {
             return self.constant(y.atan2(x));
         }

@@ -13,6 +13,7 @@ pub struct Tape {
 }
 
 impl Tape {
+    /// A tape evaluating the nodes `outputs` of `graph` (and what they need), in graph order.
     pub fn new(graph: &Graph, outputs: &[Id]) -> Tape {
         let order = graph.reachable(outputs);
         let mut slot = vec![u32::MAX; graph.len()];
@@ -37,10 +38,6 @@ impl Tape {
             .collect();
         let outputs = outputs.iter().map(|&id| slot[id.index()]).collect();
         Tape { ops, outputs }
-    }
-
-    pub fn output_count(&self) -> usize {
-        self.outputs.len()
     }
 
     /// Evaluate at joint values `q` and runtime parameters `params`; the
@@ -69,6 +66,7 @@ impl Tape {
         out.extend(self.outputs.iter().map(|&k| scratch[k as usize]));
     }
 
+    /// The outputs at joint values `q` and runtime parameters `params`.
     pub fn eval(&self, q: &[f64], params: &[f64]) -> Vec<f64> {
         let mut scratch = Vec::with_capacity(self.ops.len());
         let mut out = Vec::with_capacity(self.outputs.len());

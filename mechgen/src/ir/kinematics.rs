@@ -15,12 +15,18 @@ pub type NodeMatrix = Vec<Vec<Id>>;
 pub enum Pose {
     /// `[x, y, phi]`, with phi the angle sum of the chain (not wrapped).
     Planar {
+        /// x of the end frame.
         x: Id,
+        /// y of the end frame.
         y: Id,
+        /// The angle of the end frame.
         phi: Id,
     },
+    /// Position and rotation matrix of the end frame.
     Spatial {
+        /// The origin, in base coordinates.
         position: Vec3,
+        /// The rotation R, rows.
         rotation: Mat3,
     },
 }
@@ -43,18 +49,26 @@ impl Pose {
 /// columns for the chain's joints in element order.
 #[derive(Clone, Debug)]
 pub struct ChainKinematics {
+    /// The chain's name.
     pub name: String,
+    /// Its joints in element order.
     pub joints: Vec<usize>,
+    /// The pose of its end frame.
     pub pose: Pose,
+    /// Its Jacobian S J_i, twist rows × n (eq. 2).
     pub jacobian: NodeMatrix,
 }
 
 /// Everything the generator and the interpreter evaluate, over one graph.
 #[derive(Clone, Debug)]
 pub struct Kinematics {
+    /// The expression graph all nodes live in.
     pub graph: Graph,
+    /// Planar or spatial.
     pub space: Space,
+    /// Per chain: pose and Jacobian.
     pub chains: Vec<ChainKinematics>,
+    /// The chain whose end frame is the task frame.
     pub end_effector: usize,
     /// c(θ) (eq. 2): per closure, per extra chain k, reference chain minus chain k.
     pub residual: Vec<Id>,
@@ -69,7 +83,7 @@ pub struct Kinematics {
 }
 
 impl Kinematics {
-    pub fn build(m: &Mechanism) -> Result<Self, LowerError> {
+    pub(crate) fn build(m: &Mechanism) -> Result<Self, LowerError> {
         let mut g = Graph::new();
         let planar = m.space == Space::Planar;
         let tw = m.space.twist_dim();

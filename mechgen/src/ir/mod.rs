@@ -1,16 +1,18 @@
 //! The symbolic IR: an expression graph over the joint variables and runtime
-//! parameters ([`graph`]), the kinematics built in it ([`kinematics`]), and its
-//! numeric interpreter ([`interp`]).
+//! parameters ([`Graph`], node ids [`Id`]), the kinematics built in it
+//! ([`Kinematics`]), and its numeric interpreter ([`Tape`]). Public are the
+//! types the interpreter's users hold; building and lowering stay inside.
 
-pub mod derivative;
-pub mod frames;
-pub mod graph;
-pub mod interp;
-pub mod kinematics;
-pub mod lower;
-pub mod nonholonomic;
-pub mod opcount;
+pub(crate) mod derivative;
+pub(crate) mod frames;
+pub(crate) mod graph;
+pub(crate) mod interp;
+pub(crate) mod kinematics;
+pub(crate) mod lower;
+pub(crate) mod nonholonomic;
+pub(crate) mod opcount;
 
-pub use graph::{Graph, Id, Op};
+pub(crate) use graph::Op;
+pub use graph::{Graph, Id};
 pub use interp::Tape;
-pub use kinematics::{Kinematics, NodeMatrix, Pose};
+pub use kinematics::{ChainKinematics, Kinematics, NodeMatrix, Pose};

@@ -25,17 +25,27 @@ use crate::model::{Element, Expr, JointKind, Rotation};
 #[derive(Clone, Debug, PartialEq)]
 pub enum Construction {
     /// From the wheels; `rank` is the generic rank ρ of C₁*(β_s).
-    Wheels { rank: usize },
+    Wheels {
+        /// ρ.
+        rank: usize,
+    },
     /// Gauss–Jordan on A with these pivot columns (in θ); `det` is the product of the pivots.
-    Elimination { pivots: Vec<usize>, det: Id },
+    Elimination {
+        /// The pivot columns.
+        pivots: Vec<usize>,
+        /// The product of the pivots.
+        det: Id,
+    },
 }
 
 /// Everything generated for a mobile robot, over one graph.
 #[derive(Clone, Debug)]
 pub struct MobileModel {
+    /// The expression graph all nodes live in.
     pub graph: Graph,
     /// Names of θ and of u.
     pub names: Vec<String>,
+    /// Names of the inputs u.
     pub inputs: Vec<String>,
     /// A(θ): rows × n.
     pub pfaffian: NodeMatrix,
@@ -47,6 +57,7 @@ pub struct MobileModel {
     pub steered_rows: usize,
     /// Wheel spin rates per input: rows per wheel (declaration order) × n_u.
     pub wheel_speeds: NodeMatrix,
+    /// The tracking point P, `[x, y]`.
     pub point: [Id; 2],
     /// ∂P/∂θ Ã: 2 × n_u.
     pub point_jacobian: NodeMatrix,
@@ -54,14 +65,16 @@ pub struct MobileModel {
     pub task_pose: [Id; 3],
     /// ∂(task pose)/∂θ Ã: 3 × n_u.
     pub task_jacobian: NodeMatrix,
+    /// How Ã was built.
     pub construction: Construction,
 }
 
 impl MobileModel {
-    pub fn n(&self) -> usize {
+    pub(crate) fn n(&self) -> usize {
         self.names.len()
     }
 
+    /// The number of inputs n_u.
     pub fn n_inputs(&self) -> usize {
         self.inputs.len()
     }

@@ -4,18 +4,26 @@
 /// The functions of the expression language (mechanism-format.md, `parameters`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Func {
+    /// `sqrt(x)`.
     Sqrt,
+    /// `sin(x)`.
     Sin,
+    /// `cos(x)`.
     Cos,
+    /// `tan(x)`.
     Tan,
+    /// `asin(x)`.
     Asin,
+    /// `acos(x)`.
     Acos,
+    /// `atan2(y, x)`.
     Atan2,
+    /// `deg(x)`: degrees to radians.
     Deg,
 }
 
 impl Func {
-    pub fn name(self) -> &'static str {
+    pub(crate) fn name(self) -> &'static str {
         match self {
             Func::Sqrt => "sqrt",
             Func::Sin => "sin",
@@ -28,14 +36,14 @@ impl Func {
         }
     }
 
-    pub fn arity(self) -> usize {
+    pub(crate) fn arity(self) -> usize {
         match self {
             Func::Atan2 => 2,
             _ => 1,
         }
     }
 
-    pub fn apply(self, args: &[f64]) -> f64 {
+    pub(crate) fn apply(self, args: &[f64]) -> f64 {
         match self {
             Func::Sqrt => args[0].sqrt(),
             Func::Sin => args[0].sin(),
@@ -49,17 +57,23 @@ impl Func {
     }
 }
 
+/// A binary operator of the expression language.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BinOp {
+    /// `a + b`.
     Add,
+    /// `a - b`.
     Sub,
+    /// `a * b`.
     Mul,
+    /// `a / b`.
     Div,
+    /// `a ^ b`.
     Pow,
 }
 
 impl BinOp {
-    pub fn apply(self, a: f64, b: f64) -> f64 {
+    pub(crate) fn apply(self, a: f64, b: f64) -> f64 {
         match self {
             BinOp::Add => a + b,
             BinOp::Sub => a - b,
@@ -73,11 +87,15 @@ impl BinOp {
 /// A resolved expression.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Expr {
+    /// A number.
     Num(f64),
     /// A runtime parameter, by index into `Mechanism::parameters`.
     Param(usize),
+    /// `-a`.
     Neg(Box<Expr>),
+    /// `a op b`.
     Bin(BinOp, Box<Expr>, Box<Expr>),
+    /// A function call.
     Call(Func, Vec<Expr>),
 }
 

@@ -16,7 +16,7 @@ pub enum Actuation {
 }
 
 impl Actuation {
-    pub fn as_str(self) -> &'static str {
+    pub(crate) fn as_str(self) -> &'static str {
         match self {
             Actuation::Exact => "exact",
             Actuation::OverActuated => "over-actuated",
@@ -28,8 +28,11 @@ impl Actuation {
 /// The counts of Sec. 2 and Definition 1.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Mobility {
+    /// Joints n.
     pub n: usize,
+    /// Active joints n_a.
     pub n_active: usize,
+    /// Passive joints n_p.
     pub n_passive: usize,
     /// Constraint equations r.
     pub r: usize,
@@ -38,6 +41,7 @@ pub struct Mobility {
     pub n_e: isize,
     /// Task components n_t.
     pub n_t: usize,
+    /// Exact, over- or under-actuated (Assumption 3).
     pub actuation: Actuation,
     /// Definition 1: redundant when n_e > n_t.
     pub redundant: bool,
@@ -53,7 +57,7 @@ pub struct Mobility {
 }
 
 impl Mobility {
-    pub fn of(m: &Mechanism) -> Mobility {
+    pub(crate) fn of(m: &Mechanism) -> Mobility {
         let n = m.joints.len();
         let n_active = m.active().len();
         let n_passive = n - n_active;

@@ -6,18 +6,22 @@
 //! flattened, and compile-time parameters are folded into numbers. Only
 //! parameters marked `runtime: true` stay symbolic, as [`Expr::Param`].
 
-pub mod expr;
-pub mod mobile;
-pub mod mobility;
+pub(crate) mod expr;
+pub(crate) mod mobile;
+pub(crate) mod mobility;
 
-pub use expr::{Expr, Func};
+pub use expr::{BinOp, Expr, Func};
+pub use mobile::{MobileRobot, PointFrame, TrackingPoint, Variable, Wheel, WheelKind};
+pub use mobility::{Actuation, Mobility};
 
 use crate::frontend::diagnostic::Span;
 
 /// `planar` (posture `[x, y, phi]`) or `spatial` (position and rotation).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Space {
+    /// `planar`: posture `[x, y, phi]`.
     Planar,
+    /// `spatial`: position and rotation.
     Spatial,
 }
 
@@ -47,6 +51,7 @@ impl Space {
         }
     }
 
+    /// `planar` or `spatial`, as in the file.
     pub fn as_str(self) -> &'static str {
         match self {
             Space::Planar => "planar",
@@ -60,30 +65,41 @@ impl Space {
 /// parameter struct (for calibration) and keep `value` as their default.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Parameter {
+    /// The parameter's name.
     pub name: String,
+    /// Its value (the default, for a runtime parameter).
     pub value: f64,
+    /// A runtime parameter (`runtime: true`).
     pub runtime: bool,
+    /// Where it is defined.
     pub span: Span,
 }
 
+/// The kind of a scalar joint.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum JointKind {
+    /// A rotation about the joint's axis by θ_i.
     Revolute,
+    /// A translation along the joint's axis by θ_i.
     Prismatic,
 }
 
 /// One scalar joint variable θ_i (after `universal`/`spherical` expansion).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Joint {
+    /// The joint's name (after expansion: `name_1`, … for universal and spherical joints).
     pub name: String,
+    /// Revolute or prismatic.
     pub kind: JointKind,
     /// Active (actuated) or passive.
     pub actuated: bool,
     /// Unit axis in the joint's own frame.
     pub axis: [f64; 3],
+    /// `limits`, if given.
     pub limits: Option<(f64, f64)>,
     /// Home value as written; for passive joints a seed that assembly polishes.
     pub home: f64,
+    /// Where it is declared.
     pub span: Span,
 }
 
@@ -97,7 +113,12 @@ pub enum Rotation {
     Rpy([Expr; 3]),
     /// Rotation about a unit axis (already normalised when the axis is
     /// constant) by an angle.
-    AxisAngle { axis: [Expr; 3], angle: Expr },
+    AxisAngle {
+        /// The unit axis.
+        axis: [Expr; 3],
+        /// The angle.
+        angle: Expr,
+    },
     /// The smallest rotation taking the current z axis onto this direction.
     ZAlong([Expr; 3]),
 }
@@ -107,6 +128,7 @@ pub enum Rotation {
 pub enum Element {
     /// `translate: [x, y]` (z = 0 in planar space) or `[x, y, z]`.
     Translate([Expr; 3]),
+    /// A constant rotation.
     Rotate(Rotation),
     /// A rotation about, or translation along, the joint's axis by θ_i.
     Joint(usize),
@@ -115,8 +137,11 @@ pub enum Element {
 /// A chain from the base frame to its end frame, `include`s flattened.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Chain {
+    /// The chain's name.
     pub name: String,
+    /// Its elements, in order.
     pub elements: Vec<Element>,
+    /// Where it is declared.
     pub span: Span,
 }
 
@@ -133,6 +158,7 @@ impl Chain {
     }
 }
 
+/// What a closure makes coincide.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Constrain {
     /// All posture components: 3 equations per extra chain (planar), 6 (spatial).
@@ -144,8 +170,11 @@ pub enum Constrain {
 /// End frames of `chains` coincide; the first chain is the reference (A† = [I 0 …]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Closure {
+    /// The chains whose end frames coincide, the reference first.
     pub chains: Vec<usize>,
+    /// The whole pose or the origin only.
     pub constrain: Constrain,
+    /// Where it is declared.
     pub span: Span,
 }
 
@@ -173,15 +202,21 @@ impl Closure {
 /// A checked mechanism: the input of analysis and of the symbolic IR.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Mechanism {
+    /// The mechanism's name (the module's name).
     pub name: String,
+    /// The file's `description`, if any.
     pub description: Option<String>,
     /// The file as the user named it (relative), for messages and headers.
     pub source: String,
+    /// Planar or spatial.
     pub space: Space,
+    /// The named constants of the file.
     pub parameters: Vec<Parameter>,
     /// In declaration order: the joint vector θ.
     pub joints: Vec<Joint>,
+    /// The chains, in declaration order.
     pub chains: Vec<Chain>,
+    /// The loop closures, in declaration order.
     pub closures: Vec<Closure>,
     /// Index of the chain whose end frame is the task frame.
     pub end_effector: usize,

@@ -142,7 +142,7 @@ impl Report {
             mg.manipulability,
             mg.condition
         );
-        s.push_str(&super::loops::text(m, &a.q));
+        s.push_str(&mechgen::analysis::loops_text(m, &a.q));
         s
     }
 

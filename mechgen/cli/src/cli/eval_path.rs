@@ -1,11 +1,11 @@
 //! How `eval` gets to the configuration it evaluates: from home (or `--from`)
 //! to the `--set` active values by continuation on home's assembly mode
-//! (`analysis::continuation`), never by one Newton jump. A failure keeps the
+//! (`mechgen::analysis::continue_to`), never by one Newton jump. A failure keeps the
 //! last configuration reached, so the message and the JSON report the same
 //! residual.
 
-use mechgen::analysis::continuation::{self, Failure};
 use mechgen::analysis::Evaluator;
+use mechgen::analysis::{self, Failure};
 use mechgen::model::Mechanism;
 
 /// The configuration reached and the message of why it is not the one asked for.
@@ -38,8 +38,8 @@ pub fn start(
         let active: Vec<(usize, f64)> = from.to_vec();
         return reach(ev, m, &home, &active, false);
     }
-    let joints = continuation::Passive::of(m, ev);
-    continuation::solve_on_branch(ev, &joints, &warm, None, continuation::MAX_ITERATIONS)
+    let joints = analysis::Passive::of(m, ev);
+    analysis::solve_on_branch(ev, &joints, &warm, None, analysis::BRANCH_MAX_ITERATIONS)
         .map(|(q, _)| q)
         .map_err(|f| {
             let why = match f {
@@ -73,17 +73,17 @@ pub fn reach(
         target_q[i] = v;
     }
     let target: Vec<f64> = ev.active.iter().map(|&a| target_q[a]).collect();
-    let joints = continuation::Passive::of(m, ev);
+    let joints = analysis::Passive::of(m, ev);
     if ev.passive.len() < ev.kinematics.residual.len() {
         // n_p < r: the straight path in the active joints leaves the constraint
         // manifold (C θ̇_a = 0), so one least-squares solve on the start's mode.
-        let reference = continuation::passive_jacobian(ev, q);
-        return continuation::solve_on_branch(
+        let reference = analysis::passive_jacobian(ev, q);
+        return analysis::solve_on_branch(
             ev,
             &joints,
             &target_q,
             Some(&reference),
-            continuation::MAX_ITERATIONS,
+            analysis::BRANCH_MAX_ITERATIONS,
         )
             .map(|(q, _)| q)
             .map_err(|f| {
@@ -95,7 +95,7 @@ pub fn reach(
                 (f.q().to_vec(), format!("the loop-closure solver {why} (residual {residual:.3e})"))
             });
     }
-    continuation::continue_to(ev, &joints, q, &target).map(|r| r.q).map_err(|s| {
+    analysis::continue_to(ev, &joints, q, &target).map(|r| r.q).map_err(|s| {
         let why = if s.jcp_sigma_min < 1e-3 {
             "at an actuator singularity (sigma_min(J_cp) small), where the assembly modes meet: beyond it the loops do not close on this mode"
         } else if s.branch_changed {

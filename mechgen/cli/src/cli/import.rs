@@ -1,7 +1,7 @@
 //! `mechgen import urdf ROBOT.urdf --tip LINK [--tip LINK …] [--base LINK] [--home NAME=VALUE …] [-o FILE.yaml]`.
 
 use clap::{Args, Subcommand};
-use mechgen::import::{import_urdf, UrdfOptions};
+use mechgen::{import_urdf, UrdfOptions};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -71,9 +71,7 @@ fn import(args: &ImportArgs) -> Result<(), String> {
         .map_err(|e| format!("error: cannot read `{source}`: {e}"))?;
     let yaml = import_urdf(&source, &text, &options).map_err(|d| d.to_string())?;
     match &a.out {
-        Some(path) => {
-            mechgen::codegen::builder::write_if_changed(path, &yaml).map_err(|e| e.to_string())
-        }
+        Some(path) => mechgen::write_if_changed(path, &yaml).map_err(|e| e.to_string()),
         None => {
             print!("{yaml}");
             Ok(())

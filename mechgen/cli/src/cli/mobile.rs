@@ -7,12 +7,11 @@ use super::simulate::SimulateArgs;
 use crate::sim::mobile::{
     fit_rate, simulate_mobile, write_mobile_outputs, MobileCase, MobileSim, PathShape,
 };
-use mechgen::analysis::nonholonomic::report;
-use mechgen::codegen::nonholonomic::generate_mobile;
-use mechgen::frontend::wheels::{is_mobile, lower_mobile};
-use mechgen::frontend::{diagnostic::Diagnostics, yaml::parse_yaml};
-use mechgen::ir::nonholonomic::build;
-use mechgen::model::mobile::MobileRobot;
+use mechgen::mobile::build;
+use mechgen::mobile::generate_mobile;
+use mechgen::mobile::report;
+use mechgen::mobile::{is_mobile_file, parse_file, Parsed};
+use mechgen::model::MobileRobot;
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -20,14 +19,11 @@ use std::process::ExitCode;
 /// path reports that); else the robot or its diagnostics, printed.
 pub fn load_mobile(path: &Path) -> Option<Result<MobileRobot, ()>> {
     let text = std::fs::read_to_string(path).ok()?;
-    let root = parse_yaml(&text).ok()?;
-    if !is_mobile(&root) {
-        return None;
+    match parse_file(&path.display().to_string(), &text) {
+        Ok(Parsed::Mobile(r)) => Some(Ok(*r)),
+        Ok(Parsed::Mechanism(_)) => None,
+        Err(d) => is_mobile_file(&text).then(|| eprintln!("{d}")).map(Err),
     }
-    let source = path.display().to_string();
-    Some(lower_mobile(&source, &root).map_err(|items| {
-        eprintln!("{}", Diagnostics::from_items(&source, &text, items));
-    }))
 }
 
 /// `mechgen check` of one mobile robot: `None` if the file is not one, else

@@ -7,14 +7,13 @@ pub mod eval_path;
 pub mod format_help;
 pub mod import;
 pub mod json;
-pub mod loops;
 pub mod mobile;
 pub mod set_value;
 pub mod simulate;
 pub mod warnings;
 
 use clap::{Parser, Subcommand};
-use mechgen::frontend;
+
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -115,7 +114,7 @@ fn done(r: Result<(), String>) -> ExitCode {
 
 /// Read and check a file, printing its diagnostics on failure.
 pub fn load(path: &std::path::Path) -> Option<mechgen::model::Mechanism> {
-    match frontend::load_mechanism(path) {
+    match mechgen::load_mechanism(path) {
         Ok(m) => Some(m),
         Err(d) => {
             eprintln!("{d}");
@@ -232,13 +231,13 @@ pub fn run(cli: Cli) -> ExitCode {
 /// `mechgen generate`'s output: the module written to `out` (only when its
 /// bytes changed) or printed, or the error of `source`.
 pub fn write_generated(
-    generated: Result<mechgen::codegen::Generated, mechgen::codegen::GenerateError>,
+    generated: Result<mechgen::Generated, mechgen::GenerateError>,
     source: &str,
     out: Option<&std::path::Path>,
 ) -> ExitCode {
     match generated {
         Ok(g) => match out {
-            Some(path) => match mechgen::codegen::builder::write_if_changed(path, &g.source) {
+            Some(path) => match mechgen::write_if_changed(path, &g.source) {
                 Ok(()) => ExitCode::SUCCESS,
                 Err(e) => {
                     eprintln!("{e}");

@@ -4,9 +4,8 @@
 //! is shown with a caret under the problem; a value outside the joint's
 //! `limits` is accepted with a warning.
 
-use mechgen::frontend::diagnostic::{Diagnostic, Diagnostics, Span};
-use mechgen::frontend::expr::{self, Env, ParamSlot, ParamValue};
-use mechgen::model::{Expr, Mechanism};
+use mechgen::model::Mechanism;
+use mechgen::{Diagnostic, Diagnostics, Span};
 
 /// One `--set`: the joint, its value, and a warning for the user if any.
 #[derive(Clone, Debug, PartialEq)]
@@ -46,7 +45,7 @@ pub fn read_setting(m: &Mechanism, arg: &str) -> Result<Setting, String> {
         .position(|j| j.name == name.trim())
         .ok_or_else(|| {
             let names: Vec<&str> = m.joints.iter().map(|j| j.name.as_str()).collect();
-            let near = mechgen::frontend::suggest::did_you_mean(name.trim(), names.iter().copied())
+            let near = mechgen::did_you_mean(name.trim(), names.iter().copied())
                 .map(|h| format!(" ({h})"))
                 .unwrap_or_default();
             format!(
@@ -55,38 +54,12 @@ pub fn read_setting(m: &Mechanism, arg: &str) -> Result<Setting, String> {
                 names.join(", ")
             )
         })?;
-    let slots: Vec<ParamSlot> = m
-        .parameters
-        .iter()
-        .map(|p| ParamSlot {
-            name: p.name.clone(),
-            value: Some(ParamValue::Scalar(Expr::Num(p.value))),
-            line: p.span.line,
-        })
-        .collect();
-    let deps = vec![Vec::new(); slots.len()];
-    let env = Env {
-        params: &slots,
-        visible: slots.len(),
-        deps: &deps,
-        var: None,
-        defaults: &[],
-    };
     // columns in `arg`: the value starts after `NAME=` (and its blanks)
     let start =
         name.chars().count() + 1 + (value.chars().count() - value.trim_start().chars().count());
     let text = value.trim();
-    let v = match expr::read(text, &env) {
-        Ok(e) => e.as_const().unwrap_or(f64::NAN),
-        Err(errors) => {
-            let e = errors.into_iter().next();
-            let (offset, len, message, hint) = match e {
-                Some(e) => (e.offset, e.len, e.message, e.hint),
-                None => (0, text.chars().count(), "not a number".to_string(), None),
-            };
-            return Err(positioned(arg, start + offset + 1, len, message, hint));
-        }
-    };
+    let v = mechgen::read_value(m, text)
+        .map_err(|e| positioned(arg, start + e.offset + 1, e.len, e.message, e.hint))?;
     if !v.is_finite() {
         return Err(positioned(
             arg,
@@ -122,7 +95,7 @@ mod tests {
             "/../../mechanisms/four_bar.yaml"
         ))
         .unwrap();
-        mechgen::frontend::parse_mechanism("four_bar.yaml", &text).unwrap()
+        mechgen::parse_mechanism("four_bar.yaml", &text).unwrap()
     }
 
     #[test]

@@ -1,15 +1,15 @@
-//! The warnings of `mechgen check` ([`lints`](mechgen::analysis::lints)),
+//! The warnings of `mechgen check` ([`warnings`](mechgen::analysis::warnings)),
 //! printed with their snippets, or with `--deny-warnings` reported as errors.
 
-use mechgen::analysis::lints;
-use mechgen::frontend::diagnostic::Diagnostics;
+use mechgen::analysis;
 use mechgen::model::Mechanism;
+use mechgen::Diagnostics;
 use std::path::Path;
 
 /// The warnings of the valid mechanism `m`, read from `path`.
 pub fn file_warnings(path: &Path, m: &Mechanism) -> Diagnostics {
     let text = std::fs::read_to_string(path).unwrap_or_default();
-    let items = lints::warnings(&m.source, &text, m);
+    let items = analysis::warnings(&m.source, &text, m);
     Diagnostics::from_items(&m.source, &text, items)
 }
 

@@ -11,10 +11,10 @@
 use super::csv::to_csv;
 use super::plot::run_figures;
 use super::run::{Method, Run, Sample};
-use mechgen::frontend::wheels::{parse_file, Parsed};
-use mechgen::ir::nonholonomic::{build, MobileModel};
 use mechgen::ir::{Id, Tape};
-use mechgen::model::mobile::MobileRobot;
+use mechgen::mobile::{build, MobileModel};
+use mechgen::mobile::{parse_file, Parsed};
+use mechgen::model::MobileRobot;
 use mechgen_runtime::control::tracking::point_tracking;
 use plotters::prelude::*;
 use std::path::Path;
@@ -123,10 +123,7 @@ impl MobileSim {
         match parse_file(&path.display().to_string(), &text) {
             Ok(Parsed::Mobile(r)) => Some(MobileSim::new(*r)),
             Ok(Parsed::Mechanism(_)) => None,
-            Err(d) => {
-                let root = mechgen::frontend::yaml::parse_yaml(&text).ok()?;
-                mechgen::frontend::wheels::is_mobile(&root).then(|| Err(d.to_string()))
-            }
+            Err(d) => mechgen::mobile::is_mobile_file(&text).then(|| Err(d.to_string())),
         }
     }
 

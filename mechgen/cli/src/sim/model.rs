@@ -19,7 +19,7 @@ pub struct SimModel {
     pub lo: Vec<f64>,
     pub hi: Vec<f64>,
     /// Revolute joints and J_cp's blocks, for the branch-preserving solves.
-    pub joints: analysis::continuation::Passive,
+    pub joints: analysis::Passive,
 }
 
 /// The local numbers the controller needs at one configuration.
@@ -85,7 +85,7 @@ pub struct ControlOut {
 
 impl SimModel {
     pub fn load(path: &std::path::Path) -> Result<SimModel, String> {
-        let m = mechgen::frontend::load_mechanism(path).map_err(|d| d.to_string())?;
+        let m = mechgen::load_mechanism(path).map_err(|d| d.to_string())?;
         SimModel::new(m)
     }
 
@@ -101,7 +101,7 @@ impl SimModel {
             lo.push(l);
             hi.push(h);
         }
-        let joints = analysis::continuation::Passive::of(&m, &ev);
+        let joints = analysis::Passive::of(&m, &ev);
         Ok(SimModel {
             m,
             ev,
@@ -166,12 +166,12 @@ impl SimModel {
     /// all joints (the step's consistency drift, O(h⁵) for RK4).
     ///
     /// When n_p = r the passive joints are followed from `warm` (closed) by
-    /// continuation on its assembly mode (`analysis::continuation`), so a
+    /// continuation on its assembly mode (`mechgen::analysis::continue_to`), so a
     /// large step in `qa` never lands on another mode; `Err` is then the
     /// residual where the path stopped.
     pub fn solve(&self, qa: &[f64], warm: &[f64]) -> Result<Vec<f64>, f64> {
-        if self.c_rank() == 0 && self.residual(warm) <= analysis::assembly::ASSEMBLED {
-            return analysis::continuation::continue_to(&self.ev, &self.joints, warm, qa)
+        if self.c_rank() == 0 && self.residual(warm) <= analysis::ASSEMBLED {
+            return analysis::continue_to(&self.ev, &self.joints, warm, qa)
                 .map(|r| r.q)
                 .map_err(|s| s.residual);
         }
@@ -206,11 +206,11 @@ impl SimModel {
             return f64::INFINITY;
         }
         let jc = self.ev.constraint_jacobian(q);
-        let jcp = mechgen::analysis::evaluate::columns(&jc, &self.ev.passive);
+        let jcp = mechgen::analysis::columns(&jc, &self.ev.passive);
         if jcp.ncols() > jcp.nrows() {
             return 0.0;
         }
-        analysis::singularity::singular_values(&jcp)
+        analysis::singular_values(&jcp)
             .last()
             .copied()
             .unwrap_or(0.0)
@@ -222,7 +222,7 @@ impl SimModel {
         let p = numbers.partitions(&self.ev.active, &self.ev.passive);
         let red = analysis::reduced_jacobian(&p).map_err(|s| s.sigma_min)?;
         let margins = analysis::margins(&numbers.constraint_jacobian, &p, Some(&red), &self.m.task);
-        let jt = analysis::singularity::task_rows(&red.jbar, &self.m.task);
+        let jt = analysis::task_rows(&red.jbar, &self.m.task);
         Ok(Local {
             jtask: row_major(&jt),
             c: row_major(&red.consistency),

@@ -15,7 +15,7 @@
 
 use super::model::SimModel;
 use super::plot::{write_panels, Panel, Series};
-use mechgen::analysis::{self, singularity};
+use mechgen::analysis;
 use std::path::Path;
 
 /// One scanned joint.
@@ -150,7 +150,7 @@ pub fn measure(model: &SimModel, value: f64, q: Option<Vec<f64>>) -> Point {
     let (jcp_sigma_min, jcp_det) = if p.jcp.ncols() == 0 {
         (nan, nan)
     } else {
-        let sv = singularity::singular_values(&p.jcp);
+        let sv = analysis::singular_values(&p.jcp);
         let det = if p.jcp.is_square() {
             p.jcp.determinant()
         } else {
@@ -161,7 +161,7 @@ pub fn measure(model: &SimModel, value: f64, q: Option<Vec<f64>>) -> Point {
     let (mut jbar_sigma_min, mut jbar_det, mut manipulability, mut condition) =
         (nan, nan, nan, nan);
     if let Ok(red) = analysis::reduced_jacobian(&p) {
-        let mut jt = singularity::task_rows(&red.jbar, &model.m.task);
+        let mut jt = analysis::task_rows(&red.jbar, &model.m.task);
         if model.c_rank() > 0 {
             // Over-actuated: the task map on the admissible rates, J̄_task N
             // with N a basis of null C (what the controller inverts).
@@ -182,7 +182,7 @@ pub fn measure(model: &SimModel, value: f64, q: Option<Vec<f64>>) -> Point {
             let n = mechgen::analysis::Dense::from_fn(na, k, |i, j| basis[i * na + j]);
             jt = &jt * &n;
         }
-        let sv = singularity::singular_values(&jt);
+        let sv = analysis::singular_values(&jt);
         jbar_sigma_min = sv.last().copied().unwrap_or(0.0);
         // The sign of det(J̄_task N) depends on the arbitrary orientation of N:
         // only the plain square case uses the sign test.
@@ -239,7 +239,7 @@ fn close_others(model: &SimModel, fixed: usize, mut q: Vec<f64>) -> Option<Vec<f
         if c.norm() <= 1e-13 {
             break;
         }
-        let j = mechgen::analysis::evaluate::columns(&model.ev.constraint_jacobian(&q), &vars);
+        let j = mechgen::analysis::columns(&model.ev.constraint_jacobian(&q), &vars);
         let step = j.min_norm_solve(c.as_slice(), 1e-12);
         for (k, &i) in vars.iter().enumerate() {
             q[i] -= step[k];

@@ -1,14 +1,14 @@
 //! The `loops` section of `mechgen check`: per loop, the method the generated
-//! code closes it with (closed form of Remark 2, with home's branch, or
-//! Newton) and why.
+//! code closes it with (closed form of Remark 2, a dyad with home's branch,
+//! or Newton) and why.
 
-use mechgen::analysis::assur::{self, LoopMethod};
-use mechgen::model::Mechanism;
+use super::assur::LoopMethod;
+use crate::model::Mechanism;
 use std::fmt::Write;
 
 /// The section's lines, for the assembled home `q`.
-pub fn text(m: &Mechanism, q: &[f64]) -> String {
-    let r = assur::recognise(m, q);
+pub fn loops_text(m: &Mechanism, q: &[f64]) -> String {
+    let r = super::assur::recognise(m, q);
     let mut s = String::new();
     for (i, (closure, method)) in m.closures.iter().zip(&r.loops).enumerate() {
         let chains: Vec<&str> = closure
@@ -40,7 +40,7 @@ pub fn text(m: &Mechanism, q: &[f64]) -> String {
         };
         let _ = writeln!(s, "{label}{}: {what}", chains.join("-"));
     }
-    if mechgen::analysis::platform::recognise(m).is_some() {
+    if super::platform::recognise(m).is_some() {
         let _ = writeln!(
             s,
             "            inverse kinematics in closed form: leg lengths and inverse Jacobian from the platform pose (inverse_kinematics, inverse_kinematics_and_jacobian)"
