@@ -9,7 +9,7 @@ use mechanisms::MECHANISMS;
 fn generate(name: &str) -> String {
     let text = mechgen_test_support::yaml_source(name);
     let source = format!("mechanisms/{name}.yaml");
-    let m = mechgen::frontend::parse_mechanism(&source, &text).unwrap_or_else(|d| panic!("{d}"));
+    let m = mechgen::parse_mechanism(&source, &text).unwrap_or_else(|d| panic!("{d}"));
     mechgen::generate(&m).expect("generates").source
 }
 

@@ -157,7 +157,7 @@ pub fn mechanism_sources() -> Vec<(String, String)> {
     let mut out = Vec::new();
     for &name in mechanisms::MECHANISMS {
         let text = mechgen_test_support::yaml_source(name);
-        let m = mechgen::frontend::parse_mechanism(&format!("mechanisms/{name}.yaml"), &text)
+        let m = mechgen::parse_mechanism(&format!("mechanisms/{name}.yaml"), &text)
             .unwrap_or_else(|d| panic!("{d}"));
         out.push((
             name.to_string(),
@@ -249,7 +249,7 @@ pub fn time_generation(name: &str, text: &str, runs: usize) -> (f64, String) {
     let mut source = String::new();
     for _ in 0..runs {
         let t = crate::timing::now_ns();
-        let m = mechgen::frontend::parse_mechanism(&format!("growth/{name}.yaml"), text)
+        let m = mechgen::parse_mechanism(&format!("growth/{name}.yaml"), text)
             .unwrap_or_else(|d| panic!("{d}"));
         source = mechgen::generate(&m).expect("generates").source;
         times.push((crate::timing::now_ns() - t) * 1e-6);
