@@ -474,7 +474,11 @@ fn the_expression_reader_never_panics() {
         },
         ParamSlot {
             name: "b".into(),
-            value: Some(ParamValue::List(vec![1.0, 2.0, 3.0])),
+            value: Some(ParamValue::List(vec![
+                Expr::Named(1, 1.0),
+                Expr::Named(2, 2.0),
+                Expr::Named(3, 3.0),
+            ])),
             line: 2,
         },
         ParamSlot {

@@ -9,6 +9,22 @@ use mechgen::frontend::parse_mechanism;
 use mechgen::model::expr::BinOp;
 use mechgen::model::{Constrain, Element, Expr, JointKind, Mechanism, Rotation, Space};
 
+/// The values of an element's numbers (compile-time parameters stay named
+/// in the model, [`Expr::Named`]).
+fn values(e: &Element) -> Vec<Option<f64>> {
+    match e {
+        Element::Translate(t) => t.iter().map(Expr::as_const).collect(),
+        Element::Rotate(Rotation::Planar(a)) => vec![a.as_const()],
+        Element::Rotate(Rotation::Rpy(v) | Rotation::ZAlong(v)) => {
+            v.iter().map(Expr::as_const).collect()
+        }
+        Element::Rotate(Rotation::AxisAngle { axis, angle }) => {
+            axis.iter().chain([angle]).map(Expr::as_const).collect()
+        }
+        Element::Joint(_) => Vec::new(),
+    }
+}
+
 fn mechanisms_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../mechanisms")
 }
@@ -206,14 +222,26 @@ fn four_bar_is_the_papers() {
     assert_eq!(m.chains[0].name, "chain1");
     assert_eq!(m.chains[0].joints(), [0, 2]);
     assert_eq!(m.chains[1].joints(), [1, 3]);
-    // compile-time parameters are folded
+    // compile-time parameters stay named, with their values
     assert_eq!(
-        m.chains[0].elements[0],
-        Element::Translate([Expr::Num(-0.5), Expr::Num(0.0), Expr::Num(0.0)])
+        values(&m.chains[0].elements[0]),
+        [Some(-0.5), Some(0.0), Some(0.0)]
+    );
+    assert_eq!(
+        values(&m.chains[0].elements[4]),
+        [Some(2.0), Some(0.0), Some(0.0)]
     );
     assert_eq!(
         m.chains[0].elements[4],
-        Element::Translate([Expr::Num(2.0), Expr::Num(0.0), Expr::Num(0.0)])
+        Element::Translate([
+            Expr::Bin(
+                BinOp::Add,
+                Box::new(Expr::Named(3, 0.6)),
+                Box::new(Expr::Named(4, 1.4))
+            ),
+            Expr::Num(0.0),
+            Expr::Num(0.0)
+        ])
     );
     assert_eq!(m.closures.len(), 1);
     assert_eq!(m.closures[0].chains, [0, 1]);
@@ -330,8 +358,10 @@ fn stewart_gough_is_written_once_with_repeat() {
             );
         }
     }
-    // list parameters are not model parameters; leg 3 used b[3] = 105 degrees
-    assert_eq!(m.parameters.len(), 3);
+    // every element of a list parameter is a model parameter, `b[1]` …;
+    // leg 3 used b[3] = 105 degrees
+    assert_eq!(m.parameters.len(), 15);
+    assert_eq!(m.parameters[5].name, "b[3]");
     let Element::Translate(v) = &m.chains[2].elements[0] else {
         panic!()
     };
@@ -469,7 +499,7 @@ fn repeat_with_a_list_of_values() {
         m.chains[3].elements,
         vec![
             Element::Joint(0),
-            Element::Translate([Expr::Num(40.0), Expr::Num(4.0), Expr::Num(0.0)]),
+            Element::Translate([Expr::Named(3, 40.0), Expr::Num(4.0), Expr::Num(0.0)]),
             Element::Joint(3),
         ]
     );
@@ -491,13 +521,13 @@ fn rotations_in_their_four_forms() {
             Expr::Num(0.3)
         ]))
     );
+    // an axis naming a parameter is kept as written (the IR normalises it)
     assert_eq!(
         e[1],
         Element::Rotate(Rotation::AxisAngle {
-            axis: [Expr::Num(0.0), Expr::Num(0.0), Expr::Num(1.0)],
+            axis: [Expr::Num(0.0), Expr::Num(0.0), Expr::Named(0, 2.0)],
             angle: Expr::Num(std::f64::consts::FRAC_PI_2)
-        }),
-        "a constant axis is normalised"
+        })
     );
     assert_eq!(
         e[2],
@@ -563,7 +593,15 @@ fn runtime_parameters_stay_symbolic() {
     assert_eq!(m.joints[0].limits, Some((-1.2, 1.2)));
     assert_eq!(
         m.chains[0].elements[1],
-        Element::Translate([Expr::Param(1), Expr::Num(4.0), Expr::Num(0.0)])
+        Element::Translate([
+            Expr::Param(1),
+            Expr::Bin(
+                BinOp::Add,
+                Box::new(Expr::Named(0, 1.0)),
+                Box::new(Expr::Named(2, 3.0))
+            ),
+            Expr::Num(0.0)
+        ])
     );
     assert_eq!(
         m.chains[0].elements[2],
@@ -598,12 +636,12 @@ fn numbers_are_expressions_everywhere() {
         "format: 1\nname: n\nspace: planar\nparameters:\n  a: 2\n  b: a^2 + 1e-3\n  c: '-2^2'\n  d: .5\njoints:\n  q: { type: revolute, actuated: true, home: \"atan2(1, 1)\" }\nchains:\n  c: [{ translate: [b, c] }, { translate: [d, sqrt(16)] }, { joint: q }]\n",
     );
     assert_eq!(
-        m.chains[0].elements[0],
-        Element::Translate([Expr::Num(4.001), Expr::Num(-4.0), Expr::Num(0.0)])
+        values(&m.chains[0].elements[0]),
+        [Some(4.001), Some(-4.0), Some(0.0)]
     );
     assert_eq!(
         m.chains[0].elements[1],
-        Element::Translate([Expr::Num(0.5), Expr::Num(4.0), Expr::Num(0.0)])
+        Element::Translate([Expr::Named(3, 0.5), Expr::Num(4.0), Expr::Num(0.0)])
     );
     assert!((m.joints[0].home - std::f64::consts::FRAC_PI_4).abs() < 1e-15);
 }

@@ -280,7 +280,11 @@ pub fn recognise(m: &Mechanism, home: &[f64]) -> Recognition {
                 Some(j) => raw.units[k].sign * home[j],
                 None => x[k],
             });
-            let centre = Centre { x, inputs };
+            let centre = Centre {
+                x,
+                inputs,
+                dyad: dyads.len(),
+            };
             let Some(solved) = solve_dyad(&mut g, &cycle, sigma, Some(&centre)) else {
                 continue;
             };
@@ -476,6 +480,8 @@ struct Solved {
 struct Centre {
     x: [f64; 3],
     inputs: Vec<f64>,
+    /// The index of the dyad, which names the centres in the generated code.
+    dyad: usize,
 }
 
 fn solve_dyad(g: &mut Graph, c: &Cycle, sigma: Id, centre: Option<&Centre>) -> Option<Solved> {
@@ -524,20 +530,20 @@ fn solve_dyad(g: &mut Graph, c: &Cycle, sigma: Id, centre: Option<&Centre>) -> O
 /// continuous around it. The constant part of the offset is folded into the
 /// rotation; a variable part (a known angle) rotates by its own sin and cos,
 /// shared with the loop's other terms.
-fn atan2_var(g: &mut Graph, y: Id, x: Id, offset: Id, centre: Option<f64>) -> Id {
-    let Some(c) = centre else {
+fn atan2_var(g: &mut Graph, y: Id, x: Id, offset: Id, centre: Option<Id>) -> Id {
+    let Some(cc) = centre else {
         let at = g.atan2(y, x);
         return g.add(at, offset);
     };
     let (variable, constant) = split_constant(g, offset);
-    let delta = g.constant(constant - c);
+    let constant = g.constant(constant);
+    let delta = g.sub(constant, cc);
     let [xr, yr] = rot(g, delta, [x, y]);
     let [xr, yr] = match variable {
         Some(v) => rot(g, v, [xr, yr]),
         None => [xr, yr],
     };
     let at = g.atan2(yr, xr);
-    let cc = g.constant(c);
     g.add(cc, at)
 }
 
@@ -561,8 +567,9 @@ fn split_constant(g: &mut Graph, id: Id) -> (Option<Id>, f64) {
     }
 }
 
-fn centre_of(centre: Option<&Centre>, k: usize) -> Option<f64> {
-    centre.map(|c| c.x[k])
+/// The centre of variable `k`: a named constant (it moves with `HOME`).
+fn centre_of(g: &mut Graph, centre: Option<&Centre>, k: usize) -> Option<Id> {
+    centre.map(|c| g.centre(c.dyad, k, c.x[k]))
 }
 
 /// R(x1) B1 R(x2) B2 R(x3) C = I in the frame of joint 1: P2 = R(x1) t1 on the
@@ -600,20 +607,23 @@ fn rrr(g: &mut Graph, c: &Cycle, s: usize, sigma: Id, centre: Option<&Centre>) -
     // x1: the angle from t1 to P2; x2 = ∠(P2, d) + ∠t1 − ∠t2 − β1.
     let zero = g.zero();
     let (y1, c1) = (cross2(g, t1, p2), dot2(g, t1, p2));
-    let x1 = atan2_var(g, y1, c1, zero, centre_of(centre, 0));
+    let at = centre_of(g, centre, 0);
+    let x1 = atan2_var(g, y1, c1, zero, at);
     let (y2, c2) = (cross2(g, p2, d), dot2(g, p2, d));
     let a1 = g.atan2(t1[1], t1[0]);
     let a2 = g.atan2(t2[1], t2[0]);
     let o = g.sub(a1, a2);
     let offset2 = g.sub(o, b1.angle);
-    let x2 = atan2_var(g, y2, c2, offset2, centre_of(centre, 1));
+    let at = centre_of(g, centre, 1);
+    let x2 = atan2_var(g, y2, c2, offset2, at);
     // x3 = −(ψ + β2 + γ) from the loop's angle equation, ψ = x1 + β1 + x2
     // the angle from t2 to d.
     let (y3, c3) = (cross2(g, t2, d), dot2(g, t2, d));
     let ny3 = g.neg(y3);
     let s3 = g.add(b2.angle, cc.angle);
     let offset3 = g.neg(s3);
-    let x3 = atan2_var(g, ny3, c3, offset3, centre_of(centre, 2));
+    let at = centre_of(g, centre, 2);
+    let x3 = atan2_var(g, ny3, c3, offset3, at);
     collect(g, DyadKind::Rrr, margin, [(u1, x1), (u2, x2), (u3, x3)])
 }
 
@@ -649,11 +659,13 @@ fn rrp(g: &mut Graph, c: &Cycle, s: usize, sigma: Id, centre: Option<&Centre>) -
     let p2 = [g.add(c0[0], wx), g.add(c0[1], wy)];
     let zero = g.zero();
     let (y1, c1) = (cross2(g, t1, p2), dot2(g, t1, p2));
-    let x1 = atan2_var(g, y1, c1, zero, centre_of(centre, 0));
+    let at = centre_of(g, centre, 0);
+    let x1 = atan2_var(g, y1, c1, zero, at);
     // x2 = φ − β1 − x1.
     let ny1 = g.neg(y1);
     let offset2 = g.sub(phi, b1.angle);
-    let x2 = atan2_var(g, ny1, c1, offset2, centre_of(centre, 1));
+    let at = centre_of(g, centre, 1);
+    let x2 = atan2_var(g, ny1, c1, offset2, at);
     collect(g, DyadKind::Rrp, margin, [(u1, x1), (u2, x2), (up, y)])
 }
 

@@ -127,7 +127,7 @@ impl<'a, 'n> FileView<'a, 'n> {
                     None => items(v),
                 };
                 let values = match &slot.value {
-                    Some(ParamValue::List(l)) => l.clone(),
+                    Some(ParamValue::List(l)) => l.iter().map(|e| e.eval(&ctx.defaults)).collect(),
                     Some(ParamValue::Scalar(e)) => vec![e.eval(&ctx.defaults)],
                     None => Vec::new(),
                 };

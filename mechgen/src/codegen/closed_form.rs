@@ -2,6 +2,7 @@
 //! dyads of [`crate::analysis::assur`] in solving order, straight-line, with
 //! the branch of each as a constant chosen from home.
 
+use super::constants::Constants;
 use super::emit::{emit, Names, NonFiniteConstant};
 use super::module::Function;
 use crate::analysis::assur::{self, ClosedForm};
@@ -16,17 +17,19 @@ pub fn function(
     m: &Mechanism,
     home: &[f64],
     trig: super::Trig,
+    constants: &Constants,
 ) -> Result<Option<Function>, NonFiniteConstant> {
     let Some(cf) = assur::recognise(m, home).closed_form else {
         return Ok(None);
     };
-    Ok(Some(tokens(m, &cf, trig)?))
+    Ok(Some(tokens(m, &cf, trig, constants)?))
 }
 
 fn tokens(
     m: &Mechanism,
     cf: &ClosedForm,
     trig: super::Trig,
+    constants: &Constants,
 ) -> Result<Function, NonFiniteConstant> {
     let active = m.active();
     let nd = cf.dyads.len();
@@ -41,6 +44,7 @@ fn tokens(
             joints: &names,
             params: &[],
             trig,
+            constants,
         },
     )?;
     let statements = &body.statements;

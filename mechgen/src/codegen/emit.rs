@@ -13,6 +13,8 @@ pub struct Names<'a> {
     pub joints: &'a [String],
     pub params: &'a [String],
     pub trig: Trig,
+    /// The module's named constants (`consts::L1`).
+    pub constants: &'a super::constants::Constants,
 }
 
 /// The statements of a function body and the expressions of its outputs.
@@ -32,6 +34,7 @@ const ATOM: u8 = 4;
 pub struct NonFiniteConstant(pub f64);
 
 pub fn emit(graph: &Graph, outputs: &[Id], names: &Names) -> Result<Body, NonFiniteConstant> {
+    names.constants.note_folded(graph);
     let mut order = graph.reachable(outputs);
     // Batched: the arguments of each sin_cos batch, by depth.
     let batches = match names.trig {
@@ -80,6 +83,7 @@ pub fn emit(graph: &Graph, outputs: &[Id], names: &Names) -> Result<Body, NonFin
                 }
                 (constant(v), ATOM)
             }
+            Op::Named(k) => (names.constants.reference(graph, k), ATOM),
             Op::Joint(i) => {
                 let name = format_ident!("q_{}", names.joints[i as usize]);
                 let index = Literal::usize_unsuffixed(i as usize);
@@ -158,7 +162,7 @@ pub fn emit(graph: &Graph, outputs: &[Id], names: &Names) -> Result<Body, NonFin
                 (quote! { #y.atan2(#x) }, ATOM)
             }
         };
-        let bind = !matches!(op, Op::Const(_))
+        let bind = !matches!(op, Op::Const(_) | Op::Named(_))
             && (uses[id.index()] > 1 || matches!(op, Op::Sqrt(_) | Op::Atan2(..) | Op::Div(..)));
         if bind {
             temp += 1;

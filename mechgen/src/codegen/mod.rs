@@ -3,6 +3,7 @@
 pub mod blocks;
 pub mod builder;
 pub mod closed_form;
+pub mod constants;
 pub mod declare;
 pub mod elimination;
 pub mod emit;
@@ -113,6 +114,7 @@ fn generate_file(m: &Mechanism, settings: &Settings) -> Result<(syn::File, Count
         kinematics: &prepared.evaluator.kinematics,
         home: &prepared.assembly.q,
         trig: settings.trig,
+        constants: &constants::Constants::new(m),
     })
     .map_err(|e| GenerateError::NonFinite(e.0))?;
     let runtime = settings.runtime_tokens().map_err(GenerateError::Settings)?;

@@ -15,6 +15,8 @@ pub struct Inputs<'a> {
     pub home: &'a [f64],
     /// How sines and cosines are computed.
     pub trig: super::Trig,
+    /// The named constants, collected while the bodies are emitted.
+    pub constants: &'a super::constants::Constants,
 }
 
 /// A generated function: its items and the operation count for the header.
@@ -78,6 +80,7 @@ impl Gen<'_> {
                 joints: &self.joint_names,
                 params: &self.param_names,
                 trig: self.inputs.trig,
+                constants: self.inputs.constants,
             },
         )
     }
@@ -700,9 +703,19 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
     });
 
     // The closed form of Remark 2 beside Newton, where every loop has one.
-    functions.extend(super::closed_form::function(m, inputs.home, inputs.trig)?);
+    functions.extend(super::closed_form::function(
+        m,
+        inputs.home,
+        inputs.trig,
+        inputs.constants,
+    )?);
     // The closed-form inverse kinematics of a parallel platform.
-    functions.extend(super::platform::functions(m, inputs.trig)?);
+    functions.extend(super::platform::functions(
+        m,
+        inputs.trig,
+        inputs.constants,
+    )?);
+    let consts = inputs.constants.block();
 
     let items = constants(m, k, inputs.home);
     let params = params_struct(m);
@@ -723,6 +736,7 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
         pub mod #name {
             use ::mechgen_runtime::{Matrix, Real};
             #items
+            #consts
             #params
             #(#fns)*
             #model

@@ -28,6 +28,7 @@ impl Gen<'_> {
                 joints: &self.model.names,
                 params: &[],
                 trig: super::Trig::default(),
+                constants: &super::constants::Constants::default(),
             },
         )
     }

@@ -11,7 +11,11 @@ use quote::quote;
 
 /// `inverse_kinematics` and `inverse_kinematics_and_jacobian`, when `m` is a
 /// platform of legs with one active prismatic joint each.
-pub fn functions(m: &Mechanism, trig: super::Trig) -> Result<Vec<Function>, NonFiniteConstant> {
+pub fn functions(
+    m: &Mechanism,
+    trig: super::Trig,
+    constants: &super::constants::Constants,
+) -> Result<Vec<Function>, NonFiniteConstant> {
     let Some(ik) = platform::recognise(m) else {
         return Ok(Vec::new());
     };
@@ -46,6 +50,7 @@ pub fn functions(m: &Mechanism, trig: super::Trig) -> Result<Vec<Function>, NonF
         joints: &names,
         params: &[],
         trig,
+        constants,
     };
     let lengths = emit(&ik.graph, &ik.lengths, &names)?;
     let (st, d) = (&lengths.statements, &lengths.outputs);

@@ -475,7 +475,9 @@ fn read_rotation(ctx: &mut Ctx, v: &Node) -> Option<Rotation> {
         );
         return None;
     }
-    if axis.iter().all(|e| e.as_const().is_some()) {
+    // literal axes are normalised here; one naming a parameter is normalised
+    // in the IR, so that its entries stay named constants
+    if axis.iter().all(|e| matches!(e, Expr::Num(_))) {
         axis = axis
             .iter()
             .map(|e| Expr::Num(e.as_const().unwrap_or(0.0) / n))

@@ -572,10 +572,12 @@ pub fn parse_expr(text: &str) -> Result<Ast, ExprError> {
 /// The value a parameter name stands for.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ParamValue {
-    /// Folded to a number (compile-time), or a formula of runtime parameters.
+    /// A compile-time parameter ([`Expr::Named`]), or a formula of runtime
+    /// parameters.
     Scalar(Expr),
-    /// A list parameter, read as `b[i]` counting from 1.
-    List(Vec<f64>),
+    /// A list parameter, read as `b[i]` counting from 1: one [`Expr::Named`]
+    /// per element.
+    List(Vec<Expr>),
 }
 
 /// A parameter as the resolver sees it.
@@ -728,7 +730,7 @@ fn too_big(e: &Expr, count: &mut usize, depth: usize) -> bool {
         return true;
     }
     match e {
-        Expr::Num(_) | Expr::Param(_) => false,
+        Expr::Num(_) | Expr::Param(_) | Expr::Named(..) => false,
         Expr::Neg(a) => too_big(a, count, depth + 1),
         Expr::Bin(_, a, b) => too_big(a, count, depth + 1) || too_big(b, count, depth + 1),
         Expr::Call(_, args) => args.iter().any(|a| too_big(a, count, depth + 1)),
@@ -765,7 +767,7 @@ fn resolve_node(ast: &Ast, env: &Env, errors: &mut Vec<ExprError>) -> Option<Exp
                     return None;
                 }
             };
-            let Some(Expr::Num(k)) = idx else {
+            let Some(k) = idx.as_ref().and_then(Expr::as_const) else {
                 if idx.is_some() {
                     errors.push(ExprError::new(
                         index.offset,
@@ -790,7 +792,7 @@ fn resolve_node(ast: &Ast, env: &Env, errors: &mut Vec<ExprError>) -> Option<Exp
                 );
                 return None;
             }
-            values.get(k as usize - 1).map(|v| Expr::Num(*v))
+            values.get(k as usize - 1).cloned()
         }
         AstKind::Neg(a) => {
             let a = resolve_node(a, env, errors)?;
@@ -803,16 +805,16 @@ fn resolve_node(ast: &Ast, env: &Env, errors: &mut Vec<ExprError>) -> Option<Exp
             let ra = resolve_node(a, env, errors);
             let rb = resolve_node(b, env, errors);
             let (ra, rb) = (ra?, rb?);
-            match (&ra, &rb) {
-                (Expr::Num(x), Expr::Num(y)) => {
-                    let v = op.apply(*x, *y);
+            match (ra.as_const(), rb.as_const()) {
+                (Some(x), Some(y)) => {
+                    let v = op.apply(x, y);
                     if !v.is_finite() {
                         let why = match op {
-                            BinOp::Div if *y == 0.0 => "division by zero".to_string(),
-                            BinOp::Pow if *x < 0.0 && y.fract() != 0.0 => {
+                            BinOp::Div if y == 0.0 => "division by zero".to_string(),
+                            BinOp::Pow if x < 0.0 && y.fract() != 0.0 => {
                                 format!("a negative number ({x}) to a fractional power ({y})")
                             }
-                            BinOp::Pow if *x == 0.0 && *y < 0.0 => {
+                            BinOp::Pow if x == 0.0 && y < 0.0 => {
                                 "zero to a negative power".to_string()
                             }
                             _ => format!("the result overflows ({v})"),
@@ -820,7 +822,11 @@ fn resolve_node(ast: &Ast, env: &Env, errors: &mut Vec<ExprError>) -> Option<Exp
                         errors.push(not_finite(ast, why));
                         return None;
                     }
-                    Some(Expr::Num(v))
+                    // literals fold; a compile-time parameter stays named
+                    match (&ra, &rb) {
+                        (Expr::Num(_), Expr::Num(_)) => Some(Expr::Num(v)),
+                        _ => Some(Expr::Bin(*op, Box::new(ra), Box::new(rb))),
+                    }
                 }
                 _ => Some(Expr::Bin(*op, Box::new(ra), Box::new(rb))),
             }
@@ -901,7 +907,11 @@ fn resolve_node(ast: &Ast, env: &Env, errors: &mut Vec<ExprError>) -> Option<Exp
                         errors.push(not_finite(ast, why));
                         return None;
                     }
-                    Some(Expr::Num(v))
+                    if vals.iter().all(|e| matches!(e, Expr::Num(_))) {
+                        Some(Expr::Num(v))
+                    } else {
+                        Some(Expr::Call(f, vals))
+                    }
                 }
                 None => Some(Expr::Call(f, vals)),
             }
@@ -1056,21 +1066,34 @@ mod tests {
         let params = vec![
             ParamSlot {
                 name: "l1".into(),
-                value: Some(ParamValue::Scalar(Expr::Num(1.2))),
+                value: Some(ParamValue::Scalar(Expr::Named(0, 1.2))),
                 line: 1,
             },
             ParamSlot {
                 name: "b".into(),
-                value: Some(ParamValue::List(vec![10.0, 20.0, 30.0])),
+                value: Some(ParamValue::List(
+                    [10.0, 20.0, 30.0]
+                        .iter()
+                        .enumerate()
+                        .map(|(k, &v)| Expr::Named(1 + k, v))
+                        .collect(),
+                )),
                 line: 2,
             },
         ];
-        assert_eq!(env_eval("l1 * 2", &params, None), Ok(Expr::Num(2.4)));
+        let value = |text: &str, var| env_eval(text, &params, var).map(|e| e.as_const());
+        // compile-time parameters stay named, with their value
         assert_eq!(
-            env_eval("b[i] + i", &params, Some(("i", 2.0))),
-            Ok(Expr::Num(22.0))
+            env_eval("l1 * 2", &params, None),
+            Ok(Expr::Bin(
+                BinOp::Mul,
+                Box::new(Expr::Named(0, 1.2)),
+                Box::new(Expr::Num(2.0))
+            ))
         );
-        assert_eq!(env_eval("b[1]", &params, None), Ok(Expr::Num(10.0)));
+        assert_eq!(value("l1 * 2", None), Ok(Some(2.4)));
+        assert_eq!(value("b[i] + i", Some(("i", 2.0))), Ok(Some(22.0)));
+        assert_eq!(env_eval("b[1]", &params, None), Ok(Expr::Named(1, 10.0)));
         let e = env_eval("b[4]", &params, None).unwrap_err();
         assert!(e[0].message.contains("out of range"), "{e:?}");
         assert_eq!((e[0].offset, e[0].len), (2, 1));

@@ -126,11 +126,19 @@ impl<'a> Ctx<'a> {
     /// A number known at compile time. With `allow_runtime`, an expression of
     /// runtime parameters is taken at their default values.
     pub fn number(&mut self, node: &Node, what: &str, allow_runtime: bool) -> Option<f64> {
+        if !allow_runtime {
+            return self.compile_time(node, what).map(|e| e.eval(&[]));
+        }
+        self.expr(node, what).map(|e| e.eval(&self.defaults))
+    }
+
+    /// An expression known at compile time, compile-time parameters still
+    /// named ([`Expr::Named`]).
+    pub fn compile_time(&mut self, node: &Node, what: &str) -> Option<Expr> {
         let e = self.expr(node, what)?;
-        match e.as_const() {
-            Some(v) => Some(v),
-            None if allow_runtime => Some(e.eval(&self.defaults)),
-            None => {
+        match e.uses_runtime() {
+            false => Some(e),
+            true => {
                 self.err(
                     node.span,
                     format!("{what} must be a number known when generating code; it uses a runtime parameter"),

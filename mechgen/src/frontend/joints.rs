@@ -4,7 +4,7 @@
 
 use std::collections::HashMap;
 
-use crate::model::{Joint, JointKind, Space};
+use crate::model::{Expr, Joint, JointKind, Space};
 
 use super::diagnostic::Span;
 use super::fields::{check_name, format_number, placeholder_ok, Copy, Ctx};
@@ -63,13 +63,17 @@ fn fmt_list(v: &[f64]) -> String {
     format!("[{}]", parts.join(", "))
 }
 
-fn read_axis(ctx: &mut Ctx, node: &Node, joint: &str) -> Option<[f64; 3]> {
+/// A unit axis, and its definition when it names a parameter (unnormalised;
+/// the IR normalises it so that its entries stay named constants).
+type Axis = ([f64; 3], Option<[Expr; 3]>);
+
+fn read_axis(ctx: &mut Ctx, node: &Node, joint: &str) -> Option<Axis> {
     let what = format!("the axis of joint `{joint}`");
     if let Some(t) = node.text() {
         return match t {
-            "x" => Some([1.0, 0.0, 0.0]),
-            "y" => Some([0.0, 1.0, 0.0]),
-            "z" => Some([0.0, 0.0, 1.0]),
+            "x" => Some(([1.0, 0.0, 0.0], None)),
+            "y" => Some(([0.0, 1.0, 0.0], None)),
+            "z" => Some(([0.0, 0.0, 1.0], None)),
             _ => {
                 let hint = suggest::did_you_mean(t, ["x", "y", "z"]).unwrap_or_else(|| {
                     "write `x`, `y`, `z` or a vector `[ax, ay, az]`".to_string()
@@ -111,16 +115,21 @@ fn read_axis(ctx: &mut Ctx, node: &Node, joint: &str) -> Option<[f64; 3]> {
         return None;
     }
     let mut v = [0.0; 3];
+    let mut exprs = [Expr::Num(0.0), Expr::Num(0.0), Expr::Num(0.0)];
     let mut ok = true;
     for (k, it) in items.iter().enumerate() {
-        match ctx.number(it, &what, false) {
-            Some(x) => v[k] = x,
+        match ctx.compile_time(it, &what) {
+            Some(x) => {
+                v[k] = x.eval(&[]);
+                exprs[k] = x;
+            }
             None => ok = false,
         }
     }
     if !ok {
         return None;
     }
+    let named = exprs.iter().any(|e| !matches!(e, Expr::Num(_)));
     let norm = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
     if norm < 1e-12 || !norm.is_finite() {
         ctx.err(
@@ -130,7 +139,10 @@ fn read_axis(ctx: &mut Ctx, node: &Node, joint: &str) -> Option<[f64; 3]> {
         );
         return None;
     }
-    Some([v[0] / norm, v[1] / norm, v[2] / norm])
+    Some((
+        [v[0] / norm, v[1] / norm, v[2] / norm],
+        named.then_some(exprs),
+    ))
 }
 
 fn in_limits(v: f64, limits: Option<(f64, f64)>) -> bool {
@@ -253,6 +265,7 @@ fn read_one(
     } else {
         [0.0, 0.0, 1.0]
     };
+    let mut axis_definition = None;
     if let Some(a) = f.get("axis") {
         if count > 1 {
             ctx.err(
@@ -266,8 +279,9 @@ fn read_one(
             ok = false;
         } else {
             match read_axis(ctx, a, &name) {
-                Some(v) => {
+                Some((v, definition)) => {
                     axis = v;
+                    axis_definition = definition;
                     if ctx.space == Some(Space::Planar) {
                         if kind == JointKind::Revolute && (v[0].abs() > 1e-9 || v[1].abs() > 1e-9) {
                             ctx.err(
@@ -458,6 +472,11 @@ fn read_one(
             kind,
             actuated,
             axis: if count == 1 { axis } else { unit[k] },
+            axis_definition: if count == 1 {
+                axis_definition.clone()
+            } else {
+                None
+            },
             limits,
             home: home[k],
             span,

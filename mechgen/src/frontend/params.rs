@@ -151,6 +151,7 @@ pub fn read_parameters(ctx: &mut Ctx, node: Option<&Node>) -> Vec<Parameter> {
             defaults: &ctx.defaults,
         };
         let mut errors = Vec::new();
+        let mut list_spans = Vec::new();
         let value = match def {
             Def::Invalid | Def::Scalar(_, None) | Def::Runtime(_, None, _) => None,
             Def::Scalar(node, Some(ast)) => match expr::resolve(ast, &env) {
@@ -176,7 +177,10 @@ pub fn read_parameters(ctx: &mut Ctx, node: Option<&Node>) -> Vec<Parameter> {
                         continue;
                     };
                     match expr::resolve(ast, &env) {
-                        Ok(Expr::Num(v)) => vals.push(v),
+                        Ok(e) if !e.uses_runtime() => {
+                            vals.push(e);
+                            list_spans.push(node.span);
+                        }
                         Ok(_) => {
                             ok = false;
                             errors.push((
@@ -221,15 +225,38 @@ pub fn read_parameters(ctx: &mut Ctx, node: Option<&Node>) -> Vec<Parameter> {
                     value: v,
                     runtime,
                     span: key.span,
+                    definition: e.clone(),
                 });
                 ctx.defaults.push(v);
                 if runtime {
                     ParamValue::Scalar(Expr::Param(index))
-                } else {
+                } else if e.uses_runtime() {
                     value
+                } else {
+                    ParamValue::Scalar(Expr::Named(index, v))
                 }
             }
-            ParamValue::List(_) => value,
+            // every element is a parameter of its own, `b[1]`, `b[2]`, …
+            ParamValue::List(items) => ParamValue::List(
+                items
+                    .iter()
+                    .zip(&list_spans)
+                    .enumerate()
+                    .map(|(j, (e, span))| {
+                        let index = model.len();
+                        let v = e.eval(&ctx.defaults);
+                        model.push(Parameter {
+                            name: format!("{name}[{}]", j + 1),
+                            value: v,
+                            runtime: false,
+                            span: *span,
+                            definition: e.clone(),
+                        });
+                        ctx.defaults.push(v);
+                        Expr::Named(index, v)
+                    })
+                    .collect(),
+            ),
         };
         if let Some(slot) = ctx.params.get_mut(k) {
             slot.value = Some(slot_value);

@@ -1,8 +1,6 @@
 //! `repeat:` blocks: `{ for: { i: 1..6 }, joints: {...}, chains: {...} }`, copied
 //! once per value with `{i}` replaced in names and `i` defined in expressions.
 
-use crate::model::Expr;
-
 use super::expr;
 use super::fields::{check_name, expr_span, format_number, Ctx};
 use super::yaml::Node;
@@ -202,7 +200,12 @@ fn bound(ctx: &mut Ctx, node: &Node, text: &str, offset: usize) -> Option<i64> {
     let env = ctx.env();
     let r = expr::read(text, &env);
     match r {
-        Ok(Expr::Num(v)) if v.fract() == 0.0 && v.abs() < 1e9 => Some(v as i64),
+        Ok(e)
+            if e.as_const()
+                .is_some_and(|v| v.fract() == 0.0 && v.abs() < 1e9) =>
+        {
+            e.as_const().map(|v| v as i64)
+        }
         Ok(_) => {
             let len = text.chars().count();
             let span = expr_span(node, offset, len);

@@ -16,7 +16,7 @@ fn diff(g: &mut Graph, id: Id, j: usize, memo: &mut HashMap<Id, Id>) -> Id {
         return d;
     }
     let d = match g.op(id) {
-        Op::Const(_) | Op::Param(_) => g.zero(),
+        Op::Const(_) | Op::Param(_) | Op::Named(_) => g.zero(),
         Op::Joint(i) => g.constant(if i as usize == j { 1.0 } else { 0.0 }),
         Op::Add(a, b) => {
             let (da, db) = (diff(g, a, j, memo), diff(g, b, j, memo));
@@ -91,7 +91,7 @@ fn subst(
     }
     let mut s = |g: &mut Graph, a: Id| subst(g, a, with, memo);
     let out = match g.op(id) {
-        Op::Const(_) | Op::Joint(_) => id,
+        Op::Const(_) | Op::Joint(_) | Op::Named(_) => id,
         Op::Param(i) => with(g, i as usize),
         Op::Add(a, b) => {
             let (a, b) = (s(g, a), s(g, b));

@@ -8,19 +8,25 @@ use crate::model::{Element, Expr, Joint, JointKind, Rotation};
 pub type Vec3 = [Id; 3];
 pub type Mat3 = [[Id; 3]; 3];
 
-/// A planar angle as a sum of symbolic terms plus a constant, so that a chain
-/// of rotations is one angle sum and one `sin_cos` (R(a) R(b) = R(a + b)).
+/// A planar angle as a sum of symbolic terms plus a constant (literal and
+/// named parts), so that a chain of rotations is one angle sum and one
+/// `sin_cos` (R(a) R(b) = R(a + b)).
 #[derive(Clone, Debug, Default)]
 pub struct Angle {
     terms: Vec<Id>,
+    named: Vec<Id>,
     offset: f64,
 }
 
 impl Angle {
     fn add_term(&mut self, g: &Graph, id: Id) {
-        match g.value(id) {
-            Some(v) => self.offset += v,
-            None => {
+        match (g.value(id), g.const_value(id)) {
+            (Some(v), _) => self.offset += v,
+            (None, Some(_)) => {
+                self.named.push(id);
+                self.named.sort();
+            }
+            (None, None) => {
                 self.terms.push(id);
                 self.terms.sort();
             }
@@ -29,8 +35,10 @@ impl Angle {
 
     pub fn node(&self, g: &mut Graph) -> Id {
         let sum = g.sum(&self.terms);
+        let named = g.sum(&self.named);
         let offset = g.constant(self.offset);
-        g.add(sum, offset)
+        let constant = g.add(named, offset);
+        g.add(sum, constant)
     }
 }
 
@@ -145,7 +153,13 @@ impl Frame {
             Element::Joint(j) => {
                 let joint = &joints[*j];
                 let q = g.joint(*j);
-                let local: Vec3 = joint.axis.map(|a| g.rotation_entry(a));
+                let local: Vec3 = match &joint.axis_definition {
+                    Some(d) => {
+                        let d = lower3(g, d)?;
+                        normalise(g, d)
+                    }
+                    None => joint.axis.map(|a| g.rotation_entry(a)),
+                };
                 let axis = self.rotate(g, local);
                 joint_frames.push(JointFrame {
                     joint: *j,
@@ -161,7 +175,10 @@ impl Frame {
                     JointKind::Revolute => match &mut self.orientation {
                         Orientation::Planar(angle) => angle.add_term(g, q),
                         Orientation::Spatial(r) => {
-                            let e = axis_rotation(g, joint.axis, q);
+                            let e = match joint.axis_definition {
+                                Some(_) => rodrigues(g, local, q),
+                                None => axis_rotation(g, joint.axis, q),
+                            };
                             *r = mat_mul(g, r, &e);
                         }
                     },

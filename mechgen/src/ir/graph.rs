@@ -5,6 +5,17 @@
 //! before a node is interned. Operands always have smaller ids than the node
 //! that uses them, so id order is a topological order: emitting nodes in id
 //! order is correct and deterministic (no hash order ever reaches the output).
+//!
+//! Compile-time parameters are [`Op::Named`] leaves, and an operation whose
+//! operands are all constants, one of them named, is a named constant too
+//! ([`ConstDef::Derived`]): its value is computed here, but it stays one leaf
+//! with its own name, so the generated code refers to it instead of a folded
+//! literal and a parameter change is a change of the constants only. Literal
+//! constants still fold, and 0 and ±1 decide sparsity: a named constant whose
+//! value is 0 or ±1 (`sin`/`cos` within rounding of them, as
+//! [`Graph::rotation_entry`]) is that literal instead, and is recorded in
+//! [`Graph::folded`] (a change of its parameters across 0 or ±1 changes the
+//! structure of the code).
 
 use std::collections::HashMap;
 
@@ -26,6 +37,8 @@ pub enum Op {
     Joint(u32),
     /// Runtime parameter, by index into `Mechanism::parameters`.
     Param(u32),
+    /// A named constant, by index into [`Graph::named_constants`].
+    Named(u32),
     Add(Id, Id),
     Sub(Id, Id),
     Mul(Id, Id),
@@ -41,7 +54,7 @@ impl Op {
     /// The operands, in order.
     pub fn operands(&self) -> impl Iterator<Item = Id> {
         let (a, b) = match *self {
-            Op::Const(_) | Op::Joint(_) | Op::Param(_) => (None, None),
+            Op::Const(_) | Op::Joint(_) | Op::Param(_) | Op::Named(_) => (None, None),
             Op::Neg(a) | Op::Sin(a) | Op::Cos(a) | Op::Sqrt(a) => (Some(a), None),
             Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) | Op::Atan2(a, b) => {
                 (Some(a), Some(b))
@@ -55,10 +68,36 @@ impl Op {
 /// keep their zero/one structure instead of carrying 6e-17 through the code.
 const SNAP: f64 = 1e-15;
 
+/// What a named constant stands for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ConstDef {
+    /// A compile-time parameter, by index into `Mechanism::parameters`.
+    Param(u32),
+    /// Where the closed form of dyad `.0` centres its variable `.1` (its value
+    /// at the assembled home, which a parameter change moves with `HOME`).
+    Centre(u32, u32),
+    /// An operation on constants, at least one of them named.
+    Derived(Op),
+}
+
+/// A named constant: its definition, its value and the compile-time
+/// parameters it depends on (ascending, indices into `Mechanism::parameters`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct NamedConst {
+    pub def: ConstDef,
+    pub value: f64,
+    pub depends_on: Vec<u32>,
+    /// It depends on the assembled home ([`ConstDef::Centre`]).
+    pub home: bool,
+}
+
 #[derive(Default, Clone, Debug)]
 pub struct Graph {
     nodes: Vec<Op>,
     index: HashMap<Op, Id>,
+    named: Vec<NamedConst>,
+    named_index: HashMap<ConstDef, u32>,
+    folded: Vec<NamedConst>,
 }
 
 impl Graph {
@@ -88,12 +127,137 @@ impl Graph {
         id
     }
 
-    /// The constant value of a node, if it is one.
+    /// The literal value of a node, if it is a literal constant (named
+    /// constants are not: nothing structural may depend on their value).
     pub fn value(&self, id: Id) -> Option<f64> {
         match self.op(id) {
             Op::Const(bits) => Some(f64::from_bits(bits)),
             _ => None,
         }
+    }
+
+    /// The value of a literal or named constant.
+    pub fn const_value(&self, id: Id) -> Option<f64> {
+        match self.op(id) {
+            Op::Const(bits) => Some(f64::from_bits(bits)),
+            Op::Named(k) => Some(self.named[k as usize].value),
+            _ => None,
+        }
+    }
+
+    /// The named constants, by [`Op::Named`] index.
+    pub fn named_constants(&self) -> &[NamedConst] {
+        &self.named
+    }
+
+    /// The named constants that were 0 or ±1, and are that literal instead.
+    pub fn folded(&self) -> &[NamedConst] {
+        &self.folded
+    }
+
+    /// A named constant, or its literal when it is 0 or ±1 (`snap`: within
+    /// rounding of them).
+    fn named_or_trivial(&mut self, c: NamedConst, snap: bool) -> Id {
+        let v = c.value;
+        let trivial = [0.0, 1.0, -1.0]
+            .into_iter()
+            .find(|t| v == *t || snap && (v - t).abs() < SNAP);
+        match trivial {
+            Some(t) => {
+                if !self.folded.contains(&c) {
+                    self.folded.push(c);
+                }
+                self.constant(t)
+            }
+            None => self.intern_named(c.def, c.value, c.depends_on, c.home),
+        }
+    }
+
+    fn intern_named(&mut self, def: ConstDef, value: f64, depends_on: Vec<u32>, home: bool) -> Id {
+        let k = match self.named_index.get(&def) {
+            Some(&k) => k,
+            None => {
+                let k = self.named.len() as u32;
+                self.named.push(NamedConst {
+                    def,
+                    value,
+                    depends_on,
+                    home,
+                });
+                self.named_index.insert(def, k);
+                k
+            }
+        };
+        self.intern(Op::Named(k))
+    }
+
+    /// Compile-time parameter `i` (of `Mechanism::parameters`) with value `v`.
+    pub fn named_param(&mut self, i: usize, v: f64) -> Id {
+        let c = NamedConst {
+            def: ConstDef::Param(i as u32),
+            value: v,
+            depends_on: vec![i as u32],
+            home: false,
+        };
+        self.named_or_trivial(c, false)
+    }
+
+    /// The centre `v` of variable `k` of closed-form dyad `dyad`.
+    pub fn centre(&mut self, dyad: usize, k: usize, v: f64) -> Id {
+        self.intern_named(ConstDef::Centre(dyad as u32, k as u32), v, Vec::new(), true)
+    }
+
+    /// `op` as a named constant when its operands are all constants and one
+    /// is named; `sin` and `cos` within rounding of 0 or ±1 become literals.
+    fn derived(&mut self, op: Op) -> Option<Id> {
+        let mut depends_on = Vec::new();
+        let mut home = false;
+        let mut args = Vec::new();
+        for a in op.operands() {
+            match self.op(a) {
+                Op::Const(bits) => args.push(f64::from_bits(bits)),
+                Op::Named(k) => {
+                    let c = &self.named[k as usize];
+                    args.push(c.value);
+                    home |= c.home;
+                    depends_on.extend_from_slice(&c.depends_on);
+                }
+                _ => return None,
+            }
+        }
+        if depends_on.is_empty() && !home {
+            return None;
+        }
+        depends_on.sort_unstable();
+        depends_on.dedup();
+        let x = args[0];
+        let y = args.get(1).copied().unwrap_or(0.0);
+        // the angle of a vector along an axis depends on a sign only (0 or π
+        // for a link along x): a literal, as the signs of `mul` are
+        if let Op::Atan2(a, b) = op {
+            if self.value(a) == Some(0.0) || self.value(b) == Some(0.0) {
+                return Some(self.constant(x.atan2(y)));
+            }
+        }
+        let value = match op {
+            Op::Add(..) => x + y,
+            Op::Sub(..) => x - y,
+            Op::Mul(..) => x * y,
+            Op::Div(..) => x / y,
+            Op::Atan2(..) => x.atan2(y),
+            Op::Neg(_) => -x,
+            Op::Sqrt(_) => x.sqrt(),
+            Op::Sin(_) => x.sin(),
+            Op::Cos(_) => x.cos(),
+            Op::Const(_) | Op::Joint(_) | Op::Param(_) | Op::Named(_) => return None,
+        };
+        let c = NamedConst {
+            def: ConstDef::Derived(op),
+            value,
+            depends_on,
+            home,
+        };
+        Some(self.named_or_trivial(c, matches!(op, Op::Sin(_) | Op::Cos(_))))
     }
 
     pub fn constant(&mut self, v: f64) -> Id {
@@ -140,6 +304,9 @@ impl Graph {
             (None, Some(0.0)) => return a,
             _ => {}
         }
+        if let Some(d) = self.derived(Op::Add(a.min(b), a.max(b))) {
+            return d;
+        }
         // a + (−b) = a − b; (−a) + b = b − a.
         if let Op::Neg(nb) = self.op(b) {
             return self.sub(a, nb);
@@ -161,6 +328,9 @@ impl Graph {
             (Some(0.0), None) => return self.neg(b),
             _ => {}
         }
+        if let Some(d) = self.derived(Op::Sub(a, b)) {
+            return d;
+        }
         if let Op::Neg(nb) = self.op(b) {
             return self.add(a, nb);
         }
@@ -176,6 +346,9 @@ impl Graph {
             (Some(-1.0), None) => return self.neg(b),
             (None, Some(-1.0)) => return self.neg(a),
             _ => {}
+        }
+        if let Some(d) = self.derived(Op::Mul(a.min(b), a.max(b))) {
+            return d;
         }
         // Signs move outwards, so that −(a·b) is shared with a·b and a
         // negative factor becomes a subtraction: a − 0.3·b, not a + −0.3·b.
@@ -219,12 +392,23 @@ impl Graph {
             }
             _ => {}
         }
+        if let Some(d) = self.derived(Op::Div(a, b)) {
+            return d;
+        }
         self.intern(Op::Div(a, b))
     }
 
     pub fn neg(&mut self, a: Id) -> Id {
         if let Some(x) = self.value(a) {
             return self.constant(-x);
+        }
+        if let Op::Named(k) = self.op(a) {
+            if let ConstDef::Derived(Op::Neg(x)) = self.named[k as usize].def {
+                return x;
+            }
+        }
+        if let Some(d) = self.derived(Op::Neg(a)) {
+            return d;
         }
         match self.op(a) {
             Op::Neg(x) => x,
@@ -237,6 +421,9 @@ impl Graph {
         if let Some(x) = self.value(a) {
             return self.rotation_entry(x.sin());
         }
+        if let Some(d) = self.derived(Op::Sin(a)) {
+            return d;
+        }
         if let Op::Neg(x) = self.op(a) {
             let s = self.sin(x);
             return self.neg(s);
@@ -248,6 +435,9 @@ impl Graph {
         if let Some(x) = self.value(a) {
             return self.rotation_entry(x.cos());
         }
+        if let Some(d) = self.derived(Op::Cos(a)) {
+            return d;
+        }
         if let Op::Neg(x) = self.op(a) {
             return self.cos(x);
         }
@@ -258,12 +448,18 @@ impl Graph {
         if let Some(x) = self.value(a) {
             return self.constant(x.sqrt());
         }
+        if let Some(d) = self.derived(Op::Sqrt(a)) {
+            return d;
+        }
         self.intern(Op::Sqrt(a))
     }
 
     pub fn atan2(&mut self, y: Id, x: Id) -> Id {
         if let (Some(y), Some(x)) = (self.value(y), self.value(x)) {
             return self.constant(y.atan2(x));
+        }
+        if let Some(d) = self.derived(Op::Atan2(y, x)) {
+            return d;
         }
         self.intern(Op::Atan2(y, x))
     }

@@ -24,6 +24,7 @@ impl Tape {
             .iter()
             .map(|&id| match graph.op(id) {
                 op @ (Op::Const(_) | Op::Joint(_) | Op::Param(_)) => op,
+                Op::Named(_) => Op::Const(graph.const_value(id).unwrap_or(f64::NAN).to_bits()),
                 Op::Add(a, b) => Op::Add(s(a), s(b)),
                 Op::Sub(a, b) => Op::Sub(s(a), s(b)),
                 Op::Mul(a, b) => Op::Mul(s(a), s(b)),
@@ -51,6 +52,8 @@ impl Tape {
             let v = |id: Id| scratch[id.index()];
             let value = match *op {
                 Op::Const(bits) => f64::from_bits(bits),
+                // `Tape::new` turns named constants into literals
+                Op::Named(_) => f64::NAN,
                 Op::Joint(i) => q[i as usize],
                 Op::Param(i) => params[i as usize],
                 Op::Add(a, b) => v(a) + v(b),

@@ -1,5 +1,6 @@
 //! Lowering of the format's expressions ([`Expr`]) into graph nodes.
-//! Compile-time values are already numbers; runtime parameters stay symbolic.
+//! Literals are numbers, compile-time parameters named constants, runtime
+//! parameters symbolic.
 
 use super::graph::{Graph, Id};
 use crate::model::expr::{BinOp, Expr, Func};
@@ -12,6 +13,7 @@ pub fn lower_expr(g: &mut Graph, e: &Expr) -> Result<Id, LowerError> {
     Ok(match e {
         Expr::Num(v) => g.constant(*v),
         Expr::Param(i) => g.param(*i),
+        Expr::Named(i, v) => g.named_param(*i, *v),
         Expr::Neg(a) => {
             let a = lower_expr(g, a)?;
             g.neg(a)
@@ -39,6 +41,13 @@ pub fn lower_expr(g: &mut Graph, e: &Expr) -> Result<Id, LowerError> {
 fn power(g: &mut Graph, a: Id, b: Id) -> Result<Id, LowerError> {
     if let (Some(x), Some(y)) = (g.value(a), g.value(b)) {
         return Ok(g.constant(x.powf(y)));
+    }
+    if let (Some(x), Some(y)) = (g.const_value(a), g.const_value(b)) {
+        // a named constant to a power: exp(y ln x) has no node; its value as
+        // a literal when the exponent is not a small whole number
+        if !(y.fract() == 0.0 && (0.0..=16.0).contains(&y) || y == 0.5) {
+            return Ok(g.constant(x.powf(y)));
+        }
     }
     match g.value(b) {
         Some(0.5) => Ok(g.sqrt(a)),

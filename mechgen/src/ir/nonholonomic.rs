@@ -156,7 +156,8 @@ struct Builder<'r> {
 
 impl Builder<'_> {
     fn expr(&mut self, e: &Expr) -> Result<Id, LowerError> {
-        let id = lower_expr(&mut self.g, e)?;
+        // mobile robots keep their compile-time parameters folded
+        let id = lower_expr(&mut self.g, &e.folded())?;
         let values = self.robot.param_values.clone();
         Ok(substitute_params(
             &mut self.g,

@@ -29,7 +29,7 @@ impl OpCount {
                 Op::Sqrt(_) => c.sqrt += 1,
                 Op::Atan2(..) => c.atan2 += 1,
                 Op::Sin(a) | Op::Cos(a) => trig_args.push(a),
-                Op::Const(_) | Op::Joint(_) | Op::Param(_) | Op::Neg(_) => {}
+                Op::Const(_) | Op::Joint(_) | Op::Param(_) | Op::Named(_) | Op::Neg(_) => {}
             }
         }
         trig_args.sort();

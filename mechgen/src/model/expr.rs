@@ -1,5 +1,6 @@
 //! Expressions for numbers of the format (`l0 / 2`, `deg(15)`, `b[i]`), once
-//! parsed and resolved. Compile-time parameters are already numbers here.
+//! parsed and resolved. Compile-time parameters stay named ([`Expr::Named`],
+//! with their value) so that the generated code can refer to them as constants.
 
 /// The functions of the expression language (mechanism-format.md, `parameters`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -76,6 +77,9 @@ pub enum Expr {
     Num(f64),
     /// A runtime parameter, by index into `Mechanism::parameters`.
     Param(usize),
+    /// A compile-time parameter (or one element of a list parameter), by index
+    /// into `Mechanism::parameters`, with its value.
+    Named(usize, f64),
     Neg(Box<Expr>),
     Bin(BinOp, Box<Expr>, Box<Expr>),
     Call(Func, Vec<Expr>),
@@ -86,7 +90,7 @@ impl Expr {
     /// parameter or a call with the wrong number of arguments).
     pub fn eval(&self, params: &[f64]) -> f64 {
         match self {
-            Expr::Num(v) => *v,
+            Expr::Num(v) | Expr::Named(_, v) => *v,
             Expr::Param(i) => params.get(*i).copied().unwrap_or(f64::NAN),
             Expr::Neg(a) => -a.eval(params),
             Expr::Bin(op, a, b) => op.apply(a.eval(params), b.eval(params)),
@@ -103,9 +107,47 @@ impl Expr {
 
     /// The number, when no runtime parameter is involved.
     pub fn as_const(&self) -> Option<f64> {
+        (!self.uses_runtime()).then(|| self.eval(&[]))
+    }
+
+    /// The same with every compile-time parameter replaced by its value.
+    pub fn folded(&self) -> Expr {
         match self {
-            Expr::Num(v) => Some(*v),
-            _ => None,
+            Expr::Num(_) | Expr::Param(_) => self.clone(),
+            Expr::Named(_, v) => Expr::Num(*v),
+            Expr::Neg(a) => Expr::Neg(Box::new(a.folded())),
+            Expr::Bin(op, a, b) => Expr::Bin(*op, Box::new(a.folded()), Box::new(b.folded())),
+            Expr::Call(f, args) => Expr::Call(*f, args.iter().map(Expr::folded).collect()),
+        }
+    }
+
+    /// Whether a runtime parameter occurs in it.
+    pub fn uses_runtime(&self) -> bool {
+        match self {
+            Expr::Num(_) | Expr::Named(..) => false,
+            Expr::Param(_) => true,
+            Expr::Neg(a) => a.uses_runtime(),
+            Expr::Bin(_, a, b) => a.uses_runtime() || b.uses_runtime(),
+            Expr::Call(_, args) => args.iter().any(Expr::uses_runtime),
+        }
+    }
+
+    /// The compile-time parameters it names (indices into
+    /// `Mechanism::parameters`), in order of first occurrence.
+    pub fn named(&self, out: &mut Vec<usize>) {
+        match self {
+            Expr::Num(_) | Expr::Param(_) => {}
+            Expr::Named(i, _) => {
+                if !out.contains(i) {
+                    out.push(*i);
+                }
+            }
+            Expr::Neg(a) => a.named(out),
+            Expr::Bin(_, a, b) => {
+                a.named(out);
+                b.named(out);
+            }
+            Expr::Call(_, args) => args.iter().for_each(|a| a.named(out)),
         }
     }
 }

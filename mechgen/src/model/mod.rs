@@ -55,8 +55,9 @@ impl Space {
     }
 }
 
-/// A named constant of the file. Compile-time parameters are folded into the
-/// expressions that use them; runtime parameters become a field of the generated
+/// A named constant of the file. Compile-time parameters (and every element
+/// of a list parameter, named `b[1]`, `b[2]`, …) become named constants of the
+/// generated module; runtime parameters become a field of the generated
 /// parameter struct (for calibration) and keep `value` as their default.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Parameter {
@@ -64,6 +65,18 @@ pub struct Parameter {
     pub value: f64,
     pub runtime: bool,
     pub span: Span,
+    /// The definition, resolved: `Num` for a number, otherwise in terms of
+    /// the parameters above it ([`Expr::Named`]).
+    pub definition: Expr,
+}
+
+impl Parameter {
+    /// The compile-time parameters its definition names directly.
+    pub fn depends_on(&self) -> Vec<usize> {
+        let mut out = Vec::new();
+        self.definition.named(&mut out);
+        out
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -81,6 +94,9 @@ pub struct Joint {
     pub actuated: bool,
     /// Unit axis in the joint's own frame.
     pub axis: [f64; 3],
+    /// The axis as written, when it names a parameter (not normalised): the
+    /// IR normalises it, so that its entries are named constants.
+    pub axis_definition: Option<[Expr; 3]>,
     pub limits: Option<(f64, f64)>,
     /// Home value as written; for passive joints a seed that assembly polishes.
     pub home: f64,
