@@ -3,6 +3,7 @@
 pub(crate) mod blocks;
 pub(crate) mod builder;
 pub(crate) mod closed_form;
+pub(crate) mod constants;
 pub(crate) mod declare;
 pub(crate) mod elimination;
 pub(crate) mod emit;
@@ -110,6 +111,7 @@ fn generate_file(m: &Mechanism, settings: &Settings) -> Result<(syn::File, Count
         kinematics: &prepared.evaluator.kinematics,
         home: &prepared.assembly.q,
         trig: settings.trig,
+        constants: &constants::Constants::new(m),
     })
     .map_err(|e| GenerateError::NonFinite(e.0))?;
     let runtime = settings.runtime_tokens().map_err(GenerateError::Settings)?;

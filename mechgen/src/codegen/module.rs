@@ -16,6 +16,8 @@ pub struct Inputs<'a> {
     pub home: &'a [f64],
     /// How sines and cosines are computed.
     pub trig: super::Trig,
+    /// The named constants, collected while the bodies are emitted.
+    pub constants: &'a super::constants::Constants,
 }
 
 /// A generated function: its items and the operation count for the header.
@@ -226,6 +228,7 @@ impl<'a> Gen<'a> {
             joints: &self.joint_names,
             params: &self.param_names,
             trig: self.inputs.trig,
+            constants: self.inputs.constants,
         };
         graph_fn(&self.inputs.kinematics.graph, &names, f, &self.param_arg)
     }
@@ -415,11 +418,20 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
     }
     functions.extend(super::reduced::functions(&gen, &plan, &functions));
     // The closed form of Remark 2 beside Newton, where every loop has one.
-    functions.extend(super::closed_form::function(m, inputs.home, inputs.trig)?);
+    functions.extend(super::closed_form::function(
+        m,
+        inputs.home,
+        inputs.trig,
+        inputs.constants,
+    )?);
     // The closed-form inverse kinematics of a parallel platform.
-    functions.extend(super::platform::functions(m, inputs.trig)?);
+    functions.extend(super::platform::functions(
+        m,
+        inputs.trig,
+        inputs.constants,
+    )?);
     Ok(ModuleParts {
-        module: module_tokens(m, k, inputs.home, &functions),
+        module: module_tokens(m, k, inputs.home, &functions, inputs.constants.block()),
         functions: functions
             .into_iter()
             .map(|f| CountLine {
@@ -437,6 +449,7 @@ fn module_tokens(
     k: &Kinematics,
     home: &[f64],
     functions: &[Function],
+    consts: TokenStream,
 ) -> TokenStream {
     let items = constants(m, k, home);
     let params = params_struct(m);
@@ -457,6 +470,7 @@ fn module_tokens(
         pub mod #name {
             use ::mechgen_runtime::{Matrix, Real};
             #items
+            #consts
             #params
             #(#fns)*
             #model

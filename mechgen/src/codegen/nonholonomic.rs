@@ -26,6 +26,7 @@ impl Gen<'_> {
             joints: &self.model.names,
             params: &[],
             trig: super::Trig::default(),
+            constants: &super::constants::Constants::default(),
         };
         let function = graph_fn(&self.model.graph, &names, f, &quote! {})?;
         self.counts.push(CountLine {

@@ -60,8 +60,9 @@ impl Space {
     }
 }
 
-/// A named constant of the file. Compile-time parameters are folded into the
-/// expressions that use them; runtime parameters become a field of the generated
+/// A named constant of the file. Compile-time parameters (and every element
+/// of a list parameter, named `b[1]`, `b[2]`, …) become named constants of the
+/// generated module; runtime parameters become a field of the generated
 /// parameter struct (for calibration) and keep `value` as their default.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Parameter {
@@ -73,6 +74,18 @@ pub struct Parameter {
     pub runtime: bool,
     /// Where it is defined.
     pub span: Span,
+    /// The definition, resolved: `Num` for a number, otherwise in terms of
+    /// the parameters above it ([`Expr::Named`]).
+    pub definition: Expr,
+}
+
+impl Parameter {
+    /// The compile-time parameters its definition names directly.
+    pub fn depends_on(&self) -> Vec<usize> {
+        let mut out = Vec::new();
+        self.definition.named(&mut out);
+        out
+    }
 }
 
 /// The kind of a scalar joint.
@@ -95,6 +108,9 @@ pub struct Joint {
     pub actuated: bool,
     /// Unit axis in the joint's own frame.
     pub axis: [f64; 3],
+    /// The axis as written, when it names a parameter (not normalised): the
+    /// IR normalises it, so that its entries are named constants.
+    pub axis_definition: Option<[Expr; 3]>,
     /// `limits`, if given.
     pub limits: Option<(f64, f64)>,
     /// Home value as written; for passive joints a seed that assembly polishes.
