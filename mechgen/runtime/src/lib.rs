@@ -70,7 +70,7 @@ pub mod reduced;
 pub mod svd;
 pub mod trig;
 
-pub use closed_form::{Branch, OutsideWorkspace};
+pub use closed_form::{on_branch, Branch, OutsideWorkspace};
 pub use error::MechanismError;
 pub use lu::{determinant, lu_solve, Singular};
 pub use matrix::{

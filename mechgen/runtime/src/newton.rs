@@ -139,7 +139,11 @@ pub enum SolveError<T> {
     /// warm start's: the branch invariant ([`same_branch`]) changed sign, i.e.
     /// the iterates crossed (or jumped over) an actuator singularity. The
     /// solution is not returned as a success: warm-start closer (by continuation
-    /// in the active joints), or accept the other mode explicitly.
+    /// in the active joints), or accept the other mode explicitly. Where the
+    /// loops have a closed form, the generated solve also compares the
+    /// solution's branch with the requested one ([`crate::on_branch`]): then
+    /// `block` is the dyad, `at_start` the requested sign (±1) and
+    /// `at_solution` the dyad's branch indicator.
     BranchChanged {
         /// `‖c‖₂` at the other mode's solution (at most the tolerance).
         residual: T,

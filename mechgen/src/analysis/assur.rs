@@ -70,6 +70,12 @@ pub struct ClosedForm {
     pub passive: Vec<Id>,
     /// Per dyad: the argument of its square root, ≥ 0 inside the workspace.
     pub margins: Vec<Id>,
+    /// Inputs: `Joint(j)` is θ_j of the whole joint vector.
+    pub branch_graph: Graph,
+    /// Per dyad, in `branch_graph`: the branch indicator of a configuration,
+    /// σ·√margin (the signed height of the dyad's triangle, or the signed
+    /// offset along the slider from the line's foot): its sign is the branch.
+    pub indicators: Vec<Id>,
 }
 
 impl ClosedForm {
@@ -86,6 +92,11 @@ impl ClosedForm {
             return Err((k, mk));
         }
         Ok(Tape::new(&self.graph, &self.passive).eval(&inputs, &[]))
+    }
+
+    /// The branch indicators of a configuration (the whole joint vector).
+    pub fn indicators(&self, q: &[f64]) -> Vec<f64> {
+        Tape::new(&self.branch_graph, &self.indicators).eval(q, &[])
     }
 
     /// The branch signs home is on.
@@ -227,6 +238,8 @@ pub fn recognise(m: &Mechanism, home: &[f64]) -> Recognition {
     }
     let (active, passive) = (m.active(), m.passive());
     let mut g = Graph::new();
+    let mut bg = Graph::new();
+    let mut indicators = Vec::new();
     // The value of each joint as a node, once known.
     let mut known: Vec<Option<Id>> = vec![None; m.joints.len()];
     for (k, &a) in active.iter().enumerate() {
@@ -284,6 +297,11 @@ pub fn recognise(m: &Mechanism, home: &[f64]) -> Recognition {
             let Some(solved) = solve_dyad(&mut g, &cycle, sigma, Some(&centre)) else {
                 continue;
             };
+            let own: Vec<usize> = solved.values.iter().map(|&(j, _)| j).collect();
+            let Some(indicator) = branch_indicator(&mut bg, m, ci, &own, solved.kind) else {
+                continue;
+            };
+            indicators.push(indicator);
             plus.push(home_plus);
             let values = solved.values;
             for &(j, id) in &values {
@@ -314,6 +332,8 @@ pub fn recognise(m: &Mechanism, home: &[f64]) -> Recognition {
         graph: g,
         dyads,
         margins,
+        branch_graph: bg,
+        indicators,
     });
     Recognition { loops, closed_form }
 }
@@ -457,6 +477,57 @@ fn item(
         }
     };
     Some(Item::Fixed(if inverse { tf.inverse(g) } else { tf }))
+}
+
+/// The branch indicator of the dyad of closure `ci` giving the joints `own`,
+/// over the whole joint vector (every other joint known): the sign that
+/// selects its branch, read off a configuration.
+///
+/// RRR: h = σ√margin is the orientation of the triangle of the three joints,
+/// (P₃ − P₁) × (P₂ − P₁), the same for each cyclic start; from the unknown k
+/// that is a joint (x_k = ±θ_k) and the link before it,
+/// h = −(R(−β_{k−1}) t_{k−1}) × (R(x_k) t_k). RRP: y + c₀·w = σ√margin
+/// (the slider's offset from the foot of the circle's centre on its line).
+fn branch_indicator(
+    g: &mut Graph,
+    m: &Mechanism,
+    ci: usize,
+    own: &[usize],
+    kind: DyadKind,
+) -> Option<Id> {
+    let known: Vec<Option<Id>> = (0..m.joints.len())
+        .map(|j| (!own.contains(&j)).then(|| g.joint(j)))
+        .collect();
+    let c = cycle(g, m, ci, &known)?;
+    if c.links.len() != 3 {
+        return None;
+    }
+    let variable = |g: &mut Graph, u: Unknown| {
+        u.joint.map(|j| {
+            let q = g.joint(j);
+            signed(g, q, u.sign)
+        })
+    };
+    match kind {
+        DyadKind::Rrr => {
+            let k = (0..3).find(|&k| c.links[k].0.joint.is_some())?;
+            let (uk, bk) = c.links[k];
+            let (_, prev) = c.links[(k + 2) % 3];
+            let xk = variable(g, uk)?;
+            let nb = g.neg(prev.angle);
+            let a = rot(g, nb, prev.t);
+            let b = rot(g, xk, bk.t);
+            let h = cross2(g, a, b);
+            Some(g.neg(h))
+        }
+        DyadKind::Rrp => {
+            let p = (0..3).find(|&k| c.links[k].0.prismatic.is_some())?;
+            let s = (p + 1) % 3;
+            let line = slider_line(g, &c, s);
+            let y = variable(g, c.links[p].0)?;
+            Some(g.add(y, line.cw))
+        }
+    }
 }
 
 /// A dyad solved: its margin, the loop's variables x (in the order of the
@@ -617,15 +688,21 @@ fn rrr(g: &mut Graph, c: &Cycle, s: usize, sigma: Id, centre: Option<&Centre>) -
     collect(g, DyadKind::Rrr, margin, [(u1, x1), (u2, x2), (u3, x3)])
 }
 
-/// R(x1) B1 R(x2) B2 P(y) B3 = I: the angle equation gives φ = x1 + β1 + x2
-/// = −(β2 + β3); then P2 = R(x1) t1 = c0 + y w is a line meeting the circle
-/// |P2| = |t1|.
-fn rrp(g: &mut Graph, c: &Cycle, s: usize, sigma: Id, centre: Option<&Centre>) -> Solved {
-    let (u1, b1) = c.links[s];
-    let (u2, b2) = c.links[(s + 1) % 3];
+/// The line of an RRP dyad's slider in the frame of joint 1: P2 = c0 + y w,
+/// with φ = x1 + β1 + x2 from the angle equation and cw = c0·w.
+struct SliderLine {
+    phi: Id,
+    c0: [Id; 2],
+    w: [Id; 2],
+    cw: Id,
+}
+
+/// R(x1) B1 R(x2) B2 P(y) B3 = I, started at s (after the prismatic joint).
+fn slider_line(g: &mut Graph, c: &Cycle, s: usize) -> SliderLine {
+    let (_, b2) = c.links[(s + 1) % 3];
     let (up, b3) = c.links[(s + 2) % 3];
-    let axis = up.prismatic.expect("the prismatic joint");
-    let t1 = b1.t;
+    let zero = g.zero();
+    let axis = up.prismatic.unwrap_or([zero, zero]);
     let s23 = g.add(b2.angle, b3.angle);
     let phi = g.neg(s23);
     let nb3 = g.neg(b3.angle);
@@ -635,8 +712,20 @@ fn rrp(g: &mut Graph, c: &Cycle, s: usize, sigma: Id, centre: Option<&Centre>) -
     let c0 = neg2(g, c0);
     let ra = rot(g, nb3, axis);
     let w = neg2(g, ra);
-    // y² + 2 y (c0·w) + |c0|² − L1² = 0.
     let cw = dot2(g, c0, w);
+    SliderLine { phi, c0, w, cw }
+}
+
+/// R(x1) B1 R(x2) B2 P(y) B3 = I: the angle equation gives φ = x1 + β1 + x2
+/// = −(β2 + β3); then P2 = R(x1) t1 = c0 + y w is a line meeting the circle
+/// |P2| = |t1|.
+fn rrp(g: &mut Graph, c: &Cycle, s: usize, sigma: Id, centre: Option<&Centre>) -> Solved {
+    let (u1, b1) = c.links[s];
+    let (u2, _) = c.links[(s + 1) % 3];
+    let (up, _) = c.links[(s + 2) % 3];
+    let t1 = b1.t;
+    let SliderLine { phi, c0, w, cw } = slider_line(g, c, s);
+    // y² + 2 y (c0·w) + |c0|² − L1² = 0.
     let c2 = dot2(g, c0, c0);
     let l1s = dot2(g, t1, t1);
     let cw2 = g.mul(cw, cw);

@@ -7,7 +7,7 @@ use super::module::Function;
 use crate::analysis::assur::{self, ClosedForm};
 use crate::ir::opcount::OpCount;
 use crate::model::Mechanism;
-use proc_macro2::Literal;
+use proc_macro2::{Literal, TokenStream};
 use quote::quote;
 
 /// `DYADS`, `BRANCH` and `solve_closure_closed_form`, when every loop of `m`
@@ -21,6 +21,84 @@ pub fn function(
         return Ok(None);
     };
     Ok(Some(tokens(m, &cf, trig)?))
+}
+
+/// The branch guard of the Newton `solve_closure` where every loop has a
+/// closed form: `branch_indicators` and `solve_closure_on_branch` (Newton,
+/// then each dyad's branch at the solution compared with the requested one),
+/// and the body of `solve_closure`, which asks for [`BRANCH`]; elsewhere the
+/// Newton `solver` unchanged and no functions.
+pub fn branch_guard(
+    m: &Mechanism,
+    home: &[f64],
+    trig: super::Trig,
+    solver: TokenStream,
+) -> Result<(TokenStream, Vec<Function>), NonFiniteConstant> {
+    let Some(cf) = assur::recognise(m, home).closed_form else {
+        return Ok((solver, Vec::new()));
+    };
+    let names: Vec<String> = m.joints.iter().map(|j| j.name.clone()).collect();
+    let body = emit(
+        &cf.branch_graph,
+        &cf.indicators,
+        &Names {
+            joints: &names,
+            params: &[],
+            trig,
+        },
+    )?;
+    let (statements, indicators) = (&body.statements, &body.outputs);
+    let indicators_fn = quote! {
+        /// Each dyad's branch indicator at a configuration, σ·√margin: the
+        /// signed height of its triangle of joints (RRR) or the slider's signed
+        /// offset from the foot of the circle's centre on its line (RRP). Its
+        /// sign is the branch the configuration is on
+        /// (`Branch::of`), read off the joints.
+        #[inline]
+        pub fn branch_indicators<T: Real>(q: &[T; N]) -> [T; N_DYADS] {
+            #(#statements)*
+            [#(#indicators),*]
+        }
+    };
+    let on_branch_fn = quote! {
+        /// [`solve_closure`] on the requested assembly mode: Newton from the
+        /// warm start (with its det J_cp test), then every dyad's branch at the
+        /// solution ([`branch_indicators`]) compared with `branch`, so that a
+        /// warm start already on another mode gives `SolveError::BranchChanged`
+        /// (`block`: the dyad) instead of a converged, wrong configuration.
+        #[inline]
+        pub fn solve_closure_on_branch<T: Real>(
+            active: &[T; N_ACTIVE],
+            warm_start: &[T; N_PASSIVE],
+            branch: &[::mechgen_runtime::Branch; N_DYADS],
+            options: &::mechgen_runtime::SolveOptions<T>,
+        ) -> Result<::mechgen_runtime::ClosureSolution<T, N_PASSIVE>, ::mechgen_runtime::SolveError<T>> {
+            let solution = #solver?;
+            ::mechgen_runtime::on_branch(
+                solution,
+                &branch_indicators(&joints(active, &solution.passive)),
+                branch,
+            )
+        }
+    };
+    let functions = vec![
+        Function {
+            name: "branch_indicators".into(),
+            count: OpCount::of(&cf.branch_graph, &cf.indicators),
+            plus: None,
+            tokens: indicators_fn,
+        },
+        Function {
+            name: "solve_closure_on_branch".into(),
+            count: OpCount::of(&cf.branch_graph, &cf.indicators),
+            plus: Some("plus the Newton solve".into()),
+            tokens: on_branch_fn,
+        },
+    ];
+    Ok((
+        quote! { solve_closure_on_branch(active, warm_start, &BRANCH, options) },
+        functions,
+    ))
 }
 
 fn tokens(

@@ -663,6 +663,9 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
         row_block.into_iter().map(lit),
         column_block.into_iter().map(lit),
     );
+    let (solver, branch_guard) =
+        super::closed_form::branch_guard(m, inputs.home, inputs.trig, solver)?;
+    functions.extend(branch_guard);
     functions.push(Function {
         name: "solve_closure".into(),
         count: step_count,
