@@ -55,7 +55,9 @@ impl Branch {
 pub struct OutsideWorkspace<T> {
     /// The dyad, in solving order (the generated `DYADS`).
     pub dyad: usize,
-    /// The argument of its square root: negative outside the workspace.
+    /// The argument of its square root: negative outside the workspace (a
+    /// line–line dyad, which has no square root: the squared determinant of
+    /// its lines' directions, zero when they are parallel).
     pub margin: T,
 }
 

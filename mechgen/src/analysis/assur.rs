@@ -27,6 +27,10 @@ pub enum DyadKind {
     Rrr,
     /// Two revolutes and a prismatic joint: circle–line intersection.
     Rrp,
+    /// A revolute and two prismatic joints (RPP, PRP, PPR: cyclic rotations of
+    /// one another): the angle from the loop's angle equation, the slides from
+    /// a line–line intersection; one solution, no square root.
+    Rpp,
 }
 
 impl DyadKind {
@@ -34,7 +38,13 @@ impl DyadKind {
         match self {
             DyadKind::Rrr => "RRR dyad, circle-circle intersection",
             DyadKind::Rrp => "RRP dyad, circle-line intersection",
+            DyadKind::Rpp => "RPP dyad, line-line intersection",
         }
+    }
+
+    /// Whether the dyad has two solutions (a square root, a branch).
+    pub fn has_branch(self) -> bool {
+        self != DyadKind::Rpp
     }
 }
 
@@ -68,7 +78,9 @@ pub struct ClosedForm {
     pub dyads: Vec<Dyad>,
     /// θ_p, in the order of [`Mechanism::passive`].
     pub passive: Vec<Id>,
-    /// Per dyad: the argument of its square root, ≥ 0 inside the workspace.
+    /// Per dyad: the argument of its square root, ≥ 0 inside the workspace
+    /// (a line–line dyad: the squared determinant of its two lines' directions,
+    /// > 0 unless they are parallel).
     pub margins: Vec<Id>,
     /// Inputs: `Joint(j)` is θ_j of the whole joint vector.
     pub branch_graph: Graph,
@@ -87,7 +99,7 @@ impl ClosedForm {
         if let Some((k, &mk)) = margins
             .iter()
             .enumerate()
-            .find(|(_, m)| m.is_nan() || **m < 0.0)
+            .find(|&(k, m)| !inside(self.dyads[k].kind, *m))
         {
             return Err((k, mk));
         }
@@ -111,6 +123,15 @@ impl ClosedForm {
 pub struct Recognition {
     pub loops: Vec<LoopMethod>,
     pub closed_form: Option<ClosedForm>,
+}
+
+/// Whether a dyad's margin is inside the workspace: ≥ 0 (> 0 for a line–line
+/// dyad, whose margin is zero when its lines are parallel); false for NaN.
+pub fn inside(kind: DyadKind, margin: f64) -> bool {
+    match kind {
+        DyadKind::Rpp => margin > 0.0,
+        _ => margin >= 0.0,
+    }
 }
 
 fn inputs(active: &[f64], plus: &[bool]) -> Vec<f64> {
@@ -488,6 +509,7 @@ fn item(
 /// that is a joint (x_k = ±θ_k) and the link before it,
 /// h = −(R(−β_{k−1}) t_{k−1}) × (R(x_k) t_k). RRP: y + c₀·w = σ√margin
 /// (the slider's offset from the foot of the circle's centre on its line).
+/// RPP has one solution: 1, always the branch `+`.
 fn branch_indicator(
     g: &mut Graph,
     m: &Mechanism,
@@ -527,6 +549,7 @@ fn branch_indicator(
             let y = variable(g, c.links[p].0)?;
             Some(g.add(y, line.cw))
         }
+        DyadKind::Rpp => Some(g.one()),
     }
 }
 
@@ -585,6 +608,11 @@ fn solve_dyad(g: &mut Graph, c: &Cycle, sigma: Id, centre: Option<&Centre>) -> O
             // R(x1) B1 R(x2) B2 P(y) B3: start after the prismatic joint.
             let s = (prismatic[0] + 1) % 3;
             nonzero(g, c.links[s].1.t).then(|| rrp(g, c, s, sigma, centre))
+        }
+        2 => {
+            // R(x1) B1 P(y2) B2 P(y3) B3: start at the revolute.
+            let s = (0..3).find(|&k| c.links[k].0.prismatic.is_none())?;
+            rpp(g, c, s, centre)
         }
         _ => None,
     }
@@ -744,6 +772,51 @@ fn rrp(g: &mut Graph, c: &Cycle, s: usize, sigma: Id, centre: Option<&Centre>) -
     let offset2 = g.sub(phi, b1.angle);
     let x2 = atan2_var(g, ny1, c1, offset2, centre_of(centre, 1));
     collect(g, DyadKind::Rrp, margin, [(u1, x1), (u2, x2), (up, y)])
+}
+
+/// R(x1) B1 P(y2) B2 P(y3) B3 = I: the angle equation gives
+/// x1 = −(β1 + β2 + β3); the translation, y2 A + y3 B = −c with
+/// A = R(β1) a2, B = R(β1 + β2) a3, c = t1 + R(β1) t2 + R(β1 + β2) t3, is
+/// the intersection of two lines, by Cramer's rule with det = A × B:
+/// y2 = (B × c)/det, y3 = (c × A)/det. The margin is det², zero for parallel
+/// lines (at home it must not be). None when the axes are not known constants
+/// or are parallel at home.
+fn rpp(g: &mut Graph, c: &Cycle, s: usize, centre: Option<&Centre>) -> Option<Solved> {
+    let (ur, b1) = c.links[s];
+    let (u2, b2) = c.links[(s + 1) % 3];
+    let (u3, b3) = c.links[(s + 2) % 3];
+    let (a2, a3) = (u2.prismatic?, u3.prismatic?);
+    let b12 = g.add(b1.angle, b2.angle);
+    let a = rot(g, b1.angle, a2);
+    let b = rot(g, b12, a3);
+    let rt2 = rot(g, b1.angle, b2.t);
+    let rt3 = rot(g, b12, b3.t);
+    let cv = [
+        g.sum(&[b1.t[0], rt2[0], rt3[0]]),
+        g.sum(&[b1.t[1], rt2[1], rt3[1]]),
+    ];
+    let det = cross2(g, a, b);
+    let margin = g.mul(det, det);
+    let at_home = match centre {
+        Some(ct) => Tape::new(g, &[margin]).eval(&ct.inputs, &[])[0],
+        None => g.value(margin).unwrap_or(1.0),
+    };
+    if !(at_home > 1e-18) {
+        return None;
+    }
+    let (n2, n3) = (cross2(g, b, cv), cross2(g, cv, a));
+    let y2 = g.div(n2, det);
+    let y3 = g.div(n3, det);
+    let b123 = g.add(b12, b3.angle);
+    let phi = g.neg(b123);
+    let (zero, one) = (g.zero(), g.one());
+    let x1 = atan2_var(g, zero, one, phi, centre_of(centre, 0));
+    Some(collect(
+        g,
+        DyadKind::Rpp,
+        margin,
+        [(ur, x1), (u2, y2), (u3, y3)],
+    ))
 }
 
 fn signed(g: &mut Graph, v: Id, sign: f64) -> Id {

@@ -132,15 +132,24 @@ fn tokens(
             let k = Literal::usize_unsuffixed(k);
             quote! { branch[#k].sign::<T>() }
         }));
-    let checks = margins.iter().enumerate().map(|(k, e)| {
-        let k = Literal::usize_unsuffixed(k);
-        quote! {
-            let margin = #e;
-            if !(margin >= T::ZERO) {
-                return Err(::mechgen_runtime::OutsideWorkspace { dyad: #k, margin });
+    let checks = margins
+        .iter()
+        .zip(&cf.dyads)
+        .enumerate()
+        .map(|(k, (e, d))| {
+            let k = Literal::usize_unsuffixed(k);
+            let outside = if d.kind.has_branch() {
+                quote! { !(margin >= T::ZERO) }
+            } else {
+                quote! { !(margin > T::ZERO) }
+            };
+            quote! {
+                let margin = #e;
+                if #outside {
+                    return Err(::mechgen_runtime::OutsideWorkspace { dyad: #k, margin });
+                }
             }
-        }
-    });
+        });
     let ndl = Literal::usize_unsuffixed(nd);
     let labels = cf.dyads.iter().map(|d| {
         let chains = &m.closures[d.closure].chains;
@@ -174,11 +183,13 @@ fn tokens(
         pub const BRANCH: [::mechgen_runtime::Branch; N_DYADS] = [#(#branches),*];
 
         /// The passive joints from the active ones in closed form (Remark 2):
-        /// the dyads of [`DYADS`] solved in order by circle–circle and
-        /// circle–line intersections on the given branches ([`BRANCH`] for
-        /// home's assembly mode), revolute angles within π of home. Outside the
-        /// workspace, the first dyad whose square root has a negative argument,
-        /// with that argument.
+        /// the dyads of [`DYADS`] solved in order by circle–circle,
+        /// circle–line and line–line intersections on the given branches
+        /// ([`BRANCH`] for home's assembly mode; a line–line dyad has one
+        /// solution and ignores its branch), revolute angles within π of home.
+        /// Outside the workspace, the first dyad whose square root has a
+        /// negative argument, with that argument (a line–line dyad: its
+        /// squared determinant, zero for parallel lines).
         #[inline]
         pub fn solve_closure_closed_form<T: Real>(
             active: &[T; N_ACTIVE],
