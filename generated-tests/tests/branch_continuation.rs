@@ -309,6 +309,12 @@ fn watt_generated_warm_starts() -> (usize, usize, usize) {
                         }
                         let modes = watt_modes(t1);
                         assert!(mode_of(&q, &modes, &[0]).is_some(), "not a mode");
+                        let home = watt_ii_six_bar::home::<f64>();
+                        assert_eq!(
+                            watt_loop_signs(&q),
+                            watt_loop_signs(&home),
+                            "not home's mode"
+                        );
                         ok += 1;
                     }
                 }
@@ -352,8 +358,9 @@ fn watt_ii_generated_solve_reports_a_change_of_mode() {
     println!(
         "watt II: {ok} solved, {reported} reported; with one block {both_flipped} would be silent"
     );
-    assert!(ok > 600, "{ok}");
-    assert!(reported > 0, "no warm start crossed to another mode");
+    // Only home's mode succeeds (the generated solve checks BRANCH, so warm
+    // starts on the other three modes are reported too).
+    assert!(ok > 0 && reported > 3 * ok / 2, "{ok} {reported}");
 }
 
 // ---------------------------------------------------------------- RSSR
@@ -644,6 +651,9 @@ fn four_bar_mirror_warm_start_is_reported() {
                             Some(expected),
                             "silent change of mode at {tw} -> {t1}"
                         );
+                        // And on home's mode: the generated solve checks BRANCH.
+                        let home_index = if s == s_home { 0 } else { 1 };
+                        assert_eq!(mode, Some(home_index), "solved on the other mode");
                         ok += 1;
                     }
                 }
@@ -651,7 +661,8 @@ fn four_bar_mirror_warm_start_is_reported() {
         }
     }
     println!("four-bar: {ok} solved, {reported} reported");
-    assert!(ok > 1200 && reported > 0, "{ok} {reported}");
+    // Every warm start on the other mode is reported (BRANCH): about half.
+    assert!(ok > 300 && reported > 1000, "{ok} {reported}");
 }
 
 #[test]

@@ -31,6 +31,12 @@ pub enum DyadKind {
     /// one another): the angle from the loop's angle equation, the slides from
     /// a line–line intersection; one solution, no square root.
     Rpp,
+    /// Spatial: a revolute whose point must reach a distance (Paden–Kahan
+    /// subproblem 3, [`super::paden_kahan`]), the output of an RSSR loop.
+    RotationToDistance,
+    /// Spatial: two intersecting revolute axes (a universal joint) taking a
+    /// point onto a direction (Paden–Kahan subproblem 2).
+    IntersectingAxes,
 }
 
 impl DyadKind {
@@ -39,6 +45,12 @@ impl DyadKind {
             DyadKind::Rrr => "RRR dyad, circle-circle intersection",
             DyadKind::Rrp => "RRP dyad, circle-line intersection",
             DyadKind::Rpp => "RPP dyad, line-line intersection",
+            DyadKind::RotationToDistance => {
+                "RSSR output, rotation to a distance (Paden-Kahan subproblem 3)"
+            }
+            DyadKind::IntersectingAxes => {
+                "universal joint, two intersecting axes (Paden-Kahan subproblem 2)"
+            }
         }
     }
 
@@ -249,13 +261,11 @@ pub fn recognise(m: &Mechanism, home: &[f64]) -> Recognition {
             .collect(),
         closed_form: None,
     };
-    if m.space != Space::Planar {
-        return newton(
-            "spatial loop: no dyad decomposition (Paden-Kahan subproblems not implemented)",
-        );
-    }
     if !m.runtime_parameters().is_empty() {
         return newton("runtime parameters: the closed form is generated for constant geometry");
+    }
+    if m.space != Space::Planar {
+        return super::paden_kahan::recognise(m, home);
     }
     let (active, passive) = (m.active(), m.passive());
     let mut g = Graph::new();
@@ -370,7 +380,7 @@ fn angle_or_length_distance(m: &Mechanism, j: usize, x: f64, h: f64) -> f64 {
 }
 
 /// Why a closure of more than two chains (a parallel platform) keeps Newton.
-fn platform_reason(m: &Mechanism, chains: usize) -> Option<String> {
+pub(super) fn platform_reason(m: &Mechanism, chains: usize) -> Option<String> {
     let modes = match (m.space, chains) {
         (Space::Spatial, 6) => " (up to 40 real assembly modes for a 6-6 Gough-Stewart platform)",
         (Space::Planar, 3) => " (up to 6 real assembly modes for a 3-RPR platform)",
@@ -550,6 +560,8 @@ fn branch_indicator(
             Some(g.add(y, line.cw))
         }
         DyadKind::Rpp => Some(g.one()),
+        // Spatial loops have their own indicators (paden_kahan).
+        DyadKind::RotationToDistance | DyadKind::IntersectingAxes => None,
     }
 }
 
@@ -616,6 +628,12 @@ fn solve_dyad(g: &mut Graph, c: &Cycle, sigma: Id, centre: Option<&Centre>) -> O
         }
         _ => None,
     }
+}
+
+/// atan2(y, x), within π of `centre` when there is one.
+pub(super) fn atan2_near(g: &mut Graph, y: Id, x: Id, centre: Option<f64>) -> Id {
+    let zero = g.zero();
+    atan2_var(g, y, x, zero, centre)
 }
 
 /// x = atan2(y, x) + offset. Near a centre c: c + atan2 of (x, y) rotated by

@@ -8,6 +8,7 @@ pub mod dense;
 pub mod evaluate;
 pub mod lints;
 pub mod nonholonomic;
+pub mod paden_kahan;
 pub mod platform;
 pub mod reduced;
 pub mod singularity;

@@ -49,11 +49,13 @@ pub fn branch_guard(
     )?;
     let (statements, indicators) = (&body.statements, &body.outputs);
     let indicators_fn = quote! {
-        /// Each dyad's branch indicator at a configuration, σ·√margin: the
-        /// signed height of its triangle of joints (RRR) or the slider's signed
-        /// offset from the foot of the circle's centre on its line (RRP). Its
-        /// sign is the branch the configuration is on
-        /// (`Branch::of`), read off the joints.
+        /// Each dyad's branch indicator at a configuration, a positive multiple
+        /// of σ·√margin: the signed height of its triangle of joints (RRR), the
+        /// slider's signed offset from the foot of the circle's centre on its
+        /// line (RRP), 1 (RPP: one solution), ω·((B − r) × (C − r)) (rotation
+        /// to a distance), (ω₁ × ω₂)·e^{ω₂θ₂} e (two intersecting axes). Its
+        /// sign is the branch the configuration is on (`Branch::of`), read off
+        /// the joints.
         #[inline]
         pub fn branch_indicators<T: Real>(q: &[T; N]) -> [T; N_DYADS] {
             #(#statements)*

@@ -17,15 +17,32 @@ pub fn text(m: &Mechanism, q: &[f64]) -> String {
             .map(|&c| m.chains[c].name.as_str())
             .collect();
         let what = match (method, &r.closed_form) {
-            (LoopMethod::ClosedForm(d), Some(cf)) => {
-                let dyad = &cf.dyads[*d];
-                let joints: Vec<&str> = dyad.joints.iter().map(|&j| m.joints[j].name.as_str()).collect();
+            (LoopMethod::ClosedForm(_), Some(cf)) => {
+                // Every step of this loop (a spatial loop has two).
+                let steps: Vec<String> = cf
+                    .dyads
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, d)| d.closure == i)
+                    .map(|(k, dyad)| {
+                        let joints: Vec<&str> =
+                            dyad.joints.iter().map(|&j| m.joints[j].name.as_str()).collect();
+                        let branch = match (dyad.kind.has_branch(), dyad.home_plus) {
+                            (false, _) => "one solution, no branch",
+                            (true, true) => "home on branch Plus",
+                            (true, false) => "home on branch Minus",
+                        };
+                        format!(
+                            "dyad {} ({}: {}), {branch}",
+                            k + 1,
+                            dyad.kind.describe(),
+                            joints.join(", ")
+                        )
+                    })
+                    .collect();
                 format!(
-                    "closed form, dyad {} ({}: {}), home on branch {} (solve_closure_closed_form; Newton in solve_closure beside it)",
-                    d + 1,
-                    dyad.kind.describe(),
-                    joints.join(", "),
-                    if dyad.home_plus { "Plus" } else { "Minus" }
+                    "closed form, {} (solve_closure_closed_form; Newton in solve_closure beside it, checked against BRANCH)",
+                    steps.join(", then ")
                 )
             }
             (LoopMethod::ClosedForm(_), None) => {
