@@ -11,6 +11,7 @@ pub mod nonholonomic;
 pub mod paden_kahan;
 pub mod platform;
 pub mod reduced;
+pub mod revolute_legs;
 pub mod singularity;
 
 pub use assembly::{assemble, close_all_joints, solve_passive, Assembly, AssemblyError};

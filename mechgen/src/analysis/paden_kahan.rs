@@ -30,33 +30,33 @@ use std::f64::consts::PI;
 
 /// A rigid transform x ↦ R x + t of graph nodes.
 #[derive(Clone, Copy, Debug)]
-struct Tf3 {
-    r: Mat3,
-    t: Vec3,
+pub(super) struct Tf3 {
+    pub(super) r: Mat3,
+    pub(super) t: Vec3,
 }
 
-fn add3(g: &mut Graph, a: Vec3, b: Vec3) -> Vec3 {
+pub(super) fn add3(g: &mut Graph, a: Vec3, b: Vec3) -> Vec3 {
     [0, 1, 2].map(|i| g.add(a[i], b[i]))
 }
 
-fn sub3(g: &mut Graph, a: Vec3, b: Vec3) -> Vec3 {
+pub(super) fn sub3(g: &mut Graph, a: Vec3, b: Vec3) -> Vec3 {
     [0, 1, 2].map(|i| g.sub(a[i], b[i]))
 }
 
-fn scale3(g: &mut Graph, k: Id, a: Vec3) -> Vec3 {
+pub(super) fn scale3(g: &mut Graph, k: Id, a: Vec3) -> Vec3 {
     a.map(|x| g.mul(k, x))
 }
 
-fn dot3(g: &mut Graph, a: Vec3, b: Vec3) -> Id {
+pub(super) fn dot3(g: &mut Graph, a: Vec3, b: Vec3) -> Id {
     g.dot(&a, &b)
 }
 
-fn constant3(g: &mut Graph, v: [f64; 3]) -> Vec3 {
+pub(super) fn constant3(g: &mut Graph, v: [f64; 3]) -> Vec3 {
     v.map(|x| g.constant(x))
 }
 
 /// Rᵀ v.
-fn transpose_mul(g: &mut Graph, r: &Mat3, v: Vec3) -> Vec3 {
+pub(super) fn transpose_mul(g: &mut Graph, r: &Mat3, v: Vec3) -> Vec3 {
     [0, 1, 2].map(|j| {
         let col = [r[0][j], r[1][j], r[2][j]];
         g.dot(&col, &v)
@@ -83,7 +83,7 @@ fn axis_rotation(g: &mut Graph, a: [f64; 3], angle: Id) -> Mat3 {
 
 /// R_v(θ) u = u c + (ω × u) s + ω (ω·u)(1 − c) for a unit ω, from c = cos θ
 /// and s = sin θ.
-fn rotate_about(g: &mut Graph, omega: Vec3, u: Vec3, c: Id, s: Id) -> Vec3 {
+pub(super) fn rotate_about(g: &mut Graph, omega: Vec3, u: Vec3, c: Id, s: Id) -> Vec3 {
     let wu = cross(g, omega, u);
     let k = dot3(g, omega, u);
     let one = g.one();
@@ -155,7 +155,12 @@ fn element(g: &mut Graph, m: &Mechanism, e: &Element, known: &[Option<Id>]) -> O
 }
 
 /// The transform of known elements.
-fn chain_part(g: &mut Graph, m: &Mechanism, part: &[Element], known: &[Option<Id>]) -> Option<Tf3> {
+pub(super) fn chain_part(
+    g: &mut Graph,
+    m: &Mechanism,
+    part: &[Element],
+    known: &[Option<Id>],
+) -> Option<Tf3> {
     let mut tf = Tf3::identity(g);
     for e in part {
         let b = element(g, m, e, known)?;

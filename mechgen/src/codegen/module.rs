@@ -705,7 +705,7 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
     // The closed form of Remark 2 beside Newton, where every loop has one.
     functions.extend(super::closed_form::function(m, inputs.home, inputs.trig)?);
     // The closed-form inverse kinematics of a parallel platform.
-    functions.extend(super::platform::functions(m, inputs.trig)?);
+    functions.extend(super::platform::functions(m, inputs.home, inputs.trig)?);
 
     let items = constants(m, k, inputs.home);
     let params = params_struct(m);

@@ -62,6 +62,17 @@ pub fn text(m: &Mechanism, q: &[f64]) -> String {
             s,
             "            inverse kinematics in closed form: leg lengths and inverse Jacobian from the platform pose (inverse_kinematics, inverse_kinematics_and_jacobian)"
         );
+    } else if let Some(ik) = mechgen::analysis::revolute_legs::recognise(m, q) {
+        let branches: Vec<&str> = ik
+            .home_plus
+            .iter()
+            .map(|&p| if p { "Plus" } else { "Minus" })
+            .collect();
+        let _ = writeln!(
+            s,
+            "            inverse kinematics in closed form: per leg the active angle by a rotation to a distance (Paden-Kahan subproblem 3), home on branches [{}] (IK_BRANCH), and the inverse Jacobian from the forearm directions (inverse_kinematics, inverse_kinematics_and_jacobian)",
+            branches.join(", ")
+        );
     }
     s
 }
