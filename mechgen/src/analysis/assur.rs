@@ -384,7 +384,7 @@ pub(super) fn platform_reason(m: &Mechanism, chains: usize) -> Option<String> {
     let modes = match (m.space, chains) {
         (Space::Spatial, 6) => " (up to 40 real assembly modes for a 6-6 Gough-Stewart platform)",
         (Space::Planar, 3) => " (up to 6 real assembly modes for a 3-RPR platform)",
-        (Space::Spatial, 3) => " (a Delta robot's is a three-sphere intersection, which has a closed form that is not generated: Newton)",
+        (Space::Spatial, 3) => " (a Delta robot's is a three-sphere intersection, whose closed form is not generated; a 3-RPS has up to 16 assembly modes)",
         _ => "",
     };
     (chains > 2).then(|| {

@@ -1,7 +1,8 @@
 //! Closed-form inverse kinematics of parallel platforms: given the platform
 //! pose, each leg's length and the inverse Jacobian, row by row.
 //!
-//! A platform here is one pose closure of `TWIST` legs, one of them the task
+//! A platform here is one pose closure of one leg per active joint (`TWIST`
+//! of them for a 3-RPR or 6-UPS, three for a 3-RPS), one of them the task
 //! chain, each leg a fixed base part, joints only (passive revolutes, one
 //! active prismatic joint, passive revolutes: R-P-R, U-P-S, …) and a fixed
 //! platform part. Then the joints before and after the prismatic one sit at
@@ -38,9 +39,13 @@ pub fn recognise(m: &Mechanism) -> Option<PlatformIk> {
     let closure = &m.closures[0];
     let tw = m.space.twist_dim();
     let active = m.active();
+    // One leg per active joint; fewer legs than the twist's dimension (a
+    // 3-RPS: three legs, six pose components of which three are dependent)
+    // give fewer rows, J⁻¹ J̄ = I still.
     if closure.constrain != Constrain::Pose
-        || closure.chains.len() != tw
-        || active.len() != tw
+        || closure.chains.len() != active.len()
+        || active.len() > tw
+        || active.len() < 2
         || !closure.chains.contains(&m.end_effector)
     {
         return None;
