@@ -217,6 +217,29 @@ fn changed_text(text: &str, m: &Mechanism, index: usize) -> String {
     lines.join("\n") + "\n"
 }
 
+/// `code` with the item `pub const HOME` joined onto one line.
+fn home_on_one_line(code: &str) -> String {
+    let mut out = String::new();
+    let mut in_home = false;
+    for l in code.lines() {
+        let t = l.trim();
+        if t.starts_with("pub const HOME:") {
+            in_home = true;
+        }
+        if in_home {
+            out.push_str(t);
+            if t.ends_with("];") {
+                in_home = false;
+                out.push('\n');
+            }
+        } else {
+            out.push_str(l);
+            out.push('\n');
+        }
+    }
+    out
+}
+
 /// The lines that differ (the modules must have as many lines: a value change
 /// never adds or removes code).
 fn changed_lines(a: &str, b: &str, what: &str) -> Vec<usize> {
@@ -265,6 +288,8 @@ fn check_parameter(
 /// Every changed line is HOME or a constant depending on parameter `index`
 /// (or on HOME, when HOME changed), and the parameter's own line changed.
 fn check_diff(m: &Mechanism, index: usize, base: &str, changed: &str) -> Result<(), String> {
+    // HOME legitimately moves, and a longer value may wrap it onto more lines
+    let (base, changed) = (&home_on_one_line(base), &home_on_one_line(changed));
     let deps = dependency_closure(m);
     let lay = layout(base);
     let name = &m.parameters[index].name;

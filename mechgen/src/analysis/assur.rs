@@ -27,6 +27,16 @@ pub enum DyadKind {
     Rrr,
     /// Two revolutes and a prismatic joint: circle–line intersection.
     Rrp,
+    /// A revolute and two prismatic joints (RPP, PRP, PPR: cyclic rotations of
+    /// one another): the angle from the loop's angle equation, the slides from
+    /// a line–line intersection; one solution, no square root.
+    Rpp,
+    /// Spatial: a revolute whose point must reach a distance (Paden–Kahan
+    /// subproblem 3, [`super::paden_kahan`]), the output of an RSSR loop.
+    RotationToDistance,
+    /// Spatial: two intersecting revolute axes (a universal joint) taking a
+    /// point onto a direction (Paden–Kahan subproblem 2).
+    IntersectingAxes,
 }
 
 impl DyadKind {
@@ -34,7 +44,19 @@ impl DyadKind {
         match self {
             DyadKind::Rrr => "RRR dyad, circle-circle intersection",
             DyadKind::Rrp => "RRP dyad, circle-line intersection",
+            DyadKind::Rpp => "RPP dyad, line-line intersection",
+            DyadKind::RotationToDistance => {
+                "RSSR output, rotation to a distance (Paden-Kahan subproblem 3)"
+            }
+            DyadKind::IntersectingAxes => {
+                "universal joint, two intersecting axes (Paden-Kahan subproblem 2)"
+            }
         }
+    }
+
+    /// Whether the dyad has two solutions (a square root, a branch).
+    pub fn has_branch(self) -> bool {
+        self != DyadKind::Rpp
     }
 }
 
@@ -68,8 +90,16 @@ pub struct ClosedForm {
     pub dyads: Vec<Dyad>,
     /// θ_p, in the order of [`Mechanism::passive`].
     pub passive: Vec<Id>,
-    /// Per dyad: the argument of its square root, ≥ 0 inside the workspace.
+    /// Per dyad: the argument of its square root, ≥ 0 inside the workspace
+    /// (a line–line dyad: the squared determinant of its two lines' directions,
+    /// > 0 unless they are parallel).
     pub margins: Vec<Id>,
+    /// Inputs: `Joint(j)` is θ_j of the whole joint vector.
+    pub branch_graph: Graph,
+    /// Per dyad, in `branch_graph`: the branch indicator of a configuration,
+    /// σ·√margin (the signed height of the dyad's triangle, or the signed
+    /// offset along the slider from the line's foot): its sign is the branch.
+    pub indicators: Vec<Id>,
 }
 
 /// The closed form evaluated numerically, for the tests against Newton.
@@ -83,7 +113,7 @@ impl ClosedForm {
         if let Some((k, &mk)) = margins
             .iter()
             .enumerate()
-            .find(|(_, m)| m.is_nan() || **m < 0.0)
+            .find(|&(k, m)| !inside(self.dyads[k].kind, *m))
         {
             return Err((k, mk));
         }
@@ -102,6 +132,15 @@ impl ClosedForm {
 pub struct Recognition {
     pub loops: Vec<LoopMethod>,
     pub closed_form: Option<ClosedForm>,
+}
+
+/// Whether a dyad's margin is inside the workspace: ≥ 0 (> 0 for a line–line
+/// dyad, whose margin is zero when its lines are parallel); false for NaN.
+pub fn inside(kind: DyadKind, margin: f64) -> bool {
+    match kind {
+        DyadKind::Rpp => margin > 0.0,
+        _ => margin >= 0.0,
+    }
 }
 
 fn inputs(active: &[f64], plus: &[bool]) -> Vec<f64> {
@@ -219,16 +258,16 @@ pub fn recognise(m: &Mechanism, home: &[f64]) -> Recognition {
             .collect(),
         closed_form: None,
     };
-    if m.space != Space::Planar {
-        return newton(
-            "spatial loop: no dyad decomposition (Paden-Kahan subproblems not implemented)",
-        );
-    }
     if !m.runtime_parameters().is_empty() {
         return newton("runtime parameters: the closed form is generated for constant geometry");
     }
+    if m.space != Space::Planar {
+        return super::paden_kahan::recognise(m, home);
+    }
     let (active, passive) = (m.active(), m.passive());
     let mut g = Graph::new();
+    let mut bg = Graph::new();
+    let mut indicators = Vec::new();
     // The value of each joint as a node, once known.
     let mut known: Vec<Option<Id>> = vec![None; m.joints.len()];
     for (k, &a) in active.iter().enumerate() {
@@ -290,6 +329,11 @@ pub fn recognise(m: &Mechanism, home: &[f64]) -> Recognition {
             let Some(solved) = solve_dyad(&mut g, &cycle, sigma, Some(&centre)) else {
                 continue;
             };
+            let own: Vec<usize> = solved.values.iter().map(|&(j, _)| j).collect();
+            let Some(indicator) = branch_indicator(&mut bg, m, ci, &own, solved.kind) else {
+                continue;
+            };
+            indicators.push(indicator);
             plus.push(home_plus);
             let values = solved.values;
             for &(j, id) in &values {
@@ -320,6 +364,8 @@ pub fn recognise(m: &Mechanism, home: &[f64]) -> Recognition {
         graph: g,
         dyads,
         margins,
+        branch_graph: bg,
+        indicators,
     });
     Recognition { loops, closed_form }
 }
@@ -335,13 +381,11 @@ fn angle_or_length_distance(m: &Mechanism, j: usize, x: f64, h: f64) -> f64 {
 }
 
 /// Why a closure of more than two chains (a parallel platform) keeps Newton.
-fn platform_reason(m: &Mechanism, chains: usize) -> Option<String> {
+pub(super) fn platform_reason(m: &Mechanism, chains: usize) -> Option<String> {
     let modes = match (m.space, chains) {
         (Space::Spatial, 6) => " (up to 40 real assembly modes for a 6-6 Gough-Stewart platform)",
         (Space::Planar, 3) => " (up to 6 real assembly modes for a 3-RPR platform)",
-        (Space::Spatial, 3) => {
-            " (a Delta robot's is a three-sphere intersection: not recognised here)"
-        }
+        (Space::Spatial, 3) => " (a Delta robot's is a three-sphere intersection, whose closed form is not generated; a 3-RPS has up to 16 assembly modes)",
         _ => "",
     };
     (chains > 2).then(|| {
@@ -465,6 +509,61 @@ fn item(
     Some(Item::Fixed(if inverse { tf.inverse(g) } else { tf }))
 }
 
+/// The branch indicator of the dyad of closure `ci` giving the joints `own`,
+/// over the whole joint vector (every other joint known): the sign that
+/// selects its branch, read off a configuration.
+///
+/// RRR: h = σ√margin is the orientation of the triangle of the three joints,
+/// (P₃ − P₁) × (P₂ − P₁), the same for each cyclic start; from the unknown k
+/// that is a joint (x_k = ±θ_k) and the link before it,
+/// h = −(R(−β_{k−1}) t_{k−1}) × (R(x_k) t_k). RRP: y + c₀·w = σ√margin
+/// (the slider's offset from the foot of the circle's centre on its line).
+/// RPP has one solution: 1, always the branch `+`.
+fn branch_indicator(
+    g: &mut Graph,
+    m: &Mechanism,
+    ci: usize,
+    own: &[usize],
+    kind: DyadKind,
+) -> Option<Id> {
+    let known: Vec<Option<Id>> = (0..m.joints.len())
+        .map(|j| (!own.contains(&j)).then(|| g.joint(j)))
+        .collect();
+    let c = cycle(g, m, ci, &known)?;
+    if c.links.len() != 3 {
+        return None;
+    }
+    let variable = |g: &mut Graph, u: Unknown| {
+        u.joint.map(|j| {
+            let q = g.joint(j);
+            signed(g, q, u.sign)
+        })
+    };
+    match kind {
+        DyadKind::Rrr => {
+            let k = (0..3).find(|&k| c.links[k].0.joint.is_some())?;
+            let (uk, bk) = c.links[k];
+            let (_, prev) = c.links[(k + 2) % 3];
+            let xk = variable(g, uk)?;
+            let nb = g.neg(prev.angle);
+            let a = rot(g, nb, prev.t);
+            let b = rot(g, xk, bk.t);
+            let h = cross2(g, a, b);
+            Some(g.neg(h))
+        }
+        DyadKind::Rrp => {
+            let p = (0..3).find(|&k| c.links[k].0.prismatic.is_some())?;
+            let s = (p + 1) % 3;
+            let line = slider_line(g, &c, s);
+            let y = variable(g, c.links[p].0)?;
+            Some(g.add(y, line.cw))
+        }
+        DyadKind::Rpp => Some(g.one()),
+        // Spatial loops have their own indicators (paden_kahan).
+        DyadKind::RotationToDistance | DyadKind::IntersectingAxes => None,
+    }
+}
+
 /// A dyad solved: its margin, the loop's variables x (in the order of the
 /// rotated cycle) and the real joints' values θ = sign · x.
 struct Solved {
@@ -523,8 +622,19 @@ fn solve_dyad(g: &mut Graph, c: &Cycle, sigma: Id, centre: Option<&Centre>) -> O
             let s = (prismatic[0] + 1) % 3;
             nonzero(g, c.links[s].1.t).then(|| rrp(g, c, s, sigma, centre))
         }
+        2 => {
+            // R(x1) B1 P(y2) B2 P(y3) B3: start at the revolute.
+            let s = (0..3).find(|&k| c.links[k].0.prismatic.is_none())?;
+            rpp(g, c, s, centre)
+        }
         _ => None,
     }
+}
+
+/// atan2(y, x), within π of `centre` when there is one.
+pub(super) fn atan2_near(g: &mut Graph, y: Id, x: Id, centre: Option<Id>) -> Id {
+    let zero = g.zero();
+    atan2_var(g, y, x, zero, centre)
 }
 
 /// x = atan2(y, x) + offset. Near a centre c: c + atan2 of (x, y) rotated by
@@ -629,15 +739,21 @@ fn rrr(g: &mut Graph, c: &Cycle, s: usize, sigma: Id, centre: Option<&Centre>) -
     collect(g, DyadKind::Rrr, margin, [(u1, x1), (u2, x2), (u3, x3)])
 }
 
-/// R(x1) B1 R(x2) B2 P(y) B3 = I: the angle equation gives φ = x1 + β1 + x2
-/// = −(β2 + β3); then P2 = R(x1) t1 = c0 + y w is a line meeting the circle
-/// |P2| = |t1|.
-fn rrp(g: &mut Graph, c: &Cycle, s: usize, sigma: Id, centre: Option<&Centre>) -> Solved {
-    let (u1, b1) = c.links[s];
-    let (u2, b2) = c.links[(s + 1) % 3];
+/// The line of an RRP dyad's slider in the frame of joint 1: P2 = c0 + y w,
+/// with φ = x1 + β1 + x2 from the angle equation and cw = c0·w.
+struct SliderLine {
+    phi: Id,
+    c0: [Id; 2],
+    w: [Id; 2],
+    cw: Id,
+}
+
+/// R(x1) B1 R(x2) B2 P(y) B3 = I, started at s (after the prismatic joint).
+fn slider_line(g: &mut Graph, c: &Cycle, s: usize) -> SliderLine {
+    let (_, b2) = c.links[(s + 1) % 3];
     let (up, b3) = c.links[(s + 2) % 3];
-    let axis = up.prismatic.expect("the prismatic joint");
-    let t1 = b1.t;
+    let zero = g.zero();
+    let axis = up.prismatic.unwrap_or([zero, zero]);
     let s23 = g.add(b2.angle, b3.angle);
     let phi = g.neg(s23);
     let nb3 = g.neg(b3.angle);
@@ -647,8 +763,20 @@ fn rrp(g: &mut Graph, c: &Cycle, s: usize, sigma: Id, centre: Option<&Centre>) -
     let c0 = neg2(g, c0);
     let ra = rot(g, nb3, axis);
     let w = neg2(g, ra);
-    // y² + 2 y (c0·w) + |c0|² − L1² = 0.
     let cw = dot2(g, c0, w);
+    SliderLine { phi, c0, w, cw }
+}
+
+/// R(x1) B1 R(x2) B2 P(y) B3 = I: the angle equation gives φ = x1 + β1 + x2
+/// = −(β2 + β3); then P2 = R(x1) t1 = c0 + y w is a line meeting the circle
+/// |P2| = |t1|.
+fn rrp(g: &mut Graph, c: &Cycle, s: usize, sigma: Id, centre: Option<&Centre>) -> Solved {
+    let (u1, b1) = c.links[s];
+    let (u2, _) = c.links[(s + 1) % 3];
+    let (up, _) = c.links[(s + 2) % 3];
+    let t1 = b1.t;
+    let SliderLine { phi, c0, w, cw } = slider_line(g, c, s);
+    // y² + 2 y (c0·w) + |c0|² − L1² = 0.
     let c2 = dot2(g, c0, c0);
     let l1s = dot2(g, t1, t1);
     let cw2 = g.mul(cw, cw);
@@ -669,6 +797,52 @@ fn rrp(g: &mut Graph, c: &Cycle, s: usize, sigma: Id, centre: Option<&Centre>) -
     let at = centre_of(g, centre, 1);
     let x2 = atan2_var(g, ny1, c1, offset2, at);
     collect(g, DyadKind::Rrp, margin, [(u1, x1), (u2, x2), (up, y)])
+}
+
+/// R(x1) B1 P(y2) B2 P(y3) B3 = I: the angle equation gives
+/// x1 = −(β1 + β2 + β3); the translation, y2 A + y3 B = −c with
+/// A = R(β1) a2, B = R(β1 + β2) a3, c = t1 + R(β1) t2 + R(β1 + β2) t3, is
+/// the intersection of two lines, by Cramer's rule with det = A × B:
+/// y2 = (B × c)/det, y3 = (c × A)/det. The margin is det², zero for parallel
+/// lines (at home it must not be). None when the axes are not known constants
+/// or are parallel at home.
+fn rpp(g: &mut Graph, c: &Cycle, s: usize, centre: Option<&Centre>) -> Option<Solved> {
+    let (ur, b1) = c.links[s];
+    let (u2, b2) = c.links[(s + 1) % 3];
+    let (u3, b3) = c.links[(s + 2) % 3];
+    let (a2, a3) = (u2.prismatic?, u3.prismatic?);
+    let b12 = g.add(b1.angle, b2.angle);
+    let a = rot(g, b1.angle, a2);
+    let b = rot(g, b12, a3);
+    let rt2 = rot(g, b1.angle, b2.t);
+    let rt3 = rot(g, b12, b3.t);
+    let cv = [
+        g.sum(&[b1.t[0], rt2[0], rt3[0]]),
+        g.sum(&[b1.t[1], rt2[1], rt3[1]]),
+    ];
+    let det = cross2(g, a, b);
+    let margin = g.mul(det, det);
+    let at_home = match centre {
+        Some(ct) => Tape::new(g, &[margin]).eval(&ct.inputs, &[])[0],
+        None => g.value(margin).unwrap_or(1.0),
+    };
+    if !(at_home > 1e-18) {
+        return None;
+    }
+    let (n2, n3) = (cross2(g, b, cv), cross2(g, cv, a));
+    let y2 = g.div(n2, det);
+    let y3 = g.div(n3, det);
+    let b123 = g.add(b12, b3.angle);
+    let phi = g.neg(b123);
+    let (zero, one) = (g.zero(), g.one());
+    let at = centre_of(g, centre, 0);
+    let x1 = atan2_var(g, zero, one, phi, at);
+    Some(collect(
+        g,
+        DyadKind::Rpp,
+        margin,
+        [(ur, x1), (u2, y2), (u3, y3)],
+    ))
 }
 
 fn signed(g: &mut Graph, v: Id, sign: f64) -> Id {

@@ -9,8 +9,10 @@ pub(crate) mod evaluate;
 pub(crate) mod lints;
 pub(crate) mod loops;
 pub(crate) mod nonholonomic;
+pub(crate) mod paden_kahan;
 pub(crate) mod platform;
 pub(crate) mod reduced;
+pub(crate) mod revolute_legs;
 pub(crate) mod singularity;
 
 pub use assembly::{assemble, close_all_joints, solve_passive, Assembly, AssemblyError, ASSEMBLED};

@@ -8,7 +8,7 @@ use super::module::Function;
 use crate::analysis::assur::{self, ClosedForm};
 use crate::ir::opcount::OpCount;
 use crate::model::Mechanism;
-use proc_macro2::Literal;
+use proc_macro2::{Literal, TokenStream};
 use quote::quote;
 
 /// `DYADS`, `BRANCH` and `solve_closure_closed_form`, when every loop of `m`
@@ -23,6 +23,88 @@ pub fn function(
         return Ok(None);
     };
     Ok(Some(tokens(m, &cf, trig, constants)?))
+}
+
+/// The branch guard of the Newton `solve_closure` where every loop has a
+/// closed form: `branch_indicators` and `solve_closure_on_branch` (Newton,
+/// then each dyad's branch at the solution compared with the requested one),
+/// and the body of `solve_closure`, which asks for [`BRANCH`]; elsewhere the
+/// Newton `solver` unchanged and no functions.
+pub fn branch_guard(
+    m: &Mechanism,
+    home: &[f64],
+    trig: super::Trig,
+    constants: &Constants,
+    solver: TokenStream,
+) -> Result<(TokenStream, Vec<Function>), NonFiniteConstant> {
+    let Some(cf) = assur::recognise(m, home).closed_form else {
+        return Ok((solver, Vec::new()));
+    };
+    let names: Vec<String> = m.joints.iter().map(|j| j.name.clone()).collect();
+    let body = emit(
+        &cf.branch_graph,
+        &cf.indicators,
+        &Names {
+            joints: &names,
+            params: &[],
+            trig,
+            constants,
+        },
+    )?;
+    let (statements, indicators) = (&body.statements, &body.outputs);
+    let indicators_fn = quote! {
+        /// Each dyad's branch indicator at a configuration, a positive multiple
+        /// of σ·√margin: the signed height of its triangle of joints (RRR), the
+        /// slider's signed offset from the foot of the circle's centre on its
+        /// line (RRP), 1 (RPP: one solution), ω·((B − r) × (C − r)) (rotation
+        /// to a distance), (ω₁ × ω₂)·e^{ω₂θ₂} e (two intersecting axes). Its
+        /// sign is the branch the configuration is on (`Branch::of`), read off
+        /// the joints.
+        #[inline]
+        pub fn branch_indicators<T: Real>(q: &[T; N]) -> [T; N_DYADS] {
+            #(#statements)*
+            [#(#indicators),*]
+        }
+    };
+    let on_branch_fn = quote! {
+        /// [`solve_closure`] on the requested assembly mode: Newton from the
+        /// warm start (with its det J_cp test), then every dyad's branch at the
+        /// solution ([`branch_indicators`]) compared with `branch`, so that a
+        /// warm start already on another mode gives `SolveError::BranchChanged`
+        /// (`block`: the dyad) instead of a converged, wrong configuration.
+        #[inline]
+        pub fn solve_closure_on_branch<T: Real>(
+            active: &[T; N_ACTIVE],
+            warm_start: &[T; N_PASSIVE],
+            branch: &[::mechgen_runtime::Branch; N_DYADS],
+            options: &::mechgen_runtime::SolveOptions<T>,
+        ) -> Result<::mechgen_runtime::ClosureSolution<T, N_PASSIVE>, ::mechgen_runtime::SolveError<T>> {
+            let solution = #solver?;
+            ::mechgen_runtime::on_branch(
+                solution,
+                &branch_indicators(&joints(active, &solution.passive)),
+                branch,
+            )
+        }
+    };
+    let functions = vec![
+        Function {
+            name: "branch_indicators".into(),
+            count: OpCount::of(&cf.branch_graph, &cf.indicators),
+            plus: None,
+            tokens: indicators_fn,
+        },
+        Function {
+            name: "solve_closure_on_branch".into(),
+            count: OpCount::of(&cf.branch_graph, &cf.indicators),
+            plus: Some("plus the Newton solve".into()),
+            tokens: on_branch_fn,
+        },
+    ];
+    Ok((
+        quote! { solve_closure_on_branch(active, warm_start, &BRANCH, options) },
+        functions,
+    ))
 }
 
 fn tokens(
@@ -58,15 +140,24 @@ fn tokens(
             let k = Literal::usize_unsuffixed(k);
             quote! { branch[#k].sign::<T>() }
         }));
-    let checks = margins.iter().enumerate().map(|(k, e)| {
-        let k = Literal::usize_unsuffixed(k);
-        quote! {
-            let margin = #e;
-            if !(margin >= T::ZERO) {
-                return Err(::mechgen_runtime::OutsideWorkspace { dyad: #k, margin });
+    let checks = margins
+        .iter()
+        .zip(&cf.dyads)
+        .enumerate()
+        .map(|(k, (e, d))| {
+            let k = Literal::usize_unsuffixed(k);
+            let outside = if d.kind.has_branch() {
+                quote! { !(margin >= T::ZERO) }
+            } else {
+                quote! { !(margin > T::ZERO) }
+            };
+            quote! {
+                let margin = #e;
+                if #outside {
+                    return Err(::mechgen_runtime::OutsideWorkspace { dyad: #k, margin });
+                }
             }
-        }
-    });
+        });
     let ndl = Literal::usize_unsuffixed(nd);
     let labels = cf.dyads.iter().map(|d| {
         let chains = &m.closures[d.closure].chains;
@@ -100,11 +191,13 @@ fn tokens(
         pub const BRANCH: [::mechgen_runtime::Branch; N_DYADS] = [#(#branches),*];
 
         /// The passive joints from the active ones in closed form (Remark 2):
-        /// the dyads of [`DYADS`] solved in order by circle–circle and
-        /// circle–line intersections on the given branches ([`BRANCH`] for
-        /// home's assembly mode), revolute angles within π of home. Outside the
-        /// workspace, the first dyad whose square root has a negative argument,
-        /// with that argument.
+        /// the dyads of [`DYADS`] solved in order by circle–circle,
+        /// circle–line and line–line intersections on the given branches
+        /// ([`BRANCH`] for home's assembly mode; a line–line dyad has one
+        /// solution and ignores its branch), revolute angles within π of home.
+        /// Outside the workspace, the first dyad whose square root has a
+        /// negative argument, with that argument (a line–line dyad: its
+        /// squared determinant, zero for parallel lines).
         #[inline]
         pub fn solve_closure_closed_form<T: Real>(
             active: &[T; N_ACTIVE],

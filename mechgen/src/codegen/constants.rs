@@ -36,6 +36,8 @@ const COMMENT_BUDGET: usize = 72;
 pub struct Constants {
     /// Names of `Mechanism::parameters`, by index (`b[1]` for list elements).
     params: Vec<String>,
+    /// Names of the joints, for the constants at `HOME` ([`ConstDef::Home`]).
+    joints: Vec<String>,
     /// Which of them are runtime parameters (never constants).
     runtime: Vec<bool>,
     /// The definitions of the parameters, as written (resolved).
@@ -50,6 +52,7 @@ impl Constants {
     pub fn new(m: &Mechanism) -> Constants {
         Constants {
             params: m.parameters.iter().map(|p| p.name.clone()).collect(),
+            joints: m.joints.iter().map(|j| j.name.clone()).collect(),
             runtime: m.parameters.iter().map(|p| p.runtime).collect(),
             definitions: m.parameters.iter().map(|p| p.definition.clone()).collect(),
             values: m.parameters.iter().map(|p| p.value).collect(),
@@ -66,6 +69,7 @@ impl Constants {
                 ConstDef::Derived(op) => self.describe(graph, op, c),
                 ConstDef::Param(i) => self.params[i as usize].clone(),
                 ConstDef::Centre(d, k) => centre_ident(d, k),
+                ConstDef::Home(j) => format!("HOME[{j}]"),
             };
             self.folded
                 .borrow_mut()
@@ -104,6 +108,13 @@ impl Constants {
                     k + 1,
                     d + 1
                 );
+                self.used.borrow_mut().insert(name.clone(), (c.value, doc));
+                name
+            }
+            ConstDef::Home(j) => {
+                let joint = &self.joints[j as usize];
+                let name = format!("HOME_{}", joint.to_uppercase());
+                let doc = format!("`{joint}` at HOME, where the closed form centres it");
                 self.used.borrow_mut().insert(name.clone(), (c.value, doc));
                 name
             }
@@ -216,6 +227,10 @@ fn structural_hash(graph: &Graph, params: &[String], op: Op, memo: &mut HashMap<
                 bytes.push(b'h');
                 bytes.extend_from_slice(centre_ident(d, k).as_bytes());
             }
+            ConstDef::Home(j) => {
+                bytes.push(b'q');
+                bytes.extend_from_slice(&j.to_le_bytes());
+            }
             ConstDef::Derived(d) => return structural_hash(graph, params, d, memo),
         },
         _ => {
@@ -279,6 +294,7 @@ fn render_prec(graph: &Graph, params: &[String], op: Op, budget: usize) -> Optio
         Op::Named(k) => match graph.named_constants()[k as usize].def {
             ConstDef::Param(i) => (params[i as usize].clone(), 4),
             ConstDef::Centre(d, k) => (centre_ident(d, k), 4),
+            ConstDef::Home(j) => (format!("HOME[{j}]"), 4),
             ConstDef::Derived(d) => return render_prec(graph, params, d, budget),
         },
         Op::Add(a, b) => (

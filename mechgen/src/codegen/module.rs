@@ -416,7 +416,7 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
     {
         functions.push(gen.graph_fn(f)?);
     }
-    functions.extend(super::reduced::functions(&gen, &plan, &functions));
+    functions.extend(super::reduced::functions(&gen, &plan, &functions)?);
     // The closed form of Remark 2 beside Newton, where every loop has one.
     functions.extend(super::closed_form::function(
         m,
@@ -427,6 +427,7 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
     // The closed-form inverse kinematics of a parallel platform.
     functions.extend(super::platform::functions(
         m,
+        inputs.home,
         inputs.trig,
         inputs.constants,
     )?);

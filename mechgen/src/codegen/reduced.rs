@@ -2,6 +2,7 @@
 //! without the task pose (eq. 8), the consistency matrix C of the general
 //! case, and the closure solve (eq. 2, 5, 7).
 
+use super::emit::NonFiniteConstant;
 use super::module::{count_of, lit, pose_type, Function, Gen};
 use super::plan::{JcpStrategy, ModulePlan, NewtonStrategy, Sizes};
 use crate::model::JointKind;
@@ -10,7 +11,11 @@ use quote::quote;
 
 /// `task_pose_and_reduced_jacobian`, `reduced_jacobian`, `consistency` and
 /// `solve_closure`, after the graph functions in `before`.
-pub(crate) fn functions(gen: &Gen, plan: &ModulePlan, before: &[Function]) -> Vec<Function> {
+pub(crate) fn functions(
+    gen: &Gen,
+    plan: &ModulePlan,
+    before: &[Function],
+) -> Result<Vec<Function>, NonFiniteConstant> {
     let partitions = count_of(before, "partitions");
     let pose_extra = count_of(before, "task_pose_and_partitions").saturating_sub(partitions);
     let (count, note) = plan.jcp.reduced_count(plan.sizes, partitions);
@@ -22,7 +27,7 @@ pub(crate) fn functions(gen: &Gen, plan: &ModulePlan, before: &[Function]) -> Ve
         JcpStrategy::Structured(e) => e.function.clone(),
         _ => quote! {},
     };
-    vec![
+    let mut functions = vec![
         Function {
             name: "task_pose_and_reduced_jacobian".into(),
             count: count.plus(pose_extra),
@@ -58,8 +63,10 @@ pub(crate) fn functions(gen: &Gen, plan: &ModulePlan, before: &[Function]) -> Ve
             },
         },
         consistency(gen, plan, &solve, partitions),
-        solve_closure(gen, plan, count_of(before, "residual_and_passive_jacobian")),
-    ]
+    ];
+    let step = count_of(before, "residual_and_passive_jacobian");
+    functions.extend(solve_closure(gen, plan, step)?);
+    Ok(functions)
 }
 
 /// The tokens of one J_cp strategy: `let x = …;` and the values of J̄ and C
@@ -167,8 +174,14 @@ fn consistency(
     }
 }
 
-/// `PASSIVE_JOINTS` and `solve_closure` (with `solve_newton` when structured).
-fn solve_closure(gen: &Gen, plan: &ModulePlan, step: crate::ir::opcount::OpCount) -> Function {
+/// `PASSIVE_JOINTS` and `solve_closure` (with `solve_newton` when structured),
+/// after the closed form's branch guard where the loops have one
+/// ([`super::closed_form::branch_guard`]).
+fn solve_closure(
+    gen: &Gen,
+    plan: &ModulePlan,
+    step: crate::ir::opcount::OpCount,
+) -> Result<Vec<Function>, NonFiniteConstant> {
     let (m, k) = (gen.inputs.mechanism, gen.inputs.kinematics);
     let (pass, param_arg) = (&gen.param_pass, &gen.param_arg);
     let (solver, newton_fn) = match &plan.newton {
@@ -198,6 +211,9 @@ fn solve_closure(gen: &Gen, plan: &ModulePlan, step: crate::ir::opcount::OpCount
             quote! {},
         ),
     };
+    let inputs = gen.inputs;
+    let (solver, mut functions) =
+        super::closed_form::branch_guard(m, inputs.home, inputs.trig, inputs.constants, solver)?;
     let passive = m.passive();
     let passive_revolute = passive
         .iter()
@@ -209,7 +225,7 @@ fn solve_closure(gen: &Gen, plan: &ModulePlan, step: crate::ir::opcount::OpCount
         row_block.into_iter().map(lit),
         column_block.into_iter().map(lit),
     );
-    Function {
+    functions.push(Function {
         name: "solve_closure".into(),
         count: step,
         plus: Some(plan.newton.note(plan.sizes)),
@@ -243,5 +259,6 @@ fn solve_closure(gen: &Gen, plan: &ModulePlan, step: crate::ir::opcount::OpCount
                 #solver
             }
         },
-    }
+    });
+    Ok(functions)
 }

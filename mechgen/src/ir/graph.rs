@@ -76,6 +76,9 @@ pub enum ConstDef {
     /// Where the closed form of dyad `.0` centres its variable `.1` (its value
     /// at the assembled home, which a parameter change moves with `HOME`).
     Centre(u32, u32),
+    /// The assembled home value of joint `.0` (`HOME[.0]`), where a closed
+    /// form of a platform centres that joint's angle.
+    Home(u32),
     /// An operation on constants, at least one of them named.
     Derived(Op),
 }
@@ -197,6 +200,11 @@ impl Graph {
             home: false,
         };
         self.named_or_trivial(c, false)
+    }
+
+    /// The assembled home value `v` of joint `joint`, as a named constant.
+    pub fn home_value(&mut self, joint: usize, v: f64) -> Id {
+        self.intern_named(ConstDef::Home(joint as u32), v, Vec::new(), true)
     }
 
     /// The centre `v` of variable `k` of closed-form dyad `dyad`.
