@@ -114,7 +114,7 @@ impl Constants {
             ConstDef::Home(j) => {
                 let joint = &self.joints[j as usize];
                 let name = format!("HOME_{}", joint.to_uppercase());
-                let doc = format!("`{joint}` at HOME, where the closed form centres it");
+                let doc = format!("{joint} at HOME, where the closed form centres it");
                 self.used.borrow_mut().insert(name.clone(), (c.value, doc));
                 name
             }
