@@ -290,57 +290,58 @@ fn watt_generated_warm_starts() -> (usize, usize, usize) {
     let (mut ok, mut reported, mut both_flipped) = (0, 0, 0);
     let [_, unclamped] = both_options();
     for options in both_options() {
-        for i in 0..24 {
-            let tw = i as f64 * PI / 12.0;
-            for warm in watt_modes(tw) {
-                for dt in [0.2, 0.8, 1.6, 2.5, -0.8, -2.5] {
-                    let t1 = tw + dt;
-                    let (_, wp) = w::split(&warm);
-                    let start = watt_loop_signs(&w::joints(&[t1], &wp));
-                    if let Some(s) = solved(w::solve_closure(&[t1], &wp, &options), &mut reported) {
-                        let q = w::joints(&[t1], &s);
-                        assert_eq!(
-                            watt_loop_signs(&q),
-                            start,
-                            "silent change of mode at {tw} -> {t1}"
-                        );
-                        for k in 0..4 {
-                            assert!((s[k] - wp[k]).abs() <= PI + 1e-12, "multi-turn");
-                        }
-                        let modes = watt_modes(t1);
-                        assert!(mode_of(&q, &modes, &[0]).is_some(), "not a mode");
-                        ok += 1;
-                    }
+        for (tw, t1, wp, start) in watt_warm_starts() {
+            if let Some(s) = solved(w::solve_closure(&[t1], &wp, &options), &mut reported) {
+                let q = w::joints(&[t1], &s);
+                assert_eq!(
+                    watt_loop_signs(&q),
+                    start,
+                    "silent change of mode at {tw} -> {t1}"
+                );
+                for k in 0..4 {
+                    assert!((s[k] - wp[k]).abs() <= PI + 1e-12, "multi-turn");
                 }
+                let modes = watt_modes(t1);
+                assert!(mode_of(&q, &modes, &[0]).is_some(), "not a mode");
+                ok += 1;
             }
         }
     }
     // The same solves with J_cp as one block: the successes that change both
     // loops' modes at once (the product's sign is kept) are what the blocks add.
+    let one_block = mechgen_runtime::PassiveJoints::<4, 4>::revolute(w::PASSIVE_JOINTS.revolute);
+    for (_, t1, wp, start) in watt_warm_starts() {
+        let r = mechgen_runtime::solve_closure(
+            |p: &[f64; 4]| w::residual_and_passive_jacobian(&w::joints(&[t1], p)),
+            &wp,
+            &one_block,
+            &unclamped,
+        );
+        if let Ok(s) = r {
+            if watt_loop_signs(&w::joints(&[t1], &s.passive)) != start {
+                both_flipped += 1;
+            }
+        }
+    }
+    (ok, reported, both_flipped)
+}
+
+/// The warm starts of the Watt II test: every mode at 24 crank angles tw,
+/// moved to t1 = tw + dt; (tw, t1, warm passive joints, their loop signs at t1).
+fn watt_warm_starts() -> Vec<(f64, f64, [f64; 4], [f64; 2])> {
+    use watt_ii_six_bar as w;
+    let mut out = Vec::new();
     for i in 0..24 {
         let tw = i as f64 * PI / 12.0;
         for warm in watt_modes(tw) {
             for dt in [0.2, 0.8, 1.6, 2.5, -0.8, -2.5] {
                 let t1 = tw + dt;
                 let (_, wp) = w::split(&warm);
-                let start = watt_loop_signs(&w::joints(&[t1], &wp));
-                let one_block =
-                    mechgen_runtime::PassiveJoints::<4, 4>::revolute(w::PASSIVE_JOINTS.revolute);
-                let r = mechgen_runtime::solve_closure(
-                    |p: &[f64; 4]| w::residual_and_passive_jacobian(&w::joints(&[t1], p)),
-                    &wp,
-                    &one_block,
-                    &unclamped,
-                );
-                if let Ok(s) = r {
-                    if watt_loop_signs(&w::joints(&[t1], &s.passive)) != start {
-                        both_flipped += 1;
-                    }
-                }
+                out.push((tw, t1, wp, watt_loop_signs(&w::joints(&[t1], &wp))));
             }
         }
     }
-    (ok, reported, both_flipped)
+    out
 }
 
 #[test]

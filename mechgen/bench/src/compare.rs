@@ -8,9 +8,10 @@
 
 use std::collections::BTreeMap;
 
-/// Default noise band: the 95th percentile of |ln(drift-removed ratio)| of
-/// two runs of the same binary on the shared two-core machine was 0.27
-/// (about ×1.31, BENCHMARKS.md); flag beyond ×1.35.
+/// Default noise band, for the fastest of two runs per side: four runs of
+/// one binary on the shared two-core machine, paired two against two, kept
+/// every drift-removed ratio within ×1.31 (single runs: up to ×1.84;
+/// BENCHMARKS.md, "Comparing two runs"); flag beyond ×1.35.
 pub const NOISE_BAND: f64 = 1.35;
 
 /// One line of `bench-summary`.

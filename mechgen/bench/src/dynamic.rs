@@ -222,15 +222,20 @@ impl DynamicModel {
         let tw = self.tw;
         let mut j = DMatrix::zeros(tw * self.chains.len(), self.n);
         for c in 0..self.chains.len() {
-            let w = self.walk(c, q);
-            let jc = self.chain_jacobian_of(c, &w);
-            for (col, &joint) in self.chain_joints[c].iter().enumerate() {
-                for row in 0..tw {
-                    j[(c * tw + row, joint)] = jc[(row, col)];
-                }
-            }
+            self.place_chain_jacobian(&mut j, c, &self.walk(c, q));
         }
         j
+    }
+
+    /// Chain `c`'s `S J_c` into its rows of the stacked J (eq. 22).
+    fn place_chain_jacobian(&self, j: &mut DMatrix<f64>, c: usize, w: &Walk) {
+        let tw = self.tw;
+        let jc = self.chain_jacobian_of(c, w);
+        for (col, &joint) in self.chain_joints[c].iter().enumerate() {
+            for row in 0..tw {
+                j[(c * tw + row, joint)] = jc[(row, col)];
+            }
+        }
     }
 
     fn chain_jacobian_of(&self, c: usize, w: &Walk) -> DMatrix<f64> {
@@ -302,12 +307,7 @@ impl DynamicModel {
         let mut ends = Vec::with_capacity(self.chains.len());
         for c in 0..self.chains.len() {
             let w = self.walk(c, q);
-            let jc = self.chain_jacobian_of(c, &w);
-            for (col, &joint) in self.chain_joints[c].iter().enumerate() {
-                for row in 0..tw {
-                    j[(c * tw + row, joint)] = jc[(row, col)];
-                }
-            }
+            self.place_chain_jacobian(&mut j, c, &w);
             ends.push(w.end);
         }
         let jcp = (&self.annihilator * &j).select_columns(&self.passive);
@@ -328,7 +328,7 @@ impl DynamicModel {
             if c.norm() <= tol {
                 return Some((q, it));
             }
-            let step = crate::jbar::newton_step(jcp, c.as_slice())?;
+            let step = crate::jbar::newton_step(jcp, c)?;
             for (k, &p) in self.passive.iter().enumerate() {
                 q[p] += step[k];
             }

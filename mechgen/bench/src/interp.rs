@@ -6,7 +6,7 @@
 use mechgen::analysis::Evaluator;
 use mechgen::ir::{Id, NodeMatrix, Tape};
 use mechgen::model::Mechanism;
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, DVector};
 
 pub struct Interpreter {
     pub ev: Evaluator,
@@ -107,8 +107,8 @@ impl Interpreter {
         for it in 0..max_iter {
             self.step
                 .eval_into(&q, &self.params, &mut self.scratch, &mut self.out);
-            let c = &self.out[..r];
-            if c.iter().map(|x| x * x).sum::<f64>().sqrt() <= tol {
+            let c = DVector::from_column_slice(&self.out[..r]);
+            if c.norm() <= tol {
                 return Some((q, it));
             }
             let jcp = DMatrix::from_row_slice(r, np, &self.out[r..]);

@@ -3,11 +3,19 @@
 //! ([`crate::interp`]): LU when J_cp is square, least squares by QR when
 //! n_p < r (the general case).
 
-use nalgebra::DMatrix;
+use nalgebra::allocator::Allocator;
+use nalgebra::{DMatrix, DVector, DefaultAllocator, Dim, Dyn, OMatrix};
 
-/// X = J_cp⁻¹ B (J_cp⁺ B when J_cp has more rows than columns); `None`
-/// where J_cp is singular.
-pub fn solve_jcp(jcp: DMatrix<f64>, b: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+/// X = J_cp⁻¹ B (J_cp⁺ B when J_cp has more rows than columns), B a matrix
+/// or a vector; `None` where J_cp is singular.
+#[inline]
+pub fn solve_jcp<C: Dim>(
+    jcp: DMatrix<f64>,
+    b: &OMatrix<f64, Dyn, C>,
+) -> Option<OMatrix<f64, Dyn, C>>
+where
+    DefaultAllocator: Allocator<Dyn, C>,
+{
     if jcp.nrows() == jcp.ncols() {
         jcp.lu().solve(b)
     } else {
@@ -18,6 +26,7 @@ pub fn solve_jcp(jcp: DMatrix<f64>, b: &DMatrix<f64>) -> Option<DMatrix<f64>> {
 }
 
 /// J̄ = J_ma − J_mp J_cp⁻¹ J_ca (eq. 8); `None` where J_cp is singular.
+#[inline]
 pub fn reduced_jacobian(
     jca: &DMatrix<f64>,
     jcp: DMatrix<f64>,
@@ -28,7 +37,7 @@ pub fn reduced_jacobian(
 }
 
 /// The Newton step Δθ_p = −J_cp⁻¹ c (least squares when n_p < r).
-pub fn newton_step(jcp: DMatrix<f64>, c: &[f64]) -> Option<DMatrix<f64>> {
-    let minus_c = DMatrix::from_iterator(c.len(), 1, c.iter().map(|x| -x));
-    solve_jcp(jcp, &minus_c)
+#[inline]
+pub fn newton_step(jcp: DMatrix<f64>, c: DVector<f64>) -> Option<DVector<f64>> {
+    solve_jcp(jcp, &(-c))
 }

@@ -4,28 +4,13 @@
 //! every key `mechgen eval` prints, in the order it prints them.
 
 use serde_json::Value;
-use std::path::Path;
-use std::process::Command;
 
-fn root() -> &'static Path {
-    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
-}
-
-fn mechgen(args: &[&str]) -> (bool, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_mechgen"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-    )
-}
+mod common;
+use common::{mechgen, root};
 
 #[test]
 fn format_and_help_format_point_to_the_reference() {
-    let (ok, text) = mechgen(&["format"]);
+    let (ok, text, _) = mechgen(&["format"]);
     assert!(ok);
     assert_eq!(text, mechgen_cli::cli::format_help::SUMMARY);
     for doc in ["docs/format.md", "docs/method.md", "docs/eval-json.md"] {
@@ -33,7 +18,7 @@ fn format_and_help_format_point_to_the_reference() {
         assert!(root().join(doc).is_file(), "{doc} exists");
     }
     assert!(text.lines().count() <= 45, "one screen");
-    let (ok, help) = mechgen(&["help", "format"]);
+    let (ok, help, _) = mechgen(&["help", "format"]);
     assert!(ok);
     assert!(help.contains(text.lines().next().unwrap()));
     assert!(help.contains("docs/format.md"));
@@ -106,9 +91,9 @@ fn printed_keys(json: &str) -> Vec<String> {
 fn eval_json_documents_every_key_in_order() {
     let documented = documented_keys();
     assert!(documented.len() >= 15, "{documented:?}");
-    let (ok, solved) = mechgen(&["eval", "mechanisms/four_bar.yaml", "--set", "theta1=1.2"]);
+    let (ok, solved, _) = mechgen(&["eval", "mechanisms/four_bar.yaml", "--set", "theta1=1.2"]);
     assert!(ok);
-    let (ok, failed) = mechgen(&["eval", "mechanisms/four_bar.yaml", "--set", "theta1=0"]);
+    let (ok, failed, _) = mechgen(&["eval", "mechanisms/four_bar.yaml", "--set", "theta1=0"]);
     assert!(!ok, "theta1 = 0 cannot be assembled");
     for out in [solved, failed] {
         let v: Value = serde_json::from_str(&out).unwrap();

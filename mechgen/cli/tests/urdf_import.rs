@@ -8,6 +8,17 @@ use common::{import_baxter_tree, mechgen, refused, root, scratch};
 
 const TEST_ROBOT: &str = "mechgen/tests/urdf/two_links.urdf";
 
+/// `mechgen import urdf` of Baxter's two grippers (from the repository root).
+const BAXTER_TWO_ARMS: [&str; 7] = [
+    "import",
+    "urdf",
+    "mechanisms/urdf/baxter.urdf",
+    "--tip",
+    "left_gripper",
+    "--tip",
+    "right_gripper",
+];
+
 #[test]
 fn a_small_robot_is_imported_with_names_limits_home_and_folded_fixed_joints() {
     let (ok, yaml, err) = mechgen(&[
@@ -57,29 +68,13 @@ fn importing_twice_gives_the_same_bytes() {
     let (a, b) = (std::fs::read(a).unwrap(), std::fs::read(b).unwrap());
     assert!(a.len() > 1000);
     assert_eq!(a, b);
-    let (_, stdout, _) = mechgen(&[
-        "import",
-        "urdf",
-        "mechanisms/urdf/baxter.urdf",
-        "--tip",
-        "left_gripper",
-        "--tip",
-        "right_gripper",
-    ]);
+    let (_, stdout, _) = mechgen(&BAXTER_TWO_ARMS);
     assert_eq!(stdout.as_bytes(), &a[..], "-o and standard output agree");
 }
 
 #[test]
 fn two_tips_share_their_prefix_through_include() {
-    let (ok, yaml, err) = mechgen(&[
-        "import",
-        "urdf",
-        "mechanisms/urdf/baxter.urdf",
-        "--tip",
-        "left_gripper",
-        "--tip",
-        "right_gripper",
-    ]);
+    let (ok, yaml, err) = mechgen(&BAXTER_TWO_ARMS);
     assert!(ok, "{err}");
     // the paths part at `torso`: a chain of its own, included by both arms
     assert!(

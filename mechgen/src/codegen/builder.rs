@@ -354,3 +354,27 @@ pub fn write_if_changed(path: &Path, contents: &str) -> Result<(), BuildError> {
         error,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::index_source;
+
+    #[test]
+    fn the_index_lists_each_kind_sorted_whatever_the_file_order() {
+        let names = ["slider", "unicycle", "arm", "car"].map(String::from);
+        let index = index_source(&names, &[false, true, false, true]);
+        assert!(index.contains("\"/slider.rs\"") && index.contains("\"/car.rs\""));
+        assert!(index.contains("pub const MECHANISMS: &[&str] = &[\"arm\", \"slider\"];"));
+        assert!(index.contains("pub const MOBILE_ROBOTS: &[&str] = &[\"car\", \"unicycle\"];"));
+        let calls = |from: &str| -> Vec<String> {
+            let body = &index[index.find(&format!("macro_rules! {from}")).unwrap()..];
+            let body = &body[..body.find("};").unwrap()];
+            body.lines()
+                .filter_map(|l| l.trim().strip_prefix("$($callback)::+!("))
+                .map(|l| l.split_whitespace().next().unwrap().to_string())
+                .collect()
+        };
+        assert_eq!(calls("for_each_mechanism"), ["arm", "slider"]);
+        assert_eq!(calls("for_each_mobile_robot"), ["car", "unicycle"]);
+    }
+}
