@@ -123,6 +123,7 @@ macro_rules! measure {
 }
 
 #[test]
+#[allow(clippy::vec_init_then_push)] // the pushes are for_each_mechanism!'s expansion
 fn f32_against_f64_over_the_workspace() {
     let mut rows = Vec::new();
     macro_rules! row {

@@ -4,7 +4,7 @@
 
 use mechgen_test_support::yaml_stems;
 
-/// Collects the names `for_each_…!` passes, and the extra arguments.
+/// Collects the names `for_each_…!` passes into the vector named after them.
 macro_rules! push_name {
     ($m:ident, $into:ident) => {
         $into.push(stringify!($m));
@@ -22,6 +22,7 @@ fn mobile_robots_are_the_yaml_files_of_mobile() {
 }
 
 #[test]
+#[allow(clippy::vec_init_then_push)] // the pushes are the macro's expansion
 fn for_each_mechanism_calls_the_macro_once_per_module() {
     let mut names: Vec<&str> = Vec::new();
     mechanisms::for_each_mechanism!(push_name, names);
@@ -33,6 +34,7 @@ fn for_each_mechanism_calls_the_macro_once_per_module() {
 
 /// The name passed is the module itself: its constants are reachable.
 #[test]
+#[allow(clippy::vec_init_then_push)] // the pushes are the macro's expansion
 fn the_names_are_the_modules() {
     macro_rules! joints {
         ($m:ident, $into:ident) => {
