@@ -278,9 +278,9 @@ fn closed_forms_allocate_nothing() {
 /// function and a tracking step of the runtime allocate nothing, in f32 and
 /// f64.
 macro_rules! mobile_zero_alloc {
-    ($test:ident, $m:ident) => {
+    ($m:ident) => {
         #[test]
-        fn $test() {
+        fn $m() {
             use mechanisms::$m as g;
             fn run<T: Real>() -> usize {
                 let q = g::home::<T>();
@@ -312,7 +312,7 @@ macro_rules! mobile_zero_alloc {
     };
 }
 
-mobile_zero_alloc!(car_like_allocates_nothing, car_like);
-mobile_zero_alloc!(differential_drive_allocates_nothing, differential_drive);
-mobile_zero_alloc!(mobile_manipulator_allocates_nothing, mobile_manipulator);
-mobile_zero_alloc!(unicycle_allocates_nothing, unicycle);
+mod mobile_robots_allocate_nothing {
+    use super::*;
+    mechanisms::for_each_mobile_robot!(mobile_zero_alloc);
+}

@@ -27,12 +27,13 @@ fn robot(rel: &str) -> MobileRobot {
     }
 }
 
-const EXAMPLES: [&str; 4] = [
-    "mechanisms/mobile/unicycle.yaml",
-    "mechanisms/mobile/differential_drive.yaml",
-    "mechanisms/mobile/car_like.yaml",
-    "mechanisms/mobile/mobile_manipulator.yaml",
-];
+/// Every robot of `mechanisms/mobile/`, relative to the repository root.
+fn examples() -> Vec<String> {
+    mechanisms::MOBILE_ROBOTS
+        .iter()
+        .map(|n| format!("mechanisms/mobile/{n}.yaml"))
+        .collect()
+}
 const FIXTURES: [&str; 4] = [
     "mechgen/tests/mobile/integrable.yaml",
     "mechgen/tests/mobile/three_fixed_wheels.yaml",
@@ -52,7 +53,7 @@ fn matrix(model: &MobileModel, m: &[Vec<mechgen::ir::Id>], q: &[f64]) -> Vec<Vec
 
 #[test]
 fn a_times_annihilator_vanishes_over_sampled_configurations() {
-    for rel in EXAMPLES.iter().chain(&FIXTURES) {
+    for rel in examples().iter().map(String::as_str).chain(FIXTURES) {
         let r = robot(rel);
         let model = build(&r).expect("builds");
         let n = r.dim();
@@ -79,9 +80,10 @@ fn the_annihilator_has_full_column_rank_and_the_right_size() {
         ("car_like", 2),
         ("mobile_manipulator", 4),
     ];
-    for (rel, (name, nu)) in EXAMPLES.iter().zip(want) {
+    assert_eq!(want.len(), examples().len(), "one row per robot");
+    for rel in &examples() {
         let r = robot(rel);
-        assert_eq!(r.name, name);
+        let (_, nu) = *want.iter().find(|w| w.0 == r.name).expect("a row for it");
         let model = build(&r).expect("builds");
         assert_eq!(model.n_inputs(), nu, "{rel}");
         let rep = report(&r, &model);
@@ -185,7 +187,7 @@ fn degrees_of_mobility_and_steerability() {
 #[test]
 fn jacobians_through_the_annihilator_match_finite_differences() {
     // D u = d/dt P(θ(t)) along θ̇ = Ã u, by central differences of P along Ã u
-    for rel in EXAMPLES {
+    for rel in &examples() {
         let r = robot(rel);
         let model = build(&r).expect("builds");
         let nu = model.n_inputs();
@@ -389,7 +391,7 @@ fn the_mobile_front_end_never_panics_and_always_positions_its_errors() {
         (":", " "),
         ("r", "0"),
     ];
-    for rel in EXAMPLES.iter().chain(&FIXTURES) {
+    for rel in examples().iter().map(String::as_str).chain(FIXTURES) {
         let text = std::fs::read_to_string(file(rel)).unwrap();
         let mut variants: Vec<String> = (0..text.len())
             .step_by(7)
