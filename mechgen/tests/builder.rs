@@ -3,9 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-fn mechanisms() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../mechanisms")
-}
+use mechgen_test_support::mechanisms_dir as mechanisms;
 
 fn temp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("mechgen-builder-{name}-{}", std::process::id()));

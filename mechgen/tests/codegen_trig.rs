@@ -5,22 +5,14 @@
 //! test, which compiles the four-bar and the Panda both ways.)
 
 use mechgen::{generate_with, Settings, Trig};
-use std::path::Path;
 
 fn load(name: &str) -> mechgen::model::Mechanism {
-    let path = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../mechanisms"))
-        .join(format!("{name}.yaml"));
-    mechgen::frontend::load_mechanism(&path).unwrap_or_else(|d| panic!("{d}"))
+    mechgen::frontend::load_mechanism(&mechgen_test_support::yaml_path(name))
+        .unwrap_or_else(|d| panic!("{d}"))
 }
 
-const ALL: [&str; 6] = [
-    "four_bar",
-    "planar_gough_stewart",
-    "stewart_gough_6ups",
-    "coop_arms_contacts",
-    "coop_arms_rigid",
-    "panda",
-];
+/// Every mechanism of `mechanisms/`.
+use mechanisms::MECHANISMS as ALL;
 
 /// The bodies of the generated `pub fn`s, one string each.
 fn functions(source: &str) -> Vec<String> {

@@ -254,7 +254,7 @@ fn every_lint_fires_on_its_file_and_not_on_its_clean_twin() {
 
 #[test]
 fn the_lints_are_quiet_on_the_project_mechanisms() {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../mechanisms");
+    let dir = mechgen_test_support::mechanisms_dir();
     let mut files: Vec<PathBuf> = fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().path())

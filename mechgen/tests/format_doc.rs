@@ -125,8 +125,7 @@ fn the_reference_names_every_key_and_function() {
 #[test]
 fn the_first_example_is_the_four_bar_of_mechanisms() {
     let doc = format_md();
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../mechanisms/four_bar.yaml");
-    let file = std::fs::read_to_string(path).unwrap();
+    let file = mechgen_test_support::yaml_source("four_bar");
     assert_eq!(
         yaml_blocks(&doc)[0].1,
         file,

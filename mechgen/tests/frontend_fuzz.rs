@@ -239,7 +239,10 @@ fn random_text(rng: &mut Rng) -> String {
 fn seeds() -> Vec<String> {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let mut out = Vec::new();
-    for dir in [root.join("../mechanisms"), root.join("tests/errors")] {
+    for dir in [
+        mechgen_test_support::mechanisms_dir(),
+        root.join("tests/errors"),
+    ] {
         let Ok(rd) = fs::read_dir(&dir) else { continue };
         let mut paths: Vec<PathBuf> = rd
             .filter_map(|e| e.ok().map(|e| e.path()))

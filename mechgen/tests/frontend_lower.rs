@@ -3,15 +3,11 @@
 //! and each construct of the format (repeat, include, universal/spherical,
 //! rotations, runtime parameters, defaults) lowers as mechanism-format.md says.
 
-use std::path::PathBuf;
-
 use mechgen::frontend::parse_mechanism;
 use mechgen::model::expr::BinOp;
 use mechgen::model::{Constrain, Element, Expr, JointKind, Mechanism, Rotation, Space};
 
-fn mechanisms_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../mechanisms")
-}
+use mechgen_test_support::mechanisms_dir;
 
 fn load(name: &str) -> Mechanism {
     let path = mechanisms_dir().join(name);

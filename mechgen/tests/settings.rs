@@ -3,11 +3,10 @@
 //! is refused with a message that lists what would be valid.
 
 use mechgen::Settings;
-use std::path::Path;
 
 fn four_bar() -> mechgen::model::Mechanism {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../mechanisms/four_bar.yaml");
-    mechgen::frontend::load_mechanism(&path).unwrap_or_else(|d| panic!("{d}"))
+    mechgen::frontend::load_mechanism(&mechgen_test_support::yaml_path("four_bar"))
+        .unwrap_or_else(|d| panic!("{d}"))
 }
 
 /// The code lines (doc comments and the header are prose).

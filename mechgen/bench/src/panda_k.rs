@@ -12,7 +12,7 @@ pub fn urdf_path() -> PathBuf {
     if let Ok(p) = std::env::var("MECHGEN_PANDA_URDF") {
         return PathBuf::from(p);
     }
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../mechanisms/urdf/panda_arm.urdf")
+    mechgen_test_support::mechanisms_dir().join("urdf/panda_arm.urdf")
 }
 
 pub struct PandaK {

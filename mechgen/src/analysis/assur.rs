@@ -684,10 +684,8 @@ mod tests {
     use super::*;
 
     fn load(name: &str) -> Mechanism {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../mechanisms")
-            .join(format!("{name}.yaml"));
-        crate::frontend::load_mechanism(&path).unwrap_or_else(|d| panic!("{d}"))
+        crate::frontend::load_mechanism(&mechgen_test_support::yaml_path(name))
+            .unwrap_or_else(|d| panic!("{d}"))
     }
 
     fn assembled(m: &Mechanism) -> Vec<f64> {
