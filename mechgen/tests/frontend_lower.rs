@@ -3,8 +3,6 @@
 //! and each construct of the format (repeat, include, universal/spherical,
 //! rotations, runtime parameters, defaults) lowers as mechanism-format.md says.
 
-use std::path::PathBuf;
-
 use mechgen::model::BinOp;
 use mechgen::model::{Constrain, Element, Expr, JointKind, Mechanism, Rotation, Space};
 use mechgen::parse_mechanism;
@@ -25,9 +23,7 @@ fn values(e: &Element) -> Vec<Option<f64>> {
     }
 }
 
-fn mechanisms_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../mechanisms")
-}
+use mechgen_test_support::mechanisms_dir;
 
 fn load(name: &str) -> Mechanism {
     let path = mechanisms_dir().join(name);
