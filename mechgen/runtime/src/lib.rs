@@ -72,7 +72,7 @@ pub mod trig;
 
 pub use closed_form::{Branch, OutsideWorkspace};
 pub use error::MechanismError;
-pub use lu::{determinant, lu_solve, Singular};
+pub use lu::{determinant, determinant_slice, lu_solve, lu_solve_slice, rank_tolerance, Singular};
 pub use matrix::{
     all_finite, column, dot, identity, mat_add, mat_mul, mat_scale, mat_sub, mat_sub_mul, mat_vec,
     max_abs, norm, transpose, vec_max_abs, zeros, Matrix,
@@ -83,10 +83,11 @@ pub use newton::{
     SolveOptions, DEFAULT_MAX_STEP, MAX_BACKTRACKS,
 };
 pub use pose::{Pose2, Pose3, Space};
-pub use qr::{left_null_space, lstsq, lstsq_with_null};
+pub use qr::{left_null_space, lstsq, lstsq_slice, lstsq_with_null};
 pub use real::Real;
 pub use reduced::{reduced_jacobian, reduced_jacobian_lstsq, ReducedJacobianError};
 pub use svd::{
-    condition, condition_from_singular_values, manipulability, manipulability_from_singular_values,
-    singular_values, svd, Svd, MAX_SWEEPS,
+    condition, condition_from_singular_values, jacobi_in_place, manipulability,
+    manipulability_from_singular_values, singular_values, singular_values_slice, svd, Svd,
+    MAX_SWEEPS,
 };

@@ -2,7 +2,7 @@
 //! `J_cp X = J_ca` gives `X = J_cp⁻¹ J_ca` (eq. 7–8) and the Newton step
 //! `J_cp Δθ_p = −c` of the loop-closure solver.
 
-use crate::matrix::{max_abs, Matrix};
+use crate::matrix::Matrix;
 use crate::Real;
 
 /// A matrix found (numerically) singular, or unusable.
@@ -52,36 +52,76 @@ impl<T: Real> core::fmt::Display for Singular<T> {
     }
 }
 
-/// The rank tolerance `n·ε·max|a|` used by [`lu_solve`] and the QR solvers.
+/// The one rank tolerance of mechgen: a pivot (LU, the generated elimination),
+/// a diagonal entry of R (QR) or a singular value counts as zero when it is at
+/// most `n·ε·s`, with `n` the number of rows (of the larger side, for the
+/// singular values), `ε` the machine epsilon of `T` and `s` the scale of the
+/// matrix (`max|a|` for LU and the generated elimination, the largest column
+/// norm for QR, `σ_max` for the singular values). `mechgen check`, the margins
+/// of `prepare` and the generated code all decide "singular" with it.
 #[inline]
-pub(crate) fn rank_tolerance<T: Real>(n: usize, max_abs_a: T) -> T {
-    T::from_f64(n as f64) * T::EPSILON * max_abs_a
+pub fn rank_tolerance<T: Real>(n: usize, scale: T) -> T {
+    T::from_f64(n as f64) * T::EPSILON * scale
+}
+
+/// The largest absolute entry of a slice (NaN if one is NaN; `0` if empty).
+#[inline(always)]
+pub(crate) fn slice_max_abs<T: Real>(v: &[T]) -> T {
+    let mut m = T::ZERO;
+    for &x in v {
+        let ax = x.abs();
+        if ax > m || ax.is_nan() {
+            m = ax;
+        }
+    }
+    m
 }
 
 /// Solves `a·x = b` for `x` (`N`×`M`) by LU factorisation with partial pivoting.
 ///
-/// Fails with [`Singular`] when a pivot satisfies `|p| ≤ N·ε·max|a|` (which includes
-/// the zero matrix), when any entry of `a` or `b` is not finite, or when the result
-/// overflows. `N = 0` returns the empty matrix. Cost `N³/3 + N²M` multiply–adds; no
-/// allocation, no panic.
+/// Fails with [`Singular`] when a pivot satisfies `|p| ≤ N·ε·max|a|`
+/// ([`rank_tolerance`]; which includes the zero matrix), when any entry of `a`
+/// or `b` is not finite, or when the result overflows. `N = 0` returns the
+/// empty matrix. Cost `N³/3 + N²M` multiply–adds; no allocation, no panic.
+/// The same routine as [`lu_solve_slice`], at sizes known at compile time.
+#[inline]
 pub fn lu_solve<T: Real, const N: usize, const M: usize>(
     a: &Matrix<T, N, N>,
     b: &Matrix<T, N, M>,
 ) -> Result<Matrix<T, N, M>, Singular<T>> {
-    let scale = max_abs(a);
-    if !scale.is_finite() || !max_abs(b).is_finite() {
-        return Err(Singular::non_finite());
-    }
-    let tol = rank_tolerance(N, scale);
     let mut a = *a;
     let mut x = *b;
+    lu_solve_slice(a.as_flattened_mut(), x.as_flattened_mut(), N, M)?;
+    Ok(x)
+}
 
-    for k in 0..N {
+/// [`lu_solve`] at run-time sizes: `a` is `n`×`n`, `x` is `n`×`m`, both
+/// row-major; `x` holds `b` on entry and the solution on success, `a` is
+/// overwritten by its factors. Slices of the wrong length are refused as
+/// [`Singular::non_finite`]. No allocation, no panic.
+#[inline(always)]
+pub fn lu_solve_slice<T: Real>(
+    a: &mut [T],
+    x: &mut [T],
+    n: usize,
+    m: usize,
+) -> Result<(), Singular<T>> {
+    if a.len() != n * n || x.len() != n * m {
+        return Err(Singular::non_finite());
+    }
+    let scale = slice_max_abs(a);
+    if !scale.is_finite() || !slice_max_abs(x).is_finite() {
+        return Err(Singular::non_finite());
+    }
+    let tol = rank_tolerance(n, scale);
+    // Rows as `chunks_exact(n)` (n ≥ 1 inside the loop) and checked ranges:
+    // nothing here can index out of bounds.
+    for k in 0..n {
         // Partial pivoting: the largest |a[i][k]|, i ≥ k.
         let mut p = k;
-        let mut best = a[k][k].abs();
-        for i in (k + 1)..N {
-            let v = a[i][k].abs();
+        let mut best = a.get(k * n + k).map_or(T::ZERO, |v| v.abs());
+        for i in (k + 1)..n {
+            let v = a.get(i * n + k).map_or(T::ZERO, |v| v.abs());
             if v > best {
                 best = v;
                 p = i;
@@ -93,53 +133,76 @@ pub fn lu_solve<T: Real, const N: usize, const M: usize>(
                 magnitude: best,
             });
         }
-        // Swap rows k and p (written with the loop index so that every index is
-        // provably in range).
-        for i in (k + 1)..N {
-            if i == p {
-                a.swap(k, i);
-                x.swap(k, i);
-            }
-        }
+        swap_rows(a, n, k, p);
+        swap_rows(x, m, k, p);
+        let Some((top, below)) = a.split_at_mut_checked((k + 1) * n) else {
+            return Err(Singular::non_finite());
+        };
+        let pivot_row = top.get(k * n..).unwrap_or(&[]);
         // |a[k][k]| = best > tol ≥ 0: the division is safe.
-        let inv = T::ONE / a[k][k];
-        for i in (k + 1)..N {
-            let l = a[i][k] * inv;
+        let inv = T::ONE / pivot_row.get(k).copied().unwrap_or(T::ONE);
+        let Some((xtop, xbelow)) = x.split_at_mut_checked((k + 1) * m) else {
+            return Err(Singular::non_finite());
+        };
+        let x_pivot = xtop.get(k * m..).unwrap_or(&[]);
+        for (i, row) in below.chunks_exact_mut(n).enumerate() {
+            let l = row.get(k).copied().unwrap_or(T::ZERO) * inv;
             if l == T::ZERO {
                 continue;
             }
-            a[i][k] = l;
-            for j in (k + 1)..N {
-                let akj = a[k][j];
-                a[i][j] -= l * akj;
+            if let Some(v) = row.get_mut(k) {
+                *v = l;
             }
-            for j in 0..M {
-                let xkj = x[k][j];
-                x[i][j] -= l * xkj;
+            for (v, &akj) in row.iter_mut().zip(pivot_row.iter()).skip(k + 1) {
+                *v -= l * akj;
+            }
+            let xrow = xbelow.get_mut(i * m..(i + 1) * m).unwrap_or(&mut []);
+            for (v, &xkj) in xrow.iter_mut().zip(x_pivot.iter()) {
+                *v -= l * xkj;
             }
         }
     }
 
     // Back substitution with the upper triangle; every diagonal entry passed the
     // pivot test above.
-    for k in (0..N).rev() {
-        for i in (k + 1)..N {
-            let aki = a[k][i];
-            for j in 0..M {
-                let xij = x[i][j];
-                x[k][j] -= aki * xij;
+    for k in (0..n).rev() {
+        let row = a.get(k * n..(k + 1) * n).unwrap_or(&[]);
+        let Some((xtop, xbelow)) = x.split_at_mut_checked((k + 1) * m) else {
+            return Err(Singular::non_finite());
+        };
+        let xk = xtop.get_mut(k * m..).unwrap_or(&mut []);
+        for (i, &aki) in row.iter().enumerate().skip(k + 1) {
+            let xi = xbelow.get((i - k - 1) * m..(i - k) * m).unwrap_or(&[]);
+            for (v, &xij) in xk.iter_mut().zip(xi.iter()) {
+                *v -= aki * xij;
             }
         }
-        let d = a[k][k];
-        for j in 0..M {
-            x[k][j] /= d;
+        let d = row.get(k).copied().unwrap_or(T::ONE);
+        for v in xk.iter_mut() {
+            *v /= d;
         }
     }
 
-    if max_abs(&x).is_finite() {
-        Ok(x)
+    if slice_max_abs(x).is_finite() {
+        Ok(())
     } else {
         Err(Singular::non_finite())
+    }
+}
+
+/// Swaps rows `i ≤ j` of a row-major matrix with rows of `cols` entries.
+#[inline(always)]
+fn swap_rows<T: Real>(a: &mut [T], cols: usize, i: usize, j: usize) {
+    if i == j {
+        return;
+    }
+    if let Some((top, bottom)) = a.split_at_mut_checked(j * cols) {
+        if let (Some(ri), Some(rj)) = (
+            top.get_mut(i * cols..(i + 1) * cols),
+            bottom.get_mut(..cols),
+        ) {
+            ri.swap_with_slice(rj);
+        }
     }
 }
 
@@ -147,15 +210,26 @@ pub fn lu_solve<T: Real, const N: usize, const M: usize>(
 ///
 /// Exactly `0` when a pivot is exactly zero; NaN if an entry is NaN. Provided for
 /// diagnostics (the sign tells the assembly mode); use the singular values for
-/// conditioning.
+/// conditioning. The same routine as [`determinant_slice`].
+#[inline]
 pub fn determinant<T: Real, const N: usize>(a: &Matrix<T, N, N>) -> T {
     let mut a = *a;
+    determinant_slice(a.as_flattened_mut(), N)
+}
+
+/// [`determinant`] of a row-major `n`×`n` matrix at run-time size (`a` is
+/// overwritten; NaN for a slice of the wrong length).
+#[inline(always)]
+pub fn determinant_slice<T: Real>(a: &mut [T], n: usize) -> T {
+    if a.len() != n * n {
+        return T::NAN;
+    }
     let mut det = T::ONE;
-    for k in 0..N {
+    for k in 0..n {
         let mut p = k;
-        let mut best = a[k][k].abs();
-        for i in (k + 1)..N {
-            let v = a[i][k].abs();
+        let mut best = a.get(k * n + k).map_or(T::ZERO, |v| v.abs());
+        for i in (k + 1)..n {
+            let v = a.get(i * n + k).map_or(T::ZERO, |v| v.abs());
             if v > best || v.is_nan() {
                 best = v;
                 p = i;
@@ -167,19 +241,20 @@ pub fn determinant<T: Real, const N: usize>(a: &Matrix<T, N, N>) -> T {
         if best == T::ZERO {
             return T::ZERO;
         }
-        for i in (k + 1)..N {
-            if i == p {
-                a.swap(k, i);
-                det = -det;
-            }
+        if p != k {
+            swap_rows(a, n, k, p);
+            det = -det;
         }
-        let akk = a[k][k];
+        let Some((top, below)) = a.split_at_mut_checked((k + 1) * n) else {
+            return T::NAN;
+        };
+        let pivot_row = top.get(k * n..).unwrap_or(&[]);
+        let akk = pivot_row.get(k).copied().unwrap_or(T::ONE);
         det *= akk;
-        for i in (k + 1)..N {
-            let l = a[i][k] / akk;
-            for j in (k + 1)..N {
-                let akj = a[k][j];
-                a[i][j] -= l * akj;
+        for row in below.chunks_exact_mut(n) {
+            let l = row.get(k).copied().unwrap_or(T::ZERO) / akk;
+            for (v, &akj) in row.iter_mut().zip(pivot_row.iter()).skip(k + 1) {
+                *v -= l * akj;
             }
         }
     }

@@ -9,19 +9,17 @@
 //! Every function takes `A` as `R`×`P` with `P ≤ R` (checked at compile time) and
 //! never panics or allocates.
 
-use crate::lu::Singular;
-use crate::matrix::{max_abs, zeros, Matrix};
+use crate::lu::{rank_tolerance, slice_max_abs, Singular};
+use crate::matrix::{zeros, Matrix};
 use crate::Real;
 
-/// The Euclidean norm of column `j` of `a` from row `from` down, scaled against
-/// overflow and underflow (finite input assumed).
-fn column_norm<T: Real, const R: usize, const P: usize>(
-    a: &Matrix<T, R, P>,
-    j: usize,
-    from: usize,
-) -> T {
+/// The Euclidean norm of column `j` of the row-major `a` (rows of `p` entries)
+/// from row `from` down, scaled against overflow and underflow (finite input
+/// assumed).
+#[inline(always)]
+fn column_norm<T: Real>(a: &[T], p: usize, j: usize, from: usize) -> T {
     let mut m = T::ZERO;
-    for row in a.iter().skip(from) {
+    for row in a.chunks_exact(p.max(1)).skip(from) {
         if let Some(&x) = row.get(j) {
             m = m.max(x.abs());
         }
@@ -30,7 +28,7 @@ fn column_norm<T: Real, const R: usize, const P: usize>(
         return m;
     }
     let mut s = T::ZERO;
-    for row in a.iter().skip(from) {
+    for row in a.chunks_exact(p.max(1)).skip(from) {
         if let Some(&x) = row.get(j) {
             let y = x / m;
             s += y * y;
@@ -39,28 +37,35 @@ fn column_norm<T: Real, const R: usize, const P: usize>(
     m * s.sqrt()
 }
 
-/// Reduces `a` to upper-triangular `R₁` (in its first `P` rows) by `P` Householder
-/// reflections, applying them to `b` as well, which becomes `Qᵀb`.
+/// Reduces `a` (`r`×`p`, row-major, `p ≤ r`) to upper-triangular `R₁` (in its
+/// first `p` rows) by `p` Householder reflections, applying them to `b`
+/// (`r`×`m`) as well, which becomes `Qᵀb`.
 ///
-/// Fails if an entry is not finite or a diagonal entry `|R_jj|` is at most
-/// `R·ε·(largest column norm of a)`.
-fn householder<T: Real, const R: usize, const P: usize, const M: usize>(
-    a: &mut Matrix<T, R, P>,
-    b: &mut Matrix<T, R, M>,
+/// Fails if an entry is not finite, the sizes do not match, or a diagonal
+/// entry `|R_jj|` is at most `r·ε·(largest column norm of a)`
+/// ([`crate::rank_tolerance`]).
+#[inline(always)]
+fn householder<T: Real>(
+    a: &mut [T],
+    b: &mut [T],
+    r: usize,
+    p: usize,
+    m: usize,
 ) -> Result<(), Singular<T>> {
-    const { assert!(P <= R, "QR needs at least as many rows as columns (P <= R)") }
-    if !max_abs(a).is_finite() || !max_abs(b).is_finite() {
+    if p > r || a.len() != r * p || b.len() != r * m {
+        return Err(Singular::non_finite());
+    }
+    if !slice_max_abs(a).is_finite() || !slice_max_abs(b).is_finite() {
         return Err(Singular::non_finite());
     }
     let mut scale = T::ZERO;
-    for j in 0..P {
-        scale = scale.max(column_norm(a, j, 0));
+    for j in 0..p {
+        scale = scale.max(column_norm(a, p, j, 0));
     }
-    let tol = crate::lu::rank_tolerance(R, scale);
+    let tol = rank_tolerance(r, scale);
 
-    let mut v = [T::ZERO; R];
-    for j in 0..P.min(R) {
-        let sigma = column_norm(a, j, j);
+    for j in 0..p {
+        let sigma = column_norm(a, p, j, j);
         if sigma <= tol {
             return Err(Singular {
                 pivot: j,
@@ -70,76 +75,120 @@ fn householder<T: Real, const R: usize, const P: usize, const M: usize>(
         // H = I − τ v vᵀ with v_j = 1 maps the column to β e_j (LAPACK's dlarfg):
         // β = −sign(x₀)σ, τ = (β − x₀)/β ∈ [1, 2], v_i = x_i / (x₀ − β);
         // |β| = σ > 0 and |x₀ − β| = |x₀| + σ > 0, so both divisions are safe.
-        let x0 = a[j][j];
+        // v_i (i > j) is kept below the diagonal of column j until the
+        // reflection has been applied, then that part is zeroed.
+        let x0 = a.get(j * p + j).copied().unwrap_or(T::ZERO);
         let beta = -sigma.copysign(x0);
         let tau = (beta - x0) / beta;
         let denom = x0 - beta;
-        for i in 0..R {
-            v[i] = if i < j {
-                T::ZERO
-            } else if i == j {
+        for row in a.chunks_exact_mut(p).skip(j + 1) {
+            if let Some(x) = row.get_mut(j) {
+                *x /= denom;
+            }
+        }
+        if let Some(x) = a.get_mut(j * p + j) {
+            *x = beta;
+        }
+        let v = |a: &[T], i: usize| -> T {
+            if i == j {
                 T::ONE
             } else {
-                a[i][j] / denom
-            };
-        }
-        a[j][j] = beta;
-        for i in (j + 1)..R {
-            a[i][j] = T::ZERO;
-        }
-        for c in (j + 1)..P {
+                a.get(i * p + j).copied().unwrap_or(T::ZERO)
+            }
+        };
+        for c in (j + 1)..p {
             let mut s = T::ZERO;
-            for i in j..R {
-                s += v[i] * a[i][c];
+            for (i, row) in a.chunks_exact(p).enumerate().skip(j) {
+                s += v(a, i) * row.get(c).copied().unwrap_or(T::ZERO);
             }
             s *= tau;
-            for i in j..R {
-                a[i][c] -= s * v[i];
+            for i in j..r {
+                let vi = v(a, i);
+                if let Some(x) = a.get_mut(i * p + c) {
+                    *x -= s * vi;
+                }
             }
         }
-        for c in 0..M {
+        for c in 0..m {
             let mut s = T::ZERO;
-            for i in j..R {
-                s += v[i] * b[i][c];
+            for (i, row) in b.chunks_exact(m.max(1)).enumerate().skip(j) {
+                s += v(a, i) * row.get(c).copied().unwrap_or(T::ZERO);
             }
             s *= tau;
-            for i in j..R {
-                b[i][c] -= s * v[i];
+            for (i, row) in b.chunks_exact_mut(m.max(1)).enumerate().skip(j) {
+                if let Some(x) = row.get_mut(c) {
+                    *x -= s * v(a, i);
+                }
+            }
+        }
+        for row in a.chunks_exact_mut(p).skip(j + 1) {
+            if let Some(x) = row.get_mut(j) {
+                *x = T::ZERO;
             }
         }
     }
     Ok(())
 }
 
-/// Solves `R₁ x = y` (upper-triangular `R₁` = the first `P` rows of `a`, `y` = the
-/// first `P` rows of `qtb`).
-fn back_substitute<T: Real, const R: usize, const P: usize, const M: usize>(
-    a: &Matrix<T, R, P>,
-    qtb: &Matrix<T, R, M>,
-) -> Matrix<T, P, M> {
-    let mut r1 = zeros::<T, P, P>();
-    for (dst, src) in r1.iter_mut().zip(a.iter()) {
-        *dst = *src;
-    }
-    let mut x = zeros::<T, P, M>();
-    for (dst, src) in x.iter_mut().zip(qtb.iter()) {
-        *dst = *src;
-    }
-    for k in (0..P).rev() {
-        for i in (k + 1)..P {
-            let rki = r1[k][i];
-            for j in 0..M {
-                let xij = x[i][j];
-                x[k][j] -= rki * xij;
+/// Solves `R₁ x = y` in place: `R₁` is the upper triangle of the first `p`
+/// rows of `a` (rows of `p` entries), `y` the first `p` rows of `qtb` (rows of
+/// `m` entries), overwritten by `x`.
+#[inline(always)]
+fn back_substitute<T: Real>(a: &[T], qtb: &mut [T], p: usize, m: usize) {
+    for k in (0..p).rev() {
+        let row = a.get(k * p..(k + 1) * p).unwrap_or(&[]);
+        let Some((xtop, xbelow)) = qtb.split_at_mut_checked((k + 1) * m) else {
+            return;
+        };
+        let xk = xtop.get_mut(k * m..).unwrap_or(&mut []);
+        for (i, &rki) in row.iter().enumerate().skip(k + 1) {
+            let xi = xbelow.get((i - k - 1) * m..(i - k) * m).unwrap_or(&[]);
+            for (v, &xij) in xk.iter_mut().zip(xi.iter()) {
+                *v -= rki * xij;
             }
         }
         // |R_kk| passed the rank test in `householder`.
-        let d = r1[k][k];
-        for j in 0..M {
-            x[k][j] /= d;
+        let d = row.get(k).copied().unwrap_or(T::ONE);
+        for v in xk.iter_mut() {
+            *v /= d;
         }
     }
-    x
+}
+
+/// [`lstsq`] at run-time sizes: `a` is `r`×`p` (`p ≤ r`) and `b` is `r`×`m`,
+/// both row-major and overwritten; on success the first `p·m` entries of `b`
+/// are `X = A⁺B` (row-major `p`×`m`) and the remaining `(r − p)·m` are `Q₂ᵀB`
+/// (the least-squares residual, and the consistency rows of the general case).
+/// The same routine as the const-generic solvers; no allocation, no panic.
+#[inline(always)]
+pub fn lstsq_slice<T: Real>(
+    a: &mut [T],
+    b: &mut [T],
+    r: usize,
+    p: usize,
+    m: usize,
+) -> Result<(), Singular<T>> {
+    householder(a, b, r, p, m)?;
+    back_substitute(a, b, p, m);
+    if slice_max_abs(b).is_finite() {
+        Ok(())
+    } else {
+        Err(Singular::non_finite())
+    }
+}
+
+/// `(X, Q₂ᵀB)` of `A X ≈ B` at sizes known at compile time, by [`lstsq_slice`].
+#[allow(clippy::type_complexity)]
+#[inline(always)]
+fn solve_with_rest<T: Real, const R: usize, const P: usize, const M: usize>(
+    a: &Matrix<T, R, P>,
+    b: &Matrix<T, R, M>,
+) -> Result<Matrix<T, R, M>, Singular<T>> {
+    const { assert!(P <= R, "QR needs at least as many rows as columns (P <= R)") }
+    let mut a = *a;
+    let mut qtb = *b;
+    lstsq_slice(a.as_flattened_mut(), qtb.as_flattened_mut(), R, P, M)?;
+    Ok(qtb)
 }
 
 /// Least squares: `X = A⁺B`, minimising `‖A X − B‖` column by column, for `A` (`R`×`P`,
@@ -152,15 +201,12 @@ pub fn lstsq<T: Real, const R: usize, const P: usize, const M: usize>(
     a: &Matrix<T, R, P>,
     b: &Matrix<T, R, M>,
 ) -> Result<Matrix<T, P, M>, Singular<T>> {
-    let mut a = *a;
-    let mut qtb = *b;
-    householder(&mut a, &mut qtb)?;
-    let x = back_substitute(&a, &qtb);
-    if max_abs(&x).is_finite() {
-        Ok(x)
-    } else {
-        Err(Singular::non_finite())
+    let qtb = solve_with_rest(a, b)?;
+    let mut x = zeros::<T, P, M>();
+    for (dst, src) in x.iter_mut().zip(qtb.iter()) {
+        *dst = *src;
     }
+    Ok(x)
 }
 
 /// Least squares with the left null space: returns `(X, Q₂ᵀB)` where `X = A⁺B`
@@ -180,19 +226,16 @@ pub fn lstsq_with_null<T: Real, const R: usize, const P: usize, const M: usize, 
     b: &Matrix<T, R, M>,
 ) -> Result<(Matrix<T, P, M>, Matrix<T, K, M>), Singular<T>> {
     const { assert!(P + K == R, "lstsq_with_null needs K = R - P") }
-    let mut a = *a;
-    let mut qtb = *b;
-    householder(&mut a, &mut qtb)?;
-    let x = back_substitute(&a, &qtb);
+    let qtb = solve_with_rest(a, b)?;
+    let mut x = zeros::<T, P, M>();
+    for (dst, src) in x.iter_mut().zip(qtb.iter()) {
+        *dst = *src;
+    }
     let mut c = zeros::<T, K, M>();
     for (dst, src) in c.iter_mut().zip(qtb.iter().skip(P)) {
         *dst = *src;
     }
-    if max_abs(&x).is_finite() && max_abs(&c).is_finite() {
-        Ok((x, c))
-    } else {
-        Err(Singular::non_finite())
-    }
+    Ok((x, c))
 }
 
 /// `Q₂ᵀ` (`K`×`R`, `K = R − P`): the rows are an orthonormal basis of the left null

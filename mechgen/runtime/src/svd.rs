@@ -14,6 +14,7 @@
 //! scaled by its largest entry first, so nothing overflows or underflows for finite
 //! input.
 
+use crate::lu::slice_max_abs;
 use crate::matrix::{identity, max_abs, transpose, zeros, Matrix};
 use crate::Real;
 
@@ -66,10 +67,12 @@ impl<T: Real, const R: usize, const C: usize, const K: usize> Svd<T, R, C, K> {
     }
 }
 
-/// The Euclidean norm of column `j` of `w`, scaled against underflow.
-fn col_norm<T: Real, const M: usize, const N: usize>(w: &Matrix<T, M, N>, j: usize) -> T {
+/// The Euclidean norm of column `j` of the row-major `w` (rows of `n`
+/// entries), scaled against underflow.
+#[inline(always)]
+fn col_norm<T: Real>(w: &[T], n: usize, j: usize) -> T {
     let mut m = T::ZERO;
-    for row in w.iter() {
+    for row in w.chunks_exact(n.max(1)) {
         if let Some(&x) = row.get(j) {
             m = m.max(x.abs());
         }
@@ -78,13 +81,144 @@ fn col_norm<T: Real, const M: usize, const N: usize>(w: &Matrix<T, M, N>, j: usi
         return m;
     }
     let mut s = T::ZERO;
-    for row in w.iter() {
+    for row in w.chunks_exact(n.max(1)) {
         if let Some(&x) = row.get(j) {
             let y = x / m;
             s += y * y;
         }
     }
     m * s.sqrt()
+}
+
+/// Rotates columns `p` and `q` of the row-major `w` (rows of `n` entries).
+#[inline(always)]
+fn rotate<T: Real>(w: &mut [T], n: usize, p: usize, q: usize, c: T, s: T) {
+    for row in w.chunks_exact_mut(n.max(1)) {
+        let (x, y) = (
+            row.get(p).copied().unwrap_or(T::ZERO),
+            row.get(q).copied().unwrap_or(T::ZERO),
+        );
+        if let Some(v) = row.get_mut(p) {
+            *v = c * x - s * y;
+        }
+        if let Some(v) = row.get_mut(q) {
+            *v = s * x + c * y;
+        }
+    }
+}
+
+/// Swaps columns `i` and `j` of the row-major `w` (rows of `n` entries).
+#[inline(always)]
+fn swap_columns<T: Real>(w: &mut [T], n: usize, i: usize, j: usize) {
+    for row in w.chunks_exact_mut(n.max(1)) {
+        if i < row.len() && j < row.len() {
+            row.swap(i, j);
+        }
+    }
+}
+
+/// One-sided (Hestenes) Jacobi at run-time sizes, in place: `w` is `m`×`n`
+/// row-major (meant for `m ≥ n`), finite, already scaled by its largest entry;
+/// its columns are rotated until orthogonal (`W ← A V`), the rotations are
+/// accumulated in `v` (`n`×`n` row-major, the identity on entry) if given,
+/// `sigma` (length `n`) receives the column norms, and columns, `sigma` and `v`
+/// are sorted by descending `sigma`. The routine behind [`singular_values`],
+/// [`svd`] and [`singular_values_slice`]; no allocation, no panic.
+#[inline(always)]
+pub fn jacobi_in_place<T: Real>(
+    w: &mut [T],
+    m: usize,
+    n: usize,
+    mut v: Option<&mut [T]>,
+    sigma: &mut [T],
+) {
+    if w.len() != m * n || sigma.len() != n {
+        return;
+    }
+    for _sweep in 0..MAX_SWEEPS {
+        let mut rotated = false;
+        for p in 0..n {
+            for q in (p + 1)..n {
+                let (mut alpha, mut beta, mut gamma) = (T::ZERO, T::ZERO, T::ZERO);
+                for row in w.chunks_exact(n) {
+                    let (x, y) = (
+                        row.get(p).copied().unwrap_or(T::ZERO),
+                        row.get(q).copied().unwrap_or(T::ZERO),
+                    );
+                    alpha += x * x;
+                    beta += y * y;
+                    gamma += x * y;
+                }
+                if gamma.abs() <= T::EPSILON * alpha.sqrt() * beta.sqrt() {
+                    continue;
+                }
+                rotated = true;
+                // Rotation that zeroes the (p, q) entry of WᵀW; gamma ≠ 0 here.
+                // zeta may overflow to ±∞, which gives t = 0 (no rotation), not NaN.
+                let zeta = (beta - alpha) / (T::TWO * gamma);
+                let t = T::ONE.copysign(zeta) / (zeta.abs() + T::ONE.hypot(zeta));
+                let c = T::ONE / T::ONE.hypot(t);
+                let s = c * t;
+                rotate(w, n, p, q, c, s);
+                if let Some(v) = v.as_deref_mut() {
+                    rotate(v, n, p, q, c, s);
+                }
+            }
+        }
+        if !rotated {
+            break;
+        }
+    }
+
+    for (j, sj) in sigma.iter_mut().enumerate() {
+        *sj = col_norm(w, n, j);
+    }
+    // Sort descending (selection sort).
+    for i in 0..n {
+        let mut best = i;
+        for j in (i + 1)..n {
+            if sigma.get(j) > sigma.get(best) {
+                best = j;
+            }
+        }
+        if best != i {
+            sigma.swap(i, best);
+            swap_columns(w, n, i, best);
+            if let Some(v) = v.as_deref_mut() {
+                swap_columns(v, n, i, best);
+            }
+        }
+    }
+}
+
+/// The singular values of the row-major `rows`×`cols` matrix `a`, descending,
+/// into `sigma` (length `min(rows, cols)`), at run-time sizes. `a` is
+/// overwritten; when `rows < cols` it must hold `Aᵀ` instead (`cols`×`rows`),
+/// as the one-sided Jacobi works on the taller side. All NaN if an entry is
+/// not finite. The same routine as [`singular_values`].
+#[inline(always)]
+pub fn singular_values_slice<T: Real>(a: &mut [T], rows: usize, cols: usize, sigma: &mut [T]) {
+    let (m, n) = if rows >= cols {
+        (rows, cols)
+    } else {
+        (cols, rows)
+    };
+    let scale = slice_max_abs(a);
+    if !scale.is_finite() {
+        sigma.iter_mut().for_each(|s| *s = T::NAN);
+        return;
+    }
+    if scale == T::ZERO {
+        sigma.iter_mut().for_each(|s| *s = T::ZERO);
+        return;
+    }
+    for x in a.iter_mut() {
+        *x /= scale;
+    }
+    jacobi_in_place(a, m, n, None, sigma);
+    for s in sigma.iter_mut() {
+        *s *= scale;
+    }
 }
 
 /// One-sided Jacobi on `a` (`M`×`N`, meant for `M ≥ N`; total for any sizes).
@@ -110,71 +244,12 @@ fn jacobi<T: Real, const M: usize, const N: usize>(
             *x /= scale;
         }
     }
-
-    for _sweep in 0..MAX_SWEEPS {
-        let mut rotated = false;
-        for p in 0..N {
-            for q in (p + 1)..N {
-                let (mut alpha, mut beta, mut gamma) = (T::ZERO, T::ZERO, T::ZERO);
-                for row in w.iter() {
-                    let (x, y) = (row[p], row[q]);
-                    alpha += x * x;
-                    beta += y * y;
-                    gamma += x * y;
-                }
-                if gamma.abs() <= T::EPSILON * alpha.sqrt() * beta.sqrt() {
-                    continue;
-                }
-                rotated = true;
-                // Rotation that zeroes the (p, q) entry of WᵀW; gamma ≠ 0 here.
-                // zeta may overflow to ±∞, which gives t = 0 (no rotation), not NaN.
-                let zeta = (beta - alpha) / (T::TWO * gamma);
-                let t = T::ONE.copysign(zeta) / (zeta.abs() + T::ONE.hypot(zeta));
-                let c = T::ONE / T::ONE.hypot(t);
-                let s = c * t;
-                for row in w.iter_mut() {
-                    let (x, y) = (row[p], row[q]);
-                    row[p] = c * x - s * y;
-                    row[q] = s * x + c * y;
-                }
-                if vectors {
-                    for row in v.iter_mut() {
-                        let (x, y) = (row[p], row[q]);
-                        row[p] = c * x - s * y;
-                        row[q] = s * x + c * y;
-                    }
-                }
-            }
-        }
-        if !rotated {
-            break;
-        }
-    }
-
-    for j in 0..N {
-        sigma[j] = col_norm(&w, j);
-    }
-    // Sort descending (selection sort; the swap is written with the loop index so
-    // that every index is provably in range).
-    for i in 0..N {
-        let mut best = i;
-        for j in (i + 1)..N {
-            if sigma[j] > sigma[best] {
-                best = j;
-            }
-        }
-        for j in (i + 1)..N {
-            if j == best {
-                sigma.swap(i, j);
-                for row in w.iter_mut() {
-                    row.swap(i, j);
-                }
-                for row in v.iter_mut() {
-                    row.swap(i, j);
-                }
-            }
-        }
-    }
+    let vv = if vectors {
+        Some(v.as_flattened_mut())
+    } else {
+        None
+    };
+    jacobi_in_place(w.as_flattened_mut(), M, N, vv, &mut sigma);
     if !vectors {
         return (u, sigma, v, scale);
     }

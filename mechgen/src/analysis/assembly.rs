@@ -3,7 +3,21 @@
 //! passive joints cannot absorb the error (closures of active joints only, the
 //! general case n_p < r), the smallest change of all joints, θ ← θ − J_c⁺ c,
 //! closes a home that is already within [`ACTIVE_CLOSE`], and says so.
+//!
+//! Why Levenberg–Marquardt here and not the runtime's Newton
+//! (`solve_closure`, which the generated code and the interpreter's branch
+//! continuation use): the written home is a seed that may be far from the
+//! closure (a hand-typed `home`, a crank angle in degrees by mistake), and
+//! there J_cp may be singular or Newton's full step may leave the basin;
+//! the damped step λ(1 + diag JᵀJ) always exists and only accepts steps that
+//! lower |c|², so assembly either closes or fails with a message rather than
+//! jumping to another assembly mode. It also handles n_p > rank J_cp (the
+//! least-squares polish of a redundant description), where Newton's pivot
+//! test refuses. Its linear algebra is the runtime's: the damped normal
+//! equations are solved by the runtime's LU, the minimum-norm step by the
+//! runtime's Jacobi SVD.
 
+use super::dense::Dense;
 use super::evaluate::{columns, Evaluator};
 
 /// A residual this small counts as assembled.
@@ -156,11 +170,14 @@ fn levenberg_marquardt(ev: &Evaluator, q: &mut [f64], vars: &[usize]) -> usize {
             for k in 0..vars.len() {
                 a[(k, k)] += mu * (1.0 + h[(k, k)]);
             }
-            let Some(step) = a.cholesky_solve(&minus_g) else {
+            // The runtime's LU (the pivot test of every solve): a is
+            // symmetric positive definite for μ > 0 unless H is not finite.
+            let Ok(step) = a.lu_solve(&Dense::column(minus_g.clone())) else {
                 mu *= 10.0;
                 continue;
             };
-            let trial = moved(q, vars, &step);
+            let step = step.as_slice();
+            let trial = moved(q, vars, step);
             let ct = ev.residual(&trial);
             let trial_cost = ct.norm_squared();
             if trial_cost < cost {

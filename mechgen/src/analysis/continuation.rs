@@ -195,21 +195,21 @@ pub fn solve_on_branch(
     }
 }
 
-/// Δ with J_cp Δ = −c (least squares when n_p < r); `None` when singular.
+/// Δ with J_cp Δ = −c (least squares when n_p < r), as the runtime's
+/// `solve_closure` steps: LU when square, Householder QR when tall; `None`
+/// when their pivot test finds J_cp singular (`|p| ≤ r·ε·scale`,
+/// [`mechgen_runtime::rank_tolerance`]).
 fn newton_step(j: &Dense, c: &Dense) -> Option<Vec<f64>> {
-    let sv = j.singular_values();
-    let smax = sv.first().copied().unwrap_or(0.0);
-    let smin = sv.last().copied().unwrap_or(0.0);
-    if j.ncols() == 0 || j.ncols() > j.nrows() || smin.is_nan() || smin <= 1e-13 * smax.max(1.0) {
+    if j.ncols() == 0 || j.ncols() > j.nrows() {
         return None;
     }
-    let minus_c: Vec<f64> = c.iter().map(|v| -v).collect();
-    if j.is_square() {
-        return j
-            .lu_solve(&Dense::column(minus_c))
-            .map(|x| x.as_slice().to_vec());
-    }
-    Some(j.min_norm_solve(&minus_c, 0.0))
+    let minus_c = Dense::column(c.iter().map(|v| -v).collect());
+    let step = if j.is_square() {
+        j.lu_solve(&minus_c)
+    } else {
+        j.qr_solve(&minus_c)
+    };
+    step.ok().map(|x| x.as_slice().to_vec())
 }
 
 /// `v` moved by a multiple of 2π to within π of `reference` when `revolute`.

@@ -1,12 +1,14 @@
 //! Dense matrices of run-time size for the interpreter side: the numbers of
 //! `check`, `eval`, the simulator and the assembly at home.
 //!
-//! Small on purpose (the generator library carries no linear-algebra crate):
-//! products, the one-sided Jacobi SVD (the singular values that decide
-//! "singular" here, as the runtime's Jacobi SVD does for generated code),
-//! LU with partial pivoting, Householder least squares, Cholesky, and the
-//! minimum-norm least-squares step.
+//! Storage and products only: every factorisation is the runtime's own
+//! routine at run-time sizes (`mechgen_runtime::{lu_solve_slice,
+//! determinant_slice, lstsq_slice, jacobi_in_place, singular_values_slice}`),
+//! the very code the generated functions call at compile-time sizes, so that
+//! `check` and the generated code decide "singular" with the same pivot test
+//! and the same tolerance ([`mechgen_runtime::rank_tolerance`]).
 
+use mechgen_runtime::Singular;
 use std::ops::{Index, IndexMut, Mul, Sub};
 
 /// A row-major `rows × cols` matrix of `f64`.
@@ -16,10 +18,6 @@ pub struct Dense {
     cols: usize,
     data: Vec<f64>,
 }
-
-/// Sweeps of the one-sided Jacobi SVD; it converges quadratically, so this
-/// bound is reached only on non-finite input.
-const JACOBI_SWEEPS: usize = 60;
 
 impl Dense {
     /// The zero matrix.
@@ -86,33 +84,11 @@ impl Dense {
         self.rows == self.cols
     }
 
-    /// The determinant of a square matrix (LU with partial pivoting; 1 for 0×0).
+    /// The determinant of a square matrix (the runtime's LU with partial
+    /// pivoting; 1 for 0×0).
     pub fn determinant(&self) -> f64 {
         debug_assert!(self.is_square());
-        let n = self.rows;
-        let mut a = self.clone();
-        let mut det = 1.0;
-        for k in 0..n {
-            let Some(p) = (k..n).max_by(|&i, &j| a[(i, k)].abs().total_cmp(&a[(j, k)].abs()))
-            else {
-                return det;
-            };
-            if a[(p, k)] == 0.0 {
-                return 0.0;
-            }
-            if p != k {
-                a.swap_rows(k, p);
-                det = -det;
-            }
-            det *= a[(k, k)];
-            for i in k + 1..n {
-                let f = a[(i, k)] / a[(k, k)];
-                for j in k..n {
-                    a[(i, j)] -= f * a[(k, j)];
-                }
-            }
-        }
-        det
+        mechgen_runtime::determinant_slice(&mut self.data.clone(), self.rows)
     }
 
     /// The entries, row-major.
@@ -162,109 +138,45 @@ impl Dense {
             .collect()
     }
 
-    /// The singular values, descending (one-sided Jacobi on the wider side).
+    /// The singular values, descending (the runtime's one-sided Jacobi, on
+    /// the taller side).
     pub fn singular_values(&self) -> Vec<f64> {
-        if self.rows == 0 || self.cols == 0 {
-            return Vec::new();
-        }
-        let a = if self.rows >= self.cols {
-            self.clone()
+        let mut a = if self.rows >= self.cols {
+            self.data.clone()
         } else {
-            self.transpose()
+            self.transpose().data
         };
-        let (w, _) = jacobi(a);
-        let mut sv: Vec<f64> = (0..w.cols).map(|j| column_norm(&w, j)).collect();
-        sv.sort_by(|a, b| b.total_cmp(a));
-        sv
+        let mut sigma = vec![0.0; self.rows.min(self.cols)];
+        mechgen_runtime::singular_values_slice(&mut a, self.rows, self.cols, &mut sigma);
+        sigma
     }
 
-    /// `self⁻¹ b` by LU with partial pivoting, or `None` at an exact zero pivot.
-    pub fn lu_solve(&self, b: &Dense) -> Option<Dense> {
-        let n = self.rows;
-        debug_assert_eq!(n, self.cols);
-        let mut a = self.clone();
+    /// `self⁻¹ b` by the runtime's LU with partial pivoting, or the failed
+    /// pivot test (`|p| ≤ n·ε·max|a|`, [`mechgen_runtime::rank_tolerance`]).
+    pub fn lu_solve(&self, b: &Dense) -> Result<Dense, Singular<f64>> {
+        let mut a = self.data.clone();
         let mut x = b.clone();
-        for k in 0..n {
-            let p = (k..n).max_by(|&i, &j| a[(i, k)].abs().total_cmp(&a[(j, k)].abs()))?;
-            if a[(p, k)] == 0.0 || !a[(p, k)].is_finite() {
-                return None;
-            }
-            a.swap_rows(k, p);
-            x.swap_rows(k, p);
-            for i in k + 1..n {
-                let f = a[(i, k)] / a[(k, k)];
-                for j in k..n {
-                    a[(i, j)] -= f * a[(k, j)];
-                }
-                for j in 0..x.cols {
-                    x[(i, j)] -= f * x[(k, j)];
-                }
-            }
-        }
-        back_substitute(&a, &mut x, n);
-        Some(x)
+        mechgen_runtime::lu_solve_slice(&mut a, &mut x.data, self.rows, x.cols)?;
+        Ok(x)
     }
 
     /// The least-squares solution of `self · X = b` for a tall matrix of full
-    /// column rank, by Householder QR (keeps the digits the normal equations
-    /// would lose).
-    pub fn qr_solve(&self, b: &Dense) -> Option<Dense> {
+    /// column rank, by the runtime's Householder QR (keeps the digits the
+    /// normal equations would lose), or the failed rank test
+    /// (`|R_jj| ≤ r·ε·max‖a_j‖`).
+    pub fn qr_solve(&self, b: &Dense) -> Result<Dense, Singular<f64>> {
         let (m, n) = self.shape();
-        let mut a = self.clone();
+        let mut a = self.data.clone();
         let mut x = b.clone();
-        for k in 0..n {
-            let alpha = (k..m).map(|i| a[(i, k)] * a[(i, k)]).sum::<f64>().sqrt();
-            if alpha == 0.0 || !alpha.is_finite() {
-                return None;
-            }
-            let alpha = if a[(k, k)] > 0.0 { -alpha } else { alpha };
-            let mut v: Vec<f64> = (k..m).map(|i| a[(i, k)]).collect();
-            v[0] -= alpha;
-            let vv: f64 = v.iter().map(|t| t * t).sum();
-            for mat in [&mut a, &mut x] {
-                for j in 0..mat.cols {
-                    let s: f64 = (k..m).map(|i| v[i - k] * mat[(i, j)]).sum::<f64>() * 2.0 / vv;
-                    for i in k..m {
-                        mat[(i, j)] -= s * v[i - k];
-                    }
-                }
-            }
-        }
-        back_substitute(&a, &mut x, n);
+        mechgen_runtime::lstsq_slice(&mut a, &mut x.data, m, n, x.cols)?;
         x.rows = n;
         x.data.truncate(n * x.cols);
-        Some(x)
-    }
-
-    /// `self⁻¹ b` for a symmetric positive definite matrix, or `None`.
-    pub fn cholesky_solve(&self, b: &[f64]) -> Option<Vec<f64>> {
-        let n = self.rows;
-        let mut l = Dense::zeros(n, n);
-        for i in 0..n {
-            for j in 0..=i {
-                let s = self[(i, j)] - (0..j).map(|k| l[(i, k)] * l[(j, k)]).sum::<f64>();
-                if i == j {
-                    if s <= 0.0 || !s.is_finite() {
-                        return None;
-                    }
-                    l[(i, i)] = s.sqrt();
-                } else {
-                    l[(i, j)] = s / l[(j, j)];
-                }
-            }
-        }
-        let mut y = b.to_vec();
-        for i in 0..n {
-            y[i] = (y[i] - (0..i).map(|k| l[(i, k)] * y[k]).sum::<f64>()) / l[(i, i)];
-        }
-        for i in (0..n).rev() {
-            y[i] = (y[i] - (i + 1..n).map(|k| l[(k, i)] * y[k]).sum::<f64>()) / l[(i, i)];
-        }
-        Some(y)
+        Ok(x)
     }
 
     /// The minimum-norm least-squares solution of `self · x = b`, singular
-    /// values below `tolerance · σ_max` dropped (the pseudo-inverse applied).
+    /// values below `tolerance · σ_max` dropped (the pseudo-inverse applied),
+    /// from the runtime's one-sided Jacobi with its right singular vectors.
     pub fn min_norm_solve(&self, b: &[f64], tolerance: f64) -> Vec<f64> {
         let (m, n) = self.shape();
         if m == 0 || n == 0 {
@@ -272,97 +184,45 @@ impl Dense {
         }
         // One-sided Jacobi on A (m ≥ n) or Aᵀ: W = A V with orthogonal columns.
         let tall = m >= n;
-        let (w, v) = jacobi(if tall { self.clone() } else { self.transpose() });
-        let sigma: Vec<f64> = (0..w.cols).map(|j| column_norm(&w, j)).collect();
-        let top = sigma.iter().copied().fold(0.0, f64::max);
+        let mut w = if tall { self.clone() } else { self.transpose() };
+        let scale = w.amax();
+        if scale == 0.0 || !scale.is_finite() {
+            return vec![0.0; n];
+        }
+        w.data.iter_mut().for_each(|x| *x /= scale);
+        let mut v = Dense::identity(w.cols);
+        let mut sigma = vec![0.0; w.cols];
+        mechgen_runtime::jacobi_in_place(
+            &mut w.data,
+            w.rows,
+            w.cols,
+            Some(&mut v.data),
+            &mut sigma,
+        );
+        let top = sigma.first().copied().unwrap_or(0.0);
         let mut x = vec![0.0; n];
         for (j, &s) in sigma.iter().enumerate() {
             if s <= tolerance * top || s == 0.0 {
                 continue;
             }
+            // W and σ are those of A / scale; A = scale·W Vᵀ.
             if tall {
                 // A = U Σ Vᵀ, u_j = w_j / σ_j: x += v_j (u_jᵀ b) / σ_j.
                 let ub: f64 = (0..m).map(|i| w[(i, j)] * b[i]).sum::<f64>() / s;
                 for (k, xk) in x.iter_mut().enumerate() {
-                    *xk += v[(k, j)] * ub / s;
+                    *xk += v[(k, j)] * ub / (s * scale);
                 }
             } else {
                 // Aᵀ = U' Σ V'ᵀ, so A = V' Σ U'ᵀ: x += u'_j (v'_jᵀ b) / σ_j.
                 let vb: f64 = (0..m).map(|i| v[(i, j)] * b[i]).sum::<f64>();
                 for (k, xk) in x.iter_mut().enumerate() {
-                    *xk += w[(k, j)] / s * vb / s;
+                    *xk += w[(k, j)] / s * vb / (s * scale);
                 }
             }
         }
         x
     }
-
-    fn swap_rows(&mut self, a: usize, b: usize) {
-        if a != b {
-            for j in 0..self.cols {
-                self.data.swap(a * self.cols + j, b * self.cols + j);
-            }
-        }
-    }
 }
-
-/// Solves the upper-triangular `n × n` block of `a` into the first `n` rows of `x`.
-fn back_substitute(a: &Dense, x: &mut Dense, n: usize) {
-    for j in 0..x.cols {
-        for i in (0..n).rev() {
-            let s: f64 = (i + 1..n).map(|k| a[(i, k)] * x[(k, j)]).sum();
-            x[(i, j)] = (x[(i, j)] - s) / a[(i, i)];
-        }
-    }
-}
-
-fn column_norm(w: &Dense, j: usize) -> f64 {
-    (0..w.rows)
-        .map(|i| w[(i, j)] * w[(i, j)])
-        .sum::<f64>()
-        .sqrt()
-}
-
-/// One-sided (Hestenes) Jacobi: rotates the columns of `a` (m ≥ n) until they
-/// are orthogonal; returns `W = A V` and `V`.
-fn jacobi(mut w: Dense) -> (Dense, Dense) {
-    let n = w.cols;
-    let mut v = Dense::identity(n);
-    for _ in 0..JACOBI_SWEEPS {
-        let mut rotated = false;
-        for p in 0..n {
-            for q in p + 1..n {
-                let (mut alpha, mut beta, mut gamma) = (0.0, 0.0, 0.0);
-                for i in 0..w.rows {
-                    alpha += w[(i, p)] * w[(i, p)];
-                    beta += w[(i, q)] * w[(i, q)];
-                    gamma += w[(i, p)] * w[(i, q)];
-                }
-                if gamma == 0.0 || gamma.abs() <= f64::EPSILON * (alpha * beta).sqrt() {
-                    continue;
-                }
-                rotated = true;
-                let zeta = (beta - alpha) / (2.0 * gamma);
-                let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
-                let t = if zeta == 0.0 { 1.0 } else { t };
-                let c = 1.0 / (1.0 + t * t).sqrt();
-                let s = c * t;
-                for mat in [&mut w, &mut v] {
-                    for i in 0..mat.rows {
-                        let (a, b) = (mat[(i, p)], mat[(i, q)]);
-                        mat[(i, p)] = c * a - s * b;
-                        mat[(i, q)] = s * a + c * b;
-                    }
-                }
-            }
-        }
-        if !rotated {
-            break;
-        }
-    }
-    (w, v)
-}
-
 impl Index<(usize, usize)> for Dense {
     type Output = f64;
     fn index(&self, (i, j): (usize, usize)) -> &f64 {
@@ -425,7 +285,7 @@ mod tests {
             let s2: f64 = sv.iter().map(|s| s * s).sum();
             assert!((s2 - a.norm_squared()).abs() < 1e-12 * s2, "{m}x{n}");
             if m == n {
-                let det = a.lu_solve(&Dense::identity(n)).map(|_| ()).is_some();
+                let det = a.lu_solve(&Dense::identity(n)).is_ok();
                 assert!(det);
             }
         }
@@ -454,13 +314,6 @@ mod tests {
         let x = t.qr_solve(&c).unwrap();
         let normal = &t.transpose() * &(&(&t * &x) - &c);
         assert!(normal.norm() < 1e-12, "{normal:?}");
-        // Cholesky of AᵀA + I.
-        let spd = &(&a.transpose() * &a) + &Dense::identity(5);
-        let y = spd.cholesky_solve(&[1.0, 2.0, 3.0, 4.0, 5.0]).unwrap();
-        let back = spd.mul_vec(&y);
-        for (k, v) in back.iter().enumerate() {
-            assert!((v - (k + 1) as f64).abs() < 1e-12);
-        }
         // Minimum norm: a wide system's solution lies in the row space.
         let w = sample(2, 5, 11);
         let x = w.min_norm_solve(&[1.0, -1.0], 1e-12);
@@ -472,13 +325,6 @@ mod tests {
         let x_ref = w.transpose().mul_vec(lambda.as_slice());
         for (p, q) in x.iter().zip(&x_ref) {
             assert!((p - q).abs() < 1e-12);
-        }
-    }
-
-    impl std::ops::Add for &Dense {
-        type Output = Dense;
-        fn add(self, b: &Dense) -> Dense {
-            Dense::from_fn(self.rows, self.cols, |i, j| self[(i, j)] + b[(i, j)])
         }
     }
 }

@@ -23,42 +23,32 @@ pub struct Reduced {
     pub passive_rate: Dense,
 }
 
-/// Relative tolerance below which σ_min(J_cp) counts as zero.
-pub const RANK_TOLERANCE: f64 = 1e-10;
-
-/// J̄ (eq. 8; with n_p < r the least-squares X and the consistency rows C of the general case), or [`SingularJcp`] when J_cp has rank below n_p.
+/// J̄ (eq. 8; with n_p < r the least-squares X and the consistency rows C of
+/// the general case), or [`SingularJcp`] when J_cp has rank below n_p.
+///
+/// "Singular" is decided as the generated `reduced_jacobian` decides it: by
+/// the runtime's pivot test, LU for n_p = r and Householder QR for n_p < r,
+/// with the one tolerance `r·ε·scale` of [`mechgen_runtime::rank_tolerance`]
+/// (the generated structured elimination uses the same bound on its pivots).
 pub fn reduced_jacobian(p: &Partitions) -> Result<Reduced, SingularJcp> {
     let (r, np) = p.jcp.shape();
     let x = if np == 0 {
         Dense::zeros(0, p.jca.ncols())
     } else {
-        // more passive joints than equations (also r = 0: no SVD of an empty J_cp)
+        // more passive joints than equations (also r = 0: nothing to solve)
         if np > r {
             return Err(SingularJcp { sigma_min: 0.0 });
         }
-        let sv = p.jcp.singular_values();
-        let smax = sv.first().copied().unwrap_or(0.0);
-        // NaN input gives NaN singular values, sorted first by total_cmp.
-        let smin = if sv.iter().any(|s| s.is_nan()) {
-            f64::NAN
+        let solved = if np == r {
+            p.jcp.lu_solve(&p.jca)
         } else {
-            sv.last().copied().unwrap_or(0.0)
+            // Least squares through the normal equations would lose digits;
+            // QR keeps them: J_cp = Q R, X = R⁻¹ Qᵀ J_ca.
+            p.jcp.qr_solve(&p.jca)
         };
-        // NaN singular values fail the test too.
-        if smin <= RANK_TOLERANCE * smax.max(1.0) || smin.is_nan() {
-            return Err(SingularJcp { sigma_min: smin });
-        }
-        if np == r {
-            p.jcp
-                .lu_solve(&p.jca)
-                .ok_or(SingularJcp { sigma_min: smin })?
-        } else {
-            // Least squares through the normal equations' Cholesky would lose
-            // digits; QR keeps them: J_cp = Q R, X = R⁻¹ Qᵀ J_ca.
-            p.jcp
-                .qr_solve(&p.jca)
-                .ok_or(SingularJcp { sigma_min: smin })?
-        }
+        solved.map_err(|_| SingularJcp {
+            sigma_min: p.jcp.singular_values().last().copied().unwrap_or(0.0),
+        })?
     };
     let jbar = &p.jma - &(&p.jmp * &x);
     let consistency = &p.jca - &(&p.jcp * &x);

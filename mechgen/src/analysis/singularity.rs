@@ -5,7 +5,7 @@
 
 use super::dense::Dense;
 use super::evaluate::Partitions;
-use super::reduced::{Reduced, RANK_TOLERANCE};
+use super::reduced::Reduced;
 
 /// The singularity margins at one configuration: actuator singularity (σ_min(J_cp)) and end-effector singularity (the singular values of J̄_task).
 #[derive(Clone, Debug, PartialEq)]
@@ -27,10 +27,14 @@ pub fn singular_values(m: &Dense) -> Vec<f64> {
     m.singular_values()
 }
 
-pub fn rank(m: &Dense) -> usize {
+/// The numerical rank: the singular values above the one rank tolerance,
+/// `max(rows, cols)·ε·σ_max` ([`mechgen_runtime::rank_tolerance`], as the
+/// runtime's `Svd::rank`).
+pub(crate) fn rank(m: &Dense) -> usize {
     let sv = singular_values(m);
-    let top = sv.first().copied().unwrap_or(0.0).max(1.0);
-    sv.iter().filter(|&&s| s > RANK_TOLERANCE * top).count()
+    let top = sv.first().copied().unwrap_or(0.0);
+    let tol = mechgen_runtime::rank_tolerance(m.nrows().max(m.ncols()), top);
+    sv.iter().filter(|&&s| s > tol).count()
 }
 
 /// The task rows of J̄.
