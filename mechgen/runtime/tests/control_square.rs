@@ -1,4 +1,4 @@
-//! The control step's fast path (`C = 0`, square `J̄_task`: one inverse instead of
+//! The control step's direct path (`C = 0`, square `J̄_task`: one inverse instead of
 //! the eigen-decomposition) against the general path on the same inputs (forced
 //! by a zero `C` of structural rank 1, which the general path must detect as
 //! rank 0): away from singularities the fast rates solve `J̄ u = rhs` to 1e-13
@@ -58,7 +58,7 @@ fn compare<const N: usize>(rng: &mut Rng, scale_last_row: f64) -> (f64, bool) {
     let truth = sigma_min::<N>(&j);
     // Through AᵀA: an absolute error of about sqrt(ε)·σ_max.
     assert!((sg.sigma_min - truth).abs() <= 1e-7);
-    if !sf.damping && N >= 4 {
+    if !sf.damping {
         // The fast path's estimate is an upper bound converging to σ_min.
         assert!(
             sf.sigma_min >= truth * (1.0 - 1e-12),
@@ -67,8 +67,8 @@ fn compare<const N: usize>(rng: &mut Rng, scale_last_row: f64) -> (f64, bool) {
         );
         assert!(sf.sigma_min <= truth * 1.5, "{} vs {truth}", sf.sigma_min);
     }
-    if !sf.damping && N >= 4 {
-        // Undamped, 4×4 and up: the fast path solves J u = rhs to rounding.
+    if !sf.damping {
+        // Undamped: the fast path solves J u = rhs to rounding.
         let residual = (0..N)
             .map(|i| ((0..N).map(|k| j[i * N + k] * fast[k]).sum::<f64>() - rhs[i]).abs())
             .fold(0.0, f64::max);
@@ -88,7 +88,6 @@ fn the_fast_path_matches_the_general_one_away_from_singularities() {
     let mut rng = Rng::new(21);
     let mut worst: f64 = 0.0;
     for _ in 0..200 {
-        // (Below 4×4 both calls take the general path.)
         worst = worst.max(compare::<3>(&mut rng, 1.0).0);
         worst = worst.max(compare::<4>(&mut rng, 1.0).0);
         worst = worst.max(compare::<6>(&mut rng, 1.0).0);

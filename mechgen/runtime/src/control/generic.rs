@@ -2,8 +2,11 @@
 //! a thin wrapper that takes the numbers from a [`Mechanism`] and calls the
 //! slice core [`constrained_step`] with stack storage.
 
-use super::law::{constrained_step, limit_scale, null_basis, DlsParams, Status, Work};
+use super::law::{
+    constrained_step_warm, limit_scale, null_basis, DlsParams, Status, Work, VECTORS,
+};
 use super::objective::{joint_limit_measure, obstacle_distance, tangent_gradient};
+use super::sigma::SigmaWarm;
 use crate::mechanism::{Mechanism, Posture};
 use crate::newton::SolveOptions;
 use crate::pose::{Pose2, Pose3};
@@ -100,7 +103,8 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
 
     /// θ̇_a at `q` (an assembled configuration) for the desired pose and its
     /// task-velocity feedforward `ẋ_d` (task components). `obstacles` are
-    /// used when `objectives.obstacles > 0`.
+    /// used when `objectives.obstacles > 0`. σ_min starts cold every call;
+    /// [`Controller::step_warm`] keeps it between steps.
     #[allow(clippy::type_complexity)]
     pub fn step<
         M,
@@ -111,6 +115,58 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
         const TW: usize,
     >(
         &self,
+        m: &M,
+        q: &[T; N],
+        desired: &M::Pose,
+        feedforward: &[T; NT],
+        obstacles: &[[T; 3]],
+    ) -> Result<Output<T, NA, NT>, ControlError<T>>
+    where
+        M: Mechanism<T, N, NA, NP, R, TW, NT>,
+        M::Pose: Origin<T>,
+    {
+        self.step_with(None, m, q, desired, feedforward, obstacles)
+    }
+
+    /// [`Controller::step`] with σ_min warm-started from the previous step's
+    /// singular vector, kept in `warm` (`SigmaWarm::default()` before the
+    /// first step, which takes the full decomposition; see
+    /// [`super::sigma`]).
+    #[allow(clippy::type_complexity)]
+    pub fn step_warm<
+        M,
+        const N: usize,
+        const NA: usize,
+        const NP: usize,
+        const R: usize,
+        const TW: usize,
+    >(
+        &self,
+        warm: &mut SigmaWarm<T, NT>,
+        m: &M,
+        q: &[T; N],
+        desired: &M::Pose,
+        feedforward: &[T; NT],
+        obstacles: &[[T; 3]],
+    ) -> Result<Output<T, NA, NT>, ControlError<T>>
+    where
+        M: Mechanism<T, N, NA, NP, R, TW, NT>,
+        M::Pose: Origin<T>,
+    {
+        self.step_with(Some(warm), m, q, desired, feedforward, obstacles)
+    }
+
+    #[allow(clippy::type_complexity)]
+    fn step_with<
+        M,
+        const N: usize,
+        const NA: usize,
+        const NP: usize,
+        const R: usize,
+        const TW: usize,
+    >(
+        &self,
+        warm: Option<&mut SigmaWarm<T, NT>>,
         m: &M,
         q: &[T; N],
         desired: &M::Pose,
@@ -147,7 +203,7 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
         let mut v = [[T::ZERO; NA]; NA];
         let mut w = [[T::ZERO; NA]; NA];
         let mut a = [[T::ZERO; NA]; NT];
-        let mut vecs = [[T::ZERO; NA]; 3];
+        let mut vecs = [[T::ZERO; NA]; VECTORS];
 
         let o = &self.objectives;
         let mut ubar = [T::ZERO; NA];
@@ -260,7 +316,7 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
             vecs: vecs.as_flattened_mut(),
         };
         let mut rates = [T::ZERO; NA];
-        let status = constrained_step(
+        let status = constrained_step_warm(
             jt.as_flattened(),
             NT,
             NA,
@@ -271,6 +327,7 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
             if use_ubar { &ubar[..] } else { &[] },
             &self.dls,
             &mut work,
+            warm.map(SigmaWarm::as_slices),
             &mut rates,
         );
         if !status.ok {

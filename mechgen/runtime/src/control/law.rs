@@ -5,8 +5,10 @@
 //! `θ̇_a = G⁺ [ẋ_d + K e; 0] + (I − G⁺ G) ū`.
 //! It is computed without forming `G⁺` and without choosing rows of `C`:
 //!
-//! 0. When `C = 0` (`c_rank = 0`) and `J̄_task` is square, [`super::square`]
-//!    inverts it directly, unless σ_min might be below ε (then on to 1.).
+//! 0. When `C = 0` (`c_rank = 0`) and `n_t ≤ n_a`, [`super::direct`] solves
+//!    it by one inverse (square) or a Cholesky factor of `J̄ J̄ᵀ (+ λ² I)`, with
+//!    σ_min from warm-started inverse iteration ([`super::sigma`]), unless the
+//!    estimate is unreliable where the damping needs it (then on to 1.).
 //! 1. `N` (n_a×k): an orthonormal basis of the null space of `C` (the active
 //!    velocities that keep the passive rates solvable, `C θ̇_a = 0`), from the
 //!    eigenvectors of `CᵀC`; `rank C` is the structural `r − n_p` (capped by the
@@ -36,8 +38,10 @@
 //! same factor (its direction, hence `C θ̇_a = 0` and the task direction, are
 //! kept) and the status says so.
 
+use super::direct::{direct_step, Scratch};
 use super::linalg::{add, at, fits, gram, put, sym_eigen};
-use super::square::square_step;
+use super::projected::projected_step;
+use super::sigma::WarmSlices;
 use crate::real::Real;
 
 /// Parameters of the damped, constrained least-squares step.
@@ -118,11 +122,14 @@ pub const fn scratch_len(na: usize, nt: usize) -> usize {
     let nn = na.saturating_mul(na);
     nn.saturating_mul(4)
         .saturating_add(nt.saturating_mul(na))
-        .saturating_add(na.saturating_mul(3))
+        .saturating_add(na.saturating_mul(VECTORS))
 }
 
+/// The number of `na`-vectors in [`Work::vecs`].
+pub const VECTORS: usize = 8;
+
 /// Caller-provided storage of [`constrained_step`]: four `na`×`na` matrices,
-/// one `nt`×`na` and three `na`-vectors (row-major, stride `na`).
+/// one `nt`×`na` and [`VECTORS`] `na`-vectors (row-major, stride `na`).
 pub struct Work<'a, T> {
     /// N, the null-space basis of C (columns `0..k`).
     pub basis: &'a mut [T],
@@ -134,7 +141,7 @@ pub struct Work<'a, T> {
     pub w: &'a mut [T],
     /// A = J̄_task N.
     pub a: &'a mut [T],
-    /// Three vectors of `na`.
+    /// [`VECTORS`] vectors of `na`.
     pub vecs: &'a mut [T],
 }
 
@@ -163,9 +170,11 @@ impl<'a, T> Work<'a, T> {
     }
 
     fn fits(&self, na: usize, nt: usize) -> bool {
-        let (Some(nn), Some(tn), Some(n3)) =
-            (na.checked_mul(na), nt.checked_mul(na), na.checked_mul(3))
-        else {
+        let (Some(nn), Some(tn), Some(n3)) = (
+            na.checked_mul(na),
+            nt.checked_mul(na),
+            na.checked_mul(VECTORS),
+        ) else {
             return false;
         };
         self.basis.len() >= nn
@@ -251,6 +260,28 @@ pub fn constrained_step<T: Real>(
     work: &mut Work<'_, T>,
     u: &mut [T],
 ) -> Status<T> {
+    constrained_step_warm(j, nt, na, c, rc, c_rank, rhs, ubar, p, work, None, u)
+}
+
+/// [`constrained_step`] with the σ_min estimate warm-started from the
+/// previous step (`warm`, `n_t` values; [`super::sigma`]): a first step
+/// (`valid = false`) takes the full decomposition and leaves its vector
+/// there; `None` is a cold start every time (as [`constrained_step`]).
+#[allow(clippy::too_many_arguments)]
+pub fn constrained_step_warm<T: Real>(
+    j: &[T],
+    nt: usize,
+    na: usize,
+    c: &[T],
+    rc: usize,
+    c_rank: usize,
+    rhs: &[T],
+    ubar: &[T],
+    p: &DlsParams<T>,
+    work: &mut Work<'_, T>,
+    mut warm: Option<WarmSlices<'_, T>>,
+    u: &mut [T],
+) -> Status<T> {
     if u.len() < na {
         return Status::failed();
     }
@@ -264,13 +295,41 @@ pub fn constrained_step<T: Real>(
         && c.len() >= cn
         && rhs.len() >= nt
         && (ubar.is_empty() || ubar.len() >= na)
-        && work.fits(na, nt);
+        && work.fits(na, nt)
+        && warm.as_ref().is_none_or(|w| w.vector.len() >= nt);
     let finite = j.iter().take(jn).all(|x| x.is_finite())
         && c.iter().take(cn).all(|x| x.is_finite())
         && rhs.iter().take(nt).all(|x| x.is_finite())
         && ubar.iter().take(na).all(|x| x.is_finite());
     if !sizes_ok || !finite || na == 0 {
         return Status::failed();
+    }
+    // Sizes checked by `work.fits` above: the splits below never fail.
+    // C = 0 and n_t ≤ n_a: the direct path; C ≠ 0: the same after a QR of
+    // Cᵀ (module docs, 0.).
+    let direct = nt > 0 && nt + c_rank <= na;
+    let first = warm.as_ref().is_some_and(|w| !*w.valid);
+    if direct && !first && c_rank > 0 {
+        if let Some((status, iterations)) = projected_step(
+            j,
+            nt,
+            na,
+            c,
+            rc,
+            c_rank,
+            rhs,
+            ubar,
+            p,
+            work,
+            warm.as_mut(),
+            u,
+        ) {
+            if let Some(wm) = warm.as_mut() {
+                wm.counts.estimates += 1;
+                wm.counts.iterations += iterations as u32;
+            }
+            return saturate(u, na, p, status);
+        }
     }
     let Work {
         basis,
@@ -280,33 +339,41 @@ pub fn constrained_step<T: Real>(
         a,
         vecs,
     } = work;
-    // Checked by `work.fits` above: these never fail.
+    if direct && !first && c_rank == 0 {
+        let (y, rest) = vecs.split_at_mut_checked(na).unwrap_or_default();
+        let (z, rest) = rest.split_at_mut_checked(na).unwrap_or_default();
+        let (t, _) = rest.split_at_mut_checked(na).unwrap_or_default();
+        let scratch = Scratch {
+            m: &mut basis[..],
+            f: &mut g[..],
+            l: &mut v[..],
+            x: &mut a[..],
+            y,
+            z,
+            t,
+            s: &mut w[..],
+        };
+        if let Some((status, iterations)) =
+            direct_step(j, nt, na, rhs, ubar, p, scratch, warm.as_mut(), u)
+        {
+            if let Some(wm) = warm.as_mut() {
+                wm.counts.estimates += 1;
+                wm.counts.iterations += iterations as u32;
+            }
+            return saturate(u, na, p, status);
+        }
+    }
+    if let Some(wm) = warm.as_mut() {
+        if direct {
+            wm.counts.fallbacks += 1;
+        }
+    }
     let Some((b, rest)) = vecs.split_at_mut_checked(na) else {
         return Status::failed();
     };
     let Some((ub, z)) = rest.split_at_mut_checked(na) else {
         return Status::failed();
     };
-
-    // C = 0 and J̄_task square: one inverse, unless σ_min may be below ε. Below
-    // 4×4 the Jacobi decomposition is as cheap (counted on a Cortex-M4F:
-    // four-bar 4,117 vs 4,723 instructions per control step, 3-RPR 12,566 vs
-    // 13,828; 6-UPS 131,183 vs 95,311).
-    if c_rank == 0 && nt == na && na >= super::square::MIN_SIZE {
-        if let Some(sigma_min) = square_step(j, na, rhs, p, a, g, b, z, u) {
-            let status = Status {
-                sigma_min,
-                lambda: T::ZERO,
-                damping: false,
-                constraint_rank: 0,
-                task_rank: na,
-                saturated: false,
-                scale: T::ONE,
-                ok: true,
-            };
-            return saturate(u, na, p, status);
-        }
-    }
 
     // 1. N: null space of C.
     let (k, rank_c) = null_basis(c, rc, na, c_rank, p.rank_tolerance, basis, g, v);
@@ -376,6 +443,19 @@ pub fn constrained_step<T: Real>(
             acc += at(basis, i * na + jj) * at(z, jj);
         }
         put(u, i, acc);
+    }
+    // Seed the warm start: the left singular vector of σ_min, A w_{m−1}.
+    if let Some(wm) = warm.as_mut() {
+        if direct && m > 0 {
+            for i in 0..nt {
+                let mut acc = T::ZERO;
+                for l in 0..k {
+                    acc += at(a, i * na + l) * at(w, l * na + m - 1);
+                }
+                put(wm.vector, i, acc);
+            }
+            *wm.valid = true;
+        }
     }
     let status = Status {
         sigma_min,

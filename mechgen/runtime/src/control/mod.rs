@@ -10,21 +10,28 @@
 //! * [`generic`]: the const-generic wrapper over any generated
 //!   [`Mechanism`](crate::Mechanism) (embedded use, `f32` or `f64`);
 //! * [`linalg`]: the slice linear algebra (symmetric Jacobi eigen-solver);
+//! * `direct`, `projected`: the step without eigen-decompositions (`C = 0`;
+//!   `C ≠ 0` through a QR of `Cᵀ`);
+//! * [`sigma`]: σ_min by warm-started inverse iteration, and the state kept
+//!   between steps ([`SigmaWarm`]);
 //! * [`tracking`]: nonholonomic robots (Sec. 5): input–output linearisation
 //!   of a point off the axle (De Luca, Oriolo & Samson 1998).
 //!
 //! The `mechgen simulate` command feeds the interpreter's numbers into the
 //! same [`law::constrained_step`].
 
+mod direct;
 pub mod generic;
 pub mod law;
 pub mod linalg;
 pub mod objective;
-mod square;
+mod projected;
+pub mod sigma;
 pub mod tracking;
 
 pub use generic::{euler_step, ControlError, Controller, Objectives, Origin, Output};
 pub use law::{
-    constrained_step, damping_squared, limit_scale, null_basis, scratch_len, DlsParams, Status,
-    Work,
+    constrained_step, constrained_step_warm, damping_squared, limit_scale, null_basis, scratch_len,
+    DlsParams, Status, Work,
 };
+pub use sigma::{SigmaCounts, SigmaWarm, WarmSlices};
