@@ -12,11 +12,11 @@
 //!   start (with `r = 0`, a serial arm: `Ok`, there is nothing to solve); a configuration that cannot be assembled gives
 //!   `Err(NoConvergence)` (or `Err(Singular)`), after at most
 //!   `max_iterations` steps; `Ok` always means `residual <= tolerance`;
-//! * the control step: its typed `StepError` (the exported step,
-//!   `lu_control_step`); the runtime's law (`control_step`): an error or
-//!   finite rates.
+//! * the control step (the exported step, the runtime's law): its typed
+//!   `StepError`, or finite rates.
 
-use mechgen_firmware_example::control::{control_step, lu_control_step, StepError};
+use mechgen_firmware_example::control::{control_step, StepError};
+use mechgen_runtime::control::ControlError;
 use mechgen_runtime::{Real, SolveError, SolveOptions};
 use std::sync::mpsc;
 use std::time::Duration;
@@ -124,7 +124,10 @@ macro_rules! bad_inputs {
                 ));
                 let jbar = g::reduced_jacobian(q);
                 let c = g::consistency(q);
-                for r in [jbar.map(|j| j.iter().flatten().copied().collect::<Vec<T>>()), c.map(|j| j.iter().flatten().copied().collect())] {
+                for r in [
+                    jbar.map(|j| j.iter().flatten().copied().collect::<Vec<T>>()),
+                    c.map(|j| j.iter().flatten().copied().collect()),
+                ] {
                     if let Ok(v) = r {
                         assert!(all_finite(v), "J̄ or C Ok with a non-finite entry at {q:?}");
                     }
@@ -148,21 +151,26 @@ macro_rules! bad_inputs {
                         let r = g::solve_closure(&a, &p, &options);
                         check_solve(&r, &options);
                         let desired = g::task_pose(&home::<T>());
-                        let step = lu_control_step(&g::Model, &a, &p, &desired, &[T::ONE; g::N_TASK], &options);
-                        check_runtime_step(&control_step(&g::Model, &a, &p, &desired, &[T::ONE; g::N_TASK], &options));
+                        let step = control_step(
+                            &g::Model,
+                            &a,
+                            &p,
+                            &desired,
+                            &[T::ONE; g::N_TASK],
+                            &options,
+                        );
+                        check_runtime_step(&step);
                         if g::N_CONSTRAINTS > 0 {
                             // Every joint enters the residual: the solve reports it.
                             assert_eq!(r.err(), Some(SolveError::NonFinite), "joint {k} = {bad:?}");
                             assert_eq!(step.err(), Some(StepError::Closure(SolveError::NonFinite)));
                         } else {
                             // No closure (a serial arm): nothing to solve, `Ok` with
-                            // residual 0; the control step stops at J̄, or at the task
-                            // solve where the joint enters only the pose (q7).
+                            // residual 0; the control law stops at J̄, or at the
+                            // non-finite task error where the joint enters only the
+                            // pose (q7).
                             assert!(r.is_ok());
-                            assert!(
-                                matches!(step, Err(StepError::ReducedJacobian(e) | StepError::Task(e)) if e.is_non_finite()),
-                                "{step:?}"
-                            );
+                            assert!(matches!(step, Err(StepError::Control(_))), "{step:?}");
                         }
                     }
                     // A non-finite desired pose or gain: a typed error, never NaN rates.
@@ -170,12 +178,14 @@ macro_rules! bad_inputs {
                     let mut desired = g::task_pose(&home::<T>());
                     let good = desired;
                     set_first(&mut desired, bad);
-                    let step = lu_control_step(&g::Model, &a, &p, &desired, &[T::ONE; g::N_TASK], &options);
-                    check_runtime_step(&control_step(&g::Model, &a, &p, &desired, &[T::ONE; g::N_TASK], &options));
-                    assert!(matches!(step, Err(StepError::Task(e)) if e.is_non_finite()) || step.is_ok_and(|s| all_finite(s.rates)), "{step:?}");
-                    let step = lu_control_step(&g::Model, &a, &p, &good, &[bad; g::N_TASK], &options);
-                    check_runtime_step(&control_step(&g::Model, &a, &p, &good, &[bad; g::N_TASK], &options));
-                    assert!(matches!(step, Err(StepError::Task(e)) if e.is_non_finite()) || step.is_ok_and(|s| all_finite(s.rates)), "{step:?}");
+                    let not_finite = Err(StepError::Control(ControlError::NotFinite));
+                    let step =
+                        control_step(&g::Model, &a, &p, &desired, &[T::ONE; g::N_TASK], &options);
+                    check_runtime_step(&step);
+                    assert!(step == not_finite || step.is_ok(), "{step:?}");
+                    let step = control_step(&g::Model, &a, &p, &good, &[bad; g::N_TASK], &options);
+                    check_runtime_step(&step);
+                    assert!(step == not_finite || step.is_ok(), "{step:?}");
                 }
             }
 
@@ -190,10 +200,14 @@ macro_rules! bad_inputs {
                             let (a, p) = g::split(&q);
                             check_solve(&g::solve_closure(&a, &p, &options), &options);
                             let desired = g::task_pose(&home::<T>());
-                            check_runtime_step(&control_step(&g::Model, &a, &p, &desired, &[T::ONE; g::N_TASK], &options));
-                            if let Ok(s) = lu_control_step(&g::Model, &a, &p, &desired, &[T::ONE; g::N_TASK], &options) {
-                                assert!(all_finite(s.rates), "rates {:?}", s.rates);
-                            }
+                            check_runtime_step(&control_step(
+                                &g::Model,
+                                &a,
+                                &p,
+                                &desired,
+                                &[T::ONE; g::N_TASK],
+                                &options,
+                            ));
                         }
                     }
                 }
@@ -207,45 +221,91 @@ macro_rules! bad_inputs {
                 a = a64.map(T::from_f64);
                 for options in [
                     SolveOptions::<T>::default(),
-                    SolveOptions { max_iterations: 1000, tolerance: T::ZERO, ..Default::default() },
-                    SolveOptions { max_iterations: u32::MAX, tolerance: -T::ONE, ..Default::default() },
-                    SolveOptions { max_iterations: u32::MAX, tolerance: T::NAN, ..Default::default() },
+                    SolveOptions {
+                        max_iterations: 1000,
+                        tolerance: T::ZERO,
+                        ..Default::default()
+                    },
+                    SolveOptions {
+                        max_iterations: u32::MAX,
+                        tolerance: -T::ONE,
+                        ..Default::default()
+                    },
+                    SolveOptions {
+                        max_iterations: u32::MAX,
+                        tolerance: T::NAN,
+                        ..Default::default()
+                    },
                 ] {
                     let r = g::solve_closure(&a, &p, &options);
                     check_solve(&r, &options);
                     if expect_error {
                         assert!(
-                            matches!(r, Err(SolveError::NoConvergence { .. } | SolveError::Singular { .. })),
+                            matches!(
+                                r,
+                                Err(SolveError::NoConvergence { .. } | SolveError::Singular { .. })
+                            ),
                             "{r:?}"
                         );
                         let desired = g::task_pose(&home::<T>());
-                        let step = lu_control_step(&g::Model, &a, &p, &desired, &[T::ONE; g::N_TASK], &options);
-                        check_runtime_step(&control_step(&g::Model, &a, &p, &desired, &[T::ONE; g::N_TASK], &options));
+                        let step = control_step(
+                            &g::Model,
+                            &a,
+                            &p,
+                            &desired,
+                            &[T::ONE; g::N_TASK],
+                            &options,
+                        );
+                        check_runtime_step(&step);
                         assert!(matches!(step, Err(StepError::Closure(_))), "{step:?}");
                     }
                 }
                 // An unusable option set on an assembled configuration: still bounded.
                 let (a, p) = g::split(&home::<T>());
-                let options = SolveOptions { max_iterations: u32::MAX, tolerance: T::NAN, ..Default::default() };
+                let options = SolveOptions {
+                    max_iterations: u32::MAX,
+                    tolerance: T::NAN,
+                    ..Default::default()
+                };
                 check_solve(&g::solve_closure(&a, &p, &options), &options);
             }
 
             #[test]
             fn nan_and_infinity() {
-                within(60, concat!(stringify!($m), " NaN/inf f64"), non_finite::<f64>);
-                within(60, concat!(stringify!($m), " NaN/inf f32"), non_finite::<f32>);
+                within(
+                    60,
+                    concat!(stringify!($m), " NaN/inf f64"),
+                    non_finite::<f64>,
+                );
+                within(
+                    60,
+                    concat!(stringify!($m), " NaN/inf f32"),
+                    non_finite::<f32>,
+                );
             }
 
             #[test]
             fn huge_values() {
-                within(60, concat!(stringify!($m), " huge f64"), || huge::<f64>(&[1e6, 1e30, 1e300, f64::MAX]));
-                within(60, concat!(stringify!($m), " huge f32"), || huge::<f32>(&[1e6, 1e30, f32::MAX as f64]));
+                within(60, concat!(stringify!($m), " huge f64"), || {
+                    huge::<f64>(&[1e6, 1e30, 1e300, f64::MAX])
+                });
+                within(60, concat!(stringify!($m), " huge f32"), || {
+                    huge::<f32>(&[1e6, 1e30, f32::MAX as f64])
+                });
             }
 
             #[test]
             fn configurations_that_cannot_be_assembled() {
-                within(60, concat!(stringify!($m), " unassemblable f64"), cannot_be_assembled::<f64>);
-                within(60, concat!(stringify!($m), " unassemblable f32"), cannot_be_assembled::<f32>);
+                within(
+                    60,
+                    concat!(stringify!($m), " unassemblable f64"),
+                    cannot_be_assembled::<f64>,
+                );
+                within(
+                    60,
+                    concat!(stringify!($m), " unassemblable f32"),
+                    cannot_be_assembled::<f32>,
+                );
             }
         }
     };

@@ -9,7 +9,7 @@
 //! `cargo test -p generated-tests --test f32_accuracy -- --nocapture`
 
 use generated_tests::{configurations, flat_matrix, interpreter, FlatPose};
-use mechgen_firmware_example::control::{control_step, lu_control_step};
+use mechgen_firmware_example::control::control_step;
 use mechgen_runtime::SolveOptions;
 
 const SAMPLES: usize = 100;
@@ -37,14 +37,13 @@ impl Err {
 
 /// Per function: FK (task pose and every chain's pose), stacked J, J̄, the
 /// closure solve (from a warm start 1e-3 off) and the rates of a control step
-/// toward the task pose of the next sample (both laws of the example).
-const FUNCTIONS: [&str; 7] = [
+/// toward the task pose of the next sample (the runtime's law).
+const FUNCTIONS: [&str; 6] = [
     "task_pose",
     "chain_poses",
     "stacked_jacobian",
     "reduced_jacobian",
     "solve_closure",
-    "control step (J̄⁻¹Ke)",
     "control step (runtime law)",
 ];
 
@@ -91,19 +90,6 @@ macro_rules! measure {
             let d64 = g::task_pose(other);
             let d32 = g::task_pose(&other.map(|x| x as f32));
             let k = [1.0; g::N_TASK];
-            let s64 = lu_control_step(&g::Model, &a64, &p64, &d64, &k, &SolveOptions::default())
-                .expect("f64 step");
-            let s32 = lu_control_step(
-                &g::Model,
-                &a32,
-                &p64.map(|x| x as f32),
-                &d32,
-                &k.map(|x| x as f32),
-                &SolveOptions::default(),
-            )
-            .expect("f32 step");
-            let u: Vec<f64> = s32.rates.iter().map(|&x| x as f64).collect();
-            e[5].add(&u, &s64.rates);
             let s64 = control_step(&g::Model, &a64, &p64, &d64, &k, &SolveOptions::default())
                 .expect("f64 step");
             let s32 = control_step(
@@ -116,7 +102,7 @@ macro_rules! measure {
             )
             .expect("f32 step");
             let u: Vec<f64> = s32.rates.iter().map(|&x| x as f64).collect();
-            e[6].add(&u, &s64.rates);
+            e[5].add(&u, &s64.rates);
         }
         (stringify!($m), e, solved, qs.len(), g::N_PASSIVE)
     }};

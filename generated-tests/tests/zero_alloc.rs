@@ -8,7 +8,7 @@
 //! a positive control proves that it does count.
 
 use generated_tests::{configurations, interpreter};
-use mechgen_firmware_example::control::{control_step, lu_control_step};
+use mechgen_firmware_example::control::control_step;
 use mechgen_runtime::{Mechanism, Real, SolveOptions};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -115,12 +115,10 @@ macro_rules! zero_alloc {
                 black_box(model.reduced_jacobian(q).is_ok());
                 black_box(model.consistency(q).is_ok());
                 black_box(model.solve_closure(&a, &warm, &options).is_ok());
-                // A control step (closure solve, J̄, u = J̄_task⁻¹ K e).
+                // A control step: closure solve, J̄, the runtime's control law
+                // (mechgen_runtime::control::Controller).
                 let desired = g::task_pose(other);
                 let gains = [T::ONE; g::N_TASK];
-                let step = black_box(lu_control_step(&model, &a, &warm, &desired, &gains, &options));
-                assert!(step.is_ok(), "{step:?}");
-                // The runtime's control law (mechgen_runtime::control::Controller).
                 let step = black_box(control_step(&model, &a, &warm, &desired, &gains, &options));
                 assert!(step.is_ok(), "{step:?}");
             }

@@ -10,12 +10,12 @@
 //! status code ([`status`]); on an error the outputs are left unchanged.
 //!
 //! ```
-//! use mechgen_firmware_example::{control::lu_control_step, four_bar};
+//! use mechgen_firmware_example::{control::control_step, four_bar};
 //! let home = four_bar::home::<f32>();
 //! let (active, warm) = four_bar::split(&home); // measured θ_a, last θ_p
 //! let mut desired = four_bar::task_pose(&home);
 //! desired.phi += 0.05;
-//! let step = lu_control_step(&four_bar::Model, &active, &warm, &desired, &[2.0], &Default::default())
+//! let step = control_step(&four_bar::Model, &active, &warm, &desired, &[2.0], &Default::default())
 //!     .expect("assembled, regular");
 //! // θ̇_a = J̄_task⁻¹ K e: the crank turns the coupler angle at 2 × 0.05 rad/s.
 //! let jbar = four_bar::reduced_jacobian(&four_bar::joints(&active, &step.closure.passive)).unwrap();
@@ -37,8 +37,7 @@ use control::StepError;
 /// The control step behind the exported `mg_*_control_step_f32`: the
 /// runtime's law (`mechgen_runtime::control::Controller`, damped near
 /// singularities, `C u = 0` enforced), proven panic-free on this target by
-/// `scripts/check-no-panic.sh`. [`control::lu_control_step`], the plain
-/// `u = J̄_task⁻¹ K e`, is kept as the tests' cross-check.
+/// `scripts/check-no-panic.sh`.
 use control::control_step as exported_step;
 use mechgen_runtime::control::ControlError;
 use mechgen_runtime::{Pose2, Pose3, SolveError, SolveOptions};
@@ -57,8 +56,8 @@ pub mod status {
     pub const JBAR_SINGULAR: i32 = 4;
     /// A non-finite entry in `J̄`, the task error or the gains.
     pub const NON_FINITE: i32 = 5;
-    /// The task rows of `J̄` are singular (a task singularity).
-    pub const TASK_SINGULAR: i32 = 6;
+    /// (6 was "task rows of `J̄` singular" of the plain step, which is gone:
+    /// the damped law gives rates there.)
     /// The closure converged on another assembly mode than the warm start's.
     pub const CLOSURE_BRANCH_CHANGED: i32 = 7;
 }
@@ -77,11 +76,6 @@ pub fn closure_status(e: &SolveError<f32>) -> i32 {
 pub fn step_status(e: &StepError<f32>) -> i32 {
     match e {
         StepError::Closure(c) => closure_status(c),
-        StepError::ReducedJacobian(s) | StepError::Task(s) if s.is_non_finite() => {
-            status::NON_FINITE
-        }
-        StepError::ReducedJacobian(_) => status::JBAR_SINGULAR,
-        StepError::Task(_) => status::TASK_SINGULAR,
         StepError::Control(ControlError::ActuatorSingular { .. }) => status::JBAR_SINGULAR,
         StepError::Control(ControlError::NotFinite) => status::NON_FINITE,
     }

@@ -1,7 +1,7 @@
 //! criterion benchmarks of every job of `mechgen_bench::all_jobs` (every
 //! mechanism of `mechanisms/`: chain poses, stacked J, partitions,
 //! reduced_jacobian (and its dense path), pose + J̄, solve_closure from a warm
-//! start, the runtime controller's step and the stand-in u = J̄_t⁺ K e; f64 and
+//! start, the runtime controller's step (cold and warm-started σ_min); f64 and
 //! f32; against the interpreter, the hand-written nalgebra implementation and
 //! `k`). The methods are checked to agree to 1e-9 before anything is timed.
 //!

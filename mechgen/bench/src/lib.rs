@@ -11,7 +11,6 @@
 //! (criterion) run. Nothing here is timed under `cargo test`.
 
 pub mod closed_form;
-pub mod control;
 pub mod dynamic;
 pub mod families;
 pub mod growth;
@@ -159,7 +158,6 @@ macro_rules! suite {
                 core::array::from_fn(|k| p[k] + if k % 2 == 0 { 1e-3 } else { -1e-3 })
             })
             .collect();
-        let gain: [f64; g::N_TASK] = [1.0; g::N_TASK];
         let targets: Vec<_> = (0..CONFIGS).map(|i| g::task_pose(&qs[(i + 1) % CONFIGS])).collect();
 
         // --- agreement, 1e-9 ---
@@ -190,14 +188,6 @@ macro_rules! suite {
                 let (qd, _) = dm.solve_closure(&start, 1e-12, 50).expect("dynamic converges");
                 check(&format!("{name} solve_closure dynamic"), generated_tests::max_diff(&qd, q));
             }
-
-            let u = control::control_step(&model, q, &targets[i], &gain).expect("regular");
-            let e_dyn = {
-                let ee = iso_flat(&dm.walk(g::END_EFFECTOR, q).end, planar);
-                mechgen_runtime::Posture::error_to(&$pose(&ee), &targets[i])
-            };
-            let ud = control::control_step_dynamic(&dyn_jbar, &e_dyn, &g::TASK, &gain).expect("regular");
-            check(&format!("{name} control_step dynamic"), generated_tests::max_diff(&u, &ud));
         }
 
         // --- timed closures ---
@@ -348,24 +338,9 @@ macro_rules! suite {
             }));
         }
         {
-            let (qc, tg) = (qs.clone(), targets.clone());
-            $jobs.push(job(name, "control_step(stand-in)", "generated", move |iters| {
-                for k in 0..iters {
-                    let i = (k % n) as usize;
-                    let _ = bb(control::control_step(&model, bb(&qc[i]), &tg[i], &gain));
-                }
-            }));
-            let q32 = qs32.clone();
-            let t32: Vec<_> = (0..CONFIGS).map(|i| g::task_pose(&q32[(i + 1) % CONFIGS])).collect();
-            let gain32: [f32; g::N_TASK] = [1.0; g::N_TASK];
-            $jobs.push(job(name, "control_step(stand-in)_f32", "generated", move |iters| {
-                for k in 0..iters {
-                    let i = (k % n) as usize;
-                    let _ = bb(control::control_step(&model, bb(&q32[i]), &t32[i], &gain32));
-                }
-            }));
             // The runtime's controller (mechgen_runtime::control): one full step
-            // (DLS, consistency rows, no objectives), generated code only.
+            // (DLS, consistency rows, no objectives), generated code only (its
+            // dense check: generated-tests/tests/control_dense.rs).
             let (qc, tg) = (qs.clone(), targets.clone());
             let ctl = mechgen_runtime::control::Controller::<f64, { g::N_TASK }>::new([1.0; g::N_TASK]);
             let ff = [0.0; g::N_TASK];
@@ -378,6 +353,16 @@ macro_rules! suite {
                     let _ = bb(ctl.step(&model, bb(&qc[i]), &tg[i], &ff, &[]));
                 }
             }));
+            // The same with σ_min warm-started from the previous call's vector
+            // (the state a controller keeps; here from another sample).
+            let (qc, tg) = (qs.clone(), targets.clone());
+            let mut warm = mechgen_runtime::control::SigmaWarm::default();
+            $jobs.push(job(name, "control_step(warm)", "generated", move |iters| {
+                for k in 0..iters {
+                    let i = (k % n) as usize;
+                    let _ = bb(ctl.step_warm(&mut warm, &model, bb(&qc[i]), &tg[i], &ff, &[]));
+                }
+            }));
             let q32 = qs32.clone();
             let t32: Vec<_> = (0..CONFIGS).map(|i| g::task_pose(&q32[(i + 1) % CONFIGS])).collect();
             let ctl32 = mechgen_runtime::control::Controller::<f32, { g::N_TASK }>::new([1.0; g::N_TASK]);
@@ -386,18 +371,6 @@ macro_rules! suite {
                 for k in 0..iters {
                     let i = (k % n) as usize;
                     let _ = bb(ctl32.step(&model, bb(&q32[i]), &t32[i], &ff32, &[]));
-                }
-            }));
-            let (qd, dm, td) = (qs_clone(&configs), dm.clone(), targets.clone());
-            $jobs.push(job(name, "control_step(stand-in)", "dynamic", move |iters| {
-                for k in 0..iters {
-                    let i = (k % n) as usize;
-                    let q = bb(&qd[i]);
-                    let ee = iso_flat(&dm.walk(g::END_EFFECTOR, q).end, planar);
-                    let e = mechgen_runtime::Posture::error_to(&$pose(&ee), &td[i]);
-                    if let Some(jbar) = dm.reduced_jacobian(q) {
-                        bb(control::control_step_dynamic(&jbar, &e, &g::TASK, &gain));
-                    }
                 }
             }));
         }

@@ -5,9 +5,7 @@
 use mechgen::analysis::Dense;
 use mechgen::analysis::{self, Evaluator};
 use mechgen::model::{Element, JointKind, Mechanism, Rotation, Space};
-use mechgen_runtime::control::{
-    constrained_step, null_basis, objective, scratch_len, DlsParams, Status, Work,
-};
+use mechgen_runtime::control::{constrained_step, objective, scratch_len, DlsParams, Status, Work};
 use mechgen_runtime::{Pose2, Pose3, Posture};
 
 /// A mechanism ready to simulate: the model, its interpreter and the assembled home.
@@ -373,63 +371,52 @@ impl SimModel {
         }
     }
 
-    /// ū = Σ K̄ ∇f: the joint-limit gradient analytically, manipulability and
-    /// obstacle distance by central differences through the closure solve,
-    /// along the null space of C.
+    /// ū = Σ K̄ ∇f of eq. (61) by the runtime's [`objective::ubar`] (the
+    /// generated code's controller calls the same): the joint-limit gradient
+    /// analytically, manipulability and obstacle distance by central
+    /// differences through the closure solve, along the null space of C.
     fn ubar(&self, cfg: &ControlConfig, q: &[f64], local: &Local) -> Vec<f64> {
         let o = &cfg.objectives;
         let na = self.na();
         let qa = self.active_of(q);
-        let mut ubar = vec![0.0; na];
-        let mut used = false;
-        if o.joint_limits != 0.0 {
-            let mut g = vec![0.0; na];
-            objective::joint_limit_measure(&qa, &self.lo, &self.hi, &mut g);
-            for (u, g) in ubar.iter_mut().zip(&g) {
-                *u += o.joint_limits * g;
-            }
-            used = true;
-        }
+        let terms = objective::UbarTerms {
+            active: &qa,
+            lo: &self.lo,
+            hi: &self.hi,
+            joint_limits: o.joint_limits,
+            smooth: o.manipulability != 0.0
+                || (o.obstacles != 0.0 && !o.obstacle_points.is_empty()),
+            step: cfg.fd_step,
+        };
         let others = Objectives {
             joint_limits: 0.0,
             ..o.clone()
         };
-        if o.manipulability != 0.0 || (o.obstacles != 0.0 && !o.obstacle_points.is_empty()) {
-            let mut basis = vec![0.0; na * na];
-            let mut g = vec![0.0; na * na];
-            let mut v = vec![0.0; na * na];
-            let (k, _) = null_basis(
-                &local.c,
-                self.r(),
-                na,
-                self.c_rank(),
-                cfg.dls.rank_tolerance,
-                &mut basis,
-                &mut g,
-                &mut v,
-            );
-            let mut buf = vec![0.0; na];
-            let mut grad = vec![0.0; na];
-            let ok = objective::tangent_gradient(
-                &qa,
-                &basis,
-                k,
-                na,
-                cfg.fd_step,
-                &mut buf,
-                &mut grad,
-                |x| {
-                    let qq = self.solve(x, q).ok()?;
-                    self.objective_value(&others, &qq)
-                },
-            );
-            if ok {
-                for (u, g) in ubar.iter_mut().zip(&grad) {
-                    *u += g;
-                }
-                used = true;
-            }
-        }
+        let (mut basis, mut g, mut v) =
+            (vec![0.0; na * na], vec![0.0; na * na], vec![0.0; na * na]);
+        let (mut buf, mut grad) = (vec![0.0; na], vec![0.0; na]);
+        let work = objective::UbarWork {
+            basis: &mut basis,
+            gram: &mut g,
+            v: &mut v,
+            buf: &mut buf,
+            grad: &mut grad,
+        };
+        let mut ubar = vec![0.0; na];
+        let used = objective::ubar(
+            &terms,
+            &local.c,
+            self.r(),
+            na,
+            self.c_rank(),
+            cfg.dls.rank_tolerance,
+            work,
+            |x| {
+                let qq = self.solve(x, q).ok()?;
+                self.objective_value(&others, &qq)
+            },
+            &mut ubar,
+        );
         if used {
             ubar
         } else {

@@ -2,10 +2,8 @@
 //! a thin wrapper that takes the numbers from a [`Mechanism`] and calls the
 //! slice core [`constrained_step`] with stack storage.
 
-use super::law::{
-    constrained_step_warm, limit_scale, null_basis, DlsParams, Status, Work, VECTORS,
-};
-use super::objective::{joint_limit_measure, obstacle_distance, tangent_gradient};
+use super::law::{constrained_step_warm, limit_scale, DlsParams, Status, Work, VECTORS};
+use super::objective::{obstacle_distance, ubar as ubar_eq61, UbarTerms, UbarWork};
 use super::sigma::SigmaWarm;
 use crate::mechanism::{Mechanism, Posture};
 use crate::newton::SolveOptions;
@@ -206,106 +204,77 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
         let mut vecs = [[T::ZERO; NA]; VECTORS];
 
         let o = &self.objectives;
-        let mut ubar = [T::ZERO; NA];
-        let mut use_ubar = false;
-        if o.joint_limits != T::ZERO {
-            let mut lo = [T::NAN; NA];
-            let mut hi = [T::NAN; NA];
-            for i in 0..NA {
-                if let Some((l, h)) = M::LIMITS[M::ACTIVE[i] % N] {
-                    lo[i] = T::from_f64(l);
-                    hi[i] = T::from_f64(h);
-                }
+        let mut lo = [T::NAN; NA];
+        let mut hi = [T::NAN; NA];
+        for i in 0..NA {
+            if let Some((l, h)) = M::LIMITS[M::ACTIVE[i] % N] {
+                lo[i] = T::from_f64(l);
+                hi[i] = T::from_f64(h);
             }
-            let mut grad = [T::ZERO; NA];
-            joint_limit_measure(&qa, &lo, &hi, &mut grad);
-            for i in 0..NA {
-                ubar[i] += o.joint_limits * grad[i];
-            }
-            use_ubar = true;
         }
-        if o.manipulability != T::ZERO || (o.obstacles != T::ZERO && !obstacles.is_empty()) {
-            let (k, _) = null_basis(
-                c.as_flattened(),
-                R,
-                NA,
-                c_rank,
-                self.dls.rank_tolerance,
-                basis.as_flattened_mut(),
-                g.as_flattened_mut(),
-                v.as_flattened_mut(),
-            );
-            let mut buf = [T::ZERO; NA];
-            let mut grad = [T::ZERO; NA];
-            // A perturbation along null(C) leaves the manifold by O(h²) when
-            // n_p < r: the closure is solved to 100 h² there (the error this
-            // brings into f is O(h²), into the central difference O(h)).
-            let grad_opts = SolveOptions {
-                tolerance: self
-                    .solve
-                    .tolerance
-                    .max(T::from_f64(100.0) * o.step * o.step),
-                ..self.solve
-            };
-            let solve = |x: &[T]| -> Option<[T; N]> {
-                // `x` has NA values (tangent_gradient's `buf[..NA]`); `None` otherwise.
-                let act = <[T; NA]>::try_from(x).ok()?;
-                let sol = m.solve_closure(&act, &qp, &grad_opts).ok()?;
-                Some(m.joints(&act, &sol.passive))
-            };
+        let use_obstacles = o.obstacles != T::ZERO && !obstacles.is_empty();
+        let terms = UbarTerms {
+            active: &qa,
+            lo: &lo,
+            hi: &hi,
+            joint_limits: o.joint_limits,
+            smooth: o.manipulability != T::ZERO || use_obstacles,
+            step: o.step,
+        };
+        // A perturbation along null(C) leaves the manifold by O(h²) when
+        // n_p < r: the closure is solved to 100 h² there (the error this
+        // brings into f is O(h²), into the central difference O(h)).
+        let grad_opts = SolveOptions {
+            tolerance: self
+                .solve
+                .tolerance
+                .max(T::from_f64(100.0) * o.step * o.step),
+            ..self.solve
+        };
+        // The weighted smooth objectives at the active joints `x` (NA values).
+        let smooth = |x: &[T]| -> Option<T> {
+            let act = <[T; NA]>::try_from(x).ok()?;
+            let sol = m.solve_closure(&act, &qp, &grad_opts).ok()?;
+            let qq = m.joints(&act, &sol.passive);
+            let mut f = T::ZERO;
             if o.manipulability != T::ZERO {
-                let ok = tangent_gradient(
-                    &qa,
-                    basis.as_flattened(),
-                    k,
-                    NA,
-                    o.step,
-                    &mut buf,
-                    &mut grad,
-                    |x| {
-                        let qq = solve(x)?;
-                        let jb = m.reduced_jacobian(&qq).ok()?;
-                        let mut jtt = [[T::ZERO; NA]; NT];
-                        for i in 0..NT {
-                            if M::TASK[i] < TW {
-                                jtt[i] = jb[M::TASK[i]];
-                            }
-                        }
-                        let mut work = [[T::ZERO; NA]; NA];
-                        let mut work2 = [[T::ZERO; NA]; NA];
-                        let mut sv = [T::ZERO; NA];
-                        Some(manipulability_slices(&jtt, &mut sv, &mut work, &mut work2))
-                    },
-                );
-                if ok {
-                    for i in 0..NA {
-                        ubar[i] += o.manipulability * grad[i];
+                let jb = m.reduced_jacobian(&qq).ok()?;
+                let mut jtt = [[T::ZERO; NA]; NT];
+                for i in 0..NT {
+                    if M::TASK[i] < TW {
+                        jtt[i] = jb[M::TASK[i]];
                     }
-                    use_ubar = true;
                 }
+                let mut work = [[T::ZERO; NA]; NA];
+                let mut work2 = [[T::ZERO; NA]; NA];
+                let mut sv = [T::ZERO; NA];
+                f += o.manipulability * manipulability_slices(&jtt, &mut sv, &mut work, &mut work2);
             }
-            if o.obstacles != T::ZERO && !obstacles.is_empty() {
-                let ok = tangent_gradient(
-                    &qa,
-                    basis.as_flattened(),
-                    k,
-                    NA,
-                    o.step,
-                    &mut buf,
-                    &mut grad,
-                    |x| {
-                        let qq = solve(x)?;
-                        Some(obstacle_distance(&[m.task_pose(&qq).origin()], obstacles))
-                    },
-                );
-                if ok {
-                    for i in 0..NA {
-                        ubar[i] += o.obstacles * grad[i];
-                    }
-                    use_ubar = true;
-                }
+            if use_obstacles {
+                f += o.obstacles * obstacle_distance(&[m.task_pose(&qq).origin()], obstacles);
             }
-        }
+            Some(f)
+        };
+        let (mut buf, mut grad) = ([T::ZERO; NA], [T::ZERO; NA]);
+        let ubar_work = UbarWork {
+            basis: basis.as_flattened_mut(),
+            gram: g.as_flattened_mut(),
+            v: v.as_flattened_mut(),
+            buf: &mut buf,
+            grad: &mut grad,
+        };
+        let mut ubar = [T::ZERO; NA];
+        let use_ubar = ubar_eq61(
+            &terms,
+            c.as_flattened(),
+            R,
+            NA,
+            c_rank,
+            self.dls.rank_tolerance,
+            ubar_work,
+            smooth,
+            &mut ubar,
+        );
 
         let mut work = Work {
             basis: basis.as_flattened_mut(),

@@ -132,3 +132,95 @@ pub fn tangent_gradient<T: Real, F: FnMut(&[T]) -> Option<T>>(
     }
     true
 }
+
+/// Storage of [`ubar`]: three `na`×`na` matrices and two `na`-vectors.
+pub struct UbarWork<'a, T> {
+    /// The null-space basis of `C`.
+    pub basis: &'a mut [T],
+    /// Work of [`super::law::null_basis`].
+    pub gram: &'a mut [T],
+    /// Work of [`super::law::null_basis`].
+    pub v: &'a mut [T],
+    /// Work of [`tangent_gradient`].
+    pub buf: &'a mut [T],
+    /// The smooth objective's gradient.
+    pub grad: &'a mut [T],
+}
+
+/// The terms of [`ubar`] besides the storage: the active joints, their
+/// limits (non-finite: none) and the weights.
+pub struct UbarTerms<'a, T> {
+    /// θ_a.
+    pub active: &'a [T],
+    /// Lower limits of the active joints.
+    pub lo: &'a [T],
+    /// Upper limits.
+    pub hi: &'a [T],
+    /// K̄ of the joint-limit measure (0: unused).
+    pub joint_limits: T,
+    /// Whether the smooth objective `f` of [`ubar`] is used.
+    pub smooth: bool,
+    /// Central-difference step of its gradient.
+    pub step: T,
+}
+
+/// ū of eq. (61), written once for the generated code's controller and the
+/// interpreter's simulator: `K̄_l ∇f_l` (the joint-limit measure, analytic)
+/// plus, when `terms.smooth`, the gradient of `f` (the weighted sum of the
+/// other objectives at the given active joints, evaluated through the
+/// closure solve by the caller) by central differences along the null space
+/// of `C` (`rc`×`na`, structural rank `c_rank`). Returns `false`, with `ubar`
+/// zero, when no term applies (or the only smooth term failed).
+#[allow(clippy::too_many_arguments)]
+pub fn ubar<T: Real, F: FnMut(&[T]) -> Option<T>>(
+    terms: &UbarTerms<'_, T>,
+    c: &[T],
+    rc: usize,
+    na: usize,
+    c_rank: usize,
+    rank_tolerance: T,
+    work: UbarWork<'_, T>,
+    f: F,
+    ubar: &mut [T],
+) -> bool {
+    for x in ubar.iter_mut().take(na) {
+        *x = T::ZERO;
+    }
+    let mut used = false;
+    if terms.joint_limits != T::ZERO {
+        joint_limit_measure(terms.active, terms.lo, terms.hi, work.grad);
+        for i in 0..na {
+            add(ubar, i, terms.joint_limits * at(work.grad, i));
+        }
+        used = true;
+    }
+    if terms.smooth {
+        let (k, _) = super::law::null_basis(
+            c,
+            rc,
+            na,
+            c_rank,
+            rank_tolerance,
+            work.basis,
+            work.gram,
+            work.v,
+        );
+        let basis: &[T] = work.basis;
+        if tangent_gradient(
+            terms.active,
+            basis,
+            k,
+            na,
+            terms.step,
+            work.buf,
+            work.grad,
+            f,
+        ) {
+            for i in 0..na {
+                add(ubar, i, at(work.grad, i));
+            }
+            used = true;
+        }
+    }
+    used
+}
