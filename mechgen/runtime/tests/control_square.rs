@@ -4,7 +4,7 @@
 //! rank 0): away from singularities the fast rates solve `J̄ u = rhs` to 1e-13
 //! and agree with the general path to its own accuracy (it squares the condition
 //! number through `AᵀA`: ≤ 1e-11 relative here); near them the same damping; the
-//! σ_min estimate an upper bound within 1.5× of the true one.
+//! σ_min estimate an upper bound (exact where it damps: `control_sigma.rs`).
 
 #![allow(clippy::needless_range_loop)]
 
@@ -59,13 +59,13 @@ fn compare<const N: usize>(rng: &mut Rng, scale_last_row: f64) -> (f64, bool) {
     // Through AᵀA: an absolute error of about sqrt(ε)·σ_max.
     assert!((sg.sigma_min - truth).abs() <= 1e-7);
     if !sf.damping {
-        // The fast path's estimate is an upper bound converging to σ_min.
+        // Undamped (certified by 1/‖J̄⁻¹‖_F ≥ ε) the cold estimate is only
+        // reported: an upper bound (two products from the all-ones vector).
         assert!(
             sf.sigma_min >= truth * (1.0 - 1e-12),
             "{} < {truth}",
             sf.sigma_min
         );
-        assert!(sf.sigma_min <= truth * 1.5, "{} vs {truth}", sf.sigma_min);
     }
     if !sf.damping {
         // Undamped: the fast path solves J u = rhs to rounding.

@@ -19,7 +19,10 @@
 
 use super::law::{damping_squared, DlsParams, Status};
 use super::linalg::{at, put};
-use super::sigma::{largest_eigenvalue, mat_vec, WarmSlices, COLD_ITERATIONS, WARM_ITERATIONS};
+use super::sigma::{
+    largest_eigenvalue, mat_vec, WarmSlices, COLD_ITERATIONS, COLD_REPORT_ITERATIONS,
+    WARM_ITERATIONS,
+};
 use crate::real::Real;
 
 /// Scratch of [`direct_step`]: three `n_t`×`n_t` matrices and five `n_t`-vectors.
@@ -48,6 +51,7 @@ pub(crate) struct Scratch<'a, T> {
 /// the status and the iterations used, or `None` for "take the full
 /// decomposition".
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 pub(crate) fn direct_step<T: Real>(
     j: &[T],
     nt: usize,
@@ -93,14 +97,22 @@ pub(crate) fn direct_step<T: Real>(
     let undamped = lower2.is_finite() && lower2 >= p.epsilon * p.epsilon && lower2 > floor2;
 
     // Where the bound already says "undamped", σ_min is only reported: one
-    // product refines the warm vector (it converges over the steps).
+    // product refines the warm vector (it converges over the steps), two
+    // from the cold start.
     let (x, iterations) = match warm {
         Some(wm) => (&mut *wm.vector, if undamped { 1 } else { WARM_ITERATIONS }),
         None => {
             for k in 0..nt {
                 put(x, k, T::ONE);
             }
-            (x, COLD_ITERATIONS)
+            (
+                x,
+                if undamped {
+                    COLD_REPORT_ITERATIONS
+                } else {
+                    COLD_ITERATIONS
+                },
+            )
         }
     };
     let est = largest_eigenvalue(f, nt, trace, x, y, z, iterations);
@@ -163,6 +175,7 @@ pub(crate) fn direct_step<T: Real>(
 
 /// Gauss–Jordan with partial pivoting: `f = J⁻¹` (`n`×`n`), `a` scratch;
 /// `None` at a pivot with `pivot² ≤ tiny2` (or NaN).
+#[inline(always)]
 fn gauss_jordan<T: Real>(j: &[T], n: usize, a: &mut [T], f: &mut [T], tiny2: T) -> Option<()> {
     for i in 0..n {
         for k in 0..n {
@@ -207,6 +220,7 @@ fn gauss_jordan<T: Real>(j: &[T], n: usize, a: &mut [T], f: &mut [T], tiny2: T) 
 }
 
 /// `out = J Jᵀ + shift·I` (`J` `nt`×`na`; `out` `nt`×`nt`).
+#[inline(always)]
 fn row_gram<T: Real>(j: &[T], nt: usize, na: usize, shift: T, out: &mut [T]) {
     for i in 0..nt {
         for k in 0..=i {
@@ -222,6 +236,7 @@ fn row_gram<T: Real>(j: &[T], nt: usize, na: usize, shift: T, out: &mut [T]) {
 
 /// In-place Cholesky `A = L Lᵀ` (lower triangle of `a`, `n`×`n`); `None` when
 /// a pivot `d = L_ii²` is not above `tiny` (or NaN).
+#[inline(always)]
 fn cholesky<T: Real>(a: &mut [T], n: usize, tiny: T) -> Option<()> {
     for i in 0..n {
         for k in 0..=i {
@@ -246,6 +261,7 @@ fn cholesky<T: Real>(a: &mut [T], n: usize, tiny: T) -> Option<()> {
 }
 
 /// `f = L⁻¹` of a lower-triangular `L` with non-zero diagonal (`n`×`n`).
+#[inline(always)]
 fn lower_inverse<T: Real>(l: &[T], n: usize, f: &mut [T]) {
     for c in 0..n {
         for i in 0..n {
@@ -266,6 +282,7 @@ fn lower_inverse<T: Real>(l: &[T], n: usize, f: &mut [T]) {
 }
 
 /// `x = (L Lᵀ)⁻¹ b` by forward and back substitution; `s` scratch.
+#[inline(always)]
 fn cholesky_solve<T: Real>(l: &[T], n: usize, b: &[T], s: &mut [T], x: &mut [T]) {
     for i in 0..n {
         let mut acc = at(b, i);
@@ -283,6 +300,7 @@ fn cholesky_solve<T: Real>(l: &[T], n: usize, b: &[T], s: &mut [T], x: &mut [T])
     }
 }
 
+#[inline(always)]
 fn swap<T: Real>(x: &mut [T], i: usize, k: usize) {
     let (a, b) = (at(x, i), at(x, k));
     put(x, i, b);

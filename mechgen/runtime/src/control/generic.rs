@@ -185,7 +185,17 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
             rhs[i] = feedforward[i] + self.gains[i] * error[i];
         }
         let jbar = m.reduced_jacobian(q)?;
-        let c = m.consistency(q)?;
+        // C is structurally zero when n_p = r: not evaluated, not passed.
+        let c_rank = R.saturating_sub(NP);
+        let c = if c_rank > 0 {
+            Some(m.consistency(q)?)
+        } else {
+            None
+        };
+        let (c_flat, rc): (&[T], usize) = match &c {
+            Some(c) => (c.as_flattened(), R),
+            None => (&[], 0),
+        };
         let mut jt = [[T::ZERO; NA]; NT];
         for i in 0..NT {
             let row = M::TASK[i];
@@ -193,7 +203,6 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
                 jt[i] = jbar[row];
             }
         }
-        let c_rank = R.saturating_sub(NP);
         let (qa, qp) = m.split(q);
 
         let mut basis = [[T::ZERO; NA]; NA];
@@ -266,8 +275,8 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
         let mut ubar = [T::ZERO; NA];
         let use_ubar = ubar_eq61(
             &terms,
-            c.as_flattened(),
-            R,
+            c_flat,
+            rc,
             NA,
             c_rank,
             self.dls.rank_tolerance,
@@ -289,8 +298,8 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
             jt.as_flattened(),
             NT,
             NA,
-            c.as_flattened(),
-            R,
+            c_flat,
+            rc,
             c_rank,
             &rhs,
             if use_ubar { &ubar[..] } else { &[] },

@@ -267,6 +267,7 @@ pub fn constrained_step<T: Real>(
 /// previous step (`warm`, `n_t` values; [`super::sigma`]): a first step
 /// (`valid = false`) takes the full decomposition and leaves its vector
 /// there; `None` is a cold start every time (as [`constrained_step`]).
+#[inline]
 #[allow(clippy::too_many_arguments)]
 pub fn constrained_step_warm<T: Real>(
     j: &[T],
@@ -375,6 +376,37 @@ pub fn constrained_step_warm<T: Real>(
         return Status::failed();
     };
 
+    general_step(
+        j, nt, na, c, rc, c_rank, rhs, ubar, p, basis, g, v, w, a, b, ub, z, direct, warm, u,
+    )
+}
+
+/// Steps 1–3 of the module docs: the eigen-decompositions (the first step of
+/// a warm controller, rank-deficient or unreliable cases); kept out of line.
+#[inline(never)]
+#[allow(clippy::too_many_arguments)]
+fn general_step<T: Real>(
+    j: &[T],
+    nt: usize,
+    na: usize,
+    c: &[T],
+    rc: usize,
+    c_rank: usize,
+    rhs: &[T],
+    ubar: &[T],
+    p: &DlsParams<T>,
+    basis: &mut [T],
+    g: &mut [T],
+    v: &mut [T],
+    w: &mut [T],
+    a: &mut [T],
+    b: &mut [T],
+    ub: &mut [T],
+    z: &mut [T],
+    direct: bool,
+    mut warm: Option<WarmSlices<'_, T>>,
+    u: &mut [T],
+) -> Status<T> {
     // 1. N: null space of C.
     let (k, rank_c) = null_basis(c, rc, na, c_rank, p.rank_tolerance, basis, g, v);
 

@@ -18,6 +18,7 @@ use crate::real::Real;
 /// The step (module docs); `c` `rc`×`na`, `c_rank` its structural rank.
 /// Returns the status and the iterations of the σ_min estimate.
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 pub(crate) fn projected_step<T: Real>(
     j: &[T],
     nt: usize,

@@ -25,8 +25,12 @@ use crate::real::Real;
 /// (where the damping needs it; one where the condition bound already says
 /// "undamped").
 pub const WARM_ITERATIONS: usize = 3;
-/// Iterations from the cold start (the all-ones vector).
+/// Iterations from the cold start (the all-ones vector) where the damping
+/// needs σ_min.
 pub const COLD_ITERATIONS: usize = 8;
+/// Iterations from the cold start where the condition bound already says
+/// "undamped": σ_min is then only reported (an upper bound, rough).
+pub const COLD_REPORT_ITERATIONS: usize = 2;
 
 /// What the estimator did, over the steps of one [`SigmaWarm`].
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -98,6 +102,7 @@ pub(crate) struct Estimate<T> {
 /// the last iterate, scaled to a largest entry of 1); `trace` = `‖F‖_F²`;
 /// `y`, `z`: `n` values of scratch. Stops when certified (module docs) or
 /// after `max_iterations`.
+#[inline(always)]
 pub(crate) fn largest_eigenvalue<T: Real>(
     f: &[T],
     n: usize,
@@ -107,7 +112,6 @@ pub(crate) fn largest_eigenvalue<T: Real>(
     z: &mut [T],
     max_iterations: usize,
 ) -> Estimate<T> {
-    let tau = T::EPSILON.sqrt();
     let mut est = Estimate {
         mu: T::ZERO,
         certified: false,
@@ -119,10 +123,13 @@ pub(crate) fn largest_eigenvalue<T: Real>(
             xx += at(x, k) * at(x, k);
         }
         if !(xx > T::ZERO) || !xx.is_finite() {
+            // Restart from the all-ones vector (counted, not converted: no
+            // integer-to-double helper on an f32-only FPU).
+            xx = T::ZERO;
             for k in 0..n {
                 put(x, k, T::ONE);
+                xx += T::ONE;
             }
-            xx = T::from_f64(n as f64);
         }
         mat_vec(f, n, x, y, false);
         let mut yy = T::ZERO;
@@ -145,7 +152,7 @@ pub(crate) fn largest_eigenvalue<T: Real>(
             iterations: it + 1,
         };
         let gap = mu + mu - trace;
-        if mu.is_finite() && gap > T::ZERO && r2 < gap * gap && r2 <= tau * tau * mu * mu {
+        if mu.is_finite() && gap > T::ZERO && r2 < gap * gap && r2 <= T::EPSILON * mu * mu {
             est.certified = true;
         }
         if !(peak > T::ZERO) || !peak.is_finite() {
@@ -163,6 +170,7 @@ pub(crate) fn largest_eigenvalue<T: Real>(
 }
 
 /// `out = M v` (or `Mᵀ v`), `M` `n`×`n` row-major.
+#[inline(always)]
 pub(crate) fn mat_vec<T: Real>(m: &[T], n: usize, v: &[T], out: &mut [T], transpose: bool) {
     for i in 0..n {
         let mut acc = T::ZERO;
