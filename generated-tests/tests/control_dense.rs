@@ -57,7 +57,7 @@ macro_rules! dense_check {
             let a = &jt * &n;
             let sa = a.clone().svd(false, false).singular_values;
             let sigma_min = sa.iter().copied().fold(f64::INFINITY, f64::min);
-            if !(sigma_min >= ctl.dls.epsilon * 1.01) {
+            if sigma_min.is_nan() || sigma_min < ctl.dls.epsilon * 1.01 {
                 continue; // the damped region: not this test's
             }
             let mut g_mat = jt.clone().insert_rows(nt, r, 0.0);

@@ -245,7 +245,7 @@ fn cholesky<T: Real>(a: &mut [T], n: usize, tiny: T) -> Option<()> {
                 acc -= at(a, i * n + c) * at(a, k * n + c);
             }
             if i == k {
-                if !(acc > tiny) {
+                if acc.partial_cmp(&tiny) != Some(core::cmp::Ordering::Greater) {
                     return None;
                 }
                 put(a, i * n + i, acc.sqrt());

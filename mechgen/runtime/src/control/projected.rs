@@ -14,6 +14,7 @@ use super::law::{DlsParams, Status, Work};
 use super::linalg::{at, put};
 use super::sigma::WarmSlices;
 use crate::real::Real;
+use core::cmp::Ordering::{Equal, Greater, Less};
 
 /// The step (module docs); `c` `rc`×`na`, `c_rank` its structural rank.
 /// Returns the status and the iterations of the σ_min estimate.
@@ -81,7 +82,7 @@ pub(crate) fn projected_step<T: Real>(
                 best_norm2 = n2;
             }
         }
-        if !(best_norm2 > thresh * thresh) {
+        if best_norm2.partial_cmp(&(thresh * thresh)) != Some(Greater) {
             return None;
         }
         if best != step {
@@ -116,7 +117,10 @@ pub(crate) fn projected_step<T: Real>(
     }
     // The rank is exactly c_rank: what is left of Cᵀ vanishes.
     for col in c_rank..rc {
-        if !(col_norm2(h, col, c_rank) <= thresh * thresh) {
+        if !matches!(
+            col_norm2(h, col, c_rank).partial_cmp(&(thresh * thresh)),
+            Some(Less | Equal)
+        ) {
             return None;
         }
     }

@@ -20,6 +20,7 @@
 
 use super::linalg::{at, put};
 use crate::real::Real;
+use core::cmp::Ordering::Greater;
 
 /// Iterations of a warm-started estimate before it is declared unreliable
 /// (where the damping needs it; one where the condition bound already says
@@ -122,7 +123,7 @@ pub(crate) fn largest_eigenvalue<T: Real>(
         for k in 0..n {
             xx += at(x, k) * at(x, k);
         }
-        if !(xx > T::ZERO) || !xx.is_finite() {
+        if xx.partial_cmp(&T::ZERO) != Some(Greater) || !xx.is_finite() {
             // Restart from the all-ones vector (counted, not converted: no
             // integer-to-double helper on an f32-only FPU).
             xx = T::ZERO;
@@ -155,7 +156,7 @@ pub(crate) fn largest_eigenvalue<T: Real>(
         if mu.is_finite() && gap > T::ZERO && r2 < gap * gap && r2 <= T::EPSILON * mu * mu {
             est.certified = true;
         }
-        if !(peak > T::ZERO) || !peak.is_finite() {
+        if peak.partial_cmp(&T::ZERO) != Some(Greater) || !peak.is_finite() {
             break;
         }
         let scale = T::ONE / peak;
