@@ -1,40 +1,15 @@
 //! The four-bar's closed-form closure (Remark 2) in a control step: from θ1,
 //! the passive angles, the task pose and J̄, by the generated
 //! `solve_closure_closed_form` and `task_pose_and_reduced_jacobian`, against
-//! the same written by hand in vector form (circle–circle intersection, then
-//! the velocity of the coupler from the rocker's circle); and the 6-UPS's
+//! the same written by hand in vector form
+//! ([`super::hand_written::four_bar_closed_form`]); and the 6-UPS's
 //! closed-form inverse kinematics (leg lengths and inverse Jacobian from the
 //! platform pose). Checked before timing.
 
+use super::hand_written::{four_bar_closed_form as four_bar_by_hand, TOLERANCE};
 use super::{check, job, max_diff_wrapped, Job, CONFIGS};
 use mechanisms::four_bar as g;
 use std::hint::black_box as bb;
-
-/// θ_p, pose [x, y, phi] and J̄ (3×1) of the four-bar by hand, on the branch
-/// `sigma` (±1) of the intersection.
-pub fn four_bar_by_hand(t1: f64, sigma: f64) -> ([f64; 3], [f64; 3], [f64; 3]) {
-    let (s, c) = t1.sin_cos();
-    let a = [-0.5 + 1.2 * c, 1.2 * s];
-    let b = [0.5, 0.0];
-    // P: 0.6 from the crank tip a (coupler), 1.4 from the pivot b (rocker).
-    let d = [b[0] - a[0], b[1] - a[1]];
-    let d2 = d[0] * d[0] + d[1] * d[1];
-    let k = 0.5 * (0.36 - 1.96 + d2);
-    let h = sigma * (0.36 * d2 - k * k).sqrt();
-    let r = [(k * d[0] - h * d[1]) / d2, (k * d[1] + h * d[0]) / d2];
-    let p = [a[0] + r[0], a[1] + r[1]];
-    let n = [p[0] - b[0], p[1] - b[1]];
-    let u = r[1].atan2(r[0]);
-    let t2 = n[1].atan2(n[0]);
-    let passive = [t2, u - t1, u - t2];
-    // The task frame: 2.0 along the coupler from a.
-    let e = [a[0] + r[0] / 0.3, a[1] + r[1] / 0.3];
-    // Rates per unit crank rate: v_P = v_a + ω perp(r) must be normal to n.
-    let va = [-1.2 * s, 1.2 * c];
-    let omega = -(va[0] * n[0] + va[1] * n[1]) / (-r[1] * n[0] + r[0] * n[1]);
-    let ve = [va[0] - omega * (e[1] - a[1]), va[1] + omega * (e[0] - a[0])];
-    (passive, [e[0], e[1], u], [ve[0], ve[1], omega])
-}
 
 fn generated(t1: f64) -> ([f64; 3], [f64; 3], [f64; 3]) {
     let p = g::solve_closure_closed_form(&[t1], &g::BRANCH).expect("inside");
@@ -70,7 +45,10 @@ pub fn jobs(jobs: &mut Vec<Job>) {
             &flat(generated(t1)),
             &[0, 1, 2, 5],
         );
-        check("four_bar closed form + pose + J_bar by hand", err);
+        assert!(
+            err <= TOLERANCE,
+            "four_bar closed form + pose + J_bar by hand: {err:e} (> {TOLERANCE:e})"
+        );
     }
     let function = "closed_form+task_pose+reduced_jacobian";
     let ts = t1s.clone();

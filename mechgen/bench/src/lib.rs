@@ -15,6 +15,7 @@ pub mod control;
 pub mod dynamic;
 pub mod families;
 pub mod growth;
+pub mod hand_written;
 pub mod interp;
 pub mod panda_k;
 pub mod timing;
@@ -497,5 +498,6 @@ pub fn all_jobs() -> Vec<Job> {
     panda_k_jobs(&mut jobs);
     trig_paths::jobs(&mut jobs);
     closed_form::jobs(&mut jobs);
+    hand_written::jobs(&mut jobs);
     jobs
 }

@@ -2,8 +2,12 @@
 //! `mechanisms` crate (batched `sin_cos`, the default) against the same files
 //! generated with `Trig::Libm` (one `sin_cos` per angle, built by build.rs),
 //! checked to agree (1e-12) before timing. Method `"libm"` in `bench-summary`.
+//! And the routines themselves on the Panda's seven angles ([`routines`]):
+//! `Real::sin_cos_batch` (method `"generated"`, what generated code calls)
+//! against the runtime's batched kernel, `libm` per lane and `std` per lane,
+//! in `f64` and `f32`: the measurements behind the default per scalar type.
 
-use crate::{check, job, Job, CONFIGS};
+use crate::{check, job, Job, CONFIGS, TOLERANCE};
 use generated_tests::FlatPose;
 use std::hint::black_box as bb;
 
@@ -44,4 +48,83 @@ pub fn jobs(jobs: &mut Vec<Job>) {
     }
     pose_and_jbar!(four_bar, "task_pose+reduced_jacobian");
     pose_and_jbar!(panda, "fk+jacobian");
+    routines(jobs);
+}
+
+/// `sin_cos` of seven angles (the Panda's, cycled) by each routine, `f64`
+/// and `f32`, after checking that they agree (4 ulp).
+fn routines(jobs: &mut Vec<Job>) {
+    use mechgen_runtime::{trig, Real};
+    let (mech, ev) = generated_tests::interpreter("panda");
+    let qs: Vec<[f64; 7]> = generated_tests::configurations(&mech, &ev, CONFIGS, 7)
+        .iter()
+        .map(|q| core::array::from_fn(|i| q[i]))
+        .collect();
+    let q32: Vec<[f32; 7]> = qs.iter().map(|q| q.map(|v| v as f32)).collect();
+    for (q, q32) in qs.iter().zip(&q32) {
+        let reference = q.map(f64::sin_cos);
+        for (name, (s, c)) in [
+            ("Real::sin_cos_batch", <f64 as Real>::sin_cos_batch(*q)),
+            ("trig::sin_cos_f64", trig::sin_cos_f64(*q)),
+            ("libm::sincos", unzip(q.map(libm::sincos))),
+        ] {
+            for i in 0..7 {
+                let err = (s[i] - reference[i].0)
+                    .abs()
+                    .max((c[i] - reference[i].1).abs());
+                check(name, err / (4.0 * f64::EPSILON) * TOLERANCE);
+            }
+        }
+        let reference = q32.map(|x| (x as f64).sin_cos());
+        for (name, (s, c)) in [
+            (
+                "Real::sin_cos_batch f32",
+                <f32 as Real>::sin_cos_batch(*q32),
+            ),
+            ("trig::sin_cos_f32", trig::sin_cos_f32(*q32)),
+            ("libm::sincosf", unzip(q32.map(libm::sincosf))),
+        ] {
+            for i in 0..7 {
+                let err = (s[i] as f64 - reference[i].0)
+                    .abs()
+                    .max((c[i] as f64 - reference[i].1).abs());
+                check(name, err / (4.0 * f32::EPSILON as f64) * TOLERANCE);
+            }
+        }
+    }
+    let n = CONFIGS;
+    macro_rules! time {
+        ($qs:expr, $function:literal, $method:literal, $f:expr) => {{
+            let qs = $qs.clone();
+            jobs.push(job("trig", $function, $method, move |iters| {
+                for k in 0..iters as usize {
+                    bb($f(bb(qs[k % n])));
+                }
+            }));
+        }};
+    }
+    time!(
+        qs,
+        "sin_cos[7]",
+        "generated",
+        <f64 as Real>::sin_cos_batch::<7>
+    );
+    time!(qs, "sin_cos[7]", "batched", trig::sin_cos_f64::<7>);
+    time!(qs, "sin_cos[7]", "libm", |q: [f64; 7]| q.map(libm::sincos));
+    time!(qs, "sin_cos[7]", "std", |q: [f64; 7]| q.map(f64::sin_cos));
+    time!(
+        q32,
+        "sin_cos[7]_f32",
+        "generated",
+        <f32 as Real>::sin_cos_batch::<7>
+    );
+    time!(q32, "sin_cos[7]_f32", "batched", trig::sin_cos_f32::<7>);
+    time!(q32, "sin_cos[7]_f32", "libm", |q: [f32; 7]| q
+        .map(libm::sincosf));
+    time!(q32, "sin_cos[7]_f32", "std", |q: [f32; 7]| q
+        .map(f32::sin_cos));
+}
+
+fn unzip<T: Copy, const K: usize>(v: [(T, T); K]) -> ([T; K], [T; K]) {
+    (v.map(|p| p.0), v.map(|p| p.1))
 }

@@ -3,9 +3,11 @@
 //! Generated code is generic over [`Real`] (`fn f<T: Real>(q: &[T; N]) -> ...`) so one
 //! source serves `f32` (single-precision FPUs such as a Cortex-M4F) and `f64`. Every
 //! transcendental goes through [`libm`], so the trait works in `no_std`, except the
-//! `f32` sine and cosine, which use the `f32`-native kernel of [`crate::trig`] (libm's
-//! `sinf`/`cosf` compute in `f64`, soft-float on a single-precision FPU), and
-//! [`Real::sin_cos_batch`], which uses [`crate::trig`] for both.
+//! `f32` sine and cosine on bare-metal targets (`target_os = "none"`), which use the
+//! `f32`-native kernel of [`crate::trig`] (libm's `sinf`/`cosf` compute in `f64`,
+//! soft-float on a single-precision FPU). [`Real::sin_cos_batch`] takes the same
+//! routine per type: libm per lane for `f64` and for `f32` on hosted targets (faster
+//! there than the batched kernels, see BENCHMARKS.md), the `f32` kernel on bare metal.
 //!
 //! The trait is not sealed: a user may implement it for their own scalar (a dual
 //! number for automatic differentiation, a fixed-point type), as long as every
@@ -65,8 +67,10 @@ pub trait Real:
     fn cos(self) -> Self;
     /// `(sin, cos)` at once.
     fn sin_cos(self) -> (Self, Self);
-    /// `(sin, cos)` of every lane of `x` at once ([`crate::trig`]: a vectorisable
-    /// routine for `f32` and `f64`; this default calls [`Real::sin_cos`] per lane).
+    /// `(sin, cos)` of every lane of `x` at once: what generated code calls for all
+    /// the angles of a function. This default calls [`Real::sin_cos`] per lane;
+    /// `f64` uses libm per lane, `f32` the `f32`-native kernel of [`crate::trig`]
+    /// on bare metal and libm per lane on hosted targets (the fastest measured).
     #[inline]
     fn sin_cos_batch<const K: usize>(x: [Self; K]) -> ([Self; K], [Self; K]) {
         let mut s = [Self::ZERO; K];
@@ -194,29 +198,63 @@ macro_rules! impl_real {
 
 use libm::{cos, sin, sincos};
 
-/// `sinf` through the f32-native [`crate::trig`] kernel (libm's `sinf` computes in `f64`).
+// The trigonometry per scalar type (issue 14; the measurements are in
+// BENCHMARKS.md, "Trigonometry per scalar type"): generated code calls
+// `T::sin_cos_batch` (or `T::sin_cos`) in one text, and each type picks what
+// is fastest where it runs, within 2 ulp everywhere.
+// - f64: libm's `sincos` per lane on every target; the batched kernel
+//   `trig::sin_cos_f64` stays available (and tested) but is slower than libm
+//   at the x86-64 baseline (SSE2).
+// - f32 on bare-metal targets (`target_os = "none"`, e.g. a Cortex-M4F with a
+//   single-precision FPU): the f32-native kernel of `crate::trig`, no double
+//   arithmetic (libm's `sinf`/`cosf` compute in f64, soft-float there).
+// - f32 on hosted targets (an FPU with f64): libm's `sincosf` per lane, faster
+//   there than the f32-native kernel.
+
+/// `sin_cos` of every lane through libm (the f64 batch).
+#[inline]
+fn sin_cos_lanes_f64<const K: usize>(x: [f64; K]) -> ([f64; K], [f64; K]) {
+    let v = x.map(sincos);
+    (v.map(|p| p.0), v.map(|p| p.1))
+}
+
+/// The f32 batch: the f32-native kernel on bare metal, libm per lane elsewhere.
+#[inline]
+fn sin_cos_batch_f32<const K: usize>(x: [f32; K]) -> ([f32; K], [f32; K]) {
+    #[cfg(target_os = "none")]
+    {
+        crate::trig::sin_cos_f32(x)
+    }
+    #[cfg(not(target_os = "none"))]
+    {
+        let v = x.map(libm::sincosf);
+        (v.map(|p| p.0), v.map(|p| p.1))
+    }
+}
+
+/// `sinf` by the f32 batch's routine.
 #[inline]
 fn sin_f32(x: f32) -> f32 {
-    crate::trig::sin_cos_f32([x]).0[0]
+    sin_cos_batch_f32([x]).0[0]
 }
 
-/// `cosf` through the f32-native [`crate::trig`] kernel.
+/// `cosf` by the f32 batch's routine.
 #[inline]
 fn cos_f32(x: f32) -> f32 {
-    crate::trig::sin_cos_f32([x]).1[0]
+    sin_cos_batch_f32([x]).1[0]
 }
 
-/// `sincosf` through the f32-native [`crate::trig`] kernel.
+/// `sincosf` by the f32 batch's routine.
 #[inline]
 fn sin_cos_f32(x: f32) -> (f32, f32) {
-    let (s, c) = crate::trig::sin_cos_f32([x]);
+    let (s, c) = sin_cos_batch_f32([x]);
     (s[0], c[0])
 }
 
 impl_real!(
     f64,
     1e-12,
-    crate::trig::sin_cos_f64,
+    sin_cos_lanes_f64,
     sin,
     cos,
     sincos,
@@ -234,7 +272,7 @@ impl_real!(
 impl_real!(
     f32,
     1e-5,
-    crate::trig::sin_cos_f32,
+    sin_cos_batch_f32,
     sin_f32,
     cos_f32,
     sin_cos_f32,

@@ -3,7 +3,8 @@
 //! Generated kinematics need the sine and cosine of every joint angle (and of sums
 //! of them, eq. 1). They are all known before any is used, so the generated code
 //! collects them into one array and calls [`crate::Real::sin_cos_batch`], which for
-//! `f64` and `f32` lands here. Each lane is the same branch-free sequence, so LLVM
+//! `f32` on bare-metal targets lands here (for `f64`, and `f32` on hosted targets,
+//! libm per lane measured faster at the x86-64 baseline; see `real.rs`). Each lane is the same branch-free sequence, so LLVM
 //! vectorises the loop on the host (SSE2/AVX), and in `f32` only `f32` arithmetic is
 //! used (a Cortex-M4F never calls the soft-float `__aeabi_d*` helpers).
 //!

@@ -293,12 +293,18 @@ fn every_result_lies_in_the_unit_interval() {
 }
 
 #[test]
-fn the_trait_routes_batches_and_f32_scalars_through_the_kernel() {
+fn the_trait_routes_batches_and_f32_scalars_by_type_and_target() {
     let x = [0.3, -2.0, 7.5];
-    assert_eq!(<f64 as Real>::sin_cos_batch(x), sin_cos_f64(x));
+    let (s, c) = <f64 as Real>::sin_cos_batch(x);
+    for i in 0..3 {
+        assert_eq!((s[i], c[i]), libm::sincos(x[i]));
+    }
     let x32 = [0.3f32, -2.0, 7.5];
-    assert_eq!(<f32 as Real>::sin_cos_batch(x32), sin_cos_f32(x32));
-    let (s, c) = sin_cos_f32(x32);
+    // This test runs on a hosted target: libm per lane (the f32 kernel on bare metal).
+    let (s, c) = <f32 as Real>::sin_cos_batch(x32);
+    for i in 0..3 {
+        assert_eq!((s[i], c[i]), libm::sincosf(x32[i]));
+    }
     for i in 0..3 {
         assert_eq!(Real::sin(x32[i]), s[i]);
         assert_eq!(Real::cos(x32[i]), c[i]);

@@ -8,6 +8,8 @@
 //! time); the machine is shared, so read them as ±10–20 %. `MECHGEN_BENCH_MS` sets the
 //! milliseconds per measurement (default 200). Before timing, every method is
 //! checked against the generated code to 1e-9 (a mismatch aborts).
+//! `MECHGEN_BENCH_FILTER=four_bar,panda/fk` times only the entries whose
+//! `mechanism/function` contains one of the comma-separated strings.
 //! The floor table (op counts, the cost of sin_cos etc.) goes to stderr.
 
 use mechgen_bench::timing::{budget, median_batched};
@@ -16,6 +18,12 @@ use mechgen_bench::{all_jobs, growth};
 fn main() {
     let b = budget(200);
     let mut jobs = all_jobs();
+    if let Ok(filter) = std::env::var("MECHGEN_BENCH_FILTER") {
+        jobs.retain(|j| {
+            let name = format!("{}/{}", j.mechanism, j.function);
+            filter.split(',').any(|f| name.contains(f))
+        });
+    }
     eprintln!(
         "bench-summary: {} measurements of {:?} each; methods agree to 1e-9",
         jobs.len(),
