@@ -79,6 +79,53 @@ fn pattern(g: &Graph, m: &NodeMatrix) -> Vec<BTreeSet<usize>> {
         .collect()
 }
 
+/// A pivot that needs no run-time choice: an untouched, not yet pivoted row
+/// of J_cp whose nonzero entries are all constants (e.g. the angular row of
+/// a planar loop of revolute joints, ±1), pivoting on its largest entry, so
+/// that every ratio `a_rj / a_rk` is at most 1 in magnitude (the growth bound
+/// of partial pivoting, by columns within the row). The row, the column and
+/// the row's values.
+fn constant_pivot(
+    g: &Graph,
+    jcp: &NodeMatrix,
+    a_pat: &[BTreeSet<usize>],
+    pivoted: &[bool],
+    touched: &[bool],
+) -> Option<(usize, usize, std::collections::BTreeMap<usize, f64>)> {
+    (0..a_pat.len())
+        .filter(|&i| !pivoted[i] && !touched[i] && !a_pat[i].is_empty())
+        .find_map(|i| {
+            let values: std::collections::BTreeMap<usize, f64> = a_pat[i]
+                .iter()
+                .map(|&j| g.value(jcp[i][j]).map(|v| (j, v)))
+                .collect::<Option<_>>()?;
+            let (&col, _) = values
+                .iter()
+                .max_by(|x, y| x.1.abs().total_cmp(&y.1.abs()).then(y.0.cmp(x.0)))?;
+            Some((i, col, values))
+        })
+}
+
+/// The largest of `terms` as a balanced tree of `max` (depth log₂ of their
+/// number, not one long dependency chain); zero for none.
+fn max_tree(mut terms: Vec<TokenStream>) -> TokenStream {
+    if terms.is_empty() {
+        return quote! { T::ZERO };
+    }
+    while terms.len() > 1 {
+        let mut next = Vec::with_capacity(terms.len().div_ceil(2));
+        let mut it = terms.into_iter();
+        while let Some(a) = it.next() {
+            next.push(match it.next() {
+                Some(b) => quote! { (#a).max(#b) },
+                None => a,
+            });
+        }
+        terms = next;
+    }
+    terms.pop().unwrap_or_default()
+}
+
 fn lit(v: usize) -> Literal {
     Literal::usize_unsuffixed(v)
 }
@@ -159,7 +206,7 @@ pub fn plan_named(
         for &j in &a_pat[i] {
             let lj = lit(j);
             finite.push(quote! { jcp[#li][#lj].is_finite() });
-            scale.push(quote! { let scale = scale.max(jcp[#li][#lj].abs()); });
+            scale.push(quote! { jcp[#li][#lj].abs() });
         }
         for &m in &b_pat[i] {
             let lm = lit(m);
@@ -167,9 +214,11 @@ pub fn plan_named(
         }
     }
     let mut loaded = vec![false; rows];
-    let load = |i: usize, a_pat: &[BTreeSet<usize>], b_pat: &[BTreeSet<usize>]| {
+    // (A constant pivot row loads its right-hand sides only: its entries
+    // become literals.)
+    let load = |i: usize, a_pat: &[BTreeSet<usize>], b_pat: &[BTreeSet<usize>], constant: bool| {
         let li = lit(i);
-        let la = a_pat[i].iter().map(|&j| {
+        let la = a_pat[i].iter().filter(|_| !constant).map(|&j| {
             let (v, lj) = (a(i, j), lit(j));
             quote! { let mut #v = jcp[#li][#lj]; }
         });
@@ -188,14 +237,16 @@ pub fn plan_named(
         if !(#finite) {
             return Err(::mechgen_runtime::Singular::non_finite());
         }
-        let scale = T::ZERO;
     });
-    stmts.extend(scale);
+    let scale = max_tree(scale);
+    stmts.push(quote! { let scale = #scale; });
     let nl = Literal::f64_unsuffixed(rows as f64);
     stmts.push(quote! { let tol = T::from_f64(#nl) * T::EPSILON * scale; });
 
     // Elimination, in a fixed column order.
     let mut pivoted = vec![false; rows];
+    // Rows updated by an earlier step (no longer their constants).
+    let mut touched = vec![false; rows];
     let mut done = vec![false; n];
     // (pivot slot, column, step, the pivot row's remaining columns, its rhs columns)
     let mut steps: Vec<(usize, usize, Vec<usize>, Vec<usize>)> = Vec::new();
@@ -205,17 +256,32 @@ pub fn plan_named(
                 .filter(|&i| !pivoted[i] && a_pat[i].contains(&col))
                 .collect()
         };
-        let col = (0..n).filter(|&c| !done[c]).min_by_key(|&c| {
+        let key = |c: usize| {
             let cand = candidates(c, &a_pat);
             let union: BTreeSet<usize> = cand
                 .iter()
                 .flat_map(|&i| a_pat[i].iter().copied())
                 .collect();
             (cand.is_empty(), cand.len(), union.len(), c)
-        })?;
-        let cand = candidates(col, &a_pat);
+        };
+        let col = (0..n).filter(|&c| !done[c]).min_by_key(|&c| key(c))?;
+        // A constant pivot row where it costs no more fill than the
+        // minimum-degree column (square systems only).
+        let constant = square
+            .then(|| constant_pivot(g, jcp, &a_pat, &pivoted, &touched))
+            .flatten()
+            .filter(|&(_, c, _)| {
+                let (kc, km) = (key(c), key(col));
+                (kc.0, kc.1, kc.2) <= (km.0, km.1, km.2)
+            });
+        let col = constant.as_ref().map_or(col, |&(_, c, _)| c);
+        let mut cand = candidates(col, &a_pat);
         if cand.is_empty() {
             return None;
+        }
+        if let Some((r, _, _)) = &constant {
+            cand.retain(|i| i != r);
+            cand.insert(0, *r);
         }
         let union: BTreeSet<usize> = cand
             .iter()
@@ -227,14 +293,15 @@ pub fn plan_named(
             .collect();
         for &i in &cand {
             if !loaded[i] {
-                stmts.push(load(i, &a_pat, &b_pat));
+                let is_pivot = constant.as_ref().is_some_and(|&(r, _, _)| r == i);
+                stmts.push(load(i, &a_pat, &b_pat, is_pivot));
                 loaded[i] = true;
             }
         }
         // Every candidate row holds the union pattern (rows may be swapped).
         for &i in &cand {
             for &j in &union {
-                if !a_pat[i].contains(&j) {
+                if !a_pat[i].contains(&j) && constant.as_ref().is_none_or(|&(r, _, _)| r != i) {
                     let v = a(i, j);
                     stmts.push(quote! { let mut #v = T::ZERO; });
                 }
@@ -265,7 +332,50 @@ pub fn plan_named(
             }
             let #inv = T::ONE / #pc;
         };
-        if square {
+        if let Some((_, _, values)) = &constant {
+            // The pivot row is constant: its entries are literals, the
+            // reciprocal is exact, no test and no swap are needed.
+            let value = |j: usize| values.get(&j).copied().unwrap_or(0.0);
+            for &j in &rest {
+                let (v, w) = (a(p, j), Literal::f64_unsuffixed(value(j)));
+                stmts.push(quote! { let #v = T::from_f64(#w); });
+            }
+            let w = Literal::f64_unsuffixed(1.0 / value(col));
+            stmts.push(quote! { let #inv = T::from_f64(#w); });
+            for &i in &cand[1..] {
+                let l = format_ident!("l{}_{}", k, i);
+                let ic = a(i, col);
+                stmts.push(match 1.0 / value(col) {
+                    1.0 => quote! { let #l = #ic; },
+                    -1.0 => quote! { let #l = -#ic; },
+                    _ => {
+                        count.mul += 1;
+                        quote! { let #l = #ic * #inv; }
+                    }
+                });
+                for &j in &rest {
+                    let (t, sv) = (a(i, j), a(p, j));
+                    match value(j) {
+                        0.0 => continue,
+                        1.0 => stmts.push(quote! { #t = #t - #l; }),
+                        -1.0 => stmts.push(quote! { #t = #t + #l; }),
+                        _ => {
+                            count.mul += 1;
+                            stmts.push(quote! { #t = #t - #l * #sv; });
+                        }
+                    }
+                    count.add += 1;
+                }
+                for &m in &rest_b {
+                    let (t, sv) = (b(i, m), b(p, m));
+                    stmts.push(quote! { #t = #t - #l * #sv; });
+                    count.mul += 1;
+                    count.add += 1;
+                }
+                a_pat[i].remove(&col);
+                touched[i] = true;
+            }
+        } else if square {
             // Partial pivoting: the largest candidate moves to the pivot slot.
             for &c in &cand[1..] {
                 let cc = a(c, col);
@@ -304,6 +414,7 @@ pub fn plan_named(
                     count.add += 1;
                 }
                 a_pat[i].remove(&col);
+                touched[i] = true;
             }
         } else {
             // Least squares (n_p < r): Givens rotations of the pivot row with
