@@ -57,7 +57,7 @@ pub fn four_bar_pose_and_jbar(q: &[f64; 4]) -> Option<([f64; 3], [f64; 3])> {
     let w = sub(p3e, p4e);
     let r = sub(p2e, p4e);
     let det = r[0] * w[1] - w[0] * r[1];
-    if !(det.abs() > 1e-12) {
+    if !det.is_finite() || det.abs() <= 1e-12 {
         return None;
     }
     let t3 = (r[0] * g[1] - g[0] * r[1]) / det;

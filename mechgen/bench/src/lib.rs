@@ -2,7 +2,8 @@
 //! against the other ways a user would compute the same numbers: the mechgen
 //! interpreter on the same IR ([`interp`]), a hand-written runtime
 //! implementation of the paper's method with nalgebra dynamic matrices
-//! ([`dynamic`]), and for the Panda the `k` crate from URDF ([`panda_k`]).
+//! ([`dynamic`]), for the Panda the `k` crate from URDF ([`panda_k`]), and
+//! hand-written baselines of the four-bar and the Panda ([`hand_written`]).
 //!
 //! Every comparison first checks that the methods give the same numbers
 //! (1e-9) at 16 assembled configurations, then times them: [`all_jobs`] does

@@ -6,8 +6,10 @@
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Trig {
     /// Every angle a function needs is computed first, then all their sines and
-    /// cosines in one `T::sin_cos_batch([..])` call per dependency level
-    /// (`mechgen_runtime::trig`: vectorisable, `f32` in `f32` arithmetic).
+    /// cosines in one `T::sin_cos_batch([..])` call per dependency level; the
+    /// runtime's `Real` picks the routine per scalar type and target (libm per
+    /// lane for `f64` and hosted `f32`, the `f32`-native kernel of
+    /// `mechgen_runtime::trig` on bare metal; measured in BENCHMARKS.md).
     #[default]
     Batched,
     /// One `Real::sin_cos` (or `sin`, `cos`) per angle, where it is first needed:
