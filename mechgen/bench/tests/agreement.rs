@@ -30,8 +30,21 @@ fn every_method_agrees_with_the_generated_code() {
         );
     }
     assert!(
-        jobs.iter().filter(|j| j.method == "libm").count() == 2,
+        jobs.iter()
+            .filter(|j| j.method == "libm" && j.mechanism != "trig")
+            .count()
+            == 2,
         "the libm-trigonometry variants (four-bar, Panda) were checked"
+    );
+    assert_eq!(
+        jobs.iter().filter(|j| j.mechanism == "trig").count(),
+        8,
+        "the sin_cos routines (4 in f64, 4 in f32) were checked"
+    );
+    assert_eq!(
+        jobs.iter().filter(|j| j.method == "hand-written").count(),
+        3,
+        "the hand-written baselines (four-bar twice, Panda) agreed to 1e-12"
     );
     assert!(jobs.iter().any(|j| j.method == "k"), "the k comparison ran");
 }
