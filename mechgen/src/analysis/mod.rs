@@ -6,6 +6,7 @@ pub mod assur;
 pub mod continuation;
 pub mod dense;
 pub mod evaluate;
+pub mod legs;
 pub mod lints;
 pub mod nonholonomic;
 pub mod platform;

@@ -9,6 +9,7 @@ pub mod emit;
 pub mod module;
 pub mod nonholonomic;
 pub mod platform;
+pub mod platform_schur;
 pub mod settings;
 pub mod trig;
 
@@ -113,6 +114,7 @@ fn generate_file(m: &Mechanism, settings: &Settings) -> Result<(syn::File, Count
         kinematics: &prepared.evaluator.kinematics,
         home: &prepared.assembly.q,
         trig: settings.trig,
+        per_leg_schur: settings.per_leg_schur,
     })
     .map_err(|e| GenerateError::NonFinite(e.0))?;
     let runtime = settings.runtime_tokens().map_err(GenerateError::Settings)?;

@@ -15,6 +15,8 @@ pub struct Inputs<'a> {
     pub home: &'a [f64],
     /// How sines and cosines are computed.
     pub trig: super::Trig,
+    /// Whether J̄ of a platform may use the per-leg Schur complement.
+    pub per_leg_schur: bool,
 }
 
 /// A generated function: its items and the operation count for the header.
@@ -529,6 +531,33 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
         _ => with_solve(r, "J_ca − J_cp·X"),
     };
     let solve_fn = structured.map(|p| p.function.clone()).unwrap_or_default();
+    // The per-leg Schur complement of L-leg platforms (platform_schur.rs),
+    // where it needs fewer operations than the strategy above.
+    let chosen = inputs.per_leg_schur.then(|| {
+        let current = jbar_count.saturating_sub(partitions_count);
+        super::platform_schur::choose(m, k, [&jcp, &jca, &jma, &jmp], current, &jbar_note)
+    });
+    let (jbar_solve, jbar_value, jbar_count, jbar_note, solve_fn) = match chosen.flatten() {
+        Some(p) => {
+            // C (n_p < r) still needs X from solve_jcp.
+            let (f, x_fn) = (
+                p.function,
+                if np < r {
+                    solve_fn
+                } else {
+                    quote! {}
+                },
+            );
+            (
+                quote! {},
+                p.jbar,
+                partitions_count.plus(p.count),
+                Some(p.note),
+                quote! { #x_fn #f },
+            )
+        }
+        None => (solve_x.clone(), jbar_value, jbar_count, jbar_note, solve_fn),
+    };
     let pose_ty = match m.space {
         Space::Planar => quote! { ::mechgen_runtime::Pose2<T> },
         Space::Spatial => quote! { ::mechgen_runtime::Pose3<T> },
@@ -544,7 +573,7 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
             #[inline]
             pub fn task_pose_and_reduced_jacobian<T: Real>(q: &[T; N] #param_arg) -> Result<(#pose_ty, Matrix<T, TWIST, N_ACTIVE>), ::mechgen_runtime::Singular<T>> {
                 let (pose, Partitions { jca, jcp, jma, jmp }) = task_pose_and_partitions(q #pass);
-                #solve_x
+                #jbar_solve
                 Ok((pose, #jbar_value))
             }
         },
@@ -562,7 +591,7 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
             #[inline]
             pub fn reduced_jacobian<T: Real>(q: &[T; N] #param_arg) -> Result<Matrix<T, TWIST, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
                 let Partitions { jca, jcp, jma, jmp } = partitions(q #pass);
-                #solve_x
+                #jbar_solve
                 Ok(#jbar_value)
             }
         },

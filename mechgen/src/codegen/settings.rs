@@ -16,6 +16,9 @@ pub struct Settings {
     functions: Option<BTreeSet<String>>,
     /// How the generated code computes sines and cosines.
     pub(crate) trig: Trig,
+    /// J̄ of L-leg platforms by the per-leg Schur complement
+    /// (`platform_schur.rs`) where it is cheaper.
+    pub(crate) per_leg_schur: bool,
 }
 
 impl Default for Settings {
@@ -25,6 +28,7 @@ impl Default for Settings {
             visibility: "pub".into(),
             functions: None,
             trig: Trig::default(),
+            per_leg_schur: true,
         }
     }
 }
@@ -78,6 +82,14 @@ impl Settings {
     /// runtime's kernel (default) or one libm call per angle.
     pub fn trig(mut self, trig: Trig) -> Settings {
         self.trig = trig;
+        self
+    }
+
+    /// Whether J̄ of an L-leg platform may use the per-leg Schur complement
+    /// through the platform twist (default, where it needs fewer operations)
+    /// or always the structured elimination of J_cp (for comparison).
+    pub fn per_leg_schur(mut self, on: bool) -> Settings {
+        self.per_leg_schur = on;
         self
     }
 
