@@ -1,8 +1,9 @@
-//! Generates, for tests/platform_schur.rs, the platforms whose J̄ the
-//! per-leg Schur complement computes (the 3-RPR, the 6-UPS and the planar
-//! platform family of `bench-growth` at L = 3, 4, 5, 8) twice: `per_leg`
-//! with the default settings and `structured` with
-//! `Settings::per_leg_schur(false)` (the structured elimination of J_cp).
+//! Generates, for `generated_tests::platforms` (tests/platform_schur.rs and
+//! the bench), the platforms whose J̄ the per-leg Schur complement computes
+//! (the 3-RPR, the 6-UPS and the planar platform family of `bench-growth` at
+//! L = 3, 4, 5, 8) twice: `per_leg` with the default settings and
+//! `structured` with `Settings::per_leg_schur(false)` (the structured
+//! elimination of J_cp).
 
 #[path = "../mechgen/bench/src/families.rs"]
 #[allow(dead_code)]
@@ -10,7 +11,7 @@ mod families;
 
 use std::fmt::Write as _;
 
-/// The family's sizes tested (4, 5 and 8 held out of nothing: any L works).
+/// The family's sizes tested: the square case and three of n_p < r.
 const LEGS: [usize; 4] = [3, 4, 5, 8];
 
 fn main() {

@@ -7,6 +7,16 @@ use mechgen::model::{JointKind, Mechanism};
 use mechgen_runtime::{Pose2, Pose3};
 use std::path::PathBuf;
 
+/// The 3-RPR, the 6-UPS and the platform family at L = 3, 4, 5, 8 generated
+/// with both J̄ strategies (build.rs): `platforms::per_leg::NAME` (the
+/// default, the per-leg Schur complement) and `platforms::structured::NAME`
+/// (`Settings::per_leg_schur(false)`), for tests/platform_schur.rs and the
+/// bench's same-run comparison.
+#[allow(clippy::all, dead_code, unused_imports)]
+pub mod platforms {
+    include!(concat!(env!("OUT_DIR"), "/platforms.rs"));
+}
+
 /// The YAML file of a mechanism of `mechanisms/`.
 pub fn yaml_path(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))

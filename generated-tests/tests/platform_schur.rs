@@ -17,10 +17,7 @@ use mechgen::analysis::{legs, Evaluator};
 use mechgen::model::Mechanism;
 use mechgen_runtime::{lstsq, mat_sub_mul};
 
-#[allow(clippy::all, unused_imports, dead_code)]
-mod platforms {
-    include!(concat!(env!("OUT_DIR"), "/platforms.rs"));
-}
+use generated_tests::platforms;
 
 #[path = "../../mechgen/bench/src/families.rs"]
 #[allow(dead_code)]

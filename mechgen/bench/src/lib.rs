@@ -17,6 +17,7 @@ pub mod families;
 pub mod growth;
 pub mod interp;
 pub mod panda_k;
+pub mod platform_paths;
 pub mod timing;
 pub mod trig_paths;
 
@@ -496,6 +497,7 @@ pub fn all_jobs() -> Vec<Job> {
     suite!(jobs, panda, pose3);
     panda_k_jobs(&mut jobs);
     trig_paths::jobs(&mut jobs);
+    platform_paths::jobs(&mut jobs);
     closed_form::jobs(&mut jobs);
     jobs
 }

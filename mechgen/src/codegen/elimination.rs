@@ -61,6 +61,9 @@ pub struct Plan {
     pub dense: OpCount,
     /// Elimination steps (= n_p) and the row swaps considered.
     pub swaps: usize,
+    /// The selects of those swaps (one per exchanged pair of entries), work
+    /// that `structured` does not count.
+    pub selects: usize,
 }
 
 fn is_zero(g: &Graph, id: Id) -> bool {
@@ -148,6 +151,7 @@ pub fn plan_named(
     let mut stmts: Vec<TokenStream> = Vec::new();
     let mut count = OpCount::default();
     let mut swaps = 0usize;
+    let mut selects = 0usize;
 
     // Finiteness and scale, read from the inputs; each row's nonzero entries
     // are loaded into locals only when the elimination first reaches the row,
@@ -283,6 +287,7 @@ pub fn plan_named(
                     #(#sw)*
                 });
                 swaps += 1;
+                selects += pairs.len();
             }
             stmts.push(check);
             count.div += 1;
@@ -469,5 +474,6 @@ pub fn plan_named(
         solve,
         dense: dense_count(rows, n, na, tw),
         swaps,
+        selects,
     })
 }

@@ -535,7 +535,8 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
     // where it needs fewer operations than the strategy above.
     let chosen = inputs.per_leg_schur.then(|| {
         let current = jbar_count.saturating_sub(partitions_count);
-        super::platform_schur::choose(m, k, [&jcp, &jca, &jma, &jmp], current, &jbar_note)
+        let selects = structured.map_or(0, |p| p.selects);
+        super::platform_schur::choose(m, k, [&jcp, &jca, &jma, &jmp], current, selects, &jbar_note)
     });
     let (jbar_solve, jbar_value, jbar_count, jbar_note, solve_fn) = match chosen.flatten() {
         Some(p) => {

@@ -12,14 +12,14 @@
 //! exactly (what J_cp⁺ minimises, see `constrained_least_squares`): one
 //! `(TWIST + 1)`-square KKT solve after O(L) sums.
 //!
-//! Emitted as straight-line code like the structured elimination: w_k by
-//! Gaussian elimination of [J_k,p | I] with partial pivoting (conditional row
-//! exchanges) over the structurally nonzero entries, then W J̄ = D the same
-//! way with back substitution. Every pivot is tested against `n_p·ε·max|J_cp|`
-//! (the legs) or `TWIST·ε·max|w|` (W) before its reciprocal: the typed
-//! `Singular` error at a leg singularity or a singular W (both are actuator
-//! singularities: det J_cp = 0), `Singular::non_finite()` for a non-finite
-//! result.
+//! Emitted as straight-line code over the structurally nonzero entries:
+//! w_k by exterior products of the columns of J_k,p (its maximal minors: no
+//! division, no pivoting, no select; w_k = 0 exactly where the leg's block is
+//! rank deficient), then [W | D] written out and solved by the runtime's
+//! `lu_solve` (partial pivoting, its rank tolerance `n·ε·max|W|`): the typed
+//! `Singular` error at a leg singularity (a zero row of W) or a singular W
+//! (both are actuator singularities: det J_cp = 0), `Singular::non_finite()`
+//! for non-finite input or result.
 
 use super::module::lit;
 use crate::analysis::legs::Legs;
@@ -27,6 +27,7 @@ use crate::ir::opcount::OpCount;
 use crate::ir::{Graph, NodeMatrix};
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
+use std::collections::BTreeMap;
 
 /// The per-leg solve, ready to emit.
 pub struct Plan {
@@ -42,52 +43,77 @@ pub struct Plan {
 /// An entry: `None` where it is structurally zero.
 type Cell = Option<TokenStream>;
 
-/// One elimination step: the pivot's slot, column and reciprocal, the
-/// conditional row exchanges before it and the multipliers after it.
-struct Step {
-    slot: usize,
-    column: usize,
-    inverse: TokenStream,
-    /// (exchange flag, pivot slot, other slot), in order.
-    swaps: Vec<(TokenStream, usize, usize)>,
-    /// (row slot, multiplier): row −= multiplier · pivot row.
-    multipliers: Vec<(usize, TokenStream)>,
-}
-
 /// Straight-line code over structurally sparse values.
 #[derive(Default)]
 struct Code {
     statements: Vec<TokenStream>,
     count: OpCount,
     fresh: usize,
-    steps: usize,
 }
 
 impl Code {
     fn bind(&mut self, value: TokenStream) -> TokenStream {
-        self.bind_as("v", value)
-    }
-
-    /// `let PREFIXn = value;` (`swap`, `inv`, `l` for the elimination's
-    /// exchange flags, reciprocals and multipliers; `v` otherwise).
-    fn bind_as(&mut self, prefix: &str, value: TokenStream) -> TokenStream {
-        let v = format_ident!("{}{}", prefix, self.fresh);
+        let v = format_ident!("v{}", self.fresh);
         self.fresh += 1;
         self.statements.push(quote! { let #v = #value; });
         quote! { #v }
     }
 
-    /// a − l·b, skipping structural zeros.
-    fn sub_mul(&mut self, a: &Cell, l: &TokenStream, b: &Cell) -> Cell {
-        let b = b.as_ref()?;
-        self.count.mul += 1;
-        Some(match a {
-            Some(a) => {
-                self.count.add += 1;
-                self.bind(quote! { #a - #l * #b })
+    /// Σ ±aᵢ·bᵢ over the terms whose factors are both nonzero.
+    fn signed_sum(&mut self, terms: &[(bool, &Cell, &Cell)]) -> Cell {
+        let mut e: Option<TokenStream> = None;
+        for (positive, a, b) in terms {
+            let (Some(a), Some(b)) = (a, b) else { continue };
+            self.count.mul += 1;
+            e = Some(match (e, positive) {
+                (None, true) => quote! { #a * #b },
+                (None, false) => quote! { -(#a * #b) },
+                (Some(e), true) => {
+                    self.count.add += 1;
+                    quote! { #e + #a * #b }
+                }
+                (Some(e), false) => {
+                    self.count.add += 1;
+                    quote! { #e - #a * #b }
+                }
+            });
+        }
+        e.map(|e| self.bind(e))
+    }
+
+    /// The left null vector of `b` (`n` × `n − 1`), w_i = (−1)^(i+n−1)
+    /// det(b without row i) (so that det[b | x] = wᵀx and wᵀb = 0), by
+    /// exterior products of its columns: the minors on the first k columns
+    /// for every set of k rows, by Laplace expansion along column k. No
+    /// division, no pivoting; zero exactly where b is rank deficient.
+    fn left_null_vector(&mut self, b: &[Vec<Cell>]) -> Vec<Cell> {
+        let n = b.len();
+        let rows_of = |mask: u32| (0..n).filter(move |&i| mask & (1 << i) != 0);
+        // Minors over the first column: the entries.
+        let mut minors: BTreeMap<u32, Cell> =
+            (0..n).map(|i| (1u32 << i, b[i][0].clone())).collect();
+        for k in 1..n - 1 {
+            let mut next = BTreeMap::new();
+            for mask in (0u32..1 << n).filter(|m| m.count_ones() as usize == k + 1) {
+                let terms: Vec<(bool, &Cell, &Cell)> = rows_of(mask)
+                    .enumerate()
+                    .map(|(r, i)| ((r + k) % 2 == 0, &b[i][k], &minors[&(mask & !(1 << i))]))
+                    .collect();
+                let v = self.signed_sum(&terms);
+                next.insert(mask, v);
             }
-            None => self.bind(quote! { -(#l * #b) }),
-        })
+            minors = next;
+        }
+        let all = (1u32 << n) - 1;
+        (0..n)
+            .map(|i| {
+                let m = minors[&(all & !(1 << i))].clone();
+                match (m, (i + n - 1) % 2 == 0) {
+                    (Some(m), false) => Some(self.bind(quote! { -#m })),
+                    (m, _) => m,
+                }
+            })
+            .collect()
     }
 
     /// Σ aᵢ·bᵢ over the pairs where both are nonzero (negated if `negate`).
@@ -109,164 +135,6 @@ impl Code {
         })
     }
 
-    /// The running maximum of |cells| (not counted: comparisons).
-    fn scale(&mut self, name: &TokenStream, cells: impl Iterator<Item = TokenStream>) {
-        self.statements.push(quote! { let #name = T::ZERO; });
-        for c in cells {
-            self.statements
-                .push(quote! { let #name = #name.max(#c.abs()); });
-        }
-    }
-
-    /// Gaussian elimination with partial pivoting of `rows` in `columns`, in
-    /// order, among the rows not yet `done` (rows keep their slots; the pivot
-    /// rows end as the rows of U). `None` when a column has no candidate
-    /// (structurally singular).
-    fn eliminate(
-        &mut self,
-        rows: &mut [Vec<Cell>],
-        done: &mut [bool],
-        columns: &[usize],
-        tol: &TokenStream,
-    ) -> Option<Vec<Step>> {
-        let mut steps = Vec::new();
-        for &col in columns {
-            let cand: Vec<usize> = (0..rows.len())
-                .filter(|&i| !done[i] && rows[i][col].is_some())
-                .collect();
-            let &p = cand.first()?;
-            let mut swaps = Vec::new();
-            for &c in &cand[1..] {
-                let (pc, cc) = (rows[p][col].clone()?, rows[c][col].clone()?);
-                let flag = self.bind_as("swap", quote! { #cc.abs() > #pc.abs() });
-                for j in 0..rows[p].len() {
-                    let (u, v) = (rows[p][j].clone(), rows[c][j].clone());
-                    if let Some((u, v)) = self.select(&flag, u, v) {
-                        rows[p][j] = Some(u);
-                        rows[c][j] = Some(v);
-                    }
-                }
-                swaps.push((flag, p, c));
-            }
-            let pc = rows[p][col].clone()?;
-            let step = lit(self.steps);
-            self.steps += 1;
-            self.statements.push(quote! {
-                let magnitude = #pc.abs();
-                if !(magnitude > #tol) {
-                    return Err(if magnitude.is_finite() {
-                        ::mechgen_runtime::Singular { pivot: #step, magnitude }
-                    } else {
-                        ::mechgen_runtime::Singular::non_finite()
-                    });
-                }
-            });
-            self.count.div += 1;
-            let inverse = self.bind_as("inv", quote! { T::ONE / #pc });
-            done[p] = true;
-            let pivot = rows[p].clone();
-            let mut multipliers = Vec::new();
-            for (i, row) in rows.iter_mut().enumerate() {
-                if done[i] {
-                    continue;
-                }
-                let Some(a) = row[col].take() else { continue };
-                self.count.mul += 1;
-                let l = self.bind_as("l", quote! { #a * #inverse });
-                for j in 0..row.len() {
-                    if j != col {
-                        row[j] = self.sub_mul(&row[j], &l, &pivot[j]);
-                    }
-                }
-                multipliers.push((i, l));
-            }
-            steps.push(Step {
-                slot: p,
-                column: col,
-                inverse,
-                swaps,
-                multipliers,
-            });
-        }
-        Some(steps)
-    }
-
-    /// `if flag { (v, u) } else { (u, v) }`, `None` when both are zero.
-    fn select(
-        &mut self,
-        flag: &TokenStream,
-        u: Cell,
-        v: Cell,
-    ) -> Option<(TokenStream, TokenStream)> {
-        if u.is_none() && v.is_none() {
-            return None;
-        }
-        let zero = || quote! { T::ZERO };
-        let (u, v) = (u.unwrap_or_else(zero), v.unwrap_or_else(zero));
-        let (nu, nv) = (
-            format_ident!("v{}", self.fresh),
-            format_ident!("v{}", self.fresh + 1),
-        );
-        self.fresh += 2;
-        self.statements
-            .push(quote! { let (#nu, #nv) = if #flag { (#v, #u) } else { (#u, #v) }; });
-        Some((quote! { #nu }, quote! { #nv }))
-    }
-
-    /// The left null vector of the eliminated matrix, in its original row
-    /// order: row `free` of the accumulated row operations E (E A = [U; 0]),
-    /// eᵀ_free E, by undoing the steps from the last (y_p −= Σ y_i l_i, then
-    /// the row exchanges in reverse).
-    fn left_null_vector(&mut self, steps: &[Step], n: usize, free: usize) -> Vec<Cell> {
-        let mut y: Vec<Cell> = vec![None; n];
-        // y[unit] is exactly 1, not yet materialised.
-        let mut unit = Some(free);
-        for step in steps.iter().rev() {
-            let mut e = y[step.slot].clone();
-            for (i, l) in &step.multipliers {
-                let term = if unit == Some(*i) {
-                    l.clone()
-                } else if let Some(yi) = &y[*i] {
-                    self.count.mul += 1;
-                    quote! { #yi * #l }
-                } else {
-                    continue;
-                };
-                e = Some(match e {
-                    Some(e) => {
-                        self.count.add += 1;
-                        quote! { #e - #term }
-                    }
-                    None => quote! { -(#term) },
-                });
-            }
-            if let Some(e) = e {
-                y[step.slot] = Some(self.bind(e));
-            }
-            for (flag, p, c) in step.swaps.iter().rev() {
-                let one = |k: usize, y: &[Cell]| {
-                    if unit == Some(k) {
-                        Some(quote! { T::ONE })
-                    } else {
-                        y[k].clone()
-                    }
-                };
-                let (u, v) = (one(*p, &y), one(*c, &y));
-                if let Some((u, v)) = self.select(flag, u, v) {
-                    y[*p] = Some(u);
-                    y[*c] = Some(v);
-                    if unit == Some(*p) || unit == Some(*c) {
-                        unit = None;
-                    }
-                }
-            }
-        }
-        if let Some(k) = unit {
-            y[k] = Some(quote! { T::ONE });
-        }
-        y
-    }
-
     /// The KKT system of J̄ when there are more legs than `TWIST` (n_p < r,
     /// J_cp⁺ in eq. 8): J̄ minimises Σ_k≥2 (w_kᵀ J̄ − d_k)² / |w_k|² (the
     /// residual of leg k's rows after an orthogonal elimination of its
@@ -277,18 +145,19 @@ impl Code {
     fn constrained_least_squares(
         &mut self,
         rows: &[Vec<Cell>],
+        blocks: &[Vec<Vec<Cell>>],
         tw: usize,
         na: usize,
-    ) -> Vec<Vec<Cell>> {
-        let (reference, others) = rows.split_first().expect("legs");
-        let u: Vec<Vec<Cell>> = others
-            .iter()
-            .map(|r| {
-                let pairs: Vec<(Cell, Cell)> =
-                    r[..tw].iter().map(|w| (w.clone(), w.clone())).collect();
-                let norm = self.dot(&pairs, false).expect("w_k has a unit entry");
-                self.count.div += 1;
-                let inverse = self.bind(quote! { T::ONE / #norm });
+    ) -> Option<Vec<Vec<Cell>>> {
+        let (reference, others) = rows.split_first()?;
+        let mut u: Vec<Vec<Cell>> = Vec::new();
+        for (k, (r, b)) in others.iter().zip(&blocks[1..]).enumerate() {
+            let pairs: Vec<(Cell, Cell)> = r[..tw].iter().map(|w| (w.clone(), w.clone())).collect();
+            let norm = self.dot(&pairs, false)?;
+            self.leg_check(k, &norm, b, tw);
+            self.count.div += 1;
+            let inverse = self.bind(quote! { T::ONE / #norm });
+            u.push(
                 r[..tw]
                     .iter()
                     .map(|w| {
@@ -296,9 +165,9 @@ impl Code {
                         self.count.mul += 1;
                         Some(self.bind(quote! { #w * #inverse }))
                     })
-                    .collect()
-            })
-            .collect();
+                    .collect(),
+            );
+        }
         let mut kkt: Vec<Vec<Cell>> = vec![vec![None; tw + 1 + na]; tw + 1];
         for i in 0..tw {
             for j in i..tw {
@@ -325,48 +194,69 @@ impl Code {
         for m in 0..na {
             kkt[tw][tw + 1 + m] = reference[tw + m].clone();
         }
-        kkt
+        Some(kkt)
     }
 
-    /// Back substitution through `steps` (all `n` unknowns) of `rows`: the
-    /// solution for the right-hand sides in columns `n..`.
-    fn back_substitute(
-        &mut self,
-        rows: &[Vec<Cell>],
-        steps: &[Step],
-        n: usize,
-        rhs: usize,
-    ) -> Vec<Vec<Cell>> {
-        let mut x: Vec<Vec<Cell>> = vec![vec![None; rhs]; n];
-        for step in steps.iter().rev() {
-            let row = &rows[step.slot];
-            for m in 0..rhs {
-                let mut e = row[n + m].clone();
-                for (j, xj) in x.iter().enumerate() {
-                    if j == step.column {
-                        continue;
-                    }
-                    if let (Some(a), Some(xv)) = (&row[j], &xj[m]) {
-                        let prod = quote! { (#a * #xv) };
-                        self.count.mul += 1;
-                        e = Some(match e {
-                            Some(e) => {
-                                self.count.add += 1;
-                                quote! { #e - #prod }
-                            }
-                            None => quote! { -#prod },
-                        });
-                    }
-                }
-                if let Some(e) = e {
-                    let inv = &step.inverse;
-                    self.count.mul += 1;
-                    x[step.column][m] = Some(self.bind(quote! { (#e) * #inv }));
-                }
+    /// The typed error where leg `k + 1`'s block `b` is (numerically) rank
+    /// deficient: |w|² = `norm` at most (n·ε·max|b|^(n−1))², the rounding
+    /// of its minors (n = `tw`), so that the least-squares form never divides
+    /// by a vanishing |w|². (In the square form W's zero row does this.)
+    fn leg_check(&mut self, k: usize, norm: &TokenStream, b: &[Vec<Cell>], tw: usize) {
+        let entries = b.iter().flatten().flatten();
+        let scale = quote! { T::ZERO #(.max(#entries.abs()))* };
+        let power = (1..tw - 1).fold(quote! { s }, |e, _| quote! { #e * s });
+        let (twl, step) = (proc_macro2::Literal::f64_unsuffixed(tw as f64), lit(k + 1));
+        self.statements.push(quote! {
+            let s = #scale;
+            let bound = T::from_f64(#twl) * T::EPSILON * #power;
+            if !(#norm > bound * bound) {
+                let magnitude = #norm.sqrt();
+                return Err(if magnitude.is_finite() {
+                    ::mechgen_runtime::Singular { pivot: #step, magnitude }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                });
             }
-        }
-        x
+        });
     }
+}
+
+/// `b` with its columns in the order whose exterior products need the
+/// fewest operations (tried exhaustively: at most 5! orders; w only changes
+/// sign with the order, which W J̄ = D does not see).
+fn sparsest_column_order(b: &[Vec<Cell>]) -> Vec<Vec<Cell>> {
+    let columns = b.first().map_or(0, Vec::len);
+    let reorder = |order: &[usize]| -> Vec<Vec<Cell>> {
+        b.iter()
+            .map(|row| order.iter().map(|&j| row[j].clone()).collect())
+            .collect()
+    };
+    let cost = |order: &[usize]| {
+        let mut trial = Code::default();
+        trial.left_null_vector(&reorder(order));
+        super::elimination::flops(trial.count)
+    };
+    let mut best: Vec<usize> = (0..columns).collect();
+    let mut best_cost = cost(&best);
+    let mut order = best.clone();
+    // Heap's algorithm over the orders.
+    let mut c = vec![0; columns];
+    let mut i = 0;
+    while i < columns {
+        if c[i] < i {
+            order.swap(if i % 2 == 0 { 0 } else { c[i] }, i);
+            let k = cost(&order);
+            if k < best_cost {
+                (best, best_cost) = (order.clone(), k);
+            }
+            c[i] += 1;
+            i = 0;
+        } else {
+            c[i] = 0;
+            i += 1;
+        }
+    }
+    reorder(&best)
 }
 
 /// The entry of a node matrix as an input expression, `None` if it folds to 0.
@@ -427,26 +317,10 @@ pub fn plan(
             }
         })
         .collect();
-    let (scale, tol) = (quote! { scale }, quote! { tol });
-    code.scale(
-        &scale,
-        blocks
-            .iter()
-            .flat_map(|(p, _)| p.iter().flatten().flatten().cloned()),
-    );
-    let npl = proc_macro2::Literal::f64_unsuffixed(np as f64);
-    code.statements
-        .push(quote! { let #tol = T::from_f64(#npl) * T::EPSILON * #scale; });
-
     // The reciprocal screws w_k and the rows [w_kᵀ | w_kᵀ J_k,a] of [W | D].
     let mut system: Vec<Vec<Cell>> = Vec::new();
     for (leg, (passive, active)) in legs.legs.iter().zip(&blocks) {
-        let p = leg.passive.len();
-        let mut rows = passive.clone();
-        let mut done = vec![false; tw];
-        let steps = code.eliminate(&mut rows, &mut done, &(0..p).collect::<Vec<_>>(), &tol)?;
-        let free = done.iter().position(|d| !d)?;
-        let w = code.left_null_vector(&steps, tw, free);
+        let w = code.left_null_vector(&sparsest_column_order(passive));
         // J_c's rows are J_1 − J_k: the leg's own active block is −J_k,a.
         let negate = leg.rows.is_some();
         let mut row = w.clone();
@@ -460,39 +334,41 @@ pub fn plan(
         system.push(row);
     }
 
-    // W J̄ = D (L = TWIST), or its least-squares form (L > TWIST).
+    // W J̄ = D (L = TWIST), or its least-squares form (L > TWIST), by the
+    // runtime's LU with partial pivoting (and its rank tolerance).
     if l > tw {
-        system = code.constrained_least_squares(&system, tw, na);
+        let passive: Vec<Vec<Vec<Cell>>> = blocks.iter().map(|(p, _)| p.clone()).collect();
+        system = code.constrained_least_squares(&system, &passive, tw, na)?;
     }
     let n = system.len();
-    let (scale_w, tol_w) = (quote! { scale_w }, quote! { tol_w });
-    code.scale(
-        &scale_w,
-        system.iter().flat_map(|r| r[..n].iter().flatten().cloned()),
-    );
-    let nl = proc_macro2::Literal::f64_unsuffixed(n as f64);
-    code.statements
-        .push(quote! { let #tol_w = T::from_f64(#nl) * T::EPSILON * #scale_w; });
-    let mut done = vec![false; n];
-    let steps = code.eliminate(&mut system, &mut done, &(0..n).collect::<Vec<_>>(), &tol_w)?;
-    let mut x = code.back_substitute(&system, &steps, n, na);
-    x.truncate(tw);
-    let rows = x.iter().map(|row| {
-        let cells = row
+    code.count = code.count.plus(OpCount::lu_solve(n, na));
+    let literal = |cells: &[Cell]| {
+        let cells = cells
             .iter()
             .map(|c| c.clone().unwrap_or_else(|| quote! { T::ZERO }));
         quote! { [#(#cells),*] }
+    };
+    let (lhs, rhs): (Vec<_>, Vec<_>) = system
+        .iter()
+        .map(|r| (literal(&r[..n]), literal(&r[n..])))
+        .unzip();
+    let (nl, rows) = (lit(n), (0..tw).map(lit));
+    code.statements.push(quote! {
+        let a: Matrix<T, #nl, #nl> = [#(#lhs),*];
+        let b: Matrix<T, #nl, N_ACTIVE> = [#(#rhs),*];
+        let x = ::mechgen_runtime::lu_solve(&a, &b)?;
+        let jbar: Matrix<T, TWIST, N_ACTIVE> = [#(x[#rows]),*];
     });
     let statements = &code.statements;
     let function = quote! {
         /// J̄ = W⁻¹ D (eq. 8) by the legs of this platform: each leg's
-        /// reciprocal screw w_k (the left null vector of its passive block)
-        /// gives one row w_kᵀ t = w_kᵀ J_k,a θ̇_a of the platform twist t,
-        /// so J̄ needs one small elimination per leg and one `TWIST × TWIST`
-        /// solve (with more legs than `TWIST`, the least-squares form of
-        /// J_cp⁺: one `(TWIST + 1)`-square KKT solve): O(L) in the number of
-        /// legs, the same J̄ as J_ma − J_mp J_cp⁻¹ J_ca.
-        /// The error, with the step and its pivot, where a leg's block or W is
+        /// reciprocal screw w_k (the left null vector of its passive block,
+        /// by exterior products) gives one row w_kᵀ t = w_kᵀ J_k,a θ̇_a of the
+        /// platform twist t, so J̄ needs O(1) work per leg and one
+        /// `TWIST × TWIST` solve (with more legs than `TWIST`, the
+        /// least-squares form of J_cp⁺: one `(TWIST + 1)`-square KKT solve):
+        /// O(L) in the number of legs, the same J̄ as J_ma − J_mp J_cp⁻¹ J_ca.
+        /// The error, with the pivot, where a leg's block or W is
         /// (numerically) singular (an actuator singularity), or for non-finite
         /// input.
         #[inline(always)]
@@ -503,7 +379,6 @@ pub fn plan(
             jmp: &Matrix<T, TWIST, N_PASSIVE>,
         ) -> Result<Matrix<T, TWIST, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
             #(#statements)*
-            let jbar = [#(#rows),*];
             if !::mechgen_runtime::all_finite(&jbar) {
                 return Err(::mechgen_runtime::Singular::non_finite());
             }
@@ -526,13 +401,17 @@ pub struct Chosen {
 }
 
 /// The per-leg solve for `m` when it is a platform (`analysis::legs`) and
-/// needs fewer operations than the current strategy of J̄ (`current`
-/// operations after the partitions, described by `note`).
+/// needs less work than the current strategy of J̄: `current` operations
+/// after the partitions and `selects` conditional exchanges of entries
+/// (the structured elimination's pivoting, which its count leaves out; the
+/// per-leg path has none: its legs need no pivoting and `lu_solve` swaps
+/// rows in memory), described by `note`.
 pub fn choose(
     m: &crate::model::Mechanism,
     k: &crate::ir::Kinematics,
     [jcp, jca, jma, jmp]: [&NodeMatrix; 4],
     current: OpCount,
+    selects: usize,
     note: &Option<String>,
 ) -> Option<Chosen> {
     let legs = crate::analysis::legs::recognise(m, k)?;
@@ -541,12 +420,12 @@ pub fn choose(
         super::elimination::flops(p.count),
         super::elimination::flops(current),
     );
-    (ours < theirs).then(|| Chosen {
+    (ours < theirs + selects).then(|| Chosen {
         note: format!(
-            "including reduced_jacobian_by_legs, the per-leg Schur complement of J_cp through the platform twist ({} legs, one {tw}×{tw} solve: {ours} ops; otherwise {theirs} ops, {})",
+            "including reduced_jacobian_by_legs, the per-leg Schur complement of J_cp through the platform twist ({} legs, one {n}×{n} lu_solve: {ours} ops; otherwise {theirs} ops and {selects} selects, {})",
             legs.legs.len(),
             note.as_deref().unwrap_or("").trim_start_matches("including "),
-            tw = jmp.len(),
+            n = jmp.len() + usize::from(legs.legs.len() > jmp.len()),
         ),
         function: p.function,
         jbar: p.jbar,
