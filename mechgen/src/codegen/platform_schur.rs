@@ -43,6 +43,9 @@ pub struct Plan {
 /// An entry: `None` where it is structurally zero.
 type Cell = Option<TokenStream>;
 
+/// A leg's block of a partition, rows × columns.
+type Block = Vec<Vec<Cell>>;
+
 /// Straight-line code over structurally sparse values.
 #[derive(Default)]
 struct Code {
@@ -86,6 +89,8 @@ impl Code {
     /// exterior products of its columns: the minors on the first k columns
     /// for every set of k rows, by Laplace expansion along column k. No
     /// division, no pivoting; zero exactly where b is rank deficient.
+    // k is both the column and the size of the row sets.
+    #[allow(clippy::needless_range_loop)]
     fn left_null_vector(&mut self, b: &[Vec<Cell>]) -> Vec<Cell> {
         let n = b.len();
         let rows_of = |mask: u32| (0..n).filter(move |&i| mask & (1 << i) != 0);
@@ -97,7 +102,13 @@ impl Code {
             for mask in (0u32..1 << n).filter(|m| m.count_ones() as usize == k + 1) {
                 let terms: Vec<(bool, &Cell, &Cell)> = rows_of(mask)
                     .enumerate()
-                    .map(|(r, i)| ((r + k) % 2 == 0, &b[i][k], &minors[&(mask & !(1 << i))]))
+                    .map(|(r, i)| {
+                        (
+                            (r + k).is_multiple_of(2),
+                            &b[i][k],
+                            &minors[&(mask & !(1 << i))],
+                        )
+                    })
                     .collect();
                 let v = self.signed_sum(&terms);
                 next.insert(mask, v);
@@ -108,7 +119,7 @@ impl Code {
         (0..n)
             .map(|i| {
                 let m = minors[&(all & !(1 << i))].clone();
-                match (m, (i + n - 1) % 2 == 0) {
+                match (m, (i + n - 1).is_multiple_of(2)) {
                     (Some(m), false) => Some(self.bind(quote! { -#m })),
                     (m, _) => m,
                 }
@@ -293,7 +304,7 @@ pub fn plan(
     // Leg k's passive block J_k,p (up to its sign, which w_k does not see)
     // and its active columns, from J_cp and J_ca (rows J_1 − J_k) or, for the
     // reference leg, from J_mp and J_ma.
-    let blocks: Vec<(Vec<Vec<Cell>>, Vec<Vec<Cell>>)> = legs
+    let blocks: Vec<(Block, Block)> = legs
         .legs
         .iter()
         .map(|leg| {
