@@ -19,6 +19,16 @@ macro_rules! covered {
     };
 }
 
+/// The 3-RPR, the 6-UPS and the platform family at L = 3, 4, 5, 8 generated
+/// with both J̄ strategies (build.rs): `platforms::per_leg::NAME` (the
+/// default, the per-leg Schur complement) and `platforms::structured::NAME`
+/// (`Settings::per_leg_schur(false)`), for tests/platform_schur.rs and the
+/// bench's same-run comparison.
+#[allow(clippy::all, dead_code, unused_imports)]
+pub mod platforms {
+    include!(concat!(env!("OUT_DIR"), "/platforms.rs"));
+}
+
 /// The checked model and its interpreter.
 pub fn interpreter(name: &str) -> (Mechanism, Evaluator) {
     let path = yaml_path(name);

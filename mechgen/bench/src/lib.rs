@@ -20,6 +20,7 @@ pub mod hand_written;
 pub mod interp;
 pub mod jbar;
 pub mod panda_k;
+pub mod platform_paths;
 pub mod timing;
 pub mod trig_paths;
 
@@ -473,6 +474,7 @@ pub fn all_jobs() -> Vec<Job> {
     suite!(jobs, panda, pose3);
     panda_k_jobs(&mut jobs);
     trig_paths::jobs(&mut jobs);
+    platform_paths::jobs(&mut jobs);
     closed_form::jobs(&mut jobs);
     hand_written::jobs(&mut jobs);
     jobs

@@ -6,6 +6,7 @@ pub(crate) mod assur;
 pub(crate) mod continuation;
 pub(crate) mod dense;
 pub(crate) mod evaluate;
+pub(crate) mod legs;
 pub(crate) mod lints;
 pub(crate) mod loops;
 pub(crate) mod nonholonomic;
@@ -22,6 +23,7 @@ pub use continuation::{
 };
 pub use dense::Dense;
 pub use evaluate::{columns, Evaluator, Numbers, Partitions};
+pub use legs::{recognise as platform_legs, Leg, Legs};
 pub use lints::{lints, warnings};
 pub use loops::loops_text;
 pub use reduced::{reduced_jacobian, Reduced, SingularJcp};

@@ -59,6 +59,9 @@ pub struct Plan {
     pub solve: OpCount,
     /// The work of the dense path.
     pub dense: OpCount,
+    /// The selects of those swaps (one per exchanged pair of entries), work
+    /// that `structured` does not count.
+    pub selects: usize,
 }
 
 fn is_zero(g: &Graph, id: Id) -> bool {
@@ -192,6 +195,7 @@ pub fn plan_named(
 
     let mut stmts: Vec<TokenStream> = Vec::new();
     let mut count = OpCount::default();
+    let mut selects = 0usize;
 
     // Finiteness and scale, read from the inputs; each row's nonzero entries
     // are loaded into locals only when the elimination first reaches the row,
@@ -389,6 +393,7 @@ pub fn plan_named(
                     let swap = #cc.abs() > #pc.abs();
                     #(#sw)*
                 });
+                selects += pairs.len();
             }
             stmts.push(check);
             count.div += 1;
@@ -575,5 +580,6 @@ pub fn plan_named(
         structured: count,
         solve,
         dense: dense_count(rows, n, na, tw),
+        selects,
     })
 }

@@ -11,6 +11,7 @@ pub(crate) mod module;
 pub(crate) mod nonholonomic;
 pub(crate) mod plan;
 pub(crate) mod platform;
+pub(crate) mod platform_schur;
 pub(crate) mod reduced;
 pub(crate) mod settings;
 pub(crate) mod trig;
@@ -112,6 +113,7 @@ fn generate_file(m: &Mechanism, settings: &Settings) -> Result<(syn::File, Count
         home: &prepared.assembly.q,
         trig: settings.trig,
         constants: &constants::Constants::new(m),
+        per_leg_schur: settings.per_leg_schur,
     })
     .map_err(|e| GenerateError::NonFinite(e.0))?;
     let runtime = settings.runtime_tokens().map_err(GenerateError::Settings)?;

@@ -18,6 +18,8 @@ pub struct Inputs<'a> {
     pub trig: super::Trig,
     /// The named constants, collected while the bodies are emitted.
     pub constants: &'a super::constants::Constants,
+    /// Whether J̄ of a platform may use the per-leg Schur complement.
+    pub per_leg_schur: bool,
 }
 
 /// A generated function: its items and the operation count for the header.

@@ -22,10 +22,45 @@ pub(crate) fn functions(
     let solve = Solve::of(&plan.jcp);
     let (pass, param_arg) = (&gen.param_pass, &gen.param_arg);
     let pose_ty = pose_type(gen.inputs.mechanism.space);
-    let Solve { x, jbar, .. } = &solve;
     let solve_fn = match &plan.jcp {
         JcpStrategy::Structured(e) => e.function.clone(),
         _ => quote! {},
+    };
+    // The per-leg Schur complement of L-leg platforms (platform_schur.rs),
+    // where it needs fewer operations than the strategy of the plan.
+    let per_leg = gen.inputs.per_leg_schur.then(|| {
+        let (inputs, p) = (gen.inputs, &plan.partitions);
+        let selects = match &plan.jcp {
+            JcpStrategy::Structured(e) => e.selects,
+            _ => 0,
+        };
+        super::platform_schur::choose(
+            inputs.mechanism,
+            inputs.kinematics,
+            [&p.jcp, &p.jca, &p.jma, &p.jmp],
+            count.saturating_sub(partitions),
+            selects,
+            &note,
+        )
+    });
+    let (x, jbar, count, note, solve_fn) = match per_leg.flatten() {
+        Some(p) => {
+            // C (n_p < r) still needs X from solve_jcp.
+            let x_fn = if plan.sizes.np < plan.sizes.r {
+                solve_fn
+            } else {
+                quote! {}
+            };
+            let f = p.function;
+            (
+                quote! {},
+                p.jbar,
+                partitions.plus(p.count),
+                Some(p.note),
+                quote! { #x_fn #f },
+            )
+        }
+        None => (solve.x.clone(), solve.jbar.clone(), count, note, solve_fn),
     };
     let mut functions = vec![
         Function {
