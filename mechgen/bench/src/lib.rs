@@ -10,6 +10,7 @@
 //! `bench-summary` (median of batches) and `benches/kinematics.rs`
 //! (criterion) run. Nothing here is timed under `cargo test`.
 
+pub mod branch_check;
 pub mod closed_form;
 pub mod control;
 pub mod dynamic;
@@ -497,5 +498,6 @@ pub fn all_jobs() -> Vec<Job> {
     panda_k_jobs(&mut jobs);
     trig_paths::jobs(&mut jobs);
     closed_form::jobs(&mut jobs);
+    branch_check::jobs(&mut jobs);
     jobs
 }
