@@ -119,22 +119,21 @@ fn closed_form_equals_newton_over_the_whole_turn_and_the_other_branch_is_the_oth
         assert_eq!(by_hand.len(), 2, "{active:?}");
         let other3 = g::solve_closure_closed_form(&active, &[g::BRANCH[0].other(), g::BRANCH[1]])
             .expect("inside");
-        for (x, y) in [(cf[t2], other3[t2])] {
-            let near = |t: f64| {
-                by_hand
-                    .iter()
-                    .map(|&r| wrapped(r, t))
-                    .fold(f64::MAX, f64::min)
-            };
-            assert!(
-                near(x) < 1e-9 && near(y) < 1e-9,
-                "{active:?}: {x} {y} vs {by_hand:?}"
-            );
-            assert!(
-                wrapped(x, y) > 1e-6,
-                "{active:?}: the other branch is the same root"
-            );
-        }
+        let (x, y) = (cf[t2], other3[t2]);
+        let near = |t: f64| {
+            by_hand
+                .iter()
+                .map(|&r| wrapped(r, t))
+                .fold(f64::MAX, f64::min)
+        };
+        assert!(
+            near(x) < 1e-9 && near(y) < 1e-9,
+            "{active:?}: {x} {y} vs {by_hand:?}"
+        );
+        assert!(
+            wrapped(x, y) > 1e-6,
+            "{active:?}: the other branch is the same root"
+        );
         // Every branch closes the loop; subproblem 2's other branch keeps t2
         // (the same coupler) with other universal angles.
         for branch in [

@@ -817,7 +817,7 @@ fn rpp(g: &mut Graph, c: &Cycle, s: usize, centre: Option<&Centre>) -> Option<So
         Some(ct) => Tape::new(g, &[margin]).eval(&ct.inputs, &[])[0],
         None => g.value(margin).unwrap_or(1.0),
     };
-    if !(at_home > 1e-18) {
+    if at_home.is_nan() || at_home <= 1e-18 {
         return None;
     }
     let (n2, n3) = (cross2(g, b, cv), cross2(g, cv, a));

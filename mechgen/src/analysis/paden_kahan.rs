@@ -121,8 +121,8 @@ fn element(g: &mut Graph, m: &Mechanism, e: &Element, known: &[Option<Id>]) -> O
     let mut tf = Tf3::identity(g);
     match e {
         Element::Translate(t) => {
-            for k in 0..3 {
-                tf.t[k] = lower_expr(g, &t[k]).ok()?;
+            for (dst, x) in tf.t.iter_mut().zip(t) {
+                *dst = lower_expr(g, x).ok()?;
             }
         }
         Element::Rotate(_) => {
@@ -133,9 +133,9 @@ fn element(g: &mut Graph, m: &Mechanism, e: &Element, known: &[Option<Id>]) -> O
             let Orientation::Spatial(r) = f.orientation else {
                 return None;
             };
-            for i in 0..3 {
-                for j in 0..3 {
-                    tf.r[i][j] = g.constant(scratch.value(r[i][j])?);
+            for (dst, src) in tf.r.iter_mut().zip(&r) {
+                for (d, &x) in dst.iter_mut().zip(src) {
+                    *d = g.constant(scratch.value(x)?);
                 }
             }
         }
@@ -498,8 +498,8 @@ pub fn recognise(m: &Mechanism, home: &[f64]) -> Recognition {
     let mut progress = true;
     while progress {
         progress = false;
-        for ci in 0..m.closures.len() {
-            if loops[ci].is_some() {
+        for (ci, method) in loops.iter_mut().enumerate() {
+            if method.is_some() {
                 continue;
             }
             let Ok(l) = rssr_loop(m, ci, &known) else {
@@ -550,7 +550,7 @@ pub fn recognise(m: &Mechanism, home: &[f64]) -> Recognition {
             known[jr] = Some(raw.revolute);
             known[j1] = Some(raw.pair[0]);
             known[j2] = Some(raw.pair[1]);
-            loops[ci] = Some(LoopMethod::ClosedForm(dyads.len()));
+            *method = Some(LoopMethod::ClosedForm(dyads.len()));
             dyads.push(Dyad {
                 closure: ci,
                 kind: DyadKind::RotationToDistance,

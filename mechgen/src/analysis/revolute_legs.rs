@@ -192,7 +192,8 @@ pub fn recognise(m: &Mechanism, home: &[f64]) -> Option<RevoluteLegsIk> {
             let d = (x - home[a]).rem_euclid(std::f64::consts::TAU);
             d.min(std::f64::consts::TAU - d)
         };
-        if !(at(&g, 1.0, raw.margin) > 0.0) {
+        let margin = at(&g, 1.0, raw.margin);
+        if margin.is_nan() || margin <= 0.0 {
             return None;
         }
         out.home_plus
