@@ -369,7 +369,8 @@ pub fn recognise(m: &Mechanism, home: &[f64]) -> Recognition {
     Recognition { loops, closed_form }
 }
 
-fn angle_or_length_distance(m: &Mechanism, j: usize, x: f64, h: f64) -> f64 {
+/// The distance of x from h: on the circle for a revolute joint.
+pub(super) fn angle_or_length_distance(m: &Mechanism, j: usize, x: f64, h: f64) -> f64 {
     match m.joints[j].kind {
         JointKind::Revolute => {
             let d = (x - h).rem_euclid(2.0 * PI);

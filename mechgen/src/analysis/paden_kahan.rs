@@ -20,13 +20,15 @@
 //! onto C − B: subproblem 2. Each square root is one entry of the closed form's
 //! dyads, with its branch chosen from home.
 
-use super::assur::{atan2_near, inside, ClosedForm, Dyad, DyadKind, LoopMethod, Recognition};
+use super::assur::{
+    angle_or_length_distance, atan2_near, inside, ClosedForm, Dyad, DyadKind, LoopMethod,
+    Recognition,
+};
 use crate::ir::frames::{cross, mat_vec, Frame, Mat3, Orientation, Vec3};
 use crate::ir::graph::{Graph, Id};
 use crate::ir::lower::lower_expr;
 use crate::ir::Tape;
 use crate::model::{Constrain, Element, JointKind, Mechanism};
-use std::f64::consts::PI;
 
 /// A rigid transform x ↦ R x + t of graph nodes.
 #[derive(Clone, Copy, Debug)]
@@ -471,16 +473,6 @@ fn indicators(g: &mut Graph, m: &Mechanism, l: RssrLoop) -> Option<[Id; 2]> {
     Some([h3, dot3(g, w, z)])
 }
 
-fn distance(m: &Mechanism, j: usize, x: f64, h: f64) -> f64 {
-    match m.joints[j].kind {
-        JointKind::Revolute => {
-            let d = (x - h).rem_euclid(2.0 * PI);
-            d.min(2.0 * PI - d)
-        }
-        JointKind::Prismatic => (x - h).abs(),
-    }
-}
-
 /// The spatial counterpart of [`super::assur::recognise`]: loops of the RSSR
 /// kind solved in sequence, every other loop kept with Newton and why.
 pub fn recognise(m: &Mechanism, home: &[f64]) -> Recognition {
@@ -531,11 +523,14 @@ pub fn recognise(m: &Mechanism, home: &[f64]) -> Recognition {
                 let inputs: Vec<f64> = home_active.iter().copied().chain(signs).collect();
                 Tape::new(g, ids).eval(&inputs, &[])
             };
-            let d3 = |s3: bool| distance(m, jr, at(&g, s3, true, &[raw.revolute])[0], home[jr]);
+            let d3 = |s3: bool| {
+                angle_or_length_distance(m, jr, at(&g, s3, true, &[raw.revolute])[0], home[jr])
+            };
             let s3 = d3(true) <= d3(false);
             let d2 = |s2: bool| {
                 let v = at(&g, s3, s2, &raw.pair);
-                distance(m, j1, v[0], home[j1]) + distance(m, j2, v[1], home[j2])
+                angle_or_length_distance(m, j1, v[0], home[j1])
+                    + angle_or_length_distance(m, j2, v[1], home[j2])
             };
             let s2 = d2(true) <= d2(false);
             let margin_ok = at(&g, s3, s2, &raw.margins);
