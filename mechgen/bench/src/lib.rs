@@ -11,6 +11,7 @@
 //! `bench-summary` (median of batches) and `benches/kinematics.rs`
 //! (criterion) run. Nothing here is timed under `cargo test`.
 
+pub mod branch_check;
 pub mod closed_form;
 pub mod compare;
 pub mod dynamic;
@@ -477,5 +478,6 @@ pub fn all_jobs() -> Vec<Job> {
     platform_paths::jobs(&mut jobs);
     closed_form::jobs(&mut jobs);
     hand_written::jobs(&mut jobs);
+    branch_check::jobs(&mut jobs);
     jobs
 }

@@ -370,7 +370,8 @@ pub fn recognise(m: &Mechanism, home: &[f64]) -> Recognition {
     Recognition { loops, closed_form }
 }
 
-fn angle_or_length_distance(m: &Mechanism, j: usize, x: f64, h: f64) -> f64 {
+/// The distance of x from h: on the circle for a revolute joint.
+pub(super) fn angle_or_length_distance(m: &Mechanism, j: usize, x: f64, h: f64) -> f64 {
     match m.joints[j].kind {
         JointKind::Revolute => {
             let d = (x - h).rem_euclid(2.0 * PI);
@@ -826,7 +827,7 @@ fn rpp(g: &mut Graph, c: &Cycle, s: usize, centre: Option<&Centre>) -> Option<So
         Some(ct) => Tape::new(g, &[margin]).eval(&ct.inputs, &[])[0],
         None => g.value(margin).unwrap_or(1.0),
     };
-    if !(at_home > 1e-18) {
+    if at_home.is_nan() || at_home <= 1e-18 {
         return None;
     }
     let (n2, n3) = (cross2(g, b, cv), cross2(g, cv, a));
