@@ -99,9 +99,11 @@ fn tokens(
         /// the dyads of [`DYADS`] solved in order by circle–circle and
         /// circle–line intersections on the given branches ([`BRANCH`] for
         /// home's assembly mode), revolute angles within π of home. Outside the
-        /// workspace, the first dyad whose square root has a negative argument,
-        /// with that argument.
+        /// workspace, the first dyad whose square root has a negative (or NaN)
+        /// argument, with that argument.
         #[inline]
+        // `!(margin >= 0)` on purpose: a NaN margin is outside the workspace too.
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
         pub fn solve_closure_closed_form<T: Real>(
             active: &[T; N_ACTIVE],
             branch: &[::mechgen_runtime::Branch; N_DYADS],

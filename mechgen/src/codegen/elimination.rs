@@ -61,6 +61,8 @@ pub struct Plan {
     pub dense: OpCount,
     /// Elimination steps (= n_p) and the row swaps considered.
     pub swaps: usize,
+    /// Whether `jbar` reads `jmp` and `x` (not where J_mp is structurally 0).
+    pub jbar_reads_x: bool,
 }
 
 fn is_zero(g: &Graph, id: Id) -> bool {
@@ -255,15 +257,7 @@ pub fn plan_named(
         let rest: Vec<usize> = union.iter().copied().filter(|&j| j != col).collect();
         let rest_b: Vec<usize> = union_b.iter().copied().collect();
         let check = quote! {
-            let m = #pc.abs();
-            if !(m > tol) {
-                return Err(if m.is_finite() {
-                    ::mechgen_runtime::Singular { pivot: #kl, magnitude: m }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                });
-            }
-            let #inv = T::ONE / #pc;
+            let #inv = ::mechgen_runtime::block::pivot_reciprocal(#pc, tol, #kl)?;
         };
         if square {
             // Partial pivoting: the largest candidate moves to the pivot slot.
@@ -293,13 +287,13 @@ pub fn plan_named(
                 count.mul += 1;
                 for &j in &rest {
                     let (t, s) = (a(i, j), a(p, j));
-                    stmts.push(quote! { #t = #t - #l * #s; });
+                    stmts.push(quote! { #t -= #l * #s; });
                     count.mul += 1;
                     count.add += 1;
                 }
                 for &m in &rest_b {
                     let (t, s) = (b(i, m), b(p, m));
-                    stmts.push(quote! { #t = #t - #l * #s; });
+                    stmts.push(quote! { #t -= #l * #s; });
                     count.mul += 1;
                     count.add += 1;
                 }
@@ -376,8 +370,14 @@ pub fn plan_named(
                 count.mul += 1;
             }
             let e = e.expect("a term or the right side");
+            // A sum is parenthesised; a lone entry or product is not.
+            let e = if terms.len() > usize::from(!has_b) {
+                quote! { (#e) }
+            } else {
+                e
+            };
             let xv = x(*col, m);
-            stmts.push(quote! { let #xv = (#e) * #inv; });
+            stmts.push(quote! { let #xv = #e * #inv; });
             count.mul += 1;
             x_pat[*col][m] = true;
         }
@@ -429,6 +429,8 @@ pub fn plan_named(
         /// check their results for overflow; unused entries of X are dead code
         /// once this is inlined.
         #[inline(always)]
+        // Every loaded entry is `let mut` and updated by the pattern of the
+        // step; a swap may leave an entry unread afterwards.
         #[allow(unused_mut, unused_assignments)]
         pub fn #name<T: Real>(
             jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
@@ -462,6 +464,7 @@ pub fn plan_named(
         jrows.push(quote! { [#(#row),*] });
     }
     let jbar = quote! { [#(#jrows),*] };
+    let jbar_reads_x = count != jbar_count;
     Some(Plan {
         function,
         jbar,
@@ -469,5 +472,6 @@ pub fn plan_named(
         solve,
         dense: dense_count(rows, n, na, tw),
         swaps,
+        jbar_reads_x,
     })
 }

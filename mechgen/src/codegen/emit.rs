@@ -64,10 +64,27 @@ pub fn emit(graph: &Graph, outputs: &[Id], names: &Names) -> Result<Body, NonFin
         }
     }
 
+    let bound = |id: Id| {
+        let op = graph.op(id);
+        !matches!(
+            op,
+            Op::Const(_) | Op::Joint(_) | Op::Param(_) | Op::Sin(_) | Op::Cos(_)
+        ) && (uses[id.index()] > 1 || matches!(op, Op::Sqrt(_) | Op::Atan2(..) | Op::Div(..)))
+    };
+    // Temporaries and the arguments of sines and cosines get stable names.
+    let mut named = vec![false; graph.len()];
+    for &id in &order {
+        if bound(id) {
+            named[id.index()] = true;
+        }
+        if let Op::Sin(a) | Op::Cos(a) = graph.op(id) {
+            named[a.index()] = !matches!(graph.op(a), Op::Joint(_));
+        }
+    }
+    let stems = super::stable_names::stems(graph, &order, &named, names);
+
     let mut exprs: Vec<Option<(TokenStream, u8)>> = vec![None; graph.len()];
     let mut statements = Vec::new();
-    let mut temp = 0usize;
-    let mut trig = 0usize;
     let mut trig_names: Vec<Option<(Ident, Ident)>> = vec![None; graph.len()];
 
     for &id in &order {
@@ -102,7 +119,7 @@ pub fn emit(graph: &Graph, outputs: &[Id], names: &Names) -> Result<Body, NonFin
                     let mut cosines = Vec::new();
                     let mut angles = Vec::new();
                     for &arg in args {
-                        let (s, c) = trig_idents(graph, arg, names, &mut trig);
+                        let (s, c) = trig_idents(graph, arg, names, &stems);
                         sines.push(if has_sin[arg.index()] {
                             quote! { #s }
                         } else {
@@ -123,7 +140,7 @@ pub fn emit(graph: &Graph, outputs: &[Id], names: &Names) -> Result<Body, NonFin
                 let (s, c) = match &trig_names[a.index()] {
                     Some(pair) => pair.clone(),
                     None => {
-                        let (s, c) = trig_idents(graph, a, names, &mut trig);
+                        let (s, c) = trig_idents(graph, a, names, &stems);
                         let arg = operand(&exprs, a, ATOM);
                         if paired {
                             statements.push(quote! { let (#s, #c) = #arg.sin_cos(); });
@@ -158,11 +175,8 @@ pub fn emit(graph: &Graph, outputs: &[Id], names: &Names) -> Result<Body, NonFin
                 (quote! { #y.atan2(#x) }, ATOM)
             }
         };
-        let bind = !matches!(op, Op::Const(_))
-            && (uses[id.index()] > 1 || matches!(op, Op::Sqrt(_) | Op::Atan2(..) | Op::Div(..)));
-        if bind {
-            temp += 1;
-            let name = format_ident!("t{}", temp);
+        if bound(id) {
+            let name = format_ident!("t_{}", stem(&stems, id));
             statements.push(quote! { let #name = #expr; });
             exprs[id.index()] = Some((quote! { #name }, ATOM));
         } else {
@@ -185,18 +199,26 @@ pub fn emit(graph: &Graph, outputs: &[Id], names: &Names) -> Result<Body, NonFin
     })
 }
 
-/// `s_theta1`/`c_theta1` for a joint angle, else `s3`/`c3` (numbered).
-fn trig_idents(graph: &Graph, arg: Id, names: &Names, trig: &mut usize) -> (Ident, Ident) {
+/// `s_theta1`/`c_theta1` for a joint angle, else `s_`/`c_` and the stable
+/// name of the argument.
+fn trig_idents(graph: &Graph, arg: Id, names: &Names, stems: &[Option<String>]) -> (Ident, Ident) {
     match graph.op(arg) {
         Op::Joint(j) => (
             format_ident!("s_{}", names.joints[j as usize]),
             format_ident!("c_{}", names.joints[j as usize]),
         ),
         _ => {
-            *trig += 1;
-            (format_ident!("s{}", trig), format_ident!("c{}", trig))
+            let stem = stem(stems, arg);
+            (format_ident!("s_{}", stem), format_ident!("c_{}", stem))
         }
     }
+}
+
+/// The stable name of a named node.
+fn stem(stems: &[Option<String>], id: Id) -> &str {
+    stems[id.index()]
+        .as_deref()
+        .expect("every temporary and trig argument is named")
 }
 
 /// Reorders `order` (topological) by trigonometric depth — a sin/cos node is one
@@ -241,14 +263,41 @@ fn constant(v: f64) -> TokenStream {
     } else if v == -1.0 {
         quote! { -T::ONE }
     } else {
-        let lit = Literal::f64_unsuffixed(v.abs());
+        let abs = match NAMED.iter().find(|(c, _)| *c == v.abs()) {
+            Some((_, name)) => {
+                let name = format_ident!("{}", name);
+                quote! { ::core::f64::consts::#name }
+            }
+            None => {
+                let lit = Literal::f64_unsuffixed(v.abs());
+                quote! { #lit }
+            }
+        };
         if v < 0.0 {
-            quote! { T::from_f64(-#lit) }
+            quote! { T::from_f64(-#abs) }
         } else {
-            quote! { T::from_f64(#lit) }
+            quote! { T::from_f64(#abs) }
         }
     }
 }
+
+/// The constants of `core::f64::consts` that angles and unit vectors
+/// produce, written by name (π reads as π, and is exact).
+const NAMED: [(f64, &str); 10] = {
+    use std::f64::consts::*;
+    [
+        (PI, "PI"),
+        (TAU, "TAU"),
+        (FRAC_PI_2, "FRAC_PI_2"),
+        (FRAC_PI_3, "FRAC_PI_3"),
+        (FRAC_PI_4, "FRAC_PI_4"),
+        (FRAC_PI_6, "FRAC_PI_6"),
+        (FRAC_PI_8, "FRAC_PI_8"),
+        (FRAC_1_SQRT_2, "FRAC_1_SQRT_2"),
+        (SQRT_2, "SQRT_2"),
+        (FRAC_1_PI, "FRAC_1_PI"),
+    ]
+};
 
 /// An operand, parenthesised when its precedence is below `min`.
 fn operand(exprs: &[Option<(TokenStream, u8)>], id: Id, min: u8) -> TokenStream {

@@ -3,6 +3,7 @@
 pub mod blocks;
 pub mod builder;
 pub mod closed_form;
+mod composite;
 pub mod declare;
 pub mod elimination;
 pub mod emit;
@@ -12,6 +13,7 @@ pub mod plan;
 pub mod platform;
 pub mod reduced;
 pub mod settings;
+mod stable_names;
 pub mod trig;
 
 pub use builder::Builder;

@@ -1,10 +1,11 @@
 //! One Rust module per mechanism: constants, chain poses, Jacobians, the
 //! constraint residual, the partitions, J̄ and the closure solve.
 
+use super::composite::CallsFn;
 use super::emit::{emit, Body, Names, NonFiniteConstant};
-use super::plan::{CountLine, ModulePlan, Sizes};
+use super::plan::{Composite, CountLine, ModulePlan, Sizes};
 use crate::ir::opcount::OpCount;
-use crate::ir::{Graph, Id, Kinematics, NodeMatrix};
+use crate::ir::{Graph, Id, Kinematics, NodeMatrix, Op};
 use crate::model::{Mechanism, Space};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
@@ -196,6 +197,8 @@ pub(crate) struct Gen<'a> {
     param_names: Vec<String>,
     /// `p: &Params<T>` when the mechanism has runtime parameters.
     pub param_arg: TokenStream,
+    /// `, _p: &Params<T>` for a function that does not read them.
+    pub param_arg_unused: TokenStream,
     /// `, p` to pass them on.
     pub param_pass: TokenStream,
 }
@@ -213,6 +216,11 @@ impl<'a> Gen<'a> {
             } else {
                 quote! {}
             },
+            param_arg_unused: if has_params {
+                quote! { , _p: &Params<T> }
+            } else {
+                quote! {}
+            },
             param_pass: if has_params {
                 quote! { , p }
             } else {
@@ -227,7 +235,17 @@ impl<'a> Gen<'a> {
             params: &self.param_names,
             trig: self.inputs.trig,
         };
-        graph_fn(&self.inputs.kinematics.graph, &names, f, &self.param_arg)
+        let graph = &self.inputs.kinematics.graph;
+        let reads_params = graph
+            .reachable(&f.outputs)
+            .iter()
+            .any(|&id| matches!(graph.op(id), Op::Param(_)));
+        let param_arg = if reads_params {
+            &self.param_arg
+        } else {
+            &self.param_arg_unused
+        };
+        graph_fn(graph, &names, f, param_arg)
     }
 }
 
@@ -246,6 +264,15 @@ pub(crate) fn graph_fn(
     let (ret, value) = (f.shape.ty(), f.shape.value(&outputs));
     let ident = Ident::new(&f.name, Span::call_site());
     let doc = &f.doc;
+    let reads_q = graph
+        .reachable(&f.outputs)
+        .iter()
+        .any(|&id| matches!(graph.op(id), Op::Joint(_)));
+    let q = if reads_q {
+        quote! { q }
+    } else {
+        quote! { _q }
+    };
     Ok(Function {
         name: f.name.clone(),
         count: OpCount::of(graph, &f.outputs),
@@ -253,7 +280,7 @@ pub(crate) fn graph_fn(
         tokens: quote! {
             #(#[doc = #doc])*
             #[inline]
-            pub fn #ident<T: Real>(q: &[T; N] #param_arg) -> #ret {
+            pub fn #ident<T: Real>(#q: &[T; N] #param_arg) -> #ret {
                 #(#statements)*
                 #value
             }
@@ -261,9 +288,17 @@ pub(crate) fn graph_fn(
     })
 }
 
+/// A function of the module before emission: one straight-line body over
+/// the graph, or calls of functions before it.
+pub(crate) enum Planned {
+    Graph(GraphFn),
+    Calls(CallsFn),
+}
+
 /// The chain poses and the task pose (eq. 1).
-fn pose_functions(m: &Mechanism, k: &Kinematics) -> Vec<GraphFn> {
-    let mut fns: Vec<GraphFn> = k
+fn pose_functions(gen: &Gen, plan: &ModulePlan) -> Vec<Planned> {
+    let (m, k) = (gen.inputs.mechanism, gen.inputs.kinematics);
+    let mut fns: Vec<Planned> = k
         .chains
         .iter()
         .map(|chain| {
@@ -271,54 +306,95 @@ fn pose_functions(m: &Mechanism, k: &Kinematics) -> Vec<GraphFn> {
                 " Pose of the end frame of chain `{}` in the base frame (eq. 1).",
                 chain.name
             );
-            GraphFn::new(
+            Planned::Graph(GraphFn::new(
                 format!("pose_{}", chain.name),
                 &[&doc],
                 chain.pose.flat(),
                 Shape::Pose(m.space),
-            )
+            ))
         })
         .collect();
-    fns.push(GraphFn::new(
-        "chain_poses",
-        &[" The end-frame pose of every chain, in chain order (eq. 1)."],
-        k.chains.iter().flat_map(|c| c.pose.flat()).collect(),
-        Shape::Array {
-            of: k.chains.iter().map(|_| Shape::Pose(m.space)).collect(),
-            len_ty: quote! { N_CHAINS },
-        },
-    ));
-    let doc = format!(
-        " Pose of the task frame: the end frame of chain `{}` (eq. 1).",
-        k.chains[k.end_effector].name
-    );
-    fns.push(GraphFn::new(
+    let doc = " The end-frame pose of every chain, in chain order (eq. 1).".to_string();
+    let shape = Shape::Array {
+        of: k.chains.iter().map(|_| Shape::Pose(m.space)).collect(),
+        len_ty: quote! { N_CHAINS },
+    };
+    fns.push(match plan.composites.chain_poses {
+        Composite::Calls => {
+            let callees: Vec<String> = k
+                .chains
+                .iter()
+                .map(|c| format!("pose_{}", c.name))
+                .collect();
+            Planned::Calls(CallsFn::array(
+                "chain_poses",
+                &[doc],
+                shape.ty(),
+                &callees,
+                &gen.param_pass,
+            ))
+        }
+        Composite::Fused => Planned::Graph(GraphFn::new(
+            "chain_poses",
+            &[&doc, FUSED],
+            k.chains.iter().flat_map(|c| c.pose.flat()).collect(),
+            shape,
+        )),
+    });
+    let ee = &k.chains[k.end_effector].name;
+    let doc = format!(" Pose of the task frame: the end frame of chain `{ee}` (eq. 1).");
+    fns.push(Planned::Calls(CallsFn::single(
         "task_pose",
-        &[&doc],
-        k.task_pose().flat(),
-        Shape::Pose(m.space),
-    ));
+        &[doc],
+        Shape::Pose(m.space).ty(),
+        &format!("pose_{ee}"),
+        &gen.param_pass,
+    )));
     fns
 }
 
+/// The doc line of a composite kept in one body.
+const FUSED: &str = " One body for all chains: they share terms that calls of the per-chain functions would compute twice.";
+
+/// `stacked_jacobian` or `manipulator_jacobian`: a graph body or calls.
+fn spread_jacobian(gen: &Gen, how: Composite, f: GraphFn, chains: &[usize]) -> Planned {
+    match how {
+        Composite::Calls => Planned::Calls(CallsFn::spread(
+            &f.name,
+            &f.doc,
+            f.shape.ty(),
+            gen.inputs.kinematics,
+            chains,
+            &gen.param_pass,
+        )),
+        Composite::Fused => {
+            let mut f = f;
+            f.doc.push(FUSED.to_string());
+            Planned::Graph(f)
+        }
+    }
+}
+
 /// The residual, the Jacobians and the partitions (eq. 2–6, 16–24).
-fn jacobian_functions(m: &Mechanism, k: &Kinematics, plan: &ModulePlan) -> Vec<GraphFn> {
+fn jacobian_functions(gen: &Gen, plan: &ModulePlan) -> Vec<Planned> {
+    let (m, k) = (gen.inputs.mechanism, gen.inputs.kinematics);
     let s = plan.sizes;
     let residual = || Shape::Vector {
         len: s.r,
         len_ty: quote! { N_CONSTRAINTS },
     };
-    let mut fns = vec![GraphFn::new(
+    let mut fns = vec![Planned::Graph(GraphFn::new(
         "constraint_residual",
         &[
             " The constraint residual c(θ) (eq. 2): per closure, the reference",
             " chain's end frame minus each other chain's, in the order of",
             " [`CONSTRAINT_ROWS`]; planar angles wrapped to (−π, π], spatial",
             " orientation as the vector of the skew part of R_ref R_kᵀ.",
+            " One body over the chains: the rows come from their end frames directly.",
         ],
         k.residual.clone(),
         residual(),
-    )];
+    ))];
     for chain in &k.chains {
         let cols = chain.joints.len();
         let names: Vec<&str> = chain
@@ -331,36 +407,58 @@ fn jacobian_functions(m: &Mechanism, k: &Kinematics, plan: &ModulePlan) -> Vec<G
             chain.name
         );
         let c = lit(cols);
-        fns.push(GraphFn::new(
+        fns.push(Planned::Graph(GraphFn::new(
             format!("jacobian_{}", chain.name),
             &[&doc],
             flat(&chain.jacobian),
             Shape::matrix(s.tw, cols, quote! { TWIST }, quote! { #c }),
-        ));
+        )));
     }
     let nch = lit(k.chains.len() * s.tw);
     let n_cols =
         |rows: usize, rows_ty: TokenStream| Shape::matrix(rows, s.n, rows_ty, quote! { N });
-    fns.push(GraphFn::new(
-        "stacked_jacobian",
-        &[" The stacked Jacobian J (eq. 22, 42, 52): chain blocks of `TWIST` rows, one column per joint."],
-        flat(&k.stacked_jacobian),
-        n_cols(k.chains.len() * s.tw, quote! { #nch }),
+    let all: Vec<usize> = (0..k.chains.len()).collect();
+    fns.push(spread_jacobian(
+        gen,
+        plan.composites.stacked_jacobian,
+        GraphFn::new(
+            "stacked_jacobian",
+            &[" The stacked Jacobian J (eq. 22, 42, 52): chain blocks of `TWIST` rows, one column per joint."],
+            flat(&k.stacked_jacobian),
+            n_cols(k.chains.len() * s.tw, quote! { #nch }),
+        ),
+        &all,
     ));
-    fns.push(GraphFn::new(
+    fns.push(Planned::Graph(GraphFn::new(
         "constraint_jacobian",
-        &[" The constraint Jacobian J_c = Ã J (eq. 3, 24), Ã = [I −I 0 …; I 0 −I …] per closure."],
+        &[
+            " The constraint Jacobian J_c = Ã J (eq. 3, 24), Ã = [I −I 0 …; I 0 −I …] per closure.",
+            " One body over the chains: each row is a difference of their columns.",
+        ],
         flat(&k.constraint_jacobian),
         n_cols(s.r, quote! { N_CONSTRAINTS }),
+    )));
+    fns.push(spread_jacobian(
+        gen,
+        plan.composites.manipulator_jacobian,
+        GraphFn::new(
+            "manipulator_jacobian",
+            &[" The manipulator Jacobian J_m = A† J (eq. 4, 24): the task-frame chain's rows."],
+            flat(&k.manipulator_jacobian),
+            n_cols(s.tw, quote! { TWIST }),
+        ),
+        &[k.end_effector],
     ));
-    fns.push(GraphFn::new(
-        "manipulator_jacobian",
-        &[" The manipulator Jacobian J_m = A† J (eq. 4, 24): the task-frame chain's rows."],
-        flat(&k.manipulator_jacobian),
-        n_cols(s.tw, quote! { TWIST }),
-    ));
-    // Partitions (eq. 5–6), one body so that J_c and J_m share their terms,
-    // and again with the task pose (for `task_pose_and_reduced_jacobian`).
+    fns
+}
+
+/// The partitions (eq. 5–6), one body so that J_c and J_m share their terms,
+/// again with the task pose (for `task_pose_and_reduced_jacobian`) and the
+/// residual with J_cp (a Newton step): fused, because they share terms.
+fn partition_functions(gen: &Gen, plan: &ModulePlan) -> Vec<GraphFn> {
+    let (m, k) = (gen.inputs.mechanism, gen.inputs.kinematics);
+    let s = plan.sizes;
+    let mut fns = Vec::new();
     let p = &plan.partitions;
     let parts: Vec<Id> = [&p.jca, &p.jcp, &p.jma, &p.jmp]
         .into_iter()
@@ -386,7 +484,10 @@ fn jacobian_functions(m: &Mechanism, k: &Kinematics, plan: &ModulePlan) -> Vec<G
         ],
         k.residual.iter().copied().chain(flat(&p.jcp)).collect(),
         Shape::Tuple(vec![
-            residual(),
+            Shape::Vector {
+                len: s.r,
+                len_ty: quote! { N_CONSTRAINTS },
+            },
             Shape::matrix(s.r, s.np, quote! { N_CONSTRAINTS }, quote! { N_PASSIVE }),
         ]),
     ));
@@ -407,11 +508,20 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
     let gen = Gen::new(inputs);
     let plan = ModulePlan::new(m, k);
     let mut functions = Vec::new();
-    for f in pose_functions(m, k)
-        .iter()
-        .chain(&jacobian_functions(m, k, &plan))
+    for f in pose_functions(&gen, &plan)
+        .into_iter()
+        .chain(jacobian_functions(&gen, &plan))
+        .chain(
+            partition_functions(&gen, &plan)
+                .into_iter()
+                .map(Planned::Graph),
+        )
     {
-        functions.push(gen.graph_fn(f)?);
+        let f = match f {
+            Planned::Graph(f) => gen.graph_fn(&f)?,
+            Planned::Calls(f) => super::composite::emit(&gen, &f, &functions),
+        };
+        functions.push(f);
     }
     functions.extend(super::reduced::functions(&gen, &plan, &functions));
     // The closed form of Remark 2 beside Newton, where every loop has one.
@@ -453,7 +563,6 @@ fn module_tokens(
         #[doc = #doc]
         #[doc = ""]
         #[doc = #src_doc]
-        #[allow(clippy::all, clippy::pedantic, unused_variables, unused_parens)]
         pub mod #name {
             use ::mechgen_runtime::{Matrix, Real};
             #items
@@ -495,6 +604,11 @@ fn constants(m: &Mechanism, k: &Kinematics, home: &[f64]) -> TokenStream {
             }
         })
         .collect();
+    let unused = |name: &str, empty: bool| format_ident!("{}{name}", if empty { "_" } else { "" });
+    let (active_arg, passive_arg) = (
+        unused("active", active.is_empty()),
+        unused("passive", passive.is_empty()),
+    );
     let act_idx: Vec<Literal> = active.iter().map(|&i| lit(i)).collect();
     let pas_idx: Vec<Literal> = passive.iter().map(|&i| lit(i)).collect();
     let act = active.iter().map(|&i| &upper[i]);
@@ -549,9 +663,13 @@ fn constants(m: &Mechanism, k: &Kinematics, home: &[f64]) -> TokenStream {
         pub const ACTIVE: [usize; N_ACTIVE] = [#(joint::#act),*];
         /// Indices of θ_p in θ.
         pub const PASSIVE: [usize; N_PASSIVE] = [#(joint::#pas),*];
-        /// The home configuration, assembled (the passive values polished).
+        /// The home configuration, assembled (the passive values polished;
+        /// the active ones as written, so a rounded π/2 stays rounded).
+        #[allow(clippy::approx_constant)]
         pub const HOME: [f64; N] = [#(#home),*];
-        /// Joint limits `(lo, hi)`, where the file gives them.
+        /// Joint limits `(lo, hi)`, where the file gives them (as written: a
+        /// rounded π stays rounded).
+        #[allow(clippy::approx_constant)]
         pub const LIMITS: [Option<(f64, f64)>; N] = [#(#limits),*];
         /// The controlled twist rows.
         pub const TASK: [usize; N_TASK] = [#(#task),*];
@@ -577,7 +695,7 @@ fn constants(m: &Mechanism, k: &Kinematics, home: &[f64]) -> TokenStream {
 
         /// θ from θ_a and θ_p.
         #[inline]
-        pub fn joints<T: Real>(active: &[T; N_ACTIVE], passive: &[T; N_PASSIVE]) -> [T; N] {
+        pub fn joints<T: Real>(#active_arg: &[T; N_ACTIVE], #passive_arg: &[T; N_PASSIVE]) -> [T; N] {
             [#(#assemble),*]
         }
 

@@ -209,7 +209,6 @@ fn mobile_file(robot: &MobileRobot) -> Result<(syn::File, Vec<CountLine>), Gener
         #[doc = #doc]
         #[doc = ""]
         #[doc = #origin]
-        #[allow(clippy::all, clippy::pedantic, unused_variables, unused_parens)]
         pub mod #module_name {
             use ::mechgen_runtime::{Matrix, Real};
             /// Coordinates n of θ: `x`, `y`, `phi`, wheel angles, arm joints.

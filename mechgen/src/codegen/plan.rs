@@ -7,9 +7,11 @@
 //! Other strategies plug in as variants of [`JcpStrategy`] (chosen in
 //! [`JcpStrategy::choose`], emitted in `reduced.rs::solve_tokens`).
 
+use super::composite;
 use super::elimination::{self, flops, Plan as Elimination, Solve};
+use super::module::flat;
 use crate::ir::opcount::OpCount;
-use crate::ir::{Graph, Kinematics, NodeMatrix};
+use crate::ir::{Graph, Id, Kinematics, NodeMatrix};
 use crate::model::Mechanism;
 
 /// The dimensions of the module (n, n_a, n_p, r and the twist rows).
@@ -52,12 +54,30 @@ pub enum NewtonStrategy {
     Dense,
 }
 
+/// How a function over several chains is written.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Composite {
+    /// Calls of the per-chain functions: fusing would share no terms.
+    Calls,
+    /// One body: the chains share terms (a common prefix) that calls would
+    /// compute twice.
+    Fused,
+}
+
+/// The composites of the module (`composite.rs`).
+pub struct Composites {
+    pub chain_poses: Composite,
+    pub stacked_jacobian: Composite,
+    pub manipulator_jacobian: Composite,
+}
+
 /// Everything `module()` decides before emitting.
 pub struct ModulePlan {
     pub sizes: Sizes,
     pub partitions: Partitions,
     pub jcp: JcpStrategy,
     pub newton: NewtonStrategy,
+    pub composites: Composites,
 }
 
 /// One line of the header: a function, its operation count and what the
@@ -99,6 +119,43 @@ impl ModulePlan {
             partitions,
             jcp,
             newton,
+            composites: Composites::choose(k),
+        }
+    }
+}
+
+impl Composites {
+    /// Calls wherever the fused body costs as much as the per-chain ones
+    /// together and computes the same nodes.
+    pub fn choose(k: &Kinematics) -> Composites {
+        let g = &k.graph;
+        let all: Vec<usize> = (0..k.chains.len()).collect();
+        let pays = |fused: &[Id], parts: &[Vec<Id>]| {
+            let sum = parts
+                .iter()
+                .fold(OpCount::default(), |c, p| c.plus(OpCount::of(g, p)));
+            if flops(OpCount::of(g, fused)) < flops(sum) {
+                Composite::Fused
+            } else {
+                Composite::Calls
+            }
+        };
+        let spread = |m: &NodeMatrix, chains: &[usize]| {
+            let parts: Vec<Vec<Id>> = chains
+                .iter()
+                .map(|&c| flat(&k.chains[c].jacobian))
+                .collect();
+            if composite::is_spread(g, k, m, chains) {
+                pays(&flat(m), &parts)
+            } else {
+                Composite::Fused
+            }
+        };
+        let poses: Vec<Vec<Id>> = k.chains.iter().map(|c| c.pose.flat()).collect();
+        Composites {
+            chain_poses: pays(&poses.concat(), &poses),
+            stacked_jacobian: spread(&k.stacked_jacobian, &all),
+            manipulator_jacobian: spread(&k.manipulator_jacobian, &[k.end_effector]),
         }
     }
 }

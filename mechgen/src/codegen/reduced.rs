@@ -18,6 +18,19 @@ pub(crate) fn functions(gen: &Gen, plan: &ModulePlan, before: &[Function]) -> Ve
     let (pass, param_arg) = (&gen.param_pass, &gen.param_arg);
     let pose_ty = pose_type(gen.inputs.mechanism.space);
     let Solve { x, jbar, .. } = &solve;
+    // The partitions J̄ reads: J_ma alone without passive joints.
+    let used = match &plan.jcp {
+        JcpStrategy::NoPassive => quote! { Partitions { jma, .. } },
+        JcpStrategy::Structured(e) if !e.jbar_reads_x => {
+            quote! { Partitions { jca, jcp, jma, .. } }
+        }
+        _ => quote! { Partitions { jca, jcp, jma, jmp } },
+    };
+    // J_mp structurally zero: J̄ = J_ma, but J_cp is still checked.
+    let x = match &plan.jcp {
+        JcpStrategy::Structured(e) if !e.jbar_reads_x => quote! { solve_jcp(&jcp, &jca)?; },
+        _ => x.clone(),
+    };
     let solve_fn = match &plan.jcp {
         JcpStrategy::Structured(e) => e.function.clone(),
         _ => quote! {},
@@ -33,7 +46,7 @@ pub(crate) fn functions(gen: &Gen, plan: &ModulePlan, before: &[Function]) -> Ve
                 /// than [`reduced_jacobian`].
                 #[inline]
                 pub fn task_pose_and_reduced_jacobian<T: Real>(q: &[T; N] #param_arg) -> Result<(#pose_ty, Matrix<T, TWIST, N_ACTIVE>), ::mechgen_runtime::Singular<T>> {
-                    let (pose, Partitions { jca, jcp, jma, jmp }) = task_pose_and_partitions(q #pass);
+                    let (pose, #used) = task_pose_and_partitions(q #pass);
                     #x
                     Ok((pose, #jbar))
                 }
@@ -51,7 +64,7 @@ pub(crate) fn functions(gen: &Gen, plan: &ModulePlan, before: &[Function]) -> Ve
                 /// (an actuator singularity), never a NaN.
                 #[inline]
                 pub fn reduced_jacobian<T: Real>(q: &[T; N] #param_arg) -> Result<Matrix<T, TWIST, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
-                    let Partitions { jca, jcp, jma, jmp } = partitions(q #pass);
+                    let #used = partitions(q #pass);
                     #x
                     Ok(#jbar)
                 }
@@ -140,13 +153,22 @@ fn consistency(
     let (count, note) = plan.jcp.consistency_count(plan.sizes, partitions);
     let (pass, param_arg) = (&gen.param_pass, &gen.param_arg);
     let Solve { x, c, .. } = solve;
-    let body = if np == r && np > 0 {
-        // I − J_cp J_cp⁻¹ = 0: nothing to compute.
+    let used = match &plan.jcp {
+        JcpStrategy::NoPassive => quote! { Partitions { jca, .. } },
+        _ => quote! { Partitions { jca, jcp, .. } },
+    };
+    // I − J_cp J_cp⁻¹ = 0 when n_p = r: nothing to compute, nothing read.
+    let zero = np == r && np > 0;
+    let (q, param_arg) = if zero {
+        (quote! { _q }, gen.param_arg_unused.clone())
+    } else {
+        (quote! { q }, param_arg.clone())
+    };
+    let body = if zero {
         quote! { Ok([[T::ZERO; N_ACTIVE]; N_CONSTRAINTS]) }
     } else {
         quote! {
-            let Partitions { jca, jcp, jma, jmp } = partitions(q #pass);
-            let _ = (jma, jmp);
+            let #used = partitions(q #pass);
             #x
             Ok(#c)
         }
@@ -160,7 +182,7 @@ fn consistency(
             /// admissible active rates satisfy C θ̇_a = 0. Exactly zero when
             /// n_p = r (then J_cp J_cp⁻¹ = I).
             #[inline]
-            pub fn consistency<T: Real>(q: &[T; N] #param_arg) -> Result<Matrix<T, N_CONSTRAINTS, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
+            pub fn consistency<T: Real>(#q: &[T; N] #param_arg) -> Result<Matrix<T, N_CONSTRAINTS, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
                 #body
             }
         },
