@@ -1,7 +1,7 @@
 //! The generated modules of `mechanisms/mobile/` (paper Sec. 5): A Ã = 0 to
 //! 1e-12, every function against the interpreter (1e-12), the model θ̇ = Ã u
 //! against finite differences of a simulated motion, a control step of the
-//! runtime's tracking law in f32 and f64, and snapshots of the modules.
+//! runtime's tracking law in f32 and f64 (their snapshots: tests/generated_source.rs).
 
 use mechgen::frontend::wheels::{parse_file, Parsed};
 use mechgen::ir::nonholonomic::{build, samples, values};
@@ -177,20 +177,6 @@ fn a_control_step_in_f32_and_f64() {
         let v32: Vec<f64> = v32.iter().map(|&v| v as f64).collect();
         assert!(max_diff(&v32, &v64) < 1e-6, "{name}: f32 velocity");
     });
-}
-
-fn generate(name: &str) -> String {
-    mechgen::codegen::nonholonomic::generate_mobile(&robot(name))
-        .expect("generates")
-        .source
-}
-
-#[test]
-fn every_mobile_module_matches_its_snapshot() {
-    for name in ROBOTS {
-        insta::assert_snapshot!(format!("mobile_{name}"), generate(name));
-        assert_eq!(generate(name), generate(name), "{name}: deterministic");
-    }
 }
 
 #[test]
