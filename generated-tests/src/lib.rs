@@ -2,8 +2,6 @@
 //! mechanism (the reference), seeded configurations over its workspace, and
 //! poses as flat vectors.
 
-pub mod snapshots;
-
 use mechgen::analysis::{self, Evaluator};
 use mechgen::model::{JointKind, Mechanism};
 use mechgen_runtime::{Pose2, Pose3};

@@ -3,12 +3,12 @@
 // Operation counts (add includes sub; negations are free):
 //   pose_arm1: 10 add, 8 mul, 0 div, 4 sin_cos, 0 sqrt, 0 atan2
 //   pose_arm2: 11 add, 4 mul, 0 div, 4 sin_cos, 0 sqrt, 0 atan2
-//   chain_poses: 21 add, 12 mul, 0 div, 8 sin_cos, 0 sqrt, 0 atan2 (calls pose_arm1, pose_arm2)
+//   chain_poses: 21 add, 12 mul, 0 div, 8 sin_cos, 0 sqrt, 0 atan2
 //   task_pose: 10 add, 8 mul, 0 div, 4 sin_cos, 0 sqrt, 0 atan2 (calls pose_arm1)
 //   constraint_residual: 25 add, 16 mul, 0 div, 9 sin_cos, 0 sqrt, 1 atan2
 //   jacobian_arm1: 9 add, 8 mul, 0 div, 4 sin_cos, 0 sqrt, 0 atan2
 //   jacobian_arm2: 9 add, 4 mul, 0 div, 4 sin_cos, 0 sqrt, 0 atan2
-//   stacked_jacobian: 18 add, 12 mul, 0 div, 8 sin_cos, 0 sqrt, 0 atan2 (calls jacobian_arm1, jacobian_arm2)
+//   stacked_jacobian: 18 add, 12 mul, 0 div, 8 sin_cos, 0 sqrt, 0 atan2
 //   constraint_jacobian: 18 add, 12 mul, 0 div, 8 sin_cos, 0 sqrt, 0 atan2
 //   manipulator_jacobian: 9 add, 8 mul, 0 div, 4 sin_cos, 0 sqrt, 0 atan2 (calls jacobian_arm1)
 //   partitions: 18 add, 12 mul, 0 div, 8 sin_cos, 0 sqrt, 0 atan2
@@ -216,9 +216,78 @@ pub mod coop_arms_contacts {
         }
     }
     /// The end-frame pose of every chain, in chain order (eq. 1).
+    /// One body for all chains: their sines and cosines in one batch, and the terms they share computed once.
     #[inline]
     pub fn chain_poses<T: Real>(q: &[T; N]) -> [::mechgen_runtime::Pose2<T>; N_CHAINS] {
-        [pose_arm1(q), pose_arm2(q)]
+        let q_q11 = q[0];
+        let q_q12 = q[1];
+        let t_q12_12a7 = q_q11 + q_q12;
+        let q_q13 = q[2];
+        let t_q13_ebaa = t_q12_12a7 + q_q13;
+        let q_w1 = q[6];
+        let t_w1_a087 = t_q13_ebaa + q_w1;
+        let q_q21 = q[3];
+        let q_q22 = q[4];
+        let t_q22_e658 = q_q21 + q_q22;
+        let q_q23 = q[5];
+        let t_q23_7ef3 = t_q22_e658 + q_q23;
+        let q_w2 = q[7];
+        let t_w2_b58f = t_q23_7ef3 + q_w2;
+        let (
+            [s_q11,
+            s_q12_12a7,
+            s_q13_ebaa,
+            s_w1_a087,
+            s_q21,
+            s_q22_e658,
+            s_q23_7ef3,
+            s_w2_b58f,
+            ],
+            [c_q11,
+            c_q12_12a7,
+            c_q13_ebaa,
+            c_w1_a087,
+            c_q21,
+            c_q22_e658,
+            c_q23_7ef3,
+            c_w2_b58f,
+            ],
+        ) = T::sin_cos_batch([
+            q_q11,
+            t_q12_12a7,
+            t_q13_ebaa,
+            t_w1_a087,
+            q_q21,
+            t_q22_e658,
+            t_q23_7ef3,
+            t_w2_b58f,
+        ]);
+        [
+            ::mechgen_runtime::Pose2 {
+                x: -T::ONE
+                    + (T::from_f64(1.2) * c_q11
+                        + (T::from_f64(1.2) * c_q12_12a7
+                            + (T::from_f64(0.6) * c_q13_ebaa
+                                + T::from_f64(0.5) * c_w1_a087))),
+                y: T::from_f64(1.2) * s_q11
+                    + (T::from_f64(1.2) * s_q12_12a7
+                        + (T::from_f64(0.6) * s_q13_ebaa
+                            + T::from_f64(0.5) * s_w1_a087)),
+                phi: t_w1_a087,
+            },
+            ::mechgen_runtime::Pose2 {
+                x: T::ONE
+                    + (c_q21
+                        + (c_q22_e658
+                            + (T::from_f64(0.6) * c_q23_7ef3
+                                + T::from_f64(0.5) * c_w2_b58f))),
+                y: s_q21
+                    + (s_q22_e658
+                        + (T::from_f64(0.6) * s_q23_7ef3
+                            + T::from_f64(0.5) * s_w2_b58f)),
+                phi: t_w2_b58f + T::from_f64(::core::f64::consts::PI),
+            },
+        ]
     }
     /// Pose of the task frame: the end frame of chain `arm1` (eq. 1).
     #[inline]
@@ -376,71 +445,107 @@ pub mod coop_arms_contacts {
         ]
     }
     /// The stacked Jacobian J (eq. 22, 42, 52): chain blocks of `TWIST` rows, one column per joint.
+    /// One body for all chains: their sines and cosines in one batch, and the terms they share computed once.
     #[inline]
     pub fn stacked_jacobian<T: Real>(q: &[T; N]) -> Matrix<T, 6, N> {
-        let j_arm1 = jacobian_arm1(q);
-        let j_arm2 = jacobian_arm2(q);
+        let q_q11 = q[0];
+        let q_q12 = q[1];
+        let t_q12_12a7 = q_q11 + q_q12;
+        let q_q13 = q[2];
+        let t_q13_ebaa = t_q12_12a7 + q_q13;
+        let q_w1 = q[6];
+        let t_w1_a087 = t_q13_ebaa + q_w1;
+        let q_q21 = q[3];
+        let q_q22 = q[4];
+        let t_q22_e658 = q_q21 + q_q22;
+        let q_q23 = q[5];
+        let t_q23_7ef3 = t_q22_e658 + q_q23;
+        let q_w2 = q[7];
+        let t_w2_b58f = t_q23_7ef3 + q_w2;
+        let (
+            [s_q11,
+            s_q12_12a7,
+            s_q13_ebaa,
+            s_w1_a087,
+            s_q21,
+            s_q22_e658,
+            s_q23_7ef3,
+            s_w2_b58f,
+            ],
+            [c_q11,
+            c_q12_12a7,
+            c_q13_ebaa,
+            c_w1_a087,
+            c_q21,
+            c_q22_e658,
+            c_q23_7ef3,
+            c_w2_b58f,
+            ],
+        ) = T::sin_cos_batch([
+            q_q11,
+            t_q12_12a7,
+            t_q13_ebaa,
+            t_w1_a087,
+            q_q21,
+            t_q22_e658,
+            t_q23_7ef3,
+            t_w2_b58f,
+        ]);
+        let t_w1_2f11 = T::from_f64(0.5) * c_w1_a087;
+        let t_w1_6d85 = T::from_f64(0.5) * s_w1_a087;
+        let t_w1_1fb0 = T::from_f64(0.6) * c_q13_ebaa + t_w1_2f11;
+        let t_w1_f3dc = T::from_f64(0.6) * s_q13_ebaa + t_w1_6d85;
+        let t_w1_d85c = T::from_f64(1.2) * c_q12_12a7 + t_w1_1fb0;
+        let t_w1_dbfd = T::from_f64(1.2) * s_q12_12a7 + t_w1_f3dc;
+        let t_w2_0aad = T::from_f64(0.5) * c_w2_b58f;
+        let t_w2_751f = T::from_f64(0.5) * s_w2_b58f;
+        let t_w2_011e = T::from_f64(0.6) * c_q23_7ef3 + t_w2_0aad;
+        let t_w2_ea64 = T::from_f64(0.6) * s_q23_7ef3 + t_w2_751f;
+        let t_w2_ae9c = c_q22_e658 + t_w2_011e;
+        let t_w2_dc35 = s_q22_e658 + t_w2_ea64;
         [
             [
-                j_arm1[0][0],
-                j_arm1[0][1],
-                j_arm1[0][2],
+                -(T::from_f64(1.2) * s_q11 + t_w1_dbfd),
+                -t_w1_dbfd,
+                -t_w1_f3dc,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_arm1[0][3],
-                T::ZERO,
-            ],
-            [
-                j_arm1[1][0],
-                j_arm1[1][1],
-                j_arm1[1][2],
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                j_arm1[1][3],
+                -t_w1_6d85,
                 T::ZERO,
             ],
             [
-                j_arm1[2][0],
-                j_arm1[2][1],
-                j_arm1[2][2],
+                T::from_f64(1.2) * c_q11 + t_w1_d85c,
+                t_w1_d85c,
+                t_w1_1fb0,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_arm1[2][3],
+                t_w1_2f11,
                 T::ZERO,
             ],
+            [T::ONE, T::ONE, T::ONE, T::ZERO, T::ZERO, T::ZERO, T::ONE, T::ZERO],
             [
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_arm2[0][0],
-                j_arm2[0][1],
-                j_arm2[0][2],
+                -(s_q21 + t_w2_dc35),
+                -t_w2_dc35,
+                -t_w2_ea64,
                 T::ZERO,
-                j_arm2[0][3],
+                -t_w2_751f,
             ],
             [
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_arm2[1][0],
-                j_arm2[1][1],
-                j_arm2[1][2],
+                c_q21 + t_w2_ae9c,
+                t_w2_ae9c,
+                t_w2_011e,
                 T::ZERO,
-                j_arm2[1][3],
+                t_w2_0aad,
             ],
-            [
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                j_arm2[2][0],
-                j_arm2[2][1],
-                j_arm2[2][2],
-                T::ZERO,
-                j_arm2[2][3],
-            ],
+            [T::ZERO, T::ZERO, T::ZERO, T::ONE, T::ONE, T::ONE, T::ZERO, T::ONE],
         ]
     }
     /// The constraint Jacobian J_c = Ã J (eq. 3, 24), Ã = [I −I 0 …; I 0 −I …] per closure.
@@ -897,7 +1002,12 @@ pub mod coop_arms_contacts {
     /// check their results for overflow; unused entries of X are dead code
     /// once this is inlined.
     #[inline(always)]
-    #[allow(unused_mut, unused_assignments)]
+    #[allow(
+        unused_mut,
+        unused_assignments,
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::assign_op_pattern
+    )]
     pub fn solve_jcp<T: Real>(
         jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
         jca: &Matrix<T, N_CONSTRAINTS, N_ACTIVE>,
@@ -991,7 +1101,20 @@ pub mod coop_arms_contacts {
         let t = b0_5;
         b0_5 = c0_2 * t + s0_2 * b2_5;
         b2_5 = c0_2 * b2_5 - s0_2 * t;
-        let inv0 = ::mechgen_runtime::block::pivot_reciprocal(a0_0, tol, 0)?;
+        let m = a0_0.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 0,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv0 = T::ONE / a0_0;
         let (c1_2, s1_2, rr) = ::mechgen_runtime::block::givens(a1_1, a2_1);
         a1_1 = rr;
         let t = b1_0;
@@ -1012,7 +1135,20 @@ pub mod coop_arms_contacts {
         let t = b1_5;
         b1_5 = c1_2 * t + s1_2 * b2_5;
         b2_5 = c1_2 * b2_5 - s1_2 * t;
-        let inv1 = ::mechgen_runtime::block::pivot_reciprocal(a1_1, tol, 1)?;
+        let m = a1_1.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 1,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv1 = T::ONE / a1_1;
         let x1_0 = b1_0 * inv1;
         let x1_1 = b1_1 * inv1;
         let x1_2 = b1_2 * inv1;

@@ -3,12 +3,12 @@
 // Operation counts (add includes sub; negations are free):
 //   pose_arm1: 9 add, 8 mul, 0 div, 3 sin_cos, 0 sqrt, 0 atan2
 //   pose_arm2: 10 add, 4 mul, 0 div, 3 sin_cos, 0 sqrt, 0 atan2
-//   chain_poses: 19 add, 12 mul, 0 div, 6 sin_cos, 0 sqrt, 0 atan2 (calls pose_arm1, pose_arm2)
+//   chain_poses: 19 add, 12 mul, 0 div, 6 sin_cos, 0 sqrt, 0 atan2
 //   task_pose: 9 add, 8 mul, 0 div, 3 sin_cos, 0 sqrt, 0 atan2 (calls pose_arm1)
 //   constraint_residual: 23 add, 16 mul, 0 div, 7 sin_cos, 0 sqrt, 1 atan2
 //   jacobian_arm1: 8 add, 8 mul, 0 div, 3 sin_cos, 0 sqrt, 0 atan2
 //   jacobian_arm2: 8 add, 4 mul, 0 div, 3 sin_cos, 0 sqrt, 0 atan2
-//   stacked_jacobian: 16 add, 12 mul, 0 div, 6 sin_cos, 0 sqrt, 0 atan2 (calls jacobian_arm1, jacobian_arm2)
+//   stacked_jacobian: 16 add, 12 mul, 0 div, 6 sin_cos, 0 sqrt, 0 atan2
 //   constraint_jacobian: 16 add, 12 mul, 0 div, 6 sin_cos, 0 sqrt, 0 atan2
 //   manipulator_jacobian: 8 add, 8 mul, 0 div, 3 sin_cos, 0 sqrt, 0 atan2 (calls jacobian_arm1)
 //   partitions: 16 add, 12 mul, 0 div, 6 sin_cos, 0 sqrt, 0 atan2
@@ -167,9 +167,68 @@ pub mod coop_arms_rigid {
         }
     }
     /// The end-frame pose of every chain, in chain order (eq. 1).
+    /// One body for all chains: their sines and cosines in one batch, and the terms they share computed once.
     #[inline]
     pub fn chain_poses<T: Real>(q: &[T; N]) -> [::mechgen_runtime::Pose2<T>; N_CHAINS] {
-        [pose_arm1(q), pose_arm2(q)]
+        let q_q11 = q[0];
+        let q_q12 = q[1];
+        let t_q12_12a7 = q_q11 + q_q12;
+        let q_q13 = q[2];
+        let t_q13_ebaa = t_q12_12a7 + q_q13;
+        let q_q21 = q[3];
+        let q_q22 = q[4];
+        let t_q22_e658 = q_q21 + q_q22;
+        let q_q23 = q[5];
+        let t_q23_7ef3 = t_q22_e658 + q_q23;
+        let (
+            [s_q11,
+            s_q12_12a7,
+            s_q13_ebaa,
+            s_q21,
+            s_q22_e658,
+            s_q23_7ef3,
+            ],
+            [c_q11,
+            c_q12_12a7,
+            c_q13_ebaa,
+            c_q21,
+            c_q22_e658,
+            c_q23_7ef3,
+            ],
+        ) = T::sin_cos_batch([
+            q_q11,
+            t_q12_12a7,
+            t_q13_ebaa,
+            q_q21,
+            t_q22_e658,
+            t_q23_7ef3,
+        ]);
+        [
+            ::mechgen_runtime::Pose2 {
+                x: -T::ONE
+                    + (T::from_f64(1.2) * c_q11
+                        + (T::from_f64(1.2) * c_q12_12a7
+                            + (T::from_f64(0.6) * c_q13_ebaa
+                                + c_q13_ebaa * T::from_f64(0.5)))),
+                y: T::from_f64(1.2) * s_q11
+                    + (T::from_f64(1.2) * s_q12_12a7
+                        + (T::from_f64(0.6) * s_q13_ebaa
+                            + s_q13_ebaa * T::from_f64(0.5))),
+                phi: t_q13_ebaa,
+            },
+            ::mechgen_runtime::Pose2 {
+                x: T::ONE
+                    + (c_q21
+                        + (c_q22_e658
+                            + (T::from_f64(0.6) * c_q23_7ef3
+                                + T::from_f64(0.5) * c_q23_7ef3))),
+                y: s_q21
+                    + (s_q22_e658
+                        + (T::from_f64(0.6) * s_q23_7ef3
+                            + T::from_f64(0.5) * s_q23_7ef3)),
+                phi: t_q23_7ef3 + T::from_f64(::core::f64::consts::PI),
+            },
+        ]
     }
     /// Pose of the task frame: the end frame of chain `arm1` (eq. 1).
     #[inline]
@@ -290,17 +349,71 @@ pub mod coop_arms_rigid {
         ]
     }
     /// The stacked Jacobian J (eq. 22, 42, 52): chain blocks of `TWIST` rows, one column per joint.
+    /// One body for all chains: their sines and cosines in one batch, and the terms they share computed once.
     #[inline]
     pub fn stacked_jacobian<T: Real>(q: &[T; N]) -> Matrix<T, 6, N> {
-        let j_arm1 = jacobian_arm1(q);
-        let j_arm2 = jacobian_arm2(q);
+        let q_q11 = q[0];
+        let q_q12 = q[1];
+        let t_q12_12a7 = q_q11 + q_q12;
+        let q_q13 = q[2];
+        let t_q13_ebaa = t_q12_12a7 + q_q13;
+        let q_q21 = q[3];
+        let q_q22 = q[4];
+        let t_q22_e658 = q_q21 + q_q22;
+        let q_q23 = q[5];
+        let t_q23_7ef3 = t_q22_e658 + q_q23;
+        let (
+            [s_q11,
+            s_q12_12a7,
+            s_q13_ebaa,
+            s_q21,
+            s_q22_e658,
+            s_q23_7ef3,
+            ],
+            [c_q11,
+            c_q12_12a7,
+            c_q13_ebaa,
+            c_q21,
+            c_q22_e658,
+            c_q23_7ef3,
+            ],
+        ) = T::sin_cos_batch([
+            q_q11,
+            t_q12_12a7,
+            t_q13_ebaa,
+            q_q21,
+            t_q22_e658,
+            t_q23_7ef3,
+        ]);
+        let t_q13_f537 = T::from_f64(0.6) * c_q13_ebaa + c_q13_ebaa * T::from_f64(0.5);
+        let t_q13_ce46 = T::from_f64(0.6) * s_q13_ebaa + s_q13_ebaa * T::from_f64(0.5);
+        let t_q13_bb26 = T::from_f64(1.2) * c_q12_12a7 + t_q13_f537;
+        let t_q13_d459 = T::from_f64(1.2) * s_q12_12a7 + t_q13_ce46;
+        let t_q23_9e82 = T::from_f64(0.6) * c_q23_7ef3 + T::from_f64(0.5) * c_q23_7ef3;
+        let t_q23_0126 = T::from_f64(0.6) * s_q23_7ef3 + T::from_f64(0.5) * s_q23_7ef3;
+        let t_q23_238b = c_q22_e658 + t_q23_9e82;
+        let t_q23_18a9 = s_q22_e658 + t_q23_0126;
         [
-            [j_arm1[0][0], j_arm1[0][1], j_arm1[0][2], T::ZERO, T::ZERO, T::ZERO],
-            [j_arm1[1][0], j_arm1[1][1], j_arm1[1][2], T::ZERO, T::ZERO, T::ZERO],
-            [j_arm1[2][0], j_arm1[2][1], j_arm1[2][2], T::ZERO, T::ZERO, T::ZERO],
-            [T::ZERO, T::ZERO, T::ZERO, j_arm2[0][0], j_arm2[0][1], j_arm2[0][2]],
-            [T::ZERO, T::ZERO, T::ZERO, j_arm2[1][0], j_arm2[1][1], j_arm2[1][2]],
-            [T::ZERO, T::ZERO, T::ZERO, j_arm2[2][0], j_arm2[2][1], j_arm2[2][2]],
+            [
+                -(T::from_f64(1.2) * s_q11 + t_q13_d459),
+                -t_q13_d459,
+                -t_q13_ce46,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+            ],
+            [
+                T::from_f64(1.2) * c_q11 + t_q13_bb26,
+                t_q13_bb26,
+                t_q13_f537,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+            ],
+            [T::ONE, T::ONE, T::ONE, T::ZERO, T::ZERO, T::ZERO],
+            [T::ZERO, T::ZERO, T::ZERO, -(s_q21 + t_q23_18a9), -t_q23_18a9, -t_q23_0126],
+            [T::ZERO, T::ZERO, T::ZERO, c_q21 + t_q23_238b, t_q23_238b, t_q23_9e82],
+            [T::ZERO, T::ZERO, T::ZERO, T::ONE, T::ONE, T::ONE],
         ]
     }
     /// The constraint Jacobian J_c = Ã J (eq. 3, 24), Ã = [I −I 0 …; I 0 −I …] per closure.

@@ -4,13 +4,13 @@
 //   pose_leg1: 19 add, 38 mul, 0 div, 5 sin_cos, 0 sqrt, 0 atan2
 //   pose_leg2: 36 add, 71 mul, 0 div, 5 sin_cos, 0 sqrt, 0 atan2
 //   pose_leg3: 36 add, 71 mul, 0 div, 5 sin_cos, 0 sqrt, 0 atan2
-//   chain_poses: 91 add, 180 mul, 0 div, 15 sin_cos, 0 sqrt, 0 atan2 (calls pose_leg1, pose_leg2, pose_leg3)
+//   chain_poses: 91 add, 180 mul, 0 div, 15 sin_cos, 0 sqrt, 0 atan2
 //   task_pose: 19 add, 38 mul, 0 div, 5 sin_cos, 0 sqrt, 0 atan2 (calls pose_leg1)
 //   constraint_residual: 127 add, 222 mul, 0 div, 15 sin_cos, 0 sqrt, 0 atan2
 //   jacobian_leg1: 22 add, 47 mul, 0 div, 5 sin_cos, 0 sqrt, 0 atan2
 //   jacobian_leg2: 36 add, 79 mul, 0 div, 5 sin_cos, 0 sqrt, 0 atan2
 //   jacobian_leg3: 36 add, 79 mul, 0 div, 5 sin_cos, 0 sqrt, 0 atan2
-//   stacked_jacobian: 94 add, 205 mul, 0 div, 15 sin_cos, 0 sqrt, 0 atan2 (calls jacobian_leg1, jacobian_leg2, jacobian_leg3)
+//   stacked_jacobian: 94 add, 205 mul, 0 div, 15 sin_cos, 0 sqrt, 0 atan2
 //   constraint_jacobian: 105 add, 205 mul, 0 div, 15 sin_cos, 0 sqrt, 0 atan2
 //   manipulator_jacobian: 22 add, 47 mul, 0 div, 5 sin_cos, 0 sqrt, 0 atan2 (calls jacobian_leg1)
 //   partitions: 105 add, 205 mul, 0 div, 15 sin_cos, 0 sqrt, 0 atan2
@@ -436,9 +436,236 @@ pub mod delta {
         }
     }
     /// The end-frame pose of every chain, in chain order (eq. 1).
+    /// One body for all chains: their sines and cosines in one batch, and the terms they share computed once.
     #[inline]
     pub fn chain_poses<T: Real>(q: &[T; N]) -> [::mechgen_runtime::Pose3<T>; N_CHAINS] {
-        [pose_leg1(q), pose_leg2(q), pose_leg3(q)]
+        let q_theta1 = q[0];
+        let q_e1a = q[1];
+        let q_e1b = q[2];
+        let q_p1b = q[3];
+        let q_p1a = q[4];
+        let q_theta2 = q[5];
+        let q_e2a = q[6];
+        let q_e2b = q[7];
+        let q_p2b = q[8];
+        let q_p2a = q[9];
+        let q_theta3 = q[10];
+        let q_e3a = q[11];
+        let q_e3b = q[12];
+        let q_p3b = q[13];
+        let q_p3a = q[14];
+        let (
+            [s_theta1,
+            s_e1a,
+            s_e1b,
+            s_p1b,
+            s_p1a,
+            s_theta2,
+            s_e2a,
+            s_e2b,
+            s_p2b,
+            s_p2a,
+            s_theta3,
+            s_e3a,
+            s_e3b,
+            s_p3b,
+            s_p3a,
+            ],
+            [c_theta1,
+            c_e1a,
+            c_e1b,
+            c_p1b,
+            c_p1a,
+            c_theta2,
+            c_e2a,
+            c_e2b,
+            c_p2b,
+            c_p2a,
+            c_theta3,
+            c_e3a,
+            c_e3b,
+            c_p3b,
+            c_p3a,
+            ],
+        ) = T::sin_cos_batch([
+            q_theta1,
+            q_e1a,
+            q_e1b,
+            q_p1b,
+            q_p1a,
+            q_theta2,
+            q_e2a,
+            q_e2b,
+            q_p2b,
+            q_p2a,
+            q_theta3,
+            q_e3a,
+            q_e3b,
+            q_p3b,
+            q_p3a,
+        ]);
+        let t_e1a_a03e = c_theta1 * c_e1a - s_theta1 * s_e1a;
+        let t_e1a_c968 = c_theta1 * s_e1a;
+        let t_e1a_24ed = s_theta1 * c_e1a;
+        let t_e1a_d93c = t_e1a_c968 + t_e1a_24ed;
+        let t_e1a_e39c = -t_e1a_24ed - t_e1a_c968;
+        let t_e1b_3322 = t_e1a_a03e * c_e1b;
+        let t_e1b_e6a1 = t_e1a_a03e * s_e1b;
+        let t_e1b_d8ff = t_e1a_e39c * c_e1b;
+        let t_e1b_6f18 = t_e1a_e39c * s_e1b;
+        let t_p1b_ab9a = t_e1b_3322 * c_p1b - t_e1b_e6a1 * s_p1b;
+        let t_p1b_9251 = s_e1b * c_p1b + c_e1b * s_p1b;
+        let t_p1b_7894 = t_e1b_d8ff * c_p1b - t_e1b_6f18 * s_p1b;
+        let t_p1a_91fd = t_p1b_ab9a * c_p1a - t_e1a_d93c * s_p1a;
+        let t_p1a_a1da = t_p1b_9251 * c_p1a;
+        let t_p1a_c40d = t_p1b_7894 * c_p1a - t_e1a_a03e * s_p1a;
+        let t_theta2_30c7 = c_theta2 * T::from_f64(0.4999999999999998);
+        let t_theta2_ca0b = s_theta2 * T::from_f64(0.4999999999999998);
+        let t_theta2_afe3 = T::from_f64(0.8660254037844387) * c_theta2;
+        let t_theta2_65fb = T::from_f64(0.8660254037844387) * s_theta2;
+        let t_e2a_5937 = t_theta2_ca0b * s_e2a - t_theta2_30c7 * c_e2a;
+        let t_e2a_fa16 = -(t_theta2_30c7 * s_e2a) - t_theta2_ca0b * c_e2a;
+        let t_e2a_7b95 = t_theta2_afe3 * c_e2a - t_theta2_65fb * s_e2a;
+        let t_e2a_66ba = t_theta2_afe3 * s_e2a + t_theta2_65fb * c_e2a;
+        let t_e2a_a286 = -(s_theta2 * c_e2a) - c_theta2 * s_e2a;
+        let t_e2a_4e22 = c_theta2 * c_e2a - s_theta2 * s_e2a;
+        let t_e2b_2a23 = t_e2a_5937 * c_e2b - T::from_f64(0.8660254037844387) * s_e2b;
+        let t_e2b_8055 = -(t_e2a_5937 * s_e2b) - T::from_f64(0.8660254037844387) * c_e2b;
+        let t_e2b_f309 = t_e2a_7b95 * c_e2b - T::from_f64(0.4999999999999998) * s_e2b;
+        let t_e2b_d673 = -(t_e2a_7b95 * s_e2b) - T::from_f64(0.4999999999999998) * c_e2b;
+        let t_e2b_65de = t_e2a_a286 * c_e2b;
+        let t_e2b_3cf4 = t_e2a_a286 * s_e2b;
+        let t_p2b_bba2 = t_e2b_2a23 * c_p2b + t_e2b_8055 * s_p2b;
+        let t_p2b_2d6f = t_e2b_8055 * c_p2b - t_e2b_2a23 * s_p2b;
+        let t_p2b_3659 = t_e2b_f309 * c_p2b + t_e2b_d673 * s_p2b;
+        let t_p2b_73d9 = t_e2b_d673 * c_p2b - t_e2b_f309 * s_p2b;
+        let t_p2b_c690 = t_e2b_65de * c_p2b - t_e2b_3cf4 * s_p2b;
+        let t_p2b_bb26 = -(t_e2b_65de * s_p2b) - t_e2b_3cf4 * c_p2b;
+        let t_p2a_5dda = t_p2b_bba2 * c_p2a - t_e2a_fa16 * s_p2a;
+        let t_p2a_f7de = t_p2b_3659 * c_p2a - t_e2a_66ba * s_p2a;
+        let t_p2a_7ab6 = t_p2b_c690 * c_p2a - t_e2a_4e22 * s_p2a;
+        let t_theta3_ebb2 = c_theta3 * T::from_f64(0.5000000000000004);
+        let t_theta3_7e96 = s_theta3 * T::from_f64(0.5000000000000004);
+        let t_theta3_939e = T::from_f64(0.8660254037844384) * c_theta3;
+        let t_theta3_6f86 = T::from_f64(0.8660254037844384) * s_theta3;
+        let t_e3a_2f6d = t_theta3_7e96 * s_e3a - t_theta3_ebb2 * c_e3a;
+        let t_e3a_1a66 = -(t_theta3_ebb2 * s_e3a) - t_theta3_7e96 * c_e3a;
+        let t_e3a_a559 = t_theta3_6f86 * s_e3a - t_theta3_939e * c_e3a;
+        let t_e3a_6d36 = -(t_theta3_939e * s_e3a) - t_theta3_6f86 * c_e3a;
+        let t_e3a_8db4 = -(s_theta3 * c_e3a) - c_theta3 * s_e3a;
+        let t_e3a_03bc = c_theta3 * c_e3a - s_theta3 * s_e3a;
+        let t_e3b_6671 = t_e3a_2f6d * c_e3b + T::from_f64(0.8660254037844384) * s_e3b;
+        let t_e3b_205b = T::from_f64(0.8660254037844384) * c_e3b - t_e3a_2f6d * s_e3b;
+        let t_e3b_0e25 = t_e3a_a559 * c_e3b - T::from_f64(0.5000000000000004) * s_e3b;
+        let t_e3b_f7e7 = -(t_e3a_a559 * s_e3b) - T::from_f64(0.5000000000000004) * c_e3b;
+        let t_e3b_6135 = t_e3a_8db4 * c_e3b;
+        let t_e3b_a59b = t_e3a_8db4 * s_e3b;
+        let t_p3b_f807 = t_e3b_6671 * c_p3b + t_e3b_205b * s_p3b;
+        let t_p3b_da73 = t_e3b_205b * c_p3b - t_e3b_6671 * s_p3b;
+        let t_p3b_36d1 = t_e3b_0e25 * c_p3b + t_e3b_f7e7 * s_p3b;
+        let t_p3b_387a = t_e3b_f7e7 * c_p3b - t_e3b_0e25 * s_p3b;
+        let t_p3b_aeea = t_e3b_6135 * c_p3b - t_e3b_a59b * s_p3b;
+        let t_p3b_abaa = -(t_e3b_6135 * s_p3b) - t_e3b_a59b * c_p3b;
+        let t_p3a_6bf3 = t_p3b_f807 * c_p3a - t_e3a_1a66 * s_p3a;
+        let t_p3a_a0fb = t_p3b_36d1 * c_p3a - t_e3a_6d36 * s_p3a;
+        let t_p3a_5735 = t_p3b_aeea * c_p3a - t_e3a_03bc * s_p3a;
+        [
+            ::mechgen_runtime::Pose3 {
+                position: [
+                    T::from_f64(0.2)
+                        + (c_theta1 * T::from_f64(0.3)
+                            + (t_e1b_3322 * T::from_f64(0.6)
+                                - t_p1a_91fd * T::from_f64(0.05))),
+                    s_e1b * T::from_f64(0.6) - t_p1a_a1da * T::from_f64(0.05),
+                    t_e1b_d8ff * T::from_f64(0.6) - t_p1a_c40d * T::from_f64(0.05)
+                        - s_theta1 * T::from_f64(0.3),
+                ],
+                rotation: [
+                    [
+                        t_p1a_91fd,
+                        -(t_e1b_3322 * s_p1b) - t_e1b_e6a1 * c_p1b,
+                        t_p1b_ab9a * s_p1a + t_e1a_d93c * c_p1a,
+                    ],
+                    [t_p1a_a1da, c_e1b * c_p1b - s_e1b * s_p1b, t_p1b_9251 * s_p1a],
+                    [
+                        t_p1a_c40d,
+                        -(t_e1b_d8ff * s_p1b) - t_e1b_6f18 * c_p1b,
+                        t_p1b_7894 * s_p1a + t_e1a_a03e * c_p1a,
+                    ],
+                ],
+            },
+            ::mechgen_runtime::Pose3 {
+                position: [
+                    T::from_f64(-0.09999999999999996)
+                        + (T::from_f64(0.6) * t_e2b_2a23 - T::from_f64(0.05) * t_p2a_5dda
+                            - T::from_f64(0.3) * t_theta2_30c7),
+                    T::from_f64(0.17320508075688776)
+                        + (T::from_f64(0.3) * t_theta2_afe3
+                            + (T::from_f64(0.6) * t_e2b_f309
+                                - T::from_f64(0.05) * t_p2a_f7de)),
+                    T::from_f64(0.6) * t_e2b_65de - T::from_f64(0.05) * t_p2a_7ab6
+                        - T::from_f64(0.3) * s_theta2,
+                ],
+                rotation: [
+                    [
+                        -(T::from_f64(0.4999999999999998) * t_p2a_5dda)
+                            - T::from_f64(0.8660254037844387) * t_p2b_2d6f,
+                        T::from_f64(0.8660254037844387) * t_p2a_5dda
+                            - T::from_f64(0.4999999999999998) * t_p2b_2d6f,
+                        t_p2b_bba2 * s_p2a + t_e2a_fa16 * c_p2a,
+                    ],
+                    [
+                        -(T::from_f64(0.4999999999999998) * t_p2a_f7de)
+                            - T::from_f64(0.8660254037844387) * t_p2b_73d9,
+                        T::from_f64(0.8660254037844387) * t_p2a_f7de
+                            - T::from_f64(0.4999999999999998) * t_p2b_73d9,
+                        t_p2b_3659 * s_p2a + t_e2a_66ba * c_p2a,
+                    ],
+                    [
+                        -(T::from_f64(0.4999999999999998) * t_p2a_7ab6)
+                            - T::from_f64(0.8660254037844387) * t_p2b_bb26,
+                        T::from_f64(0.8660254037844387) * t_p2a_7ab6
+                            - T::from_f64(0.4999999999999998) * t_p2b_bb26,
+                        t_p2b_c690 * s_p2a + t_e2a_4e22 * c_p2a,
+                    ],
+                ],
+            },
+            ::mechgen_runtime::Pose3 {
+                position: [
+                    T::from_f64(-0.10000000000000009)
+                        + (T::from_f64(0.6) * t_e3b_6671 - T::from_f64(0.05) * t_p3a_6bf3
+                            - T::from_f64(0.3) * t_theta3_ebb2),
+                    T::from_f64(-0.17320508075688767)
+                        + (T::from_f64(0.6) * t_e3b_0e25 - T::from_f64(0.05) * t_p3a_a0fb
+                            - T::from_f64(0.3) * t_theta3_939e),
+                    T::from_f64(0.6) * t_e3b_6135 - T::from_f64(0.05) * t_p3a_5735
+                        - T::from_f64(0.3) * s_theta3,
+                ],
+                rotation: [
+                    [
+                        T::from_f64(0.8660254037844384) * t_p3b_da73
+                            - T::from_f64(0.5000000000000004) * t_p3a_6bf3,
+                        -(T::from_f64(0.8660254037844384) * t_p3a_6bf3)
+                            - T::from_f64(0.5000000000000004) * t_p3b_da73,
+                        t_p3b_f807 * s_p3a + t_e3a_1a66 * c_p3a,
+                    ],
+                    [
+                        T::from_f64(0.8660254037844384) * t_p3b_387a
+                            - T::from_f64(0.5000000000000004) * t_p3a_a0fb,
+                        -(T::from_f64(0.8660254037844384) * t_p3a_a0fb)
+                            - T::from_f64(0.5000000000000004) * t_p3b_387a,
+                        t_p3b_36d1 * s_p3a + t_e3a_6d36 * c_p3a,
+                    ],
+                    [
+                        T::from_f64(0.8660254037844384) * t_p3b_abaa
+                            - T::from_f64(0.5000000000000004) * t_p3a_5735,
+                        -(T::from_f64(0.8660254037844384) * t_p3a_5735)
+                            - T::from_f64(0.5000000000000004) * t_p3b_abaa,
+                        t_p3b_aeea * s_p3a + t_e3a_03bc * c_p3a,
+                    ],
+                ],
+            },
+        ]
     }
     /// Pose of the task frame: the end frame of chain `leg1` (eq. 1).
     #[inline]
@@ -939,103 +1166,160 @@ pub mod delta {
         ]
     }
     /// The stacked Jacobian J (eq. 22, 42, 52): chain blocks of `TWIST` rows, one column per joint.
+    /// One body for all chains: their sines and cosines in one batch, and the terms they share computed once.
     #[inline]
     pub fn stacked_jacobian<T: Real>(q: &[T; N]) -> Matrix<T, 18, N> {
-        let j_leg1 = jacobian_leg1(q);
-        let j_leg2 = jacobian_leg2(q);
-        let j_leg3 = jacobian_leg3(q);
+        let q_theta1 = q[0];
+        let q_e1a = q[1];
+        let q_e1b = q[2];
+        let q_p1b = q[3];
+        let q_p1a = q[4];
+        let q_theta2 = q[5];
+        let q_e2a = q[6];
+        let q_e2b = q[7];
+        let q_p2b = q[8];
+        let q_p2a = q[9];
+        let q_theta3 = q[10];
+        let q_e3a = q[11];
+        let q_e3b = q[12];
+        let q_p3b = q[13];
+        let q_p3a = q[14];
+        let (
+            [s_theta1,
+            s_e1a,
+            s_e1b,
+            s_p1b,
+            s_p1a,
+            s_theta2,
+            s_e2a,
+            s_e2b,
+            s_p2b,
+            s_p2a,
+            s_theta3,
+            s_e3a,
+            s_e3b,
+            s_p3b,
+            s_p3a,
+            ],
+            [c_theta1,
+            c_e1a,
+            c_e1b,
+            c_p1b,
+            c_p1a,
+            c_theta2,
+            c_e2a,
+            c_e2b,
+            c_p2b,
+            c_p2a,
+            c_theta3,
+            c_e3a,
+            c_e3b,
+            c_p3b,
+            c_p3a,
+            ],
+        ) = T::sin_cos_batch([
+            q_theta1,
+            q_e1a,
+            q_e1b,
+            q_p1b,
+            q_p1a,
+            q_theta2,
+            q_e2a,
+            q_e2b,
+            q_p2b,
+            q_p2a,
+            q_theta3,
+            q_e3a,
+            q_e3b,
+            q_p3b,
+            q_p3a,
+        ]);
+        let t_e1a_a03e = c_theta1 * c_e1a - s_theta1 * s_e1a;
+        let t_e1a_c968 = c_theta1 * s_e1a;
+        let t_e1a_24ed = s_theta1 * c_e1a;
+        let t_e1a_d93c = t_e1a_c968 + t_e1a_24ed;
+        let t_e1a_e39c = -t_e1a_24ed - t_e1a_c968;
+        let t_e1b_3322 = t_e1a_a03e * c_e1b;
+        let t_e1b_e6a1 = t_e1a_a03e * s_e1b;
+        let t_e1b_d8ff = t_e1a_e39c * c_e1b;
+        let t_e1b_6f18 = t_e1a_e39c * s_e1b;
+        let t_e1b_7328 = t_e1b_3322 * T::from_f64(0.6);
+        let t_p1b_c90a = -(t_e1b_3322 * s_p1b) - t_e1b_e6a1 * c_p1b;
+        let t_p1b_bad7 = c_e1b * c_p1b - s_e1b * s_p1b;
+        let t_p1b_f543 = -(t_e1b_d8ff * s_p1b) - t_e1b_6f18 * c_p1b;
+        let t_p1a_f33e = ((t_e1b_3322 * c_p1b - t_e1b_e6a1 * s_p1b) * c_p1a
+            - t_e1a_d93c * s_p1a) * T::from_f64(0.05);
+        let t_p1a_4e98 = (s_e1b * c_p1b + c_e1b * s_p1b) * c_p1a * T::from_f64(0.05);
+        let t_p1a_9edb = ((t_e1b_d8ff * c_p1b - t_e1b_6f18 * s_p1b) * c_p1a
+            - t_e1a_a03e * s_p1a) * T::from_f64(0.05);
+        let t_p1a_4dbf = t_e1b_7328 - t_p1a_f33e;
+        let t_p1a_4c90 = s_e1b * T::from_f64(0.6) - t_p1a_4e98;
+        let t_p1a_c2f7 = t_e1b_d8ff * T::from_f64(0.6) - t_p1a_9edb;
+        let t_theta2_30c7 = c_theta2 * T::from_f64(0.4999999999999998);
+        let t_theta2_ca0b = s_theta2 * T::from_f64(0.4999999999999998);
+        let t_theta2_afe3 = T::from_f64(0.8660254037844387) * c_theta2;
+        let t_theta2_65fb = T::from_f64(0.8660254037844387) * s_theta2;
+        let t_e2a_5937 = t_theta2_ca0b * s_e2a - t_theta2_30c7 * c_e2a;
+        let t_e2a_fa16 = -(t_theta2_30c7 * s_e2a) - t_theta2_ca0b * c_e2a;
+        let t_e2a_7b95 = t_theta2_afe3 * c_e2a - t_theta2_65fb * s_e2a;
+        let t_e2a_66ba = t_theta2_afe3 * s_e2a + t_theta2_65fb * c_e2a;
+        let t_e2a_a286 = -(s_theta2 * c_e2a) - c_theta2 * s_e2a;
+        let t_e2a_4e22 = c_theta2 * c_e2a - s_theta2 * s_e2a;
+        let t_e2b_2a23 = t_e2a_5937 * c_e2b - T::from_f64(0.8660254037844387) * s_e2b;
+        let t_e2b_8055 = -(t_e2a_5937 * s_e2b) - T::from_f64(0.8660254037844387) * c_e2b;
+        let t_e2b_f309 = t_e2a_7b95 * c_e2b - T::from_f64(0.4999999999999998) * s_e2b;
+        let t_e2b_d673 = -(t_e2a_7b95 * s_e2b) - T::from_f64(0.4999999999999998) * c_e2b;
+        let t_e2b_65de = t_e2a_a286 * c_e2b;
+        let t_e2b_3cf4 = t_e2a_a286 * s_e2b;
+        let t_p2b_2d6f = t_e2b_8055 * c_p2b - t_e2b_2a23 * s_p2b;
+        let t_p2b_73d9 = t_e2b_d673 * c_p2b - t_e2b_f309 * s_p2b;
+        let t_p2b_bb26 = -(t_e2b_65de * s_p2b) - t_e2b_3cf4 * c_p2b;
+        let t_p2a_02bd = T::from_f64(0.05)
+            * ((t_e2b_2a23 * c_p2b + t_e2b_8055 * s_p2b) * c_p2a - t_e2a_fa16 * s_p2a);
+        let t_p2a_d739 = T::from_f64(0.05)
+            * ((t_e2b_f309 * c_p2b + t_e2b_d673 * s_p2b) * c_p2a - t_e2a_66ba * s_p2a);
+        let t_p2a_a127 = T::from_f64(0.05)
+            * ((t_e2b_65de * c_p2b - t_e2b_3cf4 * s_p2b) * c_p2a - t_e2a_4e22 * s_p2a);
+        let t_p2a_c01a = T::from_f64(0.6) * t_e2b_2a23 - t_p2a_02bd;
+        let t_p2a_9c50 = T::from_f64(0.6) * t_e2b_f309 - t_p2a_d739;
+        let t_p2a_685a = T::from_f64(0.6) * t_e2b_65de - t_p2a_a127;
+        let t_p2a_31a2 = t_p2a_685a - T::from_f64(0.3) * s_theta2;
+        let t_theta3_ebb2 = c_theta3 * T::from_f64(0.5000000000000004);
+        let t_theta3_7e96 = s_theta3 * T::from_f64(0.5000000000000004);
+        let t_theta3_939e = T::from_f64(0.8660254037844384) * c_theta3;
+        let t_theta3_6f86 = T::from_f64(0.8660254037844384) * s_theta3;
+        let t_e3a_2f6d = t_theta3_7e96 * s_e3a - t_theta3_ebb2 * c_e3a;
+        let t_e3a_1a66 = -(t_theta3_ebb2 * s_e3a) - t_theta3_7e96 * c_e3a;
+        let t_e3a_a559 = t_theta3_6f86 * s_e3a - t_theta3_939e * c_e3a;
+        let t_e3a_6d36 = -(t_theta3_939e * s_e3a) - t_theta3_6f86 * c_e3a;
+        let t_e3a_8db4 = -(s_theta3 * c_e3a) - c_theta3 * s_e3a;
+        let t_e3a_03bc = c_theta3 * c_e3a - s_theta3 * s_e3a;
+        let t_e3b_6671 = t_e3a_2f6d * c_e3b + T::from_f64(0.8660254037844384) * s_e3b;
+        let t_e3b_205b = T::from_f64(0.8660254037844384) * c_e3b - t_e3a_2f6d * s_e3b;
+        let t_e3b_0e25 = t_e3a_a559 * c_e3b - T::from_f64(0.5000000000000004) * s_e3b;
+        let t_e3b_f7e7 = -(t_e3a_a559 * s_e3b) - T::from_f64(0.5000000000000004) * c_e3b;
+        let t_e3b_6135 = t_e3a_8db4 * c_e3b;
+        let t_e3b_a59b = t_e3a_8db4 * s_e3b;
+        let t_p3b_da73 = t_e3b_205b * c_p3b - t_e3b_6671 * s_p3b;
+        let t_p3b_387a = t_e3b_f7e7 * c_p3b - t_e3b_0e25 * s_p3b;
+        let t_p3b_abaa = -(t_e3b_6135 * s_p3b) - t_e3b_a59b * c_p3b;
+        let t_p3a_93b8 = T::from_f64(0.05)
+            * ((t_e3b_6671 * c_p3b + t_e3b_205b * s_p3b) * c_p3a - t_e3a_1a66 * s_p3a);
+        let t_p3a_7ead = T::from_f64(0.05)
+            * ((t_e3b_0e25 * c_p3b + t_e3b_f7e7 * s_p3b) * c_p3a - t_e3a_6d36 * s_p3a);
+        let t_p3a_a933 = T::from_f64(0.05)
+            * ((t_e3b_6135 * c_p3b - t_e3b_a59b * s_p3b) * c_p3a - t_e3a_03bc * s_p3a);
+        let t_p3a_9a5e = T::from_f64(0.6) * t_e3b_6671 - t_p3a_93b8;
+        let t_p3a_ba17 = T::from_f64(0.6) * t_e3b_0e25 - t_p3a_7ead;
+        let t_p3a_6745 = T::from_f64(0.6) * t_e3b_6135 - t_p3a_a933;
+        let t_p3a_4dac = t_p3a_6745 - T::from_f64(0.3) * s_theta3;
         [
             [
-                j_leg1[0][0],
-                j_leg1[0][1],
-                j_leg1[0][2],
-                j_leg1[0][3],
-                j_leg1[0][4],
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-            ],
-            [
-                j_leg1[1][0],
-                j_leg1[1][1],
-                j_leg1[1][2],
-                j_leg1[1][3],
-                j_leg1[1][4],
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-            ],
-            [
-                j_leg1[2][0],
-                j_leg1[2][1],
-                j_leg1[2][2],
-                j_leg1[2][3],
-                j_leg1[2][4],
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-            ],
-            [
-                j_leg1[3][0],
-                j_leg1[3][1],
-                j_leg1[3][2],
-                j_leg1[3][3],
-                j_leg1[3][4],
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-            ],
-            [
-                j_leg1[4][0],
-                j_leg1[4][1],
-                j_leg1[4][2],
-                j_leg1[4][3],
-                j_leg1[4][4],
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-            ],
-            [
-                j_leg1[5][0],
-                j_leg1[5][1],
-                j_leg1[5][2],
-                j_leg1[5][3],
-                j_leg1[5][4],
+                t_p1a_c2f7 - s_theta1 * T::from_f64(0.3),
+                t_p1a_c2f7,
+                -(t_e1a_a03e * t_p1a_4c90),
+                t_e1a_a03e * t_p1a_4e98,
+                t_p1b_f543 * t_p1a_4e98 - t_p1b_bad7 * t_p1a_9edb,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -1050,14 +1334,82 @@ pub mod delta {
             [
                 T::ZERO,
                 T::ZERO,
+                t_e1a_a03e * t_p1a_4dbf - t_e1a_d93c * t_p1a_c2f7,
+                t_e1a_d93c * t_p1a_9edb - t_e1a_a03e * t_p1a_f33e,
+                t_p1b_c90a * t_p1a_9edb - t_p1b_f543 * t_p1a_f33e,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg2[0][0],
-                j_leg2[0][1],
-                j_leg2[0][2],
-                j_leg2[0][3],
-                j_leg2[0][4],
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+            ],
+            [
+                -(c_theta1 * T::from_f64(0.3) + t_p1a_4dbf),
+                t_p1a_f33e - t_e1b_7328,
+                t_e1a_d93c * t_p1a_4c90,
+                -(t_e1a_d93c * t_p1a_4e98),
+                t_p1b_bad7 * t_p1a_f33e - t_p1b_c90a * t_p1a_4e98,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+            ],
+            [
+                T::ZERO,
+                T::ZERO,
+                t_e1a_d93c,
+                t_e1a_d93c,
+                t_p1b_c90a,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+            ],
+            [
+                T::ONE,
+                T::ONE,
+                T::ZERO,
+                T::ZERO,
+                t_p1b_bad7,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+            ],
+            [
+                T::ZERO,
+                T::ZERO,
+                t_e1a_a03e,
+                t_e1a_a03e,
+                t_p1b_f543,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -1070,11 +1422,11 @@ pub mod delta {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg2[1][0],
-                j_leg2[1][1],
-                j_leg2[1][2],
-                j_leg2[1][3],
-                j_leg2[1][4],
+                -(T::from_f64(0.4999999999999998) * t_p2a_31a2),
+                -(T::from_f64(0.4999999999999998) * t_p2a_685a),
+                t_e2a_66ba * t_p2a_685a - t_e2a_4e22 * t_p2a_9c50,
+                t_e2a_4e22 * t_p2a_d739 - t_e2a_66ba * t_p2a_a127,
+                t_p2b_bb26 * t_p2a_d739 - t_p2b_73d9 * t_p2a_a127,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -1087,11 +1439,11 @@ pub mod delta {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg2[2][0],
-                j_leg2[2][1],
-                j_leg2[2][2],
-                j_leg2[2][3],
-                j_leg2[2][4],
+                T::from_f64(0.8660254037844387) * t_p2a_31a2,
+                T::from_f64(0.8660254037844387) * t_p2a_685a,
+                t_e2a_4e22 * t_p2a_c01a - t_e2a_fa16 * t_p2a_685a,
+                t_e2a_fa16 * t_p2a_a127 - t_e2a_4e22 * t_p2a_02bd,
+                t_p2b_2d6f * t_p2a_a127 - t_p2b_bb26 * t_p2a_02bd,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -1104,11 +1456,15 @@ pub mod delta {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg2[3][0],
-                j_leg2[3][1],
-                j_leg2[3][2],
-                j_leg2[3][3],
-                j_leg2[3][4],
+                T::from_f64(0.4999999999999998)
+                    * (t_p2a_c01a - T::from_f64(0.3) * t_theta2_30c7)
+                    - T::from_f64(0.8660254037844387)
+                        * (T::from_f64(0.3) * t_theta2_afe3 + t_p2a_9c50),
+                T::from_f64(0.4999999999999998) * t_p2a_c01a
+                    - T::from_f64(0.8660254037844387) * t_p2a_9c50,
+                t_e2a_fa16 * t_p2a_9c50 - t_e2a_66ba * t_p2a_c01a,
+                t_e2a_66ba * t_p2a_02bd - t_e2a_fa16 * t_p2a_d739,
+                t_p2b_73d9 * t_p2a_02bd - t_p2b_2d6f * t_p2a_d739,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -1121,11 +1477,11 @@ pub mod delta {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg2[4][0],
-                j_leg2[4][1],
-                j_leg2[4][2],
-                j_leg2[4][3],
-                j_leg2[4][4],
+                T::from_f64(-0.8660254037844387),
+                T::from_f64(-0.8660254037844387),
+                t_e2a_fa16,
+                t_e2a_fa16,
+                t_p2b_2d6f,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -1138,11 +1494,28 @@ pub mod delta {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg2[5][0],
-                j_leg2[5][1],
-                j_leg2[5][2],
-                j_leg2[5][3],
-                j_leg2[5][4],
+                T::from_f64(-0.4999999999999998),
+                T::from_f64(-0.4999999999999998),
+                t_e2a_66ba,
+                t_e2a_66ba,
+                t_p2b_73d9,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+            ],
+            [
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                t_e2a_4e22,
+                t_e2a_4e22,
+                t_p2b_bb26,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -1160,11 +1533,11 @@ pub mod delta {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg3[0][0],
-                j_leg3[0][1],
-                j_leg3[0][2],
-                j_leg3[0][3],
-                j_leg3[0][4],
+                -(T::from_f64(0.5000000000000004) * t_p3a_4dac),
+                -(T::from_f64(0.5000000000000004) * t_p3a_6745),
+                t_e3a_6d36 * t_p3a_6745 - t_e3a_03bc * t_p3a_ba17,
+                t_e3a_03bc * t_p3a_7ead - t_e3a_6d36 * t_p3a_a933,
+                t_p3b_abaa * t_p3a_7ead - t_p3b_387a * t_p3a_a933,
             ],
             [
                 T::ZERO,
@@ -1177,11 +1550,11 @@ pub mod delta {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg3[1][0],
-                j_leg3[1][1],
-                j_leg3[1][2],
-                j_leg3[1][3],
-                j_leg3[1][4],
+                -(T::from_f64(0.8660254037844384) * t_p3a_4dac),
+                -(T::from_f64(0.8660254037844384) * t_p3a_6745),
+                t_e3a_03bc * t_p3a_9a5e - t_e3a_1a66 * t_p3a_6745,
+                t_e3a_1a66 * t_p3a_a933 - t_e3a_03bc * t_p3a_93b8,
+                t_p3b_da73 * t_p3a_a933 - t_p3b_abaa * t_p3a_93b8,
             ],
             [
                 T::ZERO,
@@ -1194,11 +1567,15 @@ pub mod delta {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg3[2][0],
-                j_leg3[2][1],
-                j_leg3[2][2],
-                j_leg3[2][3],
-                j_leg3[2][4],
+                T::from_f64(0.8660254037844384)
+                    * (t_p3a_ba17 - T::from_f64(0.3) * t_theta3_939e)
+                    + T::from_f64(0.5000000000000004)
+                        * (t_p3a_9a5e - T::from_f64(0.3) * t_theta3_ebb2),
+                T::from_f64(0.8660254037844384) * t_p3a_ba17
+                    + T::from_f64(0.5000000000000004) * t_p3a_9a5e,
+                t_e3a_1a66 * t_p3a_ba17 - t_e3a_6d36 * t_p3a_9a5e,
+                t_e3a_6d36 * t_p3a_93b8 - t_e3a_1a66 * t_p3a_7ead,
+                t_p3b_387a * t_p3a_93b8 - t_p3b_da73 * t_p3a_7ead,
             ],
             [
                 T::ZERO,
@@ -1211,11 +1588,11 @@ pub mod delta {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg3[3][0],
-                j_leg3[3][1],
-                j_leg3[3][2],
-                j_leg3[3][3],
-                j_leg3[3][4],
+                T::from_f64(0.8660254037844384),
+                T::from_f64(0.8660254037844384),
+                t_e3a_1a66,
+                t_e3a_1a66,
+                t_p3b_da73,
             ],
             [
                 T::ZERO,
@@ -1228,11 +1605,11 @@ pub mod delta {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg3[4][0],
-                j_leg3[4][1],
-                j_leg3[4][2],
-                j_leg3[4][3],
-                j_leg3[4][4],
+                T::from_f64(-0.5000000000000004),
+                T::from_f64(-0.5000000000000004),
+                t_e3a_6d36,
+                t_e3a_6d36,
+                t_p3b_387a,
             ],
             [
                 T::ZERO,
@@ -1245,11 +1622,11 @@ pub mod delta {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg3[5][0],
-                j_leg3[5][1],
-                j_leg3[5][2],
-                j_leg3[5][3],
-                j_leg3[5][4],
+                T::ZERO,
+                T::ZERO,
+                t_e3a_03bc,
+                t_e3a_03bc,
+                t_p3b_abaa,
             ],
         ]
     }
@@ -3280,7 +3657,12 @@ pub mod delta {
     /// check their results for overflow; unused entries of X are dead code
     /// once this is inlined.
     #[inline(always)]
-    #[allow(unused_mut, unused_assignments)]
+    #[allow(
+        unused_mut,
+        unused_assignments,
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::assign_op_pattern
+    )]
     pub fn solve_jcp<T: Real>(
         jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
         jca: &Matrix<T, N_CONSTRAINTS, N_ACTIVE>,
@@ -3502,47 +3884,60 @@ pub mod delta {
         let (mut a0_7, mut a4_7) = if swap { (a4_7, a0_7) } else { (a0_7, a4_7) };
         let (mut b0_0, mut b4_0) = if swap { (b4_0, b0_0) } else { (b0_0, b4_0) };
         let (mut b0_1, mut b4_1) = if swap { (b4_1, b0_1) } else { (b0_1, b4_1) };
-        let inv0 = ::mechgen_runtime::block::pivot_reciprocal(a0_4, tol, 0)?;
+        let m = a0_4.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 0,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv0 = T::ONE / a0_4;
         let l0_1 = a1_4 * inv0;
-        a1_0 -= l0_1 * a0_0;
-        a1_1 -= l0_1 * a0_1;
-        a1_2 -= l0_1 * a0_2;
-        a1_3 -= l0_1 * a0_3;
-        a1_5 -= l0_1 * a0_5;
-        a1_6 -= l0_1 * a0_6;
-        a1_7 -= l0_1 * a0_7;
-        b1_0 -= l0_1 * b0_0;
-        b1_1 -= l0_1 * b0_1;
+        a1_0 = a1_0 - l0_1 * a0_0;
+        a1_1 = a1_1 - l0_1 * a0_1;
+        a1_2 = a1_2 - l0_1 * a0_2;
+        a1_3 = a1_3 - l0_1 * a0_3;
+        a1_5 = a1_5 - l0_1 * a0_5;
+        a1_6 = a1_6 - l0_1 * a0_6;
+        a1_7 = a1_7 - l0_1 * a0_7;
+        b1_0 = b1_0 - l0_1 * b0_0;
+        b1_1 = b1_1 - l0_1 * b0_1;
         let l0_2 = a2_4 * inv0;
-        a2_0 -= l0_2 * a0_0;
-        a2_1 -= l0_2 * a0_1;
-        a2_2 -= l0_2 * a0_2;
-        a2_3 -= l0_2 * a0_3;
-        a2_5 -= l0_2 * a0_5;
-        a2_6 -= l0_2 * a0_6;
-        a2_7 -= l0_2 * a0_7;
-        b2_0 -= l0_2 * b0_0;
-        b2_1 -= l0_2 * b0_1;
+        a2_0 = a2_0 - l0_2 * a0_0;
+        a2_1 = a2_1 - l0_2 * a0_1;
+        a2_2 = a2_2 - l0_2 * a0_2;
+        a2_3 = a2_3 - l0_2 * a0_3;
+        a2_5 = a2_5 - l0_2 * a0_5;
+        a2_6 = a2_6 - l0_2 * a0_6;
+        a2_7 = a2_7 - l0_2 * a0_7;
+        b2_0 = b2_0 - l0_2 * b0_0;
+        b2_1 = b2_1 - l0_2 * b0_1;
         let l0_3 = a3_4 * inv0;
-        a3_0 -= l0_3 * a0_0;
-        a3_1 -= l0_3 * a0_1;
-        a3_2 -= l0_3 * a0_2;
-        a3_3 -= l0_3 * a0_3;
-        a3_5 -= l0_3 * a0_5;
-        a3_6 -= l0_3 * a0_6;
-        a3_7 -= l0_3 * a0_7;
-        b3_0 -= l0_3 * b0_0;
-        b3_1 -= l0_3 * b0_1;
+        a3_0 = a3_0 - l0_3 * a0_0;
+        a3_1 = a3_1 - l0_3 * a0_1;
+        a3_2 = a3_2 - l0_3 * a0_2;
+        a3_3 = a3_3 - l0_3 * a0_3;
+        a3_5 = a3_5 - l0_3 * a0_5;
+        a3_6 = a3_6 - l0_3 * a0_6;
+        a3_7 = a3_7 - l0_3 * a0_7;
+        b3_0 = b3_0 - l0_3 * b0_0;
+        b3_1 = b3_1 - l0_3 * b0_1;
         let l0_4 = a4_4 * inv0;
-        a4_0 -= l0_4 * a0_0;
-        a4_1 -= l0_4 * a0_1;
-        a4_2 -= l0_4 * a0_2;
-        a4_3 -= l0_4 * a0_3;
-        a4_5 -= l0_4 * a0_5;
-        a4_6 -= l0_4 * a0_6;
-        a4_7 -= l0_4 * a0_7;
-        b4_0 -= l0_4 * b0_0;
-        b4_1 -= l0_4 * b0_1;
+        a4_0 = a4_0 - l0_4 * a0_0;
+        a4_1 = a4_1 - l0_4 * a0_1;
+        a4_2 = a4_2 - l0_4 * a0_2;
+        a4_3 = a4_3 - l0_4 * a0_3;
+        a4_5 = a4_5 - l0_4 * a0_5;
+        a4_6 = a4_6 - l0_4 * a0_6;
+        a4_7 = a4_7 - l0_4 * a0_7;
+        b4_0 = b4_0 - l0_4 * b0_0;
+        b4_1 = b4_1 - l0_4 * b0_1;
         let mut a5_1 = jcp[5][1];
         let mut a5_2 = jcp[5][2];
         let mut a5_3 = jcp[5][3];
@@ -3592,43 +3987,56 @@ pub mod delta {
         let (mut a1_7, mut a5_7) = if swap { (a5_7, a1_7) } else { (a1_7, a5_7) };
         let (mut b1_0, mut b5_0) = if swap { (b5_0, b1_0) } else { (b1_0, b5_0) };
         let (mut b1_1, mut b5_1) = if swap { (b5_1, b1_1) } else { (b1_1, b5_1) };
-        let inv1 = ::mechgen_runtime::block::pivot_reciprocal(a1_5, tol, 1)?;
+        let m = a1_5.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 1,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv1 = T::ONE / a1_5;
         let l1_2 = a2_5 * inv1;
-        a2_0 -= l1_2 * a1_0;
-        a2_1 -= l1_2 * a1_1;
-        a2_2 -= l1_2 * a1_2;
-        a2_3 -= l1_2 * a1_3;
-        a2_6 -= l1_2 * a1_6;
-        a2_7 -= l1_2 * a1_7;
-        b2_0 -= l1_2 * b1_0;
-        b2_1 -= l1_2 * b1_1;
+        a2_0 = a2_0 - l1_2 * a1_0;
+        a2_1 = a2_1 - l1_2 * a1_1;
+        a2_2 = a2_2 - l1_2 * a1_2;
+        a2_3 = a2_3 - l1_2 * a1_3;
+        a2_6 = a2_6 - l1_2 * a1_6;
+        a2_7 = a2_7 - l1_2 * a1_7;
+        b2_0 = b2_0 - l1_2 * b1_0;
+        b2_1 = b2_1 - l1_2 * b1_1;
         let l1_3 = a3_5 * inv1;
-        a3_0 -= l1_3 * a1_0;
-        a3_1 -= l1_3 * a1_1;
-        a3_2 -= l1_3 * a1_2;
-        a3_3 -= l1_3 * a1_3;
-        a3_6 -= l1_3 * a1_6;
-        a3_7 -= l1_3 * a1_7;
-        b3_0 -= l1_3 * b1_0;
-        b3_1 -= l1_3 * b1_1;
+        a3_0 = a3_0 - l1_3 * a1_0;
+        a3_1 = a3_1 - l1_3 * a1_1;
+        a3_2 = a3_2 - l1_3 * a1_2;
+        a3_3 = a3_3 - l1_3 * a1_3;
+        a3_6 = a3_6 - l1_3 * a1_6;
+        a3_7 = a3_7 - l1_3 * a1_7;
+        b3_0 = b3_0 - l1_3 * b1_0;
+        b3_1 = b3_1 - l1_3 * b1_1;
         let l1_4 = a4_5 * inv1;
-        a4_0 -= l1_4 * a1_0;
-        a4_1 -= l1_4 * a1_1;
-        a4_2 -= l1_4 * a1_2;
-        a4_3 -= l1_4 * a1_3;
-        a4_6 -= l1_4 * a1_6;
-        a4_7 -= l1_4 * a1_7;
-        b4_0 -= l1_4 * b1_0;
-        b4_1 -= l1_4 * b1_1;
+        a4_0 = a4_0 - l1_4 * a1_0;
+        a4_1 = a4_1 - l1_4 * a1_1;
+        a4_2 = a4_2 - l1_4 * a1_2;
+        a4_3 = a4_3 - l1_4 * a1_3;
+        a4_6 = a4_6 - l1_4 * a1_6;
+        a4_7 = a4_7 - l1_4 * a1_7;
+        b4_0 = b4_0 - l1_4 * b1_0;
+        b4_1 = b4_1 - l1_4 * b1_1;
         let l1_5 = a5_5 * inv1;
-        a5_0 -= l1_5 * a1_0;
-        a5_1 -= l1_5 * a1_1;
-        a5_2 -= l1_5 * a1_2;
-        a5_3 -= l1_5 * a1_3;
-        a5_6 -= l1_5 * a1_6;
-        a5_7 -= l1_5 * a1_7;
-        b5_0 -= l1_5 * b1_0;
-        b5_1 -= l1_5 * b1_1;
+        a5_0 = a5_0 - l1_5 * a1_0;
+        a5_1 = a5_1 - l1_5 * a1_1;
+        a5_2 = a5_2 - l1_5 * a1_2;
+        a5_3 = a5_3 - l1_5 * a1_3;
+        a5_6 = a5_6 - l1_5 * a1_6;
+        a5_7 = a5_7 - l1_5 * a1_7;
+        b5_0 = b5_0 - l1_5 * b1_0;
+        b5_1 = b5_1 - l1_5 * b1_1;
         let swap = a3_6.abs() > a2_6.abs();
         let (mut a2_0, mut a3_0) = if swap { (a3_0, a2_0) } else { (a2_0, a3_0) };
         let (mut a2_1, mut a3_1) = if swap { (a3_1, a2_1) } else { (a2_1, a3_1) };
@@ -3656,31 +4064,44 @@ pub mod delta {
         let (mut a2_7, mut a5_7) = if swap { (a5_7, a2_7) } else { (a2_7, a5_7) };
         let (mut b2_0, mut b5_0) = if swap { (b5_0, b2_0) } else { (b2_0, b5_0) };
         let (mut b2_1, mut b5_1) = if swap { (b5_1, b2_1) } else { (b2_1, b5_1) };
-        let inv2 = ::mechgen_runtime::block::pivot_reciprocal(a2_6, tol, 2)?;
+        let m = a2_6.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 2,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv2 = T::ONE / a2_6;
         let l2_3 = a3_6 * inv2;
-        a3_0 -= l2_3 * a2_0;
-        a3_1 -= l2_3 * a2_1;
-        a3_2 -= l2_3 * a2_2;
-        a3_3 -= l2_3 * a2_3;
-        a3_7 -= l2_3 * a2_7;
-        b3_0 -= l2_3 * b2_0;
-        b3_1 -= l2_3 * b2_1;
+        a3_0 = a3_0 - l2_3 * a2_0;
+        a3_1 = a3_1 - l2_3 * a2_1;
+        a3_2 = a3_2 - l2_3 * a2_2;
+        a3_3 = a3_3 - l2_3 * a2_3;
+        a3_7 = a3_7 - l2_3 * a2_7;
+        b3_0 = b3_0 - l2_3 * b2_0;
+        b3_1 = b3_1 - l2_3 * b2_1;
         let l2_4 = a4_6 * inv2;
-        a4_0 -= l2_4 * a2_0;
-        a4_1 -= l2_4 * a2_1;
-        a4_2 -= l2_4 * a2_2;
-        a4_3 -= l2_4 * a2_3;
-        a4_7 -= l2_4 * a2_7;
-        b4_0 -= l2_4 * b2_0;
-        b4_1 -= l2_4 * b2_1;
+        a4_0 = a4_0 - l2_4 * a2_0;
+        a4_1 = a4_1 - l2_4 * a2_1;
+        a4_2 = a4_2 - l2_4 * a2_2;
+        a4_3 = a4_3 - l2_4 * a2_3;
+        a4_7 = a4_7 - l2_4 * a2_7;
+        b4_0 = b4_0 - l2_4 * b2_0;
+        b4_1 = b4_1 - l2_4 * b2_1;
         let l2_5 = a5_6 * inv2;
-        a5_0 -= l2_5 * a2_0;
-        a5_1 -= l2_5 * a2_1;
-        a5_2 -= l2_5 * a2_2;
-        a5_3 -= l2_5 * a2_3;
-        a5_7 -= l2_5 * a2_7;
-        b5_0 -= l2_5 * b2_0;
-        b5_1 -= l2_5 * b2_1;
+        a5_0 = a5_0 - l2_5 * a2_0;
+        a5_1 = a5_1 - l2_5 * a2_1;
+        a5_2 = a5_2 - l2_5 * a2_2;
+        a5_3 = a5_3 - l2_5 * a2_3;
+        a5_7 = a5_7 - l2_5 * a2_7;
+        b5_0 = b5_0 - l2_5 * b2_0;
+        b5_1 = b5_1 - l2_5 * b2_1;
         let swap = a4_7.abs() > a3_7.abs();
         let (mut a3_0, mut a4_0) = if swap { (a4_0, a3_0) } else { (a3_0, a4_0) };
         let (mut a3_1, mut a4_1) = if swap { (a4_1, a3_1) } else { (a3_1, a4_1) };
@@ -3697,21 +4118,34 @@ pub mod delta {
         let (mut a3_7, mut a5_7) = if swap { (a5_7, a3_7) } else { (a3_7, a5_7) };
         let (mut b3_0, mut b5_0) = if swap { (b5_0, b3_0) } else { (b3_0, b5_0) };
         let (mut b3_1, mut b5_1) = if swap { (b5_1, b3_1) } else { (b3_1, b5_1) };
-        let inv3 = ::mechgen_runtime::block::pivot_reciprocal(a3_7, tol, 3)?;
+        let m = a3_7.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 3,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv3 = T::ONE / a3_7;
         let l3_4 = a4_7 * inv3;
-        a4_0 -= l3_4 * a3_0;
-        a4_1 -= l3_4 * a3_1;
-        a4_2 -= l3_4 * a3_2;
-        a4_3 -= l3_4 * a3_3;
-        b4_0 -= l3_4 * b3_0;
-        b4_1 -= l3_4 * b3_1;
+        a4_0 = a4_0 - l3_4 * a3_0;
+        a4_1 = a4_1 - l3_4 * a3_1;
+        a4_2 = a4_2 - l3_4 * a3_2;
+        a4_3 = a4_3 - l3_4 * a3_3;
+        b4_0 = b4_0 - l3_4 * b3_0;
+        b4_1 = b4_1 - l3_4 * b3_1;
         let l3_5 = a5_7 * inv3;
-        a5_0 -= l3_5 * a3_0;
-        a5_1 -= l3_5 * a3_1;
-        a5_2 -= l3_5 * a3_2;
-        a5_3 -= l3_5 * a3_3;
-        b5_0 -= l3_5 * b3_0;
-        b5_1 -= l3_5 * b3_1;
+        a5_0 = a5_0 - l3_5 * a3_0;
+        a5_1 = a5_1 - l3_5 * a3_1;
+        a5_2 = a5_2 - l3_5 * a3_2;
+        a5_3 = a5_3 - l3_5 * a3_3;
+        b5_0 = b5_0 - l3_5 * b3_0;
+        b5_1 = b5_1 - l3_5 * b3_1;
         let mut a6_0 = jcp[6][0];
         let mut a6_1 = jcp[6][1];
         let mut a6_2 = jcp[6][2];
@@ -3811,51 +4245,64 @@ pub mod delta {
         let (mut b4_0, mut b10_0) = if swap { (b10_0, b4_0) } else { (b4_0, b10_0) };
         let (mut b4_1, mut b10_1) = if swap { (b10_1, b4_1) } else { (b4_1, b10_1) };
         let (mut b4_2, mut b10_2) = if swap { (b10_2, b4_2) } else { (b4_2, b10_2) };
-        let inv4 = ::mechgen_runtime::block::pivot_reciprocal(a4_0, tol, 4)?;
+        let m = a4_0.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 4,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv4 = T::ONE / a4_0;
         let l4_5 = a5_0 * inv4;
-        a5_1 -= l4_5 * a4_1;
-        a5_2 -= l4_5 * a4_2;
-        a5_3 -= l4_5 * a4_3;
-        a5_8 -= l4_5 * a4_8;
-        a5_9 -= l4_5 * a4_9;
-        a5_10 -= l4_5 * a4_10;
-        a5_11 -= l4_5 * a4_11;
-        b5_0 -= l4_5 * b4_0;
-        b5_1 -= l4_5 * b4_1;
-        b5_2 -= l4_5 * b4_2;
+        a5_1 = a5_1 - l4_5 * a4_1;
+        a5_2 = a5_2 - l4_5 * a4_2;
+        a5_3 = a5_3 - l4_5 * a4_3;
+        a5_8 = a5_8 - l4_5 * a4_8;
+        a5_9 = a5_9 - l4_5 * a4_9;
+        a5_10 = a5_10 - l4_5 * a4_10;
+        a5_11 = a5_11 - l4_5 * a4_11;
+        b5_0 = b5_0 - l4_5 * b4_0;
+        b5_1 = b5_1 - l4_5 * b4_1;
+        b5_2 = b5_2 - l4_5 * b4_2;
         let l4_6 = a6_0 * inv4;
-        a6_1 -= l4_6 * a4_1;
-        a6_2 -= l4_6 * a4_2;
-        a6_3 -= l4_6 * a4_3;
-        a6_8 -= l4_6 * a4_8;
-        a6_9 -= l4_6 * a4_9;
-        a6_10 -= l4_6 * a4_10;
-        a6_11 -= l4_6 * a4_11;
-        b6_0 -= l4_6 * b4_0;
-        b6_1 -= l4_6 * b4_1;
-        b6_2 -= l4_6 * b4_2;
+        a6_1 = a6_1 - l4_6 * a4_1;
+        a6_2 = a6_2 - l4_6 * a4_2;
+        a6_3 = a6_3 - l4_6 * a4_3;
+        a6_8 = a6_8 - l4_6 * a4_8;
+        a6_9 = a6_9 - l4_6 * a4_9;
+        a6_10 = a6_10 - l4_6 * a4_10;
+        a6_11 = a6_11 - l4_6 * a4_11;
+        b6_0 = b6_0 - l4_6 * b4_0;
+        b6_1 = b6_1 - l4_6 * b4_1;
+        b6_2 = b6_2 - l4_6 * b4_2;
         let l4_8 = a8_0 * inv4;
-        a8_1 -= l4_8 * a4_1;
-        a8_2 -= l4_8 * a4_2;
-        a8_3 -= l4_8 * a4_3;
-        a8_8 -= l4_8 * a4_8;
-        a8_9 -= l4_8 * a4_9;
-        a8_10 -= l4_8 * a4_10;
-        a8_11 -= l4_8 * a4_11;
-        b8_0 -= l4_8 * b4_0;
-        b8_1 -= l4_8 * b4_1;
-        b8_2 -= l4_8 * b4_2;
+        a8_1 = a8_1 - l4_8 * a4_1;
+        a8_2 = a8_2 - l4_8 * a4_2;
+        a8_3 = a8_3 - l4_8 * a4_3;
+        a8_8 = a8_8 - l4_8 * a4_8;
+        a8_9 = a8_9 - l4_8 * a4_9;
+        a8_10 = a8_10 - l4_8 * a4_10;
+        a8_11 = a8_11 - l4_8 * a4_11;
+        b8_0 = b8_0 - l4_8 * b4_0;
+        b8_1 = b8_1 - l4_8 * b4_1;
+        b8_2 = b8_2 - l4_8 * b4_2;
         let l4_10 = a10_0 * inv4;
-        a10_1 -= l4_10 * a4_1;
-        a10_2 -= l4_10 * a4_2;
-        a10_3 -= l4_10 * a4_3;
-        a10_8 -= l4_10 * a4_8;
-        a10_9 -= l4_10 * a4_9;
-        a10_10 -= l4_10 * a4_10;
-        a10_11 -= l4_10 * a4_11;
-        b10_0 -= l4_10 * b4_0;
-        b10_1 -= l4_10 * b4_1;
-        b10_2 -= l4_10 * b4_2;
+        a10_1 = a10_1 - l4_10 * a4_1;
+        a10_2 = a10_2 - l4_10 * a4_2;
+        a10_3 = a10_3 - l4_10 * a4_3;
+        a10_8 = a10_8 - l4_10 * a4_8;
+        a10_9 = a10_9 - l4_10 * a4_9;
+        a10_10 = a10_10 - l4_10 * a4_10;
+        a10_11 = a10_11 - l4_10 * a4_11;
+        b10_0 = b10_0 - l4_10 * b4_0;
+        b10_1 = b10_1 - l4_10 * b4_1;
+        b10_2 = b10_2 - l4_10 * b4_2;
         let mut a7_1 = jcp[7][1];
         let mut a7_2 = jcp[7][2];
         let mut a7_3 = jcp[7][3];
@@ -3939,57 +4386,70 @@ pub mod delta {
         let (mut b5_0, mut b10_0) = if swap { (b10_0, b5_0) } else { (b5_0, b10_0) };
         let (mut b5_1, mut b10_1) = if swap { (b10_1, b5_1) } else { (b5_1, b10_1) };
         let (mut b5_2, mut b10_2) = if swap { (b10_2, b5_2) } else { (b5_2, b10_2) };
-        let inv5 = ::mechgen_runtime::block::pivot_reciprocal(a5_8, tol, 5)?;
+        let m = a5_8.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 5,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv5 = T::ONE / a5_8;
         let l5_6 = a6_8 * inv5;
-        a6_1 -= l5_6 * a5_1;
-        a6_2 -= l5_6 * a5_2;
-        a6_3 -= l5_6 * a5_3;
-        a6_9 -= l5_6 * a5_9;
-        a6_10 -= l5_6 * a5_10;
-        a6_11 -= l5_6 * a5_11;
-        b6_0 -= l5_6 * b5_0;
-        b6_1 -= l5_6 * b5_1;
-        b6_2 -= l5_6 * b5_2;
+        a6_1 = a6_1 - l5_6 * a5_1;
+        a6_2 = a6_2 - l5_6 * a5_2;
+        a6_3 = a6_3 - l5_6 * a5_3;
+        a6_9 = a6_9 - l5_6 * a5_9;
+        a6_10 = a6_10 - l5_6 * a5_10;
+        a6_11 = a6_11 - l5_6 * a5_11;
+        b6_0 = b6_0 - l5_6 * b5_0;
+        b6_1 = b6_1 - l5_6 * b5_1;
+        b6_2 = b6_2 - l5_6 * b5_2;
         let l5_7 = a7_8 * inv5;
-        a7_1 -= l5_7 * a5_1;
-        a7_2 -= l5_7 * a5_2;
-        a7_3 -= l5_7 * a5_3;
-        a7_9 -= l5_7 * a5_9;
-        a7_10 -= l5_7 * a5_10;
-        a7_11 -= l5_7 * a5_11;
-        b7_0 -= l5_7 * b5_0;
-        b7_1 -= l5_7 * b5_1;
-        b7_2 -= l5_7 * b5_2;
+        a7_1 = a7_1 - l5_7 * a5_1;
+        a7_2 = a7_2 - l5_7 * a5_2;
+        a7_3 = a7_3 - l5_7 * a5_3;
+        a7_9 = a7_9 - l5_7 * a5_9;
+        a7_10 = a7_10 - l5_7 * a5_10;
+        a7_11 = a7_11 - l5_7 * a5_11;
+        b7_0 = b7_0 - l5_7 * b5_0;
+        b7_1 = b7_1 - l5_7 * b5_1;
+        b7_2 = b7_2 - l5_7 * b5_2;
         let l5_8 = a8_8 * inv5;
-        a8_1 -= l5_8 * a5_1;
-        a8_2 -= l5_8 * a5_2;
-        a8_3 -= l5_8 * a5_3;
-        a8_9 -= l5_8 * a5_9;
-        a8_10 -= l5_8 * a5_10;
-        a8_11 -= l5_8 * a5_11;
-        b8_0 -= l5_8 * b5_0;
-        b8_1 -= l5_8 * b5_1;
-        b8_2 -= l5_8 * b5_2;
+        a8_1 = a8_1 - l5_8 * a5_1;
+        a8_2 = a8_2 - l5_8 * a5_2;
+        a8_3 = a8_3 - l5_8 * a5_3;
+        a8_9 = a8_9 - l5_8 * a5_9;
+        a8_10 = a8_10 - l5_8 * a5_10;
+        a8_11 = a8_11 - l5_8 * a5_11;
+        b8_0 = b8_0 - l5_8 * b5_0;
+        b8_1 = b8_1 - l5_8 * b5_1;
+        b8_2 = b8_2 - l5_8 * b5_2;
         let l5_9 = a9_8 * inv5;
-        a9_1 -= l5_9 * a5_1;
-        a9_2 -= l5_9 * a5_2;
-        a9_3 -= l5_9 * a5_3;
-        a9_9 -= l5_9 * a5_9;
-        a9_10 -= l5_9 * a5_10;
-        a9_11 -= l5_9 * a5_11;
-        b9_0 -= l5_9 * b5_0;
-        b9_1 -= l5_9 * b5_1;
-        b9_2 -= l5_9 * b5_2;
+        a9_1 = a9_1 - l5_9 * a5_1;
+        a9_2 = a9_2 - l5_9 * a5_2;
+        a9_3 = a9_3 - l5_9 * a5_3;
+        a9_9 = a9_9 - l5_9 * a5_9;
+        a9_10 = a9_10 - l5_9 * a5_10;
+        a9_11 = a9_11 - l5_9 * a5_11;
+        b9_0 = b9_0 - l5_9 * b5_0;
+        b9_1 = b9_1 - l5_9 * b5_1;
+        b9_2 = b9_2 - l5_9 * b5_2;
         let l5_10 = a10_8 * inv5;
-        a10_1 -= l5_10 * a5_1;
-        a10_2 -= l5_10 * a5_2;
-        a10_3 -= l5_10 * a5_3;
-        a10_9 -= l5_10 * a5_9;
-        a10_10 -= l5_10 * a5_10;
-        a10_11 -= l5_10 * a5_11;
-        b10_0 -= l5_10 * b5_0;
-        b10_1 -= l5_10 * b5_1;
-        b10_2 -= l5_10 * b5_2;
+        a10_1 = a10_1 - l5_10 * a5_1;
+        a10_2 = a10_2 - l5_10 * a5_2;
+        a10_3 = a10_3 - l5_10 * a5_3;
+        a10_9 = a10_9 - l5_10 * a5_9;
+        a10_10 = a10_10 - l5_10 * a5_10;
+        a10_11 = a10_11 - l5_10 * a5_11;
+        b10_0 = b10_0 - l5_10 * b5_0;
+        b10_1 = b10_1 - l5_10 * b5_1;
+        b10_2 = b10_2 - l5_10 * b5_2;
         let mut a11_1 = jcp[11][1];
         let mut a11_2 = jcp[11][2];
         let mut a11_3 = jcp[11][3];
@@ -4065,52 +4525,65 @@ pub mod delta {
         let (mut b6_0, mut b11_0) = if swap { (b11_0, b6_0) } else { (b6_0, b11_0) };
         let (mut b6_1, mut b11_1) = if swap { (b11_1, b6_1) } else { (b6_1, b11_1) };
         let (mut b6_2, mut b11_2) = if swap { (b11_2, b6_2) } else { (b6_2, b11_2) };
-        let inv6 = ::mechgen_runtime::block::pivot_reciprocal(a6_1, tol, 6)?;
+        let m = a6_1.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 6,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv6 = T::ONE / a6_1;
         let l6_7 = a7_1 * inv6;
-        a7_2 -= l6_7 * a6_2;
-        a7_3 -= l6_7 * a6_3;
-        a7_9 -= l6_7 * a6_9;
-        a7_10 -= l6_7 * a6_10;
-        a7_11 -= l6_7 * a6_11;
-        b7_0 -= l6_7 * b6_0;
-        b7_1 -= l6_7 * b6_1;
-        b7_2 -= l6_7 * b6_2;
+        a7_2 = a7_2 - l6_7 * a6_2;
+        a7_3 = a7_3 - l6_7 * a6_3;
+        a7_9 = a7_9 - l6_7 * a6_9;
+        a7_10 = a7_10 - l6_7 * a6_10;
+        a7_11 = a7_11 - l6_7 * a6_11;
+        b7_0 = b7_0 - l6_7 * b6_0;
+        b7_1 = b7_1 - l6_7 * b6_1;
+        b7_2 = b7_2 - l6_7 * b6_2;
         let l6_8 = a8_1 * inv6;
-        a8_2 -= l6_8 * a6_2;
-        a8_3 -= l6_8 * a6_3;
-        a8_9 -= l6_8 * a6_9;
-        a8_10 -= l6_8 * a6_10;
-        a8_11 -= l6_8 * a6_11;
-        b8_0 -= l6_8 * b6_0;
-        b8_1 -= l6_8 * b6_1;
-        b8_2 -= l6_8 * b6_2;
+        a8_2 = a8_2 - l6_8 * a6_2;
+        a8_3 = a8_3 - l6_8 * a6_3;
+        a8_9 = a8_9 - l6_8 * a6_9;
+        a8_10 = a8_10 - l6_8 * a6_10;
+        a8_11 = a8_11 - l6_8 * a6_11;
+        b8_0 = b8_0 - l6_8 * b6_0;
+        b8_1 = b8_1 - l6_8 * b6_1;
+        b8_2 = b8_2 - l6_8 * b6_2;
         let l6_9 = a9_1 * inv6;
-        a9_2 -= l6_9 * a6_2;
-        a9_3 -= l6_9 * a6_3;
-        a9_9 -= l6_9 * a6_9;
-        a9_10 -= l6_9 * a6_10;
-        a9_11 -= l6_9 * a6_11;
-        b9_0 -= l6_9 * b6_0;
-        b9_1 -= l6_9 * b6_1;
-        b9_2 -= l6_9 * b6_2;
+        a9_2 = a9_2 - l6_9 * a6_2;
+        a9_3 = a9_3 - l6_9 * a6_3;
+        a9_9 = a9_9 - l6_9 * a6_9;
+        a9_10 = a9_10 - l6_9 * a6_10;
+        a9_11 = a9_11 - l6_9 * a6_11;
+        b9_0 = b9_0 - l6_9 * b6_0;
+        b9_1 = b9_1 - l6_9 * b6_1;
+        b9_2 = b9_2 - l6_9 * b6_2;
         let l6_10 = a10_1 * inv6;
-        a10_2 -= l6_10 * a6_2;
-        a10_3 -= l6_10 * a6_3;
-        a10_9 -= l6_10 * a6_9;
-        a10_10 -= l6_10 * a6_10;
-        a10_11 -= l6_10 * a6_11;
-        b10_0 -= l6_10 * b6_0;
-        b10_1 -= l6_10 * b6_1;
-        b10_2 -= l6_10 * b6_2;
+        a10_2 = a10_2 - l6_10 * a6_2;
+        a10_3 = a10_3 - l6_10 * a6_3;
+        a10_9 = a10_9 - l6_10 * a6_9;
+        a10_10 = a10_10 - l6_10 * a6_10;
+        a10_11 = a10_11 - l6_10 * a6_11;
+        b10_0 = b10_0 - l6_10 * b6_0;
+        b10_1 = b10_1 - l6_10 * b6_1;
+        b10_2 = b10_2 - l6_10 * b6_2;
         let l6_11 = a11_1 * inv6;
-        a11_2 -= l6_11 * a6_2;
-        a11_3 -= l6_11 * a6_3;
-        a11_9 -= l6_11 * a6_9;
-        a11_10 -= l6_11 * a6_10;
-        a11_11 -= l6_11 * a6_11;
-        b11_0 -= l6_11 * b6_0;
-        b11_1 -= l6_11 * b6_1;
-        b11_2 -= l6_11 * b6_2;
+        a11_2 = a11_2 - l6_11 * a6_2;
+        a11_3 = a11_3 - l6_11 * a6_3;
+        a11_9 = a11_9 - l6_11 * a6_9;
+        a11_10 = a11_10 - l6_11 * a6_10;
+        a11_11 = a11_11 - l6_11 * a6_11;
+        b11_0 = b11_0 - l6_11 * b6_0;
+        b11_1 = b11_1 - l6_11 * b6_1;
+        b11_2 = b11_2 - l6_11 * b6_2;
         let swap = a8_2.abs() > a7_2.abs();
         let (mut a7_2, mut a8_2) = if swap { (a8_2, a7_2) } else { (a7_2, a8_2) };
         let (mut a7_3, mut a8_3) = if swap { (a8_3, a7_3) } else { (a7_3, a8_3) };
@@ -4163,39 +4636,52 @@ pub mod delta {
         let (mut b7_0, mut b11_0) = if swap { (b11_0, b7_0) } else { (b7_0, b11_0) };
         let (mut b7_1, mut b11_1) = if swap { (b11_1, b7_1) } else { (b7_1, b11_1) };
         let (mut b7_2, mut b11_2) = if swap { (b11_2, b7_2) } else { (b7_2, b11_2) };
-        let inv7 = ::mechgen_runtime::block::pivot_reciprocal(a7_2, tol, 7)?;
+        let m = a7_2.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 7,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv7 = T::ONE / a7_2;
         let l7_8 = a8_2 * inv7;
-        a8_3 -= l7_8 * a7_3;
-        a8_9 -= l7_8 * a7_9;
-        a8_10 -= l7_8 * a7_10;
-        a8_11 -= l7_8 * a7_11;
-        b8_0 -= l7_8 * b7_0;
-        b8_1 -= l7_8 * b7_1;
-        b8_2 -= l7_8 * b7_2;
+        a8_3 = a8_3 - l7_8 * a7_3;
+        a8_9 = a8_9 - l7_8 * a7_9;
+        a8_10 = a8_10 - l7_8 * a7_10;
+        a8_11 = a8_11 - l7_8 * a7_11;
+        b8_0 = b8_0 - l7_8 * b7_0;
+        b8_1 = b8_1 - l7_8 * b7_1;
+        b8_2 = b8_2 - l7_8 * b7_2;
         let l7_9 = a9_2 * inv7;
-        a9_3 -= l7_9 * a7_3;
-        a9_9 -= l7_9 * a7_9;
-        a9_10 -= l7_9 * a7_10;
-        a9_11 -= l7_9 * a7_11;
-        b9_0 -= l7_9 * b7_0;
-        b9_1 -= l7_9 * b7_1;
-        b9_2 -= l7_9 * b7_2;
+        a9_3 = a9_3 - l7_9 * a7_3;
+        a9_9 = a9_9 - l7_9 * a7_9;
+        a9_10 = a9_10 - l7_9 * a7_10;
+        a9_11 = a9_11 - l7_9 * a7_11;
+        b9_0 = b9_0 - l7_9 * b7_0;
+        b9_1 = b9_1 - l7_9 * b7_1;
+        b9_2 = b9_2 - l7_9 * b7_2;
         let l7_10 = a10_2 * inv7;
-        a10_3 -= l7_10 * a7_3;
-        a10_9 -= l7_10 * a7_9;
-        a10_10 -= l7_10 * a7_10;
-        a10_11 -= l7_10 * a7_11;
-        b10_0 -= l7_10 * b7_0;
-        b10_1 -= l7_10 * b7_1;
-        b10_2 -= l7_10 * b7_2;
+        a10_3 = a10_3 - l7_10 * a7_3;
+        a10_9 = a10_9 - l7_10 * a7_9;
+        a10_10 = a10_10 - l7_10 * a7_10;
+        a10_11 = a10_11 - l7_10 * a7_11;
+        b10_0 = b10_0 - l7_10 * b7_0;
+        b10_1 = b10_1 - l7_10 * b7_1;
+        b10_2 = b10_2 - l7_10 * b7_2;
         let l7_11 = a11_2 * inv7;
-        a11_3 -= l7_11 * a7_3;
-        a11_9 -= l7_11 * a7_9;
-        a11_10 -= l7_11 * a7_10;
-        a11_11 -= l7_11 * a7_11;
-        b11_0 -= l7_11 * b7_0;
-        b11_1 -= l7_11 * b7_1;
-        b11_2 -= l7_11 * b7_2;
+        a11_3 = a11_3 - l7_11 * a7_3;
+        a11_9 = a11_9 - l7_11 * a7_9;
+        a11_10 = a11_10 - l7_11 * a7_10;
+        a11_11 = a11_11 - l7_11 * a7_11;
+        b11_0 = b11_0 - l7_11 * b7_0;
+        b11_1 = b11_1 - l7_11 * b7_1;
+        b11_2 = b11_2 - l7_11 * b7_2;
         let swap = a9_3.abs() > a8_3.abs();
         let (mut a8_3, mut a9_3) = if swap { (a9_3, a8_3) } else { (a8_3, a9_3) };
         let (mut a8_9, mut a9_9) = if swap { (a9_9, a8_9) } else { (a8_9, a9_9) };
@@ -4236,28 +4722,41 @@ pub mod delta {
         let (mut b8_0, mut b11_0) = if swap { (b11_0, b8_0) } else { (b8_0, b11_0) };
         let (mut b8_1, mut b11_1) = if swap { (b11_1, b8_1) } else { (b8_1, b11_1) };
         let (mut b8_2, mut b11_2) = if swap { (b11_2, b8_2) } else { (b8_2, b11_2) };
-        let inv8 = ::mechgen_runtime::block::pivot_reciprocal(a8_3, tol, 8)?;
+        let m = a8_3.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 8,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv8 = T::ONE / a8_3;
         let l8_9 = a9_3 * inv8;
-        a9_9 -= l8_9 * a8_9;
-        a9_10 -= l8_9 * a8_10;
-        a9_11 -= l8_9 * a8_11;
-        b9_0 -= l8_9 * b8_0;
-        b9_1 -= l8_9 * b8_1;
-        b9_2 -= l8_9 * b8_2;
+        a9_9 = a9_9 - l8_9 * a8_9;
+        a9_10 = a9_10 - l8_9 * a8_10;
+        a9_11 = a9_11 - l8_9 * a8_11;
+        b9_0 = b9_0 - l8_9 * b8_0;
+        b9_1 = b9_1 - l8_9 * b8_1;
+        b9_2 = b9_2 - l8_9 * b8_2;
         let l8_10 = a10_3 * inv8;
-        a10_9 -= l8_10 * a8_9;
-        a10_10 -= l8_10 * a8_10;
-        a10_11 -= l8_10 * a8_11;
-        b10_0 -= l8_10 * b8_0;
-        b10_1 -= l8_10 * b8_1;
-        b10_2 -= l8_10 * b8_2;
+        a10_9 = a10_9 - l8_10 * a8_9;
+        a10_10 = a10_10 - l8_10 * a8_10;
+        a10_11 = a10_11 - l8_10 * a8_11;
+        b10_0 = b10_0 - l8_10 * b8_0;
+        b10_1 = b10_1 - l8_10 * b8_1;
+        b10_2 = b10_2 - l8_10 * b8_2;
         let l8_11 = a11_3 * inv8;
-        a11_9 -= l8_11 * a8_9;
-        a11_10 -= l8_11 * a8_10;
-        a11_11 -= l8_11 * a8_11;
-        b11_0 -= l8_11 * b8_0;
-        b11_1 -= l8_11 * b8_1;
-        b11_2 -= l8_11 * b8_2;
+        a11_9 = a11_9 - l8_11 * a8_9;
+        a11_10 = a11_10 - l8_11 * a8_10;
+        a11_11 = a11_11 - l8_11 * a8_11;
+        b11_0 = b11_0 - l8_11 * b8_0;
+        b11_1 = b11_1 - l8_11 * b8_1;
+        b11_2 = b11_2 - l8_11 * b8_2;
         let swap = a10_9.abs() > a9_9.abs();
         let (mut a9_9, mut a10_9) = if swap { (a10_9, a9_9) } else { (a9_9, a10_9) };
         let (mut a9_10, mut a10_10) = if swap {
@@ -4288,19 +4787,32 @@ pub mod delta {
         let (mut b9_0, mut b11_0) = if swap { (b11_0, b9_0) } else { (b9_0, b11_0) };
         let (mut b9_1, mut b11_1) = if swap { (b11_1, b9_1) } else { (b9_1, b11_1) };
         let (mut b9_2, mut b11_2) = if swap { (b11_2, b9_2) } else { (b9_2, b11_2) };
-        let inv9 = ::mechgen_runtime::block::pivot_reciprocal(a9_9, tol, 9)?;
+        let m = a9_9.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 9,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv9 = T::ONE / a9_9;
         let l9_10 = a10_9 * inv9;
-        a10_10 -= l9_10 * a9_10;
-        a10_11 -= l9_10 * a9_11;
-        b10_0 -= l9_10 * b9_0;
-        b10_1 -= l9_10 * b9_1;
-        b10_2 -= l9_10 * b9_2;
+        a10_10 = a10_10 - l9_10 * a9_10;
+        a10_11 = a10_11 - l9_10 * a9_11;
+        b10_0 = b10_0 - l9_10 * b9_0;
+        b10_1 = b10_1 - l9_10 * b9_1;
+        b10_2 = b10_2 - l9_10 * b9_2;
         let l9_11 = a11_9 * inv9;
-        a11_10 -= l9_11 * a9_10;
-        a11_11 -= l9_11 * a9_11;
-        b11_0 -= l9_11 * b9_0;
-        b11_1 -= l9_11 * b9_1;
-        b11_2 -= l9_11 * b9_2;
+        a11_10 = a11_10 - l9_11 * a9_10;
+        a11_11 = a11_11 - l9_11 * a9_11;
+        b11_0 = b11_0 - l9_11 * b9_0;
+        b11_1 = b11_1 - l9_11 * b9_1;
+        b11_2 = b11_2 - l9_11 * b9_2;
         let swap = a11_10.abs() > a10_10.abs();
         let (mut a10_10, mut a11_10) = if swap {
             (a11_10, a10_10)
@@ -4315,13 +4827,39 @@ pub mod delta {
         let (mut b10_0, mut b11_0) = if swap { (b11_0, b10_0) } else { (b10_0, b11_0) };
         let (mut b10_1, mut b11_1) = if swap { (b11_1, b10_1) } else { (b10_1, b11_1) };
         let (mut b10_2, mut b11_2) = if swap { (b11_2, b10_2) } else { (b10_2, b11_2) };
-        let inv10 = ::mechgen_runtime::block::pivot_reciprocal(a10_10, tol, 10)?;
+        let m = a10_10.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 10,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv10 = T::ONE / a10_10;
         let l10_11 = a11_10 * inv10;
-        a11_11 -= l10_11 * a10_11;
-        b11_0 -= l10_11 * b10_0;
-        b11_1 -= l10_11 * b10_1;
-        b11_2 -= l10_11 * b10_2;
-        let inv11 = ::mechgen_runtime::block::pivot_reciprocal(a11_11, tol, 11)?;
+        a11_11 = a11_11 - l10_11 * a10_11;
+        b11_0 = b11_0 - l10_11 * b10_0;
+        b11_1 = b11_1 - l10_11 * b10_1;
+        b11_2 = b11_2 - l10_11 * b10_2;
+        let m = a11_11.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 11,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv11 = T::ONE / a11_11;
         let x11_0 = b11_0 * inv11;
         let x11_1 = b11_1 * inv11;
         let x11_2 = b11_2 * inv11;
@@ -4476,7 +5014,12 @@ pub mod delta {
     /// check their results for overflow; unused entries of X are dead code
     /// once this is inlined.
     #[inline(always)]
-    #[allow(unused_mut, unused_assignments)]
+    #[allow(
+        unused_mut,
+        unused_assignments,
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::assign_op_pattern
+    )]
     pub fn solve_newton<T: Real>(
         jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
         jca: &Matrix<T, N_CONSTRAINTS, 1>,
@@ -4687,43 +5230,56 @@ pub mod delta {
         let (mut a0_6, mut a4_6) = if swap { (a4_6, a0_6) } else { (a0_6, a4_6) };
         let (mut a0_7, mut a4_7) = if swap { (a4_7, a0_7) } else { (a0_7, a4_7) };
         let (mut b0_0, mut b4_0) = if swap { (b4_0, b0_0) } else { (b0_0, b4_0) };
-        let inv0 = ::mechgen_runtime::block::pivot_reciprocal(a0_4, tol, 0)?;
+        let m = a0_4.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 0,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv0 = T::ONE / a0_4;
         let l0_1 = a1_4 * inv0;
-        a1_0 -= l0_1 * a0_0;
-        a1_1 -= l0_1 * a0_1;
-        a1_2 -= l0_1 * a0_2;
-        a1_3 -= l0_1 * a0_3;
-        a1_5 -= l0_1 * a0_5;
-        a1_6 -= l0_1 * a0_6;
-        a1_7 -= l0_1 * a0_7;
-        b1_0 -= l0_1 * b0_0;
+        a1_0 = a1_0 - l0_1 * a0_0;
+        a1_1 = a1_1 - l0_1 * a0_1;
+        a1_2 = a1_2 - l0_1 * a0_2;
+        a1_3 = a1_3 - l0_1 * a0_3;
+        a1_5 = a1_5 - l0_1 * a0_5;
+        a1_6 = a1_6 - l0_1 * a0_6;
+        a1_7 = a1_7 - l0_1 * a0_7;
+        b1_0 = b1_0 - l0_1 * b0_0;
         let l0_2 = a2_4 * inv0;
-        a2_0 -= l0_2 * a0_0;
-        a2_1 -= l0_2 * a0_1;
-        a2_2 -= l0_2 * a0_2;
-        a2_3 -= l0_2 * a0_3;
-        a2_5 -= l0_2 * a0_5;
-        a2_6 -= l0_2 * a0_6;
-        a2_7 -= l0_2 * a0_7;
-        b2_0 -= l0_2 * b0_0;
+        a2_0 = a2_0 - l0_2 * a0_0;
+        a2_1 = a2_1 - l0_2 * a0_1;
+        a2_2 = a2_2 - l0_2 * a0_2;
+        a2_3 = a2_3 - l0_2 * a0_3;
+        a2_5 = a2_5 - l0_2 * a0_5;
+        a2_6 = a2_6 - l0_2 * a0_6;
+        a2_7 = a2_7 - l0_2 * a0_7;
+        b2_0 = b2_0 - l0_2 * b0_0;
         let l0_3 = a3_4 * inv0;
-        a3_0 -= l0_3 * a0_0;
-        a3_1 -= l0_3 * a0_1;
-        a3_2 -= l0_3 * a0_2;
-        a3_3 -= l0_3 * a0_3;
-        a3_5 -= l0_3 * a0_5;
-        a3_6 -= l0_3 * a0_6;
-        a3_7 -= l0_3 * a0_7;
-        b3_0 -= l0_3 * b0_0;
+        a3_0 = a3_0 - l0_3 * a0_0;
+        a3_1 = a3_1 - l0_3 * a0_1;
+        a3_2 = a3_2 - l0_3 * a0_2;
+        a3_3 = a3_3 - l0_3 * a0_3;
+        a3_5 = a3_5 - l0_3 * a0_5;
+        a3_6 = a3_6 - l0_3 * a0_6;
+        a3_7 = a3_7 - l0_3 * a0_7;
+        b3_0 = b3_0 - l0_3 * b0_0;
         let l0_4 = a4_4 * inv0;
-        a4_0 -= l0_4 * a0_0;
-        a4_1 -= l0_4 * a0_1;
-        a4_2 -= l0_4 * a0_2;
-        a4_3 -= l0_4 * a0_3;
-        a4_5 -= l0_4 * a0_5;
-        a4_6 -= l0_4 * a0_6;
-        a4_7 -= l0_4 * a0_7;
-        b4_0 -= l0_4 * b0_0;
+        a4_0 = a4_0 - l0_4 * a0_0;
+        a4_1 = a4_1 - l0_4 * a0_1;
+        a4_2 = a4_2 - l0_4 * a0_2;
+        a4_3 = a4_3 - l0_4 * a0_3;
+        a4_5 = a4_5 - l0_4 * a0_5;
+        a4_6 = a4_6 - l0_4 * a0_6;
+        a4_7 = a4_7 - l0_4 * a0_7;
+        b4_0 = b4_0 - l0_4 * b0_0;
         let mut a5_1 = jcp[5][1];
         let mut a5_2 = jcp[5][2];
         let mut a5_3 = jcp[5][3];
@@ -4768,39 +5324,52 @@ pub mod delta {
         let (mut a1_6, mut a5_6) = if swap { (a5_6, a1_6) } else { (a1_6, a5_6) };
         let (mut a1_7, mut a5_7) = if swap { (a5_7, a1_7) } else { (a1_7, a5_7) };
         let (mut b1_0, mut b5_0) = if swap { (b5_0, b1_0) } else { (b1_0, b5_0) };
-        let inv1 = ::mechgen_runtime::block::pivot_reciprocal(a1_5, tol, 1)?;
+        let m = a1_5.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 1,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv1 = T::ONE / a1_5;
         let l1_2 = a2_5 * inv1;
-        a2_0 -= l1_2 * a1_0;
-        a2_1 -= l1_2 * a1_1;
-        a2_2 -= l1_2 * a1_2;
-        a2_3 -= l1_2 * a1_3;
-        a2_6 -= l1_2 * a1_6;
-        a2_7 -= l1_2 * a1_7;
-        b2_0 -= l1_2 * b1_0;
+        a2_0 = a2_0 - l1_2 * a1_0;
+        a2_1 = a2_1 - l1_2 * a1_1;
+        a2_2 = a2_2 - l1_2 * a1_2;
+        a2_3 = a2_3 - l1_2 * a1_3;
+        a2_6 = a2_6 - l1_2 * a1_6;
+        a2_7 = a2_7 - l1_2 * a1_7;
+        b2_0 = b2_0 - l1_2 * b1_0;
         let l1_3 = a3_5 * inv1;
-        a3_0 -= l1_3 * a1_0;
-        a3_1 -= l1_3 * a1_1;
-        a3_2 -= l1_3 * a1_2;
-        a3_3 -= l1_3 * a1_3;
-        a3_6 -= l1_3 * a1_6;
-        a3_7 -= l1_3 * a1_7;
-        b3_0 -= l1_3 * b1_0;
+        a3_0 = a3_0 - l1_3 * a1_0;
+        a3_1 = a3_1 - l1_3 * a1_1;
+        a3_2 = a3_2 - l1_3 * a1_2;
+        a3_3 = a3_3 - l1_3 * a1_3;
+        a3_6 = a3_6 - l1_3 * a1_6;
+        a3_7 = a3_7 - l1_3 * a1_7;
+        b3_0 = b3_0 - l1_3 * b1_0;
         let l1_4 = a4_5 * inv1;
-        a4_0 -= l1_4 * a1_0;
-        a4_1 -= l1_4 * a1_1;
-        a4_2 -= l1_4 * a1_2;
-        a4_3 -= l1_4 * a1_3;
-        a4_6 -= l1_4 * a1_6;
-        a4_7 -= l1_4 * a1_7;
-        b4_0 -= l1_4 * b1_0;
+        a4_0 = a4_0 - l1_4 * a1_0;
+        a4_1 = a4_1 - l1_4 * a1_1;
+        a4_2 = a4_2 - l1_4 * a1_2;
+        a4_3 = a4_3 - l1_4 * a1_3;
+        a4_6 = a4_6 - l1_4 * a1_6;
+        a4_7 = a4_7 - l1_4 * a1_7;
+        b4_0 = b4_0 - l1_4 * b1_0;
         let l1_5 = a5_5 * inv1;
-        a5_0 -= l1_5 * a1_0;
-        a5_1 -= l1_5 * a1_1;
-        a5_2 -= l1_5 * a1_2;
-        a5_3 -= l1_5 * a1_3;
-        a5_6 -= l1_5 * a1_6;
-        a5_7 -= l1_5 * a1_7;
-        b5_0 -= l1_5 * b1_0;
+        a5_0 = a5_0 - l1_5 * a1_0;
+        a5_1 = a5_1 - l1_5 * a1_1;
+        a5_2 = a5_2 - l1_5 * a1_2;
+        a5_3 = a5_3 - l1_5 * a1_3;
+        a5_6 = a5_6 - l1_5 * a1_6;
+        a5_7 = a5_7 - l1_5 * a1_7;
+        b5_0 = b5_0 - l1_5 * b1_0;
         let swap = a3_6.abs() > a2_6.abs();
         let (mut a2_0, mut a3_0) = if swap { (a3_0, a2_0) } else { (a2_0, a3_0) };
         let (mut a2_1, mut a3_1) = if swap { (a3_1, a2_1) } else { (a2_1, a3_1) };
@@ -4825,28 +5394,41 @@ pub mod delta {
         let (mut a2_6, mut a5_6) = if swap { (a5_6, a2_6) } else { (a2_6, a5_6) };
         let (mut a2_7, mut a5_7) = if swap { (a5_7, a2_7) } else { (a2_7, a5_7) };
         let (mut b2_0, mut b5_0) = if swap { (b5_0, b2_0) } else { (b2_0, b5_0) };
-        let inv2 = ::mechgen_runtime::block::pivot_reciprocal(a2_6, tol, 2)?;
+        let m = a2_6.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 2,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv2 = T::ONE / a2_6;
         let l2_3 = a3_6 * inv2;
-        a3_0 -= l2_3 * a2_0;
-        a3_1 -= l2_3 * a2_1;
-        a3_2 -= l2_3 * a2_2;
-        a3_3 -= l2_3 * a2_3;
-        a3_7 -= l2_3 * a2_7;
-        b3_0 -= l2_3 * b2_0;
+        a3_0 = a3_0 - l2_3 * a2_0;
+        a3_1 = a3_1 - l2_3 * a2_1;
+        a3_2 = a3_2 - l2_3 * a2_2;
+        a3_3 = a3_3 - l2_3 * a2_3;
+        a3_7 = a3_7 - l2_3 * a2_7;
+        b3_0 = b3_0 - l2_3 * b2_0;
         let l2_4 = a4_6 * inv2;
-        a4_0 -= l2_4 * a2_0;
-        a4_1 -= l2_4 * a2_1;
-        a4_2 -= l2_4 * a2_2;
-        a4_3 -= l2_4 * a2_3;
-        a4_7 -= l2_4 * a2_7;
-        b4_0 -= l2_4 * b2_0;
+        a4_0 = a4_0 - l2_4 * a2_0;
+        a4_1 = a4_1 - l2_4 * a2_1;
+        a4_2 = a4_2 - l2_4 * a2_2;
+        a4_3 = a4_3 - l2_4 * a2_3;
+        a4_7 = a4_7 - l2_4 * a2_7;
+        b4_0 = b4_0 - l2_4 * b2_0;
         let l2_5 = a5_6 * inv2;
-        a5_0 -= l2_5 * a2_0;
-        a5_1 -= l2_5 * a2_1;
-        a5_2 -= l2_5 * a2_2;
-        a5_3 -= l2_5 * a2_3;
-        a5_7 -= l2_5 * a2_7;
-        b5_0 -= l2_5 * b2_0;
+        a5_0 = a5_0 - l2_5 * a2_0;
+        a5_1 = a5_1 - l2_5 * a2_1;
+        a5_2 = a5_2 - l2_5 * a2_2;
+        a5_3 = a5_3 - l2_5 * a2_3;
+        a5_7 = a5_7 - l2_5 * a2_7;
+        b5_0 = b5_0 - l2_5 * b2_0;
         let swap = a4_7.abs() > a3_7.abs();
         let (mut a3_0, mut a4_0) = if swap { (a4_0, a3_0) } else { (a3_0, a4_0) };
         let (mut a3_1, mut a4_1) = if swap { (a4_1, a3_1) } else { (a3_1, a4_1) };
@@ -4861,19 +5443,32 @@ pub mod delta {
         let (mut a3_3, mut a5_3) = if swap { (a5_3, a3_3) } else { (a3_3, a5_3) };
         let (mut a3_7, mut a5_7) = if swap { (a5_7, a3_7) } else { (a3_7, a5_7) };
         let (mut b3_0, mut b5_0) = if swap { (b5_0, b3_0) } else { (b3_0, b5_0) };
-        let inv3 = ::mechgen_runtime::block::pivot_reciprocal(a3_7, tol, 3)?;
+        let m = a3_7.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 3,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv3 = T::ONE / a3_7;
         let l3_4 = a4_7 * inv3;
-        a4_0 -= l3_4 * a3_0;
-        a4_1 -= l3_4 * a3_1;
-        a4_2 -= l3_4 * a3_2;
-        a4_3 -= l3_4 * a3_3;
-        b4_0 -= l3_4 * b3_0;
+        a4_0 = a4_0 - l3_4 * a3_0;
+        a4_1 = a4_1 - l3_4 * a3_1;
+        a4_2 = a4_2 - l3_4 * a3_2;
+        a4_3 = a4_3 - l3_4 * a3_3;
+        b4_0 = b4_0 - l3_4 * b3_0;
         let l3_5 = a5_7 * inv3;
-        a5_0 -= l3_5 * a3_0;
-        a5_1 -= l3_5 * a3_1;
-        a5_2 -= l3_5 * a3_2;
-        a5_3 -= l3_5 * a3_3;
-        b5_0 -= l3_5 * b3_0;
+        a5_0 = a5_0 - l3_5 * a3_0;
+        a5_1 = a5_1 - l3_5 * a3_1;
+        a5_2 = a5_2 - l3_5 * a3_2;
+        a5_3 = a5_3 - l3_5 * a3_3;
+        b5_0 = b5_0 - l3_5 * b3_0;
         let mut a6_0 = jcp[6][0];
         let mut a6_1 = jcp[6][1];
         let mut a6_2 = jcp[6][2];
@@ -4957,43 +5552,56 @@ pub mod delta {
             (a4_11, a10_11)
         };
         let (mut b4_0, mut b10_0) = if swap { (b10_0, b4_0) } else { (b4_0, b10_0) };
-        let inv4 = ::mechgen_runtime::block::pivot_reciprocal(a4_0, tol, 4)?;
+        let m = a4_0.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 4,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv4 = T::ONE / a4_0;
         let l4_5 = a5_0 * inv4;
-        a5_1 -= l4_5 * a4_1;
-        a5_2 -= l4_5 * a4_2;
-        a5_3 -= l4_5 * a4_3;
-        a5_8 -= l4_5 * a4_8;
-        a5_9 -= l4_5 * a4_9;
-        a5_10 -= l4_5 * a4_10;
-        a5_11 -= l4_5 * a4_11;
-        b5_0 -= l4_5 * b4_0;
+        a5_1 = a5_1 - l4_5 * a4_1;
+        a5_2 = a5_2 - l4_5 * a4_2;
+        a5_3 = a5_3 - l4_5 * a4_3;
+        a5_8 = a5_8 - l4_5 * a4_8;
+        a5_9 = a5_9 - l4_5 * a4_9;
+        a5_10 = a5_10 - l4_5 * a4_10;
+        a5_11 = a5_11 - l4_5 * a4_11;
+        b5_0 = b5_0 - l4_5 * b4_0;
         let l4_6 = a6_0 * inv4;
-        a6_1 -= l4_6 * a4_1;
-        a6_2 -= l4_6 * a4_2;
-        a6_3 -= l4_6 * a4_3;
-        a6_8 -= l4_6 * a4_8;
-        a6_9 -= l4_6 * a4_9;
-        a6_10 -= l4_6 * a4_10;
-        a6_11 -= l4_6 * a4_11;
-        b6_0 -= l4_6 * b4_0;
+        a6_1 = a6_1 - l4_6 * a4_1;
+        a6_2 = a6_2 - l4_6 * a4_2;
+        a6_3 = a6_3 - l4_6 * a4_3;
+        a6_8 = a6_8 - l4_6 * a4_8;
+        a6_9 = a6_9 - l4_6 * a4_9;
+        a6_10 = a6_10 - l4_6 * a4_10;
+        a6_11 = a6_11 - l4_6 * a4_11;
+        b6_0 = b6_0 - l4_6 * b4_0;
         let l4_8 = a8_0 * inv4;
-        a8_1 -= l4_8 * a4_1;
-        a8_2 -= l4_8 * a4_2;
-        a8_3 -= l4_8 * a4_3;
-        a8_8 -= l4_8 * a4_8;
-        a8_9 -= l4_8 * a4_9;
-        a8_10 -= l4_8 * a4_10;
-        a8_11 -= l4_8 * a4_11;
-        b8_0 -= l4_8 * b4_0;
+        a8_1 = a8_1 - l4_8 * a4_1;
+        a8_2 = a8_2 - l4_8 * a4_2;
+        a8_3 = a8_3 - l4_8 * a4_3;
+        a8_8 = a8_8 - l4_8 * a4_8;
+        a8_9 = a8_9 - l4_8 * a4_9;
+        a8_10 = a8_10 - l4_8 * a4_10;
+        a8_11 = a8_11 - l4_8 * a4_11;
+        b8_0 = b8_0 - l4_8 * b4_0;
         let l4_10 = a10_0 * inv4;
-        a10_1 -= l4_10 * a4_1;
-        a10_2 -= l4_10 * a4_2;
-        a10_3 -= l4_10 * a4_3;
-        a10_8 -= l4_10 * a4_8;
-        a10_9 -= l4_10 * a4_9;
-        a10_10 -= l4_10 * a4_10;
-        a10_11 -= l4_10 * a4_11;
-        b10_0 -= l4_10 * b4_0;
+        a10_1 = a10_1 - l4_10 * a4_1;
+        a10_2 = a10_2 - l4_10 * a4_2;
+        a10_3 = a10_3 - l4_10 * a4_3;
+        a10_8 = a10_8 - l4_10 * a4_8;
+        a10_9 = a10_9 - l4_10 * a4_9;
+        a10_10 = a10_10 - l4_10 * a4_10;
+        a10_11 = a10_11 - l4_10 * a4_11;
+        b10_0 = b10_0 - l4_10 * b4_0;
         let mut a7_1 = jcp[7][1];
         let mut a7_2 = jcp[7][2];
         let mut a7_3 = jcp[7][3];
@@ -5063,47 +5671,60 @@ pub mod delta {
             (a5_11, a10_11)
         };
         let (mut b5_0, mut b10_0) = if swap { (b10_0, b5_0) } else { (b5_0, b10_0) };
-        let inv5 = ::mechgen_runtime::block::pivot_reciprocal(a5_8, tol, 5)?;
+        let m = a5_8.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 5,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv5 = T::ONE / a5_8;
         let l5_6 = a6_8 * inv5;
-        a6_1 -= l5_6 * a5_1;
-        a6_2 -= l5_6 * a5_2;
-        a6_3 -= l5_6 * a5_3;
-        a6_9 -= l5_6 * a5_9;
-        a6_10 -= l5_6 * a5_10;
-        a6_11 -= l5_6 * a5_11;
-        b6_0 -= l5_6 * b5_0;
+        a6_1 = a6_1 - l5_6 * a5_1;
+        a6_2 = a6_2 - l5_6 * a5_2;
+        a6_3 = a6_3 - l5_6 * a5_3;
+        a6_9 = a6_9 - l5_6 * a5_9;
+        a6_10 = a6_10 - l5_6 * a5_10;
+        a6_11 = a6_11 - l5_6 * a5_11;
+        b6_0 = b6_0 - l5_6 * b5_0;
         let l5_7 = a7_8 * inv5;
-        a7_1 -= l5_7 * a5_1;
-        a7_2 -= l5_7 * a5_2;
-        a7_3 -= l5_7 * a5_3;
-        a7_9 -= l5_7 * a5_9;
-        a7_10 -= l5_7 * a5_10;
-        a7_11 -= l5_7 * a5_11;
-        b7_0 -= l5_7 * b5_0;
+        a7_1 = a7_1 - l5_7 * a5_1;
+        a7_2 = a7_2 - l5_7 * a5_2;
+        a7_3 = a7_3 - l5_7 * a5_3;
+        a7_9 = a7_9 - l5_7 * a5_9;
+        a7_10 = a7_10 - l5_7 * a5_10;
+        a7_11 = a7_11 - l5_7 * a5_11;
+        b7_0 = b7_0 - l5_7 * b5_0;
         let l5_8 = a8_8 * inv5;
-        a8_1 -= l5_8 * a5_1;
-        a8_2 -= l5_8 * a5_2;
-        a8_3 -= l5_8 * a5_3;
-        a8_9 -= l5_8 * a5_9;
-        a8_10 -= l5_8 * a5_10;
-        a8_11 -= l5_8 * a5_11;
-        b8_0 -= l5_8 * b5_0;
+        a8_1 = a8_1 - l5_8 * a5_1;
+        a8_2 = a8_2 - l5_8 * a5_2;
+        a8_3 = a8_3 - l5_8 * a5_3;
+        a8_9 = a8_9 - l5_8 * a5_9;
+        a8_10 = a8_10 - l5_8 * a5_10;
+        a8_11 = a8_11 - l5_8 * a5_11;
+        b8_0 = b8_0 - l5_8 * b5_0;
         let l5_9 = a9_8 * inv5;
-        a9_1 -= l5_9 * a5_1;
-        a9_2 -= l5_9 * a5_2;
-        a9_3 -= l5_9 * a5_3;
-        a9_9 -= l5_9 * a5_9;
-        a9_10 -= l5_9 * a5_10;
-        a9_11 -= l5_9 * a5_11;
-        b9_0 -= l5_9 * b5_0;
+        a9_1 = a9_1 - l5_9 * a5_1;
+        a9_2 = a9_2 - l5_9 * a5_2;
+        a9_3 = a9_3 - l5_9 * a5_3;
+        a9_9 = a9_9 - l5_9 * a5_9;
+        a9_10 = a9_10 - l5_9 * a5_10;
+        a9_11 = a9_11 - l5_9 * a5_11;
+        b9_0 = b9_0 - l5_9 * b5_0;
         let l5_10 = a10_8 * inv5;
-        a10_1 -= l5_10 * a5_1;
-        a10_2 -= l5_10 * a5_2;
-        a10_3 -= l5_10 * a5_3;
-        a10_9 -= l5_10 * a5_9;
-        a10_10 -= l5_10 * a5_10;
-        a10_11 -= l5_10 * a5_11;
-        b10_0 -= l5_10 * b5_0;
+        a10_1 = a10_1 - l5_10 * a5_1;
+        a10_2 = a10_2 - l5_10 * a5_2;
+        a10_3 = a10_3 - l5_10 * a5_3;
+        a10_9 = a10_9 - l5_10 * a5_9;
+        a10_10 = a10_10 - l5_10 * a5_10;
+        a10_11 = a10_11 - l5_10 * a5_11;
+        b10_0 = b10_0 - l5_10 * b5_0;
         let mut a11_1 = jcp[11][1];
         let mut a11_2 = jcp[11][2];
         let mut a11_3 = jcp[11][3];
@@ -5167,42 +5788,55 @@ pub mod delta {
             (a6_11, a11_11)
         };
         let (mut b6_0, mut b11_0) = if swap { (b11_0, b6_0) } else { (b6_0, b11_0) };
-        let inv6 = ::mechgen_runtime::block::pivot_reciprocal(a6_1, tol, 6)?;
+        let m = a6_1.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 6,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv6 = T::ONE / a6_1;
         let l6_7 = a7_1 * inv6;
-        a7_2 -= l6_7 * a6_2;
-        a7_3 -= l6_7 * a6_3;
-        a7_9 -= l6_7 * a6_9;
-        a7_10 -= l6_7 * a6_10;
-        a7_11 -= l6_7 * a6_11;
-        b7_0 -= l6_7 * b6_0;
+        a7_2 = a7_2 - l6_7 * a6_2;
+        a7_3 = a7_3 - l6_7 * a6_3;
+        a7_9 = a7_9 - l6_7 * a6_9;
+        a7_10 = a7_10 - l6_7 * a6_10;
+        a7_11 = a7_11 - l6_7 * a6_11;
+        b7_0 = b7_0 - l6_7 * b6_0;
         let l6_8 = a8_1 * inv6;
-        a8_2 -= l6_8 * a6_2;
-        a8_3 -= l6_8 * a6_3;
-        a8_9 -= l6_8 * a6_9;
-        a8_10 -= l6_8 * a6_10;
-        a8_11 -= l6_8 * a6_11;
-        b8_0 -= l6_8 * b6_0;
+        a8_2 = a8_2 - l6_8 * a6_2;
+        a8_3 = a8_3 - l6_8 * a6_3;
+        a8_9 = a8_9 - l6_8 * a6_9;
+        a8_10 = a8_10 - l6_8 * a6_10;
+        a8_11 = a8_11 - l6_8 * a6_11;
+        b8_0 = b8_0 - l6_8 * b6_0;
         let l6_9 = a9_1 * inv6;
-        a9_2 -= l6_9 * a6_2;
-        a9_3 -= l6_9 * a6_3;
-        a9_9 -= l6_9 * a6_9;
-        a9_10 -= l6_9 * a6_10;
-        a9_11 -= l6_9 * a6_11;
-        b9_0 -= l6_9 * b6_0;
+        a9_2 = a9_2 - l6_9 * a6_2;
+        a9_3 = a9_3 - l6_9 * a6_3;
+        a9_9 = a9_9 - l6_9 * a6_9;
+        a9_10 = a9_10 - l6_9 * a6_10;
+        a9_11 = a9_11 - l6_9 * a6_11;
+        b9_0 = b9_0 - l6_9 * b6_0;
         let l6_10 = a10_1 * inv6;
-        a10_2 -= l6_10 * a6_2;
-        a10_3 -= l6_10 * a6_3;
-        a10_9 -= l6_10 * a6_9;
-        a10_10 -= l6_10 * a6_10;
-        a10_11 -= l6_10 * a6_11;
-        b10_0 -= l6_10 * b6_0;
+        a10_2 = a10_2 - l6_10 * a6_2;
+        a10_3 = a10_3 - l6_10 * a6_3;
+        a10_9 = a10_9 - l6_10 * a6_9;
+        a10_10 = a10_10 - l6_10 * a6_10;
+        a10_11 = a10_11 - l6_10 * a6_11;
+        b10_0 = b10_0 - l6_10 * b6_0;
         let l6_11 = a11_1 * inv6;
-        a11_2 -= l6_11 * a6_2;
-        a11_3 -= l6_11 * a6_3;
-        a11_9 -= l6_11 * a6_9;
-        a11_10 -= l6_11 * a6_10;
-        a11_11 -= l6_11 * a6_11;
-        b11_0 -= l6_11 * b6_0;
+        a11_2 = a11_2 - l6_11 * a6_2;
+        a11_3 = a11_3 - l6_11 * a6_3;
+        a11_9 = a11_9 - l6_11 * a6_9;
+        a11_10 = a11_10 - l6_11 * a6_10;
+        a11_11 = a11_11 - l6_11 * a6_11;
+        b11_0 = b11_0 - l6_11 * b6_0;
         let swap = a8_2.abs() > a7_2.abs();
         let (mut a7_2, mut a8_2) = if swap { (a8_2, a7_2) } else { (a7_2, a8_2) };
         let (mut a7_3, mut a8_3) = if swap { (a8_3, a7_3) } else { (a7_3, a8_3) };
@@ -5247,31 +5881,44 @@ pub mod delta {
             (a7_11, a11_11)
         };
         let (mut b7_0, mut b11_0) = if swap { (b11_0, b7_0) } else { (b7_0, b11_0) };
-        let inv7 = ::mechgen_runtime::block::pivot_reciprocal(a7_2, tol, 7)?;
+        let m = a7_2.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 7,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv7 = T::ONE / a7_2;
         let l7_8 = a8_2 * inv7;
-        a8_3 -= l7_8 * a7_3;
-        a8_9 -= l7_8 * a7_9;
-        a8_10 -= l7_8 * a7_10;
-        a8_11 -= l7_8 * a7_11;
-        b8_0 -= l7_8 * b7_0;
+        a8_3 = a8_3 - l7_8 * a7_3;
+        a8_9 = a8_9 - l7_8 * a7_9;
+        a8_10 = a8_10 - l7_8 * a7_10;
+        a8_11 = a8_11 - l7_8 * a7_11;
+        b8_0 = b8_0 - l7_8 * b7_0;
         let l7_9 = a9_2 * inv7;
-        a9_3 -= l7_9 * a7_3;
-        a9_9 -= l7_9 * a7_9;
-        a9_10 -= l7_9 * a7_10;
-        a9_11 -= l7_9 * a7_11;
-        b9_0 -= l7_9 * b7_0;
+        a9_3 = a9_3 - l7_9 * a7_3;
+        a9_9 = a9_9 - l7_9 * a7_9;
+        a9_10 = a9_10 - l7_9 * a7_10;
+        a9_11 = a9_11 - l7_9 * a7_11;
+        b9_0 = b9_0 - l7_9 * b7_0;
         let l7_10 = a10_2 * inv7;
-        a10_3 -= l7_10 * a7_3;
-        a10_9 -= l7_10 * a7_9;
-        a10_10 -= l7_10 * a7_10;
-        a10_11 -= l7_10 * a7_11;
-        b10_0 -= l7_10 * b7_0;
+        a10_3 = a10_3 - l7_10 * a7_3;
+        a10_9 = a10_9 - l7_10 * a7_9;
+        a10_10 = a10_10 - l7_10 * a7_10;
+        a10_11 = a10_11 - l7_10 * a7_11;
+        b10_0 = b10_0 - l7_10 * b7_0;
         let l7_11 = a11_2 * inv7;
-        a11_3 -= l7_11 * a7_3;
-        a11_9 -= l7_11 * a7_9;
-        a11_10 -= l7_11 * a7_10;
-        a11_11 -= l7_11 * a7_11;
-        b11_0 -= l7_11 * b7_0;
+        a11_3 = a11_3 - l7_11 * a7_3;
+        a11_9 = a11_9 - l7_11 * a7_9;
+        a11_10 = a11_10 - l7_11 * a7_10;
+        a11_11 = a11_11 - l7_11 * a7_11;
+        b11_0 = b11_0 - l7_11 * b7_0;
         let swap = a9_3.abs() > a8_3.abs();
         let (mut a8_3, mut a9_3) = if swap { (a9_3, a8_3) } else { (a8_3, a9_3) };
         let (mut a8_9, mut a9_9) = if swap { (a9_9, a8_9) } else { (a8_9, a9_9) };
@@ -5306,22 +5953,35 @@ pub mod delta {
             (a8_11, a11_11)
         };
         let (mut b8_0, mut b11_0) = if swap { (b11_0, b8_0) } else { (b8_0, b11_0) };
-        let inv8 = ::mechgen_runtime::block::pivot_reciprocal(a8_3, tol, 8)?;
+        let m = a8_3.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 8,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv8 = T::ONE / a8_3;
         let l8_9 = a9_3 * inv8;
-        a9_9 -= l8_9 * a8_9;
-        a9_10 -= l8_9 * a8_10;
-        a9_11 -= l8_9 * a8_11;
-        b9_0 -= l8_9 * b8_0;
+        a9_9 = a9_9 - l8_9 * a8_9;
+        a9_10 = a9_10 - l8_9 * a8_10;
+        a9_11 = a9_11 - l8_9 * a8_11;
+        b9_0 = b9_0 - l8_9 * b8_0;
         let l8_10 = a10_3 * inv8;
-        a10_9 -= l8_10 * a8_9;
-        a10_10 -= l8_10 * a8_10;
-        a10_11 -= l8_10 * a8_11;
-        b10_0 -= l8_10 * b8_0;
+        a10_9 = a10_9 - l8_10 * a8_9;
+        a10_10 = a10_10 - l8_10 * a8_10;
+        a10_11 = a10_11 - l8_10 * a8_11;
+        b10_0 = b10_0 - l8_10 * b8_0;
         let l8_11 = a11_3 * inv8;
-        a11_9 -= l8_11 * a8_9;
-        a11_10 -= l8_11 * a8_10;
-        a11_11 -= l8_11 * a8_11;
-        b11_0 -= l8_11 * b8_0;
+        a11_9 = a11_9 - l8_11 * a8_9;
+        a11_10 = a11_10 - l8_11 * a8_10;
+        a11_11 = a11_11 - l8_11 * a8_11;
+        b11_0 = b11_0 - l8_11 * b8_0;
         let swap = a10_9.abs() > a9_9.abs();
         let (mut a9_9, mut a10_9) = if swap { (a10_9, a9_9) } else { (a9_9, a10_9) };
         let (mut a9_10, mut a10_10) = if swap {
@@ -5348,15 +6008,28 @@ pub mod delta {
             (a9_11, a11_11)
         };
         let (mut b9_0, mut b11_0) = if swap { (b11_0, b9_0) } else { (b9_0, b11_0) };
-        let inv9 = ::mechgen_runtime::block::pivot_reciprocal(a9_9, tol, 9)?;
+        let m = a9_9.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 9,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv9 = T::ONE / a9_9;
         let l9_10 = a10_9 * inv9;
-        a10_10 -= l9_10 * a9_10;
-        a10_11 -= l9_10 * a9_11;
-        b10_0 -= l9_10 * b9_0;
+        a10_10 = a10_10 - l9_10 * a9_10;
+        a10_11 = a10_11 - l9_10 * a9_11;
+        b10_0 = b10_0 - l9_10 * b9_0;
         let l9_11 = a11_9 * inv9;
-        a11_10 -= l9_11 * a9_10;
-        a11_11 -= l9_11 * a9_11;
-        b11_0 -= l9_11 * b9_0;
+        a11_10 = a11_10 - l9_11 * a9_10;
+        a11_11 = a11_11 - l9_11 * a9_11;
+        b11_0 = b11_0 - l9_11 * b9_0;
         let swap = a11_10.abs() > a10_10.abs();
         let (mut a10_10, mut a11_10) = if swap {
             (a11_10, a10_10)
@@ -5369,11 +6042,37 @@ pub mod delta {
             (a10_11, a11_11)
         };
         let (mut b10_0, mut b11_0) = if swap { (b11_0, b10_0) } else { (b10_0, b11_0) };
-        let inv10 = ::mechgen_runtime::block::pivot_reciprocal(a10_10, tol, 10)?;
+        let m = a10_10.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 10,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv10 = T::ONE / a10_10;
         let l10_11 = a11_10 * inv10;
-        a11_11 -= l10_11 * a10_11;
-        b11_0 -= l10_11 * b10_0;
-        let inv11 = ::mechgen_runtime::block::pivot_reciprocal(a11_11, tol, 11)?;
+        a11_11 = a11_11 - l10_11 * a10_11;
+        b11_0 = b11_0 - l10_11 * b10_0;
+        let m = a11_11.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 11,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv11 = T::ONE / a11_11;
         let x11_0 = b11_0 * inv11;
         let x10_0 = (b10_0 - a10_11 * x11_0) * inv10;
         let x9_0 = (b9_0 - a9_10 * x10_0 - a9_11 * x11_0) * inv9;

@@ -3,12 +3,12 @@
 // Operation counts (add includes sub; negations are free):
 //   pose_left: 4 add, 2 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2
 //   pose_right: 4 add, 2 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2
-//   chain_poses: 8 add, 4 mul, 0 div, 4 sin_cos, 0 sqrt, 0 atan2 (calls pose_left, pose_right)
+//   chain_poses: 8 add, 4 mul, 0 div, 4 sin_cos, 0 sqrt, 0 atan2
 //   task_pose: 4 add, 2 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2 (calls pose_left)
 //   constraint_residual: 10 add, 4 mul, 0 div, 4 sin_cos, 0 sqrt, 0 atan2
 //   jacobian_left: 3 add, 2 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2
 //   jacobian_right: 3 add, 2 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2
-//   stacked_jacobian: 6 add, 4 mul, 0 div, 4 sin_cos, 0 sqrt, 0 atan2 (calls jacobian_left, jacobian_right)
+//   stacked_jacobian: 6 add, 4 mul, 0 div, 4 sin_cos, 0 sqrt, 0 atan2
 //   constraint_jacobian: 6 add, 4 mul, 0 div, 4 sin_cos, 0 sqrt, 0 atan2
 //   manipulator_jacobian: 3 add, 2 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2 (calls jacobian_left)
 //   partitions: 6 add, 4 mul, 0 div, 4 sin_cos, 0 sqrt, 0 atan2
@@ -135,9 +135,39 @@ pub mod five_bar {
         }
     }
     /// The end-frame pose of every chain, in chain order (eq. 1).
+    /// One body for all chains: their sines and cosines in one batch, and the terms they share computed once.
     #[inline]
     pub fn chain_poses<T: Real>(q: &[T; N]) -> [::mechgen_runtime::Pose2<T>; N_CHAINS] {
-        [pose_left(q), pose_right(q)]
+        let q_theta1 = q[0];
+        let q_theta3 = q[2];
+        let t_theta3_e69b = q_theta1 + q_theta3;
+        let q_theta2 = q[1];
+        let q_theta4 = q[3];
+        let t_theta4_c132 = q_theta2 + q_theta4;
+        let (
+            [s_theta1,
+            s_theta3_e69b,
+            s_theta2,
+            s_theta4_c132,
+            ],
+            [c_theta1,
+            c_theta3_e69b,
+            c_theta2,
+            c_theta4_c132,
+            ],
+        ) = T::sin_cos_batch([q_theta1, t_theta3_e69b, q_theta2, t_theta4_c132]);
+        [
+            ::mechgen_runtime::Pose2 {
+                x: T::from_f64(-0.5) + (c_theta1 + T::from_f64(1.4) * c_theta3_e69b),
+                y: s_theta1 + T::from_f64(1.4) * s_theta3_e69b,
+                phi: t_theta3_e69b,
+            },
+            ::mechgen_runtime::Pose2 {
+                x: T::from_f64(0.5) + (c_theta2 + T::from_f64(1.4) * c_theta4_c132),
+                y: s_theta2 + T::from_f64(1.4) * s_theta4_c132,
+                phi: t_theta4_c132,
+            },
+        ]
     }
     /// Pose of the task frame: the end frame of chain `left` (eq. 1).
     #[inline]
@@ -213,17 +243,38 @@ pub mod five_bar {
         ]
     }
     /// The stacked Jacobian J (eq. 22, 42, 52): chain blocks of `TWIST` rows, one column per joint.
+    /// One body for all chains: their sines and cosines in one batch, and the terms they share computed once.
     #[inline]
     pub fn stacked_jacobian<T: Real>(q: &[T; N]) -> Matrix<T, 6, N> {
-        let j_left = jacobian_left(q);
-        let j_right = jacobian_right(q);
+        let q_theta1 = q[0];
+        let q_theta3 = q[2];
+        let t_theta3_e69b = q_theta1 + q_theta3;
+        let q_theta2 = q[1];
+        let q_theta4 = q[3];
+        let t_theta4_c132 = q_theta2 + q_theta4;
+        let (
+            [s_theta1,
+            s_theta3_e69b,
+            s_theta2,
+            s_theta4_c132,
+            ],
+            [c_theta1,
+            c_theta3_e69b,
+            c_theta2,
+            c_theta4_c132,
+            ],
+        ) = T::sin_cos_batch([q_theta1, t_theta3_e69b, q_theta2, t_theta4_c132]);
+        let t_theta3_5ba7 = T::from_f64(1.4) * c_theta3_e69b;
+        let t_theta3_7ff7 = T::from_f64(1.4) * s_theta3_e69b;
+        let t_theta4_ff5c = T::from_f64(1.4) * c_theta4_c132;
+        let t_theta4_5193 = T::from_f64(1.4) * s_theta4_c132;
         [
-            [j_left[0][0], T::ZERO, j_left[0][1], T::ZERO],
-            [j_left[1][0], T::ZERO, j_left[1][1], T::ZERO],
-            [j_left[2][0], T::ZERO, j_left[2][1], T::ZERO],
-            [T::ZERO, j_right[0][0], T::ZERO, j_right[0][1]],
-            [T::ZERO, j_right[1][0], T::ZERO, j_right[1][1]],
-            [T::ZERO, j_right[2][0], T::ZERO, j_right[2][1]],
+            [-(s_theta1 + t_theta3_7ff7), T::ZERO, -t_theta3_7ff7, T::ZERO],
+            [c_theta1 + t_theta3_5ba7, T::ZERO, t_theta3_5ba7, T::ZERO],
+            [T::ONE, T::ZERO, T::ONE, T::ZERO],
+            [T::ZERO, -(s_theta2 + t_theta4_5193), T::ZERO, -t_theta4_5193],
+            [T::ZERO, c_theta2 + t_theta4_ff5c, T::ZERO, t_theta4_ff5c],
+            [T::ZERO, T::ONE, T::ZERO, T::ONE],
         ]
     }
     /// The constraint Jacobian J_c = Ã J (eq. 3, 24), Ã = [I −I 0 …; I 0 −I …] per closure.
@@ -444,7 +495,12 @@ pub mod five_bar {
     /// check their results for overflow; unused entries of X are dead code
     /// once this is inlined.
     #[inline(always)]
-    #[allow(unused_mut, unused_assignments)]
+    #[allow(
+        unused_mut,
+        unused_assignments,
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::assign_op_pattern
+    )]
     pub fn solve_jcp<T: Real>(
         jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
         jca: &Matrix<T, N_CONSTRAINTS, N_ACTIVE>,
@@ -474,12 +530,38 @@ pub mod five_bar {
         let (mut a0_1, mut a1_1) = if swap { (a1_1, a0_1) } else { (a0_1, a1_1) };
         let (mut b0_0, mut b1_0) = if swap { (b1_0, b0_0) } else { (b0_0, b1_0) };
         let (mut b0_1, mut b1_1) = if swap { (b1_1, b0_1) } else { (b0_1, b1_1) };
-        let inv0 = ::mechgen_runtime::block::pivot_reciprocal(a0_0, tol, 0)?;
+        let m = a0_0.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 0,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv0 = T::ONE / a0_0;
         let l0_1 = a1_0 * inv0;
-        a1_1 -= l0_1 * a0_1;
-        b1_0 -= l0_1 * b0_0;
-        b1_1 -= l0_1 * b0_1;
-        let inv1 = ::mechgen_runtime::block::pivot_reciprocal(a1_1, tol, 1)?;
+        a1_1 = a1_1 - l0_1 * a0_1;
+        b1_0 = b1_0 - l0_1 * b0_0;
+        b1_1 = b1_1 - l0_1 * b0_1;
+        let m = a1_1.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 1,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv1 = T::ONE / a1_1;
         let x1_0 = b1_0 * inv1;
         let x1_1 = b1_1 * inv1;
         let x0_0 = (b0_0 - a0_1 * x1_0) * inv0;
@@ -526,7 +608,12 @@ pub mod five_bar {
     /// check their results for overflow; unused entries of X are dead code
     /// once this is inlined.
     #[inline(always)]
-    #[allow(unused_mut, unused_assignments)]
+    #[allow(
+        unused_mut,
+        unused_assignments,
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::assign_op_pattern
+    )]
     pub fn solve_newton<T: Real>(
         jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
         jca: &Matrix<T, N_CONSTRAINTS, 1>,
@@ -552,11 +639,37 @@ pub mod five_bar {
         let (mut a0_0, mut a1_0) = if swap { (a1_0, a0_0) } else { (a0_0, a1_0) };
         let (mut a0_1, mut a1_1) = if swap { (a1_1, a0_1) } else { (a0_1, a1_1) };
         let (mut b0_0, mut b1_0) = if swap { (b1_0, b0_0) } else { (b0_0, b1_0) };
-        let inv0 = ::mechgen_runtime::block::pivot_reciprocal(a0_0, tol, 0)?;
+        let m = a0_0.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 0,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv0 = T::ONE / a0_0;
         let l0_1 = a1_0 * inv0;
-        a1_1 -= l0_1 * a0_1;
-        b1_0 -= l0_1 * b0_0;
-        let inv1 = ::mechgen_runtime::block::pivot_reciprocal(a1_1, tol, 1)?;
+        a1_1 = a1_1 - l0_1 * a0_1;
+        b1_0 = b1_0 - l0_1 * b0_0;
+        let m = a1_1.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 1,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv1 = T::ONE / a1_1;
         let x1_0 = b1_0 * inv1;
         let x0_0 = (b0_0 - a0_1 * x1_0) * inv0;
         Ok([[x0_0], [x1_0]])

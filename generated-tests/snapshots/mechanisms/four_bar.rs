@@ -3,12 +3,12 @@
 // Operation counts (add includes sub; negations are free):
 //   pose_chain1: 4 add, 4 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2
 //   pose_chain2: 4 add, 4 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2
-//   chain_poses: 8 add, 8 mul, 0 div, 4 sin_cos, 0 sqrt, 0 atan2 (calls pose_chain1, pose_chain2)
+//   chain_poses: 8 add, 8 mul, 0 div, 4 sin_cos, 0 sqrt, 0 atan2
 //   task_pose: 4 add, 4 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2 (calls pose_chain1)
 //   constraint_residual: 12 add, 12 mul, 0 div, 4 sin_cos, 0 sqrt, 1 atan2
 //   jacobian_chain1: 3 add, 4 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2
 //   jacobian_chain2: 3 add, 4 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2
-//   stacked_jacobian: 6 add, 8 mul, 0 div, 4 sin_cos, 0 sqrt, 0 atan2 (calls jacobian_chain1, jacobian_chain2)
+//   stacked_jacobian: 6 add, 8 mul, 0 div, 4 sin_cos, 0 sqrt, 0 atan2
 //   constraint_jacobian: 6 add, 8 mul, 0 div, 4 sin_cos, 0 sqrt, 0 atan2
 //   manipulator_jacobian: 3 add, 4 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2 (calls jacobian_chain1)
 //   partitions: 6 add, 8 mul, 0 div, 4 sin_cos, 0 sqrt, 0 atan2
@@ -145,9 +145,41 @@ pub mod four_bar {
         }
     }
     /// The end-frame pose of every chain, in chain order (eq. 1).
+    /// One body for all chains: their sines and cosines in one batch, and the terms they share computed once.
     #[inline]
     pub fn chain_poses<T: Real>(q: &[T; N]) -> [::mechgen_runtime::Pose2<T>; N_CHAINS] {
-        [pose_chain1(q), pose_chain2(q)]
+        let q_theta1 = q[0];
+        let q_theta3 = q[2];
+        let t_theta3_e69b = q_theta1 + q_theta3;
+        let q_theta2 = q[1];
+        let q_theta4 = q[3];
+        let t_theta4_c132 = q_theta2 + q_theta4;
+        let (
+            [s_theta1,
+            s_theta3_e69b,
+            s_theta2,
+            s_theta4_c132,
+            ],
+            [c_theta1,
+            c_theta3_e69b,
+            c_theta2,
+            c_theta4_c132,
+            ],
+        ) = T::sin_cos_batch([q_theta1, t_theta3_e69b, q_theta2, t_theta4_c132]);
+        [
+            ::mechgen_runtime::Pose2 {
+                x: T::from_f64(-0.5)
+                    + (T::from_f64(1.2) * c_theta1 + T::from_f64(2.0) * c_theta3_e69b),
+                y: T::from_f64(1.2) * s_theta1 + T::from_f64(2.0) * s_theta3_e69b,
+                phi: t_theta3_e69b,
+            },
+            ::mechgen_runtime::Pose2 {
+                x: T::from_f64(0.5)
+                    + (T::from_f64(1.4) * c_theta2 + T::from_f64(1.4) * c_theta4_c132),
+                y: T::from_f64(1.4) * s_theta2 + T::from_f64(1.4) * s_theta4_c132,
+                phi: t_theta4_c132,
+            },
+        ]
     }
     /// Pose of the task frame: the end frame of chain `chain1` (eq. 1).
     #[inline]
@@ -229,17 +261,58 @@ pub mod four_bar {
         ]
     }
     /// The stacked Jacobian J (eq. 22, 42, 52): chain blocks of `TWIST` rows, one column per joint.
+    /// One body for all chains: their sines and cosines in one batch, and the terms they share computed once.
     #[inline]
     pub fn stacked_jacobian<T: Real>(q: &[T; N]) -> Matrix<T, 6, N> {
-        let j_chain1 = jacobian_chain1(q);
-        let j_chain2 = jacobian_chain2(q);
+        let q_theta1 = q[0];
+        let q_theta3 = q[2];
+        let t_theta3_e69b = q_theta1 + q_theta3;
+        let q_theta2 = q[1];
+        let q_theta4 = q[3];
+        let t_theta4_c132 = q_theta2 + q_theta4;
+        let (
+            [s_theta1,
+            s_theta3_e69b,
+            s_theta2,
+            s_theta4_c132,
+            ],
+            [c_theta1,
+            c_theta3_e69b,
+            c_theta2,
+            c_theta4_c132,
+            ],
+        ) = T::sin_cos_batch([q_theta1, t_theta3_e69b, q_theta2, t_theta4_c132]);
+        let t_theta3_5ba7 = T::from_f64(2.0) * c_theta3_e69b;
+        let t_theta3_7ff7 = T::from_f64(2.0) * s_theta3_e69b;
+        let t_theta4_ff5c = T::from_f64(1.4) * c_theta4_c132;
+        let t_theta4_5193 = T::from_f64(1.4) * s_theta4_c132;
         [
-            [j_chain1[0][0], T::ZERO, j_chain1[0][1], T::ZERO],
-            [j_chain1[1][0], T::ZERO, j_chain1[1][1], T::ZERO],
-            [j_chain1[2][0], T::ZERO, j_chain1[2][1], T::ZERO],
-            [T::ZERO, j_chain2[0][0], T::ZERO, j_chain2[0][1]],
-            [T::ZERO, j_chain2[1][0], T::ZERO, j_chain2[1][1]],
-            [T::ZERO, j_chain2[2][0], T::ZERO, j_chain2[2][1]],
+            [
+                -(T::from_f64(1.2) * s_theta1 + t_theta3_7ff7),
+                T::ZERO,
+                -t_theta3_7ff7,
+                T::ZERO,
+            ],
+            [
+                T::from_f64(1.2) * c_theta1 + t_theta3_5ba7,
+                T::ZERO,
+                t_theta3_5ba7,
+                T::ZERO,
+            ],
+            [T::ONE, T::ZERO, T::ONE, T::ZERO],
+            [
+                T::ZERO,
+                -(T::from_f64(1.4) * s_theta2 + t_theta4_5193),
+                T::ZERO,
+                -t_theta4_5193,
+            ],
+            [
+                T::ZERO,
+                T::from_f64(1.4) * c_theta2 + t_theta4_ff5c,
+                T::ZERO,
+                t_theta4_ff5c,
+            ],
+            [T::ZERO, T::ONE, T::ZERO, T::ONE],
         ]
     }
     /// The constraint Jacobian J_c = Ã J (eq. 3, 24), Ã = [I −I 0 …; I 0 −I …] per closure.
@@ -489,7 +562,12 @@ pub mod four_bar {
     /// check their results for overflow; unused entries of X are dead code
     /// once this is inlined.
     #[inline(always)]
-    #[allow(unused_mut, unused_assignments)]
+    #[allow(
+        unused_mut,
+        unused_assignments,
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::assign_op_pattern
+    )]
     pub fn solve_jcp<T: Real>(
         jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
         jca: &Matrix<T, N_CONSTRAINTS, N_ACTIVE>,
@@ -534,24 +612,63 @@ pub mod four_bar {
         let (mut a0_1, mut a2_1) = if swap { (a2_1, a0_1) } else { (a0_1, a2_1) };
         let (mut a0_2, mut a2_2) = if swap { (a2_2, a0_2) } else { (a0_2, a2_2) };
         let (mut b0_0, mut b2_0) = if swap { (b2_0, b0_0) } else { (b0_0, b2_0) };
-        let inv0 = ::mechgen_runtime::block::pivot_reciprocal(a0_0, tol, 0)?;
+        let m = a0_0.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 0,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv0 = T::ONE / a0_0;
         let l0_1 = a1_0 * inv0;
-        a1_1 -= l0_1 * a0_1;
-        a1_2 -= l0_1 * a0_2;
-        b1_0 -= l0_1 * b0_0;
+        a1_1 = a1_1 - l0_1 * a0_1;
+        a1_2 = a1_2 - l0_1 * a0_2;
+        b1_0 = b1_0 - l0_1 * b0_0;
         let l0_2 = a2_0 * inv0;
-        a2_1 -= l0_2 * a0_1;
-        a2_2 -= l0_2 * a0_2;
-        b2_0 -= l0_2 * b0_0;
+        a2_1 = a2_1 - l0_2 * a0_1;
+        a2_2 = a2_2 - l0_2 * a0_2;
+        b2_0 = b2_0 - l0_2 * b0_0;
         let swap = a2_1.abs() > a1_1.abs();
         let (mut a1_1, mut a2_1) = if swap { (a2_1, a1_1) } else { (a1_1, a2_1) };
         let (mut a1_2, mut a2_2) = if swap { (a2_2, a1_2) } else { (a1_2, a2_2) };
         let (mut b1_0, mut b2_0) = if swap { (b2_0, b1_0) } else { (b1_0, b2_0) };
-        let inv1 = ::mechgen_runtime::block::pivot_reciprocal(a1_1, tol, 1)?;
+        let m = a1_1.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 1,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv1 = T::ONE / a1_1;
         let l1_2 = a2_1 * inv1;
-        a2_2 -= l1_2 * a1_2;
-        b2_0 -= l1_2 * b1_0;
-        let inv2 = ::mechgen_runtime::block::pivot_reciprocal(a2_2, tol, 2)?;
+        a2_2 = a2_2 - l1_2 * a1_2;
+        b2_0 = b2_0 - l1_2 * b1_0;
+        let m = a2_2.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 2,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv2 = T::ONE / a2_2;
         let x2_0 = b2_0 * inv2;
         let x1_0 = (b1_0 - a1_2 * x2_0) * inv1;
         let x0_0 = (b0_0 - a0_1 * x1_0 - a0_2 * x2_0) * inv0;
@@ -597,7 +714,12 @@ pub mod four_bar {
     /// check their results for overflow; unused entries of X are dead code
     /// once this is inlined.
     #[inline(always)]
-    #[allow(unused_mut, unused_assignments)]
+    #[allow(
+        unused_mut,
+        unused_assignments,
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::assign_op_pattern
+    )]
     pub fn solve_newton<T: Real>(
         jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
         jca: &Matrix<T, N_CONSTRAINTS, 1>,
@@ -642,24 +764,63 @@ pub mod four_bar {
         let (mut a0_1, mut a2_1) = if swap { (a2_1, a0_1) } else { (a0_1, a2_1) };
         let (mut a0_2, mut a2_2) = if swap { (a2_2, a0_2) } else { (a0_2, a2_2) };
         let (mut b0_0, mut b2_0) = if swap { (b2_0, b0_0) } else { (b0_0, b2_0) };
-        let inv0 = ::mechgen_runtime::block::pivot_reciprocal(a0_0, tol, 0)?;
+        let m = a0_0.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 0,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv0 = T::ONE / a0_0;
         let l0_1 = a1_0 * inv0;
-        a1_1 -= l0_1 * a0_1;
-        a1_2 -= l0_1 * a0_2;
-        b1_0 -= l0_1 * b0_0;
+        a1_1 = a1_1 - l0_1 * a0_1;
+        a1_2 = a1_2 - l0_1 * a0_2;
+        b1_0 = b1_0 - l0_1 * b0_0;
         let l0_2 = a2_0 * inv0;
-        a2_1 -= l0_2 * a0_1;
-        a2_2 -= l0_2 * a0_2;
-        b2_0 -= l0_2 * b0_0;
+        a2_1 = a2_1 - l0_2 * a0_1;
+        a2_2 = a2_2 - l0_2 * a0_2;
+        b2_0 = b2_0 - l0_2 * b0_0;
         let swap = a2_1.abs() > a1_1.abs();
         let (mut a1_1, mut a2_1) = if swap { (a2_1, a1_1) } else { (a1_1, a2_1) };
         let (mut a1_2, mut a2_2) = if swap { (a2_2, a1_2) } else { (a1_2, a2_2) };
         let (mut b1_0, mut b2_0) = if swap { (b2_0, b1_0) } else { (b1_0, b2_0) };
-        let inv1 = ::mechgen_runtime::block::pivot_reciprocal(a1_1, tol, 1)?;
+        let m = a1_1.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 1,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv1 = T::ONE / a1_1;
         let l1_2 = a2_1 * inv1;
-        a2_2 -= l1_2 * a1_2;
-        b2_0 -= l1_2 * b1_0;
-        let inv2 = ::mechgen_runtime::block::pivot_reciprocal(a2_2, tol, 2)?;
+        a2_2 = a2_2 - l1_2 * a1_2;
+        b2_0 = b2_0 - l1_2 * b1_0;
+        let m = a2_2.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 2,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv2 = T::ONE / a2_2;
         let x2_0 = b2_0 * inv2;
         let x1_0 = (b1_0 - a1_2 * x2_0) * inv1;
         let x0_0 = (b0_0 - a0_1 * x1_0 - a0_2 * x2_0) * inv0;

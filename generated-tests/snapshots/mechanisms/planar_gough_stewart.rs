@@ -4,13 +4,13 @@
 //   pose_leg1: 6 add, 4 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2
 //   pose_leg2: 6 add, 4 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2
 //   pose_leg3: 6 add, 4 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2
-//   chain_poses: 18 add, 12 mul, 0 div, 6 sin_cos, 0 sqrt, 0 atan2 (calls pose_leg1, pose_leg2, pose_leg3)
+//   chain_poses: 18 add, 12 mul, 0 div, 6 sin_cos, 0 sqrt, 0 atan2
 //   task_pose: 6 add, 4 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2 (calls pose_leg1)
 //   constraint_residual: 26 add, 20 mul, 0 div, 9 sin_cos, 0 sqrt, 2 atan2
 //   jacobian_leg1: 3 add, 4 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2
 //   jacobian_leg2: 3 add, 4 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2
 //   jacobian_leg3: 3 add, 4 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2
-//   stacked_jacobian: 9 add, 12 mul, 0 div, 6 sin_cos, 0 sqrt, 0 atan2 (calls jacobian_leg1, jacobian_leg2, jacobian_leg3)
+//   stacked_jacobian: 9 add, 12 mul, 0 div, 6 sin_cos, 0 sqrt, 0 atan2
 //   constraint_jacobian: 9 add, 12 mul, 0 div, 6 sin_cos, 0 sqrt, 0 atan2
 //   manipulator_jacobian: 3 add, 4 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2 (calls jacobian_leg1)
 //   partitions: 9 add, 12 mul, 0 div, 6 sin_cos, 0 sqrt, 0 atan2
@@ -216,9 +216,67 @@ pub mod planar_gough_stewart {
         }
     }
     /// The end-frame pose of every chain, in chain order (eq. 1).
+    /// One body for all chains: their sines and cosines in one batch, and the terms they share computed once.
     #[inline]
     pub fn chain_poses<T: Real>(q: &[T; N]) -> [::mechgen_runtime::Pose2<T>; N_CHAINS] {
-        [pose_leg1(q), pose_leg2(q), pose_leg3(q)]
+        let q_theta1 = q[0];
+        let q_d2 = q[1];
+        let q_theta3 = q[2];
+        let t_theta3_e69b = q_theta1 + q_theta3;
+        let q_theta4 = q[3];
+        let q_d5 = q[4];
+        let q_theta6 = q[5];
+        let t_theta6_658d = q_theta4 + q_theta6;
+        let q_theta7 = q[6];
+        let q_d8 = q[7];
+        let q_theta9 = q[8];
+        let t_theta9_ed23 = q_theta7 + q_theta9;
+        let (
+            [s_theta1,
+            s_theta3_e69b,
+            s_theta4,
+            s_theta6_658d,
+            s_theta7,
+            s_theta9_ed23,
+            ],
+            [c_theta1,
+            c_theta3_e69b,
+            c_theta4,
+            c_theta6_658d,
+            c_theta7,
+            c_theta9_ed23,
+            ],
+        ) = T::sin_cos_batch([
+            q_theta1,
+            t_theta3_e69b,
+            q_theta4,
+            t_theta6_658d,
+            q_theta7,
+            t_theta9_ed23,
+        ]);
+        [
+            ::mechgen_runtime::Pose2 {
+                x: T::from_f64(0.00000000000000012246467991473532)
+                    + (q_d2 * c_theta1 + T::from_f64(0.5) * c_theta3_e69b),
+                y: T::from_f64(2.0)
+                    + (q_d2 * s_theta1 + T::from_f64(0.5) * s_theta3_e69b),
+                phi: t_theta3_e69b + T::from_f64(2.6179938779914944),
+            },
+            ::mechgen_runtime::Pose2 {
+                x: T::from_f64(-1.7320508075688772)
+                    + (q_d5 * c_theta4 + T::from_f64(0.5) * c_theta6_658d),
+                y: T::from_f64(-1.0000000000000002)
+                    + (q_d5 * s_theta4 + T::from_f64(0.5) * s_theta6_658d),
+                phi: t_theta6_658d + T::from_f64(0.5235987755982987),
+            },
+            ::mechgen_runtime::Pose2 {
+                x: T::from_f64(1.7320508075688767)
+                    + (q_d8 * c_theta7 + T::from_f64(0.5) * c_theta9_ed23),
+                y: T::from_f64(-1.0000000000000009)
+                    + (q_d8 * s_theta7 + T::from_f64(0.5) * s_theta9_ed23),
+                phi: t_theta9_ed23 + T::from_f64(-::core::f64::consts::FRAC_PI_2),
+            },
+        ]
     }
     /// Pose of the task frame: the end frame of chain `leg1` (eq. 1).
     #[inline]
@@ -364,16 +422,55 @@ pub mod planar_gough_stewart {
         ]
     }
     /// The stacked Jacobian J (eq. 22, 42, 52): chain blocks of `TWIST` rows, one column per joint.
+    /// One body for all chains: their sines and cosines in one batch, and the terms they share computed once.
     #[inline]
     pub fn stacked_jacobian<T: Real>(q: &[T; N]) -> Matrix<T, 9, N> {
-        let j_leg1 = jacobian_leg1(q);
-        let j_leg2 = jacobian_leg2(q);
-        let j_leg3 = jacobian_leg3(q);
+        let q_theta1 = q[0];
+        let q_d2 = q[1];
+        let q_theta3 = q[2];
+        let t_theta3_e69b = q_theta1 + q_theta3;
+        let q_theta4 = q[3];
+        let q_d5 = q[4];
+        let q_theta6 = q[5];
+        let t_theta6_658d = q_theta4 + q_theta6;
+        let q_theta7 = q[6];
+        let q_d8 = q[7];
+        let q_theta9 = q[8];
+        let t_theta9_ed23 = q_theta7 + q_theta9;
+        let (
+            [s_theta1,
+            s_theta3_e69b,
+            s_theta4,
+            s_theta6_658d,
+            s_theta7,
+            s_theta9_ed23,
+            ],
+            [c_theta1,
+            c_theta3_e69b,
+            c_theta4,
+            c_theta6_658d,
+            c_theta7,
+            c_theta9_ed23,
+            ],
+        ) = T::sin_cos_batch([
+            q_theta1,
+            t_theta3_e69b,
+            q_theta4,
+            t_theta6_658d,
+            q_theta7,
+            t_theta9_ed23,
+        ]);
+        let t_theta3_5ba7 = T::from_f64(0.5) * c_theta3_e69b;
+        let t_theta3_7ff7 = T::from_f64(0.5) * s_theta3_e69b;
+        let t_theta6_5c4c = T::from_f64(0.5) * c_theta6_658d;
+        let t_theta6_a8ee = T::from_f64(0.5) * s_theta6_658d;
+        let t_theta9_eef5 = T::from_f64(0.5) * c_theta9_ed23;
+        let t_theta9_f718 = T::from_f64(0.5) * s_theta9_ed23;
         [
             [
-                j_leg1[0][0],
-                j_leg1[0][1],
-                j_leg1[0][2],
+                -(q_d2 * s_theta1 + t_theta3_7ff7),
+                c_theta1,
+                -t_theta3_7ff7,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -382,9 +479,9 @@ pub mod planar_gough_stewart {
                 T::ZERO,
             ],
             [
-                j_leg1[1][0],
-                j_leg1[1][1],
-                j_leg1[1][2],
+                q_d2 * c_theta1 + t_theta3_5ba7,
+                s_theta1,
+                t_theta3_5ba7,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -393,9 +490,9 @@ pub mod planar_gough_stewart {
                 T::ZERO,
             ],
             [
-                j_leg1[2][0],
-                j_leg1[2][1],
-                j_leg1[2][2],
+                T::ONE,
+                T::ZERO,
+                T::ONE,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -407,9 +504,9 @@ pub mod planar_gough_stewart {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg2[0][0],
-                j_leg2[0][1],
-                j_leg2[0][2],
+                -(q_d5 * s_theta4 + t_theta6_a8ee),
+                c_theta4,
+                -t_theta6_a8ee,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -418,9 +515,9 @@ pub mod planar_gough_stewart {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg2[1][0],
-                j_leg2[1][1],
-                j_leg2[1][2],
+                q_d5 * c_theta4 + t_theta6_5c4c,
+                s_theta4,
+                t_theta6_5c4c,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -429,9 +526,9 @@ pub mod planar_gough_stewart {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg2[2][0],
-                j_leg2[2][1],
-                j_leg2[2][2],
+                T::ONE,
+                T::ZERO,
+                T::ONE,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -443,9 +540,9 @@ pub mod planar_gough_stewart {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg3[0][0],
-                j_leg3[0][1],
-                j_leg3[0][2],
+                -(q_d8 * s_theta7 + t_theta9_f718),
+                c_theta7,
+                -t_theta9_f718,
             ],
             [
                 T::ZERO,
@@ -454,9 +551,9 @@ pub mod planar_gough_stewart {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg3[1][0],
-                j_leg3[1][1],
-                j_leg3[1][2],
+                q_d8 * c_theta7 + t_theta9_eef5,
+                s_theta7,
+                t_theta9_eef5,
             ],
             [
                 T::ZERO,
@@ -465,9 +562,9 @@ pub mod planar_gough_stewart {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg3[2][0],
-                j_leg3[2][1],
-                j_leg3[2][2],
+                T::ONE,
+                T::ZERO,
+                T::ONE,
             ],
         ]
     }
@@ -1017,7 +1114,12 @@ pub mod planar_gough_stewart {
     /// check their results for overflow; unused entries of X are dead code
     /// once this is inlined.
     #[inline(always)]
-    #[allow(unused_mut, unused_assignments)]
+    #[allow(
+        unused_mut,
+        unused_assignments,
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::assign_op_pattern
+    )]
     pub fn solve_jcp<T: Real>(
         jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
         jca: &Matrix<T, N_CONSTRAINTS, N_ACTIVE>,
@@ -1094,31 +1196,57 @@ pub mod planar_gough_stewart {
         let (mut a0_3, mut a2_3) = if swap { (a2_3, a0_3) } else { (a0_3, a2_3) };
         let (mut b0_0, mut b2_0) = if swap { (b2_0, b0_0) } else { (b0_0, b2_0) };
         let (mut b0_1, mut b2_1) = if swap { (b2_1, b0_1) } else { (b0_1, b2_1) };
-        let inv0 = ::mechgen_runtime::block::pivot_reciprocal(a0_2, tol, 0)?;
+        let m = a0_2.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 0,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv0 = T::ONE / a0_2;
         let l0_1 = a1_2 * inv0;
-        a1_0 -= l0_1 * a0_0;
-        a1_1 -= l0_1 * a0_1;
-        a1_3 -= l0_1 * a0_3;
-        b1_0 -= l0_1 * b0_0;
-        b1_1 -= l0_1 * b0_1;
+        a1_0 = a1_0 - l0_1 * a0_0;
+        a1_1 = a1_1 - l0_1 * a0_1;
+        a1_3 = a1_3 - l0_1 * a0_3;
+        b1_0 = b1_0 - l0_1 * b0_0;
+        b1_1 = b1_1 - l0_1 * b0_1;
         let l0_2 = a2_2 * inv0;
-        a2_0 -= l0_2 * a0_0;
-        a2_1 -= l0_2 * a0_1;
-        a2_3 -= l0_2 * a0_3;
-        b2_0 -= l0_2 * b0_0;
-        b2_1 -= l0_2 * b0_1;
+        a2_0 = a2_0 - l0_2 * a0_0;
+        a2_1 = a2_1 - l0_2 * a0_1;
+        a2_3 = a2_3 - l0_2 * a0_3;
+        b2_0 = b2_0 - l0_2 * b0_0;
+        b2_1 = b2_1 - l0_2 * b0_1;
         let swap = a2_3.abs() > a1_3.abs();
         let (mut a1_0, mut a2_0) = if swap { (a2_0, a1_0) } else { (a1_0, a2_0) };
         let (mut a1_1, mut a2_1) = if swap { (a2_1, a1_1) } else { (a1_1, a2_1) };
         let (mut a1_3, mut a2_3) = if swap { (a2_3, a1_3) } else { (a1_3, a2_3) };
         let (mut b1_0, mut b2_0) = if swap { (b2_0, b1_0) } else { (b1_0, b2_0) };
         let (mut b1_1, mut b2_1) = if swap { (b2_1, b1_1) } else { (b1_1, b2_1) };
-        let inv1 = ::mechgen_runtime::block::pivot_reciprocal(a1_3, tol, 1)?;
+        let m = a1_3.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 1,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv1 = T::ONE / a1_3;
         let l1_2 = a2_3 * inv1;
-        a2_0 -= l1_2 * a1_0;
-        a2_1 -= l1_2 * a1_1;
-        b2_0 -= l1_2 * b1_0;
-        b2_1 -= l1_2 * b1_1;
+        a2_0 = a2_0 - l1_2 * a1_0;
+        a2_1 = a2_1 - l1_2 * a1_1;
+        b2_0 = b2_0 - l1_2 * b1_0;
+        b2_1 = b2_1 - l1_2 * b1_1;
         let mut a3_0 = jcp[3][0];
         let mut a3_1 = jcp[3][1];
         let mut a3_4 = jcp[3][4];
@@ -1151,31 +1279,57 @@ pub mod planar_gough_stewart {
         let (mut a3_5, mut a5_5) = if swap { (a5_5, a3_5) } else { (a3_5, a5_5) };
         let (mut b3_0, mut b5_0) = if swap { (b5_0, b3_0) } else { (b3_0, b5_0) };
         let (mut b3_2, mut b5_2) = if swap { (b5_2, b3_2) } else { (b3_2, b5_2) };
-        let inv2 = ::mechgen_runtime::block::pivot_reciprocal(a3_4, tol, 2)?;
+        let m = a3_4.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 2,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv2 = T::ONE / a3_4;
         let l2_4 = a4_4 * inv2;
-        a4_0 -= l2_4 * a3_0;
-        a4_1 -= l2_4 * a3_1;
-        a4_5 -= l2_4 * a3_5;
-        b4_0 -= l2_4 * b3_0;
-        b4_2 -= l2_4 * b3_2;
+        a4_0 = a4_0 - l2_4 * a3_0;
+        a4_1 = a4_1 - l2_4 * a3_1;
+        a4_5 = a4_5 - l2_4 * a3_5;
+        b4_0 = b4_0 - l2_4 * b3_0;
+        b4_2 = b4_2 - l2_4 * b3_2;
         let l2_5 = a5_4 * inv2;
-        a5_0 -= l2_5 * a3_0;
-        a5_1 -= l2_5 * a3_1;
-        a5_5 -= l2_5 * a3_5;
-        b5_0 -= l2_5 * b3_0;
-        b5_2 -= l2_5 * b3_2;
+        a5_0 = a5_0 - l2_5 * a3_0;
+        a5_1 = a5_1 - l2_5 * a3_1;
+        a5_5 = a5_5 - l2_5 * a3_5;
+        b5_0 = b5_0 - l2_5 * b3_0;
+        b5_2 = b5_2 - l2_5 * b3_2;
         let swap = a5_5.abs() > a4_5.abs();
         let (mut a4_0, mut a5_0) = if swap { (a5_0, a4_0) } else { (a4_0, a5_0) };
         let (mut a4_1, mut a5_1) = if swap { (a5_1, a4_1) } else { (a4_1, a5_1) };
         let (mut a4_5, mut a5_5) = if swap { (a5_5, a4_5) } else { (a4_5, a5_5) };
         let (mut b4_0, mut b5_0) = if swap { (b5_0, b4_0) } else { (b4_0, b5_0) };
         let (mut b4_2, mut b5_2) = if swap { (b5_2, b4_2) } else { (b4_2, b5_2) };
-        let inv3 = ::mechgen_runtime::block::pivot_reciprocal(a4_5, tol, 3)?;
+        let m = a4_5.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 3,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv3 = T::ONE / a4_5;
         let l3_5 = a5_5 * inv3;
-        a5_0 -= l3_5 * a4_0;
-        a5_1 -= l3_5 * a4_1;
-        b5_0 -= l3_5 * b4_0;
-        b5_2 -= l3_5 * b4_2;
+        a5_0 = a5_0 - l3_5 * a4_0;
+        a5_1 = a5_1 - l3_5 * a4_1;
+        b5_0 = b5_0 - l3_5 * b4_0;
+        b5_2 = b5_2 - l3_5 * b4_2;
         let mut b2_2 = T::ZERO;
         let mut b5_1 = T::ZERO;
         let swap = a5_0.abs() > a2_0.abs();
@@ -1184,13 +1338,39 @@ pub mod planar_gough_stewart {
         let (mut b2_0, mut b5_0) = if swap { (b5_0, b2_0) } else { (b2_0, b5_0) };
         let (mut b2_1, mut b5_1) = if swap { (b5_1, b2_1) } else { (b2_1, b5_1) };
         let (mut b2_2, mut b5_2) = if swap { (b5_2, b2_2) } else { (b2_2, b5_2) };
-        let inv4 = ::mechgen_runtime::block::pivot_reciprocal(a2_0, tol, 4)?;
+        let m = a2_0.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 4,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv4 = T::ONE / a2_0;
         let l4_5 = a5_0 * inv4;
-        a5_1 -= l4_5 * a2_1;
-        b5_0 -= l4_5 * b2_0;
-        b5_1 -= l4_5 * b2_1;
-        b5_2 -= l4_5 * b2_2;
-        let inv5 = ::mechgen_runtime::block::pivot_reciprocal(a5_1, tol, 5)?;
+        a5_1 = a5_1 - l4_5 * a2_1;
+        b5_0 = b5_0 - l4_5 * b2_0;
+        b5_1 = b5_1 - l4_5 * b2_1;
+        b5_2 = b5_2 - l4_5 * b2_2;
+        let m = a5_1.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 5,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv5 = T::ONE / a5_1;
         let x1_0 = b5_0 * inv5;
         let x1_1 = b5_1 * inv5;
         let x1_2 = b5_2 * inv5;
@@ -1270,7 +1450,12 @@ pub mod planar_gough_stewart {
     /// check their results for overflow; unused entries of X are dead code
     /// once this is inlined.
     #[inline(always)]
-    #[allow(unused_mut, unused_assignments)]
+    #[allow(
+        unused_mut,
+        unused_assignments,
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::assign_op_pattern
+    )]
     pub fn solve_newton<T: Real>(
         jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
         jca: &Matrix<T, N_CONSTRAINTS, 1>,
@@ -1341,27 +1526,53 @@ pub mod planar_gough_stewart {
         let (mut a0_2, mut a2_2) = if swap { (a2_2, a0_2) } else { (a0_2, a2_2) };
         let (mut a0_3, mut a2_3) = if swap { (a2_3, a0_3) } else { (a0_3, a2_3) };
         let (mut b0_0, mut b2_0) = if swap { (b2_0, b0_0) } else { (b0_0, b2_0) };
-        let inv0 = ::mechgen_runtime::block::pivot_reciprocal(a0_2, tol, 0)?;
+        let m = a0_2.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 0,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv0 = T::ONE / a0_2;
         let l0_1 = a1_2 * inv0;
-        a1_0 -= l0_1 * a0_0;
-        a1_1 -= l0_1 * a0_1;
-        a1_3 -= l0_1 * a0_3;
-        b1_0 -= l0_1 * b0_0;
+        a1_0 = a1_0 - l0_1 * a0_0;
+        a1_1 = a1_1 - l0_1 * a0_1;
+        a1_3 = a1_3 - l0_1 * a0_3;
+        b1_0 = b1_0 - l0_1 * b0_0;
         let l0_2 = a2_2 * inv0;
-        a2_0 -= l0_2 * a0_0;
-        a2_1 -= l0_2 * a0_1;
-        a2_3 -= l0_2 * a0_3;
-        b2_0 -= l0_2 * b0_0;
+        a2_0 = a2_0 - l0_2 * a0_0;
+        a2_1 = a2_1 - l0_2 * a0_1;
+        a2_3 = a2_3 - l0_2 * a0_3;
+        b2_0 = b2_0 - l0_2 * b0_0;
         let swap = a2_3.abs() > a1_3.abs();
         let (mut a1_0, mut a2_0) = if swap { (a2_0, a1_0) } else { (a1_0, a2_0) };
         let (mut a1_1, mut a2_1) = if swap { (a2_1, a1_1) } else { (a1_1, a2_1) };
         let (mut a1_3, mut a2_3) = if swap { (a2_3, a1_3) } else { (a1_3, a2_3) };
         let (mut b1_0, mut b2_0) = if swap { (b2_0, b1_0) } else { (b1_0, b2_0) };
-        let inv1 = ::mechgen_runtime::block::pivot_reciprocal(a1_3, tol, 1)?;
+        let m = a1_3.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 1,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv1 = T::ONE / a1_3;
         let l1_2 = a2_3 * inv1;
-        a2_0 -= l1_2 * a1_0;
-        a2_1 -= l1_2 * a1_1;
-        b2_0 -= l1_2 * b1_0;
+        a2_0 = a2_0 - l1_2 * a1_0;
+        a2_1 = a2_1 - l1_2 * a1_1;
+        b2_0 = b2_0 - l1_2 * b1_0;
         let mut a3_0 = jcp[3][0];
         let mut a3_1 = jcp[3][1];
         let mut a3_4 = jcp[3][4];
@@ -1389,36 +1600,88 @@ pub mod planar_gough_stewart {
         let (mut a3_4, mut a5_4) = if swap { (a5_4, a3_4) } else { (a3_4, a5_4) };
         let (mut a3_5, mut a5_5) = if swap { (a5_5, a3_5) } else { (a3_5, a5_5) };
         let (mut b3_0, mut b5_0) = if swap { (b5_0, b3_0) } else { (b3_0, b5_0) };
-        let inv2 = ::mechgen_runtime::block::pivot_reciprocal(a3_4, tol, 2)?;
+        let m = a3_4.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 2,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv2 = T::ONE / a3_4;
         let l2_4 = a4_4 * inv2;
-        a4_0 -= l2_4 * a3_0;
-        a4_1 -= l2_4 * a3_1;
-        a4_5 -= l2_4 * a3_5;
-        b4_0 -= l2_4 * b3_0;
+        a4_0 = a4_0 - l2_4 * a3_0;
+        a4_1 = a4_1 - l2_4 * a3_1;
+        a4_5 = a4_5 - l2_4 * a3_5;
+        b4_0 = b4_0 - l2_4 * b3_0;
         let l2_5 = a5_4 * inv2;
-        a5_0 -= l2_5 * a3_0;
-        a5_1 -= l2_5 * a3_1;
-        a5_5 -= l2_5 * a3_5;
-        b5_0 -= l2_5 * b3_0;
+        a5_0 = a5_0 - l2_5 * a3_0;
+        a5_1 = a5_1 - l2_5 * a3_1;
+        a5_5 = a5_5 - l2_5 * a3_5;
+        b5_0 = b5_0 - l2_5 * b3_0;
         let swap = a5_5.abs() > a4_5.abs();
         let (mut a4_0, mut a5_0) = if swap { (a5_0, a4_0) } else { (a4_0, a5_0) };
         let (mut a4_1, mut a5_1) = if swap { (a5_1, a4_1) } else { (a4_1, a5_1) };
         let (mut a4_5, mut a5_5) = if swap { (a5_5, a4_5) } else { (a4_5, a5_5) };
         let (mut b4_0, mut b5_0) = if swap { (b5_0, b4_0) } else { (b4_0, b5_0) };
-        let inv3 = ::mechgen_runtime::block::pivot_reciprocal(a4_5, tol, 3)?;
+        let m = a4_5.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 3,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv3 = T::ONE / a4_5;
         let l3_5 = a5_5 * inv3;
-        a5_0 -= l3_5 * a4_0;
-        a5_1 -= l3_5 * a4_1;
-        b5_0 -= l3_5 * b4_0;
+        a5_0 = a5_0 - l3_5 * a4_0;
+        a5_1 = a5_1 - l3_5 * a4_1;
+        b5_0 = b5_0 - l3_5 * b4_0;
         let swap = a5_0.abs() > a2_0.abs();
         let (mut a2_0, mut a5_0) = if swap { (a5_0, a2_0) } else { (a2_0, a5_0) };
         let (mut a2_1, mut a5_1) = if swap { (a5_1, a2_1) } else { (a2_1, a5_1) };
         let (mut b2_0, mut b5_0) = if swap { (b5_0, b2_0) } else { (b2_0, b5_0) };
-        let inv4 = ::mechgen_runtime::block::pivot_reciprocal(a2_0, tol, 4)?;
+        let m = a2_0.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 4,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv4 = T::ONE / a2_0;
         let l4_5 = a5_0 * inv4;
-        a5_1 -= l4_5 * a2_1;
-        b5_0 -= l4_5 * b2_0;
-        let inv5 = ::mechgen_runtime::block::pivot_reciprocal(a5_1, tol, 5)?;
+        a5_1 = a5_1 - l4_5 * a2_1;
+        b5_0 = b5_0 - l4_5 * b2_0;
+        let m = a5_1.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 5,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv5 = T::ONE / a5_1;
         let x1_0 = b5_0 * inv5;
         let x0_0 = (b2_0 - a2_1 * x1_0) * inv4;
         let x5_0 = (b4_0 - a4_0 * x0_0 - a4_1 * x1_0) * inv3;

@@ -5,14 +5,14 @@
 //   pose_rocker: 1 add, 2 mul, 0 div, 1 sin_cos, 0 sqrt, 0 atan2
 //   pose_ternary: 6 add, 4 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2
 //   pose_output: 1 add, 2 mul, 0 div, 1 sin_cos, 0 sqrt, 0 atan2
-//   chain_poses: 11 add, 12 mul, 0 div, 6 sin_cos, 0 sqrt, 0 atan2 (calls pose_crank, pose_rocker, pose_ternary, pose_output)
+//   chain_poses: 11 add, 12 mul, 0 div, 6 sin_cos, 0 sqrt, 0 atan2
 //   task_pose: 1 add, 2 mul, 0 div, 1 sin_cos, 0 sqrt, 0 atan2 (calls pose_output)
 //   constraint_residual: 15 add, 12 mul, 0 div, 6 sin_cos, 0 sqrt, 0 atan2
 //   jacobian_crank: 3 add, 4 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2
 //   jacobian_rocker: 0 add, 2 mul, 0 div, 1 sin_cos, 0 sqrt, 0 atan2
 //   jacobian_ternary: 5 add, 4 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2
 //   jacobian_output: 0 add, 2 mul, 0 div, 1 sin_cos, 0 sqrt, 0 atan2
-//   stacked_jacobian: 8 add, 12 mul, 0 div, 6 sin_cos, 0 sqrt, 0 atan2 (calls jacobian_crank, jacobian_rocker, jacobian_ternary, jacobian_output)
+//   stacked_jacobian: 8 add, 12 mul, 0 div, 6 sin_cos, 0 sqrt, 0 atan2
 //   constraint_jacobian: 8 add, 12 mul, 0 div, 6 sin_cos, 0 sqrt, 0 atan2
 //   manipulator_jacobian: 0 add, 2 mul, 0 div, 1 sin_cos, 0 sqrt, 0 atan2 (calls jacobian_output)
 //   partitions: 8 add, 12 mul, 0 div, 6 sin_cos, 0 sqrt, 0 atan2
@@ -181,9 +181,64 @@ pub mod six_bar_watt {
         }
     }
     /// The end-frame pose of every chain, in chain order (eq. 1).
+    /// One body for all chains: their sines and cosines in one batch, and the terms they share computed once.
     #[inline]
     pub fn chain_poses<T: Real>(q: &[T; N]) -> [::mechgen_runtime::Pose2<T>; N_CHAINS] {
-        [pose_crank(q), pose_rocker(q), pose_ternary(q), pose_output(q)]
+        let q_theta1 = q[0];
+        let q_theta3 = q[2];
+        let t_theta3_e69b = q_theta1 + q_theta3;
+        let q_theta2 = q[1];
+        let t_theta2_00ab = q_theta2 + T::from_f64(0.9);
+        let q_theta5 = q[3];
+        let t_theta5_0ee1 = T::from_f64(0.9) + (q_theta2 + q_theta5);
+        let q_theta6 = q[4];
+        let (
+            [s_theta1,
+            s_theta3_e69b,
+            s_theta2,
+            s_theta2_00ab,
+            s_theta5_0ee1,
+            s_theta6,
+            ],
+            [c_theta1,
+            c_theta3_e69b,
+            c_theta2,
+            c_theta2_00ab,
+            c_theta5_0ee1,
+            c_theta6,
+            ],
+        ) = T::sin_cos_batch([
+            q_theta1,
+            t_theta3_e69b,
+            q_theta2,
+            t_theta2_00ab,
+            t_theta5_0ee1,
+            q_theta6,
+        ]);
+        [
+            ::mechgen_runtime::Pose2 {
+                x: T::from_f64(0.4) * c_theta1 + T::from_f64(1.2) * c_theta3_e69b,
+                y: T::from_f64(0.4) * s_theta1 + T::from_f64(1.2) * s_theta3_e69b,
+                phi: t_theta3_e69b,
+            },
+            ::mechgen_runtime::Pose2 {
+                x: T::ONE + T::from_f64(0.9) * c_theta2,
+                y: T::from_f64(0.9) * s_theta2,
+                phi: q_theta2,
+            },
+            ::mechgen_runtime::Pose2 {
+                x: T::ONE
+                    + (T::from_f64(0.6) * c_theta2_00ab
+                        + T::from_f64(1.3) * c_theta5_0ee1),
+                y: T::from_f64(0.6) * s_theta2_00ab + T::from_f64(1.3) * s_theta5_0ee1,
+                phi: t_theta5_0ee1,
+            },
+            ::mechgen_runtime::Pose2 {
+                x: T::from_f64(2.2) + T::from_f64(0.8) * c_theta6,
+                y: T::from_f64(0.8) * s_theta6,
+                phi: q_theta6,
+            },
+        ]
     }
     /// Pose of the task frame: the end frame of chain `output` (eq. 1).
     #[inline]
@@ -292,25 +347,81 @@ pub mod six_bar_watt {
         [[-(T::from_f64(0.8) * s_theta6)], [T::from_f64(0.8) * c_theta6], [T::ONE]]
     }
     /// The stacked Jacobian J (eq. 22, 42, 52): chain blocks of `TWIST` rows, one column per joint.
+    /// One body for all chains: their sines and cosines in one batch, and the terms they share computed once.
     #[inline]
     pub fn stacked_jacobian<T: Real>(q: &[T; N]) -> Matrix<T, 12, N> {
-        let j_crank = jacobian_crank(q);
-        let j_rocker = jacobian_rocker(q);
-        let j_ternary = jacobian_ternary(q);
-        let j_output = jacobian_output(q);
+        let q_theta1 = q[0];
+        let q_theta3 = q[2];
+        let t_theta3_e69b = q_theta1 + q_theta3;
+        let q_theta2 = q[1];
+        let t_theta2_00ab = q_theta2 + T::from_f64(0.9);
+        let q_theta5 = q[3];
+        let t_theta5_0ee1 = T::from_f64(0.9) + (q_theta2 + q_theta5);
+        let q_theta6 = q[4];
+        let (
+            [s_theta1,
+            s_theta3_e69b,
+            s_theta2,
+            s_theta2_00ab,
+            s_theta5_0ee1,
+            s_theta6,
+            ],
+            [c_theta1,
+            c_theta3_e69b,
+            c_theta2,
+            c_theta2_00ab,
+            c_theta5_0ee1,
+            c_theta6,
+            ],
+        ) = T::sin_cos_batch([
+            q_theta1,
+            t_theta3_e69b,
+            q_theta2,
+            t_theta2_00ab,
+            t_theta5_0ee1,
+            q_theta6,
+        ]);
+        let t_theta3_5ba7 = T::from_f64(1.2) * c_theta3_e69b;
+        let t_theta3_7ff7 = T::from_f64(1.2) * s_theta3_e69b;
+        let t_theta5_7e39 = T::from_f64(1.3) * c_theta5_0ee1;
+        let t_theta5_84b1 = T::from_f64(1.3) * s_theta5_0ee1;
         [
-            [j_crank[0][0], T::ZERO, j_crank[0][1], T::ZERO, T::ZERO],
-            [j_crank[1][0], T::ZERO, j_crank[1][1], T::ZERO, T::ZERO],
-            [j_crank[2][0], T::ZERO, j_crank[2][1], T::ZERO, T::ZERO],
-            [T::ZERO, j_rocker[0][0], T::ZERO, T::ZERO, T::ZERO],
-            [T::ZERO, j_rocker[1][0], T::ZERO, T::ZERO, T::ZERO],
-            [T::ZERO, j_rocker[2][0], T::ZERO, T::ZERO, T::ZERO],
-            [T::ZERO, j_ternary[0][0], T::ZERO, j_ternary[0][1], T::ZERO],
-            [T::ZERO, j_ternary[1][0], T::ZERO, j_ternary[1][1], T::ZERO],
-            [T::ZERO, j_ternary[2][0], T::ZERO, j_ternary[2][1], T::ZERO],
-            [T::ZERO, T::ZERO, T::ZERO, T::ZERO, j_output[0][0]],
-            [T::ZERO, T::ZERO, T::ZERO, T::ZERO, j_output[1][0]],
-            [T::ZERO, T::ZERO, T::ZERO, T::ZERO, j_output[2][0]],
+            [
+                -(T::from_f64(0.4) * s_theta1 + t_theta3_7ff7),
+                T::ZERO,
+                -t_theta3_7ff7,
+                T::ZERO,
+                T::ZERO,
+            ],
+            [
+                T::from_f64(0.4) * c_theta1 + t_theta3_5ba7,
+                T::ZERO,
+                t_theta3_5ba7,
+                T::ZERO,
+                T::ZERO,
+            ],
+            [T::ONE, T::ZERO, T::ONE, T::ZERO, T::ZERO],
+            [T::ZERO, -(T::from_f64(0.9) * s_theta2), T::ZERO, T::ZERO, T::ZERO],
+            [T::ZERO, T::from_f64(0.9) * c_theta2, T::ZERO, T::ZERO, T::ZERO],
+            [T::ZERO, T::ONE, T::ZERO, T::ZERO, T::ZERO],
+            [
+                T::ZERO,
+                -(T::from_f64(0.6) * s_theta2_00ab + t_theta5_84b1),
+                T::ZERO,
+                -t_theta5_84b1,
+                T::ZERO,
+            ],
+            [
+                T::ZERO,
+                T::from_f64(0.6) * c_theta2_00ab + t_theta5_7e39,
+                T::ZERO,
+                t_theta5_7e39,
+                T::ZERO,
+            ],
+            [T::ZERO, T::ONE, T::ZERO, T::ONE, T::ZERO],
+            [T::ZERO, T::ZERO, T::ZERO, T::ZERO, -(T::from_f64(0.8) * s_theta6)],
+            [T::ZERO, T::ZERO, T::ZERO, T::ZERO, T::from_f64(0.8) * c_theta6],
+            [T::ZERO, T::ZERO, T::ZERO, T::ZERO, T::ONE],
         ]
     }
     /// The constraint Jacobian J_c = Ã J (eq. 3, 24), Ã = [I −I 0 …; I 0 −I …] per closure.
@@ -642,7 +753,12 @@ pub mod six_bar_watt {
     /// check their results for overflow; unused entries of X are dead code
     /// once this is inlined.
     #[inline(always)]
-    #[allow(unused_mut, unused_assignments)]
+    #[allow(
+        unused_mut,
+        unused_assignments,
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::assign_op_pattern
+    )]
     pub fn solve_jcp<T: Real>(
         jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
         jca: &Matrix<T, N_CONSTRAINTS, N_ACTIVE>,
@@ -676,10 +792,23 @@ pub mod six_bar_watt {
         let (mut a0_0, mut a1_0) = if swap { (a1_0, a0_0) } else { (a0_0, a1_0) };
         let (mut a0_1, mut a1_1) = if swap { (a1_1, a0_1) } else { (a0_1, a1_1) };
         let (mut b0_0, mut b1_0) = if swap { (b1_0, b0_0) } else { (b0_0, b1_0) };
-        let inv0 = ::mechgen_runtime::block::pivot_reciprocal(a0_1, tol, 0)?;
+        let m = a0_1.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 0,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv0 = T::ONE / a0_1;
         let l0_1 = a1_1 * inv0;
-        a1_0 -= l0_1 * a0_0;
-        b1_0 -= l0_1 * b0_0;
+        a1_0 = a1_0 - l0_1 * a0_0;
+        b1_0 = b1_0 - l0_1 * b0_0;
         let mut a2_0 = jcp[2][0];
         let mut a2_2 = jcp[2][2];
         let mut a2_3 = jcp[2][3];
@@ -690,12 +819,51 @@ pub mod six_bar_watt {
         let (mut a2_0, mut a3_0) = if swap { (a3_0, a2_0) } else { (a2_0, a3_0) };
         let (mut a2_2, mut a3_2) = if swap { (a3_2, a2_2) } else { (a2_2, a3_2) };
         let (mut a2_3, mut a3_3) = if swap { (a3_3, a2_3) } else { (a2_3, a3_3) };
-        let inv1 = ::mechgen_runtime::block::pivot_reciprocal(a2_2, tol, 1)?;
+        let m = a2_2.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 1,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv1 = T::ONE / a2_2;
         let l1_3 = a3_2 * inv1;
-        a3_0 -= l1_3 * a2_0;
-        a3_3 -= l1_3 * a2_3;
-        let inv2 = ::mechgen_runtime::block::pivot_reciprocal(a3_3, tol, 2)?;
-        let inv3 = ::mechgen_runtime::block::pivot_reciprocal(a1_0, tol, 3)?;
+        a3_0 = a3_0 - l1_3 * a2_0;
+        a3_3 = a3_3 - l1_3 * a2_3;
+        let m = a3_3.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 2,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv2 = T::ONE / a3_3;
+        let m = a1_0.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 3,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv3 = T::ONE / a1_0;
         let x0_0 = b1_0 * inv3;
         let x3_0 = -(a3_0 * x0_0) * inv2;
         let x2_0 = (-(a2_0 * x0_0) - a2_3 * x3_0) * inv1;
@@ -742,7 +910,12 @@ pub mod six_bar_watt {
     /// check their results for overflow; unused entries of X are dead code
     /// once this is inlined.
     #[inline(always)]
-    #[allow(unused_mut, unused_assignments)]
+    #[allow(
+        unused_mut,
+        unused_assignments,
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::assign_op_pattern
+    )]
     pub fn solve_newton<T: Real>(
         jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
         jca: &Matrix<T, N_CONSTRAINTS, 1>,
@@ -777,10 +950,23 @@ pub mod six_bar_watt {
         let (mut a0_0, mut a1_0) = if swap { (a1_0, a0_0) } else { (a0_0, a1_0) };
         let (mut a0_1, mut a1_1) = if swap { (a1_1, a0_1) } else { (a0_1, a1_1) };
         let (mut b0_0, mut b1_0) = if swap { (b1_0, b0_0) } else { (b0_0, b1_0) };
-        let inv0 = ::mechgen_runtime::block::pivot_reciprocal(a0_1, tol, 0)?;
+        let m = a0_1.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 0,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv0 = T::ONE / a0_1;
         let l0_1 = a1_1 * inv0;
-        a1_0 -= l0_1 * a0_0;
-        b1_0 -= l0_1 * b0_0;
+        a1_0 = a1_0 - l0_1 * a0_0;
+        b1_0 = b1_0 - l0_1 * b0_0;
         let mut a2_0 = jcp[2][0];
         let mut a2_2 = jcp[2][2];
         let mut a2_3 = jcp[2][3];
@@ -794,13 +980,52 @@ pub mod six_bar_watt {
         let (mut a2_2, mut a3_2) = if swap { (a3_2, a2_2) } else { (a2_2, a3_2) };
         let (mut a2_3, mut a3_3) = if swap { (a3_3, a2_3) } else { (a2_3, a3_3) };
         let (mut b2_0, mut b3_0) = if swap { (b3_0, b2_0) } else { (b2_0, b3_0) };
-        let inv1 = ::mechgen_runtime::block::pivot_reciprocal(a2_2, tol, 1)?;
+        let m = a2_2.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 1,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv1 = T::ONE / a2_2;
         let l1_3 = a3_2 * inv1;
-        a3_0 -= l1_3 * a2_0;
-        a3_3 -= l1_3 * a2_3;
-        b3_0 -= l1_3 * b2_0;
-        let inv2 = ::mechgen_runtime::block::pivot_reciprocal(a3_3, tol, 2)?;
-        let inv3 = ::mechgen_runtime::block::pivot_reciprocal(a1_0, tol, 3)?;
+        a3_0 = a3_0 - l1_3 * a2_0;
+        a3_3 = a3_3 - l1_3 * a2_3;
+        b3_0 = b3_0 - l1_3 * b2_0;
+        let m = a3_3.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 2,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv2 = T::ONE / a3_3;
+        let m = a1_0.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 3,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv3 = T::ONE / a1_0;
         let x0_0 = b1_0 * inv3;
         let x3_0 = (b3_0 - a3_0 * x0_0) * inv2;
         let x2_0 = (b2_0 - a2_0 * x0_0 - a2_3 * x3_0) * inv1;

@@ -335,7 +335,12 @@ pub mod slider_crank {
     /// check their results for overflow; unused entries of X are dead code
     /// once this is inlined.
     #[inline(always)]
-    #[allow(unused_mut, unused_assignments)]
+    #[allow(
+        unused_mut,
+        unused_assignments,
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::assign_op_pattern
+    )]
     pub fn solve_jcp<T: Real>(
         jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
         jca: &Matrix<T, N_CONSTRAINTS, N_ACTIVE>,
@@ -353,10 +358,36 @@ pub mod slider_crank {
         let mut a0_0 = jcp[0][0];
         let mut a0_1 = jcp[0][1];
         let mut b0_0 = jca[0][0];
-        let inv0 = ::mechgen_runtime::block::pivot_reciprocal(a0_1, tol, 0)?;
+        let m = a0_1.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 0,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv0 = T::ONE / a0_1;
         let mut a1_0 = jcp[1][0];
         let mut b1_0 = jca[1][0];
-        let inv1 = ::mechgen_runtime::block::pivot_reciprocal(a1_0, tol, 1)?;
+        let m = a1_0.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 1,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv1 = T::ONE / a1_0;
         let x0_0 = b1_0 * inv1;
         let x1_0 = (b0_0 - a0_0 * x0_0) * inv0;
         Ok([[x0_0], [x1_0]])
@@ -401,7 +432,12 @@ pub mod slider_crank {
     /// check their results for overflow; unused entries of X are dead code
     /// once this is inlined.
     #[inline(always)]
-    #[allow(unused_mut, unused_assignments)]
+    #[allow(
+        unused_mut,
+        unused_assignments,
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::assign_op_pattern
+    )]
     pub fn solve_newton<T: Real>(
         jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
         jca: &Matrix<T, N_CONSTRAINTS, 1>,
@@ -419,10 +455,36 @@ pub mod slider_crank {
         let mut a0_0 = jcp[0][0];
         let mut a0_1 = jcp[0][1];
         let mut b0_0 = jca[0][0];
-        let inv0 = ::mechgen_runtime::block::pivot_reciprocal(a0_1, tol, 0)?;
+        let m = a0_1.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 0,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv0 = T::ONE / a0_1;
         let mut a1_0 = jcp[1][0];
         let mut b1_0 = jca[1][0];
-        let inv1 = ::mechgen_runtime::block::pivot_reciprocal(a1_0, tol, 1)?;
+        let m = a1_0.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 1,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv1 = T::ONE / a1_0;
         let x0_0 = b1_0 * inv1;
         let x1_0 = (b0_0 - a0_0 * x0_0) * inv0;
         Ok([[x0_0], [x1_0]])

@@ -7,7 +7,7 @@
 //   pose_leg4: 29 add, 55 mul, 0 div, 5 sin_cos, 0 sqrt, 0 atan2
 //   pose_leg5: 29 add, 55 mul, 0 div, 5 sin_cos, 0 sqrt, 0 atan2
 //   pose_leg6: 29 add, 55 mul, 0 div, 5 sin_cos, 0 sqrt, 0 atan2
-//   chain_poses: 174 add, 330 mul, 0 div, 30 sin_cos, 0 sqrt, 0 atan2 (calls pose_leg1, pose_leg2, pose_leg3, pose_leg4, pose_leg5, pose_leg6)
+//   chain_poses: 174 add, 330 mul, 0 div, 30 sin_cos, 0 sqrt, 0 atan2
 //   task_pose: 29 add, 55 mul, 0 div, 5 sin_cos, 0 sqrt, 0 atan2 (calls pose_leg1)
 //   constraint_residual: 264 add, 435 mul, 0 div, 30 sin_cos, 0 sqrt, 0 atan2
 //   jacobian_leg1: 42 add, 85 mul, 0 div, 5 sin_cos, 0 sqrt, 0 atan2
@@ -16,7 +16,7 @@
 //   jacobian_leg4: 42 add, 85 mul, 0 div, 5 sin_cos, 0 sqrt, 0 atan2
 //   jacobian_leg5: 42 add, 85 mul, 0 div, 5 sin_cos, 0 sqrt, 0 atan2
 //   jacobian_leg6: 42 add, 85 mul, 0 div, 5 sin_cos, 0 sqrt, 0 atan2
-//   stacked_jacobian: 252 add, 510 mul, 0 div, 30 sin_cos, 0 sqrt, 0 atan2 (calls jacobian_leg1, jacobian_leg2, jacobian_leg3, jacobian_leg4, jacobian_leg5, jacobian_leg6)
+//   stacked_jacobian: 252 add, 510 mul, 0 div, 30 sin_cos, 0 sqrt, 0 atan2
 //   constraint_jacobian: 262 add, 510 mul, 0 div, 30 sin_cos, 0 sqrt, 0 atan2
 //   manipulator_jacobian: 42 add, 85 mul, 0 div, 5 sin_cos, 0 sqrt, 0 atan2 (calls jacobian_leg1)
 //   partitions: 262 add, 510 mul, 0 div, 30 sin_cos, 0 sqrt, 0 atan2
@@ -812,15 +812,453 @@ pub mod stewart_gough_6ups {
         }
     }
     /// The end-frame pose of every chain, in chain order (eq. 1).
+    /// One body for all chains: their sines and cosines in one batch, and the terms they share computed once.
     #[inline]
     pub fn chain_poses<T: Real>(q: &[T; N]) -> [::mechgen_runtime::Pose3<T>; N_CHAINS] {
+        let q_u1_x = q[0];
+        let q_u1_y = q[1];
+        let q_d1 = q[2];
+        let t_d1_3998_542 = q_d1 * T::from_f64(0.5205369638785167);
+        let t_d1_3998_c14 = q_d1 * T::from_f64(0.08052734855830754);
+        let t_d1_3998_547 = q_d1 * T::from_f64(0.8500333025066162);
+        let q_s1_x = q[3];
+        let q_s1_y = q[4];
+        let q_s1_z = q[5];
+        let q_u2_x = q[6];
+        let q_u2_y = q[7];
+        let q_d2 = q[8];
+        let t_d2_3bf4_576 = T::from_f64(0.5205369638785167) * q_d2;
+        let t_d2_3bf4_8fc = T::from_f64(0.08052734855830754) * q_d2;
+        let t_d2_3bf4_a13 = T::from_f64(0.8500333025066162) * q_d2;
+        let q_s2_x = q[9];
+        let q_s2_y = q[10];
+        let q_s2_z = q[11];
+        let q_u3_x = q[12];
+        let q_u3_y = q[13];
+        let q_d3 = q[14];
+        let t_d3_5bd9_31c = q_d3 * T::from_f64(0.33000721149015694);
+        let t_d3_5bd9_686 = q_d3 * T::from_f64(0.41053456004846445);
+        let t_d3_4465 = T::from_f64(0.8500333025066162) * q_d3;
+        let q_s3_x = q[15];
+        let q_s3_y = q[16];
+        let q_s3_z = q[17];
+        let q_u4_x = q[18];
+        let q_u4_y = q[19];
+        let q_d4 = q[20];
+        let t_d4_6765_ee1 = q_d4 * T::from_f64(0.1905297523883598);
+        let t_d4_6765_b9b = q_d4 * T::from_f64(0.49106190860677196);
+        let t_d4_3f89 = T::from_f64(0.8500333025066162) * q_d4;
+        let q_s4_x = q[21];
+        let q_s4_y = q[22];
+        let q_s4_z = q[23];
+        let q_u5_x = q[24];
+        let q_u5_y = q[25];
+        let q_d5 = q[26];
+        let t_d5_f32d = q_d5 * T::from_f64(0.19052975238835995);
+        let t_d5_876d_a7f = T::from_f64(0.49106190860677196) * q_d5;
+        let t_d5_876d_0ca = T::from_f64(0.8500333025066162) * q_d5;
+        let q_s5_x = q[27];
+        let q_s5_y = q[28];
+        let q_s5_z = q[29];
+        let q_u6_x = q[30];
+        let q_u6_y = q[31];
+        let q_d6 = q[32];
+        let t_d6_4be2_61b = q_d6 * T::from_f64(0.33000721149015655);
+        let t_d6_4be2_f84 = q_d6 * T::from_f64(0.4105345600484644);
+        let t_d6_85c6 = T::from_f64(0.8500333025066162) * q_d6;
+        let q_s6_x = q[33];
+        let q_s6_y = q[34];
+        let q_s6_z = q[35];
+        let (
+            [s_u1_x,
+            s_u1_y,
+            s_s1_x,
+            s_s1_y,
+            s_s1_z,
+            s_u2_x,
+            s_u2_y,
+            s_s2_x,
+            s_s2_y,
+            s_s2_z,
+            s_u3_x,
+            s_u3_y,
+            s_s3_x,
+            s_s3_y,
+            s_s3_z,
+            s_u4_x,
+            s_u4_y,
+            s_s4_x,
+            s_s4_y,
+            s_s4_z,
+            s_u5_x,
+            s_u5_y,
+            s_s5_x,
+            s_s5_y,
+            s_s5_z,
+            s_u6_x,
+            s_u6_y,
+            s_s6_x,
+            s_s6_y,
+            s_s6_z,
+            ],
+            [c_u1_x,
+            c_u1_y,
+            c_s1_x,
+            c_s1_y,
+            c_s1_z,
+            c_u2_x,
+            c_u2_y,
+            c_s2_x,
+            c_s2_y,
+            c_s2_z,
+            c_u3_x,
+            c_u3_y,
+            c_s3_x,
+            c_s3_y,
+            c_s3_z,
+            c_u4_x,
+            c_u4_y,
+            c_s4_x,
+            c_s4_y,
+            c_s4_z,
+            c_u5_x,
+            c_u5_y,
+            c_s5_x,
+            c_s5_y,
+            c_s5_z,
+            c_u6_x,
+            c_u6_y,
+            c_s6_x,
+            c_s6_y,
+            c_s6_z,
+            ],
+        ) = T::sin_cos_batch([
+            q_u1_x,
+            q_u1_y,
+            q_s1_x,
+            q_s1_y,
+            q_s1_z,
+            q_u2_x,
+            q_u2_y,
+            q_s2_x,
+            q_s2_y,
+            q_s2_z,
+            q_u3_x,
+            q_u3_y,
+            q_s3_x,
+            q_s3_y,
+            q_s3_z,
+            q_u4_x,
+            q_u4_y,
+            q_s4_x,
+            q_s4_y,
+            q_s4_z,
+            q_u5_x,
+            q_u5_y,
+            q_s5_x,
+            q_s5_y,
+            q_s5_z,
+            q_u6_x,
+            q_u6_y,
+            q_s6_x,
+            q_s6_y,
+            q_s6_z,
+        ]);
+        let t_u1_y_35d7 = s_u1_x * s_u1_y;
+        let t_u1_y_3e86 = s_u1_x * c_u1_y;
+        let t_u1_y_25eb = c_u1_x * s_u1_y;
+        let t_u1_y_ddfa = c_u1_x * c_u1_y;
+        let t_s1_x_5ed6 = s_u1_y * s_s1_x;
+        let t_s1_x_0605 = s_u1_y * c_s1_x;
+        let t_s1_x_d17f = c_u1_x * c_s1_x - t_u1_y_3e86 * s_s1_x;
+        let t_s1_x_6328 = -(c_u1_x * s_s1_x) - t_u1_y_3e86 * c_s1_x;
+        let t_s1_x_7576 = s_u1_x * c_s1_x + t_u1_y_ddfa * s_s1_x;
+        let t_s1_x_1192 = t_u1_y_ddfa * c_s1_x - s_u1_x * s_s1_x;
+        let t_s1_y_0218 = c_u1_y * c_s1_y - t_s1_x_0605 * s_s1_y;
+        let t_s1_y_9731 = t_u1_y_35d7 * c_s1_y - t_s1_x_6328 * s_s1_y;
+        let t_s1_y_df5c = -(t_u1_y_25eb * c_s1_y) - t_s1_x_1192 * s_s1_y;
+        let t_s1_z_9bc6 = t_s1_y_0218 * c_s1_z + t_s1_x_5ed6 * s_s1_z;
+        let t_s1_z_3d7e = t_s1_x_5ed6 * c_s1_z - t_s1_y_0218 * s_s1_z;
+        let t_s1_z_43f2 = t_s1_y_9731 * c_s1_z + t_s1_x_d17f * s_s1_z;
+        let t_s1_z_623d = t_s1_x_d17f * c_s1_z - t_s1_y_9731 * s_s1_z;
+        let t_s1_z_9d63 = t_s1_y_df5c * c_s1_z + t_s1_x_7576 * s_s1_z;
+        let t_s1_z_f7a6 = t_s1_x_7576 * c_s1_z - t_s1_y_df5c * s_s1_z;
+        let t_u2_y_9802 = s_u2_x * s_u2_y;
+        let t_u2_y_9981 = s_u2_x * c_u2_y;
+        let t_u2_y_a0f3 = c_u2_x * s_u2_y;
+        let t_u2_y_0d10 = c_u2_x * c_u2_y;
+        let t_s2_x_f9e9 = s_u2_y * s_s2_x;
+        let t_s2_x_e284 = s_u2_y * c_s2_x;
+        let t_s2_x_7081 = c_u2_x * c_s2_x - t_u2_y_9981 * s_s2_x;
+        let t_s2_x_eda5 = -(c_u2_x * s_s2_x) - t_u2_y_9981 * c_s2_x;
+        let t_s2_x_49d0 = s_u2_x * c_s2_x + t_u2_y_0d10 * s_s2_x;
+        let t_s2_x_6d52 = t_u2_y_0d10 * c_s2_x - s_u2_x * s_s2_x;
+        let t_s2_y_7a58 = c_u2_y * c_s2_y - t_s2_x_e284 * s_s2_y;
+        let t_s2_y_4163 = t_u2_y_9802 * c_s2_y - t_s2_x_eda5 * s_s2_y;
+        let t_s2_y_266c = -(t_u2_y_a0f3 * c_s2_y) - t_s2_x_6d52 * s_s2_y;
+        let t_s2_z_c88b = t_s2_y_7a58 * c_s2_z + t_s2_x_f9e9 * s_s2_z;
+        let t_s2_z_137e = t_s2_x_f9e9 * c_s2_z - t_s2_y_7a58 * s_s2_z;
+        let t_s2_z_c49b = t_s2_y_4163 * c_s2_z + t_s2_x_7081 * s_s2_z;
+        let t_s2_z_679c = t_s2_x_7081 * c_s2_z - t_s2_y_4163 * s_s2_z;
+        let t_s2_z_5740 = t_s2_y_266c * c_s2_z + t_s2_x_49d0 * s_s2_z;
+        let t_s2_z_1e75 = t_s2_x_49d0 * c_s2_z - t_s2_y_266c * s_s2_z;
+        let t_u3_y_bf77 = s_u3_x * s_u3_y;
+        let t_u3_y_4029 = s_u3_x * c_u3_y;
+        let t_u3_y_858b = c_u3_x * s_u3_y;
+        let t_u3_y_5a0d = c_u3_x * c_u3_y;
+        let t_s3_x_f399 = s_u3_y * s_s3_x;
+        let t_s3_x_3eae = s_u3_y * c_s3_x;
+        let t_s3_x_77f4 = c_u3_x * c_s3_x - t_u3_y_4029 * s_s3_x;
+        let t_s3_x_9a9b = -(c_u3_x * s_s3_x) - t_u3_y_4029 * c_s3_x;
+        let t_s3_x_193e = s_u3_x * c_s3_x + t_u3_y_5a0d * s_s3_x;
+        let t_s3_x_4d63 = t_u3_y_5a0d * c_s3_x - s_u3_x * s_s3_x;
+        let t_s3_y_c7e1 = c_u3_y * c_s3_y - t_s3_x_3eae * s_s3_y;
+        let t_s3_y_f811 = t_u3_y_bf77 * c_s3_y - t_s3_x_9a9b * s_s3_y;
+        let t_s3_y_ad1d = -(t_u3_y_858b * c_s3_y) - t_s3_x_4d63 * s_s3_y;
+        let t_s3_z_acc7 = t_s3_y_c7e1 * c_s3_z + t_s3_x_f399 * s_s3_z;
+        let t_s3_z_625a = t_s3_x_f399 * c_s3_z - t_s3_y_c7e1 * s_s3_z;
+        let t_s3_z_0940 = t_s3_y_f811 * c_s3_z + t_s3_x_77f4 * s_s3_z;
+        let t_s3_z_9c02 = t_s3_x_77f4 * c_s3_z - t_s3_y_f811 * s_s3_z;
+        let t_s3_z_3eb9 = t_s3_y_ad1d * c_s3_z + t_s3_x_193e * s_s3_z;
+        let t_s3_z_5cb3 = t_s3_x_193e * c_s3_z - t_s3_y_ad1d * s_s3_z;
+        let t_u4_y_e8d0 = s_u4_x * s_u4_y;
+        let t_u4_y_ebc9 = s_u4_x * c_u4_y;
+        let t_u4_y_034e = c_u4_x * s_u4_y;
+        let t_u4_y_a663 = c_u4_x * c_u4_y;
+        let t_s4_x_67c2 = s_u4_y * s_s4_x;
+        let t_s4_x_e3b5 = s_u4_y * c_s4_x;
+        let t_s4_x_8db3 = c_u4_x * c_s4_x - t_u4_y_ebc9 * s_s4_x;
+        let t_s4_x_b208 = -(c_u4_x * s_s4_x) - t_u4_y_ebc9 * c_s4_x;
+        let t_s4_x_7ca1 = s_u4_x * c_s4_x + t_u4_y_a663 * s_s4_x;
+        let t_s4_x_f542 = t_u4_y_a663 * c_s4_x - s_u4_x * s_s4_x;
+        let t_s4_y_0e71 = c_u4_y * c_s4_y - t_s4_x_e3b5 * s_s4_y;
+        let t_s4_y_75be = t_u4_y_e8d0 * c_s4_y - t_s4_x_b208 * s_s4_y;
+        let t_s4_y_4a82 = -(t_u4_y_034e * c_s4_y) - t_s4_x_f542 * s_s4_y;
+        let t_s4_z_7013 = t_s4_y_0e71 * c_s4_z + t_s4_x_67c2 * s_s4_z;
+        let t_s4_z_8073 = t_s4_x_67c2 * c_s4_z - t_s4_y_0e71 * s_s4_z;
+        let t_s4_z_21ab = t_s4_y_75be * c_s4_z + t_s4_x_8db3 * s_s4_z;
+        let t_s4_z_0b74 = t_s4_x_8db3 * c_s4_z - t_s4_y_75be * s_s4_z;
+        let t_s4_z_f0fe = t_s4_y_4a82 * c_s4_z + t_s4_x_7ca1 * s_s4_z;
+        let t_s4_z_be34 = t_s4_x_7ca1 * c_s4_z - t_s4_y_4a82 * s_s4_z;
+        let t_u5_y_1bba = s_u5_x * s_u5_y;
+        let t_u5_y_e23d = s_u5_x * c_u5_y;
+        let t_u5_y_b605 = c_u5_x * s_u5_y;
+        let t_u5_y_3e02 = c_u5_x * c_u5_y;
+        let t_s5_x_9f5f = s_u5_y * s_s5_x;
+        let t_s5_x_9ba7 = s_u5_y * c_s5_x;
+        let t_s5_x_0a4c = c_u5_x * c_s5_x - t_u5_y_e23d * s_s5_x;
+        let t_s5_x_926d = -(c_u5_x * s_s5_x) - t_u5_y_e23d * c_s5_x;
+        let t_s5_x_4265 = s_u5_x * c_s5_x + t_u5_y_3e02 * s_s5_x;
+        let t_s5_x_979c = t_u5_y_3e02 * c_s5_x - s_u5_x * s_s5_x;
+        let t_s5_y_f494 = c_u5_y * c_s5_y - t_s5_x_9ba7 * s_s5_y;
+        let t_s5_y_4013 = t_u5_y_1bba * c_s5_y - t_s5_x_926d * s_s5_y;
+        let t_s5_y_25f5 = -(t_u5_y_b605 * c_s5_y) - t_s5_x_979c * s_s5_y;
+        let t_s5_z_0ed9 = t_s5_y_f494 * c_s5_z + t_s5_x_9f5f * s_s5_z;
+        let t_s5_z_3158 = t_s5_x_9f5f * c_s5_z - t_s5_y_f494 * s_s5_z;
+        let t_s5_z_8294 = t_s5_y_4013 * c_s5_z + t_s5_x_0a4c * s_s5_z;
+        let t_s5_z_2467 = t_s5_x_0a4c * c_s5_z - t_s5_y_4013 * s_s5_z;
+        let t_s5_z_5ef2 = t_s5_y_25f5 * c_s5_z + t_s5_x_4265 * s_s5_z;
+        let t_s5_z_137a = t_s5_x_4265 * c_s5_z - t_s5_y_25f5 * s_s5_z;
+        let t_u6_y_9d1c = s_u6_x * s_u6_y;
+        let t_u6_y_726e = s_u6_x * c_u6_y;
+        let t_u6_y_1d1a = c_u6_x * s_u6_y;
+        let t_u6_y_1f50 = c_u6_x * c_u6_y;
+        let t_s6_x_c573 = s_u6_y * s_s6_x;
+        let t_s6_x_1323 = s_u6_y * c_s6_x;
+        let t_s6_x_f536 = c_u6_x * c_s6_x - t_u6_y_726e * s_s6_x;
+        let t_s6_x_455e = -(c_u6_x * s_s6_x) - t_u6_y_726e * c_s6_x;
+        let t_s6_x_673c = s_u6_x * c_s6_x + t_u6_y_1f50 * s_s6_x;
+        let t_s6_x_16b4 = t_u6_y_1f50 * c_s6_x - s_u6_x * s_s6_x;
+        let t_s6_y_96b2 = c_u6_y * c_s6_y - t_s6_x_1323 * s_s6_y;
+        let t_s6_y_ac02 = t_u6_y_9d1c * c_s6_y - t_s6_x_455e * s_s6_y;
+        let t_s6_y_ba4c = -(t_u6_y_1d1a * c_s6_y) - t_s6_x_16b4 * s_s6_y;
+        let t_s6_z_4ec3 = t_s6_y_96b2 * c_s6_z + t_s6_x_c573 * s_s6_z;
+        let t_s6_z_8d25 = t_s6_x_c573 * c_s6_z - t_s6_y_96b2 * s_s6_z;
+        let t_s6_z_19f7 = t_s6_y_ac02 * c_s6_z + t_s6_x_f536 * s_s6_z;
+        let t_s6_z_3149 = t_s6_x_f536 * c_s6_z - t_s6_y_ac02 * s_s6_z;
+        let t_s6_z_6f86 = t_s6_y_ba4c * c_s6_z + t_s6_x_673c * s_s6_z;
+        let t_s6_z_a459 = t_s6_x_673c * c_s6_z - t_s6_y_ba4c * s_s6_z;
         [
-            pose_leg1(q),
-            pose_leg2(q),
-            pose_leg3(q),
-            pose_leg4(q),
-            pose_leg5(q),
-            pose_leg6(q),
+            ::mechgen_runtime::Pose3 {
+                position: [
+                    T::from_f64(0.9659258262890683)
+                        + (s_u1_y * t_d1_3998_547 - c_u1_y * t_d1_3998_542
+                            + (t_s1_z_3d7e * T::from_f64(0.35355339059327373)
+                                - t_s1_z_9bc6 * T::from_f64(0.3535533905932738))),
+                    T::from_f64(-0.25881904510252074)
+                        + (-(t_u1_y_35d7 * t_d1_3998_542) - c_u1_x * t_d1_3998_c14
+                            - t_u1_y_3e86 * t_d1_3998_547
+                            + (t_s1_z_623d * T::from_f64(0.35355339059327373)
+                                - t_s1_z_43f2 * T::from_f64(0.3535533905932738))),
+                    t_u1_y_ddfa * t_d1_3998_547
+                        + (t_u1_y_25eb * t_d1_3998_542 - s_u1_x * t_d1_3998_c14)
+                        + (t_s1_z_f7a6 * T::from_f64(0.35355339059327373)
+                            - t_s1_z_9d63 * T::from_f64(0.3535533905932738)),
+                ],
+                rotation: [
+                    [t_s1_z_9bc6, t_s1_z_3d7e, c_u1_y * s_s1_y + t_s1_x_0605 * c_s1_y],
+                    [
+                        t_s1_z_43f2,
+                        t_s1_z_623d,
+                        t_u1_y_35d7 * s_s1_y + t_s1_x_6328 * c_s1_y,
+                    ],
+                    [
+                        t_s1_z_9d63,
+                        t_s1_z_f7a6,
+                        t_s1_x_1192 * c_s1_y - t_u1_y_25eb * s_s1_y,
+                    ],
+                ],
+            },
+            ::mechgen_runtime::Pose3 {
+                position: [
+                    T::from_f64(0.9659258262890683)
+                        + (s_u2_y * t_d2_3bf4_a13 - c_u2_y * t_d2_3bf4_576
+                            + (-(T::from_f64(0.3535533905932738) * t_s2_z_c88b)
+                                - T::from_f64(0.35355339059327373) * t_s2_z_137e)),
+                    T::from_f64(0.25881904510252074)
+                        + (c_u2_x * t_d2_3bf4_8fc - t_u2_y_9802 * t_d2_3bf4_576
+                            - t_u2_y_9981 * t_d2_3bf4_a13
+                            + (-(T::from_f64(0.3535533905932738) * t_s2_z_c49b)
+                                - T::from_f64(0.35355339059327373) * t_s2_z_679c)),
+                    t_u2_y_0d10 * t_d2_3bf4_a13
+                        + (t_u2_y_a0f3 * t_d2_3bf4_576 + s_u2_x * t_d2_3bf4_8fc)
+                        + (-(T::from_f64(0.3535533905932738) * t_s2_z_5740)
+                            - T::from_f64(0.35355339059327373) * t_s2_z_1e75),
+                ],
+                rotation: [
+                    [t_s2_z_c88b, t_s2_z_137e, c_u2_y * s_s2_y + t_s2_x_e284 * c_s2_y],
+                    [
+                        t_s2_z_c49b,
+                        t_s2_z_679c,
+                        t_u2_y_9802 * s_s2_y + t_s2_x_eda5 * c_s2_y,
+                    ],
+                    [
+                        t_s2_z_5740,
+                        t_s2_z_1e75,
+                        t_s2_x_6d52 * c_s2_y - t_u2_y_a0f3 * s_s2_y,
+                    ],
+                ],
+            },
+            ::mechgen_runtime::Pose3 {
+                position: [
+                    T::from_f64(-0.25881904510252085)
+                        + (c_u3_y * t_d3_5bd9_31c + s_u3_y * t_d3_4465
+                            + (-(t_s3_z_acc7 * T::from_f64(0.12940952255126037))
+                                - t_s3_z_625a * T::from_f64(0.48296291314453416))),
+                    T::from_f64(0.9659258262890683)
+                        + (t_u3_y_bf77 * t_d3_5bd9_31c - c_u3_x * t_d3_5bd9_686
+                            - t_u3_y_4029 * t_d3_4465
+                            + (-(t_s3_z_0940 * T::from_f64(0.12940952255126037))
+                                - t_s3_z_9c02 * T::from_f64(0.48296291314453416))),
+                    t_u3_y_5a0d * t_d3_4465
+                        + (-(t_u3_y_858b * t_d3_5bd9_31c) - s_u3_x * t_d3_5bd9_686)
+                        + (-(t_s3_z_3eb9 * T::from_f64(0.12940952255126037))
+                            - t_s3_z_5cb3 * T::from_f64(0.48296291314453416)),
+                ],
+                rotation: [
+                    [t_s3_z_acc7, t_s3_z_625a, c_u3_y * s_s3_y + t_s3_x_3eae * c_s3_y],
+                    [
+                        t_s3_z_0940,
+                        t_s3_z_9c02,
+                        t_u3_y_bf77 * s_s3_y + t_s3_x_9a9b * c_s3_y,
+                    ],
+                    [
+                        t_s3_z_3eb9,
+                        t_s3_z_5cb3,
+                        t_s3_x_4d63 * c_s3_y - t_u3_y_858b * s_s3_y,
+                    ],
+                ],
+            },
+            ::mechgen_runtime::Pose3 {
+                position: [
+                    T::from_f64(-0.7071067811865475)
+                        + (c_u4_y * t_d4_6765_ee1 + s_u4_y * t_d4_3f89
+                            + (t_s4_z_7013 * T::from_f64(0.4829629131445341)
+                                - t_s4_z_8073 * T::from_f64(0.1294095225512605))),
+                    T::from_f64(::core::f64::consts::FRAC_1_SQRT_2)
+                        + (t_u4_y_e8d0 * t_d4_6765_ee1 - c_u4_x * t_d4_6765_b9b
+                            - t_u4_y_ebc9 * t_d4_3f89
+                            + (t_s4_z_21ab * T::from_f64(0.4829629131445341)
+                                - t_s4_z_0b74 * T::from_f64(0.1294095225512605))),
+                    t_u4_y_a663 * t_d4_3f89
+                        + (-(t_u4_y_034e * t_d4_6765_ee1) - s_u4_x * t_d4_6765_b9b)
+                        + (t_s4_z_f0fe * T::from_f64(0.4829629131445341)
+                            - t_s4_z_be34 * T::from_f64(0.1294095225512605)),
+                ],
+                rotation: [
+                    [t_s4_z_7013, t_s4_z_8073, c_u4_y * s_s4_y + t_s4_x_e3b5 * c_s4_y],
+                    [
+                        t_s4_z_21ab,
+                        t_s4_z_0b74,
+                        t_u4_y_e8d0 * s_s4_y + t_s4_x_b208 * c_s4_y,
+                    ],
+                    [
+                        t_s4_z_f0fe,
+                        t_s4_z_be34,
+                        t_s4_x_f542 * c_s4_y - t_u4_y_034e * s_s4_y,
+                    ],
+                ],
+            },
+            ::mechgen_runtime::Pose3 {
+                position: [
+                    T::from_f64(-0.7071067811865477)
+                        + (c_u5_y * t_d5_f32d + s_u5_y * t_d5_876d_0ca
+                            + (T::from_f64(0.48296291314453416) * t_s5_z_0ed9
+                                + t_s5_z_3158 * T::from_f64(0.1294095225512604))),
+                    T::from_f64(-0.7071067811865475)
+                        + (t_u5_y_1bba * t_d5_f32d + c_u5_x * t_d5_876d_a7f
+                            - t_u5_y_e23d * t_d5_876d_0ca
+                            + (T::from_f64(0.48296291314453416) * t_s5_z_8294
+                                + t_s5_z_2467 * T::from_f64(0.1294095225512604))),
+                    t_u5_y_3e02 * t_d5_876d_0ca
+                        + (s_u5_x * t_d5_876d_a7f - t_u5_y_b605 * t_d5_f32d)
+                        + (T::from_f64(0.48296291314453416) * t_s5_z_5ef2
+                            + t_s5_z_137a * T::from_f64(0.1294095225512604)),
+                ],
+                rotation: [
+                    [t_s5_z_0ed9, t_s5_z_3158, c_u5_y * s_s5_y + t_s5_x_9ba7 * c_s5_y],
+                    [
+                        t_s5_z_8294,
+                        t_s5_z_2467,
+                        t_u5_y_1bba * s_s5_y + t_s5_x_926d * c_s5_y,
+                    ],
+                    [
+                        t_s5_z_5ef2,
+                        t_s5_z_137a,
+                        t_s5_x_979c * c_s5_y - t_u5_y_b605 * s_s5_y,
+                    ],
+                ],
+            },
+            ::mechgen_runtime::Pose3 {
+                position: [
+                    T::from_f64(-0.25881904510252063)
+                        + (c_u6_y * t_d6_4be2_61b + s_u6_y * t_d6_85c6
+                            + (t_s6_z_8d25 * T::from_f64(0.4829629131445342)
+                                - t_s6_z_4ec3 * T::from_f64(0.12940952255126015))),
+                    T::from_f64(-0.9659258262890683)
+                        + (t_u6_y_9d1c * t_d6_4be2_61b + c_u6_x * t_d6_4be2_f84
+                            - t_u6_y_726e * t_d6_85c6
+                            + (t_s6_z_3149 * T::from_f64(0.4829629131445342)
+                                - t_s6_z_19f7 * T::from_f64(0.12940952255126015))),
+                    t_u6_y_1f50 * t_d6_85c6
+                        + (s_u6_x * t_d6_4be2_f84 - t_u6_y_1d1a * t_d6_4be2_61b)
+                        + (t_s6_z_a459 * T::from_f64(0.4829629131445342)
+                            - t_s6_z_6f86 * T::from_f64(0.12940952255126015)),
+                ],
+                rotation: [
+                    [t_s6_z_4ec3, t_s6_z_8d25, c_u6_y * s_s6_y + t_s6_x_1323 * c_s6_y],
+                    [
+                        t_s6_z_19f7,
+                        t_s6_z_3149,
+                        t_u6_y_9d1c * s_s6_y + t_s6_x_455e * c_s6_y,
+                    ],
+                    [
+                        t_s6_z_6f86,
+                        t_s6_z_a459,
+                        t_s6_x_16b4 * c_s6_y - t_u6_y_1d1a * s_s6_y,
+                    ],
+                ],
+            },
         ]
     }
     /// Pose of the task frame: the end frame of chain `leg1` (eq. 1).
@@ -1852,22 +2290,365 @@ pub mod stewart_gough_6ups {
         ]
     }
     /// The stacked Jacobian J (eq. 22, 42, 52): chain blocks of `TWIST` rows, one column per joint.
+    /// One body for all chains: their sines and cosines in one batch, and the terms they share computed once.
     #[inline]
     pub fn stacked_jacobian<T: Real>(q: &[T; N]) -> Matrix<T, 36, N> {
-        let j_leg1 = jacobian_leg1(q);
-        let j_leg2 = jacobian_leg2(q);
-        let j_leg3 = jacobian_leg3(q);
-        let j_leg4 = jacobian_leg4(q);
-        let j_leg5 = jacobian_leg5(q);
-        let j_leg6 = jacobian_leg6(q);
+        let q_u1_x = q[0];
+        let q_u1_y = q[1];
+        let q_d1 = q[2];
+        let t_d1_3998_542 = q_d1 * T::from_f64(0.5205369638785167);
+        let t_d1_3998_c14 = q_d1 * T::from_f64(0.08052734855830754);
+        let t_d1_3998_547 = q_d1 * T::from_f64(0.8500333025066162);
+        let q_s1_x = q[3];
+        let q_s1_y = q[4];
+        let q_s1_z = q[5];
+        let q_u2_x = q[6];
+        let q_u2_y = q[7];
+        let q_d2 = q[8];
+        let t_d2_3bf4_576 = T::from_f64(0.5205369638785167) * q_d2;
+        let t_d2_3bf4_8fc = T::from_f64(0.08052734855830754) * q_d2;
+        let t_d2_3bf4_a13 = T::from_f64(0.8500333025066162) * q_d2;
+        let q_s2_x = q[9];
+        let q_s2_y = q[10];
+        let q_s2_z = q[11];
+        let q_u3_x = q[12];
+        let q_u3_y = q[13];
+        let q_d3 = q[14];
+        let t_d3_5bd9_31c = q_d3 * T::from_f64(0.33000721149015694);
+        let t_d3_5bd9_686 = q_d3 * T::from_f64(0.41053456004846445);
+        let t_d3_4465 = T::from_f64(0.8500333025066162) * q_d3;
+        let q_s3_x = q[15];
+        let q_s3_y = q[16];
+        let q_s3_z = q[17];
+        let q_u4_x = q[18];
+        let q_u4_y = q[19];
+        let q_d4 = q[20];
+        let t_d4_6765_ee1 = q_d4 * T::from_f64(0.1905297523883598);
+        let t_d4_6765_b9b = q_d4 * T::from_f64(0.49106190860677196);
+        let t_d4_3f89 = T::from_f64(0.8500333025066162) * q_d4;
+        let q_s4_x = q[21];
+        let q_s4_y = q[22];
+        let q_s4_z = q[23];
+        let q_u5_x = q[24];
+        let q_u5_y = q[25];
+        let q_d5 = q[26];
+        let t_d5_f32d = q_d5 * T::from_f64(0.19052975238835995);
+        let t_d5_876d_a7f = T::from_f64(0.49106190860677196) * q_d5;
+        let t_d5_876d_0ca = T::from_f64(0.8500333025066162) * q_d5;
+        let q_s5_x = q[27];
+        let q_s5_y = q[28];
+        let q_s5_z = q[29];
+        let q_u6_x = q[30];
+        let q_u6_y = q[31];
+        let q_d6 = q[32];
+        let t_d6_4be2_61b = q_d6 * T::from_f64(0.33000721149015655);
+        let t_d6_4be2_f84 = q_d6 * T::from_f64(0.4105345600484644);
+        let t_d6_85c6 = T::from_f64(0.8500333025066162) * q_d6;
+        let q_s6_x = q[33];
+        let q_s6_y = q[34];
+        let q_s6_z = q[35];
+        let (
+            [s_u1_x,
+            s_u1_y,
+            s_s1_x,
+            s_s1_y,
+            s_s1_z,
+            s_u2_x,
+            s_u2_y,
+            s_s2_x,
+            s_s2_y,
+            s_s2_z,
+            s_u3_x,
+            s_u3_y,
+            s_s3_x,
+            s_s3_y,
+            s_s3_z,
+            s_u4_x,
+            s_u4_y,
+            s_s4_x,
+            s_s4_y,
+            s_s4_z,
+            s_u5_x,
+            s_u5_y,
+            s_s5_x,
+            s_s5_y,
+            s_s5_z,
+            s_u6_x,
+            s_u6_y,
+            s_s6_x,
+            s_s6_y,
+            s_s6_z,
+            ],
+            [c_u1_x,
+            c_u1_y,
+            c_s1_x,
+            c_s1_y,
+            c_s1_z,
+            c_u2_x,
+            c_u2_y,
+            c_s2_x,
+            c_s2_y,
+            c_s2_z,
+            c_u3_x,
+            c_u3_y,
+            c_s3_x,
+            c_s3_y,
+            c_s3_z,
+            c_u4_x,
+            c_u4_y,
+            c_s4_x,
+            c_s4_y,
+            c_s4_z,
+            c_u5_x,
+            c_u5_y,
+            c_s5_x,
+            c_s5_y,
+            c_s5_z,
+            c_u6_x,
+            c_u6_y,
+            c_s6_x,
+            c_s6_y,
+            c_s6_z,
+            ],
+        ) = T::sin_cos_batch([
+            q_u1_x,
+            q_u1_y,
+            q_s1_x,
+            q_s1_y,
+            q_s1_z,
+            q_u2_x,
+            q_u2_y,
+            q_s2_x,
+            q_s2_y,
+            q_s2_z,
+            q_u3_x,
+            q_u3_y,
+            q_s3_x,
+            q_s3_y,
+            q_s3_z,
+            q_u4_x,
+            q_u4_y,
+            q_s4_x,
+            q_s4_y,
+            q_s4_z,
+            q_u5_x,
+            q_u5_y,
+            q_s5_x,
+            q_s5_y,
+            q_s5_z,
+            q_u6_x,
+            q_u6_y,
+            q_s6_x,
+            q_s6_y,
+            q_s6_z,
+        ]);
+        let t_u1_y_35d7 = s_u1_x * s_u1_y;
+        let t_u1_y_3e86 = s_u1_x * c_u1_y;
+        let t_u1_y_25eb = c_u1_x * s_u1_y;
+        let t_u1_y_ddfa = c_u1_x * c_u1_y;
+        let t_s1_x_5ed6 = s_u1_y * s_s1_x;
+        let t_s1_x_0605 = s_u1_y * c_s1_x;
+        let t_s1_x_d17f = c_u1_x * c_s1_x - t_u1_y_3e86 * s_s1_x;
+        let t_s1_x_6328 = -(c_u1_x * s_s1_x) - t_u1_y_3e86 * c_s1_x;
+        let t_s1_x_7576 = s_u1_x * c_s1_x + t_u1_y_ddfa * s_s1_x;
+        let t_s1_x_1192 = t_u1_y_ddfa * c_s1_x - s_u1_x * s_s1_x;
+        let t_s1_y_0218 = c_u1_y * c_s1_y - t_s1_x_0605 * s_s1_y;
+        let t_s1_y_e312 = c_u1_y * s_s1_y + t_s1_x_0605 * c_s1_y;
+        let t_s1_y_9731 = t_u1_y_35d7 * c_s1_y - t_s1_x_6328 * s_s1_y;
+        let t_s1_y_0390 = t_u1_y_35d7 * s_s1_y + t_s1_x_6328 * c_s1_y;
+        let t_s1_y_df5c = -(t_u1_y_25eb * c_s1_y) - t_s1_x_1192 * s_s1_y;
+        let t_s1_y_ae52 = t_s1_x_1192 * c_s1_y - t_u1_y_25eb * s_s1_y;
+        let t_s1_z_275d = (t_s1_x_5ed6 * c_s1_z - t_s1_y_0218 * s_s1_z)
+            * T::from_f64(0.35355339059327373)
+            - (t_s1_y_0218 * c_s1_z + t_s1_x_5ed6 * s_s1_z)
+                * T::from_f64(0.3535533905932738);
+        let t_s1_z_8bfc = (t_s1_x_d17f * c_s1_z - t_s1_y_9731 * s_s1_z)
+            * T::from_f64(0.35355339059327373)
+            - (t_s1_y_9731 * c_s1_z + t_s1_x_d17f * s_s1_z)
+                * T::from_f64(0.3535533905932738);
+        let t_s1_z_340e = (t_s1_x_7576 * c_s1_z - t_s1_y_df5c * s_s1_z)
+            * T::from_f64(0.35355339059327373)
+            - (t_s1_y_df5c * c_s1_z + t_s1_x_7576 * s_s1_z)
+                * T::from_f64(0.3535533905932738);
+        let t_s1_z_d5a4 = s_u1_y * t_d1_3998_547 - c_u1_y * t_d1_3998_542 + t_s1_z_275d;
+        let t_s1_z_76bd = -(t_u1_y_35d7 * t_d1_3998_542) - c_u1_x * t_d1_3998_c14
+            - t_u1_y_3e86 * t_d1_3998_547 + t_s1_z_8bfc;
+        let t_s1_z_85a6 = t_u1_y_ddfa * t_d1_3998_547
+            + (t_u1_y_25eb * t_d1_3998_542 - s_u1_x * t_d1_3998_c14) + t_s1_z_340e;
+        let t_u2_y_9802 = s_u2_x * s_u2_y;
+        let t_u2_y_9981 = s_u2_x * c_u2_y;
+        let t_u2_y_a0f3 = c_u2_x * s_u2_y;
+        let t_u2_y_0d10 = c_u2_x * c_u2_y;
+        let t_s2_x_f9e9 = s_u2_y * s_s2_x;
+        let t_s2_x_e284 = s_u2_y * c_s2_x;
+        let t_s2_x_7081 = c_u2_x * c_s2_x - t_u2_y_9981 * s_s2_x;
+        let t_s2_x_eda5 = -(c_u2_x * s_s2_x) - t_u2_y_9981 * c_s2_x;
+        let t_s2_x_49d0 = s_u2_x * c_s2_x + t_u2_y_0d10 * s_s2_x;
+        let t_s2_x_6d52 = t_u2_y_0d10 * c_s2_x - s_u2_x * s_s2_x;
+        let t_s2_y_7a58 = c_u2_y * c_s2_y - t_s2_x_e284 * s_s2_y;
+        let t_s2_y_d805 = c_u2_y * s_s2_y + t_s2_x_e284 * c_s2_y;
+        let t_s2_y_4163 = t_u2_y_9802 * c_s2_y - t_s2_x_eda5 * s_s2_y;
+        let t_s2_y_dbdc = t_u2_y_9802 * s_s2_y + t_s2_x_eda5 * c_s2_y;
+        let t_s2_y_266c = -(t_u2_y_a0f3 * c_s2_y) - t_s2_x_6d52 * s_s2_y;
+        let t_s2_y_3c6e = t_s2_x_6d52 * c_s2_y - t_u2_y_a0f3 * s_s2_y;
+        let t_s2_z_d98f = -(T::from_f64(0.3535533905932738)
+            * (t_s2_y_7a58 * c_s2_z + t_s2_x_f9e9 * s_s2_z))
+            - T::from_f64(0.35355339059327373)
+                * (t_s2_x_f9e9 * c_s2_z - t_s2_y_7a58 * s_s2_z);
+        let t_s2_z_d2d0 = -(T::from_f64(0.3535533905932738)
+            * (t_s2_y_4163 * c_s2_z + t_s2_x_7081 * s_s2_z))
+            - T::from_f64(0.35355339059327373)
+                * (t_s2_x_7081 * c_s2_z - t_s2_y_4163 * s_s2_z);
+        let t_s2_z_2b1a = -(T::from_f64(0.3535533905932738)
+            * (t_s2_y_266c * c_s2_z + t_s2_x_49d0 * s_s2_z))
+            - T::from_f64(0.35355339059327373)
+                * (t_s2_x_49d0 * c_s2_z - t_s2_y_266c * s_s2_z);
+        let t_s2_z_a8fc = s_u2_y * t_d2_3bf4_a13 - c_u2_y * t_d2_3bf4_576 + t_s2_z_d98f;
+        let t_s2_z_e223 = c_u2_x * t_d2_3bf4_8fc - t_u2_y_9802 * t_d2_3bf4_576
+            - t_u2_y_9981 * t_d2_3bf4_a13 + t_s2_z_d2d0;
+        let t_s2_z_35a5 = t_u2_y_0d10 * t_d2_3bf4_a13
+            + (t_u2_y_a0f3 * t_d2_3bf4_576 + s_u2_x * t_d2_3bf4_8fc) + t_s2_z_2b1a;
+        let t_u3_y_bf77 = s_u3_x * s_u3_y;
+        let t_u3_y_4029 = s_u3_x * c_u3_y;
+        let t_u3_y_858b = c_u3_x * s_u3_y;
+        let t_u3_y_5a0d = c_u3_x * c_u3_y;
+        let t_s3_x_f399 = s_u3_y * s_s3_x;
+        let t_s3_x_3eae = s_u3_y * c_s3_x;
+        let t_s3_x_77f4 = c_u3_x * c_s3_x - t_u3_y_4029 * s_s3_x;
+        let t_s3_x_9a9b = -(c_u3_x * s_s3_x) - t_u3_y_4029 * c_s3_x;
+        let t_s3_x_193e = s_u3_x * c_s3_x + t_u3_y_5a0d * s_s3_x;
+        let t_s3_x_4d63 = t_u3_y_5a0d * c_s3_x - s_u3_x * s_s3_x;
+        let t_s3_y_c7e1 = c_u3_y * c_s3_y - t_s3_x_3eae * s_s3_y;
+        let t_s3_y_29db = c_u3_y * s_s3_y + t_s3_x_3eae * c_s3_y;
+        let t_s3_y_f811 = t_u3_y_bf77 * c_s3_y - t_s3_x_9a9b * s_s3_y;
+        let t_s3_y_a481 = t_u3_y_bf77 * s_s3_y + t_s3_x_9a9b * c_s3_y;
+        let t_s3_y_ad1d = -(t_u3_y_858b * c_s3_y) - t_s3_x_4d63 * s_s3_y;
+        let t_s3_y_c9ec = t_s3_x_4d63 * c_s3_y - t_u3_y_858b * s_s3_y;
+        let t_s3_z_0a9e = -((t_s3_y_c7e1 * c_s3_z + t_s3_x_f399 * s_s3_z)
+            * T::from_f64(0.12940952255126037))
+            - (t_s3_x_f399 * c_s3_z - t_s3_y_c7e1 * s_s3_z)
+                * T::from_f64(0.48296291314453416);
+        let t_s3_z_8b7c = -((t_s3_y_f811 * c_s3_z + t_s3_x_77f4 * s_s3_z)
+            * T::from_f64(0.12940952255126037))
+            - (t_s3_x_77f4 * c_s3_z - t_s3_y_f811 * s_s3_z)
+                * T::from_f64(0.48296291314453416);
+        let t_s3_z_c508 = -((t_s3_y_ad1d * c_s3_z + t_s3_x_193e * s_s3_z)
+            * T::from_f64(0.12940952255126037))
+            - (t_s3_x_193e * c_s3_z - t_s3_y_ad1d * s_s3_z)
+                * T::from_f64(0.48296291314453416);
+        let t_s3_z_5307 = c_u3_y * t_d3_5bd9_31c + s_u3_y * t_d3_4465 + t_s3_z_0a9e;
+        let t_s3_z_68bb = t_u3_y_bf77 * t_d3_5bd9_31c - c_u3_x * t_d3_5bd9_686
+            - t_u3_y_4029 * t_d3_4465 + t_s3_z_8b7c;
+        let t_s3_z_db70 = t_u3_y_5a0d * t_d3_4465
+            + (-(t_u3_y_858b * t_d3_5bd9_31c) - s_u3_x * t_d3_5bd9_686) + t_s3_z_c508;
+        let t_u4_y_e8d0 = s_u4_x * s_u4_y;
+        let t_u4_y_ebc9 = s_u4_x * c_u4_y;
+        let t_u4_y_034e = c_u4_x * s_u4_y;
+        let t_u4_y_a663 = c_u4_x * c_u4_y;
+        let t_s4_x_67c2 = s_u4_y * s_s4_x;
+        let t_s4_x_e3b5 = s_u4_y * c_s4_x;
+        let t_s4_x_8db3 = c_u4_x * c_s4_x - t_u4_y_ebc9 * s_s4_x;
+        let t_s4_x_b208 = -(c_u4_x * s_s4_x) - t_u4_y_ebc9 * c_s4_x;
+        let t_s4_x_7ca1 = s_u4_x * c_s4_x + t_u4_y_a663 * s_s4_x;
+        let t_s4_x_f542 = t_u4_y_a663 * c_s4_x - s_u4_x * s_s4_x;
+        let t_s4_y_0e71 = c_u4_y * c_s4_y - t_s4_x_e3b5 * s_s4_y;
+        let t_s4_y_d918 = c_u4_y * s_s4_y + t_s4_x_e3b5 * c_s4_y;
+        let t_s4_y_75be = t_u4_y_e8d0 * c_s4_y - t_s4_x_b208 * s_s4_y;
+        let t_s4_y_c08d = t_u4_y_e8d0 * s_s4_y + t_s4_x_b208 * c_s4_y;
+        let t_s4_y_4a82 = -(t_u4_y_034e * c_s4_y) - t_s4_x_f542 * s_s4_y;
+        let t_s4_y_ff4f = t_s4_x_f542 * c_s4_y - t_u4_y_034e * s_s4_y;
+        let t_s4_z_c3ca = (t_s4_y_0e71 * c_s4_z + t_s4_x_67c2 * s_s4_z)
+            * T::from_f64(0.4829629131445341)
+            - (t_s4_x_67c2 * c_s4_z - t_s4_y_0e71 * s_s4_z)
+                * T::from_f64(0.1294095225512605);
+        let t_s4_z_8974 = (t_s4_y_75be * c_s4_z + t_s4_x_8db3 * s_s4_z)
+            * T::from_f64(0.4829629131445341)
+            - (t_s4_x_8db3 * c_s4_z - t_s4_y_75be * s_s4_z)
+                * T::from_f64(0.1294095225512605);
+        let t_s4_z_4adb = (t_s4_y_4a82 * c_s4_z + t_s4_x_7ca1 * s_s4_z)
+            * T::from_f64(0.4829629131445341)
+            - (t_s4_x_7ca1 * c_s4_z - t_s4_y_4a82 * s_s4_z)
+                * T::from_f64(0.1294095225512605);
+        let t_s4_z_f207 = c_u4_y * t_d4_6765_ee1 + s_u4_y * t_d4_3f89 + t_s4_z_c3ca;
+        let t_s4_z_8d63 = t_u4_y_e8d0 * t_d4_6765_ee1 - c_u4_x * t_d4_6765_b9b
+            - t_u4_y_ebc9 * t_d4_3f89 + t_s4_z_8974;
+        let t_s4_z_8f2b = t_u4_y_a663 * t_d4_3f89
+            + (-(t_u4_y_034e * t_d4_6765_ee1) - s_u4_x * t_d4_6765_b9b) + t_s4_z_4adb;
+        let t_u5_y_1bba = s_u5_x * s_u5_y;
+        let t_u5_y_e23d = s_u5_x * c_u5_y;
+        let t_u5_y_b605 = c_u5_x * s_u5_y;
+        let t_u5_y_3e02 = c_u5_x * c_u5_y;
+        let t_s5_x_9f5f = s_u5_y * s_s5_x;
+        let t_s5_x_9ba7 = s_u5_y * c_s5_x;
+        let t_s5_x_0a4c = c_u5_x * c_s5_x - t_u5_y_e23d * s_s5_x;
+        let t_s5_x_926d = -(c_u5_x * s_s5_x) - t_u5_y_e23d * c_s5_x;
+        let t_s5_x_4265 = s_u5_x * c_s5_x + t_u5_y_3e02 * s_s5_x;
+        let t_s5_x_979c = t_u5_y_3e02 * c_s5_x - s_u5_x * s_s5_x;
+        let t_s5_y_f494 = c_u5_y * c_s5_y - t_s5_x_9ba7 * s_s5_y;
+        let t_s5_y_f92b = c_u5_y * s_s5_y + t_s5_x_9ba7 * c_s5_y;
+        let t_s5_y_4013 = t_u5_y_1bba * c_s5_y - t_s5_x_926d * s_s5_y;
+        let t_s5_y_0568 = t_u5_y_1bba * s_s5_y + t_s5_x_926d * c_s5_y;
+        let t_s5_y_25f5 = -(t_u5_y_b605 * c_s5_y) - t_s5_x_979c * s_s5_y;
+        let t_s5_y_8359 = t_s5_x_979c * c_s5_y - t_u5_y_b605 * s_s5_y;
+        let t_s5_z_ca21 = T::from_f64(0.48296291314453416)
+            * (t_s5_y_f494 * c_s5_z + t_s5_x_9f5f * s_s5_z)
+            + (t_s5_x_9f5f * c_s5_z - t_s5_y_f494 * s_s5_z)
+                * T::from_f64(0.1294095225512604);
+        let t_s5_z_dbce = T::from_f64(0.48296291314453416)
+            * (t_s5_y_4013 * c_s5_z + t_s5_x_0a4c * s_s5_z)
+            + (t_s5_x_0a4c * c_s5_z - t_s5_y_4013 * s_s5_z)
+                * T::from_f64(0.1294095225512604);
+        let t_s5_z_fb79 = T::from_f64(0.48296291314453416)
+            * (t_s5_y_25f5 * c_s5_z + t_s5_x_4265 * s_s5_z)
+            + (t_s5_x_4265 * c_s5_z - t_s5_y_25f5 * s_s5_z)
+                * T::from_f64(0.1294095225512604);
+        let t_s5_z_367e = c_u5_y * t_d5_f32d + s_u5_y * t_d5_876d_0ca + t_s5_z_ca21;
+        let t_s5_z_f210 = t_u5_y_1bba * t_d5_f32d + c_u5_x * t_d5_876d_a7f
+            - t_u5_y_e23d * t_d5_876d_0ca + t_s5_z_dbce;
+        let t_s5_z_14c4 = t_u5_y_3e02 * t_d5_876d_0ca
+            + (s_u5_x * t_d5_876d_a7f - t_u5_y_b605 * t_d5_f32d) + t_s5_z_fb79;
+        let t_u6_y_9d1c = s_u6_x * s_u6_y;
+        let t_u6_y_726e = s_u6_x * c_u6_y;
+        let t_u6_y_1d1a = c_u6_x * s_u6_y;
+        let t_u6_y_1f50 = c_u6_x * c_u6_y;
+        let t_s6_x_c573 = s_u6_y * s_s6_x;
+        let t_s6_x_1323 = s_u6_y * c_s6_x;
+        let t_s6_x_f536 = c_u6_x * c_s6_x - t_u6_y_726e * s_s6_x;
+        let t_s6_x_455e = -(c_u6_x * s_s6_x) - t_u6_y_726e * c_s6_x;
+        let t_s6_x_673c = s_u6_x * c_s6_x + t_u6_y_1f50 * s_s6_x;
+        let t_s6_x_16b4 = t_u6_y_1f50 * c_s6_x - s_u6_x * s_s6_x;
+        let t_s6_y_96b2 = c_u6_y * c_s6_y - t_s6_x_1323 * s_s6_y;
+        let t_s6_y_a3b3 = c_u6_y * s_s6_y + t_s6_x_1323 * c_s6_y;
+        let t_s6_y_ac02 = t_u6_y_9d1c * c_s6_y - t_s6_x_455e * s_s6_y;
+        let t_s6_y_b4c4 = t_u6_y_9d1c * s_s6_y + t_s6_x_455e * c_s6_y;
+        let t_s6_y_ba4c = -(t_u6_y_1d1a * c_s6_y) - t_s6_x_16b4 * s_s6_y;
+        let t_s6_y_cfb7 = t_s6_x_16b4 * c_s6_y - t_u6_y_1d1a * s_s6_y;
+        let t_s6_z_1134 = (t_s6_x_c573 * c_s6_z - t_s6_y_96b2 * s_s6_z)
+            * T::from_f64(0.4829629131445342)
+            - (t_s6_y_96b2 * c_s6_z + t_s6_x_c573 * s_s6_z)
+                * T::from_f64(0.12940952255126015);
+        let t_s6_z_5d86 = (t_s6_x_f536 * c_s6_z - t_s6_y_ac02 * s_s6_z)
+            * T::from_f64(0.4829629131445342)
+            - (t_s6_y_ac02 * c_s6_z + t_s6_x_f536 * s_s6_z)
+                * T::from_f64(0.12940952255126015);
+        let t_s6_z_e552 = (t_s6_x_673c * c_s6_z - t_s6_y_ba4c * s_s6_z)
+            * T::from_f64(0.4829629131445342)
+            - (t_s6_y_ba4c * c_s6_z + t_s6_x_673c * s_s6_z)
+                * T::from_f64(0.12940952255126015);
+        let t_s6_z_4373 = c_u6_y * t_d6_4be2_61b + s_u6_y * t_d6_85c6 + t_s6_z_1134;
+        let t_s6_z_7225 = t_u6_y_9d1c * t_d6_4be2_61b + c_u6_x * t_d6_4be2_f84
+            - t_u6_y_726e * t_d6_85c6 + t_s6_z_5d86;
+        let t_s6_z_844c = t_u6_y_1f50 * t_d6_85c6
+            + (s_u6_x * t_d6_4be2_f84 - t_u6_y_1d1a * t_d6_4be2_61b) + t_s6_z_e552;
         [
             [
-                j_leg1[0][0],
-                j_leg1[0][1],
-                j_leg1[0][2],
-                j_leg1[0][3],
-                j_leg1[0][4],
-                j_leg1[0][5],
+                T::ZERO,
+                c_u1_x * t_s1_z_85a6 - s_u1_x * t_s1_z_76bd,
+                s_u1_y * T::from_f64(0.8500333025066162)
+                    - c_u1_y * T::from_f64(0.5205369638785167),
+                t_u1_y_35d7 * t_s1_z_340e + t_u1_y_25eb * t_s1_z_8bfc,
+                t_s1_x_d17f * t_s1_z_340e - t_s1_x_7576 * t_s1_z_8bfc,
+                t_s1_y_0390 * t_s1_z_340e - t_s1_y_ae52 * t_s1_z_8bfc,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -1900,12 +2681,14 @@ pub mod stewart_gough_6ups {
                 T::ZERO,
             ],
             [
-                j_leg1[1][0],
-                j_leg1[1][1],
-                j_leg1[1][2],
-                j_leg1[1][3],
-                j_leg1[1][4],
-                j_leg1[1][5],
+                -t_s1_z_85a6,
+                s_u1_x * t_s1_z_d5a4,
+                -(t_u1_y_35d7 * T::from_f64(0.5205369638785167))
+                    - c_u1_x * T::from_f64(0.08052734855830754)
+                    - t_u1_y_3e86 * T::from_f64(0.8500333025066162),
+                -(t_u1_y_25eb * t_s1_z_275d) - c_u1_y * t_s1_z_340e,
+                t_s1_x_7576 * t_s1_z_275d - t_s1_x_5ed6 * t_s1_z_340e,
+                t_s1_y_ae52 * t_s1_z_275d - t_s1_y_e312 * t_s1_z_340e,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -1938,12 +2721,14 @@ pub mod stewart_gough_6ups {
                 T::ZERO,
             ],
             [
-                j_leg1[2][0],
-                j_leg1[2][1],
-                j_leg1[2][2],
-                j_leg1[2][3],
-                j_leg1[2][4],
-                j_leg1[2][5],
+                t_s1_z_76bd,
+                -(c_u1_x * t_s1_z_d5a4),
+                t_u1_y_ddfa * T::from_f64(0.8500333025066162)
+                    + (t_u1_y_25eb * T::from_f64(0.5205369638785167)
+                        - s_u1_x * T::from_f64(0.08052734855830754)),
+                c_u1_y * t_s1_z_8bfc - t_u1_y_35d7 * t_s1_z_275d,
+                t_s1_x_5ed6 * t_s1_z_8bfc - t_s1_x_d17f * t_s1_z_275d,
+                t_s1_y_e312 * t_s1_z_8bfc - t_s1_y_0390 * t_s1_z_275d,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -1976,88 +2761,12 @@ pub mod stewart_gough_6ups {
                 T::ZERO,
             ],
             [
-                j_leg1[3][0],
-                j_leg1[3][1],
-                j_leg1[3][2],
-                j_leg1[3][3],
-                j_leg1[3][4],
-                j_leg1[3][5],
+                T::ONE,
                 T::ZERO,
                 T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-            ],
-            [
-                j_leg1[4][0],
-                j_leg1[4][1],
-                j_leg1[4][2],
-                j_leg1[4][3],
-                j_leg1[4][4],
-                j_leg1[4][5],
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-            ],
-            [
-                j_leg1[5][0],
-                j_leg1[5][1],
-                j_leg1[5][2],
-                j_leg1[5][3],
-                j_leg1[5][4],
-                j_leg1[5][5],
+                c_u1_y,
+                t_s1_x_5ed6,
+                t_s1_y_e312,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -2091,55 +2800,17 @@ pub mod stewart_gough_6ups {
             ],
             [
                 T::ZERO,
+                c_u1_x,
                 T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                j_leg2[0][0],
-                j_leg2[0][1],
-                j_leg2[0][2],
-                j_leg2[0][3],
-                j_leg2[0][4],
-                j_leg2[0][5],
+                t_u1_y_35d7,
+                t_s1_x_d17f,
+                t_s1_y_0390,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-            ],
-            [
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                j_leg2[1][0],
-                j_leg2[1][1],
-                j_leg2[1][2],
-                j_leg2[1][3],
-                j_leg2[1][4],
-                j_leg2[1][5],
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -2167,131 +2838,17 @@ pub mod stewart_gough_6ups {
             ],
             [
                 T::ZERO,
+                s_u1_x,
                 T::ZERO,
+                -t_u1_y_25eb,
+                t_s1_x_7576,
+                t_s1_y_ae52,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg2[2][0],
-                j_leg2[2][1],
-                j_leg2[2][2],
-                j_leg2[2][3],
-                j_leg2[2][4],
-                j_leg2[2][5],
                 T::ZERO,
                 T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-            ],
-            [
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                j_leg2[3][0],
-                j_leg2[3][1],
-                j_leg2[3][2],
-                j_leg2[3][3],
-                j_leg2[3][4],
-                j_leg2[3][5],
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-            ],
-            [
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                j_leg2[4][0],
-                j_leg2[4][1],
-                j_leg2[4][2],
-                j_leg2[4][3],
-                j_leg2[4][4],
-                j_leg2[4][5],
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-            ],
-            [
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                j_leg2[5][0],
-                j_leg2[5][1],
-                j_leg2[5][2],
-                j_leg2[5][3],
-                j_leg2[5][4],
-                j_leg2[5][5],
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -2325,17 +2882,212 @@ pub mod stewart_gough_6ups {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
+                c_u2_x * t_s2_z_35a5 - s_u2_x * t_s2_z_e223,
+                T::from_f64(0.8500333025066162) * s_u2_y
+                    - T::from_f64(0.5205369638785167) * c_u2_y,
+                t_u2_y_9802 * t_s2_z_2b1a + t_u2_y_a0f3 * t_s2_z_d2d0,
+                t_s2_x_7081 * t_s2_z_2b1a - t_s2_x_49d0 * t_s2_z_d2d0,
+                t_s2_y_dbdc * t_s2_z_2b1a - t_s2_y_3c6e * t_s2_z_d2d0,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg3[0][0],
-                j_leg3[0][1],
-                j_leg3[0][2],
-                j_leg3[0][3],
-                j_leg3[0][4],
-                j_leg3[0][5],
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+            ],
+            [
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                -t_s2_z_35a5,
+                s_u2_x * t_s2_z_a8fc,
+                T::from_f64(0.08052734855830754) * c_u2_x
+                    - T::from_f64(0.5205369638785167) * t_u2_y_9802
+                    - T::from_f64(0.8500333025066162) * t_u2_y_9981,
+                -(t_u2_y_a0f3 * t_s2_z_d98f) - c_u2_y * t_s2_z_2b1a,
+                t_s2_x_49d0 * t_s2_z_d98f - t_s2_x_f9e9 * t_s2_z_2b1a,
+                t_s2_y_3c6e * t_s2_z_d98f - t_s2_y_d805 * t_s2_z_2b1a,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+            ],
+            [
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                t_s2_z_e223,
+                -(c_u2_x * t_s2_z_a8fc),
+                T::from_f64(0.8500333025066162) * t_u2_y_0d10
+                    + (T::from_f64(0.5205369638785167) * t_u2_y_a0f3
+                        + T::from_f64(0.08052734855830754) * s_u2_x),
+                c_u2_y * t_s2_z_d2d0 - t_u2_y_9802 * t_s2_z_d98f,
+                t_s2_x_f9e9 * t_s2_z_d2d0 - t_s2_x_7081 * t_s2_z_d98f,
+                t_s2_y_d805 * t_s2_z_d2d0 - t_s2_y_dbdc * t_s2_z_d98f,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+            ],
+            [
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ONE,
+                T::ZERO,
+                T::ZERO,
+                c_u2_y,
+                t_s2_x_f9e9,
+                t_s2_y_d805,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+            ],
+            [
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                c_u2_x,
+                T::ZERO,
+                t_u2_y_9802,
+                t_s2_x_7081,
+                t_s2_y_dbdc,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+            ],
+            [
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                s_u2_x,
+                T::ZERO,
+                -t_u2_y_a0f3,
+                t_s2_x_49d0,
+                t_s2_y_3c6e,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -2368,12 +3120,13 @@ pub mod stewart_gough_6ups {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg3[1][0],
-                j_leg3[1][1],
-                j_leg3[1][2],
-                j_leg3[1][3],
-                j_leg3[1][4],
-                j_leg3[1][5],
+                T::ZERO,
+                c_u3_x * t_s3_z_db70 - s_u3_x * t_s3_z_68bb,
+                c_u3_y * T::from_f64(0.33000721149015694)
+                    + T::from_f64(0.8500333025066162) * s_u3_y,
+                t_u3_y_bf77 * t_s3_z_c508 + t_u3_y_858b * t_s3_z_8b7c,
+                t_s3_x_77f4 * t_s3_z_c508 - t_s3_x_193e * t_s3_z_8b7c,
+                t_s3_y_a481 * t_s3_z_c508 - t_s3_y_c9ec * t_s3_z_8b7c,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -2406,12 +3159,14 @@ pub mod stewart_gough_6ups {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg3[2][0],
-                j_leg3[2][1],
-                j_leg3[2][2],
-                j_leg3[2][3],
-                j_leg3[2][4],
-                j_leg3[2][5],
+                -t_s3_z_db70,
+                s_u3_x * t_s3_z_5307,
+                t_u3_y_bf77 * T::from_f64(0.33000721149015694)
+                    - c_u3_x * T::from_f64(0.41053456004846445)
+                    - T::from_f64(0.8500333025066162) * t_u3_y_4029,
+                -(t_u3_y_858b * t_s3_z_0a9e) - c_u3_y * t_s3_z_c508,
+                t_s3_x_193e * t_s3_z_0a9e - t_s3_x_f399 * t_s3_z_c508,
+                t_s3_y_c9ec * t_s3_z_0a9e - t_s3_y_29db * t_s3_z_c508,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -2444,12 +3199,14 @@ pub mod stewart_gough_6ups {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg3[3][0],
-                j_leg3[3][1],
-                j_leg3[3][2],
-                j_leg3[3][3],
-                j_leg3[3][4],
-                j_leg3[3][5],
+                t_s3_z_68bb,
+                -(c_u3_x * t_s3_z_5307),
+                T::from_f64(0.8500333025066162) * t_u3_y_5a0d
+                    + (-(t_u3_y_858b * T::from_f64(0.33000721149015694))
+                        - s_u3_x * T::from_f64(0.41053456004846445)),
+                c_u3_y * t_s3_z_8b7c - t_u3_y_bf77 * t_s3_z_0a9e,
+                t_s3_x_f399 * t_s3_z_8b7c - t_s3_x_77f4 * t_s3_z_0a9e,
+                t_s3_y_29db * t_s3_z_8b7c - t_s3_y_a481 * t_s3_z_0a9e,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -2482,50 +3239,12 @@ pub mod stewart_gough_6ups {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg3[4][0],
-                j_leg3[4][1],
-                j_leg3[4][2],
-                j_leg3[4][3],
-                j_leg3[4][4],
-                j_leg3[4][5],
+                T::ONE,
                 T::ZERO,
                 T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-            ],
-            [
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                j_leg3[5][0],
-                j_leg3[5][1],
-                j_leg3[5][2],
-                j_leg3[5][3],
-                j_leg3[5][4],
-                j_leg3[5][5],
+                c_u3_y,
+                t_s3_x_f399,
+                t_s3_y_29db,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -2559,17 +3278,17 @@ pub mod stewart_gough_6ups {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
+                c_u3_x,
+                T::ZERO,
+                t_u3_y_bf77,
+                t_s3_x_77f4,
+                t_s3_y_a481,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg4[0][0],
-                j_leg4[0][1],
-                j_leg4[0][2],
-                j_leg4[0][3],
-                j_leg4[0][4],
-                j_leg4[0][5],
+                T::ZERO,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -2597,169 +3316,17 @@ pub mod stewart_gough_6ups {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
+                s_u3_x,
                 T::ZERO,
+                -t_u3_y_858b,
+                t_s3_x_193e,
+                t_s3_y_c9ec,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg4[1][0],
-                j_leg4[1][1],
-                j_leg4[1][2],
-                j_leg4[1][3],
-                j_leg4[1][4],
-                j_leg4[1][5],
                 T::ZERO,
                 T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-            ],
-            [
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                j_leg4[2][0],
-                j_leg4[2][1],
-                j_leg4[2][2],
-                j_leg4[2][3],
-                j_leg4[2][4],
-                j_leg4[2][5],
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-            ],
-            [
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                j_leg4[3][0],
-                j_leg4[3][1],
-                j_leg4[3][2],
-                j_leg4[3][3],
-                j_leg4[3][4],
-                j_leg4[3][5],
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-            ],
-            [
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                j_leg4[4][0],
-                j_leg4[4][1],
-                j_leg4[4][2],
-                j_leg4[4][3],
-                j_leg4[4][4],
-                j_leg4[4][5],
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-            ],
-            [
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                j_leg4[5][0],
-                j_leg4[5][1],
-                j_leg4[5][2],
-                j_leg4[5][3],
-                j_leg4[5][4],
-                j_leg4[5][5],
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -2793,17 +3360,212 @@ pub mod stewart_gough_6ups {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
+                c_u4_x * t_s4_z_8f2b - s_u4_x * t_s4_z_8d63,
+                c_u4_y * T::from_f64(0.1905297523883598)
+                    + T::from_f64(0.8500333025066162) * s_u4_y,
+                t_u4_y_e8d0 * t_s4_z_4adb + t_u4_y_034e * t_s4_z_8974,
+                t_s4_x_8db3 * t_s4_z_4adb - t_s4_x_7ca1 * t_s4_z_8974,
+                t_s4_y_c08d * t_s4_z_4adb - t_s4_y_ff4f * t_s4_z_8974,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg5[0][0],
-                j_leg5[0][1],
-                j_leg5[0][2],
-                j_leg5[0][3],
-                j_leg5[0][4],
-                j_leg5[0][5],
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+            ],
+            [
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                -t_s4_z_8f2b,
+                s_u4_x * t_s4_z_f207,
+                t_u4_y_e8d0 * T::from_f64(0.1905297523883598)
+                    - c_u4_x * T::from_f64(0.49106190860677196)
+                    - T::from_f64(0.8500333025066162) * t_u4_y_ebc9,
+                -(t_u4_y_034e * t_s4_z_c3ca) - c_u4_y * t_s4_z_4adb,
+                t_s4_x_7ca1 * t_s4_z_c3ca - t_s4_x_67c2 * t_s4_z_4adb,
+                t_s4_y_ff4f * t_s4_z_c3ca - t_s4_y_d918 * t_s4_z_4adb,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+            ],
+            [
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                t_s4_z_8d63,
+                -(c_u4_x * t_s4_z_f207),
+                T::from_f64(0.8500333025066162) * t_u4_y_a663
+                    + (-(t_u4_y_034e * T::from_f64(0.1905297523883598))
+                        - s_u4_x * T::from_f64(0.49106190860677196)),
+                c_u4_y * t_s4_z_8974 - t_u4_y_e8d0 * t_s4_z_c3ca,
+                t_s4_x_67c2 * t_s4_z_8974 - t_s4_x_8db3 * t_s4_z_c3ca,
+                t_s4_y_d918 * t_s4_z_8974 - t_s4_y_c08d * t_s4_z_c3ca,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+            ],
+            [
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ONE,
+                T::ZERO,
+                T::ZERO,
+                c_u4_y,
+                t_s4_x_67c2,
+                t_s4_y_d918,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+            ],
+            [
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                c_u4_x,
+                T::ZERO,
+                t_u4_y_e8d0,
+                t_s4_x_8db3,
+                t_s4_y_c08d,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+            ],
+            [
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                s_u4_x,
+                T::ZERO,
+                -t_u4_y_034e,
+                t_s4_x_7ca1,
+                t_s4_y_ff4f,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -2836,12 +3598,13 @@ pub mod stewart_gough_6ups {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg5[1][0],
-                j_leg5[1][1],
-                j_leg5[1][2],
-                j_leg5[1][3],
-                j_leg5[1][4],
-                j_leg5[1][5],
+                T::ZERO,
+                c_u5_x * t_s5_z_14c4 - s_u5_x * t_s5_z_f210,
+                c_u5_y * T::from_f64(0.19052975238835995)
+                    + T::from_f64(0.8500333025066162) * s_u5_y,
+                t_u5_y_1bba * t_s5_z_fb79 + t_u5_y_b605 * t_s5_z_dbce,
+                t_s5_x_0a4c * t_s5_z_fb79 - t_s5_x_4265 * t_s5_z_dbce,
+                t_s5_y_0568 * t_s5_z_fb79 - t_s5_y_8359 * t_s5_z_dbce,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -2874,12 +3637,14 @@ pub mod stewart_gough_6ups {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg5[2][0],
-                j_leg5[2][1],
-                j_leg5[2][2],
-                j_leg5[2][3],
-                j_leg5[2][4],
-                j_leg5[2][5],
+                -t_s5_z_14c4,
+                s_u5_x * t_s5_z_367e,
+                t_u5_y_1bba * T::from_f64(0.19052975238835995)
+                    + T::from_f64(0.49106190860677196) * c_u5_x
+                    - T::from_f64(0.8500333025066162) * t_u5_y_e23d,
+                -(t_u5_y_b605 * t_s5_z_ca21) - c_u5_y * t_s5_z_fb79,
+                t_s5_x_4265 * t_s5_z_ca21 - t_s5_x_9f5f * t_s5_z_fb79,
+                t_s5_y_8359 * t_s5_z_ca21 - t_s5_y_f92b * t_s5_z_fb79,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -2912,12 +3677,14 @@ pub mod stewart_gough_6ups {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg5[3][0],
-                j_leg5[3][1],
-                j_leg5[3][2],
-                j_leg5[3][3],
-                j_leg5[3][4],
-                j_leg5[3][5],
+                t_s5_z_f210,
+                -(c_u5_x * t_s5_z_367e),
+                T::from_f64(0.8500333025066162) * t_u5_y_3e02
+                    + (T::from_f64(0.49106190860677196) * s_u5_x
+                        - t_u5_y_b605 * T::from_f64(0.19052975238835995)),
+                c_u5_y * t_s5_z_dbce - t_u5_y_1bba * t_s5_z_ca21,
+                t_s5_x_9f5f * t_s5_z_dbce - t_s5_x_0a4c * t_s5_z_ca21,
+                t_s5_y_f92b * t_s5_z_dbce - t_s5_y_0568 * t_s5_z_ca21,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -2950,50 +3717,12 @@ pub mod stewart_gough_6ups {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg5[4][0],
-                j_leg5[4][1],
-                j_leg5[4][2],
-                j_leg5[4][3],
-                j_leg5[4][4],
-                j_leg5[4][5],
+                T::ONE,
                 T::ZERO,
                 T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-            ],
-            [
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                T::ZERO,
-                j_leg5[5][0],
-                j_leg5[5][1],
-                j_leg5[5][2],
-                j_leg5[5][3],
-                j_leg5[5][4],
-                j_leg5[5][5],
+                c_u5_y,
+                t_s5_x_9f5f,
+                t_s5_y_f92b,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
@@ -3027,17 +3756,55 @@ pub mod stewart_gough_6ups {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
+                c_u5_x,
+                T::ZERO,
+                t_u5_y_1bba,
+                t_s5_x_0a4c,
+                t_s5_y_0568,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg6[0][0],
-                j_leg6[0][1],
-                j_leg6[0][2],
-                j_leg6[0][3],
-                j_leg6[0][4],
-                j_leg6[0][5],
+                T::ZERO,
+            ],
+            [
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                s_u5_x,
+                T::ZERO,
+                -t_u5_y_b605,
+                t_s5_x_4265,
+                t_s5_y_8359,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
             ],
             [
                 T::ZERO,
@@ -3070,12 +3837,13 @@ pub mod stewart_gough_6ups {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg6[1][0],
-                j_leg6[1][1],
-                j_leg6[1][2],
-                j_leg6[1][3],
-                j_leg6[1][4],
-                j_leg6[1][5],
+                T::ZERO,
+                c_u6_x * t_s6_z_844c - s_u6_x * t_s6_z_7225,
+                c_u6_y * T::from_f64(0.33000721149015655)
+                    + T::from_f64(0.8500333025066162) * s_u6_y,
+                t_u6_y_9d1c * t_s6_z_e552 + t_u6_y_1d1a * t_s6_z_5d86,
+                t_s6_x_f536 * t_s6_z_e552 - t_s6_x_673c * t_s6_z_5d86,
+                t_s6_y_b4c4 * t_s6_z_e552 - t_s6_y_cfb7 * t_s6_z_5d86,
             ],
             [
                 T::ZERO,
@@ -3108,12 +3876,14 @@ pub mod stewart_gough_6ups {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg6[2][0],
-                j_leg6[2][1],
-                j_leg6[2][2],
-                j_leg6[2][3],
-                j_leg6[2][4],
-                j_leg6[2][5],
+                -t_s6_z_844c,
+                s_u6_x * t_s6_z_4373,
+                t_u6_y_9d1c * T::from_f64(0.33000721149015655)
+                    + c_u6_x * T::from_f64(0.4105345600484644)
+                    - T::from_f64(0.8500333025066162) * t_u6_y_726e,
+                -(t_u6_y_1d1a * t_s6_z_1134) - c_u6_y * t_s6_z_e552,
+                t_s6_x_673c * t_s6_z_1134 - t_s6_x_c573 * t_s6_z_e552,
+                t_s6_y_cfb7 * t_s6_z_1134 - t_s6_y_a3b3 * t_s6_z_e552,
             ],
             [
                 T::ZERO,
@@ -3146,12 +3916,14 @@ pub mod stewart_gough_6ups {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg6[3][0],
-                j_leg6[3][1],
-                j_leg6[3][2],
-                j_leg6[3][3],
-                j_leg6[3][4],
-                j_leg6[3][5],
+                t_s6_z_7225,
+                -(c_u6_x * t_s6_z_4373),
+                T::from_f64(0.8500333025066162) * t_u6_y_1f50
+                    + (s_u6_x * T::from_f64(0.4105345600484644)
+                        - t_u6_y_1d1a * T::from_f64(0.33000721149015655)),
+                c_u6_y * t_s6_z_5d86 - t_u6_y_9d1c * t_s6_z_1134,
+                t_s6_x_c573 * t_s6_z_5d86 - t_s6_x_f536 * t_s6_z_1134,
+                t_s6_y_a3b3 * t_s6_z_5d86 - t_s6_y_b4c4 * t_s6_z_1134,
             ],
             [
                 T::ZERO,
@@ -3184,12 +3956,12 @@ pub mod stewart_gough_6ups {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg6[4][0],
-                j_leg6[4][1],
-                j_leg6[4][2],
-                j_leg6[4][3],
-                j_leg6[4][4],
-                j_leg6[4][5],
+                T::ONE,
+                T::ZERO,
+                T::ZERO,
+                c_u6_y,
+                t_s6_x_c573,
+                t_s6_y_a3b3,
             ],
             [
                 T::ZERO,
@@ -3222,12 +3994,50 @@ pub mod stewart_gough_6ups {
                 T::ZERO,
                 T::ZERO,
                 T::ZERO,
-                j_leg6[5][0],
-                j_leg6[5][1],
-                j_leg6[5][2],
-                j_leg6[5][3],
-                j_leg6[5][4],
-                j_leg6[5][5],
+                T::ZERO,
+                c_u6_x,
+                T::ZERO,
+                t_u6_y_9d1c,
+                t_s6_x_f536,
+                t_s6_y_b4c4,
+            ],
+            [
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                s_u6_x,
+                T::ZERO,
+                -t_u6_y_1d1a,
+                t_s6_x_673c,
+                t_s6_y_cfb7,
             ],
         ]
     }
@@ -10061,7 +10871,12 @@ pub mod stewart_gough_6ups {
     /// check their results for overflow; unused entries of X are dead code
     /// once this is inlined.
     #[inline(always)]
-    #[allow(unused_mut, unused_assignments)]
+    #[allow(
+        unused_mut,
+        unused_assignments,
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::assign_op_pattern
+    )]
     pub fn solve_jcp<T: Real>(
         jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
         jca: &Matrix<T, N_CONSTRAINTS, N_ACTIVE>,
@@ -10490,31 +11305,44 @@ pub mod stewart_gough_6ups {
         let (mut a1_9, mut a3_9) = if swap { (a3_9, a1_9) } else { (a1_9, a3_9) };
         let (mut b1_0, mut b3_0) = if swap { (b3_0, b1_0) } else { (b1_0, b3_0) };
         let (mut b1_1, mut b3_1) = if swap { (b3_1, b1_1) } else { (b1_1, b3_1) };
-        let inv0 = ::mechgen_runtime::block::pivot_reciprocal(a1_5, tol, 0)?;
+        let m = a1_5.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 0,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv0 = T::ONE / a1_5;
         let l0_2 = a2_5 * inv0;
-        a2_0 -= l0_2 * a1_0;
-        a2_1 -= l0_2 * a1_1;
-        a2_2 -= l0_2 * a1_2;
-        a2_3 -= l0_2 * a1_3;
-        a2_4 -= l0_2 * a1_4;
-        a2_6 -= l0_2 * a1_6;
-        a2_7 -= l0_2 * a1_7;
-        a2_8 -= l0_2 * a1_8;
-        a2_9 -= l0_2 * a1_9;
-        b2_0 -= l0_2 * b1_0;
-        b2_1 -= l0_2 * b1_1;
+        a2_0 = a2_0 - l0_2 * a1_0;
+        a2_1 = a2_1 - l0_2 * a1_1;
+        a2_2 = a2_2 - l0_2 * a1_2;
+        a2_3 = a2_3 - l0_2 * a1_3;
+        a2_4 = a2_4 - l0_2 * a1_4;
+        a2_6 = a2_6 - l0_2 * a1_6;
+        a2_7 = a2_7 - l0_2 * a1_7;
+        a2_8 = a2_8 - l0_2 * a1_8;
+        a2_9 = a2_9 - l0_2 * a1_9;
+        b2_0 = b2_0 - l0_2 * b1_0;
+        b2_1 = b2_1 - l0_2 * b1_1;
         let l0_3 = a3_5 * inv0;
-        a3_0 -= l0_3 * a1_0;
-        a3_1 -= l0_3 * a1_1;
-        a3_2 -= l0_3 * a1_2;
-        a3_3 -= l0_3 * a1_3;
-        a3_4 -= l0_3 * a1_4;
-        a3_6 -= l0_3 * a1_6;
-        a3_7 -= l0_3 * a1_7;
-        a3_8 -= l0_3 * a1_8;
-        a3_9 -= l0_3 * a1_9;
-        b3_0 -= l0_3 * b1_0;
-        b3_1 -= l0_3 * b1_1;
+        a3_0 = a3_0 - l0_3 * a1_0;
+        a3_1 = a3_1 - l0_3 * a1_1;
+        a3_2 = a3_2 - l0_3 * a1_2;
+        a3_3 = a3_3 - l0_3 * a1_3;
+        a3_4 = a3_4 - l0_3 * a1_4;
+        a3_6 = a3_6 - l0_3 * a1_6;
+        a3_7 = a3_7 - l0_3 * a1_7;
+        a3_8 = a3_8 - l0_3 * a1_8;
+        a3_9 = a3_9 - l0_3 * a1_9;
+        b3_0 = b3_0 - l0_3 * b1_0;
+        b3_1 = b3_1 - l0_3 * b1_1;
         let mut a7_0 = jcp[7][0];
         let mut a7_1 = jcp[7][1];
         let mut a7_2 = jcp[7][2];
@@ -10577,31 +11405,44 @@ pub mod stewart_gough_6ups {
         let (mut a7_14, mut a9_14) = if swap { (a9_14, a7_14) } else { (a7_14, a9_14) };
         let (mut b7_0, mut b9_0) = if swap { (b9_0, b7_0) } else { (b7_0, b9_0) };
         let (mut b7_2, mut b9_2) = if swap { (b9_2, b7_2) } else { (b7_2, b9_2) };
-        let inv1 = ::mechgen_runtime::block::pivot_reciprocal(a7_10, tol, 1)?;
+        let m = a7_10.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 1,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv1 = T::ONE / a7_10;
         let l1_8 = a8_10 * inv1;
-        a8_0 -= l1_8 * a7_0;
-        a8_1 -= l1_8 * a7_1;
-        a8_2 -= l1_8 * a7_2;
-        a8_3 -= l1_8 * a7_3;
-        a8_4 -= l1_8 * a7_4;
-        a8_11 -= l1_8 * a7_11;
-        a8_12 -= l1_8 * a7_12;
-        a8_13 -= l1_8 * a7_13;
-        a8_14 -= l1_8 * a7_14;
-        b8_0 -= l1_8 * b7_0;
-        b8_2 -= l1_8 * b7_2;
+        a8_0 = a8_0 - l1_8 * a7_0;
+        a8_1 = a8_1 - l1_8 * a7_1;
+        a8_2 = a8_2 - l1_8 * a7_2;
+        a8_3 = a8_3 - l1_8 * a7_3;
+        a8_4 = a8_4 - l1_8 * a7_4;
+        a8_11 = a8_11 - l1_8 * a7_11;
+        a8_12 = a8_12 - l1_8 * a7_12;
+        a8_13 = a8_13 - l1_8 * a7_13;
+        a8_14 = a8_14 - l1_8 * a7_14;
+        b8_0 = b8_0 - l1_8 * b7_0;
+        b8_2 = b8_2 - l1_8 * b7_2;
         let l1_9 = a9_10 * inv1;
-        a9_0 -= l1_9 * a7_0;
-        a9_1 -= l1_9 * a7_1;
-        a9_2 -= l1_9 * a7_2;
-        a9_3 -= l1_9 * a7_3;
-        a9_4 -= l1_9 * a7_4;
-        a9_11 -= l1_9 * a7_11;
-        a9_12 -= l1_9 * a7_12;
-        a9_13 -= l1_9 * a7_13;
-        a9_14 -= l1_9 * a7_14;
-        b9_0 -= l1_9 * b7_0;
-        b9_2 -= l1_9 * b7_2;
+        a9_0 = a9_0 - l1_9 * a7_0;
+        a9_1 = a9_1 - l1_9 * a7_1;
+        a9_2 = a9_2 - l1_9 * a7_2;
+        a9_3 = a9_3 - l1_9 * a7_3;
+        a9_4 = a9_4 - l1_9 * a7_4;
+        a9_11 = a9_11 - l1_9 * a7_11;
+        a9_12 = a9_12 - l1_9 * a7_12;
+        a9_13 = a9_13 - l1_9 * a7_13;
+        a9_14 = a9_14 - l1_9 * a7_14;
+        b9_0 = b9_0 - l1_9 * b7_0;
+        b9_2 = b9_2 - l1_9 * b7_2;
         let mut a13_0 = jcp[13][0];
         let mut a13_1 = jcp[13][1];
         let mut a13_2 = jcp[13][2];
@@ -10704,31 +11545,44 @@ pub mod stewart_gough_6ups {
         };
         let (mut b13_0, mut b15_0) = if swap { (b15_0, b13_0) } else { (b13_0, b15_0) };
         let (mut b13_3, mut b15_3) = if swap { (b15_3, b13_3) } else { (b13_3, b15_3) };
-        let inv2 = ::mechgen_runtime::block::pivot_reciprocal(a13_15, tol, 2)?;
+        let m = a13_15.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 2,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv2 = T::ONE / a13_15;
         let l2_14 = a14_15 * inv2;
-        a14_0 -= l2_14 * a13_0;
-        a14_1 -= l2_14 * a13_1;
-        a14_2 -= l2_14 * a13_2;
-        a14_3 -= l2_14 * a13_3;
-        a14_4 -= l2_14 * a13_4;
-        a14_16 -= l2_14 * a13_16;
-        a14_17 -= l2_14 * a13_17;
-        a14_18 -= l2_14 * a13_18;
-        a14_19 -= l2_14 * a13_19;
-        b14_0 -= l2_14 * b13_0;
-        b14_3 -= l2_14 * b13_3;
+        a14_0 = a14_0 - l2_14 * a13_0;
+        a14_1 = a14_1 - l2_14 * a13_1;
+        a14_2 = a14_2 - l2_14 * a13_2;
+        a14_3 = a14_3 - l2_14 * a13_3;
+        a14_4 = a14_4 - l2_14 * a13_4;
+        a14_16 = a14_16 - l2_14 * a13_16;
+        a14_17 = a14_17 - l2_14 * a13_17;
+        a14_18 = a14_18 - l2_14 * a13_18;
+        a14_19 = a14_19 - l2_14 * a13_19;
+        b14_0 = b14_0 - l2_14 * b13_0;
+        b14_3 = b14_3 - l2_14 * b13_3;
         let l2_15 = a15_15 * inv2;
-        a15_0 -= l2_15 * a13_0;
-        a15_1 -= l2_15 * a13_1;
-        a15_2 -= l2_15 * a13_2;
-        a15_3 -= l2_15 * a13_3;
-        a15_4 -= l2_15 * a13_4;
-        a15_16 -= l2_15 * a13_16;
-        a15_17 -= l2_15 * a13_17;
-        a15_18 -= l2_15 * a13_18;
-        a15_19 -= l2_15 * a13_19;
-        b15_0 -= l2_15 * b13_0;
-        b15_3 -= l2_15 * b13_3;
+        a15_0 = a15_0 - l2_15 * a13_0;
+        a15_1 = a15_1 - l2_15 * a13_1;
+        a15_2 = a15_2 - l2_15 * a13_2;
+        a15_3 = a15_3 - l2_15 * a13_3;
+        a15_4 = a15_4 - l2_15 * a13_4;
+        a15_16 = a15_16 - l2_15 * a13_16;
+        a15_17 = a15_17 - l2_15 * a13_17;
+        a15_18 = a15_18 - l2_15 * a13_18;
+        a15_19 = a15_19 - l2_15 * a13_19;
+        b15_0 = b15_0 - l2_15 * b13_0;
+        b15_3 = b15_3 - l2_15 * b13_3;
         let mut a19_0 = jcp[19][0];
         let mut a19_1 = jcp[19][1];
         let mut a19_2 = jcp[19][2];
@@ -10831,31 +11685,44 @@ pub mod stewart_gough_6ups {
         };
         let (mut b19_0, mut b21_0) = if swap { (b21_0, b19_0) } else { (b19_0, b21_0) };
         let (mut b19_4, mut b21_4) = if swap { (b21_4, b19_4) } else { (b19_4, b21_4) };
-        let inv3 = ::mechgen_runtime::block::pivot_reciprocal(a19_20, tol, 3)?;
+        let m = a19_20.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 3,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv3 = T::ONE / a19_20;
         let l3_20 = a20_20 * inv3;
-        a20_0 -= l3_20 * a19_0;
-        a20_1 -= l3_20 * a19_1;
-        a20_2 -= l3_20 * a19_2;
-        a20_3 -= l3_20 * a19_3;
-        a20_4 -= l3_20 * a19_4;
-        a20_21 -= l3_20 * a19_21;
-        a20_22 -= l3_20 * a19_22;
-        a20_23 -= l3_20 * a19_23;
-        a20_24 -= l3_20 * a19_24;
-        b20_0 -= l3_20 * b19_0;
-        b20_4 -= l3_20 * b19_4;
+        a20_0 = a20_0 - l3_20 * a19_0;
+        a20_1 = a20_1 - l3_20 * a19_1;
+        a20_2 = a20_2 - l3_20 * a19_2;
+        a20_3 = a20_3 - l3_20 * a19_3;
+        a20_4 = a20_4 - l3_20 * a19_4;
+        a20_21 = a20_21 - l3_20 * a19_21;
+        a20_22 = a20_22 - l3_20 * a19_22;
+        a20_23 = a20_23 - l3_20 * a19_23;
+        a20_24 = a20_24 - l3_20 * a19_24;
+        b20_0 = b20_0 - l3_20 * b19_0;
+        b20_4 = b20_4 - l3_20 * b19_4;
         let l3_21 = a21_20 * inv3;
-        a21_0 -= l3_21 * a19_0;
-        a21_1 -= l3_21 * a19_1;
-        a21_2 -= l3_21 * a19_2;
-        a21_3 -= l3_21 * a19_3;
-        a21_4 -= l3_21 * a19_4;
-        a21_21 -= l3_21 * a19_21;
-        a21_22 -= l3_21 * a19_22;
-        a21_23 -= l3_21 * a19_23;
-        a21_24 -= l3_21 * a19_24;
-        b21_0 -= l3_21 * b19_0;
-        b21_4 -= l3_21 * b19_4;
+        a21_0 = a21_0 - l3_21 * a19_0;
+        a21_1 = a21_1 - l3_21 * a19_1;
+        a21_2 = a21_2 - l3_21 * a19_2;
+        a21_3 = a21_3 - l3_21 * a19_3;
+        a21_4 = a21_4 - l3_21 * a19_4;
+        a21_21 = a21_21 - l3_21 * a19_21;
+        a21_22 = a21_22 - l3_21 * a19_22;
+        a21_23 = a21_23 - l3_21 * a19_23;
+        a21_24 = a21_24 - l3_21 * a19_24;
+        b21_0 = b21_0 - l3_21 * b19_0;
+        b21_4 = b21_4 - l3_21 * b19_4;
         let mut a25_0 = jcp[25][0];
         let mut a25_1 = jcp[25][1];
         let mut a25_2 = jcp[25][2];
@@ -10958,31 +11825,44 @@ pub mod stewart_gough_6ups {
         };
         let (mut b25_0, mut b27_0) = if swap { (b27_0, b25_0) } else { (b25_0, b27_0) };
         let (mut b25_5, mut b27_5) = if swap { (b27_5, b25_5) } else { (b25_5, b27_5) };
-        let inv4 = ::mechgen_runtime::block::pivot_reciprocal(a25_25, tol, 4)?;
+        let m = a25_25.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 4,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv4 = T::ONE / a25_25;
         let l4_26 = a26_25 * inv4;
-        a26_0 -= l4_26 * a25_0;
-        a26_1 -= l4_26 * a25_1;
-        a26_2 -= l4_26 * a25_2;
-        a26_3 -= l4_26 * a25_3;
-        a26_4 -= l4_26 * a25_4;
-        a26_26 -= l4_26 * a25_26;
-        a26_27 -= l4_26 * a25_27;
-        a26_28 -= l4_26 * a25_28;
-        a26_29 -= l4_26 * a25_29;
-        b26_0 -= l4_26 * b25_0;
-        b26_5 -= l4_26 * b25_5;
+        a26_0 = a26_0 - l4_26 * a25_0;
+        a26_1 = a26_1 - l4_26 * a25_1;
+        a26_2 = a26_2 - l4_26 * a25_2;
+        a26_3 = a26_3 - l4_26 * a25_3;
+        a26_4 = a26_4 - l4_26 * a25_4;
+        a26_26 = a26_26 - l4_26 * a25_26;
+        a26_27 = a26_27 - l4_26 * a25_27;
+        a26_28 = a26_28 - l4_26 * a25_28;
+        a26_29 = a26_29 - l4_26 * a25_29;
+        b26_0 = b26_0 - l4_26 * b25_0;
+        b26_5 = b26_5 - l4_26 * b25_5;
         let l4_27 = a27_25 * inv4;
-        a27_0 -= l4_27 * a25_0;
-        a27_1 -= l4_27 * a25_1;
-        a27_2 -= l4_27 * a25_2;
-        a27_3 -= l4_27 * a25_3;
-        a27_4 -= l4_27 * a25_4;
-        a27_26 -= l4_27 * a25_26;
-        a27_27 -= l4_27 * a25_27;
-        a27_28 -= l4_27 * a25_28;
-        a27_29 -= l4_27 * a25_29;
-        b27_0 -= l4_27 * b25_0;
-        b27_5 -= l4_27 * b25_5;
+        a27_0 = a27_0 - l4_27 * a25_0;
+        a27_1 = a27_1 - l4_27 * a25_1;
+        a27_2 = a27_2 - l4_27 * a25_2;
+        a27_3 = a27_3 - l4_27 * a25_3;
+        a27_4 = a27_4 - l4_27 * a25_4;
+        a27_26 = a27_26 - l4_27 * a25_26;
+        a27_27 = a27_27 - l4_27 * a25_27;
+        a27_28 = a27_28 - l4_27 * a25_28;
+        a27_29 = a27_29 - l4_27 * a25_29;
+        b27_0 = b27_0 - l4_27 * b25_0;
+        b27_5 = b27_5 - l4_27 * b25_5;
         let mut a0_1 = jcp[0][1];
         let mut a0_2 = jcp[0][2];
         let mut a0_3 = jcp[0][3];
@@ -11064,51 +11944,64 @@ pub mod stewart_gough_6ups {
         let (mut a0_9, mut a5_9) = if swap { (a5_9, a0_9) } else { (a0_9, a5_9) };
         let (mut b0_0, mut b5_0) = if swap { (b5_0, b0_0) } else { (b0_0, b5_0) };
         let (mut b0_1, mut b5_1) = if swap { (b5_1, b0_1) } else { (b0_1, b5_1) };
-        let inv5 = ::mechgen_runtime::block::pivot_reciprocal(a0_6, tol, 5)?;
+        let m = a0_6.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 5,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv5 = T::ONE / a0_6;
         let l5_2 = a2_6 * inv5;
-        a2_0 -= l5_2 * a0_0;
-        a2_1 -= l5_2 * a0_1;
-        a2_2 -= l5_2 * a0_2;
-        a2_3 -= l5_2 * a0_3;
-        a2_4 -= l5_2 * a0_4;
-        a2_7 -= l5_2 * a0_7;
-        a2_8 -= l5_2 * a0_8;
-        a2_9 -= l5_2 * a0_9;
-        b2_0 -= l5_2 * b0_0;
-        b2_1 -= l5_2 * b0_1;
+        a2_0 = a2_0 - l5_2 * a0_0;
+        a2_1 = a2_1 - l5_2 * a0_1;
+        a2_2 = a2_2 - l5_2 * a0_2;
+        a2_3 = a2_3 - l5_2 * a0_3;
+        a2_4 = a2_4 - l5_2 * a0_4;
+        a2_7 = a2_7 - l5_2 * a0_7;
+        a2_8 = a2_8 - l5_2 * a0_8;
+        a2_9 = a2_9 - l5_2 * a0_9;
+        b2_0 = b2_0 - l5_2 * b0_0;
+        b2_1 = b2_1 - l5_2 * b0_1;
         let l5_3 = a3_6 * inv5;
-        a3_0 -= l5_3 * a0_0;
-        a3_1 -= l5_3 * a0_1;
-        a3_2 -= l5_3 * a0_2;
-        a3_3 -= l5_3 * a0_3;
-        a3_4 -= l5_3 * a0_4;
-        a3_7 -= l5_3 * a0_7;
-        a3_8 -= l5_3 * a0_8;
-        a3_9 -= l5_3 * a0_9;
-        b3_0 -= l5_3 * b0_0;
-        b3_1 -= l5_3 * b0_1;
+        a3_0 = a3_0 - l5_3 * a0_0;
+        a3_1 = a3_1 - l5_3 * a0_1;
+        a3_2 = a3_2 - l5_3 * a0_2;
+        a3_3 = a3_3 - l5_3 * a0_3;
+        a3_4 = a3_4 - l5_3 * a0_4;
+        a3_7 = a3_7 - l5_3 * a0_7;
+        a3_8 = a3_8 - l5_3 * a0_8;
+        a3_9 = a3_9 - l5_3 * a0_9;
+        b3_0 = b3_0 - l5_3 * b0_0;
+        b3_1 = b3_1 - l5_3 * b0_1;
         let l5_4 = a4_6 * inv5;
-        a4_0 -= l5_4 * a0_0;
-        a4_1 -= l5_4 * a0_1;
-        a4_2 -= l5_4 * a0_2;
-        a4_3 -= l5_4 * a0_3;
-        a4_4 -= l5_4 * a0_4;
-        a4_7 -= l5_4 * a0_7;
-        a4_8 -= l5_4 * a0_8;
-        a4_9 -= l5_4 * a0_9;
-        b4_0 -= l5_4 * b0_0;
-        b4_1 -= l5_4 * b0_1;
+        a4_0 = a4_0 - l5_4 * a0_0;
+        a4_1 = a4_1 - l5_4 * a0_1;
+        a4_2 = a4_2 - l5_4 * a0_2;
+        a4_3 = a4_3 - l5_4 * a0_3;
+        a4_4 = a4_4 - l5_4 * a0_4;
+        a4_7 = a4_7 - l5_4 * a0_7;
+        a4_8 = a4_8 - l5_4 * a0_8;
+        a4_9 = a4_9 - l5_4 * a0_9;
+        b4_0 = b4_0 - l5_4 * b0_0;
+        b4_1 = b4_1 - l5_4 * b0_1;
         let l5_5 = a5_6 * inv5;
-        a5_0 -= l5_5 * a0_0;
-        a5_1 -= l5_5 * a0_1;
-        a5_2 -= l5_5 * a0_2;
-        a5_3 -= l5_5 * a0_3;
-        a5_4 -= l5_5 * a0_4;
-        a5_7 -= l5_5 * a0_7;
-        a5_8 -= l5_5 * a0_8;
-        a5_9 -= l5_5 * a0_9;
-        b5_0 -= l5_5 * b0_0;
-        b5_1 -= l5_5 * b0_1;
+        a5_0 = a5_0 - l5_5 * a0_0;
+        a5_1 = a5_1 - l5_5 * a0_1;
+        a5_2 = a5_2 - l5_5 * a0_2;
+        a5_3 = a5_3 - l5_5 * a0_3;
+        a5_4 = a5_4 - l5_5 * a0_4;
+        a5_7 = a5_7 - l5_5 * a0_7;
+        a5_8 = a5_8 - l5_5 * a0_8;
+        a5_9 = a5_9 - l5_5 * a0_9;
+        b5_0 = b5_0 - l5_5 * b0_0;
+        b5_1 = b5_1 - l5_5 * b0_1;
         let swap = a3_7.abs() > a2_7.abs();
         let (mut a2_0, mut a3_0) = if swap { (a3_0, a2_0) } else { (a2_0, a3_0) };
         let (mut a2_1, mut a3_1) = if swap { (a3_1, a2_1) } else { (a2_1, a3_1) };
@@ -11142,37 +12035,50 @@ pub mod stewart_gough_6ups {
         let (mut a2_9, mut a5_9) = if swap { (a5_9, a2_9) } else { (a2_9, a5_9) };
         let (mut b2_0, mut b5_0) = if swap { (b5_0, b2_0) } else { (b2_0, b5_0) };
         let (mut b2_1, mut b5_1) = if swap { (b5_1, b2_1) } else { (b2_1, b5_1) };
-        let inv6 = ::mechgen_runtime::block::pivot_reciprocal(a2_7, tol, 6)?;
+        let m = a2_7.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 6,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv6 = T::ONE / a2_7;
         let l6_3 = a3_7 * inv6;
-        a3_0 -= l6_3 * a2_0;
-        a3_1 -= l6_3 * a2_1;
-        a3_2 -= l6_3 * a2_2;
-        a3_3 -= l6_3 * a2_3;
-        a3_4 -= l6_3 * a2_4;
-        a3_8 -= l6_3 * a2_8;
-        a3_9 -= l6_3 * a2_9;
-        b3_0 -= l6_3 * b2_0;
-        b3_1 -= l6_3 * b2_1;
+        a3_0 = a3_0 - l6_3 * a2_0;
+        a3_1 = a3_1 - l6_3 * a2_1;
+        a3_2 = a3_2 - l6_3 * a2_2;
+        a3_3 = a3_3 - l6_3 * a2_3;
+        a3_4 = a3_4 - l6_3 * a2_4;
+        a3_8 = a3_8 - l6_3 * a2_8;
+        a3_9 = a3_9 - l6_3 * a2_9;
+        b3_0 = b3_0 - l6_3 * b2_0;
+        b3_1 = b3_1 - l6_3 * b2_1;
         let l6_4 = a4_7 * inv6;
-        a4_0 -= l6_4 * a2_0;
-        a4_1 -= l6_4 * a2_1;
-        a4_2 -= l6_4 * a2_2;
-        a4_3 -= l6_4 * a2_3;
-        a4_4 -= l6_4 * a2_4;
-        a4_8 -= l6_4 * a2_8;
-        a4_9 -= l6_4 * a2_9;
-        b4_0 -= l6_4 * b2_0;
-        b4_1 -= l6_4 * b2_1;
+        a4_0 = a4_0 - l6_4 * a2_0;
+        a4_1 = a4_1 - l6_4 * a2_1;
+        a4_2 = a4_2 - l6_4 * a2_2;
+        a4_3 = a4_3 - l6_4 * a2_3;
+        a4_4 = a4_4 - l6_4 * a2_4;
+        a4_8 = a4_8 - l6_4 * a2_8;
+        a4_9 = a4_9 - l6_4 * a2_9;
+        b4_0 = b4_0 - l6_4 * b2_0;
+        b4_1 = b4_1 - l6_4 * b2_1;
         let l6_5 = a5_7 * inv6;
-        a5_0 -= l6_5 * a2_0;
-        a5_1 -= l6_5 * a2_1;
-        a5_2 -= l6_5 * a2_2;
-        a5_3 -= l6_5 * a2_3;
-        a5_4 -= l6_5 * a2_4;
-        a5_8 -= l6_5 * a2_8;
-        a5_9 -= l6_5 * a2_9;
-        b5_0 -= l6_5 * b2_0;
-        b5_1 -= l6_5 * b2_1;
+        a5_0 = a5_0 - l6_5 * a2_0;
+        a5_1 = a5_1 - l6_5 * a2_1;
+        a5_2 = a5_2 - l6_5 * a2_2;
+        a5_3 = a5_3 - l6_5 * a2_3;
+        a5_4 = a5_4 - l6_5 * a2_4;
+        a5_8 = a5_8 - l6_5 * a2_8;
+        a5_9 = a5_9 - l6_5 * a2_9;
+        b5_0 = b5_0 - l6_5 * b2_0;
+        b5_1 = b5_1 - l6_5 * b2_1;
         let swap = a4_8.abs() > a3_8.abs();
         let (mut a3_0, mut a4_0) = if swap { (a4_0, a3_0) } else { (a3_0, a4_0) };
         let (mut a3_1, mut a4_1) = if swap { (a4_1, a3_1) } else { (a3_1, a4_1) };
@@ -11193,25 +12099,38 @@ pub mod stewart_gough_6ups {
         let (mut a3_9, mut a5_9) = if swap { (a5_9, a3_9) } else { (a3_9, a5_9) };
         let (mut b3_0, mut b5_0) = if swap { (b5_0, b3_0) } else { (b3_0, b5_0) };
         let (mut b3_1, mut b5_1) = if swap { (b5_1, b3_1) } else { (b3_1, b5_1) };
-        let inv7 = ::mechgen_runtime::block::pivot_reciprocal(a3_8, tol, 7)?;
+        let m = a3_8.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 7,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv7 = T::ONE / a3_8;
         let l7_4 = a4_8 * inv7;
-        a4_0 -= l7_4 * a3_0;
-        a4_1 -= l7_4 * a3_1;
-        a4_2 -= l7_4 * a3_2;
-        a4_3 -= l7_4 * a3_3;
-        a4_4 -= l7_4 * a3_4;
-        a4_9 -= l7_4 * a3_9;
-        b4_0 -= l7_4 * b3_0;
-        b4_1 -= l7_4 * b3_1;
+        a4_0 = a4_0 - l7_4 * a3_0;
+        a4_1 = a4_1 - l7_4 * a3_1;
+        a4_2 = a4_2 - l7_4 * a3_2;
+        a4_3 = a4_3 - l7_4 * a3_3;
+        a4_4 = a4_4 - l7_4 * a3_4;
+        a4_9 = a4_9 - l7_4 * a3_9;
+        b4_0 = b4_0 - l7_4 * b3_0;
+        b4_1 = b4_1 - l7_4 * b3_1;
         let l7_5 = a5_8 * inv7;
-        a5_0 -= l7_5 * a3_0;
-        a5_1 -= l7_5 * a3_1;
-        a5_2 -= l7_5 * a3_2;
-        a5_3 -= l7_5 * a3_3;
-        a5_4 -= l7_5 * a3_4;
-        a5_9 -= l7_5 * a3_9;
-        b5_0 -= l7_5 * b3_0;
-        b5_1 -= l7_5 * b3_1;
+        a5_0 = a5_0 - l7_5 * a3_0;
+        a5_1 = a5_1 - l7_5 * a3_1;
+        a5_2 = a5_2 - l7_5 * a3_2;
+        a5_3 = a5_3 - l7_5 * a3_3;
+        a5_4 = a5_4 - l7_5 * a3_4;
+        a5_9 = a5_9 - l7_5 * a3_9;
+        b5_0 = b5_0 - l7_5 * b3_0;
+        b5_1 = b5_1 - l7_5 * b3_1;
         let swap = a5_9.abs() > a4_9.abs();
         let (mut a4_0, mut a5_0) = if swap { (a5_0, a4_0) } else { (a4_0, a5_0) };
         let (mut a4_1, mut a5_1) = if swap { (a5_1, a4_1) } else { (a4_1, a5_1) };
@@ -11221,15 +12140,28 @@ pub mod stewart_gough_6ups {
         let (mut a4_9, mut a5_9) = if swap { (a5_9, a4_9) } else { (a4_9, a5_9) };
         let (mut b4_0, mut b5_0) = if swap { (b5_0, b4_0) } else { (b4_0, b5_0) };
         let (mut b4_1, mut b5_1) = if swap { (b5_1, b4_1) } else { (b4_1, b5_1) };
-        let inv8 = ::mechgen_runtime::block::pivot_reciprocal(a4_9, tol, 8)?;
+        let m = a4_9.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 8,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv8 = T::ONE / a4_9;
         let l8_5 = a5_9 * inv8;
-        a5_0 -= l8_5 * a4_0;
-        a5_1 -= l8_5 * a4_1;
-        a5_2 -= l8_5 * a4_2;
-        a5_3 -= l8_5 * a4_3;
-        a5_4 -= l8_5 * a4_4;
-        b5_0 -= l8_5 * b4_0;
-        b5_1 -= l8_5 * b4_1;
+        a5_0 = a5_0 - l8_5 * a4_0;
+        a5_1 = a5_1 - l8_5 * a4_1;
+        a5_2 = a5_2 - l8_5 * a4_2;
+        a5_3 = a5_3 - l8_5 * a4_3;
+        a5_4 = a5_4 - l8_5 * a4_4;
+        b5_0 = b5_0 - l8_5 * b4_0;
+        b5_1 = b5_1 - l8_5 * b4_1;
         let mut a6_1 = jcp[6][1];
         let mut a6_2 = jcp[6][2];
         let mut a6_3 = jcp[6][3];
@@ -11343,51 +12275,64 @@ pub mod stewart_gough_6ups {
         };
         let (mut b6_0, mut b11_0) = if swap { (b11_0, b6_0) } else { (b6_0, b11_0) };
         let (mut b6_2, mut b11_2) = if swap { (b11_2, b6_2) } else { (b6_2, b11_2) };
-        let inv9 = ::mechgen_runtime::block::pivot_reciprocal(a6_11, tol, 9)?;
+        let m = a6_11.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 9,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv9 = T::ONE / a6_11;
         let l9_8 = a8_11 * inv9;
-        a8_0 -= l9_8 * a6_0;
-        a8_1 -= l9_8 * a6_1;
-        a8_2 -= l9_8 * a6_2;
-        a8_3 -= l9_8 * a6_3;
-        a8_4 -= l9_8 * a6_4;
-        a8_12 -= l9_8 * a6_12;
-        a8_13 -= l9_8 * a6_13;
-        a8_14 -= l9_8 * a6_14;
-        b8_0 -= l9_8 * b6_0;
-        b8_2 -= l9_8 * b6_2;
+        a8_0 = a8_0 - l9_8 * a6_0;
+        a8_1 = a8_1 - l9_8 * a6_1;
+        a8_2 = a8_2 - l9_8 * a6_2;
+        a8_3 = a8_3 - l9_8 * a6_3;
+        a8_4 = a8_4 - l9_8 * a6_4;
+        a8_12 = a8_12 - l9_8 * a6_12;
+        a8_13 = a8_13 - l9_8 * a6_13;
+        a8_14 = a8_14 - l9_8 * a6_14;
+        b8_0 = b8_0 - l9_8 * b6_0;
+        b8_2 = b8_2 - l9_8 * b6_2;
         let l9_9 = a9_11 * inv9;
-        a9_0 -= l9_9 * a6_0;
-        a9_1 -= l9_9 * a6_1;
-        a9_2 -= l9_9 * a6_2;
-        a9_3 -= l9_9 * a6_3;
-        a9_4 -= l9_9 * a6_4;
-        a9_12 -= l9_9 * a6_12;
-        a9_13 -= l9_9 * a6_13;
-        a9_14 -= l9_9 * a6_14;
-        b9_0 -= l9_9 * b6_0;
-        b9_2 -= l9_9 * b6_2;
+        a9_0 = a9_0 - l9_9 * a6_0;
+        a9_1 = a9_1 - l9_9 * a6_1;
+        a9_2 = a9_2 - l9_9 * a6_2;
+        a9_3 = a9_3 - l9_9 * a6_3;
+        a9_4 = a9_4 - l9_9 * a6_4;
+        a9_12 = a9_12 - l9_9 * a6_12;
+        a9_13 = a9_13 - l9_9 * a6_13;
+        a9_14 = a9_14 - l9_9 * a6_14;
+        b9_0 = b9_0 - l9_9 * b6_0;
+        b9_2 = b9_2 - l9_9 * b6_2;
         let l9_10 = a10_11 * inv9;
-        a10_0 -= l9_10 * a6_0;
-        a10_1 -= l9_10 * a6_1;
-        a10_2 -= l9_10 * a6_2;
-        a10_3 -= l9_10 * a6_3;
-        a10_4 -= l9_10 * a6_4;
-        a10_12 -= l9_10 * a6_12;
-        a10_13 -= l9_10 * a6_13;
-        a10_14 -= l9_10 * a6_14;
-        b10_0 -= l9_10 * b6_0;
-        b10_2 -= l9_10 * b6_2;
+        a10_0 = a10_0 - l9_10 * a6_0;
+        a10_1 = a10_1 - l9_10 * a6_1;
+        a10_2 = a10_2 - l9_10 * a6_2;
+        a10_3 = a10_3 - l9_10 * a6_3;
+        a10_4 = a10_4 - l9_10 * a6_4;
+        a10_12 = a10_12 - l9_10 * a6_12;
+        a10_13 = a10_13 - l9_10 * a6_13;
+        a10_14 = a10_14 - l9_10 * a6_14;
+        b10_0 = b10_0 - l9_10 * b6_0;
+        b10_2 = b10_2 - l9_10 * b6_2;
         let l9_11 = a11_11 * inv9;
-        a11_0 -= l9_11 * a6_0;
-        a11_1 -= l9_11 * a6_1;
-        a11_2 -= l9_11 * a6_2;
-        a11_3 -= l9_11 * a6_3;
-        a11_4 -= l9_11 * a6_4;
-        a11_12 -= l9_11 * a6_12;
-        a11_13 -= l9_11 * a6_13;
-        a11_14 -= l9_11 * a6_14;
-        b11_0 -= l9_11 * b6_0;
-        b11_2 -= l9_11 * b6_2;
+        a11_0 = a11_0 - l9_11 * a6_0;
+        a11_1 = a11_1 - l9_11 * a6_1;
+        a11_2 = a11_2 - l9_11 * a6_2;
+        a11_3 = a11_3 - l9_11 * a6_3;
+        a11_4 = a11_4 - l9_11 * a6_4;
+        a11_12 = a11_12 - l9_11 * a6_12;
+        a11_13 = a11_13 - l9_11 * a6_13;
+        a11_14 = a11_14 - l9_11 * a6_14;
+        b11_0 = b11_0 - l9_11 * b6_0;
+        b11_2 = b11_2 - l9_11 * b6_2;
         let swap = a9_12.abs() > a8_12.abs();
         let (mut a8_0, mut a9_0) = if swap { (a9_0, a8_0) } else { (a8_0, a9_0) };
         let (mut a8_1, mut a9_1) = if swap { (a9_1, a8_1) } else { (a8_1, a9_1) };
@@ -11445,37 +12390,50 @@ pub mod stewart_gough_6ups {
         };
         let (mut b8_0, mut b11_0) = if swap { (b11_0, b8_0) } else { (b8_0, b11_0) };
         let (mut b8_2, mut b11_2) = if swap { (b11_2, b8_2) } else { (b8_2, b11_2) };
-        let inv10 = ::mechgen_runtime::block::pivot_reciprocal(a8_12, tol, 10)?;
+        let m = a8_12.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 10,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv10 = T::ONE / a8_12;
         let l10_9 = a9_12 * inv10;
-        a9_0 -= l10_9 * a8_0;
-        a9_1 -= l10_9 * a8_1;
-        a9_2 -= l10_9 * a8_2;
-        a9_3 -= l10_9 * a8_3;
-        a9_4 -= l10_9 * a8_4;
-        a9_13 -= l10_9 * a8_13;
-        a9_14 -= l10_9 * a8_14;
-        b9_0 -= l10_9 * b8_0;
-        b9_2 -= l10_9 * b8_2;
+        a9_0 = a9_0 - l10_9 * a8_0;
+        a9_1 = a9_1 - l10_9 * a8_1;
+        a9_2 = a9_2 - l10_9 * a8_2;
+        a9_3 = a9_3 - l10_9 * a8_3;
+        a9_4 = a9_4 - l10_9 * a8_4;
+        a9_13 = a9_13 - l10_9 * a8_13;
+        a9_14 = a9_14 - l10_9 * a8_14;
+        b9_0 = b9_0 - l10_9 * b8_0;
+        b9_2 = b9_2 - l10_9 * b8_2;
         let l10_10 = a10_12 * inv10;
-        a10_0 -= l10_10 * a8_0;
-        a10_1 -= l10_10 * a8_1;
-        a10_2 -= l10_10 * a8_2;
-        a10_3 -= l10_10 * a8_3;
-        a10_4 -= l10_10 * a8_4;
-        a10_13 -= l10_10 * a8_13;
-        a10_14 -= l10_10 * a8_14;
-        b10_0 -= l10_10 * b8_0;
-        b10_2 -= l10_10 * b8_2;
+        a10_0 = a10_0 - l10_10 * a8_0;
+        a10_1 = a10_1 - l10_10 * a8_1;
+        a10_2 = a10_2 - l10_10 * a8_2;
+        a10_3 = a10_3 - l10_10 * a8_3;
+        a10_4 = a10_4 - l10_10 * a8_4;
+        a10_13 = a10_13 - l10_10 * a8_13;
+        a10_14 = a10_14 - l10_10 * a8_14;
+        b10_0 = b10_0 - l10_10 * b8_0;
+        b10_2 = b10_2 - l10_10 * b8_2;
         let l10_11 = a11_12 * inv10;
-        a11_0 -= l10_11 * a8_0;
-        a11_1 -= l10_11 * a8_1;
-        a11_2 -= l10_11 * a8_2;
-        a11_3 -= l10_11 * a8_3;
-        a11_4 -= l10_11 * a8_4;
-        a11_13 -= l10_11 * a8_13;
-        a11_14 -= l10_11 * a8_14;
-        b11_0 -= l10_11 * b8_0;
-        b11_2 -= l10_11 * b8_2;
+        a11_0 = a11_0 - l10_11 * a8_0;
+        a11_1 = a11_1 - l10_11 * a8_1;
+        a11_2 = a11_2 - l10_11 * a8_2;
+        a11_3 = a11_3 - l10_11 * a8_3;
+        a11_4 = a11_4 - l10_11 * a8_4;
+        a11_13 = a11_13 - l10_11 * a8_13;
+        a11_14 = a11_14 - l10_11 * a8_14;
+        b11_0 = b11_0 - l10_11 * b8_0;
+        b11_2 = b11_2 - l10_11 * b8_2;
         let swap = a10_13.abs() > a9_13.abs();
         let (mut a9_0, mut a10_0) = if swap { (a10_0, a9_0) } else { (a9_0, a10_0) };
         let (mut a9_1, mut a10_1) = if swap { (a10_1, a9_1) } else { (a9_1, a10_1) };
@@ -11512,25 +12470,38 @@ pub mod stewart_gough_6ups {
         };
         let (mut b9_0, mut b11_0) = if swap { (b11_0, b9_0) } else { (b9_0, b11_0) };
         let (mut b9_2, mut b11_2) = if swap { (b11_2, b9_2) } else { (b9_2, b11_2) };
-        let inv11 = ::mechgen_runtime::block::pivot_reciprocal(a9_13, tol, 11)?;
+        let m = a9_13.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 11,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv11 = T::ONE / a9_13;
         let l11_10 = a10_13 * inv11;
-        a10_0 -= l11_10 * a9_0;
-        a10_1 -= l11_10 * a9_1;
-        a10_2 -= l11_10 * a9_2;
-        a10_3 -= l11_10 * a9_3;
-        a10_4 -= l11_10 * a9_4;
-        a10_14 -= l11_10 * a9_14;
-        b10_0 -= l11_10 * b9_0;
-        b10_2 -= l11_10 * b9_2;
+        a10_0 = a10_0 - l11_10 * a9_0;
+        a10_1 = a10_1 - l11_10 * a9_1;
+        a10_2 = a10_2 - l11_10 * a9_2;
+        a10_3 = a10_3 - l11_10 * a9_3;
+        a10_4 = a10_4 - l11_10 * a9_4;
+        a10_14 = a10_14 - l11_10 * a9_14;
+        b10_0 = b10_0 - l11_10 * b9_0;
+        b10_2 = b10_2 - l11_10 * b9_2;
         let l11_11 = a11_13 * inv11;
-        a11_0 -= l11_11 * a9_0;
-        a11_1 -= l11_11 * a9_1;
-        a11_2 -= l11_11 * a9_2;
-        a11_3 -= l11_11 * a9_3;
-        a11_4 -= l11_11 * a9_4;
-        a11_14 -= l11_11 * a9_14;
-        b11_0 -= l11_11 * b9_0;
-        b11_2 -= l11_11 * b9_2;
+        a11_0 = a11_0 - l11_11 * a9_0;
+        a11_1 = a11_1 - l11_11 * a9_1;
+        a11_2 = a11_2 - l11_11 * a9_2;
+        a11_3 = a11_3 - l11_11 * a9_3;
+        a11_4 = a11_4 - l11_11 * a9_4;
+        a11_14 = a11_14 - l11_11 * a9_14;
+        b11_0 = b11_0 - l11_11 * b9_0;
+        b11_2 = b11_2 - l11_11 * b9_2;
         let swap = a11_14.abs() > a10_14.abs();
         let (mut a10_0, mut a11_0) = if swap { (a11_0, a10_0) } else { (a10_0, a11_0) };
         let (mut a10_1, mut a11_1) = if swap { (a11_1, a10_1) } else { (a10_1, a11_1) };
@@ -11544,15 +12515,28 @@ pub mod stewart_gough_6ups {
         };
         let (mut b10_0, mut b11_0) = if swap { (b11_0, b10_0) } else { (b10_0, b11_0) };
         let (mut b10_2, mut b11_2) = if swap { (b11_2, b10_2) } else { (b10_2, b11_2) };
-        let inv12 = ::mechgen_runtime::block::pivot_reciprocal(a10_14, tol, 12)?;
+        let m = a10_14.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 12,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv12 = T::ONE / a10_14;
         let l12_11 = a11_14 * inv12;
-        a11_0 -= l12_11 * a10_0;
-        a11_1 -= l12_11 * a10_1;
-        a11_2 -= l12_11 * a10_2;
-        a11_3 -= l12_11 * a10_3;
-        a11_4 -= l12_11 * a10_4;
-        b11_0 -= l12_11 * b10_0;
-        b11_2 -= l12_11 * b10_2;
+        a11_0 = a11_0 - l12_11 * a10_0;
+        a11_1 = a11_1 - l12_11 * a10_1;
+        a11_2 = a11_2 - l12_11 * a10_2;
+        a11_3 = a11_3 - l12_11 * a10_3;
+        a11_4 = a11_4 - l12_11 * a10_4;
+        b11_0 = b11_0 - l12_11 * b10_0;
+        b11_2 = b11_2 - l12_11 * b10_2;
         let mut a12_1 = jcp[12][1];
         let mut a12_2 = jcp[12][2];
         let mut a12_3 = jcp[12][3];
@@ -11698,51 +12682,64 @@ pub mod stewart_gough_6ups {
         };
         let (mut b12_0, mut b17_0) = if swap { (b17_0, b12_0) } else { (b12_0, b17_0) };
         let (mut b12_3, mut b17_3) = if swap { (b17_3, b12_3) } else { (b12_3, b17_3) };
-        let inv13 = ::mechgen_runtime::block::pivot_reciprocal(a12_16, tol, 13)?;
+        let m = a12_16.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 13,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv13 = T::ONE / a12_16;
         let l13_14 = a14_16 * inv13;
-        a14_0 -= l13_14 * a12_0;
-        a14_1 -= l13_14 * a12_1;
-        a14_2 -= l13_14 * a12_2;
-        a14_3 -= l13_14 * a12_3;
-        a14_4 -= l13_14 * a12_4;
-        a14_17 -= l13_14 * a12_17;
-        a14_18 -= l13_14 * a12_18;
-        a14_19 -= l13_14 * a12_19;
-        b14_0 -= l13_14 * b12_0;
-        b14_3 -= l13_14 * b12_3;
+        a14_0 = a14_0 - l13_14 * a12_0;
+        a14_1 = a14_1 - l13_14 * a12_1;
+        a14_2 = a14_2 - l13_14 * a12_2;
+        a14_3 = a14_3 - l13_14 * a12_3;
+        a14_4 = a14_4 - l13_14 * a12_4;
+        a14_17 = a14_17 - l13_14 * a12_17;
+        a14_18 = a14_18 - l13_14 * a12_18;
+        a14_19 = a14_19 - l13_14 * a12_19;
+        b14_0 = b14_0 - l13_14 * b12_0;
+        b14_3 = b14_3 - l13_14 * b12_3;
         let l13_15 = a15_16 * inv13;
-        a15_0 -= l13_15 * a12_0;
-        a15_1 -= l13_15 * a12_1;
-        a15_2 -= l13_15 * a12_2;
-        a15_3 -= l13_15 * a12_3;
-        a15_4 -= l13_15 * a12_4;
-        a15_17 -= l13_15 * a12_17;
-        a15_18 -= l13_15 * a12_18;
-        a15_19 -= l13_15 * a12_19;
-        b15_0 -= l13_15 * b12_0;
-        b15_3 -= l13_15 * b12_3;
+        a15_0 = a15_0 - l13_15 * a12_0;
+        a15_1 = a15_1 - l13_15 * a12_1;
+        a15_2 = a15_2 - l13_15 * a12_2;
+        a15_3 = a15_3 - l13_15 * a12_3;
+        a15_4 = a15_4 - l13_15 * a12_4;
+        a15_17 = a15_17 - l13_15 * a12_17;
+        a15_18 = a15_18 - l13_15 * a12_18;
+        a15_19 = a15_19 - l13_15 * a12_19;
+        b15_0 = b15_0 - l13_15 * b12_0;
+        b15_3 = b15_3 - l13_15 * b12_3;
         let l13_16 = a16_16 * inv13;
-        a16_0 -= l13_16 * a12_0;
-        a16_1 -= l13_16 * a12_1;
-        a16_2 -= l13_16 * a12_2;
-        a16_3 -= l13_16 * a12_3;
-        a16_4 -= l13_16 * a12_4;
-        a16_17 -= l13_16 * a12_17;
-        a16_18 -= l13_16 * a12_18;
-        a16_19 -= l13_16 * a12_19;
-        b16_0 -= l13_16 * b12_0;
-        b16_3 -= l13_16 * b12_3;
+        a16_0 = a16_0 - l13_16 * a12_0;
+        a16_1 = a16_1 - l13_16 * a12_1;
+        a16_2 = a16_2 - l13_16 * a12_2;
+        a16_3 = a16_3 - l13_16 * a12_3;
+        a16_4 = a16_4 - l13_16 * a12_4;
+        a16_17 = a16_17 - l13_16 * a12_17;
+        a16_18 = a16_18 - l13_16 * a12_18;
+        a16_19 = a16_19 - l13_16 * a12_19;
+        b16_0 = b16_0 - l13_16 * b12_0;
+        b16_3 = b16_3 - l13_16 * b12_3;
         let l13_17 = a17_16 * inv13;
-        a17_0 -= l13_17 * a12_0;
-        a17_1 -= l13_17 * a12_1;
-        a17_2 -= l13_17 * a12_2;
-        a17_3 -= l13_17 * a12_3;
-        a17_4 -= l13_17 * a12_4;
-        a17_17 -= l13_17 * a12_17;
-        a17_18 -= l13_17 * a12_18;
-        a17_19 -= l13_17 * a12_19;
-        b17_0 -= l13_17 * b12_0;
-        b17_3 -= l13_17 * b12_3;
+        a17_0 = a17_0 - l13_17 * a12_0;
+        a17_1 = a17_1 - l13_17 * a12_1;
+        a17_2 = a17_2 - l13_17 * a12_2;
+        a17_3 = a17_3 - l13_17 * a12_3;
+        a17_4 = a17_4 - l13_17 * a12_4;
+        a17_17 = a17_17 - l13_17 * a12_17;
+        a17_18 = a17_18 - l13_17 * a12_18;
+        a17_19 = a17_19 - l13_17 * a12_19;
+        b17_0 = b17_0 - l13_17 * b12_0;
+        b17_3 = b17_3 - l13_17 * b12_3;
         let swap = a15_17.abs() > a14_17.abs();
         let (mut a14_0, mut a15_0) = if swap { (a15_0, a14_0) } else { (a14_0, a15_0) };
         let (mut a14_1, mut a15_1) = if swap { (a15_1, a14_1) } else { (a14_1, a15_1) };
@@ -11812,37 +12809,50 @@ pub mod stewart_gough_6ups {
         };
         let (mut b14_0, mut b17_0) = if swap { (b17_0, b14_0) } else { (b14_0, b17_0) };
         let (mut b14_3, mut b17_3) = if swap { (b17_3, b14_3) } else { (b14_3, b17_3) };
-        let inv14 = ::mechgen_runtime::block::pivot_reciprocal(a14_17, tol, 14)?;
+        let m = a14_17.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 14,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv14 = T::ONE / a14_17;
         let l14_15 = a15_17 * inv14;
-        a15_0 -= l14_15 * a14_0;
-        a15_1 -= l14_15 * a14_1;
-        a15_2 -= l14_15 * a14_2;
-        a15_3 -= l14_15 * a14_3;
-        a15_4 -= l14_15 * a14_4;
-        a15_18 -= l14_15 * a14_18;
-        a15_19 -= l14_15 * a14_19;
-        b15_0 -= l14_15 * b14_0;
-        b15_3 -= l14_15 * b14_3;
+        a15_0 = a15_0 - l14_15 * a14_0;
+        a15_1 = a15_1 - l14_15 * a14_1;
+        a15_2 = a15_2 - l14_15 * a14_2;
+        a15_3 = a15_3 - l14_15 * a14_3;
+        a15_4 = a15_4 - l14_15 * a14_4;
+        a15_18 = a15_18 - l14_15 * a14_18;
+        a15_19 = a15_19 - l14_15 * a14_19;
+        b15_0 = b15_0 - l14_15 * b14_0;
+        b15_3 = b15_3 - l14_15 * b14_3;
         let l14_16 = a16_17 * inv14;
-        a16_0 -= l14_16 * a14_0;
-        a16_1 -= l14_16 * a14_1;
-        a16_2 -= l14_16 * a14_2;
-        a16_3 -= l14_16 * a14_3;
-        a16_4 -= l14_16 * a14_4;
-        a16_18 -= l14_16 * a14_18;
-        a16_19 -= l14_16 * a14_19;
-        b16_0 -= l14_16 * b14_0;
-        b16_3 -= l14_16 * b14_3;
+        a16_0 = a16_0 - l14_16 * a14_0;
+        a16_1 = a16_1 - l14_16 * a14_1;
+        a16_2 = a16_2 - l14_16 * a14_2;
+        a16_3 = a16_3 - l14_16 * a14_3;
+        a16_4 = a16_4 - l14_16 * a14_4;
+        a16_18 = a16_18 - l14_16 * a14_18;
+        a16_19 = a16_19 - l14_16 * a14_19;
+        b16_0 = b16_0 - l14_16 * b14_0;
+        b16_3 = b16_3 - l14_16 * b14_3;
         let l14_17 = a17_17 * inv14;
-        a17_0 -= l14_17 * a14_0;
-        a17_1 -= l14_17 * a14_1;
-        a17_2 -= l14_17 * a14_2;
-        a17_3 -= l14_17 * a14_3;
-        a17_4 -= l14_17 * a14_4;
-        a17_18 -= l14_17 * a14_18;
-        a17_19 -= l14_17 * a14_19;
-        b17_0 -= l14_17 * b14_0;
-        b17_3 -= l14_17 * b14_3;
+        a17_0 = a17_0 - l14_17 * a14_0;
+        a17_1 = a17_1 - l14_17 * a14_1;
+        a17_2 = a17_2 - l14_17 * a14_2;
+        a17_3 = a17_3 - l14_17 * a14_3;
+        a17_4 = a17_4 - l14_17 * a14_4;
+        a17_18 = a17_18 - l14_17 * a14_18;
+        a17_19 = a17_19 - l14_17 * a14_19;
+        b17_0 = b17_0 - l14_17 * b14_0;
+        b17_3 = b17_3 - l14_17 * b14_3;
         let swap = a16_18.abs() > a15_18.abs();
         let (mut a15_0, mut a16_0) = if swap { (a16_0, a15_0) } else { (a15_0, a16_0) };
         let (mut a15_1, mut a16_1) = if swap { (a16_1, a15_1) } else { (a15_1, a16_1) };
@@ -11879,25 +12889,38 @@ pub mod stewart_gough_6ups {
         };
         let (mut b15_0, mut b17_0) = if swap { (b17_0, b15_0) } else { (b15_0, b17_0) };
         let (mut b15_3, mut b17_3) = if swap { (b17_3, b15_3) } else { (b15_3, b17_3) };
-        let inv15 = ::mechgen_runtime::block::pivot_reciprocal(a15_18, tol, 15)?;
+        let m = a15_18.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 15,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv15 = T::ONE / a15_18;
         let l15_16 = a16_18 * inv15;
-        a16_0 -= l15_16 * a15_0;
-        a16_1 -= l15_16 * a15_1;
-        a16_2 -= l15_16 * a15_2;
-        a16_3 -= l15_16 * a15_3;
-        a16_4 -= l15_16 * a15_4;
-        a16_19 -= l15_16 * a15_19;
-        b16_0 -= l15_16 * b15_0;
-        b16_3 -= l15_16 * b15_3;
+        a16_0 = a16_0 - l15_16 * a15_0;
+        a16_1 = a16_1 - l15_16 * a15_1;
+        a16_2 = a16_2 - l15_16 * a15_2;
+        a16_3 = a16_3 - l15_16 * a15_3;
+        a16_4 = a16_4 - l15_16 * a15_4;
+        a16_19 = a16_19 - l15_16 * a15_19;
+        b16_0 = b16_0 - l15_16 * b15_0;
+        b16_3 = b16_3 - l15_16 * b15_3;
         let l15_17 = a17_18 * inv15;
-        a17_0 -= l15_17 * a15_0;
-        a17_1 -= l15_17 * a15_1;
-        a17_2 -= l15_17 * a15_2;
-        a17_3 -= l15_17 * a15_3;
-        a17_4 -= l15_17 * a15_4;
-        a17_19 -= l15_17 * a15_19;
-        b17_0 -= l15_17 * b15_0;
-        b17_3 -= l15_17 * b15_3;
+        a17_0 = a17_0 - l15_17 * a15_0;
+        a17_1 = a17_1 - l15_17 * a15_1;
+        a17_2 = a17_2 - l15_17 * a15_2;
+        a17_3 = a17_3 - l15_17 * a15_3;
+        a17_4 = a17_4 - l15_17 * a15_4;
+        a17_19 = a17_19 - l15_17 * a15_19;
+        b17_0 = b17_0 - l15_17 * b15_0;
+        b17_3 = b17_3 - l15_17 * b15_3;
         let swap = a17_19.abs() > a16_19.abs();
         let (mut a16_0, mut a17_0) = if swap { (a17_0, a16_0) } else { (a16_0, a17_0) };
         let (mut a16_1, mut a17_1) = if swap { (a17_1, a16_1) } else { (a16_1, a17_1) };
@@ -11911,15 +12934,28 @@ pub mod stewart_gough_6ups {
         };
         let (mut b16_0, mut b17_0) = if swap { (b17_0, b16_0) } else { (b16_0, b17_0) };
         let (mut b16_3, mut b17_3) = if swap { (b17_3, b16_3) } else { (b16_3, b17_3) };
-        let inv16 = ::mechgen_runtime::block::pivot_reciprocal(a16_19, tol, 16)?;
+        let m = a16_19.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 16,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv16 = T::ONE / a16_19;
         let l16_17 = a17_19 * inv16;
-        a17_0 -= l16_17 * a16_0;
-        a17_1 -= l16_17 * a16_1;
-        a17_2 -= l16_17 * a16_2;
-        a17_3 -= l16_17 * a16_3;
-        a17_4 -= l16_17 * a16_4;
-        b17_0 -= l16_17 * b16_0;
-        b17_3 -= l16_17 * b16_3;
+        a17_0 = a17_0 - l16_17 * a16_0;
+        a17_1 = a17_1 - l16_17 * a16_1;
+        a17_2 = a17_2 - l16_17 * a16_2;
+        a17_3 = a17_3 - l16_17 * a16_3;
+        a17_4 = a17_4 - l16_17 * a16_4;
+        b17_0 = b17_0 - l16_17 * b16_0;
+        b17_3 = b17_3 - l16_17 * b16_3;
         let mut a18_1 = jcp[18][1];
         let mut a18_2 = jcp[18][2];
         let mut a18_3 = jcp[18][3];
@@ -12065,51 +13101,64 @@ pub mod stewart_gough_6ups {
         };
         let (mut b18_0, mut b23_0) = if swap { (b23_0, b18_0) } else { (b18_0, b23_0) };
         let (mut b18_4, mut b23_4) = if swap { (b23_4, b18_4) } else { (b18_4, b23_4) };
-        let inv17 = ::mechgen_runtime::block::pivot_reciprocal(a18_21, tol, 17)?;
+        let m = a18_21.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 17,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv17 = T::ONE / a18_21;
         let l17_20 = a20_21 * inv17;
-        a20_0 -= l17_20 * a18_0;
-        a20_1 -= l17_20 * a18_1;
-        a20_2 -= l17_20 * a18_2;
-        a20_3 -= l17_20 * a18_3;
-        a20_4 -= l17_20 * a18_4;
-        a20_22 -= l17_20 * a18_22;
-        a20_23 -= l17_20 * a18_23;
-        a20_24 -= l17_20 * a18_24;
-        b20_0 -= l17_20 * b18_0;
-        b20_4 -= l17_20 * b18_4;
+        a20_0 = a20_0 - l17_20 * a18_0;
+        a20_1 = a20_1 - l17_20 * a18_1;
+        a20_2 = a20_2 - l17_20 * a18_2;
+        a20_3 = a20_3 - l17_20 * a18_3;
+        a20_4 = a20_4 - l17_20 * a18_4;
+        a20_22 = a20_22 - l17_20 * a18_22;
+        a20_23 = a20_23 - l17_20 * a18_23;
+        a20_24 = a20_24 - l17_20 * a18_24;
+        b20_0 = b20_0 - l17_20 * b18_0;
+        b20_4 = b20_4 - l17_20 * b18_4;
         let l17_21 = a21_21 * inv17;
-        a21_0 -= l17_21 * a18_0;
-        a21_1 -= l17_21 * a18_1;
-        a21_2 -= l17_21 * a18_2;
-        a21_3 -= l17_21 * a18_3;
-        a21_4 -= l17_21 * a18_4;
-        a21_22 -= l17_21 * a18_22;
-        a21_23 -= l17_21 * a18_23;
-        a21_24 -= l17_21 * a18_24;
-        b21_0 -= l17_21 * b18_0;
-        b21_4 -= l17_21 * b18_4;
+        a21_0 = a21_0 - l17_21 * a18_0;
+        a21_1 = a21_1 - l17_21 * a18_1;
+        a21_2 = a21_2 - l17_21 * a18_2;
+        a21_3 = a21_3 - l17_21 * a18_3;
+        a21_4 = a21_4 - l17_21 * a18_4;
+        a21_22 = a21_22 - l17_21 * a18_22;
+        a21_23 = a21_23 - l17_21 * a18_23;
+        a21_24 = a21_24 - l17_21 * a18_24;
+        b21_0 = b21_0 - l17_21 * b18_0;
+        b21_4 = b21_4 - l17_21 * b18_4;
         let l17_22 = a22_21 * inv17;
-        a22_0 -= l17_22 * a18_0;
-        a22_1 -= l17_22 * a18_1;
-        a22_2 -= l17_22 * a18_2;
-        a22_3 -= l17_22 * a18_3;
-        a22_4 -= l17_22 * a18_4;
-        a22_22 -= l17_22 * a18_22;
-        a22_23 -= l17_22 * a18_23;
-        a22_24 -= l17_22 * a18_24;
-        b22_0 -= l17_22 * b18_0;
-        b22_4 -= l17_22 * b18_4;
+        a22_0 = a22_0 - l17_22 * a18_0;
+        a22_1 = a22_1 - l17_22 * a18_1;
+        a22_2 = a22_2 - l17_22 * a18_2;
+        a22_3 = a22_3 - l17_22 * a18_3;
+        a22_4 = a22_4 - l17_22 * a18_4;
+        a22_22 = a22_22 - l17_22 * a18_22;
+        a22_23 = a22_23 - l17_22 * a18_23;
+        a22_24 = a22_24 - l17_22 * a18_24;
+        b22_0 = b22_0 - l17_22 * b18_0;
+        b22_4 = b22_4 - l17_22 * b18_4;
         let l17_23 = a23_21 * inv17;
-        a23_0 -= l17_23 * a18_0;
-        a23_1 -= l17_23 * a18_1;
-        a23_2 -= l17_23 * a18_2;
-        a23_3 -= l17_23 * a18_3;
-        a23_4 -= l17_23 * a18_4;
-        a23_22 -= l17_23 * a18_22;
-        a23_23 -= l17_23 * a18_23;
-        a23_24 -= l17_23 * a18_24;
-        b23_0 -= l17_23 * b18_0;
-        b23_4 -= l17_23 * b18_4;
+        a23_0 = a23_0 - l17_23 * a18_0;
+        a23_1 = a23_1 - l17_23 * a18_1;
+        a23_2 = a23_2 - l17_23 * a18_2;
+        a23_3 = a23_3 - l17_23 * a18_3;
+        a23_4 = a23_4 - l17_23 * a18_4;
+        a23_22 = a23_22 - l17_23 * a18_22;
+        a23_23 = a23_23 - l17_23 * a18_23;
+        a23_24 = a23_24 - l17_23 * a18_24;
+        b23_0 = b23_0 - l17_23 * b18_0;
+        b23_4 = b23_4 - l17_23 * b18_4;
         let swap = a21_22.abs() > a20_22.abs();
         let (mut a20_0, mut a21_0) = if swap { (a21_0, a20_0) } else { (a20_0, a21_0) };
         let (mut a20_1, mut a21_1) = if swap { (a21_1, a20_1) } else { (a20_1, a21_1) };
@@ -12179,37 +13228,50 @@ pub mod stewart_gough_6ups {
         };
         let (mut b20_0, mut b23_0) = if swap { (b23_0, b20_0) } else { (b20_0, b23_0) };
         let (mut b20_4, mut b23_4) = if swap { (b23_4, b20_4) } else { (b20_4, b23_4) };
-        let inv18 = ::mechgen_runtime::block::pivot_reciprocal(a20_22, tol, 18)?;
+        let m = a20_22.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 18,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv18 = T::ONE / a20_22;
         let l18_21 = a21_22 * inv18;
-        a21_0 -= l18_21 * a20_0;
-        a21_1 -= l18_21 * a20_1;
-        a21_2 -= l18_21 * a20_2;
-        a21_3 -= l18_21 * a20_3;
-        a21_4 -= l18_21 * a20_4;
-        a21_23 -= l18_21 * a20_23;
-        a21_24 -= l18_21 * a20_24;
-        b21_0 -= l18_21 * b20_0;
-        b21_4 -= l18_21 * b20_4;
+        a21_0 = a21_0 - l18_21 * a20_0;
+        a21_1 = a21_1 - l18_21 * a20_1;
+        a21_2 = a21_2 - l18_21 * a20_2;
+        a21_3 = a21_3 - l18_21 * a20_3;
+        a21_4 = a21_4 - l18_21 * a20_4;
+        a21_23 = a21_23 - l18_21 * a20_23;
+        a21_24 = a21_24 - l18_21 * a20_24;
+        b21_0 = b21_0 - l18_21 * b20_0;
+        b21_4 = b21_4 - l18_21 * b20_4;
         let l18_22 = a22_22 * inv18;
-        a22_0 -= l18_22 * a20_0;
-        a22_1 -= l18_22 * a20_1;
-        a22_2 -= l18_22 * a20_2;
-        a22_3 -= l18_22 * a20_3;
-        a22_4 -= l18_22 * a20_4;
-        a22_23 -= l18_22 * a20_23;
-        a22_24 -= l18_22 * a20_24;
-        b22_0 -= l18_22 * b20_0;
-        b22_4 -= l18_22 * b20_4;
+        a22_0 = a22_0 - l18_22 * a20_0;
+        a22_1 = a22_1 - l18_22 * a20_1;
+        a22_2 = a22_2 - l18_22 * a20_2;
+        a22_3 = a22_3 - l18_22 * a20_3;
+        a22_4 = a22_4 - l18_22 * a20_4;
+        a22_23 = a22_23 - l18_22 * a20_23;
+        a22_24 = a22_24 - l18_22 * a20_24;
+        b22_0 = b22_0 - l18_22 * b20_0;
+        b22_4 = b22_4 - l18_22 * b20_4;
         let l18_23 = a23_22 * inv18;
-        a23_0 -= l18_23 * a20_0;
-        a23_1 -= l18_23 * a20_1;
-        a23_2 -= l18_23 * a20_2;
-        a23_3 -= l18_23 * a20_3;
-        a23_4 -= l18_23 * a20_4;
-        a23_23 -= l18_23 * a20_23;
-        a23_24 -= l18_23 * a20_24;
-        b23_0 -= l18_23 * b20_0;
-        b23_4 -= l18_23 * b20_4;
+        a23_0 = a23_0 - l18_23 * a20_0;
+        a23_1 = a23_1 - l18_23 * a20_1;
+        a23_2 = a23_2 - l18_23 * a20_2;
+        a23_3 = a23_3 - l18_23 * a20_3;
+        a23_4 = a23_4 - l18_23 * a20_4;
+        a23_23 = a23_23 - l18_23 * a20_23;
+        a23_24 = a23_24 - l18_23 * a20_24;
+        b23_0 = b23_0 - l18_23 * b20_0;
+        b23_4 = b23_4 - l18_23 * b20_4;
         let swap = a22_23.abs() > a21_23.abs();
         let (mut a21_0, mut a22_0) = if swap { (a22_0, a21_0) } else { (a21_0, a22_0) };
         let (mut a21_1, mut a22_1) = if swap { (a22_1, a21_1) } else { (a21_1, a22_1) };
@@ -12246,25 +13308,38 @@ pub mod stewart_gough_6ups {
         };
         let (mut b21_0, mut b23_0) = if swap { (b23_0, b21_0) } else { (b21_0, b23_0) };
         let (mut b21_4, mut b23_4) = if swap { (b23_4, b21_4) } else { (b21_4, b23_4) };
-        let inv19 = ::mechgen_runtime::block::pivot_reciprocal(a21_23, tol, 19)?;
+        let m = a21_23.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 19,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv19 = T::ONE / a21_23;
         let l19_22 = a22_23 * inv19;
-        a22_0 -= l19_22 * a21_0;
-        a22_1 -= l19_22 * a21_1;
-        a22_2 -= l19_22 * a21_2;
-        a22_3 -= l19_22 * a21_3;
-        a22_4 -= l19_22 * a21_4;
-        a22_24 -= l19_22 * a21_24;
-        b22_0 -= l19_22 * b21_0;
-        b22_4 -= l19_22 * b21_4;
+        a22_0 = a22_0 - l19_22 * a21_0;
+        a22_1 = a22_1 - l19_22 * a21_1;
+        a22_2 = a22_2 - l19_22 * a21_2;
+        a22_3 = a22_3 - l19_22 * a21_3;
+        a22_4 = a22_4 - l19_22 * a21_4;
+        a22_24 = a22_24 - l19_22 * a21_24;
+        b22_0 = b22_0 - l19_22 * b21_0;
+        b22_4 = b22_4 - l19_22 * b21_4;
         let l19_23 = a23_23 * inv19;
-        a23_0 -= l19_23 * a21_0;
-        a23_1 -= l19_23 * a21_1;
-        a23_2 -= l19_23 * a21_2;
-        a23_3 -= l19_23 * a21_3;
-        a23_4 -= l19_23 * a21_4;
-        a23_24 -= l19_23 * a21_24;
-        b23_0 -= l19_23 * b21_0;
-        b23_4 -= l19_23 * b21_4;
+        a23_0 = a23_0 - l19_23 * a21_0;
+        a23_1 = a23_1 - l19_23 * a21_1;
+        a23_2 = a23_2 - l19_23 * a21_2;
+        a23_3 = a23_3 - l19_23 * a21_3;
+        a23_4 = a23_4 - l19_23 * a21_4;
+        a23_24 = a23_24 - l19_23 * a21_24;
+        b23_0 = b23_0 - l19_23 * b21_0;
+        b23_4 = b23_4 - l19_23 * b21_4;
         let swap = a23_24.abs() > a22_24.abs();
         let (mut a22_0, mut a23_0) = if swap { (a23_0, a22_0) } else { (a22_0, a23_0) };
         let (mut a22_1, mut a23_1) = if swap { (a23_1, a22_1) } else { (a22_1, a23_1) };
@@ -12278,15 +13353,28 @@ pub mod stewart_gough_6ups {
         };
         let (mut b22_0, mut b23_0) = if swap { (b23_0, b22_0) } else { (b22_0, b23_0) };
         let (mut b22_4, mut b23_4) = if swap { (b23_4, b22_4) } else { (b22_4, b23_4) };
-        let inv20 = ::mechgen_runtime::block::pivot_reciprocal(a22_24, tol, 20)?;
+        let m = a22_24.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 20,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv20 = T::ONE / a22_24;
         let l20_23 = a23_24 * inv20;
-        a23_0 -= l20_23 * a22_0;
-        a23_1 -= l20_23 * a22_1;
-        a23_2 -= l20_23 * a22_2;
-        a23_3 -= l20_23 * a22_3;
-        a23_4 -= l20_23 * a22_4;
-        b23_0 -= l20_23 * b22_0;
-        b23_4 -= l20_23 * b22_4;
+        a23_0 = a23_0 - l20_23 * a22_0;
+        a23_1 = a23_1 - l20_23 * a22_1;
+        a23_2 = a23_2 - l20_23 * a22_2;
+        a23_3 = a23_3 - l20_23 * a22_3;
+        a23_4 = a23_4 - l20_23 * a22_4;
+        b23_0 = b23_0 - l20_23 * b22_0;
+        b23_4 = b23_4 - l20_23 * b22_4;
         let mut a24_1 = jcp[24][1];
         let mut a24_2 = jcp[24][2];
         let mut a24_3 = jcp[24][3];
@@ -12432,51 +13520,64 @@ pub mod stewart_gough_6ups {
         };
         let (mut b24_0, mut b29_0) = if swap { (b29_0, b24_0) } else { (b24_0, b29_0) };
         let (mut b24_5, mut b29_5) = if swap { (b29_5, b24_5) } else { (b24_5, b29_5) };
-        let inv21 = ::mechgen_runtime::block::pivot_reciprocal(a24_26, tol, 21)?;
+        let m = a24_26.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 21,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv21 = T::ONE / a24_26;
         let l21_26 = a26_26 * inv21;
-        a26_0 -= l21_26 * a24_0;
-        a26_1 -= l21_26 * a24_1;
-        a26_2 -= l21_26 * a24_2;
-        a26_3 -= l21_26 * a24_3;
-        a26_4 -= l21_26 * a24_4;
-        a26_27 -= l21_26 * a24_27;
-        a26_28 -= l21_26 * a24_28;
-        a26_29 -= l21_26 * a24_29;
-        b26_0 -= l21_26 * b24_0;
-        b26_5 -= l21_26 * b24_5;
+        a26_0 = a26_0 - l21_26 * a24_0;
+        a26_1 = a26_1 - l21_26 * a24_1;
+        a26_2 = a26_2 - l21_26 * a24_2;
+        a26_3 = a26_3 - l21_26 * a24_3;
+        a26_4 = a26_4 - l21_26 * a24_4;
+        a26_27 = a26_27 - l21_26 * a24_27;
+        a26_28 = a26_28 - l21_26 * a24_28;
+        a26_29 = a26_29 - l21_26 * a24_29;
+        b26_0 = b26_0 - l21_26 * b24_0;
+        b26_5 = b26_5 - l21_26 * b24_5;
         let l21_27 = a27_26 * inv21;
-        a27_0 -= l21_27 * a24_0;
-        a27_1 -= l21_27 * a24_1;
-        a27_2 -= l21_27 * a24_2;
-        a27_3 -= l21_27 * a24_3;
-        a27_4 -= l21_27 * a24_4;
-        a27_27 -= l21_27 * a24_27;
-        a27_28 -= l21_27 * a24_28;
-        a27_29 -= l21_27 * a24_29;
-        b27_0 -= l21_27 * b24_0;
-        b27_5 -= l21_27 * b24_5;
+        a27_0 = a27_0 - l21_27 * a24_0;
+        a27_1 = a27_1 - l21_27 * a24_1;
+        a27_2 = a27_2 - l21_27 * a24_2;
+        a27_3 = a27_3 - l21_27 * a24_3;
+        a27_4 = a27_4 - l21_27 * a24_4;
+        a27_27 = a27_27 - l21_27 * a24_27;
+        a27_28 = a27_28 - l21_27 * a24_28;
+        a27_29 = a27_29 - l21_27 * a24_29;
+        b27_0 = b27_0 - l21_27 * b24_0;
+        b27_5 = b27_5 - l21_27 * b24_5;
         let l21_28 = a28_26 * inv21;
-        a28_0 -= l21_28 * a24_0;
-        a28_1 -= l21_28 * a24_1;
-        a28_2 -= l21_28 * a24_2;
-        a28_3 -= l21_28 * a24_3;
-        a28_4 -= l21_28 * a24_4;
-        a28_27 -= l21_28 * a24_27;
-        a28_28 -= l21_28 * a24_28;
-        a28_29 -= l21_28 * a24_29;
-        b28_0 -= l21_28 * b24_0;
-        b28_5 -= l21_28 * b24_5;
+        a28_0 = a28_0 - l21_28 * a24_0;
+        a28_1 = a28_1 - l21_28 * a24_1;
+        a28_2 = a28_2 - l21_28 * a24_2;
+        a28_3 = a28_3 - l21_28 * a24_3;
+        a28_4 = a28_4 - l21_28 * a24_4;
+        a28_27 = a28_27 - l21_28 * a24_27;
+        a28_28 = a28_28 - l21_28 * a24_28;
+        a28_29 = a28_29 - l21_28 * a24_29;
+        b28_0 = b28_0 - l21_28 * b24_0;
+        b28_5 = b28_5 - l21_28 * b24_5;
         let l21_29 = a29_26 * inv21;
-        a29_0 -= l21_29 * a24_0;
-        a29_1 -= l21_29 * a24_1;
-        a29_2 -= l21_29 * a24_2;
-        a29_3 -= l21_29 * a24_3;
-        a29_4 -= l21_29 * a24_4;
-        a29_27 -= l21_29 * a24_27;
-        a29_28 -= l21_29 * a24_28;
-        a29_29 -= l21_29 * a24_29;
-        b29_0 -= l21_29 * b24_0;
-        b29_5 -= l21_29 * b24_5;
+        a29_0 = a29_0 - l21_29 * a24_0;
+        a29_1 = a29_1 - l21_29 * a24_1;
+        a29_2 = a29_2 - l21_29 * a24_2;
+        a29_3 = a29_3 - l21_29 * a24_3;
+        a29_4 = a29_4 - l21_29 * a24_4;
+        a29_27 = a29_27 - l21_29 * a24_27;
+        a29_28 = a29_28 - l21_29 * a24_28;
+        a29_29 = a29_29 - l21_29 * a24_29;
+        b29_0 = b29_0 - l21_29 * b24_0;
+        b29_5 = b29_5 - l21_29 * b24_5;
         let swap = a27_27.abs() > a26_27.abs();
         let (mut a26_0, mut a27_0) = if swap { (a27_0, a26_0) } else { (a26_0, a27_0) };
         let (mut a26_1, mut a27_1) = if swap { (a27_1, a26_1) } else { (a26_1, a27_1) };
@@ -12546,37 +13647,50 @@ pub mod stewart_gough_6ups {
         };
         let (mut b26_0, mut b29_0) = if swap { (b29_0, b26_0) } else { (b26_0, b29_0) };
         let (mut b26_5, mut b29_5) = if swap { (b29_5, b26_5) } else { (b26_5, b29_5) };
-        let inv22 = ::mechgen_runtime::block::pivot_reciprocal(a26_27, tol, 22)?;
+        let m = a26_27.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 22,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv22 = T::ONE / a26_27;
         let l22_27 = a27_27 * inv22;
-        a27_0 -= l22_27 * a26_0;
-        a27_1 -= l22_27 * a26_1;
-        a27_2 -= l22_27 * a26_2;
-        a27_3 -= l22_27 * a26_3;
-        a27_4 -= l22_27 * a26_4;
-        a27_28 -= l22_27 * a26_28;
-        a27_29 -= l22_27 * a26_29;
-        b27_0 -= l22_27 * b26_0;
-        b27_5 -= l22_27 * b26_5;
+        a27_0 = a27_0 - l22_27 * a26_0;
+        a27_1 = a27_1 - l22_27 * a26_1;
+        a27_2 = a27_2 - l22_27 * a26_2;
+        a27_3 = a27_3 - l22_27 * a26_3;
+        a27_4 = a27_4 - l22_27 * a26_4;
+        a27_28 = a27_28 - l22_27 * a26_28;
+        a27_29 = a27_29 - l22_27 * a26_29;
+        b27_0 = b27_0 - l22_27 * b26_0;
+        b27_5 = b27_5 - l22_27 * b26_5;
         let l22_28 = a28_27 * inv22;
-        a28_0 -= l22_28 * a26_0;
-        a28_1 -= l22_28 * a26_1;
-        a28_2 -= l22_28 * a26_2;
-        a28_3 -= l22_28 * a26_3;
-        a28_4 -= l22_28 * a26_4;
-        a28_28 -= l22_28 * a26_28;
-        a28_29 -= l22_28 * a26_29;
-        b28_0 -= l22_28 * b26_0;
-        b28_5 -= l22_28 * b26_5;
+        a28_0 = a28_0 - l22_28 * a26_0;
+        a28_1 = a28_1 - l22_28 * a26_1;
+        a28_2 = a28_2 - l22_28 * a26_2;
+        a28_3 = a28_3 - l22_28 * a26_3;
+        a28_4 = a28_4 - l22_28 * a26_4;
+        a28_28 = a28_28 - l22_28 * a26_28;
+        a28_29 = a28_29 - l22_28 * a26_29;
+        b28_0 = b28_0 - l22_28 * b26_0;
+        b28_5 = b28_5 - l22_28 * b26_5;
         let l22_29 = a29_27 * inv22;
-        a29_0 -= l22_29 * a26_0;
-        a29_1 -= l22_29 * a26_1;
-        a29_2 -= l22_29 * a26_2;
-        a29_3 -= l22_29 * a26_3;
-        a29_4 -= l22_29 * a26_4;
-        a29_28 -= l22_29 * a26_28;
-        a29_29 -= l22_29 * a26_29;
-        b29_0 -= l22_29 * b26_0;
-        b29_5 -= l22_29 * b26_5;
+        a29_0 = a29_0 - l22_29 * a26_0;
+        a29_1 = a29_1 - l22_29 * a26_1;
+        a29_2 = a29_2 - l22_29 * a26_2;
+        a29_3 = a29_3 - l22_29 * a26_3;
+        a29_4 = a29_4 - l22_29 * a26_4;
+        a29_28 = a29_28 - l22_29 * a26_28;
+        a29_29 = a29_29 - l22_29 * a26_29;
+        b29_0 = b29_0 - l22_29 * b26_0;
+        b29_5 = b29_5 - l22_29 * b26_5;
         let swap = a28_28.abs() > a27_28.abs();
         let (mut a27_0, mut a28_0) = if swap { (a28_0, a27_0) } else { (a27_0, a28_0) };
         let (mut a27_1, mut a28_1) = if swap { (a28_1, a27_1) } else { (a27_1, a28_1) };
@@ -12613,25 +13727,38 @@ pub mod stewart_gough_6ups {
         };
         let (mut b27_0, mut b29_0) = if swap { (b29_0, b27_0) } else { (b27_0, b29_0) };
         let (mut b27_5, mut b29_5) = if swap { (b29_5, b27_5) } else { (b27_5, b29_5) };
-        let inv23 = ::mechgen_runtime::block::pivot_reciprocal(a27_28, tol, 23)?;
+        let m = a27_28.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 23,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv23 = T::ONE / a27_28;
         let l23_28 = a28_28 * inv23;
-        a28_0 -= l23_28 * a27_0;
-        a28_1 -= l23_28 * a27_1;
-        a28_2 -= l23_28 * a27_2;
-        a28_3 -= l23_28 * a27_3;
-        a28_4 -= l23_28 * a27_4;
-        a28_29 -= l23_28 * a27_29;
-        b28_0 -= l23_28 * b27_0;
-        b28_5 -= l23_28 * b27_5;
+        a28_0 = a28_0 - l23_28 * a27_0;
+        a28_1 = a28_1 - l23_28 * a27_1;
+        a28_2 = a28_2 - l23_28 * a27_2;
+        a28_3 = a28_3 - l23_28 * a27_3;
+        a28_4 = a28_4 - l23_28 * a27_4;
+        a28_29 = a28_29 - l23_28 * a27_29;
+        b28_0 = b28_0 - l23_28 * b27_0;
+        b28_5 = b28_5 - l23_28 * b27_5;
         let l23_29 = a29_28 * inv23;
-        a29_0 -= l23_29 * a27_0;
-        a29_1 -= l23_29 * a27_1;
-        a29_2 -= l23_29 * a27_2;
-        a29_3 -= l23_29 * a27_3;
-        a29_4 -= l23_29 * a27_4;
-        a29_29 -= l23_29 * a27_29;
-        b29_0 -= l23_29 * b27_0;
-        b29_5 -= l23_29 * b27_5;
+        a29_0 = a29_0 - l23_29 * a27_0;
+        a29_1 = a29_1 - l23_29 * a27_1;
+        a29_2 = a29_2 - l23_29 * a27_2;
+        a29_3 = a29_3 - l23_29 * a27_3;
+        a29_4 = a29_4 - l23_29 * a27_4;
+        a29_29 = a29_29 - l23_29 * a27_29;
+        b29_0 = b29_0 - l23_29 * b27_0;
+        b29_5 = b29_5 - l23_29 * b27_5;
         let swap = a29_29.abs() > a28_29.abs();
         let (mut a28_0, mut a29_0) = if swap { (a29_0, a28_0) } else { (a28_0, a29_0) };
         let (mut a28_1, mut a29_1) = if swap { (a29_1, a28_1) } else { (a28_1, a29_1) };
@@ -12645,15 +13772,28 @@ pub mod stewart_gough_6ups {
         };
         let (mut b28_0, mut b29_0) = if swap { (b29_0, b28_0) } else { (b28_0, b29_0) };
         let (mut b28_5, mut b29_5) = if swap { (b29_5, b28_5) } else { (b28_5, b29_5) };
-        let inv24 = ::mechgen_runtime::block::pivot_reciprocal(a28_29, tol, 24)?;
+        let m = a28_29.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 24,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv24 = T::ONE / a28_29;
         let l24_29 = a29_29 * inv24;
-        a29_0 -= l24_29 * a28_0;
-        a29_1 -= l24_29 * a28_1;
-        a29_2 -= l24_29 * a28_2;
-        a29_3 -= l24_29 * a28_3;
-        a29_4 -= l24_29 * a28_4;
-        b29_0 -= l24_29 * b28_0;
-        b29_5 -= l24_29 * b28_5;
+        a29_0 = a29_0 - l24_29 * a28_0;
+        a29_1 = a29_1 - l24_29 * a28_1;
+        a29_2 = a29_2 - l24_29 * a28_2;
+        a29_3 = a29_3 - l24_29 * a28_3;
+        a29_4 = a29_4 - l24_29 * a28_4;
+        b29_0 = b29_0 - l24_29 * b28_0;
+        b29_5 = b29_5 - l24_29 * b28_5;
         let mut b5_2 = T::ZERO;
         let mut b5_3 = T::ZERO;
         let mut b5_4 = T::ZERO;
@@ -12722,51 +13862,64 @@ pub mod stewart_gough_6ups {
         let (mut b5_3, mut b29_3) = if swap { (b29_3, b5_3) } else { (b5_3, b29_3) };
         let (mut b5_4, mut b29_4) = if swap { (b29_4, b5_4) } else { (b5_4, b29_4) };
         let (mut b5_5, mut b29_5) = if swap { (b29_5, b5_5) } else { (b5_5, b29_5) };
-        let inv25 = ::mechgen_runtime::block::pivot_reciprocal(a5_0, tol, 25)?;
+        let m = a5_0.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 25,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv25 = T::ONE / a5_0;
         let l25_11 = a11_0 * inv25;
-        a11_1 -= l25_11 * a5_1;
-        a11_2 -= l25_11 * a5_2;
-        a11_3 -= l25_11 * a5_3;
-        a11_4 -= l25_11 * a5_4;
-        b11_0 -= l25_11 * b5_0;
-        b11_1 -= l25_11 * b5_1;
-        b11_2 -= l25_11 * b5_2;
-        b11_3 -= l25_11 * b5_3;
-        b11_4 -= l25_11 * b5_4;
-        b11_5 -= l25_11 * b5_5;
+        a11_1 = a11_1 - l25_11 * a5_1;
+        a11_2 = a11_2 - l25_11 * a5_2;
+        a11_3 = a11_3 - l25_11 * a5_3;
+        a11_4 = a11_4 - l25_11 * a5_4;
+        b11_0 = b11_0 - l25_11 * b5_0;
+        b11_1 = b11_1 - l25_11 * b5_1;
+        b11_2 = b11_2 - l25_11 * b5_2;
+        b11_3 = b11_3 - l25_11 * b5_3;
+        b11_4 = b11_4 - l25_11 * b5_4;
+        b11_5 = b11_5 - l25_11 * b5_5;
         let l25_17 = a17_0 * inv25;
-        a17_1 -= l25_17 * a5_1;
-        a17_2 -= l25_17 * a5_2;
-        a17_3 -= l25_17 * a5_3;
-        a17_4 -= l25_17 * a5_4;
-        b17_0 -= l25_17 * b5_0;
-        b17_1 -= l25_17 * b5_1;
-        b17_2 -= l25_17 * b5_2;
-        b17_3 -= l25_17 * b5_3;
-        b17_4 -= l25_17 * b5_4;
-        b17_5 -= l25_17 * b5_5;
+        a17_1 = a17_1 - l25_17 * a5_1;
+        a17_2 = a17_2 - l25_17 * a5_2;
+        a17_3 = a17_3 - l25_17 * a5_3;
+        a17_4 = a17_4 - l25_17 * a5_4;
+        b17_0 = b17_0 - l25_17 * b5_0;
+        b17_1 = b17_1 - l25_17 * b5_1;
+        b17_2 = b17_2 - l25_17 * b5_2;
+        b17_3 = b17_3 - l25_17 * b5_3;
+        b17_4 = b17_4 - l25_17 * b5_4;
+        b17_5 = b17_5 - l25_17 * b5_5;
         let l25_23 = a23_0 * inv25;
-        a23_1 -= l25_23 * a5_1;
-        a23_2 -= l25_23 * a5_2;
-        a23_3 -= l25_23 * a5_3;
-        a23_4 -= l25_23 * a5_4;
-        b23_0 -= l25_23 * b5_0;
-        b23_1 -= l25_23 * b5_1;
-        b23_2 -= l25_23 * b5_2;
-        b23_3 -= l25_23 * b5_3;
-        b23_4 -= l25_23 * b5_4;
-        b23_5 -= l25_23 * b5_5;
+        a23_1 = a23_1 - l25_23 * a5_1;
+        a23_2 = a23_2 - l25_23 * a5_2;
+        a23_3 = a23_3 - l25_23 * a5_3;
+        a23_4 = a23_4 - l25_23 * a5_4;
+        b23_0 = b23_0 - l25_23 * b5_0;
+        b23_1 = b23_1 - l25_23 * b5_1;
+        b23_2 = b23_2 - l25_23 * b5_2;
+        b23_3 = b23_3 - l25_23 * b5_3;
+        b23_4 = b23_4 - l25_23 * b5_4;
+        b23_5 = b23_5 - l25_23 * b5_5;
         let l25_29 = a29_0 * inv25;
-        a29_1 -= l25_29 * a5_1;
-        a29_2 -= l25_29 * a5_2;
-        a29_3 -= l25_29 * a5_3;
-        a29_4 -= l25_29 * a5_4;
-        b29_0 -= l25_29 * b5_0;
-        b29_1 -= l25_29 * b5_1;
-        b29_2 -= l25_29 * b5_2;
-        b29_3 -= l25_29 * b5_3;
-        b29_4 -= l25_29 * b5_4;
-        b29_5 -= l25_29 * b5_5;
+        a29_1 = a29_1 - l25_29 * a5_1;
+        a29_2 = a29_2 - l25_29 * a5_2;
+        a29_3 = a29_3 - l25_29 * a5_3;
+        a29_4 = a29_4 - l25_29 * a5_4;
+        b29_0 = b29_0 - l25_29 * b5_0;
+        b29_1 = b29_1 - l25_29 * b5_1;
+        b29_2 = b29_2 - l25_29 * b5_2;
+        b29_3 = b29_3 - l25_29 * b5_3;
+        b29_4 = b29_4 - l25_29 * b5_4;
+        b29_5 = b29_5 - l25_29 * b5_5;
         let swap = a17_1.abs() > a11_1.abs();
         let (mut a11_1, mut a17_1) = if swap { (a17_1, a11_1) } else { (a11_1, a17_1) };
         let (mut a11_2, mut a17_2) = if swap { (a17_2, a11_2) } else { (a11_2, a17_2) };
@@ -12800,37 +13953,50 @@ pub mod stewart_gough_6ups {
         let (mut b11_3, mut b29_3) = if swap { (b29_3, b11_3) } else { (b11_3, b29_3) };
         let (mut b11_4, mut b29_4) = if swap { (b29_4, b11_4) } else { (b11_4, b29_4) };
         let (mut b11_5, mut b29_5) = if swap { (b29_5, b11_5) } else { (b11_5, b29_5) };
-        let inv26 = ::mechgen_runtime::block::pivot_reciprocal(a11_1, tol, 26)?;
+        let m = a11_1.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 26,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv26 = T::ONE / a11_1;
         let l26_17 = a17_1 * inv26;
-        a17_2 -= l26_17 * a11_2;
-        a17_3 -= l26_17 * a11_3;
-        a17_4 -= l26_17 * a11_4;
-        b17_0 -= l26_17 * b11_0;
-        b17_1 -= l26_17 * b11_1;
-        b17_2 -= l26_17 * b11_2;
-        b17_3 -= l26_17 * b11_3;
-        b17_4 -= l26_17 * b11_4;
-        b17_5 -= l26_17 * b11_5;
+        a17_2 = a17_2 - l26_17 * a11_2;
+        a17_3 = a17_3 - l26_17 * a11_3;
+        a17_4 = a17_4 - l26_17 * a11_4;
+        b17_0 = b17_0 - l26_17 * b11_0;
+        b17_1 = b17_1 - l26_17 * b11_1;
+        b17_2 = b17_2 - l26_17 * b11_2;
+        b17_3 = b17_3 - l26_17 * b11_3;
+        b17_4 = b17_4 - l26_17 * b11_4;
+        b17_5 = b17_5 - l26_17 * b11_5;
         let l26_23 = a23_1 * inv26;
-        a23_2 -= l26_23 * a11_2;
-        a23_3 -= l26_23 * a11_3;
-        a23_4 -= l26_23 * a11_4;
-        b23_0 -= l26_23 * b11_0;
-        b23_1 -= l26_23 * b11_1;
-        b23_2 -= l26_23 * b11_2;
-        b23_3 -= l26_23 * b11_3;
-        b23_4 -= l26_23 * b11_4;
-        b23_5 -= l26_23 * b11_5;
+        a23_2 = a23_2 - l26_23 * a11_2;
+        a23_3 = a23_3 - l26_23 * a11_3;
+        a23_4 = a23_4 - l26_23 * a11_4;
+        b23_0 = b23_0 - l26_23 * b11_0;
+        b23_1 = b23_1 - l26_23 * b11_1;
+        b23_2 = b23_2 - l26_23 * b11_2;
+        b23_3 = b23_3 - l26_23 * b11_3;
+        b23_4 = b23_4 - l26_23 * b11_4;
+        b23_5 = b23_5 - l26_23 * b11_5;
         let l26_29 = a29_1 * inv26;
-        a29_2 -= l26_29 * a11_2;
-        a29_3 -= l26_29 * a11_3;
-        a29_4 -= l26_29 * a11_4;
-        b29_0 -= l26_29 * b11_0;
-        b29_1 -= l26_29 * b11_1;
-        b29_2 -= l26_29 * b11_2;
-        b29_3 -= l26_29 * b11_3;
-        b29_4 -= l26_29 * b11_4;
-        b29_5 -= l26_29 * b11_5;
+        a29_2 = a29_2 - l26_29 * a11_2;
+        a29_3 = a29_3 - l26_29 * a11_3;
+        a29_4 = a29_4 - l26_29 * a11_4;
+        b29_0 = b29_0 - l26_29 * b11_0;
+        b29_1 = b29_1 - l26_29 * b11_1;
+        b29_2 = b29_2 - l26_29 * b11_2;
+        b29_3 = b29_3 - l26_29 * b11_3;
+        b29_4 = b29_4 - l26_29 * b11_4;
+        b29_5 = b29_5 - l26_29 * b11_5;
         let swap = a23_2.abs() > a17_2.abs();
         let (mut a17_2, mut a23_2) = if swap { (a23_2, a17_2) } else { (a17_2, a23_2) };
         let (mut a17_3, mut a23_3) = if swap { (a23_3, a17_3) } else { (a17_3, a23_3) };
@@ -12851,25 +14017,38 @@ pub mod stewart_gough_6ups {
         let (mut b17_3, mut b29_3) = if swap { (b29_3, b17_3) } else { (b17_3, b29_3) };
         let (mut b17_4, mut b29_4) = if swap { (b29_4, b17_4) } else { (b17_4, b29_4) };
         let (mut b17_5, mut b29_5) = if swap { (b29_5, b17_5) } else { (b17_5, b29_5) };
-        let inv27 = ::mechgen_runtime::block::pivot_reciprocal(a17_2, tol, 27)?;
+        let m = a17_2.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 27,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv27 = T::ONE / a17_2;
         let l27_23 = a23_2 * inv27;
-        a23_3 -= l27_23 * a17_3;
-        a23_4 -= l27_23 * a17_4;
-        b23_0 -= l27_23 * b17_0;
-        b23_1 -= l27_23 * b17_1;
-        b23_2 -= l27_23 * b17_2;
-        b23_3 -= l27_23 * b17_3;
-        b23_4 -= l27_23 * b17_4;
-        b23_5 -= l27_23 * b17_5;
+        a23_3 = a23_3 - l27_23 * a17_3;
+        a23_4 = a23_4 - l27_23 * a17_4;
+        b23_0 = b23_0 - l27_23 * b17_0;
+        b23_1 = b23_1 - l27_23 * b17_1;
+        b23_2 = b23_2 - l27_23 * b17_2;
+        b23_3 = b23_3 - l27_23 * b17_3;
+        b23_4 = b23_4 - l27_23 * b17_4;
+        b23_5 = b23_5 - l27_23 * b17_5;
         let l27_29 = a29_2 * inv27;
-        a29_3 -= l27_29 * a17_3;
-        a29_4 -= l27_29 * a17_4;
-        b29_0 -= l27_29 * b17_0;
-        b29_1 -= l27_29 * b17_1;
-        b29_2 -= l27_29 * b17_2;
-        b29_3 -= l27_29 * b17_3;
-        b29_4 -= l27_29 * b17_4;
-        b29_5 -= l27_29 * b17_5;
+        a29_3 = a29_3 - l27_29 * a17_3;
+        a29_4 = a29_4 - l27_29 * a17_4;
+        b29_0 = b29_0 - l27_29 * b17_0;
+        b29_1 = b29_1 - l27_29 * b17_1;
+        b29_2 = b29_2 - l27_29 * b17_2;
+        b29_3 = b29_3 - l27_29 * b17_3;
+        b29_4 = b29_4 - l27_29 * b17_4;
+        b29_5 = b29_5 - l27_29 * b17_5;
         let swap = a29_3.abs() > a23_3.abs();
         let (mut a23_3, mut a29_3) = if swap { (a29_3, a23_3) } else { (a23_3, a29_3) };
         let (mut a23_4, mut a29_4) = if swap { (a29_4, a23_4) } else { (a23_4, a29_4) };
@@ -12879,16 +14058,42 @@ pub mod stewart_gough_6ups {
         let (mut b23_3, mut b29_3) = if swap { (b29_3, b23_3) } else { (b23_3, b29_3) };
         let (mut b23_4, mut b29_4) = if swap { (b29_4, b23_4) } else { (b23_4, b29_4) };
         let (mut b23_5, mut b29_5) = if swap { (b29_5, b23_5) } else { (b23_5, b29_5) };
-        let inv28 = ::mechgen_runtime::block::pivot_reciprocal(a23_3, tol, 28)?;
+        let m = a23_3.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 28,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv28 = T::ONE / a23_3;
         let l28_29 = a29_3 * inv28;
-        a29_4 -= l28_29 * a23_4;
-        b29_0 -= l28_29 * b23_0;
-        b29_1 -= l28_29 * b23_1;
-        b29_2 -= l28_29 * b23_2;
-        b29_3 -= l28_29 * b23_3;
-        b29_4 -= l28_29 * b23_4;
-        b29_5 -= l28_29 * b23_5;
-        let inv29 = ::mechgen_runtime::block::pivot_reciprocal(a29_4, tol, 29)?;
+        a29_4 = a29_4 - l28_29 * a23_4;
+        b29_0 = b29_0 - l28_29 * b23_0;
+        b29_1 = b29_1 - l28_29 * b23_1;
+        b29_2 = b29_2 - l28_29 * b23_2;
+        b29_3 = b29_3 - l28_29 * b23_3;
+        b29_4 = b29_4 - l28_29 * b23_4;
+        b29_5 = b29_5 - l28_29 * b23_5;
+        let m = a29_4.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 29,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv29 = T::ONE / a29_4;
         let x4_0 = b29_0 * inv29;
         let x4_1 = b29_1 * inv29;
         let x4_2 = b29_2 * inv29;
@@ -13419,7 +14624,12 @@ pub mod stewart_gough_6ups {
     /// check their results for overflow; unused entries of X are dead code
     /// once this is inlined.
     #[inline(always)]
-    #[allow(unused_mut, unused_assignments)]
+    #[allow(
+        unused_mut,
+        unused_assignments,
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::assign_op_pattern
+    )]
     pub fn solve_newton<T: Real>(
         jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
         jca: &Matrix<T, N_CONSTRAINTS, 1>,
@@ -13843,29 +15053,42 @@ pub mod stewart_gough_6ups {
         let (mut a1_8, mut a3_8) = if swap { (a3_8, a1_8) } else { (a1_8, a3_8) };
         let (mut a1_9, mut a3_9) = if swap { (a3_9, a1_9) } else { (a1_9, a3_9) };
         let (mut b1_0, mut b3_0) = if swap { (b3_0, b1_0) } else { (b1_0, b3_0) };
-        let inv0 = ::mechgen_runtime::block::pivot_reciprocal(a1_5, tol, 0)?;
+        let m = a1_5.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 0,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv0 = T::ONE / a1_5;
         let l0_2 = a2_5 * inv0;
-        a2_0 -= l0_2 * a1_0;
-        a2_1 -= l0_2 * a1_1;
-        a2_2 -= l0_2 * a1_2;
-        a2_3 -= l0_2 * a1_3;
-        a2_4 -= l0_2 * a1_4;
-        a2_6 -= l0_2 * a1_6;
-        a2_7 -= l0_2 * a1_7;
-        a2_8 -= l0_2 * a1_8;
-        a2_9 -= l0_2 * a1_9;
-        b2_0 -= l0_2 * b1_0;
+        a2_0 = a2_0 - l0_2 * a1_0;
+        a2_1 = a2_1 - l0_2 * a1_1;
+        a2_2 = a2_2 - l0_2 * a1_2;
+        a2_3 = a2_3 - l0_2 * a1_3;
+        a2_4 = a2_4 - l0_2 * a1_4;
+        a2_6 = a2_6 - l0_2 * a1_6;
+        a2_7 = a2_7 - l0_2 * a1_7;
+        a2_8 = a2_8 - l0_2 * a1_8;
+        a2_9 = a2_9 - l0_2 * a1_9;
+        b2_0 = b2_0 - l0_2 * b1_0;
         let l0_3 = a3_5 * inv0;
-        a3_0 -= l0_3 * a1_0;
-        a3_1 -= l0_3 * a1_1;
-        a3_2 -= l0_3 * a1_2;
-        a3_3 -= l0_3 * a1_3;
-        a3_4 -= l0_3 * a1_4;
-        a3_6 -= l0_3 * a1_6;
-        a3_7 -= l0_3 * a1_7;
-        a3_8 -= l0_3 * a1_8;
-        a3_9 -= l0_3 * a1_9;
-        b3_0 -= l0_3 * b1_0;
+        a3_0 = a3_0 - l0_3 * a1_0;
+        a3_1 = a3_1 - l0_3 * a1_1;
+        a3_2 = a3_2 - l0_3 * a1_2;
+        a3_3 = a3_3 - l0_3 * a1_3;
+        a3_4 = a3_4 - l0_3 * a1_4;
+        a3_6 = a3_6 - l0_3 * a1_6;
+        a3_7 = a3_7 - l0_3 * a1_7;
+        a3_8 = a3_8 - l0_3 * a1_8;
+        a3_9 = a3_9 - l0_3 * a1_9;
+        b3_0 = b3_0 - l0_3 * b1_0;
         let mut a7_0 = jcp[7][0];
         let mut a7_1 = jcp[7][1];
         let mut a7_2 = jcp[7][2];
@@ -13923,29 +15146,42 @@ pub mod stewart_gough_6ups {
         let (mut a7_13, mut a9_13) = if swap { (a9_13, a7_13) } else { (a7_13, a9_13) };
         let (mut a7_14, mut a9_14) = if swap { (a9_14, a7_14) } else { (a7_14, a9_14) };
         let (mut b7_0, mut b9_0) = if swap { (b9_0, b7_0) } else { (b7_0, b9_0) };
-        let inv1 = ::mechgen_runtime::block::pivot_reciprocal(a7_10, tol, 1)?;
+        let m = a7_10.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 1,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv1 = T::ONE / a7_10;
         let l1_8 = a8_10 * inv1;
-        a8_0 -= l1_8 * a7_0;
-        a8_1 -= l1_8 * a7_1;
-        a8_2 -= l1_8 * a7_2;
-        a8_3 -= l1_8 * a7_3;
-        a8_4 -= l1_8 * a7_4;
-        a8_11 -= l1_8 * a7_11;
-        a8_12 -= l1_8 * a7_12;
-        a8_13 -= l1_8 * a7_13;
-        a8_14 -= l1_8 * a7_14;
-        b8_0 -= l1_8 * b7_0;
+        a8_0 = a8_0 - l1_8 * a7_0;
+        a8_1 = a8_1 - l1_8 * a7_1;
+        a8_2 = a8_2 - l1_8 * a7_2;
+        a8_3 = a8_3 - l1_8 * a7_3;
+        a8_4 = a8_4 - l1_8 * a7_4;
+        a8_11 = a8_11 - l1_8 * a7_11;
+        a8_12 = a8_12 - l1_8 * a7_12;
+        a8_13 = a8_13 - l1_8 * a7_13;
+        a8_14 = a8_14 - l1_8 * a7_14;
+        b8_0 = b8_0 - l1_8 * b7_0;
         let l1_9 = a9_10 * inv1;
-        a9_0 -= l1_9 * a7_0;
-        a9_1 -= l1_9 * a7_1;
-        a9_2 -= l1_9 * a7_2;
-        a9_3 -= l1_9 * a7_3;
-        a9_4 -= l1_9 * a7_4;
-        a9_11 -= l1_9 * a7_11;
-        a9_12 -= l1_9 * a7_12;
-        a9_13 -= l1_9 * a7_13;
-        a9_14 -= l1_9 * a7_14;
-        b9_0 -= l1_9 * b7_0;
+        a9_0 = a9_0 - l1_9 * a7_0;
+        a9_1 = a9_1 - l1_9 * a7_1;
+        a9_2 = a9_2 - l1_9 * a7_2;
+        a9_3 = a9_3 - l1_9 * a7_3;
+        a9_4 = a9_4 - l1_9 * a7_4;
+        a9_11 = a9_11 - l1_9 * a7_11;
+        a9_12 = a9_12 - l1_9 * a7_12;
+        a9_13 = a9_13 - l1_9 * a7_13;
+        a9_14 = a9_14 - l1_9 * a7_14;
+        b9_0 = b9_0 - l1_9 * b7_0;
         let mut a13_0 = jcp[13][0];
         let mut a13_1 = jcp[13][1];
         let mut a13_2 = jcp[13][2];
@@ -14043,29 +15279,42 @@ pub mod stewart_gough_6ups {
             (a13_19, a15_19)
         };
         let (mut b13_0, mut b15_0) = if swap { (b15_0, b13_0) } else { (b13_0, b15_0) };
-        let inv2 = ::mechgen_runtime::block::pivot_reciprocal(a13_15, tol, 2)?;
+        let m = a13_15.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 2,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv2 = T::ONE / a13_15;
         let l2_14 = a14_15 * inv2;
-        a14_0 -= l2_14 * a13_0;
-        a14_1 -= l2_14 * a13_1;
-        a14_2 -= l2_14 * a13_2;
-        a14_3 -= l2_14 * a13_3;
-        a14_4 -= l2_14 * a13_4;
-        a14_16 -= l2_14 * a13_16;
-        a14_17 -= l2_14 * a13_17;
-        a14_18 -= l2_14 * a13_18;
-        a14_19 -= l2_14 * a13_19;
-        b14_0 -= l2_14 * b13_0;
+        a14_0 = a14_0 - l2_14 * a13_0;
+        a14_1 = a14_1 - l2_14 * a13_1;
+        a14_2 = a14_2 - l2_14 * a13_2;
+        a14_3 = a14_3 - l2_14 * a13_3;
+        a14_4 = a14_4 - l2_14 * a13_4;
+        a14_16 = a14_16 - l2_14 * a13_16;
+        a14_17 = a14_17 - l2_14 * a13_17;
+        a14_18 = a14_18 - l2_14 * a13_18;
+        a14_19 = a14_19 - l2_14 * a13_19;
+        b14_0 = b14_0 - l2_14 * b13_0;
         let l2_15 = a15_15 * inv2;
-        a15_0 -= l2_15 * a13_0;
-        a15_1 -= l2_15 * a13_1;
-        a15_2 -= l2_15 * a13_2;
-        a15_3 -= l2_15 * a13_3;
-        a15_4 -= l2_15 * a13_4;
-        a15_16 -= l2_15 * a13_16;
-        a15_17 -= l2_15 * a13_17;
-        a15_18 -= l2_15 * a13_18;
-        a15_19 -= l2_15 * a13_19;
-        b15_0 -= l2_15 * b13_0;
+        a15_0 = a15_0 - l2_15 * a13_0;
+        a15_1 = a15_1 - l2_15 * a13_1;
+        a15_2 = a15_2 - l2_15 * a13_2;
+        a15_3 = a15_3 - l2_15 * a13_3;
+        a15_4 = a15_4 - l2_15 * a13_4;
+        a15_16 = a15_16 - l2_15 * a13_16;
+        a15_17 = a15_17 - l2_15 * a13_17;
+        a15_18 = a15_18 - l2_15 * a13_18;
+        a15_19 = a15_19 - l2_15 * a13_19;
+        b15_0 = b15_0 - l2_15 * b13_0;
         let mut a19_0 = jcp[19][0];
         let mut a19_1 = jcp[19][1];
         let mut a19_2 = jcp[19][2];
@@ -14163,29 +15412,42 @@ pub mod stewart_gough_6ups {
             (a19_24, a21_24)
         };
         let (mut b19_0, mut b21_0) = if swap { (b21_0, b19_0) } else { (b19_0, b21_0) };
-        let inv3 = ::mechgen_runtime::block::pivot_reciprocal(a19_20, tol, 3)?;
+        let m = a19_20.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 3,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv3 = T::ONE / a19_20;
         let l3_20 = a20_20 * inv3;
-        a20_0 -= l3_20 * a19_0;
-        a20_1 -= l3_20 * a19_1;
-        a20_2 -= l3_20 * a19_2;
-        a20_3 -= l3_20 * a19_3;
-        a20_4 -= l3_20 * a19_4;
-        a20_21 -= l3_20 * a19_21;
-        a20_22 -= l3_20 * a19_22;
-        a20_23 -= l3_20 * a19_23;
-        a20_24 -= l3_20 * a19_24;
-        b20_0 -= l3_20 * b19_0;
+        a20_0 = a20_0 - l3_20 * a19_0;
+        a20_1 = a20_1 - l3_20 * a19_1;
+        a20_2 = a20_2 - l3_20 * a19_2;
+        a20_3 = a20_3 - l3_20 * a19_3;
+        a20_4 = a20_4 - l3_20 * a19_4;
+        a20_21 = a20_21 - l3_20 * a19_21;
+        a20_22 = a20_22 - l3_20 * a19_22;
+        a20_23 = a20_23 - l3_20 * a19_23;
+        a20_24 = a20_24 - l3_20 * a19_24;
+        b20_0 = b20_0 - l3_20 * b19_0;
         let l3_21 = a21_20 * inv3;
-        a21_0 -= l3_21 * a19_0;
-        a21_1 -= l3_21 * a19_1;
-        a21_2 -= l3_21 * a19_2;
-        a21_3 -= l3_21 * a19_3;
-        a21_4 -= l3_21 * a19_4;
-        a21_21 -= l3_21 * a19_21;
-        a21_22 -= l3_21 * a19_22;
-        a21_23 -= l3_21 * a19_23;
-        a21_24 -= l3_21 * a19_24;
-        b21_0 -= l3_21 * b19_0;
+        a21_0 = a21_0 - l3_21 * a19_0;
+        a21_1 = a21_1 - l3_21 * a19_1;
+        a21_2 = a21_2 - l3_21 * a19_2;
+        a21_3 = a21_3 - l3_21 * a19_3;
+        a21_4 = a21_4 - l3_21 * a19_4;
+        a21_21 = a21_21 - l3_21 * a19_21;
+        a21_22 = a21_22 - l3_21 * a19_22;
+        a21_23 = a21_23 - l3_21 * a19_23;
+        a21_24 = a21_24 - l3_21 * a19_24;
+        b21_0 = b21_0 - l3_21 * b19_0;
         let mut a25_0 = jcp[25][0];
         let mut a25_1 = jcp[25][1];
         let mut a25_2 = jcp[25][2];
@@ -14283,29 +15545,42 @@ pub mod stewart_gough_6ups {
             (a25_29, a27_29)
         };
         let (mut b25_0, mut b27_0) = if swap { (b27_0, b25_0) } else { (b25_0, b27_0) };
-        let inv4 = ::mechgen_runtime::block::pivot_reciprocal(a25_25, tol, 4)?;
+        let m = a25_25.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 4,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv4 = T::ONE / a25_25;
         let l4_26 = a26_25 * inv4;
-        a26_0 -= l4_26 * a25_0;
-        a26_1 -= l4_26 * a25_1;
-        a26_2 -= l4_26 * a25_2;
-        a26_3 -= l4_26 * a25_3;
-        a26_4 -= l4_26 * a25_4;
-        a26_26 -= l4_26 * a25_26;
-        a26_27 -= l4_26 * a25_27;
-        a26_28 -= l4_26 * a25_28;
-        a26_29 -= l4_26 * a25_29;
-        b26_0 -= l4_26 * b25_0;
+        a26_0 = a26_0 - l4_26 * a25_0;
+        a26_1 = a26_1 - l4_26 * a25_1;
+        a26_2 = a26_2 - l4_26 * a25_2;
+        a26_3 = a26_3 - l4_26 * a25_3;
+        a26_4 = a26_4 - l4_26 * a25_4;
+        a26_26 = a26_26 - l4_26 * a25_26;
+        a26_27 = a26_27 - l4_26 * a25_27;
+        a26_28 = a26_28 - l4_26 * a25_28;
+        a26_29 = a26_29 - l4_26 * a25_29;
+        b26_0 = b26_0 - l4_26 * b25_0;
         let l4_27 = a27_25 * inv4;
-        a27_0 -= l4_27 * a25_0;
-        a27_1 -= l4_27 * a25_1;
-        a27_2 -= l4_27 * a25_2;
-        a27_3 -= l4_27 * a25_3;
-        a27_4 -= l4_27 * a25_4;
-        a27_26 -= l4_27 * a25_26;
-        a27_27 -= l4_27 * a25_27;
-        a27_28 -= l4_27 * a25_28;
-        a27_29 -= l4_27 * a25_29;
-        b27_0 -= l4_27 * b25_0;
+        a27_0 = a27_0 - l4_27 * a25_0;
+        a27_1 = a27_1 - l4_27 * a25_1;
+        a27_2 = a27_2 - l4_27 * a25_2;
+        a27_3 = a27_3 - l4_27 * a25_3;
+        a27_4 = a27_4 - l4_27 * a25_4;
+        a27_26 = a27_26 - l4_27 * a25_26;
+        a27_27 = a27_27 - l4_27 * a25_27;
+        a27_28 = a27_28 - l4_27 * a25_28;
+        a27_29 = a27_29 - l4_27 * a25_29;
+        b27_0 = b27_0 - l4_27 * b25_0;
         let mut a0_1 = jcp[0][1];
         let mut a0_2 = jcp[0][2];
         let mut a0_3 = jcp[0][3];
@@ -14380,47 +15655,60 @@ pub mod stewart_gough_6ups {
         let (mut a0_8, mut a5_8) = if swap { (a5_8, a0_8) } else { (a0_8, a5_8) };
         let (mut a0_9, mut a5_9) = if swap { (a5_9, a0_9) } else { (a0_9, a5_9) };
         let (mut b0_0, mut b5_0) = if swap { (b5_0, b0_0) } else { (b0_0, b5_0) };
-        let inv5 = ::mechgen_runtime::block::pivot_reciprocal(a0_6, tol, 5)?;
+        let m = a0_6.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 5,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv5 = T::ONE / a0_6;
         let l5_2 = a2_6 * inv5;
-        a2_0 -= l5_2 * a0_0;
-        a2_1 -= l5_2 * a0_1;
-        a2_2 -= l5_2 * a0_2;
-        a2_3 -= l5_2 * a0_3;
-        a2_4 -= l5_2 * a0_4;
-        a2_7 -= l5_2 * a0_7;
-        a2_8 -= l5_2 * a0_8;
-        a2_9 -= l5_2 * a0_9;
-        b2_0 -= l5_2 * b0_0;
+        a2_0 = a2_0 - l5_2 * a0_0;
+        a2_1 = a2_1 - l5_2 * a0_1;
+        a2_2 = a2_2 - l5_2 * a0_2;
+        a2_3 = a2_3 - l5_2 * a0_3;
+        a2_4 = a2_4 - l5_2 * a0_4;
+        a2_7 = a2_7 - l5_2 * a0_7;
+        a2_8 = a2_8 - l5_2 * a0_8;
+        a2_9 = a2_9 - l5_2 * a0_9;
+        b2_0 = b2_0 - l5_2 * b0_0;
         let l5_3 = a3_6 * inv5;
-        a3_0 -= l5_3 * a0_0;
-        a3_1 -= l5_3 * a0_1;
-        a3_2 -= l5_3 * a0_2;
-        a3_3 -= l5_3 * a0_3;
-        a3_4 -= l5_3 * a0_4;
-        a3_7 -= l5_3 * a0_7;
-        a3_8 -= l5_3 * a0_8;
-        a3_9 -= l5_3 * a0_9;
-        b3_0 -= l5_3 * b0_0;
+        a3_0 = a3_0 - l5_3 * a0_0;
+        a3_1 = a3_1 - l5_3 * a0_1;
+        a3_2 = a3_2 - l5_3 * a0_2;
+        a3_3 = a3_3 - l5_3 * a0_3;
+        a3_4 = a3_4 - l5_3 * a0_4;
+        a3_7 = a3_7 - l5_3 * a0_7;
+        a3_8 = a3_8 - l5_3 * a0_8;
+        a3_9 = a3_9 - l5_3 * a0_9;
+        b3_0 = b3_0 - l5_3 * b0_0;
         let l5_4 = a4_6 * inv5;
-        a4_0 -= l5_4 * a0_0;
-        a4_1 -= l5_4 * a0_1;
-        a4_2 -= l5_4 * a0_2;
-        a4_3 -= l5_4 * a0_3;
-        a4_4 -= l5_4 * a0_4;
-        a4_7 -= l5_4 * a0_7;
-        a4_8 -= l5_4 * a0_8;
-        a4_9 -= l5_4 * a0_9;
-        b4_0 -= l5_4 * b0_0;
+        a4_0 = a4_0 - l5_4 * a0_0;
+        a4_1 = a4_1 - l5_4 * a0_1;
+        a4_2 = a4_2 - l5_4 * a0_2;
+        a4_3 = a4_3 - l5_4 * a0_3;
+        a4_4 = a4_4 - l5_4 * a0_4;
+        a4_7 = a4_7 - l5_4 * a0_7;
+        a4_8 = a4_8 - l5_4 * a0_8;
+        a4_9 = a4_9 - l5_4 * a0_9;
+        b4_0 = b4_0 - l5_4 * b0_0;
         let l5_5 = a5_6 * inv5;
-        a5_0 -= l5_5 * a0_0;
-        a5_1 -= l5_5 * a0_1;
-        a5_2 -= l5_5 * a0_2;
-        a5_3 -= l5_5 * a0_3;
-        a5_4 -= l5_5 * a0_4;
-        a5_7 -= l5_5 * a0_7;
-        a5_8 -= l5_5 * a0_8;
-        a5_9 -= l5_5 * a0_9;
-        b5_0 -= l5_5 * b0_0;
+        a5_0 = a5_0 - l5_5 * a0_0;
+        a5_1 = a5_1 - l5_5 * a0_1;
+        a5_2 = a5_2 - l5_5 * a0_2;
+        a5_3 = a5_3 - l5_5 * a0_3;
+        a5_4 = a5_4 - l5_5 * a0_4;
+        a5_7 = a5_7 - l5_5 * a0_7;
+        a5_8 = a5_8 - l5_5 * a0_8;
+        a5_9 = a5_9 - l5_5 * a0_9;
+        b5_0 = b5_0 - l5_5 * b0_0;
         let swap = a3_7.abs() > a2_7.abs();
         let (mut a2_0, mut a3_0) = if swap { (a3_0, a2_0) } else { (a2_0, a3_0) };
         let (mut a2_1, mut a3_1) = if swap { (a3_1, a2_1) } else { (a2_1, a3_1) };
@@ -14451,34 +15739,47 @@ pub mod stewart_gough_6ups {
         let (mut a2_8, mut a5_8) = if swap { (a5_8, a2_8) } else { (a2_8, a5_8) };
         let (mut a2_9, mut a5_9) = if swap { (a5_9, a2_9) } else { (a2_9, a5_9) };
         let (mut b2_0, mut b5_0) = if swap { (b5_0, b2_0) } else { (b2_0, b5_0) };
-        let inv6 = ::mechgen_runtime::block::pivot_reciprocal(a2_7, tol, 6)?;
+        let m = a2_7.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 6,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv6 = T::ONE / a2_7;
         let l6_3 = a3_7 * inv6;
-        a3_0 -= l6_3 * a2_0;
-        a3_1 -= l6_3 * a2_1;
-        a3_2 -= l6_3 * a2_2;
-        a3_3 -= l6_3 * a2_3;
-        a3_4 -= l6_3 * a2_4;
-        a3_8 -= l6_3 * a2_8;
-        a3_9 -= l6_3 * a2_9;
-        b3_0 -= l6_3 * b2_0;
+        a3_0 = a3_0 - l6_3 * a2_0;
+        a3_1 = a3_1 - l6_3 * a2_1;
+        a3_2 = a3_2 - l6_3 * a2_2;
+        a3_3 = a3_3 - l6_3 * a2_3;
+        a3_4 = a3_4 - l6_3 * a2_4;
+        a3_8 = a3_8 - l6_3 * a2_8;
+        a3_9 = a3_9 - l6_3 * a2_9;
+        b3_0 = b3_0 - l6_3 * b2_0;
         let l6_4 = a4_7 * inv6;
-        a4_0 -= l6_4 * a2_0;
-        a4_1 -= l6_4 * a2_1;
-        a4_2 -= l6_4 * a2_2;
-        a4_3 -= l6_4 * a2_3;
-        a4_4 -= l6_4 * a2_4;
-        a4_8 -= l6_4 * a2_8;
-        a4_9 -= l6_4 * a2_9;
-        b4_0 -= l6_4 * b2_0;
+        a4_0 = a4_0 - l6_4 * a2_0;
+        a4_1 = a4_1 - l6_4 * a2_1;
+        a4_2 = a4_2 - l6_4 * a2_2;
+        a4_3 = a4_3 - l6_4 * a2_3;
+        a4_4 = a4_4 - l6_4 * a2_4;
+        a4_8 = a4_8 - l6_4 * a2_8;
+        a4_9 = a4_9 - l6_4 * a2_9;
+        b4_0 = b4_0 - l6_4 * b2_0;
         let l6_5 = a5_7 * inv6;
-        a5_0 -= l6_5 * a2_0;
-        a5_1 -= l6_5 * a2_1;
-        a5_2 -= l6_5 * a2_2;
-        a5_3 -= l6_5 * a2_3;
-        a5_4 -= l6_5 * a2_4;
-        a5_8 -= l6_5 * a2_8;
-        a5_9 -= l6_5 * a2_9;
-        b5_0 -= l6_5 * b2_0;
+        a5_0 = a5_0 - l6_5 * a2_0;
+        a5_1 = a5_1 - l6_5 * a2_1;
+        a5_2 = a5_2 - l6_5 * a2_2;
+        a5_3 = a5_3 - l6_5 * a2_3;
+        a5_4 = a5_4 - l6_5 * a2_4;
+        a5_8 = a5_8 - l6_5 * a2_8;
+        a5_9 = a5_9 - l6_5 * a2_9;
+        b5_0 = b5_0 - l6_5 * b2_0;
         let swap = a4_8.abs() > a3_8.abs();
         let (mut a3_0, mut a4_0) = if swap { (a4_0, a3_0) } else { (a3_0, a4_0) };
         let (mut a3_1, mut a4_1) = if swap { (a4_1, a3_1) } else { (a3_1, a4_1) };
@@ -14497,23 +15798,36 @@ pub mod stewart_gough_6ups {
         let (mut a3_8, mut a5_8) = if swap { (a5_8, a3_8) } else { (a3_8, a5_8) };
         let (mut a3_9, mut a5_9) = if swap { (a5_9, a3_9) } else { (a3_9, a5_9) };
         let (mut b3_0, mut b5_0) = if swap { (b5_0, b3_0) } else { (b3_0, b5_0) };
-        let inv7 = ::mechgen_runtime::block::pivot_reciprocal(a3_8, tol, 7)?;
+        let m = a3_8.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 7,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv7 = T::ONE / a3_8;
         let l7_4 = a4_8 * inv7;
-        a4_0 -= l7_4 * a3_0;
-        a4_1 -= l7_4 * a3_1;
-        a4_2 -= l7_4 * a3_2;
-        a4_3 -= l7_4 * a3_3;
-        a4_4 -= l7_4 * a3_4;
-        a4_9 -= l7_4 * a3_9;
-        b4_0 -= l7_4 * b3_0;
+        a4_0 = a4_0 - l7_4 * a3_0;
+        a4_1 = a4_1 - l7_4 * a3_1;
+        a4_2 = a4_2 - l7_4 * a3_2;
+        a4_3 = a4_3 - l7_4 * a3_3;
+        a4_4 = a4_4 - l7_4 * a3_4;
+        a4_9 = a4_9 - l7_4 * a3_9;
+        b4_0 = b4_0 - l7_4 * b3_0;
         let l7_5 = a5_8 * inv7;
-        a5_0 -= l7_5 * a3_0;
-        a5_1 -= l7_5 * a3_1;
-        a5_2 -= l7_5 * a3_2;
-        a5_3 -= l7_5 * a3_3;
-        a5_4 -= l7_5 * a3_4;
-        a5_9 -= l7_5 * a3_9;
-        b5_0 -= l7_5 * b3_0;
+        a5_0 = a5_0 - l7_5 * a3_0;
+        a5_1 = a5_1 - l7_5 * a3_1;
+        a5_2 = a5_2 - l7_5 * a3_2;
+        a5_3 = a5_3 - l7_5 * a3_3;
+        a5_4 = a5_4 - l7_5 * a3_4;
+        a5_9 = a5_9 - l7_5 * a3_9;
+        b5_0 = b5_0 - l7_5 * b3_0;
         let swap = a5_9.abs() > a4_9.abs();
         let (mut a4_0, mut a5_0) = if swap { (a5_0, a4_0) } else { (a4_0, a5_0) };
         let (mut a4_1, mut a5_1) = if swap { (a5_1, a4_1) } else { (a4_1, a5_1) };
@@ -14522,14 +15836,27 @@ pub mod stewart_gough_6ups {
         let (mut a4_4, mut a5_4) = if swap { (a5_4, a4_4) } else { (a4_4, a5_4) };
         let (mut a4_9, mut a5_9) = if swap { (a5_9, a4_9) } else { (a4_9, a5_9) };
         let (mut b4_0, mut b5_0) = if swap { (b5_0, b4_0) } else { (b4_0, b5_0) };
-        let inv8 = ::mechgen_runtime::block::pivot_reciprocal(a4_9, tol, 8)?;
+        let m = a4_9.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 8,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv8 = T::ONE / a4_9;
         let l8_5 = a5_9 * inv8;
-        a5_0 -= l8_5 * a4_0;
-        a5_1 -= l8_5 * a4_1;
-        a5_2 -= l8_5 * a4_2;
-        a5_3 -= l8_5 * a4_3;
-        a5_4 -= l8_5 * a4_4;
-        b5_0 -= l8_5 * b4_0;
+        a5_0 = a5_0 - l8_5 * a4_0;
+        a5_1 = a5_1 - l8_5 * a4_1;
+        a5_2 = a5_2 - l8_5 * a4_2;
+        a5_3 = a5_3 - l8_5 * a4_3;
+        a5_4 = a5_4 - l8_5 * a4_4;
+        b5_0 = b5_0 - l8_5 * b4_0;
         let mut a6_1 = jcp[6][1];
         let mut a6_2 = jcp[6][2];
         let mut a6_3 = jcp[6][3];
@@ -14636,47 +15963,60 @@ pub mod stewart_gough_6ups {
             (a6_14, a11_14)
         };
         let (mut b6_0, mut b11_0) = if swap { (b11_0, b6_0) } else { (b6_0, b11_0) };
-        let inv9 = ::mechgen_runtime::block::pivot_reciprocal(a6_11, tol, 9)?;
+        let m = a6_11.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 9,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv9 = T::ONE / a6_11;
         let l9_8 = a8_11 * inv9;
-        a8_0 -= l9_8 * a6_0;
-        a8_1 -= l9_8 * a6_1;
-        a8_2 -= l9_8 * a6_2;
-        a8_3 -= l9_8 * a6_3;
-        a8_4 -= l9_8 * a6_4;
-        a8_12 -= l9_8 * a6_12;
-        a8_13 -= l9_8 * a6_13;
-        a8_14 -= l9_8 * a6_14;
-        b8_0 -= l9_8 * b6_0;
+        a8_0 = a8_0 - l9_8 * a6_0;
+        a8_1 = a8_1 - l9_8 * a6_1;
+        a8_2 = a8_2 - l9_8 * a6_2;
+        a8_3 = a8_3 - l9_8 * a6_3;
+        a8_4 = a8_4 - l9_8 * a6_4;
+        a8_12 = a8_12 - l9_8 * a6_12;
+        a8_13 = a8_13 - l9_8 * a6_13;
+        a8_14 = a8_14 - l9_8 * a6_14;
+        b8_0 = b8_0 - l9_8 * b6_0;
         let l9_9 = a9_11 * inv9;
-        a9_0 -= l9_9 * a6_0;
-        a9_1 -= l9_9 * a6_1;
-        a9_2 -= l9_9 * a6_2;
-        a9_3 -= l9_9 * a6_3;
-        a9_4 -= l9_9 * a6_4;
-        a9_12 -= l9_9 * a6_12;
-        a9_13 -= l9_9 * a6_13;
-        a9_14 -= l9_9 * a6_14;
-        b9_0 -= l9_9 * b6_0;
+        a9_0 = a9_0 - l9_9 * a6_0;
+        a9_1 = a9_1 - l9_9 * a6_1;
+        a9_2 = a9_2 - l9_9 * a6_2;
+        a9_3 = a9_3 - l9_9 * a6_3;
+        a9_4 = a9_4 - l9_9 * a6_4;
+        a9_12 = a9_12 - l9_9 * a6_12;
+        a9_13 = a9_13 - l9_9 * a6_13;
+        a9_14 = a9_14 - l9_9 * a6_14;
+        b9_0 = b9_0 - l9_9 * b6_0;
         let l9_10 = a10_11 * inv9;
-        a10_0 -= l9_10 * a6_0;
-        a10_1 -= l9_10 * a6_1;
-        a10_2 -= l9_10 * a6_2;
-        a10_3 -= l9_10 * a6_3;
-        a10_4 -= l9_10 * a6_4;
-        a10_12 -= l9_10 * a6_12;
-        a10_13 -= l9_10 * a6_13;
-        a10_14 -= l9_10 * a6_14;
-        b10_0 -= l9_10 * b6_0;
+        a10_0 = a10_0 - l9_10 * a6_0;
+        a10_1 = a10_1 - l9_10 * a6_1;
+        a10_2 = a10_2 - l9_10 * a6_2;
+        a10_3 = a10_3 - l9_10 * a6_3;
+        a10_4 = a10_4 - l9_10 * a6_4;
+        a10_12 = a10_12 - l9_10 * a6_12;
+        a10_13 = a10_13 - l9_10 * a6_13;
+        a10_14 = a10_14 - l9_10 * a6_14;
+        b10_0 = b10_0 - l9_10 * b6_0;
         let l9_11 = a11_11 * inv9;
-        a11_0 -= l9_11 * a6_0;
-        a11_1 -= l9_11 * a6_1;
-        a11_2 -= l9_11 * a6_2;
-        a11_3 -= l9_11 * a6_3;
-        a11_4 -= l9_11 * a6_4;
-        a11_12 -= l9_11 * a6_12;
-        a11_13 -= l9_11 * a6_13;
-        a11_14 -= l9_11 * a6_14;
-        b11_0 -= l9_11 * b6_0;
+        a11_0 = a11_0 - l9_11 * a6_0;
+        a11_1 = a11_1 - l9_11 * a6_1;
+        a11_2 = a11_2 - l9_11 * a6_2;
+        a11_3 = a11_3 - l9_11 * a6_3;
+        a11_4 = a11_4 - l9_11 * a6_4;
+        a11_12 = a11_12 - l9_11 * a6_12;
+        a11_13 = a11_13 - l9_11 * a6_13;
+        a11_14 = a11_14 - l9_11 * a6_14;
+        b11_0 = b11_0 - l9_11 * b6_0;
         let swap = a9_12.abs() > a8_12.abs();
         let (mut a8_0, mut a9_0) = if swap { (a9_0, a8_0) } else { (a8_0, a9_0) };
         let (mut a8_1, mut a9_1) = if swap { (a9_1, a8_1) } else { (a8_1, a9_1) };
@@ -14731,34 +16071,47 @@ pub mod stewart_gough_6ups {
             (a8_14, a11_14)
         };
         let (mut b8_0, mut b11_0) = if swap { (b11_0, b8_0) } else { (b8_0, b11_0) };
-        let inv10 = ::mechgen_runtime::block::pivot_reciprocal(a8_12, tol, 10)?;
+        let m = a8_12.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 10,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv10 = T::ONE / a8_12;
         let l10_9 = a9_12 * inv10;
-        a9_0 -= l10_9 * a8_0;
-        a9_1 -= l10_9 * a8_1;
-        a9_2 -= l10_9 * a8_2;
-        a9_3 -= l10_9 * a8_3;
-        a9_4 -= l10_9 * a8_4;
-        a9_13 -= l10_9 * a8_13;
-        a9_14 -= l10_9 * a8_14;
-        b9_0 -= l10_9 * b8_0;
+        a9_0 = a9_0 - l10_9 * a8_0;
+        a9_1 = a9_1 - l10_9 * a8_1;
+        a9_2 = a9_2 - l10_9 * a8_2;
+        a9_3 = a9_3 - l10_9 * a8_3;
+        a9_4 = a9_4 - l10_9 * a8_4;
+        a9_13 = a9_13 - l10_9 * a8_13;
+        a9_14 = a9_14 - l10_9 * a8_14;
+        b9_0 = b9_0 - l10_9 * b8_0;
         let l10_10 = a10_12 * inv10;
-        a10_0 -= l10_10 * a8_0;
-        a10_1 -= l10_10 * a8_1;
-        a10_2 -= l10_10 * a8_2;
-        a10_3 -= l10_10 * a8_3;
-        a10_4 -= l10_10 * a8_4;
-        a10_13 -= l10_10 * a8_13;
-        a10_14 -= l10_10 * a8_14;
-        b10_0 -= l10_10 * b8_0;
+        a10_0 = a10_0 - l10_10 * a8_0;
+        a10_1 = a10_1 - l10_10 * a8_1;
+        a10_2 = a10_2 - l10_10 * a8_2;
+        a10_3 = a10_3 - l10_10 * a8_3;
+        a10_4 = a10_4 - l10_10 * a8_4;
+        a10_13 = a10_13 - l10_10 * a8_13;
+        a10_14 = a10_14 - l10_10 * a8_14;
+        b10_0 = b10_0 - l10_10 * b8_0;
         let l10_11 = a11_12 * inv10;
-        a11_0 -= l10_11 * a8_0;
-        a11_1 -= l10_11 * a8_1;
-        a11_2 -= l10_11 * a8_2;
-        a11_3 -= l10_11 * a8_3;
-        a11_4 -= l10_11 * a8_4;
-        a11_13 -= l10_11 * a8_13;
-        a11_14 -= l10_11 * a8_14;
-        b11_0 -= l10_11 * b8_0;
+        a11_0 = a11_0 - l10_11 * a8_0;
+        a11_1 = a11_1 - l10_11 * a8_1;
+        a11_2 = a11_2 - l10_11 * a8_2;
+        a11_3 = a11_3 - l10_11 * a8_3;
+        a11_4 = a11_4 - l10_11 * a8_4;
+        a11_13 = a11_13 - l10_11 * a8_13;
+        a11_14 = a11_14 - l10_11 * a8_14;
+        b11_0 = b11_0 - l10_11 * b8_0;
         let swap = a10_13.abs() > a9_13.abs();
         let (mut a9_0, mut a10_0) = if swap { (a10_0, a9_0) } else { (a9_0, a10_0) };
         let (mut a9_1, mut a10_1) = if swap { (a10_1, a9_1) } else { (a9_1, a10_1) };
@@ -14793,23 +16146,36 @@ pub mod stewart_gough_6ups {
             (a9_14, a11_14)
         };
         let (mut b9_0, mut b11_0) = if swap { (b11_0, b9_0) } else { (b9_0, b11_0) };
-        let inv11 = ::mechgen_runtime::block::pivot_reciprocal(a9_13, tol, 11)?;
+        let m = a9_13.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 11,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv11 = T::ONE / a9_13;
         let l11_10 = a10_13 * inv11;
-        a10_0 -= l11_10 * a9_0;
-        a10_1 -= l11_10 * a9_1;
-        a10_2 -= l11_10 * a9_2;
-        a10_3 -= l11_10 * a9_3;
-        a10_4 -= l11_10 * a9_4;
-        a10_14 -= l11_10 * a9_14;
-        b10_0 -= l11_10 * b9_0;
+        a10_0 = a10_0 - l11_10 * a9_0;
+        a10_1 = a10_1 - l11_10 * a9_1;
+        a10_2 = a10_2 - l11_10 * a9_2;
+        a10_3 = a10_3 - l11_10 * a9_3;
+        a10_4 = a10_4 - l11_10 * a9_4;
+        a10_14 = a10_14 - l11_10 * a9_14;
+        b10_0 = b10_0 - l11_10 * b9_0;
         let l11_11 = a11_13 * inv11;
-        a11_0 -= l11_11 * a9_0;
-        a11_1 -= l11_11 * a9_1;
-        a11_2 -= l11_11 * a9_2;
-        a11_3 -= l11_11 * a9_3;
-        a11_4 -= l11_11 * a9_4;
-        a11_14 -= l11_11 * a9_14;
-        b11_0 -= l11_11 * b9_0;
+        a11_0 = a11_0 - l11_11 * a9_0;
+        a11_1 = a11_1 - l11_11 * a9_1;
+        a11_2 = a11_2 - l11_11 * a9_2;
+        a11_3 = a11_3 - l11_11 * a9_3;
+        a11_4 = a11_4 - l11_11 * a9_4;
+        a11_14 = a11_14 - l11_11 * a9_14;
+        b11_0 = b11_0 - l11_11 * b9_0;
         let swap = a11_14.abs() > a10_14.abs();
         let (mut a10_0, mut a11_0) = if swap { (a11_0, a10_0) } else { (a10_0, a11_0) };
         let (mut a10_1, mut a11_1) = if swap { (a11_1, a10_1) } else { (a10_1, a11_1) };
@@ -14822,14 +16188,27 @@ pub mod stewart_gough_6ups {
             (a10_14, a11_14)
         };
         let (mut b10_0, mut b11_0) = if swap { (b11_0, b10_0) } else { (b10_0, b11_0) };
-        let inv12 = ::mechgen_runtime::block::pivot_reciprocal(a10_14, tol, 12)?;
+        let m = a10_14.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 12,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv12 = T::ONE / a10_14;
         let l12_11 = a11_14 * inv12;
-        a11_0 -= l12_11 * a10_0;
-        a11_1 -= l12_11 * a10_1;
-        a11_2 -= l12_11 * a10_2;
-        a11_3 -= l12_11 * a10_3;
-        a11_4 -= l12_11 * a10_4;
-        b11_0 -= l12_11 * b10_0;
+        a11_0 = a11_0 - l12_11 * a10_0;
+        a11_1 = a11_1 - l12_11 * a10_1;
+        a11_2 = a11_2 - l12_11 * a10_2;
+        a11_3 = a11_3 - l12_11 * a10_3;
+        a11_4 = a11_4 - l12_11 * a10_4;
+        b11_0 = b11_0 - l12_11 * b10_0;
         let mut a12_1 = jcp[12][1];
         let mut a12_2 = jcp[12][2];
         let mut a12_3 = jcp[12][3];
@@ -14968,47 +16347,60 @@ pub mod stewart_gough_6ups {
             (a12_19, a17_19)
         };
         let (mut b12_0, mut b17_0) = if swap { (b17_0, b12_0) } else { (b12_0, b17_0) };
-        let inv13 = ::mechgen_runtime::block::pivot_reciprocal(a12_16, tol, 13)?;
+        let m = a12_16.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 13,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv13 = T::ONE / a12_16;
         let l13_14 = a14_16 * inv13;
-        a14_0 -= l13_14 * a12_0;
-        a14_1 -= l13_14 * a12_1;
-        a14_2 -= l13_14 * a12_2;
-        a14_3 -= l13_14 * a12_3;
-        a14_4 -= l13_14 * a12_4;
-        a14_17 -= l13_14 * a12_17;
-        a14_18 -= l13_14 * a12_18;
-        a14_19 -= l13_14 * a12_19;
-        b14_0 -= l13_14 * b12_0;
+        a14_0 = a14_0 - l13_14 * a12_0;
+        a14_1 = a14_1 - l13_14 * a12_1;
+        a14_2 = a14_2 - l13_14 * a12_2;
+        a14_3 = a14_3 - l13_14 * a12_3;
+        a14_4 = a14_4 - l13_14 * a12_4;
+        a14_17 = a14_17 - l13_14 * a12_17;
+        a14_18 = a14_18 - l13_14 * a12_18;
+        a14_19 = a14_19 - l13_14 * a12_19;
+        b14_0 = b14_0 - l13_14 * b12_0;
         let l13_15 = a15_16 * inv13;
-        a15_0 -= l13_15 * a12_0;
-        a15_1 -= l13_15 * a12_1;
-        a15_2 -= l13_15 * a12_2;
-        a15_3 -= l13_15 * a12_3;
-        a15_4 -= l13_15 * a12_4;
-        a15_17 -= l13_15 * a12_17;
-        a15_18 -= l13_15 * a12_18;
-        a15_19 -= l13_15 * a12_19;
-        b15_0 -= l13_15 * b12_0;
+        a15_0 = a15_0 - l13_15 * a12_0;
+        a15_1 = a15_1 - l13_15 * a12_1;
+        a15_2 = a15_2 - l13_15 * a12_2;
+        a15_3 = a15_3 - l13_15 * a12_3;
+        a15_4 = a15_4 - l13_15 * a12_4;
+        a15_17 = a15_17 - l13_15 * a12_17;
+        a15_18 = a15_18 - l13_15 * a12_18;
+        a15_19 = a15_19 - l13_15 * a12_19;
+        b15_0 = b15_0 - l13_15 * b12_0;
         let l13_16 = a16_16 * inv13;
-        a16_0 -= l13_16 * a12_0;
-        a16_1 -= l13_16 * a12_1;
-        a16_2 -= l13_16 * a12_2;
-        a16_3 -= l13_16 * a12_3;
-        a16_4 -= l13_16 * a12_4;
-        a16_17 -= l13_16 * a12_17;
-        a16_18 -= l13_16 * a12_18;
-        a16_19 -= l13_16 * a12_19;
-        b16_0 -= l13_16 * b12_0;
+        a16_0 = a16_0 - l13_16 * a12_0;
+        a16_1 = a16_1 - l13_16 * a12_1;
+        a16_2 = a16_2 - l13_16 * a12_2;
+        a16_3 = a16_3 - l13_16 * a12_3;
+        a16_4 = a16_4 - l13_16 * a12_4;
+        a16_17 = a16_17 - l13_16 * a12_17;
+        a16_18 = a16_18 - l13_16 * a12_18;
+        a16_19 = a16_19 - l13_16 * a12_19;
+        b16_0 = b16_0 - l13_16 * b12_0;
         let l13_17 = a17_16 * inv13;
-        a17_0 -= l13_17 * a12_0;
-        a17_1 -= l13_17 * a12_1;
-        a17_2 -= l13_17 * a12_2;
-        a17_3 -= l13_17 * a12_3;
-        a17_4 -= l13_17 * a12_4;
-        a17_17 -= l13_17 * a12_17;
-        a17_18 -= l13_17 * a12_18;
-        a17_19 -= l13_17 * a12_19;
-        b17_0 -= l13_17 * b12_0;
+        a17_0 = a17_0 - l13_17 * a12_0;
+        a17_1 = a17_1 - l13_17 * a12_1;
+        a17_2 = a17_2 - l13_17 * a12_2;
+        a17_3 = a17_3 - l13_17 * a12_3;
+        a17_4 = a17_4 - l13_17 * a12_4;
+        a17_17 = a17_17 - l13_17 * a12_17;
+        a17_18 = a17_18 - l13_17 * a12_18;
+        a17_19 = a17_19 - l13_17 * a12_19;
+        b17_0 = b17_0 - l13_17 * b12_0;
         let swap = a15_17.abs() > a14_17.abs();
         let (mut a14_0, mut a15_0) = if swap { (a15_0, a14_0) } else { (a14_0, a15_0) };
         let (mut a14_1, mut a15_1) = if swap { (a15_1, a14_1) } else { (a14_1, a15_1) };
@@ -15075,34 +16467,47 @@ pub mod stewart_gough_6ups {
             (a14_19, a17_19)
         };
         let (mut b14_0, mut b17_0) = if swap { (b17_0, b14_0) } else { (b14_0, b17_0) };
-        let inv14 = ::mechgen_runtime::block::pivot_reciprocal(a14_17, tol, 14)?;
+        let m = a14_17.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 14,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv14 = T::ONE / a14_17;
         let l14_15 = a15_17 * inv14;
-        a15_0 -= l14_15 * a14_0;
-        a15_1 -= l14_15 * a14_1;
-        a15_2 -= l14_15 * a14_2;
-        a15_3 -= l14_15 * a14_3;
-        a15_4 -= l14_15 * a14_4;
-        a15_18 -= l14_15 * a14_18;
-        a15_19 -= l14_15 * a14_19;
-        b15_0 -= l14_15 * b14_0;
+        a15_0 = a15_0 - l14_15 * a14_0;
+        a15_1 = a15_1 - l14_15 * a14_1;
+        a15_2 = a15_2 - l14_15 * a14_2;
+        a15_3 = a15_3 - l14_15 * a14_3;
+        a15_4 = a15_4 - l14_15 * a14_4;
+        a15_18 = a15_18 - l14_15 * a14_18;
+        a15_19 = a15_19 - l14_15 * a14_19;
+        b15_0 = b15_0 - l14_15 * b14_0;
         let l14_16 = a16_17 * inv14;
-        a16_0 -= l14_16 * a14_0;
-        a16_1 -= l14_16 * a14_1;
-        a16_2 -= l14_16 * a14_2;
-        a16_3 -= l14_16 * a14_3;
-        a16_4 -= l14_16 * a14_4;
-        a16_18 -= l14_16 * a14_18;
-        a16_19 -= l14_16 * a14_19;
-        b16_0 -= l14_16 * b14_0;
+        a16_0 = a16_0 - l14_16 * a14_0;
+        a16_1 = a16_1 - l14_16 * a14_1;
+        a16_2 = a16_2 - l14_16 * a14_2;
+        a16_3 = a16_3 - l14_16 * a14_3;
+        a16_4 = a16_4 - l14_16 * a14_4;
+        a16_18 = a16_18 - l14_16 * a14_18;
+        a16_19 = a16_19 - l14_16 * a14_19;
+        b16_0 = b16_0 - l14_16 * b14_0;
         let l14_17 = a17_17 * inv14;
-        a17_0 -= l14_17 * a14_0;
-        a17_1 -= l14_17 * a14_1;
-        a17_2 -= l14_17 * a14_2;
-        a17_3 -= l14_17 * a14_3;
-        a17_4 -= l14_17 * a14_4;
-        a17_18 -= l14_17 * a14_18;
-        a17_19 -= l14_17 * a14_19;
-        b17_0 -= l14_17 * b14_0;
+        a17_0 = a17_0 - l14_17 * a14_0;
+        a17_1 = a17_1 - l14_17 * a14_1;
+        a17_2 = a17_2 - l14_17 * a14_2;
+        a17_3 = a17_3 - l14_17 * a14_3;
+        a17_4 = a17_4 - l14_17 * a14_4;
+        a17_18 = a17_18 - l14_17 * a14_18;
+        a17_19 = a17_19 - l14_17 * a14_19;
+        b17_0 = b17_0 - l14_17 * b14_0;
         let swap = a16_18.abs() > a15_18.abs();
         let (mut a15_0, mut a16_0) = if swap { (a16_0, a15_0) } else { (a15_0, a16_0) };
         let (mut a15_1, mut a16_1) = if swap { (a16_1, a15_1) } else { (a15_1, a16_1) };
@@ -15137,23 +16542,36 @@ pub mod stewart_gough_6ups {
             (a15_19, a17_19)
         };
         let (mut b15_0, mut b17_0) = if swap { (b17_0, b15_0) } else { (b15_0, b17_0) };
-        let inv15 = ::mechgen_runtime::block::pivot_reciprocal(a15_18, tol, 15)?;
+        let m = a15_18.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 15,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv15 = T::ONE / a15_18;
         let l15_16 = a16_18 * inv15;
-        a16_0 -= l15_16 * a15_0;
-        a16_1 -= l15_16 * a15_1;
-        a16_2 -= l15_16 * a15_2;
-        a16_3 -= l15_16 * a15_3;
-        a16_4 -= l15_16 * a15_4;
-        a16_19 -= l15_16 * a15_19;
-        b16_0 -= l15_16 * b15_0;
+        a16_0 = a16_0 - l15_16 * a15_0;
+        a16_1 = a16_1 - l15_16 * a15_1;
+        a16_2 = a16_2 - l15_16 * a15_2;
+        a16_3 = a16_3 - l15_16 * a15_3;
+        a16_4 = a16_4 - l15_16 * a15_4;
+        a16_19 = a16_19 - l15_16 * a15_19;
+        b16_0 = b16_0 - l15_16 * b15_0;
         let l15_17 = a17_18 * inv15;
-        a17_0 -= l15_17 * a15_0;
-        a17_1 -= l15_17 * a15_1;
-        a17_2 -= l15_17 * a15_2;
-        a17_3 -= l15_17 * a15_3;
-        a17_4 -= l15_17 * a15_4;
-        a17_19 -= l15_17 * a15_19;
-        b17_0 -= l15_17 * b15_0;
+        a17_0 = a17_0 - l15_17 * a15_0;
+        a17_1 = a17_1 - l15_17 * a15_1;
+        a17_2 = a17_2 - l15_17 * a15_2;
+        a17_3 = a17_3 - l15_17 * a15_3;
+        a17_4 = a17_4 - l15_17 * a15_4;
+        a17_19 = a17_19 - l15_17 * a15_19;
+        b17_0 = b17_0 - l15_17 * b15_0;
         let swap = a17_19.abs() > a16_19.abs();
         let (mut a16_0, mut a17_0) = if swap { (a17_0, a16_0) } else { (a16_0, a17_0) };
         let (mut a16_1, mut a17_1) = if swap { (a17_1, a16_1) } else { (a16_1, a17_1) };
@@ -15166,14 +16584,27 @@ pub mod stewart_gough_6ups {
             (a16_19, a17_19)
         };
         let (mut b16_0, mut b17_0) = if swap { (b17_0, b16_0) } else { (b16_0, b17_0) };
-        let inv16 = ::mechgen_runtime::block::pivot_reciprocal(a16_19, tol, 16)?;
+        let m = a16_19.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 16,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv16 = T::ONE / a16_19;
         let l16_17 = a17_19 * inv16;
-        a17_0 -= l16_17 * a16_0;
-        a17_1 -= l16_17 * a16_1;
-        a17_2 -= l16_17 * a16_2;
-        a17_3 -= l16_17 * a16_3;
-        a17_4 -= l16_17 * a16_4;
-        b17_0 -= l16_17 * b16_0;
+        a17_0 = a17_0 - l16_17 * a16_0;
+        a17_1 = a17_1 - l16_17 * a16_1;
+        a17_2 = a17_2 - l16_17 * a16_2;
+        a17_3 = a17_3 - l16_17 * a16_3;
+        a17_4 = a17_4 - l16_17 * a16_4;
+        b17_0 = b17_0 - l16_17 * b16_0;
         let mut a18_1 = jcp[18][1];
         let mut a18_2 = jcp[18][2];
         let mut a18_3 = jcp[18][3];
@@ -15312,47 +16743,60 @@ pub mod stewart_gough_6ups {
             (a18_24, a23_24)
         };
         let (mut b18_0, mut b23_0) = if swap { (b23_0, b18_0) } else { (b18_0, b23_0) };
-        let inv17 = ::mechgen_runtime::block::pivot_reciprocal(a18_21, tol, 17)?;
+        let m = a18_21.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 17,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv17 = T::ONE / a18_21;
         let l17_20 = a20_21 * inv17;
-        a20_0 -= l17_20 * a18_0;
-        a20_1 -= l17_20 * a18_1;
-        a20_2 -= l17_20 * a18_2;
-        a20_3 -= l17_20 * a18_3;
-        a20_4 -= l17_20 * a18_4;
-        a20_22 -= l17_20 * a18_22;
-        a20_23 -= l17_20 * a18_23;
-        a20_24 -= l17_20 * a18_24;
-        b20_0 -= l17_20 * b18_0;
+        a20_0 = a20_0 - l17_20 * a18_0;
+        a20_1 = a20_1 - l17_20 * a18_1;
+        a20_2 = a20_2 - l17_20 * a18_2;
+        a20_3 = a20_3 - l17_20 * a18_3;
+        a20_4 = a20_4 - l17_20 * a18_4;
+        a20_22 = a20_22 - l17_20 * a18_22;
+        a20_23 = a20_23 - l17_20 * a18_23;
+        a20_24 = a20_24 - l17_20 * a18_24;
+        b20_0 = b20_0 - l17_20 * b18_0;
         let l17_21 = a21_21 * inv17;
-        a21_0 -= l17_21 * a18_0;
-        a21_1 -= l17_21 * a18_1;
-        a21_2 -= l17_21 * a18_2;
-        a21_3 -= l17_21 * a18_3;
-        a21_4 -= l17_21 * a18_4;
-        a21_22 -= l17_21 * a18_22;
-        a21_23 -= l17_21 * a18_23;
-        a21_24 -= l17_21 * a18_24;
-        b21_0 -= l17_21 * b18_0;
+        a21_0 = a21_0 - l17_21 * a18_0;
+        a21_1 = a21_1 - l17_21 * a18_1;
+        a21_2 = a21_2 - l17_21 * a18_2;
+        a21_3 = a21_3 - l17_21 * a18_3;
+        a21_4 = a21_4 - l17_21 * a18_4;
+        a21_22 = a21_22 - l17_21 * a18_22;
+        a21_23 = a21_23 - l17_21 * a18_23;
+        a21_24 = a21_24 - l17_21 * a18_24;
+        b21_0 = b21_0 - l17_21 * b18_0;
         let l17_22 = a22_21 * inv17;
-        a22_0 -= l17_22 * a18_0;
-        a22_1 -= l17_22 * a18_1;
-        a22_2 -= l17_22 * a18_2;
-        a22_3 -= l17_22 * a18_3;
-        a22_4 -= l17_22 * a18_4;
-        a22_22 -= l17_22 * a18_22;
-        a22_23 -= l17_22 * a18_23;
-        a22_24 -= l17_22 * a18_24;
-        b22_0 -= l17_22 * b18_0;
+        a22_0 = a22_0 - l17_22 * a18_0;
+        a22_1 = a22_1 - l17_22 * a18_1;
+        a22_2 = a22_2 - l17_22 * a18_2;
+        a22_3 = a22_3 - l17_22 * a18_3;
+        a22_4 = a22_4 - l17_22 * a18_4;
+        a22_22 = a22_22 - l17_22 * a18_22;
+        a22_23 = a22_23 - l17_22 * a18_23;
+        a22_24 = a22_24 - l17_22 * a18_24;
+        b22_0 = b22_0 - l17_22 * b18_0;
         let l17_23 = a23_21 * inv17;
-        a23_0 -= l17_23 * a18_0;
-        a23_1 -= l17_23 * a18_1;
-        a23_2 -= l17_23 * a18_2;
-        a23_3 -= l17_23 * a18_3;
-        a23_4 -= l17_23 * a18_4;
-        a23_22 -= l17_23 * a18_22;
-        a23_23 -= l17_23 * a18_23;
-        a23_24 -= l17_23 * a18_24;
-        b23_0 -= l17_23 * b18_0;
+        a23_0 = a23_0 - l17_23 * a18_0;
+        a23_1 = a23_1 - l17_23 * a18_1;
+        a23_2 = a23_2 - l17_23 * a18_2;
+        a23_3 = a23_3 - l17_23 * a18_3;
+        a23_4 = a23_4 - l17_23 * a18_4;
+        a23_22 = a23_22 - l17_23 * a18_22;
+        a23_23 = a23_23 - l17_23 * a18_23;
+        a23_24 = a23_24 - l17_23 * a18_24;
+        b23_0 = b23_0 - l17_23 * b18_0;
         let swap = a21_22.abs() > a20_22.abs();
         let (mut a20_0, mut a21_0) = if swap { (a21_0, a20_0) } else { (a20_0, a21_0) };
         let (mut a20_1, mut a21_1) = if swap { (a21_1, a20_1) } else { (a20_1, a21_1) };
@@ -15419,34 +16863,47 @@ pub mod stewart_gough_6ups {
             (a20_24, a23_24)
         };
         let (mut b20_0, mut b23_0) = if swap { (b23_0, b20_0) } else { (b20_0, b23_0) };
-        let inv18 = ::mechgen_runtime::block::pivot_reciprocal(a20_22, tol, 18)?;
+        let m = a20_22.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 18,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv18 = T::ONE / a20_22;
         let l18_21 = a21_22 * inv18;
-        a21_0 -= l18_21 * a20_0;
-        a21_1 -= l18_21 * a20_1;
-        a21_2 -= l18_21 * a20_2;
-        a21_3 -= l18_21 * a20_3;
-        a21_4 -= l18_21 * a20_4;
-        a21_23 -= l18_21 * a20_23;
-        a21_24 -= l18_21 * a20_24;
-        b21_0 -= l18_21 * b20_0;
+        a21_0 = a21_0 - l18_21 * a20_0;
+        a21_1 = a21_1 - l18_21 * a20_1;
+        a21_2 = a21_2 - l18_21 * a20_2;
+        a21_3 = a21_3 - l18_21 * a20_3;
+        a21_4 = a21_4 - l18_21 * a20_4;
+        a21_23 = a21_23 - l18_21 * a20_23;
+        a21_24 = a21_24 - l18_21 * a20_24;
+        b21_0 = b21_0 - l18_21 * b20_0;
         let l18_22 = a22_22 * inv18;
-        a22_0 -= l18_22 * a20_0;
-        a22_1 -= l18_22 * a20_1;
-        a22_2 -= l18_22 * a20_2;
-        a22_3 -= l18_22 * a20_3;
-        a22_4 -= l18_22 * a20_4;
-        a22_23 -= l18_22 * a20_23;
-        a22_24 -= l18_22 * a20_24;
-        b22_0 -= l18_22 * b20_0;
+        a22_0 = a22_0 - l18_22 * a20_0;
+        a22_1 = a22_1 - l18_22 * a20_1;
+        a22_2 = a22_2 - l18_22 * a20_2;
+        a22_3 = a22_3 - l18_22 * a20_3;
+        a22_4 = a22_4 - l18_22 * a20_4;
+        a22_23 = a22_23 - l18_22 * a20_23;
+        a22_24 = a22_24 - l18_22 * a20_24;
+        b22_0 = b22_0 - l18_22 * b20_0;
         let l18_23 = a23_22 * inv18;
-        a23_0 -= l18_23 * a20_0;
-        a23_1 -= l18_23 * a20_1;
-        a23_2 -= l18_23 * a20_2;
-        a23_3 -= l18_23 * a20_3;
-        a23_4 -= l18_23 * a20_4;
-        a23_23 -= l18_23 * a20_23;
-        a23_24 -= l18_23 * a20_24;
-        b23_0 -= l18_23 * b20_0;
+        a23_0 = a23_0 - l18_23 * a20_0;
+        a23_1 = a23_1 - l18_23 * a20_1;
+        a23_2 = a23_2 - l18_23 * a20_2;
+        a23_3 = a23_3 - l18_23 * a20_3;
+        a23_4 = a23_4 - l18_23 * a20_4;
+        a23_23 = a23_23 - l18_23 * a20_23;
+        a23_24 = a23_24 - l18_23 * a20_24;
+        b23_0 = b23_0 - l18_23 * b20_0;
         let swap = a22_23.abs() > a21_23.abs();
         let (mut a21_0, mut a22_0) = if swap { (a22_0, a21_0) } else { (a21_0, a22_0) };
         let (mut a21_1, mut a22_1) = if swap { (a22_1, a21_1) } else { (a21_1, a22_1) };
@@ -15481,23 +16938,36 @@ pub mod stewart_gough_6ups {
             (a21_24, a23_24)
         };
         let (mut b21_0, mut b23_0) = if swap { (b23_0, b21_0) } else { (b21_0, b23_0) };
-        let inv19 = ::mechgen_runtime::block::pivot_reciprocal(a21_23, tol, 19)?;
+        let m = a21_23.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 19,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv19 = T::ONE / a21_23;
         let l19_22 = a22_23 * inv19;
-        a22_0 -= l19_22 * a21_0;
-        a22_1 -= l19_22 * a21_1;
-        a22_2 -= l19_22 * a21_2;
-        a22_3 -= l19_22 * a21_3;
-        a22_4 -= l19_22 * a21_4;
-        a22_24 -= l19_22 * a21_24;
-        b22_0 -= l19_22 * b21_0;
+        a22_0 = a22_0 - l19_22 * a21_0;
+        a22_1 = a22_1 - l19_22 * a21_1;
+        a22_2 = a22_2 - l19_22 * a21_2;
+        a22_3 = a22_3 - l19_22 * a21_3;
+        a22_4 = a22_4 - l19_22 * a21_4;
+        a22_24 = a22_24 - l19_22 * a21_24;
+        b22_0 = b22_0 - l19_22 * b21_0;
         let l19_23 = a23_23 * inv19;
-        a23_0 -= l19_23 * a21_0;
-        a23_1 -= l19_23 * a21_1;
-        a23_2 -= l19_23 * a21_2;
-        a23_3 -= l19_23 * a21_3;
-        a23_4 -= l19_23 * a21_4;
-        a23_24 -= l19_23 * a21_24;
-        b23_0 -= l19_23 * b21_0;
+        a23_0 = a23_0 - l19_23 * a21_0;
+        a23_1 = a23_1 - l19_23 * a21_1;
+        a23_2 = a23_2 - l19_23 * a21_2;
+        a23_3 = a23_3 - l19_23 * a21_3;
+        a23_4 = a23_4 - l19_23 * a21_4;
+        a23_24 = a23_24 - l19_23 * a21_24;
+        b23_0 = b23_0 - l19_23 * b21_0;
         let swap = a23_24.abs() > a22_24.abs();
         let (mut a22_0, mut a23_0) = if swap { (a23_0, a22_0) } else { (a22_0, a23_0) };
         let (mut a22_1, mut a23_1) = if swap { (a23_1, a22_1) } else { (a22_1, a23_1) };
@@ -15510,14 +16980,27 @@ pub mod stewart_gough_6ups {
             (a22_24, a23_24)
         };
         let (mut b22_0, mut b23_0) = if swap { (b23_0, b22_0) } else { (b22_0, b23_0) };
-        let inv20 = ::mechgen_runtime::block::pivot_reciprocal(a22_24, tol, 20)?;
+        let m = a22_24.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 20,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv20 = T::ONE / a22_24;
         let l20_23 = a23_24 * inv20;
-        a23_0 -= l20_23 * a22_0;
-        a23_1 -= l20_23 * a22_1;
-        a23_2 -= l20_23 * a22_2;
-        a23_3 -= l20_23 * a22_3;
-        a23_4 -= l20_23 * a22_4;
-        b23_0 -= l20_23 * b22_0;
+        a23_0 = a23_0 - l20_23 * a22_0;
+        a23_1 = a23_1 - l20_23 * a22_1;
+        a23_2 = a23_2 - l20_23 * a22_2;
+        a23_3 = a23_3 - l20_23 * a22_3;
+        a23_4 = a23_4 - l20_23 * a22_4;
+        b23_0 = b23_0 - l20_23 * b22_0;
         let mut a24_1 = jcp[24][1];
         let mut a24_2 = jcp[24][2];
         let mut a24_3 = jcp[24][3];
@@ -15656,47 +17139,60 @@ pub mod stewart_gough_6ups {
             (a24_29, a29_29)
         };
         let (mut b24_0, mut b29_0) = if swap { (b29_0, b24_0) } else { (b24_0, b29_0) };
-        let inv21 = ::mechgen_runtime::block::pivot_reciprocal(a24_26, tol, 21)?;
+        let m = a24_26.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 21,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv21 = T::ONE / a24_26;
         let l21_26 = a26_26 * inv21;
-        a26_0 -= l21_26 * a24_0;
-        a26_1 -= l21_26 * a24_1;
-        a26_2 -= l21_26 * a24_2;
-        a26_3 -= l21_26 * a24_3;
-        a26_4 -= l21_26 * a24_4;
-        a26_27 -= l21_26 * a24_27;
-        a26_28 -= l21_26 * a24_28;
-        a26_29 -= l21_26 * a24_29;
-        b26_0 -= l21_26 * b24_0;
+        a26_0 = a26_0 - l21_26 * a24_0;
+        a26_1 = a26_1 - l21_26 * a24_1;
+        a26_2 = a26_2 - l21_26 * a24_2;
+        a26_3 = a26_3 - l21_26 * a24_3;
+        a26_4 = a26_4 - l21_26 * a24_4;
+        a26_27 = a26_27 - l21_26 * a24_27;
+        a26_28 = a26_28 - l21_26 * a24_28;
+        a26_29 = a26_29 - l21_26 * a24_29;
+        b26_0 = b26_0 - l21_26 * b24_0;
         let l21_27 = a27_26 * inv21;
-        a27_0 -= l21_27 * a24_0;
-        a27_1 -= l21_27 * a24_1;
-        a27_2 -= l21_27 * a24_2;
-        a27_3 -= l21_27 * a24_3;
-        a27_4 -= l21_27 * a24_4;
-        a27_27 -= l21_27 * a24_27;
-        a27_28 -= l21_27 * a24_28;
-        a27_29 -= l21_27 * a24_29;
-        b27_0 -= l21_27 * b24_0;
+        a27_0 = a27_0 - l21_27 * a24_0;
+        a27_1 = a27_1 - l21_27 * a24_1;
+        a27_2 = a27_2 - l21_27 * a24_2;
+        a27_3 = a27_3 - l21_27 * a24_3;
+        a27_4 = a27_4 - l21_27 * a24_4;
+        a27_27 = a27_27 - l21_27 * a24_27;
+        a27_28 = a27_28 - l21_27 * a24_28;
+        a27_29 = a27_29 - l21_27 * a24_29;
+        b27_0 = b27_0 - l21_27 * b24_0;
         let l21_28 = a28_26 * inv21;
-        a28_0 -= l21_28 * a24_0;
-        a28_1 -= l21_28 * a24_1;
-        a28_2 -= l21_28 * a24_2;
-        a28_3 -= l21_28 * a24_3;
-        a28_4 -= l21_28 * a24_4;
-        a28_27 -= l21_28 * a24_27;
-        a28_28 -= l21_28 * a24_28;
-        a28_29 -= l21_28 * a24_29;
-        b28_0 -= l21_28 * b24_0;
+        a28_0 = a28_0 - l21_28 * a24_0;
+        a28_1 = a28_1 - l21_28 * a24_1;
+        a28_2 = a28_2 - l21_28 * a24_2;
+        a28_3 = a28_3 - l21_28 * a24_3;
+        a28_4 = a28_4 - l21_28 * a24_4;
+        a28_27 = a28_27 - l21_28 * a24_27;
+        a28_28 = a28_28 - l21_28 * a24_28;
+        a28_29 = a28_29 - l21_28 * a24_29;
+        b28_0 = b28_0 - l21_28 * b24_0;
         let l21_29 = a29_26 * inv21;
-        a29_0 -= l21_29 * a24_0;
-        a29_1 -= l21_29 * a24_1;
-        a29_2 -= l21_29 * a24_2;
-        a29_3 -= l21_29 * a24_3;
-        a29_4 -= l21_29 * a24_4;
-        a29_27 -= l21_29 * a24_27;
-        a29_28 -= l21_29 * a24_28;
-        a29_29 -= l21_29 * a24_29;
-        b29_0 -= l21_29 * b24_0;
+        a29_0 = a29_0 - l21_29 * a24_0;
+        a29_1 = a29_1 - l21_29 * a24_1;
+        a29_2 = a29_2 - l21_29 * a24_2;
+        a29_3 = a29_3 - l21_29 * a24_3;
+        a29_4 = a29_4 - l21_29 * a24_4;
+        a29_27 = a29_27 - l21_29 * a24_27;
+        a29_28 = a29_28 - l21_29 * a24_28;
+        a29_29 = a29_29 - l21_29 * a24_29;
+        b29_0 = b29_0 - l21_29 * b24_0;
         let swap = a27_27.abs() > a26_27.abs();
         let (mut a26_0, mut a27_0) = if swap { (a27_0, a26_0) } else { (a26_0, a27_0) };
         let (mut a26_1, mut a27_1) = if swap { (a27_1, a26_1) } else { (a26_1, a27_1) };
@@ -15763,34 +17259,47 @@ pub mod stewart_gough_6ups {
             (a26_29, a29_29)
         };
         let (mut b26_0, mut b29_0) = if swap { (b29_0, b26_0) } else { (b26_0, b29_0) };
-        let inv22 = ::mechgen_runtime::block::pivot_reciprocal(a26_27, tol, 22)?;
+        let m = a26_27.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 22,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv22 = T::ONE / a26_27;
         let l22_27 = a27_27 * inv22;
-        a27_0 -= l22_27 * a26_0;
-        a27_1 -= l22_27 * a26_1;
-        a27_2 -= l22_27 * a26_2;
-        a27_3 -= l22_27 * a26_3;
-        a27_4 -= l22_27 * a26_4;
-        a27_28 -= l22_27 * a26_28;
-        a27_29 -= l22_27 * a26_29;
-        b27_0 -= l22_27 * b26_0;
+        a27_0 = a27_0 - l22_27 * a26_0;
+        a27_1 = a27_1 - l22_27 * a26_1;
+        a27_2 = a27_2 - l22_27 * a26_2;
+        a27_3 = a27_3 - l22_27 * a26_3;
+        a27_4 = a27_4 - l22_27 * a26_4;
+        a27_28 = a27_28 - l22_27 * a26_28;
+        a27_29 = a27_29 - l22_27 * a26_29;
+        b27_0 = b27_0 - l22_27 * b26_0;
         let l22_28 = a28_27 * inv22;
-        a28_0 -= l22_28 * a26_0;
-        a28_1 -= l22_28 * a26_1;
-        a28_2 -= l22_28 * a26_2;
-        a28_3 -= l22_28 * a26_3;
-        a28_4 -= l22_28 * a26_4;
-        a28_28 -= l22_28 * a26_28;
-        a28_29 -= l22_28 * a26_29;
-        b28_0 -= l22_28 * b26_0;
+        a28_0 = a28_0 - l22_28 * a26_0;
+        a28_1 = a28_1 - l22_28 * a26_1;
+        a28_2 = a28_2 - l22_28 * a26_2;
+        a28_3 = a28_3 - l22_28 * a26_3;
+        a28_4 = a28_4 - l22_28 * a26_4;
+        a28_28 = a28_28 - l22_28 * a26_28;
+        a28_29 = a28_29 - l22_28 * a26_29;
+        b28_0 = b28_0 - l22_28 * b26_0;
         let l22_29 = a29_27 * inv22;
-        a29_0 -= l22_29 * a26_0;
-        a29_1 -= l22_29 * a26_1;
-        a29_2 -= l22_29 * a26_2;
-        a29_3 -= l22_29 * a26_3;
-        a29_4 -= l22_29 * a26_4;
-        a29_28 -= l22_29 * a26_28;
-        a29_29 -= l22_29 * a26_29;
-        b29_0 -= l22_29 * b26_0;
+        a29_0 = a29_0 - l22_29 * a26_0;
+        a29_1 = a29_1 - l22_29 * a26_1;
+        a29_2 = a29_2 - l22_29 * a26_2;
+        a29_3 = a29_3 - l22_29 * a26_3;
+        a29_4 = a29_4 - l22_29 * a26_4;
+        a29_28 = a29_28 - l22_29 * a26_28;
+        a29_29 = a29_29 - l22_29 * a26_29;
+        b29_0 = b29_0 - l22_29 * b26_0;
         let swap = a28_28.abs() > a27_28.abs();
         let (mut a27_0, mut a28_0) = if swap { (a28_0, a27_0) } else { (a27_0, a28_0) };
         let (mut a27_1, mut a28_1) = if swap { (a28_1, a27_1) } else { (a27_1, a28_1) };
@@ -15825,23 +17334,36 @@ pub mod stewart_gough_6ups {
             (a27_29, a29_29)
         };
         let (mut b27_0, mut b29_0) = if swap { (b29_0, b27_0) } else { (b27_0, b29_0) };
-        let inv23 = ::mechgen_runtime::block::pivot_reciprocal(a27_28, tol, 23)?;
+        let m = a27_28.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 23,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv23 = T::ONE / a27_28;
         let l23_28 = a28_28 * inv23;
-        a28_0 -= l23_28 * a27_0;
-        a28_1 -= l23_28 * a27_1;
-        a28_2 -= l23_28 * a27_2;
-        a28_3 -= l23_28 * a27_3;
-        a28_4 -= l23_28 * a27_4;
-        a28_29 -= l23_28 * a27_29;
-        b28_0 -= l23_28 * b27_0;
+        a28_0 = a28_0 - l23_28 * a27_0;
+        a28_1 = a28_1 - l23_28 * a27_1;
+        a28_2 = a28_2 - l23_28 * a27_2;
+        a28_3 = a28_3 - l23_28 * a27_3;
+        a28_4 = a28_4 - l23_28 * a27_4;
+        a28_29 = a28_29 - l23_28 * a27_29;
+        b28_0 = b28_0 - l23_28 * b27_0;
         let l23_29 = a29_28 * inv23;
-        a29_0 -= l23_29 * a27_0;
-        a29_1 -= l23_29 * a27_1;
-        a29_2 -= l23_29 * a27_2;
-        a29_3 -= l23_29 * a27_3;
-        a29_4 -= l23_29 * a27_4;
-        a29_29 -= l23_29 * a27_29;
-        b29_0 -= l23_29 * b27_0;
+        a29_0 = a29_0 - l23_29 * a27_0;
+        a29_1 = a29_1 - l23_29 * a27_1;
+        a29_2 = a29_2 - l23_29 * a27_2;
+        a29_3 = a29_3 - l23_29 * a27_3;
+        a29_4 = a29_4 - l23_29 * a27_4;
+        a29_29 = a29_29 - l23_29 * a27_29;
+        b29_0 = b29_0 - l23_29 * b27_0;
         let swap = a29_29.abs() > a28_29.abs();
         let (mut a28_0, mut a29_0) = if swap { (a29_0, a28_0) } else { (a28_0, a29_0) };
         let (mut a28_1, mut a29_1) = if swap { (a29_1, a28_1) } else { (a28_1, a29_1) };
@@ -15854,14 +17376,27 @@ pub mod stewart_gough_6ups {
             (a28_29, a29_29)
         };
         let (mut b28_0, mut b29_0) = if swap { (b29_0, b28_0) } else { (b28_0, b29_0) };
-        let inv24 = ::mechgen_runtime::block::pivot_reciprocal(a28_29, tol, 24)?;
+        let m = a28_29.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 24,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv24 = T::ONE / a28_29;
         let l24_29 = a29_29 * inv24;
-        a29_0 -= l24_29 * a28_0;
-        a29_1 -= l24_29 * a28_1;
-        a29_2 -= l24_29 * a28_2;
-        a29_3 -= l24_29 * a28_3;
-        a29_4 -= l24_29 * a28_4;
-        b29_0 -= l24_29 * b28_0;
+        a29_0 = a29_0 - l24_29 * a28_0;
+        a29_1 = a29_1 - l24_29 * a28_1;
+        a29_2 = a29_2 - l24_29 * a28_2;
+        a29_3 = a29_3 - l24_29 * a28_3;
+        a29_4 = a29_4 - l24_29 * a28_4;
+        b29_0 = b29_0 - l24_29 * b28_0;
         let swap = a11_0.abs() > a5_0.abs();
         let (mut a5_0, mut a11_0) = if swap { (a11_0, a5_0) } else { (a5_0, a11_0) };
         let (mut a5_1, mut a11_1) = if swap { (a11_1, a5_1) } else { (a5_1, a11_1) };
@@ -15890,31 +17425,44 @@ pub mod stewart_gough_6ups {
         let (mut a5_3, mut a29_3) = if swap { (a29_3, a5_3) } else { (a5_3, a29_3) };
         let (mut a5_4, mut a29_4) = if swap { (a29_4, a5_4) } else { (a5_4, a29_4) };
         let (mut b5_0, mut b29_0) = if swap { (b29_0, b5_0) } else { (b5_0, b29_0) };
-        let inv25 = ::mechgen_runtime::block::pivot_reciprocal(a5_0, tol, 25)?;
+        let m = a5_0.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 25,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv25 = T::ONE / a5_0;
         let l25_11 = a11_0 * inv25;
-        a11_1 -= l25_11 * a5_1;
-        a11_2 -= l25_11 * a5_2;
-        a11_3 -= l25_11 * a5_3;
-        a11_4 -= l25_11 * a5_4;
-        b11_0 -= l25_11 * b5_0;
+        a11_1 = a11_1 - l25_11 * a5_1;
+        a11_2 = a11_2 - l25_11 * a5_2;
+        a11_3 = a11_3 - l25_11 * a5_3;
+        a11_4 = a11_4 - l25_11 * a5_4;
+        b11_0 = b11_0 - l25_11 * b5_0;
         let l25_17 = a17_0 * inv25;
-        a17_1 -= l25_17 * a5_1;
-        a17_2 -= l25_17 * a5_2;
-        a17_3 -= l25_17 * a5_3;
-        a17_4 -= l25_17 * a5_4;
-        b17_0 -= l25_17 * b5_0;
+        a17_1 = a17_1 - l25_17 * a5_1;
+        a17_2 = a17_2 - l25_17 * a5_2;
+        a17_3 = a17_3 - l25_17 * a5_3;
+        a17_4 = a17_4 - l25_17 * a5_4;
+        b17_0 = b17_0 - l25_17 * b5_0;
         let l25_23 = a23_0 * inv25;
-        a23_1 -= l25_23 * a5_1;
-        a23_2 -= l25_23 * a5_2;
-        a23_3 -= l25_23 * a5_3;
-        a23_4 -= l25_23 * a5_4;
-        b23_0 -= l25_23 * b5_0;
+        a23_1 = a23_1 - l25_23 * a5_1;
+        a23_2 = a23_2 - l25_23 * a5_2;
+        a23_3 = a23_3 - l25_23 * a5_3;
+        a23_4 = a23_4 - l25_23 * a5_4;
+        b23_0 = b23_0 - l25_23 * b5_0;
         let l25_29 = a29_0 * inv25;
-        a29_1 -= l25_29 * a5_1;
-        a29_2 -= l25_29 * a5_2;
-        a29_3 -= l25_29 * a5_3;
-        a29_4 -= l25_29 * a5_4;
-        b29_0 -= l25_29 * b5_0;
+        a29_1 = a29_1 - l25_29 * a5_1;
+        a29_2 = a29_2 - l25_29 * a5_2;
+        a29_3 = a29_3 - l25_29 * a5_3;
+        a29_4 = a29_4 - l25_29 * a5_4;
+        b29_0 = b29_0 - l25_29 * b5_0;
         let swap = a17_1.abs() > a11_1.abs();
         let (mut a11_1, mut a17_1) = if swap { (a17_1, a11_1) } else { (a11_1, a17_1) };
         let (mut a11_2, mut a17_2) = if swap { (a17_2, a11_2) } else { (a11_2, a17_2) };
@@ -15933,22 +17481,35 @@ pub mod stewart_gough_6ups {
         let (mut a11_3, mut a29_3) = if swap { (a29_3, a11_3) } else { (a11_3, a29_3) };
         let (mut a11_4, mut a29_4) = if swap { (a29_4, a11_4) } else { (a11_4, a29_4) };
         let (mut b11_0, mut b29_0) = if swap { (b29_0, b11_0) } else { (b11_0, b29_0) };
-        let inv26 = ::mechgen_runtime::block::pivot_reciprocal(a11_1, tol, 26)?;
+        let m = a11_1.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 26,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv26 = T::ONE / a11_1;
         let l26_17 = a17_1 * inv26;
-        a17_2 -= l26_17 * a11_2;
-        a17_3 -= l26_17 * a11_3;
-        a17_4 -= l26_17 * a11_4;
-        b17_0 -= l26_17 * b11_0;
+        a17_2 = a17_2 - l26_17 * a11_2;
+        a17_3 = a17_3 - l26_17 * a11_3;
+        a17_4 = a17_4 - l26_17 * a11_4;
+        b17_0 = b17_0 - l26_17 * b11_0;
         let l26_23 = a23_1 * inv26;
-        a23_2 -= l26_23 * a11_2;
-        a23_3 -= l26_23 * a11_3;
-        a23_4 -= l26_23 * a11_4;
-        b23_0 -= l26_23 * b11_0;
+        a23_2 = a23_2 - l26_23 * a11_2;
+        a23_3 = a23_3 - l26_23 * a11_3;
+        a23_4 = a23_4 - l26_23 * a11_4;
+        b23_0 = b23_0 - l26_23 * b11_0;
         let l26_29 = a29_1 * inv26;
-        a29_2 -= l26_29 * a11_2;
-        a29_3 -= l26_29 * a11_3;
-        a29_4 -= l26_29 * a11_4;
-        b29_0 -= l26_29 * b11_0;
+        a29_2 = a29_2 - l26_29 * a11_2;
+        a29_3 = a29_3 - l26_29 * a11_3;
+        a29_4 = a29_4 - l26_29 * a11_4;
+        b29_0 = b29_0 - l26_29 * b11_0;
         let swap = a23_2.abs() > a17_2.abs();
         let (mut a17_2, mut a23_2) = if swap { (a23_2, a17_2) } else { (a17_2, a23_2) };
         let (mut a17_3, mut a23_3) = if swap { (a23_3, a17_3) } else { (a17_3, a23_3) };
@@ -15959,24 +17520,63 @@ pub mod stewart_gough_6ups {
         let (mut a17_3, mut a29_3) = if swap { (a29_3, a17_3) } else { (a17_3, a29_3) };
         let (mut a17_4, mut a29_4) = if swap { (a29_4, a17_4) } else { (a17_4, a29_4) };
         let (mut b17_0, mut b29_0) = if swap { (b29_0, b17_0) } else { (b17_0, b29_0) };
-        let inv27 = ::mechgen_runtime::block::pivot_reciprocal(a17_2, tol, 27)?;
+        let m = a17_2.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 27,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv27 = T::ONE / a17_2;
         let l27_23 = a23_2 * inv27;
-        a23_3 -= l27_23 * a17_3;
-        a23_4 -= l27_23 * a17_4;
-        b23_0 -= l27_23 * b17_0;
+        a23_3 = a23_3 - l27_23 * a17_3;
+        a23_4 = a23_4 - l27_23 * a17_4;
+        b23_0 = b23_0 - l27_23 * b17_0;
         let l27_29 = a29_2 * inv27;
-        a29_3 -= l27_29 * a17_3;
-        a29_4 -= l27_29 * a17_4;
-        b29_0 -= l27_29 * b17_0;
+        a29_3 = a29_3 - l27_29 * a17_3;
+        a29_4 = a29_4 - l27_29 * a17_4;
+        b29_0 = b29_0 - l27_29 * b17_0;
         let swap = a29_3.abs() > a23_3.abs();
         let (mut a23_3, mut a29_3) = if swap { (a29_3, a23_3) } else { (a23_3, a29_3) };
         let (mut a23_4, mut a29_4) = if swap { (a29_4, a23_4) } else { (a23_4, a29_4) };
         let (mut b23_0, mut b29_0) = if swap { (b29_0, b23_0) } else { (b23_0, b29_0) };
-        let inv28 = ::mechgen_runtime::block::pivot_reciprocal(a23_3, tol, 28)?;
+        let m = a23_3.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 28,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv28 = T::ONE / a23_3;
         let l28_29 = a29_3 * inv28;
-        a29_4 -= l28_29 * a23_4;
-        b29_0 -= l28_29 * b23_0;
-        let inv29 = ::mechgen_runtime::block::pivot_reciprocal(a29_4, tol, 29)?;
+        a29_4 = a29_4 - l28_29 * a23_4;
+        b29_0 = b29_0 - l28_29 * b23_0;
+        let m = a29_4.abs();
+        if !(m > tol) {
+            return Err(
+                if m.is_finite() {
+                    ::mechgen_runtime::Singular {
+                        pivot: 29,
+                        magnitude: m,
+                    }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                },
+            );
+        }
+        let inv29 = T::ONE / a29_4;
         let x4_0 = b29_0 * inv29;
         let x3_0 = (b23_0 - a23_4 * x4_0) * inv28;
         let x2_0 = (b17_0 - a17_3 * x3_0 - a17_4 * x4_0) * inv27;

@@ -3,26 +3,7 @@
 //! over the structurally nonzero entries and calls only these scalar
 //! helpers, so it stays free of loops, indexing and panics.
 
-use crate::{Real, Singular};
-
-/// `1 / p` for the pivot `p` of elimination step `step`: the error with the
-/// step and `|p|` where `|p| ≤ tol` (numerically rank deficient: an actuator
-/// singularity), `Singular::non_finite()` where `p` is not finite.
-/// Never divides by zero.
-#[inline(always)]
-pub fn pivot_reciprocal<T: Real>(p: T, tol: T, step: usize) -> Result<T, Singular<T>> {
-    let m = p.abs();
-    if m > tol {
-        Ok(T::ONE / p)
-    } else if m.is_finite() {
-        Err(Singular {
-            pivot: step,
-            magnitude: m,
-        })
-    } else {
-        Err(Singular::non_finite())
-    }
-}
+use crate::Real;
 
 /// The Givens rotation `(c, s, r)` with `[c s; −s c]·[a; b] = [r; 0]`,
 /// `r = √(a² + b²) ≥ 0`. Never divides by zero: `a = b = 0` gives the
@@ -45,20 +26,7 @@ pub fn givens<T: Real>(a: T, b: T) -> (T, T, T) {
 
 #[cfg(test)]
 mod tests {
-    use super::{givens, pivot_reciprocal};
-
-    #[test]
-    fn pivot_reciprocal_rejects_small_and_non_finite_pivots() {
-        assert_eq!(pivot_reciprocal(0.5_f64, 1e-12, 3), Ok(2.0));
-        assert_eq!(pivot_reciprocal(-4.0_f64, 1e-12, 0), Ok(-0.25));
-        let e = pivot_reciprocal(1e-14_f64, 1e-12, 2).unwrap_err();
-        assert_eq!((e.pivot, e.magnitude), (2, 1e-14));
-        assert_eq!(pivot_reciprocal(0.0_f64, 0.0, 1).unwrap_err().pivot, 1);
-        assert!(pivot_reciprocal(f64::NAN, 1e-12, 1)
-            .unwrap_err()
-            .is_non_finite());
-        assert_eq!(pivot_reciprocal(-0.0_f32, 1e-6, 4).unwrap_err().pivot, 4);
-    }
+    use super::givens;
 
     #[test]
     fn rotates_onto_the_first_axis() {

@@ -1,8 +1,9 @@
 //! Composite functions that call the per-chain ones — `chain_poses`,
 //! `task_pose`, `stacked_jacobian`, `manipulator_jacobian` — where one fused
-//! body would share no terms between the chains (the plan decides, by the
-//! operation counts): the per-chain code is then written once, and an edit
-//! of one chain changes one function.
+//! body would save nothing: no shared terms, and no more than one chain's
+//! sines and cosines to batch (the plan decides, `plan::Composites`). The
+//! per-chain code is then written once, and an edit of one chain changes
+//! one function.
 
 use super::module::{count_of, lit, Function, Gen};
 use crate::ir::opcount::OpCount;

@@ -257,7 +257,15 @@ pub fn plan_named(
         let rest: Vec<usize> = union.iter().copied().filter(|&j| j != col).collect();
         let rest_b: Vec<usize> = union_b.iter().copied().collect();
         let check = quote! {
-            let #inv = ::mechgen_runtime::block::pivot_reciprocal(#pc, tol, #kl)?;
+            let m = #pc.abs();
+            if !(m > tol) {
+                return Err(if m.is_finite() {
+                    ::mechgen_runtime::Singular { pivot: #kl, magnitude: m }
+                } else {
+                    ::mechgen_runtime::Singular::non_finite()
+                });
+            }
+            let #inv = T::ONE / #pc;
         };
         if square {
             // Partial pivoting: the largest candidate moves to the pivot slot.
@@ -287,13 +295,13 @@ pub fn plan_named(
                 count.mul += 1;
                 for &j in &rest {
                     let (t, s) = (a(i, j), a(p, j));
-                    stmts.push(quote! { #t -= #l * #s; });
+                    stmts.push(quote! { #t = #t - #l * #s; });
                     count.mul += 1;
                     count.add += 1;
                 }
                 for &m in &rest_b {
                     let (t, s) = (b(i, m), b(p, m));
-                    stmts.push(quote! { #t -= #l * #s; });
+                    stmts.push(quote! { #t = #t - #l * #s; });
                     count.mul += 1;
                     count.add += 1;
                 }
@@ -430,8 +438,15 @@ pub fn plan_named(
         /// once this is inlined.
         #[inline(always)]
         // Every loaded entry is `let mut` and updated by the pattern of the
-        // step; a swap may leave an entry unread afterwards.
-        #[allow(unused_mut, unused_assignments)]
+        // step; a swap may leave an entry unread afterwards. `!(m > tol)` on
+        // purpose: a NaN pivot is an error too. `a = a - l * b` rather than
+        // `-=`: the 6-UPS's J̄ measured 1.5x slower with the helper and `-=`.
+        #[allow(
+            unused_mut,
+            unused_assignments,
+            clippy::neg_cmp_op_on_partial_ord,
+            clippy::assign_op_pattern
+        )]
         pub fn #name<T: Real>(
             jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
             jca: &Matrix<T, N_CONSTRAINTS, #columns>,

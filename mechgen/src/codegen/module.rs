@@ -354,7 +354,7 @@ fn pose_functions(gen: &Gen, plan: &ModulePlan) -> Vec<Planned> {
 }
 
 /// The doc line of a composite kept in one body.
-const FUSED: &str = " One body for all chains: they share terms that calls of the per-chain functions would compute twice.";
+const FUSED: &str = " One body for all chains: their sines and cosines in one batch, and the terms they share computed once.";
 
 /// `stacked_jacobian` or `manipulator_jacobian`: a graph body or calls.
 fn spread_jacobian(gen: &Gen, how: Composite, f: GraphFn, chains: &[usize]) -> Planned {
@@ -506,7 +506,7 @@ pub(crate) fn count_of(functions: &[Function], name: &str) -> OpCount {
 pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
     let (m, k) = (inputs.mechanism, inputs.kinematics);
     let gen = Gen::new(inputs);
-    let plan = ModulePlan::new(m, k);
+    let plan = ModulePlan::new(m, k, inputs.trig);
     let mut functions = Vec::new();
     for f in pose_functions(&gen, &plan)
         .into_iter()

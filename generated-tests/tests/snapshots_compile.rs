@@ -1,6 +1,8 @@
 //! The committed snapshots of `snapshots/`, compiled (and linted by clippy)
-//! with this crate: each file is one generated module as `mechgen generate`
-//! writes it, checked against the generator by `tests/generated_source.rs`.
+//! as this test target: each file is one generated module as `mechgen
+//! generate` writes it, checked against the generator by
+//! `tests/generated_source.rs` (a separate target, so that a snapshot that
+//! no longer compiles can still be regenerated).
 
 /// `pub mod NAME { include!("../snapshots/FOLDER/NAME.rs"); }` for each,
 /// and `FILES`, their names.
@@ -49,4 +51,32 @@ pub mod fixtures {
 /// The mobile robots of `mechanisms/mobile/`.
 pub mod mobile {
     snapshots!("mobile": car_like, differential_drive, mobile_manipulator, unicycle);
+}
+
+/// Every `.rs` file of `snapshots/` is compiled here, and every module here
+/// has its file.
+#[test]
+fn every_snapshot_file_is_compiled() {
+    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("snapshots");
+    for (folder, files) in [
+        ("mechanisms", mechanisms::FILES),
+        ("fixtures", fixtures::FILES),
+        ("mobile", mobile::FILES),
+    ] {
+        let mut on_disk: Vec<String> = std::fs::read_dir(dir.join(folder))
+            .expect("snapshots/")
+            .filter_map(|e| {
+                let p = e.ok()?.path();
+                (p.extension()? == "rs")
+                    .then(|| p.file_stem().map(|s| s.to_string_lossy().into_owned()))?
+            })
+            .collect();
+        on_disk.sort();
+        let mut compiled: Vec<String> = files.iter().map(|s| s.to_string()).collect();
+        compiled.sort();
+        assert_eq!(on_disk, compiled, "snapshots/{folder}");
+    }
+    // The modules are the generated code: one of each kind, used.
+    assert_eq!(mechanisms::four_bar::four_bar::N, 4);
+    assert_eq!(mobile::unicycle::unicycle::N_INPUTS, 2);
 }
