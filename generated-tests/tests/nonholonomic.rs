@@ -1,15 +1,13 @@
 //! The generated modules of `mechanisms/mobile/` (paper Sec. 5): A Ã = 0 to
 //! 1e-12, every function against the interpreter (1e-12), the model θ̇ = Ã u
 //! against finite differences of a simulated motion, a control step of the
-//! runtime's tracking law in f32 and f64, and snapshots of the modules.
+//! runtime's tracking law in f32 and f64 (their snapshots: tests/generated_source.rs).
 
 use mechgen::mobile::{build, samples, values};
 use mechgen::mobile::{parse_file, Parsed};
 use mechgen::model::MobileRobot;
 use mechgen_cli::sim::mobile::{simulate_mobile, MobileCase, MobileSim, PathShape};
 use mechgen_runtime::control::tracking::point_tracking;
-
-use mechanisms::MOBILE_ROBOTS as ROBOTS;
 
 fn robot(name: &str) -> MobileRobot {
     let text = mechgen_test_support::yaml_source(&format!("mobile/{name}"));
@@ -167,18 +165,4 @@ fn a_control_step_in_f32_and_f64() {
         let v32: Vec<f64> = v32.iter().map(|&v| v as f64).collect();
         assert!(max_diff(&v32, &v64) < 1e-6, "{name}: f32 velocity");
     });
-}
-
-fn generate(name: &str) -> String {
-    mechgen::mobile::generate_mobile(&robot(name))
-        .expect("generates")
-        .source
-}
-
-#[test]
-fn every_mobile_module_matches_its_snapshot() {
-    for name in ROBOTS {
-        insta::assert_snapshot!(format!("mobile_{name}"), generate(name));
-        assert_eq!(generate(name), generate(name), "{name}: deterministic");
-    }
 }

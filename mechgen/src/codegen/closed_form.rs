@@ -7,6 +7,7 @@ use super::emit::{emit, Names, NonFiniteConstant};
 use super::module::Function;
 use crate::analysis::assur::{self, ClosedForm};
 use crate::ir::opcount::OpCount;
+use crate::ir::Op;
 use crate::model::Mechanism;
 use proc_macro2::{Literal, TokenStream};
 use quote::quote;
@@ -52,6 +53,17 @@ pub fn branch_guard(
         },
     )?;
     let (statements, indicators) = (&body.statements, &body.outputs);
+    // line-line dyads only: one solution, indicators that read no joint
+    let g = &cf.branch_graph;
+    let reads_q = g
+        .reachable(&cf.indicators)
+        .iter()
+        .any(|&id| matches!(g.op(id), Op::Joint(_)));
+    let q = if reads_q {
+        quote! { q }
+    } else {
+        quote! { _q }
+    };
     let indicators_fn = quote! {
         /// Each dyad's branch indicator at a configuration, a positive multiple
         /// of σ·√margin: the signed height of its triangle of joints (RRR), the
@@ -61,7 +73,7 @@ pub fn branch_guard(
         /// sign is the branch the configuration is on (`Branch::of`), read off
         /// the joints.
         #[inline]
-        pub fn branch_indicators<T: Real>(q: &[T; N]) -> [T; N_DYADS] {
+        pub fn branch_indicators<T: Real>(#q: &[T; N]) -> [T; N_DYADS] {
             #(#statements)*
             [#(#indicators),*]
         }
@@ -197,8 +209,11 @@ fn tokens(
         /// solution and ignores its branch), revolute angles within π of home.
         /// Outside the workspace, the first dyad whose square root has a
         /// negative argument, with that argument (a line–line dyad: its
-        /// squared determinant, zero for parallel lines).
+        /// squared determinant, zero for parallel lines); a NaN argument counts as
+        /// outside.
         #[inline]
+        // `!(margin >= 0)` on purpose: a NaN margin is outside the workspace too.
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
         pub fn solve_closure_closed_form<T: Real>(
             active: &[T; N_ACTIVE],
             branch: &[::mechgen_runtime::Branch; N_DYADS],

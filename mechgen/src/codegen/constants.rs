@@ -95,38 +95,38 @@ impl Constants {
         }
     }
 
+    /// The name of named constant `k` of `graph` in `consts`: stable under a
+    /// change of its value and under edits elsewhere in the file.
+    pub fn name(&self, graph: &Graph, k: u32) -> String {
+        match graph.named_constants()[k as usize].def {
+            ConstDef::Param(i) => self.param_ident(i as usize),
+            ConstDef::Centre(d, k) => centre_ident(d, k),
+            ConstDef::Home(j) => format!("HOME_{}", self.joints[j as usize].to_uppercase()),
+            ConstDef::Derived(_) => self.derived_ident(graph, k),
+        }
+    }
+
     /// `T::from_f64(consts::NAME)` for named constant `k` of `graph`,
     /// recording its definition for [`Constants::block`].
     pub fn reference(&self, graph: &Graph, k: u32) -> TokenStream {
         let c = &graph.named_constants()[k as usize];
-        let name = match c.def {
-            ConstDef::Param(i) => self.param_ident(i as usize),
-            ConstDef::Centre(d, k) => {
-                let name = centre_ident(d, k);
-                let doc = format!(
-                    "where the closed form centres variable {} of dyad {}: its value at HOME",
-                    k + 1,
-                    d + 1
-                );
-                self.used.borrow_mut().insert(name.clone(), (c.value, doc));
-                name
-            }
-            ConstDef::Home(j) => {
-                let joint = &self.joints[j as usize];
-                let name = format!("HOME_{}", joint.to_uppercase());
-                let doc = format!("{joint} at HOME, where the closed form centres it");
-                self.used.borrow_mut().insert(name.clone(), (c.value, doc));
-                name
-            }
-            ConstDef::Derived(_) => {
-                let name = self.derived_ident(graph, k);
-                let comment = self.describe(graph, Op::Named(k), c);
-                self.used
-                    .borrow_mut()
-                    .insert(name.clone(), (c.value, comment));
-                name
-            }
+        let name = self.name(graph, k);
+        let doc = match c.def {
+            ConstDef::Param(_) => None,
+            ConstDef::Centre(d, k) => Some(format!(
+                "where the closed form centres variable {} of dyad {}: its value at HOME",
+                k + 1,
+                d + 1
+            )),
+            ConstDef::Home(j) => Some(format!(
+                "{} at HOME, where the closed form centres it",
+                self.joints[j as usize]
+            )),
+            ConstDef::Derived(_) => Some(self.describe(graph, Op::Named(k), c)),
         };
+        if let Some(doc) = doc {
+            self.used.borrow_mut().insert(name.clone(), (c.value, doc));
+        }
         let name = Ident::new(&name, Span::call_site());
         quote! { T::from_f64(consts::#name) }
     }
@@ -189,6 +189,7 @@ impl Constants {
             /// The parameters of the file and the values derived from them
             /// (mechgen `docs/format.md`, "Parameters in the generated code").
             #(#[doc = #folded_doc])*
+            #[allow(clippy::approx_constant)]
             pub mod consts {
                 #(#items)*
             }

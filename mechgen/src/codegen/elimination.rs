@@ -62,6 +62,8 @@ pub struct Plan {
     /// The selects of those swaps (one per exchanged pair of entries), work
     /// that `structured` does not count.
     pub selects: usize,
+    /// Whether `jbar` reads `jmp` and `x` (not where J_mp is structurally 0).
+    pub jbar_reads_x: bool,
 }
 
 fn is_zero(g: &Graph, id: Id) -> bool {
@@ -488,8 +490,14 @@ pub fn plan_named(
                 count.mul += 1;
             }
             let e = e.expect("a term or the right side");
+            // A sum is parenthesised; a lone entry or product is not.
+            let e = if terms.len() > usize::from(!has_b) {
+                quote! { (#e) }
+            } else {
+                e
+            };
             let xv = x(*col, m);
-            stmts.push(quote! { let #xv = (#e) * #inv; });
+            stmts.push(quote! { let #xv = #e * #inv; });
             count.mul += 1;
             x_pat[*col][m] = true;
         }
@@ -541,7 +549,16 @@ pub fn plan_named(
         /// check their results for overflow; unused entries of X are dead code
         /// once this is inlined.
         #[inline(always)]
-        #[allow(unused_mut, unused_assignments)]
+        // Every loaded entry is `let mut` and updated by the pattern of the
+        // step; a swap may leave an entry unread afterwards. `!(m > tol)` on
+        // purpose: a NaN pivot is an error too. `a = a - l * b` rather than
+        // `-=`: the 6-UPS's J̄ measured 1.5x slower with the helper and `-=`.
+        #[allow(
+            unused_mut,
+            unused_assignments,
+            clippy::neg_cmp_op_on_partial_ord,
+            clippy::assign_op_pattern
+        )]
         pub fn #name<T: Real>(
             jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
             jca: &Matrix<T, N_CONSTRAINTS, #columns>,
@@ -574,6 +591,7 @@ pub fn plan_named(
         jrows.push(quote! { [#(#row),*] });
     }
     let jbar = quote! { [#(#jrows),*] };
+    let jbar_reads_x = count != jbar_count;
     Some(Plan {
         function,
         jbar,
@@ -581,5 +599,6 @@ pub fn plan_named(
         solve,
         dense: dense_count(rows, n, na, tw),
         selects,
+        jbar_reads_x,
     })
 }

@@ -3,6 +3,7 @@
 pub(crate) mod blocks;
 pub(crate) mod builder;
 pub(crate) mod closed_form;
+mod composite;
 pub(crate) mod constants;
 pub(crate) mod declare;
 pub(crate) mod elimination;
@@ -14,6 +15,7 @@ pub(crate) mod platform;
 pub(crate) mod platform_schur;
 pub(crate) mod reduced;
 pub(crate) mod settings;
+mod stable_names;
 pub(crate) mod trig;
 
 pub use builder::Builder;

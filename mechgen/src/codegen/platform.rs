@@ -184,6 +184,7 @@ fn revolute_functions(
                 /// and the negative argument of its square root. The forward
                 /// direction has no closed form here: [`solve_closure`] (Newton).
                 #[inline]
+                #[allow(clippy::neg_cmp_op_on_partial_ord)]
                 pub fn inverse_kinematics<T: Real>(
                     pose: &::mechgen_runtime::Pose3<T>,
                     branch: &[::mechgen_runtime::Branch; N_ACTIVE],
@@ -206,6 +207,7 @@ fn revolute_functions(
                 /// unit angle, so that θ̇_a = J⁻¹ [v; ω]; the inverse of J̄ (eq. 8)
                 /// with no elimination of J_cp.
                 #[inline]
+                #[allow(clippy::neg_cmp_op_on_partial_ord)]
                 pub fn inverse_kinematics_and_jacobian<T: Real>(
                     pose: &::mechgen_runtime::Pose3<T>,
                     branch: &[::mechgen_runtime::Branch; N_ACTIVE],

@@ -43,7 +43,17 @@ pub(crate) fn functions(
             &note,
         )
     });
-    let (x, jbar, count, note, solve_fn) = match per_leg.flatten() {
+    let all = quote! { Partitions { jca, jcp, jma, jmp } };
+    let per_leg = per_leg.flatten();
+    // J̄ as the value of `reduced_jacobian`: the per-leg function's result as is.
+    let reduced_value = match &per_leg {
+        Some(_) => quote! { reduced_jacobian_by_legs(&jcp, &jca, &jma, &jmp) },
+        None => {
+            let jbar = &solve.jbar;
+            quote! { Ok(#jbar) }
+        }
+    };
+    let (used, x, jbar, count, note, solve_fn) = match per_leg {
         Some(p) => {
             // C (n_p < r) still needs X from solve_jcp.
             let x_fn = if plan.sizes.np < plan.sizes.r {
@@ -53,6 +63,7 @@ pub(crate) fn functions(
             };
             let f = p.function;
             (
+                all,
                 quote! {},
                 p.jbar,
                 partitions.plus(p.count),
@@ -60,7 +71,19 @@ pub(crate) fn functions(
                 quote! { #x_fn #f },
             )
         }
-        None => (solve.x.clone(), solve.jbar.clone(), count, note, solve_fn),
+        None => {
+            // The partitions J̄ reads: J_ma alone without passive joints; with
+            // J_mp structurally zero, J̄ = J_ma, but J_cp is still checked.
+            let (used, x) = match &plan.jcp {
+                JcpStrategy::NoPassive => (quote! { Partitions { jma, .. } }, solve.x.clone()),
+                JcpStrategy::Structured(e) if !e.jbar_reads_x => (
+                    quote! { Partitions { jca, jcp, jma, .. } },
+                    quote! { solve_jcp(&jcp, &jca)?; },
+                ),
+                _ => (all, solve.x.clone()),
+            };
+            (used, x, solve.jbar.clone(), count, note, solve_fn)
+        }
     };
     let mut functions = vec![
         Function {
@@ -73,7 +96,7 @@ pub(crate) fn functions(
                 /// than [`reduced_jacobian`].
                 #[inline]
                 pub fn task_pose_and_reduced_jacobian<T: Real>(q: &[T; N] #param_arg) -> Result<(#pose_ty, Matrix<T, TWIST, N_ACTIVE>), ::mechgen_runtime::Singular<T>> {
-                    let (pose, Partitions { jca, jcp, jma, jmp }) = task_pose_and_partitions(q #pass);
+                    let (pose, #used) = task_pose_and_partitions(q #pass);
                     #x
                     Ok((pose, #jbar))
                 }
@@ -91,9 +114,9 @@ pub(crate) fn functions(
                 /// (an actuator singularity), never a NaN.
                 #[inline]
                 pub fn reduced_jacobian<T: Real>(q: &[T; N] #param_arg) -> Result<Matrix<T, TWIST, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
-                    let Partitions { jca, jcp, jma, jmp } = partitions(q #pass);
+                    let #used = partitions(q #pass);
                     #x
-                    Ok(#jbar)
+                    #reduced_value
                 }
             },
         },
@@ -182,13 +205,22 @@ fn consistency(
     let (count, note) = plan.jcp.consistency_count(plan.sizes, partitions);
     let (pass, param_arg) = (&gen.param_pass, &gen.param_arg);
     let Solve { x, c, .. } = solve;
-    let body = if np == r && np > 0 {
-        // I − J_cp J_cp⁻¹ = 0: nothing to compute.
+    let used = match &plan.jcp {
+        JcpStrategy::NoPassive => quote! { Partitions { jca, .. } },
+        _ => quote! { Partitions { jca, jcp, .. } },
+    };
+    // I − J_cp J_cp⁻¹ = 0 when n_p = r: nothing to compute, nothing read.
+    let zero = np == r && np > 0;
+    let (q, param_arg) = if zero {
+        (quote! { _q }, gen.param_arg_unused.clone())
+    } else {
+        (quote! { q }, param_arg.clone())
+    };
+    let body = if zero {
         quote! { Ok([[T::ZERO; N_ACTIVE]; N_CONSTRAINTS]) }
     } else {
         quote! {
-            let Partitions { jca, jcp, jma, jmp } = partitions(q #pass);
-            let _ = (jma, jmp);
+            let #used = partitions(q #pass);
             #x
             Ok(#c)
         }
@@ -202,7 +234,7 @@ fn consistency(
             /// admissible active rates satisfy C θ̇_a = 0. Exactly zero when
             /// n_p = r (then J_cp J_cp⁻¹ = I).
             #[inline]
-            pub fn consistency<T: Real>(q: &[T; N] #param_arg) -> Result<Matrix<T, N_CONSTRAINTS, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
+            pub fn consistency<T: Real>(#q: &[T; N] #param_arg) -> Result<Matrix<T, N_CONSTRAINTS, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
                 #body
             }
         },
