@@ -9,7 +9,10 @@
 //!   token-identical (but the loop solvers built from every chain of the
 //!   closure, [`LOOP_FUNCTIONS`]), and so is every other item (constants, structs, the
 //!   `Model` impl) but `HOME`, whose passive values the assembly polishes
-//!   again;
+//!   again; in `mod consts`, a constant that changes or goes is used only by
+//!   functions that read that chain's joints (or by loop solvers), but
+//!   those derived from `HOME` (`HOME_…`), and new ones may appear (the new
+//!   element's own values);
 //! - in a function that does read them, every `let` that depends (through
 //!   other lets) on none of that chain's joints is still there, unchanged.
 //!
@@ -24,25 +27,24 @@ use std::path::PathBuf;
 /// Functions of θ_a (or of the platform pose) built from the geometry of
 /// every chain of their closures: they involve every chain, without reading
 /// its joints.
-const LOOP_FUNCTIONS: [&str; 3] = [
+const LOOP_FUNCTIONS: [&str; 4] = [
     "solve_closure_closed_form",
+    "branch_indicators",
     "inverse_kinematics",
     "inverse_kinematics_and_jacobian",
 ];
 
-fn load(path: &str) -> Mechanism {
-    let file = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(path);
-    let text = std::fs::read_to_string(&file).expect("readable");
-    mechgen::parse_mechanism(path, &text).unwrap_or_else(|d| panic!("{d}"))
+fn load(path: &std::path::Path, source: &str) -> Mechanism {
+    let text = std::fs::read_to_string(path).expect("readable");
+    mechgen::parse_mechanism(source, &text).unwrap_or_else(|d| panic!("{d}"))
 }
 
 /// The mechanisms of `mechanisms/` and `fixtures/` with two chains or more.
 fn cases() -> Vec<(String, Mechanism)> {
     let mut cases = Vec::new();
     for &name in mechanisms::MECHANISMS {
-        let name = name.to_string();
-        let path = yaml_path(&name);
-        cases.push((name, path));
+        let source = format!("mechanisms/{name}.yaml");
+        cases.push((name.to_string(), yaml_path(name), source));
     }
     let fixtures = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fixtures");
     let mut files: Vec<PathBuf> = std::fs::read_dir(&fixtures)
@@ -57,17 +59,14 @@ fn cases() -> Vec<(String, Mechanism)> {
             .expect("stem")
             .to_string_lossy()
             .into_owned();
-        cases.push((format!("fixtures/{name}"), path));
+        let source = format!("generated-tests/fixtures/{name}.yaml");
+        cases.push((format!("fixtures/{name}"), path, source));
     }
     cases
         .into_iter()
-        .map(|(name, path)| {
-            let rel = path
-                .strip_prefix(env!("CARGO_MANIFEST_DIR"))
-                .expect("inside the crate or beside it")
-                .to_string_lossy()
-                .into_owned();
-            (name, load(&rel))
+        .map(|(name, path, source)| {
+            let m = load(&path, &source);
+            (name, m)
         })
         .filter(|(_, m)| m.chains.len() >= 2)
         .collect()
@@ -188,6 +187,47 @@ fn non_local_changes(before: &str, after: &str, joints: &BTreeSet<String>) -> Ve
             continue;
         };
         match (item, other) {
+            (syn::Item::Mod(a), syn::Item::Mod(b)) if a.ident == "consts" => {
+                let consts = |m: &syn::ItemMod| -> BTreeMap<String, String> {
+                    let items = m.content.as_ref().map_or(&[][..], |(_, i)| &i[..]);
+                    items
+                        .iter()
+                        .filter_map(|i| match i {
+                            syn::Item::Const(c) => Some((c.ident.to_string(), tokens(c))),
+                            _ => None,
+                        })
+                        .collect()
+                };
+                let after = consts(b);
+                // a constant gone or changed is one of that chain's own: only
+                // functions that read its joints (or loop solvers) use it
+                let foreign_users = |name: &str| -> Vec<String> {
+                    old.iter()
+                        .filter_map(|(k, i)| match i {
+                            syn::Item::Fn(f)
+                                if !reads(f)
+                                    && !LOOP_FUNCTIONS.iter().any(|l| *k == format!("fn {l}"))
+                                    && words(&tokens(&f.block)).any(|w| w == name) =>
+                            {
+                                Some(k.clone())
+                            }
+                            _ => None,
+                        })
+                        .collect()
+                };
+                for (name, text) in consts(a) {
+                    if name.starts_with("HOME_") || after.get(&name) == Some(&text) {
+                        continue;
+                    }
+                    let users = foreign_users(&name);
+                    if !users.is_empty() {
+                        problems.push(format!(
+                            "consts::{name} changed or is gone, and {} use it",
+                            users.join(", ")
+                        ));
+                    }
+                }
+            }
             (syn::Item::Fn(f), syn::Item::Fn(g)) if reads(f) => {
                 let kept: BTreeSet<String> = lets(g).into_iter().map(|(_, t)| t).collect();
                 let independent = lets(f)
@@ -261,7 +301,7 @@ fn adding_an_element_to_one_chain_changes_only_what_involves_it() {
 /// that does not read the chain.
 #[test]
 fn a_renamed_temporary_elsewhere_is_reported() {
-    let m = load("../mechanisms/four_bar.yaml");
+    let m = load(&yaml_path("four_bar"), "mechanisms/four_bar.yaml");
     let before = mechgen::generate(&m).expect("generates").source;
     let joints: BTreeSet<String> = ["theta1", "theta3"].map(String::from).into();
     let body = &before[before.find("fn pose_chain2").expect("pose_chain2")..];

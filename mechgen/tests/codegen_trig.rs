@@ -62,10 +62,22 @@ fn the_libm_setting_calls_the_scalar_functions() {
             .source;
         assert!(!libm.contains("sin_cos_batch"), "{name}");
         assert!(libm.contains(".sin_cos()"), "{name}");
-        // The same functions, each with as many angles.
+        // The same functions; each per-chain function with as many angles
+        // (composites may call those instead of fusing their bodies, since
+        // fusing saves nothing without batches).
+        let (fb, fl) = (functions(&batched), functions(&libm));
+        assert_eq!(fb.len(), fl.len(), "{name}");
         let count = |s: &str| s.matches("q_").count();
-        assert_eq!(count(&batched), count(&libm), "{name}");
-        assert_eq!(functions(&batched).len(), functions(&libm).len(), "{name}");
+        for (b, l) in fb.iter().zip(&fl) {
+            if b.starts_with("pose_") || b.starts_with("jacobian_") {
+                assert_eq!(
+                    count(b),
+                    count(l),
+                    "{name}: {}",
+                    &b[..b.find('<').unwrap_or(0)]
+                );
+            }
+        }
     }
 }
 

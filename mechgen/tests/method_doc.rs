@@ -84,10 +84,9 @@ fn every_cited_equation_is_in_method_md() {
         "mechgen/src",
         "mechgen/cli/src",
         "mechgen/runtime/src",
-        "generated-tests/tests/snapshots",
+        "generated-tests/snapshots",
     ] {
         files(&root().join(dir), "rs", &mut sources);
-        files(&root().join(dir), "snap", &mut sources);
     }
     sources.push(root().join("README.md"));
     let mut missing = Vec::new();
