@@ -156,7 +156,8 @@ pub fn lu_solve_slice<T: Real>(
             for (v, &akj) in row.iter_mut().zip(pivot_row.iter()).skip(k + 1) {
                 *v -= l * akj;
             }
-            let xrow = xbelow.get_mut(i * m..(i + 1) * m).unwrap_or(&mut []);
+            let lo = i.wrapping_mul(m);
+            let xrow = xbelow.get_mut(lo..lo.wrapping_add(m)).unwrap_or(&mut []);
             for (v, &xkj) in xrow.iter_mut().zip(x_pivot.iter()) {
                 *v -= l * xkj;
             }
@@ -171,8 +172,10 @@ pub fn lu_solve_slice<T: Real>(
             return Err(Singular::non_finite());
         };
         let xk = xtop.get_mut(k * m..).unwrap_or(&mut []);
-        for (i, &aki) in row.iter().enumerate().skip(k + 1) {
-            let xi = xbelow.get((i - k - 1) * m..(i - k) * m).unwrap_or(&[]);
+        // x_k −= a[k][i] x_i for i > k: the rows of `xbelow` in order
+        // (chunks, not index arithmetic: nothing here can overflow).
+        let upper = row.get(k.wrapping_add(1)..).unwrap_or(&[]);
+        for (&aki, xi) in upper.iter().zip(xbelow.chunks_exact(m.max(1))) {
             for (v, &xij) in xk.iter_mut().zip(xi.iter()) {
                 *v -= aki * xij;
             }

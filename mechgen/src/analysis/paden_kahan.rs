@@ -24,7 +24,7 @@ use super::assur::{
     angle_or_length_distance, atan2_near, inside, ClosedForm, Dyad, DyadKind, LoopMethod,
     Recognition,
 };
-use crate::ir::frames::{cross, mat_vec, Frame, Mat3, Orientation, Vec3};
+use crate::ir::frames::{axis_rotation, cross, mat_vec, Frame, Mat3, Orientation, Vec3};
 use crate::ir::graph::{Graph, Id};
 use crate::ir::lower::lower_expr;
 use crate::ir::Tape;
@@ -62,24 +62,6 @@ pub(super) fn transpose_mul(g: &mut Graph, r: &Mat3, v: Vec3) -> Vec3 {
     [0, 1, 2].map(|j| {
         let col = [r[0][j], r[1][j], r[2][j]];
         g.dot(&col, &v)
-    })
-}
-
-/// R(a, θ) = c I + s [a]× + (1 − c) a aᵀ for a constant unit axis `a`.
-fn axis_rotation(g: &mut Graph, a: [f64; 3], angle: Id) -> Mat3 {
-    let (c, s) = (g.cos(angle), g.sin(angle));
-    let one = g.one();
-    let v = g.sub(one, c);
-    let skew = [[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]];
-    [0, 1, 2].map(|i| {
-        [0, 1, 2].map(|j| {
-            let (ka, ks) = (g.constant(a[i] * a[j]), g.constant(skew[i][j]));
-            let outer = g.mul(v, ka);
-            let sk = g.mul(s, ks);
-            let diag = if i == j { c } else { g.zero() };
-            let d = g.add(diag, sk);
-            g.add(d, outer)
-        })
     })
 }
 

@@ -45,12 +45,7 @@ pub fn branch_guard(
     let body = emit(
         &cf.branch_graph,
         &cf.indicators,
-        &Names {
-            joints: &names,
-            params: &[],
-            trig,
-            constants,
-        },
+        &Names::of_inputs(&names, trig, constants),
     )?;
     let (statements, indicators) = (&body.statements, &body.outputs);
     // line-line dyads only: one solution, indicators that read no joint
@@ -134,12 +129,7 @@ fn tokens(
     let body = emit(
         &cf.graph,
         &outputs,
-        &Names {
-            joints: &names,
-            params: &[],
-            trig,
-            constants,
-        },
+        &Names::of_inputs(&names, trig, constants),
     )?;
     let statements = &body.statements;
     let (margins, passive) = body.outputs.split_at(nd);

@@ -17,6 +17,23 @@ pub struct Names<'a> {
     pub constants: &'a super::constants::Constants,
 }
 
+impl<'a> Names<'a> {
+    /// Inputs named `joints` and no runtime parameters: the closed forms'
+    /// and the platform IK's own graphs.
+    pub fn of_inputs(
+        joints: &'a [String],
+        trig: Trig,
+        constants: &'a super::constants::Constants,
+    ) -> Names<'a> {
+        Names {
+            joints,
+            params: &[],
+            trig,
+            constants,
+        }
+    }
+}
+
 /// The statements of a function body and the expressions of its outputs.
 pub struct Body {
     pub statements: Vec<TokenStream>,

@@ -27,12 +27,7 @@ pub fn functions(
     };
     let (names, entries, pose_ty) = pose_inputs(m.space);
     let inputs = quote! { [#(#entries),*] };
-    let names = Names {
-        joints: &names,
-        params: &[],
-        trig,
-        constants,
-    };
+    let names = Names::of_inputs(&names, trig, constants);
     let lengths = emit(&ik.graph, &ik.lengths, &names)?;
     let (st, d) = (&lengths.statements, &lengths.outputs);
     let mut both = ik.lengths.clone();
@@ -120,12 +115,7 @@ fn revolute_functions(
     let (mut names, pose, _) = pose_inputs(Space::Spatial);
     let na = ik.angles.len();
     names.extend((1..=na).map(|k| format!("branch{k}")));
-    let names = Names {
-        joints: &names,
-        params: &[],
-        trig,
-        constants,
-    };
+    let names = Names::of_inputs(&names, trig, constants);
     let signs = (0..na).map(|k| {
         let k = Literal::usize_unsuffixed(k);
         quote! { branch[#k].sign::<T>() }

@@ -240,7 +240,7 @@ fn principal(g: &mut Graph, k: usize, angle: Id) -> Mat3 {
 
 /// Rotation by `angle` about a constant unit axis: an elementary rotation when
 /// the axis is a (signed) principal axis, Rodrigues' formula otherwise.
-fn axis_rotation(g: &mut Graph, axis: [f64; 3], angle: Id) -> Mat3 {
+pub(crate) fn axis_rotation(g: &mut Graph, axis: [f64; 3], angle: Id) -> Mat3 {
     for k in 0..3 {
         let others_zero = (0..3).filter(|&i| i != k).all(|i| axis[i] == 0.0);
         if others_zero && axis[k].abs() == 1.0 {

@@ -213,9 +213,10 @@ pub fn null_basis<T: Real>(
         sym_eigen(gram_work, v, na, na);
         let top = at(gram_work, 0).max(T::ZERO).sqrt().max(T::ONE);
         let tol = tolerance * top;
+        // a fold, not `count()`, whose overflow check would be a panic path
         let numerical = (0..na)
             .filter(|&i| at(gram_work, i * na + i) > tol * tol)
-            .count();
+            .fold(0usize, |n, _| n.wrapping_add(1));
         rank_c = c_rank.min(numerical).min(na);
         for i in 0..na {
             for jj in 0..na {

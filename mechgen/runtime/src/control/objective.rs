@@ -20,7 +20,7 @@ pub fn joint_limit_measure<T: Real>(q: &[T], lo: &[T], hi: &[T], grad: &mut [T])
         .iter()
         .zip(lo.iter().zip(hi.iter()))
         .filter(|(_, (l, h))| l.is_finite() && h.is_finite() && *h > *l)
-        .count();
+        .fold(0usize, |n, _| n.wrapping_add(1));
     for g in grad.iter_mut() {
         *g = T::ZERO;
     }
