@@ -145,6 +145,9 @@ fn constant_pivot(
         })
 }
 
+/// A constant pivot row of J_cp and its values by column.
+type ConstantRow = (usize, BTreeMap<usize, f64>);
+
 /// The state of the elimination while it is planned: the current patterns
 /// of A (J_cp) and B (J_ca), and which rows and columns are done.
 struct Planner<'a> {
@@ -182,7 +185,7 @@ impl Planner<'_> {
     /// The next column and, where it costs no more fill than the
     /// minimum-degree column (square systems only), a constant pivot row
     /// with its values.
-    fn choose(&self) -> Option<(usize, Option<(usize, BTreeMap<usize, f64>)>)> {
+    fn choose(&self) -> Option<(usize, Option<ConstantRow>)> {
         let n = self.done.len();
         let col = (0..n)
             .filter(|&c| !self.done[c])
@@ -221,9 +224,11 @@ impl Planner<'_> {
             .iter()
             .map(|&i| RowEntries {
                 row: i,
-                jcp: (constant_row != Some(i))
-                    .then(|| union.difference(&self.a[i]).copied().collect())
-                    .unwrap_or_default(),
+                jcp: if constant_row == Some(i) {
+                    Vec::new()
+                } else {
+                    union.difference(&self.a[i]).copied().collect()
+                },
                 jca: union_b.difference(&self.b[i]).copied().collect(),
             })
             .collect();
@@ -326,6 +331,8 @@ fn step_count(s: &Step) -> (OpCount, usize) {
 
 /// The back substitution, last step first, over the nonzero entries of X,
 /// with the cost of each row of X (by column of J_cp) and the pattern of X.
+// The right-hand-side column m indexes the rows of X, as in the elimination.
+#[allow(clippy::needless_range_loop)]
 fn back_substitution(
     steps: &[Step],
     na: usize,
