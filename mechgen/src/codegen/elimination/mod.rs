@@ -30,6 +30,8 @@
 
 mod emit;
 mod structure;
+#[cfg(test)]
+mod tests;
 
 use crate::ir::opcount::OpCount;
 use crate::ir::{Graph, NodeMatrix};
