@@ -16,7 +16,7 @@
 //!
 //! ```yaml
 //! parameters:
-//!   l1: 1.2                                # compile-time: folded into the code
+//!   l1: 1.2                                # compile-time: a constant of the code (`consts::L1`)
 //!   l2: { value: 1.4, runtime: true }      # runtime: a field of the generated `Params`
 //! ```
 //!

@@ -28,7 +28,7 @@ fn parse_ast(ctx: &mut Ctx, node: &Node, what: &str) -> Option<Ast> {
 }
 
 /// Reads the parameters into `ctx.params` (for expressions) and returns the
-/// model's list (scalar parameters only; list parameters are folded where used).
+/// model's list (every element of a list parameter is one, named `b[1]`, …).
 pub fn read_parameters(ctx: &mut Ctx, node: Option<&Node>) -> Vec<Parameter> {
     let mut model = Vec::new();
     let Some(node) = node else { return model };

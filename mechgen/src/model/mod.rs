@@ -3,7 +3,8 @@
 //!
 //! Everything here is resolved: names are indices, `universal` and `spherical`
 //! joints are already expanded into revolutes, `include` and `repeat` are
-//! flattened, and compile-time parameters are folded into numbers. Only
+//! flattened. Compile-time parameters are numbers that keep their name
+//! ([`Expr::Named`]), so that the generated code refers to them as constants;
 //! parameters marked `runtime: true` stay symbolic, as [`Expr::Param`].
 
 pub mod expr;
