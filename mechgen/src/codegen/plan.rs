@@ -314,7 +314,8 @@ pub fn header(first_line: &str, lines: &[CountLine]) -> String {
     let mut header = format!(
         "{first_line}\n\
          //\n\
-         // Operation counts (add includes sub; negations are free):\n"
+         // Operation counts (add includes sub; negations and the constants of `consts`,\n\
+         // computed when the code is generated, are free):\n"
     );
     for line in lines {
         header.push_str(&format!("//   {}: {}", line.name, line.count));
