@@ -165,10 +165,25 @@ pub fn lu_solve_slice<T: Real>(
 
     // Back substitution with the upper triangle; every diagonal entry passed the
     // pivot test above.
+    back_substitute(a, x, n, m);
+
+    if slice_max_abs(x).is_finite() {
+        Ok(())
+    } else {
+        Err(Singular::non_finite())
+    }
+}
+
+/// Solves `U x = y` in place: `U` is the upper triangle of the first `n` rows
+/// of `a` (rows of `n` entries), `y` the first `n` rows of `x` (rows of `m`
+/// entries), overwritten by the solution. The diagonal has passed a pivot
+/// test (LU here, the QR of [`crate::lstsq_slice`]).
+#[inline(always)]
+pub(crate) fn back_substitute<T: Real>(a: &[T], x: &mut [T], n: usize, m: usize) {
     for k in (0..n).rev() {
         let row = a.get(k * n..(k + 1) * n).unwrap_or(&[]);
         let Some((xtop, xbelow)) = x.split_at_mut_checked((k + 1) * m) else {
-            return Err(Singular::non_finite());
+            return;
         };
         let xk = xtop.get_mut(k * m..).unwrap_or(&mut []);
         for (i, &aki) in row.iter().enumerate().skip(k + 1) {
@@ -181,12 +196,6 @@ pub fn lu_solve_slice<T: Real>(
         for v in xk.iter_mut() {
             *v /= d;
         }
-    }
-
-    if slice_max_abs(x).is_finite() {
-        Ok(())
-    } else {
-        Err(Singular::non_finite())
     }
 }
 

@@ -9,7 +9,7 @@
 //! Every function takes `A` as `R`×`P` with `P ≤ R` (checked at compile time) and
 //! never panics or allocates.
 
-use crate::lu::{rank_tolerance, slice_max_abs, Singular};
+use crate::lu::{back_substitute, rank_tolerance, slice_max_abs, Singular};
 use crate::matrix::{zeros, Matrix};
 use crate::Real;
 
@@ -130,31 +130,6 @@ fn householder<T: Real>(
     Ok(())
 }
 
-/// Solves `R₁ x = y` in place: `R₁` is the upper triangle of the first `p`
-/// rows of `a` (rows of `p` entries), `y` the first `p` rows of `qtb` (rows of
-/// `m` entries), overwritten by `x`.
-#[inline(always)]
-fn back_substitute<T: Real>(a: &[T], qtb: &mut [T], p: usize, m: usize) {
-    for k in (0..p).rev() {
-        let row = a.get(k * p..(k + 1) * p).unwrap_or(&[]);
-        let Some((xtop, xbelow)) = qtb.split_at_mut_checked((k + 1) * m) else {
-            return;
-        };
-        let xk = xtop.get_mut(k * m..).unwrap_or(&mut []);
-        for (i, &rki) in row.iter().enumerate().skip(k + 1) {
-            let xi = xbelow.get((i - k - 1) * m..(i - k) * m).unwrap_or(&[]);
-            for (v, &xij) in xk.iter_mut().zip(xi.iter()) {
-                *v -= rki * xij;
-            }
-        }
-        // |R_kk| passed the rank test in `householder`.
-        let d = row.get(k).copied().unwrap_or(T::ONE);
-        for v in xk.iter_mut() {
-            *v /= d;
-        }
-    }
-}
-
 /// [`lstsq`] at run-time sizes: `a` is `r`×`p` (`p ≤ r`) and `b` is `r`×`m`,
 /// both row-major and overwritten; on success the first `p·m` entries of `b`
 /// are `X = A⁺B` (row-major `p`×`m`) and the remaining `(r − p)·m` are `Q₂ᵀB`
@@ -169,6 +144,7 @@ pub fn lstsq_slice<T: Real>(
     m: usize,
 ) -> Result<(), Singular<T>> {
     householder(a, b, r, p, m)?;
+    // R₁ is the upper triangle of the first p rows (rows of p entries).
     back_substitute(a, b, p, m);
     if slice_max_abs(b).is_finite() {
         Ok(())
