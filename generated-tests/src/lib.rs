@@ -37,6 +37,16 @@ pub fn interpreter(name: &str) -> (Mechanism, Evaluator) {
     (m, ev)
 }
 
+/// [`configurations`] of the mechanism `name` of `mechanisms/`, as arrays of
+/// its `N` joints (what the generated functions take).
+pub fn configuration_arrays<const N: usize>(name: &str, count: usize, seed: u64) -> Vec<[f64; N]> {
+    let (m, ev) = interpreter(name);
+    configurations(&m, &ev, count, seed)
+        .iter()
+        .map(|q| core::array::from_fn(|i| q[i]))
+        .collect()
+}
+
 /// Assembled configurations spread over the workspace around home: the
 /// active joints drawn within their limits (or ±0.3 rad / ±0.08 m of home),
 /// then the loops closed by the interpreter, continuing from home in steps so

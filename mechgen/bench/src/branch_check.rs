@@ -21,11 +21,8 @@ pub const FUNCTION: &str = "solve_closure (branch check)";
 macro_rules! branch_jobs {
     ($jobs:expr, $m:ident, $seed:expr, |$q:ident, $sol:ident| $guard:expr) => {{
         use mechanisms::$m as g;
-        let (m, ev) = generated_tests::interpreter(stringify!($m));
-        let qs: Vec<[f64; g::N]> = generated_tests::configurations(&m, &ev, CONFIGS, $seed)
-            .iter()
-            .map(|q| core::array::from_fn(|i| q[i]))
-            .collect();
+        let qs: Vec<[f64; g::N]> =
+            generated_tests::configuration_arrays(stringify!($m), CONFIGS, $seed);
         let inputs: Vec<([f64; g::N_ACTIVE], [f64; g::N_PASSIVE])> = qs
             .iter()
             .map(|q| {

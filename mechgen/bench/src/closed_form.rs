@@ -68,11 +68,8 @@ pub fn jobs(jobs: &mut Vec<Job>) {
 /// of assembled configurations and J⁻¹ J̄ = I, then timed.
 fn six_ups_inverse_kinematics(jobs: &mut Vec<Job>) {
     use mechanisms::stewart_gough_6ups as ups;
-    let (m, ev) = generated_tests::interpreter("stewart_gough_6ups");
-    let qs: Vec<[f64; ups::N]> = generated_tests::configurations(&m, &ev, CONFIGS, 7)
-        .iter()
-        .map(|q| core::array::from_fn(|i| q[i]))
-        .collect();
+    let qs: Vec<[f64; ups::N]> =
+        generated_tests::configuration_arrays("stewart_gough_6ups", CONFIGS, 7);
     let poses: Vec<_> = qs.iter().map(ups::task_pose).collect();
     for (q, pose) in qs.iter().zip(&poses) {
         let (legs, jinv) = ups::inverse_kinematics_and_jacobian(pose);

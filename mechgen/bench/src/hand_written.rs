@@ -207,11 +207,7 @@ fn agree(what: &str, a: &[f64], b: &[f64]) {
 
 /// The configurations of `name` the bench cycles through, as arrays.
 fn configs<const N: usize>(name: &str) -> Vec<[f64; N]> {
-    let (mech, ev) = generated_tests::interpreter(name);
-    generated_tests::configurations(&mech, &ev, CONFIGS, 7)
-        .iter()
-        .map(|q| core::array::from_fn(|i| q[i]))
-        .collect()
+    generated_tests::configuration_arrays(name, CONFIGS, 7)
 }
 
 /// The four-bar and Panda baselines, after agreeing with the generated code.

@@ -14,11 +14,8 @@ pub fn jobs(jobs: &mut Vec<Job>) {
         ($m:ident) => {{
             use generated_tests::platforms::structured::$m as s;
             use mechanisms::$m as g;
-            let (mech, ev) = generated_tests::interpreter(stringify!($m));
-            let qs: Vec<[f64; g::N]> = generated_tests::configurations(&mech, &ev, CONFIGS, 7)
-                .iter()
-                .map(|q| core::array::from_fn(|i| q[i]))
-                .collect();
+            let qs: Vec<[f64; g::N]> =
+                generated_tests::configuration_arrays(stringify!($m), CONFIGS, 7);
             for q in &qs {
                 let err = generated_tests::max_diff(
                     &generated_tests::flat_matrix(&g::reduced_jacobian(q).expect("regular")),

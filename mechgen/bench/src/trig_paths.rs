@@ -22,11 +22,8 @@ pub fn jobs(jobs: &mut Vec<Job>) {
         ($m:ident, $function:literal) => {{
             use libm_trig::$m as l;
             use mechanisms::$m as g;
-            let (mech, ev) = generated_tests::interpreter(stringify!($m));
-            let qs: Vec<[f64; g::N]> = generated_tests::configurations(&mech, &ev, CONFIGS, 7)
-                .iter()
-                .map(|q| core::array::from_fn(|i| q[i]))
-                .collect();
+            let qs: Vec<[f64; g::N]> =
+                generated_tests::configuration_arrays(stringify!($m), CONFIGS, 7);
             for q in &qs {
                 let (pb, jb) = g::task_pose_and_reduced_jacobian(q).expect("regular");
                 let (pl, jl) = l::task_pose_and_reduced_jacobian(q).expect("regular");
@@ -55,11 +52,7 @@ pub fn jobs(jobs: &mut Vec<Job>) {
 /// and `f32`, after checking that they agree (4 ulp).
 fn routines(jobs: &mut Vec<Job>) {
     use mechgen_runtime::{trig, Real};
-    let (mech, ev) = generated_tests::interpreter("panda");
-    let qs: Vec<[f64; 7]> = generated_tests::configurations(&mech, &ev, CONFIGS, 7)
-        .iter()
-        .map(|q| core::array::from_fn(|i| q[i]))
-        .collect();
+    let qs: Vec<[f64; 7]> = generated_tests::configuration_arrays("panda", CONFIGS, 7);
     let q32: Vec<[f32; 7]> = qs.iter().map(|q| q.map(|v| v as f32)).collect();
     for (q, q32) in qs.iter().zip(&q32) {
         let reference = q.map(f64::sin_cos);
