@@ -157,3 +157,134 @@ platform_tests!(
     platform_5,
     platform_8
 );
+
+/// The Newton step and the branch invariant of `solve_closure` by the legs
+/// (`mechgen/src/codegen/platform_newton.rs`, square platforms: L = TWIST)
+/// against the structured elimination of J_cp and the runtime's dense LU
+/// and determinant.
+macro_rules! newton_tests {
+    ($($name:ident),*) => { $(
+        mod $name {
+            use super::*;
+            use super::platforms::per_leg::$name as legs_mod;
+            use super::platforms::structured::$name as structured;
+            use mechgen_runtime::{determinant, lu_solve, SolveError, SolveOptions};
+            use mechgen_test_support::Rng;
+
+            const NP: usize = legs_mod::N_PASSIVE;
+
+            fn assembled() -> Vec<[f64; legs_mod::N]> {
+                let (m, ev) = model(stringify!($name));
+                configurations(&m, &ev, 20, 31)
+                    .into_iter()
+                    .map(|q| q.try_into().expect("N joints"))
+                    .collect()
+            }
+
+            /// J_cp with its structural nonzeros scaled by factors in
+            /// [−2, 2] (the same sparsity: what the per-leg formulas rely
+            /// on), so that both signs of det J_cp occur.
+            fn scrambled(jcp: &[[f64; NP]; legs_mod::N_CONSTRAINTS], rng: &mut Rng) -> [[f64; NP]; legs_mod::N_CONSTRAINTS] {
+                jcp.map(|row| row.map(|v| if v == 0.0 { 0.0 } else { v * rng.range(-2.0, 2.0) }))
+            }
+
+            #[test]
+            fn newton_step_equals_the_dense_lu_and_the_structured_elimination() {
+                let mut rng = Rng::new(5);
+                let mut worst = [0.0f64; 2];
+                for q in assembled() {
+                    let (active, passive) = legs_mod::split(&q);
+                    for trial in 0..5 {
+                        let warm = passive.map(|p| p + rng.range(-0.1, 0.1));
+                        let (c, jcp) = legs_mod::residual_and_passive_jacobian(&legs_mod::joints(&active, &warm));
+                        let jcp = if trial == 0 { jcp } else { scrambled(&jcp, &mut rng) };
+                        let ours = legs_mod::newton_step_by_legs(&jcp, &c).expect("regular");
+                        let dense = lu_solve(&jcp, &c.map(|v| [-v])).expect("regular").map(|r| r[0]);
+                        let elim = structured::solve_newton(&jcp, &c.map(|v| [-v])).expect("regular").map(|r| r[0]);
+                        for (w, r) in worst.iter_mut().zip([&dense, &elim]) {
+                            *w = w.max(relative(&ours, r));
+                        }
+                    }
+                }
+                eprintln!("{}: per-leg Newton step against dense LU, structured: {worst:?}", stringify!($name));
+                assert!(worst.iter().all(|&w| w < 1e-12), "{worst:?}");
+            }
+
+            #[test]
+            fn determinant_by_legs_is_det_jcp_with_both_signs() {
+                let mut rng = Rng::new(9);
+                let (mut worst, mut signs) = (0.0f64, [0usize; 2]);
+                for q in assembled() {
+                    let jcp = legs_mod::partitions(&q).jcp;
+                    for trial in 0..20 {
+                        let j = if trial == 0 { jcp } else { scrambled(&jcp, &mut rng) };
+                        let (ours, dense) = (legs_mod::passive_determinant_by_legs(&j), determinant(&j));
+                        assert_eq!(ours > 0.0, dense > 0.0, "{ours} vs {dense}");
+                        signs[usize::from(dense > 0.0)] += 1;
+                        worst = worst.max((ours - dense).abs() / dense.abs());
+                    }
+                }
+                eprintln!("{}: det by legs against dense: {worst:e}, signs (−, +) {signs:?}", stringify!($name));
+                assert!(worst < 1e-10, "{worst}");
+                assert!(signs.iter().all(|&n| n > 20), "{signs:?}");
+                // A singular leg block: the determinant is 0, the step an error.
+                let mut j = legs_mod::partitions(&assembled()[0]).jcp;
+                let last = legs_mod::TWIST * (legs_mod::TWIST - 1) - 1;
+                for row in j.iter_mut() {
+                    row[last] = row[last - 1];
+                }
+                assert_eq!(legs_mod::passive_determinant_by_legs(&j).abs() < 1e-12, true);
+                assert!(legs_mod::newton_step_by_legs(&j, &[0.1; legs_mod::N_CONSTRAINTS]).is_err());
+            }
+
+            /// solve_closure by the legs and by the structured elimination
+            /// from many warm starts: the same outcome, the same solution,
+            /// including `BranchChanged` from warm starts on other modes.
+            #[test]
+            fn solve_closure_equals_the_structured_newton_and_reports_branch_changes() {
+                let qs = assembled();
+                let mut rng = Rng::new(12);
+                let (mut worst, mut solved, mut changed) = (0.0f64, 0, 0);
+                let far = SolveOptions { max_step: f64::INFINITY, ..SolveOptions::default() };
+                for (i, q) in qs.iter().enumerate() {
+                    let (active, passive) = legs_mod::split(q);
+                    for trial in 0..12 {
+                        let (warm, options) = match trial {
+                            0..4 => (passive.map(|p| p + rng.range(-0.05, 0.05)), SolveOptions::default()),
+                            4..8 => (passive.map(|p| p + rng.range(-1.5, 1.5)), far),
+                            _ => (legs_mod::split(&qs[(i + trial) % qs.len()]).1.map(|p| -p), far),
+                        };
+                        let ours = legs_mod::solve_closure(&active, &warm, &options);
+                        let theirs = structured::solve_closure(&active, &warm, &options);
+                        match (ours, theirs) {
+                            (Ok(a), Ok(b)) => {
+                                // From far, rounding may take one more step.
+                                assert!(a.iterations.abs_diff(b.iterations) <= u32::from(trial >= 4), "{a:?} vs {b:?}");
+                                worst = worst.max(relative(&a.passive, &b.passive));
+                                solved += 1;
+                            }
+                            (Err(SolveError::BranchChanged { at_start: a0, at_solution: a1, .. }),
+                             Err(SolveError::BranchChanged { at_start: b0, at_solution: b1, .. })) => {
+                                assert!((a0 - b0).abs() <= 1e-9 * b0.abs() && (a1 - b1).abs() <= 1e-9 * b1.abs().max(1e-300), "{a0} {a1} vs {b0} {b1}");
+                                changed += 1;
+                            }
+                            (a, b) => assert_eq!(
+                                core::mem::discriminant(&a),
+                                core::mem::discriminant(&b),
+                                "{a:?} vs {b:?}"
+                            ),
+                        }
+                    }
+                }
+                eprintln!("{}: solve_closure by legs against structured: {worst:e} over {solved} solves, {changed} branch changes", stringify!($name));
+                assert!(worst < 1e-12, "{worst}");
+                assert!(solved >= qs.len() * 4 && changed > 0, "{solved} {changed}");
+            }
+        }
+    )* };
+}
+
+mod newton {
+    use super::*;
+    newton_tests!(planar_gough_stewart, stewart_gough_6ups, platform_3);
+}

@@ -20,7 +20,7 @@
 //   task_pose_and_reduced_jacobian: 46 add, 62 mul, 12 div, 6 sin_cos, 0 sqrt, 0 atan2 (including reduced_jacobian_by_legs, the per-leg Schur complement of J_cp through the platform twist (3 legs, one 3×3 lu_solve: 97 ops; otherwise 125 ops and 39 selects, solve_jcp, the structured elimination of J_cp 6×6 with 3 right-hand sides (125 ops with J_mp·X over its nonzero terms; the dense lu_solve and J_mp·X: 437 ops), and J_ma − J_mp·X))
 //   reduced_jacobian: 44 add, 62 mul, 12 div, 6 sin_cos, 0 sqrt, 0 atan2 (including reduced_jacobian_by_legs, the per-leg Schur complement of J_cp through the platform twist (3 legs, one 3×3 lu_solve: 97 ops; otherwise 125 ops and 39 selects, solve_jcp, the structured elimination of J_cp 6×6 with 3 right-hand sides (125 ops with J_mp·X over its nonzero terms; the dense lu_solve and J_mp·X: 437 ops), and J_ma − J_mp·X))
 //   consistency: 0 add, 0 mul, 0 div, 0 sin_cos, 0 sqrt, 0 atan2 (zero by construction: n_p = r)
-//   solve_closure: 25 add, 20 mul, 0 div, 9 sin_cos, 0 sqrt, 2 atan2 (per Newton step, plus solve_newton: 89 ops (the dense lu_solve: 197))
+//   solve_closure: 25 add, 20 mul, 0 div, 9 sin_cos, 0 sqrt, 2 atan2 (per Newton step, plus newton_step_by_legs: 145 ops (3 legs, one 2×2 and 2 3×3 lu_solve; det J_cp for the branch invariant as ± one 2×2 determinant))
 //   inverse_kinematics: 18 add, 16 mul, 0 div, 1 sin_cos, 3 sqrt, 0 atan2
 //   inverse_kinematics_and_jacobian: 21 add, 28 mul, 3 div, 1 sin_cos, 3 sqrt, 0 atan2
 
@@ -1205,251 +1205,86 @@ pub mod planar_gough_stewart {
     ) -> Result<Matrix<T, N_CONSTRAINTS, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
         Ok([[T::ZERO; N_ACTIVE]; N_CONSTRAINTS])
     }
-    /// Δ = J_cp⁻¹ b (J_cp⁺ b when n_p < r), one Newton step of [`solve_closure`] (eq. 5) by the structured
-    /// elimination of this mechanism: over the structurally nonzero
-    /// entries only, in a fixed column order, straight-line (partial
-    /// pivoting when n_p = r, Givens rotations when n_p < r). The error, with
-    /// the step and its pivot, where J_cp is (numerically) rank deficient
-    /// (an actuator singularity), or for non-finite input. The callers
-    /// check their results for overflow; unused entries of X are dead code
-    /// once this is inlined.
+    /// The Newton step J_cp Δ = −c (eq. 5) by the legs of this platform:
+    /// each leg's reciprocal screw w_k (the left null vector of its
+    /// passive block B_k) leaves one row w_kᵀ A_k Δ_1 = −w_kᵀ c_k on the
+    /// reference leg's passive step Δ_1 (A_k: the leg's rows in its
+    /// columns), one `TWIST − 1`-square solve for Δ_1, then one
+    /// `TWIST`-square solve [B_k | w_k] [Δ_k; μ] = −c_k − A_k Δ_1 per leg:
+    /// O(L), the same Δ as the elimination of J_cp. The error, with the
+    /// pivot, where a leg's block or the reduced system is (numerically)
+    /// singular (an actuator singularity), or for non-finite input.
     #[inline(always)]
-    #[allow(
-        unused_mut,
-        unused_assignments,
-        clippy::neg_cmp_op_on_partial_ord,
-        clippy::assign_op_pattern
-    )]
-    pub fn solve_newton<T: Real>(
+    pub fn newton_step_by_legs<T: Real>(
         jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
-        jca: &Matrix<T, N_CONSTRAINTS, 1>,
-    ) -> Result<Matrix<T, N_PASSIVE, 1>, ::mechgen_runtime::Singular<T>> {
-        if !(jcp[0][0].is_finite() & jcp[0][1].is_finite() & jcp[0][2].is_finite()
-            & jcp[0][3].is_finite() & jca[0][0].is_finite() & jcp[1][0].is_finite()
-            & jcp[1][1].is_finite() & jcp[1][2].is_finite() & jcp[1][3].is_finite()
-            & jca[1][0].is_finite() & jcp[2][0].is_finite() & jcp[2][1].is_finite()
-            & jcp[2][2].is_finite() & jcp[2][3].is_finite() & jca[2][0].is_finite()
-            & jcp[3][0].is_finite() & jcp[3][1].is_finite() & jcp[3][4].is_finite()
-            & jcp[3][5].is_finite() & jca[3][0].is_finite() & jcp[4][0].is_finite()
-            & jcp[4][1].is_finite() & jcp[4][4].is_finite() & jcp[4][5].is_finite()
-            & jca[4][0].is_finite() & jcp[5][0].is_finite() & jcp[5][1].is_finite()
-            & jcp[5][4].is_finite() & jcp[5][5].is_finite() & jca[5][0].is_finite())
-        {
-            return Err(::mechgen_runtime::Singular::non_finite());
-        }
-        let scale = (((((jcp[0][0].abs()).max(jcp[0][1].abs()))
-            .max((jcp[0][2].abs()).max(jcp[0][3].abs())))
-            .max(
-                ((jcp[1][0].abs()).max(jcp[1][1].abs()))
-                    .max((jcp[1][2].abs()).max(jcp[1][3].abs())),
-            ))
-            .max(
-                (((jcp[2][0].abs()).max(jcp[2][1].abs()))
-                    .max((jcp[2][2].abs()).max(jcp[2][3].abs())))
-                    .max(
-                        ((jcp[3][0].abs()).max(jcp[3][1].abs()))
-                            .max((jcp[3][4].abs()).max(jcp[3][5].abs())),
-                    ),
-            ))
-            .max(
-                (((jcp[4][0].abs()).max(jcp[4][1].abs()))
-                    .max((jcp[4][4].abs()).max(jcp[4][5].abs())))
-                    .max(
-                        ((jcp[5][0].abs()).max(jcp[5][1].abs()))
-                            .max((jcp[5][4].abs()).max(jcp[5][5].abs())),
-                    ),
-            );
-        let tol = T::from_f64(6.0) * T::EPSILON * scale;
-        let mut a0_0 = jcp[0][0];
-        let mut a0_1 = jcp[0][1];
-        let mut a0_2 = jcp[0][2];
-        let mut a0_3 = jcp[0][3];
-        let mut b0_0 = jca[0][0];
-        let mut a1_0 = jcp[1][0];
-        let mut a1_1 = jcp[1][1];
-        let mut a1_2 = jcp[1][2];
-        let mut a1_3 = jcp[1][3];
-        let mut b1_0 = jca[1][0];
-        let mut a2_0 = jcp[2][0];
-        let mut a2_1 = jcp[2][1];
-        let mut a2_2 = jcp[2][2];
-        let mut a2_3 = jcp[2][3];
-        let mut b2_0 = jca[2][0];
-        let swap = a1_2.abs() > a0_2.abs();
-        let (mut a0_0, mut a1_0) = if swap { (a1_0, a0_0) } else { (a0_0, a1_0) };
-        let (mut a0_1, mut a1_1) = if swap { (a1_1, a0_1) } else { (a0_1, a1_1) };
-        let (mut a0_2, mut a1_2) = if swap { (a1_2, a0_2) } else { (a0_2, a1_2) };
-        let (mut a0_3, mut a1_3) = if swap { (a1_3, a0_3) } else { (a0_3, a1_3) };
-        let (mut b0_0, mut b1_0) = if swap { (b1_0, b0_0) } else { (b0_0, b1_0) };
-        let swap = a2_2.abs() > a0_2.abs();
-        let (mut a0_0, mut a2_0) = if swap { (a2_0, a0_0) } else { (a0_0, a2_0) };
-        let (mut a0_1, mut a2_1) = if swap { (a2_1, a0_1) } else { (a0_1, a2_1) };
-        let (mut a0_2, mut a2_2) = if swap { (a2_2, a0_2) } else { (a0_2, a2_2) };
-        let (mut a0_3, mut a2_3) = if swap { (a2_3, a0_3) } else { (a0_3, a2_3) };
-        let (mut b0_0, mut b2_0) = if swap { (b2_0, b0_0) } else { (b0_0, b2_0) };
-        let m = a0_2.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 0,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv0 = T::ONE / a0_2;
-        let l0_1 = a1_2 * inv0;
-        a1_0 = a1_0 - l0_1 * a0_0;
-        a1_1 = a1_1 - l0_1 * a0_1;
-        a1_3 = a1_3 - l0_1 * a0_3;
-        b1_0 = b1_0 - l0_1 * b0_0;
-        let l0_2 = a2_2 * inv0;
-        a2_0 = a2_0 - l0_2 * a0_0;
-        a2_1 = a2_1 - l0_2 * a0_1;
-        a2_3 = a2_3 - l0_2 * a0_3;
-        b2_0 = b2_0 - l0_2 * b0_0;
-        let swap = a2_3.abs() > a1_3.abs();
-        let (mut a1_0, mut a2_0) = if swap { (a2_0, a1_0) } else { (a1_0, a2_0) };
-        let (mut a1_1, mut a2_1) = if swap { (a2_1, a1_1) } else { (a1_1, a2_1) };
-        let (mut a1_3, mut a2_3) = if swap { (a2_3, a1_3) } else { (a1_3, a2_3) };
-        let (mut b1_0, mut b2_0) = if swap { (b2_0, b1_0) } else { (b1_0, b2_0) };
-        let m = a1_3.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 1,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv1 = T::ONE / a1_3;
-        let l1_2 = a2_3 * inv1;
-        a2_0 = a2_0 - l1_2 * a1_0;
-        a2_1 = a2_1 - l1_2 * a1_1;
-        b2_0 = b2_0 - l1_2 * b1_0;
-        let mut a3_0 = jcp[3][0];
-        let mut a3_1 = jcp[3][1];
-        let mut a3_4 = jcp[3][4];
-        let mut a3_5 = jcp[3][5];
-        let mut b3_0 = jca[3][0];
-        let mut a4_0 = jcp[4][0];
-        let mut a4_1 = jcp[4][1];
-        let mut a4_4 = jcp[4][4];
-        let mut a4_5 = jcp[4][5];
-        let mut b4_0 = jca[4][0];
-        let mut a5_0 = jcp[5][0];
-        let mut a5_1 = jcp[5][1];
-        let mut a5_4 = jcp[5][4];
-        let mut a5_5 = jcp[5][5];
-        let mut b5_0 = jca[5][0];
-        let swap = a4_4.abs() > a3_4.abs();
-        let (mut a3_0, mut a4_0) = if swap { (a4_0, a3_0) } else { (a3_0, a4_0) };
-        let (mut a3_1, mut a4_1) = if swap { (a4_1, a3_1) } else { (a3_1, a4_1) };
-        let (mut a3_4, mut a4_4) = if swap { (a4_4, a3_4) } else { (a3_4, a4_4) };
-        let (mut a3_5, mut a4_5) = if swap { (a4_5, a3_5) } else { (a3_5, a4_5) };
-        let (mut b3_0, mut b4_0) = if swap { (b4_0, b3_0) } else { (b3_0, b4_0) };
-        let swap = a5_4.abs() > a3_4.abs();
-        let (mut a3_0, mut a5_0) = if swap { (a5_0, a3_0) } else { (a3_0, a5_0) };
-        let (mut a3_1, mut a5_1) = if swap { (a5_1, a3_1) } else { (a3_1, a5_1) };
-        let (mut a3_4, mut a5_4) = if swap { (a5_4, a3_4) } else { (a3_4, a5_4) };
-        let (mut a3_5, mut a5_5) = if swap { (a5_5, a3_5) } else { (a3_5, a5_5) };
-        let (mut b3_0, mut b5_0) = if swap { (b5_0, b3_0) } else { (b3_0, b5_0) };
-        let m = a3_4.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 2,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv2 = T::ONE / a3_4;
-        let l2_4 = a4_4 * inv2;
-        a4_0 = a4_0 - l2_4 * a3_0;
-        a4_1 = a4_1 - l2_4 * a3_1;
-        a4_5 = a4_5 - l2_4 * a3_5;
-        b4_0 = b4_0 - l2_4 * b3_0;
-        let l2_5 = a5_4 * inv2;
-        a5_0 = a5_0 - l2_5 * a3_0;
-        a5_1 = a5_1 - l2_5 * a3_1;
-        a5_5 = a5_5 - l2_5 * a3_5;
-        b5_0 = b5_0 - l2_5 * b3_0;
-        let swap = a5_5.abs() > a4_5.abs();
-        let (mut a4_0, mut a5_0) = if swap { (a5_0, a4_0) } else { (a4_0, a5_0) };
-        let (mut a4_1, mut a5_1) = if swap { (a5_1, a4_1) } else { (a4_1, a5_1) };
-        let (mut a4_5, mut a5_5) = if swap { (a5_5, a4_5) } else { (a4_5, a5_5) };
-        let (mut b4_0, mut b5_0) = if swap { (b5_0, b4_0) } else { (b4_0, b5_0) };
-        let m = a4_5.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 3,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv3 = T::ONE / a4_5;
-        let l3_5 = a5_5 * inv3;
-        a5_0 = a5_0 - l3_5 * a4_0;
-        a5_1 = a5_1 - l3_5 * a4_1;
-        b5_0 = b5_0 - l3_5 * b4_0;
-        let swap = a5_0.abs() > a2_0.abs();
-        let (mut a2_0, mut a5_0) = if swap { (a5_0, a2_0) } else { (a2_0, a5_0) };
-        let (mut a2_1, mut a5_1) = if swap { (a5_1, a2_1) } else { (a2_1, a5_1) };
-        let (mut b2_0, mut b5_0) = if swap { (b5_0, b2_0) } else { (b2_0, b5_0) };
-        let m = a2_0.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 4,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv4 = T::ONE / a2_0;
-        let l4_5 = a5_0 * inv4;
-        a5_1 = a5_1 - l4_5 * a2_1;
-        b5_0 = b5_0 - l4_5 * b2_0;
-        let m = a5_1.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 5,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv5 = T::ONE / a5_1;
-        let x1_0 = b5_0 * inv5;
-        let x0_0 = (b2_0 - a2_1 * x1_0) * inv4;
-        let x5_0 = (b4_0 - a4_0 * x0_0 - a4_1 * x1_0) * inv3;
-        let x4_0 = (b3_0 - a3_0 * x0_0 - a3_1 * x1_0 - a3_5 * x5_0) * inv2;
-        let x3_0 = (b1_0 - a1_0 * x0_0 - a1_1 * x1_0) * inv1;
-        let x2_0 = (b0_0 - a0_0 * x0_0 - a0_1 * x1_0 - a0_3 * x3_0) * inv0;
-        Ok([[x0_0], [x1_0], [x2_0], [x3_0], [x4_0], [x5_0]])
+        c: &[T; N_CONSTRAINTS],
+    ) -> Result<[T; N_PASSIVE], ::mechgen_runtime::Singular<T>> {
+        let v0 = -(jcp[0][3] * jcp[1][2]) + jcp[1][3] * jcp[0][2];
+        let v1 = -(jcp[0][3] * jcp[2][2]) + jcp[2][3] * jcp[0][2];
+        let v2 = -(jcp[1][3] * jcp[2][2]) + jcp[2][3] * jcp[1][2];
+        let v3 = -v1;
+        let v4 = v2 * jcp[0][0] + v3 * jcp[1][0] + v0 * jcp[2][0];
+        let v5 = v2 * jcp[0][1] + v3 * jcp[1][1] + v0 * jcp[2][1];
+        let v6 = -(jcp[3][5] * jcp[4][4]) + jcp[4][5] * jcp[3][4];
+        let v7 = -(jcp[3][5] * jcp[5][4]) + jcp[5][5] * jcp[3][4];
+        let v8 = -(jcp[4][5] * jcp[5][4]) + jcp[5][5] * jcp[4][4];
+        let v9 = -v7;
+        let v10 = v8 * jcp[3][0] + v9 * jcp[4][0] + v6 * jcp[5][0];
+        let v11 = v8 * jcp[3][1] + v9 * jcp[4][1] + v6 * jcp[5][1];
+        let v12 = -(v2 * c[0] + v3 * c[1] + v0 * c[2]);
+        let v13 = -(v8 * c[3] + v9 * c[4] + v6 * c[5]);
+        let m: Matrix<T, 2, 2> = [[v4, v5], [v10, v11]];
+        let x = ::mechgen_runtime::lu_solve(&m, &[[v12], [v13]])?;
+        let q: Matrix<T, 3, 3> = [
+            [jcp[0][2], jcp[0][3], v2],
+            [jcp[1][2], jcp[1][3], v3],
+            [jcp[2][2], jcp[2][3], v0],
+        ];
+        let y1 = ::mechgen_runtime::lu_solve(
+            &q,
+            &[
+                [-(c[0] + jcp[0][0] * x[0][0] + jcp[0][1] * x[1][0])],
+                [-(c[1] + jcp[1][0] * x[0][0] + jcp[1][1] * x[1][0])],
+                [-(c[2] + jcp[2][0] * x[0][0] + jcp[2][1] * x[1][0])],
+            ],
+        )?;
+        let q: Matrix<T, 3, 3> = [
+            [jcp[3][4], jcp[3][5], v8],
+            [jcp[4][4], jcp[4][5], v9],
+            [jcp[5][4], jcp[5][5], v6],
+        ];
+        let y2 = ::mechgen_runtime::lu_solve(
+            &q,
+            &[
+                [-(c[3] + jcp[3][0] * x[0][0] + jcp[3][1] * x[1][0])],
+                [-(c[4] + jcp[4][0] * x[0][0] + jcp[4][1] * x[1][0])],
+                [-(c[5] + jcp[5][0] * x[0][0] + jcp[5][1] * x[1][0])],
+            ],
+        )?;
+        Ok([x[0][0], x[1][0], y1[0][0], y1[1][0], y2[0][0], y2[1][0]])
+    }
+    /// det J_cp by the legs of this platform, σ · det M (M the
+    /// `TWIST − 1`-square system of [`newton_step_by_legs`], σ = ±1 from
+    /// the structure): the branch invariant of [`solve_closure`] without
+    /// a dense determinant.
+    #[inline(always)]
+    pub fn passive_determinant_by_legs<T: Real>(
+        jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
+    ) -> T {
+        let v0 = -(jcp[0][3] * jcp[1][2]) + jcp[1][3] * jcp[0][2];
+        let v1 = -(jcp[0][3] * jcp[2][2]) + jcp[2][3] * jcp[0][2];
+        let v2 = -(jcp[1][3] * jcp[2][2]) + jcp[2][3] * jcp[1][2];
+        let v3 = -v1;
+        let v4 = v2 * jcp[0][0] + v3 * jcp[1][0] + v0 * jcp[2][0];
+        let v5 = v2 * jcp[0][1] + v3 * jcp[1][1] + v0 * jcp[2][1];
+        let v6 = -(jcp[3][5] * jcp[4][4]) + jcp[4][5] * jcp[3][4];
+        let v7 = -(jcp[3][5] * jcp[5][4]) + jcp[5][5] * jcp[3][4];
+        let v8 = -(jcp[4][5] * jcp[5][4]) + jcp[5][5] * jcp[4][4];
+        let v9 = -v7;
+        let v10 = v8 * jcp[3][0] + v9 * jcp[4][0] + v6 * jcp[5][0];
+        let v11 = v8 * jcp[3][1] + v9 * jcp[4][1] + v6 * jcp[5][1];
+        let m: Matrix<T, 2, 2> = [[v4, v5], [v10, v11]];
+        ::mechgen_runtime::determinant(&m)
     }
     /// What [`solve_closure`] knows of the passive joints: which are
     /// angles (kept within π of the warm start), and the diagonal
@@ -1480,12 +1315,24 @@ pub mod planar_gough_stewart {
         ::mechgen_runtime::ClosureSolution<T, N_PASSIVE>,
         ::mechgen_runtime::SolveError<T>,
     > {
-        ::mechgen_runtime::solve_closure_with(
+        ::mechgen_runtime::solve_closure_with_invariant(
             |passive: &[T; N_PASSIVE]| residual_and_passive_jacobian(
                 &joints(active, passive),
             ),
-            |jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>, c: &[T; N_CONSTRAINTS]| {
-                solve_newton(jcp, &c.map(|v| [-v])).map(|x| x.map(|row| row[0]))
+            newton_step_by_legs,
+            |
+                start: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
+                end: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>|
+            {
+                let (a, b) = (
+                    passive_determinant_by_legs(start),
+                    passive_determinant_by_legs(end),
+                );
+                if (a > T::ZERO && b > T::ZERO) || (a < T::ZERO && b < T::ZERO) {
+                    Ok(())
+                } else {
+                    Err((0, a, b))
+                }
             },
             warm_start,
             &PASSIVE_JOINTS,

@@ -26,7 +26,7 @@
 //   task_pose_and_reduced_jacobian: 1009 add, 1606 mul, 42 div, 30 sin_cos, 0 sqrt, 0 atan2 (including reduced_jacobian_by_legs, the per-leg Schur complement of J_cp through the platform twist (6 legs, one 6×6 lu_solve: 1883 ops; otherwise 1862 ops and 720 selects, solve_jcp, the structured elimination of J_cp 30×30 with 6 right-hand sides (1862 ops with J_mp·X over its nonzero terms; the dense lu_solve and J_mp·X: 30355 ops), and J_ma − J_mp·X))
 //   reduced_jacobian: 1007 add, 1606 mul, 42 div, 30 sin_cos, 0 sqrt, 0 atan2 (including reduced_jacobian_by_legs, the per-leg Schur complement of J_cp through the platform twist (6 legs, one 6×6 lu_solve: 1883 ops; otherwise 1862 ops and 720 selects, solve_jcp, the structured elimination of J_cp 30×30 with 6 right-hand sides (1862 ops with J_mp·X over its nonzero terms; the dense lu_solve and J_mp·X: 30355 ops), and J_ma − J_mp·X))
 //   consistency: 0 add, 0 mul, 0 div, 0 sin_cos, 0 sqrt, 0 atan2 (zero by construction: n_p = r)
-//   solve_closure: 334 add, 567 mul, 0 div, 30 sin_cos, 0 sqrt, 0 atan2 (per Newton step, plus solve_newton: 1580 ops (the dense lu_solve: 19345))
+//   solve_closure: 334 add, 567 mul, 0 div, 30 sin_cos, 0 sqrt, 0 atan2 (per Newton step, plus newton_step_by_legs: 2760 ops (6 legs, one 5×5 and 5 6×6 lu_solve; det J_cp for the branch invariant as ± one 5×5 determinant))
 //   inverse_kinematics: 60 add, 54 mul, 0 div, 0 sin_cos, 6 sqrt, 0 atan2
 //   inverse_kinematics_and_jacobian: 78 add, 108 mul, 6 div, 0 sin_cos, 6 sqrt, 0 atan2
 
@@ -11364,3058 +11364,1045 @@ pub mod stewart_gough_6ups {
     ) -> Result<Matrix<T, N_CONSTRAINTS, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
         Ok([[T::ZERO; N_ACTIVE]; N_CONSTRAINTS])
     }
-    /// Δ = J_cp⁻¹ b (J_cp⁺ b when n_p < r), one Newton step of [`solve_closure`] (eq. 5) by the structured
-    /// elimination of this mechanism: over the structurally nonzero
-    /// entries only, in a fixed column order, straight-line (partial
-    /// pivoting when n_p = r, Givens rotations when n_p < r). The error, with
-    /// the step and its pivot, where J_cp is (numerically) rank deficient
-    /// (an actuator singularity), or for non-finite input. The callers
-    /// check their results for overflow; unused entries of X are dead code
-    /// once this is inlined.
+    /// The Newton step J_cp Δ = −c (eq. 5) by the legs of this platform:
+    /// each leg's reciprocal screw w_k (the left null vector of its
+    /// passive block B_k) leaves one row w_kᵀ A_k Δ_1 = −w_kᵀ c_k on the
+    /// reference leg's passive step Δ_1 (A_k: the leg's rows in its
+    /// columns), one `TWIST − 1`-square solve for Δ_1, then one
+    /// `TWIST`-square solve [B_k | w_k] [Δ_k; μ] = −c_k − A_k Δ_1 per leg:
+    /// O(L), the same Δ as the elimination of J_cp. The error, with the
+    /// pivot, where a leg's block or the reduced system is (numerically)
+    /// singular (an actuator singularity), or for non-finite input.
     #[inline(always)]
-    #[allow(
-        unused_mut,
-        unused_assignments,
-        clippy::neg_cmp_op_on_partial_ord,
-        clippy::assign_op_pattern
-    )]
-    pub fn solve_newton<T: Real>(
+    pub fn newton_step_by_legs<T: Real>(
         jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
-        jca: &Matrix<T, N_CONSTRAINTS, 1>,
-    ) -> Result<Matrix<T, N_PASSIVE, 1>, ::mechgen_runtime::Singular<T>> {
-        if !(jcp[0][1].is_finite() & jcp[0][2].is_finite() & jcp[0][3].is_finite()
-            & jcp[0][4].is_finite() & jcp[0][6].is_finite() & jcp[0][7].is_finite()
-            & jcp[0][8].is_finite() & jcp[0][9].is_finite() & jca[0][0].is_finite()
-            & jcp[1][0].is_finite() & jcp[1][1].is_finite() & jcp[1][2].is_finite()
-            & jcp[1][3].is_finite() & jcp[1][4].is_finite() & jcp[1][5].is_finite()
-            & jcp[1][6].is_finite() & jcp[1][7].is_finite() & jcp[1][8].is_finite()
-            & jcp[1][9].is_finite() & jca[1][0].is_finite() & jcp[2][0].is_finite()
-            & jcp[2][1].is_finite() & jcp[2][2].is_finite() & jcp[2][3].is_finite()
-            & jcp[2][4].is_finite() & jcp[2][5].is_finite() & jcp[2][6].is_finite()
-            & jcp[2][7].is_finite() & jcp[2][8].is_finite() & jcp[2][9].is_finite()
-            & jca[2][0].is_finite() & jcp[3][0].is_finite() & jcp[3][2].is_finite()
-            & jcp[3][3].is_finite() & jcp[3][4].is_finite() & jcp[3][5].is_finite()
-            & jcp[3][7].is_finite() & jcp[3][8].is_finite() & jcp[3][9].is_finite()
-            & jca[3][0].is_finite() & jcp[4][1].is_finite() & jcp[4][2].is_finite()
-            & jcp[4][3].is_finite() & jcp[4][4].is_finite() & jcp[4][6].is_finite()
-            & jcp[4][7].is_finite() & jcp[4][8].is_finite() & jcp[4][9].is_finite()
-            & jca[4][0].is_finite() & jcp[5][1].is_finite() & jcp[5][2].is_finite()
-            & jcp[5][3].is_finite() & jcp[5][4].is_finite() & jcp[5][6].is_finite()
-            & jcp[5][7].is_finite() & jcp[5][8].is_finite() & jcp[5][9].is_finite()
-            & jca[5][0].is_finite() & jcp[6][1].is_finite() & jcp[6][2].is_finite()
-            & jcp[6][3].is_finite() & jcp[6][4].is_finite() & jcp[6][11].is_finite()
-            & jcp[6][12].is_finite() & jcp[6][13].is_finite() & jcp[6][14].is_finite()
-            & jca[6][0].is_finite() & jcp[7][0].is_finite() & jcp[7][1].is_finite()
-            & jcp[7][2].is_finite() & jcp[7][3].is_finite() & jcp[7][4].is_finite()
-            & jcp[7][10].is_finite() & jcp[7][11].is_finite() & jcp[7][12].is_finite()
-            & jcp[7][13].is_finite() & jcp[7][14].is_finite() & jca[7][0].is_finite()
-            & jcp[8][0].is_finite() & jcp[8][1].is_finite() & jcp[8][2].is_finite()
-            & jcp[8][3].is_finite() & jcp[8][4].is_finite() & jcp[8][10].is_finite()
-            & jcp[8][11].is_finite() & jcp[8][12].is_finite() & jcp[8][13].is_finite()
-            & jcp[8][14].is_finite() & jca[8][0].is_finite() & jcp[9][0].is_finite()
-            & jcp[9][2].is_finite() & jcp[9][3].is_finite() & jcp[9][4].is_finite()
-            & jcp[9][10].is_finite() & jcp[9][12].is_finite() & jcp[9][13].is_finite()
-            & jcp[9][14].is_finite() & jca[9][0].is_finite() & jcp[10][1].is_finite()
-            & jcp[10][2].is_finite() & jcp[10][3].is_finite() & jcp[10][4].is_finite()
-            & jcp[10][11].is_finite() & jcp[10][12].is_finite() & jcp[10][13].is_finite()
-            & jcp[10][14].is_finite() & jca[10][0].is_finite() & jcp[11][1].is_finite()
-            & jcp[11][2].is_finite() & jcp[11][3].is_finite() & jcp[11][4].is_finite()
-            & jcp[11][11].is_finite() & jcp[11][12].is_finite() & jcp[11][13].is_finite()
-            & jcp[11][14].is_finite() & jca[11][0].is_finite() & jcp[12][1].is_finite()
-            & jcp[12][2].is_finite() & jcp[12][3].is_finite() & jcp[12][4].is_finite()
-            & jcp[12][16].is_finite() & jcp[12][17].is_finite() & jcp[12][18].is_finite()
-            & jcp[12][19].is_finite() & jca[12][0].is_finite() & jcp[13][0].is_finite()
-            & jcp[13][1].is_finite() & jcp[13][2].is_finite() & jcp[13][3].is_finite()
-            & jcp[13][4].is_finite() & jcp[13][15].is_finite() & jcp[13][16].is_finite()
-            & jcp[13][17].is_finite() & jcp[13][18].is_finite() & jcp[13][19].is_finite()
-            & jca[13][0].is_finite() & jcp[14][0].is_finite() & jcp[14][1].is_finite()
-            & jcp[14][2].is_finite() & jcp[14][3].is_finite() & jcp[14][4].is_finite()
-            & jcp[14][15].is_finite() & jcp[14][16].is_finite() & jcp[14][17].is_finite()
-            & jcp[14][18].is_finite() & jcp[14][19].is_finite() & jca[14][0].is_finite()
-            & jcp[15][0].is_finite() & jcp[15][2].is_finite() & jcp[15][3].is_finite()
-            & jcp[15][4].is_finite() & jcp[15][15].is_finite() & jcp[15][17].is_finite()
-            & jcp[15][18].is_finite() & jcp[15][19].is_finite() & jca[15][0].is_finite()
-            & jcp[16][1].is_finite() & jcp[16][2].is_finite() & jcp[16][3].is_finite()
-            & jcp[16][4].is_finite() & jcp[16][16].is_finite() & jcp[16][17].is_finite()
-            & jcp[16][18].is_finite() & jcp[16][19].is_finite() & jca[16][0].is_finite()
-            & jcp[17][1].is_finite() & jcp[17][2].is_finite() & jcp[17][3].is_finite()
-            & jcp[17][4].is_finite() & jcp[17][16].is_finite() & jcp[17][17].is_finite()
-            & jcp[17][18].is_finite() & jcp[17][19].is_finite() & jca[17][0].is_finite()
-            & jcp[18][1].is_finite() & jcp[18][2].is_finite() & jcp[18][3].is_finite()
-            & jcp[18][4].is_finite() & jcp[18][21].is_finite() & jcp[18][22].is_finite()
-            & jcp[18][23].is_finite() & jcp[18][24].is_finite() & jca[18][0].is_finite()
-            & jcp[19][0].is_finite() & jcp[19][1].is_finite() & jcp[19][2].is_finite()
-            & jcp[19][3].is_finite() & jcp[19][4].is_finite() & jcp[19][20].is_finite()
-            & jcp[19][21].is_finite() & jcp[19][22].is_finite() & jcp[19][23].is_finite()
-            & jcp[19][24].is_finite() & jca[19][0].is_finite() & jcp[20][0].is_finite()
-            & jcp[20][1].is_finite() & jcp[20][2].is_finite() & jcp[20][3].is_finite()
-            & jcp[20][4].is_finite() & jcp[20][20].is_finite() & jcp[20][21].is_finite()
-            & jcp[20][22].is_finite() & jcp[20][23].is_finite() & jcp[20][24].is_finite()
-            & jca[20][0].is_finite() & jcp[21][0].is_finite() & jcp[21][2].is_finite()
-            & jcp[21][3].is_finite() & jcp[21][4].is_finite() & jcp[21][20].is_finite()
-            & jcp[21][22].is_finite() & jcp[21][23].is_finite() & jcp[21][24].is_finite()
-            & jca[21][0].is_finite() & jcp[22][1].is_finite() & jcp[22][2].is_finite()
-            & jcp[22][3].is_finite() & jcp[22][4].is_finite() & jcp[22][21].is_finite()
-            & jcp[22][22].is_finite() & jcp[22][23].is_finite() & jcp[22][24].is_finite()
-            & jca[22][0].is_finite() & jcp[23][1].is_finite() & jcp[23][2].is_finite()
-            & jcp[23][3].is_finite() & jcp[23][4].is_finite() & jcp[23][21].is_finite()
-            & jcp[23][22].is_finite() & jcp[23][23].is_finite() & jcp[23][24].is_finite()
-            & jca[23][0].is_finite() & jcp[24][1].is_finite() & jcp[24][2].is_finite()
-            & jcp[24][3].is_finite() & jcp[24][4].is_finite() & jcp[24][26].is_finite()
-            & jcp[24][27].is_finite() & jcp[24][28].is_finite() & jcp[24][29].is_finite()
-            & jca[24][0].is_finite() & jcp[25][0].is_finite() & jcp[25][1].is_finite()
-            & jcp[25][2].is_finite() & jcp[25][3].is_finite() & jcp[25][4].is_finite()
-            & jcp[25][25].is_finite() & jcp[25][26].is_finite() & jcp[25][27].is_finite()
-            & jcp[25][28].is_finite() & jcp[25][29].is_finite() & jca[25][0].is_finite()
-            & jcp[26][0].is_finite() & jcp[26][1].is_finite() & jcp[26][2].is_finite()
-            & jcp[26][3].is_finite() & jcp[26][4].is_finite() & jcp[26][25].is_finite()
-            & jcp[26][26].is_finite() & jcp[26][27].is_finite() & jcp[26][28].is_finite()
-            & jcp[26][29].is_finite() & jca[26][0].is_finite() & jcp[27][0].is_finite()
-            & jcp[27][2].is_finite() & jcp[27][3].is_finite() & jcp[27][4].is_finite()
-            & jcp[27][25].is_finite() & jcp[27][27].is_finite() & jcp[27][28].is_finite()
-            & jcp[27][29].is_finite() & jca[27][0].is_finite() & jcp[28][1].is_finite()
-            & jcp[28][2].is_finite() & jcp[28][3].is_finite() & jcp[28][4].is_finite()
-            & jcp[28][26].is_finite() & jcp[28][27].is_finite() & jcp[28][28].is_finite()
-            & jcp[28][29].is_finite() & jca[28][0].is_finite() & jcp[29][1].is_finite()
-            & jcp[29][2].is_finite() & jcp[29][3].is_finite() & jcp[29][4].is_finite()
-            & jcp[29][26].is_finite() & jcp[29][27].is_finite() & jcp[29][28].is_finite()
-            & jcp[29][29].is_finite() & jca[29][0].is_finite())
-        {
-            return Err(::mechgen_runtime::Singular::non_finite());
-        }
-        let scale = (((((((((jcp[0][1].abs()).max(jcp[0][2].abs()))
-            .max((jcp[0][3].abs()).max(jcp[0][4].abs())))
-            .max(
-                ((jcp[0][6].abs()).max(jcp[0][7].abs()))
-                    .max((jcp[0][8].abs()).max(jcp[0][9].abs())),
-            ))
-            .max(
-                (((jcp[1][0].abs()).max(jcp[1][1].abs()))
-                    .max((jcp[1][2].abs()).max(jcp[1][3].abs())))
-                    .max(
-                        ((jcp[1][4].abs()).max(jcp[1][5].abs()))
-                            .max((jcp[1][6].abs()).max(jcp[1][7].abs())),
-                    ),
-            ))
-            .max(
-                ((((jcp[1][8].abs()).max(jcp[1][9].abs()))
-                    .max((jcp[2][0].abs()).max(jcp[2][1].abs())))
-                    .max(
-                        ((jcp[2][2].abs()).max(jcp[2][3].abs()))
-                            .max((jcp[2][4].abs()).max(jcp[2][5].abs())),
-                    ))
-                    .max(
-                        (((jcp[2][6].abs()).max(jcp[2][7].abs()))
-                            .max((jcp[2][8].abs()).max(jcp[2][9].abs())))
-                            .max(
-                                ((jcp[3][0].abs()).max(jcp[3][2].abs()))
-                                    .max((jcp[3][3].abs()).max(jcp[3][4].abs())),
-                            ),
-                    ),
-            ))
-            .max(
-                (((((jcp[3][5].abs()).max(jcp[3][7].abs()))
-                    .max((jcp[3][8].abs()).max(jcp[3][9].abs())))
-                    .max(
-                        ((jcp[4][1].abs()).max(jcp[4][2].abs()))
-                            .max((jcp[4][3].abs()).max(jcp[4][4].abs())),
-                    ))
-                    .max(
-                        (((jcp[4][6].abs()).max(jcp[4][7].abs()))
-                            .max((jcp[4][8].abs()).max(jcp[4][9].abs())))
-                            .max(
-                                ((jcp[5][1].abs()).max(jcp[5][2].abs()))
-                                    .max((jcp[5][3].abs()).max(jcp[5][4].abs())),
-                            ),
-                    ))
-                    .max(
-                        ((((jcp[5][6].abs()).max(jcp[5][7].abs()))
-                            .max((jcp[5][8].abs()).max(jcp[5][9].abs())))
-                            .max(
-                                ((jcp[6][1].abs()).max(jcp[6][2].abs()))
-                                    .max((jcp[6][3].abs()).max(jcp[6][4].abs())),
-                            ))
-                            .max(
-                                (((jcp[6][11].abs()).max(jcp[6][12].abs()))
-                                    .max((jcp[6][13].abs()).max(jcp[6][14].abs())))
-                                    .max(
-                                        ((jcp[7][0].abs()).max(jcp[7][1].abs()))
-                                            .max((jcp[7][2].abs()).max(jcp[7][3].abs())),
-                                    ),
-                            ),
-                    ),
-            ))
-            .max(
-                ((((((jcp[7][4].abs()).max(jcp[7][10].abs()))
-                    .max((jcp[7][11].abs()).max(jcp[7][12].abs())))
-                    .max(
-                        ((jcp[7][13].abs()).max(jcp[7][14].abs()))
-                            .max((jcp[8][0].abs()).max(jcp[8][1].abs())),
-                    ))
-                    .max(
-                        (((jcp[8][2].abs()).max(jcp[8][3].abs()))
-                            .max((jcp[8][4].abs()).max(jcp[8][10].abs())))
-                            .max(
-                                ((jcp[8][11].abs()).max(jcp[8][12].abs()))
-                                    .max((jcp[8][13].abs()).max(jcp[8][14].abs())),
-                            ),
-                    ))
-                    .max(
-                        ((((jcp[9][0].abs()).max(jcp[9][2].abs()))
-                            .max((jcp[9][3].abs()).max(jcp[9][4].abs())))
-                            .max(
-                                ((jcp[9][10].abs()).max(jcp[9][12].abs()))
-                                    .max((jcp[9][13].abs()).max(jcp[9][14].abs())),
-                            ))
-                            .max(
-                                (((jcp[10][1].abs()).max(jcp[10][2].abs()))
-                                    .max((jcp[10][3].abs()).max(jcp[10][4].abs())))
-                                    .max(
-                                        ((jcp[10][11].abs()).max(jcp[10][12].abs()))
-                                            .max((jcp[10][13].abs()).max(jcp[10][14].abs())),
-                                    ),
-                            ),
-                    ))
-                    .max(
-                        (((((jcp[11][1].abs()).max(jcp[11][2].abs()))
-                            .max((jcp[11][3].abs()).max(jcp[11][4].abs())))
-                            .max(
-                                ((jcp[11][11].abs()).max(jcp[11][12].abs()))
-                                    .max((jcp[11][13].abs()).max(jcp[11][14].abs())),
-                            ))
-                            .max(
-                                (((jcp[12][1].abs()).max(jcp[12][2].abs()))
-                                    .max((jcp[12][3].abs()).max(jcp[12][4].abs())))
-                                    .max(
-                                        ((jcp[12][16].abs()).max(jcp[12][17].abs()))
-                                            .max((jcp[12][18].abs()).max(jcp[12][19].abs())),
-                                    ),
-                            ))
-                            .max(
-                                ((((jcp[13][0].abs()).max(jcp[13][1].abs()))
-                                    .max((jcp[13][2].abs()).max(jcp[13][3].abs())))
-                                    .max(
-                                        ((jcp[13][4].abs()).max(jcp[13][15].abs()))
-                                            .max((jcp[13][16].abs()).max(jcp[13][17].abs())),
-                                    ))
-                                    .max(
-                                        (((jcp[13][18].abs()).max(jcp[13][19].abs()))
-                                            .max((jcp[14][0].abs()).max(jcp[14][1].abs())))
-                                            .max(
-                                                ((jcp[14][2].abs()).max(jcp[14][3].abs()))
-                                                    .max((jcp[14][4].abs()).max(jcp[14][15].abs())),
-                                            ),
-                                    ),
-                            ),
-                    ),
-            ))
-            .max(
-                (((((((jcp[14][16].abs()).max(jcp[14][17].abs()))
-                    .max((jcp[14][18].abs()).max(jcp[14][19].abs())))
-                    .max(
-                        ((jcp[15][0].abs()).max(jcp[15][2].abs()))
-                            .max((jcp[15][3].abs()).max(jcp[15][4].abs())),
-                    ))
-                    .max(
-                        (((jcp[15][15].abs()).max(jcp[15][17].abs()))
-                            .max((jcp[15][18].abs()).max(jcp[15][19].abs())))
-                            .max(
-                                ((jcp[16][1].abs()).max(jcp[16][2].abs()))
-                                    .max((jcp[16][3].abs()).max(jcp[16][4].abs())),
-                            ),
-                    ))
-                    .max(
-                        ((((jcp[16][16].abs()).max(jcp[16][17].abs()))
-                            .max((jcp[16][18].abs()).max(jcp[16][19].abs())))
-                            .max(
-                                ((jcp[17][1].abs()).max(jcp[17][2].abs()))
-                                    .max((jcp[17][3].abs()).max(jcp[17][4].abs())),
-                            ))
-                            .max(
-                                (((jcp[17][16].abs()).max(jcp[17][17].abs()))
-                                    .max((jcp[17][18].abs()).max(jcp[17][19].abs())))
-                                    .max(
-                                        ((jcp[18][1].abs()).max(jcp[18][2].abs()))
-                                            .max((jcp[18][3].abs()).max(jcp[18][4].abs())),
-                                    ),
-                            ),
-                    ))
-                    .max(
-                        (((((jcp[18][21].abs()).max(jcp[18][22].abs()))
-                            .max((jcp[18][23].abs()).max(jcp[18][24].abs())))
-                            .max(
-                                ((jcp[19][0].abs()).max(jcp[19][1].abs()))
-                                    .max((jcp[19][2].abs()).max(jcp[19][3].abs())),
-                            ))
-                            .max(
-                                (((jcp[19][4].abs()).max(jcp[19][20].abs()))
-                                    .max((jcp[19][21].abs()).max(jcp[19][22].abs())))
-                                    .max(
-                                        ((jcp[19][23].abs()).max(jcp[19][24].abs()))
-                                            .max((jcp[20][0].abs()).max(jcp[20][1].abs())),
-                                    ),
-                            ))
-                            .max(
-                                ((((jcp[20][2].abs()).max(jcp[20][3].abs()))
-                                    .max((jcp[20][4].abs()).max(jcp[20][20].abs())))
-                                    .max(
-                                        ((jcp[20][21].abs()).max(jcp[20][22].abs()))
-                                            .max((jcp[20][23].abs()).max(jcp[20][24].abs())),
-                                    ))
-                                    .max(
-                                        (((jcp[21][0].abs()).max(jcp[21][2].abs()))
-                                            .max((jcp[21][3].abs()).max(jcp[21][4].abs())))
-                                            .max(
-                                                ((jcp[21][20].abs()).max(jcp[21][22].abs()))
-                                                    .max((jcp[21][23].abs()).max(jcp[21][24].abs())),
-                                            ),
-                                    ),
-                            ),
-                    ))
-                    .max(
-                        ((((((jcp[22][1].abs()).max(jcp[22][2].abs()))
-                            .max((jcp[22][3].abs()).max(jcp[22][4].abs())))
-                            .max(
-                                ((jcp[22][21].abs()).max(jcp[22][22].abs()))
-                                    .max((jcp[22][23].abs()).max(jcp[22][24].abs())),
-                            ))
-                            .max(
-                                (((jcp[23][1].abs()).max(jcp[23][2].abs()))
-                                    .max((jcp[23][3].abs()).max(jcp[23][4].abs())))
-                                    .max(
-                                        ((jcp[23][21].abs()).max(jcp[23][22].abs()))
-                                            .max((jcp[23][23].abs()).max(jcp[23][24].abs())),
-                                    ),
-                            ))
-                            .max(
-                                ((((jcp[24][1].abs()).max(jcp[24][2].abs()))
-                                    .max((jcp[24][3].abs()).max(jcp[24][4].abs())))
-                                    .max(
-                                        ((jcp[24][26].abs()).max(jcp[24][27].abs()))
-                                            .max((jcp[24][28].abs()).max(jcp[24][29].abs())),
-                                    ))
-                                    .max(
-                                        (((jcp[25][0].abs()).max(jcp[25][1].abs()))
-                                            .max((jcp[25][2].abs()).max(jcp[25][3].abs())))
-                                            .max(
-                                                ((jcp[25][4].abs()).max(jcp[25][25].abs()))
-                                                    .max((jcp[25][26].abs()).max(jcp[25][27].abs())),
-                                            ),
-                                    ),
-                            ))
-                            .max(
-                                (((((jcp[25][28].abs()).max(jcp[25][29].abs()))
-                                    .max((jcp[26][0].abs()).max(jcp[26][1].abs())))
-                                    .max(
-                                        ((jcp[26][2].abs()).max(jcp[26][3].abs()))
-                                            .max((jcp[26][4].abs()).max(jcp[26][25].abs())),
-                                    ))
-                                    .max(
-                                        (((jcp[26][26].abs()).max(jcp[26][27].abs()))
-                                            .max((jcp[26][28].abs()).max(jcp[26][29].abs())))
-                                            .max(
-                                                ((jcp[27][0].abs()).max(jcp[27][2].abs()))
-                                                    .max((jcp[27][3].abs()).max(jcp[27][4].abs())),
-                                            ),
-                                    ))
-                                    .max(
-                                        ((((jcp[27][25].abs()).max(jcp[27][27].abs()))
-                                            .max((jcp[27][28].abs()).max(jcp[27][29].abs())))
-                                            .max(
-                                                ((jcp[28][1].abs()).max(jcp[28][2].abs()))
-                                                    .max((jcp[28][3].abs()).max(jcp[28][4].abs())),
-                                            ))
-                                            .max(
-                                                (((jcp[28][26].abs()).max(jcp[28][27].abs()))
-                                                    .max((jcp[28][28].abs()).max(jcp[28][29].abs())))
-                                                    .max(
-                                                        ((jcp[29][1].abs()).max(jcp[29][2].abs()))
-                                                            .max((jcp[29][3].abs()).max(jcp[29][4].abs())),
-                                                    ),
-                                            ),
-                                    ),
-                            ),
-                    ),
-            ))
-            .max(
-                ((jcp[29][26].abs()).max(jcp[29][27].abs()))
-                    .max((jcp[29][28].abs()).max(jcp[29][29].abs())),
-            );
-        let tol = T::from_f64(30.0) * T::EPSILON * scale;
-        let mut a1_0 = jcp[1][0];
-        let mut a1_1 = jcp[1][1];
-        let mut a1_2 = jcp[1][2];
-        let mut a1_3 = jcp[1][3];
-        let mut a1_4 = jcp[1][4];
-        let mut a1_5 = jcp[1][5];
-        let mut a1_6 = jcp[1][6];
-        let mut a1_7 = jcp[1][7];
-        let mut a1_8 = jcp[1][8];
-        let mut a1_9 = jcp[1][9];
-        let mut b1_0 = jca[1][0];
-        let mut a2_0 = jcp[2][0];
-        let mut a2_1 = jcp[2][1];
-        let mut a2_2 = jcp[2][2];
-        let mut a2_3 = jcp[2][3];
-        let mut a2_4 = jcp[2][4];
-        let mut a2_5 = jcp[2][5];
-        let mut a2_6 = jcp[2][6];
-        let mut a2_7 = jcp[2][7];
-        let mut a2_8 = jcp[2][8];
-        let mut a2_9 = jcp[2][9];
-        let mut b2_0 = jca[2][0];
-        let mut a3_0 = jcp[3][0];
-        let mut a3_2 = jcp[3][2];
-        let mut a3_3 = jcp[3][3];
-        let mut a3_4 = jcp[3][4];
-        let mut a3_5 = jcp[3][5];
-        let mut a3_7 = jcp[3][7];
-        let mut a3_8 = jcp[3][8];
-        let mut a3_9 = jcp[3][9];
-        let mut b3_0 = jca[3][0];
-        let mut a3_1 = T::ZERO;
-        let mut a3_6 = T::ZERO;
-        let swap = a2_5.abs() > a1_5.abs();
-        let (mut a1_0, mut a2_0) = if swap { (a2_0, a1_0) } else { (a1_0, a2_0) };
-        let (mut a1_1, mut a2_1) = if swap { (a2_1, a1_1) } else { (a1_1, a2_1) };
-        let (mut a1_2, mut a2_2) = if swap { (a2_2, a1_2) } else { (a1_2, a2_2) };
-        let (mut a1_3, mut a2_3) = if swap { (a2_3, a1_3) } else { (a1_3, a2_3) };
-        let (mut a1_4, mut a2_4) = if swap { (a2_4, a1_4) } else { (a1_4, a2_4) };
-        let (mut a1_5, mut a2_5) = if swap { (a2_5, a1_5) } else { (a1_5, a2_5) };
-        let (mut a1_6, mut a2_6) = if swap { (a2_6, a1_6) } else { (a1_6, a2_6) };
-        let (mut a1_7, mut a2_7) = if swap { (a2_7, a1_7) } else { (a1_7, a2_7) };
-        let (mut a1_8, mut a2_8) = if swap { (a2_8, a1_8) } else { (a1_8, a2_8) };
-        let (mut a1_9, mut a2_9) = if swap { (a2_9, a1_9) } else { (a1_9, a2_9) };
-        let (mut b1_0, mut b2_0) = if swap { (b2_0, b1_0) } else { (b1_0, b2_0) };
-        let swap = a3_5.abs() > a1_5.abs();
-        let (mut a1_0, mut a3_0) = if swap { (a3_0, a1_0) } else { (a1_0, a3_0) };
-        let (mut a1_1, mut a3_1) = if swap { (a3_1, a1_1) } else { (a1_1, a3_1) };
-        let (mut a1_2, mut a3_2) = if swap { (a3_2, a1_2) } else { (a1_2, a3_2) };
-        let (mut a1_3, mut a3_3) = if swap { (a3_3, a1_3) } else { (a1_3, a3_3) };
-        let (mut a1_4, mut a3_4) = if swap { (a3_4, a1_4) } else { (a1_4, a3_4) };
-        let (mut a1_5, mut a3_5) = if swap { (a3_5, a1_5) } else { (a1_5, a3_5) };
-        let (mut a1_6, mut a3_6) = if swap { (a3_6, a1_6) } else { (a1_6, a3_6) };
-        let (mut a1_7, mut a3_7) = if swap { (a3_7, a1_7) } else { (a1_7, a3_7) };
-        let (mut a1_8, mut a3_8) = if swap { (a3_8, a1_8) } else { (a1_8, a3_8) };
-        let (mut a1_9, mut a3_9) = if swap { (a3_9, a1_9) } else { (a1_9, a3_9) };
-        let (mut b1_0, mut b3_0) = if swap { (b3_0, b1_0) } else { (b1_0, b3_0) };
-        let m = a1_5.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 0,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv0 = T::ONE / a1_5;
-        let l0_2 = a2_5 * inv0;
-        a2_0 = a2_0 - l0_2 * a1_0;
-        a2_1 = a2_1 - l0_2 * a1_1;
-        a2_2 = a2_2 - l0_2 * a1_2;
-        a2_3 = a2_3 - l0_2 * a1_3;
-        a2_4 = a2_4 - l0_2 * a1_4;
-        a2_6 = a2_6 - l0_2 * a1_6;
-        a2_7 = a2_7 - l0_2 * a1_7;
-        a2_8 = a2_8 - l0_2 * a1_8;
-        a2_9 = a2_9 - l0_2 * a1_9;
-        b2_0 = b2_0 - l0_2 * b1_0;
-        let l0_3 = a3_5 * inv0;
-        a3_0 = a3_0 - l0_3 * a1_0;
-        a3_1 = a3_1 - l0_3 * a1_1;
-        a3_2 = a3_2 - l0_3 * a1_2;
-        a3_3 = a3_3 - l0_3 * a1_3;
-        a3_4 = a3_4 - l0_3 * a1_4;
-        a3_6 = a3_6 - l0_3 * a1_6;
-        a3_7 = a3_7 - l0_3 * a1_7;
-        a3_8 = a3_8 - l0_3 * a1_8;
-        a3_9 = a3_9 - l0_3 * a1_9;
-        b3_0 = b3_0 - l0_3 * b1_0;
-        let mut a7_0 = jcp[7][0];
-        let mut a7_1 = jcp[7][1];
-        let mut a7_2 = jcp[7][2];
-        let mut a7_3 = jcp[7][3];
-        let mut a7_4 = jcp[7][4];
-        let mut a7_10 = jcp[7][10];
-        let mut a7_11 = jcp[7][11];
-        let mut a7_12 = jcp[7][12];
-        let mut a7_13 = jcp[7][13];
-        let mut a7_14 = jcp[7][14];
-        let mut b7_0 = jca[7][0];
-        let mut a8_0 = jcp[8][0];
-        let mut a8_1 = jcp[8][1];
-        let mut a8_2 = jcp[8][2];
-        let mut a8_3 = jcp[8][3];
-        let mut a8_4 = jcp[8][4];
-        let mut a8_10 = jcp[8][10];
-        let mut a8_11 = jcp[8][11];
-        let mut a8_12 = jcp[8][12];
-        let mut a8_13 = jcp[8][13];
-        let mut a8_14 = jcp[8][14];
-        let mut b8_0 = jca[8][0];
-        let mut a9_0 = jcp[9][0];
-        let mut a9_2 = jcp[9][2];
-        let mut a9_3 = jcp[9][3];
-        let mut a9_4 = jcp[9][4];
-        let mut a9_10 = jcp[9][10];
-        let mut a9_12 = jcp[9][12];
-        let mut a9_13 = jcp[9][13];
-        let mut a9_14 = jcp[9][14];
-        let mut b9_0 = jca[9][0];
-        let mut a9_1 = T::ZERO;
-        let mut a9_11 = T::ZERO;
-        let swap = a8_10.abs() > a7_10.abs();
-        let (mut a7_0, mut a8_0) = if swap { (a8_0, a7_0) } else { (a7_0, a8_0) };
-        let (mut a7_1, mut a8_1) = if swap { (a8_1, a7_1) } else { (a7_1, a8_1) };
-        let (mut a7_2, mut a8_2) = if swap { (a8_2, a7_2) } else { (a7_2, a8_2) };
-        let (mut a7_3, mut a8_3) = if swap { (a8_3, a7_3) } else { (a7_3, a8_3) };
-        let (mut a7_4, mut a8_4) = if swap { (a8_4, a7_4) } else { (a7_4, a8_4) };
-        let (mut a7_10, mut a8_10) = if swap { (a8_10, a7_10) } else { (a7_10, a8_10) };
-        let (mut a7_11, mut a8_11) = if swap { (a8_11, a7_11) } else { (a7_11, a8_11) };
-        let (mut a7_12, mut a8_12) = if swap { (a8_12, a7_12) } else { (a7_12, a8_12) };
-        let (mut a7_13, mut a8_13) = if swap { (a8_13, a7_13) } else { (a7_13, a8_13) };
-        let (mut a7_14, mut a8_14) = if swap { (a8_14, a7_14) } else { (a7_14, a8_14) };
-        let (mut b7_0, mut b8_0) = if swap { (b8_0, b7_0) } else { (b7_0, b8_0) };
-        let swap = a9_10.abs() > a7_10.abs();
-        let (mut a7_0, mut a9_0) = if swap { (a9_0, a7_0) } else { (a7_0, a9_0) };
-        let (mut a7_1, mut a9_1) = if swap { (a9_1, a7_1) } else { (a7_1, a9_1) };
-        let (mut a7_2, mut a9_2) = if swap { (a9_2, a7_2) } else { (a7_2, a9_2) };
-        let (mut a7_3, mut a9_3) = if swap { (a9_3, a7_3) } else { (a7_3, a9_3) };
-        let (mut a7_4, mut a9_4) = if swap { (a9_4, a7_4) } else { (a7_4, a9_4) };
-        let (mut a7_10, mut a9_10) = if swap { (a9_10, a7_10) } else { (a7_10, a9_10) };
-        let (mut a7_11, mut a9_11) = if swap { (a9_11, a7_11) } else { (a7_11, a9_11) };
-        let (mut a7_12, mut a9_12) = if swap { (a9_12, a7_12) } else { (a7_12, a9_12) };
-        let (mut a7_13, mut a9_13) = if swap { (a9_13, a7_13) } else { (a7_13, a9_13) };
-        let (mut a7_14, mut a9_14) = if swap { (a9_14, a7_14) } else { (a7_14, a9_14) };
-        let (mut b7_0, mut b9_0) = if swap { (b9_0, b7_0) } else { (b7_0, b9_0) };
-        let m = a7_10.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 1,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv1 = T::ONE / a7_10;
-        let l1_8 = a8_10 * inv1;
-        a8_0 = a8_0 - l1_8 * a7_0;
-        a8_1 = a8_1 - l1_8 * a7_1;
-        a8_2 = a8_2 - l1_8 * a7_2;
-        a8_3 = a8_3 - l1_8 * a7_3;
-        a8_4 = a8_4 - l1_8 * a7_4;
-        a8_11 = a8_11 - l1_8 * a7_11;
-        a8_12 = a8_12 - l1_8 * a7_12;
-        a8_13 = a8_13 - l1_8 * a7_13;
-        a8_14 = a8_14 - l1_8 * a7_14;
-        b8_0 = b8_0 - l1_8 * b7_0;
-        let l1_9 = a9_10 * inv1;
-        a9_0 = a9_0 - l1_9 * a7_0;
-        a9_1 = a9_1 - l1_9 * a7_1;
-        a9_2 = a9_2 - l1_9 * a7_2;
-        a9_3 = a9_3 - l1_9 * a7_3;
-        a9_4 = a9_4 - l1_9 * a7_4;
-        a9_11 = a9_11 - l1_9 * a7_11;
-        a9_12 = a9_12 - l1_9 * a7_12;
-        a9_13 = a9_13 - l1_9 * a7_13;
-        a9_14 = a9_14 - l1_9 * a7_14;
-        b9_0 = b9_0 - l1_9 * b7_0;
-        let mut a13_0 = jcp[13][0];
-        let mut a13_1 = jcp[13][1];
-        let mut a13_2 = jcp[13][2];
-        let mut a13_3 = jcp[13][3];
-        let mut a13_4 = jcp[13][4];
-        let mut a13_15 = jcp[13][15];
-        let mut a13_16 = jcp[13][16];
-        let mut a13_17 = jcp[13][17];
-        let mut a13_18 = jcp[13][18];
-        let mut a13_19 = jcp[13][19];
-        let mut b13_0 = jca[13][0];
-        let mut a14_0 = jcp[14][0];
-        let mut a14_1 = jcp[14][1];
-        let mut a14_2 = jcp[14][2];
-        let mut a14_3 = jcp[14][3];
-        let mut a14_4 = jcp[14][4];
-        let mut a14_15 = jcp[14][15];
-        let mut a14_16 = jcp[14][16];
-        let mut a14_17 = jcp[14][17];
-        let mut a14_18 = jcp[14][18];
-        let mut a14_19 = jcp[14][19];
-        let mut b14_0 = jca[14][0];
-        let mut a15_0 = jcp[15][0];
-        let mut a15_2 = jcp[15][2];
-        let mut a15_3 = jcp[15][3];
-        let mut a15_4 = jcp[15][4];
-        let mut a15_15 = jcp[15][15];
-        let mut a15_17 = jcp[15][17];
-        let mut a15_18 = jcp[15][18];
-        let mut a15_19 = jcp[15][19];
-        let mut b15_0 = jca[15][0];
-        let mut a15_1 = T::ZERO;
-        let mut a15_16 = T::ZERO;
-        let swap = a14_15.abs() > a13_15.abs();
-        let (mut a13_0, mut a14_0) = if swap { (a14_0, a13_0) } else { (a13_0, a14_0) };
-        let (mut a13_1, mut a14_1) = if swap { (a14_1, a13_1) } else { (a13_1, a14_1) };
-        let (mut a13_2, mut a14_2) = if swap { (a14_2, a13_2) } else { (a13_2, a14_2) };
-        let (mut a13_3, mut a14_3) = if swap { (a14_3, a13_3) } else { (a13_3, a14_3) };
-        let (mut a13_4, mut a14_4) = if swap { (a14_4, a13_4) } else { (a13_4, a14_4) };
-        let (mut a13_15, mut a14_15) = if swap {
-            (a14_15, a13_15)
-        } else {
-            (a13_15, a14_15)
-        };
-        let (mut a13_16, mut a14_16) = if swap {
-            (a14_16, a13_16)
-        } else {
-            (a13_16, a14_16)
-        };
-        let (mut a13_17, mut a14_17) = if swap {
-            (a14_17, a13_17)
-        } else {
-            (a13_17, a14_17)
-        };
-        let (mut a13_18, mut a14_18) = if swap {
-            (a14_18, a13_18)
-        } else {
-            (a13_18, a14_18)
-        };
-        let (mut a13_19, mut a14_19) = if swap {
-            (a14_19, a13_19)
-        } else {
-            (a13_19, a14_19)
-        };
-        let (mut b13_0, mut b14_0) = if swap { (b14_0, b13_0) } else { (b13_0, b14_0) };
-        let swap = a15_15.abs() > a13_15.abs();
-        let (mut a13_0, mut a15_0) = if swap { (a15_0, a13_0) } else { (a13_0, a15_0) };
-        let (mut a13_1, mut a15_1) = if swap { (a15_1, a13_1) } else { (a13_1, a15_1) };
-        let (mut a13_2, mut a15_2) = if swap { (a15_2, a13_2) } else { (a13_2, a15_2) };
-        let (mut a13_3, mut a15_3) = if swap { (a15_3, a13_3) } else { (a13_3, a15_3) };
-        let (mut a13_4, mut a15_4) = if swap { (a15_4, a13_4) } else { (a13_4, a15_4) };
-        let (mut a13_15, mut a15_15) = if swap {
-            (a15_15, a13_15)
-        } else {
-            (a13_15, a15_15)
-        };
-        let (mut a13_16, mut a15_16) = if swap {
-            (a15_16, a13_16)
-        } else {
-            (a13_16, a15_16)
-        };
-        let (mut a13_17, mut a15_17) = if swap {
-            (a15_17, a13_17)
-        } else {
-            (a13_17, a15_17)
-        };
-        let (mut a13_18, mut a15_18) = if swap {
-            (a15_18, a13_18)
-        } else {
-            (a13_18, a15_18)
-        };
-        let (mut a13_19, mut a15_19) = if swap {
-            (a15_19, a13_19)
-        } else {
-            (a13_19, a15_19)
-        };
-        let (mut b13_0, mut b15_0) = if swap { (b15_0, b13_0) } else { (b13_0, b15_0) };
-        let m = a13_15.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 2,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv2 = T::ONE / a13_15;
-        let l2_14 = a14_15 * inv2;
-        a14_0 = a14_0 - l2_14 * a13_0;
-        a14_1 = a14_1 - l2_14 * a13_1;
-        a14_2 = a14_2 - l2_14 * a13_2;
-        a14_3 = a14_3 - l2_14 * a13_3;
-        a14_4 = a14_4 - l2_14 * a13_4;
-        a14_16 = a14_16 - l2_14 * a13_16;
-        a14_17 = a14_17 - l2_14 * a13_17;
-        a14_18 = a14_18 - l2_14 * a13_18;
-        a14_19 = a14_19 - l2_14 * a13_19;
-        b14_0 = b14_0 - l2_14 * b13_0;
-        let l2_15 = a15_15 * inv2;
-        a15_0 = a15_0 - l2_15 * a13_0;
-        a15_1 = a15_1 - l2_15 * a13_1;
-        a15_2 = a15_2 - l2_15 * a13_2;
-        a15_3 = a15_3 - l2_15 * a13_3;
-        a15_4 = a15_4 - l2_15 * a13_4;
-        a15_16 = a15_16 - l2_15 * a13_16;
-        a15_17 = a15_17 - l2_15 * a13_17;
-        a15_18 = a15_18 - l2_15 * a13_18;
-        a15_19 = a15_19 - l2_15 * a13_19;
-        b15_0 = b15_0 - l2_15 * b13_0;
-        let mut a19_0 = jcp[19][0];
-        let mut a19_1 = jcp[19][1];
-        let mut a19_2 = jcp[19][2];
-        let mut a19_3 = jcp[19][3];
-        let mut a19_4 = jcp[19][4];
-        let mut a19_20 = jcp[19][20];
-        let mut a19_21 = jcp[19][21];
-        let mut a19_22 = jcp[19][22];
-        let mut a19_23 = jcp[19][23];
-        let mut a19_24 = jcp[19][24];
-        let mut b19_0 = jca[19][0];
-        let mut a20_0 = jcp[20][0];
-        let mut a20_1 = jcp[20][1];
-        let mut a20_2 = jcp[20][2];
-        let mut a20_3 = jcp[20][3];
-        let mut a20_4 = jcp[20][4];
-        let mut a20_20 = jcp[20][20];
-        let mut a20_21 = jcp[20][21];
-        let mut a20_22 = jcp[20][22];
-        let mut a20_23 = jcp[20][23];
-        let mut a20_24 = jcp[20][24];
-        let mut b20_0 = jca[20][0];
-        let mut a21_0 = jcp[21][0];
-        let mut a21_2 = jcp[21][2];
-        let mut a21_3 = jcp[21][3];
-        let mut a21_4 = jcp[21][4];
-        let mut a21_20 = jcp[21][20];
-        let mut a21_22 = jcp[21][22];
-        let mut a21_23 = jcp[21][23];
-        let mut a21_24 = jcp[21][24];
-        let mut b21_0 = jca[21][0];
-        let mut a21_1 = T::ZERO;
-        let mut a21_21 = T::ZERO;
-        let swap = a20_20.abs() > a19_20.abs();
-        let (mut a19_0, mut a20_0) = if swap { (a20_0, a19_0) } else { (a19_0, a20_0) };
-        let (mut a19_1, mut a20_1) = if swap { (a20_1, a19_1) } else { (a19_1, a20_1) };
-        let (mut a19_2, mut a20_2) = if swap { (a20_2, a19_2) } else { (a19_2, a20_2) };
-        let (mut a19_3, mut a20_3) = if swap { (a20_3, a19_3) } else { (a19_3, a20_3) };
-        let (mut a19_4, mut a20_4) = if swap { (a20_4, a19_4) } else { (a19_4, a20_4) };
-        let (mut a19_20, mut a20_20) = if swap {
-            (a20_20, a19_20)
-        } else {
-            (a19_20, a20_20)
-        };
-        let (mut a19_21, mut a20_21) = if swap {
-            (a20_21, a19_21)
-        } else {
-            (a19_21, a20_21)
-        };
-        let (mut a19_22, mut a20_22) = if swap {
-            (a20_22, a19_22)
-        } else {
-            (a19_22, a20_22)
-        };
-        let (mut a19_23, mut a20_23) = if swap {
-            (a20_23, a19_23)
-        } else {
-            (a19_23, a20_23)
-        };
-        let (mut a19_24, mut a20_24) = if swap {
-            (a20_24, a19_24)
-        } else {
-            (a19_24, a20_24)
-        };
-        let (mut b19_0, mut b20_0) = if swap { (b20_0, b19_0) } else { (b19_0, b20_0) };
-        let swap = a21_20.abs() > a19_20.abs();
-        let (mut a19_0, mut a21_0) = if swap { (a21_0, a19_0) } else { (a19_0, a21_0) };
-        let (mut a19_1, mut a21_1) = if swap { (a21_1, a19_1) } else { (a19_1, a21_1) };
-        let (mut a19_2, mut a21_2) = if swap { (a21_2, a19_2) } else { (a19_2, a21_2) };
-        let (mut a19_3, mut a21_3) = if swap { (a21_3, a19_3) } else { (a19_3, a21_3) };
-        let (mut a19_4, mut a21_4) = if swap { (a21_4, a19_4) } else { (a19_4, a21_4) };
-        let (mut a19_20, mut a21_20) = if swap {
-            (a21_20, a19_20)
-        } else {
-            (a19_20, a21_20)
-        };
-        let (mut a19_21, mut a21_21) = if swap {
-            (a21_21, a19_21)
-        } else {
-            (a19_21, a21_21)
-        };
-        let (mut a19_22, mut a21_22) = if swap {
-            (a21_22, a19_22)
-        } else {
-            (a19_22, a21_22)
-        };
-        let (mut a19_23, mut a21_23) = if swap {
-            (a21_23, a19_23)
-        } else {
-            (a19_23, a21_23)
-        };
-        let (mut a19_24, mut a21_24) = if swap {
-            (a21_24, a19_24)
-        } else {
-            (a19_24, a21_24)
-        };
-        let (mut b19_0, mut b21_0) = if swap { (b21_0, b19_0) } else { (b19_0, b21_0) };
-        let m = a19_20.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 3,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv3 = T::ONE / a19_20;
-        let l3_20 = a20_20 * inv3;
-        a20_0 = a20_0 - l3_20 * a19_0;
-        a20_1 = a20_1 - l3_20 * a19_1;
-        a20_2 = a20_2 - l3_20 * a19_2;
-        a20_3 = a20_3 - l3_20 * a19_3;
-        a20_4 = a20_4 - l3_20 * a19_4;
-        a20_21 = a20_21 - l3_20 * a19_21;
-        a20_22 = a20_22 - l3_20 * a19_22;
-        a20_23 = a20_23 - l3_20 * a19_23;
-        a20_24 = a20_24 - l3_20 * a19_24;
-        b20_0 = b20_0 - l3_20 * b19_0;
-        let l3_21 = a21_20 * inv3;
-        a21_0 = a21_0 - l3_21 * a19_0;
-        a21_1 = a21_1 - l3_21 * a19_1;
-        a21_2 = a21_2 - l3_21 * a19_2;
-        a21_3 = a21_3 - l3_21 * a19_3;
-        a21_4 = a21_4 - l3_21 * a19_4;
-        a21_21 = a21_21 - l3_21 * a19_21;
-        a21_22 = a21_22 - l3_21 * a19_22;
-        a21_23 = a21_23 - l3_21 * a19_23;
-        a21_24 = a21_24 - l3_21 * a19_24;
-        b21_0 = b21_0 - l3_21 * b19_0;
-        let mut a25_0 = jcp[25][0];
-        let mut a25_1 = jcp[25][1];
-        let mut a25_2 = jcp[25][2];
-        let mut a25_3 = jcp[25][3];
-        let mut a25_4 = jcp[25][4];
-        let mut a25_25 = jcp[25][25];
-        let mut a25_26 = jcp[25][26];
-        let mut a25_27 = jcp[25][27];
-        let mut a25_28 = jcp[25][28];
-        let mut a25_29 = jcp[25][29];
-        let mut b25_0 = jca[25][0];
-        let mut a26_0 = jcp[26][0];
-        let mut a26_1 = jcp[26][1];
-        let mut a26_2 = jcp[26][2];
-        let mut a26_3 = jcp[26][3];
-        let mut a26_4 = jcp[26][4];
-        let mut a26_25 = jcp[26][25];
-        let mut a26_26 = jcp[26][26];
-        let mut a26_27 = jcp[26][27];
-        let mut a26_28 = jcp[26][28];
-        let mut a26_29 = jcp[26][29];
-        let mut b26_0 = jca[26][0];
-        let mut a27_0 = jcp[27][0];
-        let mut a27_2 = jcp[27][2];
-        let mut a27_3 = jcp[27][3];
-        let mut a27_4 = jcp[27][4];
-        let mut a27_25 = jcp[27][25];
-        let mut a27_27 = jcp[27][27];
-        let mut a27_28 = jcp[27][28];
-        let mut a27_29 = jcp[27][29];
-        let mut b27_0 = jca[27][0];
-        let mut a27_1 = T::ZERO;
-        let mut a27_26 = T::ZERO;
-        let swap = a26_25.abs() > a25_25.abs();
-        let (mut a25_0, mut a26_0) = if swap { (a26_0, a25_0) } else { (a25_0, a26_0) };
-        let (mut a25_1, mut a26_1) = if swap { (a26_1, a25_1) } else { (a25_1, a26_1) };
-        let (mut a25_2, mut a26_2) = if swap { (a26_2, a25_2) } else { (a25_2, a26_2) };
-        let (mut a25_3, mut a26_3) = if swap { (a26_3, a25_3) } else { (a25_3, a26_3) };
-        let (mut a25_4, mut a26_4) = if swap { (a26_4, a25_4) } else { (a25_4, a26_4) };
-        let (mut a25_25, mut a26_25) = if swap {
-            (a26_25, a25_25)
-        } else {
-            (a25_25, a26_25)
-        };
-        let (mut a25_26, mut a26_26) = if swap {
-            (a26_26, a25_26)
-        } else {
-            (a25_26, a26_26)
-        };
-        let (mut a25_27, mut a26_27) = if swap {
-            (a26_27, a25_27)
-        } else {
-            (a25_27, a26_27)
-        };
-        let (mut a25_28, mut a26_28) = if swap {
-            (a26_28, a25_28)
-        } else {
-            (a25_28, a26_28)
-        };
-        let (mut a25_29, mut a26_29) = if swap {
-            (a26_29, a25_29)
-        } else {
-            (a25_29, a26_29)
-        };
-        let (mut b25_0, mut b26_0) = if swap { (b26_0, b25_0) } else { (b25_0, b26_0) };
-        let swap = a27_25.abs() > a25_25.abs();
-        let (mut a25_0, mut a27_0) = if swap { (a27_0, a25_0) } else { (a25_0, a27_0) };
-        let (mut a25_1, mut a27_1) = if swap { (a27_1, a25_1) } else { (a25_1, a27_1) };
-        let (mut a25_2, mut a27_2) = if swap { (a27_2, a25_2) } else { (a25_2, a27_2) };
-        let (mut a25_3, mut a27_3) = if swap { (a27_3, a25_3) } else { (a25_3, a27_3) };
-        let (mut a25_4, mut a27_4) = if swap { (a27_4, a25_4) } else { (a25_4, a27_4) };
-        let (mut a25_25, mut a27_25) = if swap {
-            (a27_25, a25_25)
-        } else {
-            (a25_25, a27_25)
-        };
-        let (mut a25_26, mut a27_26) = if swap {
-            (a27_26, a25_26)
-        } else {
-            (a25_26, a27_26)
-        };
-        let (mut a25_27, mut a27_27) = if swap {
-            (a27_27, a25_27)
-        } else {
-            (a25_27, a27_27)
-        };
-        let (mut a25_28, mut a27_28) = if swap {
-            (a27_28, a25_28)
-        } else {
-            (a25_28, a27_28)
-        };
-        let (mut a25_29, mut a27_29) = if swap {
-            (a27_29, a25_29)
-        } else {
-            (a25_29, a27_29)
-        };
-        let (mut b25_0, mut b27_0) = if swap { (b27_0, b25_0) } else { (b25_0, b27_0) };
-        let m = a25_25.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 4,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv4 = T::ONE / a25_25;
-        let l4_26 = a26_25 * inv4;
-        a26_0 = a26_0 - l4_26 * a25_0;
-        a26_1 = a26_1 - l4_26 * a25_1;
-        a26_2 = a26_2 - l4_26 * a25_2;
-        a26_3 = a26_3 - l4_26 * a25_3;
-        a26_4 = a26_4 - l4_26 * a25_4;
-        a26_26 = a26_26 - l4_26 * a25_26;
-        a26_27 = a26_27 - l4_26 * a25_27;
-        a26_28 = a26_28 - l4_26 * a25_28;
-        a26_29 = a26_29 - l4_26 * a25_29;
-        b26_0 = b26_0 - l4_26 * b25_0;
-        let l4_27 = a27_25 * inv4;
-        a27_0 = a27_0 - l4_27 * a25_0;
-        a27_1 = a27_1 - l4_27 * a25_1;
-        a27_2 = a27_2 - l4_27 * a25_2;
-        a27_3 = a27_3 - l4_27 * a25_3;
-        a27_4 = a27_4 - l4_27 * a25_4;
-        a27_26 = a27_26 - l4_27 * a25_26;
-        a27_27 = a27_27 - l4_27 * a25_27;
-        a27_28 = a27_28 - l4_27 * a25_28;
-        a27_29 = a27_29 - l4_27 * a25_29;
-        b27_0 = b27_0 - l4_27 * b25_0;
-        let mut a0_1 = jcp[0][1];
-        let mut a0_2 = jcp[0][2];
-        let mut a0_3 = jcp[0][3];
-        let mut a0_4 = jcp[0][4];
-        let mut a0_6 = jcp[0][6];
-        let mut a0_7 = jcp[0][7];
-        let mut a0_8 = jcp[0][8];
-        let mut a0_9 = jcp[0][9];
-        let mut b0_0 = jca[0][0];
-        let mut a4_1 = jcp[4][1];
-        let mut a4_2 = jcp[4][2];
-        let mut a4_3 = jcp[4][3];
-        let mut a4_4 = jcp[4][4];
-        let mut a4_6 = jcp[4][6];
-        let mut a4_7 = jcp[4][7];
-        let mut a4_8 = jcp[4][8];
-        let mut a4_9 = jcp[4][9];
-        let mut b4_0 = jca[4][0];
-        let mut a5_1 = jcp[5][1];
-        let mut a5_2 = jcp[5][2];
-        let mut a5_3 = jcp[5][3];
-        let mut a5_4 = jcp[5][4];
-        let mut a5_6 = jcp[5][6];
-        let mut a5_7 = jcp[5][7];
-        let mut a5_8 = jcp[5][8];
-        let mut a5_9 = jcp[5][9];
-        let mut b5_0 = jca[5][0];
-        let mut a0_0 = T::ZERO;
-        let mut a4_0 = T::ZERO;
-        let mut a5_0 = T::ZERO;
-        let swap = a2_6.abs() > a0_6.abs();
-        let (mut a0_0, mut a2_0) = if swap { (a2_0, a0_0) } else { (a0_0, a2_0) };
-        let (mut a0_1, mut a2_1) = if swap { (a2_1, a0_1) } else { (a0_1, a2_1) };
-        let (mut a0_2, mut a2_2) = if swap { (a2_2, a0_2) } else { (a0_2, a2_2) };
-        let (mut a0_3, mut a2_3) = if swap { (a2_3, a0_3) } else { (a0_3, a2_3) };
-        let (mut a0_4, mut a2_4) = if swap { (a2_4, a0_4) } else { (a0_4, a2_4) };
-        let (mut a0_6, mut a2_6) = if swap { (a2_6, a0_6) } else { (a0_6, a2_6) };
-        let (mut a0_7, mut a2_7) = if swap { (a2_7, a0_7) } else { (a0_7, a2_7) };
-        let (mut a0_8, mut a2_8) = if swap { (a2_8, a0_8) } else { (a0_8, a2_8) };
-        let (mut a0_9, mut a2_9) = if swap { (a2_9, a0_9) } else { (a0_9, a2_9) };
-        let (mut b0_0, mut b2_0) = if swap { (b2_0, b0_0) } else { (b0_0, b2_0) };
-        let swap = a3_6.abs() > a0_6.abs();
-        let (mut a0_0, mut a3_0) = if swap { (a3_0, a0_0) } else { (a0_0, a3_0) };
-        let (mut a0_1, mut a3_1) = if swap { (a3_1, a0_1) } else { (a0_1, a3_1) };
-        let (mut a0_2, mut a3_2) = if swap { (a3_2, a0_2) } else { (a0_2, a3_2) };
-        let (mut a0_3, mut a3_3) = if swap { (a3_3, a0_3) } else { (a0_3, a3_3) };
-        let (mut a0_4, mut a3_4) = if swap { (a3_4, a0_4) } else { (a0_4, a3_4) };
-        let (mut a0_6, mut a3_6) = if swap { (a3_6, a0_6) } else { (a0_6, a3_6) };
-        let (mut a0_7, mut a3_7) = if swap { (a3_7, a0_7) } else { (a0_7, a3_7) };
-        let (mut a0_8, mut a3_8) = if swap { (a3_8, a0_8) } else { (a0_8, a3_8) };
-        let (mut a0_9, mut a3_9) = if swap { (a3_9, a0_9) } else { (a0_9, a3_9) };
-        let (mut b0_0, mut b3_0) = if swap { (b3_0, b0_0) } else { (b0_0, b3_0) };
-        let swap = a4_6.abs() > a0_6.abs();
-        let (mut a0_0, mut a4_0) = if swap { (a4_0, a0_0) } else { (a0_0, a4_0) };
-        let (mut a0_1, mut a4_1) = if swap { (a4_1, a0_1) } else { (a0_1, a4_1) };
-        let (mut a0_2, mut a4_2) = if swap { (a4_2, a0_2) } else { (a0_2, a4_2) };
-        let (mut a0_3, mut a4_3) = if swap { (a4_3, a0_3) } else { (a0_3, a4_3) };
-        let (mut a0_4, mut a4_4) = if swap { (a4_4, a0_4) } else { (a0_4, a4_4) };
-        let (mut a0_6, mut a4_6) = if swap { (a4_6, a0_6) } else { (a0_6, a4_6) };
-        let (mut a0_7, mut a4_7) = if swap { (a4_7, a0_7) } else { (a0_7, a4_7) };
-        let (mut a0_8, mut a4_8) = if swap { (a4_8, a0_8) } else { (a0_8, a4_8) };
-        let (mut a0_9, mut a4_9) = if swap { (a4_9, a0_9) } else { (a0_9, a4_9) };
-        let (mut b0_0, mut b4_0) = if swap { (b4_0, b0_0) } else { (b0_0, b4_0) };
-        let swap = a5_6.abs() > a0_6.abs();
-        let (mut a0_0, mut a5_0) = if swap { (a5_0, a0_0) } else { (a0_0, a5_0) };
-        let (mut a0_1, mut a5_1) = if swap { (a5_1, a0_1) } else { (a0_1, a5_1) };
-        let (mut a0_2, mut a5_2) = if swap { (a5_2, a0_2) } else { (a0_2, a5_2) };
-        let (mut a0_3, mut a5_3) = if swap { (a5_3, a0_3) } else { (a0_3, a5_3) };
-        let (mut a0_4, mut a5_4) = if swap { (a5_4, a0_4) } else { (a0_4, a5_4) };
-        let (mut a0_6, mut a5_6) = if swap { (a5_6, a0_6) } else { (a0_6, a5_6) };
-        let (mut a0_7, mut a5_7) = if swap { (a5_7, a0_7) } else { (a0_7, a5_7) };
-        let (mut a0_8, mut a5_8) = if swap { (a5_8, a0_8) } else { (a0_8, a5_8) };
-        let (mut a0_9, mut a5_9) = if swap { (a5_9, a0_9) } else { (a0_9, a5_9) };
-        let (mut b0_0, mut b5_0) = if swap { (b5_0, b0_0) } else { (b0_0, b5_0) };
-        let m = a0_6.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 5,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv5 = T::ONE / a0_6;
-        let l5_2 = a2_6 * inv5;
-        a2_0 = a2_0 - l5_2 * a0_0;
-        a2_1 = a2_1 - l5_2 * a0_1;
-        a2_2 = a2_2 - l5_2 * a0_2;
-        a2_3 = a2_3 - l5_2 * a0_3;
-        a2_4 = a2_4 - l5_2 * a0_4;
-        a2_7 = a2_7 - l5_2 * a0_7;
-        a2_8 = a2_8 - l5_2 * a0_8;
-        a2_9 = a2_9 - l5_2 * a0_9;
-        b2_0 = b2_0 - l5_2 * b0_0;
-        let l5_3 = a3_6 * inv5;
-        a3_0 = a3_0 - l5_3 * a0_0;
-        a3_1 = a3_1 - l5_3 * a0_1;
-        a3_2 = a3_2 - l5_3 * a0_2;
-        a3_3 = a3_3 - l5_3 * a0_3;
-        a3_4 = a3_4 - l5_3 * a0_4;
-        a3_7 = a3_7 - l5_3 * a0_7;
-        a3_8 = a3_8 - l5_3 * a0_8;
-        a3_9 = a3_9 - l5_3 * a0_9;
-        b3_0 = b3_0 - l5_3 * b0_0;
-        let l5_4 = a4_6 * inv5;
-        a4_0 = a4_0 - l5_4 * a0_0;
-        a4_1 = a4_1 - l5_4 * a0_1;
-        a4_2 = a4_2 - l5_4 * a0_2;
-        a4_3 = a4_3 - l5_4 * a0_3;
-        a4_4 = a4_4 - l5_4 * a0_4;
-        a4_7 = a4_7 - l5_4 * a0_7;
-        a4_8 = a4_8 - l5_4 * a0_8;
-        a4_9 = a4_9 - l5_4 * a0_9;
-        b4_0 = b4_0 - l5_4 * b0_0;
-        let l5_5 = a5_6 * inv5;
-        a5_0 = a5_0 - l5_5 * a0_0;
-        a5_1 = a5_1 - l5_5 * a0_1;
-        a5_2 = a5_2 - l5_5 * a0_2;
-        a5_3 = a5_3 - l5_5 * a0_3;
-        a5_4 = a5_4 - l5_5 * a0_4;
-        a5_7 = a5_7 - l5_5 * a0_7;
-        a5_8 = a5_8 - l5_5 * a0_8;
-        a5_9 = a5_9 - l5_5 * a0_9;
-        b5_0 = b5_0 - l5_5 * b0_0;
-        let swap = a3_7.abs() > a2_7.abs();
-        let (mut a2_0, mut a3_0) = if swap { (a3_0, a2_0) } else { (a2_0, a3_0) };
-        let (mut a2_1, mut a3_1) = if swap { (a3_1, a2_1) } else { (a2_1, a3_1) };
-        let (mut a2_2, mut a3_2) = if swap { (a3_2, a2_2) } else { (a2_2, a3_2) };
-        let (mut a2_3, mut a3_3) = if swap { (a3_3, a2_3) } else { (a2_3, a3_3) };
-        let (mut a2_4, mut a3_4) = if swap { (a3_4, a2_4) } else { (a2_4, a3_4) };
-        let (mut a2_7, mut a3_7) = if swap { (a3_7, a2_7) } else { (a2_7, a3_7) };
-        let (mut a2_8, mut a3_8) = if swap { (a3_8, a2_8) } else { (a2_8, a3_8) };
-        let (mut a2_9, mut a3_9) = if swap { (a3_9, a2_9) } else { (a2_9, a3_9) };
-        let (mut b2_0, mut b3_0) = if swap { (b3_0, b2_0) } else { (b2_0, b3_0) };
-        let swap = a4_7.abs() > a2_7.abs();
-        let (mut a2_0, mut a4_0) = if swap { (a4_0, a2_0) } else { (a2_0, a4_0) };
-        let (mut a2_1, mut a4_1) = if swap { (a4_1, a2_1) } else { (a2_1, a4_1) };
-        let (mut a2_2, mut a4_2) = if swap { (a4_2, a2_2) } else { (a2_2, a4_2) };
-        let (mut a2_3, mut a4_3) = if swap { (a4_3, a2_3) } else { (a2_3, a4_3) };
-        let (mut a2_4, mut a4_4) = if swap { (a4_4, a2_4) } else { (a2_4, a4_4) };
-        let (mut a2_7, mut a4_7) = if swap { (a4_7, a2_7) } else { (a2_7, a4_7) };
-        let (mut a2_8, mut a4_8) = if swap { (a4_8, a2_8) } else { (a2_8, a4_8) };
-        let (mut a2_9, mut a4_9) = if swap { (a4_9, a2_9) } else { (a2_9, a4_9) };
-        let (mut b2_0, mut b4_0) = if swap { (b4_0, b2_0) } else { (b2_0, b4_0) };
-        let swap = a5_7.abs() > a2_7.abs();
-        let (mut a2_0, mut a5_0) = if swap { (a5_0, a2_0) } else { (a2_0, a5_0) };
-        let (mut a2_1, mut a5_1) = if swap { (a5_1, a2_1) } else { (a2_1, a5_1) };
-        let (mut a2_2, mut a5_2) = if swap { (a5_2, a2_2) } else { (a2_2, a5_2) };
-        let (mut a2_3, mut a5_3) = if swap { (a5_3, a2_3) } else { (a2_3, a5_3) };
-        let (mut a2_4, mut a5_4) = if swap { (a5_4, a2_4) } else { (a2_4, a5_4) };
-        let (mut a2_7, mut a5_7) = if swap { (a5_7, a2_7) } else { (a2_7, a5_7) };
-        let (mut a2_8, mut a5_8) = if swap { (a5_8, a2_8) } else { (a2_8, a5_8) };
-        let (mut a2_9, mut a5_9) = if swap { (a5_9, a2_9) } else { (a2_9, a5_9) };
-        let (mut b2_0, mut b5_0) = if swap { (b5_0, b2_0) } else { (b2_0, b5_0) };
-        let m = a2_7.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 6,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv6 = T::ONE / a2_7;
-        let l6_3 = a3_7 * inv6;
-        a3_0 = a3_0 - l6_3 * a2_0;
-        a3_1 = a3_1 - l6_3 * a2_1;
-        a3_2 = a3_2 - l6_3 * a2_2;
-        a3_3 = a3_3 - l6_3 * a2_3;
-        a3_4 = a3_4 - l6_3 * a2_4;
-        a3_8 = a3_8 - l6_3 * a2_8;
-        a3_9 = a3_9 - l6_3 * a2_9;
-        b3_0 = b3_0 - l6_3 * b2_0;
-        let l6_4 = a4_7 * inv6;
-        a4_0 = a4_0 - l6_4 * a2_0;
-        a4_1 = a4_1 - l6_4 * a2_1;
-        a4_2 = a4_2 - l6_4 * a2_2;
-        a4_3 = a4_3 - l6_4 * a2_3;
-        a4_4 = a4_4 - l6_4 * a2_4;
-        a4_8 = a4_8 - l6_4 * a2_8;
-        a4_9 = a4_9 - l6_4 * a2_9;
-        b4_0 = b4_0 - l6_4 * b2_0;
-        let l6_5 = a5_7 * inv6;
-        a5_0 = a5_0 - l6_5 * a2_0;
-        a5_1 = a5_1 - l6_5 * a2_1;
-        a5_2 = a5_2 - l6_5 * a2_2;
-        a5_3 = a5_3 - l6_5 * a2_3;
-        a5_4 = a5_4 - l6_5 * a2_4;
-        a5_8 = a5_8 - l6_5 * a2_8;
-        a5_9 = a5_9 - l6_5 * a2_9;
-        b5_0 = b5_0 - l6_5 * b2_0;
-        let swap = a4_8.abs() > a3_8.abs();
-        let (mut a3_0, mut a4_0) = if swap { (a4_0, a3_0) } else { (a3_0, a4_0) };
-        let (mut a3_1, mut a4_1) = if swap { (a4_1, a3_1) } else { (a3_1, a4_1) };
-        let (mut a3_2, mut a4_2) = if swap { (a4_2, a3_2) } else { (a3_2, a4_2) };
-        let (mut a3_3, mut a4_3) = if swap { (a4_3, a3_3) } else { (a3_3, a4_3) };
-        let (mut a3_4, mut a4_4) = if swap { (a4_4, a3_4) } else { (a3_4, a4_4) };
-        let (mut a3_8, mut a4_8) = if swap { (a4_8, a3_8) } else { (a3_8, a4_8) };
-        let (mut a3_9, mut a4_9) = if swap { (a4_9, a3_9) } else { (a3_9, a4_9) };
-        let (mut b3_0, mut b4_0) = if swap { (b4_0, b3_0) } else { (b3_0, b4_0) };
-        let swap = a5_8.abs() > a3_8.abs();
-        let (mut a3_0, mut a5_0) = if swap { (a5_0, a3_0) } else { (a3_0, a5_0) };
-        let (mut a3_1, mut a5_1) = if swap { (a5_1, a3_1) } else { (a3_1, a5_1) };
-        let (mut a3_2, mut a5_2) = if swap { (a5_2, a3_2) } else { (a3_2, a5_2) };
-        let (mut a3_3, mut a5_3) = if swap { (a5_3, a3_3) } else { (a3_3, a5_3) };
-        let (mut a3_4, mut a5_4) = if swap { (a5_4, a3_4) } else { (a3_4, a5_4) };
-        let (mut a3_8, mut a5_8) = if swap { (a5_8, a3_8) } else { (a3_8, a5_8) };
-        let (mut a3_9, mut a5_9) = if swap { (a5_9, a3_9) } else { (a3_9, a5_9) };
-        let (mut b3_0, mut b5_0) = if swap { (b5_0, b3_0) } else { (b3_0, b5_0) };
-        let m = a3_8.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 7,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv7 = T::ONE / a3_8;
-        let l7_4 = a4_8 * inv7;
-        a4_0 = a4_0 - l7_4 * a3_0;
-        a4_1 = a4_1 - l7_4 * a3_1;
-        a4_2 = a4_2 - l7_4 * a3_2;
-        a4_3 = a4_3 - l7_4 * a3_3;
-        a4_4 = a4_4 - l7_4 * a3_4;
-        a4_9 = a4_9 - l7_4 * a3_9;
-        b4_0 = b4_0 - l7_4 * b3_0;
-        let l7_5 = a5_8 * inv7;
-        a5_0 = a5_0 - l7_5 * a3_0;
-        a5_1 = a5_1 - l7_5 * a3_1;
-        a5_2 = a5_2 - l7_5 * a3_2;
-        a5_3 = a5_3 - l7_5 * a3_3;
-        a5_4 = a5_4 - l7_5 * a3_4;
-        a5_9 = a5_9 - l7_5 * a3_9;
-        b5_0 = b5_0 - l7_5 * b3_0;
-        let swap = a5_9.abs() > a4_9.abs();
-        let (mut a4_0, mut a5_0) = if swap { (a5_0, a4_0) } else { (a4_0, a5_0) };
-        let (mut a4_1, mut a5_1) = if swap { (a5_1, a4_1) } else { (a4_1, a5_1) };
-        let (mut a4_2, mut a5_2) = if swap { (a5_2, a4_2) } else { (a4_2, a5_2) };
-        let (mut a4_3, mut a5_3) = if swap { (a5_3, a4_3) } else { (a4_3, a5_3) };
-        let (mut a4_4, mut a5_4) = if swap { (a5_4, a4_4) } else { (a4_4, a5_4) };
-        let (mut a4_9, mut a5_9) = if swap { (a5_9, a4_9) } else { (a4_9, a5_9) };
-        let (mut b4_0, mut b5_0) = if swap { (b5_0, b4_0) } else { (b4_0, b5_0) };
-        let m = a4_9.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 8,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv8 = T::ONE / a4_9;
-        let l8_5 = a5_9 * inv8;
-        a5_0 = a5_0 - l8_5 * a4_0;
-        a5_1 = a5_1 - l8_5 * a4_1;
-        a5_2 = a5_2 - l8_5 * a4_2;
-        a5_3 = a5_3 - l8_5 * a4_3;
-        a5_4 = a5_4 - l8_5 * a4_4;
-        b5_0 = b5_0 - l8_5 * b4_0;
-        let mut a6_1 = jcp[6][1];
-        let mut a6_2 = jcp[6][2];
-        let mut a6_3 = jcp[6][3];
-        let mut a6_4 = jcp[6][4];
-        let mut a6_11 = jcp[6][11];
-        let mut a6_12 = jcp[6][12];
-        let mut a6_13 = jcp[6][13];
-        let mut a6_14 = jcp[6][14];
-        let mut b6_0 = jca[6][0];
-        let mut a10_1 = jcp[10][1];
-        let mut a10_2 = jcp[10][2];
-        let mut a10_3 = jcp[10][3];
-        let mut a10_4 = jcp[10][4];
-        let mut a10_11 = jcp[10][11];
-        let mut a10_12 = jcp[10][12];
-        let mut a10_13 = jcp[10][13];
-        let mut a10_14 = jcp[10][14];
-        let mut b10_0 = jca[10][0];
-        let mut a11_1 = jcp[11][1];
-        let mut a11_2 = jcp[11][2];
-        let mut a11_3 = jcp[11][3];
-        let mut a11_4 = jcp[11][4];
-        let mut a11_11 = jcp[11][11];
-        let mut a11_12 = jcp[11][12];
-        let mut a11_13 = jcp[11][13];
-        let mut a11_14 = jcp[11][14];
-        let mut b11_0 = jca[11][0];
-        let mut a6_0 = T::ZERO;
-        let mut a10_0 = T::ZERO;
-        let mut a11_0 = T::ZERO;
-        let swap = a8_11.abs() > a6_11.abs();
-        let (mut a6_0, mut a8_0) = if swap { (a8_0, a6_0) } else { (a6_0, a8_0) };
-        let (mut a6_1, mut a8_1) = if swap { (a8_1, a6_1) } else { (a6_1, a8_1) };
-        let (mut a6_2, mut a8_2) = if swap { (a8_2, a6_2) } else { (a6_2, a8_2) };
-        let (mut a6_3, mut a8_3) = if swap { (a8_3, a6_3) } else { (a6_3, a8_3) };
-        let (mut a6_4, mut a8_4) = if swap { (a8_4, a6_4) } else { (a6_4, a8_4) };
-        let (mut a6_11, mut a8_11) = if swap { (a8_11, a6_11) } else { (a6_11, a8_11) };
-        let (mut a6_12, mut a8_12) = if swap { (a8_12, a6_12) } else { (a6_12, a8_12) };
-        let (mut a6_13, mut a8_13) = if swap { (a8_13, a6_13) } else { (a6_13, a8_13) };
-        let (mut a6_14, mut a8_14) = if swap { (a8_14, a6_14) } else { (a6_14, a8_14) };
-        let (mut b6_0, mut b8_0) = if swap { (b8_0, b6_0) } else { (b6_0, b8_0) };
-        let swap = a9_11.abs() > a6_11.abs();
-        let (mut a6_0, mut a9_0) = if swap { (a9_0, a6_0) } else { (a6_0, a9_0) };
-        let (mut a6_1, mut a9_1) = if swap { (a9_1, a6_1) } else { (a6_1, a9_1) };
-        let (mut a6_2, mut a9_2) = if swap { (a9_2, a6_2) } else { (a6_2, a9_2) };
-        let (mut a6_3, mut a9_3) = if swap { (a9_3, a6_3) } else { (a6_3, a9_3) };
-        let (mut a6_4, mut a9_4) = if swap { (a9_4, a6_4) } else { (a6_4, a9_4) };
-        let (mut a6_11, mut a9_11) = if swap { (a9_11, a6_11) } else { (a6_11, a9_11) };
-        let (mut a6_12, mut a9_12) = if swap { (a9_12, a6_12) } else { (a6_12, a9_12) };
-        let (mut a6_13, mut a9_13) = if swap { (a9_13, a6_13) } else { (a6_13, a9_13) };
-        let (mut a6_14, mut a9_14) = if swap { (a9_14, a6_14) } else { (a6_14, a9_14) };
-        let (mut b6_0, mut b9_0) = if swap { (b9_0, b6_0) } else { (b6_0, b9_0) };
-        let swap = a10_11.abs() > a6_11.abs();
-        let (mut a6_0, mut a10_0) = if swap { (a10_0, a6_0) } else { (a6_0, a10_0) };
-        let (mut a6_1, mut a10_1) = if swap { (a10_1, a6_1) } else { (a6_1, a10_1) };
-        let (mut a6_2, mut a10_2) = if swap { (a10_2, a6_2) } else { (a6_2, a10_2) };
-        let (mut a6_3, mut a10_3) = if swap { (a10_3, a6_3) } else { (a6_3, a10_3) };
-        let (mut a6_4, mut a10_4) = if swap { (a10_4, a6_4) } else { (a6_4, a10_4) };
-        let (mut a6_11, mut a10_11) = if swap {
-            (a10_11, a6_11)
-        } else {
-            (a6_11, a10_11)
-        };
-        let (mut a6_12, mut a10_12) = if swap {
-            (a10_12, a6_12)
-        } else {
-            (a6_12, a10_12)
-        };
-        let (mut a6_13, mut a10_13) = if swap {
-            (a10_13, a6_13)
-        } else {
-            (a6_13, a10_13)
-        };
-        let (mut a6_14, mut a10_14) = if swap {
-            (a10_14, a6_14)
-        } else {
-            (a6_14, a10_14)
-        };
-        let (mut b6_0, mut b10_0) = if swap { (b10_0, b6_0) } else { (b6_0, b10_0) };
-        let swap = a11_11.abs() > a6_11.abs();
-        let (mut a6_0, mut a11_0) = if swap { (a11_0, a6_0) } else { (a6_0, a11_0) };
-        let (mut a6_1, mut a11_1) = if swap { (a11_1, a6_1) } else { (a6_1, a11_1) };
-        let (mut a6_2, mut a11_2) = if swap { (a11_2, a6_2) } else { (a6_2, a11_2) };
-        let (mut a6_3, mut a11_3) = if swap { (a11_3, a6_3) } else { (a6_3, a11_3) };
-        let (mut a6_4, mut a11_4) = if swap { (a11_4, a6_4) } else { (a6_4, a11_4) };
-        let (mut a6_11, mut a11_11) = if swap {
-            (a11_11, a6_11)
-        } else {
-            (a6_11, a11_11)
-        };
-        let (mut a6_12, mut a11_12) = if swap {
-            (a11_12, a6_12)
-        } else {
-            (a6_12, a11_12)
-        };
-        let (mut a6_13, mut a11_13) = if swap {
-            (a11_13, a6_13)
-        } else {
-            (a6_13, a11_13)
-        };
-        let (mut a6_14, mut a11_14) = if swap {
-            (a11_14, a6_14)
-        } else {
-            (a6_14, a11_14)
-        };
-        let (mut b6_0, mut b11_0) = if swap { (b11_0, b6_0) } else { (b6_0, b11_0) };
-        let m = a6_11.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 9,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv9 = T::ONE / a6_11;
-        let l9_8 = a8_11 * inv9;
-        a8_0 = a8_0 - l9_8 * a6_0;
-        a8_1 = a8_1 - l9_8 * a6_1;
-        a8_2 = a8_2 - l9_8 * a6_2;
-        a8_3 = a8_3 - l9_8 * a6_3;
-        a8_4 = a8_4 - l9_8 * a6_4;
-        a8_12 = a8_12 - l9_8 * a6_12;
-        a8_13 = a8_13 - l9_8 * a6_13;
-        a8_14 = a8_14 - l9_8 * a6_14;
-        b8_0 = b8_0 - l9_8 * b6_0;
-        let l9_9 = a9_11 * inv9;
-        a9_0 = a9_0 - l9_9 * a6_0;
-        a9_1 = a9_1 - l9_9 * a6_1;
-        a9_2 = a9_2 - l9_9 * a6_2;
-        a9_3 = a9_3 - l9_9 * a6_3;
-        a9_4 = a9_4 - l9_9 * a6_4;
-        a9_12 = a9_12 - l9_9 * a6_12;
-        a9_13 = a9_13 - l9_9 * a6_13;
-        a9_14 = a9_14 - l9_9 * a6_14;
-        b9_0 = b9_0 - l9_9 * b6_0;
-        let l9_10 = a10_11 * inv9;
-        a10_0 = a10_0 - l9_10 * a6_0;
-        a10_1 = a10_1 - l9_10 * a6_1;
-        a10_2 = a10_2 - l9_10 * a6_2;
-        a10_3 = a10_3 - l9_10 * a6_3;
-        a10_4 = a10_4 - l9_10 * a6_4;
-        a10_12 = a10_12 - l9_10 * a6_12;
-        a10_13 = a10_13 - l9_10 * a6_13;
-        a10_14 = a10_14 - l9_10 * a6_14;
-        b10_0 = b10_0 - l9_10 * b6_0;
-        let l9_11 = a11_11 * inv9;
-        a11_0 = a11_0 - l9_11 * a6_0;
-        a11_1 = a11_1 - l9_11 * a6_1;
-        a11_2 = a11_2 - l9_11 * a6_2;
-        a11_3 = a11_3 - l9_11 * a6_3;
-        a11_4 = a11_4 - l9_11 * a6_4;
-        a11_12 = a11_12 - l9_11 * a6_12;
-        a11_13 = a11_13 - l9_11 * a6_13;
-        a11_14 = a11_14 - l9_11 * a6_14;
-        b11_0 = b11_0 - l9_11 * b6_0;
-        let swap = a9_12.abs() > a8_12.abs();
-        let (mut a8_0, mut a9_0) = if swap { (a9_0, a8_0) } else { (a8_0, a9_0) };
-        let (mut a8_1, mut a9_1) = if swap { (a9_1, a8_1) } else { (a8_1, a9_1) };
-        let (mut a8_2, mut a9_2) = if swap { (a9_2, a8_2) } else { (a8_2, a9_2) };
-        let (mut a8_3, mut a9_3) = if swap { (a9_3, a8_3) } else { (a8_3, a9_3) };
-        let (mut a8_4, mut a9_4) = if swap { (a9_4, a8_4) } else { (a8_4, a9_4) };
-        let (mut a8_12, mut a9_12) = if swap { (a9_12, a8_12) } else { (a8_12, a9_12) };
-        let (mut a8_13, mut a9_13) = if swap { (a9_13, a8_13) } else { (a8_13, a9_13) };
-        let (mut a8_14, mut a9_14) = if swap { (a9_14, a8_14) } else { (a8_14, a9_14) };
-        let (mut b8_0, mut b9_0) = if swap { (b9_0, b8_0) } else { (b8_0, b9_0) };
-        let swap = a10_12.abs() > a8_12.abs();
-        let (mut a8_0, mut a10_0) = if swap { (a10_0, a8_0) } else { (a8_0, a10_0) };
-        let (mut a8_1, mut a10_1) = if swap { (a10_1, a8_1) } else { (a8_1, a10_1) };
-        let (mut a8_2, mut a10_2) = if swap { (a10_2, a8_2) } else { (a8_2, a10_2) };
-        let (mut a8_3, mut a10_3) = if swap { (a10_3, a8_3) } else { (a8_3, a10_3) };
-        let (mut a8_4, mut a10_4) = if swap { (a10_4, a8_4) } else { (a8_4, a10_4) };
-        let (mut a8_12, mut a10_12) = if swap {
-            (a10_12, a8_12)
-        } else {
-            (a8_12, a10_12)
-        };
-        let (mut a8_13, mut a10_13) = if swap {
-            (a10_13, a8_13)
-        } else {
-            (a8_13, a10_13)
-        };
-        let (mut a8_14, mut a10_14) = if swap {
-            (a10_14, a8_14)
-        } else {
-            (a8_14, a10_14)
-        };
-        let (mut b8_0, mut b10_0) = if swap { (b10_0, b8_0) } else { (b8_0, b10_0) };
-        let swap = a11_12.abs() > a8_12.abs();
-        let (mut a8_0, mut a11_0) = if swap { (a11_0, a8_0) } else { (a8_0, a11_0) };
-        let (mut a8_1, mut a11_1) = if swap { (a11_1, a8_1) } else { (a8_1, a11_1) };
-        let (mut a8_2, mut a11_2) = if swap { (a11_2, a8_2) } else { (a8_2, a11_2) };
-        let (mut a8_3, mut a11_3) = if swap { (a11_3, a8_3) } else { (a8_3, a11_3) };
-        let (mut a8_4, mut a11_4) = if swap { (a11_4, a8_4) } else { (a8_4, a11_4) };
-        let (mut a8_12, mut a11_12) = if swap {
-            (a11_12, a8_12)
-        } else {
-            (a8_12, a11_12)
-        };
-        let (mut a8_13, mut a11_13) = if swap {
-            (a11_13, a8_13)
-        } else {
-            (a8_13, a11_13)
-        };
-        let (mut a8_14, mut a11_14) = if swap {
-            (a11_14, a8_14)
-        } else {
-            (a8_14, a11_14)
-        };
-        let (mut b8_0, mut b11_0) = if swap { (b11_0, b8_0) } else { (b8_0, b11_0) };
-        let m = a8_12.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 10,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv10 = T::ONE / a8_12;
-        let l10_9 = a9_12 * inv10;
-        a9_0 = a9_0 - l10_9 * a8_0;
-        a9_1 = a9_1 - l10_9 * a8_1;
-        a9_2 = a9_2 - l10_9 * a8_2;
-        a9_3 = a9_3 - l10_9 * a8_3;
-        a9_4 = a9_4 - l10_9 * a8_4;
-        a9_13 = a9_13 - l10_9 * a8_13;
-        a9_14 = a9_14 - l10_9 * a8_14;
-        b9_0 = b9_0 - l10_9 * b8_0;
-        let l10_10 = a10_12 * inv10;
-        a10_0 = a10_0 - l10_10 * a8_0;
-        a10_1 = a10_1 - l10_10 * a8_1;
-        a10_2 = a10_2 - l10_10 * a8_2;
-        a10_3 = a10_3 - l10_10 * a8_3;
-        a10_4 = a10_4 - l10_10 * a8_4;
-        a10_13 = a10_13 - l10_10 * a8_13;
-        a10_14 = a10_14 - l10_10 * a8_14;
-        b10_0 = b10_0 - l10_10 * b8_0;
-        let l10_11 = a11_12 * inv10;
-        a11_0 = a11_0 - l10_11 * a8_0;
-        a11_1 = a11_1 - l10_11 * a8_1;
-        a11_2 = a11_2 - l10_11 * a8_2;
-        a11_3 = a11_3 - l10_11 * a8_3;
-        a11_4 = a11_4 - l10_11 * a8_4;
-        a11_13 = a11_13 - l10_11 * a8_13;
-        a11_14 = a11_14 - l10_11 * a8_14;
-        b11_0 = b11_0 - l10_11 * b8_0;
-        let swap = a10_13.abs() > a9_13.abs();
-        let (mut a9_0, mut a10_0) = if swap { (a10_0, a9_0) } else { (a9_0, a10_0) };
-        let (mut a9_1, mut a10_1) = if swap { (a10_1, a9_1) } else { (a9_1, a10_1) };
-        let (mut a9_2, mut a10_2) = if swap { (a10_2, a9_2) } else { (a9_2, a10_2) };
-        let (mut a9_3, mut a10_3) = if swap { (a10_3, a9_3) } else { (a9_3, a10_3) };
-        let (mut a9_4, mut a10_4) = if swap { (a10_4, a9_4) } else { (a9_4, a10_4) };
-        let (mut a9_13, mut a10_13) = if swap {
-            (a10_13, a9_13)
-        } else {
-            (a9_13, a10_13)
-        };
-        let (mut a9_14, mut a10_14) = if swap {
-            (a10_14, a9_14)
-        } else {
-            (a9_14, a10_14)
-        };
-        let (mut b9_0, mut b10_0) = if swap { (b10_0, b9_0) } else { (b9_0, b10_0) };
-        let swap = a11_13.abs() > a9_13.abs();
-        let (mut a9_0, mut a11_0) = if swap { (a11_0, a9_0) } else { (a9_0, a11_0) };
-        let (mut a9_1, mut a11_1) = if swap { (a11_1, a9_1) } else { (a9_1, a11_1) };
-        let (mut a9_2, mut a11_2) = if swap { (a11_2, a9_2) } else { (a9_2, a11_2) };
-        let (mut a9_3, mut a11_3) = if swap { (a11_3, a9_3) } else { (a9_3, a11_3) };
-        let (mut a9_4, mut a11_4) = if swap { (a11_4, a9_4) } else { (a9_4, a11_4) };
-        let (mut a9_13, mut a11_13) = if swap {
-            (a11_13, a9_13)
-        } else {
-            (a9_13, a11_13)
-        };
-        let (mut a9_14, mut a11_14) = if swap {
-            (a11_14, a9_14)
-        } else {
-            (a9_14, a11_14)
-        };
-        let (mut b9_0, mut b11_0) = if swap { (b11_0, b9_0) } else { (b9_0, b11_0) };
-        let m = a9_13.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 11,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv11 = T::ONE / a9_13;
-        let l11_10 = a10_13 * inv11;
-        a10_0 = a10_0 - l11_10 * a9_0;
-        a10_1 = a10_1 - l11_10 * a9_1;
-        a10_2 = a10_2 - l11_10 * a9_2;
-        a10_3 = a10_3 - l11_10 * a9_3;
-        a10_4 = a10_4 - l11_10 * a9_4;
-        a10_14 = a10_14 - l11_10 * a9_14;
-        b10_0 = b10_0 - l11_10 * b9_0;
-        let l11_11 = a11_13 * inv11;
-        a11_0 = a11_0 - l11_11 * a9_0;
-        a11_1 = a11_1 - l11_11 * a9_1;
-        a11_2 = a11_2 - l11_11 * a9_2;
-        a11_3 = a11_3 - l11_11 * a9_3;
-        a11_4 = a11_4 - l11_11 * a9_4;
-        a11_14 = a11_14 - l11_11 * a9_14;
-        b11_0 = b11_0 - l11_11 * b9_0;
-        let swap = a11_14.abs() > a10_14.abs();
-        let (mut a10_0, mut a11_0) = if swap { (a11_0, a10_0) } else { (a10_0, a11_0) };
-        let (mut a10_1, mut a11_1) = if swap { (a11_1, a10_1) } else { (a10_1, a11_1) };
-        let (mut a10_2, mut a11_2) = if swap { (a11_2, a10_2) } else { (a10_2, a11_2) };
-        let (mut a10_3, mut a11_3) = if swap { (a11_3, a10_3) } else { (a10_3, a11_3) };
-        let (mut a10_4, mut a11_4) = if swap { (a11_4, a10_4) } else { (a10_4, a11_4) };
-        let (mut a10_14, mut a11_14) = if swap {
-            (a11_14, a10_14)
-        } else {
-            (a10_14, a11_14)
-        };
-        let (mut b10_0, mut b11_0) = if swap { (b11_0, b10_0) } else { (b10_0, b11_0) };
-        let m = a10_14.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 12,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv12 = T::ONE / a10_14;
-        let l12_11 = a11_14 * inv12;
-        a11_0 = a11_0 - l12_11 * a10_0;
-        a11_1 = a11_1 - l12_11 * a10_1;
-        a11_2 = a11_2 - l12_11 * a10_2;
-        a11_3 = a11_3 - l12_11 * a10_3;
-        a11_4 = a11_4 - l12_11 * a10_4;
-        b11_0 = b11_0 - l12_11 * b10_0;
-        let mut a12_1 = jcp[12][1];
-        let mut a12_2 = jcp[12][2];
-        let mut a12_3 = jcp[12][3];
-        let mut a12_4 = jcp[12][4];
-        let mut a12_16 = jcp[12][16];
-        let mut a12_17 = jcp[12][17];
-        let mut a12_18 = jcp[12][18];
-        let mut a12_19 = jcp[12][19];
-        let mut b12_0 = jca[12][0];
-        let mut a16_1 = jcp[16][1];
-        let mut a16_2 = jcp[16][2];
-        let mut a16_3 = jcp[16][3];
-        let mut a16_4 = jcp[16][4];
-        let mut a16_16 = jcp[16][16];
-        let mut a16_17 = jcp[16][17];
-        let mut a16_18 = jcp[16][18];
-        let mut a16_19 = jcp[16][19];
-        let mut b16_0 = jca[16][0];
-        let mut a17_1 = jcp[17][1];
-        let mut a17_2 = jcp[17][2];
-        let mut a17_3 = jcp[17][3];
-        let mut a17_4 = jcp[17][4];
-        let mut a17_16 = jcp[17][16];
-        let mut a17_17 = jcp[17][17];
-        let mut a17_18 = jcp[17][18];
-        let mut a17_19 = jcp[17][19];
-        let mut b17_0 = jca[17][0];
-        let mut a12_0 = T::ZERO;
-        let mut a16_0 = T::ZERO;
-        let mut a17_0 = T::ZERO;
-        let swap = a14_16.abs() > a12_16.abs();
-        let (mut a12_0, mut a14_0) = if swap { (a14_0, a12_0) } else { (a12_0, a14_0) };
-        let (mut a12_1, mut a14_1) = if swap { (a14_1, a12_1) } else { (a12_1, a14_1) };
-        let (mut a12_2, mut a14_2) = if swap { (a14_2, a12_2) } else { (a12_2, a14_2) };
-        let (mut a12_3, mut a14_3) = if swap { (a14_3, a12_3) } else { (a12_3, a14_3) };
-        let (mut a12_4, mut a14_4) = if swap { (a14_4, a12_4) } else { (a12_4, a14_4) };
-        let (mut a12_16, mut a14_16) = if swap {
-            (a14_16, a12_16)
-        } else {
-            (a12_16, a14_16)
-        };
-        let (mut a12_17, mut a14_17) = if swap {
-            (a14_17, a12_17)
-        } else {
-            (a12_17, a14_17)
-        };
-        let (mut a12_18, mut a14_18) = if swap {
-            (a14_18, a12_18)
-        } else {
-            (a12_18, a14_18)
-        };
-        let (mut a12_19, mut a14_19) = if swap {
-            (a14_19, a12_19)
-        } else {
-            (a12_19, a14_19)
-        };
-        let (mut b12_0, mut b14_0) = if swap { (b14_0, b12_0) } else { (b12_0, b14_0) };
-        let swap = a15_16.abs() > a12_16.abs();
-        let (mut a12_0, mut a15_0) = if swap { (a15_0, a12_0) } else { (a12_0, a15_0) };
-        let (mut a12_1, mut a15_1) = if swap { (a15_1, a12_1) } else { (a12_1, a15_1) };
-        let (mut a12_2, mut a15_2) = if swap { (a15_2, a12_2) } else { (a12_2, a15_2) };
-        let (mut a12_3, mut a15_3) = if swap { (a15_3, a12_3) } else { (a12_3, a15_3) };
-        let (mut a12_4, mut a15_4) = if swap { (a15_4, a12_4) } else { (a12_4, a15_4) };
-        let (mut a12_16, mut a15_16) = if swap {
-            (a15_16, a12_16)
-        } else {
-            (a12_16, a15_16)
-        };
-        let (mut a12_17, mut a15_17) = if swap {
-            (a15_17, a12_17)
-        } else {
-            (a12_17, a15_17)
-        };
-        let (mut a12_18, mut a15_18) = if swap {
-            (a15_18, a12_18)
-        } else {
-            (a12_18, a15_18)
-        };
-        let (mut a12_19, mut a15_19) = if swap {
-            (a15_19, a12_19)
-        } else {
-            (a12_19, a15_19)
-        };
-        let (mut b12_0, mut b15_0) = if swap { (b15_0, b12_0) } else { (b12_0, b15_0) };
-        let swap = a16_16.abs() > a12_16.abs();
-        let (mut a12_0, mut a16_0) = if swap { (a16_0, a12_0) } else { (a12_0, a16_0) };
-        let (mut a12_1, mut a16_1) = if swap { (a16_1, a12_1) } else { (a12_1, a16_1) };
-        let (mut a12_2, mut a16_2) = if swap { (a16_2, a12_2) } else { (a12_2, a16_2) };
-        let (mut a12_3, mut a16_3) = if swap { (a16_3, a12_3) } else { (a12_3, a16_3) };
-        let (mut a12_4, mut a16_4) = if swap { (a16_4, a12_4) } else { (a12_4, a16_4) };
-        let (mut a12_16, mut a16_16) = if swap {
-            (a16_16, a12_16)
-        } else {
-            (a12_16, a16_16)
-        };
-        let (mut a12_17, mut a16_17) = if swap {
-            (a16_17, a12_17)
-        } else {
-            (a12_17, a16_17)
-        };
-        let (mut a12_18, mut a16_18) = if swap {
-            (a16_18, a12_18)
-        } else {
-            (a12_18, a16_18)
-        };
-        let (mut a12_19, mut a16_19) = if swap {
-            (a16_19, a12_19)
-        } else {
-            (a12_19, a16_19)
-        };
-        let (mut b12_0, mut b16_0) = if swap { (b16_0, b12_0) } else { (b12_0, b16_0) };
-        let swap = a17_16.abs() > a12_16.abs();
-        let (mut a12_0, mut a17_0) = if swap { (a17_0, a12_0) } else { (a12_0, a17_0) };
-        let (mut a12_1, mut a17_1) = if swap { (a17_1, a12_1) } else { (a12_1, a17_1) };
-        let (mut a12_2, mut a17_2) = if swap { (a17_2, a12_2) } else { (a12_2, a17_2) };
-        let (mut a12_3, mut a17_3) = if swap { (a17_3, a12_3) } else { (a12_3, a17_3) };
-        let (mut a12_4, mut a17_4) = if swap { (a17_4, a12_4) } else { (a12_4, a17_4) };
-        let (mut a12_16, mut a17_16) = if swap {
-            (a17_16, a12_16)
-        } else {
-            (a12_16, a17_16)
-        };
-        let (mut a12_17, mut a17_17) = if swap {
-            (a17_17, a12_17)
-        } else {
-            (a12_17, a17_17)
-        };
-        let (mut a12_18, mut a17_18) = if swap {
-            (a17_18, a12_18)
-        } else {
-            (a12_18, a17_18)
-        };
-        let (mut a12_19, mut a17_19) = if swap {
-            (a17_19, a12_19)
-        } else {
-            (a12_19, a17_19)
-        };
-        let (mut b12_0, mut b17_0) = if swap { (b17_0, b12_0) } else { (b12_0, b17_0) };
-        let m = a12_16.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 13,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv13 = T::ONE / a12_16;
-        let l13_14 = a14_16 * inv13;
-        a14_0 = a14_0 - l13_14 * a12_0;
-        a14_1 = a14_1 - l13_14 * a12_1;
-        a14_2 = a14_2 - l13_14 * a12_2;
-        a14_3 = a14_3 - l13_14 * a12_3;
-        a14_4 = a14_4 - l13_14 * a12_4;
-        a14_17 = a14_17 - l13_14 * a12_17;
-        a14_18 = a14_18 - l13_14 * a12_18;
-        a14_19 = a14_19 - l13_14 * a12_19;
-        b14_0 = b14_0 - l13_14 * b12_0;
-        let l13_15 = a15_16 * inv13;
-        a15_0 = a15_0 - l13_15 * a12_0;
-        a15_1 = a15_1 - l13_15 * a12_1;
-        a15_2 = a15_2 - l13_15 * a12_2;
-        a15_3 = a15_3 - l13_15 * a12_3;
-        a15_4 = a15_4 - l13_15 * a12_4;
-        a15_17 = a15_17 - l13_15 * a12_17;
-        a15_18 = a15_18 - l13_15 * a12_18;
-        a15_19 = a15_19 - l13_15 * a12_19;
-        b15_0 = b15_0 - l13_15 * b12_0;
-        let l13_16 = a16_16 * inv13;
-        a16_0 = a16_0 - l13_16 * a12_0;
-        a16_1 = a16_1 - l13_16 * a12_1;
-        a16_2 = a16_2 - l13_16 * a12_2;
-        a16_3 = a16_3 - l13_16 * a12_3;
-        a16_4 = a16_4 - l13_16 * a12_4;
-        a16_17 = a16_17 - l13_16 * a12_17;
-        a16_18 = a16_18 - l13_16 * a12_18;
-        a16_19 = a16_19 - l13_16 * a12_19;
-        b16_0 = b16_0 - l13_16 * b12_0;
-        let l13_17 = a17_16 * inv13;
-        a17_0 = a17_0 - l13_17 * a12_0;
-        a17_1 = a17_1 - l13_17 * a12_1;
-        a17_2 = a17_2 - l13_17 * a12_2;
-        a17_3 = a17_3 - l13_17 * a12_3;
-        a17_4 = a17_4 - l13_17 * a12_4;
-        a17_17 = a17_17 - l13_17 * a12_17;
-        a17_18 = a17_18 - l13_17 * a12_18;
-        a17_19 = a17_19 - l13_17 * a12_19;
-        b17_0 = b17_0 - l13_17 * b12_0;
-        let swap = a15_17.abs() > a14_17.abs();
-        let (mut a14_0, mut a15_0) = if swap { (a15_0, a14_0) } else { (a14_0, a15_0) };
-        let (mut a14_1, mut a15_1) = if swap { (a15_1, a14_1) } else { (a14_1, a15_1) };
-        let (mut a14_2, mut a15_2) = if swap { (a15_2, a14_2) } else { (a14_2, a15_2) };
-        let (mut a14_3, mut a15_3) = if swap { (a15_3, a14_3) } else { (a14_3, a15_3) };
-        let (mut a14_4, mut a15_4) = if swap { (a15_4, a14_4) } else { (a14_4, a15_4) };
-        let (mut a14_17, mut a15_17) = if swap {
-            (a15_17, a14_17)
-        } else {
-            (a14_17, a15_17)
-        };
-        let (mut a14_18, mut a15_18) = if swap {
-            (a15_18, a14_18)
-        } else {
-            (a14_18, a15_18)
-        };
-        let (mut a14_19, mut a15_19) = if swap {
-            (a15_19, a14_19)
-        } else {
-            (a14_19, a15_19)
-        };
-        let (mut b14_0, mut b15_0) = if swap { (b15_0, b14_0) } else { (b14_0, b15_0) };
-        let swap = a16_17.abs() > a14_17.abs();
-        let (mut a14_0, mut a16_0) = if swap { (a16_0, a14_0) } else { (a14_0, a16_0) };
-        let (mut a14_1, mut a16_1) = if swap { (a16_1, a14_1) } else { (a14_1, a16_1) };
-        let (mut a14_2, mut a16_2) = if swap { (a16_2, a14_2) } else { (a14_2, a16_2) };
-        let (mut a14_3, mut a16_3) = if swap { (a16_3, a14_3) } else { (a14_3, a16_3) };
-        let (mut a14_4, mut a16_4) = if swap { (a16_4, a14_4) } else { (a14_4, a16_4) };
-        let (mut a14_17, mut a16_17) = if swap {
-            (a16_17, a14_17)
-        } else {
-            (a14_17, a16_17)
-        };
-        let (mut a14_18, mut a16_18) = if swap {
-            (a16_18, a14_18)
-        } else {
-            (a14_18, a16_18)
-        };
-        let (mut a14_19, mut a16_19) = if swap {
-            (a16_19, a14_19)
-        } else {
-            (a14_19, a16_19)
-        };
-        let (mut b14_0, mut b16_0) = if swap { (b16_0, b14_0) } else { (b14_0, b16_0) };
-        let swap = a17_17.abs() > a14_17.abs();
-        let (mut a14_0, mut a17_0) = if swap { (a17_0, a14_0) } else { (a14_0, a17_0) };
-        let (mut a14_1, mut a17_1) = if swap { (a17_1, a14_1) } else { (a14_1, a17_1) };
-        let (mut a14_2, mut a17_2) = if swap { (a17_2, a14_2) } else { (a14_2, a17_2) };
-        let (mut a14_3, mut a17_3) = if swap { (a17_3, a14_3) } else { (a14_3, a17_3) };
-        let (mut a14_4, mut a17_4) = if swap { (a17_4, a14_4) } else { (a14_4, a17_4) };
-        let (mut a14_17, mut a17_17) = if swap {
-            (a17_17, a14_17)
-        } else {
-            (a14_17, a17_17)
-        };
-        let (mut a14_18, mut a17_18) = if swap {
-            (a17_18, a14_18)
-        } else {
-            (a14_18, a17_18)
-        };
-        let (mut a14_19, mut a17_19) = if swap {
-            (a17_19, a14_19)
-        } else {
-            (a14_19, a17_19)
-        };
-        let (mut b14_0, mut b17_0) = if swap { (b17_0, b14_0) } else { (b14_0, b17_0) };
-        let m = a14_17.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 14,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv14 = T::ONE / a14_17;
-        let l14_15 = a15_17 * inv14;
-        a15_0 = a15_0 - l14_15 * a14_0;
-        a15_1 = a15_1 - l14_15 * a14_1;
-        a15_2 = a15_2 - l14_15 * a14_2;
-        a15_3 = a15_3 - l14_15 * a14_3;
-        a15_4 = a15_4 - l14_15 * a14_4;
-        a15_18 = a15_18 - l14_15 * a14_18;
-        a15_19 = a15_19 - l14_15 * a14_19;
-        b15_0 = b15_0 - l14_15 * b14_0;
-        let l14_16 = a16_17 * inv14;
-        a16_0 = a16_0 - l14_16 * a14_0;
-        a16_1 = a16_1 - l14_16 * a14_1;
-        a16_2 = a16_2 - l14_16 * a14_2;
-        a16_3 = a16_3 - l14_16 * a14_3;
-        a16_4 = a16_4 - l14_16 * a14_4;
-        a16_18 = a16_18 - l14_16 * a14_18;
-        a16_19 = a16_19 - l14_16 * a14_19;
-        b16_0 = b16_0 - l14_16 * b14_0;
-        let l14_17 = a17_17 * inv14;
-        a17_0 = a17_0 - l14_17 * a14_0;
-        a17_1 = a17_1 - l14_17 * a14_1;
-        a17_2 = a17_2 - l14_17 * a14_2;
-        a17_3 = a17_3 - l14_17 * a14_3;
-        a17_4 = a17_4 - l14_17 * a14_4;
-        a17_18 = a17_18 - l14_17 * a14_18;
-        a17_19 = a17_19 - l14_17 * a14_19;
-        b17_0 = b17_0 - l14_17 * b14_0;
-        let swap = a16_18.abs() > a15_18.abs();
-        let (mut a15_0, mut a16_0) = if swap { (a16_0, a15_0) } else { (a15_0, a16_0) };
-        let (mut a15_1, mut a16_1) = if swap { (a16_1, a15_1) } else { (a15_1, a16_1) };
-        let (mut a15_2, mut a16_2) = if swap { (a16_2, a15_2) } else { (a15_2, a16_2) };
-        let (mut a15_3, mut a16_3) = if swap { (a16_3, a15_3) } else { (a15_3, a16_3) };
-        let (mut a15_4, mut a16_4) = if swap { (a16_4, a15_4) } else { (a15_4, a16_4) };
-        let (mut a15_18, mut a16_18) = if swap {
-            (a16_18, a15_18)
-        } else {
-            (a15_18, a16_18)
-        };
-        let (mut a15_19, mut a16_19) = if swap {
-            (a16_19, a15_19)
-        } else {
-            (a15_19, a16_19)
-        };
-        let (mut b15_0, mut b16_0) = if swap { (b16_0, b15_0) } else { (b15_0, b16_0) };
-        let swap = a17_18.abs() > a15_18.abs();
-        let (mut a15_0, mut a17_0) = if swap { (a17_0, a15_0) } else { (a15_0, a17_0) };
-        let (mut a15_1, mut a17_1) = if swap { (a17_1, a15_1) } else { (a15_1, a17_1) };
-        let (mut a15_2, mut a17_2) = if swap { (a17_2, a15_2) } else { (a15_2, a17_2) };
-        let (mut a15_3, mut a17_3) = if swap { (a17_3, a15_3) } else { (a15_3, a17_3) };
-        let (mut a15_4, mut a17_4) = if swap { (a17_4, a15_4) } else { (a15_4, a17_4) };
-        let (mut a15_18, mut a17_18) = if swap {
-            (a17_18, a15_18)
-        } else {
-            (a15_18, a17_18)
-        };
-        let (mut a15_19, mut a17_19) = if swap {
-            (a17_19, a15_19)
-        } else {
-            (a15_19, a17_19)
-        };
-        let (mut b15_0, mut b17_0) = if swap { (b17_0, b15_0) } else { (b15_0, b17_0) };
-        let m = a15_18.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 15,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv15 = T::ONE / a15_18;
-        let l15_16 = a16_18 * inv15;
-        a16_0 = a16_0 - l15_16 * a15_0;
-        a16_1 = a16_1 - l15_16 * a15_1;
-        a16_2 = a16_2 - l15_16 * a15_2;
-        a16_3 = a16_3 - l15_16 * a15_3;
-        a16_4 = a16_4 - l15_16 * a15_4;
-        a16_19 = a16_19 - l15_16 * a15_19;
-        b16_0 = b16_0 - l15_16 * b15_0;
-        let l15_17 = a17_18 * inv15;
-        a17_0 = a17_0 - l15_17 * a15_0;
-        a17_1 = a17_1 - l15_17 * a15_1;
-        a17_2 = a17_2 - l15_17 * a15_2;
-        a17_3 = a17_3 - l15_17 * a15_3;
-        a17_4 = a17_4 - l15_17 * a15_4;
-        a17_19 = a17_19 - l15_17 * a15_19;
-        b17_0 = b17_0 - l15_17 * b15_0;
-        let swap = a17_19.abs() > a16_19.abs();
-        let (mut a16_0, mut a17_0) = if swap { (a17_0, a16_0) } else { (a16_0, a17_0) };
-        let (mut a16_1, mut a17_1) = if swap { (a17_1, a16_1) } else { (a16_1, a17_1) };
-        let (mut a16_2, mut a17_2) = if swap { (a17_2, a16_2) } else { (a16_2, a17_2) };
-        let (mut a16_3, mut a17_3) = if swap { (a17_3, a16_3) } else { (a16_3, a17_3) };
-        let (mut a16_4, mut a17_4) = if swap { (a17_4, a16_4) } else { (a16_4, a17_4) };
-        let (mut a16_19, mut a17_19) = if swap {
-            (a17_19, a16_19)
-        } else {
-            (a16_19, a17_19)
-        };
-        let (mut b16_0, mut b17_0) = if swap { (b17_0, b16_0) } else { (b16_0, b17_0) };
-        let m = a16_19.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 16,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv16 = T::ONE / a16_19;
-        let l16_17 = a17_19 * inv16;
-        a17_0 = a17_0 - l16_17 * a16_0;
-        a17_1 = a17_1 - l16_17 * a16_1;
-        a17_2 = a17_2 - l16_17 * a16_2;
-        a17_3 = a17_3 - l16_17 * a16_3;
-        a17_4 = a17_4 - l16_17 * a16_4;
-        b17_0 = b17_0 - l16_17 * b16_0;
-        let mut a18_1 = jcp[18][1];
-        let mut a18_2 = jcp[18][2];
-        let mut a18_3 = jcp[18][3];
-        let mut a18_4 = jcp[18][4];
-        let mut a18_21 = jcp[18][21];
-        let mut a18_22 = jcp[18][22];
-        let mut a18_23 = jcp[18][23];
-        let mut a18_24 = jcp[18][24];
-        let mut b18_0 = jca[18][0];
-        let mut a22_1 = jcp[22][1];
-        let mut a22_2 = jcp[22][2];
-        let mut a22_3 = jcp[22][3];
-        let mut a22_4 = jcp[22][4];
-        let mut a22_21 = jcp[22][21];
-        let mut a22_22 = jcp[22][22];
-        let mut a22_23 = jcp[22][23];
-        let mut a22_24 = jcp[22][24];
-        let mut b22_0 = jca[22][0];
-        let mut a23_1 = jcp[23][1];
-        let mut a23_2 = jcp[23][2];
-        let mut a23_3 = jcp[23][3];
-        let mut a23_4 = jcp[23][4];
-        let mut a23_21 = jcp[23][21];
-        let mut a23_22 = jcp[23][22];
-        let mut a23_23 = jcp[23][23];
-        let mut a23_24 = jcp[23][24];
-        let mut b23_0 = jca[23][0];
-        let mut a18_0 = T::ZERO;
-        let mut a22_0 = T::ZERO;
-        let mut a23_0 = T::ZERO;
-        let swap = a20_21.abs() > a18_21.abs();
-        let (mut a18_0, mut a20_0) = if swap { (a20_0, a18_0) } else { (a18_0, a20_0) };
-        let (mut a18_1, mut a20_1) = if swap { (a20_1, a18_1) } else { (a18_1, a20_1) };
-        let (mut a18_2, mut a20_2) = if swap { (a20_2, a18_2) } else { (a18_2, a20_2) };
-        let (mut a18_3, mut a20_3) = if swap { (a20_3, a18_3) } else { (a18_3, a20_3) };
-        let (mut a18_4, mut a20_4) = if swap { (a20_4, a18_4) } else { (a18_4, a20_4) };
-        let (mut a18_21, mut a20_21) = if swap {
-            (a20_21, a18_21)
-        } else {
-            (a18_21, a20_21)
-        };
-        let (mut a18_22, mut a20_22) = if swap {
-            (a20_22, a18_22)
-        } else {
-            (a18_22, a20_22)
-        };
-        let (mut a18_23, mut a20_23) = if swap {
-            (a20_23, a18_23)
-        } else {
-            (a18_23, a20_23)
-        };
-        let (mut a18_24, mut a20_24) = if swap {
-            (a20_24, a18_24)
-        } else {
-            (a18_24, a20_24)
-        };
-        let (mut b18_0, mut b20_0) = if swap { (b20_0, b18_0) } else { (b18_0, b20_0) };
-        let swap = a21_21.abs() > a18_21.abs();
-        let (mut a18_0, mut a21_0) = if swap { (a21_0, a18_0) } else { (a18_0, a21_0) };
-        let (mut a18_1, mut a21_1) = if swap { (a21_1, a18_1) } else { (a18_1, a21_1) };
-        let (mut a18_2, mut a21_2) = if swap { (a21_2, a18_2) } else { (a18_2, a21_2) };
-        let (mut a18_3, mut a21_3) = if swap { (a21_3, a18_3) } else { (a18_3, a21_3) };
-        let (mut a18_4, mut a21_4) = if swap { (a21_4, a18_4) } else { (a18_4, a21_4) };
-        let (mut a18_21, mut a21_21) = if swap {
-            (a21_21, a18_21)
-        } else {
-            (a18_21, a21_21)
-        };
-        let (mut a18_22, mut a21_22) = if swap {
-            (a21_22, a18_22)
-        } else {
-            (a18_22, a21_22)
-        };
-        let (mut a18_23, mut a21_23) = if swap {
-            (a21_23, a18_23)
-        } else {
-            (a18_23, a21_23)
-        };
-        let (mut a18_24, mut a21_24) = if swap {
-            (a21_24, a18_24)
-        } else {
-            (a18_24, a21_24)
-        };
-        let (mut b18_0, mut b21_0) = if swap { (b21_0, b18_0) } else { (b18_0, b21_0) };
-        let swap = a22_21.abs() > a18_21.abs();
-        let (mut a18_0, mut a22_0) = if swap { (a22_0, a18_0) } else { (a18_0, a22_0) };
-        let (mut a18_1, mut a22_1) = if swap { (a22_1, a18_1) } else { (a18_1, a22_1) };
-        let (mut a18_2, mut a22_2) = if swap { (a22_2, a18_2) } else { (a18_2, a22_2) };
-        let (mut a18_3, mut a22_3) = if swap { (a22_3, a18_3) } else { (a18_3, a22_3) };
-        let (mut a18_4, mut a22_4) = if swap { (a22_4, a18_4) } else { (a18_4, a22_4) };
-        let (mut a18_21, mut a22_21) = if swap {
-            (a22_21, a18_21)
-        } else {
-            (a18_21, a22_21)
-        };
-        let (mut a18_22, mut a22_22) = if swap {
-            (a22_22, a18_22)
-        } else {
-            (a18_22, a22_22)
-        };
-        let (mut a18_23, mut a22_23) = if swap {
-            (a22_23, a18_23)
-        } else {
-            (a18_23, a22_23)
-        };
-        let (mut a18_24, mut a22_24) = if swap {
-            (a22_24, a18_24)
-        } else {
-            (a18_24, a22_24)
-        };
-        let (mut b18_0, mut b22_0) = if swap { (b22_0, b18_0) } else { (b18_0, b22_0) };
-        let swap = a23_21.abs() > a18_21.abs();
-        let (mut a18_0, mut a23_0) = if swap { (a23_0, a18_0) } else { (a18_0, a23_0) };
-        let (mut a18_1, mut a23_1) = if swap { (a23_1, a18_1) } else { (a18_1, a23_1) };
-        let (mut a18_2, mut a23_2) = if swap { (a23_2, a18_2) } else { (a18_2, a23_2) };
-        let (mut a18_3, mut a23_3) = if swap { (a23_3, a18_3) } else { (a18_3, a23_3) };
-        let (mut a18_4, mut a23_4) = if swap { (a23_4, a18_4) } else { (a18_4, a23_4) };
-        let (mut a18_21, mut a23_21) = if swap {
-            (a23_21, a18_21)
-        } else {
-            (a18_21, a23_21)
-        };
-        let (mut a18_22, mut a23_22) = if swap {
-            (a23_22, a18_22)
-        } else {
-            (a18_22, a23_22)
-        };
-        let (mut a18_23, mut a23_23) = if swap {
-            (a23_23, a18_23)
-        } else {
-            (a18_23, a23_23)
-        };
-        let (mut a18_24, mut a23_24) = if swap {
-            (a23_24, a18_24)
-        } else {
-            (a18_24, a23_24)
-        };
-        let (mut b18_0, mut b23_0) = if swap { (b23_0, b18_0) } else { (b18_0, b23_0) };
-        let m = a18_21.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 17,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv17 = T::ONE / a18_21;
-        let l17_20 = a20_21 * inv17;
-        a20_0 = a20_0 - l17_20 * a18_0;
-        a20_1 = a20_1 - l17_20 * a18_1;
-        a20_2 = a20_2 - l17_20 * a18_2;
-        a20_3 = a20_3 - l17_20 * a18_3;
-        a20_4 = a20_4 - l17_20 * a18_4;
-        a20_22 = a20_22 - l17_20 * a18_22;
-        a20_23 = a20_23 - l17_20 * a18_23;
-        a20_24 = a20_24 - l17_20 * a18_24;
-        b20_0 = b20_0 - l17_20 * b18_0;
-        let l17_21 = a21_21 * inv17;
-        a21_0 = a21_0 - l17_21 * a18_0;
-        a21_1 = a21_1 - l17_21 * a18_1;
-        a21_2 = a21_2 - l17_21 * a18_2;
-        a21_3 = a21_3 - l17_21 * a18_3;
-        a21_4 = a21_4 - l17_21 * a18_4;
-        a21_22 = a21_22 - l17_21 * a18_22;
-        a21_23 = a21_23 - l17_21 * a18_23;
-        a21_24 = a21_24 - l17_21 * a18_24;
-        b21_0 = b21_0 - l17_21 * b18_0;
-        let l17_22 = a22_21 * inv17;
-        a22_0 = a22_0 - l17_22 * a18_0;
-        a22_1 = a22_1 - l17_22 * a18_1;
-        a22_2 = a22_2 - l17_22 * a18_2;
-        a22_3 = a22_3 - l17_22 * a18_3;
-        a22_4 = a22_4 - l17_22 * a18_4;
-        a22_22 = a22_22 - l17_22 * a18_22;
-        a22_23 = a22_23 - l17_22 * a18_23;
-        a22_24 = a22_24 - l17_22 * a18_24;
-        b22_0 = b22_0 - l17_22 * b18_0;
-        let l17_23 = a23_21 * inv17;
-        a23_0 = a23_0 - l17_23 * a18_0;
-        a23_1 = a23_1 - l17_23 * a18_1;
-        a23_2 = a23_2 - l17_23 * a18_2;
-        a23_3 = a23_3 - l17_23 * a18_3;
-        a23_4 = a23_4 - l17_23 * a18_4;
-        a23_22 = a23_22 - l17_23 * a18_22;
-        a23_23 = a23_23 - l17_23 * a18_23;
-        a23_24 = a23_24 - l17_23 * a18_24;
-        b23_0 = b23_0 - l17_23 * b18_0;
-        let swap = a21_22.abs() > a20_22.abs();
-        let (mut a20_0, mut a21_0) = if swap { (a21_0, a20_0) } else { (a20_0, a21_0) };
-        let (mut a20_1, mut a21_1) = if swap { (a21_1, a20_1) } else { (a20_1, a21_1) };
-        let (mut a20_2, mut a21_2) = if swap { (a21_2, a20_2) } else { (a20_2, a21_2) };
-        let (mut a20_3, mut a21_3) = if swap { (a21_3, a20_3) } else { (a20_3, a21_3) };
-        let (mut a20_4, mut a21_4) = if swap { (a21_4, a20_4) } else { (a20_4, a21_4) };
-        let (mut a20_22, mut a21_22) = if swap {
-            (a21_22, a20_22)
-        } else {
-            (a20_22, a21_22)
-        };
-        let (mut a20_23, mut a21_23) = if swap {
-            (a21_23, a20_23)
-        } else {
-            (a20_23, a21_23)
-        };
-        let (mut a20_24, mut a21_24) = if swap {
-            (a21_24, a20_24)
-        } else {
-            (a20_24, a21_24)
-        };
-        let (mut b20_0, mut b21_0) = if swap { (b21_0, b20_0) } else { (b20_0, b21_0) };
-        let swap = a22_22.abs() > a20_22.abs();
-        let (mut a20_0, mut a22_0) = if swap { (a22_0, a20_0) } else { (a20_0, a22_0) };
-        let (mut a20_1, mut a22_1) = if swap { (a22_1, a20_1) } else { (a20_1, a22_1) };
-        let (mut a20_2, mut a22_2) = if swap { (a22_2, a20_2) } else { (a20_2, a22_2) };
-        let (mut a20_3, mut a22_3) = if swap { (a22_3, a20_3) } else { (a20_3, a22_3) };
-        let (mut a20_4, mut a22_4) = if swap { (a22_4, a20_4) } else { (a20_4, a22_4) };
-        let (mut a20_22, mut a22_22) = if swap {
-            (a22_22, a20_22)
-        } else {
-            (a20_22, a22_22)
-        };
-        let (mut a20_23, mut a22_23) = if swap {
-            (a22_23, a20_23)
-        } else {
-            (a20_23, a22_23)
-        };
-        let (mut a20_24, mut a22_24) = if swap {
-            (a22_24, a20_24)
-        } else {
-            (a20_24, a22_24)
-        };
-        let (mut b20_0, mut b22_0) = if swap { (b22_0, b20_0) } else { (b20_0, b22_0) };
-        let swap = a23_22.abs() > a20_22.abs();
-        let (mut a20_0, mut a23_0) = if swap { (a23_0, a20_0) } else { (a20_0, a23_0) };
-        let (mut a20_1, mut a23_1) = if swap { (a23_1, a20_1) } else { (a20_1, a23_1) };
-        let (mut a20_2, mut a23_2) = if swap { (a23_2, a20_2) } else { (a20_2, a23_2) };
-        let (mut a20_3, mut a23_3) = if swap { (a23_3, a20_3) } else { (a20_3, a23_3) };
-        let (mut a20_4, mut a23_4) = if swap { (a23_4, a20_4) } else { (a20_4, a23_4) };
-        let (mut a20_22, mut a23_22) = if swap {
-            (a23_22, a20_22)
-        } else {
-            (a20_22, a23_22)
-        };
-        let (mut a20_23, mut a23_23) = if swap {
-            (a23_23, a20_23)
-        } else {
-            (a20_23, a23_23)
-        };
-        let (mut a20_24, mut a23_24) = if swap {
-            (a23_24, a20_24)
-        } else {
-            (a20_24, a23_24)
-        };
-        let (mut b20_0, mut b23_0) = if swap { (b23_0, b20_0) } else { (b20_0, b23_0) };
-        let m = a20_22.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 18,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv18 = T::ONE / a20_22;
-        let l18_21 = a21_22 * inv18;
-        a21_0 = a21_0 - l18_21 * a20_0;
-        a21_1 = a21_1 - l18_21 * a20_1;
-        a21_2 = a21_2 - l18_21 * a20_2;
-        a21_3 = a21_3 - l18_21 * a20_3;
-        a21_4 = a21_4 - l18_21 * a20_4;
-        a21_23 = a21_23 - l18_21 * a20_23;
-        a21_24 = a21_24 - l18_21 * a20_24;
-        b21_0 = b21_0 - l18_21 * b20_0;
-        let l18_22 = a22_22 * inv18;
-        a22_0 = a22_0 - l18_22 * a20_0;
-        a22_1 = a22_1 - l18_22 * a20_1;
-        a22_2 = a22_2 - l18_22 * a20_2;
-        a22_3 = a22_3 - l18_22 * a20_3;
-        a22_4 = a22_4 - l18_22 * a20_4;
-        a22_23 = a22_23 - l18_22 * a20_23;
-        a22_24 = a22_24 - l18_22 * a20_24;
-        b22_0 = b22_0 - l18_22 * b20_0;
-        let l18_23 = a23_22 * inv18;
-        a23_0 = a23_0 - l18_23 * a20_0;
-        a23_1 = a23_1 - l18_23 * a20_1;
-        a23_2 = a23_2 - l18_23 * a20_2;
-        a23_3 = a23_3 - l18_23 * a20_3;
-        a23_4 = a23_4 - l18_23 * a20_4;
-        a23_23 = a23_23 - l18_23 * a20_23;
-        a23_24 = a23_24 - l18_23 * a20_24;
-        b23_0 = b23_0 - l18_23 * b20_0;
-        let swap = a22_23.abs() > a21_23.abs();
-        let (mut a21_0, mut a22_0) = if swap { (a22_0, a21_0) } else { (a21_0, a22_0) };
-        let (mut a21_1, mut a22_1) = if swap { (a22_1, a21_1) } else { (a21_1, a22_1) };
-        let (mut a21_2, mut a22_2) = if swap { (a22_2, a21_2) } else { (a21_2, a22_2) };
-        let (mut a21_3, mut a22_3) = if swap { (a22_3, a21_3) } else { (a21_3, a22_3) };
-        let (mut a21_4, mut a22_4) = if swap { (a22_4, a21_4) } else { (a21_4, a22_4) };
-        let (mut a21_23, mut a22_23) = if swap {
-            (a22_23, a21_23)
-        } else {
-            (a21_23, a22_23)
-        };
-        let (mut a21_24, mut a22_24) = if swap {
-            (a22_24, a21_24)
-        } else {
-            (a21_24, a22_24)
-        };
-        let (mut b21_0, mut b22_0) = if swap { (b22_0, b21_0) } else { (b21_0, b22_0) };
-        let swap = a23_23.abs() > a21_23.abs();
-        let (mut a21_0, mut a23_0) = if swap { (a23_0, a21_0) } else { (a21_0, a23_0) };
-        let (mut a21_1, mut a23_1) = if swap { (a23_1, a21_1) } else { (a21_1, a23_1) };
-        let (mut a21_2, mut a23_2) = if swap { (a23_2, a21_2) } else { (a21_2, a23_2) };
-        let (mut a21_3, mut a23_3) = if swap { (a23_3, a21_3) } else { (a21_3, a23_3) };
-        let (mut a21_4, mut a23_4) = if swap { (a23_4, a21_4) } else { (a21_4, a23_4) };
-        let (mut a21_23, mut a23_23) = if swap {
-            (a23_23, a21_23)
-        } else {
-            (a21_23, a23_23)
-        };
-        let (mut a21_24, mut a23_24) = if swap {
-            (a23_24, a21_24)
-        } else {
-            (a21_24, a23_24)
-        };
-        let (mut b21_0, mut b23_0) = if swap { (b23_0, b21_0) } else { (b21_0, b23_0) };
-        let m = a21_23.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 19,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv19 = T::ONE / a21_23;
-        let l19_22 = a22_23 * inv19;
-        a22_0 = a22_0 - l19_22 * a21_0;
-        a22_1 = a22_1 - l19_22 * a21_1;
-        a22_2 = a22_2 - l19_22 * a21_2;
-        a22_3 = a22_3 - l19_22 * a21_3;
-        a22_4 = a22_4 - l19_22 * a21_4;
-        a22_24 = a22_24 - l19_22 * a21_24;
-        b22_0 = b22_0 - l19_22 * b21_0;
-        let l19_23 = a23_23 * inv19;
-        a23_0 = a23_0 - l19_23 * a21_0;
-        a23_1 = a23_1 - l19_23 * a21_1;
-        a23_2 = a23_2 - l19_23 * a21_2;
-        a23_3 = a23_3 - l19_23 * a21_3;
-        a23_4 = a23_4 - l19_23 * a21_4;
-        a23_24 = a23_24 - l19_23 * a21_24;
-        b23_0 = b23_0 - l19_23 * b21_0;
-        let swap = a23_24.abs() > a22_24.abs();
-        let (mut a22_0, mut a23_0) = if swap { (a23_0, a22_0) } else { (a22_0, a23_0) };
-        let (mut a22_1, mut a23_1) = if swap { (a23_1, a22_1) } else { (a22_1, a23_1) };
-        let (mut a22_2, mut a23_2) = if swap { (a23_2, a22_2) } else { (a22_2, a23_2) };
-        let (mut a22_3, mut a23_3) = if swap { (a23_3, a22_3) } else { (a22_3, a23_3) };
-        let (mut a22_4, mut a23_4) = if swap { (a23_4, a22_4) } else { (a22_4, a23_4) };
-        let (mut a22_24, mut a23_24) = if swap {
-            (a23_24, a22_24)
-        } else {
-            (a22_24, a23_24)
-        };
-        let (mut b22_0, mut b23_0) = if swap { (b23_0, b22_0) } else { (b22_0, b23_0) };
-        let m = a22_24.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 20,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv20 = T::ONE / a22_24;
-        let l20_23 = a23_24 * inv20;
-        a23_0 = a23_0 - l20_23 * a22_0;
-        a23_1 = a23_1 - l20_23 * a22_1;
-        a23_2 = a23_2 - l20_23 * a22_2;
-        a23_3 = a23_3 - l20_23 * a22_3;
-        a23_4 = a23_4 - l20_23 * a22_4;
-        b23_0 = b23_0 - l20_23 * b22_0;
-        let mut a24_1 = jcp[24][1];
-        let mut a24_2 = jcp[24][2];
-        let mut a24_3 = jcp[24][3];
-        let mut a24_4 = jcp[24][4];
-        let mut a24_26 = jcp[24][26];
-        let mut a24_27 = jcp[24][27];
-        let mut a24_28 = jcp[24][28];
-        let mut a24_29 = jcp[24][29];
-        let mut b24_0 = jca[24][0];
-        let mut a28_1 = jcp[28][1];
-        let mut a28_2 = jcp[28][2];
-        let mut a28_3 = jcp[28][3];
-        let mut a28_4 = jcp[28][4];
-        let mut a28_26 = jcp[28][26];
-        let mut a28_27 = jcp[28][27];
-        let mut a28_28 = jcp[28][28];
-        let mut a28_29 = jcp[28][29];
-        let mut b28_0 = jca[28][0];
-        let mut a29_1 = jcp[29][1];
-        let mut a29_2 = jcp[29][2];
-        let mut a29_3 = jcp[29][3];
-        let mut a29_4 = jcp[29][4];
-        let mut a29_26 = jcp[29][26];
-        let mut a29_27 = jcp[29][27];
-        let mut a29_28 = jcp[29][28];
-        let mut a29_29 = jcp[29][29];
-        let mut b29_0 = jca[29][0];
-        let mut a24_0 = T::ZERO;
-        let mut a28_0 = T::ZERO;
-        let mut a29_0 = T::ZERO;
-        let swap = a26_26.abs() > a24_26.abs();
-        let (mut a24_0, mut a26_0) = if swap { (a26_0, a24_0) } else { (a24_0, a26_0) };
-        let (mut a24_1, mut a26_1) = if swap { (a26_1, a24_1) } else { (a24_1, a26_1) };
-        let (mut a24_2, mut a26_2) = if swap { (a26_2, a24_2) } else { (a24_2, a26_2) };
-        let (mut a24_3, mut a26_3) = if swap { (a26_3, a24_3) } else { (a24_3, a26_3) };
-        let (mut a24_4, mut a26_4) = if swap { (a26_4, a24_4) } else { (a24_4, a26_4) };
-        let (mut a24_26, mut a26_26) = if swap {
-            (a26_26, a24_26)
-        } else {
-            (a24_26, a26_26)
-        };
-        let (mut a24_27, mut a26_27) = if swap {
-            (a26_27, a24_27)
-        } else {
-            (a24_27, a26_27)
-        };
-        let (mut a24_28, mut a26_28) = if swap {
-            (a26_28, a24_28)
-        } else {
-            (a24_28, a26_28)
-        };
-        let (mut a24_29, mut a26_29) = if swap {
-            (a26_29, a24_29)
-        } else {
-            (a24_29, a26_29)
-        };
-        let (mut b24_0, mut b26_0) = if swap { (b26_0, b24_0) } else { (b24_0, b26_0) };
-        let swap = a27_26.abs() > a24_26.abs();
-        let (mut a24_0, mut a27_0) = if swap { (a27_0, a24_0) } else { (a24_0, a27_0) };
-        let (mut a24_1, mut a27_1) = if swap { (a27_1, a24_1) } else { (a24_1, a27_1) };
-        let (mut a24_2, mut a27_2) = if swap { (a27_2, a24_2) } else { (a24_2, a27_2) };
-        let (mut a24_3, mut a27_3) = if swap { (a27_3, a24_3) } else { (a24_3, a27_3) };
-        let (mut a24_4, mut a27_4) = if swap { (a27_4, a24_4) } else { (a24_4, a27_4) };
-        let (mut a24_26, mut a27_26) = if swap {
-            (a27_26, a24_26)
-        } else {
-            (a24_26, a27_26)
-        };
-        let (mut a24_27, mut a27_27) = if swap {
-            (a27_27, a24_27)
-        } else {
-            (a24_27, a27_27)
-        };
-        let (mut a24_28, mut a27_28) = if swap {
-            (a27_28, a24_28)
-        } else {
-            (a24_28, a27_28)
-        };
-        let (mut a24_29, mut a27_29) = if swap {
-            (a27_29, a24_29)
-        } else {
-            (a24_29, a27_29)
-        };
-        let (mut b24_0, mut b27_0) = if swap { (b27_0, b24_0) } else { (b24_0, b27_0) };
-        let swap = a28_26.abs() > a24_26.abs();
-        let (mut a24_0, mut a28_0) = if swap { (a28_0, a24_0) } else { (a24_0, a28_0) };
-        let (mut a24_1, mut a28_1) = if swap { (a28_1, a24_1) } else { (a24_1, a28_1) };
-        let (mut a24_2, mut a28_2) = if swap { (a28_2, a24_2) } else { (a24_2, a28_2) };
-        let (mut a24_3, mut a28_3) = if swap { (a28_3, a24_3) } else { (a24_3, a28_3) };
-        let (mut a24_4, mut a28_4) = if swap { (a28_4, a24_4) } else { (a24_4, a28_4) };
-        let (mut a24_26, mut a28_26) = if swap {
-            (a28_26, a24_26)
-        } else {
-            (a24_26, a28_26)
-        };
-        let (mut a24_27, mut a28_27) = if swap {
-            (a28_27, a24_27)
-        } else {
-            (a24_27, a28_27)
-        };
-        let (mut a24_28, mut a28_28) = if swap {
-            (a28_28, a24_28)
-        } else {
-            (a24_28, a28_28)
-        };
-        let (mut a24_29, mut a28_29) = if swap {
-            (a28_29, a24_29)
-        } else {
-            (a24_29, a28_29)
-        };
-        let (mut b24_0, mut b28_0) = if swap { (b28_0, b24_0) } else { (b24_0, b28_0) };
-        let swap = a29_26.abs() > a24_26.abs();
-        let (mut a24_0, mut a29_0) = if swap { (a29_0, a24_0) } else { (a24_0, a29_0) };
-        let (mut a24_1, mut a29_1) = if swap { (a29_1, a24_1) } else { (a24_1, a29_1) };
-        let (mut a24_2, mut a29_2) = if swap { (a29_2, a24_2) } else { (a24_2, a29_2) };
-        let (mut a24_3, mut a29_3) = if swap { (a29_3, a24_3) } else { (a24_3, a29_3) };
-        let (mut a24_4, mut a29_4) = if swap { (a29_4, a24_4) } else { (a24_4, a29_4) };
-        let (mut a24_26, mut a29_26) = if swap {
-            (a29_26, a24_26)
-        } else {
-            (a24_26, a29_26)
-        };
-        let (mut a24_27, mut a29_27) = if swap {
-            (a29_27, a24_27)
-        } else {
-            (a24_27, a29_27)
-        };
-        let (mut a24_28, mut a29_28) = if swap {
-            (a29_28, a24_28)
-        } else {
-            (a24_28, a29_28)
-        };
-        let (mut a24_29, mut a29_29) = if swap {
-            (a29_29, a24_29)
-        } else {
-            (a24_29, a29_29)
-        };
-        let (mut b24_0, mut b29_0) = if swap { (b29_0, b24_0) } else { (b24_0, b29_0) };
-        let m = a24_26.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 21,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv21 = T::ONE / a24_26;
-        let l21_26 = a26_26 * inv21;
-        a26_0 = a26_0 - l21_26 * a24_0;
-        a26_1 = a26_1 - l21_26 * a24_1;
-        a26_2 = a26_2 - l21_26 * a24_2;
-        a26_3 = a26_3 - l21_26 * a24_3;
-        a26_4 = a26_4 - l21_26 * a24_4;
-        a26_27 = a26_27 - l21_26 * a24_27;
-        a26_28 = a26_28 - l21_26 * a24_28;
-        a26_29 = a26_29 - l21_26 * a24_29;
-        b26_0 = b26_0 - l21_26 * b24_0;
-        let l21_27 = a27_26 * inv21;
-        a27_0 = a27_0 - l21_27 * a24_0;
-        a27_1 = a27_1 - l21_27 * a24_1;
-        a27_2 = a27_2 - l21_27 * a24_2;
-        a27_3 = a27_3 - l21_27 * a24_3;
-        a27_4 = a27_4 - l21_27 * a24_4;
-        a27_27 = a27_27 - l21_27 * a24_27;
-        a27_28 = a27_28 - l21_27 * a24_28;
-        a27_29 = a27_29 - l21_27 * a24_29;
-        b27_0 = b27_0 - l21_27 * b24_0;
-        let l21_28 = a28_26 * inv21;
-        a28_0 = a28_0 - l21_28 * a24_0;
-        a28_1 = a28_1 - l21_28 * a24_1;
-        a28_2 = a28_2 - l21_28 * a24_2;
-        a28_3 = a28_3 - l21_28 * a24_3;
-        a28_4 = a28_4 - l21_28 * a24_4;
-        a28_27 = a28_27 - l21_28 * a24_27;
-        a28_28 = a28_28 - l21_28 * a24_28;
-        a28_29 = a28_29 - l21_28 * a24_29;
-        b28_0 = b28_0 - l21_28 * b24_0;
-        let l21_29 = a29_26 * inv21;
-        a29_0 = a29_0 - l21_29 * a24_0;
-        a29_1 = a29_1 - l21_29 * a24_1;
-        a29_2 = a29_2 - l21_29 * a24_2;
-        a29_3 = a29_3 - l21_29 * a24_3;
-        a29_4 = a29_4 - l21_29 * a24_4;
-        a29_27 = a29_27 - l21_29 * a24_27;
-        a29_28 = a29_28 - l21_29 * a24_28;
-        a29_29 = a29_29 - l21_29 * a24_29;
-        b29_0 = b29_0 - l21_29 * b24_0;
-        let swap = a27_27.abs() > a26_27.abs();
-        let (mut a26_0, mut a27_0) = if swap { (a27_0, a26_0) } else { (a26_0, a27_0) };
-        let (mut a26_1, mut a27_1) = if swap { (a27_1, a26_1) } else { (a26_1, a27_1) };
-        let (mut a26_2, mut a27_2) = if swap { (a27_2, a26_2) } else { (a26_2, a27_2) };
-        let (mut a26_3, mut a27_3) = if swap { (a27_3, a26_3) } else { (a26_3, a27_3) };
-        let (mut a26_4, mut a27_4) = if swap { (a27_4, a26_4) } else { (a26_4, a27_4) };
-        let (mut a26_27, mut a27_27) = if swap {
-            (a27_27, a26_27)
-        } else {
-            (a26_27, a27_27)
-        };
-        let (mut a26_28, mut a27_28) = if swap {
-            (a27_28, a26_28)
-        } else {
-            (a26_28, a27_28)
-        };
-        let (mut a26_29, mut a27_29) = if swap {
-            (a27_29, a26_29)
-        } else {
-            (a26_29, a27_29)
-        };
-        let (mut b26_0, mut b27_0) = if swap { (b27_0, b26_0) } else { (b26_0, b27_0) };
-        let swap = a28_27.abs() > a26_27.abs();
-        let (mut a26_0, mut a28_0) = if swap { (a28_0, a26_0) } else { (a26_0, a28_0) };
-        let (mut a26_1, mut a28_1) = if swap { (a28_1, a26_1) } else { (a26_1, a28_1) };
-        let (mut a26_2, mut a28_2) = if swap { (a28_2, a26_2) } else { (a26_2, a28_2) };
-        let (mut a26_3, mut a28_3) = if swap { (a28_3, a26_3) } else { (a26_3, a28_3) };
-        let (mut a26_4, mut a28_4) = if swap { (a28_4, a26_4) } else { (a26_4, a28_4) };
-        let (mut a26_27, mut a28_27) = if swap {
-            (a28_27, a26_27)
-        } else {
-            (a26_27, a28_27)
-        };
-        let (mut a26_28, mut a28_28) = if swap {
-            (a28_28, a26_28)
-        } else {
-            (a26_28, a28_28)
-        };
-        let (mut a26_29, mut a28_29) = if swap {
-            (a28_29, a26_29)
-        } else {
-            (a26_29, a28_29)
-        };
-        let (mut b26_0, mut b28_0) = if swap { (b28_0, b26_0) } else { (b26_0, b28_0) };
-        let swap = a29_27.abs() > a26_27.abs();
-        let (mut a26_0, mut a29_0) = if swap { (a29_0, a26_0) } else { (a26_0, a29_0) };
-        let (mut a26_1, mut a29_1) = if swap { (a29_1, a26_1) } else { (a26_1, a29_1) };
-        let (mut a26_2, mut a29_2) = if swap { (a29_2, a26_2) } else { (a26_2, a29_2) };
-        let (mut a26_3, mut a29_3) = if swap { (a29_3, a26_3) } else { (a26_3, a29_3) };
-        let (mut a26_4, mut a29_4) = if swap { (a29_4, a26_4) } else { (a26_4, a29_4) };
-        let (mut a26_27, mut a29_27) = if swap {
-            (a29_27, a26_27)
-        } else {
-            (a26_27, a29_27)
-        };
-        let (mut a26_28, mut a29_28) = if swap {
-            (a29_28, a26_28)
-        } else {
-            (a26_28, a29_28)
-        };
-        let (mut a26_29, mut a29_29) = if swap {
-            (a29_29, a26_29)
-        } else {
-            (a26_29, a29_29)
-        };
-        let (mut b26_0, mut b29_0) = if swap { (b29_0, b26_0) } else { (b26_0, b29_0) };
-        let m = a26_27.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 22,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv22 = T::ONE / a26_27;
-        let l22_27 = a27_27 * inv22;
-        a27_0 = a27_0 - l22_27 * a26_0;
-        a27_1 = a27_1 - l22_27 * a26_1;
-        a27_2 = a27_2 - l22_27 * a26_2;
-        a27_3 = a27_3 - l22_27 * a26_3;
-        a27_4 = a27_4 - l22_27 * a26_4;
-        a27_28 = a27_28 - l22_27 * a26_28;
-        a27_29 = a27_29 - l22_27 * a26_29;
-        b27_0 = b27_0 - l22_27 * b26_0;
-        let l22_28 = a28_27 * inv22;
-        a28_0 = a28_0 - l22_28 * a26_0;
-        a28_1 = a28_1 - l22_28 * a26_1;
-        a28_2 = a28_2 - l22_28 * a26_2;
-        a28_3 = a28_3 - l22_28 * a26_3;
-        a28_4 = a28_4 - l22_28 * a26_4;
-        a28_28 = a28_28 - l22_28 * a26_28;
-        a28_29 = a28_29 - l22_28 * a26_29;
-        b28_0 = b28_0 - l22_28 * b26_0;
-        let l22_29 = a29_27 * inv22;
-        a29_0 = a29_0 - l22_29 * a26_0;
-        a29_1 = a29_1 - l22_29 * a26_1;
-        a29_2 = a29_2 - l22_29 * a26_2;
-        a29_3 = a29_3 - l22_29 * a26_3;
-        a29_4 = a29_4 - l22_29 * a26_4;
-        a29_28 = a29_28 - l22_29 * a26_28;
-        a29_29 = a29_29 - l22_29 * a26_29;
-        b29_0 = b29_0 - l22_29 * b26_0;
-        let swap = a28_28.abs() > a27_28.abs();
-        let (mut a27_0, mut a28_0) = if swap { (a28_0, a27_0) } else { (a27_0, a28_0) };
-        let (mut a27_1, mut a28_1) = if swap { (a28_1, a27_1) } else { (a27_1, a28_1) };
-        let (mut a27_2, mut a28_2) = if swap { (a28_2, a27_2) } else { (a27_2, a28_2) };
-        let (mut a27_3, mut a28_3) = if swap { (a28_3, a27_3) } else { (a27_3, a28_3) };
-        let (mut a27_4, mut a28_4) = if swap { (a28_4, a27_4) } else { (a27_4, a28_4) };
-        let (mut a27_28, mut a28_28) = if swap {
-            (a28_28, a27_28)
-        } else {
-            (a27_28, a28_28)
-        };
-        let (mut a27_29, mut a28_29) = if swap {
-            (a28_29, a27_29)
-        } else {
-            (a27_29, a28_29)
-        };
-        let (mut b27_0, mut b28_0) = if swap { (b28_0, b27_0) } else { (b27_0, b28_0) };
-        let swap = a29_28.abs() > a27_28.abs();
-        let (mut a27_0, mut a29_0) = if swap { (a29_0, a27_0) } else { (a27_0, a29_0) };
-        let (mut a27_1, mut a29_1) = if swap { (a29_1, a27_1) } else { (a27_1, a29_1) };
-        let (mut a27_2, mut a29_2) = if swap { (a29_2, a27_2) } else { (a27_2, a29_2) };
-        let (mut a27_3, mut a29_3) = if swap { (a29_3, a27_3) } else { (a27_3, a29_3) };
-        let (mut a27_4, mut a29_4) = if swap { (a29_4, a27_4) } else { (a27_4, a29_4) };
-        let (mut a27_28, mut a29_28) = if swap {
-            (a29_28, a27_28)
-        } else {
-            (a27_28, a29_28)
-        };
-        let (mut a27_29, mut a29_29) = if swap {
-            (a29_29, a27_29)
-        } else {
-            (a27_29, a29_29)
-        };
-        let (mut b27_0, mut b29_0) = if swap { (b29_0, b27_0) } else { (b27_0, b29_0) };
-        let m = a27_28.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 23,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv23 = T::ONE / a27_28;
-        let l23_28 = a28_28 * inv23;
-        a28_0 = a28_0 - l23_28 * a27_0;
-        a28_1 = a28_1 - l23_28 * a27_1;
-        a28_2 = a28_2 - l23_28 * a27_2;
-        a28_3 = a28_3 - l23_28 * a27_3;
-        a28_4 = a28_4 - l23_28 * a27_4;
-        a28_29 = a28_29 - l23_28 * a27_29;
-        b28_0 = b28_0 - l23_28 * b27_0;
-        let l23_29 = a29_28 * inv23;
-        a29_0 = a29_0 - l23_29 * a27_0;
-        a29_1 = a29_1 - l23_29 * a27_1;
-        a29_2 = a29_2 - l23_29 * a27_2;
-        a29_3 = a29_3 - l23_29 * a27_3;
-        a29_4 = a29_4 - l23_29 * a27_4;
-        a29_29 = a29_29 - l23_29 * a27_29;
-        b29_0 = b29_0 - l23_29 * b27_0;
-        let swap = a29_29.abs() > a28_29.abs();
-        let (mut a28_0, mut a29_0) = if swap { (a29_0, a28_0) } else { (a28_0, a29_0) };
-        let (mut a28_1, mut a29_1) = if swap { (a29_1, a28_1) } else { (a28_1, a29_1) };
-        let (mut a28_2, mut a29_2) = if swap { (a29_2, a28_2) } else { (a28_2, a29_2) };
-        let (mut a28_3, mut a29_3) = if swap { (a29_3, a28_3) } else { (a28_3, a29_3) };
-        let (mut a28_4, mut a29_4) = if swap { (a29_4, a28_4) } else { (a28_4, a29_4) };
-        let (mut a28_29, mut a29_29) = if swap {
-            (a29_29, a28_29)
-        } else {
-            (a28_29, a29_29)
-        };
-        let (mut b28_0, mut b29_0) = if swap { (b29_0, b28_0) } else { (b28_0, b29_0) };
-        let m = a28_29.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 24,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv24 = T::ONE / a28_29;
-        let l24_29 = a29_29 * inv24;
-        a29_0 = a29_0 - l24_29 * a28_0;
-        a29_1 = a29_1 - l24_29 * a28_1;
-        a29_2 = a29_2 - l24_29 * a28_2;
-        a29_3 = a29_3 - l24_29 * a28_3;
-        a29_4 = a29_4 - l24_29 * a28_4;
-        b29_0 = b29_0 - l24_29 * b28_0;
-        let swap = a11_0.abs() > a5_0.abs();
-        let (mut a5_0, mut a11_0) = if swap { (a11_0, a5_0) } else { (a5_0, a11_0) };
-        let (mut a5_1, mut a11_1) = if swap { (a11_1, a5_1) } else { (a5_1, a11_1) };
-        let (mut a5_2, mut a11_2) = if swap { (a11_2, a5_2) } else { (a5_2, a11_2) };
-        let (mut a5_3, mut a11_3) = if swap { (a11_3, a5_3) } else { (a5_3, a11_3) };
-        let (mut a5_4, mut a11_4) = if swap { (a11_4, a5_4) } else { (a5_4, a11_4) };
-        let (mut b5_0, mut b11_0) = if swap { (b11_0, b5_0) } else { (b5_0, b11_0) };
-        let swap = a17_0.abs() > a5_0.abs();
-        let (mut a5_0, mut a17_0) = if swap { (a17_0, a5_0) } else { (a5_0, a17_0) };
-        let (mut a5_1, mut a17_1) = if swap { (a17_1, a5_1) } else { (a5_1, a17_1) };
-        let (mut a5_2, mut a17_2) = if swap { (a17_2, a5_2) } else { (a5_2, a17_2) };
-        let (mut a5_3, mut a17_3) = if swap { (a17_3, a5_3) } else { (a5_3, a17_3) };
-        let (mut a5_4, mut a17_4) = if swap { (a17_4, a5_4) } else { (a5_4, a17_4) };
-        let (mut b5_0, mut b17_0) = if swap { (b17_0, b5_0) } else { (b5_0, b17_0) };
-        let swap = a23_0.abs() > a5_0.abs();
-        let (mut a5_0, mut a23_0) = if swap { (a23_0, a5_0) } else { (a5_0, a23_0) };
-        let (mut a5_1, mut a23_1) = if swap { (a23_1, a5_1) } else { (a5_1, a23_1) };
-        let (mut a5_2, mut a23_2) = if swap { (a23_2, a5_2) } else { (a5_2, a23_2) };
-        let (mut a5_3, mut a23_3) = if swap { (a23_3, a5_3) } else { (a5_3, a23_3) };
-        let (mut a5_4, mut a23_4) = if swap { (a23_4, a5_4) } else { (a5_4, a23_4) };
-        let (mut b5_0, mut b23_0) = if swap { (b23_0, b5_0) } else { (b5_0, b23_0) };
-        let swap = a29_0.abs() > a5_0.abs();
-        let (mut a5_0, mut a29_0) = if swap { (a29_0, a5_0) } else { (a5_0, a29_0) };
-        let (mut a5_1, mut a29_1) = if swap { (a29_1, a5_1) } else { (a5_1, a29_1) };
-        let (mut a5_2, mut a29_2) = if swap { (a29_2, a5_2) } else { (a5_2, a29_2) };
-        let (mut a5_3, mut a29_3) = if swap { (a29_3, a5_3) } else { (a5_3, a29_3) };
-        let (mut a5_4, mut a29_4) = if swap { (a29_4, a5_4) } else { (a5_4, a29_4) };
-        let (mut b5_0, mut b29_0) = if swap { (b29_0, b5_0) } else { (b5_0, b29_0) };
-        let m = a5_0.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 25,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv25 = T::ONE / a5_0;
-        let l25_11 = a11_0 * inv25;
-        a11_1 = a11_1 - l25_11 * a5_1;
-        a11_2 = a11_2 - l25_11 * a5_2;
-        a11_3 = a11_3 - l25_11 * a5_3;
-        a11_4 = a11_4 - l25_11 * a5_4;
-        b11_0 = b11_0 - l25_11 * b5_0;
-        let l25_17 = a17_0 * inv25;
-        a17_1 = a17_1 - l25_17 * a5_1;
-        a17_2 = a17_2 - l25_17 * a5_2;
-        a17_3 = a17_3 - l25_17 * a5_3;
-        a17_4 = a17_4 - l25_17 * a5_4;
-        b17_0 = b17_0 - l25_17 * b5_0;
-        let l25_23 = a23_0 * inv25;
-        a23_1 = a23_1 - l25_23 * a5_1;
-        a23_2 = a23_2 - l25_23 * a5_2;
-        a23_3 = a23_3 - l25_23 * a5_3;
-        a23_4 = a23_4 - l25_23 * a5_4;
-        b23_0 = b23_0 - l25_23 * b5_0;
-        let l25_29 = a29_0 * inv25;
-        a29_1 = a29_1 - l25_29 * a5_1;
-        a29_2 = a29_2 - l25_29 * a5_2;
-        a29_3 = a29_3 - l25_29 * a5_3;
-        a29_4 = a29_4 - l25_29 * a5_4;
-        b29_0 = b29_0 - l25_29 * b5_0;
-        let swap = a17_1.abs() > a11_1.abs();
-        let (mut a11_1, mut a17_1) = if swap { (a17_1, a11_1) } else { (a11_1, a17_1) };
-        let (mut a11_2, mut a17_2) = if swap { (a17_2, a11_2) } else { (a11_2, a17_2) };
-        let (mut a11_3, mut a17_3) = if swap { (a17_3, a11_3) } else { (a11_3, a17_3) };
-        let (mut a11_4, mut a17_4) = if swap { (a17_4, a11_4) } else { (a11_4, a17_4) };
-        let (mut b11_0, mut b17_0) = if swap { (b17_0, b11_0) } else { (b11_0, b17_0) };
-        let swap = a23_1.abs() > a11_1.abs();
-        let (mut a11_1, mut a23_1) = if swap { (a23_1, a11_1) } else { (a11_1, a23_1) };
-        let (mut a11_2, mut a23_2) = if swap { (a23_2, a11_2) } else { (a11_2, a23_2) };
-        let (mut a11_3, mut a23_3) = if swap { (a23_3, a11_3) } else { (a11_3, a23_3) };
-        let (mut a11_4, mut a23_4) = if swap { (a23_4, a11_4) } else { (a11_4, a23_4) };
-        let (mut b11_0, mut b23_0) = if swap { (b23_0, b11_0) } else { (b11_0, b23_0) };
-        let swap = a29_1.abs() > a11_1.abs();
-        let (mut a11_1, mut a29_1) = if swap { (a29_1, a11_1) } else { (a11_1, a29_1) };
-        let (mut a11_2, mut a29_2) = if swap { (a29_2, a11_2) } else { (a11_2, a29_2) };
-        let (mut a11_3, mut a29_3) = if swap { (a29_3, a11_3) } else { (a11_3, a29_3) };
-        let (mut a11_4, mut a29_4) = if swap { (a29_4, a11_4) } else { (a11_4, a29_4) };
-        let (mut b11_0, mut b29_0) = if swap { (b29_0, b11_0) } else { (b11_0, b29_0) };
-        let m = a11_1.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 26,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv26 = T::ONE / a11_1;
-        let l26_17 = a17_1 * inv26;
-        a17_2 = a17_2 - l26_17 * a11_2;
-        a17_3 = a17_3 - l26_17 * a11_3;
-        a17_4 = a17_4 - l26_17 * a11_4;
-        b17_0 = b17_0 - l26_17 * b11_0;
-        let l26_23 = a23_1 * inv26;
-        a23_2 = a23_2 - l26_23 * a11_2;
-        a23_3 = a23_3 - l26_23 * a11_3;
-        a23_4 = a23_4 - l26_23 * a11_4;
-        b23_0 = b23_0 - l26_23 * b11_0;
-        let l26_29 = a29_1 * inv26;
-        a29_2 = a29_2 - l26_29 * a11_2;
-        a29_3 = a29_3 - l26_29 * a11_3;
-        a29_4 = a29_4 - l26_29 * a11_4;
-        b29_0 = b29_0 - l26_29 * b11_0;
-        let swap = a23_2.abs() > a17_2.abs();
-        let (mut a17_2, mut a23_2) = if swap { (a23_2, a17_2) } else { (a17_2, a23_2) };
-        let (mut a17_3, mut a23_3) = if swap { (a23_3, a17_3) } else { (a17_3, a23_3) };
-        let (mut a17_4, mut a23_4) = if swap { (a23_4, a17_4) } else { (a17_4, a23_4) };
-        let (mut b17_0, mut b23_0) = if swap { (b23_0, b17_0) } else { (b17_0, b23_0) };
-        let swap = a29_2.abs() > a17_2.abs();
-        let (mut a17_2, mut a29_2) = if swap { (a29_2, a17_2) } else { (a17_2, a29_2) };
-        let (mut a17_3, mut a29_3) = if swap { (a29_3, a17_3) } else { (a17_3, a29_3) };
-        let (mut a17_4, mut a29_4) = if swap { (a29_4, a17_4) } else { (a17_4, a29_4) };
-        let (mut b17_0, mut b29_0) = if swap { (b29_0, b17_0) } else { (b17_0, b29_0) };
-        let m = a17_2.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 27,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv27 = T::ONE / a17_2;
-        let l27_23 = a23_2 * inv27;
-        a23_3 = a23_3 - l27_23 * a17_3;
-        a23_4 = a23_4 - l27_23 * a17_4;
-        b23_0 = b23_0 - l27_23 * b17_0;
-        let l27_29 = a29_2 * inv27;
-        a29_3 = a29_3 - l27_29 * a17_3;
-        a29_4 = a29_4 - l27_29 * a17_4;
-        b29_0 = b29_0 - l27_29 * b17_0;
-        let swap = a29_3.abs() > a23_3.abs();
-        let (mut a23_3, mut a29_3) = if swap { (a29_3, a23_3) } else { (a23_3, a29_3) };
-        let (mut a23_4, mut a29_4) = if swap { (a29_4, a23_4) } else { (a23_4, a29_4) };
-        let (mut b23_0, mut b29_0) = if swap { (b29_0, b23_0) } else { (b23_0, b29_0) };
-        let m = a23_3.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 28,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv28 = T::ONE / a23_3;
-        let l28_29 = a29_3 * inv28;
-        a29_4 = a29_4 - l28_29 * a23_4;
-        b29_0 = b29_0 - l28_29 * b23_0;
-        let m = a29_4.abs();
-        if !(m > tol) {
-            return Err(
-                if m.is_finite() {
-                    ::mechgen_runtime::Singular {
-                        pivot: 29,
-                        magnitude: m,
-                    }
-                } else {
-                    ::mechgen_runtime::Singular::non_finite()
-                },
-            );
-        }
-        let inv29 = T::ONE / a29_4;
-        let x4_0 = b29_0 * inv29;
-        let x3_0 = (b23_0 - a23_4 * x4_0) * inv28;
-        let x2_0 = (b17_0 - a17_3 * x3_0 - a17_4 * x4_0) * inv27;
-        let x1_0 = (b11_0 - a11_2 * x2_0 - a11_3 * x3_0 - a11_4 * x4_0) * inv26;
-        let x0_0 = (b5_0 - a5_1 * x1_0 - a5_2 * x2_0 - a5_3 * x3_0 - a5_4 * x4_0)
-            * inv25;
-        let x29_0 = (b28_0 - a28_0 * x0_0 - a28_1 * x1_0 - a28_2 * x2_0 - a28_3 * x3_0
-            - a28_4 * x4_0) * inv24;
-        let x28_0 = (b27_0 - a27_0 * x0_0 - a27_1 * x1_0 - a27_2 * x2_0 - a27_3 * x3_0
-            - a27_4 * x4_0 - a27_29 * x29_0) * inv23;
-        let x27_0 = (b26_0 - a26_0 * x0_0 - a26_1 * x1_0 - a26_2 * x2_0 - a26_3 * x3_0
-            - a26_4 * x4_0 - a26_28 * x28_0 - a26_29 * x29_0) * inv22;
-        let x26_0 = (b24_0 - a24_0 * x0_0 - a24_1 * x1_0 - a24_2 * x2_0 - a24_3 * x3_0
-            - a24_4 * x4_0 - a24_27 * x27_0 - a24_28 * x28_0 - a24_29 * x29_0) * inv21;
-        let x24_0 = (b22_0 - a22_0 * x0_0 - a22_1 * x1_0 - a22_2 * x2_0 - a22_3 * x3_0
-            - a22_4 * x4_0) * inv20;
-        let x23_0 = (b21_0 - a21_0 * x0_0 - a21_1 * x1_0 - a21_2 * x2_0 - a21_3 * x3_0
-            - a21_4 * x4_0 - a21_24 * x24_0) * inv19;
-        let x22_0 = (b20_0 - a20_0 * x0_0 - a20_1 * x1_0 - a20_2 * x2_0 - a20_3 * x3_0
-            - a20_4 * x4_0 - a20_23 * x23_0 - a20_24 * x24_0) * inv18;
-        let x21_0 = (b18_0 - a18_0 * x0_0 - a18_1 * x1_0 - a18_2 * x2_0 - a18_3 * x3_0
-            - a18_4 * x4_0 - a18_22 * x22_0 - a18_23 * x23_0 - a18_24 * x24_0) * inv17;
-        let x19_0 = (b16_0 - a16_0 * x0_0 - a16_1 * x1_0 - a16_2 * x2_0 - a16_3 * x3_0
-            - a16_4 * x4_0) * inv16;
-        let x18_0 = (b15_0 - a15_0 * x0_0 - a15_1 * x1_0 - a15_2 * x2_0 - a15_3 * x3_0
-            - a15_4 * x4_0 - a15_19 * x19_0) * inv15;
-        let x17_0 = (b14_0 - a14_0 * x0_0 - a14_1 * x1_0 - a14_2 * x2_0 - a14_3 * x3_0
-            - a14_4 * x4_0 - a14_18 * x18_0 - a14_19 * x19_0) * inv14;
-        let x16_0 = (b12_0 - a12_0 * x0_0 - a12_1 * x1_0 - a12_2 * x2_0 - a12_3 * x3_0
-            - a12_4 * x4_0 - a12_17 * x17_0 - a12_18 * x18_0 - a12_19 * x19_0) * inv13;
-        let x14_0 = (b10_0 - a10_0 * x0_0 - a10_1 * x1_0 - a10_2 * x2_0 - a10_3 * x3_0
-            - a10_4 * x4_0) * inv12;
-        let x13_0 = (b9_0 - a9_0 * x0_0 - a9_1 * x1_0 - a9_2 * x2_0 - a9_3 * x3_0
-            - a9_4 * x4_0 - a9_14 * x14_0) * inv11;
-        let x12_0 = (b8_0 - a8_0 * x0_0 - a8_1 * x1_0 - a8_2 * x2_0 - a8_3 * x3_0
-            - a8_4 * x4_0 - a8_13 * x13_0 - a8_14 * x14_0) * inv10;
-        let x11_0 = (b6_0 - a6_0 * x0_0 - a6_1 * x1_0 - a6_2 * x2_0 - a6_3 * x3_0
-            - a6_4 * x4_0 - a6_12 * x12_0 - a6_13 * x13_0 - a6_14 * x14_0) * inv9;
-        let x9_0 = (b4_0 - a4_0 * x0_0 - a4_1 * x1_0 - a4_2 * x2_0 - a4_3 * x3_0
-            - a4_4 * x4_0) * inv8;
-        let x8_0 = (b3_0 - a3_0 * x0_0 - a3_1 * x1_0 - a3_2 * x2_0 - a3_3 * x3_0
-            - a3_4 * x4_0 - a3_9 * x9_0) * inv7;
-        let x7_0 = (b2_0 - a2_0 * x0_0 - a2_1 * x1_0 - a2_2 * x2_0 - a2_3 * x3_0
-            - a2_4 * x4_0 - a2_8 * x8_0 - a2_9 * x9_0) * inv6;
-        let x6_0 = (b0_0 - a0_0 * x0_0 - a0_1 * x1_0 - a0_2 * x2_0 - a0_3 * x3_0
-            - a0_4 * x4_0 - a0_7 * x7_0 - a0_8 * x8_0 - a0_9 * x9_0) * inv5;
-        let x25_0 = (b25_0 - a25_0 * x0_0 - a25_1 * x1_0 - a25_2 * x2_0 - a25_3 * x3_0
-            - a25_4 * x4_0 - a25_26 * x26_0 - a25_27 * x27_0 - a25_28 * x28_0
-            - a25_29 * x29_0) * inv4;
-        let x20_0 = (b19_0 - a19_0 * x0_0 - a19_1 * x1_0 - a19_2 * x2_0 - a19_3 * x3_0
-            - a19_4 * x4_0 - a19_21 * x21_0 - a19_22 * x22_0 - a19_23 * x23_0
-            - a19_24 * x24_0) * inv3;
-        let x15_0 = (b13_0 - a13_0 * x0_0 - a13_1 * x1_0 - a13_2 * x2_0 - a13_3 * x3_0
-            - a13_4 * x4_0 - a13_16 * x16_0 - a13_17 * x17_0 - a13_18 * x18_0
-            - a13_19 * x19_0) * inv2;
-        let x10_0 = (b7_0 - a7_0 * x0_0 - a7_1 * x1_0 - a7_2 * x2_0 - a7_3 * x3_0
-            - a7_4 * x4_0 - a7_11 * x11_0 - a7_12 * x12_0 - a7_13 * x13_0
-            - a7_14 * x14_0) * inv1;
-        let x5_0 = (b1_0 - a1_0 * x0_0 - a1_1 * x1_0 - a1_2 * x2_0 - a1_3 * x3_0
-            - a1_4 * x4_0 - a1_6 * x6_0 - a1_7 * x7_0 - a1_8 * x8_0 - a1_9 * x9_0)
-            * inv0;
+        c: &[T; N_CONSTRAINTS],
+    ) -> Result<[T; N_PASSIVE], ::mechgen_runtime::Singular<T>> {
+        let v0 = -(jcp[0][8] * jcp[1][7]) + jcp[1][8] * jcp[0][7];
+        let v1 = -(jcp[0][8] * jcp[2][7]) + jcp[2][8] * jcp[0][7];
+        let v2 = -(jcp[1][8] * jcp[2][7]) + jcp[2][8] * jcp[1][7];
+        let v3 = -(jcp[0][8] * jcp[3][7]) + jcp[3][8] * jcp[0][7];
+        let v4 = -(jcp[1][8] * jcp[3][7]) + jcp[3][8] * jcp[1][7];
+        let v5 = -(jcp[2][8] * jcp[3][7]) + jcp[3][8] * jcp[2][7];
+        let v6 = -(jcp[0][8] * jcp[4][7]) + jcp[4][8] * jcp[0][7];
+        let v7 = -(jcp[1][8] * jcp[4][7]) + jcp[4][8] * jcp[1][7];
+        let v8 = -(jcp[2][8] * jcp[4][7]) + jcp[4][8] * jcp[2][7];
+        let v9 = -(jcp[3][8] * jcp[4][7]) + jcp[4][8] * jcp[3][7];
+        let v10 = -(jcp[0][8] * jcp[5][7]) + jcp[5][8] * jcp[0][7];
+        let v11 = -(jcp[1][8] * jcp[5][7]) + jcp[5][8] * jcp[1][7];
+        let v12 = -(jcp[2][8] * jcp[5][7]) + jcp[5][8] * jcp[2][7];
+        let v13 = -(jcp[3][8] * jcp[5][7]) + jcp[5][8] * jcp[3][7];
+        let v14 = -(jcp[4][8] * jcp[5][7]) + jcp[5][8] * jcp[4][7];
+        let v15 = -(jcp[1][5] * v1) + jcp[2][5] * v0;
+        let v16 = -(jcp[1][5] * v3) + jcp[3][5] * v0;
+        let v17 = -(jcp[2][5] * v3) + jcp[3][5] * v1;
+        let v18 = jcp[1][5] * v5 - jcp[2][5] * v4 + jcp[3][5] * v2;
+        let v19 = -(jcp[1][5] * v6);
+        let v20 = -(jcp[2][5] * v6);
+        let v21 = jcp[1][5] * v8 - jcp[2][5] * v7;
+        let v22 = -(jcp[3][5] * v6);
+        let v23 = jcp[1][5] * v9 - jcp[3][5] * v7;
+        let v24 = jcp[2][5] * v9 - jcp[3][5] * v8;
+        let v25 = -(jcp[1][5] * v10);
+        let v26 = -(jcp[2][5] * v10);
+        let v27 = jcp[1][5] * v12 - jcp[2][5] * v11;
+        let v28 = -(jcp[3][5] * v10);
+        let v29 = jcp[1][5] * v13 - jcp[3][5] * v11;
+        let v30 = jcp[2][5] * v13 - jcp[3][5] * v12;
+        let v31 = jcp[1][5] * v14;
+        let v32 = jcp[2][5] * v14;
+        let v33 = jcp[3][5] * v14;
+        let v34 = -(jcp[0][6] * v18) + jcp[1][6] * v17 - jcp[2][6] * v16;
+        let v35 = -(jcp[0][6] * v21) + jcp[1][6] * v20 - jcp[2][6] * v19
+            + jcp[4][6] * v15;
+        let v36 = -(jcp[0][6] * v23) + jcp[1][6] * v22 + jcp[4][6] * v16;
+        let v37 = -(jcp[0][6] * v24) + jcp[2][6] * v22 + jcp[4][6] * v17;
+        let v38 = -(jcp[1][6] * v24) + jcp[2][6] * v23 + jcp[4][6] * v18;
+        let v39 = -(jcp[0][6] * v27) + jcp[1][6] * v26 - jcp[2][6] * v25
+            + jcp[5][6] * v15;
+        let v40 = -(jcp[0][6] * v29) + jcp[1][6] * v28 + jcp[5][6] * v16;
+        let v41 = -(jcp[0][6] * v30) + jcp[2][6] * v28 + jcp[5][6] * v17;
+        let v42 = -(jcp[1][6] * v30) + jcp[2][6] * v29 + jcp[5][6] * v18;
+        let v43 = -(jcp[0][6] * v31) - jcp[4][6] * v25 + jcp[5][6] * v19;
+        let v44 = -(jcp[0][6] * v32) - jcp[4][6] * v26 + jcp[5][6] * v20;
+        let v45 = -(jcp[1][6] * v32) + jcp[2][6] * v31 - jcp[4][6] * v27
+            + jcp[5][6] * v21;
+        let v46 = -(jcp[0][6] * v33) - jcp[4][6] * v28 + jcp[5][6] * v22;
+        let v47 = -(jcp[1][6] * v33) - jcp[4][6] * v29 + jcp[5][6] * v23;
+        let v48 = -(jcp[2][6] * v33) - jcp[4][6] * v30 + jcp[5][6] * v24;
+        let v49 = jcp[0][9] * v38 - jcp[1][9] * v37 + jcp[2][9] * v36 - jcp[3][9] * v35
+            + jcp[4][9] * v34;
+        let v50 = jcp[0][9] * v42 - jcp[1][9] * v41 + jcp[2][9] * v40 - jcp[3][9] * v39
+            + jcp[5][9] * v34;
+        let v51 = jcp[0][9] * v45 - jcp[1][9] * v44 + jcp[2][9] * v43 - jcp[4][9] * v39
+            + jcp[5][9] * v35;
+        let v52 = jcp[0][9] * v47 - jcp[1][9] * v46 + jcp[3][9] * v43 - jcp[4][9] * v40
+            + jcp[5][9] * v36;
+        let v53 = jcp[0][9] * v48 - jcp[2][9] * v46 + jcp[3][9] * v44 - jcp[4][9] * v41
+            + jcp[5][9] * v37;
+        let v54 = jcp[1][9] * v48 - jcp[2][9] * v47 + jcp[3][9] * v45 - jcp[4][9] * v42
+            + jcp[5][9] * v38;
+        let v55 = -v54;
+        let v56 = -v52;
+        let v57 = -v50;
+        let v58 = v53 * jcp[1][0] + v56 * jcp[2][0] + v51 * jcp[3][0];
+        let v59 = v55 * jcp[0][1] + v53 * jcp[1][1] + v56 * jcp[2][1] + v57 * jcp[4][1]
+            + v49 * jcp[5][1];
+        let v60 = v55 * jcp[0][2] + v53 * jcp[1][2] + v56 * jcp[2][2] + v51 * jcp[3][2]
+            + v57 * jcp[4][2] + v49 * jcp[5][2];
+        let v61 = v55 * jcp[0][3] + v53 * jcp[1][3] + v56 * jcp[2][3] + v51 * jcp[3][3]
+            + v57 * jcp[4][3] + v49 * jcp[5][3];
+        let v62 = v55 * jcp[0][4] + v53 * jcp[1][4] + v56 * jcp[2][4] + v51 * jcp[3][4]
+            + v57 * jcp[4][4] + v49 * jcp[5][4];
+        let v63 = -(jcp[6][13] * jcp[7][12]) + jcp[7][13] * jcp[6][12];
+        let v64 = -(jcp[6][13] * jcp[8][12]) + jcp[8][13] * jcp[6][12];
+        let v65 = -(jcp[7][13] * jcp[8][12]) + jcp[8][13] * jcp[7][12];
+        let v66 = -(jcp[6][13] * jcp[9][12]) + jcp[9][13] * jcp[6][12];
+        let v67 = -(jcp[7][13] * jcp[9][12]) + jcp[9][13] * jcp[7][12];
+        let v68 = -(jcp[8][13] * jcp[9][12]) + jcp[9][13] * jcp[8][12];
+        let v69 = -(jcp[6][13] * jcp[10][12]) + jcp[10][13] * jcp[6][12];
+        let v70 = -(jcp[7][13] * jcp[10][12]) + jcp[10][13] * jcp[7][12];
+        let v71 = -(jcp[8][13] * jcp[10][12]) + jcp[10][13] * jcp[8][12];
+        let v72 = -(jcp[9][13] * jcp[10][12]) + jcp[10][13] * jcp[9][12];
+        let v73 = -(jcp[6][13] * jcp[11][12]) + jcp[11][13] * jcp[6][12];
+        let v74 = -(jcp[7][13] * jcp[11][12]) + jcp[11][13] * jcp[7][12];
+        let v75 = -(jcp[8][13] * jcp[11][12]) + jcp[11][13] * jcp[8][12];
+        let v76 = -(jcp[9][13] * jcp[11][12]) + jcp[11][13] * jcp[9][12];
+        let v77 = -(jcp[10][13] * jcp[11][12]) + jcp[11][13] * jcp[10][12];
+        let v78 = -(jcp[7][10] * v64) + jcp[8][10] * v63;
+        let v79 = -(jcp[7][10] * v66) + jcp[9][10] * v63;
+        let v80 = -(jcp[8][10] * v66) + jcp[9][10] * v64;
+        let v81 = jcp[7][10] * v68 - jcp[8][10] * v67 + jcp[9][10] * v65;
+        let v82 = -(jcp[7][10] * v69);
+        let v83 = -(jcp[8][10] * v69);
+        let v84 = jcp[7][10] * v71 - jcp[8][10] * v70;
+        let v85 = -(jcp[9][10] * v69);
+        let v86 = jcp[7][10] * v72 - jcp[9][10] * v70;
+        let v87 = jcp[8][10] * v72 - jcp[9][10] * v71;
+        let v88 = -(jcp[7][10] * v73);
+        let v89 = -(jcp[8][10] * v73);
+        let v90 = jcp[7][10] * v75 - jcp[8][10] * v74;
+        let v91 = -(jcp[9][10] * v73);
+        let v92 = jcp[7][10] * v76 - jcp[9][10] * v74;
+        let v93 = jcp[8][10] * v76 - jcp[9][10] * v75;
+        let v94 = jcp[7][10] * v77;
+        let v95 = jcp[8][10] * v77;
+        let v96 = jcp[9][10] * v77;
+        let v97 = -(jcp[6][11] * v81) + jcp[7][11] * v80 - jcp[8][11] * v79;
+        let v98 = -(jcp[6][11] * v84) + jcp[7][11] * v83 - jcp[8][11] * v82
+            + jcp[10][11] * v78;
+        let v99 = -(jcp[6][11] * v86) + jcp[7][11] * v85 + jcp[10][11] * v79;
+        let v100 = -(jcp[6][11] * v87) + jcp[8][11] * v85 + jcp[10][11] * v80;
+        let v101 = -(jcp[7][11] * v87) + jcp[8][11] * v86 + jcp[10][11] * v81;
+        let v102 = -(jcp[6][11] * v90) + jcp[7][11] * v89 - jcp[8][11] * v88
+            + jcp[11][11] * v78;
+        let v103 = -(jcp[6][11] * v92) + jcp[7][11] * v91 + jcp[11][11] * v79;
+        let v104 = -(jcp[6][11] * v93) + jcp[8][11] * v91 + jcp[11][11] * v80;
+        let v105 = -(jcp[7][11] * v93) + jcp[8][11] * v92 + jcp[11][11] * v81;
+        let v106 = -(jcp[6][11] * v94) - jcp[10][11] * v88 + jcp[11][11] * v82;
+        let v107 = -(jcp[6][11] * v95) - jcp[10][11] * v89 + jcp[11][11] * v83;
+        let v108 = -(jcp[7][11] * v95) + jcp[8][11] * v94 - jcp[10][11] * v90
+            + jcp[11][11] * v84;
+        let v109 = -(jcp[6][11] * v96) - jcp[10][11] * v91 + jcp[11][11] * v85;
+        let v110 = -(jcp[7][11] * v96) - jcp[10][11] * v92 + jcp[11][11] * v86;
+        let v111 = -(jcp[8][11] * v96) - jcp[10][11] * v93 + jcp[11][11] * v87;
+        let v112 = jcp[6][14] * v101 - jcp[7][14] * v100 + jcp[8][14] * v99
+            - jcp[9][14] * v98 + jcp[10][14] * v97;
+        let v113 = jcp[6][14] * v105 - jcp[7][14] * v104 + jcp[8][14] * v103
+            - jcp[9][14] * v102 + jcp[11][14] * v97;
+        let v114 = jcp[6][14] * v108 - jcp[7][14] * v107 + jcp[8][14] * v106
+            - jcp[10][14] * v102 + jcp[11][14] * v98;
+        let v115 = jcp[6][14] * v110 - jcp[7][14] * v109 + jcp[9][14] * v106
+            - jcp[10][14] * v103 + jcp[11][14] * v99;
+        let v116 = jcp[6][14] * v111 - jcp[8][14] * v109 + jcp[9][14] * v107
+            - jcp[10][14] * v104 + jcp[11][14] * v100;
+        let v117 = jcp[7][14] * v111 - jcp[8][14] * v110 + jcp[9][14] * v108
+            - jcp[10][14] * v105 + jcp[11][14] * v101;
+        let v118 = -v117;
+        let v119 = -v115;
+        let v120 = -v113;
+        let v121 = v116 * jcp[7][0] + v119 * jcp[8][0] + v114 * jcp[9][0];
+        let v122 = v118 * jcp[6][1] + v116 * jcp[7][1] + v119 * jcp[8][1]
+            + v120 * jcp[10][1] + v112 * jcp[11][1];
+        let v123 = v118 * jcp[6][2] + v116 * jcp[7][2] + v119 * jcp[8][2]
+            + v114 * jcp[9][2] + v120 * jcp[10][2] + v112 * jcp[11][2];
+        let v124 = v118 * jcp[6][3] + v116 * jcp[7][3] + v119 * jcp[8][3]
+            + v114 * jcp[9][3] + v120 * jcp[10][3] + v112 * jcp[11][3];
+        let v125 = v118 * jcp[6][4] + v116 * jcp[7][4] + v119 * jcp[8][4]
+            + v114 * jcp[9][4] + v120 * jcp[10][4] + v112 * jcp[11][4];
+        let v126 = -(jcp[12][18] * jcp[13][17]) + jcp[13][18] * jcp[12][17];
+        let v127 = -(jcp[12][18] * jcp[14][17]) + jcp[14][18] * jcp[12][17];
+        let v128 = -(jcp[13][18] * jcp[14][17]) + jcp[14][18] * jcp[13][17];
+        let v129 = -(jcp[12][18] * jcp[15][17]) + jcp[15][18] * jcp[12][17];
+        let v130 = -(jcp[13][18] * jcp[15][17]) + jcp[15][18] * jcp[13][17];
+        let v131 = -(jcp[14][18] * jcp[15][17]) + jcp[15][18] * jcp[14][17];
+        let v132 = -(jcp[12][18] * jcp[16][17]) + jcp[16][18] * jcp[12][17];
+        let v133 = -(jcp[13][18] * jcp[16][17]) + jcp[16][18] * jcp[13][17];
+        let v134 = -(jcp[14][18] * jcp[16][17]) + jcp[16][18] * jcp[14][17];
+        let v135 = -(jcp[15][18] * jcp[16][17]) + jcp[16][18] * jcp[15][17];
+        let v136 = -(jcp[12][18] * jcp[17][17]) + jcp[17][18] * jcp[12][17];
+        let v137 = -(jcp[13][18] * jcp[17][17]) + jcp[17][18] * jcp[13][17];
+        let v138 = -(jcp[14][18] * jcp[17][17]) + jcp[17][18] * jcp[14][17];
+        let v139 = -(jcp[15][18] * jcp[17][17]) + jcp[17][18] * jcp[15][17];
+        let v140 = -(jcp[16][18] * jcp[17][17]) + jcp[17][18] * jcp[16][17];
+        let v141 = -(jcp[13][15] * v127) + jcp[14][15] * v126;
+        let v142 = -(jcp[13][15] * v129) + jcp[15][15] * v126;
+        let v143 = -(jcp[14][15] * v129) + jcp[15][15] * v127;
+        let v144 = jcp[13][15] * v131 - jcp[14][15] * v130 + jcp[15][15] * v128;
+        let v145 = -(jcp[13][15] * v132);
+        let v146 = -(jcp[14][15] * v132);
+        let v147 = jcp[13][15] * v134 - jcp[14][15] * v133;
+        let v148 = -(jcp[15][15] * v132);
+        let v149 = jcp[13][15] * v135 - jcp[15][15] * v133;
+        let v150 = jcp[14][15] * v135 - jcp[15][15] * v134;
+        let v151 = -(jcp[13][15] * v136);
+        let v152 = -(jcp[14][15] * v136);
+        let v153 = jcp[13][15] * v138 - jcp[14][15] * v137;
+        let v154 = -(jcp[15][15] * v136);
+        let v155 = jcp[13][15] * v139 - jcp[15][15] * v137;
+        let v156 = jcp[14][15] * v139 - jcp[15][15] * v138;
+        let v157 = jcp[13][15] * v140;
+        let v158 = jcp[14][15] * v140;
+        let v159 = jcp[15][15] * v140;
+        let v160 = -(jcp[12][16] * v144) + jcp[13][16] * v143 - jcp[14][16] * v142;
+        let v161 = -(jcp[12][16] * v147) + jcp[13][16] * v146 - jcp[14][16] * v145
+            + jcp[16][16] * v141;
+        let v162 = -(jcp[12][16] * v149) + jcp[13][16] * v148 + jcp[16][16] * v142;
+        let v163 = -(jcp[12][16] * v150) + jcp[14][16] * v148 + jcp[16][16] * v143;
+        let v164 = -(jcp[13][16] * v150) + jcp[14][16] * v149 + jcp[16][16] * v144;
+        let v165 = -(jcp[12][16] * v153) + jcp[13][16] * v152 - jcp[14][16] * v151
+            + jcp[17][16] * v141;
+        let v166 = -(jcp[12][16] * v155) + jcp[13][16] * v154 + jcp[17][16] * v142;
+        let v167 = -(jcp[12][16] * v156) + jcp[14][16] * v154 + jcp[17][16] * v143;
+        let v168 = -(jcp[13][16] * v156) + jcp[14][16] * v155 + jcp[17][16] * v144;
+        let v169 = -(jcp[12][16] * v157) - jcp[16][16] * v151 + jcp[17][16] * v145;
+        let v170 = -(jcp[12][16] * v158) - jcp[16][16] * v152 + jcp[17][16] * v146;
+        let v171 = -(jcp[13][16] * v158) + jcp[14][16] * v157 - jcp[16][16] * v153
+            + jcp[17][16] * v147;
+        let v172 = -(jcp[12][16] * v159) - jcp[16][16] * v154 + jcp[17][16] * v148;
+        let v173 = -(jcp[13][16] * v159) - jcp[16][16] * v155 + jcp[17][16] * v149;
+        let v174 = -(jcp[14][16] * v159) - jcp[16][16] * v156 + jcp[17][16] * v150;
+        let v175 = jcp[12][19] * v164 - jcp[13][19] * v163 + jcp[14][19] * v162
+            - jcp[15][19] * v161 + jcp[16][19] * v160;
+        let v176 = jcp[12][19] * v168 - jcp[13][19] * v167 + jcp[14][19] * v166
+            - jcp[15][19] * v165 + jcp[17][19] * v160;
+        let v177 = jcp[12][19] * v171 - jcp[13][19] * v170 + jcp[14][19] * v169
+            - jcp[16][19] * v165 + jcp[17][19] * v161;
+        let v178 = jcp[12][19] * v173 - jcp[13][19] * v172 + jcp[15][19] * v169
+            - jcp[16][19] * v166 + jcp[17][19] * v162;
+        let v179 = jcp[12][19] * v174 - jcp[14][19] * v172 + jcp[15][19] * v170
+            - jcp[16][19] * v167 + jcp[17][19] * v163;
+        let v180 = jcp[13][19] * v174 - jcp[14][19] * v173 + jcp[15][19] * v171
+            - jcp[16][19] * v168 + jcp[17][19] * v164;
+        let v181 = -v180;
+        let v182 = -v178;
+        let v183 = -v176;
+        let v184 = v179 * jcp[13][0] + v182 * jcp[14][0] + v177 * jcp[15][0];
+        let v185 = v181 * jcp[12][1] + v179 * jcp[13][1] + v182 * jcp[14][1]
+            + v183 * jcp[16][1] + v175 * jcp[17][1];
+        let v186 = v181 * jcp[12][2] + v179 * jcp[13][2] + v182 * jcp[14][2]
+            + v177 * jcp[15][2] + v183 * jcp[16][2] + v175 * jcp[17][2];
+        let v187 = v181 * jcp[12][3] + v179 * jcp[13][3] + v182 * jcp[14][3]
+            + v177 * jcp[15][3] + v183 * jcp[16][3] + v175 * jcp[17][3];
+        let v188 = v181 * jcp[12][4] + v179 * jcp[13][4] + v182 * jcp[14][4]
+            + v177 * jcp[15][4] + v183 * jcp[16][4] + v175 * jcp[17][4];
+        let v189 = -(jcp[18][23] * jcp[19][22]) + jcp[19][23] * jcp[18][22];
+        let v190 = -(jcp[18][23] * jcp[20][22]) + jcp[20][23] * jcp[18][22];
+        let v191 = -(jcp[19][23] * jcp[20][22]) + jcp[20][23] * jcp[19][22];
+        let v192 = -(jcp[18][23] * jcp[21][22]) + jcp[21][23] * jcp[18][22];
+        let v193 = -(jcp[19][23] * jcp[21][22]) + jcp[21][23] * jcp[19][22];
+        let v194 = -(jcp[20][23] * jcp[21][22]) + jcp[21][23] * jcp[20][22];
+        let v195 = -(jcp[18][23] * jcp[22][22]) + jcp[22][23] * jcp[18][22];
+        let v196 = -(jcp[19][23] * jcp[22][22]) + jcp[22][23] * jcp[19][22];
+        let v197 = -(jcp[20][23] * jcp[22][22]) + jcp[22][23] * jcp[20][22];
+        let v198 = -(jcp[21][23] * jcp[22][22]) + jcp[22][23] * jcp[21][22];
+        let v199 = -(jcp[18][23] * jcp[23][22]) + jcp[23][23] * jcp[18][22];
+        let v200 = -(jcp[19][23] * jcp[23][22]) + jcp[23][23] * jcp[19][22];
+        let v201 = -(jcp[20][23] * jcp[23][22]) + jcp[23][23] * jcp[20][22];
+        let v202 = -(jcp[21][23] * jcp[23][22]) + jcp[23][23] * jcp[21][22];
+        let v203 = -(jcp[22][23] * jcp[23][22]) + jcp[23][23] * jcp[22][22];
+        let v204 = -(jcp[19][20] * v190) + jcp[20][20] * v189;
+        let v205 = -(jcp[19][20] * v192) + jcp[21][20] * v189;
+        let v206 = -(jcp[20][20] * v192) + jcp[21][20] * v190;
+        let v207 = jcp[19][20] * v194 - jcp[20][20] * v193 + jcp[21][20] * v191;
+        let v208 = -(jcp[19][20] * v195);
+        let v209 = -(jcp[20][20] * v195);
+        let v210 = jcp[19][20] * v197 - jcp[20][20] * v196;
+        let v211 = -(jcp[21][20] * v195);
+        let v212 = jcp[19][20] * v198 - jcp[21][20] * v196;
+        let v213 = jcp[20][20] * v198 - jcp[21][20] * v197;
+        let v214 = -(jcp[19][20] * v199);
+        let v215 = -(jcp[20][20] * v199);
+        let v216 = jcp[19][20] * v201 - jcp[20][20] * v200;
+        let v217 = -(jcp[21][20] * v199);
+        let v218 = jcp[19][20] * v202 - jcp[21][20] * v200;
+        let v219 = jcp[20][20] * v202 - jcp[21][20] * v201;
+        let v220 = jcp[19][20] * v203;
+        let v221 = jcp[20][20] * v203;
+        let v222 = jcp[21][20] * v203;
+        let v223 = -(jcp[18][21] * v207) + jcp[19][21] * v206 - jcp[20][21] * v205;
+        let v224 = -(jcp[18][21] * v210) + jcp[19][21] * v209 - jcp[20][21] * v208
+            + jcp[22][21] * v204;
+        let v225 = -(jcp[18][21] * v212) + jcp[19][21] * v211 + jcp[22][21] * v205;
+        let v226 = -(jcp[18][21] * v213) + jcp[20][21] * v211 + jcp[22][21] * v206;
+        let v227 = -(jcp[19][21] * v213) + jcp[20][21] * v212 + jcp[22][21] * v207;
+        let v228 = -(jcp[18][21] * v216) + jcp[19][21] * v215 - jcp[20][21] * v214
+            + jcp[23][21] * v204;
+        let v229 = -(jcp[18][21] * v218) + jcp[19][21] * v217 + jcp[23][21] * v205;
+        let v230 = -(jcp[18][21] * v219) + jcp[20][21] * v217 + jcp[23][21] * v206;
+        let v231 = -(jcp[19][21] * v219) + jcp[20][21] * v218 + jcp[23][21] * v207;
+        let v232 = -(jcp[18][21] * v220) - jcp[22][21] * v214 + jcp[23][21] * v208;
+        let v233 = -(jcp[18][21] * v221) - jcp[22][21] * v215 + jcp[23][21] * v209;
+        let v234 = -(jcp[19][21] * v221) + jcp[20][21] * v220 - jcp[22][21] * v216
+            + jcp[23][21] * v210;
+        let v235 = -(jcp[18][21] * v222) - jcp[22][21] * v217 + jcp[23][21] * v211;
+        let v236 = -(jcp[19][21] * v222) - jcp[22][21] * v218 + jcp[23][21] * v212;
+        let v237 = -(jcp[20][21] * v222) - jcp[22][21] * v219 + jcp[23][21] * v213;
+        let v238 = jcp[18][24] * v227 - jcp[19][24] * v226 + jcp[20][24] * v225
+            - jcp[21][24] * v224 + jcp[22][24] * v223;
+        let v239 = jcp[18][24] * v231 - jcp[19][24] * v230 + jcp[20][24] * v229
+            - jcp[21][24] * v228 + jcp[23][24] * v223;
+        let v240 = jcp[18][24] * v234 - jcp[19][24] * v233 + jcp[20][24] * v232
+            - jcp[22][24] * v228 + jcp[23][24] * v224;
+        let v241 = jcp[18][24] * v236 - jcp[19][24] * v235 + jcp[21][24] * v232
+            - jcp[22][24] * v229 + jcp[23][24] * v225;
+        let v242 = jcp[18][24] * v237 - jcp[20][24] * v235 + jcp[21][24] * v233
+            - jcp[22][24] * v230 + jcp[23][24] * v226;
+        let v243 = jcp[19][24] * v237 - jcp[20][24] * v236 + jcp[21][24] * v234
+            - jcp[22][24] * v231 + jcp[23][24] * v227;
+        let v244 = -v243;
+        let v245 = -v241;
+        let v246 = -v239;
+        let v247 = v242 * jcp[19][0] + v245 * jcp[20][0] + v240 * jcp[21][0];
+        let v248 = v244 * jcp[18][1] + v242 * jcp[19][1] + v245 * jcp[20][1]
+            + v246 * jcp[22][1] + v238 * jcp[23][1];
+        let v249 = v244 * jcp[18][2] + v242 * jcp[19][2] + v245 * jcp[20][2]
+            + v240 * jcp[21][2] + v246 * jcp[22][2] + v238 * jcp[23][2];
+        let v250 = v244 * jcp[18][3] + v242 * jcp[19][3] + v245 * jcp[20][3]
+            + v240 * jcp[21][3] + v246 * jcp[22][3] + v238 * jcp[23][3];
+        let v251 = v244 * jcp[18][4] + v242 * jcp[19][4] + v245 * jcp[20][4]
+            + v240 * jcp[21][4] + v246 * jcp[22][4] + v238 * jcp[23][4];
+        let v252 = -(jcp[24][28] * jcp[25][27]) + jcp[25][28] * jcp[24][27];
+        let v253 = -(jcp[24][28] * jcp[26][27]) + jcp[26][28] * jcp[24][27];
+        let v254 = -(jcp[25][28] * jcp[26][27]) + jcp[26][28] * jcp[25][27];
+        let v255 = -(jcp[24][28] * jcp[27][27]) + jcp[27][28] * jcp[24][27];
+        let v256 = -(jcp[25][28] * jcp[27][27]) + jcp[27][28] * jcp[25][27];
+        let v257 = -(jcp[26][28] * jcp[27][27]) + jcp[27][28] * jcp[26][27];
+        let v258 = -(jcp[24][28] * jcp[28][27]) + jcp[28][28] * jcp[24][27];
+        let v259 = -(jcp[25][28] * jcp[28][27]) + jcp[28][28] * jcp[25][27];
+        let v260 = -(jcp[26][28] * jcp[28][27]) + jcp[28][28] * jcp[26][27];
+        let v261 = -(jcp[27][28] * jcp[28][27]) + jcp[28][28] * jcp[27][27];
+        let v262 = -(jcp[24][28] * jcp[29][27]) + jcp[29][28] * jcp[24][27];
+        let v263 = -(jcp[25][28] * jcp[29][27]) + jcp[29][28] * jcp[25][27];
+        let v264 = -(jcp[26][28] * jcp[29][27]) + jcp[29][28] * jcp[26][27];
+        let v265 = -(jcp[27][28] * jcp[29][27]) + jcp[29][28] * jcp[27][27];
+        let v266 = -(jcp[28][28] * jcp[29][27]) + jcp[29][28] * jcp[28][27];
+        let v267 = -(jcp[25][25] * v253) + jcp[26][25] * v252;
+        let v268 = -(jcp[25][25] * v255) + jcp[27][25] * v252;
+        let v269 = -(jcp[26][25] * v255) + jcp[27][25] * v253;
+        let v270 = jcp[25][25] * v257 - jcp[26][25] * v256 + jcp[27][25] * v254;
+        let v271 = -(jcp[25][25] * v258);
+        let v272 = -(jcp[26][25] * v258);
+        let v273 = jcp[25][25] * v260 - jcp[26][25] * v259;
+        let v274 = -(jcp[27][25] * v258);
+        let v275 = jcp[25][25] * v261 - jcp[27][25] * v259;
+        let v276 = jcp[26][25] * v261 - jcp[27][25] * v260;
+        let v277 = -(jcp[25][25] * v262);
+        let v278 = -(jcp[26][25] * v262);
+        let v279 = jcp[25][25] * v264 - jcp[26][25] * v263;
+        let v280 = -(jcp[27][25] * v262);
+        let v281 = jcp[25][25] * v265 - jcp[27][25] * v263;
+        let v282 = jcp[26][25] * v265 - jcp[27][25] * v264;
+        let v283 = jcp[25][25] * v266;
+        let v284 = jcp[26][25] * v266;
+        let v285 = jcp[27][25] * v266;
+        let v286 = -(jcp[24][26] * v270) + jcp[25][26] * v269 - jcp[26][26] * v268;
+        let v287 = -(jcp[24][26] * v273) + jcp[25][26] * v272 - jcp[26][26] * v271
+            + jcp[28][26] * v267;
+        let v288 = -(jcp[24][26] * v275) + jcp[25][26] * v274 + jcp[28][26] * v268;
+        let v289 = -(jcp[24][26] * v276) + jcp[26][26] * v274 + jcp[28][26] * v269;
+        let v290 = -(jcp[25][26] * v276) + jcp[26][26] * v275 + jcp[28][26] * v270;
+        let v291 = -(jcp[24][26] * v279) + jcp[25][26] * v278 - jcp[26][26] * v277
+            + jcp[29][26] * v267;
+        let v292 = -(jcp[24][26] * v281) + jcp[25][26] * v280 + jcp[29][26] * v268;
+        let v293 = -(jcp[24][26] * v282) + jcp[26][26] * v280 + jcp[29][26] * v269;
+        let v294 = -(jcp[25][26] * v282) + jcp[26][26] * v281 + jcp[29][26] * v270;
+        let v295 = -(jcp[24][26] * v283) - jcp[28][26] * v277 + jcp[29][26] * v271;
+        let v296 = -(jcp[24][26] * v284) - jcp[28][26] * v278 + jcp[29][26] * v272;
+        let v297 = -(jcp[25][26] * v284) + jcp[26][26] * v283 - jcp[28][26] * v279
+            + jcp[29][26] * v273;
+        let v298 = -(jcp[24][26] * v285) - jcp[28][26] * v280 + jcp[29][26] * v274;
+        let v299 = -(jcp[25][26] * v285) - jcp[28][26] * v281 + jcp[29][26] * v275;
+        let v300 = -(jcp[26][26] * v285) - jcp[28][26] * v282 + jcp[29][26] * v276;
+        let v301 = jcp[24][29] * v290 - jcp[25][29] * v289 + jcp[26][29] * v288
+            - jcp[27][29] * v287 + jcp[28][29] * v286;
+        let v302 = jcp[24][29] * v294 - jcp[25][29] * v293 + jcp[26][29] * v292
+            - jcp[27][29] * v291 + jcp[29][29] * v286;
+        let v303 = jcp[24][29] * v297 - jcp[25][29] * v296 + jcp[26][29] * v295
+            - jcp[28][29] * v291 + jcp[29][29] * v287;
+        let v304 = jcp[24][29] * v299 - jcp[25][29] * v298 + jcp[27][29] * v295
+            - jcp[28][29] * v292 + jcp[29][29] * v288;
+        let v305 = jcp[24][29] * v300 - jcp[26][29] * v298 + jcp[27][29] * v296
+            - jcp[28][29] * v293 + jcp[29][29] * v289;
+        let v306 = jcp[25][29] * v300 - jcp[26][29] * v299 + jcp[27][29] * v297
+            - jcp[28][29] * v294 + jcp[29][29] * v290;
+        let v307 = -v306;
+        let v308 = -v304;
+        let v309 = -v302;
+        let v310 = v305 * jcp[25][0] + v308 * jcp[26][0] + v303 * jcp[27][0];
+        let v311 = v307 * jcp[24][1] + v305 * jcp[25][1] + v308 * jcp[26][1]
+            + v309 * jcp[28][1] + v301 * jcp[29][1];
+        let v312 = v307 * jcp[24][2] + v305 * jcp[25][2] + v308 * jcp[26][2]
+            + v303 * jcp[27][2] + v309 * jcp[28][2] + v301 * jcp[29][2];
+        let v313 = v307 * jcp[24][3] + v305 * jcp[25][3] + v308 * jcp[26][3]
+            + v303 * jcp[27][3] + v309 * jcp[28][3] + v301 * jcp[29][3];
+        let v314 = v307 * jcp[24][4] + v305 * jcp[25][4] + v308 * jcp[26][4]
+            + v303 * jcp[27][4] + v309 * jcp[28][4] + v301 * jcp[29][4];
+        let v315 = -(v55 * c[0] + v53 * c[1] + v56 * c[2] + v51 * c[3] + v57 * c[4]
+            + v49 * c[5]);
+        let v316 = -(v118 * c[6] + v116 * c[7] + v119 * c[8] + v114 * c[9] + v120 * c[10]
+            + v112 * c[11]);
+        let v317 = -(v181 * c[12] + v179 * c[13] + v182 * c[14] + v177 * c[15]
+            + v183 * c[16] + v175 * c[17]);
+        let v318 = -(v244 * c[18] + v242 * c[19] + v245 * c[20] + v240 * c[21]
+            + v246 * c[22] + v238 * c[23]);
+        let v319 = -(v307 * c[24] + v305 * c[25] + v308 * c[26] + v303 * c[27]
+            + v309 * c[28] + v301 * c[29]);
+        let m: Matrix<T, 5, 5> = [
+            [v58, v59, v60, v61, v62],
+            [v121, v122, v123, v124, v125],
+            [v184, v185, v186, v187, v188],
+            [v247, v248, v249, v250, v251],
+            [v310, v311, v312, v313, v314],
+        ];
+        let x = ::mechgen_runtime::lu_solve(
+            &m,
+            &[[v315], [v316], [v317], [v318], [v319]],
+        )?;
+        let q: Matrix<T, 6, 6> = [
+            [jcp[0][7], jcp[0][8], T::ZERO, jcp[0][6], jcp[0][9], v55],
+            [jcp[1][7], jcp[1][8], jcp[1][5], jcp[1][6], jcp[1][9], v53],
+            [jcp[2][7], jcp[2][8], jcp[2][5], jcp[2][6], jcp[2][9], v56],
+            [jcp[3][7], jcp[3][8], jcp[3][5], T::ZERO, jcp[3][9], v51],
+            [jcp[4][7], jcp[4][8], T::ZERO, jcp[4][6], jcp[4][9], v57],
+            [jcp[5][7], jcp[5][8], T::ZERO, jcp[5][6], jcp[5][9], v49],
+        ];
+        let y1 = ::mechgen_runtime::lu_solve(
+            &q,
+            &[
+                [
+                    -(c[0] + jcp[0][1] * x[1][0] + jcp[0][2] * x[2][0]
+                        + jcp[0][3] * x[3][0] + jcp[0][4] * x[4][0]),
+                ],
+                [
+                    -(c[1] + jcp[1][0] * x[0][0] + jcp[1][1] * x[1][0]
+                        + jcp[1][2] * x[2][0] + jcp[1][3] * x[3][0]
+                        + jcp[1][4] * x[4][0]),
+                ],
+                [
+                    -(c[2] + jcp[2][0] * x[0][0] + jcp[2][1] * x[1][0]
+                        + jcp[2][2] * x[2][0] + jcp[2][3] * x[3][0]
+                        + jcp[2][4] * x[4][0]),
+                ],
+                [
+                    -(c[3] + jcp[3][0] * x[0][0] + jcp[3][2] * x[2][0]
+                        + jcp[3][3] * x[3][0] + jcp[3][4] * x[4][0]),
+                ],
+                [
+                    -(c[4] + jcp[4][1] * x[1][0] + jcp[4][2] * x[2][0]
+                        + jcp[4][3] * x[3][0] + jcp[4][4] * x[4][0]),
+                ],
+                [
+                    -(c[5] + jcp[5][1] * x[1][0] + jcp[5][2] * x[2][0]
+                        + jcp[5][3] * x[3][0] + jcp[5][4] * x[4][0]),
+                ],
+            ],
+        )?;
+        let q: Matrix<T, 6, 6> = [
+            [jcp[6][12], jcp[6][13], T::ZERO, jcp[6][11], jcp[6][14], v118],
+            [jcp[7][12], jcp[7][13], jcp[7][10], jcp[7][11], jcp[7][14], v116],
+            [jcp[8][12], jcp[8][13], jcp[8][10], jcp[8][11], jcp[8][14], v119],
+            [jcp[9][12], jcp[9][13], jcp[9][10], T::ZERO, jcp[9][14], v114],
+            [jcp[10][12], jcp[10][13], T::ZERO, jcp[10][11], jcp[10][14], v120],
+            [jcp[11][12], jcp[11][13], T::ZERO, jcp[11][11], jcp[11][14], v112],
+        ];
+        let y2 = ::mechgen_runtime::lu_solve(
+            &q,
+            &[
+                [
+                    -(c[6] + jcp[6][1] * x[1][0] + jcp[6][2] * x[2][0]
+                        + jcp[6][3] * x[3][0] + jcp[6][4] * x[4][0]),
+                ],
+                [
+                    -(c[7] + jcp[7][0] * x[0][0] + jcp[7][1] * x[1][0]
+                        + jcp[7][2] * x[2][0] + jcp[7][3] * x[3][0]
+                        + jcp[7][4] * x[4][0]),
+                ],
+                [
+                    -(c[8] + jcp[8][0] * x[0][0] + jcp[8][1] * x[1][0]
+                        + jcp[8][2] * x[2][0] + jcp[8][3] * x[3][0]
+                        + jcp[8][4] * x[4][0]),
+                ],
+                [
+                    -(c[9] + jcp[9][0] * x[0][0] + jcp[9][2] * x[2][0]
+                        + jcp[9][3] * x[3][0] + jcp[9][4] * x[4][0]),
+                ],
+                [
+                    -(c[10] + jcp[10][1] * x[1][0] + jcp[10][2] * x[2][0]
+                        + jcp[10][3] * x[3][0] + jcp[10][4] * x[4][0]),
+                ],
+                [
+                    -(c[11] + jcp[11][1] * x[1][0] + jcp[11][2] * x[2][0]
+                        + jcp[11][3] * x[3][0] + jcp[11][4] * x[4][0]),
+                ],
+            ],
+        )?;
+        let q: Matrix<T, 6, 6> = [
+            [jcp[12][17], jcp[12][18], T::ZERO, jcp[12][16], jcp[12][19], v181],
+            [jcp[13][17], jcp[13][18], jcp[13][15], jcp[13][16], jcp[13][19], v179],
+            [jcp[14][17], jcp[14][18], jcp[14][15], jcp[14][16], jcp[14][19], v182],
+            [jcp[15][17], jcp[15][18], jcp[15][15], T::ZERO, jcp[15][19], v177],
+            [jcp[16][17], jcp[16][18], T::ZERO, jcp[16][16], jcp[16][19], v183],
+            [jcp[17][17], jcp[17][18], T::ZERO, jcp[17][16], jcp[17][19], v175],
+        ];
+        let y3 = ::mechgen_runtime::lu_solve(
+            &q,
+            &[
+                [
+                    -(c[12] + jcp[12][1] * x[1][0] + jcp[12][2] * x[2][0]
+                        + jcp[12][3] * x[3][0] + jcp[12][4] * x[4][0]),
+                ],
+                [
+                    -(c[13] + jcp[13][0] * x[0][0] + jcp[13][1] * x[1][0]
+                        + jcp[13][2] * x[2][0] + jcp[13][3] * x[3][0]
+                        + jcp[13][4] * x[4][0]),
+                ],
+                [
+                    -(c[14] + jcp[14][0] * x[0][0] + jcp[14][1] * x[1][0]
+                        + jcp[14][2] * x[2][0] + jcp[14][3] * x[3][0]
+                        + jcp[14][4] * x[4][0]),
+                ],
+                [
+                    -(c[15] + jcp[15][0] * x[0][0] + jcp[15][2] * x[2][0]
+                        + jcp[15][3] * x[3][0] + jcp[15][4] * x[4][0]),
+                ],
+                [
+                    -(c[16] + jcp[16][1] * x[1][0] + jcp[16][2] * x[2][0]
+                        + jcp[16][3] * x[3][0] + jcp[16][4] * x[4][0]),
+                ],
+                [
+                    -(c[17] + jcp[17][1] * x[1][0] + jcp[17][2] * x[2][0]
+                        + jcp[17][3] * x[3][0] + jcp[17][4] * x[4][0]),
+                ],
+            ],
+        )?;
+        let q: Matrix<T, 6, 6> = [
+            [jcp[18][22], jcp[18][23], T::ZERO, jcp[18][21], jcp[18][24], v244],
+            [jcp[19][22], jcp[19][23], jcp[19][20], jcp[19][21], jcp[19][24], v242],
+            [jcp[20][22], jcp[20][23], jcp[20][20], jcp[20][21], jcp[20][24], v245],
+            [jcp[21][22], jcp[21][23], jcp[21][20], T::ZERO, jcp[21][24], v240],
+            [jcp[22][22], jcp[22][23], T::ZERO, jcp[22][21], jcp[22][24], v246],
+            [jcp[23][22], jcp[23][23], T::ZERO, jcp[23][21], jcp[23][24], v238],
+        ];
+        let y4 = ::mechgen_runtime::lu_solve(
+            &q,
+            &[
+                [
+                    -(c[18] + jcp[18][1] * x[1][0] + jcp[18][2] * x[2][0]
+                        + jcp[18][3] * x[3][0] + jcp[18][4] * x[4][0]),
+                ],
+                [
+                    -(c[19] + jcp[19][0] * x[0][0] + jcp[19][1] * x[1][0]
+                        + jcp[19][2] * x[2][0] + jcp[19][3] * x[3][0]
+                        + jcp[19][4] * x[4][0]),
+                ],
+                [
+                    -(c[20] + jcp[20][0] * x[0][0] + jcp[20][1] * x[1][0]
+                        + jcp[20][2] * x[2][0] + jcp[20][3] * x[3][0]
+                        + jcp[20][4] * x[4][0]),
+                ],
+                [
+                    -(c[21] + jcp[21][0] * x[0][0] + jcp[21][2] * x[2][0]
+                        + jcp[21][3] * x[3][0] + jcp[21][4] * x[4][0]),
+                ],
+                [
+                    -(c[22] + jcp[22][1] * x[1][0] + jcp[22][2] * x[2][0]
+                        + jcp[22][3] * x[3][0] + jcp[22][4] * x[4][0]),
+                ],
+                [
+                    -(c[23] + jcp[23][1] * x[1][0] + jcp[23][2] * x[2][0]
+                        + jcp[23][3] * x[3][0] + jcp[23][4] * x[4][0]),
+                ],
+            ],
+        )?;
+        let q: Matrix<T, 6, 6> = [
+            [jcp[24][27], jcp[24][28], T::ZERO, jcp[24][26], jcp[24][29], v307],
+            [jcp[25][27], jcp[25][28], jcp[25][25], jcp[25][26], jcp[25][29], v305],
+            [jcp[26][27], jcp[26][28], jcp[26][25], jcp[26][26], jcp[26][29], v308],
+            [jcp[27][27], jcp[27][28], jcp[27][25], T::ZERO, jcp[27][29], v303],
+            [jcp[28][27], jcp[28][28], T::ZERO, jcp[28][26], jcp[28][29], v309],
+            [jcp[29][27], jcp[29][28], T::ZERO, jcp[29][26], jcp[29][29], v301],
+        ];
+        let y5 = ::mechgen_runtime::lu_solve(
+            &q,
+            &[
+                [
+                    -(c[24] + jcp[24][1] * x[1][0] + jcp[24][2] * x[2][0]
+                        + jcp[24][3] * x[3][0] + jcp[24][4] * x[4][0]),
+                ],
+                [
+                    -(c[25] + jcp[25][0] * x[0][0] + jcp[25][1] * x[1][0]
+                        + jcp[25][2] * x[2][0] + jcp[25][3] * x[3][0]
+                        + jcp[25][4] * x[4][0]),
+                ],
+                [
+                    -(c[26] + jcp[26][0] * x[0][0] + jcp[26][1] * x[1][0]
+                        + jcp[26][2] * x[2][0] + jcp[26][3] * x[3][0]
+                        + jcp[26][4] * x[4][0]),
+                ],
+                [
+                    -(c[27] + jcp[27][0] * x[0][0] + jcp[27][2] * x[2][0]
+                        + jcp[27][3] * x[3][0] + jcp[27][4] * x[4][0]),
+                ],
+                [
+                    -(c[28] + jcp[28][1] * x[1][0] + jcp[28][2] * x[2][0]
+                        + jcp[28][3] * x[3][0] + jcp[28][4] * x[4][0]),
+                ],
+                [
+                    -(c[29] + jcp[29][1] * x[1][0] + jcp[29][2] * x[2][0]
+                        + jcp[29][3] * x[3][0] + jcp[29][4] * x[4][0]),
+                ],
+            ],
+        )?;
         Ok([
-            [x0_0],
-            [x1_0],
-            [x2_0],
-            [x3_0],
-            [x4_0],
-            [x5_0],
-            [x6_0],
-            [x7_0],
-            [x8_0],
-            [x9_0],
-            [x10_0],
-            [x11_0],
-            [x12_0],
-            [x13_0],
-            [x14_0],
-            [x15_0],
-            [x16_0],
-            [x17_0],
-            [x18_0],
-            [x19_0],
-            [x20_0],
-            [x21_0],
-            [x22_0],
-            [x23_0],
-            [x24_0],
-            [x25_0],
-            [x26_0],
-            [x27_0],
-            [x28_0],
-            [x29_0],
+            x[0][0],
+            x[1][0],
+            x[2][0],
+            x[3][0],
+            x[4][0],
+            y1[2][0],
+            y1[3][0],
+            y1[0][0],
+            y1[1][0],
+            y1[4][0],
+            y2[2][0],
+            y2[3][0],
+            y2[0][0],
+            y2[1][0],
+            y2[4][0],
+            y3[2][0],
+            y3[3][0],
+            y3[0][0],
+            y3[1][0],
+            y3[4][0],
+            y4[2][0],
+            y4[3][0],
+            y4[0][0],
+            y4[1][0],
+            y4[4][0],
+            y5[2][0],
+            y5[3][0],
+            y5[0][0],
+            y5[1][0],
+            y5[4][0],
         ])
+    }
+    /// det J_cp by the legs of this platform, σ · det M (M the
+    /// `TWIST − 1`-square system of [`newton_step_by_legs`], σ = ±1 from
+    /// the structure): the branch invariant of [`solve_closure`] without
+    /// a dense determinant.
+    #[inline(always)]
+    pub fn passive_determinant_by_legs<T: Real>(
+        jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
+    ) -> T {
+        let v0 = -(jcp[0][8] * jcp[1][7]) + jcp[1][8] * jcp[0][7];
+        let v1 = -(jcp[0][8] * jcp[2][7]) + jcp[2][8] * jcp[0][7];
+        let v2 = -(jcp[1][8] * jcp[2][7]) + jcp[2][8] * jcp[1][7];
+        let v3 = -(jcp[0][8] * jcp[3][7]) + jcp[3][8] * jcp[0][7];
+        let v4 = -(jcp[1][8] * jcp[3][7]) + jcp[3][8] * jcp[1][7];
+        let v5 = -(jcp[2][8] * jcp[3][7]) + jcp[3][8] * jcp[2][7];
+        let v6 = -(jcp[0][8] * jcp[4][7]) + jcp[4][8] * jcp[0][7];
+        let v7 = -(jcp[1][8] * jcp[4][7]) + jcp[4][8] * jcp[1][7];
+        let v8 = -(jcp[2][8] * jcp[4][7]) + jcp[4][8] * jcp[2][7];
+        let v9 = -(jcp[3][8] * jcp[4][7]) + jcp[4][8] * jcp[3][7];
+        let v10 = -(jcp[0][8] * jcp[5][7]) + jcp[5][8] * jcp[0][7];
+        let v11 = -(jcp[1][8] * jcp[5][7]) + jcp[5][8] * jcp[1][7];
+        let v12 = -(jcp[2][8] * jcp[5][7]) + jcp[5][8] * jcp[2][7];
+        let v13 = -(jcp[3][8] * jcp[5][7]) + jcp[5][8] * jcp[3][7];
+        let v14 = -(jcp[4][8] * jcp[5][7]) + jcp[5][8] * jcp[4][7];
+        let v15 = -(jcp[1][5] * v1) + jcp[2][5] * v0;
+        let v16 = -(jcp[1][5] * v3) + jcp[3][5] * v0;
+        let v17 = -(jcp[2][5] * v3) + jcp[3][5] * v1;
+        let v18 = jcp[1][5] * v5 - jcp[2][5] * v4 + jcp[3][5] * v2;
+        let v19 = -(jcp[1][5] * v6);
+        let v20 = -(jcp[2][5] * v6);
+        let v21 = jcp[1][5] * v8 - jcp[2][5] * v7;
+        let v22 = -(jcp[3][5] * v6);
+        let v23 = jcp[1][5] * v9 - jcp[3][5] * v7;
+        let v24 = jcp[2][5] * v9 - jcp[3][5] * v8;
+        let v25 = -(jcp[1][5] * v10);
+        let v26 = -(jcp[2][5] * v10);
+        let v27 = jcp[1][5] * v12 - jcp[2][5] * v11;
+        let v28 = -(jcp[3][5] * v10);
+        let v29 = jcp[1][5] * v13 - jcp[3][5] * v11;
+        let v30 = jcp[2][5] * v13 - jcp[3][5] * v12;
+        let v31 = jcp[1][5] * v14;
+        let v32 = jcp[2][5] * v14;
+        let v33 = jcp[3][5] * v14;
+        let v34 = -(jcp[0][6] * v18) + jcp[1][6] * v17 - jcp[2][6] * v16;
+        let v35 = -(jcp[0][6] * v21) + jcp[1][6] * v20 - jcp[2][6] * v19
+            + jcp[4][6] * v15;
+        let v36 = -(jcp[0][6] * v23) + jcp[1][6] * v22 + jcp[4][6] * v16;
+        let v37 = -(jcp[0][6] * v24) + jcp[2][6] * v22 + jcp[4][6] * v17;
+        let v38 = -(jcp[1][6] * v24) + jcp[2][6] * v23 + jcp[4][6] * v18;
+        let v39 = -(jcp[0][6] * v27) + jcp[1][6] * v26 - jcp[2][6] * v25
+            + jcp[5][6] * v15;
+        let v40 = -(jcp[0][6] * v29) + jcp[1][6] * v28 + jcp[5][6] * v16;
+        let v41 = -(jcp[0][6] * v30) + jcp[2][6] * v28 + jcp[5][6] * v17;
+        let v42 = -(jcp[1][6] * v30) + jcp[2][6] * v29 + jcp[5][6] * v18;
+        let v43 = -(jcp[0][6] * v31) - jcp[4][6] * v25 + jcp[5][6] * v19;
+        let v44 = -(jcp[0][6] * v32) - jcp[4][6] * v26 + jcp[5][6] * v20;
+        let v45 = -(jcp[1][6] * v32) + jcp[2][6] * v31 - jcp[4][6] * v27
+            + jcp[5][6] * v21;
+        let v46 = -(jcp[0][6] * v33) - jcp[4][6] * v28 + jcp[5][6] * v22;
+        let v47 = -(jcp[1][6] * v33) - jcp[4][6] * v29 + jcp[5][6] * v23;
+        let v48 = -(jcp[2][6] * v33) - jcp[4][6] * v30 + jcp[5][6] * v24;
+        let v49 = jcp[0][9] * v38 - jcp[1][9] * v37 + jcp[2][9] * v36 - jcp[3][9] * v35
+            + jcp[4][9] * v34;
+        let v50 = jcp[0][9] * v42 - jcp[1][9] * v41 + jcp[2][9] * v40 - jcp[3][9] * v39
+            + jcp[5][9] * v34;
+        let v51 = jcp[0][9] * v45 - jcp[1][9] * v44 + jcp[2][9] * v43 - jcp[4][9] * v39
+            + jcp[5][9] * v35;
+        let v52 = jcp[0][9] * v47 - jcp[1][9] * v46 + jcp[3][9] * v43 - jcp[4][9] * v40
+            + jcp[5][9] * v36;
+        let v53 = jcp[0][9] * v48 - jcp[2][9] * v46 + jcp[3][9] * v44 - jcp[4][9] * v41
+            + jcp[5][9] * v37;
+        let v54 = jcp[1][9] * v48 - jcp[2][9] * v47 + jcp[3][9] * v45 - jcp[4][9] * v42
+            + jcp[5][9] * v38;
+        let v55 = -v54;
+        let v56 = -v52;
+        let v57 = -v50;
+        let v58 = v53 * jcp[1][0] + v56 * jcp[2][0] + v51 * jcp[3][0];
+        let v59 = v55 * jcp[0][1] + v53 * jcp[1][1] + v56 * jcp[2][1] + v57 * jcp[4][1]
+            + v49 * jcp[5][1];
+        let v60 = v55 * jcp[0][2] + v53 * jcp[1][2] + v56 * jcp[2][2] + v51 * jcp[3][2]
+            + v57 * jcp[4][2] + v49 * jcp[5][2];
+        let v61 = v55 * jcp[0][3] + v53 * jcp[1][3] + v56 * jcp[2][3] + v51 * jcp[3][3]
+            + v57 * jcp[4][3] + v49 * jcp[5][3];
+        let v62 = v55 * jcp[0][4] + v53 * jcp[1][4] + v56 * jcp[2][4] + v51 * jcp[3][4]
+            + v57 * jcp[4][4] + v49 * jcp[5][4];
+        let v63 = -(jcp[6][13] * jcp[7][12]) + jcp[7][13] * jcp[6][12];
+        let v64 = -(jcp[6][13] * jcp[8][12]) + jcp[8][13] * jcp[6][12];
+        let v65 = -(jcp[7][13] * jcp[8][12]) + jcp[8][13] * jcp[7][12];
+        let v66 = -(jcp[6][13] * jcp[9][12]) + jcp[9][13] * jcp[6][12];
+        let v67 = -(jcp[7][13] * jcp[9][12]) + jcp[9][13] * jcp[7][12];
+        let v68 = -(jcp[8][13] * jcp[9][12]) + jcp[9][13] * jcp[8][12];
+        let v69 = -(jcp[6][13] * jcp[10][12]) + jcp[10][13] * jcp[6][12];
+        let v70 = -(jcp[7][13] * jcp[10][12]) + jcp[10][13] * jcp[7][12];
+        let v71 = -(jcp[8][13] * jcp[10][12]) + jcp[10][13] * jcp[8][12];
+        let v72 = -(jcp[9][13] * jcp[10][12]) + jcp[10][13] * jcp[9][12];
+        let v73 = -(jcp[6][13] * jcp[11][12]) + jcp[11][13] * jcp[6][12];
+        let v74 = -(jcp[7][13] * jcp[11][12]) + jcp[11][13] * jcp[7][12];
+        let v75 = -(jcp[8][13] * jcp[11][12]) + jcp[11][13] * jcp[8][12];
+        let v76 = -(jcp[9][13] * jcp[11][12]) + jcp[11][13] * jcp[9][12];
+        let v77 = -(jcp[10][13] * jcp[11][12]) + jcp[11][13] * jcp[10][12];
+        let v78 = -(jcp[7][10] * v64) + jcp[8][10] * v63;
+        let v79 = -(jcp[7][10] * v66) + jcp[9][10] * v63;
+        let v80 = -(jcp[8][10] * v66) + jcp[9][10] * v64;
+        let v81 = jcp[7][10] * v68 - jcp[8][10] * v67 + jcp[9][10] * v65;
+        let v82 = -(jcp[7][10] * v69);
+        let v83 = -(jcp[8][10] * v69);
+        let v84 = jcp[7][10] * v71 - jcp[8][10] * v70;
+        let v85 = -(jcp[9][10] * v69);
+        let v86 = jcp[7][10] * v72 - jcp[9][10] * v70;
+        let v87 = jcp[8][10] * v72 - jcp[9][10] * v71;
+        let v88 = -(jcp[7][10] * v73);
+        let v89 = -(jcp[8][10] * v73);
+        let v90 = jcp[7][10] * v75 - jcp[8][10] * v74;
+        let v91 = -(jcp[9][10] * v73);
+        let v92 = jcp[7][10] * v76 - jcp[9][10] * v74;
+        let v93 = jcp[8][10] * v76 - jcp[9][10] * v75;
+        let v94 = jcp[7][10] * v77;
+        let v95 = jcp[8][10] * v77;
+        let v96 = jcp[9][10] * v77;
+        let v97 = -(jcp[6][11] * v81) + jcp[7][11] * v80 - jcp[8][11] * v79;
+        let v98 = -(jcp[6][11] * v84) + jcp[7][11] * v83 - jcp[8][11] * v82
+            + jcp[10][11] * v78;
+        let v99 = -(jcp[6][11] * v86) + jcp[7][11] * v85 + jcp[10][11] * v79;
+        let v100 = -(jcp[6][11] * v87) + jcp[8][11] * v85 + jcp[10][11] * v80;
+        let v101 = -(jcp[7][11] * v87) + jcp[8][11] * v86 + jcp[10][11] * v81;
+        let v102 = -(jcp[6][11] * v90) + jcp[7][11] * v89 - jcp[8][11] * v88
+            + jcp[11][11] * v78;
+        let v103 = -(jcp[6][11] * v92) + jcp[7][11] * v91 + jcp[11][11] * v79;
+        let v104 = -(jcp[6][11] * v93) + jcp[8][11] * v91 + jcp[11][11] * v80;
+        let v105 = -(jcp[7][11] * v93) + jcp[8][11] * v92 + jcp[11][11] * v81;
+        let v106 = -(jcp[6][11] * v94) - jcp[10][11] * v88 + jcp[11][11] * v82;
+        let v107 = -(jcp[6][11] * v95) - jcp[10][11] * v89 + jcp[11][11] * v83;
+        let v108 = -(jcp[7][11] * v95) + jcp[8][11] * v94 - jcp[10][11] * v90
+            + jcp[11][11] * v84;
+        let v109 = -(jcp[6][11] * v96) - jcp[10][11] * v91 + jcp[11][11] * v85;
+        let v110 = -(jcp[7][11] * v96) - jcp[10][11] * v92 + jcp[11][11] * v86;
+        let v111 = -(jcp[8][11] * v96) - jcp[10][11] * v93 + jcp[11][11] * v87;
+        let v112 = jcp[6][14] * v101 - jcp[7][14] * v100 + jcp[8][14] * v99
+            - jcp[9][14] * v98 + jcp[10][14] * v97;
+        let v113 = jcp[6][14] * v105 - jcp[7][14] * v104 + jcp[8][14] * v103
+            - jcp[9][14] * v102 + jcp[11][14] * v97;
+        let v114 = jcp[6][14] * v108 - jcp[7][14] * v107 + jcp[8][14] * v106
+            - jcp[10][14] * v102 + jcp[11][14] * v98;
+        let v115 = jcp[6][14] * v110 - jcp[7][14] * v109 + jcp[9][14] * v106
+            - jcp[10][14] * v103 + jcp[11][14] * v99;
+        let v116 = jcp[6][14] * v111 - jcp[8][14] * v109 + jcp[9][14] * v107
+            - jcp[10][14] * v104 + jcp[11][14] * v100;
+        let v117 = jcp[7][14] * v111 - jcp[8][14] * v110 + jcp[9][14] * v108
+            - jcp[10][14] * v105 + jcp[11][14] * v101;
+        let v118 = -v117;
+        let v119 = -v115;
+        let v120 = -v113;
+        let v121 = v116 * jcp[7][0] + v119 * jcp[8][0] + v114 * jcp[9][0];
+        let v122 = v118 * jcp[6][1] + v116 * jcp[7][1] + v119 * jcp[8][1]
+            + v120 * jcp[10][1] + v112 * jcp[11][1];
+        let v123 = v118 * jcp[6][2] + v116 * jcp[7][2] + v119 * jcp[8][2]
+            + v114 * jcp[9][2] + v120 * jcp[10][2] + v112 * jcp[11][2];
+        let v124 = v118 * jcp[6][3] + v116 * jcp[7][3] + v119 * jcp[8][3]
+            + v114 * jcp[9][3] + v120 * jcp[10][3] + v112 * jcp[11][3];
+        let v125 = v118 * jcp[6][4] + v116 * jcp[7][4] + v119 * jcp[8][4]
+            + v114 * jcp[9][4] + v120 * jcp[10][4] + v112 * jcp[11][4];
+        let v126 = -(jcp[12][18] * jcp[13][17]) + jcp[13][18] * jcp[12][17];
+        let v127 = -(jcp[12][18] * jcp[14][17]) + jcp[14][18] * jcp[12][17];
+        let v128 = -(jcp[13][18] * jcp[14][17]) + jcp[14][18] * jcp[13][17];
+        let v129 = -(jcp[12][18] * jcp[15][17]) + jcp[15][18] * jcp[12][17];
+        let v130 = -(jcp[13][18] * jcp[15][17]) + jcp[15][18] * jcp[13][17];
+        let v131 = -(jcp[14][18] * jcp[15][17]) + jcp[15][18] * jcp[14][17];
+        let v132 = -(jcp[12][18] * jcp[16][17]) + jcp[16][18] * jcp[12][17];
+        let v133 = -(jcp[13][18] * jcp[16][17]) + jcp[16][18] * jcp[13][17];
+        let v134 = -(jcp[14][18] * jcp[16][17]) + jcp[16][18] * jcp[14][17];
+        let v135 = -(jcp[15][18] * jcp[16][17]) + jcp[16][18] * jcp[15][17];
+        let v136 = -(jcp[12][18] * jcp[17][17]) + jcp[17][18] * jcp[12][17];
+        let v137 = -(jcp[13][18] * jcp[17][17]) + jcp[17][18] * jcp[13][17];
+        let v138 = -(jcp[14][18] * jcp[17][17]) + jcp[17][18] * jcp[14][17];
+        let v139 = -(jcp[15][18] * jcp[17][17]) + jcp[17][18] * jcp[15][17];
+        let v140 = -(jcp[16][18] * jcp[17][17]) + jcp[17][18] * jcp[16][17];
+        let v141 = -(jcp[13][15] * v127) + jcp[14][15] * v126;
+        let v142 = -(jcp[13][15] * v129) + jcp[15][15] * v126;
+        let v143 = -(jcp[14][15] * v129) + jcp[15][15] * v127;
+        let v144 = jcp[13][15] * v131 - jcp[14][15] * v130 + jcp[15][15] * v128;
+        let v145 = -(jcp[13][15] * v132);
+        let v146 = -(jcp[14][15] * v132);
+        let v147 = jcp[13][15] * v134 - jcp[14][15] * v133;
+        let v148 = -(jcp[15][15] * v132);
+        let v149 = jcp[13][15] * v135 - jcp[15][15] * v133;
+        let v150 = jcp[14][15] * v135 - jcp[15][15] * v134;
+        let v151 = -(jcp[13][15] * v136);
+        let v152 = -(jcp[14][15] * v136);
+        let v153 = jcp[13][15] * v138 - jcp[14][15] * v137;
+        let v154 = -(jcp[15][15] * v136);
+        let v155 = jcp[13][15] * v139 - jcp[15][15] * v137;
+        let v156 = jcp[14][15] * v139 - jcp[15][15] * v138;
+        let v157 = jcp[13][15] * v140;
+        let v158 = jcp[14][15] * v140;
+        let v159 = jcp[15][15] * v140;
+        let v160 = -(jcp[12][16] * v144) + jcp[13][16] * v143 - jcp[14][16] * v142;
+        let v161 = -(jcp[12][16] * v147) + jcp[13][16] * v146 - jcp[14][16] * v145
+            + jcp[16][16] * v141;
+        let v162 = -(jcp[12][16] * v149) + jcp[13][16] * v148 + jcp[16][16] * v142;
+        let v163 = -(jcp[12][16] * v150) + jcp[14][16] * v148 + jcp[16][16] * v143;
+        let v164 = -(jcp[13][16] * v150) + jcp[14][16] * v149 + jcp[16][16] * v144;
+        let v165 = -(jcp[12][16] * v153) + jcp[13][16] * v152 - jcp[14][16] * v151
+            + jcp[17][16] * v141;
+        let v166 = -(jcp[12][16] * v155) + jcp[13][16] * v154 + jcp[17][16] * v142;
+        let v167 = -(jcp[12][16] * v156) + jcp[14][16] * v154 + jcp[17][16] * v143;
+        let v168 = -(jcp[13][16] * v156) + jcp[14][16] * v155 + jcp[17][16] * v144;
+        let v169 = -(jcp[12][16] * v157) - jcp[16][16] * v151 + jcp[17][16] * v145;
+        let v170 = -(jcp[12][16] * v158) - jcp[16][16] * v152 + jcp[17][16] * v146;
+        let v171 = -(jcp[13][16] * v158) + jcp[14][16] * v157 - jcp[16][16] * v153
+            + jcp[17][16] * v147;
+        let v172 = -(jcp[12][16] * v159) - jcp[16][16] * v154 + jcp[17][16] * v148;
+        let v173 = -(jcp[13][16] * v159) - jcp[16][16] * v155 + jcp[17][16] * v149;
+        let v174 = -(jcp[14][16] * v159) - jcp[16][16] * v156 + jcp[17][16] * v150;
+        let v175 = jcp[12][19] * v164 - jcp[13][19] * v163 + jcp[14][19] * v162
+            - jcp[15][19] * v161 + jcp[16][19] * v160;
+        let v176 = jcp[12][19] * v168 - jcp[13][19] * v167 + jcp[14][19] * v166
+            - jcp[15][19] * v165 + jcp[17][19] * v160;
+        let v177 = jcp[12][19] * v171 - jcp[13][19] * v170 + jcp[14][19] * v169
+            - jcp[16][19] * v165 + jcp[17][19] * v161;
+        let v178 = jcp[12][19] * v173 - jcp[13][19] * v172 + jcp[15][19] * v169
+            - jcp[16][19] * v166 + jcp[17][19] * v162;
+        let v179 = jcp[12][19] * v174 - jcp[14][19] * v172 + jcp[15][19] * v170
+            - jcp[16][19] * v167 + jcp[17][19] * v163;
+        let v180 = jcp[13][19] * v174 - jcp[14][19] * v173 + jcp[15][19] * v171
+            - jcp[16][19] * v168 + jcp[17][19] * v164;
+        let v181 = -v180;
+        let v182 = -v178;
+        let v183 = -v176;
+        let v184 = v179 * jcp[13][0] + v182 * jcp[14][0] + v177 * jcp[15][0];
+        let v185 = v181 * jcp[12][1] + v179 * jcp[13][1] + v182 * jcp[14][1]
+            + v183 * jcp[16][1] + v175 * jcp[17][1];
+        let v186 = v181 * jcp[12][2] + v179 * jcp[13][2] + v182 * jcp[14][2]
+            + v177 * jcp[15][2] + v183 * jcp[16][2] + v175 * jcp[17][2];
+        let v187 = v181 * jcp[12][3] + v179 * jcp[13][3] + v182 * jcp[14][3]
+            + v177 * jcp[15][3] + v183 * jcp[16][3] + v175 * jcp[17][3];
+        let v188 = v181 * jcp[12][4] + v179 * jcp[13][4] + v182 * jcp[14][4]
+            + v177 * jcp[15][4] + v183 * jcp[16][4] + v175 * jcp[17][4];
+        let v189 = -(jcp[18][23] * jcp[19][22]) + jcp[19][23] * jcp[18][22];
+        let v190 = -(jcp[18][23] * jcp[20][22]) + jcp[20][23] * jcp[18][22];
+        let v191 = -(jcp[19][23] * jcp[20][22]) + jcp[20][23] * jcp[19][22];
+        let v192 = -(jcp[18][23] * jcp[21][22]) + jcp[21][23] * jcp[18][22];
+        let v193 = -(jcp[19][23] * jcp[21][22]) + jcp[21][23] * jcp[19][22];
+        let v194 = -(jcp[20][23] * jcp[21][22]) + jcp[21][23] * jcp[20][22];
+        let v195 = -(jcp[18][23] * jcp[22][22]) + jcp[22][23] * jcp[18][22];
+        let v196 = -(jcp[19][23] * jcp[22][22]) + jcp[22][23] * jcp[19][22];
+        let v197 = -(jcp[20][23] * jcp[22][22]) + jcp[22][23] * jcp[20][22];
+        let v198 = -(jcp[21][23] * jcp[22][22]) + jcp[22][23] * jcp[21][22];
+        let v199 = -(jcp[18][23] * jcp[23][22]) + jcp[23][23] * jcp[18][22];
+        let v200 = -(jcp[19][23] * jcp[23][22]) + jcp[23][23] * jcp[19][22];
+        let v201 = -(jcp[20][23] * jcp[23][22]) + jcp[23][23] * jcp[20][22];
+        let v202 = -(jcp[21][23] * jcp[23][22]) + jcp[23][23] * jcp[21][22];
+        let v203 = -(jcp[22][23] * jcp[23][22]) + jcp[23][23] * jcp[22][22];
+        let v204 = -(jcp[19][20] * v190) + jcp[20][20] * v189;
+        let v205 = -(jcp[19][20] * v192) + jcp[21][20] * v189;
+        let v206 = -(jcp[20][20] * v192) + jcp[21][20] * v190;
+        let v207 = jcp[19][20] * v194 - jcp[20][20] * v193 + jcp[21][20] * v191;
+        let v208 = -(jcp[19][20] * v195);
+        let v209 = -(jcp[20][20] * v195);
+        let v210 = jcp[19][20] * v197 - jcp[20][20] * v196;
+        let v211 = -(jcp[21][20] * v195);
+        let v212 = jcp[19][20] * v198 - jcp[21][20] * v196;
+        let v213 = jcp[20][20] * v198 - jcp[21][20] * v197;
+        let v214 = -(jcp[19][20] * v199);
+        let v215 = -(jcp[20][20] * v199);
+        let v216 = jcp[19][20] * v201 - jcp[20][20] * v200;
+        let v217 = -(jcp[21][20] * v199);
+        let v218 = jcp[19][20] * v202 - jcp[21][20] * v200;
+        let v219 = jcp[20][20] * v202 - jcp[21][20] * v201;
+        let v220 = jcp[19][20] * v203;
+        let v221 = jcp[20][20] * v203;
+        let v222 = jcp[21][20] * v203;
+        let v223 = -(jcp[18][21] * v207) + jcp[19][21] * v206 - jcp[20][21] * v205;
+        let v224 = -(jcp[18][21] * v210) + jcp[19][21] * v209 - jcp[20][21] * v208
+            + jcp[22][21] * v204;
+        let v225 = -(jcp[18][21] * v212) + jcp[19][21] * v211 + jcp[22][21] * v205;
+        let v226 = -(jcp[18][21] * v213) + jcp[20][21] * v211 + jcp[22][21] * v206;
+        let v227 = -(jcp[19][21] * v213) + jcp[20][21] * v212 + jcp[22][21] * v207;
+        let v228 = -(jcp[18][21] * v216) + jcp[19][21] * v215 - jcp[20][21] * v214
+            + jcp[23][21] * v204;
+        let v229 = -(jcp[18][21] * v218) + jcp[19][21] * v217 + jcp[23][21] * v205;
+        let v230 = -(jcp[18][21] * v219) + jcp[20][21] * v217 + jcp[23][21] * v206;
+        let v231 = -(jcp[19][21] * v219) + jcp[20][21] * v218 + jcp[23][21] * v207;
+        let v232 = -(jcp[18][21] * v220) - jcp[22][21] * v214 + jcp[23][21] * v208;
+        let v233 = -(jcp[18][21] * v221) - jcp[22][21] * v215 + jcp[23][21] * v209;
+        let v234 = -(jcp[19][21] * v221) + jcp[20][21] * v220 - jcp[22][21] * v216
+            + jcp[23][21] * v210;
+        let v235 = -(jcp[18][21] * v222) - jcp[22][21] * v217 + jcp[23][21] * v211;
+        let v236 = -(jcp[19][21] * v222) - jcp[22][21] * v218 + jcp[23][21] * v212;
+        let v237 = -(jcp[20][21] * v222) - jcp[22][21] * v219 + jcp[23][21] * v213;
+        let v238 = jcp[18][24] * v227 - jcp[19][24] * v226 + jcp[20][24] * v225
+            - jcp[21][24] * v224 + jcp[22][24] * v223;
+        let v239 = jcp[18][24] * v231 - jcp[19][24] * v230 + jcp[20][24] * v229
+            - jcp[21][24] * v228 + jcp[23][24] * v223;
+        let v240 = jcp[18][24] * v234 - jcp[19][24] * v233 + jcp[20][24] * v232
+            - jcp[22][24] * v228 + jcp[23][24] * v224;
+        let v241 = jcp[18][24] * v236 - jcp[19][24] * v235 + jcp[21][24] * v232
+            - jcp[22][24] * v229 + jcp[23][24] * v225;
+        let v242 = jcp[18][24] * v237 - jcp[20][24] * v235 + jcp[21][24] * v233
+            - jcp[22][24] * v230 + jcp[23][24] * v226;
+        let v243 = jcp[19][24] * v237 - jcp[20][24] * v236 + jcp[21][24] * v234
+            - jcp[22][24] * v231 + jcp[23][24] * v227;
+        let v244 = -v243;
+        let v245 = -v241;
+        let v246 = -v239;
+        let v247 = v242 * jcp[19][0] + v245 * jcp[20][0] + v240 * jcp[21][0];
+        let v248 = v244 * jcp[18][1] + v242 * jcp[19][1] + v245 * jcp[20][1]
+            + v246 * jcp[22][1] + v238 * jcp[23][1];
+        let v249 = v244 * jcp[18][2] + v242 * jcp[19][2] + v245 * jcp[20][2]
+            + v240 * jcp[21][2] + v246 * jcp[22][2] + v238 * jcp[23][2];
+        let v250 = v244 * jcp[18][3] + v242 * jcp[19][3] + v245 * jcp[20][3]
+            + v240 * jcp[21][3] + v246 * jcp[22][3] + v238 * jcp[23][3];
+        let v251 = v244 * jcp[18][4] + v242 * jcp[19][4] + v245 * jcp[20][4]
+            + v240 * jcp[21][4] + v246 * jcp[22][4] + v238 * jcp[23][4];
+        let v252 = -(jcp[24][28] * jcp[25][27]) + jcp[25][28] * jcp[24][27];
+        let v253 = -(jcp[24][28] * jcp[26][27]) + jcp[26][28] * jcp[24][27];
+        let v254 = -(jcp[25][28] * jcp[26][27]) + jcp[26][28] * jcp[25][27];
+        let v255 = -(jcp[24][28] * jcp[27][27]) + jcp[27][28] * jcp[24][27];
+        let v256 = -(jcp[25][28] * jcp[27][27]) + jcp[27][28] * jcp[25][27];
+        let v257 = -(jcp[26][28] * jcp[27][27]) + jcp[27][28] * jcp[26][27];
+        let v258 = -(jcp[24][28] * jcp[28][27]) + jcp[28][28] * jcp[24][27];
+        let v259 = -(jcp[25][28] * jcp[28][27]) + jcp[28][28] * jcp[25][27];
+        let v260 = -(jcp[26][28] * jcp[28][27]) + jcp[28][28] * jcp[26][27];
+        let v261 = -(jcp[27][28] * jcp[28][27]) + jcp[28][28] * jcp[27][27];
+        let v262 = -(jcp[24][28] * jcp[29][27]) + jcp[29][28] * jcp[24][27];
+        let v263 = -(jcp[25][28] * jcp[29][27]) + jcp[29][28] * jcp[25][27];
+        let v264 = -(jcp[26][28] * jcp[29][27]) + jcp[29][28] * jcp[26][27];
+        let v265 = -(jcp[27][28] * jcp[29][27]) + jcp[29][28] * jcp[27][27];
+        let v266 = -(jcp[28][28] * jcp[29][27]) + jcp[29][28] * jcp[28][27];
+        let v267 = -(jcp[25][25] * v253) + jcp[26][25] * v252;
+        let v268 = -(jcp[25][25] * v255) + jcp[27][25] * v252;
+        let v269 = -(jcp[26][25] * v255) + jcp[27][25] * v253;
+        let v270 = jcp[25][25] * v257 - jcp[26][25] * v256 + jcp[27][25] * v254;
+        let v271 = -(jcp[25][25] * v258);
+        let v272 = -(jcp[26][25] * v258);
+        let v273 = jcp[25][25] * v260 - jcp[26][25] * v259;
+        let v274 = -(jcp[27][25] * v258);
+        let v275 = jcp[25][25] * v261 - jcp[27][25] * v259;
+        let v276 = jcp[26][25] * v261 - jcp[27][25] * v260;
+        let v277 = -(jcp[25][25] * v262);
+        let v278 = -(jcp[26][25] * v262);
+        let v279 = jcp[25][25] * v264 - jcp[26][25] * v263;
+        let v280 = -(jcp[27][25] * v262);
+        let v281 = jcp[25][25] * v265 - jcp[27][25] * v263;
+        let v282 = jcp[26][25] * v265 - jcp[27][25] * v264;
+        let v283 = jcp[25][25] * v266;
+        let v284 = jcp[26][25] * v266;
+        let v285 = jcp[27][25] * v266;
+        let v286 = -(jcp[24][26] * v270) + jcp[25][26] * v269 - jcp[26][26] * v268;
+        let v287 = -(jcp[24][26] * v273) + jcp[25][26] * v272 - jcp[26][26] * v271
+            + jcp[28][26] * v267;
+        let v288 = -(jcp[24][26] * v275) + jcp[25][26] * v274 + jcp[28][26] * v268;
+        let v289 = -(jcp[24][26] * v276) + jcp[26][26] * v274 + jcp[28][26] * v269;
+        let v290 = -(jcp[25][26] * v276) + jcp[26][26] * v275 + jcp[28][26] * v270;
+        let v291 = -(jcp[24][26] * v279) + jcp[25][26] * v278 - jcp[26][26] * v277
+            + jcp[29][26] * v267;
+        let v292 = -(jcp[24][26] * v281) + jcp[25][26] * v280 + jcp[29][26] * v268;
+        let v293 = -(jcp[24][26] * v282) + jcp[26][26] * v280 + jcp[29][26] * v269;
+        let v294 = -(jcp[25][26] * v282) + jcp[26][26] * v281 + jcp[29][26] * v270;
+        let v295 = -(jcp[24][26] * v283) - jcp[28][26] * v277 + jcp[29][26] * v271;
+        let v296 = -(jcp[24][26] * v284) - jcp[28][26] * v278 + jcp[29][26] * v272;
+        let v297 = -(jcp[25][26] * v284) + jcp[26][26] * v283 - jcp[28][26] * v279
+            + jcp[29][26] * v273;
+        let v298 = -(jcp[24][26] * v285) - jcp[28][26] * v280 + jcp[29][26] * v274;
+        let v299 = -(jcp[25][26] * v285) - jcp[28][26] * v281 + jcp[29][26] * v275;
+        let v300 = -(jcp[26][26] * v285) - jcp[28][26] * v282 + jcp[29][26] * v276;
+        let v301 = jcp[24][29] * v290 - jcp[25][29] * v289 + jcp[26][29] * v288
+            - jcp[27][29] * v287 + jcp[28][29] * v286;
+        let v302 = jcp[24][29] * v294 - jcp[25][29] * v293 + jcp[26][29] * v292
+            - jcp[27][29] * v291 + jcp[29][29] * v286;
+        let v303 = jcp[24][29] * v297 - jcp[25][29] * v296 + jcp[26][29] * v295
+            - jcp[28][29] * v291 + jcp[29][29] * v287;
+        let v304 = jcp[24][29] * v299 - jcp[25][29] * v298 + jcp[27][29] * v295
+            - jcp[28][29] * v292 + jcp[29][29] * v288;
+        let v305 = jcp[24][29] * v300 - jcp[26][29] * v298 + jcp[27][29] * v296
+            - jcp[28][29] * v293 + jcp[29][29] * v289;
+        let v306 = jcp[25][29] * v300 - jcp[26][29] * v299 + jcp[27][29] * v297
+            - jcp[28][29] * v294 + jcp[29][29] * v290;
+        let v307 = -v306;
+        let v308 = -v304;
+        let v309 = -v302;
+        let v310 = v305 * jcp[25][0] + v308 * jcp[26][0] + v303 * jcp[27][0];
+        let v311 = v307 * jcp[24][1] + v305 * jcp[25][1] + v308 * jcp[26][1]
+            + v309 * jcp[28][1] + v301 * jcp[29][1];
+        let v312 = v307 * jcp[24][2] + v305 * jcp[25][2] + v308 * jcp[26][2]
+            + v303 * jcp[27][2] + v309 * jcp[28][2] + v301 * jcp[29][2];
+        let v313 = v307 * jcp[24][3] + v305 * jcp[25][3] + v308 * jcp[26][3]
+            + v303 * jcp[27][3] + v309 * jcp[28][3] + v301 * jcp[29][3];
+        let v314 = v307 * jcp[24][4] + v305 * jcp[25][4] + v308 * jcp[26][4]
+            + v303 * jcp[27][4] + v309 * jcp[28][4] + v301 * jcp[29][4];
+        let m: Matrix<T, 5, 5> = [
+            [v58, v59, v60, v61, v62],
+            [v121, v122, v123, v124, v125],
+            [v184, v185, v186, v187, v188],
+            [v247, v248, v249, v250, v251],
+            [v310, v311, v312, v313, v314],
+        ];
+        -::mechgen_runtime::determinant(&m)
     }
     /// What [`solve_closure`] knows of the passive joints: which are
     /// angles (kept within π of the warm start), and the diagonal
@@ -14456,12 +12443,24 @@ pub mod stewart_gough_6ups {
         ::mechgen_runtime::ClosureSolution<T, N_PASSIVE>,
         ::mechgen_runtime::SolveError<T>,
     > {
-        ::mechgen_runtime::solve_closure_with(
+        ::mechgen_runtime::solve_closure_with_invariant(
             |passive: &[T; N_PASSIVE]| residual_and_passive_jacobian(
                 &joints(active, passive),
             ),
-            |jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>, c: &[T; N_CONSTRAINTS]| {
-                solve_newton(jcp, &c.map(|v| [-v])).map(|x| x.map(|row| row[0]))
+            newton_step_by_legs,
+            |
+                start: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
+                end: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>|
+            {
+                let (a, b) = (
+                    passive_determinant_by_legs(start),
+                    passive_determinant_by_legs(end),
+                );
+                if (a > T::ZERO && b > T::ZERO) || (a < T::ZERO && b < T::ZERO) {
+                    Ok(())
+                } else {
+                    Err((0, a, b))
+                }
             },
             warm_start,
             &PASSIVE_JOINTS,

@@ -368,8 +368,8 @@ fn clamped<T: Real, const NP: usize>(mut delta: [T; NP], max_step: T) -> [T; NP]
 /// structured elimination it emits for the mechanism's J_cp, instead of the
 /// dense solve.
 pub fn solve_closure_with<T: Real, const NP: usize, const R: usize, F, S>(
-    mut residual_and_jacobian: F,
-    mut step: S,
+    residual_and_jacobian: F,
+    step: S,
     warm_start: &[T; NP],
     passive: &PassiveJoints<NP, R>,
     options: &SolveOptions<T>,
@@ -377,6 +377,34 @@ pub fn solve_closure_with<T: Real, const NP: usize, const R: usize, F, S>(
 where
     F: FnMut(&[T; NP]) -> ([T; R], Matrix<T, R, NP>),
     S: FnMut(&Matrix<T, R, NP>, &[T; R]) -> Result<[T; NP], Singular<T>>,
+{
+    solve_closure_with_invariant(
+        residual_and_jacobian,
+        step,
+        |start: &Matrix<T, R, NP>, end: &Matrix<T, R, NP>| same_branch(start, end, passive),
+        warm_start,
+        passive,
+        options,
+    )
+}
+
+/// [`solve_closure_with`] with the branch invariant computed by
+/// `branch(J_cp at the warm start, J_cp at the solution)` instead of
+/// [`same_branch`] (same contract: `Err((block, at_start, at_solution))`
+/// when the mode changed): the generator passes the sign of det J_cp by the
+/// legs of a platform, which needs no dense determinant.
+pub fn solve_closure_with_invariant<T: Real, const NP: usize, const R: usize, F, S, B>(
+    mut residual_and_jacobian: F,
+    mut step: S,
+    branch: B,
+    warm_start: &[T; NP],
+    passive: &PassiveJoints<NP, R>,
+    options: &SolveOptions<T>,
+) -> Result<ClosureSolution<T, NP>, SolveError<T>>
+where
+    F: FnMut(&[T; NP]) -> ([T; R], Matrix<T, R, NP>),
+    S: FnMut(&Matrix<T, R, NP>, &[T; R]) -> Result<[T; NP], Singular<T>>,
+    B: Fn(&Matrix<T, R, NP>, &Matrix<T, R, NP>) -> Result<(), (usize, T, T)>,
 {
     const {
         assert!(
@@ -418,7 +446,7 @@ where
                 iterations,
             });
         }
-        match same_branch(&start_jac, jac, passive) {
+        match branch(&start_jac, jac) {
             Ok(()) => Ok(ClosureSolution {
                 passive: theta,
                 residual: res,

@@ -12,6 +12,7 @@ pub(crate) mod module;
 pub(crate) mod nonholonomic;
 pub(crate) mod plan;
 pub(crate) mod platform;
+pub(crate) mod platform_newton;
 pub(crate) mod platform_schur;
 pub(crate) mod reduced;
 pub(crate) mod settings;

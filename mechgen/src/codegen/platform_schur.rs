@@ -41,21 +41,21 @@ pub struct Plan {
 }
 
 /// An entry: `None` where it is structurally zero.
-type Cell = Option<TokenStream>;
+pub(super) type Cell = Option<TokenStream>;
 
 /// A leg's block of a partition, rows × columns.
 type Block = Vec<Vec<Cell>>;
 
 /// Straight-line code over structurally sparse values.
 #[derive(Default)]
-struct Code {
-    statements: Vec<TokenStream>,
-    count: OpCount,
+pub(super) struct Code {
+    pub(super) statements: Vec<TokenStream>,
+    pub(super) count: OpCount,
     fresh: usize,
 }
 
 impl Code {
-    fn bind(&mut self, value: TokenStream) -> TokenStream {
+    pub(super) fn bind(&mut self, value: TokenStream) -> TokenStream {
         let v = format_ident!("v{}", self.fresh);
         self.fresh += 1;
         self.statements.push(quote! { let #v = #value; });
@@ -91,7 +91,7 @@ impl Code {
     /// division, no pivoting; zero exactly where b is rank deficient.
     // k is both the column and the size of the row sets.
     #[allow(clippy::needless_range_loop)]
-    fn left_null_vector(&mut self, b: &[Vec<Cell>]) -> Vec<Cell> {
+    pub(super) fn left_null_vector(&mut self, b: &[Vec<Cell>]) -> Vec<Cell> {
         let n = b.len();
         let rows_of = |mask: u32| (0..n).filter(move |&i| mask & (1 << i) != 0);
         // Minors over the first column: the entries.
@@ -128,7 +128,7 @@ impl Code {
     }
 
     /// Σ aᵢ·bᵢ over the pairs where both are nonzero (negated if `negate`).
-    fn dot(&mut self, pairs: &[(Cell, Cell)], negate: bool) -> Cell {
+    pub(super) fn dot(&mut self, pairs: &[(Cell, Cell)], negate: bool) -> Cell {
         let terms: Vec<TokenStream> = pairs
             .iter()
             .filter_map(|(a, b)| Some((a.as_ref()?, b.as_ref()?)))
@@ -236,15 +236,22 @@ impl Code {
 /// fewest operations (tried exhaustively: at most 5! orders; w only changes
 /// sign with the order, which W J̄ = D does not see).
 fn sparsest_column_order(b: &[Vec<Cell>]) -> Vec<Vec<Cell>> {
+    reorder(b, &sparsest_order(b))
+}
+
+/// `b` with its columns in `order`.
+pub(super) fn reorder(b: &[Vec<Cell>], order: &[usize]) -> Vec<Vec<Cell>> {
+    b.iter()
+        .map(|row| order.iter().map(|&j| row[j].clone()).collect())
+        .collect()
+}
+
+/// The order of [`sparsest_column_order`].
+pub(super) fn sparsest_order(b: &[Vec<Cell>]) -> Vec<usize> {
     let columns = b.first().map_or(0, Vec::len);
-    let reorder = |order: &[usize]| -> Vec<Vec<Cell>> {
-        b.iter()
-            .map(|row| order.iter().map(|&j| row[j].clone()).collect())
-            .collect()
-    };
     let cost = |order: &[usize]| {
         let mut trial = Code::default();
-        trial.left_null_vector(&reorder(order));
+        trial.left_null_vector(&reorder(b, order));
         super::elimination::flops(trial.count)
     };
     let mut best: Vec<usize> = (0..columns).collect();
@@ -267,11 +274,11 @@ fn sparsest_column_order(b: &[Vec<Cell>]) -> Vec<Vec<Cell>> {
             i += 1;
         }
     }
-    reorder(&best)
+    best
 }
 
 /// The entry of a node matrix as an input expression, `None` if it folds to 0.
-fn input(g: &Graph, m: &NodeMatrix, name: &TokenStream, i: usize, j: usize) -> Cell {
+pub(super) fn input(g: &Graph, m: &NodeMatrix, name: &TokenStream, i: usize, j: usize) -> Cell {
     let (li, lj) = (lit(i), lit(j));
     (g.value(m[i][j]) != Some(0.0)).then(|| quote! { #name[#li][#lj] })
 }

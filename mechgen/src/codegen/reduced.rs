@@ -251,11 +251,21 @@ fn solve_closure(
 ) -> Result<Vec<Function>, NonFiniteConstant> {
     let (m, k) = (gen.inputs.mechanism, gen.inputs.kinematics);
     let (pass, param_arg) = (&gen.param_pass, &gen.param_arg);
-    let (solver, newton_fn) = match &plan.newton {
-        NewtonStrategy::Structured(e) => (
+    let residual = quote! {
+        |passive: &[T; N_PASSIVE]| residual_and_passive_jacobian(&joints(active, passive) #pass)
+    };
+    // L-leg platforms: the Newton step and the det J_cp sign by the legs.
+    let by_legs = gen
+        .inputs
+        .per_leg_schur
+        .then(|| super::platform_newton::solver(m, k, &plan.partitions.jcp, &residual))
+        .flatten();
+    let (solver, newton_fn, note) = match (by_legs, &plan.newton) {
+        (Some((solver, functions, note)), _) => (solver, functions, note),
+        (None, NewtonStrategy::Structured(e)) => (
             quote! {
                 ::mechgen_runtime::solve_closure_with(
-                    |passive: &[T; N_PASSIVE]| residual_and_passive_jacobian(&joints(active, passive) #pass),
+                    #residual,
                     |jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>, c: &[T; N_CONSTRAINTS]| {
                         solve_newton(jcp, &c.map(|v| [-v])).map(|x| x.map(|row| row[0]))
                     },
@@ -265,17 +275,19 @@ fn solve_closure(
                 )
             },
             e.function.clone(),
+            plan.newton.note(plan.sizes),
         ),
-        NewtonStrategy::Dense => (
+        (None, NewtonStrategy::Dense) => (
             quote! {
                 ::mechgen_runtime::solve_closure(
-                    |passive: &[T; N_PASSIVE]| residual_and_passive_jacobian(&joints(active, passive) #pass),
+                    #residual,
                     warm_start,
                     &PASSIVE_JOINTS,
                     options,
                 )
             },
             quote! {},
+            plan.newton.note(plan.sizes),
         ),
     };
     let inputs = gen.inputs;
@@ -295,7 +307,7 @@ fn solve_closure(
     functions.push(Function {
         name: "solve_closure".into(),
         count: step,
-        plus: Some(plan.newton.note(plan.sizes)),
+        plus: Some(note),
         tokens: quote! {
             #newton_fn
             /// What [`solve_closure`] knows of the passive joints: which are

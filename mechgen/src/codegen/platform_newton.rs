@@ -1,0 +1,301 @@
+//! The Newton step and the branch invariant of `solve_closure` for an L-leg
+//! platform with L = `TWIST` legs (n_p = r) in O(L), by the legs' structure
+//! (`analysis::legs`), instead of an elimination of the whole J_cp.
+//!
+//! Leg k ≥ 2 owns `TWIST` rows of the closure; they involve only the
+//! reference leg's passive columns (A_k, the reference leg's Jacobian J_1,p)
+//! and its own (B_k = −J_k,p, `TWIST × (TWIST − 1)`). The Newton step
+//! J_cp Δ = −c (eq. 5) is, per leg, A_k Δ_1 + B_k Δ_k = −c_k. The left null
+//! vector w_k of B_k (exterior products, `platform_schur`) removes Δ_k:
+//! w_kᵀ A_k Δ_1 = −w_kᵀ c_k, one row per leg, so Δ_1 solves the
+//! `(TWIST − 1)`-square system M Δ_1 = g (M's rows w_kᵀ A_k), and then each
+//! Δ_k the consistent system B_k Δ_k = −c_k − A_k Δ_1, solved as the square
+//! [B_k | w_k] [Δ_k; μ] (μ = 0 up to rounding; w_k ⟂ range B_k, so it is
+//! regular exactly when B_k has full rank).
+//!
+//! The same reduction gives det J_cp = σ · det M exactly: multiplying leg
+//! k's rows by [B_k | w_k]⁻¹ (det = 1/|w_k|² > 0, from det[B_k | x] = w_kᵀx)
+//! leaves the identity on Δ_k's columns and the row w_kᵀ A_k / |w_k|²;
+//! eliminating the identities and moving those rows first leaves
+//! det M / Π|w_k|². σ = ±1 is structural: the parity of J_cp's columns
+//! taken leg by leg, of that row move ((−1)^(n L'(L'+1)/2), n = `TWIST` − 1,
+//! L' = L − 1) and of the column order each w_k is computed in. So the
+//! branch invariant (the sign of det J_cp, `newton::same_branch`) needs one
+//! `(TWIST − 1)`-square determinant, no dense one.
+
+use super::module::lit;
+use super::platform_schur::{input, reorder, sparsest_order, Cell, Code};
+use crate::analysis::legs::Legs;
+use crate::ir::opcount::OpCount;
+use crate::ir::{Graph, NodeMatrix};
+use proc_macro2::TokenStream;
+use quote::quote;
+
+/// The per-leg Newton step and determinant, ready to emit.
+pub struct Plan {
+    /// `newton_step_by_legs` and `passive_determinant_by_legs`.
+    pub functions: TokenStream,
+    /// The work of one Newton step.
+    pub step: OpCount,
+}
+
+/// Leg k's blocks of J_cp and the reduction's row for it.
+struct LegRows {
+    /// Its rows of J_cp.
+    rows: Vec<usize>,
+    /// A_k: its rows in the reference leg's passive columns.
+    a: Vec<Vec<Cell>>,
+    /// B_k with its columns in `order` (its passive columns, permuted).
+    b: Vec<Vec<Cell>>,
+    /// Which of J_cp's columns each column of `b` is.
+    order: Vec<usize>,
+    /// Whether that order is an odd permutation of the leg's columns.
+    odd: bool,
+}
+
+/// (−1)^(number of inversions of `p`).
+fn parity(p: &[usize]) -> bool {
+    let inversions: usize = (0..p.len())
+        .map(|i| (i + 1..p.len()).filter(|&j| p[j] < p[i]).count())
+        .sum();
+    inversions % 2 == 1
+}
+
+/// The legs' blocks of `jcp`, `None` unless the platform is square (L = TWIST).
+fn leg_rows(g: &Graph, legs: &Legs, jcp: &NodeMatrix, tw: usize) -> Option<Vec<LegRows>> {
+    let np = jcp.first().map_or(0, Vec::len);
+    let l = legs.legs.len();
+    if l != tw || np != l * (tw - 1) || jcp.len() != np {
+        return None;
+    }
+    let name = quote! { jcp };
+    let (reference, others) = legs.legs.split_first()?;
+    others
+        .iter()
+        .map(|leg| {
+            let rows = leg.rows.clone()?;
+            let cells = |cols: &[usize]| -> Vec<Vec<Cell>> {
+                rows.iter()
+                    .map(|&r| cols.iter().map(|&c| input(g, jcp, &name, r, c)).collect())
+                    .collect()
+            };
+            let b = cells(&leg.passive);
+            let order = sparsest_order(&b);
+            Some(LegRows {
+                a: cells(&reference.passive),
+                b: reorder(&b, &order),
+                order: order.iter().map(|&j| leg.passive[j]).collect(),
+                odd: parity(&order),
+                rows,
+            })
+        })
+        .collect()
+}
+
+/// The rows [w_kᵀ A_k] of M, with every leg's w_k (statements in `code`).
+fn reduced_rows(code: &mut Code, legs: &[LegRows]) -> (Vec<Vec<Cell>>, Vec<Vec<Cell>>) {
+    legs.iter()
+        .map(|leg| {
+            let w = code.left_null_vector(&leg.b);
+            let n = leg.a.first().map_or(0, Vec::len);
+            let row = (0..n)
+                .map(|j| {
+                    let pairs: Vec<(Cell, Cell)> = w
+                        .iter()
+                        .zip(&leg.a)
+                        .map(|(w, a)| (w.clone(), a[j].clone()))
+                        .collect();
+                    code.dot(&pairs, false)
+                })
+                .collect();
+            (row, w)
+        })
+        .unzip()
+}
+
+fn cell(c: &Cell) -> TokenStream {
+    c.clone().unwrap_or_else(|| quote! { T::ZERO })
+}
+
+fn matrix(rows: &[Vec<Cell>]) -> TokenStream {
+    let rows = rows.iter().map(|r| {
+        let r = r.iter().map(cell);
+        quote! { [#(#r),*] }
+    });
+    quote! { [#(#rows),*] }
+}
+
+/// Plan the per-leg Newton step for the platform `legs` with passive
+/// Jacobian `jcp`; `None` unless it is square (L = `TWIST`) or a leg block
+/// is structurally rank deficient.
+pub fn plan(g: &Graph, legs: &Legs, jcp: &NodeMatrix, tw: usize) -> Option<Plan> {
+    let rows = leg_rows(g, legs, jcp, tw)?;
+    let n = tw - 1;
+    let sign = {
+        let columns: Vec<usize> = legs.legs.iter().flat_map(|l| l.passive.clone()).collect();
+        let moved = n * (rows.len() * (rows.len() + 1) / 2) % 2 == 1;
+        rows.iter().fold(parity(&columns) ^ moved, |s, r| s ^ r.odd)
+    };
+    let nl = lit(n);
+    let twl = lit(tw);
+
+    // The step: w_k, M and g = −w_kᵀ c_k, Δ_1, then each Δ_k.
+    let mut step = Code::default();
+    let (m, ws) = reduced_rows(&mut step, &rows);
+    if m.iter().any(|r| r.iter().all(Option::is_none)) {
+        return None;
+    }
+    let g_rows: Vec<TokenStream> = rows
+        .iter()
+        .zip(&ws)
+        .map(|(leg, w)| {
+            let pairs: Vec<(Cell, Cell)> = w
+                .iter()
+                .zip(&leg.rows)
+                .map(|(w, &r)| {
+                    let r = lit(r);
+                    (w.clone(), Some(quote! { c[#r] }))
+                })
+                .collect();
+            let v = cell(&step.dot(&pairs, true));
+            quote! { [#v] }
+        })
+        .collect();
+    let m_tokens = matrix(&m);
+    step.count = step.count.plus(OpCount::lu_solve(n, 1));
+    step.statements.push(quote! {
+        let m: Matrix<T, #nl, #nl> = #m_tokens;
+        let x = ::mechgen_runtime::lu_solve(&m, &[#(#g_rows),*])?;
+    });
+    let mut delta: Vec<Option<TokenStream>> = vec![None; jcp.first().map_or(0, Vec::len)];
+    for (j, &col) in legs.legs[0].passive.iter().enumerate() {
+        let j = lit(j);
+        delta[col] = Some(quote! { x[#j][0] });
+    }
+    for (k, (leg, w)) in rows.iter().zip(&ws).enumerate() {
+        // b_k = −c_k − A_k Δ_1 over A_k's nonzero entries.
+        let b: Vec<TokenStream> = leg
+            .rows
+            .iter()
+            .zip(&leg.a)
+            .map(|(&r, a)| {
+                let r = lit(r);
+                let terms: Vec<TokenStream> = a
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(j, a)| {
+                        let (a, j) = (a.as_ref()?, lit(j));
+                        Some(quote! { + #a * x[#j][0] })
+                    })
+                    .collect();
+                step.count.mul += terms.len();
+                step.count.add += terms.len();
+                quote! { [-(c[#r] #(#terms)*)] }
+            })
+            .collect();
+        let q: Vec<Vec<Cell>> = leg
+            .b
+            .iter()
+            .zip(w)
+            .map(|(row, w)| row.iter().cloned().chain([w.clone()]).collect())
+            .collect();
+        let q = matrix(&q);
+        let y = quote::format_ident!("y{}", k + 1);
+        step.count = step.count.plus(OpCount::lu_solve(tw, 1));
+        step.statements.push(quote! {
+            let q: Matrix<T, #twl, #twl> = #q;
+            let #y = ::mechgen_runtime::lu_solve(&q, &[#(#b),*])?;
+        });
+        for (j, &col) in leg.order.iter().enumerate() {
+            let j = lit(j);
+            delta[col] = Some(quote! { #y[#j][0] });
+        }
+    }
+    let delta: Option<Vec<TokenStream>> = delta.into_iter().collect();
+    let delta = delta?;
+
+    // The determinant: the same w_k and M.
+    let mut det = Code::default();
+    let (m, _) = reduced_rows(&mut det, &rows);
+    let m_tokens = matrix(&m);
+    let signed = if sign {
+        quote! { -::mechgen_runtime::determinant(&m) }
+    } else {
+        quote! { ::mechgen_runtime::determinant(&m) }
+    };
+    let (step_statements, det_statements) = (&step.statements, &det.statements);
+    let functions = quote! {
+        /// The Newton step J_cp Δ = −c (eq. 5) by the legs of this platform:
+        /// each leg's reciprocal screw w_k (the left null vector of its
+        /// passive block B_k) leaves one row w_kᵀ A_k Δ_1 = −w_kᵀ c_k on the
+        /// reference leg's passive step Δ_1 (A_k: the leg's rows in its
+        /// columns), one `TWIST − 1`-square solve for Δ_1, then one
+        /// `TWIST`-square solve [B_k | w_k] [Δ_k; μ] = −c_k − A_k Δ_1 per leg:
+        /// O(L), the same Δ as the elimination of J_cp. The error, with the
+        /// pivot, where a leg's block or the reduced system is (numerically)
+        /// singular (an actuator singularity), or for non-finite input.
+        #[inline(always)]
+        pub fn newton_step_by_legs<T: Real>(
+            jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
+            c: &[T; N_CONSTRAINTS],
+        ) -> Result<[T; N_PASSIVE], ::mechgen_runtime::Singular<T>> {
+            #(#step_statements)*
+            Ok([#(#delta),*])
+        }
+        /// det J_cp by the legs of this platform, σ · det M (M the
+        /// `TWIST − 1`-square system of [`newton_step_by_legs`], σ = ±1 from
+        /// the structure): the branch invariant of [`solve_closure`] without
+        /// a dense determinant.
+        #[inline(always)]
+        pub fn passive_determinant_by_legs<T: Real>(
+            jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
+        ) -> T {
+            #(#det_statements)*
+            let m: Matrix<T, #nl, #nl> = #m_tokens;
+            #signed
+        }
+    };
+    Some(Plan {
+        functions,
+        step: step.count,
+    })
+}
+
+/// The solver expression of `solve_closure` by the legs (the runtime's
+/// Newton with this step and this invariant), with the generated functions
+/// and the note for the header; `None` where it does not apply.
+pub fn solver(
+    m: &crate::model::Mechanism,
+    k: &crate::ir::Kinematics,
+    jcp: &NodeMatrix,
+    residual: &TokenStream,
+) -> Option<(TokenStream, TokenStream, String)> {
+    let legs = crate::analysis::legs::recognise(m, k)?;
+    let tw = m.space.twist_dim();
+    let p = plan(&k.graph, &legs, jcp, tw)?;
+    let solver = quote! {
+        ::mechgen_runtime::solve_closure_with_invariant(
+            #residual,
+            newton_step_by_legs,
+            |start: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>, end: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>| {
+                let (a, b) = (passive_determinant_by_legs(start), passive_determinant_by_legs(end));
+                if (a > T::ZERO && b > T::ZERO) || (a < T::ZERO && b < T::ZERO) {
+                    Ok(())
+                } else {
+                    Err((0, a, b))
+                }
+            },
+            warm_start,
+            &PASSIVE_JOINTS,
+            options,
+        )
+    };
+    let note = format!(
+        "per Newton step, plus newton_step_by_legs: {} ops ({} legs, one {n}×{n} and {} {tw}×{tw} lu_solve; det J_cp for the branch invariant as ± one {n}×{n} determinant)",
+        super::elimination::flops(p.step),
+        legs.legs.len(),
+        legs.legs.len() - 1,
+        n = tw - 1,
+    );
+    Some((solver, p.functions, note))
+}
