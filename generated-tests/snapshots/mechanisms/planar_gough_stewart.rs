@@ -1502,5 +1502,11 @@ pub mod planar_gough_stewart {
         > {
             solve_closure(active, warm_start, options)
         }
+        fn inverse_jacobian(
+            &self,
+            pose: &Self::Pose,
+        ) -> Option<Matrix<T, N_ACTIVE, TWIST>> {
+            Some(inverse_kinematics_and_jacobian(pose).1)
+        }
     }
 }

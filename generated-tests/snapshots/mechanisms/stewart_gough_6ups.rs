@@ -12830,5 +12830,11 @@ pub mod stewart_gough_6ups {
         > {
             solve_closure(active, warm_start, options)
         }
+        fn inverse_jacobian(
+            &self,
+            pose: &Self::Pose,
+        ) -> Option<Matrix<T, N_ACTIVE, TWIST>> {
+            Some(inverse_kinematics_and_jacobian(pose).1)
+        }
     }
 }

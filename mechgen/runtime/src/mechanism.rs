@@ -129,6 +129,15 @@ pub trait Mechanism<
     fn consistency(&self, q: &[T; N]) -> Result<Matrix<T, R, NA>, Singular<T>>;
     /// J_cp (for the actuator-singularity margin).
     fn passive_constraint_jacobian(&self, q: &[T; N]) -> Matrix<T, R, NP>;
+    /// The actuator rates per platform twist (`NA`×`TW`; J̄⁻¹ when square)
+    /// from the task pose in closed form, where the generated module has it
+    /// (a parallel platform with one prismatic actuator per leg: rows
+    /// `[u_iᵀ, ((R a_i) × u_i)ᵀ]`); `None` otherwise. The control law uses
+    /// it instead of J̄ for a square platform.
+    fn inverse_jacobian(&self, pose: &Self::Pose) -> Option<Matrix<T, NA, TW>> {
+        let _ = pose;
+        None
+    }
     /// The passive joints from the active ones (eq. 2, 5, 7).
     fn solve_closure(
         &self,

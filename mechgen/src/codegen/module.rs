@@ -763,6 +763,14 @@ fn model_impl(m: &Mechanism) -> TokenStream {
         Space::Spatial => quote! { ::mechgen_runtime::Pose3<T> },
     };
     let name = &m.name;
+    // A platform's closed-form J̄⁻¹ (codegen/platform.rs) for the control law.
+    let inverse = (!has_params && crate::analysis::platform::recognise(m).is_some()).then(|| {
+        quote! {
+            fn inverse_jacobian(&self, pose: &Self::Pose) -> Option<Matrix<T, N_ACTIVE, TWIST>> {
+                Some(inverse_kinematics_and_jacobian(pose).1)
+            }
+        }
+    });
     quote! {
         #def
 
@@ -808,6 +816,7 @@ fn model_impl(m: &Mechanism) -> TokenStream {
             ) -> Result<::mechgen_runtime::ClosureSolution<T, N_PASSIVE>, ::mechgen_runtime::SolveError<T>> {
                 solve_closure(active, warm_start, options #pass)
             }
+            #inverse
         }
     }
 }

@@ -164,7 +164,7 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
         const TW: usize,
     >(
         &self,
-        warm: Option<&mut SigmaWarm<T, NT>>,
+        mut warm: Option<&mut SigmaWarm<T, NT>>,
         m: &M,
         q: &[T; N],
         desired: &M::Pose,
@@ -183,6 +183,16 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
             let row = M::TASK[i];
             error[i] = if row < TW { e_full[row] } else { T::ZERO };
             rhs[i] = feedforward[i] + self.gains[i] * error[i];
+        }
+        // A square parallel robot with a closed-form J̄⁻¹: no J̄ where undamped.
+        if let Some((rates, status)) =
+            super::inverse::step(m, &pose, &rhs, &self.dls, warm.as_deref_mut())
+        {
+            return Ok(Output {
+                rates,
+                error,
+                status,
+            });
         }
         let jbar = m.reduced_jacobian(q)?;
         // C is structurally zero when n_p = r: not evaluated, not passed.

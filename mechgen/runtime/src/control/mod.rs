@@ -11,7 +11,8 @@
 //!   [`Mechanism`](crate::Mechanism) (embedded use, `f32` or `f64`);
 //! * [`linalg`]: the slice linear algebra (symmetric Jacobi eigen-solver);
 //! * `direct`, `projected`: the step without eigen-decompositions (`C = 0`;
-//!   `C ≠ 0` through a QR of `Cᵀ`);
+//!   `C ≠ 0` through a QR of `Cᵀ`); `inverse`: a square parallel robot's
+//!   step from its closed-form inverse Jacobian;
 //! * [`sigma`]: σ_min by warm-started inverse iteration, and the state kept
 //!   between steps ([`SigmaWarm`]);
 //! * [`tracking`]: nonholonomic robots (Sec. 5): input–output linearisation
@@ -22,6 +23,7 @@
 
 mod direct;
 pub mod generic;
+mod inverse;
 pub mod law;
 pub mod linalg;
 pub mod objective;
