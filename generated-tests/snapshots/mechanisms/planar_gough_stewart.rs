@@ -20,7 +20,7 @@
 //   task_pose_and_reduced_jacobian: 46 add, 62 mul, 12 div, 6 sin_cos, 0 sqrt, 0 atan2 (including reduced_jacobian_by_legs, the per-leg Schur complement of J_cp through the platform twist (3 legs, one 3×3 lu_solve: 97 ops; otherwise 125 ops and 39 selects, solve_jcp, the structured elimination of J_cp 6×6 with 3 right-hand sides (125 ops with J_mp·X over its nonzero terms; the dense lu_solve and J_mp·X: 437 ops), and J_ma − J_mp·X))
 //   reduced_jacobian: 44 add, 62 mul, 12 div, 6 sin_cos, 0 sqrt, 0 atan2 (including reduced_jacobian_by_legs, the per-leg Schur complement of J_cp through the platform twist (3 legs, one 3×3 lu_solve: 97 ops; otherwise 125 ops and 39 selects, solve_jcp, the structured elimination of J_cp 6×6 with 3 right-hand sides (125 ops with J_mp·X over its nonzero terms; the dense lu_solve and J_mp·X: 437 ops), and J_ma − J_mp·X))
 //   consistency: 0 add, 0 mul, 0 div, 0 sin_cos, 0 sqrt, 0 atan2 (zero by construction: n_p = r)
-//   solve_closure: 25 add, 20 mul, 0 div, 9 sin_cos, 0 sqrt, 2 atan2 (per Newton step, plus newton_step_by_legs: 145 ops (3 legs, one 2×2 and 2 3×3 lu_solve; det J_cp for the branch invariant as ± one 2×2 determinant))
+//   solve_closure: 25 add, 20 mul, 0 div, 9 sin_cos, 0 sqrt, 2 atan2 (per Newton step, plus newton_step_by_legs: 185 ops (3 legs: one 2×2 lu_solve and 2 Gram–Schmidt least squares 3×2; det J_cp for the branch invariant as ± one 2×2 determinant))
 //   inverse_kinematics: 18 add, 16 mul, 0 div, 1 sin_cos, 3 sqrt, 0 atan2
 //   inverse_kinematics_and_jacobian: 21 add, 28 mul, 3 div, 1 sin_cos, 3 sqrt, 0 atan2
 
@@ -1209,11 +1209,12 @@ pub mod planar_gough_stewart {
     /// each leg's reciprocal screw w_k (the left null vector of its
     /// passive block B_k) leaves one row w_kᵀ A_k Δ_1 = −w_kᵀ c_k on the
     /// reference leg's passive step Δ_1 (A_k: the leg's rows in its
-    /// columns), one `TWIST − 1`-square solve for Δ_1, then one
-    /// `TWIST`-square solve [B_k | w_k] [Δ_k; μ] = −c_k − A_k Δ_1 per leg:
-    /// O(L), the same Δ as the elimination of J_cp. The error, with the
-    /// pivot, where a leg's block or the reduced system is (numerically)
-    /// singular (an actuator singularity), or for non-finite input.
+    /// columns), one `TWIST − 1`-square solve for Δ_1, then per leg
+    /// B_k Δ_k = −c_k − A_k Δ_1 by a Gram–Schmidt QR of B_k: O(L), the
+    /// same Δ as the elimination of J_cp. The error, with the pivot (the
+    /// leg, or the reduced system's column), where a leg's block or the
+    /// reduced system is (numerically) singular (an actuator
+    /// singularity), or for non-finite input.
     #[inline(always)]
     pub fn newton_step_by_legs<T: Real>(
         jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
@@ -1235,33 +1236,99 @@ pub mod planar_gough_stewart {
         let v13 = -(v8 * c[3] + v9 * c[4] + v6 * c[5]);
         let m: Matrix<T, 2, 2> = [[v4, v5], [v10, v11]];
         let x = ::mechgen_runtime::lu_solve(&m, &[[v12], [v13]])?;
-        let q: Matrix<T, 3, 3> = [
-            [jcp[0][2], jcp[0][3], v2],
-            [jcp[1][2], jcp[1][3], v3],
-            [jcp[2][2], jcp[2][3], v0],
-        ];
-        let y1 = ::mechgen_runtime::lu_solve(
-            &q,
-            &[
-                [-(c[0] + jcp[0][0] * x[0][0] + jcp[0][1] * x[1][0])],
-                [-(c[1] + jcp[1][0] * x[0][0] + jcp[1][1] * x[1][0])],
-                [-(c[2] + jcp[2][0] * x[0][0] + jcp[2][1] * x[1][0])],
-            ],
-        )?;
-        let q: Matrix<T, 3, 3> = [
-            [jcp[3][4], jcp[3][5], v8],
-            [jcp[4][4], jcp[4][5], v9],
-            [jcp[5][4], jcp[5][5], v6],
-        ];
-        let y2 = ::mechgen_runtime::lu_solve(
-            &q,
-            &[
-                [-(c[3] + jcp[3][0] * x[0][0] + jcp[3][1] * x[1][0])],
-                [-(c[4] + jcp[4][0] * x[0][0] + jcp[4][1] * x[1][0])],
-                [-(c[5] + jcp[5][0] * x[0][0] + jcp[5][1] * x[1][0])],
-            ],
-        )?;
-        Ok([x[0][0], x[1][0], y1[0][0], y1[1][0], y2[0][0], y2[1][0]])
+        let v14 = -(c[0] + jcp[0][0] * x[0][0] + jcp[0][1] * x[1][0]);
+        let v15 = -(c[1] + jcp[1][0] * x[0][0] + jcp[1][1] * x[1][0]);
+        let v16 = -(c[2] + jcp[2][0] * x[0][0] + jcp[2][1] * x[1][0]);
+        let bound = T::from_f64(3.0) * T::EPSILON
+            * (T::ZERO
+                .max(jcp[0][2].abs())
+                .max(jcp[0][3].abs())
+                .max(jcp[1][2].abs())
+                .max(jcp[1][3].abs())
+                .max(jcp[2][2].abs())
+                .max(jcp[2][3].abs()));
+        let v17 = jcp[0][2] * jcp[0][2] + jcp[1][2] * jcp[1][2] + jcp[2][2] * jcp[2][2];
+        let v18 = v17.sqrt();
+        if !(v18 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 1,
+                magnitude: v18,
+            });
+        }
+        let v19 = T::ONE / v18;
+        let v20 = jcp[0][2] * v19;
+        let v21 = jcp[1][2] * v19;
+        let v22 = jcp[2][2] * v19;
+        let v23 = v20 * jcp[0][3] + v21 * jcp[1][3] + v22 * jcp[2][3];
+        let v24 = jcp[0][3] - v23 * v20;
+        let v25 = jcp[1][3] - v23 * v21;
+        let v26 = jcp[2][3] - v23 * v22;
+        let v27 = v20 * v14 + v21 * v15 + v22 * v16;
+        let v28 = v14 - v27 * v20;
+        let v29 = v15 - v27 * v21;
+        let v30 = v16 - v27 * v22;
+        let v31 = v24 * v24 + v25 * v25 + v26 * v26;
+        let v32 = v31.sqrt();
+        if !(v32 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 1,
+                magnitude: v32,
+            });
+        }
+        let v33 = T::ONE / v32;
+        let v34 = v24 * v33;
+        let v35 = v25 * v33;
+        let v36 = v26 * v33;
+        let v37 = v34 * v28 + v35 * v29 + v36 * v30;
+        let v38 = v37 * v33;
+        let v39 = (v27 - v23 * v38) * v19;
+        let v40 = -(c[3] + jcp[3][0] * x[0][0] + jcp[3][1] * x[1][0]);
+        let v41 = -(c[4] + jcp[4][0] * x[0][0] + jcp[4][1] * x[1][0]);
+        let v42 = -(c[5] + jcp[5][0] * x[0][0] + jcp[5][1] * x[1][0]);
+        let bound = T::from_f64(3.0) * T::EPSILON
+            * (T::ZERO
+                .max(jcp[3][4].abs())
+                .max(jcp[3][5].abs())
+                .max(jcp[4][4].abs())
+                .max(jcp[4][5].abs())
+                .max(jcp[5][4].abs())
+                .max(jcp[5][5].abs()));
+        let v43 = jcp[3][4] * jcp[3][4] + jcp[4][4] * jcp[4][4] + jcp[5][4] * jcp[5][4];
+        let v44 = v43.sqrt();
+        if !(v44 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 2,
+                magnitude: v44,
+            });
+        }
+        let v45 = T::ONE / v44;
+        let v46 = jcp[3][4] * v45;
+        let v47 = jcp[4][4] * v45;
+        let v48 = jcp[5][4] * v45;
+        let v49 = v46 * jcp[3][5] + v47 * jcp[4][5] + v48 * jcp[5][5];
+        let v50 = jcp[3][5] - v49 * v46;
+        let v51 = jcp[4][5] - v49 * v47;
+        let v52 = jcp[5][5] - v49 * v48;
+        let v53 = v46 * v40 + v47 * v41 + v48 * v42;
+        let v54 = v40 - v53 * v46;
+        let v55 = v41 - v53 * v47;
+        let v56 = v42 - v53 * v48;
+        let v57 = v50 * v50 + v51 * v51 + v52 * v52;
+        let v58 = v57.sqrt();
+        if !(v58 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 2,
+                magnitude: v58,
+            });
+        }
+        let v59 = T::ONE / v58;
+        let v60 = v50 * v59;
+        let v61 = v51 * v59;
+        let v62 = v52 * v59;
+        let v63 = v60 * v54 + v61 * v55 + v62 * v56;
+        let v64 = v63 * v59;
+        let v65 = (v53 - v49 * v64) * v45;
+        Ok([x[0][0], x[1][0], v39, v38, v65, v64])
     }
     /// det J_cp by the legs of this platform, σ · det M (M the
     /// `TWIST − 1`-square system of [`newton_step_by_legs`], σ = ±1 from

@@ -26,7 +26,7 @@
 //   task_pose_and_reduced_jacobian: 1009 add, 1606 mul, 42 div, 30 sin_cos, 0 sqrt, 0 atan2 (including reduced_jacobian_by_legs, the per-leg Schur complement of J_cp through the platform twist (6 legs, one 6×6 lu_solve: 1883 ops; otherwise 1862 ops and 720 selects, solve_jcp, the structured elimination of J_cp 30×30 with 6 right-hand sides (1862 ops with J_mp·X over its nonzero terms; the dense lu_solve and J_mp·X: 30355 ops), and J_ma − J_mp·X))
 //   reduced_jacobian: 1007 add, 1606 mul, 42 div, 30 sin_cos, 0 sqrt, 0 atan2 (including reduced_jacobian_by_legs, the per-leg Schur complement of J_cp through the platform twist (6 legs, one 6×6 lu_solve: 1883 ops; otherwise 1862 ops and 720 selects, solve_jcp, the structured elimination of J_cp 30×30 with 6 right-hand sides (1862 ops with J_mp·X over its nonzero terms; the dense lu_solve and J_mp·X: 30355 ops), and J_ma − J_mp·X))
 //   consistency: 0 add, 0 mul, 0 div, 0 sin_cos, 0 sqrt, 0 atan2 (zero by construction: n_p = r)
-//   solve_closure: 334 add, 567 mul, 0 div, 30 sin_cos, 0 sqrt, 0 atan2 (per Newton step, plus newton_step_by_legs: 2760 ops (6 legs, one 5×5 and 5 6×6 lu_solve; det J_cp for the branch invariant as ± one 5×5 determinant))
+//   solve_closure: 334 add, 567 mul, 0 div, 30 sin_cos, 0 sqrt, 0 atan2 (per Newton step, plus newton_step_by_legs: 3980 ops (6 legs: one 5×5 lu_solve and 5 Gram–Schmidt least squares 6×5; det J_cp for the branch invariant as ± one 5×5 determinant))
 //   inverse_kinematics: 60 add, 54 mul, 0 div, 0 sin_cos, 6 sqrt, 0 atan2
 //   inverse_kinematics_and_jacobian: 78 add, 108 mul, 6 div, 0 sin_cos, 6 sqrt, 0 atan2
 
@@ -11368,11 +11368,12 @@ pub mod stewart_gough_6ups {
     /// each leg's reciprocal screw w_k (the left null vector of its
     /// passive block B_k) leaves one row w_kᵀ A_k Δ_1 = −w_kᵀ c_k on the
     /// reference leg's passive step Δ_1 (A_k: the leg's rows in its
-    /// columns), one `TWIST − 1`-square solve for Δ_1, then one
-    /// `TWIST`-square solve [B_k | w_k] [Δ_k; μ] = −c_k − A_k Δ_1 per leg:
-    /// O(L), the same Δ as the elimination of J_cp. The error, with the
-    /// pivot, where a leg's block or the reduced system is (numerically)
-    /// singular (an actuator singularity), or for non-finite input.
+    /// columns), one `TWIST − 1`-square solve for Δ_1, then per leg
+    /// B_k Δ_k = −c_k − A_k Δ_1 by a Gram–Schmidt QR of B_k: O(L), the
+    /// same Δ as the elimination of J_cp. The error, with the pivot (the
+    /// leg, or the reduced system's column), where a leg's block or the
+    /// reduced system is (numerically) singular (an actuator
+    /// singularity), or for non-finite input.
     #[inline(always)]
     pub fn newton_step_by_legs<T: Real>(
         jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
@@ -11779,232 +11780,1232 @@ pub mod stewart_gough_6ups {
             &m,
             &[[v315], [v316], [v317], [v318], [v319]],
         )?;
-        let q: Matrix<T, 6, 6> = [
-            [jcp[0][7], jcp[0][8], T::ZERO, jcp[0][6], jcp[0][9], v55],
-            [jcp[1][7], jcp[1][8], jcp[1][5], jcp[1][6], jcp[1][9], v53],
-            [jcp[2][7], jcp[2][8], jcp[2][5], jcp[2][6], jcp[2][9], v56],
-            [jcp[3][7], jcp[3][8], jcp[3][5], T::ZERO, jcp[3][9], v51],
-            [jcp[4][7], jcp[4][8], T::ZERO, jcp[4][6], jcp[4][9], v57],
-            [jcp[5][7], jcp[5][8], T::ZERO, jcp[5][6], jcp[5][9], v49],
-        ];
-        let y1 = ::mechgen_runtime::lu_solve(
-            &q,
-            &[
-                [
-                    -(c[0] + jcp[0][1] * x[1][0] + jcp[0][2] * x[2][0]
-                        + jcp[0][3] * x[3][0] + jcp[0][4] * x[4][0]),
-                ],
-                [
-                    -(c[1] + jcp[1][0] * x[0][0] + jcp[1][1] * x[1][0]
-                        + jcp[1][2] * x[2][0] + jcp[1][3] * x[3][0]
-                        + jcp[1][4] * x[4][0]),
-                ],
-                [
-                    -(c[2] + jcp[2][0] * x[0][0] + jcp[2][1] * x[1][0]
-                        + jcp[2][2] * x[2][0] + jcp[2][3] * x[3][0]
-                        + jcp[2][4] * x[4][0]),
-                ],
-                [
-                    -(c[3] + jcp[3][0] * x[0][0] + jcp[3][2] * x[2][0]
-                        + jcp[3][3] * x[3][0] + jcp[3][4] * x[4][0]),
-                ],
-                [
-                    -(c[4] + jcp[4][1] * x[1][0] + jcp[4][2] * x[2][0]
-                        + jcp[4][3] * x[3][0] + jcp[4][4] * x[4][0]),
-                ],
-                [
-                    -(c[5] + jcp[5][1] * x[1][0] + jcp[5][2] * x[2][0]
-                        + jcp[5][3] * x[3][0] + jcp[5][4] * x[4][0]),
-                ],
-            ],
-        )?;
-        let q: Matrix<T, 6, 6> = [
-            [jcp[6][12], jcp[6][13], T::ZERO, jcp[6][11], jcp[6][14], v118],
-            [jcp[7][12], jcp[7][13], jcp[7][10], jcp[7][11], jcp[7][14], v116],
-            [jcp[8][12], jcp[8][13], jcp[8][10], jcp[8][11], jcp[8][14], v119],
-            [jcp[9][12], jcp[9][13], jcp[9][10], T::ZERO, jcp[9][14], v114],
-            [jcp[10][12], jcp[10][13], T::ZERO, jcp[10][11], jcp[10][14], v120],
-            [jcp[11][12], jcp[11][13], T::ZERO, jcp[11][11], jcp[11][14], v112],
-        ];
-        let y2 = ::mechgen_runtime::lu_solve(
-            &q,
-            &[
-                [
-                    -(c[6] + jcp[6][1] * x[1][0] + jcp[6][2] * x[2][0]
-                        + jcp[6][3] * x[3][0] + jcp[6][4] * x[4][0]),
-                ],
-                [
-                    -(c[7] + jcp[7][0] * x[0][0] + jcp[7][1] * x[1][0]
-                        + jcp[7][2] * x[2][0] + jcp[7][3] * x[3][0]
-                        + jcp[7][4] * x[4][0]),
-                ],
-                [
-                    -(c[8] + jcp[8][0] * x[0][0] + jcp[8][1] * x[1][0]
-                        + jcp[8][2] * x[2][0] + jcp[8][3] * x[3][0]
-                        + jcp[8][4] * x[4][0]),
-                ],
-                [
-                    -(c[9] + jcp[9][0] * x[0][0] + jcp[9][2] * x[2][0]
-                        + jcp[9][3] * x[3][0] + jcp[9][4] * x[4][0]),
-                ],
-                [
-                    -(c[10] + jcp[10][1] * x[1][0] + jcp[10][2] * x[2][0]
-                        + jcp[10][3] * x[3][0] + jcp[10][4] * x[4][0]),
-                ],
-                [
-                    -(c[11] + jcp[11][1] * x[1][0] + jcp[11][2] * x[2][0]
-                        + jcp[11][3] * x[3][0] + jcp[11][4] * x[4][0]),
-                ],
-            ],
-        )?;
-        let q: Matrix<T, 6, 6> = [
-            [jcp[12][17], jcp[12][18], T::ZERO, jcp[12][16], jcp[12][19], v181],
-            [jcp[13][17], jcp[13][18], jcp[13][15], jcp[13][16], jcp[13][19], v179],
-            [jcp[14][17], jcp[14][18], jcp[14][15], jcp[14][16], jcp[14][19], v182],
-            [jcp[15][17], jcp[15][18], jcp[15][15], T::ZERO, jcp[15][19], v177],
-            [jcp[16][17], jcp[16][18], T::ZERO, jcp[16][16], jcp[16][19], v183],
-            [jcp[17][17], jcp[17][18], T::ZERO, jcp[17][16], jcp[17][19], v175],
-        ];
-        let y3 = ::mechgen_runtime::lu_solve(
-            &q,
-            &[
-                [
-                    -(c[12] + jcp[12][1] * x[1][0] + jcp[12][2] * x[2][0]
-                        + jcp[12][3] * x[3][0] + jcp[12][4] * x[4][0]),
-                ],
-                [
-                    -(c[13] + jcp[13][0] * x[0][0] + jcp[13][1] * x[1][0]
-                        + jcp[13][2] * x[2][0] + jcp[13][3] * x[3][0]
-                        + jcp[13][4] * x[4][0]),
-                ],
-                [
-                    -(c[14] + jcp[14][0] * x[0][0] + jcp[14][1] * x[1][0]
-                        + jcp[14][2] * x[2][0] + jcp[14][3] * x[3][0]
-                        + jcp[14][4] * x[4][0]),
-                ],
-                [
-                    -(c[15] + jcp[15][0] * x[0][0] + jcp[15][2] * x[2][0]
-                        + jcp[15][3] * x[3][0] + jcp[15][4] * x[4][0]),
-                ],
-                [
-                    -(c[16] + jcp[16][1] * x[1][0] + jcp[16][2] * x[2][0]
-                        + jcp[16][3] * x[3][0] + jcp[16][4] * x[4][0]),
-                ],
-                [
-                    -(c[17] + jcp[17][1] * x[1][0] + jcp[17][2] * x[2][0]
-                        + jcp[17][3] * x[3][0] + jcp[17][4] * x[4][0]),
-                ],
-            ],
-        )?;
-        let q: Matrix<T, 6, 6> = [
-            [jcp[18][22], jcp[18][23], T::ZERO, jcp[18][21], jcp[18][24], v244],
-            [jcp[19][22], jcp[19][23], jcp[19][20], jcp[19][21], jcp[19][24], v242],
-            [jcp[20][22], jcp[20][23], jcp[20][20], jcp[20][21], jcp[20][24], v245],
-            [jcp[21][22], jcp[21][23], jcp[21][20], T::ZERO, jcp[21][24], v240],
-            [jcp[22][22], jcp[22][23], T::ZERO, jcp[22][21], jcp[22][24], v246],
-            [jcp[23][22], jcp[23][23], T::ZERO, jcp[23][21], jcp[23][24], v238],
-        ];
-        let y4 = ::mechgen_runtime::lu_solve(
-            &q,
-            &[
-                [
-                    -(c[18] + jcp[18][1] * x[1][0] + jcp[18][2] * x[2][0]
-                        + jcp[18][3] * x[3][0] + jcp[18][4] * x[4][0]),
-                ],
-                [
-                    -(c[19] + jcp[19][0] * x[0][0] + jcp[19][1] * x[1][0]
-                        + jcp[19][2] * x[2][0] + jcp[19][3] * x[3][0]
-                        + jcp[19][4] * x[4][0]),
-                ],
-                [
-                    -(c[20] + jcp[20][0] * x[0][0] + jcp[20][1] * x[1][0]
-                        + jcp[20][2] * x[2][0] + jcp[20][3] * x[3][0]
-                        + jcp[20][4] * x[4][0]),
-                ],
-                [
-                    -(c[21] + jcp[21][0] * x[0][0] + jcp[21][2] * x[2][0]
-                        + jcp[21][3] * x[3][0] + jcp[21][4] * x[4][0]),
-                ],
-                [
-                    -(c[22] + jcp[22][1] * x[1][0] + jcp[22][2] * x[2][0]
-                        + jcp[22][3] * x[3][0] + jcp[22][4] * x[4][0]),
-                ],
-                [
-                    -(c[23] + jcp[23][1] * x[1][0] + jcp[23][2] * x[2][0]
-                        + jcp[23][3] * x[3][0] + jcp[23][4] * x[4][0]),
-                ],
-            ],
-        )?;
-        let q: Matrix<T, 6, 6> = [
-            [jcp[24][27], jcp[24][28], T::ZERO, jcp[24][26], jcp[24][29], v307],
-            [jcp[25][27], jcp[25][28], jcp[25][25], jcp[25][26], jcp[25][29], v305],
-            [jcp[26][27], jcp[26][28], jcp[26][25], jcp[26][26], jcp[26][29], v308],
-            [jcp[27][27], jcp[27][28], jcp[27][25], T::ZERO, jcp[27][29], v303],
-            [jcp[28][27], jcp[28][28], T::ZERO, jcp[28][26], jcp[28][29], v309],
-            [jcp[29][27], jcp[29][28], T::ZERO, jcp[29][26], jcp[29][29], v301],
-        ];
-        let y5 = ::mechgen_runtime::lu_solve(
-            &q,
-            &[
-                [
-                    -(c[24] + jcp[24][1] * x[1][0] + jcp[24][2] * x[2][0]
-                        + jcp[24][3] * x[3][0] + jcp[24][4] * x[4][0]),
-                ],
-                [
-                    -(c[25] + jcp[25][0] * x[0][0] + jcp[25][1] * x[1][0]
-                        + jcp[25][2] * x[2][0] + jcp[25][3] * x[3][0]
-                        + jcp[25][4] * x[4][0]),
-                ],
-                [
-                    -(c[26] + jcp[26][0] * x[0][0] + jcp[26][1] * x[1][0]
-                        + jcp[26][2] * x[2][0] + jcp[26][3] * x[3][0]
-                        + jcp[26][4] * x[4][0]),
-                ],
-                [
-                    -(c[27] + jcp[27][0] * x[0][0] + jcp[27][2] * x[2][0]
-                        + jcp[27][3] * x[3][0] + jcp[27][4] * x[4][0]),
-                ],
-                [
-                    -(c[28] + jcp[28][1] * x[1][0] + jcp[28][2] * x[2][0]
-                        + jcp[28][3] * x[3][0] + jcp[28][4] * x[4][0]),
-                ],
-                [
-                    -(c[29] + jcp[29][1] * x[1][0] + jcp[29][2] * x[2][0]
-                        + jcp[29][3] * x[3][0] + jcp[29][4] * x[4][0]),
-                ],
-            ],
-        )?;
+        let v320 = -(c[0] + jcp[0][1] * x[1][0] + jcp[0][2] * x[2][0]
+            + jcp[0][3] * x[3][0] + jcp[0][4] * x[4][0]);
+        let v321 = -(c[1] + jcp[1][0] * x[0][0] + jcp[1][1] * x[1][0]
+            + jcp[1][2] * x[2][0] + jcp[1][3] * x[3][0] + jcp[1][4] * x[4][0]);
+        let v322 = -(c[2] + jcp[2][0] * x[0][0] + jcp[2][1] * x[1][0]
+            + jcp[2][2] * x[2][0] + jcp[2][3] * x[3][0] + jcp[2][4] * x[4][0]);
+        let v323 = -(c[3] + jcp[3][0] * x[0][0] + jcp[3][2] * x[2][0]
+            + jcp[3][3] * x[3][0] + jcp[3][4] * x[4][0]);
+        let v324 = -(c[4] + jcp[4][1] * x[1][0] + jcp[4][2] * x[2][0]
+            + jcp[4][3] * x[3][0] + jcp[4][4] * x[4][0]);
+        let v325 = -(c[5] + jcp[5][1] * x[1][0] + jcp[5][2] * x[2][0]
+            + jcp[5][3] * x[3][0] + jcp[5][4] * x[4][0]);
+        let bound = T::from_f64(6.0) * T::EPSILON
+            * (T::ZERO
+                .max(jcp[0][7].abs())
+                .max(jcp[0][8].abs())
+                .max(jcp[0][6].abs())
+                .max(jcp[0][9].abs())
+                .max(jcp[1][7].abs())
+                .max(jcp[1][8].abs())
+                .max(jcp[1][5].abs())
+                .max(jcp[1][6].abs())
+                .max(jcp[1][9].abs())
+                .max(jcp[2][7].abs())
+                .max(jcp[2][8].abs())
+                .max(jcp[2][5].abs())
+                .max(jcp[2][6].abs())
+                .max(jcp[2][9].abs())
+                .max(jcp[3][7].abs())
+                .max(jcp[3][8].abs())
+                .max(jcp[3][5].abs())
+                .max(jcp[3][9].abs())
+                .max(jcp[4][7].abs())
+                .max(jcp[4][8].abs())
+                .max(jcp[4][6].abs())
+                .max(jcp[4][9].abs())
+                .max(jcp[5][7].abs())
+                .max(jcp[5][8].abs())
+                .max(jcp[5][6].abs())
+                .max(jcp[5][9].abs()));
+        let v326 = jcp[0][7] * jcp[0][7] + jcp[1][7] * jcp[1][7] + jcp[2][7] * jcp[2][7]
+            + jcp[3][7] * jcp[3][7] + jcp[4][7] * jcp[4][7] + jcp[5][7] * jcp[5][7];
+        let v327 = v326.sqrt();
+        if !(v327 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 1,
+                magnitude: v327,
+            });
+        }
+        let v328 = T::ONE / v327;
+        let v329 = jcp[0][7] * v328;
+        let v330 = jcp[1][7] * v328;
+        let v331 = jcp[2][7] * v328;
+        let v332 = jcp[3][7] * v328;
+        let v333 = jcp[4][7] * v328;
+        let v334 = jcp[5][7] * v328;
+        let v335 = v329 * jcp[0][8] + v330 * jcp[1][8] + v331 * jcp[2][8]
+            + v332 * jcp[3][8] + v333 * jcp[4][8] + v334 * jcp[5][8];
+        let v336 = jcp[0][8] - v335 * v329;
+        let v337 = jcp[1][8] - v335 * v330;
+        let v338 = jcp[2][8] - v335 * v331;
+        let v339 = jcp[3][8] - v335 * v332;
+        let v340 = jcp[4][8] - v335 * v333;
+        let v341 = jcp[5][8] - v335 * v334;
+        let v342 = v330 * jcp[1][5] + v331 * jcp[2][5] + v332 * jcp[3][5];
+        let v343 = -(v342 * v329);
+        let v344 = jcp[1][5] - v342 * v330;
+        let v345 = jcp[2][5] - v342 * v331;
+        let v346 = jcp[3][5] - v342 * v332;
+        let v347 = -(v342 * v333);
+        let v348 = -(v342 * v334);
+        let v349 = v329 * jcp[0][6] + v330 * jcp[1][6] + v331 * jcp[2][6]
+            + v333 * jcp[4][6] + v334 * jcp[5][6];
+        let v350 = jcp[0][6] - v349 * v329;
+        let v351 = jcp[1][6] - v349 * v330;
+        let v352 = jcp[2][6] - v349 * v331;
+        let v353 = -(v349 * v332);
+        let v354 = jcp[4][6] - v349 * v333;
+        let v355 = jcp[5][6] - v349 * v334;
+        let v356 = v329 * jcp[0][9] + v330 * jcp[1][9] + v331 * jcp[2][9]
+            + v332 * jcp[3][9] + v333 * jcp[4][9] + v334 * jcp[5][9];
+        let v357 = jcp[0][9] - v356 * v329;
+        let v358 = jcp[1][9] - v356 * v330;
+        let v359 = jcp[2][9] - v356 * v331;
+        let v360 = jcp[3][9] - v356 * v332;
+        let v361 = jcp[4][9] - v356 * v333;
+        let v362 = jcp[5][9] - v356 * v334;
+        let v363 = v329 * v320 + v330 * v321 + v331 * v322 + v332 * v323 + v333 * v324
+            + v334 * v325;
+        let v364 = v320 - v363 * v329;
+        let v365 = v321 - v363 * v330;
+        let v366 = v322 - v363 * v331;
+        let v367 = v323 - v363 * v332;
+        let v368 = v324 - v363 * v333;
+        let v369 = v325 - v363 * v334;
+        let v370 = v336 * v336 + v337 * v337 + v338 * v338 + v339 * v339 + v340 * v340
+            + v341 * v341;
+        let v371 = v370.sqrt();
+        if !(v371 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 1,
+                magnitude: v371,
+            });
+        }
+        let v372 = T::ONE / v371;
+        let v373 = v336 * v372;
+        let v374 = v337 * v372;
+        let v375 = v338 * v372;
+        let v376 = v339 * v372;
+        let v377 = v340 * v372;
+        let v378 = v341 * v372;
+        let v379 = v373 * v343 + v374 * v344 + v375 * v345 + v376 * v346 + v377 * v347
+            + v378 * v348;
+        let v380 = v343 - v379 * v373;
+        let v381 = v344 - v379 * v374;
+        let v382 = v345 - v379 * v375;
+        let v383 = v346 - v379 * v376;
+        let v384 = v347 - v379 * v377;
+        let v385 = v348 - v379 * v378;
+        let v386 = v373 * v350 + v374 * v351 + v375 * v352 + v376 * v353 + v377 * v354
+            + v378 * v355;
+        let v387 = v350 - v386 * v373;
+        let v388 = v351 - v386 * v374;
+        let v389 = v352 - v386 * v375;
+        let v390 = v353 - v386 * v376;
+        let v391 = v354 - v386 * v377;
+        let v392 = v355 - v386 * v378;
+        let v393 = v373 * v357 + v374 * v358 + v375 * v359 + v376 * v360 + v377 * v361
+            + v378 * v362;
+        let v394 = v357 - v393 * v373;
+        let v395 = v358 - v393 * v374;
+        let v396 = v359 - v393 * v375;
+        let v397 = v360 - v393 * v376;
+        let v398 = v361 - v393 * v377;
+        let v399 = v362 - v393 * v378;
+        let v400 = v373 * v364 + v374 * v365 + v375 * v366 + v376 * v367 + v377 * v368
+            + v378 * v369;
+        let v401 = v364 - v400 * v373;
+        let v402 = v365 - v400 * v374;
+        let v403 = v366 - v400 * v375;
+        let v404 = v367 - v400 * v376;
+        let v405 = v368 - v400 * v377;
+        let v406 = v369 - v400 * v378;
+        let v407 = v380 * v380 + v381 * v381 + v382 * v382 + v383 * v383 + v384 * v384
+            + v385 * v385;
+        let v408 = v407.sqrt();
+        if !(v408 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 1,
+                magnitude: v408,
+            });
+        }
+        let v409 = T::ONE / v408;
+        let v410 = v380 * v409;
+        let v411 = v381 * v409;
+        let v412 = v382 * v409;
+        let v413 = v383 * v409;
+        let v414 = v384 * v409;
+        let v415 = v385 * v409;
+        let v416 = v410 * v387 + v411 * v388 + v412 * v389 + v413 * v390 + v414 * v391
+            + v415 * v392;
+        let v417 = v387 - v416 * v410;
+        let v418 = v388 - v416 * v411;
+        let v419 = v389 - v416 * v412;
+        let v420 = v390 - v416 * v413;
+        let v421 = v391 - v416 * v414;
+        let v422 = v392 - v416 * v415;
+        let v423 = v410 * v394 + v411 * v395 + v412 * v396 + v413 * v397 + v414 * v398
+            + v415 * v399;
+        let v424 = v394 - v423 * v410;
+        let v425 = v395 - v423 * v411;
+        let v426 = v396 - v423 * v412;
+        let v427 = v397 - v423 * v413;
+        let v428 = v398 - v423 * v414;
+        let v429 = v399 - v423 * v415;
+        let v430 = v410 * v401 + v411 * v402 + v412 * v403 + v413 * v404 + v414 * v405
+            + v415 * v406;
+        let v431 = v401 - v430 * v410;
+        let v432 = v402 - v430 * v411;
+        let v433 = v403 - v430 * v412;
+        let v434 = v404 - v430 * v413;
+        let v435 = v405 - v430 * v414;
+        let v436 = v406 - v430 * v415;
+        let v437 = v417 * v417 + v418 * v418 + v419 * v419 + v420 * v420 + v421 * v421
+            + v422 * v422;
+        let v438 = v437.sqrt();
+        if !(v438 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 1,
+                magnitude: v438,
+            });
+        }
+        let v439 = T::ONE / v438;
+        let v440 = v417 * v439;
+        let v441 = v418 * v439;
+        let v442 = v419 * v439;
+        let v443 = v420 * v439;
+        let v444 = v421 * v439;
+        let v445 = v422 * v439;
+        let v446 = v440 * v424 + v441 * v425 + v442 * v426 + v443 * v427 + v444 * v428
+            + v445 * v429;
+        let v447 = v424 - v446 * v440;
+        let v448 = v425 - v446 * v441;
+        let v449 = v426 - v446 * v442;
+        let v450 = v427 - v446 * v443;
+        let v451 = v428 - v446 * v444;
+        let v452 = v429 - v446 * v445;
+        let v453 = v440 * v431 + v441 * v432 + v442 * v433 + v443 * v434 + v444 * v435
+            + v445 * v436;
+        let v454 = v431 - v453 * v440;
+        let v455 = v432 - v453 * v441;
+        let v456 = v433 - v453 * v442;
+        let v457 = v434 - v453 * v443;
+        let v458 = v435 - v453 * v444;
+        let v459 = v436 - v453 * v445;
+        let v460 = v447 * v447 + v448 * v448 + v449 * v449 + v450 * v450 + v451 * v451
+            + v452 * v452;
+        let v461 = v460.sqrt();
+        if !(v461 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 1,
+                magnitude: v461,
+            });
+        }
+        let v462 = T::ONE / v461;
+        let v463 = v447 * v462;
+        let v464 = v448 * v462;
+        let v465 = v449 * v462;
+        let v466 = v450 * v462;
+        let v467 = v451 * v462;
+        let v468 = v452 * v462;
+        let v469 = v463 * v454 + v464 * v455 + v465 * v456 + v466 * v457 + v467 * v458
+            + v468 * v459;
+        let v470 = v469 * v462;
+        let v471 = (v453 - v446 * v470) * v439;
+        let v472 = (v430 - v416 * v471 - v423 * v470) * v409;
+        let v473 = (v400 - v379 * v472 - v386 * v471 - v393 * v470) * v372;
+        let v474 = (v363 - v335 * v473 - v342 * v472 - v349 * v471 - v356 * v470) * v328;
+        let v475 = -(c[6] + jcp[6][1] * x[1][0] + jcp[6][2] * x[2][0]
+            + jcp[6][3] * x[3][0] + jcp[6][4] * x[4][0]);
+        let v476 = -(c[7] + jcp[7][0] * x[0][0] + jcp[7][1] * x[1][0]
+            + jcp[7][2] * x[2][0] + jcp[7][3] * x[3][0] + jcp[7][4] * x[4][0]);
+        let v477 = -(c[8] + jcp[8][0] * x[0][0] + jcp[8][1] * x[1][0]
+            + jcp[8][2] * x[2][0] + jcp[8][3] * x[3][0] + jcp[8][4] * x[4][0]);
+        let v478 = -(c[9] + jcp[9][0] * x[0][0] + jcp[9][2] * x[2][0]
+            + jcp[9][3] * x[3][0] + jcp[9][4] * x[4][0]);
+        let v479 = -(c[10] + jcp[10][1] * x[1][0] + jcp[10][2] * x[2][0]
+            + jcp[10][3] * x[3][0] + jcp[10][4] * x[4][0]);
+        let v480 = -(c[11] + jcp[11][1] * x[1][0] + jcp[11][2] * x[2][0]
+            + jcp[11][3] * x[3][0] + jcp[11][4] * x[4][0]);
+        let bound = T::from_f64(6.0) * T::EPSILON
+            * (T::ZERO
+                .max(jcp[6][12].abs())
+                .max(jcp[6][13].abs())
+                .max(jcp[6][11].abs())
+                .max(jcp[6][14].abs())
+                .max(jcp[7][12].abs())
+                .max(jcp[7][13].abs())
+                .max(jcp[7][10].abs())
+                .max(jcp[7][11].abs())
+                .max(jcp[7][14].abs())
+                .max(jcp[8][12].abs())
+                .max(jcp[8][13].abs())
+                .max(jcp[8][10].abs())
+                .max(jcp[8][11].abs())
+                .max(jcp[8][14].abs())
+                .max(jcp[9][12].abs())
+                .max(jcp[9][13].abs())
+                .max(jcp[9][10].abs())
+                .max(jcp[9][14].abs())
+                .max(jcp[10][12].abs())
+                .max(jcp[10][13].abs())
+                .max(jcp[10][11].abs())
+                .max(jcp[10][14].abs())
+                .max(jcp[11][12].abs())
+                .max(jcp[11][13].abs())
+                .max(jcp[11][11].abs())
+                .max(jcp[11][14].abs()));
+        let v481 = jcp[6][12] * jcp[6][12] + jcp[7][12] * jcp[7][12]
+            + jcp[8][12] * jcp[8][12] + jcp[9][12] * jcp[9][12]
+            + jcp[10][12] * jcp[10][12] + jcp[11][12] * jcp[11][12];
+        let v482 = v481.sqrt();
+        if !(v482 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 2,
+                magnitude: v482,
+            });
+        }
+        let v483 = T::ONE / v482;
+        let v484 = jcp[6][12] * v483;
+        let v485 = jcp[7][12] * v483;
+        let v486 = jcp[8][12] * v483;
+        let v487 = jcp[9][12] * v483;
+        let v488 = jcp[10][12] * v483;
+        let v489 = jcp[11][12] * v483;
+        let v490 = v484 * jcp[6][13] + v485 * jcp[7][13] + v486 * jcp[8][13]
+            + v487 * jcp[9][13] + v488 * jcp[10][13] + v489 * jcp[11][13];
+        let v491 = jcp[6][13] - v490 * v484;
+        let v492 = jcp[7][13] - v490 * v485;
+        let v493 = jcp[8][13] - v490 * v486;
+        let v494 = jcp[9][13] - v490 * v487;
+        let v495 = jcp[10][13] - v490 * v488;
+        let v496 = jcp[11][13] - v490 * v489;
+        let v497 = v485 * jcp[7][10] + v486 * jcp[8][10] + v487 * jcp[9][10];
+        let v498 = -(v497 * v484);
+        let v499 = jcp[7][10] - v497 * v485;
+        let v500 = jcp[8][10] - v497 * v486;
+        let v501 = jcp[9][10] - v497 * v487;
+        let v502 = -(v497 * v488);
+        let v503 = -(v497 * v489);
+        let v504 = v484 * jcp[6][11] + v485 * jcp[7][11] + v486 * jcp[8][11]
+            + v488 * jcp[10][11] + v489 * jcp[11][11];
+        let v505 = jcp[6][11] - v504 * v484;
+        let v506 = jcp[7][11] - v504 * v485;
+        let v507 = jcp[8][11] - v504 * v486;
+        let v508 = -(v504 * v487);
+        let v509 = jcp[10][11] - v504 * v488;
+        let v510 = jcp[11][11] - v504 * v489;
+        let v511 = v484 * jcp[6][14] + v485 * jcp[7][14] + v486 * jcp[8][14]
+            + v487 * jcp[9][14] + v488 * jcp[10][14] + v489 * jcp[11][14];
+        let v512 = jcp[6][14] - v511 * v484;
+        let v513 = jcp[7][14] - v511 * v485;
+        let v514 = jcp[8][14] - v511 * v486;
+        let v515 = jcp[9][14] - v511 * v487;
+        let v516 = jcp[10][14] - v511 * v488;
+        let v517 = jcp[11][14] - v511 * v489;
+        let v518 = v484 * v475 + v485 * v476 + v486 * v477 + v487 * v478 + v488 * v479
+            + v489 * v480;
+        let v519 = v475 - v518 * v484;
+        let v520 = v476 - v518 * v485;
+        let v521 = v477 - v518 * v486;
+        let v522 = v478 - v518 * v487;
+        let v523 = v479 - v518 * v488;
+        let v524 = v480 - v518 * v489;
+        let v525 = v491 * v491 + v492 * v492 + v493 * v493 + v494 * v494 + v495 * v495
+            + v496 * v496;
+        let v526 = v525.sqrt();
+        if !(v526 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 2,
+                magnitude: v526,
+            });
+        }
+        let v527 = T::ONE / v526;
+        let v528 = v491 * v527;
+        let v529 = v492 * v527;
+        let v530 = v493 * v527;
+        let v531 = v494 * v527;
+        let v532 = v495 * v527;
+        let v533 = v496 * v527;
+        let v534 = v528 * v498 + v529 * v499 + v530 * v500 + v531 * v501 + v532 * v502
+            + v533 * v503;
+        let v535 = v498 - v534 * v528;
+        let v536 = v499 - v534 * v529;
+        let v537 = v500 - v534 * v530;
+        let v538 = v501 - v534 * v531;
+        let v539 = v502 - v534 * v532;
+        let v540 = v503 - v534 * v533;
+        let v541 = v528 * v505 + v529 * v506 + v530 * v507 + v531 * v508 + v532 * v509
+            + v533 * v510;
+        let v542 = v505 - v541 * v528;
+        let v543 = v506 - v541 * v529;
+        let v544 = v507 - v541 * v530;
+        let v545 = v508 - v541 * v531;
+        let v546 = v509 - v541 * v532;
+        let v547 = v510 - v541 * v533;
+        let v548 = v528 * v512 + v529 * v513 + v530 * v514 + v531 * v515 + v532 * v516
+            + v533 * v517;
+        let v549 = v512 - v548 * v528;
+        let v550 = v513 - v548 * v529;
+        let v551 = v514 - v548 * v530;
+        let v552 = v515 - v548 * v531;
+        let v553 = v516 - v548 * v532;
+        let v554 = v517 - v548 * v533;
+        let v555 = v528 * v519 + v529 * v520 + v530 * v521 + v531 * v522 + v532 * v523
+            + v533 * v524;
+        let v556 = v519 - v555 * v528;
+        let v557 = v520 - v555 * v529;
+        let v558 = v521 - v555 * v530;
+        let v559 = v522 - v555 * v531;
+        let v560 = v523 - v555 * v532;
+        let v561 = v524 - v555 * v533;
+        let v562 = v535 * v535 + v536 * v536 + v537 * v537 + v538 * v538 + v539 * v539
+            + v540 * v540;
+        let v563 = v562.sqrt();
+        if !(v563 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 2,
+                magnitude: v563,
+            });
+        }
+        let v564 = T::ONE / v563;
+        let v565 = v535 * v564;
+        let v566 = v536 * v564;
+        let v567 = v537 * v564;
+        let v568 = v538 * v564;
+        let v569 = v539 * v564;
+        let v570 = v540 * v564;
+        let v571 = v565 * v542 + v566 * v543 + v567 * v544 + v568 * v545 + v569 * v546
+            + v570 * v547;
+        let v572 = v542 - v571 * v565;
+        let v573 = v543 - v571 * v566;
+        let v574 = v544 - v571 * v567;
+        let v575 = v545 - v571 * v568;
+        let v576 = v546 - v571 * v569;
+        let v577 = v547 - v571 * v570;
+        let v578 = v565 * v549 + v566 * v550 + v567 * v551 + v568 * v552 + v569 * v553
+            + v570 * v554;
+        let v579 = v549 - v578 * v565;
+        let v580 = v550 - v578 * v566;
+        let v581 = v551 - v578 * v567;
+        let v582 = v552 - v578 * v568;
+        let v583 = v553 - v578 * v569;
+        let v584 = v554 - v578 * v570;
+        let v585 = v565 * v556 + v566 * v557 + v567 * v558 + v568 * v559 + v569 * v560
+            + v570 * v561;
+        let v586 = v556 - v585 * v565;
+        let v587 = v557 - v585 * v566;
+        let v588 = v558 - v585 * v567;
+        let v589 = v559 - v585 * v568;
+        let v590 = v560 - v585 * v569;
+        let v591 = v561 - v585 * v570;
+        let v592 = v572 * v572 + v573 * v573 + v574 * v574 + v575 * v575 + v576 * v576
+            + v577 * v577;
+        let v593 = v592.sqrt();
+        if !(v593 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 2,
+                magnitude: v593,
+            });
+        }
+        let v594 = T::ONE / v593;
+        let v595 = v572 * v594;
+        let v596 = v573 * v594;
+        let v597 = v574 * v594;
+        let v598 = v575 * v594;
+        let v599 = v576 * v594;
+        let v600 = v577 * v594;
+        let v601 = v595 * v579 + v596 * v580 + v597 * v581 + v598 * v582 + v599 * v583
+            + v600 * v584;
+        let v602 = v579 - v601 * v595;
+        let v603 = v580 - v601 * v596;
+        let v604 = v581 - v601 * v597;
+        let v605 = v582 - v601 * v598;
+        let v606 = v583 - v601 * v599;
+        let v607 = v584 - v601 * v600;
+        let v608 = v595 * v586 + v596 * v587 + v597 * v588 + v598 * v589 + v599 * v590
+            + v600 * v591;
+        let v609 = v586 - v608 * v595;
+        let v610 = v587 - v608 * v596;
+        let v611 = v588 - v608 * v597;
+        let v612 = v589 - v608 * v598;
+        let v613 = v590 - v608 * v599;
+        let v614 = v591 - v608 * v600;
+        let v615 = v602 * v602 + v603 * v603 + v604 * v604 + v605 * v605 + v606 * v606
+            + v607 * v607;
+        let v616 = v615.sqrt();
+        if !(v616 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 2,
+                magnitude: v616,
+            });
+        }
+        let v617 = T::ONE / v616;
+        let v618 = v602 * v617;
+        let v619 = v603 * v617;
+        let v620 = v604 * v617;
+        let v621 = v605 * v617;
+        let v622 = v606 * v617;
+        let v623 = v607 * v617;
+        let v624 = v618 * v609 + v619 * v610 + v620 * v611 + v621 * v612 + v622 * v613
+            + v623 * v614;
+        let v625 = v624 * v617;
+        let v626 = (v608 - v601 * v625) * v594;
+        let v627 = (v585 - v571 * v626 - v578 * v625) * v564;
+        let v628 = (v555 - v534 * v627 - v541 * v626 - v548 * v625) * v527;
+        let v629 = (v518 - v490 * v628 - v497 * v627 - v504 * v626 - v511 * v625) * v483;
+        let v630 = -(c[12] + jcp[12][1] * x[1][0] + jcp[12][2] * x[2][0]
+            + jcp[12][3] * x[3][0] + jcp[12][4] * x[4][0]);
+        let v631 = -(c[13] + jcp[13][0] * x[0][0] + jcp[13][1] * x[1][0]
+            + jcp[13][2] * x[2][0] + jcp[13][3] * x[3][0] + jcp[13][4] * x[4][0]);
+        let v632 = -(c[14] + jcp[14][0] * x[0][0] + jcp[14][1] * x[1][0]
+            + jcp[14][2] * x[2][0] + jcp[14][3] * x[3][0] + jcp[14][4] * x[4][0]);
+        let v633 = -(c[15] + jcp[15][0] * x[0][0] + jcp[15][2] * x[2][0]
+            + jcp[15][3] * x[3][0] + jcp[15][4] * x[4][0]);
+        let v634 = -(c[16] + jcp[16][1] * x[1][0] + jcp[16][2] * x[2][0]
+            + jcp[16][3] * x[3][0] + jcp[16][4] * x[4][0]);
+        let v635 = -(c[17] + jcp[17][1] * x[1][0] + jcp[17][2] * x[2][0]
+            + jcp[17][3] * x[3][0] + jcp[17][4] * x[4][0]);
+        let bound = T::from_f64(6.0) * T::EPSILON
+            * (T::ZERO
+                .max(jcp[12][17].abs())
+                .max(jcp[12][18].abs())
+                .max(jcp[12][16].abs())
+                .max(jcp[12][19].abs())
+                .max(jcp[13][17].abs())
+                .max(jcp[13][18].abs())
+                .max(jcp[13][15].abs())
+                .max(jcp[13][16].abs())
+                .max(jcp[13][19].abs())
+                .max(jcp[14][17].abs())
+                .max(jcp[14][18].abs())
+                .max(jcp[14][15].abs())
+                .max(jcp[14][16].abs())
+                .max(jcp[14][19].abs())
+                .max(jcp[15][17].abs())
+                .max(jcp[15][18].abs())
+                .max(jcp[15][15].abs())
+                .max(jcp[15][19].abs())
+                .max(jcp[16][17].abs())
+                .max(jcp[16][18].abs())
+                .max(jcp[16][16].abs())
+                .max(jcp[16][19].abs())
+                .max(jcp[17][17].abs())
+                .max(jcp[17][18].abs())
+                .max(jcp[17][16].abs())
+                .max(jcp[17][19].abs()));
+        let v636 = jcp[12][17] * jcp[12][17] + jcp[13][17] * jcp[13][17]
+            + jcp[14][17] * jcp[14][17] + jcp[15][17] * jcp[15][17]
+            + jcp[16][17] * jcp[16][17] + jcp[17][17] * jcp[17][17];
+        let v637 = v636.sqrt();
+        if !(v637 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 3,
+                magnitude: v637,
+            });
+        }
+        let v638 = T::ONE / v637;
+        let v639 = jcp[12][17] * v638;
+        let v640 = jcp[13][17] * v638;
+        let v641 = jcp[14][17] * v638;
+        let v642 = jcp[15][17] * v638;
+        let v643 = jcp[16][17] * v638;
+        let v644 = jcp[17][17] * v638;
+        let v645 = v639 * jcp[12][18] + v640 * jcp[13][18] + v641 * jcp[14][18]
+            + v642 * jcp[15][18] + v643 * jcp[16][18] + v644 * jcp[17][18];
+        let v646 = jcp[12][18] - v645 * v639;
+        let v647 = jcp[13][18] - v645 * v640;
+        let v648 = jcp[14][18] - v645 * v641;
+        let v649 = jcp[15][18] - v645 * v642;
+        let v650 = jcp[16][18] - v645 * v643;
+        let v651 = jcp[17][18] - v645 * v644;
+        let v652 = v640 * jcp[13][15] + v641 * jcp[14][15] + v642 * jcp[15][15];
+        let v653 = -(v652 * v639);
+        let v654 = jcp[13][15] - v652 * v640;
+        let v655 = jcp[14][15] - v652 * v641;
+        let v656 = jcp[15][15] - v652 * v642;
+        let v657 = -(v652 * v643);
+        let v658 = -(v652 * v644);
+        let v659 = v639 * jcp[12][16] + v640 * jcp[13][16] + v641 * jcp[14][16]
+            + v643 * jcp[16][16] + v644 * jcp[17][16];
+        let v660 = jcp[12][16] - v659 * v639;
+        let v661 = jcp[13][16] - v659 * v640;
+        let v662 = jcp[14][16] - v659 * v641;
+        let v663 = -(v659 * v642);
+        let v664 = jcp[16][16] - v659 * v643;
+        let v665 = jcp[17][16] - v659 * v644;
+        let v666 = v639 * jcp[12][19] + v640 * jcp[13][19] + v641 * jcp[14][19]
+            + v642 * jcp[15][19] + v643 * jcp[16][19] + v644 * jcp[17][19];
+        let v667 = jcp[12][19] - v666 * v639;
+        let v668 = jcp[13][19] - v666 * v640;
+        let v669 = jcp[14][19] - v666 * v641;
+        let v670 = jcp[15][19] - v666 * v642;
+        let v671 = jcp[16][19] - v666 * v643;
+        let v672 = jcp[17][19] - v666 * v644;
+        let v673 = v639 * v630 + v640 * v631 + v641 * v632 + v642 * v633 + v643 * v634
+            + v644 * v635;
+        let v674 = v630 - v673 * v639;
+        let v675 = v631 - v673 * v640;
+        let v676 = v632 - v673 * v641;
+        let v677 = v633 - v673 * v642;
+        let v678 = v634 - v673 * v643;
+        let v679 = v635 - v673 * v644;
+        let v680 = v646 * v646 + v647 * v647 + v648 * v648 + v649 * v649 + v650 * v650
+            + v651 * v651;
+        let v681 = v680.sqrt();
+        if !(v681 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 3,
+                magnitude: v681,
+            });
+        }
+        let v682 = T::ONE / v681;
+        let v683 = v646 * v682;
+        let v684 = v647 * v682;
+        let v685 = v648 * v682;
+        let v686 = v649 * v682;
+        let v687 = v650 * v682;
+        let v688 = v651 * v682;
+        let v689 = v683 * v653 + v684 * v654 + v685 * v655 + v686 * v656 + v687 * v657
+            + v688 * v658;
+        let v690 = v653 - v689 * v683;
+        let v691 = v654 - v689 * v684;
+        let v692 = v655 - v689 * v685;
+        let v693 = v656 - v689 * v686;
+        let v694 = v657 - v689 * v687;
+        let v695 = v658 - v689 * v688;
+        let v696 = v683 * v660 + v684 * v661 + v685 * v662 + v686 * v663 + v687 * v664
+            + v688 * v665;
+        let v697 = v660 - v696 * v683;
+        let v698 = v661 - v696 * v684;
+        let v699 = v662 - v696 * v685;
+        let v700 = v663 - v696 * v686;
+        let v701 = v664 - v696 * v687;
+        let v702 = v665 - v696 * v688;
+        let v703 = v683 * v667 + v684 * v668 + v685 * v669 + v686 * v670 + v687 * v671
+            + v688 * v672;
+        let v704 = v667 - v703 * v683;
+        let v705 = v668 - v703 * v684;
+        let v706 = v669 - v703 * v685;
+        let v707 = v670 - v703 * v686;
+        let v708 = v671 - v703 * v687;
+        let v709 = v672 - v703 * v688;
+        let v710 = v683 * v674 + v684 * v675 + v685 * v676 + v686 * v677 + v687 * v678
+            + v688 * v679;
+        let v711 = v674 - v710 * v683;
+        let v712 = v675 - v710 * v684;
+        let v713 = v676 - v710 * v685;
+        let v714 = v677 - v710 * v686;
+        let v715 = v678 - v710 * v687;
+        let v716 = v679 - v710 * v688;
+        let v717 = v690 * v690 + v691 * v691 + v692 * v692 + v693 * v693 + v694 * v694
+            + v695 * v695;
+        let v718 = v717.sqrt();
+        if !(v718 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 3,
+                magnitude: v718,
+            });
+        }
+        let v719 = T::ONE / v718;
+        let v720 = v690 * v719;
+        let v721 = v691 * v719;
+        let v722 = v692 * v719;
+        let v723 = v693 * v719;
+        let v724 = v694 * v719;
+        let v725 = v695 * v719;
+        let v726 = v720 * v697 + v721 * v698 + v722 * v699 + v723 * v700 + v724 * v701
+            + v725 * v702;
+        let v727 = v697 - v726 * v720;
+        let v728 = v698 - v726 * v721;
+        let v729 = v699 - v726 * v722;
+        let v730 = v700 - v726 * v723;
+        let v731 = v701 - v726 * v724;
+        let v732 = v702 - v726 * v725;
+        let v733 = v720 * v704 + v721 * v705 + v722 * v706 + v723 * v707 + v724 * v708
+            + v725 * v709;
+        let v734 = v704 - v733 * v720;
+        let v735 = v705 - v733 * v721;
+        let v736 = v706 - v733 * v722;
+        let v737 = v707 - v733 * v723;
+        let v738 = v708 - v733 * v724;
+        let v739 = v709 - v733 * v725;
+        let v740 = v720 * v711 + v721 * v712 + v722 * v713 + v723 * v714 + v724 * v715
+            + v725 * v716;
+        let v741 = v711 - v740 * v720;
+        let v742 = v712 - v740 * v721;
+        let v743 = v713 - v740 * v722;
+        let v744 = v714 - v740 * v723;
+        let v745 = v715 - v740 * v724;
+        let v746 = v716 - v740 * v725;
+        let v747 = v727 * v727 + v728 * v728 + v729 * v729 + v730 * v730 + v731 * v731
+            + v732 * v732;
+        let v748 = v747.sqrt();
+        if !(v748 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 3,
+                magnitude: v748,
+            });
+        }
+        let v749 = T::ONE / v748;
+        let v750 = v727 * v749;
+        let v751 = v728 * v749;
+        let v752 = v729 * v749;
+        let v753 = v730 * v749;
+        let v754 = v731 * v749;
+        let v755 = v732 * v749;
+        let v756 = v750 * v734 + v751 * v735 + v752 * v736 + v753 * v737 + v754 * v738
+            + v755 * v739;
+        let v757 = v734 - v756 * v750;
+        let v758 = v735 - v756 * v751;
+        let v759 = v736 - v756 * v752;
+        let v760 = v737 - v756 * v753;
+        let v761 = v738 - v756 * v754;
+        let v762 = v739 - v756 * v755;
+        let v763 = v750 * v741 + v751 * v742 + v752 * v743 + v753 * v744 + v754 * v745
+            + v755 * v746;
+        let v764 = v741 - v763 * v750;
+        let v765 = v742 - v763 * v751;
+        let v766 = v743 - v763 * v752;
+        let v767 = v744 - v763 * v753;
+        let v768 = v745 - v763 * v754;
+        let v769 = v746 - v763 * v755;
+        let v770 = v757 * v757 + v758 * v758 + v759 * v759 + v760 * v760 + v761 * v761
+            + v762 * v762;
+        let v771 = v770.sqrt();
+        if !(v771 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 3,
+                magnitude: v771,
+            });
+        }
+        let v772 = T::ONE / v771;
+        let v773 = v757 * v772;
+        let v774 = v758 * v772;
+        let v775 = v759 * v772;
+        let v776 = v760 * v772;
+        let v777 = v761 * v772;
+        let v778 = v762 * v772;
+        let v779 = v773 * v764 + v774 * v765 + v775 * v766 + v776 * v767 + v777 * v768
+            + v778 * v769;
+        let v780 = v779 * v772;
+        let v781 = (v763 - v756 * v780) * v749;
+        let v782 = (v740 - v726 * v781 - v733 * v780) * v719;
+        let v783 = (v710 - v689 * v782 - v696 * v781 - v703 * v780) * v682;
+        let v784 = (v673 - v645 * v783 - v652 * v782 - v659 * v781 - v666 * v780) * v638;
+        let v785 = -(c[18] + jcp[18][1] * x[1][0] + jcp[18][2] * x[2][0]
+            + jcp[18][3] * x[3][0] + jcp[18][4] * x[4][0]);
+        let v786 = -(c[19] + jcp[19][0] * x[0][0] + jcp[19][1] * x[1][0]
+            + jcp[19][2] * x[2][0] + jcp[19][3] * x[3][0] + jcp[19][4] * x[4][0]);
+        let v787 = -(c[20] + jcp[20][0] * x[0][0] + jcp[20][1] * x[1][0]
+            + jcp[20][2] * x[2][0] + jcp[20][3] * x[3][0] + jcp[20][4] * x[4][0]);
+        let v788 = -(c[21] + jcp[21][0] * x[0][0] + jcp[21][2] * x[2][0]
+            + jcp[21][3] * x[3][0] + jcp[21][4] * x[4][0]);
+        let v789 = -(c[22] + jcp[22][1] * x[1][0] + jcp[22][2] * x[2][0]
+            + jcp[22][3] * x[3][0] + jcp[22][4] * x[4][0]);
+        let v790 = -(c[23] + jcp[23][1] * x[1][0] + jcp[23][2] * x[2][0]
+            + jcp[23][3] * x[3][0] + jcp[23][4] * x[4][0]);
+        let bound = T::from_f64(6.0) * T::EPSILON
+            * (T::ZERO
+                .max(jcp[18][22].abs())
+                .max(jcp[18][23].abs())
+                .max(jcp[18][21].abs())
+                .max(jcp[18][24].abs())
+                .max(jcp[19][22].abs())
+                .max(jcp[19][23].abs())
+                .max(jcp[19][20].abs())
+                .max(jcp[19][21].abs())
+                .max(jcp[19][24].abs())
+                .max(jcp[20][22].abs())
+                .max(jcp[20][23].abs())
+                .max(jcp[20][20].abs())
+                .max(jcp[20][21].abs())
+                .max(jcp[20][24].abs())
+                .max(jcp[21][22].abs())
+                .max(jcp[21][23].abs())
+                .max(jcp[21][20].abs())
+                .max(jcp[21][24].abs())
+                .max(jcp[22][22].abs())
+                .max(jcp[22][23].abs())
+                .max(jcp[22][21].abs())
+                .max(jcp[22][24].abs())
+                .max(jcp[23][22].abs())
+                .max(jcp[23][23].abs())
+                .max(jcp[23][21].abs())
+                .max(jcp[23][24].abs()));
+        let v791 = jcp[18][22] * jcp[18][22] + jcp[19][22] * jcp[19][22]
+            + jcp[20][22] * jcp[20][22] + jcp[21][22] * jcp[21][22]
+            + jcp[22][22] * jcp[22][22] + jcp[23][22] * jcp[23][22];
+        let v792 = v791.sqrt();
+        if !(v792 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 4,
+                magnitude: v792,
+            });
+        }
+        let v793 = T::ONE / v792;
+        let v794 = jcp[18][22] * v793;
+        let v795 = jcp[19][22] * v793;
+        let v796 = jcp[20][22] * v793;
+        let v797 = jcp[21][22] * v793;
+        let v798 = jcp[22][22] * v793;
+        let v799 = jcp[23][22] * v793;
+        let v800 = v794 * jcp[18][23] + v795 * jcp[19][23] + v796 * jcp[20][23]
+            + v797 * jcp[21][23] + v798 * jcp[22][23] + v799 * jcp[23][23];
+        let v801 = jcp[18][23] - v800 * v794;
+        let v802 = jcp[19][23] - v800 * v795;
+        let v803 = jcp[20][23] - v800 * v796;
+        let v804 = jcp[21][23] - v800 * v797;
+        let v805 = jcp[22][23] - v800 * v798;
+        let v806 = jcp[23][23] - v800 * v799;
+        let v807 = v795 * jcp[19][20] + v796 * jcp[20][20] + v797 * jcp[21][20];
+        let v808 = -(v807 * v794);
+        let v809 = jcp[19][20] - v807 * v795;
+        let v810 = jcp[20][20] - v807 * v796;
+        let v811 = jcp[21][20] - v807 * v797;
+        let v812 = -(v807 * v798);
+        let v813 = -(v807 * v799);
+        let v814 = v794 * jcp[18][21] + v795 * jcp[19][21] + v796 * jcp[20][21]
+            + v798 * jcp[22][21] + v799 * jcp[23][21];
+        let v815 = jcp[18][21] - v814 * v794;
+        let v816 = jcp[19][21] - v814 * v795;
+        let v817 = jcp[20][21] - v814 * v796;
+        let v818 = -(v814 * v797);
+        let v819 = jcp[22][21] - v814 * v798;
+        let v820 = jcp[23][21] - v814 * v799;
+        let v821 = v794 * jcp[18][24] + v795 * jcp[19][24] + v796 * jcp[20][24]
+            + v797 * jcp[21][24] + v798 * jcp[22][24] + v799 * jcp[23][24];
+        let v822 = jcp[18][24] - v821 * v794;
+        let v823 = jcp[19][24] - v821 * v795;
+        let v824 = jcp[20][24] - v821 * v796;
+        let v825 = jcp[21][24] - v821 * v797;
+        let v826 = jcp[22][24] - v821 * v798;
+        let v827 = jcp[23][24] - v821 * v799;
+        let v828 = v794 * v785 + v795 * v786 + v796 * v787 + v797 * v788 + v798 * v789
+            + v799 * v790;
+        let v829 = v785 - v828 * v794;
+        let v830 = v786 - v828 * v795;
+        let v831 = v787 - v828 * v796;
+        let v832 = v788 - v828 * v797;
+        let v833 = v789 - v828 * v798;
+        let v834 = v790 - v828 * v799;
+        let v835 = v801 * v801 + v802 * v802 + v803 * v803 + v804 * v804 + v805 * v805
+            + v806 * v806;
+        let v836 = v835.sqrt();
+        if !(v836 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 4,
+                magnitude: v836,
+            });
+        }
+        let v837 = T::ONE / v836;
+        let v838 = v801 * v837;
+        let v839 = v802 * v837;
+        let v840 = v803 * v837;
+        let v841 = v804 * v837;
+        let v842 = v805 * v837;
+        let v843 = v806 * v837;
+        let v844 = v838 * v808 + v839 * v809 + v840 * v810 + v841 * v811 + v842 * v812
+            + v843 * v813;
+        let v845 = v808 - v844 * v838;
+        let v846 = v809 - v844 * v839;
+        let v847 = v810 - v844 * v840;
+        let v848 = v811 - v844 * v841;
+        let v849 = v812 - v844 * v842;
+        let v850 = v813 - v844 * v843;
+        let v851 = v838 * v815 + v839 * v816 + v840 * v817 + v841 * v818 + v842 * v819
+            + v843 * v820;
+        let v852 = v815 - v851 * v838;
+        let v853 = v816 - v851 * v839;
+        let v854 = v817 - v851 * v840;
+        let v855 = v818 - v851 * v841;
+        let v856 = v819 - v851 * v842;
+        let v857 = v820 - v851 * v843;
+        let v858 = v838 * v822 + v839 * v823 + v840 * v824 + v841 * v825 + v842 * v826
+            + v843 * v827;
+        let v859 = v822 - v858 * v838;
+        let v860 = v823 - v858 * v839;
+        let v861 = v824 - v858 * v840;
+        let v862 = v825 - v858 * v841;
+        let v863 = v826 - v858 * v842;
+        let v864 = v827 - v858 * v843;
+        let v865 = v838 * v829 + v839 * v830 + v840 * v831 + v841 * v832 + v842 * v833
+            + v843 * v834;
+        let v866 = v829 - v865 * v838;
+        let v867 = v830 - v865 * v839;
+        let v868 = v831 - v865 * v840;
+        let v869 = v832 - v865 * v841;
+        let v870 = v833 - v865 * v842;
+        let v871 = v834 - v865 * v843;
+        let v872 = v845 * v845 + v846 * v846 + v847 * v847 + v848 * v848 + v849 * v849
+            + v850 * v850;
+        let v873 = v872.sqrt();
+        if !(v873 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 4,
+                magnitude: v873,
+            });
+        }
+        let v874 = T::ONE / v873;
+        let v875 = v845 * v874;
+        let v876 = v846 * v874;
+        let v877 = v847 * v874;
+        let v878 = v848 * v874;
+        let v879 = v849 * v874;
+        let v880 = v850 * v874;
+        let v881 = v875 * v852 + v876 * v853 + v877 * v854 + v878 * v855 + v879 * v856
+            + v880 * v857;
+        let v882 = v852 - v881 * v875;
+        let v883 = v853 - v881 * v876;
+        let v884 = v854 - v881 * v877;
+        let v885 = v855 - v881 * v878;
+        let v886 = v856 - v881 * v879;
+        let v887 = v857 - v881 * v880;
+        let v888 = v875 * v859 + v876 * v860 + v877 * v861 + v878 * v862 + v879 * v863
+            + v880 * v864;
+        let v889 = v859 - v888 * v875;
+        let v890 = v860 - v888 * v876;
+        let v891 = v861 - v888 * v877;
+        let v892 = v862 - v888 * v878;
+        let v893 = v863 - v888 * v879;
+        let v894 = v864 - v888 * v880;
+        let v895 = v875 * v866 + v876 * v867 + v877 * v868 + v878 * v869 + v879 * v870
+            + v880 * v871;
+        let v896 = v866 - v895 * v875;
+        let v897 = v867 - v895 * v876;
+        let v898 = v868 - v895 * v877;
+        let v899 = v869 - v895 * v878;
+        let v900 = v870 - v895 * v879;
+        let v901 = v871 - v895 * v880;
+        let v902 = v882 * v882 + v883 * v883 + v884 * v884 + v885 * v885 + v886 * v886
+            + v887 * v887;
+        let v903 = v902.sqrt();
+        if !(v903 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 4,
+                magnitude: v903,
+            });
+        }
+        let v904 = T::ONE / v903;
+        let v905 = v882 * v904;
+        let v906 = v883 * v904;
+        let v907 = v884 * v904;
+        let v908 = v885 * v904;
+        let v909 = v886 * v904;
+        let v910 = v887 * v904;
+        let v911 = v905 * v889 + v906 * v890 + v907 * v891 + v908 * v892 + v909 * v893
+            + v910 * v894;
+        let v912 = v889 - v911 * v905;
+        let v913 = v890 - v911 * v906;
+        let v914 = v891 - v911 * v907;
+        let v915 = v892 - v911 * v908;
+        let v916 = v893 - v911 * v909;
+        let v917 = v894 - v911 * v910;
+        let v918 = v905 * v896 + v906 * v897 + v907 * v898 + v908 * v899 + v909 * v900
+            + v910 * v901;
+        let v919 = v896 - v918 * v905;
+        let v920 = v897 - v918 * v906;
+        let v921 = v898 - v918 * v907;
+        let v922 = v899 - v918 * v908;
+        let v923 = v900 - v918 * v909;
+        let v924 = v901 - v918 * v910;
+        let v925 = v912 * v912 + v913 * v913 + v914 * v914 + v915 * v915 + v916 * v916
+            + v917 * v917;
+        let v926 = v925.sqrt();
+        if !(v926 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 4,
+                magnitude: v926,
+            });
+        }
+        let v927 = T::ONE / v926;
+        let v928 = v912 * v927;
+        let v929 = v913 * v927;
+        let v930 = v914 * v927;
+        let v931 = v915 * v927;
+        let v932 = v916 * v927;
+        let v933 = v917 * v927;
+        let v934 = v928 * v919 + v929 * v920 + v930 * v921 + v931 * v922 + v932 * v923
+            + v933 * v924;
+        let v935 = v934 * v927;
+        let v936 = (v918 - v911 * v935) * v904;
+        let v937 = (v895 - v881 * v936 - v888 * v935) * v874;
+        let v938 = (v865 - v844 * v937 - v851 * v936 - v858 * v935) * v837;
+        let v939 = (v828 - v800 * v938 - v807 * v937 - v814 * v936 - v821 * v935) * v793;
+        let v940 = -(c[24] + jcp[24][1] * x[1][0] + jcp[24][2] * x[2][0]
+            + jcp[24][3] * x[3][0] + jcp[24][4] * x[4][0]);
+        let v941 = -(c[25] + jcp[25][0] * x[0][0] + jcp[25][1] * x[1][0]
+            + jcp[25][2] * x[2][0] + jcp[25][3] * x[3][0] + jcp[25][4] * x[4][0]);
+        let v942 = -(c[26] + jcp[26][0] * x[0][0] + jcp[26][1] * x[1][0]
+            + jcp[26][2] * x[2][0] + jcp[26][3] * x[3][0] + jcp[26][4] * x[4][0]);
+        let v943 = -(c[27] + jcp[27][0] * x[0][0] + jcp[27][2] * x[2][0]
+            + jcp[27][3] * x[3][0] + jcp[27][4] * x[4][0]);
+        let v944 = -(c[28] + jcp[28][1] * x[1][0] + jcp[28][2] * x[2][0]
+            + jcp[28][3] * x[3][0] + jcp[28][4] * x[4][0]);
+        let v945 = -(c[29] + jcp[29][1] * x[1][0] + jcp[29][2] * x[2][0]
+            + jcp[29][3] * x[3][0] + jcp[29][4] * x[4][0]);
+        let bound = T::from_f64(6.0) * T::EPSILON
+            * (T::ZERO
+                .max(jcp[24][27].abs())
+                .max(jcp[24][28].abs())
+                .max(jcp[24][26].abs())
+                .max(jcp[24][29].abs())
+                .max(jcp[25][27].abs())
+                .max(jcp[25][28].abs())
+                .max(jcp[25][25].abs())
+                .max(jcp[25][26].abs())
+                .max(jcp[25][29].abs())
+                .max(jcp[26][27].abs())
+                .max(jcp[26][28].abs())
+                .max(jcp[26][25].abs())
+                .max(jcp[26][26].abs())
+                .max(jcp[26][29].abs())
+                .max(jcp[27][27].abs())
+                .max(jcp[27][28].abs())
+                .max(jcp[27][25].abs())
+                .max(jcp[27][29].abs())
+                .max(jcp[28][27].abs())
+                .max(jcp[28][28].abs())
+                .max(jcp[28][26].abs())
+                .max(jcp[28][29].abs())
+                .max(jcp[29][27].abs())
+                .max(jcp[29][28].abs())
+                .max(jcp[29][26].abs())
+                .max(jcp[29][29].abs()));
+        let v946 = jcp[24][27] * jcp[24][27] + jcp[25][27] * jcp[25][27]
+            + jcp[26][27] * jcp[26][27] + jcp[27][27] * jcp[27][27]
+            + jcp[28][27] * jcp[28][27] + jcp[29][27] * jcp[29][27];
+        let v947 = v946.sqrt();
+        if !(v947 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 5,
+                magnitude: v947,
+            });
+        }
+        let v948 = T::ONE / v947;
+        let v949 = jcp[24][27] * v948;
+        let v950 = jcp[25][27] * v948;
+        let v951 = jcp[26][27] * v948;
+        let v952 = jcp[27][27] * v948;
+        let v953 = jcp[28][27] * v948;
+        let v954 = jcp[29][27] * v948;
+        let v955 = v949 * jcp[24][28] + v950 * jcp[25][28] + v951 * jcp[26][28]
+            + v952 * jcp[27][28] + v953 * jcp[28][28] + v954 * jcp[29][28];
+        let v956 = jcp[24][28] - v955 * v949;
+        let v957 = jcp[25][28] - v955 * v950;
+        let v958 = jcp[26][28] - v955 * v951;
+        let v959 = jcp[27][28] - v955 * v952;
+        let v960 = jcp[28][28] - v955 * v953;
+        let v961 = jcp[29][28] - v955 * v954;
+        let v962 = v950 * jcp[25][25] + v951 * jcp[26][25] + v952 * jcp[27][25];
+        let v963 = -(v962 * v949);
+        let v964 = jcp[25][25] - v962 * v950;
+        let v965 = jcp[26][25] - v962 * v951;
+        let v966 = jcp[27][25] - v962 * v952;
+        let v967 = -(v962 * v953);
+        let v968 = -(v962 * v954);
+        let v969 = v949 * jcp[24][26] + v950 * jcp[25][26] + v951 * jcp[26][26]
+            + v953 * jcp[28][26] + v954 * jcp[29][26];
+        let v970 = jcp[24][26] - v969 * v949;
+        let v971 = jcp[25][26] - v969 * v950;
+        let v972 = jcp[26][26] - v969 * v951;
+        let v973 = -(v969 * v952);
+        let v974 = jcp[28][26] - v969 * v953;
+        let v975 = jcp[29][26] - v969 * v954;
+        let v976 = v949 * jcp[24][29] + v950 * jcp[25][29] + v951 * jcp[26][29]
+            + v952 * jcp[27][29] + v953 * jcp[28][29] + v954 * jcp[29][29];
+        let v977 = jcp[24][29] - v976 * v949;
+        let v978 = jcp[25][29] - v976 * v950;
+        let v979 = jcp[26][29] - v976 * v951;
+        let v980 = jcp[27][29] - v976 * v952;
+        let v981 = jcp[28][29] - v976 * v953;
+        let v982 = jcp[29][29] - v976 * v954;
+        let v983 = v949 * v940 + v950 * v941 + v951 * v942 + v952 * v943 + v953 * v944
+            + v954 * v945;
+        let v984 = v940 - v983 * v949;
+        let v985 = v941 - v983 * v950;
+        let v986 = v942 - v983 * v951;
+        let v987 = v943 - v983 * v952;
+        let v988 = v944 - v983 * v953;
+        let v989 = v945 - v983 * v954;
+        let v990 = v956 * v956 + v957 * v957 + v958 * v958 + v959 * v959 + v960 * v960
+            + v961 * v961;
+        let v991 = v990.sqrt();
+        if !(v991 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 5,
+                magnitude: v991,
+            });
+        }
+        let v992 = T::ONE / v991;
+        let v993 = v956 * v992;
+        let v994 = v957 * v992;
+        let v995 = v958 * v992;
+        let v996 = v959 * v992;
+        let v997 = v960 * v992;
+        let v998 = v961 * v992;
+        let v999 = v993 * v963 + v994 * v964 + v995 * v965 + v996 * v966 + v997 * v967
+            + v998 * v968;
+        let v1000 = v963 - v999 * v993;
+        let v1001 = v964 - v999 * v994;
+        let v1002 = v965 - v999 * v995;
+        let v1003 = v966 - v999 * v996;
+        let v1004 = v967 - v999 * v997;
+        let v1005 = v968 - v999 * v998;
+        let v1006 = v993 * v970 + v994 * v971 + v995 * v972 + v996 * v973 + v997 * v974
+            + v998 * v975;
+        let v1007 = v970 - v1006 * v993;
+        let v1008 = v971 - v1006 * v994;
+        let v1009 = v972 - v1006 * v995;
+        let v1010 = v973 - v1006 * v996;
+        let v1011 = v974 - v1006 * v997;
+        let v1012 = v975 - v1006 * v998;
+        let v1013 = v993 * v977 + v994 * v978 + v995 * v979 + v996 * v980 + v997 * v981
+            + v998 * v982;
+        let v1014 = v977 - v1013 * v993;
+        let v1015 = v978 - v1013 * v994;
+        let v1016 = v979 - v1013 * v995;
+        let v1017 = v980 - v1013 * v996;
+        let v1018 = v981 - v1013 * v997;
+        let v1019 = v982 - v1013 * v998;
+        let v1020 = v993 * v984 + v994 * v985 + v995 * v986 + v996 * v987 + v997 * v988
+            + v998 * v989;
+        let v1021 = v984 - v1020 * v993;
+        let v1022 = v985 - v1020 * v994;
+        let v1023 = v986 - v1020 * v995;
+        let v1024 = v987 - v1020 * v996;
+        let v1025 = v988 - v1020 * v997;
+        let v1026 = v989 - v1020 * v998;
+        let v1027 = v1000 * v1000 + v1001 * v1001 + v1002 * v1002 + v1003 * v1003
+            + v1004 * v1004 + v1005 * v1005;
+        let v1028 = v1027.sqrt();
+        if !(v1028 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 5,
+                magnitude: v1028,
+            });
+        }
+        let v1029 = T::ONE / v1028;
+        let v1030 = v1000 * v1029;
+        let v1031 = v1001 * v1029;
+        let v1032 = v1002 * v1029;
+        let v1033 = v1003 * v1029;
+        let v1034 = v1004 * v1029;
+        let v1035 = v1005 * v1029;
+        let v1036 = v1030 * v1007 + v1031 * v1008 + v1032 * v1009 + v1033 * v1010
+            + v1034 * v1011 + v1035 * v1012;
+        let v1037 = v1007 - v1036 * v1030;
+        let v1038 = v1008 - v1036 * v1031;
+        let v1039 = v1009 - v1036 * v1032;
+        let v1040 = v1010 - v1036 * v1033;
+        let v1041 = v1011 - v1036 * v1034;
+        let v1042 = v1012 - v1036 * v1035;
+        let v1043 = v1030 * v1014 + v1031 * v1015 + v1032 * v1016 + v1033 * v1017
+            + v1034 * v1018 + v1035 * v1019;
+        let v1044 = v1014 - v1043 * v1030;
+        let v1045 = v1015 - v1043 * v1031;
+        let v1046 = v1016 - v1043 * v1032;
+        let v1047 = v1017 - v1043 * v1033;
+        let v1048 = v1018 - v1043 * v1034;
+        let v1049 = v1019 - v1043 * v1035;
+        let v1050 = v1030 * v1021 + v1031 * v1022 + v1032 * v1023 + v1033 * v1024
+            + v1034 * v1025 + v1035 * v1026;
+        let v1051 = v1021 - v1050 * v1030;
+        let v1052 = v1022 - v1050 * v1031;
+        let v1053 = v1023 - v1050 * v1032;
+        let v1054 = v1024 - v1050 * v1033;
+        let v1055 = v1025 - v1050 * v1034;
+        let v1056 = v1026 - v1050 * v1035;
+        let v1057 = v1037 * v1037 + v1038 * v1038 + v1039 * v1039 + v1040 * v1040
+            + v1041 * v1041 + v1042 * v1042;
+        let v1058 = v1057.sqrt();
+        if !(v1058 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 5,
+                magnitude: v1058,
+            });
+        }
+        let v1059 = T::ONE / v1058;
+        let v1060 = v1037 * v1059;
+        let v1061 = v1038 * v1059;
+        let v1062 = v1039 * v1059;
+        let v1063 = v1040 * v1059;
+        let v1064 = v1041 * v1059;
+        let v1065 = v1042 * v1059;
+        let v1066 = v1060 * v1044 + v1061 * v1045 + v1062 * v1046 + v1063 * v1047
+            + v1064 * v1048 + v1065 * v1049;
+        let v1067 = v1044 - v1066 * v1060;
+        let v1068 = v1045 - v1066 * v1061;
+        let v1069 = v1046 - v1066 * v1062;
+        let v1070 = v1047 - v1066 * v1063;
+        let v1071 = v1048 - v1066 * v1064;
+        let v1072 = v1049 - v1066 * v1065;
+        let v1073 = v1060 * v1051 + v1061 * v1052 + v1062 * v1053 + v1063 * v1054
+            + v1064 * v1055 + v1065 * v1056;
+        let v1074 = v1051 - v1073 * v1060;
+        let v1075 = v1052 - v1073 * v1061;
+        let v1076 = v1053 - v1073 * v1062;
+        let v1077 = v1054 - v1073 * v1063;
+        let v1078 = v1055 - v1073 * v1064;
+        let v1079 = v1056 - v1073 * v1065;
+        let v1080 = v1067 * v1067 + v1068 * v1068 + v1069 * v1069 + v1070 * v1070
+            + v1071 * v1071 + v1072 * v1072;
+        let v1081 = v1080.sqrt();
+        if !(v1081 > bound) {
+            return Err(::mechgen_runtime::Singular {
+                pivot: 5,
+                magnitude: v1081,
+            });
+        }
+        let v1082 = T::ONE / v1081;
+        let v1083 = v1067 * v1082;
+        let v1084 = v1068 * v1082;
+        let v1085 = v1069 * v1082;
+        let v1086 = v1070 * v1082;
+        let v1087 = v1071 * v1082;
+        let v1088 = v1072 * v1082;
+        let v1089 = v1083 * v1074 + v1084 * v1075 + v1085 * v1076 + v1086 * v1077
+            + v1087 * v1078 + v1088 * v1079;
+        let v1090 = v1089 * v1082;
+        let v1091 = (v1073 - v1066 * v1090) * v1059;
+        let v1092 = (v1050 - v1036 * v1091 - v1043 * v1090) * v1029;
+        let v1093 = (v1020 - v999 * v1092 - v1006 * v1091 - v1013 * v1090) * v992;
+        let v1094 = (v983 - v955 * v1093 - v962 * v1092 - v969 * v1091 - v976 * v1090)
+            * v948;
         Ok([
             x[0][0],
             x[1][0],
             x[2][0],
             x[3][0],
             x[4][0],
-            y1[2][0],
-            y1[3][0],
-            y1[0][0],
-            y1[1][0],
-            y1[4][0],
-            y2[2][0],
-            y2[3][0],
-            y2[0][0],
-            y2[1][0],
-            y2[4][0],
-            y3[2][0],
-            y3[3][0],
-            y3[0][0],
-            y3[1][0],
-            y3[4][0],
-            y4[2][0],
-            y4[3][0],
-            y4[0][0],
-            y4[1][0],
-            y4[4][0],
-            y5[2][0],
-            y5[3][0],
-            y5[0][0],
-            y5[1][0],
-            y5[4][0],
+            v472,
+            v471,
+            v474,
+            v473,
+            v470,
+            v627,
+            v626,
+            v629,
+            v628,
+            v625,
+            v782,
+            v781,
+            v784,
+            v783,
+            v780,
+            v937,
+            v936,
+            v939,
+            v938,
+            v935,
+            v1092,
+            v1091,
+            v1094,
+            v1093,
+            v1090,
         ])
     }
     /// det J_cp by the legs of this platform, σ · det M (M the

@@ -9,9 +9,9 @@
 //! vector w_k of B_k (exterior products, `platform_schur`) removes Δ_k:
 //! w_kᵀ A_k Δ_1 = −w_kᵀ c_k, one row per leg, so Δ_1 solves the
 //! `(TWIST − 1)`-square system M Δ_1 = g (M's rows w_kᵀ A_k), and then each
-//! Δ_k the consistent system B_k Δ_k = −c_k − A_k Δ_1, solved as the square
-//! [B_k | w_k] [Δ_k; μ] (μ = 0 up to rounding; w_k ⟂ range B_k, so it is
-//! regular exactly when B_k has full rank).
+//! Δ_k the consistent system B_k Δ_k = −c_k − A_k Δ_1, by a straight-line
+//! modified Gram–Schmidt QR of B_k (no pivoting; the typed error where B_k
+//! is rank deficient, a leg singularity).
 //!
 //! The same reduction gives det J_cp = σ · det M exactly: multiplying leg
 //! k's rows by [B_k | w_k]⁻¹ (det = 1/|w_k|² > 0, from det[B_k | x] = w_kᵀx)
@@ -125,6 +125,105 @@ fn matrix(rows: &[Vec<Cell>]) -> TokenStream {
     quote! { [#(#rows),*] }
 }
 
+/// Δ with B Δ = `b` for a consistent `b` (B `TWIST × (TWIST − 1)` of full
+/// rank) by modified Gram–Schmidt on [B | b], straight-line over the
+/// structural nonzeros: B = Q R, then R Δ = Qᵀ b (backward stable for least
+/// squares, no pivoting). The typed error for leg `leg` where a diagonal of
+/// R is at most `TWIST`·ε·max|B| (B rank deficient: a leg singularity) or
+/// not finite.
+fn least_squares(
+    code: &mut Code,
+    b: &[Vec<Cell>],
+    mut rhs: Vec<Cell>,
+    leg: usize,
+) -> Option<Vec<TokenStream>> {
+    let (m, n) = (b.len(), b.first().map_or(0, Vec::len));
+    let mut columns: Vec<Vec<Cell>> = (0..n)
+        .map(|j| b.iter().map(|r| r[j].clone()).collect())
+        .collect();
+    let entries = b.iter().flatten().flatten();
+    let (ml, legl) = (proc_macro2::Literal::f64_unsuffixed(m as f64), lit(leg));
+    code.statements.push(quote! {
+        let bound = T::from_f64(#ml) * T::EPSILON * (T::ZERO #(.max(#entries.abs()))*);
+    });
+    let (mut inverse, mut r): (Vec<TokenStream>, Vec<Vec<Cell>>) =
+        (Vec::new(), vec![vec![None; n]; n]);
+    let mut y: Vec<Cell> = Vec::new();
+    for j in 0..n {
+        let pairs: Vec<(Cell, Cell)> = columns[j].iter().map(|a| (a.clone(), a.clone())).collect();
+        let norm2 = code.dot(&pairs, false)?;
+        code.count.sqrt += 1;
+        code.count.div += 1;
+        let rjj = code.bind(quote! { #norm2.sqrt() });
+        code.statements.push(quote! {
+            if !(#rjj > bound) {
+                return Err(::mechgen_runtime::Singular { pivot: #legl, magnitude: #rjj });
+            }
+        });
+        let inv = code.bind(quote! { T::ONE / #rjj });
+        let q: Vec<Cell> = columns[j]
+            .iter()
+            .map(|a| {
+                let a = a.as_ref()?;
+                code.count.mul += 1;
+                Some(code.bind(quote! { #a * #inv }))
+            })
+            .collect();
+        // Orthogonalise the later columns and b against q_j.
+        // (b needs no update after the last column.)
+        let last = j + 1 == n;
+        let project = |code: &mut Code, v: &mut Vec<Cell>, update: bool| -> Cell {
+            let pairs: Vec<(Cell, Cell)> = q
+                .iter()
+                .zip(v.iter())
+                .map(|(q, a)| (q.clone(), a.clone()))
+                .collect();
+            let coefficient = code.dot(&pairs, false)?;
+            if !update {
+                return Some(coefficient);
+            }
+            for (a, q) in v.iter_mut().zip(&q) {
+                let Some(q) = q else { continue };
+                code.count.mul += 1;
+                *a = Some(match a {
+                    Some(a) => {
+                        code.count.add += 1;
+                        code.bind(quote! { #a - #coefficient * #q })
+                    }
+                    None => code.bind(quote! { -(#coefficient * #q) }),
+                });
+            }
+            Some(coefficient)
+        };
+        for l in j + 1..n {
+            r[j][l] = project(code, &mut columns[l], true);
+        }
+        y.push(project(code, &mut rhs, !last));
+        inverse.push(inv);
+    }
+    // R Δ = y, from the last row up.
+    let mut delta: Vec<TokenStream> = vec![quote! {}; n];
+    for j in (0..n).rev() {
+        let inv = &inverse[j];
+        let yj = y[j].clone().unwrap_or_else(|| quote! { T::ZERO });
+        let terms: Vec<TokenStream> = (j + 1..n)
+            .filter_map(|l| {
+                let rjl = r[j][l].as_ref()?;
+                let d = &delta[l];
+                Some(quote! { - #rjl * #d })
+            })
+            .collect();
+        code.count.mul += terms.len() + 1;
+        code.count.add += terms.len();
+        delta[j] = code.bind(if terms.is_empty() {
+            quote! { #yj * #inv }
+        } else {
+            quote! { (#yj #(#terms)*) * #inv }
+        });
+    }
+    Some(delta)
+}
+
 /// Plan the per-leg Newton step for the platform `legs` with passive
 /// Jacobian `jcp`; `None` unless it is square (L = `TWIST`) or a leg block
 /// is structurally rank deficient.
@@ -137,7 +236,6 @@ pub fn plan(g: &Graph, legs: &Legs, jcp: &NodeMatrix, tw: usize) -> Option<Plan>
         rows.iter().fold(parity(&columns) ^ moved, |s, r| s ^ r.odd)
     };
     let nl = lit(n);
-    let twl = lit(tw);
 
     // The step: w_k, M and g = −w_kᵀ c_k, Δ_1, then each Δ_k.
     let mut step = Code::default();
@@ -172,9 +270,9 @@ pub fn plan(g: &Graph, legs: &Legs, jcp: &NodeMatrix, tw: usize) -> Option<Plan>
         let j = lit(j);
         delta[col] = Some(quote! { x[#j][0] });
     }
-    for (k, (leg, w)) in rows.iter().zip(&ws).enumerate() {
+    for (k, leg) in rows.iter().enumerate() {
         // b_k = −c_k − A_k Δ_1 over A_k's nonzero entries.
-        let b: Vec<TokenStream> = leg
+        let b: Vec<Cell> = leg
             .rows
             .iter()
             .zip(&leg.a)
@@ -190,25 +288,12 @@ pub fn plan(g: &Graph, legs: &Legs, jcp: &NodeMatrix, tw: usize) -> Option<Plan>
                     .collect();
                 step.count.mul += terms.len();
                 step.count.add += terms.len();
-                quote! { [-(c[#r] #(#terms)*)] }
+                Some(step.bind(quote! { -(c[#r] #(#terms)*) }))
             })
             .collect();
-        let q: Vec<Vec<Cell>> = leg
-            .b
-            .iter()
-            .zip(w)
-            .map(|(row, w)| row.iter().cloned().chain([w.clone()]).collect())
-            .collect();
-        let q = matrix(&q);
-        let y = quote::format_ident!("y{}", k + 1);
-        step.count = step.count.plus(OpCount::lu_solve(tw, 1));
-        step.statements.push(quote! {
-            let q: Matrix<T, #twl, #twl> = #q;
-            let #y = ::mechgen_runtime::lu_solve(&q, &[#(#b),*])?;
-        });
-        for (j, &col) in leg.order.iter().enumerate() {
-            let j = lit(j);
-            delta[col] = Some(quote! { #y[#j][0] });
+        let solution = least_squares(&mut step, &leg.b, b, k + 1)?;
+        for (&col, v) in leg.order.iter().zip(solution) {
+            delta[col] = Some(v);
         }
     }
     let delta: Option<Vec<TokenStream>> = delta.into_iter().collect();
@@ -229,11 +314,12 @@ pub fn plan(g: &Graph, legs: &Legs, jcp: &NodeMatrix, tw: usize) -> Option<Plan>
         /// each leg's reciprocal screw w_k (the left null vector of its
         /// passive block B_k) leaves one row w_kᵀ A_k Δ_1 = −w_kᵀ c_k on the
         /// reference leg's passive step Δ_1 (A_k: the leg's rows in its
-        /// columns), one `TWIST − 1`-square solve for Δ_1, then one
-        /// `TWIST`-square solve [B_k | w_k] [Δ_k; μ] = −c_k − A_k Δ_1 per leg:
-        /// O(L), the same Δ as the elimination of J_cp. The error, with the
-        /// pivot, where a leg's block or the reduced system is (numerically)
-        /// singular (an actuator singularity), or for non-finite input.
+        /// columns), one `TWIST − 1`-square solve for Δ_1, then per leg
+        /// B_k Δ_k = −c_k − A_k Δ_1 by a Gram–Schmidt QR of B_k: O(L), the
+        /// same Δ as the elimination of J_cp. The error, with the pivot (the
+        /// leg, or the reduced system's column), where a leg's block or the
+        /// reduced system is (numerically) singular (an actuator
+        /// singularity), or for non-finite input.
         #[inline(always)]
         pub fn newton_step_by_legs<T: Real>(
             jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
@@ -291,7 +377,7 @@ pub fn solver(
         )
     };
     let note = format!(
-        "per Newton step, plus newton_step_by_legs: {} ops ({} legs, one {n}×{n} and {} {tw}×{tw} lu_solve; det J_cp for the branch invariant as ± one {n}×{n} determinant)",
+        "per Newton step, plus newton_step_by_legs: {} ops ({} legs: one {n}×{n} lu_solve and {} Gram–Schmidt least squares {tw}×{n}; det J_cp for the branch invariant as ± one {n}×{n} determinant)",
         super::elimination::flops(p.step),
         legs.legs.len(),
         legs.legs.len() - 1,
