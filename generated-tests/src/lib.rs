@@ -7,6 +7,9 @@ use mechgen::model::{JointKind, Mechanism};
 use mechgen_runtime::{Pose2, Pose3};
 use mechgen_test_support::{yaml_path, Rng};
 
+mod jbar_law;
+pub use jbar_law::JbarLaw;
+
 /// `mechanisms::for_each_mechanism!(generated_tests::covered)` at the root
 /// of a test file whose per-mechanism macro writes `mod NAME { … }`: a
 /// compile error ("unresolved import `self::NAME`") names the mechanism of

@@ -1,8 +1,9 @@
 //! The cost of the branch check in `solve_closure`: the generated solve (Newton
 //! from a warm start 1e-3 off the solution, with its tests) against the check
 //! alone, timed on the same inputs: the det J_cp test ([`same_branch`] between
-//! the warm start's J_cp and the solution's, per block of `PASSIVE_JOINTS`)
-//! and, where the loops have a closed form (the four-bar), the comparison of
+//! the warm start's J_cp and the solution's, per block of `PASSIVE_JOINTS`;
+//! for the platforms the sign of det J_cp by the legs,
+//! `passive_determinant_by_legs`, which their solve uses) and, where the loops have a closed form (the four-bar), the comparison of
 //! the solution's branch with `BRANCH` (`branch_indicators` + [`on_branch`]).
 //! The ratio (check / solve) is the share of the solve the check costs; the
 //! solve without it is the difference. Checked before timing: each solve
@@ -19,7 +20,7 @@ use std::hint::black_box as bb;
 pub const FUNCTION: &str = "solve_closure (branch check)";
 
 macro_rules! branch_jobs {
-    ($jobs:expr, $m:ident, $seed:expr, |$q:ident, $sol:ident| $guard:expr) => {{
+    ($jobs:expr, $m:ident, $seed:expr, $invariant:expr, |$q:ident, $sol:ident| $guard:expr) => {{
         use mechanisms::$m as g;
         let qs: Vec<[f64; g::N]> =
             generated_tests::configuration_arrays(stringify!($m), CONFIGS, $seed);
@@ -42,7 +43,8 @@ macro_rules! branch_jobs {
             let start = g::residual_and_passive_jacobian(&g::joints(active, warm)).1;
             let $q = g::joints(active, &$sol.passive);
             let end = g::residual_and_passive_jacobian(&$q).1;
-            assert!(same_branch(&start, &end, &g::PASSIVE_JOINTS).is_ok());
+            let invariant = $invariant;
+            assert!(invariant(&start, &end));
             assert!($guard.is_ok());
             pairs.push((start, end, $q, $sol));
         }
@@ -61,7 +63,7 @@ macro_rules! branch_jobs {
                 for i in 0..iters as usize {
                     let (start, end, $q, $sol) = bb(&pairs[i % CONFIGS]);
                     let ($q, $sol) = (*$q, *$sol);
-                    let _ = bb(same_branch(start, end, &g::PASSIVE_JOINTS));
+                    let _ = bb($invariant(start, end));
                     let _ = bb($guard);
                 }
             },
@@ -69,20 +71,53 @@ macro_rules! branch_jobs {
     }};
 }
 
+/// The dense det J_cp test of `solve_closure` (per block of `PASSIVE_JOINTS`).
+macro_rules! dense {
+    ($m:ident) => {{
+        use mechanisms::$m as g;
+        |start: &_, end: &_| same_branch(start, end, &g::PASSIVE_JOINTS).is_ok()
+    }};
+}
+
+/// The platforms' test: the sign of det J_cp by the legs at both ends
+/// (`passive_determinant_by_legs`, what their `solve_closure` calls).
+macro_rules! by_legs {
+    ($m:ident) => {{
+        use mechanisms::$m as g;
+        |start: &_, end: &_| {
+            let (a, b) = (
+                g::passive_determinant_by_legs(start),
+                g::passive_determinant_by_legs(end),
+            );
+            (a > 0.0) == (b > 0.0) && a != 0.0 && b != 0.0
+        }
+    }};
+}
+
 /// The jobs of the four-bar (det J_cp and BRANCH), the 3-RPR and the 6-UPS
-/// (det J_cp: no closed form of the closure).
+/// (det J_cp by the legs: no closed form of the closure).
 pub fn jobs(jobs: &mut Vec<Job>) {
-    branch_jobs!(jobs, four_bar, 41, |q, sol| mechgen_runtime::on_branch(
-        sol,
-        &g::branch_indicators(&q),
-        &g::BRANCH
-    ));
-    branch_jobs!(jobs, planar_gough_stewart, 42, |q, sol| {
-        let _ = (q, sol);
-        Ok::<(), ()>(())
+    branch_jobs!(jobs, four_bar, 41, dense!(four_bar), |q, sol| {
+        mechgen_runtime::on_branch(sol, &g::branch_indicators(&q), &g::BRANCH)
     });
-    branch_jobs!(jobs, stewart_gough_6ups, 43, |q, sol| {
-        let _ = (q, sol);
-        Ok::<(), ()>(())
-    });
+    branch_jobs!(
+        jobs,
+        planar_gough_stewart,
+        42,
+        by_legs!(planar_gough_stewart),
+        |q, sol| {
+            let _ = (q, sol);
+            Ok::<(), ()>(())
+        }
+    );
+    branch_jobs!(
+        jobs,
+        stewart_gough_6ups,
+        43,
+        by_legs!(stewart_gough_6ups),
+        |q, sol| {
+            let _ = (q, sol);
+            Ok::<(), ()>(())
+        }
+    );
 }
