@@ -6,12 +6,9 @@
 //! threshold ε above σ_min) the law with J̄ is taken, with the same damping.
 //! Cold and warm-started steps, f64 and f32.
 
-use core::cell::Cell;
-use generated_tests::{configurations, interpreter};
+use generated_tests::{configurations, interpreter, JbarLaw as Law};
 use mechgen_runtime::control::{Controller, Output, SigmaWarm};
-use mechgen_runtime::{
-    ClosureSolution, Matrix, Mechanism, Real, Singular, SolveError, SolveOptions,
-};
+use mechgen_runtime::Mechanism;
 
 fn relative(a: &[f64], b: &[f64]) -> f64 {
     let scale = b.iter().fold(1e-300f64, |m, x| m.max(x.abs()));
