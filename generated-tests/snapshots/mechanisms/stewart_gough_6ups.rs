@@ -11375,6 +11375,7 @@ pub mod stewart_gough_6ups {
     /// reduced system is (numerically) singular (an actuator
     /// singularity), or for non-finite input.
     #[inline(always)]
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
     pub fn newton_step_by_legs<T: Real>(
         jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
         c: &[T; N_CONSTRAINTS],

@@ -321,6 +321,7 @@ pub fn plan(g: &Graph, legs: &Legs, jcp: &NodeMatrix, tw: usize) -> Option<Plan>
         /// reduced system is (numerically) singular (an actuator
         /// singularity), or for non-finite input.
         #[inline(always)]
+        #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN fails the rank tests
         pub fn newton_step_by_legs<T: Real>(
             jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
             c: &[T; N_CONSTRAINTS],

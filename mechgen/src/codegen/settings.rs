@@ -17,7 +17,8 @@ pub struct Settings {
     /// How the generated code computes sines and cosines.
     pub(crate) trig: Trig,
     /// J̄ of L-leg platforms by the per-leg Schur complement
-    /// (`platform_schur.rs`) where it is cheaper.
+    /// (`platform_schur.rs`) where it is cheaper, and their Newton step and
+    /// branch invariant by the legs (`platform_newton.rs`).
     pub(crate) per_leg_schur: bool,
 }
 
@@ -86,8 +87,10 @@ impl Settings {
     }
 
     /// Whether J̄ of an L-leg platform may use the per-leg Schur complement
-    /// through the platform twist (default, where it needs fewer operations)
-    /// or always the structured elimination of J_cp (for comparison).
+    /// through the platform twist (default, where it needs fewer operations),
+    /// and its `solve_closure` the Newton step and det J_cp branch invariant
+    /// by the legs (square platforms), or always the structured elimination
+    /// of J_cp and the dense determinant (for comparison).
     pub fn per_leg_schur(mut self, on: bool) -> Settings {
         self.per_leg_schur = on;
         self
