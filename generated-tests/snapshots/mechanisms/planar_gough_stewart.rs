@@ -1205,6 +1205,29 @@ pub mod planar_gough_stewart {
     ) -> Result<Matrix<T, N_CONSTRAINTS, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
         Ok([[T::ZERO; N_ACTIVE]; N_CONSTRAINTS])
     }
+    /// Each non-reference leg k's reciprocal screw w_k (row k of the
+    /// second value: the left null vector of its passive block B_k, by
+    /// exterior products) and the `TWIST − 1`-square system M of the
+    /// reference leg's passive columns (rows w_kᵀ A_k) that
+    /// [`newton_step_by_legs`] and [`passive_determinant_by_legs`] use.
+    #[inline(always)]
+    pub fn reciprocal_screws_by_legs<T: Real>(
+        jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
+    ) -> (Matrix<T, 2, 2>, Matrix<T, 2, 3>) {
+        let v0 = -(jcp[0][3] * jcp[1][2]) + jcp[1][3] * jcp[0][2];
+        let v1 = -(jcp[0][3] * jcp[2][2]) + jcp[2][3] * jcp[0][2];
+        let v2 = -(jcp[1][3] * jcp[2][2]) + jcp[2][3] * jcp[1][2];
+        let v3 = -v1;
+        let v4 = v2 * jcp[0][0] + v3 * jcp[1][0] + v0 * jcp[2][0];
+        let v5 = v2 * jcp[0][1] + v3 * jcp[1][1] + v0 * jcp[2][1];
+        let v6 = -(jcp[3][5] * jcp[4][4]) + jcp[4][5] * jcp[3][4];
+        let v7 = -(jcp[3][5] * jcp[5][4]) + jcp[5][5] * jcp[3][4];
+        let v8 = -(jcp[4][5] * jcp[5][4]) + jcp[5][5] * jcp[4][4];
+        let v9 = -v7;
+        let v10 = v8 * jcp[3][0] + v9 * jcp[4][0] + v6 * jcp[5][0];
+        let v11 = v8 * jcp[3][1] + v9 * jcp[4][1] + v6 * jcp[5][1];
+        ([[v4, v5], [v10, v11]], [[v2, v3, v0], [v8, v9, v6]])
+    }
     /// The Newton step J_cp Δ = −c (eq. 5) by the legs of this platform:
     /// each leg's reciprocal screw w_k (the left null vector of its
     /// passive block B_k) leaves one row w_kᵀ A_k Δ_1 = −w_kᵀ c_k on the
@@ -1221,25 +1244,13 @@ pub mod planar_gough_stewart {
         jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
         c: &[T; N_CONSTRAINTS],
     ) -> Result<[T; N_PASSIVE], ::mechgen_runtime::Singular<T>> {
-        let v0 = -(jcp[0][3] * jcp[1][2]) + jcp[1][3] * jcp[0][2];
-        let v1 = -(jcp[0][3] * jcp[2][2]) + jcp[2][3] * jcp[0][2];
-        let v2 = -(jcp[1][3] * jcp[2][2]) + jcp[2][3] * jcp[1][2];
-        let v3 = -v1;
-        let v4 = v2 * jcp[0][0] + v3 * jcp[1][0] + v0 * jcp[2][0];
-        let v5 = v2 * jcp[0][1] + v3 * jcp[1][1] + v0 * jcp[2][1];
-        let v6 = -(jcp[3][5] * jcp[4][4]) + jcp[4][5] * jcp[3][4];
-        let v7 = -(jcp[3][5] * jcp[5][4]) + jcp[5][5] * jcp[3][4];
-        let v8 = -(jcp[4][5] * jcp[5][4]) + jcp[5][5] * jcp[4][4];
-        let v9 = -v7;
-        let v10 = v8 * jcp[3][0] + v9 * jcp[4][0] + v6 * jcp[5][0];
-        let v11 = v8 * jcp[3][1] + v9 * jcp[4][1] + v6 * jcp[5][1];
-        let v12 = -(v2 * c[0] + v3 * c[1] + v0 * c[2]);
-        let v13 = -(v8 * c[3] + v9 * c[4] + v6 * c[5]);
-        let m: Matrix<T, 2, 2> = [[v4, v5], [v10, v11]];
-        let x = ::mechgen_runtime::lu_solve(&m, &[[v12], [v13]])?;
-        let v14 = -(c[0] + jcp[0][0] * x[0][0] + jcp[0][1] * x[1][0]);
-        let v15 = -(c[1] + jcp[1][0] * x[0][0] + jcp[1][1] * x[1][0]);
-        let v16 = -(c[2] + jcp[2][0] * x[0][0] + jcp[2][1] * x[1][0]);
+        let (m, w) = reciprocal_screws_by_legs(jcp);
+        let v0 = -(w[0][0] * c[0] + w[0][1] * c[1] + w[0][2] * c[2]);
+        let v1 = -(w[1][0] * c[3] + w[1][1] * c[4] + w[1][2] * c[5]);
+        let x = ::mechgen_runtime::lu_solve(&m, &[[v0], [v1]])?;
+        let v2 = -(c[0] + jcp[0][0] * x[0][0] + jcp[0][1] * x[1][0]);
+        let v3 = -(c[1] + jcp[1][0] * x[0][0] + jcp[1][1] * x[1][0]);
+        let v4 = -(c[2] + jcp[2][0] * x[0][0] + jcp[2][1] * x[1][0]);
         let bound = T::from_f64(3.0) * T::EPSILON
             * (T::ZERO
                 .max(jcp[0][2].abs())
@@ -1248,44 +1259,44 @@ pub mod planar_gough_stewart {
                 .max(jcp[1][3].abs())
                 .max(jcp[2][2].abs())
                 .max(jcp[2][3].abs()));
-        let v17 = jcp[0][2] * jcp[0][2] + jcp[1][2] * jcp[1][2] + jcp[2][2] * jcp[2][2];
-        let v18 = v17.sqrt();
-        if !(v18 > bound) {
+        let v5 = jcp[0][2] * jcp[0][2] + jcp[1][2] * jcp[1][2] + jcp[2][2] * jcp[2][2];
+        let v6 = v5.sqrt();
+        if !(v6 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 1,
-                magnitude: v18,
+                magnitude: v6,
             });
         }
-        let v19 = T::ONE / v18;
-        let v20 = jcp[0][2] * v19;
-        let v21 = jcp[1][2] * v19;
-        let v22 = jcp[2][2] * v19;
-        let v23 = v20 * jcp[0][3] + v21 * jcp[1][3] + v22 * jcp[2][3];
-        let v24 = jcp[0][3] - v23 * v20;
-        let v25 = jcp[1][3] - v23 * v21;
-        let v26 = jcp[2][3] - v23 * v22;
-        let v27 = v20 * v14 + v21 * v15 + v22 * v16;
-        let v28 = v14 - v27 * v20;
-        let v29 = v15 - v27 * v21;
-        let v30 = v16 - v27 * v22;
-        let v31 = v24 * v24 + v25 * v25 + v26 * v26;
-        let v32 = v31.sqrt();
-        if !(v32 > bound) {
+        let v7 = T::ONE / v6;
+        let v8 = jcp[0][2] * v7;
+        let v9 = jcp[1][2] * v7;
+        let v10 = jcp[2][2] * v7;
+        let v11 = v8 * jcp[0][3] + v9 * jcp[1][3] + v10 * jcp[2][3];
+        let v12 = jcp[0][3] - v11 * v8;
+        let v13 = jcp[1][3] - v11 * v9;
+        let v14 = jcp[2][3] - v11 * v10;
+        let v15 = v8 * v2 + v9 * v3 + v10 * v4;
+        let v16 = v2 - v15 * v8;
+        let v17 = v3 - v15 * v9;
+        let v18 = v4 - v15 * v10;
+        let v19 = v12 * v12 + v13 * v13 + v14 * v14;
+        let v20 = v19.sqrt();
+        if !(v20 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 1,
-                magnitude: v32,
+                magnitude: v20,
             });
         }
-        let v33 = T::ONE / v32;
-        let v34 = v24 * v33;
-        let v35 = v25 * v33;
-        let v36 = v26 * v33;
-        let v37 = v34 * v28 + v35 * v29 + v36 * v30;
-        let v38 = v37 * v33;
-        let v39 = (v27 - v23 * v38) * v19;
-        let v40 = -(c[3] + jcp[3][0] * x[0][0] + jcp[3][1] * x[1][0]);
-        let v41 = -(c[4] + jcp[4][0] * x[0][0] + jcp[4][1] * x[1][0]);
-        let v42 = -(c[5] + jcp[5][0] * x[0][0] + jcp[5][1] * x[1][0]);
+        let v21 = T::ONE / v20;
+        let v22 = v12 * v21;
+        let v23 = v13 * v21;
+        let v24 = v14 * v21;
+        let v25 = v22 * v16 + v23 * v17 + v24 * v18;
+        let v26 = v25 * v21;
+        let v27 = (v15 - v11 * v26) * v7;
+        let v28 = -(c[3] + jcp[3][0] * x[0][0] + jcp[3][1] * x[1][0]);
+        let v29 = -(c[4] + jcp[4][0] * x[0][0] + jcp[4][1] * x[1][0]);
+        let v30 = -(c[5] + jcp[5][0] * x[0][0] + jcp[5][1] * x[1][0]);
         let bound = T::from_f64(3.0) * T::EPSILON
             * (T::ZERO
                 .max(jcp[3][4].abs())
@@ -1294,42 +1305,42 @@ pub mod planar_gough_stewart {
                 .max(jcp[4][5].abs())
                 .max(jcp[5][4].abs())
                 .max(jcp[5][5].abs()));
-        let v43 = jcp[3][4] * jcp[3][4] + jcp[4][4] * jcp[4][4] + jcp[5][4] * jcp[5][4];
-        let v44 = v43.sqrt();
-        if !(v44 > bound) {
+        let v31 = jcp[3][4] * jcp[3][4] + jcp[4][4] * jcp[4][4] + jcp[5][4] * jcp[5][4];
+        let v32 = v31.sqrt();
+        if !(v32 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 2,
-                magnitude: v44,
+                magnitude: v32,
             });
         }
-        let v45 = T::ONE / v44;
-        let v46 = jcp[3][4] * v45;
-        let v47 = jcp[4][4] * v45;
-        let v48 = jcp[5][4] * v45;
-        let v49 = v46 * jcp[3][5] + v47 * jcp[4][5] + v48 * jcp[5][5];
-        let v50 = jcp[3][5] - v49 * v46;
-        let v51 = jcp[4][5] - v49 * v47;
-        let v52 = jcp[5][5] - v49 * v48;
-        let v53 = v46 * v40 + v47 * v41 + v48 * v42;
-        let v54 = v40 - v53 * v46;
-        let v55 = v41 - v53 * v47;
-        let v56 = v42 - v53 * v48;
-        let v57 = v50 * v50 + v51 * v51 + v52 * v52;
-        let v58 = v57.sqrt();
-        if !(v58 > bound) {
+        let v33 = T::ONE / v32;
+        let v34 = jcp[3][4] * v33;
+        let v35 = jcp[4][4] * v33;
+        let v36 = jcp[5][4] * v33;
+        let v37 = v34 * jcp[3][5] + v35 * jcp[4][5] + v36 * jcp[5][5];
+        let v38 = jcp[3][5] - v37 * v34;
+        let v39 = jcp[4][5] - v37 * v35;
+        let v40 = jcp[5][5] - v37 * v36;
+        let v41 = v34 * v28 + v35 * v29 + v36 * v30;
+        let v42 = v28 - v41 * v34;
+        let v43 = v29 - v41 * v35;
+        let v44 = v30 - v41 * v36;
+        let v45 = v38 * v38 + v39 * v39 + v40 * v40;
+        let v46 = v45.sqrt();
+        if !(v46 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 2,
-                magnitude: v58,
+                magnitude: v46,
             });
         }
-        let v59 = T::ONE / v58;
-        let v60 = v50 * v59;
-        let v61 = v51 * v59;
-        let v62 = v52 * v59;
-        let v63 = v60 * v54 + v61 * v55 + v62 * v56;
-        let v64 = v63 * v59;
-        let v65 = (v53 - v49 * v64) * v45;
-        Ok([x[0][0], x[1][0], v39, v38, v65, v64])
+        let v47 = T::ONE / v46;
+        let v48 = v38 * v47;
+        let v49 = v39 * v47;
+        let v50 = v40 * v47;
+        let v51 = v48 * v42 + v49 * v43 + v50 * v44;
+        let v52 = v51 * v47;
+        let v53 = (v41 - v37 * v52) * v33;
+        Ok([x[0][0], x[1][0], v27, v26, v53, v52])
     }
     /// det J_cp by the legs of this platform, σ · det M (M the
     /// `TWIST − 1`-square system of [`newton_step_by_legs`], σ = ±1 from
@@ -1339,19 +1350,7 @@ pub mod planar_gough_stewart {
     pub fn passive_determinant_by_legs<T: Real>(
         jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
     ) -> T {
-        let v0 = -(jcp[0][3] * jcp[1][2]) + jcp[1][3] * jcp[0][2];
-        let v1 = -(jcp[0][3] * jcp[2][2]) + jcp[2][3] * jcp[0][2];
-        let v2 = -(jcp[1][3] * jcp[2][2]) + jcp[2][3] * jcp[1][2];
-        let v3 = -v1;
-        let v4 = v2 * jcp[0][0] + v3 * jcp[1][0] + v0 * jcp[2][0];
-        let v5 = v2 * jcp[0][1] + v3 * jcp[1][1] + v0 * jcp[2][1];
-        let v6 = -(jcp[3][5] * jcp[4][4]) + jcp[4][5] * jcp[3][4];
-        let v7 = -(jcp[3][5] * jcp[5][4]) + jcp[5][5] * jcp[3][4];
-        let v8 = -(jcp[4][5] * jcp[5][4]) + jcp[5][5] * jcp[4][4];
-        let v9 = -v7;
-        let v10 = v8 * jcp[3][0] + v9 * jcp[4][0] + v6 * jcp[5][0];
-        let v11 = v8 * jcp[3][1] + v9 * jcp[4][1] + v6 * jcp[5][1];
-        let m: Matrix<T, 2, 2> = [[v4, v5], [v10, v11]];
+        let (m, _) = reciprocal_screws_by_legs(jcp);
         ::mechgen_runtime::determinant(&m)
     }
     /// What [`solve_closure`] knows of the passive joints: which are

@@ -11364,22 +11364,15 @@ pub mod stewart_gough_6ups {
     ) -> Result<Matrix<T, N_CONSTRAINTS, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
         Ok([[T::ZERO; N_ACTIVE]; N_CONSTRAINTS])
     }
-    /// The Newton step J_cp Δ = −c (eq. 5) by the legs of this platform:
-    /// each leg's reciprocal screw w_k (the left null vector of its
-    /// passive block B_k) leaves one row w_kᵀ A_k Δ_1 = −w_kᵀ c_k on the
-    /// reference leg's passive step Δ_1 (A_k: the leg's rows in its
-    /// columns), one `TWIST − 1`-square solve for Δ_1, then per leg
-    /// B_k Δ_k = −c_k − A_k Δ_1 by a Gram–Schmidt QR of B_k: O(L), the
-    /// same Δ as the elimination of J_cp. The error, with the pivot (the
-    /// leg, or the reduced system's column), where a leg's block or the
-    /// reduced system is (numerically) singular (an actuator
-    /// singularity), or for non-finite input.
+    /// Each non-reference leg k's reciprocal screw w_k (row k of the
+    /// second value: the left null vector of its passive block B_k, by
+    /// exterior products) and the `TWIST − 1`-square system M of the
+    /// reference leg's passive columns (rows w_kᵀ A_k) that
+    /// [`newton_step_by_legs`] and [`passive_determinant_by_legs`] use.
     #[inline(always)]
-    #[allow(clippy::neg_cmp_op_on_partial_ord)]
-    pub fn newton_step_by_legs<T: Real>(
+    pub fn reciprocal_screws_by_legs<T: Real>(
         jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
-        c: &[T; N_CONSTRAINTS],
-    ) -> Result<[T; N_PASSIVE], ::mechgen_runtime::Singular<T>> {
+    ) -> (Matrix<T, 5, 5>, Matrix<T, 5, 6>) {
         let v0 = -(jcp[0][8] * jcp[1][7]) + jcp[1][8] * jcp[0][7];
         let v1 = -(jcp[0][8] * jcp[2][7]) + jcp[2][8] * jcp[0][7];
         let v2 = -(jcp[1][8] * jcp[2][7]) + jcp[2][8] * jcp[1][7];
@@ -11760,38 +11753,62 @@ pub mod stewart_gough_6ups {
             + v303 * jcp[27][3] + v309 * jcp[28][3] + v301 * jcp[29][3];
         let v314 = v307 * jcp[24][4] + v305 * jcp[25][4] + v308 * jcp[26][4]
             + v303 * jcp[27][4] + v309 * jcp[28][4] + v301 * jcp[29][4];
-        let v315 = -(v55 * c[0] + v53 * c[1] + v56 * c[2] + v51 * c[3] + v57 * c[4]
-            + v49 * c[5]);
-        let v316 = -(v118 * c[6] + v116 * c[7] + v119 * c[8] + v114 * c[9] + v120 * c[10]
-            + v112 * c[11]);
-        let v317 = -(v181 * c[12] + v179 * c[13] + v182 * c[14] + v177 * c[15]
-            + v183 * c[16] + v175 * c[17]);
-        let v318 = -(v244 * c[18] + v242 * c[19] + v245 * c[20] + v240 * c[21]
-            + v246 * c[22] + v238 * c[23]);
-        let v319 = -(v307 * c[24] + v305 * c[25] + v308 * c[26] + v303 * c[27]
-            + v309 * c[28] + v301 * c[29]);
-        let m: Matrix<T, 5, 5> = [
-            [v58, v59, v60, v61, v62],
-            [v121, v122, v123, v124, v125],
-            [v184, v185, v186, v187, v188],
-            [v247, v248, v249, v250, v251],
-            [v310, v311, v312, v313, v314],
-        ];
-        let x = ::mechgen_runtime::lu_solve(
-            &m,
-            &[[v315], [v316], [v317], [v318], [v319]],
-        )?;
-        let v320 = -(c[0] + jcp[0][1] * x[1][0] + jcp[0][2] * x[2][0]
-            + jcp[0][3] * x[3][0] + jcp[0][4] * x[4][0]);
-        let v321 = -(c[1] + jcp[1][0] * x[0][0] + jcp[1][1] * x[1][0]
-            + jcp[1][2] * x[2][0] + jcp[1][3] * x[3][0] + jcp[1][4] * x[4][0]);
-        let v322 = -(c[2] + jcp[2][0] * x[0][0] + jcp[2][1] * x[1][0]
-            + jcp[2][2] * x[2][0] + jcp[2][3] * x[3][0] + jcp[2][4] * x[4][0]);
-        let v323 = -(c[3] + jcp[3][0] * x[0][0] + jcp[3][2] * x[2][0]
-            + jcp[3][3] * x[3][0] + jcp[3][4] * x[4][0]);
-        let v324 = -(c[4] + jcp[4][1] * x[1][0] + jcp[4][2] * x[2][0]
-            + jcp[4][3] * x[3][0] + jcp[4][4] * x[4][0]);
-        let v325 = -(c[5] + jcp[5][1] * x[1][0] + jcp[5][2] * x[2][0]
+        (
+            [
+                [v58, v59, v60, v61, v62],
+                [v121, v122, v123, v124, v125],
+                [v184, v185, v186, v187, v188],
+                [v247, v248, v249, v250, v251],
+                [v310, v311, v312, v313, v314],
+            ],
+            [
+                [v55, v53, v56, v51, v57, v49],
+                [v118, v116, v119, v114, v120, v112],
+                [v181, v179, v182, v177, v183, v175],
+                [v244, v242, v245, v240, v246, v238],
+                [v307, v305, v308, v303, v309, v301],
+            ],
+        )
+    }
+    /// The Newton step J_cp Δ = −c (eq. 5) by the legs of this platform:
+    /// each leg's reciprocal screw w_k (the left null vector of its
+    /// passive block B_k) leaves one row w_kᵀ A_k Δ_1 = −w_kᵀ c_k on the
+    /// reference leg's passive step Δ_1 (A_k: the leg's rows in its
+    /// columns), one `TWIST − 1`-square solve for Δ_1, then per leg
+    /// B_k Δ_k = −c_k − A_k Δ_1 by a Gram–Schmidt QR of B_k: O(L), the
+    /// same Δ as the elimination of J_cp. The error, with the pivot (the
+    /// leg, or the reduced system's column), where a leg's block or the
+    /// reduced system is (numerically) singular (an actuator
+    /// singularity), or for non-finite input.
+    #[inline(always)]
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    pub fn newton_step_by_legs<T: Real>(
+        jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
+        c: &[T; N_CONSTRAINTS],
+    ) -> Result<[T; N_PASSIVE], ::mechgen_runtime::Singular<T>> {
+        let (m, w) = reciprocal_screws_by_legs(jcp);
+        let v0 = -(w[0][0] * c[0] + w[0][1] * c[1] + w[0][2] * c[2] + w[0][3] * c[3]
+            + w[0][4] * c[4] + w[0][5] * c[5]);
+        let v1 = -(w[1][0] * c[6] + w[1][1] * c[7] + w[1][2] * c[8] + w[1][3] * c[9]
+            + w[1][4] * c[10] + w[1][5] * c[11]);
+        let v2 = -(w[2][0] * c[12] + w[2][1] * c[13] + w[2][2] * c[14] + w[2][3] * c[15]
+            + w[2][4] * c[16] + w[2][5] * c[17]);
+        let v3 = -(w[3][0] * c[18] + w[3][1] * c[19] + w[3][2] * c[20] + w[3][3] * c[21]
+            + w[3][4] * c[22] + w[3][5] * c[23]);
+        let v4 = -(w[4][0] * c[24] + w[4][1] * c[25] + w[4][2] * c[26] + w[4][3] * c[27]
+            + w[4][4] * c[28] + w[4][5] * c[29]);
+        let x = ::mechgen_runtime::lu_solve(&m, &[[v0], [v1], [v2], [v3], [v4]])?;
+        let v5 = -(c[0] + jcp[0][1] * x[1][0] + jcp[0][2] * x[2][0] + jcp[0][3] * x[3][0]
+            + jcp[0][4] * x[4][0]);
+        let v6 = -(c[1] + jcp[1][0] * x[0][0] + jcp[1][1] * x[1][0] + jcp[1][2] * x[2][0]
+            + jcp[1][3] * x[3][0] + jcp[1][4] * x[4][0]);
+        let v7 = -(c[2] + jcp[2][0] * x[0][0] + jcp[2][1] * x[1][0] + jcp[2][2] * x[2][0]
+            + jcp[2][3] * x[3][0] + jcp[2][4] * x[4][0]);
+        let v8 = -(c[3] + jcp[3][0] * x[0][0] + jcp[3][2] * x[2][0] + jcp[3][3] * x[3][0]
+            + jcp[3][4] * x[4][0]);
+        let v9 = -(c[4] + jcp[4][1] * x[1][0] + jcp[4][2] * x[2][0] + jcp[4][3] * x[3][0]
+            + jcp[4][4] * x[4][0]);
+        let v10 = -(c[5] + jcp[5][1] * x[1][0] + jcp[5][2] * x[2][0]
             + jcp[5][3] * x[3][0] + jcp[5][4] * x[4][0]);
         let bound = T::from_f64(6.0) * T::EPSILON
             * (T::ZERO
@@ -11821,215 +11838,208 @@ pub mod stewart_gough_6ups {
                 .max(jcp[5][8].abs())
                 .max(jcp[5][6].abs())
                 .max(jcp[5][9].abs()));
-        let v326 = jcp[0][7] * jcp[0][7] + jcp[1][7] * jcp[1][7] + jcp[2][7] * jcp[2][7]
+        let v11 = jcp[0][7] * jcp[0][7] + jcp[1][7] * jcp[1][7] + jcp[2][7] * jcp[2][7]
             + jcp[3][7] * jcp[3][7] + jcp[4][7] * jcp[4][7] + jcp[5][7] * jcp[5][7];
-        let v327 = v326.sqrt();
-        if !(v327 > bound) {
+        let v12 = v11.sqrt();
+        if !(v12 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 1,
-                magnitude: v327,
+                magnitude: v12,
             });
         }
-        let v328 = T::ONE / v327;
-        let v329 = jcp[0][7] * v328;
-        let v330 = jcp[1][7] * v328;
-        let v331 = jcp[2][7] * v328;
-        let v332 = jcp[3][7] * v328;
-        let v333 = jcp[4][7] * v328;
-        let v334 = jcp[5][7] * v328;
-        let v335 = v329 * jcp[0][8] + v330 * jcp[1][8] + v331 * jcp[2][8]
-            + v332 * jcp[3][8] + v333 * jcp[4][8] + v334 * jcp[5][8];
-        let v336 = jcp[0][8] - v335 * v329;
-        let v337 = jcp[1][8] - v335 * v330;
-        let v338 = jcp[2][8] - v335 * v331;
-        let v339 = jcp[3][8] - v335 * v332;
-        let v340 = jcp[4][8] - v335 * v333;
-        let v341 = jcp[5][8] - v335 * v334;
-        let v342 = v330 * jcp[1][5] + v331 * jcp[2][5] + v332 * jcp[3][5];
-        let v343 = -(v342 * v329);
-        let v344 = jcp[1][5] - v342 * v330;
-        let v345 = jcp[2][5] - v342 * v331;
-        let v346 = jcp[3][5] - v342 * v332;
-        let v347 = -(v342 * v333);
-        let v348 = -(v342 * v334);
-        let v349 = v329 * jcp[0][6] + v330 * jcp[1][6] + v331 * jcp[2][6]
-            + v333 * jcp[4][6] + v334 * jcp[5][6];
-        let v350 = jcp[0][6] - v349 * v329;
-        let v351 = jcp[1][6] - v349 * v330;
-        let v352 = jcp[2][6] - v349 * v331;
-        let v353 = -(v349 * v332);
-        let v354 = jcp[4][6] - v349 * v333;
-        let v355 = jcp[5][6] - v349 * v334;
-        let v356 = v329 * jcp[0][9] + v330 * jcp[1][9] + v331 * jcp[2][9]
-            + v332 * jcp[3][9] + v333 * jcp[4][9] + v334 * jcp[5][9];
-        let v357 = jcp[0][9] - v356 * v329;
-        let v358 = jcp[1][9] - v356 * v330;
-        let v359 = jcp[2][9] - v356 * v331;
-        let v360 = jcp[3][9] - v356 * v332;
-        let v361 = jcp[4][9] - v356 * v333;
-        let v362 = jcp[5][9] - v356 * v334;
-        let v363 = v329 * v320 + v330 * v321 + v331 * v322 + v332 * v323 + v333 * v324
-            + v334 * v325;
-        let v364 = v320 - v363 * v329;
-        let v365 = v321 - v363 * v330;
-        let v366 = v322 - v363 * v331;
-        let v367 = v323 - v363 * v332;
-        let v368 = v324 - v363 * v333;
-        let v369 = v325 - v363 * v334;
-        let v370 = v336 * v336 + v337 * v337 + v338 * v338 + v339 * v339 + v340 * v340
-            + v341 * v341;
-        let v371 = v370.sqrt();
-        if !(v371 > bound) {
+        let v13 = T::ONE / v12;
+        let v14 = jcp[0][7] * v13;
+        let v15 = jcp[1][7] * v13;
+        let v16 = jcp[2][7] * v13;
+        let v17 = jcp[3][7] * v13;
+        let v18 = jcp[4][7] * v13;
+        let v19 = jcp[5][7] * v13;
+        let v20 = v14 * jcp[0][8] + v15 * jcp[1][8] + v16 * jcp[2][8] + v17 * jcp[3][8]
+            + v18 * jcp[4][8] + v19 * jcp[5][8];
+        let v21 = jcp[0][8] - v20 * v14;
+        let v22 = jcp[1][8] - v20 * v15;
+        let v23 = jcp[2][8] - v20 * v16;
+        let v24 = jcp[3][8] - v20 * v17;
+        let v25 = jcp[4][8] - v20 * v18;
+        let v26 = jcp[5][8] - v20 * v19;
+        let v27 = v15 * jcp[1][5] + v16 * jcp[2][5] + v17 * jcp[3][5];
+        let v28 = -(v27 * v14);
+        let v29 = jcp[1][5] - v27 * v15;
+        let v30 = jcp[2][5] - v27 * v16;
+        let v31 = jcp[3][5] - v27 * v17;
+        let v32 = -(v27 * v18);
+        let v33 = -(v27 * v19);
+        let v34 = v14 * jcp[0][6] + v15 * jcp[1][6] + v16 * jcp[2][6] + v18 * jcp[4][6]
+            + v19 * jcp[5][6];
+        let v35 = jcp[0][6] - v34 * v14;
+        let v36 = jcp[1][6] - v34 * v15;
+        let v37 = jcp[2][6] - v34 * v16;
+        let v38 = -(v34 * v17);
+        let v39 = jcp[4][6] - v34 * v18;
+        let v40 = jcp[5][6] - v34 * v19;
+        let v41 = v14 * jcp[0][9] + v15 * jcp[1][9] + v16 * jcp[2][9] + v17 * jcp[3][9]
+            + v18 * jcp[4][9] + v19 * jcp[5][9];
+        let v42 = jcp[0][9] - v41 * v14;
+        let v43 = jcp[1][9] - v41 * v15;
+        let v44 = jcp[2][9] - v41 * v16;
+        let v45 = jcp[3][9] - v41 * v17;
+        let v46 = jcp[4][9] - v41 * v18;
+        let v47 = jcp[5][9] - v41 * v19;
+        let v48 = v14 * v5 + v15 * v6 + v16 * v7 + v17 * v8 + v18 * v9 + v19 * v10;
+        let v49 = v5 - v48 * v14;
+        let v50 = v6 - v48 * v15;
+        let v51 = v7 - v48 * v16;
+        let v52 = v8 - v48 * v17;
+        let v53 = v9 - v48 * v18;
+        let v54 = v10 - v48 * v19;
+        let v55 = v21 * v21 + v22 * v22 + v23 * v23 + v24 * v24 + v25 * v25 + v26 * v26;
+        let v56 = v55.sqrt();
+        if !(v56 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 1,
-                magnitude: v371,
+                magnitude: v56,
             });
         }
-        let v372 = T::ONE / v371;
-        let v373 = v336 * v372;
-        let v374 = v337 * v372;
-        let v375 = v338 * v372;
-        let v376 = v339 * v372;
-        let v377 = v340 * v372;
-        let v378 = v341 * v372;
-        let v379 = v373 * v343 + v374 * v344 + v375 * v345 + v376 * v346 + v377 * v347
-            + v378 * v348;
-        let v380 = v343 - v379 * v373;
-        let v381 = v344 - v379 * v374;
-        let v382 = v345 - v379 * v375;
-        let v383 = v346 - v379 * v376;
-        let v384 = v347 - v379 * v377;
-        let v385 = v348 - v379 * v378;
-        let v386 = v373 * v350 + v374 * v351 + v375 * v352 + v376 * v353 + v377 * v354
-            + v378 * v355;
-        let v387 = v350 - v386 * v373;
-        let v388 = v351 - v386 * v374;
-        let v389 = v352 - v386 * v375;
-        let v390 = v353 - v386 * v376;
-        let v391 = v354 - v386 * v377;
-        let v392 = v355 - v386 * v378;
-        let v393 = v373 * v357 + v374 * v358 + v375 * v359 + v376 * v360 + v377 * v361
-            + v378 * v362;
-        let v394 = v357 - v393 * v373;
-        let v395 = v358 - v393 * v374;
-        let v396 = v359 - v393 * v375;
-        let v397 = v360 - v393 * v376;
-        let v398 = v361 - v393 * v377;
-        let v399 = v362 - v393 * v378;
-        let v400 = v373 * v364 + v374 * v365 + v375 * v366 + v376 * v367 + v377 * v368
-            + v378 * v369;
-        let v401 = v364 - v400 * v373;
-        let v402 = v365 - v400 * v374;
-        let v403 = v366 - v400 * v375;
-        let v404 = v367 - v400 * v376;
-        let v405 = v368 - v400 * v377;
-        let v406 = v369 - v400 * v378;
-        let v407 = v380 * v380 + v381 * v381 + v382 * v382 + v383 * v383 + v384 * v384
-            + v385 * v385;
-        let v408 = v407.sqrt();
-        if !(v408 > bound) {
+        let v57 = T::ONE / v56;
+        let v58 = v21 * v57;
+        let v59 = v22 * v57;
+        let v60 = v23 * v57;
+        let v61 = v24 * v57;
+        let v62 = v25 * v57;
+        let v63 = v26 * v57;
+        let v64 = v58 * v28 + v59 * v29 + v60 * v30 + v61 * v31 + v62 * v32 + v63 * v33;
+        let v65 = v28 - v64 * v58;
+        let v66 = v29 - v64 * v59;
+        let v67 = v30 - v64 * v60;
+        let v68 = v31 - v64 * v61;
+        let v69 = v32 - v64 * v62;
+        let v70 = v33 - v64 * v63;
+        let v71 = v58 * v35 + v59 * v36 + v60 * v37 + v61 * v38 + v62 * v39 + v63 * v40;
+        let v72 = v35 - v71 * v58;
+        let v73 = v36 - v71 * v59;
+        let v74 = v37 - v71 * v60;
+        let v75 = v38 - v71 * v61;
+        let v76 = v39 - v71 * v62;
+        let v77 = v40 - v71 * v63;
+        let v78 = v58 * v42 + v59 * v43 + v60 * v44 + v61 * v45 + v62 * v46 + v63 * v47;
+        let v79 = v42 - v78 * v58;
+        let v80 = v43 - v78 * v59;
+        let v81 = v44 - v78 * v60;
+        let v82 = v45 - v78 * v61;
+        let v83 = v46 - v78 * v62;
+        let v84 = v47 - v78 * v63;
+        let v85 = v58 * v49 + v59 * v50 + v60 * v51 + v61 * v52 + v62 * v53 + v63 * v54;
+        let v86 = v49 - v85 * v58;
+        let v87 = v50 - v85 * v59;
+        let v88 = v51 - v85 * v60;
+        let v89 = v52 - v85 * v61;
+        let v90 = v53 - v85 * v62;
+        let v91 = v54 - v85 * v63;
+        let v92 = v65 * v65 + v66 * v66 + v67 * v67 + v68 * v68 + v69 * v69 + v70 * v70;
+        let v93 = v92.sqrt();
+        if !(v93 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 1,
-                magnitude: v408,
+                magnitude: v93,
             });
         }
-        let v409 = T::ONE / v408;
-        let v410 = v380 * v409;
-        let v411 = v381 * v409;
-        let v412 = v382 * v409;
-        let v413 = v383 * v409;
-        let v414 = v384 * v409;
-        let v415 = v385 * v409;
-        let v416 = v410 * v387 + v411 * v388 + v412 * v389 + v413 * v390 + v414 * v391
-            + v415 * v392;
-        let v417 = v387 - v416 * v410;
-        let v418 = v388 - v416 * v411;
-        let v419 = v389 - v416 * v412;
-        let v420 = v390 - v416 * v413;
-        let v421 = v391 - v416 * v414;
-        let v422 = v392 - v416 * v415;
-        let v423 = v410 * v394 + v411 * v395 + v412 * v396 + v413 * v397 + v414 * v398
-            + v415 * v399;
-        let v424 = v394 - v423 * v410;
-        let v425 = v395 - v423 * v411;
-        let v426 = v396 - v423 * v412;
-        let v427 = v397 - v423 * v413;
-        let v428 = v398 - v423 * v414;
-        let v429 = v399 - v423 * v415;
-        let v430 = v410 * v401 + v411 * v402 + v412 * v403 + v413 * v404 + v414 * v405
-            + v415 * v406;
-        let v431 = v401 - v430 * v410;
-        let v432 = v402 - v430 * v411;
-        let v433 = v403 - v430 * v412;
-        let v434 = v404 - v430 * v413;
-        let v435 = v405 - v430 * v414;
-        let v436 = v406 - v430 * v415;
-        let v437 = v417 * v417 + v418 * v418 + v419 * v419 + v420 * v420 + v421 * v421
-            + v422 * v422;
-        let v438 = v437.sqrt();
-        if !(v438 > bound) {
+        let v94 = T::ONE / v93;
+        let v95 = v65 * v94;
+        let v96 = v66 * v94;
+        let v97 = v67 * v94;
+        let v98 = v68 * v94;
+        let v99 = v69 * v94;
+        let v100 = v70 * v94;
+        let v101 = v95 * v72 + v96 * v73 + v97 * v74 + v98 * v75 + v99 * v76
+            + v100 * v77;
+        let v102 = v72 - v101 * v95;
+        let v103 = v73 - v101 * v96;
+        let v104 = v74 - v101 * v97;
+        let v105 = v75 - v101 * v98;
+        let v106 = v76 - v101 * v99;
+        let v107 = v77 - v101 * v100;
+        let v108 = v95 * v79 + v96 * v80 + v97 * v81 + v98 * v82 + v99 * v83
+            + v100 * v84;
+        let v109 = v79 - v108 * v95;
+        let v110 = v80 - v108 * v96;
+        let v111 = v81 - v108 * v97;
+        let v112 = v82 - v108 * v98;
+        let v113 = v83 - v108 * v99;
+        let v114 = v84 - v108 * v100;
+        let v115 = v95 * v86 + v96 * v87 + v97 * v88 + v98 * v89 + v99 * v90
+            + v100 * v91;
+        let v116 = v86 - v115 * v95;
+        let v117 = v87 - v115 * v96;
+        let v118 = v88 - v115 * v97;
+        let v119 = v89 - v115 * v98;
+        let v120 = v90 - v115 * v99;
+        let v121 = v91 - v115 * v100;
+        let v122 = v102 * v102 + v103 * v103 + v104 * v104 + v105 * v105 + v106 * v106
+            + v107 * v107;
+        let v123 = v122.sqrt();
+        if !(v123 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 1,
-                magnitude: v438,
+                magnitude: v123,
             });
         }
-        let v439 = T::ONE / v438;
-        let v440 = v417 * v439;
-        let v441 = v418 * v439;
-        let v442 = v419 * v439;
-        let v443 = v420 * v439;
-        let v444 = v421 * v439;
-        let v445 = v422 * v439;
-        let v446 = v440 * v424 + v441 * v425 + v442 * v426 + v443 * v427 + v444 * v428
-            + v445 * v429;
-        let v447 = v424 - v446 * v440;
-        let v448 = v425 - v446 * v441;
-        let v449 = v426 - v446 * v442;
-        let v450 = v427 - v446 * v443;
-        let v451 = v428 - v446 * v444;
-        let v452 = v429 - v446 * v445;
-        let v453 = v440 * v431 + v441 * v432 + v442 * v433 + v443 * v434 + v444 * v435
-            + v445 * v436;
-        let v454 = v431 - v453 * v440;
-        let v455 = v432 - v453 * v441;
-        let v456 = v433 - v453 * v442;
-        let v457 = v434 - v453 * v443;
-        let v458 = v435 - v453 * v444;
-        let v459 = v436 - v453 * v445;
-        let v460 = v447 * v447 + v448 * v448 + v449 * v449 + v450 * v450 + v451 * v451
-            + v452 * v452;
-        let v461 = v460.sqrt();
-        if !(v461 > bound) {
+        let v124 = T::ONE / v123;
+        let v125 = v102 * v124;
+        let v126 = v103 * v124;
+        let v127 = v104 * v124;
+        let v128 = v105 * v124;
+        let v129 = v106 * v124;
+        let v130 = v107 * v124;
+        let v131 = v125 * v109 + v126 * v110 + v127 * v111 + v128 * v112 + v129 * v113
+            + v130 * v114;
+        let v132 = v109 - v131 * v125;
+        let v133 = v110 - v131 * v126;
+        let v134 = v111 - v131 * v127;
+        let v135 = v112 - v131 * v128;
+        let v136 = v113 - v131 * v129;
+        let v137 = v114 - v131 * v130;
+        let v138 = v125 * v116 + v126 * v117 + v127 * v118 + v128 * v119 + v129 * v120
+            + v130 * v121;
+        let v139 = v116 - v138 * v125;
+        let v140 = v117 - v138 * v126;
+        let v141 = v118 - v138 * v127;
+        let v142 = v119 - v138 * v128;
+        let v143 = v120 - v138 * v129;
+        let v144 = v121 - v138 * v130;
+        let v145 = v132 * v132 + v133 * v133 + v134 * v134 + v135 * v135 + v136 * v136
+            + v137 * v137;
+        let v146 = v145.sqrt();
+        if !(v146 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 1,
-                magnitude: v461,
+                magnitude: v146,
             });
         }
-        let v462 = T::ONE / v461;
-        let v463 = v447 * v462;
-        let v464 = v448 * v462;
-        let v465 = v449 * v462;
-        let v466 = v450 * v462;
-        let v467 = v451 * v462;
-        let v468 = v452 * v462;
-        let v469 = v463 * v454 + v464 * v455 + v465 * v456 + v466 * v457 + v467 * v458
-            + v468 * v459;
-        let v470 = v469 * v462;
-        let v471 = (v453 - v446 * v470) * v439;
-        let v472 = (v430 - v416 * v471 - v423 * v470) * v409;
-        let v473 = (v400 - v379 * v472 - v386 * v471 - v393 * v470) * v372;
-        let v474 = (v363 - v335 * v473 - v342 * v472 - v349 * v471 - v356 * v470) * v328;
-        let v475 = -(c[6] + jcp[6][1] * x[1][0] + jcp[6][2] * x[2][0]
+        let v147 = T::ONE / v146;
+        let v148 = v132 * v147;
+        let v149 = v133 * v147;
+        let v150 = v134 * v147;
+        let v151 = v135 * v147;
+        let v152 = v136 * v147;
+        let v153 = v137 * v147;
+        let v154 = v148 * v139 + v149 * v140 + v150 * v141 + v151 * v142 + v152 * v143
+            + v153 * v144;
+        let v155 = v154 * v147;
+        let v156 = (v138 - v131 * v155) * v124;
+        let v157 = (v115 - v101 * v156 - v108 * v155) * v94;
+        let v158 = (v85 - v64 * v157 - v71 * v156 - v78 * v155) * v57;
+        let v159 = (v48 - v20 * v158 - v27 * v157 - v34 * v156 - v41 * v155) * v13;
+        let v160 = -(c[6] + jcp[6][1] * x[1][0] + jcp[6][2] * x[2][0]
             + jcp[6][3] * x[3][0] + jcp[6][4] * x[4][0]);
-        let v476 = -(c[7] + jcp[7][0] * x[0][0] + jcp[7][1] * x[1][0]
+        let v161 = -(c[7] + jcp[7][0] * x[0][0] + jcp[7][1] * x[1][0]
             + jcp[7][2] * x[2][0] + jcp[7][3] * x[3][0] + jcp[7][4] * x[4][0]);
-        let v477 = -(c[8] + jcp[8][0] * x[0][0] + jcp[8][1] * x[1][0]
+        let v162 = -(c[8] + jcp[8][0] * x[0][0] + jcp[8][1] * x[1][0]
             + jcp[8][2] * x[2][0] + jcp[8][3] * x[3][0] + jcp[8][4] * x[4][0]);
-        let v478 = -(c[9] + jcp[9][0] * x[0][0] + jcp[9][2] * x[2][0]
+        let v163 = -(c[9] + jcp[9][0] * x[0][0] + jcp[9][2] * x[2][0]
             + jcp[9][3] * x[3][0] + jcp[9][4] * x[4][0]);
-        let v479 = -(c[10] + jcp[10][1] * x[1][0] + jcp[10][2] * x[2][0]
+        let v164 = -(c[10] + jcp[10][1] * x[1][0] + jcp[10][2] * x[2][0]
             + jcp[10][3] * x[3][0] + jcp[10][4] * x[4][0]);
-        let v480 = -(c[11] + jcp[11][1] * x[1][0] + jcp[11][2] * x[2][0]
+        let v165 = -(c[11] + jcp[11][1] * x[1][0] + jcp[11][2] * x[2][0]
             + jcp[11][3] * x[3][0] + jcp[11][4] * x[4][0]);
         let bound = T::from_f64(6.0) * T::EPSILON
             * (T::ZERO
@@ -12059,216 +12069,216 @@ pub mod stewart_gough_6ups {
                 .max(jcp[11][13].abs())
                 .max(jcp[11][11].abs())
                 .max(jcp[11][14].abs()));
-        let v481 = jcp[6][12] * jcp[6][12] + jcp[7][12] * jcp[7][12]
+        let v166 = jcp[6][12] * jcp[6][12] + jcp[7][12] * jcp[7][12]
             + jcp[8][12] * jcp[8][12] + jcp[9][12] * jcp[9][12]
             + jcp[10][12] * jcp[10][12] + jcp[11][12] * jcp[11][12];
-        let v482 = v481.sqrt();
-        if !(v482 > bound) {
+        let v167 = v166.sqrt();
+        if !(v167 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 2,
-                magnitude: v482,
+                magnitude: v167,
             });
         }
-        let v483 = T::ONE / v482;
-        let v484 = jcp[6][12] * v483;
-        let v485 = jcp[7][12] * v483;
-        let v486 = jcp[8][12] * v483;
-        let v487 = jcp[9][12] * v483;
-        let v488 = jcp[10][12] * v483;
-        let v489 = jcp[11][12] * v483;
-        let v490 = v484 * jcp[6][13] + v485 * jcp[7][13] + v486 * jcp[8][13]
-            + v487 * jcp[9][13] + v488 * jcp[10][13] + v489 * jcp[11][13];
-        let v491 = jcp[6][13] - v490 * v484;
-        let v492 = jcp[7][13] - v490 * v485;
-        let v493 = jcp[8][13] - v490 * v486;
-        let v494 = jcp[9][13] - v490 * v487;
-        let v495 = jcp[10][13] - v490 * v488;
-        let v496 = jcp[11][13] - v490 * v489;
-        let v497 = v485 * jcp[7][10] + v486 * jcp[8][10] + v487 * jcp[9][10];
-        let v498 = -(v497 * v484);
-        let v499 = jcp[7][10] - v497 * v485;
-        let v500 = jcp[8][10] - v497 * v486;
-        let v501 = jcp[9][10] - v497 * v487;
-        let v502 = -(v497 * v488);
-        let v503 = -(v497 * v489);
-        let v504 = v484 * jcp[6][11] + v485 * jcp[7][11] + v486 * jcp[8][11]
-            + v488 * jcp[10][11] + v489 * jcp[11][11];
-        let v505 = jcp[6][11] - v504 * v484;
-        let v506 = jcp[7][11] - v504 * v485;
-        let v507 = jcp[8][11] - v504 * v486;
-        let v508 = -(v504 * v487);
-        let v509 = jcp[10][11] - v504 * v488;
-        let v510 = jcp[11][11] - v504 * v489;
-        let v511 = v484 * jcp[6][14] + v485 * jcp[7][14] + v486 * jcp[8][14]
-            + v487 * jcp[9][14] + v488 * jcp[10][14] + v489 * jcp[11][14];
-        let v512 = jcp[6][14] - v511 * v484;
-        let v513 = jcp[7][14] - v511 * v485;
-        let v514 = jcp[8][14] - v511 * v486;
-        let v515 = jcp[9][14] - v511 * v487;
-        let v516 = jcp[10][14] - v511 * v488;
-        let v517 = jcp[11][14] - v511 * v489;
-        let v518 = v484 * v475 + v485 * v476 + v486 * v477 + v487 * v478 + v488 * v479
-            + v489 * v480;
-        let v519 = v475 - v518 * v484;
-        let v520 = v476 - v518 * v485;
-        let v521 = v477 - v518 * v486;
-        let v522 = v478 - v518 * v487;
-        let v523 = v479 - v518 * v488;
-        let v524 = v480 - v518 * v489;
-        let v525 = v491 * v491 + v492 * v492 + v493 * v493 + v494 * v494 + v495 * v495
-            + v496 * v496;
-        let v526 = v525.sqrt();
-        if !(v526 > bound) {
+        let v168 = T::ONE / v167;
+        let v169 = jcp[6][12] * v168;
+        let v170 = jcp[7][12] * v168;
+        let v171 = jcp[8][12] * v168;
+        let v172 = jcp[9][12] * v168;
+        let v173 = jcp[10][12] * v168;
+        let v174 = jcp[11][12] * v168;
+        let v175 = v169 * jcp[6][13] + v170 * jcp[7][13] + v171 * jcp[8][13]
+            + v172 * jcp[9][13] + v173 * jcp[10][13] + v174 * jcp[11][13];
+        let v176 = jcp[6][13] - v175 * v169;
+        let v177 = jcp[7][13] - v175 * v170;
+        let v178 = jcp[8][13] - v175 * v171;
+        let v179 = jcp[9][13] - v175 * v172;
+        let v180 = jcp[10][13] - v175 * v173;
+        let v181 = jcp[11][13] - v175 * v174;
+        let v182 = v170 * jcp[7][10] + v171 * jcp[8][10] + v172 * jcp[9][10];
+        let v183 = -(v182 * v169);
+        let v184 = jcp[7][10] - v182 * v170;
+        let v185 = jcp[8][10] - v182 * v171;
+        let v186 = jcp[9][10] - v182 * v172;
+        let v187 = -(v182 * v173);
+        let v188 = -(v182 * v174);
+        let v189 = v169 * jcp[6][11] + v170 * jcp[7][11] + v171 * jcp[8][11]
+            + v173 * jcp[10][11] + v174 * jcp[11][11];
+        let v190 = jcp[6][11] - v189 * v169;
+        let v191 = jcp[7][11] - v189 * v170;
+        let v192 = jcp[8][11] - v189 * v171;
+        let v193 = -(v189 * v172);
+        let v194 = jcp[10][11] - v189 * v173;
+        let v195 = jcp[11][11] - v189 * v174;
+        let v196 = v169 * jcp[6][14] + v170 * jcp[7][14] + v171 * jcp[8][14]
+            + v172 * jcp[9][14] + v173 * jcp[10][14] + v174 * jcp[11][14];
+        let v197 = jcp[6][14] - v196 * v169;
+        let v198 = jcp[7][14] - v196 * v170;
+        let v199 = jcp[8][14] - v196 * v171;
+        let v200 = jcp[9][14] - v196 * v172;
+        let v201 = jcp[10][14] - v196 * v173;
+        let v202 = jcp[11][14] - v196 * v174;
+        let v203 = v169 * v160 + v170 * v161 + v171 * v162 + v172 * v163 + v173 * v164
+            + v174 * v165;
+        let v204 = v160 - v203 * v169;
+        let v205 = v161 - v203 * v170;
+        let v206 = v162 - v203 * v171;
+        let v207 = v163 - v203 * v172;
+        let v208 = v164 - v203 * v173;
+        let v209 = v165 - v203 * v174;
+        let v210 = v176 * v176 + v177 * v177 + v178 * v178 + v179 * v179 + v180 * v180
+            + v181 * v181;
+        let v211 = v210.sqrt();
+        if !(v211 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 2,
-                magnitude: v526,
+                magnitude: v211,
             });
         }
-        let v527 = T::ONE / v526;
-        let v528 = v491 * v527;
-        let v529 = v492 * v527;
-        let v530 = v493 * v527;
-        let v531 = v494 * v527;
-        let v532 = v495 * v527;
-        let v533 = v496 * v527;
-        let v534 = v528 * v498 + v529 * v499 + v530 * v500 + v531 * v501 + v532 * v502
-            + v533 * v503;
-        let v535 = v498 - v534 * v528;
-        let v536 = v499 - v534 * v529;
-        let v537 = v500 - v534 * v530;
-        let v538 = v501 - v534 * v531;
-        let v539 = v502 - v534 * v532;
-        let v540 = v503 - v534 * v533;
-        let v541 = v528 * v505 + v529 * v506 + v530 * v507 + v531 * v508 + v532 * v509
-            + v533 * v510;
-        let v542 = v505 - v541 * v528;
-        let v543 = v506 - v541 * v529;
-        let v544 = v507 - v541 * v530;
-        let v545 = v508 - v541 * v531;
-        let v546 = v509 - v541 * v532;
-        let v547 = v510 - v541 * v533;
-        let v548 = v528 * v512 + v529 * v513 + v530 * v514 + v531 * v515 + v532 * v516
-            + v533 * v517;
-        let v549 = v512 - v548 * v528;
-        let v550 = v513 - v548 * v529;
-        let v551 = v514 - v548 * v530;
-        let v552 = v515 - v548 * v531;
-        let v553 = v516 - v548 * v532;
-        let v554 = v517 - v548 * v533;
-        let v555 = v528 * v519 + v529 * v520 + v530 * v521 + v531 * v522 + v532 * v523
-            + v533 * v524;
-        let v556 = v519 - v555 * v528;
-        let v557 = v520 - v555 * v529;
-        let v558 = v521 - v555 * v530;
-        let v559 = v522 - v555 * v531;
-        let v560 = v523 - v555 * v532;
-        let v561 = v524 - v555 * v533;
-        let v562 = v535 * v535 + v536 * v536 + v537 * v537 + v538 * v538 + v539 * v539
-            + v540 * v540;
-        let v563 = v562.sqrt();
-        if !(v563 > bound) {
+        let v212 = T::ONE / v211;
+        let v213 = v176 * v212;
+        let v214 = v177 * v212;
+        let v215 = v178 * v212;
+        let v216 = v179 * v212;
+        let v217 = v180 * v212;
+        let v218 = v181 * v212;
+        let v219 = v213 * v183 + v214 * v184 + v215 * v185 + v216 * v186 + v217 * v187
+            + v218 * v188;
+        let v220 = v183 - v219 * v213;
+        let v221 = v184 - v219 * v214;
+        let v222 = v185 - v219 * v215;
+        let v223 = v186 - v219 * v216;
+        let v224 = v187 - v219 * v217;
+        let v225 = v188 - v219 * v218;
+        let v226 = v213 * v190 + v214 * v191 + v215 * v192 + v216 * v193 + v217 * v194
+            + v218 * v195;
+        let v227 = v190 - v226 * v213;
+        let v228 = v191 - v226 * v214;
+        let v229 = v192 - v226 * v215;
+        let v230 = v193 - v226 * v216;
+        let v231 = v194 - v226 * v217;
+        let v232 = v195 - v226 * v218;
+        let v233 = v213 * v197 + v214 * v198 + v215 * v199 + v216 * v200 + v217 * v201
+            + v218 * v202;
+        let v234 = v197 - v233 * v213;
+        let v235 = v198 - v233 * v214;
+        let v236 = v199 - v233 * v215;
+        let v237 = v200 - v233 * v216;
+        let v238 = v201 - v233 * v217;
+        let v239 = v202 - v233 * v218;
+        let v240 = v213 * v204 + v214 * v205 + v215 * v206 + v216 * v207 + v217 * v208
+            + v218 * v209;
+        let v241 = v204 - v240 * v213;
+        let v242 = v205 - v240 * v214;
+        let v243 = v206 - v240 * v215;
+        let v244 = v207 - v240 * v216;
+        let v245 = v208 - v240 * v217;
+        let v246 = v209 - v240 * v218;
+        let v247 = v220 * v220 + v221 * v221 + v222 * v222 + v223 * v223 + v224 * v224
+            + v225 * v225;
+        let v248 = v247.sqrt();
+        if !(v248 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 2,
-                magnitude: v563,
+                magnitude: v248,
             });
         }
-        let v564 = T::ONE / v563;
-        let v565 = v535 * v564;
-        let v566 = v536 * v564;
-        let v567 = v537 * v564;
-        let v568 = v538 * v564;
-        let v569 = v539 * v564;
-        let v570 = v540 * v564;
-        let v571 = v565 * v542 + v566 * v543 + v567 * v544 + v568 * v545 + v569 * v546
-            + v570 * v547;
-        let v572 = v542 - v571 * v565;
-        let v573 = v543 - v571 * v566;
-        let v574 = v544 - v571 * v567;
-        let v575 = v545 - v571 * v568;
-        let v576 = v546 - v571 * v569;
-        let v577 = v547 - v571 * v570;
-        let v578 = v565 * v549 + v566 * v550 + v567 * v551 + v568 * v552 + v569 * v553
-            + v570 * v554;
-        let v579 = v549 - v578 * v565;
-        let v580 = v550 - v578 * v566;
-        let v581 = v551 - v578 * v567;
-        let v582 = v552 - v578 * v568;
-        let v583 = v553 - v578 * v569;
-        let v584 = v554 - v578 * v570;
-        let v585 = v565 * v556 + v566 * v557 + v567 * v558 + v568 * v559 + v569 * v560
-            + v570 * v561;
-        let v586 = v556 - v585 * v565;
-        let v587 = v557 - v585 * v566;
-        let v588 = v558 - v585 * v567;
-        let v589 = v559 - v585 * v568;
-        let v590 = v560 - v585 * v569;
-        let v591 = v561 - v585 * v570;
-        let v592 = v572 * v572 + v573 * v573 + v574 * v574 + v575 * v575 + v576 * v576
-            + v577 * v577;
-        let v593 = v592.sqrt();
-        if !(v593 > bound) {
+        let v249 = T::ONE / v248;
+        let v250 = v220 * v249;
+        let v251 = v221 * v249;
+        let v252 = v222 * v249;
+        let v253 = v223 * v249;
+        let v254 = v224 * v249;
+        let v255 = v225 * v249;
+        let v256 = v250 * v227 + v251 * v228 + v252 * v229 + v253 * v230 + v254 * v231
+            + v255 * v232;
+        let v257 = v227 - v256 * v250;
+        let v258 = v228 - v256 * v251;
+        let v259 = v229 - v256 * v252;
+        let v260 = v230 - v256 * v253;
+        let v261 = v231 - v256 * v254;
+        let v262 = v232 - v256 * v255;
+        let v263 = v250 * v234 + v251 * v235 + v252 * v236 + v253 * v237 + v254 * v238
+            + v255 * v239;
+        let v264 = v234 - v263 * v250;
+        let v265 = v235 - v263 * v251;
+        let v266 = v236 - v263 * v252;
+        let v267 = v237 - v263 * v253;
+        let v268 = v238 - v263 * v254;
+        let v269 = v239 - v263 * v255;
+        let v270 = v250 * v241 + v251 * v242 + v252 * v243 + v253 * v244 + v254 * v245
+            + v255 * v246;
+        let v271 = v241 - v270 * v250;
+        let v272 = v242 - v270 * v251;
+        let v273 = v243 - v270 * v252;
+        let v274 = v244 - v270 * v253;
+        let v275 = v245 - v270 * v254;
+        let v276 = v246 - v270 * v255;
+        let v277 = v257 * v257 + v258 * v258 + v259 * v259 + v260 * v260 + v261 * v261
+            + v262 * v262;
+        let v278 = v277.sqrt();
+        if !(v278 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 2,
-                magnitude: v593,
+                magnitude: v278,
             });
         }
-        let v594 = T::ONE / v593;
-        let v595 = v572 * v594;
-        let v596 = v573 * v594;
-        let v597 = v574 * v594;
-        let v598 = v575 * v594;
-        let v599 = v576 * v594;
-        let v600 = v577 * v594;
-        let v601 = v595 * v579 + v596 * v580 + v597 * v581 + v598 * v582 + v599 * v583
-            + v600 * v584;
-        let v602 = v579 - v601 * v595;
-        let v603 = v580 - v601 * v596;
-        let v604 = v581 - v601 * v597;
-        let v605 = v582 - v601 * v598;
-        let v606 = v583 - v601 * v599;
-        let v607 = v584 - v601 * v600;
-        let v608 = v595 * v586 + v596 * v587 + v597 * v588 + v598 * v589 + v599 * v590
-            + v600 * v591;
-        let v609 = v586 - v608 * v595;
-        let v610 = v587 - v608 * v596;
-        let v611 = v588 - v608 * v597;
-        let v612 = v589 - v608 * v598;
-        let v613 = v590 - v608 * v599;
-        let v614 = v591 - v608 * v600;
-        let v615 = v602 * v602 + v603 * v603 + v604 * v604 + v605 * v605 + v606 * v606
-            + v607 * v607;
-        let v616 = v615.sqrt();
-        if !(v616 > bound) {
+        let v279 = T::ONE / v278;
+        let v280 = v257 * v279;
+        let v281 = v258 * v279;
+        let v282 = v259 * v279;
+        let v283 = v260 * v279;
+        let v284 = v261 * v279;
+        let v285 = v262 * v279;
+        let v286 = v280 * v264 + v281 * v265 + v282 * v266 + v283 * v267 + v284 * v268
+            + v285 * v269;
+        let v287 = v264 - v286 * v280;
+        let v288 = v265 - v286 * v281;
+        let v289 = v266 - v286 * v282;
+        let v290 = v267 - v286 * v283;
+        let v291 = v268 - v286 * v284;
+        let v292 = v269 - v286 * v285;
+        let v293 = v280 * v271 + v281 * v272 + v282 * v273 + v283 * v274 + v284 * v275
+            + v285 * v276;
+        let v294 = v271 - v293 * v280;
+        let v295 = v272 - v293 * v281;
+        let v296 = v273 - v293 * v282;
+        let v297 = v274 - v293 * v283;
+        let v298 = v275 - v293 * v284;
+        let v299 = v276 - v293 * v285;
+        let v300 = v287 * v287 + v288 * v288 + v289 * v289 + v290 * v290 + v291 * v291
+            + v292 * v292;
+        let v301 = v300.sqrt();
+        if !(v301 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 2,
-                magnitude: v616,
+                magnitude: v301,
             });
         }
-        let v617 = T::ONE / v616;
-        let v618 = v602 * v617;
-        let v619 = v603 * v617;
-        let v620 = v604 * v617;
-        let v621 = v605 * v617;
-        let v622 = v606 * v617;
-        let v623 = v607 * v617;
-        let v624 = v618 * v609 + v619 * v610 + v620 * v611 + v621 * v612 + v622 * v613
-            + v623 * v614;
-        let v625 = v624 * v617;
-        let v626 = (v608 - v601 * v625) * v594;
-        let v627 = (v585 - v571 * v626 - v578 * v625) * v564;
-        let v628 = (v555 - v534 * v627 - v541 * v626 - v548 * v625) * v527;
-        let v629 = (v518 - v490 * v628 - v497 * v627 - v504 * v626 - v511 * v625) * v483;
-        let v630 = -(c[12] + jcp[12][1] * x[1][0] + jcp[12][2] * x[2][0]
+        let v302 = T::ONE / v301;
+        let v303 = v287 * v302;
+        let v304 = v288 * v302;
+        let v305 = v289 * v302;
+        let v306 = v290 * v302;
+        let v307 = v291 * v302;
+        let v308 = v292 * v302;
+        let v309 = v303 * v294 + v304 * v295 + v305 * v296 + v306 * v297 + v307 * v298
+            + v308 * v299;
+        let v310 = v309 * v302;
+        let v311 = (v293 - v286 * v310) * v279;
+        let v312 = (v270 - v256 * v311 - v263 * v310) * v249;
+        let v313 = (v240 - v219 * v312 - v226 * v311 - v233 * v310) * v212;
+        let v314 = (v203 - v175 * v313 - v182 * v312 - v189 * v311 - v196 * v310) * v168;
+        let v315 = -(c[12] + jcp[12][1] * x[1][0] + jcp[12][2] * x[2][0]
             + jcp[12][3] * x[3][0] + jcp[12][4] * x[4][0]);
-        let v631 = -(c[13] + jcp[13][0] * x[0][0] + jcp[13][1] * x[1][0]
+        let v316 = -(c[13] + jcp[13][0] * x[0][0] + jcp[13][1] * x[1][0]
             + jcp[13][2] * x[2][0] + jcp[13][3] * x[3][0] + jcp[13][4] * x[4][0]);
-        let v632 = -(c[14] + jcp[14][0] * x[0][0] + jcp[14][1] * x[1][0]
+        let v317 = -(c[14] + jcp[14][0] * x[0][0] + jcp[14][1] * x[1][0]
             + jcp[14][2] * x[2][0] + jcp[14][3] * x[3][0] + jcp[14][4] * x[4][0]);
-        let v633 = -(c[15] + jcp[15][0] * x[0][0] + jcp[15][2] * x[2][0]
+        let v318 = -(c[15] + jcp[15][0] * x[0][0] + jcp[15][2] * x[2][0]
             + jcp[15][3] * x[3][0] + jcp[15][4] * x[4][0]);
-        let v634 = -(c[16] + jcp[16][1] * x[1][0] + jcp[16][2] * x[2][0]
+        let v319 = -(c[16] + jcp[16][1] * x[1][0] + jcp[16][2] * x[2][0]
             + jcp[16][3] * x[3][0] + jcp[16][4] * x[4][0]);
-        let v635 = -(c[17] + jcp[17][1] * x[1][0] + jcp[17][2] * x[2][0]
+        let v320 = -(c[17] + jcp[17][1] * x[1][0] + jcp[17][2] * x[2][0]
             + jcp[17][3] * x[3][0] + jcp[17][4] * x[4][0]);
         let bound = T::from_f64(6.0) * T::EPSILON
             * (T::ZERO
@@ -12298,216 +12308,216 @@ pub mod stewart_gough_6ups {
                 .max(jcp[17][18].abs())
                 .max(jcp[17][16].abs())
                 .max(jcp[17][19].abs()));
-        let v636 = jcp[12][17] * jcp[12][17] + jcp[13][17] * jcp[13][17]
+        let v321 = jcp[12][17] * jcp[12][17] + jcp[13][17] * jcp[13][17]
             + jcp[14][17] * jcp[14][17] + jcp[15][17] * jcp[15][17]
             + jcp[16][17] * jcp[16][17] + jcp[17][17] * jcp[17][17];
-        let v637 = v636.sqrt();
-        if !(v637 > bound) {
+        let v322 = v321.sqrt();
+        if !(v322 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 3,
-                magnitude: v637,
+                magnitude: v322,
             });
         }
-        let v638 = T::ONE / v637;
-        let v639 = jcp[12][17] * v638;
-        let v640 = jcp[13][17] * v638;
-        let v641 = jcp[14][17] * v638;
-        let v642 = jcp[15][17] * v638;
-        let v643 = jcp[16][17] * v638;
-        let v644 = jcp[17][17] * v638;
-        let v645 = v639 * jcp[12][18] + v640 * jcp[13][18] + v641 * jcp[14][18]
-            + v642 * jcp[15][18] + v643 * jcp[16][18] + v644 * jcp[17][18];
-        let v646 = jcp[12][18] - v645 * v639;
-        let v647 = jcp[13][18] - v645 * v640;
-        let v648 = jcp[14][18] - v645 * v641;
-        let v649 = jcp[15][18] - v645 * v642;
-        let v650 = jcp[16][18] - v645 * v643;
-        let v651 = jcp[17][18] - v645 * v644;
-        let v652 = v640 * jcp[13][15] + v641 * jcp[14][15] + v642 * jcp[15][15];
-        let v653 = -(v652 * v639);
-        let v654 = jcp[13][15] - v652 * v640;
-        let v655 = jcp[14][15] - v652 * v641;
-        let v656 = jcp[15][15] - v652 * v642;
-        let v657 = -(v652 * v643);
-        let v658 = -(v652 * v644);
-        let v659 = v639 * jcp[12][16] + v640 * jcp[13][16] + v641 * jcp[14][16]
-            + v643 * jcp[16][16] + v644 * jcp[17][16];
-        let v660 = jcp[12][16] - v659 * v639;
-        let v661 = jcp[13][16] - v659 * v640;
-        let v662 = jcp[14][16] - v659 * v641;
-        let v663 = -(v659 * v642);
-        let v664 = jcp[16][16] - v659 * v643;
-        let v665 = jcp[17][16] - v659 * v644;
-        let v666 = v639 * jcp[12][19] + v640 * jcp[13][19] + v641 * jcp[14][19]
-            + v642 * jcp[15][19] + v643 * jcp[16][19] + v644 * jcp[17][19];
-        let v667 = jcp[12][19] - v666 * v639;
-        let v668 = jcp[13][19] - v666 * v640;
-        let v669 = jcp[14][19] - v666 * v641;
-        let v670 = jcp[15][19] - v666 * v642;
-        let v671 = jcp[16][19] - v666 * v643;
-        let v672 = jcp[17][19] - v666 * v644;
-        let v673 = v639 * v630 + v640 * v631 + v641 * v632 + v642 * v633 + v643 * v634
-            + v644 * v635;
-        let v674 = v630 - v673 * v639;
-        let v675 = v631 - v673 * v640;
-        let v676 = v632 - v673 * v641;
-        let v677 = v633 - v673 * v642;
-        let v678 = v634 - v673 * v643;
-        let v679 = v635 - v673 * v644;
-        let v680 = v646 * v646 + v647 * v647 + v648 * v648 + v649 * v649 + v650 * v650
-            + v651 * v651;
-        let v681 = v680.sqrt();
-        if !(v681 > bound) {
+        let v323 = T::ONE / v322;
+        let v324 = jcp[12][17] * v323;
+        let v325 = jcp[13][17] * v323;
+        let v326 = jcp[14][17] * v323;
+        let v327 = jcp[15][17] * v323;
+        let v328 = jcp[16][17] * v323;
+        let v329 = jcp[17][17] * v323;
+        let v330 = v324 * jcp[12][18] + v325 * jcp[13][18] + v326 * jcp[14][18]
+            + v327 * jcp[15][18] + v328 * jcp[16][18] + v329 * jcp[17][18];
+        let v331 = jcp[12][18] - v330 * v324;
+        let v332 = jcp[13][18] - v330 * v325;
+        let v333 = jcp[14][18] - v330 * v326;
+        let v334 = jcp[15][18] - v330 * v327;
+        let v335 = jcp[16][18] - v330 * v328;
+        let v336 = jcp[17][18] - v330 * v329;
+        let v337 = v325 * jcp[13][15] + v326 * jcp[14][15] + v327 * jcp[15][15];
+        let v338 = -(v337 * v324);
+        let v339 = jcp[13][15] - v337 * v325;
+        let v340 = jcp[14][15] - v337 * v326;
+        let v341 = jcp[15][15] - v337 * v327;
+        let v342 = -(v337 * v328);
+        let v343 = -(v337 * v329);
+        let v344 = v324 * jcp[12][16] + v325 * jcp[13][16] + v326 * jcp[14][16]
+            + v328 * jcp[16][16] + v329 * jcp[17][16];
+        let v345 = jcp[12][16] - v344 * v324;
+        let v346 = jcp[13][16] - v344 * v325;
+        let v347 = jcp[14][16] - v344 * v326;
+        let v348 = -(v344 * v327);
+        let v349 = jcp[16][16] - v344 * v328;
+        let v350 = jcp[17][16] - v344 * v329;
+        let v351 = v324 * jcp[12][19] + v325 * jcp[13][19] + v326 * jcp[14][19]
+            + v327 * jcp[15][19] + v328 * jcp[16][19] + v329 * jcp[17][19];
+        let v352 = jcp[12][19] - v351 * v324;
+        let v353 = jcp[13][19] - v351 * v325;
+        let v354 = jcp[14][19] - v351 * v326;
+        let v355 = jcp[15][19] - v351 * v327;
+        let v356 = jcp[16][19] - v351 * v328;
+        let v357 = jcp[17][19] - v351 * v329;
+        let v358 = v324 * v315 + v325 * v316 + v326 * v317 + v327 * v318 + v328 * v319
+            + v329 * v320;
+        let v359 = v315 - v358 * v324;
+        let v360 = v316 - v358 * v325;
+        let v361 = v317 - v358 * v326;
+        let v362 = v318 - v358 * v327;
+        let v363 = v319 - v358 * v328;
+        let v364 = v320 - v358 * v329;
+        let v365 = v331 * v331 + v332 * v332 + v333 * v333 + v334 * v334 + v335 * v335
+            + v336 * v336;
+        let v366 = v365.sqrt();
+        if !(v366 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 3,
-                magnitude: v681,
+                magnitude: v366,
             });
         }
-        let v682 = T::ONE / v681;
-        let v683 = v646 * v682;
-        let v684 = v647 * v682;
-        let v685 = v648 * v682;
-        let v686 = v649 * v682;
-        let v687 = v650 * v682;
-        let v688 = v651 * v682;
-        let v689 = v683 * v653 + v684 * v654 + v685 * v655 + v686 * v656 + v687 * v657
-            + v688 * v658;
-        let v690 = v653 - v689 * v683;
-        let v691 = v654 - v689 * v684;
-        let v692 = v655 - v689 * v685;
-        let v693 = v656 - v689 * v686;
-        let v694 = v657 - v689 * v687;
-        let v695 = v658 - v689 * v688;
-        let v696 = v683 * v660 + v684 * v661 + v685 * v662 + v686 * v663 + v687 * v664
-            + v688 * v665;
-        let v697 = v660 - v696 * v683;
-        let v698 = v661 - v696 * v684;
-        let v699 = v662 - v696 * v685;
-        let v700 = v663 - v696 * v686;
-        let v701 = v664 - v696 * v687;
-        let v702 = v665 - v696 * v688;
-        let v703 = v683 * v667 + v684 * v668 + v685 * v669 + v686 * v670 + v687 * v671
-            + v688 * v672;
-        let v704 = v667 - v703 * v683;
-        let v705 = v668 - v703 * v684;
-        let v706 = v669 - v703 * v685;
-        let v707 = v670 - v703 * v686;
-        let v708 = v671 - v703 * v687;
-        let v709 = v672 - v703 * v688;
-        let v710 = v683 * v674 + v684 * v675 + v685 * v676 + v686 * v677 + v687 * v678
-            + v688 * v679;
-        let v711 = v674 - v710 * v683;
-        let v712 = v675 - v710 * v684;
-        let v713 = v676 - v710 * v685;
-        let v714 = v677 - v710 * v686;
-        let v715 = v678 - v710 * v687;
-        let v716 = v679 - v710 * v688;
-        let v717 = v690 * v690 + v691 * v691 + v692 * v692 + v693 * v693 + v694 * v694
-            + v695 * v695;
-        let v718 = v717.sqrt();
-        if !(v718 > bound) {
+        let v367 = T::ONE / v366;
+        let v368 = v331 * v367;
+        let v369 = v332 * v367;
+        let v370 = v333 * v367;
+        let v371 = v334 * v367;
+        let v372 = v335 * v367;
+        let v373 = v336 * v367;
+        let v374 = v368 * v338 + v369 * v339 + v370 * v340 + v371 * v341 + v372 * v342
+            + v373 * v343;
+        let v375 = v338 - v374 * v368;
+        let v376 = v339 - v374 * v369;
+        let v377 = v340 - v374 * v370;
+        let v378 = v341 - v374 * v371;
+        let v379 = v342 - v374 * v372;
+        let v380 = v343 - v374 * v373;
+        let v381 = v368 * v345 + v369 * v346 + v370 * v347 + v371 * v348 + v372 * v349
+            + v373 * v350;
+        let v382 = v345 - v381 * v368;
+        let v383 = v346 - v381 * v369;
+        let v384 = v347 - v381 * v370;
+        let v385 = v348 - v381 * v371;
+        let v386 = v349 - v381 * v372;
+        let v387 = v350 - v381 * v373;
+        let v388 = v368 * v352 + v369 * v353 + v370 * v354 + v371 * v355 + v372 * v356
+            + v373 * v357;
+        let v389 = v352 - v388 * v368;
+        let v390 = v353 - v388 * v369;
+        let v391 = v354 - v388 * v370;
+        let v392 = v355 - v388 * v371;
+        let v393 = v356 - v388 * v372;
+        let v394 = v357 - v388 * v373;
+        let v395 = v368 * v359 + v369 * v360 + v370 * v361 + v371 * v362 + v372 * v363
+            + v373 * v364;
+        let v396 = v359 - v395 * v368;
+        let v397 = v360 - v395 * v369;
+        let v398 = v361 - v395 * v370;
+        let v399 = v362 - v395 * v371;
+        let v400 = v363 - v395 * v372;
+        let v401 = v364 - v395 * v373;
+        let v402 = v375 * v375 + v376 * v376 + v377 * v377 + v378 * v378 + v379 * v379
+            + v380 * v380;
+        let v403 = v402.sqrt();
+        if !(v403 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 3,
-                magnitude: v718,
+                magnitude: v403,
             });
         }
-        let v719 = T::ONE / v718;
-        let v720 = v690 * v719;
-        let v721 = v691 * v719;
-        let v722 = v692 * v719;
-        let v723 = v693 * v719;
-        let v724 = v694 * v719;
-        let v725 = v695 * v719;
-        let v726 = v720 * v697 + v721 * v698 + v722 * v699 + v723 * v700 + v724 * v701
-            + v725 * v702;
-        let v727 = v697 - v726 * v720;
-        let v728 = v698 - v726 * v721;
-        let v729 = v699 - v726 * v722;
-        let v730 = v700 - v726 * v723;
-        let v731 = v701 - v726 * v724;
-        let v732 = v702 - v726 * v725;
-        let v733 = v720 * v704 + v721 * v705 + v722 * v706 + v723 * v707 + v724 * v708
-            + v725 * v709;
-        let v734 = v704 - v733 * v720;
-        let v735 = v705 - v733 * v721;
-        let v736 = v706 - v733 * v722;
-        let v737 = v707 - v733 * v723;
-        let v738 = v708 - v733 * v724;
-        let v739 = v709 - v733 * v725;
-        let v740 = v720 * v711 + v721 * v712 + v722 * v713 + v723 * v714 + v724 * v715
-            + v725 * v716;
-        let v741 = v711 - v740 * v720;
-        let v742 = v712 - v740 * v721;
-        let v743 = v713 - v740 * v722;
-        let v744 = v714 - v740 * v723;
-        let v745 = v715 - v740 * v724;
-        let v746 = v716 - v740 * v725;
-        let v747 = v727 * v727 + v728 * v728 + v729 * v729 + v730 * v730 + v731 * v731
-            + v732 * v732;
-        let v748 = v747.sqrt();
-        if !(v748 > bound) {
+        let v404 = T::ONE / v403;
+        let v405 = v375 * v404;
+        let v406 = v376 * v404;
+        let v407 = v377 * v404;
+        let v408 = v378 * v404;
+        let v409 = v379 * v404;
+        let v410 = v380 * v404;
+        let v411 = v405 * v382 + v406 * v383 + v407 * v384 + v408 * v385 + v409 * v386
+            + v410 * v387;
+        let v412 = v382 - v411 * v405;
+        let v413 = v383 - v411 * v406;
+        let v414 = v384 - v411 * v407;
+        let v415 = v385 - v411 * v408;
+        let v416 = v386 - v411 * v409;
+        let v417 = v387 - v411 * v410;
+        let v418 = v405 * v389 + v406 * v390 + v407 * v391 + v408 * v392 + v409 * v393
+            + v410 * v394;
+        let v419 = v389 - v418 * v405;
+        let v420 = v390 - v418 * v406;
+        let v421 = v391 - v418 * v407;
+        let v422 = v392 - v418 * v408;
+        let v423 = v393 - v418 * v409;
+        let v424 = v394 - v418 * v410;
+        let v425 = v405 * v396 + v406 * v397 + v407 * v398 + v408 * v399 + v409 * v400
+            + v410 * v401;
+        let v426 = v396 - v425 * v405;
+        let v427 = v397 - v425 * v406;
+        let v428 = v398 - v425 * v407;
+        let v429 = v399 - v425 * v408;
+        let v430 = v400 - v425 * v409;
+        let v431 = v401 - v425 * v410;
+        let v432 = v412 * v412 + v413 * v413 + v414 * v414 + v415 * v415 + v416 * v416
+            + v417 * v417;
+        let v433 = v432.sqrt();
+        if !(v433 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 3,
-                magnitude: v748,
+                magnitude: v433,
             });
         }
-        let v749 = T::ONE / v748;
-        let v750 = v727 * v749;
-        let v751 = v728 * v749;
-        let v752 = v729 * v749;
-        let v753 = v730 * v749;
-        let v754 = v731 * v749;
-        let v755 = v732 * v749;
-        let v756 = v750 * v734 + v751 * v735 + v752 * v736 + v753 * v737 + v754 * v738
-            + v755 * v739;
-        let v757 = v734 - v756 * v750;
-        let v758 = v735 - v756 * v751;
-        let v759 = v736 - v756 * v752;
-        let v760 = v737 - v756 * v753;
-        let v761 = v738 - v756 * v754;
-        let v762 = v739 - v756 * v755;
-        let v763 = v750 * v741 + v751 * v742 + v752 * v743 + v753 * v744 + v754 * v745
-            + v755 * v746;
-        let v764 = v741 - v763 * v750;
-        let v765 = v742 - v763 * v751;
-        let v766 = v743 - v763 * v752;
-        let v767 = v744 - v763 * v753;
-        let v768 = v745 - v763 * v754;
-        let v769 = v746 - v763 * v755;
-        let v770 = v757 * v757 + v758 * v758 + v759 * v759 + v760 * v760 + v761 * v761
-            + v762 * v762;
-        let v771 = v770.sqrt();
-        if !(v771 > bound) {
+        let v434 = T::ONE / v433;
+        let v435 = v412 * v434;
+        let v436 = v413 * v434;
+        let v437 = v414 * v434;
+        let v438 = v415 * v434;
+        let v439 = v416 * v434;
+        let v440 = v417 * v434;
+        let v441 = v435 * v419 + v436 * v420 + v437 * v421 + v438 * v422 + v439 * v423
+            + v440 * v424;
+        let v442 = v419 - v441 * v435;
+        let v443 = v420 - v441 * v436;
+        let v444 = v421 - v441 * v437;
+        let v445 = v422 - v441 * v438;
+        let v446 = v423 - v441 * v439;
+        let v447 = v424 - v441 * v440;
+        let v448 = v435 * v426 + v436 * v427 + v437 * v428 + v438 * v429 + v439 * v430
+            + v440 * v431;
+        let v449 = v426 - v448 * v435;
+        let v450 = v427 - v448 * v436;
+        let v451 = v428 - v448 * v437;
+        let v452 = v429 - v448 * v438;
+        let v453 = v430 - v448 * v439;
+        let v454 = v431 - v448 * v440;
+        let v455 = v442 * v442 + v443 * v443 + v444 * v444 + v445 * v445 + v446 * v446
+            + v447 * v447;
+        let v456 = v455.sqrt();
+        if !(v456 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 3,
-                magnitude: v771,
+                magnitude: v456,
             });
         }
-        let v772 = T::ONE / v771;
-        let v773 = v757 * v772;
-        let v774 = v758 * v772;
-        let v775 = v759 * v772;
-        let v776 = v760 * v772;
-        let v777 = v761 * v772;
-        let v778 = v762 * v772;
-        let v779 = v773 * v764 + v774 * v765 + v775 * v766 + v776 * v767 + v777 * v768
-            + v778 * v769;
-        let v780 = v779 * v772;
-        let v781 = (v763 - v756 * v780) * v749;
-        let v782 = (v740 - v726 * v781 - v733 * v780) * v719;
-        let v783 = (v710 - v689 * v782 - v696 * v781 - v703 * v780) * v682;
-        let v784 = (v673 - v645 * v783 - v652 * v782 - v659 * v781 - v666 * v780) * v638;
-        let v785 = -(c[18] + jcp[18][1] * x[1][0] + jcp[18][2] * x[2][0]
+        let v457 = T::ONE / v456;
+        let v458 = v442 * v457;
+        let v459 = v443 * v457;
+        let v460 = v444 * v457;
+        let v461 = v445 * v457;
+        let v462 = v446 * v457;
+        let v463 = v447 * v457;
+        let v464 = v458 * v449 + v459 * v450 + v460 * v451 + v461 * v452 + v462 * v453
+            + v463 * v454;
+        let v465 = v464 * v457;
+        let v466 = (v448 - v441 * v465) * v434;
+        let v467 = (v425 - v411 * v466 - v418 * v465) * v404;
+        let v468 = (v395 - v374 * v467 - v381 * v466 - v388 * v465) * v367;
+        let v469 = (v358 - v330 * v468 - v337 * v467 - v344 * v466 - v351 * v465) * v323;
+        let v470 = -(c[18] + jcp[18][1] * x[1][0] + jcp[18][2] * x[2][0]
             + jcp[18][3] * x[3][0] + jcp[18][4] * x[4][0]);
-        let v786 = -(c[19] + jcp[19][0] * x[0][0] + jcp[19][1] * x[1][0]
+        let v471 = -(c[19] + jcp[19][0] * x[0][0] + jcp[19][1] * x[1][0]
             + jcp[19][2] * x[2][0] + jcp[19][3] * x[3][0] + jcp[19][4] * x[4][0]);
-        let v787 = -(c[20] + jcp[20][0] * x[0][0] + jcp[20][1] * x[1][0]
+        let v472 = -(c[20] + jcp[20][0] * x[0][0] + jcp[20][1] * x[1][0]
             + jcp[20][2] * x[2][0] + jcp[20][3] * x[3][0] + jcp[20][4] * x[4][0]);
-        let v788 = -(c[21] + jcp[21][0] * x[0][0] + jcp[21][2] * x[2][0]
+        let v473 = -(c[21] + jcp[21][0] * x[0][0] + jcp[21][2] * x[2][0]
             + jcp[21][3] * x[3][0] + jcp[21][4] * x[4][0]);
-        let v789 = -(c[22] + jcp[22][1] * x[1][0] + jcp[22][2] * x[2][0]
+        let v474 = -(c[22] + jcp[22][1] * x[1][0] + jcp[22][2] * x[2][0]
             + jcp[22][3] * x[3][0] + jcp[22][4] * x[4][0]);
-        let v790 = -(c[23] + jcp[23][1] * x[1][0] + jcp[23][2] * x[2][0]
+        let v475 = -(c[23] + jcp[23][1] * x[1][0] + jcp[23][2] * x[2][0]
             + jcp[23][3] * x[3][0] + jcp[23][4] * x[4][0]);
         let bound = T::from_f64(6.0) * T::EPSILON
             * (T::ZERO
@@ -12537,216 +12547,216 @@ pub mod stewart_gough_6ups {
                 .max(jcp[23][23].abs())
                 .max(jcp[23][21].abs())
                 .max(jcp[23][24].abs()));
-        let v791 = jcp[18][22] * jcp[18][22] + jcp[19][22] * jcp[19][22]
+        let v476 = jcp[18][22] * jcp[18][22] + jcp[19][22] * jcp[19][22]
             + jcp[20][22] * jcp[20][22] + jcp[21][22] * jcp[21][22]
             + jcp[22][22] * jcp[22][22] + jcp[23][22] * jcp[23][22];
-        let v792 = v791.sqrt();
-        if !(v792 > bound) {
+        let v477 = v476.sqrt();
+        if !(v477 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 4,
-                magnitude: v792,
+                magnitude: v477,
             });
         }
-        let v793 = T::ONE / v792;
-        let v794 = jcp[18][22] * v793;
-        let v795 = jcp[19][22] * v793;
-        let v796 = jcp[20][22] * v793;
-        let v797 = jcp[21][22] * v793;
-        let v798 = jcp[22][22] * v793;
-        let v799 = jcp[23][22] * v793;
-        let v800 = v794 * jcp[18][23] + v795 * jcp[19][23] + v796 * jcp[20][23]
-            + v797 * jcp[21][23] + v798 * jcp[22][23] + v799 * jcp[23][23];
-        let v801 = jcp[18][23] - v800 * v794;
-        let v802 = jcp[19][23] - v800 * v795;
-        let v803 = jcp[20][23] - v800 * v796;
-        let v804 = jcp[21][23] - v800 * v797;
-        let v805 = jcp[22][23] - v800 * v798;
-        let v806 = jcp[23][23] - v800 * v799;
-        let v807 = v795 * jcp[19][20] + v796 * jcp[20][20] + v797 * jcp[21][20];
-        let v808 = -(v807 * v794);
-        let v809 = jcp[19][20] - v807 * v795;
-        let v810 = jcp[20][20] - v807 * v796;
-        let v811 = jcp[21][20] - v807 * v797;
-        let v812 = -(v807 * v798);
-        let v813 = -(v807 * v799);
-        let v814 = v794 * jcp[18][21] + v795 * jcp[19][21] + v796 * jcp[20][21]
-            + v798 * jcp[22][21] + v799 * jcp[23][21];
-        let v815 = jcp[18][21] - v814 * v794;
-        let v816 = jcp[19][21] - v814 * v795;
-        let v817 = jcp[20][21] - v814 * v796;
-        let v818 = -(v814 * v797);
-        let v819 = jcp[22][21] - v814 * v798;
-        let v820 = jcp[23][21] - v814 * v799;
-        let v821 = v794 * jcp[18][24] + v795 * jcp[19][24] + v796 * jcp[20][24]
-            + v797 * jcp[21][24] + v798 * jcp[22][24] + v799 * jcp[23][24];
-        let v822 = jcp[18][24] - v821 * v794;
-        let v823 = jcp[19][24] - v821 * v795;
-        let v824 = jcp[20][24] - v821 * v796;
-        let v825 = jcp[21][24] - v821 * v797;
-        let v826 = jcp[22][24] - v821 * v798;
-        let v827 = jcp[23][24] - v821 * v799;
-        let v828 = v794 * v785 + v795 * v786 + v796 * v787 + v797 * v788 + v798 * v789
-            + v799 * v790;
-        let v829 = v785 - v828 * v794;
-        let v830 = v786 - v828 * v795;
-        let v831 = v787 - v828 * v796;
-        let v832 = v788 - v828 * v797;
-        let v833 = v789 - v828 * v798;
-        let v834 = v790 - v828 * v799;
-        let v835 = v801 * v801 + v802 * v802 + v803 * v803 + v804 * v804 + v805 * v805
-            + v806 * v806;
-        let v836 = v835.sqrt();
-        if !(v836 > bound) {
+        let v478 = T::ONE / v477;
+        let v479 = jcp[18][22] * v478;
+        let v480 = jcp[19][22] * v478;
+        let v481 = jcp[20][22] * v478;
+        let v482 = jcp[21][22] * v478;
+        let v483 = jcp[22][22] * v478;
+        let v484 = jcp[23][22] * v478;
+        let v485 = v479 * jcp[18][23] + v480 * jcp[19][23] + v481 * jcp[20][23]
+            + v482 * jcp[21][23] + v483 * jcp[22][23] + v484 * jcp[23][23];
+        let v486 = jcp[18][23] - v485 * v479;
+        let v487 = jcp[19][23] - v485 * v480;
+        let v488 = jcp[20][23] - v485 * v481;
+        let v489 = jcp[21][23] - v485 * v482;
+        let v490 = jcp[22][23] - v485 * v483;
+        let v491 = jcp[23][23] - v485 * v484;
+        let v492 = v480 * jcp[19][20] + v481 * jcp[20][20] + v482 * jcp[21][20];
+        let v493 = -(v492 * v479);
+        let v494 = jcp[19][20] - v492 * v480;
+        let v495 = jcp[20][20] - v492 * v481;
+        let v496 = jcp[21][20] - v492 * v482;
+        let v497 = -(v492 * v483);
+        let v498 = -(v492 * v484);
+        let v499 = v479 * jcp[18][21] + v480 * jcp[19][21] + v481 * jcp[20][21]
+            + v483 * jcp[22][21] + v484 * jcp[23][21];
+        let v500 = jcp[18][21] - v499 * v479;
+        let v501 = jcp[19][21] - v499 * v480;
+        let v502 = jcp[20][21] - v499 * v481;
+        let v503 = -(v499 * v482);
+        let v504 = jcp[22][21] - v499 * v483;
+        let v505 = jcp[23][21] - v499 * v484;
+        let v506 = v479 * jcp[18][24] + v480 * jcp[19][24] + v481 * jcp[20][24]
+            + v482 * jcp[21][24] + v483 * jcp[22][24] + v484 * jcp[23][24];
+        let v507 = jcp[18][24] - v506 * v479;
+        let v508 = jcp[19][24] - v506 * v480;
+        let v509 = jcp[20][24] - v506 * v481;
+        let v510 = jcp[21][24] - v506 * v482;
+        let v511 = jcp[22][24] - v506 * v483;
+        let v512 = jcp[23][24] - v506 * v484;
+        let v513 = v479 * v470 + v480 * v471 + v481 * v472 + v482 * v473 + v483 * v474
+            + v484 * v475;
+        let v514 = v470 - v513 * v479;
+        let v515 = v471 - v513 * v480;
+        let v516 = v472 - v513 * v481;
+        let v517 = v473 - v513 * v482;
+        let v518 = v474 - v513 * v483;
+        let v519 = v475 - v513 * v484;
+        let v520 = v486 * v486 + v487 * v487 + v488 * v488 + v489 * v489 + v490 * v490
+            + v491 * v491;
+        let v521 = v520.sqrt();
+        if !(v521 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 4,
-                magnitude: v836,
+                magnitude: v521,
             });
         }
-        let v837 = T::ONE / v836;
-        let v838 = v801 * v837;
-        let v839 = v802 * v837;
-        let v840 = v803 * v837;
-        let v841 = v804 * v837;
-        let v842 = v805 * v837;
-        let v843 = v806 * v837;
-        let v844 = v838 * v808 + v839 * v809 + v840 * v810 + v841 * v811 + v842 * v812
-            + v843 * v813;
-        let v845 = v808 - v844 * v838;
-        let v846 = v809 - v844 * v839;
-        let v847 = v810 - v844 * v840;
-        let v848 = v811 - v844 * v841;
-        let v849 = v812 - v844 * v842;
-        let v850 = v813 - v844 * v843;
-        let v851 = v838 * v815 + v839 * v816 + v840 * v817 + v841 * v818 + v842 * v819
-            + v843 * v820;
-        let v852 = v815 - v851 * v838;
-        let v853 = v816 - v851 * v839;
-        let v854 = v817 - v851 * v840;
-        let v855 = v818 - v851 * v841;
-        let v856 = v819 - v851 * v842;
-        let v857 = v820 - v851 * v843;
-        let v858 = v838 * v822 + v839 * v823 + v840 * v824 + v841 * v825 + v842 * v826
-            + v843 * v827;
-        let v859 = v822 - v858 * v838;
-        let v860 = v823 - v858 * v839;
-        let v861 = v824 - v858 * v840;
-        let v862 = v825 - v858 * v841;
-        let v863 = v826 - v858 * v842;
-        let v864 = v827 - v858 * v843;
-        let v865 = v838 * v829 + v839 * v830 + v840 * v831 + v841 * v832 + v842 * v833
-            + v843 * v834;
-        let v866 = v829 - v865 * v838;
-        let v867 = v830 - v865 * v839;
-        let v868 = v831 - v865 * v840;
-        let v869 = v832 - v865 * v841;
-        let v870 = v833 - v865 * v842;
-        let v871 = v834 - v865 * v843;
-        let v872 = v845 * v845 + v846 * v846 + v847 * v847 + v848 * v848 + v849 * v849
-            + v850 * v850;
-        let v873 = v872.sqrt();
-        if !(v873 > bound) {
+        let v522 = T::ONE / v521;
+        let v523 = v486 * v522;
+        let v524 = v487 * v522;
+        let v525 = v488 * v522;
+        let v526 = v489 * v522;
+        let v527 = v490 * v522;
+        let v528 = v491 * v522;
+        let v529 = v523 * v493 + v524 * v494 + v525 * v495 + v526 * v496 + v527 * v497
+            + v528 * v498;
+        let v530 = v493 - v529 * v523;
+        let v531 = v494 - v529 * v524;
+        let v532 = v495 - v529 * v525;
+        let v533 = v496 - v529 * v526;
+        let v534 = v497 - v529 * v527;
+        let v535 = v498 - v529 * v528;
+        let v536 = v523 * v500 + v524 * v501 + v525 * v502 + v526 * v503 + v527 * v504
+            + v528 * v505;
+        let v537 = v500 - v536 * v523;
+        let v538 = v501 - v536 * v524;
+        let v539 = v502 - v536 * v525;
+        let v540 = v503 - v536 * v526;
+        let v541 = v504 - v536 * v527;
+        let v542 = v505 - v536 * v528;
+        let v543 = v523 * v507 + v524 * v508 + v525 * v509 + v526 * v510 + v527 * v511
+            + v528 * v512;
+        let v544 = v507 - v543 * v523;
+        let v545 = v508 - v543 * v524;
+        let v546 = v509 - v543 * v525;
+        let v547 = v510 - v543 * v526;
+        let v548 = v511 - v543 * v527;
+        let v549 = v512 - v543 * v528;
+        let v550 = v523 * v514 + v524 * v515 + v525 * v516 + v526 * v517 + v527 * v518
+            + v528 * v519;
+        let v551 = v514 - v550 * v523;
+        let v552 = v515 - v550 * v524;
+        let v553 = v516 - v550 * v525;
+        let v554 = v517 - v550 * v526;
+        let v555 = v518 - v550 * v527;
+        let v556 = v519 - v550 * v528;
+        let v557 = v530 * v530 + v531 * v531 + v532 * v532 + v533 * v533 + v534 * v534
+            + v535 * v535;
+        let v558 = v557.sqrt();
+        if !(v558 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 4,
-                magnitude: v873,
+                magnitude: v558,
             });
         }
-        let v874 = T::ONE / v873;
-        let v875 = v845 * v874;
-        let v876 = v846 * v874;
-        let v877 = v847 * v874;
-        let v878 = v848 * v874;
-        let v879 = v849 * v874;
-        let v880 = v850 * v874;
-        let v881 = v875 * v852 + v876 * v853 + v877 * v854 + v878 * v855 + v879 * v856
-            + v880 * v857;
-        let v882 = v852 - v881 * v875;
-        let v883 = v853 - v881 * v876;
-        let v884 = v854 - v881 * v877;
-        let v885 = v855 - v881 * v878;
-        let v886 = v856 - v881 * v879;
-        let v887 = v857 - v881 * v880;
-        let v888 = v875 * v859 + v876 * v860 + v877 * v861 + v878 * v862 + v879 * v863
-            + v880 * v864;
-        let v889 = v859 - v888 * v875;
-        let v890 = v860 - v888 * v876;
-        let v891 = v861 - v888 * v877;
-        let v892 = v862 - v888 * v878;
-        let v893 = v863 - v888 * v879;
-        let v894 = v864 - v888 * v880;
-        let v895 = v875 * v866 + v876 * v867 + v877 * v868 + v878 * v869 + v879 * v870
-            + v880 * v871;
-        let v896 = v866 - v895 * v875;
-        let v897 = v867 - v895 * v876;
-        let v898 = v868 - v895 * v877;
-        let v899 = v869 - v895 * v878;
-        let v900 = v870 - v895 * v879;
-        let v901 = v871 - v895 * v880;
-        let v902 = v882 * v882 + v883 * v883 + v884 * v884 + v885 * v885 + v886 * v886
-            + v887 * v887;
-        let v903 = v902.sqrt();
-        if !(v903 > bound) {
+        let v559 = T::ONE / v558;
+        let v560 = v530 * v559;
+        let v561 = v531 * v559;
+        let v562 = v532 * v559;
+        let v563 = v533 * v559;
+        let v564 = v534 * v559;
+        let v565 = v535 * v559;
+        let v566 = v560 * v537 + v561 * v538 + v562 * v539 + v563 * v540 + v564 * v541
+            + v565 * v542;
+        let v567 = v537 - v566 * v560;
+        let v568 = v538 - v566 * v561;
+        let v569 = v539 - v566 * v562;
+        let v570 = v540 - v566 * v563;
+        let v571 = v541 - v566 * v564;
+        let v572 = v542 - v566 * v565;
+        let v573 = v560 * v544 + v561 * v545 + v562 * v546 + v563 * v547 + v564 * v548
+            + v565 * v549;
+        let v574 = v544 - v573 * v560;
+        let v575 = v545 - v573 * v561;
+        let v576 = v546 - v573 * v562;
+        let v577 = v547 - v573 * v563;
+        let v578 = v548 - v573 * v564;
+        let v579 = v549 - v573 * v565;
+        let v580 = v560 * v551 + v561 * v552 + v562 * v553 + v563 * v554 + v564 * v555
+            + v565 * v556;
+        let v581 = v551 - v580 * v560;
+        let v582 = v552 - v580 * v561;
+        let v583 = v553 - v580 * v562;
+        let v584 = v554 - v580 * v563;
+        let v585 = v555 - v580 * v564;
+        let v586 = v556 - v580 * v565;
+        let v587 = v567 * v567 + v568 * v568 + v569 * v569 + v570 * v570 + v571 * v571
+            + v572 * v572;
+        let v588 = v587.sqrt();
+        if !(v588 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 4,
-                magnitude: v903,
+                magnitude: v588,
             });
         }
-        let v904 = T::ONE / v903;
-        let v905 = v882 * v904;
-        let v906 = v883 * v904;
-        let v907 = v884 * v904;
-        let v908 = v885 * v904;
-        let v909 = v886 * v904;
-        let v910 = v887 * v904;
-        let v911 = v905 * v889 + v906 * v890 + v907 * v891 + v908 * v892 + v909 * v893
-            + v910 * v894;
-        let v912 = v889 - v911 * v905;
-        let v913 = v890 - v911 * v906;
-        let v914 = v891 - v911 * v907;
-        let v915 = v892 - v911 * v908;
-        let v916 = v893 - v911 * v909;
-        let v917 = v894 - v911 * v910;
-        let v918 = v905 * v896 + v906 * v897 + v907 * v898 + v908 * v899 + v909 * v900
-            + v910 * v901;
-        let v919 = v896 - v918 * v905;
-        let v920 = v897 - v918 * v906;
-        let v921 = v898 - v918 * v907;
-        let v922 = v899 - v918 * v908;
-        let v923 = v900 - v918 * v909;
-        let v924 = v901 - v918 * v910;
-        let v925 = v912 * v912 + v913 * v913 + v914 * v914 + v915 * v915 + v916 * v916
-            + v917 * v917;
-        let v926 = v925.sqrt();
-        if !(v926 > bound) {
+        let v589 = T::ONE / v588;
+        let v590 = v567 * v589;
+        let v591 = v568 * v589;
+        let v592 = v569 * v589;
+        let v593 = v570 * v589;
+        let v594 = v571 * v589;
+        let v595 = v572 * v589;
+        let v596 = v590 * v574 + v591 * v575 + v592 * v576 + v593 * v577 + v594 * v578
+            + v595 * v579;
+        let v597 = v574 - v596 * v590;
+        let v598 = v575 - v596 * v591;
+        let v599 = v576 - v596 * v592;
+        let v600 = v577 - v596 * v593;
+        let v601 = v578 - v596 * v594;
+        let v602 = v579 - v596 * v595;
+        let v603 = v590 * v581 + v591 * v582 + v592 * v583 + v593 * v584 + v594 * v585
+            + v595 * v586;
+        let v604 = v581 - v603 * v590;
+        let v605 = v582 - v603 * v591;
+        let v606 = v583 - v603 * v592;
+        let v607 = v584 - v603 * v593;
+        let v608 = v585 - v603 * v594;
+        let v609 = v586 - v603 * v595;
+        let v610 = v597 * v597 + v598 * v598 + v599 * v599 + v600 * v600 + v601 * v601
+            + v602 * v602;
+        let v611 = v610.sqrt();
+        if !(v611 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 4,
-                magnitude: v926,
+                magnitude: v611,
             });
         }
-        let v927 = T::ONE / v926;
-        let v928 = v912 * v927;
-        let v929 = v913 * v927;
-        let v930 = v914 * v927;
-        let v931 = v915 * v927;
-        let v932 = v916 * v927;
-        let v933 = v917 * v927;
-        let v934 = v928 * v919 + v929 * v920 + v930 * v921 + v931 * v922 + v932 * v923
-            + v933 * v924;
-        let v935 = v934 * v927;
-        let v936 = (v918 - v911 * v935) * v904;
-        let v937 = (v895 - v881 * v936 - v888 * v935) * v874;
-        let v938 = (v865 - v844 * v937 - v851 * v936 - v858 * v935) * v837;
-        let v939 = (v828 - v800 * v938 - v807 * v937 - v814 * v936 - v821 * v935) * v793;
-        let v940 = -(c[24] + jcp[24][1] * x[1][0] + jcp[24][2] * x[2][0]
+        let v612 = T::ONE / v611;
+        let v613 = v597 * v612;
+        let v614 = v598 * v612;
+        let v615 = v599 * v612;
+        let v616 = v600 * v612;
+        let v617 = v601 * v612;
+        let v618 = v602 * v612;
+        let v619 = v613 * v604 + v614 * v605 + v615 * v606 + v616 * v607 + v617 * v608
+            + v618 * v609;
+        let v620 = v619 * v612;
+        let v621 = (v603 - v596 * v620) * v589;
+        let v622 = (v580 - v566 * v621 - v573 * v620) * v559;
+        let v623 = (v550 - v529 * v622 - v536 * v621 - v543 * v620) * v522;
+        let v624 = (v513 - v485 * v623 - v492 * v622 - v499 * v621 - v506 * v620) * v478;
+        let v625 = -(c[24] + jcp[24][1] * x[1][0] + jcp[24][2] * x[2][0]
             + jcp[24][3] * x[3][0] + jcp[24][4] * x[4][0]);
-        let v941 = -(c[25] + jcp[25][0] * x[0][0] + jcp[25][1] * x[1][0]
+        let v626 = -(c[25] + jcp[25][0] * x[0][0] + jcp[25][1] * x[1][0]
             + jcp[25][2] * x[2][0] + jcp[25][3] * x[3][0] + jcp[25][4] * x[4][0]);
-        let v942 = -(c[26] + jcp[26][0] * x[0][0] + jcp[26][1] * x[1][0]
+        let v627 = -(c[26] + jcp[26][0] * x[0][0] + jcp[26][1] * x[1][0]
             + jcp[26][2] * x[2][0] + jcp[26][3] * x[3][0] + jcp[26][4] * x[4][0]);
-        let v943 = -(c[27] + jcp[27][0] * x[0][0] + jcp[27][2] * x[2][0]
+        let v628 = -(c[27] + jcp[27][0] * x[0][0] + jcp[27][2] * x[2][0]
             + jcp[27][3] * x[3][0] + jcp[27][4] * x[4][0]);
-        let v944 = -(c[28] + jcp[28][1] * x[1][0] + jcp[28][2] * x[2][0]
+        let v629 = -(c[28] + jcp[28][1] * x[1][0] + jcp[28][2] * x[2][0]
             + jcp[28][3] * x[3][0] + jcp[28][4] * x[4][0]);
-        let v945 = -(c[29] + jcp[29][1] * x[1][0] + jcp[29][2] * x[2][0]
+        let v630 = -(c[29] + jcp[29][1] * x[1][0] + jcp[29][2] * x[2][0]
             + jcp[29][3] * x[3][0] + jcp[29][4] * x[4][0]);
         let bound = T::from_f64(6.0) * T::EPSILON
             * (T::ZERO
@@ -12776,237 +12786,236 @@ pub mod stewart_gough_6ups {
                 .max(jcp[29][28].abs())
                 .max(jcp[29][26].abs())
                 .max(jcp[29][29].abs()));
-        let v946 = jcp[24][27] * jcp[24][27] + jcp[25][27] * jcp[25][27]
+        let v631 = jcp[24][27] * jcp[24][27] + jcp[25][27] * jcp[25][27]
             + jcp[26][27] * jcp[26][27] + jcp[27][27] * jcp[27][27]
             + jcp[28][27] * jcp[28][27] + jcp[29][27] * jcp[29][27];
-        let v947 = v946.sqrt();
-        if !(v947 > bound) {
+        let v632 = v631.sqrt();
+        if !(v632 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 5,
-                magnitude: v947,
+                magnitude: v632,
             });
         }
-        let v948 = T::ONE / v947;
-        let v949 = jcp[24][27] * v948;
-        let v950 = jcp[25][27] * v948;
-        let v951 = jcp[26][27] * v948;
-        let v952 = jcp[27][27] * v948;
-        let v953 = jcp[28][27] * v948;
-        let v954 = jcp[29][27] * v948;
-        let v955 = v949 * jcp[24][28] + v950 * jcp[25][28] + v951 * jcp[26][28]
-            + v952 * jcp[27][28] + v953 * jcp[28][28] + v954 * jcp[29][28];
-        let v956 = jcp[24][28] - v955 * v949;
-        let v957 = jcp[25][28] - v955 * v950;
-        let v958 = jcp[26][28] - v955 * v951;
-        let v959 = jcp[27][28] - v955 * v952;
-        let v960 = jcp[28][28] - v955 * v953;
-        let v961 = jcp[29][28] - v955 * v954;
-        let v962 = v950 * jcp[25][25] + v951 * jcp[26][25] + v952 * jcp[27][25];
-        let v963 = -(v962 * v949);
-        let v964 = jcp[25][25] - v962 * v950;
-        let v965 = jcp[26][25] - v962 * v951;
-        let v966 = jcp[27][25] - v962 * v952;
-        let v967 = -(v962 * v953);
-        let v968 = -(v962 * v954);
-        let v969 = v949 * jcp[24][26] + v950 * jcp[25][26] + v951 * jcp[26][26]
-            + v953 * jcp[28][26] + v954 * jcp[29][26];
-        let v970 = jcp[24][26] - v969 * v949;
-        let v971 = jcp[25][26] - v969 * v950;
-        let v972 = jcp[26][26] - v969 * v951;
-        let v973 = -(v969 * v952);
-        let v974 = jcp[28][26] - v969 * v953;
-        let v975 = jcp[29][26] - v969 * v954;
-        let v976 = v949 * jcp[24][29] + v950 * jcp[25][29] + v951 * jcp[26][29]
-            + v952 * jcp[27][29] + v953 * jcp[28][29] + v954 * jcp[29][29];
-        let v977 = jcp[24][29] - v976 * v949;
-        let v978 = jcp[25][29] - v976 * v950;
-        let v979 = jcp[26][29] - v976 * v951;
-        let v980 = jcp[27][29] - v976 * v952;
-        let v981 = jcp[28][29] - v976 * v953;
-        let v982 = jcp[29][29] - v976 * v954;
-        let v983 = v949 * v940 + v950 * v941 + v951 * v942 + v952 * v943 + v953 * v944
-            + v954 * v945;
-        let v984 = v940 - v983 * v949;
-        let v985 = v941 - v983 * v950;
-        let v986 = v942 - v983 * v951;
-        let v987 = v943 - v983 * v952;
-        let v988 = v944 - v983 * v953;
-        let v989 = v945 - v983 * v954;
-        let v990 = v956 * v956 + v957 * v957 + v958 * v958 + v959 * v959 + v960 * v960
-            + v961 * v961;
-        let v991 = v990.sqrt();
-        if !(v991 > bound) {
+        let v633 = T::ONE / v632;
+        let v634 = jcp[24][27] * v633;
+        let v635 = jcp[25][27] * v633;
+        let v636 = jcp[26][27] * v633;
+        let v637 = jcp[27][27] * v633;
+        let v638 = jcp[28][27] * v633;
+        let v639 = jcp[29][27] * v633;
+        let v640 = v634 * jcp[24][28] + v635 * jcp[25][28] + v636 * jcp[26][28]
+            + v637 * jcp[27][28] + v638 * jcp[28][28] + v639 * jcp[29][28];
+        let v641 = jcp[24][28] - v640 * v634;
+        let v642 = jcp[25][28] - v640 * v635;
+        let v643 = jcp[26][28] - v640 * v636;
+        let v644 = jcp[27][28] - v640 * v637;
+        let v645 = jcp[28][28] - v640 * v638;
+        let v646 = jcp[29][28] - v640 * v639;
+        let v647 = v635 * jcp[25][25] + v636 * jcp[26][25] + v637 * jcp[27][25];
+        let v648 = -(v647 * v634);
+        let v649 = jcp[25][25] - v647 * v635;
+        let v650 = jcp[26][25] - v647 * v636;
+        let v651 = jcp[27][25] - v647 * v637;
+        let v652 = -(v647 * v638);
+        let v653 = -(v647 * v639);
+        let v654 = v634 * jcp[24][26] + v635 * jcp[25][26] + v636 * jcp[26][26]
+            + v638 * jcp[28][26] + v639 * jcp[29][26];
+        let v655 = jcp[24][26] - v654 * v634;
+        let v656 = jcp[25][26] - v654 * v635;
+        let v657 = jcp[26][26] - v654 * v636;
+        let v658 = -(v654 * v637);
+        let v659 = jcp[28][26] - v654 * v638;
+        let v660 = jcp[29][26] - v654 * v639;
+        let v661 = v634 * jcp[24][29] + v635 * jcp[25][29] + v636 * jcp[26][29]
+            + v637 * jcp[27][29] + v638 * jcp[28][29] + v639 * jcp[29][29];
+        let v662 = jcp[24][29] - v661 * v634;
+        let v663 = jcp[25][29] - v661 * v635;
+        let v664 = jcp[26][29] - v661 * v636;
+        let v665 = jcp[27][29] - v661 * v637;
+        let v666 = jcp[28][29] - v661 * v638;
+        let v667 = jcp[29][29] - v661 * v639;
+        let v668 = v634 * v625 + v635 * v626 + v636 * v627 + v637 * v628 + v638 * v629
+            + v639 * v630;
+        let v669 = v625 - v668 * v634;
+        let v670 = v626 - v668 * v635;
+        let v671 = v627 - v668 * v636;
+        let v672 = v628 - v668 * v637;
+        let v673 = v629 - v668 * v638;
+        let v674 = v630 - v668 * v639;
+        let v675 = v641 * v641 + v642 * v642 + v643 * v643 + v644 * v644 + v645 * v645
+            + v646 * v646;
+        let v676 = v675.sqrt();
+        if !(v676 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 5,
-                magnitude: v991,
+                magnitude: v676,
             });
         }
-        let v992 = T::ONE / v991;
-        let v993 = v956 * v992;
-        let v994 = v957 * v992;
-        let v995 = v958 * v992;
-        let v996 = v959 * v992;
-        let v997 = v960 * v992;
-        let v998 = v961 * v992;
-        let v999 = v993 * v963 + v994 * v964 + v995 * v965 + v996 * v966 + v997 * v967
-            + v998 * v968;
-        let v1000 = v963 - v999 * v993;
-        let v1001 = v964 - v999 * v994;
-        let v1002 = v965 - v999 * v995;
-        let v1003 = v966 - v999 * v996;
-        let v1004 = v967 - v999 * v997;
-        let v1005 = v968 - v999 * v998;
-        let v1006 = v993 * v970 + v994 * v971 + v995 * v972 + v996 * v973 + v997 * v974
-            + v998 * v975;
-        let v1007 = v970 - v1006 * v993;
-        let v1008 = v971 - v1006 * v994;
-        let v1009 = v972 - v1006 * v995;
-        let v1010 = v973 - v1006 * v996;
-        let v1011 = v974 - v1006 * v997;
-        let v1012 = v975 - v1006 * v998;
-        let v1013 = v993 * v977 + v994 * v978 + v995 * v979 + v996 * v980 + v997 * v981
-            + v998 * v982;
-        let v1014 = v977 - v1013 * v993;
-        let v1015 = v978 - v1013 * v994;
-        let v1016 = v979 - v1013 * v995;
-        let v1017 = v980 - v1013 * v996;
-        let v1018 = v981 - v1013 * v997;
-        let v1019 = v982 - v1013 * v998;
-        let v1020 = v993 * v984 + v994 * v985 + v995 * v986 + v996 * v987 + v997 * v988
-            + v998 * v989;
-        let v1021 = v984 - v1020 * v993;
-        let v1022 = v985 - v1020 * v994;
-        let v1023 = v986 - v1020 * v995;
-        let v1024 = v987 - v1020 * v996;
-        let v1025 = v988 - v1020 * v997;
-        let v1026 = v989 - v1020 * v998;
-        let v1027 = v1000 * v1000 + v1001 * v1001 + v1002 * v1002 + v1003 * v1003
-            + v1004 * v1004 + v1005 * v1005;
-        let v1028 = v1027.sqrt();
-        if !(v1028 > bound) {
+        let v677 = T::ONE / v676;
+        let v678 = v641 * v677;
+        let v679 = v642 * v677;
+        let v680 = v643 * v677;
+        let v681 = v644 * v677;
+        let v682 = v645 * v677;
+        let v683 = v646 * v677;
+        let v684 = v678 * v648 + v679 * v649 + v680 * v650 + v681 * v651 + v682 * v652
+            + v683 * v653;
+        let v685 = v648 - v684 * v678;
+        let v686 = v649 - v684 * v679;
+        let v687 = v650 - v684 * v680;
+        let v688 = v651 - v684 * v681;
+        let v689 = v652 - v684 * v682;
+        let v690 = v653 - v684 * v683;
+        let v691 = v678 * v655 + v679 * v656 + v680 * v657 + v681 * v658 + v682 * v659
+            + v683 * v660;
+        let v692 = v655 - v691 * v678;
+        let v693 = v656 - v691 * v679;
+        let v694 = v657 - v691 * v680;
+        let v695 = v658 - v691 * v681;
+        let v696 = v659 - v691 * v682;
+        let v697 = v660 - v691 * v683;
+        let v698 = v678 * v662 + v679 * v663 + v680 * v664 + v681 * v665 + v682 * v666
+            + v683 * v667;
+        let v699 = v662 - v698 * v678;
+        let v700 = v663 - v698 * v679;
+        let v701 = v664 - v698 * v680;
+        let v702 = v665 - v698 * v681;
+        let v703 = v666 - v698 * v682;
+        let v704 = v667 - v698 * v683;
+        let v705 = v678 * v669 + v679 * v670 + v680 * v671 + v681 * v672 + v682 * v673
+            + v683 * v674;
+        let v706 = v669 - v705 * v678;
+        let v707 = v670 - v705 * v679;
+        let v708 = v671 - v705 * v680;
+        let v709 = v672 - v705 * v681;
+        let v710 = v673 - v705 * v682;
+        let v711 = v674 - v705 * v683;
+        let v712 = v685 * v685 + v686 * v686 + v687 * v687 + v688 * v688 + v689 * v689
+            + v690 * v690;
+        let v713 = v712.sqrt();
+        if !(v713 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 5,
-                magnitude: v1028,
+                magnitude: v713,
             });
         }
-        let v1029 = T::ONE / v1028;
-        let v1030 = v1000 * v1029;
-        let v1031 = v1001 * v1029;
-        let v1032 = v1002 * v1029;
-        let v1033 = v1003 * v1029;
-        let v1034 = v1004 * v1029;
-        let v1035 = v1005 * v1029;
-        let v1036 = v1030 * v1007 + v1031 * v1008 + v1032 * v1009 + v1033 * v1010
-            + v1034 * v1011 + v1035 * v1012;
-        let v1037 = v1007 - v1036 * v1030;
-        let v1038 = v1008 - v1036 * v1031;
-        let v1039 = v1009 - v1036 * v1032;
-        let v1040 = v1010 - v1036 * v1033;
-        let v1041 = v1011 - v1036 * v1034;
-        let v1042 = v1012 - v1036 * v1035;
-        let v1043 = v1030 * v1014 + v1031 * v1015 + v1032 * v1016 + v1033 * v1017
-            + v1034 * v1018 + v1035 * v1019;
-        let v1044 = v1014 - v1043 * v1030;
-        let v1045 = v1015 - v1043 * v1031;
-        let v1046 = v1016 - v1043 * v1032;
-        let v1047 = v1017 - v1043 * v1033;
-        let v1048 = v1018 - v1043 * v1034;
-        let v1049 = v1019 - v1043 * v1035;
-        let v1050 = v1030 * v1021 + v1031 * v1022 + v1032 * v1023 + v1033 * v1024
-            + v1034 * v1025 + v1035 * v1026;
-        let v1051 = v1021 - v1050 * v1030;
-        let v1052 = v1022 - v1050 * v1031;
-        let v1053 = v1023 - v1050 * v1032;
-        let v1054 = v1024 - v1050 * v1033;
-        let v1055 = v1025 - v1050 * v1034;
-        let v1056 = v1026 - v1050 * v1035;
-        let v1057 = v1037 * v1037 + v1038 * v1038 + v1039 * v1039 + v1040 * v1040
-            + v1041 * v1041 + v1042 * v1042;
-        let v1058 = v1057.sqrt();
-        if !(v1058 > bound) {
+        let v714 = T::ONE / v713;
+        let v715 = v685 * v714;
+        let v716 = v686 * v714;
+        let v717 = v687 * v714;
+        let v718 = v688 * v714;
+        let v719 = v689 * v714;
+        let v720 = v690 * v714;
+        let v721 = v715 * v692 + v716 * v693 + v717 * v694 + v718 * v695 + v719 * v696
+            + v720 * v697;
+        let v722 = v692 - v721 * v715;
+        let v723 = v693 - v721 * v716;
+        let v724 = v694 - v721 * v717;
+        let v725 = v695 - v721 * v718;
+        let v726 = v696 - v721 * v719;
+        let v727 = v697 - v721 * v720;
+        let v728 = v715 * v699 + v716 * v700 + v717 * v701 + v718 * v702 + v719 * v703
+            + v720 * v704;
+        let v729 = v699 - v728 * v715;
+        let v730 = v700 - v728 * v716;
+        let v731 = v701 - v728 * v717;
+        let v732 = v702 - v728 * v718;
+        let v733 = v703 - v728 * v719;
+        let v734 = v704 - v728 * v720;
+        let v735 = v715 * v706 + v716 * v707 + v717 * v708 + v718 * v709 + v719 * v710
+            + v720 * v711;
+        let v736 = v706 - v735 * v715;
+        let v737 = v707 - v735 * v716;
+        let v738 = v708 - v735 * v717;
+        let v739 = v709 - v735 * v718;
+        let v740 = v710 - v735 * v719;
+        let v741 = v711 - v735 * v720;
+        let v742 = v722 * v722 + v723 * v723 + v724 * v724 + v725 * v725 + v726 * v726
+            + v727 * v727;
+        let v743 = v742.sqrt();
+        if !(v743 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 5,
-                magnitude: v1058,
+                magnitude: v743,
             });
         }
-        let v1059 = T::ONE / v1058;
-        let v1060 = v1037 * v1059;
-        let v1061 = v1038 * v1059;
-        let v1062 = v1039 * v1059;
-        let v1063 = v1040 * v1059;
-        let v1064 = v1041 * v1059;
-        let v1065 = v1042 * v1059;
-        let v1066 = v1060 * v1044 + v1061 * v1045 + v1062 * v1046 + v1063 * v1047
-            + v1064 * v1048 + v1065 * v1049;
-        let v1067 = v1044 - v1066 * v1060;
-        let v1068 = v1045 - v1066 * v1061;
-        let v1069 = v1046 - v1066 * v1062;
-        let v1070 = v1047 - v1066 * v1063;
-        let v1071 = v1048 - v1066 * v1064;
-        let v1072 = v1049 - v1066 * v1065;
-        let v1073 = v1060 * v1051 + v1061 * v1052 + v1062 * v1053 + v1063 * v1054
-            + v1064 * v1055 + v1065 * v1056;
-        let v1074 = v1051 - v1073 * v1060;
-        let v1075 = v1052 - v1073 * v1061;
-        let v1076 = v1053 - v1073 * v1062;
-        let v1077 = v1054 - v1073 * v1063;
-        let v1078 = v1055 - v1073 * v1064;
-        let v1079 = v1056 - v1073 * v1065;
-        let v1080 = v1067 * v1067 + v1068 * v1068 + v1069 * v1069 + v1070 * v1070
-            + v1071 * v1071 + v1072 * v1072;
-        let v1081 = v1080.sqrt();
-        if !(v1081 > bound) {
+        let v744 = T::ONE / v743;
+        let v745 = v722 * v744;
+        let v746 = v723 * v744;
+        let v747 = v724 * v744;
+        let v748 = v725 * v744;
+        let v749 = v726 * v744;
+        let v750 = v727 * v744;
+        let v751 = v745 * v729 + v746 * v730 + v747 * v731 + v748 * v732 + v749 * v733
+            + v750 * v734;
+        let v752 = v729 - v751 * v745;
+        let v753 = v730 - v751 * v746;
+        let v754 = v731 - v751 * v747;
+        let v755 = v732 - v751 * v748;
+        let v756 = v733 - v751 * v749;
+        let v757 = v734 - v751 * v750;
+        let v758 = v745 * v736 + v746 * v737 + v747 * v738 + v748 * v739 + v749 * v740
+            + v750 * v741;
+        let v759 = v736 - v758 * v745;
+        let v760 = v737 - v758 * v746;
+        let v761 = v738 - v758 * v747;
+        let v762 = v739 - v758 * v748;
+        let v763 = v740 - v758 * v749;
+        let v764 = v741 - v758 * v750;
+        let v765 = v752 * v752 + v753 * v753 + v754 * v754 + v755 * v755 + v756 * v756
+            + v757 * v757;
+        let v766 = v765.sqrt();
+        if !(v766 > bound) {
             return Err(::mechgen_runtime::Singular {
                 pivot: 5,
-                magnitude: v1081,
+                magnitude: v766,
             });
         }
-        let v1082 = T::ONE / v1081;
-        let v1083 = v1067 * v1082;
-        let v1084 = v1068 * v1082;
-        let v1085 = v1069 * v1082;
-        let v1086 = v1070 * v1082;
-        let v1087 = v1071 * v1082;
-        let v1088 = v1072 * v1082;
-        let v1089 = v1083 * v1074 + v1084 * v1075 + v1085 * v1076 + v1086 * v1077
-            + v1087 * v1078 + v1088 * v1079;
-        let v1090 = v1089 * v1082;
-        let v1091 = (v1073 - v1066 * v1090) * v1059;
-        let v1092 = (v1050 - v1036 * v1091 - v1043 * v1090) * v1029;
-        let v1093 = (v1020 - v999 * v1092 - v1006 * v1091 - v1013 * v1090) * v992;
-        let v1094 = (v983 - v955 * v1093 - v962 * v1092 - v969 * v1091 - v976 * v1090)
-            * v948;
+        let v767 = T::ONE / v766;
+        let v768 = v752 * v767;
+        let v769 = v753 * v767;
+        let v770 = v754 * v767;
+        let v771 = v755 * v767;
+        let v772 = v756 * v767;
+        let v773 = v757 * v767;
+        let v774 = v768 * v759 + v769 * v760 + v770 * v761 + v771 * v762 + v772 * v763
+            + v773 * v764;
+        let v775 = v774 * v767;
+        let v776 = (v758 - v751 * v775) * v744;
+        let v777 = (v735 - v721 * v776 - v728 * v775) * v714;
+        let v778 = (v705 - v684 * v777 - v691 * v776 - v698 * v775) * v677;
+        let v779 = (v668 - v640 * v778 - v647 * v777 - v654 * v776 - v661 * v775) * v633;
         Ok([
             x[0][0],
             x[1][0],
             x[2][0],
             x[3][0],
             x[4][0],
-            v472,
-            v471,
-            v474,
-            v473,
-            v470,
-            v627,
-            v626,
-            v629,
-            v628,
-            v625,
-            v782,
-            v781,
-            v784,
-            v783,
-            v780,
-            v937,
-            v936,
-            v939,
-            v938,
-            v935,
-            v1092,
-            v1091,
-            v1094,
-            v1093,
-            v1090,
+            v157,
+            v156,
+            v159,
+            v158,
+            v155,
+            v312,
+            v311,
+            v314,
+            v313,
+            v310,
+            v467,
+            v466,
+            v469,
+            v468,
+            v465,
+            v622,
+            v621,
+            v624,
+            v623,
+            v620,
+            v777,
+            v776,
+            v779,
+            v778,
+            v775,
         ])
     }
     /// det J_cp by the legs of this platform, σ · det M (M the
@@ -13017,393 +13026,7 @@ pub mod stewart_gough_6ups {
     pub fn passive_determinant_by_legs<T: Real>(
         jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
     ) -> T {
-        let v0 = -(jcp[0][8] * jcp[1][7]) + jcp[1][8] * jcp[0][7];
-        let v1 = -(jcp[0][8] * jcp[2][7]) + jcp[2][8] * jcp[0][7];
-        let v2 = -(jcp[1][8] * jcp[2][7]) + jcp[2][8] * jcp[1][7];
-        let v3 = -(jcp[0][8] * jcp[3][7]) + jcp[3][8] * jcp[0][7];
-        let v4 = -(jcp[1][8] * jcp[3][7]) + jcp[3][8] * jcp[1][7];
-        let v5 = -(jcp[2][8] * jcp[3][7]) + jcp[3][8] * jcp[2][7];
-        let v6 = -(jcp[0][8] * jcp[4][7]) + jcp[4][8] * jcp[0][7];
-        let v7 = -(jcp[1][8] * jcp[4][7]) + jcp[4][8] * jcp[1][7];
-        let v8 = -(jcp[2][8] * jcp[4][7]) + jcp[4][8] * jcp[2][7];
-        let v9 = -(jcp[3][8] * jcp[4][7]) + jcp[4][8] * jcp[3][7];
-        let v10 = -(jcp[0][8] * jcp[5][7]) + jcp[5][8] * jcp[0][7];
-        let v11 = -(jcp[1][8] * jcp[5][7]) + jcp[5][8] * jcp[1][7];
-        let v12 = -(jcp[2][8] * jcp[5][7]) + jcp[5][8] * jcp[2][7];
-        let v13 = -(jcp[3][8] * jcp[5][7]) + jcp[5][8] * jcp[3][7];
-        let v14 = -(jcp[4][8] * jcp[5][7]) + jcp[5][8] * jcp[4][7];
-        let v15 = -(jcp[1][5] * v1) + jcp[2][5] * v0;
-        let v16 = -(jcp[1][5] * v3) + jcp[3][5] * v0;
-        let v17 = -(jcp[2][5] * v3) + jcp[3][5] * v1;
-        let v18 = jcp[1][5] * v5 - jcp[2][5] * v4 + jcp[3][5] * v2;
-        let v19 = -(jcp[1][5] * v6);
-        let v20 = -(jcp[2][5] * v6);
-        let v21 = jcp[1][5] * v8 - jcp[2][5] * v7;
-        let v22 = -(jcp[3][5] * v6);
-        let v23 = jcp[1][5] * v9 - jcp[3][5] * v7;
-        let v24 = jcp[2][5] * v9 - jcp[3][5] * v8;
-        let v25 = -(jcp[1][5] * v10);
-        let v26 = -(jcp[2][5] * v10);
-        let v27 = jcp[1][5] * v12 - jcp[2][5] * v11;
-        let v28 = -(jcp[3][5] * v10);
-        let v29 = jcp[1][5] * v13 - jcp[3][5] * v11;
-        let v30 = jcp[2][5] * v13 - jcp[3][5] * v12;
-        let v31 = jcp[1][5] * v14;
-        let v32 = jcp[2][5] * v14;
-        let v33 = jcp[3][5] * v14;
-        let v34 = -(jcp[0][6] * v18) + jcp[1][6] * v17 - jcp[2][6] * v16;
-        let v35 = -(jcp[0][6] * v21) + jcp[1][6] * v20 - jcp[2][6] * v19
-            + jcp[4][6] * v15;
-        let v36 = -(jcp[0][6] * v23) + jcp[1][6] * v22 + jcp[4][6] * v16;
-        let v37 = -(jcp[0][6] * v24) + jcp[2][6] * v22 + jcp[4][6] * v17;
-        let v38 = -(jcp[1][6] * v24) + jcp[2][6] * v23 + jcp[4][6] * v18;
-        let v39 = -(jcp[0][6] * v27) + jcp[1][6] * v26 - jcp[2][6] * v25
-            + jcp[5][6] * v15;
-        let v40 = -(jcp[0][6] * v29) + jcp[1][6] * v28 + jcp[5][6] * v16;
-        let v41 = -(jcp[0][6] * v30) + jcp[2][6] * v28 + jcp[5][6] * v17;
-        let v42 = -(jcp[1][6] * v30) + jcp[2][6] * v29 + jcp[5][6] * v18;
-        let v43 = -(jcp[0][6] * v31) - jcp[4][6] * v25 + jcp[5][6] * v19;
-        let v44 = -(jcp[0][6] * v32) - jcp[4][6] * v26 + jcp[5][6] * v20;
-        let v45 = -(jcp[1][6] * v32) + jcp[2][6] * v31 - jcp[4][6] * v27
-            + jcp[5][6] * v21;
-        let v46 = -(jcp[0][6] * v33) - jcp[4][6] * v28 + jcp[5][6] * v22;
-        let v47 = -(jcp[1][6] * v33) - jcp[4][6] * v29 + jcp[5][6] * v23;
-        let v48 = -(jcp[2][6] * v33) - jcp[4][6] * v30 + jcp[5][6] * v24;
-        let v49 = jcp[0][9] * v38 - jcp[1][9] * v37 + jcp[2][9] * v36 - jcp[3][9] * v35
-            + jcp[4][9] * v34;
-        let v50 = jcp[0][9] * v42 - jcp[1][9] * v41 + jcp[2][9] * v40 - jcp[3][9] * v39
-            + jcp[5][9] * v34;
-        let v51 = jcp[0][9] * v45 - jcp[1][9] * v44 + jcp[2][9] * v43 - jcp[4][9] * v39
-            + jcp[5][9] * v35;
-        let v52 = jcp[0][9] * v47 - jcp[1][9] * v46 + jcp[3][9] * v43 - jcp[4][9] * v40
-            + jcp[5][9] * v36;
-        let v53 = jcp[0][9] * v48 - jcp[2][9] * v46 + jcp[3][9] * v44 - jcp[4][9] * v41
-            + jcp[5][9] * v37;
-        let v54 = jcp[1][9] * v48 - jcp[2][9] * v47 + jcp[3][9] * v45 - jcp[4][9] * v42
-            + jcp[5][9] * v38;
-        let v55 = -v54;
-        let v56 = -v52;
-        let v57 = -v50;
-        let v58 = v53 * jcp[1][0] + v56 * jcp[2][0] + v51 * jcp[3][0];
-        let v59 = v55 * jcp[0][1] + v53 * jcp[1][1] + v56 * jcp[2][1] + v57 * jcp[4][1]
-            + v49 * jcp[5][1];
-        let v60 = v55 * jcp[0][2] + v53 * jcp[1][2] + v56 * jcp[2][2] + v51 * jcp[3][2]
-            + v57 * jcp[4][2] + v49 * jcp[5][2];
-        let v61 = v55 * jcp[0][3] + v53 * jcp[1][3] + v56 * jcp[2][3] + v51 * jcp[3][3]
-            + v57 * jcp[4][3] + v49 * jcp[5][3];
-        let v62 = v55 * jcp[0][4] + v53 * jcp[1][4] + v56 * jcp[2][4] + v51 * jcp[3][4]
-            + v57 * jcp[4][4] + v49 * jcp[5][4];
-        let v63 = -(jcp[6][13] * jcp[7][12]) + jcp[7][13] * jcp[6][12];
-        let v64 = -(jcp[6][13] * jcp[8][12]) + jcp[8][13] * jcp[6][12];
-        let v65 = -(jcp[7][13] * jcp[8][12]) + jcp[8][13] * jcp[7][12];
-        let v66 = -(jcp[6][13] * jcp[9][12]) + jcp[9][13] * jcp[6][12];
-        let v67 = -(jcp[7][13] * jcp[9][12]) + jcp[9][13] * jcp[7][12];
-        let v68 = -(jcp[8][13] * jcp[9][12]) + jcp[9][13] * jcp[8][12];
-        let v69 = -(jcp[6][13] * jcp[10][12]) + jcp[10][13] * jcp[6][12];
-        let v70 = -(jcp[7][13] * jcp[10][12]) + jcp[10][13] * jcp[7][12];
-        let v71 = -(jcp[8][13] * jcp[10][12]) + jcp[10][13] * jcp[8][12];
-        let v72 = -(jcp[9][13] * jcp[10][12]) + jcp[10][13] * jcp[9][12];
-        let v73 = -(jcp[6][13] * jcp[11][12]) + jcp[11][13] * jcp[6][12];
-        let v74 = -(jcp[7][13] * jcp[11][12]) + jcp[11][13] * jcp[7][12];
-        let v75 = -(jcp[8][13] * jcp[11][12]) + jcp[11][13] * jcp[8][12];
-        let v76 = -(jcp[9][13] * jcp[11][12]) + jcp[11][13] * jcp[9][12];
-        let v77 = -(jcp[10][13] * jcp[11][12]) + jcp[11][13] * jcp[10][12];
-        let v78 = -(jcp[7][10] * v64) + jcp[8][10] * v63;
-        let v79 = -(jcp[7][10] * v66) + jcp[9][10] * v63;
-        let v80 = -(jcp[8][10] * v66) + jcp[9][10] * v64;
-        let v81 = jcp[7][10] * v68 - jcp[8][10] * v67 + jcp[9][10] * v65;
-        let v82 = -(jcp[7][10] * v69);
-        let v83 = -(jcp[8][10] * v69);
-        let v84 = jcp[7][10] * v71 - jcp[8][10] * v70;
-        let v85 = -(jcp[9][10] * v69);
-        let v86 = jcp[7][10] * v72 - jcp[9][10] * v70;
-        let v87 = jcp[8][10] * v72 - jcp[9][10] * v71;
-        let v88 = -(jcp[7][10] * v73);
-        let v89 = -(jcp[8][10] * v73);
-        let v90 = jcp[7][10] * v75 - jcp[8][10] * v74;
-        let v91 = -(jcp[9][10] * v73);
-        let v92 = jcp[7][10] * v76 - jcp[9][10] * v74;
-        let v93 = jcp[8][10] * v76 - jcp[9][10] * v75;
-        let v94 = jcp[7][10] * v77;
-        let v95 = jcp[8][10] * v77;
-        let v96 = jcp[9][10] * v77;
-        let v97 = -(jcp[6][11] * v81) + jcp[7][11] * v80 - jcp[8][11] * v79;
-        let v98 = -(jcp[6][11] * v84) + jcp[7][11] * v83 - jcp[8][11] * v82
-            + jcp[10][11] * v78;
-        let v99 = -(jcp[6][11] * v86) + jcp[7][11] * v85 + jcp[10][11] * v79;
-        let v100 = -(jcp[6][11] * v87) + jcp[8][11] * v85 + jcp[10][11] * v80;
-        let v101 = -(jcp[7][11] * v87) + jcp[8][11] * v86 + jcp[10][11] * v81;
-        let v102 = -(jcp[6][11] * v90) + jcp[7][11] * v89 - jcp[8][11] * v88
-            + jcp[11][11] * v78;
-        let v103 = -(jcp[6][11] * v92) + jcp[7][11] * v91 + jcp[11][11] * v79;
-        let v104 = -(jcp[6][11] * v93) + jcp[8][11] * v91 + jcp[11][11] * v80;
-        let v105 = -(jcp[7][11] * v93) + jcp[8][11] * v92 + jcp[11][11] * v81;
-        let v106 = -(jcp[6][11] * v94) - jcp[10][11] * v88 + jcp[11][11] * v82;
-        let v107 = -(jcp[6][11] * v95) - jcp[10][11] * v89 + jcp[11][11] * v83;
-        let v108 = -(jcp[7][11] * v95) + jcp[8][11] * v94 - jcp[10][11] * v90
-            + jcp[11][11] * v84;
-        let v109 = -(jcp[6][11] * v96) - jcp[10][11] * v91 + jcp[11][11] * v85;
-        let v110 = -(jcp[7][11] * v96) - jcp[10][11] * v92 + jcp[11][11] * v86;
-        let v111 = -(jcp[8][11] * v96) - jcp[10][11] * v93 + jcp[11][11] * v87;
-        let v112 = jcp[6][14] * v101 - jcp[7][14] * v100 + jcp[8][14] * v99
-            - jcp[9][14] * v98 + jcp[10][14] * v97;
-        let v113 = jcp[6][14] * v105 - jcp[7][14] * v104 + jcp[8][14] * v103
-            - jcp[9][14] * v102 + jcp[11][14] * v97;
-        let v114 = jcp[6][14] * v108 - jcp[7][14] * v107 + jcp[8][14] * v106
-            - jcp[10][14] * v102 + jcp[11][14] * v98;
-        let v115 = jcp[6][14] * v110 - jcp[7][14] * v109 + jcp[9][14] * v106
-            - jcp[10][14] * v103 + jcp[11][14] * v99;
-        let v116 = jcp[6][14] * v111 - jcp[8][14] * v109 + jcp[9][14] * v107
-            - jcp[10][14] * v104 + jcp[11][14] * v100;
-        let v117 = jcp[7][14] * v111 - jcp[8][14] * v110 + jcp[9][14] * v108
-            - jcp[10][14] * v105 + jcp[11][14] * v101;
-        let v118 = -v117;
-        let v119 = -v115;
-        let v120 = -v113;
-        let v121 = v116 * jcp[7][0] + v119 * jcp[8][0] + v114 * jcp[9][0];
-        let v122 = v118 * jcp[6][1] + v116 * jcp[7][1] + v119 * jcp[8][1]
-            + v120 * jcp[10][1] + v112 * jcp[11][1];
-        let v123 = v118 * jcp[6][2] + v116 * jcp[7][2] + v119 * jcp[8][2]
-            + v114 * jcp[9][2] + v120 * jcp[10][2] + v112 * jcp[11][2];
-        let v124 = v118 * jcp[6][3] + v116 * jcp[7][3] + v119 * jcp[8][3]
-            + v114 * jcp[9][3] + v120 * jcp[10][3] + v112 * jcp[11][3];
-        let v125 = v118 * jcp[6][4] + v116 * jcp[7][4] + v119 * jcp[8][4]
-            + v114 * jcp[9][4] + v120 * jcp[10][4] + v112 * jcp[11][4];
-        let v126 = -(jcp[12][18] * jcp[13][17]) + jcp[13][18] * jcp[12][17];
-        let v127 = -(jcp[12][18] * jcp[14][17]) + jcp[14][18] * jcp[12][17];
-        let v128 = -(jcp[13][18] * jcp[14][17]) + jcp[14][18] * jcp[13][17];
-        let v129 = -(jcp[12][18] * jcp[15][17]) + jcp[15][18] * jcp[12][17];
-        let v130 = -(jcp[13][18] * jcp[15][17]) + jcp[15][18] * jcp[13][17];
-        let v131 = -(jcp[14][18] * jcp[15][17]) + jcp[15][18] * jcp[14][17];
-        let v132 = -(jcp[12][18] * jcp[16][17]) + jcp[16][18] * jcp[12][17];
-        let v133 = -(jcp[13][18] * jcp[16][17]) + jcp[16][18] * jcp[13][17];
-        let v134 = -(jcp[14][18] * jcp[16][17]) + jcp[16][18] * jcp[14][17];
-        let v135 = -(jcp[15][18] * jcp[16][17]) + jcp[16][18] * jcp[15][17];
-        let v136 = -(jcp[12][18] * jcp[17][17]) + jcp[17][18] * jcp[12][17];
-        let v137 = -(jcp[13][18] * jcp[17][17]) + jcp[17][18] * jcp[13][17];
-        let v138 = -(jcp[14][18] * jcp[17][17]) + jcp[17][18] * jcp[14][17];
-        let v139 = -(jcp[15][18] * jcp[17][17]) + jcp[17][18] * jcp[15][17];
-        let v140 = -(jcp[16][18] * jcp[17][17]) + jcp[17][18] * jcp[16][17];
-        let v141 = -(jcp[13][15] * v127) + jcp[14][15] * v126;
-        let v142 = -(jcp[13][15] * v129) + jcp[15][15] * v126;
-        let v143 = -(jcp[14][15] * v129) + jcp[15][15] * v127;
-        let v144 = jcp[13][15] * v131 - jcp[14][15] * v130 + jcp[15][15] * v128;
-        let v145 = -(jcp[13][15] * v132);
-        let v146 = -(jcp[14][15] * v132);
-        let v147 = jcp[13][15] * v134 - jcp[14][15] * v133;
-        let v148 = -(jcp[15][15] * v132);
-        let v149 = jcp[13][15] * v135 - jcp[15][15] * v133;
-        let v150 = jcp[14][15] * v135 - jcp[15][15] * v134;
-        let v151 = -(jcp[13][15] * v136);
-        let v152 = -(jcp[14][15] * v136);
-        let v153 = jcp[13][15] * v138 - jcp[14][15] * v137;
-        let v154 = -(jcp[15][15] * v136);
-        let v155 = jcp[13][15] * v139 - jcp[15][15] * v137;
-        let v156 = jcp[14][15] * v139 - jcp[15][15] * v138;
-        let v157 = jcp[13][15] * v140;
-        let v158 = jcp[14][15] * v140;
-        let v159 = jcp[15][15] * v140;
-        let v160 = -(jcp[12][16] * v144) + jcp[13][16] * v143 - jcp[14][16] * v142;
-        let v161 = -(jcp[12][16] * v147) + jcp[13][16] * v146 - jcp[14][16] * v145
-            + jcp[16][16] * v141;
-        let v162 = -(jcp[12][16] * v149) + jcp[13][16] * v148 + jcp[16][16] * v142;
-        let v163 = -(jcp[12][16] * v150) + jcp[14][16] * v148 + jcp[16][16] * v143;
-        let v164 = -(jcp[13][16] * v150) + jcp[14][16] * v149 + jcp[16][16] * v144;
-        let v165 = -(jcp[12][16] * v153) + jcp[13][16] * v152 - jcp[14][16] * v151
-            + jcp[17][16] * v141;
-        let v166 = -(jcp[12][16] * v155) + jcp[13][16] * v154 + jcp[17][16] * v142;
-        let v167 = -(jcp[12][16] * v156) + jcp[14][16] * v154 + jcp[17][16] * v143;
-        let v168 = -(jcp[13][16] * v156) + jcp[14][16] * v155 + jcp[17][16] * v144;
-        let v169 = -(jcp[12][16] * v157) - jcp[16][16] * v151 + jcp[17][16] * v145;
-        let v170 = -(jcp[12][16] * v158) - jcp[16][16] * v152 + jcp[17][16] * v146;
-        let v171 = -(jcp[13][16] * v158) + jcp[14][16] * v157 - jcp[16][16] * v153
-            + jcp[17][16] * v147;
-        let v172 = -(jcp[12][16] * v159) - jcp[16][16] * v154 + jcp[17][16] * v148;
-        let v173 = -(jcp[13][16] * v159) - jcp[16][16] * v155 + jcp[17][16] * v149;
-        let v174 = -(jcp[14][16] * v159) - jcp[16][16] * v156 + jcp[17][16] * v150;
-        let v175 = jcp[12][19] * v164 - jcp[13][19] * v163 + jcp[14][19] * v162
-            - jcp[15][19] * v161 + jcp[16][19] * v160;
-        let v176 = jcp[12][19] * v168 - jcp[13][19] * v167 + jcp[14][19] * v166
-            - jcp[15][19] * v165 + jcp[17][19] * v160;
-        let v177 = jcp[12][19] * v171 - jcp[13][19] * v170 + jcp[14][19] * v169
-            - jcp[16][19] * v165 + jcp[17][19] * v161;
-        let v178 = jcp[12][19] * v173 - jcp[13][19] * v172 + jcp[15][19] * v169
-            - jcp[16][19] * v166 + jcp[17][19] * v162;
-        let v179 = jcp[12][19] * v174 - jcp[14][19] * v172 + jcp[15][19] * v170
-            - jcp[16][19] * v167 + jcp[17][19] * v163;
-        let v180 = jcp[13][19] * v174 - jcp[14][19] * v173 + jcp[15][19] * v171
-            - jcp[16][19] * v168 + jcp[17][19] * v164;
-        let v181 = -v180;
-        let v182 = -v178;
-        let v183 = -v176;
-        let v184 = v179 * jcp[13][0] + v182 * jcp[14][0] + v177 * jcp[15][0];
-        let v185 = v181 * jcp[12][1] + v179 * jcp[13][1] + v182 * jcp[14][1]
-            + v183 * jcp[16][1] + v175 * jcp[17][1];
-        let v186 = v181 * jcp[12][2] + v179 * jcp[13][2] + v182 * jcp[14][2]
-            + v177 * jcp[15][2] + v183 * jcp[16][2] + v175 * jcp[17][2];
-        let v187 = v181 * jcp[12][3] + v179 * jcp[13][3] + v182 * jcp[14][3]
-            + v177 * jcp[15][3] + v183 * jcp[16][3] + v175 * jcp[17][3];
-        let v188 = v181 * jcp[12][4] + v179 * jcp[13][4] + v182 * jcp[14][4]
-            + v177 * jcp[15][4] + v183 * jcp[16][4] + v175 * jcp[17][4];
-        let v189 = -(jcp[18][23] * jcp[19][22]) + jcp[19][23] * jcp[18][22];
-        let v190 = -(jcp[18][23] * jcp[20][22]) + jcp[20][23] * jcp[18][22];
-        let v191 = -(jcp[19][23] * jcp[20][22]) + jcp[20][23] * jcp[19][22];
-        let v192 = -(jcp[18][23] * jcp[21][22]) + jcp[21][23] * jcp[18][22];
-        let v193 = -(jcp[19][23] * jcp[21][22]) + jcp[21][23] * jcp[19][22];
-        let v194 = -(jcp[20][23] * jcp[21][22]) + jcp[21][23] * jcp[20][22];
-        let v195 = -(jcp[18][23] * jcp[22][22]) + jcp[22][23] * jcp[18][22];
-        let v196 = -(jcp[19][23] * jcp[22][22]) + jcp[22][23] * jcp[19][22];
-        let v197 = -(jcp[20][23] * jcp[22][22]) + jcp[22][23] * jcp[20][22];
-        let v198 = -(jcp[21][23] * jcp[22][22]) + jcp[22][23] * jcp[21][22];
-        let v199 = -(jcp[18][23] * jcp[23][22]) + jcp[23][23] * jcp[18][22];
-        let v200 = -(jcp[19][23] * jcp[23][22]) + jcp[23][23] * jcp[19][22];
-        let v201 = -(jcp[20][23] * jcp[23][22]) + jcp[23][23] * jcp[20][22];
-        let v202 = -(jcp[21][23] * jcp[23][22]) + jcp[23][23] * jcp[21][22];
-        let v203 = -(jcp[22][23] * jcp[23][22]) + jcp[23][23] * jcp[22][22];
-        let v204 = -(jcp[19][20] * v190) + jcp[20][20] * v189;
-        let v205 = -(jcp[19][20] * v192) + jcp[21][20] * v189;
-        let v206 = -(jcp[20][20] * v192) + jcp[21][20] * v190;
-        let v207 = jcp[19][20] * v194 - jcp[20][20] * v193 + jcp[21][20] * v191;
-        let v208 = -(jcp[19][20] * v195);
-        let v209 = -(jcp[20][20] * v195);
-        let v210 = jcp[19][20] * v197 - jcp[20][20] * v196;
-        let v211 = -(jcp[21][20] * v195);
-        let v212 = jcp[19][20] * v198 - jcp[21][20] * v196;
-        let v213 = jcp[20][20] * v198 - jcp[21][20] * v197;
-        let v214 = -(jcp[19][20] * v199);
-        let v215 = -(jcp[20][20] * v199);
-        let v216 = jcp[19][20] * v201 - jcp[20][20] * v200;
-        let v217 = -(jcp[21][20] * v199);
-        let v218 = jcp[19][20] * v202 - jcp[21][20] * v200;
-        let v219 = jcp[20][20] * v202 - jcp[21][20] * v201;
-        let v220 = jcp[19][20] * v203;
-        let v221 = jcp[20][20] * v203;
-        let v222 = jcp[21][20] * v203;
-        let v223 = -(jcp[18][21] * v207) + jcp[19][21] * v206 - jcp[20][21] * v205;
-        let v224 = -(jcp[18][21] * v210) + jcp[19][21] * v209 - jcp[20][21] * v208
-            + jcp[22][21] * v204;
-        let v225 = -(jcp[18][21] * v212) + jcp[19][21] * v211 + jcp[22][21] * v205;
-        let v226 = -(jcp[18][21] * v213) + jcp[20][21] * v211 + jcp[22][21] * v206;
-        let v227 = -(jcp[19][21] * v213) + jcp[20][21] * v212 + jcp[22][21] * v207;
-        let v228 = -(jcp[18][21] * v216) + jcp[19][21] * v215 - jcp[20][21] * v214
-            + jcp[23][21] * v204;
-        let v229 = -(jcp[18][21] * v218) + jcp[19][21] * v217 + jcp[23][21] * v205;
-        let v230 = -(jcp[18][21] * v219) + jcp[20][21] * v217 + jcp[23][21] * v206;
-        let v231 = -(jcp[19][21] * v219) + jcp[20][21] * v218 + jcp[23][21] * v207;
-        let v232 = -(jcp[18][21] * v220) - jcp[22][21] * v214 + jcp[23][21] * v208;
-        let v233 = -(jcp[18][21] * v221) - jcp[22][21] * v215 + jcp[23][21] * v209;
-        let v234 = -(jcp[19][21] * v221) + jcp[20][21] * v220 - jcp[22][21] * v216
-            + jcp[23][21] * v210;
-        let v235 = -(jcp[18][21] * v222) - jcp[22][21] * v217 + jcp[23][21] * v211;
-        let v236 = -(jcp[19][21] * v222) - jcp[22][21] * v218 + jcp[23][21] * v212;
-        let v237 = -(jcp[20][21] * v222) - jcp[22][21] * v219 + jcp[23][21] * v213;
-        let v238 = jcp[18][24] * v227 - jcp[19][24] * v226 + jcp[20][24] * v225
-            - jcp[21][24] * v224 + jcp[22][24] * v223;
-        let v239 = jcp[18][24] * v231 - jcp[19][24] * v230 + jcp[20][24] * v229
-            - jcp[21][24] * v228 + jcp[23][24] * v223;
-        let v240 = jcp[18][24] * v234 - jcp[19][24] * v233 + jcp[20][24] * v232
-            - jcp[22][24] * v228 + jcp[23][24] * v224;
-        let v241 = jcp[18][24] * v236 - jcp[19][24] * v235 + jcp[21][24] * v232
-            - jcp[22][24] * v229 + jcp[23][24] * v225;
-        let v242 = jcp[18][24] * v237 - jcp[20][24] * v235 + jcp[21][24] * v233
-            - jcp[22][24] * v230 + jcp[23][24] * v226;
-        let v243 = jcp[19][24] * v237 - jcp[20][24] * v236 + jcp[21][24] * v234
-            - jcp[22][24] * v231 + jcp[23][24] * v227;
-        let v244 = -v243;
-        let v245 = -v241;
-        let v246 = -v239;
-        let v247 = v242 * jcp[19][0] + v245 * jcp[20][0] + v240 * jcp[21][0];
-        let v248 = v244 * jcp[18][1] + v242 * jcp[19][1] + v245 * jcp[20][1]
-            + v246 * jcp[22][1] + v238 * jcp[23][1];
-        let v249 = v244 * jcp[18][2] + v242 * jcp[19][2] + v245 * jcp[20][2]
-            + v240 * jcp[21][2] + v246 * jcp[22][2] + v238 * jcp[23][2];
-        let v250 = v244 * jcp[18][3] + v242 * jcp[19][3] + v245 * jcp[20][3]
-            + v240 * jcp[21][3] + v246 * jcp[22][3] + v238 * jcp[23][3];
-        let v251 = v244 * jcp[18][4] + v242 * jcp[19][4] + v245 * jcp[20][4]
-            + v240 * jcp[21][4] + v246 * jcp[22][4] + v238 * jcp[23][4];
-        let v252 = -(jcp[24][28] * jcp[25][27]) + jcp[25][28] * jcp[24][27];
-        let v253 = -(jcp[24][28] * jcp[26][27]) + jcp[26][28] * jcp[24][27];
-        let v254 = -(jcp[25][28] * jcp[26][27]) + jcp[26][28] * jcp[25][27];
-        let v255 = -(jcp[24][28] * jcp[27][27]) + jcp[27][28] * jcp[24][27];
-        let v256 = -(jcp[25][28] * jcp[27][27]) + jcp[27][28] * jcp[25][27];
-        let v257 = -(jcp[26][28] * jcp[27][27]) + jcp[27][28] * jcp[26][27];
-        let v258 = -(jcp[24][28] * jcp[28][27]) + jcp[28][28] * jcp[24][27];
-        let v259 = -(jcp[25][28] * jcp[28][27]) + jcp[28][28] * jcp[25][27];
-        let v260 = -(jcp[26][28] * jcp[28][27]) + jcp[28][28] * jcp[26][27];
-        let v261 = -(jcp[27][28] * jcp[28][27]) + jcp[28][28] * jcp[27][27];
-        let v262 = -(jcp[24][28] * jcp[29][27]) + jcp[29][28] * jcp[24][27];
-        let v263 = -(jcp[25][28] * jcp[29][27]) + jcp[29][28] * jcp[25][27];
-        let v264 = -(jcp[26][28] * jcp[29][27]) + jcp[29][28] * jcp[26][27];
-        let v265 = -(jcp[27][28] * jcp[29][27]) + jcp[29][28] * jcp[27][27];
-        let v266 = -(jcp[28][28] * jcp[29][27]) + jcp[29][28] * jcp[28][27];
-        let v267 = -(jcp[25][25] * v253) + jcp[26][25] * v252;
-        let v268 = -(jcp[25][25] * v255) + jcp[27][25] * v252;
-        let v269 = -(jcp[26][25] * v255) + jcp[27][25] * v253;
-        let v270 = jcp[25][25] * v257 - jcp[26][25] * v256 + jcp[27][25] * v254;
-        let v271 = -(jcp[25][25] * v258);
-        let v272 = -(jcp[26][25] * v258);
-        let v273 = jcp[25][25] * v260 - jcp[26][25] * v259;
-        let v274 = -(jcp[27][25] * v258);
-        let v275 = jcp[25][25] * v261 - jcp[27][25] * v259;
-        let v276 = jcp[26][25] * v261 - jcp[27][25] * v260;
-        let v277 = -(jcp[25][25] * v262);
-        let v278 = -(jcp[26][25] * v262);
-        let v279 = jcp[25][25] * v264 - jcp[26][25] * v263;
-        let v280 = -(jcp[27][25] * v262);
-        let v281 = jcp[25][25] * v265 - jcp[27][25] * v263;
-        let v282 = jcp[26][25] * v265 - jcp[27][25] * v264;
-        let v283 = jcp[25][25] * v266;
-        let v284 = jcp[26][25] * v266;
-        let v285 = jcp[27][25] * v266;
-        let v286 = -(jcp[24][26] * v270) + jcp[25][26] * v269 - jcp[26][26] * v268;
-        let v287 = -(jcp[24][26] * v273) + jcp[25][26] * v272 - jcp[26][26] * v271
-            + jcp[28][26] * v267;
-        let v288 = -(jcp[24][26] * v275) + jcp[25][26] * v274 + jcp[28][26] * v268;
-        let v289 = -(jcp[24][26] * v276) + jcp[26][26] * v274 + jcp[28][26] * v269;
-        let v290 = -(jcp[25][26] * v276) + jcp[26][26] * v275 + jcp[28][26] * v270;
-        let v291 = -(jcp[24][26] * v279) + jcp[25][26] * v278 - jcp[26][26] * v277
-            + jcp[29][26] * v267;
-        let v292 = -(jcp[24][26] * v281) + jcp[25][26] * v280 + jcp[29][26] * v268;
-        let v293 = -(jcp[24][26] * v282) + jcp[26][26] * v280 + jcp[29][26] * v269;
-        let v294 = -(jcp[25][26] * v282) + jcp[26][26] * v281 + jcp[29][26] * v270;
-        let v295 = -(jcp[24][26] * v283) - jcp[28][26] * v277 + jcp[29][26] * v271;
-        let v296 = -(jcp[24][26] * v284) - jcp[28][26] * v278 + jcp[29][26] * v272;
-        let v297 = -(jcp[25][26] * v284) + jcp[26][26] * v283 - jcp[28][26] * v279
-            + jcp[29][26] * v273;
-        let v298 = -(jcp[24][26] * v285) - jcp[28][26] * v280 + jcp[29][26] * v274;
-        let v299 = -(jcp[25][26] * v285) - jcp[28][26] * v281 + jcp[29][26] * v275;
-        let v300 = -(jcp[26][26] * v285) - jcp[28][26] * v282 + jcp[29][26] * v276;
-        let v301 = jcp[24][29] * v290 - jcp[25][29] * v289 + jcp[26][29] * v288
-            - jcp[27][29] * v287 + jcp[28][29] * v286;
-        let v302 = jcp[24][29] * v294 - jcp[25][29] * v293 + jcp[26][29] * v292
-            - jcp[27][29] * v291 + jcp[29][29] * v286;
-        let v303 = jcp[24][29] * v297 - jcp[25][29] * v296 + jcp[26][29] * v295
-            - jcp[28][29] * v291 + jcp[29][29] * v287;
-        let v304 = jcp[24][29] * v299 - jcp[25][29] * v298 + jcp[27][29] * v295
-            - jcp[28][29] * v292 + jcp[29][29] * v288;
-        let v305 = jcp[24][29] * v300 - jcp[26][29] * v298 + jcp[27][29] * v296
-            - jcp[28][29] * v293 + jcp[29][29] * v289;
-        let v306 = jcp[25][29] * v300 - jcp[26][29] * v299 + jcp[27][29] * v297
-            - jcp[28][29] * v294 + jcp[29][29] * v290;
-        let v307 = -v306;
-        let v308 = -v304;
-        let v309 = -v302;
-        let v310 = v305 * jcp[25][0] + v308 * jcp[26][0] + v303 * jcp[27][0];
-        let v311 = v307 * jcp[24][1] + v305 * jcp[25][1] + v308 * jcp[26][1]
-            + v309 * jcp[28][1] + v301 * jcp[29][1];
-        let v312 = v307 * jcp[24][2] + v305 * jcp[25][2] + v308 * jcp[26][2]
-            + v303 * jcp[27][2] + v309 * jcp[28][2] + v301 * jcp[29][2];
-        let v313 = v307 * jcp[24][3] + v305 * jcp[25][3] + v308 * jcp[26][3]
-            + v303 * jcp[27][3] + v309 * jcp[28][3] + v301 * jcp[29][3];
-        let v314 = v307 * jcp[24][4] + v305 * jcp[25][4] + v308 * jcp[26][4]
-            + v303 * jcp[27][4] + v309 * jcp[28][4] + v301 * jcp[29][4];
-        let m: Matrix<T, 5, 5> = [
-            [v58, v59, v60, v61, v62],
-            [v121, v122, v123, v124, v125],
-            [v184, v185, v186, v187, v188],
-            [v247, v248, v249, v250, v251],
-            [v310, v311, v312, v313, v314],
-        ];
+        let (m, _) = reciprocal_screws_by_legs(jcp);
         -::mechgen_runtime::determinant(&m)
     }
     /// What [`solve_closure`] knows of the passive joints: which are

@@ -237,32 +237,44 @@ pub fn plan(g: &Graph, legs: &Legs, jcp: &NodeMatrix, tw: usize) -> Option<Plan>
     };
     let nl = lit(n);
 
-    // The step: w_k, M and g = −w_kᵀ c_k, Δ_1, then each Δ_k.
-    let mut step = Code::default();
-    let (m, ws) = reduced_rows(&mut step, &rows);
+    // w_k and M, for the step and the determinant.
+    let mut screws = Code::default();
+    let (m, ws) = reduced_rows(&mut screws, &rows);
     if m.iter().any(|r| r.iter().all(Option::is_none)) {
         return None;
     }
+    let (m_tokens, w_tokens) = (matrix(&m), matrix(&ws));
+    let (ll, twl) = (lit(rows.len()), lit(tw));
+
+    // The step: g = −w_kᵀ c_k, Δ_1, then each Δ_k.
+    let mut step = Code::default();
+    step.count = screws.count;
+    step.statements.push(quote! {
+        let (m, w) = reciprocal_screws_by_legs(jcp);
+    });
     let g_rows: Vec<TokenStream> = rows
         .iter()
         .zip(&ws)
-        .map(|(leg, w)| {
+        .enumerate()
+        .map(|(k, (leg, w))| {
             let pairs: Vec<(Cell, Cell)> = w
                 .iter()
                 .zip(&leg.rows)
-                .map(|(w, &r)| {
-                    let r = lit(r);
-                    (w.clone(), Some(quote! { c[#r] }))
+                .enumerate()
+                .map(|(i, (w, &r))| {
+                    let (r, i, k) = (lit(r), lit(i), lit(k));
+                    (
+                        w.as_ref().map(|_| quote! { w[#k][#i] }),
+                        Some(quote! { c[#r] }),
+                    )
                 })
                 .collect();
             let v = cell(&step.dot(&pairs, true));
             quote! { [#v] }
         })
         .collect();
-    let m_tokens = matrix(&m);
     step.count = step.count.plus(OpCount::lu_solve(n, 1));
     step.statements.push(quote! {
-        let m: Matrix<T, #nl, #nl> = #m_tokens;
         let x = ::mechgen_runtime::lu_solve(&m, &[#(#g_rows),*])?;
     });
     let mut delta: Vec<Option<TokenStream>> = vec![None; jcp.first().map_or(0, Vec::len)];
@@ -299,17 +311,25 @@ pub fn plan(g: &Graph, legs: &Legs, jcp: &NodeMatrix, tw: usize) -> Option<Plan>
     let delta: Option<Vec<TokenStream>> = delta.into_iter().collect();
     let delta = delta?;
 
-    // The determinant: the same w_k and M.
-    let mut det = Code::default();
-    let (m, _) = reduced_rows(&mut det, &rows);
-    let m_tokens = matrix(&m);
     let signed = if sign {
         quote! { -::mechgen_runtime::determinant(&m) }
     } else {
         quote! { ::mechgen_runtime::determinant(&m) }
     };
-    let (step_statements, det_statements) = (&step.statements, &det.statements);
+    let (step_statements, screw_statements) = (&step.statements, &screws.statements);
     let functions = quote! {
+        /// Each non-reference leg k's reciprocal screw w_k (row k of the
+        /// second value: the left null vector of its passive block B_k, by
+        /// exterior products) and the `TWIST − 1`-square system M of the
+        /// reference leg's passive columns (rows w_kᵀ A_k) that
+        /// [`newton_step_by_legs`] and [`passive_determinant_by_legs`] use.
+        #[inline(always)]
+        pub fn reciprocal_screws_by_legs<T: Real>(
+            jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
+        ) -> (Matrix<T, #nl, #nl>, Matrix<T, #ll, #twl>) {
+            #(#screw_statements)*
+            (#m_tokens, #w_tokens)
+        }
         /// The Newton step J_cp Δ = −c (eq. 5) by the legs of this platform:
         /// each leg's reciprocal screw w_k (the left null vector of its
         /// passive block B_k) leaves one row w_kᵀ A_k Δ_1 = −w_kᵀ c_k on the
@@ -337,8 +357,7 @@ pub fn plan(g: &Graph, legs: &Legs, jcp: &NodeMatrix, tw: usize) -> Option<Plan>
         pub fn passive_determinant_by_legs<T: Real>(
             jcp: &Matrix<T, N_CONSTRAINTS, N_PASSIVE>,
         ) -> T {
-            #(#det_statements)*
-            let m: Matrix<T, #nl, #nl> = #m_tokens;
+            let (m, _) = reciprocal_screws_by_legs(jcp);
             #signed
         }
     };
