@@ -104,7 +104,14 @@ fn items(source: &str) -> BTreeMap<String, syn::Item> {
         .expect("one module");
     let (_, items) = module.content.expect("inline module");
     let mut by_key = BTreeMap::new();
-    for (i, item) in items.into_iter().enumerate() {
+    for (i, mut item) in items.into_iter().enumerate() {
+        // `Model::inverse_jacobian` calls a loop solver (the platform's
+        // inverse kinematics) and comes and goes with it.
+        if let syn::Item::Impl(im) = &mut item {
+            im.items.retain(
+                |m| !matches!(m, syn::ImplItem::Fn(f) if f.sig.ident == "inverse_jacobian"),
+            );
+        }
         let key = match &item {
             syn::Item::Fn(f) => format!("fn {}", f.sig.ident),
             syn::Item::Const(c) => format!("const {}", c.ident),
