@@ -9,6 +9,9 @@
 //! u   = G⁺ K e, G = [J̄_task; C]                    (= J̄_task⁻¹ K e when square)
 //! ```
 //!
+//! (For the square platforms the law takes J̄⁻¹ in closed form from the pose,
+//! `Mechanism::inverse_jacobian`, without J̄, where the step is undamped.)
+//!
 //! [`control_step`] is that step (damped near singularities, `C u = 0`
 //! enforced when `n_p < r`), the one behind the exported
 //! `mg_*_control_step_f32`. The law itself is only the runtime's; its
