@@ -33,7 +33,8 @@ use quote::quote;
 
 /// The per-leg Newton step and determinant, ready to emit.
 pub struct Plan {
-    /// `newton_step_by_legs` and `passive_determinant_by_legs`.
+    /// `reciprocal_screws_by_legs`, `newton_step_by_legs` and
+    /// `passive_determinant_by_legs`.
     pub functions: TokenStream,
     /// The work of one Newton step.
     pub step: OpCount,
