@@ -22,6 +22,7 @@
 //   solve_closure_on_branch: 10 add, 14 mul, 0 div, 4 sin_cos, 0 sqrt, 0 atan2 (plus the Newton solve)
 //   solve_closure: 10 add, 4 mul, 0 div, 4 sin_cos, 0 sqrt, 0 atan2 (per Newton step, plus solve_newton: 11 ops (the dense lu_solve: 11))
 //   solve_closure_closed_form: 23 add, 36 mul, 2 div, 3 sin_cos, 1 sqrt, 2 atan2
+//   closed_form_pose_and_reduced_jacobian: 46 add, 72 mul, 4 div, 3 sin_cos, 1 sqrt, 2 atan2 (including solve_jcp, the structured elimination of J_cp 2×2 with 2 right-hand sides (29 ops with J_mp·X over its nonzero terms; the dense lu_solve and J_mp·X: 41 ops), and J_ma − J_mp·X)
 
 /// Planar five-bar linkage: two active cranks at the base points A and B, two distal links meeting at the tool point (a position closure). Its loop is one RRR dyad, solved in closed form (Remark 2).
 ///
@@ -138,8 +139,12 @@ pub mod five_bar {
         pub const HOME_DYAD1_X3: f64 = -1.1425712584704453;
         /// `cos(-HOME_DYAD1_X1)`
         pub const HOME_F05EB9E6: f64 = 0.41525314713345;
+        /// `1.0 / (l3 * l3)`
+        pub const L3_2B7795E8: f64 = 0.5102040816326532;
         /// `l3 * l3`
         pub const L3_C906BCC9: f64 = 1.9599999999999997;
+        /// `1.0 / (-l4 * -l4)`
+        pub const L4_D9F7A6E2: f64 = 0.5102040816326532;
         /// `-l4`
         pub const L4_E6A46A48: f64 = -1.4;
     }
@@ -898,6 +903,154 @@ pub mod five_bar {
             T::from_f64(consts::HOME_DYAD1_X1) + t_branch1_7dbb,
             -(T::from_f64(consts::HOME_DYAD1_X3) + t_branch1_1a1a),
         ])
+    }
+    /// J̄ from the partitions (eq. 8), as [`reduced_jacobian`] has it.
+    #[inline(always)]
+    fn reduced_jacobian_of_partitions<T: Real>(
+        Partitions { jca, jcp, jma, jmp }: Partitions<T>,
+    ) -> Result<Matrix<T, TWIST, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
+        let x = solve_jcp(&jcp, &jca)?;
+        Ok({
+            let jbar: Matrix<T, TWIST, N_ACTIVE> = [
+                [jma[0][0] - jmp[0][0] * x[0][0], jma[0][1] - jmp[0][0] * x[0][1]],
+                [jma[1][0] - jmp[1][0] * x[0][0], jma[1][1] - jmp[1][0] * x[0][1]],
+                [jma[2][0] - jmp[2][0] * x[0][0], jma[2][1] - jmp[2][0] * x[0][1]],
+            ];
+            if !::mechgen_runtime::all_finite(&jbar) {
+                return Err(::mechgen_runtime::Singular::non_finite());
+            }
+            jbar
+        })
+    }
+    /// The passive joints, the task-frame pose and J̄ from the active
+    /// joints on the given branches (Remark 2, eq. 1, 8): the closed form
+    /// of [`solve_closure_closed_form`], then the pose and the partitions
+    /// at that configuration sharing its terms (sin and cos of a passive
+    /// angle θ = c ± atan2(y, x) are (y, x)/r rotated by c, r the product
+    /// of link lengths the intersection knows), then J_cp⁻¹ J_ca
+    /// by the elimination of [`reduced_jacobian`]. Equal to
+    /// [`solve_closure_closed_form`] followed by
+    /// [`task_pose_and_reduced_jacobian`], for fewer operations.
+    /// Outside the workspace the first dyad's `OutsideWorkspace`; at an
+    /// actuator singularity `Singular`.
+    #[inline]
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    pub fn closed_form_pose_and_reduced_jacobian<T: Real>(
+        active: &[T; N_ACTIVE],
+        branch: &[::mechgen_runtime::Branch; N_DYADS],
+    ) -> Result<
+        ([T; N_PASSIVE], ::mechgen_runtime::Pose2<T>, Matrix<T, TWIST, N_ACTIVE>),
+        ::mechgen_runtime::MechanismError<T>,
+    > {
+        let q = [active[0], active[1], branch[0].sign::<T>()];
+        let q_theta2 = q[1];
+        let q_theta1 = q[0];
+        let t_theta2_7d22 = q_theta2 - q_theta1;
+        let q_branch1 = q[2];
+        let ([s_theta2, s_theta1, s_theta2_7d22], [c_theta2, c_theta1, c_theta2_7d22]) = T::sin_cos_batch([
+            q_theta2,
+            q_theta1,
+            t_theta2_7d22,
+        ]);
+        let t_theta1_bb78 = c_theta1 + T::from_f64(-0.5);
+        let t_theta2_0b0c = s_theta2 * T::from_f64(0.5)
+            + (c_theta2 * s_theta1 - s_theta2 * t_theta1_bb78);
+        let t_theta2_8c69 = -T::ONE - c_theta2 * T::from_f64(0.5)
+            + (c_theta2 * t_theta1_bb78 + s_theta2 * s_theta1);
+        let t_theta2_1db5 = t_theta2_0b0c * s_theta2_7d22
+            - c_theta2_7d22 * t_theta2_8c69;
+        let t_theta2_d3ab = s_theta2_7d22 * t_theta2_8c69
+            + t_theta2_0b0c * c_theta2_7d22;
+        let t_theta2_6809 = t_theta2_1db5 * t_theta2_1db5
+            + t_theta2_d3ab * t_theta2_d3ab;
+        let t_theta2_50d8 = T::from_f64(0.5) * t_theta2_6809;
+        let t_theta2_07f3 = T::from_f64(consts::L3_C906BCC9) * t_theta2_6809
+            - t_theta2_50d8 * t_theta2_50d8;
+        let t_theta2_f568 = t_theta2_07f3.sqrt();
+        let t_branch1_45f6 = q_branch1 * t_theta2_f568;
+        let t_branch1_79b4 = (t_theta2_1db5 * t_theta2_50d8
+            + t_theta2_d3ab * t_branch1_45f6) / t_theta2_6809;
+        let t_branch1_699d = T::from_f64(consts::L3) * t_branch1_79b4;
+        let t_branch1_e5e8 = (t_theta2_1db5 * t_branch1_45f6
+            - t_theta2_d3ab * t_theta2_50d8) / t_theta2_6809;
+        let t_branch1_240a = T::from_f64(consts::L3) * t_branch1_e5e8;
+        let t_branch1_95cb = (t_branch1_699d * T::from_f64(consts::HOME_6675041A)
+            + t_branch1_240a * T::from_f64(consts::HOME_F05EB9E6))
+            .atan2(
+                t_branch1_699d * T::from_f64(consts::HOME_F05EB9E6)
+                    - T::from_f64(consts::HOME_6675041A) * t_branch1_240a,
+            );
+        let t_branch1_2933 = T::from_f64(consts::HOME_DYAD1_X1) + t_branch1_95cb;
+        let t_branch1_9788 = T::from_f64(consts::L4_E6A46A48)
+            * (t_theta2_1db5 - t_branch1_79b4);
+        let t_branch1_4a1f = T::from_f64(consts::L4_E6A46A48)
+            * (-t_theta2_d3ab - t_branch1_e5e8);
+        let t_branch1_ecc7 = t_branch1_9788 * T::from_f64(consts::HOME_535509ED)
+            + t_branch1_4a1f * T::from_f64(consts::HOME_528A4F49);
+        let t_branch1_4f5a = t_branch1_9788 * T::from_f64(consts::HOME_528A4F49)
+            - T::from_f64(consts::HOME_535509ED) * t_branch1_4a1f;
+        let t_branch1_e5be = (s_theta2_7d22 * t_branch1_ecc7
+            + c_theta2_7d22 * t_branch1_4f5a)
+            .atan2(c_theta2_7d22 * t_branch1_ecc7 - s_theta2_7d22 * t_branch1_4f5a);
+        let t_branch1_5636 = t_branch1_240a * T::from_f64(consts::L3_2B7795E8);
+        let t_branch1_2e9d = t_branch1_699d * T::from_f64(consts::L3_2B7795E8);
+        let t_branch1_10d2 = T::from_f64(consts::L3)
+            * (c_theta1 * t_branch1_2e9d - s_theta1 * t_branch1_5636);
+        let t_branch1_e2ca = c_theta1 + t_branch1_10d2;
+        let t_branch1_afc3 = T::from_f64(consts::L3)
+            * (s_theta1 * t_branch1_2e9d + c_theta1 * t_branch1_5636);
+        let t_branch1_4331 = s_theta1 + t_branch1_afc3;
+        let t_branch1_11c0 = -t_branch1_4331;
+        let t_branch1_67af = t_branch1_4a1f * T::from_f64(consts::L4_D9F7A6E2);
+        let t_branch1_7871 = t_branch1_9788 * T::from_f64(consts::L4_D9F7A6E2);
+        let t_branch1_4655 = s_theta2_7d22 * t_branch1_7871
+            - c_theta2_7d22 * t_branch1_67af;
+        let t_branch1_4c00 = c_theta2_7d22 * t_branch1_7871
+            + s_theta2_7d22 * t_branch1_67af;
+        let t_branch1_d212 = T::from_f64(consts::L4)
+            * (s_theta2 * t_branch1_4c00 - c_theta2 * t_branch1_4655);
+        let t_branch1_fbf4 = T::from_f64(consts::L4)
+            * (c_theta2 * t_branch1_4c00 + s_theta2 * t_branch1_4655);
+        let t_branch1_1f29 = -t_branch1_afc3;
+        let margin = t_theta2_07f3;
+        if !(margin >= T::ZERO) {
+            return Err(
+                ::mechgen_runtime::OutsideWorkspace {
+                    dyad: 0,
+                    margin,
+                }
+                    .into(),
+            );
+        }
+        let (passive, pose, partitions) = (
+            [t_branch1_2933, -(T::from_f64(consts::HOME_DYAD1_X3) + t_branch1_e5be)],
+            ::mechgen_runtime::Pose2 {
+                x: T::from_f64(-0.5) + t_branch1_e2ca,
+                y: t_branch1_4331,
+                phi: q_theta1 + t_branch1_2933,
+            },
+            Partitions {
+                jca: [
+                    [t_branch1_11c0, s_theta2 + t_branch1_d212],
+                    [t_branch1_e2ca, -(c_theta2 + t_branch1_fbf4)],
+                ],
+                jcp: [
+                    [t_branch1_1f29, t_branch1_d212],
+                    [t_branch1_10d2, -t_branch1_fbf4],
+                ],
+                jma: [
+                    [t_branch1_11c0, T::ZERO],
+                    [t_branch1_e2ca, T::ZERO],
+                    [T::ONE, T::ZERO],
+                ],
+                jmp: [
+                    [t_branch1_1f29, T::ZERO],
+                    [t_branch1_10d2, T::ZERO],
+                    [T::ONE, T::ZERO],
+                ],
+            },
+        );
+        Ok((passive, pose, reduced_jacobian_of_partitions(partitions)?))
     }
     /// This mechanism as a [`::mechgen_runtime::Mechanism`].
     #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

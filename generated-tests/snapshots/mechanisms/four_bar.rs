@@ -22,6 +22,7 @@
 //   solve_closure_on_branch: 4 add, 10 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2 (plus the Newton solve)
 //   solve_closure: 12 add, 12 mul, 0 div, 4 sin_cos, 0 sqrt, 1 atan2 (per Newton step, plus solve_newton: 24 ops (the dense lu_solve: 31))
 //   solve_closure_closed_form: 23 add, 40 mul, 2 div, 1 sin_cos, 1 sqrt, 3 atan2
+//   closed_form_pose_and_reduced_jacobian: 47 add, 75 mul, 4 div, 1 sin_cos, 1 sqrt, 3 atan2 (including solve_jcp, the structured elimination of J_cp 3×3 with 1 right-hand sides (25 ops with J_mp·X over its nonzero terms; the dense lu_solve and J_mp·X: 49 ops), and J_ma − J_mp·X)
 
 /// Planar four-bar linkage, one active crank (paper Sec. 3.2)
 ///
@@ -149,14 +150,20 @@ pub mod four_bar {
         pub const HOME_DYAD1_X3: f64 = -1.814141940884988;
         /// `cos(-HOME_DYAD1_X1)`
         pub const HOME_F05EB9E6: f64 = 0.33703969876789924;
+        /// `1.0 / (-l2 * -l2)`
+        pub const L2_01408A3A: f64 = 0.5102040816326532;
         /// `-l2`
         pub const L2_7E53A8AF: f64 = -1.4;
         /// `(l3 + l4 + -l4) * (l3 + l4 + -l4) - -l2 * -l2`
         pub const L2_L3_L4_30B3F1B1: f64 = -1.5999999999999996;
+        /// `1.0 / sqrt((l3 + l4 + -l4) * (l3 + l4 + -l4) * (-l2 * -l2))`
+        pub const L2_L3_L4_5CE3E6B5: f64 = 1.1904761904761905;
         /// `(l3 + l4 + -l4) * (l3 + l4 + -l4)`
         pub const L3_L4_73BAFD21: f64 = 0.3600000000000001;
         /// `l3 + l4 + -l4`
         pub const L3_L4_9F70590B: f64 = 0.6000000000000001;
+        /// `1.0 / ((l3 + l4 + -l4) * (l3 + l4 + -l4))`
+        pub const L3_L4_A6535C23: f64 = 2.7777777777777772;
         /// `l3 + l4`
         pub const L3_L4_A95575F5: f64 = 2.0;
     }
@@ -1007,6 +1014,160 @@ pub mod four_bar {
             T::from_f64(consts::HOME_DYAD1_X1) + t_branch1_ea76,
             -(T::from_f64(consts::HOME_DYAD1_X2) + t_branch1_eeb0),
         ])
+    }
+    /// J̄ from the partitions (eq. 8), as [`reduced_jacobian`] has it.
+    #[inline(always)]
+    fn reduced_jacobian_of_partitions<T: Real>(
+        Partitions { jca, jcp, jma, jmp }: Partitions<T>,
+    ) -> Result<Matrix<T, TWIST, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
+        let x = solve_jcp(&jcp, &jca)?;
+        Ok({
+            let jbar: Matrix<T, TWIST, N_ACTIVE> = [
+                [jma[0][0] - jmp[0][1] * x[1][0]],
+                [jma[1][0] - jmp[1][1] * x[1][0]],
+                [jma[2][0] - jmp[2][1] * x[1][0]],
+            ];
+            if !::mechgen_runtime::all_finite(&jbar) {
+                return Err(::mechgen_runtime::Singular::non_finite());
+            }
+            jbar
+        })
+    }
+    /// The passive joints, the task-frame pose and J̄ from the active
+    /// joints on the given branches (Remark 2, eq. 1, 8): the closed form
+    /// of [`solve_closure_closed_form`], then the pose and the partitions
+    /// at that configuration sharing its terms (sin and cos of a passive
+    /// angle θ = c ± atan2(y, x) are (y, x)/r rotated by c, r the product
+    /// of link lengths the intersection knows), then J_cp⁻¹ J_ca
+    /// by the elimination of [`reduced_jacobian`]. Equal to
+    /// [`solve_closure_closed_form`] followed by
+    /// [`task_pose_and_reduced_jacobian`], for fewer operations.
+    /// Outside the workspace the first dyad's `OutsideWorkspace`; at an
+    /// actuator singularity `Singular`.
+    #[inline]
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    pub fn closed_form_pose_and_reduced_jacobian<T: Real>(
+        active: &[T; N_ACTIVE],
+        branch: &[::mechgen_runtime::Branch; N_DYADS],
+    ) -> Result<
+        ([T; N_PASSIVE], ::mechgen_runtime::Pose2<T>, Matrix<T, TWIST, N_ACTIVE>),
+        ::mechgen_runtime::MechanismError<T>,
+    > {
+        let q = [active[0], branch[0].sign::<T>()];
+        let q_theta1 = q[0];
+        let q_branch1 = q[1];
+        let ([s_theta1], [c_theta1]) = T::sin_cos_batch([q_theta1]);
+        let t_theta1_e09e = c_theta1 * T::from_f64(consts::L1);
+        let t_theta1_0eba = t_theta1_e09e - T::ONE;
+        let t_theta1_b0a1 = s_theta1 * T::from_f64(consts::L1);
+        let t_theta1_5b19 = c_theta1 * t_theta1_0eba + s_theta1 * t_theta1_b0a1;
+        let t_theta1_c839 = s_theta1 * t_theta1_0eba - c_theta1 * t_theta1_b0a1;
+        let t_theta1_6234 = t_theta1_5b19 * t_theta1_5b19
+            + t_theta1_c839 * t_theta1_c839;
+        let t_theta1_cd24 = T::from_f64(0.5)
+            * (t_theta1_6234 + T::from_f64(consts::L2_L3_L4_30B3F1B1));
+        let t_theta1_a949 = T::from_f64(consts::L3_L4_73BAFD21) * t_theta1_6234
+            - t_theta1_cd24 * t_theta1_cd24;
+        let t_theta1_1460 = t_theta1_a949.sqrt();
+        let t_branch1_ceef = q_branch1 * t_theta1_1460;
+        let t_branch1_65de = (-(t_theta1_5b19 * t_theta1_cd24)
+            - t_theta1_c839 * t_branch1_ceef) / t_theta1_6234;
+        let t_branch1_8513 = -t_theta1_5b19 - t_branch1_65de;
+        let t_branch1_7e1d = T::from_f64(consts::L2_7E53A8AF) * t_branch1_8513;
+        let t_branch1_fb6f = (t_theta1_c839 * t_theta1_cd24
+            - t_theta1_5b19 * t_branch1_ceef) / t_theta1_6234;
+        let t_branch1_4b26 = t_theta1_c839 - t_branch1_fb6f;
+        let t_branch1_c364 = T::from_f64(consts::L2_7E53A8AF) * t_branch1_4b26;
+        let t_branch1_a3e6 = t_branch1_7e1d * T::from_f64(consts::HOME_528A4F49)
+            - t_branch1_c364 * T::from_f64(consts::HOME_535509ED);
+        let t_branch1_5146 = t_branch1_7e1d * T::from_f64(consts::HOME_535509ED)
+            + T::from_f64(consts::HOME_528A4F49) * t_branch1_c364;
+        let t_branch1_06a9 = (c_theta1 * t_branch1_a3e6 - s_theta1 * t_branch1_5146)
+            .atan2(c_theta1 * t_branch1_5146 + s_theta1 * t_branch1_a3e6);
+        let t_branch1_9b05 = T::from_f64(consts::L3_L4_9F70590B) * t_branch1_65de;
+        let t_branch1_32d6 = T::from_f64(consts::L3_L4_9F70590B) * t_branch1_fb6f;
+        let t_branch1_48b5 = (t_branch1_9b05 * T::from_f64(consts::HOME_6675041A)
+            + t_branch1_32d6 * T::from_f64(consts::HOME_F05EB9E6))
+            .atan2(
+                t_branch1_9b05 * T::from_f64(consts::HOME_F05EB9E6)
+                    - T::from_f64(consts::HOME_6675041A) * t_branch1_32d6,
+            );
+        let t_branch1_0800 = T::from_f64(consts::HOME_DYAD1_X1) + t_branch1_48b5;
+        let t_branch1_e9a2 = t_branch1_65de * t_branch1_8513
+            + t_branch1_fb6f * t_branch1_4b26;
+        let t_branch1_eb85 = t_branch1_65de * t_branch1_4b26
+            - t_branch1_8513 * t_branch1_fb6f;
+        let t_branch1_13ed = (t_branch1_e9a2 * T::from_f64(consts::HOME_B1DEA6DC)
+            + t_branch1_eb85 * T::from_f64(consts::HOME_50323340))
+            .atan2(
+                t_branch1_e9a2 * T::from_f64(consts::HOME_50323340)
+                    - T::from_f64(consts::HOME_B1DEA6DC) * t_branch1_eb85,
+            );
+        let t_branch1_be78 = t_branch1_32d6 * T::from_f64(consts::L3_L4_A6535C23);
+        let t_branch1_5518 = t_branch1_9b05 * T::from_f64(consts::L3_L4_A6535C23);
+        let t_branch1_c3e0 = T::from_f64(consts::L3_L4_A95575F5)
+            * (c_theta1 * t_branch1_5518 - s_theta1 * t_branch1_be78);
+        let t_branch1_74c6 = t_theta1_e09e + t_branch1_c3e0;
+        let t_branch1_ce40 = T::from_f64(consts::L3_L4_A95575F5)
+            * (s_theta1 * t_branch1_5518 + c_theta1 * t_branch1_be78);
+        let t_branch1_b680 = t_theta1_b0a1 + t_branch1_ce40;
+        let t_branch1_d94d = -t_branch1_b680;
+        let t_branch1_0ba8 = t_branch1_c364 * T::from_f64(consts::L2_01408A3A);
+        let t_branch1_3303 = t_branch1_7e1d * T::from_f64(consts::L2_01408A3A);
+        let t_branch1_e06e = c_theta1 * t_branch1_3303 - s_theta1 * t_branch1_0ba8;
+        let t_branch1_b458 = c_theta1 * t_branch1_0ba8 + s_theta1 * t_branch1_3303;
+        let t_branch1_fd2e = t_branch1_eb85 * T::from_f64(consts::L2_L3_L4_5CE3E6B5);
+        let t_branch1_295f = t_branch1_e9a2 * T::from_f64(consts::L2_L3_L4_5CE3E6B5);
+        let t_branch1_89cd = T::from_f64(consts::L4)
+            * (t_branch1_e06e * t_branch1_fd2e - t_branch1_b458 * t_branch1_295f);
+        let t_branch1_3d5a = -t_branch1_ce40;
+        let t_branch1_e614 = T::from_f64(consts::L4)
+            * (-(t_branch1_e06e * t_branch1_295f) - t_branch1_b458 * t_branch1_fd2e);
+        let margin = t_theta1_a949;
+        if !(margin >= T::ZERO) {
+            return Err(
+                ::mechgen_runtime::OutsideWorkspace {
+                    dyad: 0,
+                    margin,
+                }
+                    .into(),
+            );
+        }
+        let (passive, pose, partitions) = (
+            [
+                -(T::from_f64(consts::HOME_DYAD1_X3) + t_branch1_06a9),
+                t_branch1_0800,
+                -(T::from_f64(consts::HOME_DYAD1_X2) + t_branch1_13ed),
+            ],
+            ::mechgen_runtime::Pose2 {
+                x: T::from_f64(-0.5) + t_branch1_74c6,
+                y: t_branch1_b680,
+                phi: q_theta1 + t_branch1_0800,
+            },
+            Partitions {
+                jca: [[t_branch1_d94d], [t_branch1_74c6], [T::ONE]],
+                jcp: [
+                    [
+                        T::from_f64(consts::L2) * t_branch1_b458 + t_branch1_89cd,
+                        t_branch1_3d5a,
+                        t_branch1_89cd,
+                    ],
+                    [
+                        -(T::from_f64(consts::L2) * t_branch1_e06e + t_branch1_e614),
+                        t_branch1_c3e0,
+                        -t_branch1_e614,
+                    ],
+                    [-T::ONE, T::ONE, -T::ONE],
+                ],
+                jma: [[t_branch1_d94d], [t_branch1_74c6], [T::ONE]],
+                jmp: [
+                    [T::ZERO, t_branch1_3d5a, T::ZERO],
+                    [T::ZERO, t_branch1_c3e0, T::ZERO],
+                    [T::ZERO, T::ONE, T::ZERO],
+                ],
+            },
+        );
+        Ok((passive, pose, reduced_jacobian_of_partitions(partitions)?))
     }
     /// This mechanism as a [`::mechgen_runtime::Mechanism`].
     #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

@@ -26,6 +26,7 @@
 //   solve_closure_on_branch: 10 add, 20 mul, 0 div, 4 sin_cos, 0 sqrt, 0 atan2 (plus the Newton solve)
 //   solve_closure: 15 add, 12 mul, 0 div, 6 sin_cos, 0 sqrt, 0 atan2 (per Newton step, plus solve_newton: 28 ops (the dense lu_solve: 66))
 //   solve_closure_closed_form: 39 add, 64 mul, 4 div, 3 sin_cos, 2 sqrt, 4 atan2
+//   closed_form_pose_and_reduced_jacobian: 63 add, 116 mul, 8 div, 1 sin_cos, 2 sqrt, 4 atan2 (including solve_jcp, the structured elimination of J_cp 4×4 with 1 right-hand sides (23 ops with J_mp·X over its nonzero terms; the dense lu_solve and J_mp·X: 90 ops), and J_ma − J_mp·X)
 
 /// Planar Watt II six-bar: a crank-rocker four-bar (crank at A, rocker at D) whose rocker is a ternary link driving a second four-bar (output rocker at F). Two loops, each an RRR dyad once the one before is solved: closed form in sequence (Remark 2).
 ///
@@ -153,16 +154,28 @@ pub mod six_bar_watt {
         pub const G: f64 = 0.8;
         /// `xf` of the file.
         pub const XF: f64 = 2.2;
+        /// `cos(alpha)`
+        pub const ALPHA_8989EACC: f64 = 0.6216099682706644;
+        /// `sin(alpha)`
+        pub const ALPHA_B99555B8: f64 = 0.7833269096274834;
         /// `b * b`
         pub const B_450A4825: f64 = 1.44;
+        /// `1.0 / (b * b)`
+        pub const B_914DA7EB: f64 = 0.6944444444444444;
         /// `b * b - -c * -c`
         pub const B_C_EFB817DA: f64 = 0.6299999999999999;
         /// `-c`
         pub const C_0C3937BF: f64 = -0.9;
+        /// `1.0 / (-c * -c)`
+        pub const C_81DECF55: f64 = 1.2345679012345678;
         /// `f * f`
         pub const F_207FBD25: f64 = 1.6900000000000002;
+        /// `1.0 / (f * f)`
+        pub const F_8D71C808: f64 = 0.5917159763313609;
         /// `f * f - -g * -g`
         pub const F_G_4AF2342A: f64 = 1.05;
+        /// `1.0 / (-g * -g)`
+        pub const G_518B0372: f64 = 1.5624999999999998;
         /// `-g`
         pub const G_51FE14EA: f64 = -0.8;
         /// `sin(-HOME_DYAD1_X3)`
@@ -1357,6 +1370,234 @@ pub mod six_bar_watt {
             T::from_f64(consts::HOME_DYAD2_X1) + t_branch2_6e50,
             -(T::from_f64(consts::HOME_DYAD2_X3) + t_branch2_91fc),
         ])
+    }
+    /// J̄ from the partitions (eq. 8), as [`reduced_jacobian`] has it.
+    #[inline(always)]
+    fn reduced_jacobian_of_partitions<T: Real>(
+        Partitions { jca, jcp, jma, jmp }: Partitions<T>,
+    ) -> Result<Matrix<T, TWIST, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
+        let x = solve_jcp(&jcp, &jca)?;
+        Ok({
+            let jbar: Matrix<T, TWIST, N_ACTIVE> = [
+                [jma[0][0] - jmp[0][3] * x[3][0]],
+                [jma[1][0] - jmp[1][3] * x[3][0]],
+                [jma[2][0] - jmp[2][3] * x[3][0]],
+            ];
+            if !::mechgen_runtime::all_finite(&jbar) {
+                return Err(::mechgen_runtime::Singular::non_finite());
+            }
+            jbar
+        })
+    }
+    /// The passive joints, the task-frame pose and J̄ from the active
+    /// joints on the given branches (Remark 2, eq. 1, 8): the closed form
+    /// of [`solve_closure_closed_form`], then the pose and the partitions
+    /// at that configuration sharing its terms (sin and cos of a passive
+    /// angle θ = c ± atan2(y, x) are (y, x)/r rotated by c, r the product
+    /// of link lengths the intersection knows), then J_cp⁻¹ J_ca
+    /// by the elimination of [`reduced_jacobian`]. Equal to
+    /// [`solve_closure_closed_form`] followed by
+    /// [`task_pose_and_reduced_jacobian`], for fewer operations.
+    /// Outside the workspace the first dyad's `OutsideWorkspace`; at an
+    /// actuator singularity `Singular`.
+    #[inline]
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    pub fn closed_form_pose_and_reduced_jacobian<T: Real>(
+        active: &[T; N_ACTIVE],
+        branch: &[::mechgen_runtime::Branch; N_DYADS],
+    ) -> Result<
+        ([T; N_PASSIVE], ::mechgen_runtime::Pose2<T>, Matrix<T, TWIST, N_ACTIVE>),
+        ::mechgen_runtime::MechanismError<T>,
+    > {
+        let q = [active[0], branch[0].sign::<T>(), branch[1].sign::<T>()];
+        let q_theta1 = q[0];
+        let q_branch1 = q[1];
+        let q_branch2 = q[2];
+        let ([s_theta1], [c_theta1]) = T::sin_cos_batch([q_theta1]);
+        let t_theta1_5735 = c_theta1 * T::from_f64(consts::A);
+        let t_theta1_9117 = -T::ONE + t_theta1_5735;
+        let t_theta1_e416 = s_theta1 * T::from_f64(consts::A);
+        let t_theta1_070a = c_theta1 * t_theta1_9117 + s_theta1 * t_theta1_e416;
+        let t_theta1_29f6 = s_theta1 * t_theta1_9117 - c_theta1 * t_theta1_e416;
+        let t_theta1_addd = t_theta1_070a * t_theta1_070a
+            + t_theta1_29f6 * t_theta1_29f6;
+        let t_theta1_c498 = T::from_f64(0.5)
+            * (t_theta1_addd + T::from_f64(consts::B_C_EFB817DA));
+        let t_theta1_01f2 = T::from_f64(consts::B_450A4825) * t_theta1_addd
+            - t_theta1_c498 * t_theta1_c498;
+        let t_theta1_24c9 = t_theta1_01f2.sqrt();
+        let t_branch1_db2b = q_branch1 * t_theta1_24c9;
+        let t_branch1_e6b4 = (-(t_theta1_070a * t_theta1_c498)
+            - t_theta1_29f6 * t_branch1_db2b) / t_theta1_addd;
+        let t_branch1_e171 = T::from_f64(consts::C_0C3937BF)
+            * (-t_theta1_070a - t_branch1_e6b4);
+        let t_branch1_c129 = (t_theta1_29f6 * t_theta1_c498
+            - t_theta1_070a * t_branch1_db2b) / t_theta1_addd;
+        let t_branch1_1296 = T::from_f64(consts::C_0C3937BF)
+            * (t_theta1_29f6 - t_branch1_c129);
+        let t_branch1_0d3a = t_branch1_e171 * T::from_f64(consts::HOME_528A4F49)
+            - t_branch1_1296 * T::from_f64(consts::HOME_535509ED);
+        let t_branch1_cd46 = t_branch1_e171 * T::from_f64(consts::HOME_535509ED)
+            + T::from_f64(consts::HOME_528A4F49) * t_branch1_1296;
+        let t_branch1_836d = (c_theta1 * t_branch1_0d3a - s_theta1 * t_branch1_cd46)
+            .atan2(c_theta1 * t_branch1_cd46 + s_theta1 * t_branch1_0d3a);
+        let t_branch1_3bdc = t_branch1_1296 * T::from_f64(consts::C_81DECF55);
+        let t_branch1_cfc1 = t_branch1_e171 * T::from_f64(consts::C_81DECF55);
+        let t_branch1_45e0 = c_theta1 * t_branch1_3bdc;
+        let t_branch1_4c89 = s_theta1 * t_branch1_cfc1;
+        let t_branch1_899d = -t_branch1_45e0 - t_branch1_4c89;
+        let t_branch1_aeb2 = c_theta1 * t_branch1_cfc1 - s_theta1 * t_branch1_3bdc;
+        let t_branch1_3339 = T::from_f64(consts::ALPHA_B99555B8) * t_branch1_aeb2;
+        let t_branch1_3348 = T::from_f64(consts::ALPHA_8989EACC) * t_branch1_899d;
+        let t_branch1_1aef = T::from_f64(consts::ALPHA_8989EACC) * t_branch1_aeb2
+            + T::from_f64(consts::ALPHA_B99555B8) * t_branch1_899d;
+        let t_branch1_87c3 = T::from_f64(consts::C2) * (t_branch1_3339 - t_branch1_3348);
+        let t_branch1_b87f = t_branch1_3348 - t_branch1_3339;
+        let t_branch1_91a3 = T::from_f64(consts::C2) * t_branch1_1aef;
+        let t_branch1_9197 = T::from_f64(consts::XF_B2CDCFFD)
+            + (T::ONE + t_branch1_91a3);
+        let t_branch1_7f0d = t_branch1_87c3 * t_branch1_b87f
+            - t_branch1_1aef * t_branch1_9197;
+        let t_branch1_d232 = t_branch1_b87f * t_branch1_9197
+            + t_branch1_1aef * t_branch1_87c3;
+        let t_branch1_4630 = t_branch1_7f0d * t_branch1_7f0d
+            + t_branch1_d232 * t_branch1_d232;
+        let t_branch1_3386 = T::from_f64(0.5)
+            * (t_branch1_4630 + T::from_f64(consts::F_G_4AF2342A));
+        let t_branch1_c0b5 = T::from_f64(consts::F_207FBD25) * t_branch1_4630
+            - t_branch1_3386 * t_branch1_3386;
+        let t_branch1_a39d = T::from_f64(consts::B) * t_branch1_e6b4;
+        let t_branch1_1307 = T::from_f64(consts::B) * t_branch1_c129;
+        let t_branch1_1fbd = (t_branch1_a39d * T::from_f64(consts::HOME_6675041A)
+            + t_branch1_1307 * T::from_f64(consts::HOME_F05EB9E6))
+            .atan2(
+                t_branch1_a39d * T::from_f64(consts::HOME_F05EB9E6)
+                    - T::from_f64(consts::HOME_6675041A) * t_branch1_1307,
+            );
+        let t_branch1_943a = t_branch1_c0b5.sqrt();
+        let t_branch2_1d9f = q_branch2 * t_branch1_943a;
+        let t_branch2_e48b = (t_branch1_7f0d * t_branch1_3386
+            + t_branch1_d232 * t_branch2_1d9f) / t_branch1_4630;
+        let t_branch2_350d = T::from_f64(consts::F) * t_branch2_e48b;
+        let t_branch2_9712 = (t_branch1_7f0d * t_branch2_1d9f
+            - t_branch1_d232 * t_branch1_3386) / t_branch1_4630;
+        let t_branch2_52af = T::from_f64(consts::F) * t_branch2_9712;
+        let t_branch2_4d4f = (t_branch2_350d * T::from_f64(consts::HOME_CDF69F01)
+            + t_branch2_52af * T::from_f64(consts::HOME_C83D96F5))
+            .atan2(
+                t_branch2_350d * T::from_f64(consts::HOME_C83D96F5)
+                    - T::from_f64(consts::HOME_CDF69F01) * t_branch2_52af,
+            );
+        let t_branch2_8dde = T::from_f64(consts::G_51FE14EA)
+            * (t_branch1_7f0d - t_branch2_e48b);
+        let t_branch2_fe0f = T::from_f64(consts::G_51FE14EA)
+            * (-t_branch1_d232 - t_branch2_9712);
+        let t_branch2_8be5 = t_branch2_8dde * T::from_f64(consts::HOME_B09AE85C)
+            + t_branch2_fe0f * T::from_f64(consts::HOME_7203BB48);
+        let t_branch2_884f = t_branch2_8dde * T::from_f64(consts::HOME_7203BB48)
+            - T::from_f64(consts::HOME_B09AE85C) * t_branch2_fe0f;
+        let t_branch2_300e = (t_branch1_b87f * t_branch2_8be5
+            + t_branch1_1aef * t_branch2_884f)
+            .atan2(t_branch1_1aef * t_branch2_8be5 - t_branch1_b87f * t_branch2_884f);
+        let t_branch2_0542 = -(T::from_f64(consts::HOME_DYAD2_X3) + t_branch2_300e);
+        let t_branch2_421d = t_branch2_fe0f * T::from_f64(consts::G_518B0372);
+        let t_branch2_972a = t_branch2_8dde * T::from_f64(consts::G_518B0372);
+        let t_branch2_20b8 = T::from_f64(consts::G)
+            * (t_branch1_1aef * t_branch2_972a + t_branch1_b87f * t_branch2_421d);
+        let t_branch2_5f4f = T::from_f64(consts::G)
+            * (t_branch1_1aef * t_branch2_421d - t_branch1_b87f * t_branch2_972a);
+        let t_branch1_0f30 = t_branch1_1307 * T::from_f64(consts::B_914DA7EB);
+        let t_branch1_1aba = t_branch1_a39d * T::from_f64(consts::B_914DA7EB);
+        let t_branch1_8a79 = T::from_f64(consts::B)
+            * (s_theta1 * t_branch1_1aba + c_theta1 * t_branch1_0f30);
+        let t_branch1_875b = T::from_f64(consts::B)
+            * (c_theta1 * t_branch1_1aba - s_theta1 * t_branch1_0f30);
+        let t_branch2_dd63 = t_branch2_52af * T::from_f64(consts::F_8D71C808);
+        let t_branch2_3106 = t_branch2_350d * T::from_f64(consts::F_8D71C808);
+        let t_branch2_66e1 = t_branch1_aeb2 * t_branch2_dd63
+            - t_branch1_899d * t_branch2_3106;
+        let t_branch2_5aba = t_branch1_aeb2 * t_branch2_3106
+            + t_branch1_899d * t_branch2_dd63;
+        let t_branch2_7238 = T::from_f64(consts::F)
+            * (T::from_f64(consts::ALPHA_B99555B8) * t_branch2_5aba
+                + T::from_f64(consts::ALPHA_8989EACC) * t_branch2_66e1);
+        let t_branch2_8a31 = T::from_f64(consts::F)
+            * (T::from_f64(consts::ALPHA_8989EACC) * t_branch2_5aba
+                - T::from_f64(consts::ALPHA_B99555B8) * t_branch2_66e1);
+        let margin = t_theta1_01f2;
+        if !(margin >= T::ZERO) {
+            return Err(
+                ::mechgen_runtime::OutsideWorkspace {
+                    dyad: 0,
+                    margin,
+                }
+                    .into(),
+            );
+        }
+        let margin = t_branch1_c0b5;
+        if !(margin >= T::ZERO) {
+            return Err(
+                ::mechgen_runtime::OutsideWorkspace {
+                    dyad: 1,
+                    margin,
+                }
+                    .into(),
+            );
+        }
+        let (passive, pose, partitions) = (
+            [
+                -(T::from_f64(consts::HOME_DYAD1_X3) + t_branch1_836d),
+                T::from_f64(consts::HOME_DYAD1_X1) + t_branch1_1fbd,
+                T::from_f64(consts::HOME_DYAD2_X1) + t_branch2_4d4f,
+                t_branch2_0542,
+            ],
+            ::mechgen_runtime::Pose2 {
+                x: T::from_f64(consts::XF) + t_branch2_20b8,
+                y: t_branch2_5f4f,
+                phi: t_branch2_0542,
+            },
+            Partitions {
+                jca: [
+                    [-(t_theta1_e416 + t_branch1_8a79)],
+                    [t_theta1_5735 + t_branch1_875b],
+                    [T::ZERO],
+                    [T::ZERO],
+                ],
+                jcp: [
+                    [
+                        T::from_f64(consts::C) * (t_branch1_45e0 + t_branch1_4c89),
+                        -t_branch1_8a79,
+                        T::ZERO,
+                        T::ZERO,
+                    ],
+                    [
+                        -(T::from_f64(consts::C) * t_branch1_aeb2),
+                        t_branch1_875b,
+                        T::ZERO,
+                        T::ZERO,
+                    ],
+                    [
+                        -(t_branch1_87c3 + t_branch2_7238),
+                        T::ZERO,
+                        -t_branch2_7238,
+                        t_branch2_5f4f,
+                    ],
+                    [
+                        t_branch1_91a3 + t_branch2_8a31,
+                        T::ZERO,
+                        t_branch2_8a31,
+                        -t_branch2_20b8,
+                    ],
+                ],
+                jma: [[T::ZERO], [T::ZERO], [T::ZERO]],
+                jmp: [
+                    [T::ZERO, T::ZERO, T::ZERO, -t_branch2_5f4f],
+                    [T::ZERO, T::ZERO, T::ZERO, t_branch2_20b8],
+                    [T::ZERO, T::ZERO, T::ZERO, T::ONE],
+                ],
+            },
+        );
+        Ok((passive, pose, reduced_jacobian_of_partitions(partitions)?))
     }
     /// This mechanism as a [`::mechgen_runtime::Mechanism`].
     #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

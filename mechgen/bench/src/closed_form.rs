@@ -1,6 +1,7 @@
 //! The four-bar's closed-form closure (Remark 2) in a control step: from θ1,
 //! the passive angles, the task pose and J̄, by the generated
-//! `solve_closure_closed_form` and `task_pose_and_reduced_jacobian`, against
+//! `solve_closure_closed_form` and `task_pose_and_reduced_jacobian`, by the
+//! fused `closed_form_pose_and_reduced_jacobian`, against
 //! the same written by hand in vector form
 //! ([`super::hand_written::four_bar_closed_form`]); and the 6-UPS's
 //! closed-form inverse kinematics (leg lengths and inverse Jacobian from the
@@ -14,6 +15,17 @@ use std::hint::black_box as bb;
 fn generated(t1: f64) -> ([f64; 3], [f64; 3], [f64; 3]) {
     let p = g::solve_closure_closed_form(&[t1], &g::BRANCH).expect("inside");
     let (pose, jbar) = g::task_pose_and_reduced_jacobian(&g::joints(&[t1], &p)).expect("regular");
+    (
+        p,
+        [pose.x, pose.y, pose.phi],
+        [jbar[0][0], jbar[1][0], jbar[2][0]],
+    )
+}
+
+/// The same by the one generated function, `closed_form_pose_and_reduced_jacobian`.
+fn fused(t1: f64) -> ([f64; 3], [f64; 3], [f64; 3]) {
+    let (p, pose, jbar) =
+        g::closed_form_pose_and_reduced_jacobian(&[t1], &g::BRANCH).expect("inside, regular");
     (
         p,
         [pose.x, pose.y, pose.phi],
@@ -49,12 +61,22 @@ pub fn jobs(jobs: &mut Vec<Job>) {
             err <= TOLERANCE,
             "four_bar closed form + pose + J_bar by hand: {err:e} (> {TOLERANCE:e})"
         );
+        check(
+            "four_bar closed_form_pose_and_reduced_jacobian",
+            max_diff_wrapped(&flat(fused(t1)), &flat(generated(t1)), &[0, 1, 2, 5]),
+        );
     }
     let function = "closed_form+task_pose+reduced_jacobian";
     let ts = t1s.clone();
     jobs.push(job("four_bar", function, "generated", move |iters| {
         for i in 0..iters as usize {
             bb(generated(bb(ts[i % CONFIGS])));
+        }
+    }));
+    let ts = t1s.clone();
+    jobs.push(job("four_bar", function, "generated fused", move |iters| {
+        for i in 0..iters as usize {
+            bb(fused(bb(ts[i % CONFIGS])));
         }
     }));
     jobs.push(job("four_bar", function, "hand-written", move |iters| {

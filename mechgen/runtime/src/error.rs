@@ -24,13 +24,25 @@
 //! ```
 
 use crate::control::ControlError;
-use crate::{Real, Singular, SolveError};
+use crate::{OutsideWorkspace, Real, Singular, SolveError};
 use core::error::Error;
 use core::fmt;
 
 impl<T: Real> Error for Singular<T> {}
 
 impl<T: Real> Error for SolveError<T> {}
+
+impl<T: Real> fmt::Display for OutsideWorkspace<T> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "outside the workspace: dyad {} of the closed form does not close (margin {:?})",
+            self.dyad, self.margin
+        )
+    }
+}
+
+impl<T: Real> Error for OutsideWorkspace<T> {}
 
 impl<T: Real> fmt::Display for ControlError<T> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -65,6 +77,8 @@ pub enum MechanismError<T> {
     Closure(SolveError<T>),
     /// The control law gave no rates.
     Control(ControlError<T>),
+    /// A closed-form loop closure (Remark 2) met no real solution.
+    OutsideWorkspace(OutsideWorkspace<T>),
 }
 
 impl<T: Real> fmt::Display for MechanismError<T> {
@@ -73,6 +87,7 @@ impl<T: Real> fmt::Display for MechanismError<T> {
             MechanismError::Singular(e) => write!(f, "{e}"),
             MechanismError::Closure(e) => write!(f, "{e}"),
             MechanismError::Control(e) => write!(f, "{e}"),
+            MechanismError::OutsideWorkspace(e) => write!(f, "{e}"),
         }
     }
 }
@@ -83,6 +98,7 @@ impl<T: Real + 'static> Error for MechanismError<T> {
             MechanismError::Singular(e) => e,
             MechanismError::Closure(e) => e,
             MechanismError::Control(e) => e,
+            MechanismError::OutsideWorkspace(e) => e,
         })
     }
 }
@@ -96,6 +112,12 @@ impl<T> From<Singular<T>> for MechanismError<T> {
 impl<T> From<SolveError<T>> for MechanismError<T> {
     fn from(e: SolveError<T>) -> Self {
         MechanismError::Closure(e)
+    }
+}
+
+impl<T> From<OutsideWorkspace<T>> for MechanismError<T> {
+    fn from(e: OutsideWorkspace<T>) -> Self {
+        MechanismError::OutsideWorkspace(e)
     }
 }
 

@@ -14,7 +14,7 @@
 //! The expressions are built in the symbolic IR over the inputs
 //! `[θ_a…, σ_1…]`: the active joints, then one branch sign σ_k = ±1 per dyad.
 
-use crate::ir::graph::{Graph, Id, Op};
+use crate::ir::graph::{Graph, Id, Op, Polar};
 use crate::ir::lower::lower_expr;
 use crate::ir::Tape;
 use crate::model::{Constrain, Element, JointKind, Mechanism, Rotation, Space};
@@ -635,29 +635,42 @@ fn solve_dyad(g: &mut Graph, c: &Cycle, sigma: Id, centre: Option<&Centre>) -> O
 /// atan2(y, x), within π of `centre` when there is one.
 pub(super) fn atan2_near(g: &mut Graph, y: Id, x: Id, centre: Option<Id>) -> Id {
     let zero = g.zero();
-    atan2_var(g, y, x, zero, centre)
+    atan2_var(g, y, x, zero, centre, None)
 }
 
 /// x = atan2(y, x) + offset. Near a centre c: c + atan2 of (x, y) rotated by
 /// (offset − c), whose cut lies opposite c, so that x is within π of c and
 /// continuous around it. The constant part of the offset is folded into the
 /// rotation; a variable part (a known angle) rotates by its own sin and cos,
-/// shared with the loop's other terms.
-fn atan2_var(g: &mut Graph, y: Id, x: Id, offset: Id, centre: Option<Id>) -> Id {
-    let Some(cc) = centre else {
-        let at = g.atan2(y, x);
-        return g.add(at, offset);
+/// shared with the loop's other terms. What is known of x (x = atan2(y, x)
+/// + offset, and `norm` = √(x² + y²) where the dyad has it without a square
+/// root: the product of two link lengths) is noted on it for the closed-form
+/// pose ([`Graph::note_polar`]).
+fn atan2_var(g: &mut Graph, y: Id, x: Id, offset: Id, centre: Option<Id>, norm: Option<Id>) -> Id {
+    let angle = match centre {
+        None => {
+            let at = g.atan2(y, x);
+            g.add(at, offset)
+        }
+        Some(cc) => {
+            let (variable, constant) = split_constant(g, offset);
+            let constant = g.constant(constant);
+            let delta = g.sub(constant, cc);
+            let [xr, yr] = rot(g, delta, [x, y]);
+            let [xr, yr] = match variable {
+                Some(v) => rot(g, v, [xr, yr]),
+                None => [xr, yr],
+            };
+            let at = g.atan2(yr, xr);
+            g.add(cc, at)
+        }
     };
-    let (variable, constant) = split_constant(g, offset);
-    let constant = g.constant(constant);
-    let delta = g.sub(constant, cc);
-    let [xr, yr] = rot(g, delta, [x, y]);
-    let [xr, yr] = match variable {
-        Some(v) => rot(g, v, [xr, yr]),
-        None => [xr, yr],
-    };
-    let at = g.atan2(yr, xr);
-    g.add(cc, at)
+    let polar = Polar { y, x, offset, norm };
+    // (atan2(0, 1) + offset is the offset itself: nothing to note.)
+    if angle != offset {
+        g.note_polar(angle, polar);
+    }
+    angle
 }
 
 /// An angle as its variable part and its constant part.
@@ -721,14 +734,17 @@ fn rrr(g: &mut Graph, c: &Cycle, s: usize, sigma: Id, centre: Option<&Centre>) -
     let zero = g.zero();
     let (y1, c1) = (cross2(g, t1, p2), dot2(g, t1, p2));
     let at = centre_of(g, centre, 0);
-    let x1 = atan2_var(g, y1, c1, zero, at);
+    // |t1| |P2| = L1², |P2| |d| = L1 L2, |t2| |d| = L2²: the circles'.
+    let x1 = atan2_var(g, y1, c1, zero, at, Some(l1s));
     let (y2, c2) = (cross2(g, p2, d), dot2(g, p2, d));
     let a1 = g.atan2(t1[1], t1[0]);
     let a2 = g.atan2(t2[1], t2[0]);
     let o = g.sub(a1, a2);
     let offset2 = g.sub(o, b1.angle);
     let at = centre_of(g, centre, 1);
-    let x2 = atan2_var(g, y2, c2, offset2, at);
+    let l12 = g.mul(l1s, l2s);
+    let l12 = g.sqrt(l12);
+    let x2 = atan2_var(g, y2, c2, offset2, at, Some(l12));
     // x3 = −(ψ + β2 + γ) from the loop's angle equation, ψ = x1 + β1 + x2
     // the angle from t2 to d.
     let (y3, c3) = (cross2(g, t2, d), dot2(g, t2, d));
@@ -736,7 +752,7 @@ fn rrr(g: &mut Graph, c: &Cycle, s: usize, sigma: Id, centre: Option<&Centre>) -
     let s3 = g.add(b2.angle, cc.angle);
     let offset3 = g.neg(s3);
     let at = centre_of(g, centre, 2);
-    let x3 = atan2_var(g, ny3, c3, offset3, at);
+    let x3 = atan2_var(g, ny3, c3, offset3, at, Some(l2s));
     collect(g, DyadKind::Rrr, margin, [(u1, x1), (u2, x2), (u3, x3)])
 }
 
@@ -791,12 +807,13 @@ fn rrp(g: &mut Graph, c: &Cycle, s: usize, sigma: Id, centre: Option<&Centre>) -
     let zero = g.zero();
     let (y1, c1) = (cross2(g, t1, p2), dot2(g, t1, p2));
     let at = centre_of(g, centre, 0);
-    let x1 = atan2_var(g, y1, c1, zero, at);
+    // |t1| |P2| = L1² (P2 on the circle, w a unit axis).
+    let x1 = atan2_var(g, y1, c1, zero, at, Some(l1s));
     // x2 = φ − β1 − x1.
     let ny1 = g.neg(y1);
     let offset2 = g.sub(phi, b1.angle);
     let at = centre_of(g, centre, 1);
-    let x2 = atan2_var(g, ny1, c1, offset2, at);
+    let x2 = atan2_var(g, ny1, c1, offset2, at, Some(l1s));
     collect(g, DyadKind::Rrp, margin, [(u1, x1), (u2, x2), (up, y)])
 }
 
@@ -837,7 +854,7 @@ fn rpp(g: &mut Graph, c: &Cycle, s: usize, centre: Option<&Centre>) -> Option<So
     let phi = g.neg(b123);
     let (zero, one) = (g.zero(), g.one());
     let at = centre_of(g, centre, 0);
-    let x1 = atan2_var(g, zero, one, phi, at);
+    let x1 = atan2_var(g, zero, one, phi, at, Some(one));
     Some(collect(
         g,
         DyadKind::Rpp,

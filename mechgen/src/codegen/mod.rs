@@ -3,6 +3,7 @@
 pub(crate) mod blocks;
 pub(crate) mod builder;
 pub(crate) mod closed_form;
+mod closed_form_pose;
 mod composite;
 pub(crate) mod constants;
 pub(crate) mod declare;

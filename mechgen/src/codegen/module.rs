@@ -121,7 +121,7 @@ impl Shape {
     }
 
     /// The value from the expressions of its outputs, in order.
-    fn value(&self, e: &[TokenStream]) -> TokenStream {
+    pub(crate) fn value(&self, e: &[TokenStream]) -> TokenStream {
         match self {
             Shape::Pose(Space::Planar) => {
                 let (x, y, phi) = (&e[0], &e[1], &e[2]);
@@ -536,6 +536,8 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
         inputs.trig,
         inputs.constants,
     )?);
+    // Its passive joints, pose and J̄ in one body (closed_form_pose.rs).
+    functions.extend(super::closed_form_pose::function(&gen, &plan)?);
     // The closed-form inverse kinematics of a parallel platform.
     functions.extend(super::platform::functions(
         m,

@@ -102,6 +102,20 @@ pub struct Graph {
     named: Vec<NamedConst>,
     named_index: HashMap<ConstDef, u32>,
     folded: Vec<NamedConst>,
+    /// Angles known as atan2(y, x) + offset ([`Polar`]).
+    polar: HashMap<Id, Polar>,
+}
+
+/// What the builder of an angle θ knows: θ = atan2(y, x) + offset (mod 2π),
+/// and √(x² + y²) = `norm` when it has it without a square root (a closed
+/// form's intersection, by construction). Then sin θ and cos θ are (y, x)/norm
+/// rotated by the offset, without a `sin_cos` of θ.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Polar {
+    pub y: Id,
+    pub x: Id,
+    pub offset: Id,
+    pub norm: Option<Id>,
 }
 
 impl Graph {
@@ -457,6 +471,16 @@ impl Graph {
             return d;
         }
         self.intern(Op::Sqrt(a))
+    }
+
+    /// Records what the builder of `angle` knows of it ([`Polar`]).
+    pub(crate) fn note_polar(&mut self, angle: Id, polar: Polar) {
+        self.polar.insert(angle, polar);
+    }
+
+    /// What [`Graph::note_polar`] recorded of `angle`.
+    pub(crate) fn polar(&self, angle: Id) -> Option<Polar> {
+        self.polar.get(&angle).copied()
     }
 
     pub(crate) fn atan2(&mut self, y: Id, x: Id) -> Id {

@@ -11,6 +11,7 @@ pub(crate) mod kinematics;
 pub(crate) mod lower;
 pub(crate) mod nonholonomic;
 pub(crate) mod opcount;
+pub(crate) mod rebuild;
 
 pub(crate) use graph::Op;
 pub use graph::{Graph, Id};

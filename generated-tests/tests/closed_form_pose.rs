@@ -1,0 +1,229 @@
+//! `closed_form_pose_and_reduced_jacobian` (the passive joints, task pose and
+//! J̄ from the active joints in one body, where every loop has a closed form)
+//! against the generic functions it replaces, `solve_closure_closed_form`
+//! then `task_pose_and_reduced_jacobian`, to 1e-12 on every branch over each
+//! mechanism's range of the active joints (the four-bar over θ1 ∈ [0.7228,
+//! 2.2783]); the same `OutsideWorkspace` outside; and, independently of the
+//! generic J̄, the fused pose's central differences in the active joints
+//! against the fused J̄ (planar: the twist is the pose's rate).
+
+use mechgen_runtime::{Branch, MechanismError, Pose2, Pose3};
+
+mechgen_macros::mechanism!("../fixtures/watt_ii_six_bar.yaml");
+mechgen_macros::mechanism!("../fixtures/scotch_yoke.yaml");
+mechgen_macros::mechanism!("../fixtures/four_bar_far_home.yaml");
+mechgen_macros::mechanism!("../fixtures/rssr_linkage.yaml");
+mechgen_macros::mechanism!("../fixtures/rssr_short_coupler.yaml");
+
+/// A pose as a flat list.
+trait Flat {
+    fn flat(&self) -> Vec<f64>;
+}
+
+impl Flat for Pose2<f64> {
+    fn flat(&self) -> Vec<f64> {
+        vec![self.x, self.y, self.phi]
+    }
+}
+
+impl Flat for Pose3<f64> {
+    fn flat(&self) -> Vec<f64> {
+        let mut v = self.position.to_vec();
+        v.extend(self.rotation.iter().flatten());
+        v
+    }
+}
+
+/// |a − b| / max(1, |b|), the largest over the entries.
+fn rel_diff(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs() / y.abs().max(1.0))
+        .fold(0.0, f64::max)
+}
+
+/// Every combination of branches.
+fn all_branches<const K: usize>(home: [Branch; K]) -> Vec<[Branch; K]> {
+    (0..1usize << K)
+        .map(|mask| {
+            let mut b = home;
+            for (k, x) in b.iter_mut().enumerate() {
+                if mask >> k & 1 == 1 {
+                    *x = x.other();
+                }
+            }
+            b
+        })
+        .collect()
+}
+
+/// The fused function against the generic ones at every point of `grid`
+/// (active joints) on every branch, with at least `$min` = [inside, outside]
+/// points compared inside the workspace and outside it.
+macro_rules! fused_equals_generic {
+    ($test:ident, $g:path, $grid:expr, $min:expr) => {
+        #[test]
+        fn $test() {
+            use $g as g;
+            let grid: Vec<[f64; g::N_ACTIVE]> = $grid;
+            let (mut inside, mut outside) = (0usize, 0usize);
+            for branch in all_branches(g::BRANCH) {
+                for active in &grid {
+                    let fused = g::closed_form_pose_and_reduced_jacobian(active, &branch);
+                    let passive = match g::solve_closure_closed_form(active, &branch) {
+                        Ok(p) => p,
+                        Err(e) => {
+                            match fused {
+                                Err(MechanismError::OutsideWorkspace(f)) => {
+                                    assert_eq!(f.dyad, e.dyad, "{active:?} {branch:?}");
+                                    assert!(
+                                        (f.margin - e.margin).abs()
+                                            <= 1e-12 * e.margin.abs().max(1.0),
+                                        "{active:?} {branch:?}: margin {} against {}",
+                                        f.margin,
+                                        e.margin
+                                    );
+                                }
+                                other => panic!("{active:?} {branch:?}: {e:?}, fused {other:?}"),
+                            }
+                            outside += 1;
+                            continue;
+                        }
+                    };
+                    let q = g::joints(active, &passive);
+                    let (pose, jbar) = match g::task_pose_and_reduced_jacobian(&q) {
+                        Ok(v) => v,
+                        Err(e) => {
+                            assert!(
+                                matches!(fused, Err(MechanismError::Singular(_))),
+                                "{active:?} {branch:?}: {e:?}, fused {fused:?}"
+                            );
+                            continue;
+                        }
+                    };
+                    let (fp, fpose, fjbar) = fused.unwrap_or_else(|e| {
+                        panic!("{active:?} {branch:?}: the generic path solves, fused {e:?}")
+                    });
+                    let d = rel_diff(&fp, &passive);
+                    assert!(d <= 1e-12, "{active:?} {branch:?}: passive {d:e}");
+                    let d = rel_diff(&fpose.flat(), &pose.flat());
+                    assert!(d <= 1e-12, "{active:?} {branch:?}: pose {d:e}");
+                    let flat = |m: &[[f64; g::N_ACTIVE]; g::TWIST]| -> Vec<f64> {
+                        m.iter().flatten().copied().collect()
+                    };
+                    let d = rel_diff(&flat(&fjbar), &flat(&jbar));
+                    assert!(d <= 1e-12, "{active:?} {branch:?}: J_bar {d:e}");
+                    inside += 1;
+                    // The planar pose's rate in the active joints is J̄'s
+                    // column (central differences, away from the toggles).
+                    if g::SPACE == mechgen_runtime::Space::Planar && fjbar.iter().flatten().all(|v| v.abs() < 50.0) {
+                        let h = 1e-6;
+                        for a in 0..g::N_ACTIVE {
+                            let at = |s: f64| {
+                                let mut x = *active;
+                                x[a] += s;
+                                g::closed_form_pose_and_reduced_jacobian(&x, &branch)
+                                    .map(|(_, p, _)| p.flat())
+                            };
+                            let (Ok(up), Ok(down)) = (at(h), at(-h)) else {
+                                continue;
+                            };
+                            for row in 0..g::TWIST {
+                                let fd = (up[row] - down[row]) / (2.0 * h);
+                                assert!(
+                                    (fd - fjbar[row][a]).abs() < 1e-6 * fd.abs().max(1.0),
+                                    "{active:?} {branch:?}: d pose[{row}]/d active[{a}] {fd} against J_bar {}",
+                                    fjbar[row][a]
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+            let min: [usize; 2] = $min;
+            assert!(
+                inside >= min[0] && outside >= min[1],
+                "{inside} points inside and {outside} outside, fewer than {min:?}"
+            );
+        }
+    };
+}
+
+/// `n + 1` points from `lo` to `hi`.
+fn line(lo: f64, hi: f64, n: usize) -> Vec<[f64; 1]> {
+    (0..=n)
+        .map(|i| [lo + (hi - lo) * i as f64 / n as f64])
+        .collect()
+}
+
+use std::f64::consts::PI;
+
+fused_equals_generic!(
+    four_bar,
+    mechanisms::four_bar,
+    line(0.7228, 2.2783, 400),
+    [700, 0]
+);
+fused_equals_generic!(
+    four_bar_outside,
+    mechanisms::four_bar,
+    [line(0.3, 0.72, 20), line(2.279, 2.9, 20)].concat(),
+    [0, 80]
+);
+fused_equals_generic!(
+    slider_crank,
+    mechanisms::slider_crank,
+    line(1.0 - PI, 1.0 + PI, 300),
+    [500, 0]
+);
+fused_equals_generic!(
+    six_bar_watt,
+    mechanisms::six_bar_watt,
+    line(1.2 - PI, 1.2 + PI, 300),
+    [500, 0]
+);
+fused_equals_generic!(
+    five_bar,
+    mechanisms::five_bar,
+    {
+        let n = 30;
+        (0..=n * n + 2 * n)
+            .map(|k| {
+                let (i, j) = (k / (n + 1), k % (n + 1));
+                [1.6 + i as f64 / n as f64, 0.54 + j as f64 / n as f64]
+            })
+            .collect()
+    },
+    [1500, 0]
+);
+fused_equals_generic!(
+    watt_ii_six_bar_fixture,
+    watt_ii_six_bar,
+    line(1.0 - PI, 1.0 + PI, 300),
+    [300, 0]
+);
+fused_equals_generic!(
+    scotch_yoke_fixture,
+    scotch_yoke,
+    line(0.4 - PI, 0.4 + PI, 300),
+    [300, 0]
+);
+fused_equals_generic!(
+    four_bar_far_home_fixture,
+    four_bar_far_home,
+    line(0.7228, 2.2783, 300),
+    [500, 0]
+);
+fused_equals_generic!(
+    rssr_linkage_fixture,
+    rssr_linkage,
+    line(0.0, 2.0 * PI, 300),
+    [1000, 0]
+);
+fused_equals_generic!(
+    rssr_short_coupler_fixture,
+    rssr_short_coupler,
+    line(0.0, 2.0 * PI, 300),
+    [300, 100]
+);

@@ -1,0 +1,161 @@
+//! `closed_form_pose_and_reduced_jacobian`: where every loop has a closed
+//! form (Remark 2), the passive joints, the task pose (eq. 1) and J̄ (eq. 8)
+//! from the active joints in one straight-line body. The pose and the
+//! partitions are the kinematics' with θ_p replaced by the closed form, and
+//! the sines and cosines of the passive angles read off the intersections'
+//! vectors (`ir::rebuild`): no `sin_cos` of a passive angle, only the
+//! elimination of J_cp after.
+
+use super::emit::{emit, Names, NonFiniteConstant};
+use super::module::{lit, pose_type, Function, Gen, Shape};
+use super::plan::ModulePlan;
+use super::reduced::Solve;
+use crate::analysis::assur;
+use crate::ir::opcount::OpCount;
+use crate::ir::rebuild::Rebuild;
+use crate::ir::{Graph, Id};
+use quote::quote;
+
+/// The function, when every loop of the mechanism has a closed form.
+pub(crate) fn function(
+    gen: &Gen,
+    plan: &ModulePlan,
+) -> Result<Option<Function>, NonFiniteConstant> {
+    let inputs = gen.inputs;
+    let (m, k) = (inputs.mechanism, inputs.kinematics);
+    let Some(cf) = assur::recognise(m, inputs.home).closed_form else {
+        return Ok(None);
+    };
+    let mut g = Graph::new();
+    // The closed form again (inputs [θ_a, σ] as in `solve_closure_closed_form`),
+    // its own sines and cosines of earlier dyads' angles from their vectors.
+    let same = |g: &mut Graph, j: usize| g.joint(j);
+    let mut own = Rebuild::new(&cf.graph, &same);
+    let margins: Vec<Id> = cf.margins.iter().map(|&id| own.node(&mut g, id)).collect();
+    let passive: Vec<Id> = cf.passive.iter().map(|&id| own.node(&mut g, id)).collect();
+    // θ of the kinematics: the active inputs and the closed form's θ_p.
+    let mut theta = vec![g.zero(); m.joints.len()];
+    for (i, &a) in m.active().iter().enumerate() {
+        theta[a] = g.joint(i);
+    }
+    for (&p, &id) in m.passive().iter().zip(&passive) {
+        theta[p] = id;
+    }
+    let joint = move |_: &mut Graph, j: usize| theta[j];
+    let mut kin = Rebuild::new(&k.graph, &joint);
+    let p = &plan.partitions;
+    let rest: Vec<Id> = k
+        .task_pose()
+        .flat()
+        .into_iter()
+        .chain(
+            [&p.jca, &p.jcp, &p.jma, &p.jmp]
+                .into_iter()
+                .flatten()
+                .flatten()
+                .copied(),
+        )
+        .map(|id| kin.node(&mut g, id))
+        .collect();
+    let outputs: Vec<Id> = margins
+        .iter()
+        .chain(&passive)
+        .chain(&rest)
+        .copied()
+        .collect();
+    let nd = cf.dyads.len();
+    let mut names: Vec<String> = m
+        .active()
+        .iter()
+        .map(|&a| m.joints[a].name.clone())
+        .collect();
+    names.extend((1..=nd).map(|k| format!("branch{k}")));
+    let body = emit(
+        &g,
+        &outputs,
+        &Names::of_inputs(&names, inputs.trig, inputs.constants),
+    )?;
+    let statements = &body.statements;
+    let (margin_values, values) = body.outputs.split_at(nd);
+    let q = (0..m.active().len())
+        .map(|k| {
+            let k = lit(k);
+            quote! { active[#k] }
+        })
+        .chain((0..nd).map(|k| {
+            let k = lit(k);
+            quote! { branch[#k].sign::<T>() }
+        }));
+    let checks = margin_values
+        .iter()
+        .zip(&cf.dyads)
+        .enumerate()
+        .map(|(k, (e, d))| {
+            let k = lit(k);
+            let outside = if d.kind.has_branch() {
+                quote! { !(margin >= T::ZERO) }
+            } else {
+                quote! { !(margin > T::ZERO) }
+            };
+            quote! {
+                let margin = #e;
+                if #outside {
+                    return Err(::mechgen_runtime::OutsideWorkspace { dyad: #k, margin }.into());
+                }
+            }
+        });
+    let s = plan.sizes;
+    let shape = Shape::Tuple(vec![
+        Shape::Vector {
+            len: s.np,
+            len_ty: quote! { N_PASSIVE },
+        },
+        Shape::Pose(m.space),
+        Shape::Partitions(s),
+    ]);
+    let value = shape.value(values);
+    let solve = Solve::of(&plan.jcp);
+    let (used, x) = solve.reads(&plan.jcp);
+    let jbar = &solve.jbar;
+    let pose_ty = pose_type(m.space);
+    let (count, note) = plan.jcp.reduced_count(s, OpCount::of(&g, &outputs));
+    let tokens = quote! {
+        /// J̄ from the partitions (eq. 8), as [`reduced_jacobian`] has it.
+        #[inline(always)]
+        fn reduced_jacobian_of_partitions<T: Real>(
+            #used: Partitions<T>,
+        ) -> Result<Matrix<T, TWIST, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
+            #x
+            Ok(#jbar)
+        }
+        /// The passive joints, the task-frame pose and J̄ from the active
+        /// joints on the given branches (Remark 2, eq. 1, 8): the closed form
+        /// of [`solve_closure_closed_form`], then the pose and the partitions
+        /// at that configuration sharing its terms (sin and cos of a passive
+        /// angle θ = c ± atan2(y, x) are (y, x)/r rotated by c, r the product
+        /// of link lengths the intersection knows), then J_cp⁻¹ J_ca
+        /// by the elimination of [`reduced_jacobian`]. Equal to
+        /// [`solve_closure_closed_form`] followed by
+        /// [`task_pose_and_reduced_jacobian`], for fewer operations.
+        /// Outside the workspace the first dyad's `OutsideWorkspace`; at an
+        /// actuator singularity `Singular`.
+        #[inline]
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
+        pub fn closed_form_pose_and_reduced_jacobian<T: Real>(
+            active: &[T; N_ACTIVE],
+            branch: &[::mechgen_runtime::Branch; N_DYADS],
+        ) -> Result<([T; N_PASSIVE], #pose_ty, Matrix<T, TWIST, N_ACTIVE>), ::mechgen_runtime::MechanismError<T>> {
+            let q = [#(#q),*];
+            #(#statements)*
+            #(#checks)*
+            let (passive, pose, partitions) = #value;
+            Ok((passive, pose, reduced_jacobian_of_partitions(partitions)?))
+        }
+    };
+    Ok(Some(Function {
+        name: "closed_form_pose_and_reduced_jacobian".into(),
+        count,
+        plus: note,
+        tokens,
+    }))
+}
