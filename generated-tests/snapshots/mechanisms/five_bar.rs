@@ -21,8 +21,8 @@
 //   branch_indicators: 10 add, 14 mul, 0 div, 4 sin_cos, 0 sqrt, 0 atan2
 //   solve_closure_on_branch: 10 add, 14 mul, 0 div, 4 sin_cos, 0 sqrt, 0 atan2 (plus the Newton solve)
 //   solve_closure: 10 add, 4 mul, 0 div, 4 sin_cos, 0 sqrt, 0 atan2 (per Newton step, plus solve_newton: 11 ops (the dense lu_solve: 11))
-//   solve_closure_closed_form: 23 add, 36 mul, 2 div, 3 sin_cos, 1 sqrt, 2 atan2
-//   closed_form_pose_and_reduced_jacobian: 46 add, 72 mul, 4 div, 3 sin_cos, 1 sqrt, 2 atan2 (including solve_jcp, the structured elimination of J_cp 2×2 with 2 right-hand sides (29 ops with J_mp·X over its nonzero terms; the dense lu_solve and J_mp·X: 41 ops), and J_ma − J_mp·X)
+//   solve_closure_closed_form: 23 add, 38 mul, 1 div, 3 sin_cos, 1 sqrt, 2 atan2
+//   closed_form_pose_and_reduced_jacobian: 76 add, 108 mul, 3 div, 3 sin_cos, 1 sqrt, 2 atan2
 
 /// Planar five-bar linkage: two active cranks at the base points A and B, two distal links meeting at the tool point (a position closure). Its loop is one RRR dyad, solved in closed form (Remark 2).
 ///
@@ -143,8 +143,8 @@ pub mod five_bar {
         pub const L3_2B7795E8: f64 = 0.5102040816326532;
         /// `l3 * l3`
         pub const L3_C906BCC9: f64 = 1.9599999999999997;
-        /// `1.0 / (-l4 * -l4)`
-        pub const L4_D9F7A6E2: f64 = 0.5102040816326532;
+        /// `1.0 / (l3 * l3 * (l3 * l3))`
+        pub const L3_F179B6FD: f64 = 0.260308204914619;
         /// `-l4`
         pub const L4_E6A46A48: f64 = -1.4;
     }
@@ -869,29 +869,30 @@ pub mod five_bar {
             - t_theta2_b380 * t_theta2_b380;
         let t_theta2_3bf7 = t_theta2_196a.sqrt();
         let t_branch1_b86b = q_branch1 * t_theta2_3bf7;
-        let t_branch1_6013 = (t_theta2_fbf7 * t_theta2_b380
-            + t_theta2_bd78 * t_branch1_b86b) / t_theta2_d510;
-        let t_branch1_fb4c = (t_theta2_fbf7 * t_branch1_b86b
-            - t_theta2_bd78 * t_theta2_b380) / t_theta2_d510;
-        let t_branch1_4847 = T::from_f64(consts::L3) * t_branch1_fb4c;
-        let t_branch1_712b = T::from_f64(consts::L3) * t_branch1_6013;
-        let t_branch1_beda = T::from_f64(consts::L4_E6A46A48)
-            * (-t_theta2_bd78 - t_branch1_fb4c);
-        let t_branch1_93d7 = T::from_f64(consts::L4_E6A46A48)
-            * (t_theta2_fbf7 - t_branch1_6013);
-        let t_branch1_7dbb = (t_branch1_712b * T::from_f64(consts::HOME_6675041A)
-            + t_branch1_4847 * T::from_f64(consts::HOME_F05EB9E6))
+        let t_theta2_8c48 = T::ONE / t_theta2_d510;
+        let t_branch1_6ff3 = (t_theta2_fbf7 * t_theta2_b380
+            + t_theta2_bd78 * t_branch1_b86b) * t_theta2_8c48;
+        let t_branch1_8128 = (t_theta2_fbf7 * t_branch1_b86b
+            - t_theta2_bd78 * t_theta2_b380) * t_theta2_8c48;
+        let t_branch1_deda = T::from_f64(consts::L3) * t_branch1_8128;
+        let t_branch1_5e59 = T::from_f64(consts::L3) * t_branch1_6ff3;
+        let t_branch1_e2bd = T::from_f64(consts::L4_E6A46A48)
+            * (-t_theta2_bd78 - t_branch1_8128);
+        let t_branch1_f58e = T::from_f64(consts::L4_E6A46A48)
+            * (t_theta2_fbf7 - t_branch1_6ff3);
+        let t_branch1_45fa = (t_branch1_5e59 * T::from_f64(consts::HOME_6675041A)
+            + t_branch1_deda * T::from_f64(consts::HOME_F05EB9E6))
             .atan2(
-                t_branch1_712b * T::from_f64(consts::HOME_F05EB9E6)
-                    - t_branch1_4847 * T::from_f64(consts::HOME_6675041A),
+                t_branch1_5e59 * T::from_f64(consts::HOME_F05EB9E6)
+                    - t_branch1_deda * T::from_f64(consts::HOME_6675041A),
             );
-        let t_branch1_c867 = t_branch1_93d7 * T::from_f64(consts::HOME_535509ED)
-            + t_branch1_beda * T::from_f64(consts::HOME_528A4F49);
-        let t_branch1_b2ff = t_branch1_93d7 * T::from_f64(consts::HOME_528A4F49)
-            - t_branch1_beda * T::from_f64(consts::HOME_535509ED);
-        let t_branch1_1a1a = (s_theta2_7d22 * t_branch1_c867
-            + c_theta2_7d22 * t_branch1_b2ff)
-            .atan2(c_theta2_7d22 * t_branch1_c867 - s_theta2_7d22 * t_branch1_b2ff);
+        let t_branch1_0001 = t_branch1_f58e * T::from_f64(consts::HOME_535509ED)
+            + t_branch1_e2bd * T::from_f64(consts::HOME_528A4F49);
+        let t_branch1_f385 = t_branch1_f58e * T::from_f64(consts::HOME_528A4F49)
+            - t_branch1_e2bd * T::from_f64(consts::HOME_535509ED);
+        let t_branch1_2127 = (s_theta2_7d22 * t_branch1_0001
+            + c_theta2_7d22 * t_branch1_f385)
+            .atan2(c_theta2_7d22 * t_branch1_0001 - s_theta2_7d22 * t_branch1_f385);
         let margin = t_theta2_196a;
         if !(margin >= T::ZERO) {
             return Err(::mechgen_runtime::OutsideWorkspace {
@@ -900,39 +901,21 @@ pub mod five_bar {
             });
         }
         Ok([
-            T::from_f64(consts::HOME_DYAD1_X1) + t_branch1_7dbb,
-            -(T::from_f64(consts::HOME_DYAD1_X3) + t_branch1_1a1a),
+            T::from_f64(consts::HOME_DYAD1_X1) + t_branch1_45fa,
+            -(T::from_f64(consts::HOME_DYAD1_X3) + t_branch1_2127),
         ])
-    }
-    /// J̄ from the partitions (eq. 8), as [`reduced_jacobian`] has it.
-    #[inline(always)]
-    fn reduced_jacobian_of_partitions<T: Real>(
-        Partitions { jca, jcp, jma, jmp }: Partitions<T>,
-    ) -> Result<Matrix<T, TWIST, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
-        let x = solve_jcp(&jcp, &jca)?;
-        Ok({
-            let jbar: Matrix<T, TWIST, N_ACTIVE> = [
-                [jma[0][0] - jmp[0][0] * x[0][0], jma[0][1] - jmp[0][0] * x[0][1]],
-                [jma[1][0] - jmp[1][0] * x[0][0], jma[1][1] - jmp[1][0] * x[0][1]],
-                [jma[2][0] - jmp[2][0] * x[0][0], jma[2][1] - jmp[2][0] * x[0][1]],
-            ];
-            if !::mechgen_runtime::all_finite(&jbar) {
-                return Err(::mechgen_runtime::Singular::non_finite());
-            }
-            jbar
-        })
     }
     /// The passive joints, the task-frame pose and J̄ from the active
     /// joints on the given branches (Remark 2, eq. 1, 8): the closed form
-    /// of [`solve_closure_closed_form`], then the pose and the partitions
-    /// at that configuration sharing its terms (sin and cos of a passive
-    /// angle θ = c ± atan2(y, x) are (y, x)/r rotated by c, r the product
-    /// of link lengths the intersection knows), then J_cp⁻¹ J_ca
-    /// by the elimination of [`reduced_jacobian`]. Equal to
-    /// [`solve_closure_closed_form`] followed by
+    /// of [`solve_closure_closed_form`], then the pose at that
+    /// configuration sharing its terms (sin and cos of a passive angle
+    /// θ = atan2(y, x) + c are (y, x)/r rotated by c, r the product of
+    /// link lengths the intersection knows), and J̄ = J_ma + J_mp ∂θ_p/∂θ_a
+    /// with the rates of the closed form itself (θ' = (x y' − y x')/r² +
+    /// c'). Equal to [`solve_closure_closed_form`] followed by
     /// [`task_pose_and_reduced_jacobian`], for fewer operations.
     /// Outside the workspace the first dyad's `OutsideWorkspace`; at an
-    /// actuator singularity `Singular`.
+    /// actuator singularity (a dyad's margin 0) `Singular`.
     #[inline]
     #[allow(clippy::neg_cmp_op_on_partial_ord)]
     pub fn closed_form_pose_and_reduced_jacobian<T: Real>(
@@ -952,15 +935,20 @@ pub mod five_bar {
             q_theta1,
             t_theta2_7d22,
         ]);
+        let t_theta2_7cf6 = c_theta2 * s_theta1;
         let t_theta1_bb78 = c_theta1 + T::from_f64(-0.5);
         let t_theta2_0b0c = s_theta2 * T::from_f64(0.5)
-            + (c_theta2 * s_theta1 - s_theta2 * t_theta1_bb78);
-        let t_theta2_8c69 = -T::ONE - c_theta2 * T::from_f64(0.5)
-            + (c_theta2 * t_theta1_bb78 + s_theta2 * s_theta1);
-        let t_theta2_1db5 = t_theta2_0b0c * s_theta2_7d22
-            - c_theta2_7d22 * t_theta2_8c69;
-        let t_theta2_d3ab = s_theta2_7d22 * t_theta2_8c69
-            + t_theta2_0b0c * c_theta2_7d22;
+            + (t_theta2_7cf6 - s_theta2 * t_theta1_bb78);
+        let t_theta2_7d2b = t_theta2_0b0c * s_theta2_7d22;
+        let t_theta2_30c7 = c_theta2 * T::from_f64(0.5);
+        let t_theta2_a7bb = c_theta2 * t_theta1_bb78;
+        let t_theta2_0dea = s_theta2 * s_theta1;
+        let t_theta2_8c69 = -T::ONE - t_theta2_30c7 + (t_theta2_a7bb + t_theta2_0dea);
+        let t_theta2_932c = c_theta2_7d22 * t_theta2_8c69;
+        let t_theta2_1db5 = t_theta2_7d2b - t_theta2_932c;
+        let t_theta2_e85a = s_theta2_7d22 * t_theta2_8c69;
+        let t_theta2_a1bd = t_theta2_0b0c * c_theta2_7d22;
+        let t_theta2_d3ab = t_theta2_e85a + t_theta2_a1bd;
         let t_theta2_6809 = t_theta2_1db5 * t_theta2_1db5
             + t_theta2_d3ab * t_theta2_d3ab;
         let t_theta2_50d8 = T::from_f64(0.5) * t_theta2_6809;
@@ -968,50 +956,106 @@ pub mod five_bar {
             - t_theta2_50d8 * t_theta2_50d8;
         let t_theta2_f568 = t_theta2_07f3.sqrt();
         let t_branch1_45f6 = q_branch1 * t_theta2_f568;
-        let t_branch1_79b4 = (t_theta2_1db5 * t_theta2_50d8
-            + t_theta2_d3ab * t_branch1_45f6) / t_theta2_6809;
-        let t_branch1_699d = T::from_f64(consts::L3) * t_branch1_79b4;
-        let t_branch1_e5e8 = (t_theta2_1db5 * t_branch1_45f6
-            - t_theta2_d3ab * t_theta2_50d8) / t_theta2_6809;
-        let t_branch1_240a = T::from_f64(consts::L3) * t_branch1_e5e8;
-        let t_branch1_95cb = (t_branch1_699d * T::from_f64(consts::HOME_6675041A)
-            + t_branch1_240a * T::from_f64(consts::HOME_F05EB9E6))
+        let t_branch1_b102 = t_theta2_1db5 * t_theta2_50d8
+            + t_theta2_d3ab * t_branch1_45f6;
+        let t_theta2_8b60 = T::ONE / t_theta2_6809;
+        let t_branch1_ebbc = t_branch1_b102 * t_theta2_8b60;
+        let t_branch1_a505 = T::from_f64(consts::L3) * t_branch1_ebbc;
+        let t_branch1_a7ce = t_theta2_1db5 * t_branch1_45f6
+            - t_theta2_d3ab * t_theta2_50d8;
+        let t_branch1_9844 = t_theta2_8b60 * t_branch1_a7ce;
+        let t_branch1_ad26 = T::from_f64(consts::L3) * t_branch1_9844;
+        let t_branch1_9737 = (t_branch1_a505 * T::from_f64(consts::HOME_6675041A)
+            + t_branch1_ad26 * T::from_f64(consts::HOME_F05EB9E6))
             .atan2(
-                t_branch1_699d * T::from_f64(consts::HOME_F05EB9E6)
-                    - T::from_f64(consts::HOME_6675041A) * t_branch1_240a,
+                t_branch1_a505 * T::from_f64(consts::HOME_F05EB9E6)
+                    - T::from_f64(consts::HOME_6675041A) * t_branch1_ad26,
             );
-        let t_branch1_2933 = T::from_f64(consts::HOME_DYAD1_X1) + t_branch1_95cb;
-        let t_branch1_9788 = T::from_f64(consts::L4_E6A46A48)
-            * (t_theta2_1db5 - t_branch1_79b4);
-        let t_branch1_4a1f = T::from_f64(consts::L4_E6A46A48)
-            * (-t_theta2_d3ab - t_branch1_e5e8);
-        let t_branch1_ecc7 = t_branch1_9788 * T::from_f64(consts::HOME_535509ED)
-            + t_branch1_4a1f * T::from_f64(consts::HOME_528A4F49);
-        let t_branch1_4f5a = t_branch1_9788 * T::from_f64(consts::HOME_528A4F49)
-            - T::from_f64(consts::HOME_535509ED) * t_branch1_4a1f;
-        let t_branch1_e5be = (s_theta2_7d22 * t_branch1_ecc7
-            + c_theta2_7d22 * t_branch1_4f5a)
-            .atan2(c_theta2_7d22 * t_branch1_ecc7 - s_theta2_7d22 * t_branch1_4f5a);
-        let t_branch1_5636 = t_branch1_240a * T::from_f64(consts::L3_2B7795E8);
-        let t_branch1_2e9d = t_branch1_699d * T::from_f64(consts::L3_2B7795E8);
-        let t_branch1_10d2 = T::from_f64(consts::L3)
-            * (c_theta1 * t_branch1_2e9d - s_theta1 * t_branch1_5636);
-        let t_branch1_e2ca = c_theta1 + t_branch1_10d2;
-        let t_branch1_afc3 = T::from_f64(consts::L3)
-            * (s_theta1 * t_branch1_2e9d + c_theta1 * t_branch1_5636);
-        let t_branch1_4331 = s_theta1 + t_branch1_afc3;
-        let t_branch1_11c0 = -t_branch1_4331;
-        let t_branch1_67af = t_branch1_4a1f * T::from_f64(consts::L4_D9F7A6E2);
-        let t_branch1_7871 = t_branch1_9788 * T::from_f64(consts::L4_D9F7A6E2);
-        let t_branch1_4655 = s_theta2_7d22 * t_branch1_7871
-            - c_theta2_7d22 * t_branch1_67af;
-        let t_branch1_4c00 = c_theta2_7d22 * t_branch1_7871
-            + s_theta2_7d22 * t_branch1_67af;
-        let t_branch1_d212 = T::from_f64(consts::L4)
-            * (s_theta2 * t_branch1_4c00 - c_theta2 * t_branch1_4655);
-        let t_branch1_fbf4 = T::from_f64(consts::L4)
-            * (c_theta2 * t_branch1_4c00 + s_theta2 * t_branch1_4655);
-        let t_branch1_1f29 = -t_branch1_afc3;
+        let t_branch1_cbd3 = T::from_f64(consts::HOME_DYAD1_X1) + t_branch1_9737;
+        let t_branch1_a74e = T::from_f64(consts::L4_E6A46A48)
+            * (t_theta2_1db5 - t_branch1_ebbc);
+        let t_branch1_6c4b = T::from_f64(consts::L4_E6A46A48)
+            * (-t_theta2_d3ab - t_branch1_9844);
+        let t_branch1_582d = t_branch1_a74e * T::from_f64(consts::HOME_535509ED)
+            + t_branch1_6c4b * T::from_f64(consts::HOME_528A4F49);
+        let t_branch1_9aff = t_branch1_a74e * T::from_f64(consts::HOME_528A4F49)
+            - T::from_f64(consts::HOME_535509ED) * t_branch1_6c4b;
+        let t_branch1_dcfc = (s_theta2_7d22 * t_branch1_582d
+            + c_theta2_7d22 * t_branch1_9aff)
+            .atan2(c_theta2_7d22 * t_branch1_582d - s_theta2_7d22 * t_branch1_9aff);
+        let t_branch1_3be5 = t_branch1_ad26 * T::from_f64(consts::L3_2B7795E8);
+        let t_branch1_dee9 = t_branch1_a505 * T::from_f64(consts::L3_2B7795E8);
+        let t_branch1_a426 = T::from_f64(consts::L3)
+            * (c_theta1 * t_branch1_dee9 - s_theta1 * t_branch1_3be5);
+        let t_branch1_5f46 = c_theta1 + t_branch1_a426;
+        let t_branch1_1ee9 = T::from_f64(consts::L3)
+            * (s_theta1 * t_branch1_dee9 + c_theta1 * t_branch1_3be5);
+        let t_branch1_4ac4 = s_theta1 + t_branch1_1ee9;
+        let t_theta2_950d = t_theta2_0dea + c_theta2 * c_theta1;
+        let t_theta2_c483 = s_theta2 * c_theta1 - t_theta2_7cf6;
+        let t_theta2_de3e = s_theta2_7d22 * t_theta2_950d - t_theta2_a1bd
+            - (t_theta2_e85a + c_theta2_7d22 * t_theta2_c483);
+        let t_theta2_c443 = t_theta2_1db5 * t_theta2_de3e;
+        let t_theta2_f132 = s_theta2_7d22 * t_theta2_c483 - t_theta2_932c
+            + (t_theta2_7d2b + c_theta2_7d22 * t_theta2_950d);
+        let t_theta2_1795 = t_theta2_d3ab * t_theta2_f132;
+        let t_theta2_57e2 = t_theta2_c443 + t_theta2_c443
+            + (t_theta2_1795 + t_theta2_1795);
+        let t_theta2_3360 = t_theta2_8b60 * t_theta2_8b60;
+        let t_theta2_73a3 = t_theta2_57e2 * t_theta2_3360;
+        let t_theta2_7e4d = T::from_f64(0.5) * t_theta2_57e2;
+        let t_theta2_4d8a = t_theta2_50d8 * t_theta2_7e4d;
+        let t_theta2_773e = t_theta2_f568 * T::from_f64(2.0);
+        let t_theta2_a8ff = (T::from_f64(consts::L3_C906BCC9) * t_theta2_57e2
+            - (t_theta2_4d8a + t_theta2_4d8a)) / t_theta2_773e;
+        let t_branch1_ac6b = q_branch1 * t_theta2_a8ff;
+        let t_branch1_0bfa = (t_branch1_a505
+            * (T::from_f64(consts::L3)
+                * (t_theta2_8b60
+                    * (t_branch1_45f6 * t_theta2_de3e + t_theta2_1db5 * t_branch1_ac6b
+                        - (t_theta2_50d8 * t_theta2_f132
+                            + t_theta2_d3ab * t_theta2_7e4d))
+                    - t_branch1_a7ce * t_theta2_73a3))
+            - t_branch1_ad26
+                * (T::from_f64(consts::L3)
+                    * (t_theta2_8b60
+                        * (t_theta2_50d8 * t_theta2_de3e + t_theta2_1db5 * t_theta2_7e4d
+                            + (t_branch1_45f6 * t_theta2_f132
+                                + t_theta2_d3ab * t_branch1_ac6b))
+                        - t_branch1_b102 * t_theta2_73a3)))
+            * T::from_f64(consts::L3_F179B6FD);
+        let t_theta2_3336 = t_theta2_30c7 + (-t_theta2_0dea - t_theta2_a7bb);
+        let t_theta2_b92e = t_theta2_a1bd + s_theta2_7d22 * t_theta2_3336
+            - (t_theta2_a1bd - t_theta2_e85a);
+        let t_theta2_cd90 = t_theta2_1db5 * t_theta2_b92e;
+        let t_theta2_423b = t_theta2_7d2b + t_theta2_932c
+            + (c_theta2_7d22 * t_theta2_3336 - t_theta2_7d2b);
+        let t_theta2_e81f = t_theta2_d3ab * t_theta2_423b;
+        let t_theta2_0f56 = t_theta2_cd90 + t_theta2_cd90
+            + (t_theta2_e81f + t_theta2_e81f);
+        let t_theta2_9a3f = t_theta2_3360 * t_theta2_0f56;
+        let t_theta2_0ca5 = T::from_f64(0.5) * t_theta2_0f56;
+        let t_theta2_19e3 = t_theta2_50d8 * t_theta2_0ca5;
+        let t_theta2_261b = (T::from_f64(consts::L3_C906BCC9) * t_theta2_0f56
+            - (t_theta2_19e3 + t_theta2_19e3)) / t_theta2_773e;
+        let t_branch1_65ae = q_branch1 * t_theta2_261b;
+        let t_branch1_4809 = T::from_f64(consts::L3_F179B6FD)
+            * (t_branch1_a505
+                * (T::from_f64(consts::L3)
+                    * (t_theta2_8b60
+                        * (t_branch1_45f6 * t_theta2_b92e
+                            + t_theta2_1db5 * t_branch1_65ae
+                            - (t_theta2_50d8 * t_theta2_423b
+                                + t_theta2_d3ab * t_theta2_0ca5))
+                        - t_branch1_a7ce * t_theta2_9a3f))
+                - t_branch1_ad26
+                    * (T::from_f64(consts::L3)
+                        * (t_theta2_8b60
+                            * (t_theta2_50d8 * t_theta2_b92e
+                                + t_theta2_1db5 * t_theta2_0ca5
+                                + (t_branch1_45f6 * t_theta2_423b
+                                    + t_theta2_d3ab * t_branch1_65ae))
+                            - t_branch1_b102 * t_theta2_9a3f)));
         let margin = t_theta2_07f3;
         if !(margin >= T::ZERO) {
             return Err(
@@ -1022,35 +1066,29 @@ pub mod five_bar {
                     .into(),
             );
         }
-        let (passive, pose, partitions) = (
-            [t_branch1_2933, -(T::from_f64(consts::HOME_DYAD1_X3) + t_branch1_e5be)],
+        let (passive, pose, jbar) = (
+            [t_branch1_cbd3, -(T::from_f64(consts::HOME_DYAD1_X3) + t_branch1_dcfc)],
             ::mechgen_runtime::Pose2 {
-                x: T::from_f64(-0.5) + t_branch1_e2ca,
-                y: t_branch1_4331,
-                phi: q_theta1 + t_branch1_2933,
+                x: T::from_f64(-0.5) + t_branch1_5f46,
+                y: t_branch1_4ac4,
+                phi: q_theta1 + t_branch1_cbd3,
             },
-            Partitions {
-                jca: [
-                    [t_branch1_11c0, s_theta2 + t_branch1_d212],
-                    [t_branch1_e2ca, -(c_theta2 + t_branch1_fbf4)],
+            [
+                [
+                    -t_branch1_4ac4 - t_branch1_1ee9 * t_branch1_0bfa,
+                    -(t_branch1_1ee9 * t_branch1_4809),
                 ],
-                jcp: [
-                    [t_branch1_1f29, t_branch1_d212],
-                    [t_branch1_10d2, -t_branch1_fbf4],
+                [
+                    t_branch1_5f46 + t_branch1_a426 * t_branch1_0bfa,
+                    t_branch1_a426 * t_branch1_4809,
                 ],
-                jma: [
-                    [t_branch1_11c0, T::ZERO],
-                    [t_branch1_e2ca, T::ZERO],
-                    [T::ONE, T::ZERO],
-                ],
-                jmp: [
-                    [t_branch1_1f29, T::ZERO],
-                    [t_branch1_10d2, T::ZERO],
-                    [T::ONE, T::ZERO],
-                ],
-            },
+                [T::ONE + t_branch1_0bfa, t_branch1_4809],
+            ],
         );
-        Ok((passive, pose, reduced_jacobian_of_partitions(partitions)?))
+        if !::mechgen_runtime::all_finite(&jbar) {
+            return Err(::mechgen_runtime::Singular::non_finite().into());
+        }
+        Ok((passive, pose, jbar))
     }
     /// This mechanism as a [`::mechgen_runtime::Mechanism`].
     #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

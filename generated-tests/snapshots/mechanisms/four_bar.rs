@@ -21,8 +21,8 @@
 //   branch_indicators: 4 add, 10 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2
 //   solve_closure_on_branch: 4 add, 10 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2 (plus the Newton solve)
 //   solve_closure: 12 add, 12 mul, 0 div, 4 sin_cos, 0 sqrt, 1 atan2 (per Newton step, plus solve_newton: 24 ops (the dense lu_solve: 31))
-//   solve_closure_closed_form: 23 add, 40 mul, 2 div, 1 sin_cos, 1 sqrt, 3 atan2
-//   closed_form_pose_and_reduced_jacobian: 47 add, 75 mul, 4 div, 1 sin_cos, 1 sqrt, 3 atan2 (including solve_jcp, the structured elimination of J_cp 3×3 with 1 right-hand sides (25 ops with J_mp·X over its nonzero terms; the dense lu_solve and J_mp·X: 49 ops), and J_ma − J_mp·X)
+//   solve_closure_closed_form: 23 add, 42 mul, 1 div, 1 sin_cos, 1 sqrt, 3 atan2
+//   closed_form_pose_and_reduced_jacobian: 52 add, 80 mul, 2 div, 1 sin_cos, 1 sqrt, 3 atan2
 
 /// Planar four-bar linkage, one active crank (paper Sec. 3.2)
 ///
@@ -150,14 +150,10 @@ pub mod four_bar {
         pub const HOME_DYAD1_X3: f64 = -1.814141940884988;
         /// `cos(-HOME_DYAD1_X1)`
         pub const HOME_F05EB9E6: f64 = 0.33703969876789924;
-        /// `1.0 / (-l2 * -l2)`
-        pub const L2_01408A3A: f64 = 0.5102040816326532;
         /// `-l2`
         pub const L2_7E53A8AF: f64 = -1.4;
         /// `(l3 + l4 + -l4) * (l3 + l4 + -l4) - -l2 * -l2`
         pub const L2_L3_L4_30B3F1B1: f64 = -1.5999999999999996;
-        /// `1.0 / sqrt((l3 + l4 + -l4) * (l3 + l4 + -l4) * (-l2 * -l2))`
-        pub const L2_L3_L4_5CE3E6B5: f64 = 1.1904761904761905;
         /// `(l3 + l4 + -l4) * (l3 + l4 + -l4)`
         pub const L3_L4_73BAFD21: f64 = 0.3600000000000001;
         /// `l3 + l4 + -l4`
@@ -166,6 +162,8 @@ pub mod four_bar {
         pub const L3_L4_A6535C23: f64 = 2.7777777777777772;
         /// `l3 + l4`
         pub const L3_L4_A95575F5: f64 = 2.0;
+        /// `from l3, l4`
+        pub const L3_L4_EA28F5F3: f64 = 7.716049382716045;
     }
     /// Pose of the end frame of chain `chain1` in the base frame (eq. 1).
     #[inline]
@@ -970,38 +968,39 @@ pub mod four_bar {
             - t_theta1_264a * t_theta1_264a;
         let t_theta1_7047 = t_theta1_4c24.sqrt();
         let t_branch1_a090 = q_branch1 * t_theta1_7047;
-        let t_branch1_334d = (-(t_theta1_e685 * t_theta1_264a)
-            - t_theta1_0aa7 * t_branch1_a090) / t_theta1_d990;
-        let t_branch1_4520 = (t_theta1_0aa7 * t_theta1_264a
-            - t_theta1_e685 * t_branch1_a090) / t_theta1_d990;
-        let t_branch1_7464 = -t_theta1_e685 - t_branch1_334d;
-        let t_branch1_1431 = t_theta1_0aa7 - t_branch1_4520;
-        let t_branch1_e2f4 = T::from_f64(consts::L3_L4_9F70590B) * t_branch1_4520;
-        let t_branch1_51f3 = T::from_f64(consts::L3_L4_9F70590B) * t_branch1_334d;
-        let t_branch1_b933 = t_branch1_334d * t_branch1_1431
-            - t_branch1_4520 * t_branch1_7464;
-        let t_branch1_e8a4 = t_branch1_334d * t_branch1_7464
-            + t_branch1_4520 * t_branch1_1431;
-        let t_branch1_198d = T::from_f64(consts::L2_7E53A8AF) * t_branch1_1431;
-        let t_branch1_766e = T::from_f64(consts::L2_7E53A8AF) * t_branch1_7464;
-        let t_branch1_ea76 = (t_branch1_51f3 * T::from_f64(consts::HOME_6675041A)
-            + t_branch1_e2f4 * T::from_f64(consts::HOME_F05EB9E6))
+        let t_theta1_0cb6 = T::ONE / t_theta1_d990;
+        let t_branch1_a1dc = (-(t_theta1_e685 * t_theta1_264a)
+            - t_theta1_0aa7 * t_branch1_a090) * t_theta1_0cb6;
+        let t_branch1_778d = (t_theta1_0aa7 * t_theta1_264a
+            - t_theta1_e685 * t_branch1_a090) * t_theta1_0cb6;
+        let t_branch1_b5fb = -t_theta1_e685 - t_branch1_a1dc;
+        let t_branch1_2a62 = t_theta1_0aa7 - t_branch1_778d;
+        let t_branch1_536f = T::from_f64(consts::L3_L4_9F70590B) * t_branch1_778d;
+        let t_branch1_40f4 = T::from_f64(consts::L3_L4_9F70590B) * t_branch1_a1dc;
+        let t_branch1_664d = t_branch1_a1dc * t_branch1_2a62
+            - t_branch1_778d * t_branch1_b5fb;
+        let t_branch1_6f98 = t_branch1_a1dc * t_branch1_b5fb
+            + t_branch1_778d * t_branch1_2a62;
+        let t_branch1_d894 = T::from_f64(consts::L2_7E53A8AF) * t_branch1_2a62;
+        let t_branch1_e03c = T::from_f64(consts::L2_7E53A8AF) * t_branch1_b5fb;
+        let t_branch1_f2de = (t_branch1_40f4 * T::from_f64(consts::HOME_6675041A)
+            + t_branch1_536f * T::from_f64(consts::HOME_F05EB9E6))
             .atan2(
-                t_branch1_51f3 * T::from_f64(consts::HOME_F05EB9E6)
-                    - t_branch1_e2f4 * T::from_f64(consts::HOME_6675041A),
+                t_branch1_40f4 * T::from_f64(consts::HOME_F05EB9E6)
+                    - t_branch1_536f * T::from_f64(consts::HOME_6675041A),
             );
-        let t_branch1_eeb0 = (t_branch1_e8a4 * T::from_f64(consts::HOME_B1DEA6DC)
-            + t_branch1_b933 * T::from_f64(consts::HOME_50323340))
+        let t_branch1_5e61 = (t_branch1_6f98 * T::from_f64(consts::HOME_B1DEA6DC)
+            + t_branch1_664d * T::from_f64(consts::HOME_50323340))
             .atan2(
-                t_branch1_e8a4 * T::from_f64(consts::HOME_50323340)
-                    - t_branch1_b933 * T::from_f64(consts::HOME_B1DEA6DC),
+                t_branch1_6f98 * T::from_f64(consts::HOME_50323340)
+                    - t_branch1_664d * T::from_f64(consts::HOME_B1DEA6DC),
             );
-        let t_branch1_2a2f = t_branch1_766e * T::from_f64(consts::HOME_535509ED)
-            + t_branch1_198d * T::from_f64(consts::HOME_528A4F49);
-        let t_branch1_04c4 = t_branch1_766e * T::from_f64(consts::HOME_528A4F49)
-            - t_branch1_198d * T::from_f64(consts::HOME_535509ED);
-        let t_branch1_5f51 = (c_theta1 * t_branch1_04c4 - s_theta1 * t_branch1_2a2f)
-            .atan2(c_theta1 * t_branch1_2a2f + s_theta1 * t_branch1_04c4);
+        let t_branch1_447e = t_branch1_e03c * T::from_f64(consts::HOME_535509ED)
+            + t_branch1_d894 * T::from_f64(consts::HOME_528A4F49);
+        let t_branch1_8036 = t_branch1_e03c * T::from_f64(consts::HOME_528A4F49)
+            - t_branch1_d894 * T::from_f64(consts::HOME_535509ED);
+        let t_branch1_3a41 = (c_theta1 * t_branch1_8036 - s_theta1 * t_branch1_447e)
+            .atan2(c_theta1 * t_branch1_447e + s_theta1 * t_branch1_8036);
         let margin = t_theta1_4c24;
         if !(margin >= T::ZERO) {
             return Err(::mechgen_runtime::OutsideWorkspace {
@@ -1010,40 +1009,22 @@ pub mod four_bar {
             });
         }
         Ok([
-            -(T::from_f64(consts::HOME_DYAD1_X3) + t_branch1_5f51),
-            T::from_f64(consts::HOME_DYAD1_X1) + t_branch1_ea76,
-            -(T::from_f64(consts::HOME_DYAD1_X2) + t_branch1_eeb0),
+            -(T::from_f64(consts::HOME_DYAD1_X3) + t_branch1_3a41),
+            T::from_f64(consts::HOME_DYAD1_X1) + t_branch1_f2de,
+            -(T::from_f64(consts::HOME_DYAD1_X2) + t_branch1_5e61),
         ])
-    }
-    /// J̄ from the partitions (eq. 8), as [`reduced_jacobian`] has it.
-    #[inline(always)]
-    fn reduced_jacobian_of_partitions<T: Real>(
-        Partitions { jca, jcp, jma, jmp }: Partitions<T>,
-    ) -> Result<Matrix<T, TWIST, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
-        let x = solve_jcp(&jcp, &jca)?;
-        Ok({
-            let jbar: Matrix<T, TWIST, N_ACTIVE> = [
-                [jma[0][0] - jmp[0][1] * x[1][0]],
-                [jma[1][0] - jmp[1][1] * x[1][0]],
-                [jma[2][0] - jmp[2][1] * x[1][0]],
-            ];
-            if !::mechgen_runtime::all_finite(&jbar) {
-                return Err(::mechgen_runtime::Singular::non_finite());
-            }
-            jbar
-        })
     }
     /// The passive joints, the task-frame pose and J̄ from the active
     /// joints on the given branches (Remark 2, eq. 1, 8): the closed form
-    /// of [`solve_closure_closed_form`], then the pose and the partitions
-    /// at that configuration sharing its terms (sin and cos of a passive
-    /// angle θ = c ± atan2(y, x) are (y, x)/r rotated by c, r the product
-    /// of link lengths the intersection knows), then J_cp⁻¹ J_ca
-    /// by the elimination of [`reduced_jacobian`]. Equal to
-    /// [`solve_closure_closed_form`] followed by
+    /// of [`solve_closure_closed_form`], then the pose at that
+    /// configuration sharing its terms (sin and cos of a passive angle
+    /// θ = atan2(y, x) + c are (y, x)/r rotated by c, r the product of
+    /// link lengths the intersection knows), and J̄ = J_ma + J_mp ∂θ_p/∂θ_a
+    /// with the rates of the closed form itself (θ' = (x y' − y x')/r² +
+    /// c'). Equal to [`solve_closure_closed_form`] followed by
     /// [`task_pose_and_reduced_jacobian`], for fewer operations.
     /// Outside the workspace the first dyad's `OutsideWorkspace`; at an
-    /// actuator singularity `Singular`.
+    /// actuator singularity (a dyad's margin 0) `Singular`.
     #[inline]
     #[allow(clippy::neg_cmp_op_on_partial_ord)]
     pub fn closed_form_pose_and_reduced_jacobian<T: Real>(
@@ -1059,9 +1040,13 @@ pub mod four_bar {
         let ([s_theta1], [c_theta1]) = T::sin_cos_batch([q_theta1]);
         let t_theta1_e09e = c_theta1 * T::from_f64(consts::L1);
         let t_theta1_0eba = t_theta1_e09e - T::ONE;
+        let t_theta1_f366 = c_theta1 * t_theta1_0eba;
         let t_theta1_b0a1 = s_theta1 * T::from_f64(consts::L1);
-        let t_theta1_5b19 = c_theta1 * t_theta1_0eba + s_theta1 * t_theta1_b0a1;
-        let t_theta1_c839 = s_theta1 * t_theta1_0eba - c_theta1 * t_theta1_b0a1;
+        let t_theta1_17aa = s_theta1 * t_theta1_b0a1;
+        let t_theta1_5b19 = t_theta1_f366 + t_theta1_17aa;
+        let t_theta1_1b25 = s_theta1 * t_theta1_0eba;
+        let t_theta1_1f01 = c_theta1 * t_theta1_b0a1;
+        let t_theta1_c839 = t_theta1_1b25 - t_theta1_1f01;
         let t_theta1_6234 = t_theta1_5b19 * t_theta1_5b19
             + t_theta1_c839 * t_theta1_c839;
         let t_theta1_cd24 = T::from_f64(0.5)
@@ -1070,59 +1055,80 @@ pub mod four_bar {
             - t_theta1_cd24 * t_theta1_cd24;
         let t_theta1_1460 = t_theta1_a949.sqrt();
         let t_branch1_ceef = q_branch1 * t_theta1_1460;
-        let t_branch1_65de = (-(t_theta1_5b19 * t_theta1_cd24)
-            - t_theta1_c839 * t_branch1_ceef) / t_theta1_6234;
-        let t_branch1_8513 = -t_theta1_5b19 - t_branch1_65de;
-        let t_branch1_7e1d = T::from_f64(consts::L2_7E53A8AF) * t_branch1_8513;
-        let t_branch1_fb6f = (t_theta1_c839 * t_theta1_cd24
-            - t_theta1_5b19 * t_branch1_ceef) / t_theta1_6234;
-        let t_branch1_4b26 = t_theta1_c839 - t_branch1_fb6f;
-        let t_branch1_c364 = T::from_f64(consts::L2_7E53A8AF) * t_branch1_4b26;
-        let t_branch1_a3e6 = t_branch1_7e1d * T::from_f64(consts::HOME_528A4F49)
-            - t_branch1_c364 * T::from_f64(consts::HOME_535509ED);
-        let t_branch1_5146 = t_branch1_7e1d * T::from_f64(consts::HOME_535509ED)
-            + T::from_f64(consts::HOME_528A4F49) * t_branch1_c364;
-        let t_branch1_06a9 = (c_theta1 * t_branch1_a3e6 - s_theta1 * t_branch1_5146)
-            .atan2(c_theta1 * t_branch1_5146 + s_theta1 * t_branch1_a3e6);
-        let t_branch1_9b05 = T::from_f64(consts::L3_L4_9F70590B) * t_branch1_65de;
-        let t_branch1_32d6 = T::from_f64(consts::L3_L4_9F70590B) * t_branch1_fb6f;
-        let t_branch1_48b5 = (t_branch1_9b05 * T::from_f64(consts::HOME_6675041A)
-            + t_branch1_32d6 * T::from_f64(consts::HOME_F05EB9E6))
+        let t_branch1_5ee0 = -(t_theta1_5b19 * t_theta1_cd24)
+            - t_theta1_c839 * t_branch1_ceef;
+        let t_theta1_e3a5 = T::ONE / t_theta1_6234;
+        let t_branch1_ba81 = t_branch1_5ee0 * t_theta1_e3a5;
+        let t_branch1_cd21 = -t_theta1_5b19 - t_branch1_ba81;
+        let t_branch1_271e = T::from_f64(consts::L2_7E53A8AF) * t_branch1_cd21;
+        let t_branch1_2795 = t_theta1_c839 * t_theta1_cd24
+            - t_theta1_5b19 * t_branch1_ceef;
+        let t_branch1_336c = t_theta1_e3a5 * t_branch1_2795;
+        let t_branch1_2d1c = t_theta1_c839 - t_branch1_336c;
+        let t_branch1_56ed = T::from_f64(consts::L2_7E53A8AF) * t_branch1_2d1c;
+        let t_branch1_4135 = t_branch1_271e * T::from_f64(consts::HOME_528A4F49)
+            - t_branch1_56ed * T::from_f64(consts::HOME_535509ED);
+        let t_branch1_a0ea = t_branch1_271e * T::from_f64(consts::HOME_535509ED)
+            + T::from_f64(consts::HOME_528A4F49) * t_branch1_56ed;
+        let t_branch1_dee8 = (c_theta1 * t_branch1_4135 - s_theta1 * t_branch1_a0ea)
+            .atan2(c_theta1 * t_branch1_a0ea + s_theta1 * t_branch1_4135);
+        let t_branch1_272f = T::from_f64(consts::L3_L4_9F70590B) * t_branch1_ba81;
+        let t_branch1_480c = T::from_f64(consts::L3_L4_9F70590B) * t_branch1_336c;
+        let t_branch1_52ec = (t_branch1_272f * T::from_f64(consts::HOME_6675041A)
+            + t_branch1_480c * T::from_f64(consts::HOME_F05EB9E6))
             .atan2(
-                t_branch1_9b05 * T::from_f64(consts::HOME_F05EB9E6)
-                    - T::from_f64(consts::HOME_6675041A) * t_branch1_32d6,
+                t_branch1_272f * T::from_f64(consts::HOME_F05EB9E6)
+                    - T::from_f64(consts::HOME_6675041A) * t_branch1_480c,
             );
-        let t_branch1_0800 = T::from_f64(consts::HOME_DYAD1_X1) + t_branch1_48b5;
-        let t_branch1_e9a2 = t_branch1_65de * t_branch1_8513
-            + t_branch1_fb6f * t_branch1_4b26;
-        let t_branch1_eb85 = t_branch1_65de * t_branch1_4b26
-            - t_branch1_8513 * t_branch1_fb6f;
-        let t_branch1_13ed = (t_branch1_e9a2 * T::from_f64(consts::HOME_B1DEA6DC)
-            + t_branch1_eb85 * T::from_f64(consts::HOME_50323340))
+        let t_branch1_e7fe = T::from_f64(consts::HOME_DYAD1_X1) + t_branch1_52ec;
+        let t_branch1_be76 = t_branch1_ba81 * t_branch1_cd21
+            + t_branch1_336c * t_branch1_2d1c;
+        let t_branch1_695f = t_branch1_ba81 * t_branch1_2d1c
+            - t_branch1_cd21 * t_branch1_336c;
+        let t_branch1_6ccd = (t_branch1_be76 * T::from_f64(consts::HOME_B1DEA6DC)
+            + t_branch1_695f * T::from_f64(consts::HOME_50323340))
             .atan2(
-                t_branch1_e9a2 * T::from_f64(consts::HOME_50323340)
-                    - T::from_f64(consts::HOME_B1DEA6DC) * t_branch1_eb85,
+                t_branch1_be76 * T::from_f64(consts::HOME_50323340)
+                    - T::from_f64(consts::HOME_B1DEA6DC) * t_branch1_695f,
             );
-        let t_branch1_be78 = t_branch1_32d6 * T::from_f64(consts::L3_L4_A6535C23);
-        let t_branch1_5518 = t_branch1_9b05 * T::from_f64(consts::L3_L4_A6535C23);
-        let t_branch1_c3e0 = T::from_f64(consts::L3_L4_A95575F5)
-            * (c_theta1 * t_branch1_5518 - s_theta1 * t_branch1_be78);
-        let t_branch1_74c6 = t_theta1_e09e + t_branch1_c3e0;
-        let t_branch1_ce40 = T::from_f64(consts::L3_L4_A95575F5)
-            * (s_theta1 * t_branch1_5518 + c_theta1 * t_branch1_be78);
-        let t_branch1_b680 = t_theta1_b0a1 + t_branch1_ce40;
-        let t_branch1_d94d = -t_branch1_b680;
-        let t_branch1_0ba8 = t_branch1_c364 * T::from_f64(consts::L2_01408A3A);
-        let t_branch1_3303 = t_branch1_7e1d * T::from_f64(consts::L2_01408A3A);
-        let t_branch1_e06e = c_theta1 * t_branch1_3303 - s_theta1 * t_branch1_0ba8;
-        let t_branch1_b458 = c_theta1 * t_branch1_0ba8 + s_theta1 * t_branch1_3303;
-        let t_branch1_fd2e = t_branch1_eb85 * T::from_f64(consts::L2_L3_L4_5CE3E6B5);
-        let t_branch1_295f = t_branch1_e9a2 * T::from_f64(consts::L2_L3_L4_5CE3E6B5);
-        let t_branch1_89cd = T::from_f64(consts::L4)
-            * (t_branch1_e06e * t_branch1_fd2e - t_branch1_b458 * t_branch1_295f);
-        let t_branch1_3d5a = -t_branch1_ce40;
-        let t_branch1_e614 = T::from_f64(consts::L4)
-            * (-(t_branch1_e06e * t_branch1_295f) - t_branch1_b458 * t_branch1_fd2e);
+        let t_branch1_b953 = t_branch1_480c * T::from_f64(consts::L3_L4_A6535C23);
+        let t_branch1_c5a4 = t_branch1_272f * T::from_f64(consts::L3_L4_A6535C23);
+        let t_branch1_a9d5 = T::from_f64(consts::L3_L4_A95575F5)
+            * (c_theta1 * t_branch1_c5a4 - s_theta1 * t_branch1_b953);
+        let t_branch1_46a1 = t_theta1_e09e + t_branch1_a9d5;
+        let t_branch1_c998 = T::from_f64(consts::L3_L4_A95575F5)
+            * (s_theta1 * t_branch1_c5a4 + c_theta1 * t_branch1_b953);
+        let t_branch1_dd45 = t_theta1_b0a1 + t_branch1_c998;
+        let t_theta1_49cd = t_theta1_f366 - t_theta1_17aa
+            - (c_theta1 * t_theta1_e09e - t_theta1_17aa);
+        let t_theta1_5a67 = -t_theta1_1b25 - t_theta1_1f01
+            + (t_theta1_1f01 + s_theta1 * t_theta1_e09e);
+        let t_theta1_0343 = t_theta1_5b19 * t_theta1_5a67;
+        let t_theta1_7407 = t_theta1_c839 * t_theta1_49cd;
+        let t_theta1_264d = t_theta1_0343 + t_theta1_0343
+            + (t_theta1_7407 + t_theta1_7407);
+        let t_theta1_e920 = t_theta1_264d * (t_theta1_e3a5 * t_theta1_e3a5);
+        let t_theta1_8836 = T::from_f64(0.5) * t_theta1_264d;
+        let t_theta1_3682 = t_theta1_cd24 * t_theta1_8836;
+        let t_theta1_48d0 = (T::from_f64(consts::L3_L4_73BAFD21) * t_theta1_264d
+            - (t_theta1_3682 + t_theta1_3682)) / (t_theta1_1460 * T::from_f64(2.0));
+        let t_branch1_7fa9 = q_branch1 * t_theta1_48d0;
+        let t_branch1_3ed4 = (t_branch1_272f
+            * (T::from_f64(consts::L3_L4_9F70590B)
+                * (t_theta1_e3a5
+                    * (t_theta1_cd24 * t_theta1_49cd + t_theta1_c839 * t_theta1_8836
+                        - (t_branch1_ceef * t_theta1_5a67
+                            + t_theta1_5b19 * t_branch1_7fa9))
+                    - t_branch1_2795 * t_theta1_e920))
+            - t_branch1_480c
+                * (T::from_f64(consts::L3_L4_9F70590B)
+                    * (t_theta1_e3a5
+                        * (-(t_theta1_cd24 * t_theta1_5a67
+                            + t_theta1_5b19 * t_theta1_8836)
+                            - (t_branch1_ceef * t_theta1_49cd
+                                + t_theta1_c839 * t_branch1_7fa9))
+                        - t_branch1_5ee0 * t_theta1_e920)))
+            * T::from_f64(consts::L3_L4_EA28F5F3);
         let margin = t_theta1_a949;
         if !(margin >= T::ZERO) {
             return Err(
@@ -1133,41 +1139,27 @@ pub mod four_bar {
                     .into(),
             );
         }
-        let (passive, pose, partitions) = (
+        let (passive, pose, jbar) = (
             [
-                -(T::from_f64(consts::HOME_DYAD1_X3) + t_branch1_06a9),
-                t_branch1_0800,
-                -(T::from_f64(consts::HOME_DYAD1_X2) + t_branch1_13ed),
+                -(T::from_f64(consts::HOME_DYAD1_X3) + t_branch1_dee8),
+                t_branch1_e7fe,
+                -(T::from_f64(consts::HOME_DYAD1_X2) + t_branch1_6ccd),
             ],
             ::mechgen_runtime::Pose2 {
-                x: T::from_f64(-0.5) + t_branch1_74c6,
-                y: t_branch1_b680,
-                phi: q_theta1 + t_branch1_0800,
+                x: T::from_f64(-0.5) + t_branch1_46a1,
+                y: t_branch1_dd45,
+                phi: q_theta1 + t_branch1_e7fe,
             },
-            Partitions {
-                jca: [[t_branch1_d94d], [t_branch1_74c6], [T::ONE]],
-                jcp: [
-                    [
-                        T::from_f64(consts::L2) * t_branch1_b458 + t_branch1_89cd,
-                        t_branch1_3d5a,
-                        t_branch1_89cd,
-                    ],
-                    [
-                        -(T::from_f64(consts::L2) * t_branch1_e06e + t_branch1_e614),
-                        t_branch1_c3e0,
-                        -t_branch1_e614,
-                    ],
-                    [-T::ONE, T::ONE, -T::ONE],
-                ],
-                jma: [[t_branch1_d94d], [t_branch1_74c6], [T::ONE]],
-                jmp: [
-                    [T::ZERO, t_branch1_3d5a, T::ZERO],
-                    [T::ZERO, t_branch1_c3e0, T::ZERO],
-                    [T::ZERO, T::ONE, T::ZERO],
-                ],
-            },
+            [
+                [-t_branch1_dd45 - t_branch1_c998 * t_branch1_3ed4],
+                [t_branch1_46a1 + t_branch1_a9d5 * t_branch1_3ed4],
+                [T::ONE + t_branch1_3ed4],
+            ],
         );
-        Ok((passive, pose, reduced_jacobian_of_partitions(partitions)?))
+        if !::mechgen_runtime::all_finite(&jbar) {
+            return Err(::mechgen_runtime::Singular::non_finite().into());
+        }
+        Ok((passive, pose, jbar))
     }
     /// This mechanism as a [`::mechgen_runtime::Mechanism`].
     #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

@@ -25,8 +25,8 @@
 //   branch_indicators: 10 add, 20 mul, 0 div, 4 sin_cos, 0 sqrt, 0 atan2
 //   solve_closure_on_branch: 10 add, 20 mul, 0 div, 4 sin_cos, 0 sqrt, 0 atan2 (plus the Newton solve)
 //   solve_closure: 15 add, 12 mul, 0 div, 6 sin_cos, 0 sqrt, 0 atan2 (per Newton step, plus solve_newton: 28 ops (the dense lu_solve: 66))
-//   solve_closure_closed_form: 39 add, 64 mul, 4 div, 3 sin_cos, 2 sqrt, 4 atan2
-//   closed_form_pose_and_reduced_jacobian: 63 add, 116 mul, 8 div, 1 sin_cos, 2 sqrt, 4 atan2 (including solve_jcp, the structured elimination of J_cp 4×4 with 1 right-hand sides (23 ops with J_mp·X over its nonzero terms; the dense lu_solve and J_mp·X: 90 ops), and J_ma − J_mp·X)
+//   solve_closure_closed_form: 39 add, 68 mul, 2 div, 3 sin_cos, 2 sqrt, 4 atan2
+//   closed_form_pose_and_reduced_jacobian: 100 add, 162 mul, 4 div, 1 sin_cos, 2 sqrt, 4 atan2
 
 /// Planar Watt II six-bar: a crank-rocker four-bar (crank at A, rocker at D) whose rocker is a ternary link driving a second four-bar (output rocker at F). Two loops, each an RRR dyad once the one before is solved: closed form in sequence (Remark 2).
 ///
@@ -160,20 +160,20 @@ pub mod six_bar_watt {
         pub const ALPHA_B99555B8: f64 = 0.7833269096274834;
         /// `b * b`
         pub const B_450A4825: f64 = 1.44;
-        /// `1.0 / (b * b)`
-        pub const B_914DA7EB: f64 = 0.6944444444444444;
         /// `b * b - -c * -c`
         pub const B_C_EFB817DA: f64 = 0.6299999999999999;
         /// `-c`
         pub const C_0C3937BF: f64 = -0.9;
         /// `1.0 / (-c * -c)`
         pub const C_81DECF55: f64 = 1.2345679012345678;
+        /// `1.0 / (-c * -c * (-c * -c))`
+        pub const C_B40FCF81: f64 = 1.5241579027587255;
         /// `f * f`
         pub const F_207FBD25: f64 = 1.6900000000000002;
-        /// `1.0 / (f * f)`
-        pub const F_8D71C808: f64 = 0.5917159763313609;
         /// `f * f - -g * -g`
         pub const F_G_4AF2342A: f64 = 1.05;
+        /// `1.0 / (-g * -g * (-g * -g))`
+        pub const G_1FCA4F02: f64 = 2.441406249999999;
         /// `1.0 / (-g * -g)`
         pub const G_518B0372: f64 = 1.5624999999999998;
         /// `-g`
@@ -1283,73 +1283,75 @@ pub mod six_bar_watt {
             - t_theta1_5f0b * t_theta1_5f0b;
         let t_theta1_7ccd = t_theta1_11d3.sqrt();
         let t_branch1_f463 = q_branch1 * t_theta1_7ccd;
-        let t_branch1_9688 = (-(t_theta1_3c07 * t_theta1_5f0b)
-            - t_theta1_5a43 * t_branch1_f463) / t_theta1_d188;
-        let t_branch1_db7a = (t_theta1_5a43 * t_theta1_5f0b
-            - t_theta1_3c07 * t_branch1_f463) / t_theta1_d188;
-        let t_branch1_33ad = T::from_f64(consts::B) * t_branch1_db7a;
-        let t_branch1_9083 = T::from_f64(consts::B) * t_branch1_9688;
-        let t_branch1_7469 = T::from_f64(consts::C_0C3937BF)
-            * (t_theta1_5a43 - t_branch1_db7a);
-        let t_branch1_69c1 = T::from_f64(consts::C_0C3937BF)
-            * (-t_theta1_3c07 - t_branch1_9688);
-        let t_branch1_0568 = (t_branch1_9083 * T::from_f64(consts::HOME_6675041A)
-            + t_branch1_33ad * T::from_f64(consts::HOME_F05EB9E6))
+        let t_theta1_63c5 = T::ONE / t_theta1_d188;
+        let t_branch1_ba36 = (-(t_theta1_3c07 * t_theta1_5f0b)
+            - t_theta1_5a43 * t_branch1_f463) * t_theta1_63c5;
+        let t_branch1_cacc = (t_theta1_5a43 * t_theta1_5f0b
+            - t_theta1_3c07 * t_branch1_f463) * t_theta1_63c5;
+        let t_branch1_1e4d = T::from_f64(consts::B) * t_branch1_cacc;
+        let t_branch1_75cb = T::from_f64(consts::B) * t_branch1_ba36;
+        let t_branch1_95c1 = T::from_f64(consts::C_0C3937BF)
+            * (t_theta1_5a43 - t_branch1_cacc);
+        let t_branch1_791a = T::from_f64(consts::C_0C3937BF)
+            * (-t_theta1_3c07 - t_branch1_ba36);
+        let t_branch1_9f47 = (t_branch1_75cb * T::from_f64(consts::HOME_6675041A)
+            + t_branch1_1e4d * T::from_f64(consts::HOME_F05EB9E6))
             .atan2(
-                t_branch1_9083 * T::from_f64(consts::HOME_F05EB9E6)
-                    - t_branch1_33ad * T::from_f64(consts::HOME_6675041A),
+                t_branch1_75cb * T::from_f64(consts::HOME_F05EB9E6)
+                    - t_branch1_1e4d * T::from_f64(consts::HOME_6675041A),
             );
-        let t_branch1_3bef = t_branch1_69c1 * T::from_f64(consts::HOME_535509ED)
-            + t_branch1_7469 * T::from_f64(consts::HOME_528A4F49);
-        let t_branch1_841e = t_branch1_69c1 * T::from_f64(consts::HOME_528A4F49)
-            - t_branch1_7469 * T::from_f64(consts::HOME_535509ED);
-        let t_branch1_e925 = (c_theta1 * t_branch1_841e - s_theta1 * t_branch1_3bef)
-            .atan2(c_theta1 * t_branch1_3bef + s_theta1 * t_branch1_841e);
-        let t_branch1_b667 = T::from_f64(consts::HOME_DYAD1_X3) + t_branch1_e925;
-        let t_branch1_c51a = T::from_f64(consts::ALPHA) - t_branch1_b667;
-        let t_branch1_6372 = t_branch1_b667 - T::from_f64(consts::ALPHA);
-        let ([s_branch1_c51a, s_branch1_6372], [c_branch1_c51a, c_branch1_6372]) = T::sin_cos_batch([
-            t_branch1_c51a,
-            t_branch1_6372,
+        let t_branch1_b931 = t_branch1_791a * T::from_f64(consts::HOME_535509ED)
+            + t_branch1_95c1 * T::from_f64(consts::HOME_528A4F49);
+        let t_branch1_6a37 = t_branch1_791a * T::from_f64(consts::HOME_528A4F49)
+            - t_branch1_95c1 * T::from_f64(consts::HOME_535509ED);
+        let t_branch1_5436 = (c_theta1 * t_branch1_6a37 - s_theta1 * t_branch1_b931)
+            .atan2(c_theta1 * t_branch1_b931 + s_theta1 * t_branch1_6a37);
+        let t_branch1_6fa4 = T::from_f64(consts::HOME_DYAD1_X3) + t_branch1_5436;
+        let t_branch1_84fb = T::from_f64(consts::ALPHA) - t_branch1_6fa4;
+        let t_branch1_e01f = t_branch1_6fa4 - T::from_f64(consts::ALPHA);
+        let ([s_branch1_84fb, s_branch1_e01f], [c_branch1_84fb, c_branch1_e01f]) = T::sin_cos_batch([
+            t_branch1_84fb,
+            t_branch1_e01f,
         ]);
-        let t_branch1_229c = T::from_f64(consts::C2) * s_branch1_c51a;
-        let t_branch1_b371 = T::from_f64(consts::XF_B2CDCFFD)
-            + (T::ONE + T::from_f64(consts::C2) * c_branch1_c51a);
-        let t_branch1_dc83 = t_branch1_b371 * s_branch1_6372
-            + t_branch1_229c * c_branch1_6372;
-        let t_branch1_fb5f = t_branch1_229c * s_branch1_6372
-            - t_branch1_b371 * c_branch1_6372;
-        let t_branch1_c0c1 = t_branch1_fb5f * t_branch1_fb5f
-            + t_branch1_dc83 * t_branch1_dc83;
-        let t_branch1_a73a = T::from_f64(0.5)
-            * (t_branch1_c0c1 + T::from_f64(consts::F_G_4AF2342A));
-        let t_branch1_dcfe = T::from_f64(consts::F_207FBD25) * t_branch1_c0c1
-            - t_branch1_a73a * t_branch1_a73a;
-        let t_branch1_f23b = t_branch1_dcfe.sqrt();
-        let t_branch2_2831 = q_branch2 * t_branch1_f23b;
-        let t_branch2_8533 = (t_branch1_fb5f * t_branch1_a73a
-            + t_branch1_dc83 * t_branch2_2831) / t_branch1_c0c1;
-        let t_branch2_ed02 = (t_branch1_fb5f * t_branch2_2831
-            - t_branch1_dc83 * t_branch1_a73a) / t_branch1_c0c1;
-        let t_branch2_abfb = T::from_f64(consts::F) * t_branch2_ed02;
-        let t_branch2_44e5 = T::from_f64(consts::F) * t_branch2_8533;
-        let t_branch2_783f = T::from_f64(consts::G_51FE14EA)
-            * (-t_branch1_dc83 - t_branch2_ed02);
-        let t_branch2_b460 = T::from_f64(consts::G_51FE14EA)
-            * (t_branch1_fb5f - t_branch2_8533);
-        let t_branch2_6e50 = (t_branch2_44e5 * T::from_f64(consts::HOME_CDF69F01)
-            + t_branch2_abfb * T::from_f64(consts::HOME_C83D96F5))
+        let t_branch1_8491 = T::from_f64(consts::C2) * s_branch1_84fb;
+        let t_branch1_082e = T::from_f64(consts::XF_B2CDCFFD)
+            + (T::ONE + T::from_f64(consts::C2) * c_branch1_84fb);
+        let t_branch1_582f = t_branch1_082e * s_branch1_e01f
+            + t_branch1_8491 * c_branch1_e01f;
+        let t_branch1_a4d7 = t_branch1_8491 * s_branch1_e01f
+            - t_branch1_082e * c_branch1_e01f;
+        let t_branch1_ab3c = t_branch1_a4d7 * t_branch1_a4d7
+            + t_branch1_582f * t_branch1_582f;
+        let t_branch1_280d = T::from_f64(0.5)
+            * (t_branch1_ab3c + T::from_f64(consts::F_G_4AF2342A));
+        let t_branch1_3214 = T::from_f64(consts::F_207FBD25) * t_branch1_ab3c
+            - t_branch1_280d * t_branch1_280d;
+        let t_branch1_cfb5 = t_branch1_3214.sqrt();
+        let t_branch2_35a4 = q_branch2 * t_branch1_cfb5;
+        let t_branch1_9575 = T::ONE / t_branch1_ab3c;
+        let t_branch2_c8aa = (t_branch1_a4d7 * t_branch1_280d
+            + t_branch1_582f * t_branch2_35a4) * t_branch1_9575;
+        let t_branch2_6049 = (t_branch1_a4d7 * t_branch2_35a4
+            - t_branch1_582f * t_branch1_280d) * t_branch1_9575;
+        let t_branch2_5e98 = T::from_f64(consts::F) * t_branch2_6049;
+        let t_branch2_39eb = T::from_f64(consts::F) * t_branch2_c8aa;
+        let t_branch2_ad35 = T::from_f64(consts::G_51FE14EA)
+            * (-t_branch1_582f - t_branch2_6049);
+        let t_branch2_a159 = T::from_f64(consts::G_51FE14EA)
+            * (t_branch1_a4d7 - t_branch2_c8aa);
+        let t_branch2_f56b = (t_branch2_39eb * T::from_f64(consts::HOME_CDF69F01)
+            + t_branch2_5e98 * T::from_f64(consts::HOME_C83D96F5))
             .atan2(
-                t_branch2_44e5 * T::from_f64(consts::HOME_C83D96F5)
-                    - t_branch2_abfb * T::from_f64(consts::HOME_CDF69F01),
+                t_branch2_39eb * T::from_f64(consts::HOME_C83D96F5)
+                    - t_branch2_5e98 * T::from_f64(consts::HOME_CDF69F01),
             );
-        let t_branch2_0eda = t_branch2_b460 * T::from_f64(consts::HOME_B09AE85C)
-            + t_branch2_783f * T::from_f64(consts::HOME_7203BB48);
-        let t_branch2_48a2 = t_branch2_b460 * T::from_f64(consts::HOME_7203BB48)
-            - t_branch2_783f * T::from_f64(consts::HOME_B09AE85C);
-        let t_branch2_91fc = (s_branch1_6372 * t_branch2_0eda
-            + c_branch1_6372 * t_branch2_48a2)
-            .atan2(c_branch1_6372 * t_branch2_0eda - s_branch1_6372 * t_branch2_48a2);
+        let t_branch2_ba6e = t_branch2_a159 * T::from_f64(consts::HOME_B09AE85C)
+            + t_branch2_ad35 * T::from_f64(consts::HOME_7203BB48);
+        let t_branch2_10d4 = t_branch2_a159 * T::from_f64(consts::HOME_7203BB48)
+            - t_branch2_ad35 * T::from_f64(consts::HOME_B09AE85C);
+        let t_branch2_b40b = (s_branch1_e01f * t_branch2_ba6e
+            + c_branch1_e01f * t_branch2_10d4)
+            .atan2(c_branch1_e01f * t_branch2_ba6e - s_branch1_e01f * t_branch2_10d4);
         let margin = t_theta1_11d3;
         if !(margin >= T::ZERO) {
             return Err(::mechgen_runtime::OutsideWorkspace {
@@ -1357,7 +1359,7 @@ pub mod six_bar_watt {
                 margin,
             });
         }
-        let margin = t_branch1_dcfe;
+        let margin = t_branch1_3214;
         if !(margin >= T::ZERO) {
             return Err(::mechgen_runtime::OutsideWorkspace {
                 dyad: 1,
@@ -1365,41 +1367,23 @@ pub mod six_bar_watt {
             });
         }
         Ok([
-            -t_branch1_b667,
-            T::from_f64(consts::HOME_DYAD1_X1) + t_branch1_0568,
-            T::from_f64(consts::HOME_DYAD2_X1) + t_branch2_6e50,
-            -(T::from_f64(consts::HOME_DYAD2_X3) + t_branch2_91fc),
+            -t_branch1_6fa4,
+            T::from_f64(consts::HOME_DYAD1_X1) + t_branch1_9f47,
+            T::from_f64(consts::HOME_DYAD2_X1) + t_branch2_f56b,
+            -(T::from_f64(consts::HOME_DYAD2_X3) + t_branch2_b40b),
         ])
-    }
-    /// J̄ from the partitions (eq. 8), as [`reduced_jacobian`] has it.
-    #[inline(always)]
-    fn reduced_jacobian_of_partitions<T: Real>(
-        Partitions { jca, jcp, jma, jmp }: Partitions<T>,
-    ) -> Result<Matrix<T, TWIST, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
-        let x = solve_jcp(&jcp, &jca)?;
-        Ok({
-            let jbar: Matrix<T, TWIST, N_ACTIVE> = [
-                [jma[0][0] - jmp[0][3] * x[3][0]],
-                [jma[1][0] - jmp[1][3] * x[3][0]],
-                [jma[2][0] - jmp[2][3] * x[3][0]],
-            ];
-            if !::mechgen_runtime::all_finite(&jbar) {
-                return Err(::mechgen_runtime::Singular::non_finite());
-            }
-            jbar
-        })
     }
     /// The passive joints, the task-frame pose and J̄ from the active
     /// joints on the given branches (Remark 2, eq. 1, 8): the closed form
-    /// of [`solve_closure_closed_form`], then the pose and the partitions
-    /// at that configuration sharing its terms (sin and cos of a passive
-    /// angle θ = c ± atan2(y, x) are (y, x)/r rotated by c, r the product
-    /// of link lengths the intersection knows), then J_cp⁻¹ J_ca
-    /// by the elimination of [`reduced_jacobian`]. Equal to
-    /// [`solve_closure_closed_form`] followed by
+    /// of [`solve_closure_closed_form`], then the pose at that
+    /// configuration sharing its terms (sin and cos of a passive angle
+    /// θ = atan2(y, x) + c are (y, x)/r rotated by c, r the product of
+    /// link lengths the intersection knows), and J̄ = J_ma + J_mp ∂θ_p/∂θ_a
+    /// with the rates of the closed form itself (θ' = (x y' − y x')/r² +
+    /// c'). Equal to [`solve_closure_closed_form`] followed by
     /// [`task_pose_and_reduced_jacobian`], for fewer operations.
     /// Outside the workspace the first dyad's `OutsideWorkspace`; at an
-    /// actuator singularity `Singular`.
+    /// actuator singularity (a dyad's margin 0) `Singular`.
     #[inline]
     #[allow(clippy::neg_cmp_op_on_partial_ord)]
     pub fn closed_form_pose_and_reduced_jacobian<T: Real>(
@@ -1416,9 +1400,13 @@ pub mod six_bar_watt {
         let ([s_theta1], [c_theta1]) = T::sin_cos_batch([q_theta1]);
         let t_theta1_5735 = c_theta1 * T::from_f64(consts::A);
         let t_theta1_9117 = -T::ONE + t_theta1_5735;
+        let t_theta1_a389 = c_theta1 * t_theta1_9117;
         let t_theta1_e416 = s_theta1 * T::from_f64(consts::A);
-        let t_theta1_070a = c_theta1 * t_theta1_9117 + s_theta1 * t_theta1_e416;
-        let t_theta1_29f6 = s_theta1 * t_theta1_9117 - c_theta1 * t_theta1_e416;
+        let t_theta1_ffe9 = s_theta1 * t_theta1_e416;
+        let t_theta1_070a = t_theta1_a389 + t_theta1_ffe9;
+        let t_theta1_dd0a = s_theta1 * t_theta1_9117;
+        let t_theta1_afd2 = c_theta1 * t_theta1_e416;
+        let t_theta1_29f6 = t_theta1_dd0a - t_theta1_afd2;
         let t_theta1_addd = t_theta1_070a * t_theta1_070a
             + t_theta1_29f6 * t_theta1_29f6;
         let t_theta1_c498 = T::from_f64(0.5)
@@ -1427,103 +1415,171 @@ pub mod six_bar_watt {
             - t_theta1_c498 * t_theta1_c498;
         let t_theta1_24c9 = t_theta1_01f2.sqrt();
         let t_branch1_db2b = q_branch1 * t_theta1_24c9;
-        let t_branch1_e6b4 = (-(t_theta1_070a * t_theta1_c498)
-            - t_theta1_29f6 * t_branch1_db2b) / t_theta1_addd;
-        let t_branch1_e171 = T::from_f64(consts::C_0C3937BF)
-            * (-t_theta1_070a - t_branch1_e6b4);
-        let t_branch1_c129 = (t_theta1_29f6 * t_theta1_c498
-            - t_theta1_070a * t_branch1_db2b) / t_theta1_addd;
-        let t_branch1_1296 = T::from_f64(consts::C_0C3937BF)
-            * (t_theta1_29f6 - t_branch1_c129);
-        let t_branch1_0d3a = t_branch1_e171 * T::from_f64(consts::HOME_528A4F49)
-            - t_branch1_1296 * T::from_f64(consts::HOME_535509ED);
-        let t_branch1_cd46 = t_branch1_e171 * T::from_f64(consts::HOME_535509ED)
-            + T::from_f64(consts::HOME_528A4F49) * t_branch1_1296;
-        let t_branch1_836d = (c_theta1 * t_branch1_0d3a - s_theta1 * t_branch1_cd46)
-            .atan2(c_theta1 * t_branch1_cd46 + s_theta1 * t_branch1_0d3a);
-        let t_branch1_3bdc = t_branch1_1296 * T::from_f64(consts::C_81DECF55);
-        let t_branch1_cfc1 = t_branch1_e171 * T::from_f64(consts::C_81DECF55);
-        let t_branch1_45e0 = c_theta1 * t_branch1_3bdc;
-        let t_branch1_4c89 = s_theta1 * t_branch1_cfc1;
-        let t_branch1_899d = -t_branch1_45e0 - t_branch1_4c89;
-        let t_branch1_aeb2 = c_theta1 * t_branch1_cfc1 - s_theta1 * t_branch1_3bdc;
-        let t_branch1_3339 = T::from_f64(consts::ALPHA_B99555B8) * t_branch1_aeb2;
-        let t_branch1_3348 = T::from_f64(consts::ALPHA_8989EACC) * t_branch1_899d;
-        let t_branch1_1aef = T::from_f64(consts::ALPHA_8989EACC) * t_branch1_aeb2
-            + T::from_f64(consts::ALPHA_B99555B8) * t_branch1_899d;
-        let t_branch1_87c3 = T::from_f64(consts::C2) * (t_branch1_3339 - t_branch1_3348);
-        let t_branch1_b87f = t_branch1_3348 - t_branch1_3339;
-        let t_branch1_91a3 = T::from_f64(consts::C2) * t_branch1_1aef;
-        let t_branch1_9197 = T::from_f64(consts::XF_B2CDCFFD)
-            + (T::ONE + t_branch1_91a3);
-        let t_branch1_7f0d = t_branch1_87c3 * t_branch1_b87f
-            - t_branch1_1aef * t_branch1_9197;
-        let t_branch1_d232 = t_branch1_b87f * t_branch1_9197
-            + t_branch1_1aef * t_branch1_87c3;
-        let t_branch1_4630 = t_branch1_7f0d * t_branch1_7f0d
-            + t_branch1_d232 * t_branch1_d232;
-        let t_branch1_3386 = T::from_f64(0.5)
-            * (t_branch1_4630 + T::from_f64(consts::F_G_4AF2342A));
-        let t_branch1_c0b5 = T::from_f64(consts::F_207FBD25) * t_branch1_4630
-            - t_branch1_3386 * t_branch1_3386;
-        let t_branch1_a39d = T::from_f64(consts::B) * t_branch1_e6b4;
-        let t_branch1_1307 = T::from_f64(consts::B) * t_branch1_c129;
-        let t_branch1_1fbd = (t_branch1_a39d * T::from_f64(consts::HOME_6675041A)
-            + t_branch1_1307 * T::from_f64(consts::HOME_F05EB9E6))
+        let t_branch1_82c8 = -(t_theta1_070a * t_theta1_c498)
+            - t_theta1_29f6 * t_branch1_db2b;
+        let t_theta1_be81 = T::ONE / t_theta1_addd;
+        let t_branch1_b332 = t_branch1_82c8 * t_theta1_be81;
+        let t_branch1_6b94 = T::from_f64(consts::C_0C3937BF)
+            * (-t_theta1_070a - t_branch1_b332);
+        let t_branch1_b2d2 = t_theta1_29f6 * t_theta1_c498
+            - t_theta1_070a * t_branch1_db2b;
+        let t_branch1_bbd3 = t_theta1_be81 * t_branch1_b2d2;
+        let t_branch1_1b2b = T::from_f64(consts::C_0C3937BF)
+            * (t_theta1_29f6 - t_branch1_bbd3);
+        let t_branch1_3697 = t_branch1_6b94 * T::from_f64(consts::HOME_528A4F49)
+            - t_branch1_1b2b * T::from_f64(consts::HOME_535509ED);
+        let t_branch1_2e89 = t_branch1_6b94 * T::from_f64(consts::HOME_535509ED)
+            + T::from_f64(consts::HOME_528A4F49) * t_branch1_1b2b;
+        let t_branch1_1455 = (c_theta1 * t_branch1_3697 - s_theta1 * t_branch1_2e89)
+            .atan2(c_theta1 * t_branch1_2e89 + s_theta1 * t_branch1_3697);
+        let t_branch1_c899 = t_branch1_1b2b * T::from_f64(consts::C_81DECF55);
+        let t_branch1_d0da = t_branch1_6b94 * T::from_f64(consts::C_81DECF55);
+        let t_branch1_ad75 = c_theta1 * t_branch1_c899;
+        let t_branch1_4ac0 = s_theta1 * t_branch1_d0da;
+        let t_branch1_63ef = c_theta1 * t_branch1_d0da;
+        let t_branch1_741e = s_theta1 * t_branch1_c899;
+        let t_branch1_ea82 = -t_branch1_ad75 - t_branch1_4ac0;
+        let t_branch1_7753 = t_branch1_63ef - t_branch1_741e;
+        let t_branch1_d0c6 = T::from_f64(consts::ALPHA_B99555B8) * t_branch1_7753;
+        let t_branch1_077b = T::from_f64(consts::ALPHA_8989EACC) * t_branch1_ea82;
+        let t_branch1_e4b1 = T::from_f64(consts::ALPHA_8989EACC) * t_branch1_7753
+            + T::from_f64(consts::ALPHA_B99555B8) * t_branch1_ea82;
+        let t_branch1_a202 = T::from_f64(consts::C2) * (t_branch1_d0c6 - t_branch1_077b);
+        let t_branch1_deea = t_branch1_077b - t_branch1_d0c6;
+        let t_branch1_6cb7 = T::from_f64(consts::XF_B2CDCFFD)
+            + (T::ONE + T::from_f64(consts::C2) * t_branch1_e4b1);
+        let t_branch1_1325 = t_branch1_a202 * t_branch1_deea
+            - t_branch1_e4b1 * t_branch1_6cb7;
+        let t_branch1_eb5d = t_branch1_deea * t_branch1_6cb7
+            + t_branch1_e4b1 * t_branch1_a202;
+        let t_branch1_89ff = t_branch1_1325 * t_branch1_1325
+            + t_branch1_eb5d * t_branch1_eb5d;
+        let t_branch1_7448 = T::from_f64(0.5)
+            * (t_branch1_89ff + T::from_f64(consts::F_G_4AF2342A));
+        let t_branch1_7868 = T::from_f64(consts::F_207FBD25) * t_branch1_89ff
+            - t_branch1_7448 * t_branch1_7448;
+        let t_branch1_49ae = T::from_f64(consts::B) * t_branch1_b332;
+        let t_branch1_a466 = T::from_f64(consts::B) * t_branch1_bbd3;
+        let t_branch1_563e = (t_branch1_49ae * T::from_f64(consts::HOME_6675041A)
+            + t_branch1_a466 * T::from_f64(consts::HOME_F05EB9E6))
             .atan2(
-                t_branch1_a39d * T::from_f64(consts::HOME_F05EB9E6)
-                    - T::from_f64(consts::HOME_6675041A) * t_branch1_1307,
+                t_branch1_49ae * T::from_f64(consts::HOME_F05EB9E6)
+                    - T::from_f64(consts::HOME_6675041A) * t_branch1_a466,
             );
-        let t_branch1_943a = t_branch1_c0b5.sqrt();
-        let t_branch2_1d9f = q_branch2 * t_branch1_943a;
-        let t_branch2_e48b = (t_branch1_7f0d * t_branch1_3386
-            + t_branch1_d232 * t_branch2_1d9f) / t_branch1_4630;
-        let t_branch2_350d = T::from_f64(consts::F) * t_branch2_e48b;
-        let t_branch2_9712 = (t_branch1_7f0d * t_branch2_1d9f
-            - t_branch1_d232 * t_branch1_3386) / t_branch1_4630;
-        let t_branch2_52af = T::from_f64(consts::F) * t_branch2_9712;
-        let t_branch2_4d4f = (t_branch2_350d * T::from_f64(consts::HOME_CDF69F01)
-            + t_branch2_52af * T::from_f64(consts::HOME_C83D96F5))
+        let t_branch1_1253 = t_branch1_7868.sqrt();
+        let t_branch2_8640 = q_branch2 * t_branch1_1253;
+        let t_branch2_bdaa = t_branch1_1325 * t_branch1_7448
+            + t_branch1_eb5d * t_branch2_8640;
+        let t_branch1_1fff = T::ONE / t_branch1_89ff;
+        let t_branch2_58b4 = t_branch2_bdaa * t_branch1_1fff;
+        let t_branch2_8725 = T::from_f64(consts::F) * t_branch2_58b4;
+        let t_branch2_253a = t_branch1_1325 * t_branch2_8640
+            - t_branch1_eb5d * t_branch1_7448;
+        let t_branch2_136c = t_branch1_1fff * t_branch2_253a;
+        let t_branch2_0505 = T::from_f64(consts::F) * t_branch2_136c;
+        let t_branch2_7191 = (t_branch2_8725 * T::from_f64(consts::HOME_CDF69F01)
+            + t_branch2_0505 * T::from_f64(consts::HOME_C83D96F5))
             .atan2(
-                t_branch2_350d * T::from_f64(consts::HOME_C83D96F5)
-                    - T::from_f64(consts::HOME_CDF69F01) * t_branch2_52af,
+                t_branch2_8725 * T::from_f64(consts::HOME_C83D96F5)
+                    - T::from_f64(consts::HOME_CDF69F01) * t_branch2_0505,
             );
-        let t_branch2_8dde = T::from_f64(consts::G_51FE14EA)
-            * (t_branch1_7f0d - t_branch2_e48b);
-        let t_branch2_fe0f = T::from_f64(consts::G_51FE14EA)
-            * (-t_branch1_d232 - t_branch2_9712);
-        let t_branch2_8be5 = t_branch2_8dde * T::from_f64(consts::HOME_B09AE85C)
-            + t_branch2_fe0f * T::from_f64(consts::HOME_7203BB48);
-        let t_branch2_884f = t_branch2_8dde * T::from_f64(consts::HOME_7203BB48)
-            - T::from_f64(consts::HOME_B09AE85C) * t_branch2_fe0f;
-        let t_branch2_300e = (t_branch1_b87f * t_branch2_8be5
-            + t_branch1_1aef * t_branch2_884f)
-            .atan2(t_branch1_1aef * t_branch2_8be5 - t_branch1_b87f * t_branch2_884f);
-        let t_branch2_0542 = -(T::from_f64(consts::HOME_DYAD2_X3) + t_branch2_300e);
-        let t_branch2_421d = t_branch2_fe0f * T::from_f64(consts::G_518B0372);
-        let t_branch2_972a = t_branch2_8dde * T::from_f64(consts::G_518B0372);
-        let t_branch2_20b8 = T::from_f64(consts::G)
-            * (t_branch1_1aef * t_branch2_972a + t_branch1_b87f * t_branch2_421d);
-        let t_branch2_5f4f = T::from_f64(consts::G)
-            * (t_branch1_1aef * t_branch2_421d - t_branch1_b87f * t_branch2_972a);
-        let t_branch1_0f30 = t_branch1_1307 * T::from_f64(consts::B_914DA7EB);
-        let t_branch1_1aba = t_branch1_a39d * T::from_f64(consts::B_914DA7EB);
-        let t_branch1_8a79 = T::from_f64(consts::B)
-            * (s_theta1 * t_branch1_1aba + c_theta1 * t_branch1_0f30);
-        let t_branch1_875b = T::from_f64(consts::B)
-            * (c_theta1 * t_branch1_1aba - s_theta1 * t_branch1_0f30);
-        let t_branch2_dd63 = t_branch2_52af * T::from_f64(consts::F_8D71C808);
-        let t_branch2_3106 = t_branch2_350d * T::from_f64(consts::F_8D71C808);
-        let t_branch2_66e1 = t_branch1_aeb2 * t_branch2_dd63
-            - t_branch1_899d * t_branch2_3106;
-        let t_branch2_5aba = t_branch1_aeb2 * t_branch2_3106
-            + t_branch1_899d * t_branch2_dd63;
-        let t_branch2_7238 = T::from_f64(consts::F)
-            * (T::from_f64(consts::ALPHA_B99555B8) * t_branch2_5aba
-                + T::from_f64(consts::ALPHA_8989EACC) * t_branch2_66e1);
-        let t_branch2_8a31 = T::from_f64(consts::F)
-            * (T::from_f64(consts::ALPHA_8989EACC) * t_branch2_5aba
-                - T::from_f64(consts::ALPHA_B99555B8) * t_branch2_66e1);
+        let t_branch2_1231 = T::from_f64(consts::G_51FE14EA)
+            * (t_branch1_1325 - t_branch2_58b4);
+        let t_branch2_927e = T::from_f64(consts::G_51FE14EA)
+            * (-t_branch1_eb5d - t_branch2_136c);
+        let t_branch2_8c01 = t_branch2_1231 * T::from_f64(consts::HOME_B09AE85C)
+            + t_branch2_927e * T::from_f64(consts::HOME_7203BB48);
+        let t_branch2_f909 = t_branch2_1231 * T::from_f64(consts::HOME_7203BB48)
+            - T::from_f64(consts::HOME_B09AE85C) * t_branch2_927e;
+        let t_branch2_1a5b = (t_branch1_deea * t_branch2_8c01
+            + t_branch1_e4b1 * t_branch2_f909)
+            .atan2(t_branch1_e4b1 * t_branch2_8c01 - t_branch1_deea * t_branch2_f909);
+        let t_branch2_2462 = -(T::from_f64(consts::HOME_DYAD2_X3) + t_branch2_1a5b);
+        let t_branch2_d7ab = t_branch2_927e * T::from_f64(consts::G_518B0372);
+        let t_branch2_5914 = t_branch2_1231 * T::from_f64(consts::G_518B0372);
+        let t_branch2_538a = T::from_f64(consts::G)
+            * (t_branch1_e4b1 * t_branch2_5914 + t_branch1_deea * t_branch2_d7ab);
+        let t_branch2_9ffc = T::from_f64(consts::G)
+            * (t_branch1_e4b1 * t_branch2_d7ab - t_branch1_deea * t_branch2_5914);
+        let t_theta1_85be = t_theta1_a389 - t_theta1_ffe9
+            - (c_theta1 * t_theta1_5735 - t_theta1_ffe9);
+        let t_theta1_849c = -t_theta1_dd0a - t_theta1_afd2
+            + (t_theta1_afd2 + s_theta1 * t_theta1_5735);
+        let t_theta1_a54a = t_theta1_070a * t_theta1_849c;
+        let t_theta1_c948 = t_theta1_29f6 * t_theta1_85be;
+        let t_theta1_31a4 = t_theta1_a54a + t_theta1_a54a
+            + (t_theta1_c948 + t_theta1_c948);
+        let t_theta1_0314 = t_theta1_31a4 * (t_theta1_be81 * t_theta1_be81);
+        let t_theta1_8468 = T::from_f64(0.5) * t_theta1_31a4;
+        let t_theta1_0cb5 = t_theta1_c498 * t_theta1_8468;
+        let t_theta1_bf61 = (T::from_f64(consts::B_450A4825) * t_theta1_31a4
+            - (t_theta1_0cb5 + t_theta1_0cb5)) / (t_theta1_24c9 * T::from_f64(2.0));
+        let t_branch1_b73c = q_branch1 * t_theta1_bf61;
+        let t_branch1_9dbd = T::from_f64(consts::C_0C3937BF)
+            * (t_theta1_85be
+                - (t_theta1_be81
+                    * (t_theta1_c498 * t_theta1_85be + t_theta1_29f6 * t_theta1_8468
+                        - (t_branch1_db2b * t_theta1_849c
+                            + t_theta1_070a * t_branch1_b73c))
+                    - t_branch1_b2d2 * t_theta1_0314));
+        let t_branch1_3e3b = T::from_f64(consts::C_0C3937BF)
+            * (-t_theta1_849c
+                - (t_theta1_be81
+                    * (-(t_theta1_c498 * t_theta1_849c + t_theta1_070a * t_theta1_8468)
+                        - (t_branch1_db2b * t_theta1_85be
+                            + t_theta1_29f6 * t_branch1_b73c))
+                    - t_branch1_82c8 * t_theta1_0314));
+        let t_branch1_a1aa = T::from_f64(consts::C_81DECF55) * t_branch1_3e3b;
+        let t_branch1_4f6c = T::from_f64(consts::C_81DECF55) * t_branch1_9dbd;
+        let t_branch1_880c = c_theta1 * t_branch1_a1aa - t_branch1_4ac0
+            - (t_branch1_ad75 + s_theta1 * t_branch1_4f6c);
+        let t_branch1_3a8b = T::from_f64(consts::ALPHA_B99555B8) * t_branch1_880c;
+        let t_branch1_da3b = t_branch1_741e - c_theta1 * t_branch1_4f6c
+            - (t_branch1_63ef + s_theta1 * t_branch1_a1aa);
+        let t_branch1_3f41 = T::from_f64(consts::ALPHA_8989EACC) * t_branch1_da3b;
+        let t_branch1_163f = T::from_f64(consts::C2) * (t_branch1_3a8b - t_branch1_3f41);
+        let t_branch1_d8ae = t_branch1_3f41 - t_branch1_3a8b;
+        let t_branch1_ca54 = T::from_f64(consts::ALPHA_8989EACC) * t_branch1_880c
+            + T::from_f64(consts::ALPHA_B99555B8) * t_branch1_da3b;
+        let t_branch1_de8c = T::from_f64(consts::C2) * t_branch1_ca54;
+        let t_branch1_08f4 = t_branch1_deea * t_branch1_163f
+            + t_branch1_a202 * t_branch1_d8ae
+            - (t_branch1_6cb7 * t_branch1_ca54 + t_branch1_e4b1 * t_branch1_de8c);
+        let t_branch1_1714 = t_branch1_1325 * t_branch1_08f4;
+        let t_branch1_2a01 = t_branch1_6cb7 * t_branch1_d8ae
+            + t_branch1_deea * t_branch1_de8c
+            + (t_branch1_a202 * t_branch1_ca54 + t_branch1_e4b1 * t_branch1_163f);
+        let t_branch1_ab97 = t_branch1_eb5d * t_branch1_2a01;
+        let t_branch1_3934 = t_branch1_1714 + t_branch1_1714
+            + (t_branch1_ab97 + t_branch1_ab97);
+        let t_branch1_aa69 = t_branch1_3934 * (t_branch1_1fff * t_branch1_1fff);
+        let t_branch1_7c7b = T::from_f64(0.5) * t_branch1_3934;
+        let t_branch1_e42d = t_branch1_7448 * t_branch1_7c7b;
+        let t_branch1_ef6b = (T::from_f64(consts::F_207FBD25) * t_branch1_3934
+            - (t_branch1_e42d + t_branch1_e42d)) / (t_branch1_1253 * T::from_f64(2.0));
+        let t_branch2_8849 = q_branch2 * t_branch1_ef6b;
+        let t_branch2_7350 = -T::ONE
+            + (t_branch1_1b2b * t_branch1_3e3b - t_branch1_6b94 * t_branch1_9dbd)
+                * T::from_f64(consts::C_B40FCF81)
+            + (t_branch2_927e
+                * (T::from_f64(consts::G_51FE14EA)
+                    * (t_branch1_08f4
+                        - (t_branch1_1fff
+                            * (t_branch1_7448 * t_branch1_08f4
+                                + t_branch1_1325 * t_branch1_7c7b
+                                + (t_branch2_8640 * t_branch1_2a01
+                                    + t_branch1_eb5d * t_branch2_8849))
+                            - t_branch2_bdaa * t_branch1_aa69)))
+                - t_branch2_1231
+                    * (T::from_f64(consts::G_51FE14EA)
+                        * (-t_branch1_2a01
+                            - (t_branch1_1fff
+                                * (t_branch2_8640 * t_branch1_08f4
+                                    + t_branch1_1325 * t_branch2_8849
+                                    - (t_branch1_7448 * t_branch1_2a01
+                                        + t_branch1_eb5d * t_branch1_7c7b))
+                                - t_branch2_253a * t_branch1_aa69))))
+                * T::from_f64(consts::G_1FCA4F02);
         let margin = t_theta1_01f2;
         if !(margin >= T::ZERO) {
             return Err(
@@ -1534,7 +1590,7 @@ pub mod six_bar_watt {
                     .into(),
             );
         }
-        let margin = t_branch1_c0b5;
+        let margin = t_branch1_7868;
         if !(margin >= T::ZERO) {
             return Err(
                 ::mechgen_runtime::OutsideWorkspace {
@@ -1544,60 +1600,28 @@ pub mod six_bar_watt {
                     .into(),
             );
         }
-        let (passive, pose, partitions) = (
+        let (passive, pose, jbar) = (
             [
-                -(T::from_f64(consts::HOME_DYAD1_X3) + t_branch1_836d),
-                T::from_f64(consts::HOME_DYAD1_X1) + t_branch1_1fbd,
-                T::from_f64(consts::HOME_DYAD2_X1) + t_branch2_4d4f,
-                t_branch2_0542,
+                -(T::from_f64(consts::HOME_DYAD1_X3) + t_branch1_1455),
+                T::from_f64(consts::HOME_DYAD1_X1) + t_branch1_563e,
+                T::from_f64(consts::HOME_DYAD2_X1) + t_branch2_7191,
+                t_branch2_2462,
             ],
             ::mechgen_runtime::Pose2 {
-                x: T::from_f64(consts::XF) + t_branch2_20b8,
-                y: t_branch2_5f4f,
-                phi: t_branch2_0542,
+                x: T::from_f64(consts::XF) + t_branch2_538a,
+                y: t_branch2_9ffc,
+                phi: t_branch2_2462,
             },
-            Partitions {
-                jca: [
-                    [-(t_theta1_e416 + t_branch1_8a79)],
-                    [t_theta1_5735 + t_branch1_875b],
-                    [T::ZERO],
-                    [T::ZERO],
-                ],
-                jcp: [
-                    [
-                        T::from_f64(consts::C) * (t_branch1_45e0 + t_branch1_4c89),
-                        -t_branch1_8a79,
-                        T::ZERO,
-                        T::ZERO,
-                    ],
-                    [
-                        -(T::from_f64(consts::C) * t_branch1_aeb2),
-                        t_branch1_875b,
-                        T::ZERO,
-                        T::ZERO,
-                    ],
-                    [
-                        -(t_branch1_87c3 + t_branch2_7238),
-                        T::ZERO,
-                        -t_branch2_7238,
-                        t_branch2_5f4f,
-                    ],
-                    [
-                        t_branch1_91a3 + t_branch2_8a31,
-                        T::ZERO,
-                        t_branch2_8a31,
-                        -t_branch2_20b8,
-                    ],
-                ],
-                jma: [[T::ZERO], [T::ZERO], [T::ZERO]],
-                jmp: [
-                    [T::ZERO, T::ZERO, T::ZERO, -t_branch2_5f4f],
-                    [T::ZERO, T::ZERO, T::ZERO, t_branch2_20b8],
-                    [T::ZERO, T::ZERO, T::ZERO, T::ONE],
-                ],
-            },
+            [
+                [t_branch2_9ffc * t_branch2_7350],
+                [-(t_branch2_538a * t_branch2_7350)],
+                [-t_branch2_7350],
+            ],
         );
-        Ok((passive, pose, reduced_jacobian_of_partitions(partitions)?))
+        if !::mechgen_runtime::all_finite(&jbar) {
+            return Err(::mechgen_runtime::Singular::non_finite().into());
+        }
+        Ok((passive, pose, jbar))
     }
     /// This mechanism as a [`::mechgen_runtime::Mechanism`].
     #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

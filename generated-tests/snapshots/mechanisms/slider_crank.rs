@@ -22,7 +22,7 @@
 //   solve_closure_on_branch: 5 add, 8 mul, 0 div, 1 sin_cos, 0 sqrt, 0 atan2 (plus the Newton solve)
 //   solve_closure: 5 add, 4 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2 (per Newton step, plus solve_newton: 6 ops (the dense lu_solve: 11))
 //   solve_closure_closed_form: 14 add, 20 mul, 0 div, 1 sin_cos, 1 sqrt, 1 atan2
-//   closed_form_pose_and_reduced_jacobian: 20 add, 32 mul, 2 div, 1 sin_cos, 1 sqrt, 1 atan2 (including solve_jcp, the structured elimination of J_cp 2×2 with 1 right-hand sides (8 ops with J_mp·X over its nonzero terms; the dense lu_solve and J_mp·X: 23 ops), and J_ma − J_mp·X)
+//   closed_form_pose_and_reduced_jacobian: 29 add, 31 mul, 1 div, 1 sin_cos, 1 sqrt, 1 atan2
 
 /// Planar offset slider-crank: an active crank, a connecting rod pinned to a passive slider on a line at height e. Its loop is one RRP dyad (circle-line intersection), solved in closed form (Remark 2).
 ///
@@ -123,8 +123,6 @@ pub mod slider_crank {
         pub const HOME_F05EB9E6: f64 = 0.3637953232052369;
         /// `l * l`
         pub const L_E21C7A19: f64 = 1.44;
-        /// `1.0 / (l * l)`
-        pub const L_FE9A712F: f64 = 0.6944444444444444;
     }
     /// Pose of the end frame of chain `crank` in the base frame (eq. 1).
     #[inline]
@@ -665,35 +663,17 @@ pub mod slider_crank {
             t_theta1_c665 - t_branch1_0534,
         ])
     }
-    /// J̄ from the partitions (eq. 8), as [`reduced_jacobian`] has it.
-    #[inline(always)]
-    fn reduced_jacobian_of_partitions<T: Real>(
-        Partitions { jca, jcp, jma, jmp }: Partitions<T>,
-    ) -> Result<Matrix<T, TWIST, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
-        let x = solve_jcp(&jcp, &jca)?;
-        Ok({
-            let jbar: Matrix<T, TWIST, N_ACTIVE> = [
-                [jma[0][0] - jmp[0][1] * x[1][0]],
-                [jma[1][0]],
-                [jma[2][0]],
-            ];
-            if !::mechgen_runtime::all_finite(&jbar) {
-                return Err(::mechgen_runtime::Singular::non_finite());
-            }
-            jbar
-        })
-    }
     /// The passive joints, the task-frame pose and J̄ from the active
     /// joints on the given branches (Remark 2, eq. 1, 8): the closed form
-    /// of [`solve_closure_closed_form`], then the pose and the partitions
-    /// at that configuration sharing its terms (sin and cos of a passive
-    /// angle θ = c ± atan2(y, x) are (y, x)/r rotated by c, r the product
-    /// of link lengths the intersection knows), then J_cp⁻¹ J_ca
-    /// by the elimination of [`reduced_jacobian`]. Equal to
-    /// [`solve_closure_closed_form`] followed by
+    /// of [`solve_closure_closed_form`], then the pose at that
+    /// configuration sharing its terms (sin and cos of a passive angle
+    /// θ = atan2(y, x) + c are (y, x)/r rotated by c, r the product of
+    /// link lengths the intersection knows), and J̄ = J_ma + J_mp ∂θ_p/∂θ_a
+    /// with the rates of the closed form itself (θ' = (x y' − y x')/r² +
+    /// c'). Equal to [`solve_closure_closed_form`] followed by
     /// [`task_pose_and_reduced_jacobian`], for fewer operations.
     /// Outside the workspace the first dyad's `OutsideWorkspace`; at an
-    /// actuator singularity `Singular`.
+    /// actuator singularity (a dyad's margin 0) `Singular`.
     #[inline]
     #[allow(clippy::neg_cmp_op_on_partial_ord)]
     pub fn closed_form_pose_and_reduced_jacobian<T: Real>(
@@ -708,10 +688,14 @@ pub mod slider_crank {
         let q_branch1 = q[1];
         let ([s_theta1], [c_theta1]) = T::sin_cos_batch([q_theta1]);
         let t_theta1_4d6d = c_theta1 * T::from_f64(consts::R);
+        let t_theta1_1c1e = c_theta1 * t_theta1_4d6d;
         let t_theta1_73f2 = s_theta1 * T::from_f64(consts::R);
         let t_theta1_061d = T::from_f64(consts::E_DF7BD237) + t_theta1_73f2;
-        let t_theta1_1f9d = c_theta1 * t_theta1_4d6d + s_theta1 * t_theta1_061d;
-        let t_theta1_2844 = s_theta1 * t_theta1_4d6d - c_theta1 * t_theta1_061d;
+        let t_theta1_9a81 = s_theta1 * t_theta1_061d;
+        let t_theta1_1f9d = t_theta1_1c1e + t_theta1_9a81;
+        let t_theta1_5d11 = s_theta1 * t_theta1_4d6d;
+        let t_theta1_6dce = c_theta1 * t_theta1_061d;
+        let t_theta1_2844 = t_theta1_5d11 - t_theta1_6dce;
         let t_theta1_7764 = c_theta1 * t_theta1_1f9d + s_theta1 * t_theta1_2844;
         let t_theta1_52a3 = T::from_f64(consts::L_E21C7A19)
             + (t_theta1_7764 * t_theta1_7764
@@ -730,12 +714,18 @@ pub mod slider_crank {
                     - T::from_f64(consts::HOME_6675041A) * t_branch1_80be,
             );
         let t_branch1_e4fc = t_theta1_7764 - t_branch1_0859;
-        let t_branch1_1235 = t_branch1_80be * T::from_f64(consts::L_FE9A712F);
-        let t_branch1_f55c = t_branch1_e6a4 * T::from_f64(consts::L_FE9A712F);
-        let t_branch1_ae66 = T::from_f64(consts::L)
-            * (s_theta1 * t_branch1_f55c + c_theta1 * t_branch1_1235);
-        let t_branch1_f024 = T::from_f64(consts::L)
-            * (c_theta1 * t_branch1_f55c - s_theta1 * t_branch1_1235);
+        let t_theta1_d461 = t_theta1_1c1e - s_theta1 * t_theta1_73f2
+            - (t_theta1_1c1e - t_theta1_9a81);
+        let t_theta1_672a = -t_theta1_5d11 - c_theta1 * t_theta1_73f2
+            + (t_theta1_5d11 + t_theta1_6dce);
+        let t_theta1_6c56 = c_theta1 * t_theta1_672a - s_theta1 * t_theta1_1f9d
+            + (c_theta1 * t_theta1_2844 + s_theta1 * t_theta1_d461);
+        let t_theta1_3c28 = t_theta1_7764 * t_theta1_6c56;
+        let t_theta1_5d20 = t_theta1_1f9d * t_theta1_672a;
+        let t_theta1_c97c = t_theta1_2844 * t_theta1_d461;
+        let t_theta1_515c = (t_theta1_3c28 + t_theta1_3c28
+            - (t_theta1_5d20 + t_theta1_5d20 + (t_theta1_c97c + t_theta1_c97c)))
+            / (t_theta1_8ee2 * T::from_f64(2.0));
         let margin = t_theta1_52a3;
         if !(margin >= T::ZERO) {
             return Err(
@@ -746,24 +736,19 @@ pub mod slider_crank {
                     .into(),
             );
         }
-        let (passive, pose, partitions) = (
+        let (passive, pose, jbar) = (
             [T::from_f64(consts::HOME_DYAD1_X1) + t_branch1_90a9, t_branch1_e4fc],
             ::mechgen_runtime::Pose2 {
                 x: t_branch1_e4fc,
                 y: T::from_f64(consts::E),
                 phi: T::ZERO,
             },
-            Partitions {
-                jca: [
-                    [-(t_theta1_73f2 + t_branch1_ae66)],
-                    [t_theta1_4d6d + t_branch1_f024],
-                ],
-                jcp: [[-t_branch1_ae66, -T::ONE], [t_branch1_f024, T::ZERO]],
-                jma: [[T::ZERO], [T::ZERO], [T::ZERO]],
-                jmp: [[T::ZERO, T::ONE], [T::ZERO, T::ZERO], [T::ZERO, T::ZERO]],
-            },
+            [[t_theta1_6c56 - q_branch1 * t_theta1_515c], [T::ZERO], [T::ZERO]],
         );
-        Ok((passive, pose, reduced_jacobian_of_partitions(partitions)?))
+        if !::mechgen_runtime::all_finite(&jbar) {
+            return Err(::mechgen_runtime::Singular::non_finite().into());
+        }
+        Ok((passive, pose, jbar))
     }
     /// This mechanism as a [`::mechgen_runtime::Mechanism`].
     #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

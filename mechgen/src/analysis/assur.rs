@@ -728,7 +728,10 @@ fn rrr(g: &mut Graph, c: &Cycle, s: usize, sigma: Id, centre: Option<&Centre>) -
         g.mul(h, p3[0]),
     );
     let (nx, ny) = (g.sub(kx, hy), g.add(ky, hx));
-    let p2 = [g.div(nx, d2), g.div(ny, d2)];
+    // One division: 1/D², shared by both coordinates (and their rates).
+    let one = g.one();
+    let inv = g.div(one, d2);
+    let p2 = [g.mul(nx, inv), g.mul(ny, inv)];
     let d = [g.sub(p3[0], p2[0]), g.sub(p3[1], p2[1])];
     // x1: the angle from t1 to P2; x2 = ∠(P2, d) + ∠t1 − ∠t2 − β1.
     let zero = g.zero();

@@ -9,8 +9,8 @@
 use super::emit::{emit, Names, NonFiniteConstant};
 use super::module::{lit, pose_type, Function, Gen, Shape};
 use super::plan::ModulePlan;
-use super::reduced::Solve;
 use crate::analysis::assur;
+use crate::ir::derivative::derivative;
 use crate::ir::opcount::OpCount;
 use crate::ir::rebuild::Rebuild;
 use crate::ir::{Graph, Id};
@@ -43,20 +43,33 @@ pub(crate) fn function(
     }
     let joint = move |_: &mut Graph, j: usize| theta[j];
     let mut kin = Rebuild::new(&k.graph, &joint);
-    let p = &plan.partitions;
-    let rest: Vec<Id> = k
+    let mut kin_node = |g: &mut Graph, id: Id| kin.node(g, id);
+    let pose: Vec<Id> = k
         .task_pose()
         .flat()
         .into_iter()
-        .chain(
-            [&p.jca, &p.jcp, &p.jma, &p.jmp]
-                .into_iter()
-                .flatten()
-                .flatten()
-                .copied(),
-        )
-        .map(|id| kin.node(&mut g, id))
+        .map(|id| kin_node(&mut g, id))
         .collect();
+    // J̄ = J_ma + J_mp ∂θ_p/∂θ_a (eq. 8 with the closed form's rates: the
+    // derivative of the closed form, each angle's through its Polar form).
+    let p = &plan.partitions;
+    let (na, np) = (m.active().len(), passive.len());
+    let rates: Vec<Vec<Id>> = passive
+        .iter()
+        .map(|&th| (0..na).map(|a| derivative(&mut g, th, a)).collect())
+        .collect();
+    let mut jbar = Vec::new();
+    for (ma, mp) in p.jma.iter().zip(&p.jmp) {
+        for a in 0..na {
+            let mut terms = vec![kin_node(&mut g, ma[a])];
+            for i in 0..np {
+                let e = kin_node(&mut g, mp[i]);
+                terms.push(g.mul(e, rates[i][a]));
+            }
+            jbar.push(g.sum(&terms));
+        }
+    }
+    let rest: Vec<Id> = pose.into_iter().chain(jbar).collect();
     let outputs: Vec<Id> = margins
         .iter()
         .chain(&passive)
@@ -111,34 +124,23 @@ pub(crate) fn function(
             len_ty: quote! { N_PASSIVE },
         },
         Shape::Pose(m.space),
-        Shape::Partitions(s),
+        Shape::matrix(s.tw, s.na, quote! { TWIST }, quote! { N_ACTIVE }),
     ]);
     let value = shape.value(values);
-    let solve = Solve::of(&plan.jcp);
-    let (used, x) = solve.reads(&plan.jcp);
-    let jbar = &solve.jbar;
     let pose_ty = pose_type(m.space);
-    let (count, note) = plan.jcp.reduced_count(s, OpCount::of(&g, &outputs));
+    let count = OpCount::of(&g, &outputs);
     let tokens = quote! {
-        /// J̄ from the partitions (eq. 8), as [`reduced_jacobian`] has it.
-        #[inline(always)]
-        fn reduced_jacobian_of_partitions<T: Real>(
-            #used: Partitions<T>,
-        ) -> Result<Matrix<T, TWIST, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
-            #x
-            Ok(#jbar)
-        }
         /// The passive joints, the task-frame pose and J̄ from the active
         /// joints on the given branches (Remark 2, eq. 1, 8): the closed form
-        /// of [`solve_closure_closed_form`], then the pose and the partitions
-        /// at that configuration sharing its terms (sin and cos of a passive
-        /// angle θ = c ± atan2(y, x) are (y, x)/r rotated by c, r the product
-        /// of link lengths the intersection knows), then J_cp⁻¹ J_ca
-        /// by the elimination of [`reduced_jacobian`]. Equal to
-        /// [`solve_closure_closed_form`] followed by
+        /// of [`solve_closure_closed_form`], then the pose at that
+        /// configuration sharing its terms (sin and cos of a passive angle
+        /// θ = atan2(y, x) + c are (y, x)/r rotated by c, r the product of
+        /// link lengths the intersection knows), and J̄ = J_ma + J_mp ∂θ_p/∂θ_a
+        /// with the rates of the closed form itself (θ' = (x y' − y x')/r² +
+        /// c'). Equal to [`solve_closure_closed_form`] followed by
         /// [`task_pose_and_reduced_jacobian`], for fewer operations.
         /// Outside the workspace the first dyad's `OutsideWorkspace`; at an
-        /// actuator singularity `Singular`.
+        /// actuator singularity (a dyad's margin 0) `Singular`.
         #[inline]
         #[allow(clippy::neg_cmp_op_on_partial_ord)]
         pub fn closed_form_pose_and_reduced_jacobian<T: Real>(
@@ -148,14 +150,17 @@ pub(crate) fn function(
             let q = [#(#q),*];
             #(#statements)*
             #(#checks)*
-            let (passive, pose, partitions) = #value;
-            Ok((passive, pose, reduced_jacobian_of_partitions(partitions)?))
+            let (passive, pose, jbar) = #value;
+            if !::mechgen_runtime::all_finite(&jbar) {
+                return Err(::mechgen_runtime::Singular::non_finite().into());
+            }
+            Ok((passive, pose, jbar))
         }
     };
     Ok(Some(Function {
         name: "closed_form_pose_and_reduced_jacobian".into(),
         count,
-        plus: note,
+        plus: None,
         tokens,
     }))
 }

@@ -1,8 +1,9 @@
 //! Symbolic differentiation and substitution over the graph, for the
 //! nonholonomic model: ∂P/∂θ of a tracking point, and the Lie brackets
-//! [f, g] = (∂g/∂θ) f − (∂f/∂θ) g of the Frobenius test.
+//! [f, g] = (∂g/∂θ) f − (∂f/∂θ) g of the Frobenius test; and the rates of a
+//! closed form's passive angles (through their [`Polar`] form).
 
-use super::graph::{Graph, Id, Op};
+use super::graph::{Graph, Id, Op, Polar};
 use std::collections::HashMap;
 
 /// ∂node/∂θ_joint, memoised per call (the graph folds zeros away).
@@ -13,6 +14,34 @@ pub fn derivative(g: &mut Graph, node: Id, joint: usize) -> Id {
 
 fn diff(g: &mut Graph, id: Id, j: usize, memo: &mut HashMap<Id, Id>) -> Id {
     if let Some(&d) = memo.get(&id) {
+        return d;
+    }
+    // θ = atan2(y, x) + offset with a known norm r: θ' = (x y' − y x')/r² + offset'.
+    if let Some(Polar {
+        y,
+        x,
+        offset,
+        norm: Some(r),
+    }) = g.polar(id)
+    {
+        let (dy, dx, doff) = (
+            diff(g, y, j, memo),
+            diff(g, x, j, memo),
+            diff(g, offset, j, memo),
+        );
+        let (a, b) = (g.mul(x, dy), g.mul(y, dx));
+        let n = g.sub(a, b);
+        let r2 = g.mul(r, r);
+        // A constant r² (link lengths): a multiplication by its reciprocal.
+        let q = if g.const_value(r2).is_some() {
+            let one = g.one();
+            let inv = g.div(one, r2);
+            g.mul(n, inv)
+        } else {
+            g.div(n, r2)
+        };
+        let d = g.add(q, doff);
+        memo.insert(id, d);
         return d;
     }
     let d = match g.op(id) {
@@ -30,6 +59,13 @@ fn diff(g: &mut Graph, id: Id, j: usize, memo: &mut HashMap<Id, Id>) -> Id {
             let (da, db) = (diff(g, a, j, memo), diff(g, b, j, memo));
             let (l, r) = (g.mul(da, b), g.mul(a, db));
             g.add(l, r)
+        }
+        // (1/b)' = −(1/b)² b': no second division.
+        Op::Div(a, b) if g.value(a) == Some(1.0) => {
+            let db = diff(g, b, j, memo);
+            let t = g.mul(id, id);
+            let t = g.mul(t, db);
+            g.neg(t)
         }
         Op::Div(a, b) => {
             // (a/b)' = (a' − (a/b) b') / b
