@@ -227,3 +227,26 @@ fused_equals_generic!(
     line(0.0, 2.0 * PI, 300),
     [300, 100]
 );
+
+/// The fused function in f32 agrees with f64 (1e-4 relative) over the
+/// four-bar's range, on both branches.
+#[test]
+fn four_bar_in_f32() {
+    use mechanisms::four_bar as g;
+    for branch in all_branches(g::BRANCH) {
+        for [t1] in line(0.75, 2.25, 100) {
+            let (p, pose, jbar) =
+                g::closed_form_pose_and_reduced_jacobian(&[t1], &branch).expect("inside, regular");
+            let (p32, pose32, jbar32) =
+                g::closed_form_pose_and_reduced_jacobian(&[t1 as f32], &branch)
+                    .expect("inside, regular in f32");
+            let wide = |v: &[f32]| v.iter().map(|&x| x as f64).collect::<Vec<_>>();
+            let d = [
+                rel_diff(&wide(&p32), &p),
+                rel_diff(&wide(&[pose32.x, pose32.y, pose32.phi]), &pose.flat()),
+                rel_diff(&wide(&jbar32.map(|r| r[0])), &jbar.map(|r| r[0])),
+            ];
+            assert!(d.iter().all(|&x| x < 1e-4), "{t1} {branch:?}: {d:?}");
+        }
+    }
+}

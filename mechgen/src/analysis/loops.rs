@@ -41,7 +41,7 @@ pub fn loops_text(m: &Mechanism, q: &[f64]) -> String {
                     })
                     .collect();
                 format!(
-                    "closed form, {} (solve_closure_closed_form; Newton in solve_closure beside it, checked against BRANCH)",
+                    "closed form, {} (solve_closure_closed_form, with the pose and J_bar in closed_form_pose_and_reduced_jacobian; Newton in solve_closure beside it, checked against BRANCH)",
                     steps.join(", then ")
                 )
             }

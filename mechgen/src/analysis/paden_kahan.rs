@@ -307,12 +307,16 @@ fn rssr_loop(m: &Mechanism, ci: usize, known: &[Option<Id>]) -> Result<RssrLoop,
     if closure.chains.len() != 2 {
         return Err(format!("a closure of {} chains", closure.chains.len()));
     }
-    if closure.constrain != Constrain::Position {
-        return Err("a pose closure: spatial closed forms are recognised for position closures (two points pinned together)".into());
-    }
     let (a, b) = (closure.chains[0], closure.chains[1]);
     let (ea, eb) = (&m.chains[a].elements, &m.chains[b].elements);
     let common = ea.iter().zip(eb).take_while(|(x, y)| x == y).count();
+    let spherical = [a, b]
+        .iter()
+        .any(|&c| spherical_in(m, &m.chains[c].elements[common..], known));
+    let spherical = if spherical { SPHERICAL } else { "" };
+    if closure.constrain != Constrain::Position {
+        return Err(format!("a pose closure: spatial closed forms are recognised for position closures (two points pinned together){spherical}"));
+    }
     let unknown = |c: usize| -> Vec<usize> {
         m.chains[c].elements[common..]
             .iter()
@@ -339,10 +343,23 @@ fn rssr_loop(m: &Mechanism, ci: usize, known: &[Option<Id>]) -> Result<RssrLoop,
         }
     }
     Err(format!(
-        "{} + {} unknown joints once the others are solved (the spatial closed form needs one revolute in one chain and a universal joint, two adjacent revolutes, in the other)",
+        "{} + {} unknown joints once the others are solved (the spatial closed form needs one revolute in one chain and a universal joint, two adjacent revolutes, in the other){spherical}",
         ua.len(),
         ub.len()
     ))
+}
+
+/// Why a spherical joint in a loop keeps Newton.
+const SPHERICAL: &str = "; a spherical joint (three unknown revolutes with intersecting axes) is not solved in closed form: its three angles would follow from the coupler's orientation in a pose closure, which is not generated, and in the RSSR's position closure an S-S coupler's spin about its own axis is idle (more passive joints than constraints, refused), so write one end of the coupler as a universal joint, as the RSSR fixtures do";
+
+/// Whether `elements` have three adjacent unknown revolutes (a spherical
+/// joint as the format expands it: axes x, y, z through one point).
+fn spherical_in(m: &Mechanism, elements: &[Element], known: &[Option<Id>]) -> bool {
+    let unknown_revolute = |e: &Element| match e {
+        Element::Joint(j) => known[*j].is_none() && m.joints[*j].kind == JointKind::Revolute,
+        _ => false,
+    };
+    elements.windows(3).any(|w| w.iter().all(unknown_revolute))
 }
 
 fn joint_at(m: &Mechanism, chain: usize, i: usize) -> usize {
@@ -595,6 +612,28 @@ mod tests {
 
     fn inputs3(g: &mut Graph, base: usize) -> Vec3 {
         [0, 1, 2].map(|k| g.joint(base + k))
+    }
+
+    #[test]
+    fn a_spherical_joint_keeps_newton_and_says_why() {
+        // An R-S-U-R loop: a real spherical joint at the crank, a universal
+        // joint at the rocker, a pose closure (7 joints, 6 constraints).
+        let text = "format: 1\nname: rsur\nspace: spatial\njoints:\n  t1: { type: revolute, actuated: true, home: 0.5 }\n  s: { type: spherical, home: [0, 0, 0] }\n  t2: { type: revolute, home: 0 }\n  u: { type: universal, home: [0, 0] }\nchains:\n  input:\n    - joint: t1\n    - translate: [0.4, 0, 0]\n    - joint: s\n    - translate: [0, 0, 1.3]\n  output:\n    - translate: [0.3, 0.2, 1.2]\n    - joint: t2\n    - translate: [0.7, 0, 0]\n    - joint: u\nclosures:\n  - chains: [input, output]\nend_effector: output\ntask: [y]\n";
+        let m =
+            crate::frontend::parse_mechanism("rsur.yaml", text).unwrap_or_else(|d| panic!("{d}"));
+        let r = super::super::assur::recognise(&m, &m.home());
+        assert!(r.closed_form.is_none());
+        match &r.loops[0] {
+            LoopMethod::Newton(why) => {
+                assert!(why.contains("a pose closure"), "{why}");
+                assert!(why.contains("spherical joint"), "{why}");
+            }
+            other => panic!("{other:?}"),
+        }
+        // The universal joint (two adjacent revolutes) is not one.
+        let known = vec![None; m.joints.len()];
+        assert!(spherical_in(&m, &m.chains[0].elements, &known));
+        assert!(!spherical_in(&m, &m.chains[1].elements, &known));
     }
 
     #[test]
