@@ -102,7 +102,11 @@ macro_rules! fused_equals_generic {
                             continue;
                         }
                     };
-                    let (fp, fpose, fjbar) = fused.unwrap_or_else(|e| {
+                    let g::ClosedFormPoseAndJacobian {
+                        passive: fp,
+                        pose: fpose,
+                        jbar: fjbar,
+                    } = fused.unwrap_or_else(|e| {
                         panic!("{active:?} {branch:?}: the generic path solves, fused {e:?}")
                     });
                     let d = rel_diff(&fp, &passive);
@@ -124,7 +128,7 @@ macro_rules! fused_equals_generic {
                                 let mut x = *active;
                                 x[a] += s;
                                 g::closed_form_pose_and_reduced_jacobian(&x, &branch)
-                                    .map(|(_, p, _)| p.flat())
+                                    .map(|f| f.pose.flat())
                             };
                             let (Ok(up), Ok(down)) = (at(h), at(-h)) else {
                                 continue;
@@ -235,11 +239,17 @@ fn four_bar_in_f32() {
     use mechanisms::four_bar as g;
     for branch in all_branches(g::BRANCH) {
         for [t1] in line(0.75, 2.25, 100) {
-            let (p, pose, jbar) =
-                g::closed_form_pose_and_reduced_jacobian(&[t1], &branch).expect("inside, regular");
-            let (p32, pose32, jbar32) =
-                g::closed_form_pose_and_reduced_jacobian(&[t1 as f32], &branch)
-                    .expect("inside, regular in f32");
+            let g::ClosedFormPoseAndJacobian {
+                passive: p,
+                pose,
+                jbar,
+            } = g::closed_form_pose_and_reduced_jacobian(&[t1], &branch).expect("inside, regular");
+            let g::ClosedFormPoseAndJacobian {
+                passive: p32,
+                pose: pose32,
+                jbar: jbar32,
+            } = g::closed_form_pose_and_reduced_jacobian(&[t1 as f32], &branch)
+                .expect("inside, regular in f32");
             let wide = |v: &[f32]| v.iter().map(|&x| x as f64).collect::<Vec<_>>();
             let d = [
                 rel_diff(&wide(&p32), &p),

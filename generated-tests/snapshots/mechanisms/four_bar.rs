@@ -1014,6 +1014,16 @@ pub mod four_bar {
             -(T::from_f64(consts::HOME_DYAD1_X2) + t_branch1_5e61),
         ])
     }
+    /// What [`closed_form_pose_and_reduced_jacobian`] returns.
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct ClosedFormPoseAndJacobian<T> {
+        /// θ_p, in the order of [`PASSIVE`], revolute angles within π of home.
+        pub passive: [T; N_PASSIVE],
+        /// The task-frame pose (eq. 1).
+        pub pose: ::mechgen_runtime::Pose2<T>,
+        /// J̄ = J_ma − J_mp J_cp⁻¹ J_ca (eq. 8).
+        pub jbar: Matrix<T, TWIST, N_ACTIVE>,
+    }
     /// The passive joints, the task-frame pose and J̄ from the active
     /// joints on the given branches (Remark 2, eq. 1, 8): the closed form
     /// of [`solve_closure_closed_form`], then the pose at that
@@ -1030,10 +1040,7 @@ pub mod four_bar {
     pub fn closed_form_pose_and_reduced_jacobian<T: Real>(
         active: &[T; N_ACTIVE],
         branch: &[::mechgen_runtime::Branch; N_DYADS],
-    ) -> Result<
-        ([T; N_PASSIVE], ::mechgen_runtime::Pose2<T>, Matrix<T, TWIST, N_ACTIVE>),
-        ::mechgen_runtime::MechanismError<T>,
-    > {
+    ) -> Result<ClosedFormPoseAndJacobian<T>, ::mechgen_runtime::MechanismError<T>> {
         let q = [active[0], branch[0].sign::<T>()];
         let q_theta1 = q[0];
         let q_branch1 = q[1];
@@ -1159,7 +1166,11 @@ pub mod four_bar {
         if !::mechgen_runtime::all_finite(&jbar) {
             return Err(::mechgen_runtime::Singular::non_finite().into());
         }
-        Ok((passive, pose, jbar))
+        Ok(ClosedFormPoseAndJacobian {
+            passive,
+            pose,
+            jbar,
+        })
     }
     /// This mechanism as a [`::mechgen_runtime::Mechanism`].
     #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

@@ -24,8 +24,11 @@ fn generated(t1: f64) -> ([f64; 3], [f64; 3], [f64; 3]) {
 
 /// The same by the one generated function, `closed_form_pose_and_reduced_jacobian`.
 fn fused(t1: f64) -> ([f64; 3], [f64; 3], [f64; 3]) {
-    let (p, pose, jbar) =
-        g::closed_form_pose_and_reduced_jacobian(&[t1], &g::BRANCH).expect("inside, regular");
+    let g::ClosedFormPoseAndJacobian {
+        passive: p,
+        pose,
+        jbar,
+    } = g::closed_form_pose_and_reduced_jacobian(&[t1], &g::BRANCH).expect("inside, regular");
     (
         p,
         [pose.x, pose.y, pose.phi],

@@ -642,10 +642,10 @@ pub(super) fn atan2_near(g: &mut Graph, y: Id, x: Id, centre: Option<Id>) -> Id 
 /// (offset − c), whose cut lies opposite c, so that x is within π of c and
 /// continuous around it. The constant part of the offset is folded into the
 /// rotation; a variable part (a known angle) rotates by its own sin and cos,
-/// shared with the loop's other terms. What is known of x (x = atan2(y, x)
-/// + offset, and `norm` = √(x² + y²) where the dyad has it without a square
-/// root: the product of two link lengths) is noted on it for the closed-form
-/// pose ([`Graph::note_polar`]).
+/// shared with the loop's other terms. What is known of x (the offset plus
+/// atan2(y, x), and `norm` = √(x² + y²) where the dyad has it without a
+/// square root: the product of two link lengths) is noted on it for the
+/// closed-form pose ([`Graph::note_polar`]).
 fn atan2_var(g: &mut Graph, y: Id, x: Id, offset: Id, centre: Option<Id>, norm: Option<Id>) -> Id {
     let angle = match centre {
         None => {

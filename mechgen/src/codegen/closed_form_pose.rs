@@ -130,6 +130,16 @@ pub(crate) fn function(
     let pose_ty = pose_type(m.space);
     let count = OpCount::of(&g, &outputs);
     let tokens = quote! {
+        /// What [`closed_form_pose_and_reduced_jacobian`] returns.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct ClosedFormPoseAndJacobian<T> {
+            /// θ_p, in the order of [`PASSIVE`], revolute angles within π of home.
+            pub passive: [T; N_PASSIVE],
+            /// The task-frame pose (eq. 1).
+            pub pose: #pose_ty,
+            /// J̄ = J_ma − J_mp J_cp⁻¹ J_ca (eq. 8).
+            pub jbar: Matrix<T, TWIST, N_ACTIVE>,
+        }
         /// The passive joints, the task-frame pose and J̄ from the active
         /// joints on the given branches (Remark 2, eq. 1, 8): the closed form
         /// of [`solve_closure_closed_form`], then the pose at that
@@ -146,7 +156,7 @@ pub(crate) fn function(
         pub fn closed_form_pose_and_reduced_jacobian<T: Real>(
             active: &[T; N_ACTIVE],
             branch: &[::mechgen_runtime::Branch; N_DYADS],
-        ) -> Result<([T; N_PASSIVE], #pose_ty, Matrix<T, TWIST, N_ACTIVE>), ::mechgen_runtime::MechanismError<T>> {
+        ) -> Result<ClosedFormPoseAndJacobian<T>, ::mechgen_runtime::MechanismError<T>> {
             let q = [#(#q),*];
             #(#statements)*
             #(#checks)*
@@ -154,7 +164,7 @@ pub(crate) fn function(
             if !::mechgen_runtime::all_finite(&jbar) {
                 return Err(::mechgen_runtime::Singular::non_finite().into());
             }
-            Ok((passive, pose, jbar))
+            Ok(ClosedFormPoseAndJacobian { passive, pose, jbar })
         }
     };
     Ok(Some(Function {
