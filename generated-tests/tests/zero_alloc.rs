@@ -252,6 +252,26 @@ fn closed_forms_allocate_nothing() {
             &five_bar::BRANCH,
         ))
         .ok();
+        std::hint::black_box(four_bar::closed_form_pose_and_reduced_jacobian(
+            &[1.2],
+            &four_bar::BRANCH,
+        ))
+        .ok();
+        std::hint::black_box(four_bar::closed_form_pose_and_reduced_jacobian(
+            &[1.2f32],
+            &four_bar::BRANCH,
+        ))
+        .ok();
+        std::hint::black_box(four_bar::closed_form_pose_and_reduced_jacobian(
+            &[0.1],
+            &four_bar::BRANCH,
+        ))
+        .err();
+        std::hint::black_box(six_bar_watt::closed_form_pose_and_reduced_jacobian(
+            &[1.2],
+            &six_bar_watt::BRANCH,
+        ))
+        .ok();
         std::hint::black_box(slider_crank::solve_closure_closed_form(
             &[0.3],
             &slider_crank::BRANCH,
