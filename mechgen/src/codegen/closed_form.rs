@@ -5,7 +5,7 @@
 use super::constants::Constants;
 use super::emit::{emit, Names, NonFiniteConstant};
 use super::module::Function;
-use crate::analysis::assur::{self, ClosedForm};
+use crate::analysis::assur::{self, ClosedForm, Dyad};
 use crate::ir::opcount::OpCount;
 use crate::ir::Op;
 use crate::model::Mechanism;
@@ -133,33 +133,7 @@ fn tokens(
     )?;
     let statements = &body.statements;
     let (margins, passive) = body.outputs.split_at(nd);
-    let inputs = (0..active.len())
-        .map(|k| {
-            let k = Literal::usize_unsuffixed(k);
-            quote! { active[#k] }
-        })
-        .chain((0..nd).map(|k| {
-            let k = Literal::usize_unsuffixed(k);
-            quote! { branch[#k].sign::<T>() }
-        }));
-    let checks = margins
-        .iter()
-        .zip(&cf.dyads)
-        .enumerate()
-        .map(|(k, (e, d))| {
-            let k = Literal::usize_unsuffixed(k);
-            let outside = if d.kind.has_branch() {
-                quote! { !(margin >= T::ZERO) }
-            } else {
-                quote! { !(margin > T::ZERO) }
-            };
-            quote! {
-                let margin = #e;
-                if #outside {
-                    return Err(::mechgen_runtime::OutsideWorkspace { dyad: #k, margin });
-                }
-            }
-        });
+    let (inputs, checks) = inputs_and_checks(active.len(), &cf.dyads, margins, false);
     let ndl = Literal::usize_unsuffixed(nd);
     let labels = cf.dyads.iter().map(|d| {
         let chains = &m.closures[d.closure].chains;
@@ -220,4 +194,52 @@ fn tokens(
         plus: None,
         tokens,
     })
+}
+
+/// The inputs `q = [θ_a…, σ…]` of a closed form's body (the active joints,
+/// then each dyad's branch sign) and, per dyad, the return of
+/// `OutsideWorkspace` when its margin (the expression in `margins`) is
+/// negative (not positive for a line–line dyad) or NaN; `into` converts it
+/// into the function's error type.
+pub(super) fn inputs_and_checks(
+    n_active: usize,
+    dyads: &[Dyad],
+    margins: &[TokenStream],
+    into: bool,
+) -> (Vec<TokenStream>, Vec<TokenStream>) {
+    let inputs = (0..n_active)
+        .map(|k| {
+            let k = Literal::usize_unsuffixed(k);
+            quote! { active[#k] }
+        })
+        .chain((0..dyads.len()).map(|k| {
+            let k = Literal::usize_unsuffixed(k);
+            quote! { branch[#k].sign::<T>() }
+        }))
+        .collect();
+    let into = if into {
+        quote! { .into() }
+    } else {
+        quote! {}
+    };
+    let checks = margins
+        .iter()
+        .zip(dyads)
+        .enumerate()
+        .map(|(k, (e, d))| {
+            let k = Literal::usize_unsuffixed(k);
+            let outside = if d.kind.has_branch() {
+                quote! { !(margin >= T::ZERO) }
+            } else {
+                quote! { !(margin > T::ZERO) }
+            };
+            quote! {
+                let margin = #e;
+                if #outside {
+                    return Err(::mechgen_runtime::OutsideWorkspace { dyad: #k, margin } #into);
+                }
+            }
+        })
+        .collect();
+    (inputs, checks)
 }

@@ -7,7 +7,7 @@
 //! elimination of J_cp after.
 
 use super::emit::{emit, Names, NonFiniteConstant};
-use super::module::{lit, pose_type, Function, Gen, Shape};
+use super::module::{pose_type, Function, Gen, Shape};
 use super::plan::ModulePlan;
 use crate::analysis::assur;
 use crate::ir::derivative::derivative;
@@ -90,33 +90,8 @@ pub(crate) fn function(
     )?;
     let statements = &body.statements;
     let (margin_values, values) = body.outputs.split_at(nd);
-    let q = (0..m.active().len())
-        .map(|k| {
-            let k = lit(k);
-            quote! { active[#k] }
-        })
-        .chain((0..nd).map(|k| {
-            let k = lit(k);
-            quote! { branch[#k].sign::<T>() }
-        }));
-    let checks = margin_values
-        .iter()
-        .zip(&cf.dyads)
-        .enumerate()
-        .map(|(k, (e, d))| {
-            let k = lit(k);
-            let outside = if d.kind.has_branch() {
-                quote! { !(margin >= T::ZERO) }
-            } else {
-                quote! { !(margin > T::ZERO) }
-            };
-            quote! {
-                let margin = #e;
-                if #outside {
-                    return Err(::mechgen_runtime::OutsideWorkspace { dyad: #k, margin }.into());
-                }
-            }
-        });
+    let (q, checks) =
+        super::closed_form::inputs_and_checks(m.active().len(), &cf.dyads, margin_values, true);
     let s = plan.sizes;
     let shape = Shape::Tuple(vec![
         Shape::Vector {
