@@ -14,6 +14,7 @@ mechgen_macros::mechanism!("../fixtures/scotch_yoke.yaml");
 mechgen_macros::mechanism!("../fixtures/four_bar_far_home.yaml");
 mechgen_macros::mechanism!("../fixtures/rssr_linkage.yaml");
 mechgen_macros::mechanism!("../fixtures/rssr_short_coupler.yaml");
+mechgen_macros::mechanism!("../fixtures/jansen_leg.yaml");
 
 /// A pose as a flat list.
 trait Flat {
@@ -116,8 +117,19 @@ macro_rules! fused_equals_generic {
                     let flat = |m: &[[f64; g::N_ACTIVE]; g::TWIST]| -> Vec<f64> {
                         m.iter().flatten().copied().collect()
                     };
-                    let d = rel_diff(&flat(&fjbar), &flat(&jbar));
-                    assert!(d <= 1e-12, "{active:?} {branch:?}: J_bar {d:e}");
+                    // Norm-wise, to 1e-12 or, near a toggle, to the rounding
+                    // both exact formulas carry there: 100 ε cond(J_cp).
+                    let (fj, j) = (flat(&fjbar), flat(&jbar));
+                    let scale = j.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+                    let d = fj.iter().zip(&j).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())) / scale;
+                    let sigma: [f64; g::N_PASSIVE] =
+                        mechgen_runtime::singular_values(&g::partitions(&q).jcp);
+                    let cond = sigma[0] / sigma[g::N_PASSIVE - 1];
+                    let tol = 1e-12f64.max(100.0 * f64::EPSILON * cond);
+                    assert!(
+                        d <= tol,
+                        "{active:?} {branch:?}: J_bar {d:e} > {tol:e} (cond {cond:e}; {fj:?} against {j:?})"
+                    );
                     inside += 1;
                     // The planar pose's rate in the active joints is J̄'s
                     // column (central differences, away from the toggles).
@@ -226,6 +238,12 @@ fused_equals_generic!(
     [1000, 0]
 );
 fused_equals_generic!(
+    jansen_leg_fixture,
+    jansen_leg,
+    line(0.0, 2.0 * PI, 300),
+    [600, 0]
+);
+fused_equals_generic!(
     rssr_short_coupler_fixture,
     rssr_short_coupler,
     line(0.0, 2.0 * PI, 300),
@@ -258,5 +276,42 @@ fn four_bar_in_f32() {
             ];
             assert!(d.iter().all(|&x| x < 1e-4), "{t1} {branch:?}: {d:?}");
         }
+    }
+}
+
+/// The Jansen leg's closed form (three RRR dyads in sequence) against Newton
+/// followed along the crank's whole turn in small steps from home (each step
+/// warm-started at the one before): equal to 1e-10, angles within π of the
+/// path, on home's branch.
+#[test]
+fn jansen_leg_closed_form_equals_newton_over_the_turn() {
+    use jansen_leg as g;
+    let options = mechgen_runtime::SolveOptions {
+        max_iterations: 50,
+        tolerance: 1e-14,
+        ..mechgen_runtime::SolveOptions::default()
+    };
+    let home = g::home::<f64>();
+    let (home_active, mut passive) = g::split(&home);
+    for s in 0..=720 {
+        let active = [home_active[0] + 2.0 * PI * s as f64 / 720.0];
+        passive = g::solve_closure(&active, &passive, &options)
+            .unwrap_or_else(|e| panic!("{active:?}: {e:?}"))
+            .passive;
+        let cf = g::solve_closure_closed_form(&active, &g::BRANCH).expect("inside");
+        let d = passive
+            .iter()
+            .zip(&cf)
+            .map(|(n, c)| {
+                let d = (n - c).rem_euclid(2.0 * PI);
+                d.min(2.0 * PI - d)
+            })
+            .fold(0.0, f64::max);
+        assert!(
+            d < 1e-10,
+            "{active:?}: Newton {passive:?}, closed form {cf:?}"
+        );
+        let fused = g::closed_form_pose_and_reduced_jacobian(&active, &g::BRANCH).expect("regular");
+        assert!(rel_diff(&fused.passive, &cf) < 1e-12);
     }
 }
