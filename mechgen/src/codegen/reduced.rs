@@ -72,7 +72,16 @@ pub(crate) fn functions(
             )
         }
         None => {
-            let (used, x) = solve.reads(&plan.jcp);
+            // The partitions J̄ reads: J_ma alone without passive joints; with
+            // J_mp structurally zero, J̄ = J_ma, but J_cp is still checked.
+            let (used, x) = match &plan.jcp {
+                JcpStrategy::NoPassive => (quote! { Partitions { jma, .. } }, solve.x.clone()),
+                JcpStrategy::Structured(e) if !e.jbar_reads_x => (
+                    quote! { Partitions { jca, jcp, jma, .. } },
+                    quote! { solve_jcp(&jcp, &jca)?; },
+                ),
+                _ => (all, solve.x.clone()),
+            };
             (used, x, solve.jbar.clone(), count, note, solve_fn)
         }
     };
@@ -120,28 +129,14 @@ pub(crate) fn functions(
 
 /// The tokens of one J_cp strategy: `let x = …;` and the values of J̄ and C
 /// over `jca`, `jcp`, `jma`, `jmp` and `x`.
-pub(crate) struct Solve {
+struct Solve {
     x: TokenStream,
-    pub jbar: TokenStream,
+    jbar: TokenStream,
     c: TokenStream,
 }
 
 impl Solve {
-    /// The partitions J̄ reads (a `Partitions { … }` pattern) and the
-    /// statement before it: J_ma alone without passive joints; with J_mp
-    /// structurally zero, J̄ = J_ma, but J_cp is still checked.
-    pub(crate) fn reads(&self, strategy: &JcpStrategy) -> (TokenStream, TokenStream) {
-        match strategy {
-            JcpStrategy::NoPassive => (quote! { Partitions { jma, .. } }, self.x.clone()),
-            JcpStrategy::Structured(e) if !e.jbar_reads_x => (
-                quote! { Partitions { jca, jcp, jma, .. } },
-                quote! { solve_jcp(&jcp, &jca)?; },
-            ),
-            _ => (quote! { Partitions { jca, jcp, jma, jmp } }, self.x.clone()),
-        }
-    }
-
-    pub(crate) fn of(strategy: &JcpStrategy) -> Solve {
+    fn of(strategy: &JcpStrategy) -> Solve {
         let dense = |x| Solve {
             x,
             jbar: quote! { ::mechgen_runtime::mat_sub_mul(&jma, &jmp, &x) },
