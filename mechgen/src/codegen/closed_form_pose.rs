@@ -1,10 +1,11 @@
 //! `closed_form_pose_and_reduced_jacobian`: where every loop has a closed
 //! form (Remark 2), the passive joints, the task pose (eq. 1) and J̄ (eq. 8)
-//! from the active joints in one straight-line body. The pose and the
-//! partitions are the kinematics' with θ_p replaced by the closed form, and
-//! the sines and cosines of the passive angles read off the intersections'
-//! vectors (`ir::rebuild`): no `sin_cos` of a passive angle, only the
-//! elimination of J_cp after.
+//! from the active joints in one straight-line body. The pose and J_ma, J_mp
+//! are the kinematics' with θ_p replaced by the closed form, the sines and
+//! cosines of the passive angles read off the intersections' vectors
+//! (`ir::rebuild`: no `sin_cos` of a passive angle), and
+//! J̄ = J_ma + J_mp ∂θ_p/∂θ_a with the closed form's own rates
+//! (`ir::derivative`: no J_cp elimination).
 
 use super::emit::{emit, Names, NonFiniteConstant};
 use super::module::{pose_type, Function, Gen, Shape};
