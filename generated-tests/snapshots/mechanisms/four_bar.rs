@@ -21,7 +21,8 @@
 //   branch_indicators: 4 add, 10 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2
 //   solve_closure_on_branch: 4 add, 10 mul, 0 div, 2 sin_cos, 0 sqrt, 0 atan2 (plus the Newton solve)
 //   solve_closure: 12 add, 12 mul, 0 div, 4 sin_cos, 0 sqrt, 1 atan2 (per Newton step, plus solve_newton: 24 ops (the dense lu_solve: 31))
-//   solve_closure_closed_form: 23 add, 40 mul, 2 div, 1 sin_cos, 1 sqrt, 3 atan2
+//   solve_closure_closed_form: 23 add, 42 mul, 1 div, 1 sin_cos, 1 sqrt, 3 atan2
+//   closed_form_pose_and_reduced_jacobian: 52 add, 80 mul, 2 div, 1 sin_cos, 1 sqrt, 3 atan2
 
 /// Planar four-bar linkage, one active crank (paper Sec. 3.2)
 ///
@@ -157,8 +158,12 @@ pub mod four_bar {
         pub const L3_L4_73BAFD21: f64 = 0.3600000000000001;
         /// `l3 + l4 + -l4`
         pub const L3_L4_9F70590B: f64 = 0.6000000000000001;
+        /// `1.0 / ((l3 + l4 + -l4) * (l3 + l4 + -l4))`
+        pub const L3_L4_A6535C23: f64 = 2.7777777777777772;
         /// `l3 + l4`
         pub const L3_L4_A95575F5: f64 = 2.0;
+        /// `from l3, l4`
+        pub const L3_L4_EA28F5F3: f64 = 7.716049382716045;
     }
     /// Pose of the end frame of chain `chain1` in the base frame (eq. 1).
     #[inline]
@@ -963,38 +968,39 @@ pub mod four_bar {
             - t_theta1_264a * t_theta1_264a;
         let t_theta1_7047 = t_theta1_4c24.sqrt();
         let t_branch1_a090 = q_branch1 * t_theta1_7047;
-        let t_branch1_334d = (-(t_theta1_e685 * t_theta1_264a)
-            - t_theta1_0aa7 * t_branch1_a090) / t_theta1_d990;
-        let t_branch1_4520 = (t_theta1_0aa7 * t_theta1_264a
-            - t_theta1_e685 * t_branch1_a090) / t_theta1_d990;
-        let t_branch1_7464 = -t_theta1_e685 - t_branch1_334d;
-        let t_branch1_1431 = t_theta1_0aa7 - t_branch1_4520;
-        let t_branch1_e2f4 = T::from_f64(consts::L3_L4_9F70590B) * t_branch1_4520;
-        let t_branch1_51f3 = T::from_f64(consts::L3_L4_9F70590B) * t_branch1_334d;
-        let t_branch1_b933 = t_branch1_334d * t_branch1_1431
-            - t_branch1_4520 * t_branch1_7464;
-        let t_branch1_e8a4 = t_branch1_334d * t_branch1_7464
-            + t_branch1_4520 * t_branch1_1431;
-        let t_branch1_198d = T::from_f64(consts::L2_7E53A8AF) * t_branch1_1431;
-        let t_branch1_766e = T::from_f64(consts::L2_7E53A8AF) * t_branch1_7464;
-        let t_branch1_ea76 = (t_branch1_51f3 * T::from_f64(consts::HOME_6675041A)
-            + t_branch1_e2f4 * T::from_f64(consts::HOME_F05EB9E6))
+        let t_theta1_0cb6 = T::ONE / t_theta1_d990;
+        let t_branch1_a1dc = (-(t_theta1_e685 * t_theta1_264a)
+            - t_theta1_0aa7 * t_branch1_a090) * t_theta1_0cb6;
+        let t_branch1_778d = (t_theta1_0aa7 * t_theta1_264a
+            - t_theta1_e685 * t_branch1_a090) * t_theta1_0cb6;
+        let t_branch1_b5fb = -t_theta1_e685 - t_branch1_a1dc;
+        let t_branch1_2a62 = t_theta1_0aa7 - t_branch1_778d;
+        let t_branch1_536f = T::from_f64(consts::L3_L4_9F70590B) * t_branch1_778d;
+        let t_branch1_40f4 = T::from_f64(consts::L3_L4_9F70590B) * t_branch1_a1dc;
+        let t_branch1_664d = t_branch1_a1dc * t_branch1_2a62
+            - t_branch1_778d * t_branch1_b5fb;
+        let t_branch1_6f98 = t_branch1_a1dc * t_branch1_b5fb
+            + t_branch1_778d * t_branch1_2a62;
+        let t_branch1_d894 = T::from_f64(consts::L2_7E53A8AF) * t_branch1_2a62;
+        let t_branch1_e03c = T::from_f64(consts::L2_7E53A8AF) * t_branch1_b5fb;
+        let t_branch1_f2de = (t_branch1_40f4 * T::from_f64(consts::HOME_6675041A)
+            + t_branch1_536f * T::from_f64(consts::HOME_F05EB9E6))
             .atan2(
-                t_branch1_51f3 * T::from_f64(consts::HOME_F05EB9E6)
-                    - t_branch1_e2f4 * T::from_f64(consts::HOME_6675041A),
+                t_branch1_40f4 * T::from_f64(consts::HOME_F05EB9E6)
+                    - t_branch1_536f * T::from_f64(consts::HOME_6675041A),
             );
-        let t_branch1_eeb0 = (t_branch1_e8a4 * T::from_f64(consts::HOME_B1DEA6DC)
-            + t_branch1_b933 * T::from_f64(consts::HOME_50323340))
+        let t_branch1_5e61 = (t_branch1_6f98 * T::from_f64(consts::HOME_B1DEA6DC)
+            + t_branch1_664d * T::from_f64(consts::HOME_50323340))
             .atan2(
-                t_branch1_e8a4 * T::from_f64(consts::HOME_50323340)
-                    - t_branch1_b933 * T::from_f64(consts::HOME_B1DEA6DC),
+                t_branch1_6f98 * T::from_f64(consts::HOME_50323340)
+                    - t_branch1_664d * T::from_f64(consts::HOME_B1DEA6DC),
             );
-        let t_branch1_2a2f = t_branch1_766e * T::from_f64(consts::HOME_535509ED)
-            + t_branch1_198d * T::from_f64(consts::HOME_528A4F49);
-        let t_branch1_04c4 = t_branch1_766e * T::from_f64(consts::HOME_528A4F49)
-            - t_branch1_198d * T::from_f64(consts::HOME_535509ED);
-        let t_branch1_5f51 = (c_theta1 * t_branch1_04c4 - s_theta1 * t_branch1_2a2f)
-            .atan2(c_theta1 * t_branch1_2a2f + s_theta1 * t_branch1_04c4);
+        let t_branch1_447e = t_branch1_e03c * T::from_f64(consts::HOME_535509ED)
+            + t_branch1_d894 * T::from_f64(consts::HOME_528A4F49);
+        let t_branch1_8036 = t_branch1_e03c * T::from_f64(consts::HOME_528A4F49)
+            - t_branch1_d894 * T::from_f64(consts::HOME_535509ED);
+        let t_branch1_3a41 = (c_theta1 * t_branch1_8036 - s_theta1 * t_branch1_447e)
+            .atan2(c_theta1 * t_branch1_447e + s_theta1 * t_branch1_8036);
         let margin = t_theta1_4c24;
         if !(margin >= T::ZERO) {
             return Err(::mechgen_runtime::OutsideWorkspace {
@@ -1003,10 +1009,168 @@ pub mod four_bar {
             });
         }
         Ok([
-            -(T::from_f64(consts::HOME_DYAD1_X3) + t_branch1_5f51),
-            T::from_f64(consts::HOME_DYAD1_X1) + t_branch1_ea76,
-            -(T::from_f64(consts::HOME_DYAD1_X2) + t_branch1_eeb0),
+            -(T::from_f64(consts::HOME_DYAD1_X3) + t_branch1_3a41),
+            T::from_f64(consts::HOME_DYAD1_X1) + t_branch1_f2de,
+            -(T::from_f64(consts::HOME_DYAD1_X2) + t_branch1_5e61),
         ])
+    }
+    /// What [`closed_form_pose_and_reduced_jacobian`] returns.
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct ClosedFormPoseAndJacobian<T> {
+        /// θ_p, in the order of [`PASSIVE`], revolute angles within π of home.
+        pub passive: [T; N_PASSIVE],
+        /// The task-frame pose (eq. 1).
+        pub pose: ::mechgen_runtime::Pose2<T>,
+        /// J̄ = J_ma − J_mp J_cp⁻¹ J_ca (eq. 8).
+        pub jbar: Matrix<T, TWIST, N_ACTIVE>,
+    }
+    /// The passive joints, the task-frame pose and J̄ from the active
+    /// joints on the given branches (Remark 2, eq. 1, 8): the closed form
+    /// of [`solve_closure_closed_form`], then the pose at that
+    /// configuration sharing its terms (sin and cos of a passive angle
+    /// θ = atan2(y, x) + c are (y, x)/r rotated by c, r the product of
+    /// link lengths the intersection knows), and J̄ = J_ma + J_mp ∂θ_p/∂θ_a
+    /// with the rates of the closed form itself (θ' = (x y' − y x')/r² +
+    /// c'). Equal to [`solve_closure_closed_form`] followed by
+    /// [`task_pose_and_reduced_jacobian`], for fewer operations.
+    /// Outside the workspace the first dyad's `OutsideWorkspace`; at an
+    /// actuator singularity (a dyad's margin 0) `Singular`.
+    #[inline]
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    pub fn closed_form_pose_and_reduced_jacobian<T: Real>(
+        active: &[T; N_ACTIVE],
+        branch: &[::mechgen_runtime::Branch; N_DYADS],
+    ) -> Result<ClosedFormPoseAndJacobian<T>, ::mechgen_runtime::MechanismError<T>> {
+        let q = [active[0], branch[0].sign::<T>()];
+        let q_theta1 = q[0];
+        let q_branch1 = q[1];
+        let ([s_theta1], [c_theta1]) = T::sin_cos_batch([q_theta1]);
+        let t_theta1_e09e = c_theta1 * T::from_f64(consts::L1);
+        let t_theta1_0eba = t_theta1_e09e - T::ONE;
+        let t_theta1_f366 = c_theta1 * t_theta1_0eba;
+        let t_theta1_b0a1 = s_theta1 * T::from_f64(consts::L1);
+        let t_theta1_17aa = s_theta1 * t_theta1_b0a1;
+        let t_theta1_5b19 = t_theta1_f366 + t_theta1_17aa;
+        let t_theta1_1b25 = s_theta1 * t_theta1_0eba;
+        let t_theta1_1f01 = c_theta1 * t_theta1_b0a1;
+        let t_theta1_c839 = t_theta1_1b25 - t_theta1_1f01;
+        let t_theta1_6234 = t_theta1_5b19 * t_theta1_5b19
+            + t_theta1_c839 * t_theta1_c839;
+        let t_theta1_cd24 = T::from_f64(0.5)
+            * (t_theta1_6234 + T::from_f64(consts::L2_L3_L4_30B3F1B1));
+        let t_theta1_a949 = T::from_f64(consts::L3_L4_73BAFD21) * t_theta1_6234
+            - t_theta1_cd24 * t_theta1_cd24;
+        let t_theta1_1460 = t_theta1_a949.sqrt();
+        let t_branch1_ceef = q_branch1 * t_theta1_1460;
+        let t_branch1_5ee0 = -(t_theta1_5b19 * t_theta1_cd24)
+            - t_theta1_c839 * t_branch1_ceef;
+        let t_theta1_e3a5 = T::ONE / t_theta1_6234;
+        let t_branch1_ba81 = t_branch1_5ee0 * t_theta1_e3a5;
+        let t_branch1_cd21 = -t_theta1_5b19 - t_branch1_ba81;
+        let t_branch1_271e = T::from_f64(consts::L2_7E53A8AF) * t_branch1_cd21;
+        let t_branch1_2795 = t_theta1_c839 * t_theta1_cd24
+            - t_theta1_5b19 * t_branch1_ceef;
+        let t_branch1_336c = t_theta1_e3a5 * t_branch1_2795;
+        let t_branch1_2d1c = t_theta1_c839 - t_branch1_336c;
+        let t_branch1_56ed = T::from_f64(consts::L2_7E53A8AF) * t_branch1_2d1c;
+        let t_branch1_4135 = t_branch1_271e * T::from_f64(consts::HOME_528A4F49)
+            - t_branch1_56ed * T::from_f64(consts::HOME_535509ED);
+        let t_branch1_a0ea = t_branch1_271e * T::from_f64(consts::HOME_535509ED)
+            + T::from_f64(consts::HOME_528A4F49) * t_branch1_56ed;
+        let t_branch1_dee8 = (c_theta1 * t_branch1_4135 - s_theta1 * t_branch1_a0ea)
+            .atan2(c_theta1 * t_branch1_a0ea + s_theta1 * t_branch1_4135);
+        let t_branch1_272f = T::from_f64(consts::L3_L4_9F70590B) * t_branch1_ba81;
+        let t_branch1_480c = T::from_f64(consts::L3_L4_9F70590B) * t_branch1_336c;
+        let t_branch1_52ec = (t_branch1_272f * T::from_f64(consts::HOME_6675041A)
+            + t_branch1_480c * T::from_f64(consts::HOME_F05EB9E6))
+            .atan2(
+                t_branch1_272f * T::from_f64(consts::HOME_F05EB9E6)
+                    - T::from_f64(consts::HOME_6675041A) * t_branch1_480c,
+            );
+        let t_branch1_e7fe = T::from_f64(consts::HOME_DYAD1_X1) + t_branch1_52ec;
+        let t_branch1_be76 = t_branch1_ba81 * t_branch1_cd21
+            + t_branch1_336c * t_branch1_2d1c;
+        let t_branch1_695f = t_branch1_ba81 * t_branch1_2d1c
+            - t_branch1_cd21 * t_branch1_336c;
+        let t_branch1_6ccd = (t_branch1_be76 * T::from_f64(consts::HOME_B1DEA6DC)
+            + t_branch1_695f * T::from_f64(consts::HOME_50323340))
+            .atan2(
+                t_branch1_be76 * T::from_f64(consts::HOME_50323340)
+                    - T::from_f64(consts::HOME_B1DEA6DC) * t_branch1_695f,
+            );
+        let t_branch1_b953 = t_branch1_480c * T::from_f64(consts::L3_L4_A6535C23);
+        let t_branch1_c5a4 = t_branch1_272f * T::from_f64(consts::L3_L4_A6535C23);
+        let t_branch1_a9d5 = T::from_f64(consts::L3_L4_A95575F5)
+            * (c_theta1 * t_branch1_c5a4 - s_theta1 * t_branch1_b953);
+        let t_branch1_46a1 = t_theta1_e09e + t_branch1_a9d5;
+        let t_branch1_c998 = T::from_f64(consts::L3_L4_A95575F5)
+            * (s_theta1 * t_branch1_c5a4 + c_theta1 * t_branch1_b953);
+        let t_branch1_dd45 = t_theta1_b0a1 + t_branch1_c998;
+        let t_theta1_49cd = t_theta1_f366 - t_theta1_17aa
+            - (c_theta1 * t_theta1_e09e - t_theta1_17aa);
+        let t_theta1_5a67 = -t_theta1_1b25 - t_theta1_1f01
+            + (t_theta1_1f01 + s_theta1 * t_theta1_e09e);
+        let t_theta1_0343 = t_theta1_5b19 * t_theta1_5a67;
+        let t_theta1_7407 = t_theta1_c839 * t_theta1_49cd;
+        let t_theta1_264d = t_theta1_0343 + t_theta1_0343
+            + (t_theta1_7407 + t_theta1_7407);
+        let t_theta1_e920 = t_theta1_264d * (t_theta1_e3a5 * t_theta1_e3a5);
+        let t_theta1_8836 = T::from_f64(0.5) * t_theta1_264d;
+        let t_theta1_3682 = t_theta1_cd24 * t_theta1_8836;
+        let t_theta1_48d0 = (T::from_f64(consts::L3_L4_73BAFD21) * t_theta1_264d
+            - (t_theta1_3682 + t_theta1_3682)) / (t_theta1_1460 * T::from_f64(2.0));
+        let t_branch1_7fa9 = q_branch1 * t_theta1_48d0;
+        let t_branch1_3ed4 = (t_branch1_272f
+            * (T::from_f64(consts::L3_L4_9F70590B)
+                * (t_theta1_e3a5
+                    * (t_theta1_cd24 * t_theta1_49cd + t_theta1_c839 * t_theta1_8836
+                        - (t_branch1_ceef * t_theta1_5a67
+                            + t_theta1_5b19 * t_branch1_7fa9))
+                    - t_branch1_2795 * t_theta1_e920))
+            - t_branch1_480c
+                * (T::from_f64(consts::L3_L4_9F70590B)
+                    * (t_theta1_e3a5
+                        * (-(t_theta1_cd24 * t_theta1_5a67
+                            + t_theta1_5b19 * t_theta1_8836)
+                            - (t_branch1_ceef * t_theta1_49cd
+                                + t_theta1_c839 * t_branch1_7fa9))
+                        - t_branch1_5ee0 * t_theta1_e920)))
+            * T::from_f64(consts::L3_L4_EA28F5F3);
+        let margin = t_theta1_a949;
+        if !(margin >= T::ZERO) {
+            return Err(
+                ::mechgen_runtime::OutsideWorkspace {
+                    dyad: 0,
+                    margin,
+                }
+                    .into(),
+            );
+        }
+        let (passive, pose, jbar) = (
+            [
+                -(T::from_f64(consts::HOME_DYAD1_X3) + t_branch1_dee8),
+                t_branch1_e7fe,
+                -(T::from_f64(consts::HOME_DYAD1_X2) + t_branch1_6ccd),
+            ],
+            ::mechgen_runtime::Pose2 {
+                x: T::from_f64(-0.5) + t_branch1_46a1,
+                y: t_branch1_dd45,
+                phi: q_theta1 + t_branch1_e7fe,
+            },
+            [
+                [-t_branch1_dd45 - t_branch1_c998 * t_branch1_3ed4],
+                [t_branch1_46a1 + t_branch1_a9d5 * t_branch1_3ed4],
+                [T::ONE + t_branch1_3ed4],
+            ],
+        );
+        if !::mechgen_runtime::all_finite(&jbar) {
+            return Err(::mechgen_runtime::Singular::non_finite().into());
+        }
+        Ok(ClosedFormPoseAndJacobian {
+            passive,
+            pose,
+            jbar,
+        })
     }
     /// This mechanism as a [`::mechgen_runtime::Mechanism`].
     #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
