@@ -115,18 +115,10 @@ pub fn lu_solve_slice<T: Real>(
     }
     let tol = rank_tolerance(n, scale);
     // Rows as `chunks_exact(n)` (n ≥ 1 inside the loop) and checked ranges:
-    // nothing here can index out of bounds.
+    // nothing here can index out of bounds, and the checks stay out of the
+    // inner loops.
     for k in 0..n {
-        // Partial pivoting: the largest |a[i][k]|, i ≥ k.
-        let mut p = k;
-        let mut best = a.get(k * n + k).map_or(T::ZERO, |v| v.abs());
-        for i in (k + 1)..n {
-            let v = a.get(i * n + k).map_or(T::ZERO, |v| v.abs());
-            if v > best {
-                best = v;
-                p = i;
-            }
-        }
+        let (p, best) = pivot(a, n, k);
         if best <= tol {
             return Err(Singular {
                 pivot: k,
@@ -138,27 +130,28 @@ pub fn lu_solve_slice<T: Real>(
         let Some((top, below)) = a.split_at_mut_checked((k + 1) * n) else {
             return Err(Singular::non_finite());
         };
-        let pivot_row = top.get(k * n..).unwrap_or(&[]);
+        let (akk, pivot_tail) = split_diagonal(top, n, k);
         // |a[k][k]| = best > tol ≥ 0: the division is safe.
-        let inv = T::ONE / pivot_row.get(k).copied().unwrap_or(T::ONE);
+        let inv = T::ONE / akk;
         let Some((xtop, xbelow)) = x.split_at_mut_checked((k + 1) * m) else {
             return Err(Singular::non_finite());
         };
         let x_pivot = xtop.get(k * m..).unwrap_or(&[]);
-        for (i, row) in below.chunks_exact_mut(n).enumerate() {
-            let l = row.get(k).copied().unwrap_or(T::ZERO) * inv;
+        let mut x_rows = xbelow.chunks_exact_mut(m.max(1));
+        for row in below.chunks_exact_mut(n) {
+            let x_row = x_rows.next().unwrap_or(&mut []);
+            let Some((lk, tail)) = row.get_mut(k..).and_then(|r| r.split_first_mut()) else {
+                continue;
+            };
+            let l = *lk * inv;
             if l == T::ZERO {
                 continue;
             }
-            if let Some(v) = row.get_mut(k) {
-                *v = l;
-            }
-            for (v, &akj) in row.iter_mut().zip(pivot_row.iter()).skip(k + 1) {
+            *lk = l;
+            for (v, &akj) in tail.iter_mut().zip(pivot_tail) {
                 *v -= l * akj;
             }
-            let lo = i.wrapping_mul(m);
-            let xrow = xbelow.get_mut(lo..lo.wrapping_add(m)).unwrap_or(&mut []);
-            for (v, &xkj) in xrow.iter_mut().zip(x_pivot.iter()) {
+            for (v, &xkj) in x_row.iter_mut().zip(x_pivot) {
                 *v -= l * xkj;
             }
         }
@@ -202,6 +195,36 @@ pub(crate) fn back_substitute<T: Real>(a: &[T], x: &mut [T], n: usize, m: usize)
     }
 }
 
+/// Partial pivoting at step `k` of an `n`×`n` row-major `a`: the row
+/// `p ≥ k` with the largest `|a[p][k]|` (the first of equals) and that
+/// magnitude; a NaN is never chosen over a number (see [`determinant_slice`]
+/// for the NaN-propagating variant).
+#[inline(always)]
+fn pivot<T: Real>(a: &[T], n: usize, k: usize) -> (usize, T) {
+    // Column k from row k down: every n-th entry from a[k][k].
+    let mut column = a.get(k * n + k..).unwrap_or(&[]).iter().step_by(n.max(1));
+    let mut best = column.next().map_or(T::ZERO, |v| v.abs());
+    let mut p = k;
+    for (i, v) in ((k + 1)..n).zip(column) {
+        let v = v.abs();
+        if v > best {
+            best = v;
+            p = i;
+        }
+    }
+    (p, best)
+}
+
+/// Row `k` of `top` (rows of `n`, `top` holding at least `k + 1` of them)
+/// from its diagonal on: `a[k][k]` and the entries right of it.
+#[inline(always)]
+fn split_diagonal<T: Real>(top: &[T], n: usize, k: usize) -> (T, &[T]) {
+    match top.get(k * n + k..) {
+        Some([d, tail @ ..]) => (*d, tail),
+        _ => (T::ONE, &[]),
+    }
+}
+
 /// Swaps rows `i ≤ j` of a row-major matrix with rows of `cols` entries.
 #[inline(always)]
 fn swap_rows<T: Real>(a: &mut [T], cols: usize, i: usize, j: usize) {
@@ -238,10 +261,12 @@ pub fn determinant_slice<T: Real>(a: &mut [T], n: usize) -> T {
     }
     let mut det = T::ONE;
     for k in 0..n {
+        // Partial pivoting as in `pivot`, but a NaN is chosen (and returned).
+        let mut column = a.get(k * n + k..).unwrap_or(&[]).iter().step_by(n.max(1));
+        let mut best = column.next().map_or(T::ZERO, |v| v.abs());
         let mut p = k;
-        let mut best = a.get(k * n + k).map_or(T::ZERO, |v| v.abs());
-        for i in (k + 1)..n {
-            let v = a.get(i * n + k).map_or(T::ZERO, |v| v.abs());
+        for (i, v) in ((k + 1)..n).zip(column) {
+            let v = v.abs();
             if v > best || v.is_nan() {
                 best = v;
                 p = i;
@@ -260,12 +285,14 @@ pub fn determinant_slice<T: Real>(a: &mut [T], n: usize) -> T {
         let Some((top, below)) = a.split_at_mut_checked((k + 1) * n) else {
             return T::NAN;
         };
-        let pivot_row = top.get(k * n..).unwrap_or(&[]);
-        let akk = pivot_row.get(k).copied().unwrap_or(T::ONE);
+        let (akk, pivot_tail) = split_diagonal(top, n, k);
         det *= akk;
         for row in below.chunks_exact_mut(n) {
-            let l = row.get(k).copied().unwrap_or(T::ZERO) / akk;
-            for (v, &akj) in row.iter_mut().zip(pivot_row.iter()).skip(k + 1) {
+            let Some((lk, tail)) = row.get_mut(k..).and_then(|r| r.split_first_mut()) else {
+                continue;
+            };
+            let l = *lk / akk;
+            for (v, &akj) in tail.iter_mut().zip(pivot_tail) {
                 *v -= l * akj;
             }
         }

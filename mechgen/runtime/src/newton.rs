@@ -31,7 +31,7 @@
 //!   det J_cp test when `n_p = r`. A converged solve that fails it returns
 //!   [`SolveError::BranchChanged`], never a silent success.
 
-use crate::lu::{determinant, lu_solve, Singular};
+use crate::lu::{determinant, lu_solve_slice, Singular};
 use crate::matrix::{all_finite, norm, vec_max_abs, zeros, Matrix};
 use crate::qr::lstsq;
 use crate::Real;
@@ -196,29 +196,25 @@ fn newton_step<T: Real, const NP: usize, const R: usize>(
     j: &Matrix<T, R, NP>,
     c: &[T; R],
 ) -> Result<[T; NP], Singular<T>> {
-    let mut rhs = [[T::ZERO; 1]; R];
-    for (r, &ci) in rhs.iter_mut().zip(c.iter()) {
-        r[0] = -ci;
-    }
-    let x: Matrix<T, NP, 1> = if NP == R {
-        // Square: the same matrix as NP×NP (the copies are exact when NP == R).
+    let mut delta = [T::ZERO; NP];
+    if NP == R {
+        // Square: J and −c copied once into the factorisation's buffers
+        // (of equal lengths, NP == R).
         let mut a = zeros::<T, NP, NP>();
-        for (dst, src) in a.iter_mut().zip(j.iter()) {
-            *dst = *src;
+        for (dst, &src) in a.as_flattened_mut().iter_mut().zip(j.as_flattened()) {
+            *dst = src;
         }
-        let mut b = [[T::ZERO; 1]; NP];
-        for (dst, src) in b.iter_mut().zip(rhs.iter()) {
-            *dst = *src;
+        for (dst, &ci) in delta.iter_mut().zip(c.iter()) {
+            *dst = -ci;
         }
-        lu_solve(&a, &b)?
+        lu_solve_slice(a.as_flattened_mut(), &mut delta, NP, 1)?;
     } else {
-        lstsq(j, &rhs)?
-    };
-    let mut out = [T::ZERO; NP];
-    for (o, xi) in out.iter_mut().zip(x.iter()) {
-        *o = xi[0];
+        let x = lstsq(j, &c.map(|ci| [-ci]))?;
+        for (o, xi) in delta.iter_mut().zip(x.iter()) {
+            *o = xi[0];
+        }
     }
-    Ok(out)
+    Ok(delta)
 }
 
 /// Solves the loop closure `c(θ_p) = 0` (`R` residuals, `NP ≤ R` passive joints,
