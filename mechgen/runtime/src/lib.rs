@@ -79,8 +79,9 @@ pub use matrix::{
 };
 pub use mechanism::{Mechanism, Posture};
 pub use newton::{
-    same_branch, solve_closure, solve_closure_with, ClosureSolution, PassiveJoints, SolveError,
-    SolveOptions, DEFAULT_MAX_STEP, MAX_BACKTRACKS,
+    same_branch, same_branch_slice, solve_closure, solve_closure_slice, solve_closure_with,
+    ClosureSolution, NewtonWork, PassiveJoints, PassiveSlices, Reference, SliceSolution,
+    SolveError, SolveOptions, DEFAULT_MAX_STEP, MAX_BACKTRACKS,
 };
 pub use pose::{Pose2, Pose3, Space};
 pub use qr::{left_null_space, lstsq, lstsq_slice, lstsq_with_null};

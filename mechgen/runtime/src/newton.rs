@@ -31,8 +31,14 @@
 //!   det J_cp test when `n_p = r`. A converged solve that fails it returns
 //!   [`SolveError::BranchChanged`], never a silent success.
 
-use crate::lu::{determinant, lu_solve_slice, Singular};
-use crate::matrix::{all_finite, norm, vec_max_abs, zeros, Matrix};
+mod slice;
+
+pub use slice::{
+    same_branch_slice, solve_closure_slice, NewtonWork, PassiveSlices, Reference, SliceSolution,
+};
+
+use crate::lu::{lu_solve_slice, Singular};
+use crate::matrix::{zeros, Matrix};
 use crate::qr::lstsq;
 use crate::Real;
 
@@ -87,6 +93,15 @@ pub struct PassiveJoints<const NP: usize, const R: usize> {
 }
 
 impl<const NP: usize, const R: usize> PassiveJoints<NP, R> {
+    /// The same description at run-time sizes, for [`solve_closure_slice`].
+    pub fn slices(&self) -> PassiveSlices<'_> {
+        PassiveSlices {
+            revolute: &self.revolute,
+            column_block: &self.column_block,
+            row_block: &self.row_block,
+        }
+    }
+
     /// J_cp taken as one block, with the given revolute mask.
     pub const fn revolute(revolute: [bool; NP]) -> Self {
         PassiveJoints {
@@ -263,100 +278,15 @@ pub fn same_branch<T: Real, const NP: usize, const R: usize>(
     end: &Matrix<T, R, NP>,
     passive: &PassiveJoints<NP, R>,
 ) -> Result<(), (usize, T, T)> {
-    let differ = |a: T, b: T| !((a > T::ZERO && b > T::ZERO) || (a < T::ZERO && b < T::ZERO));
-    if NP < R {
-        let (a, b) = (gram_determinant(start, start), gram_determinant(start, end));
-        return if differ(a, b) { Err((0, a, b)) } else { Ok(()) };
-    }
-    for block in 0..NP {
-        if !passive.column_block.contains(&block) {
-            continue;
-        }
-        let a = block_determinant(start, passive, block);
-        let b = block_determinant(end, passive, block);
-        if differ(a, b) {
-            return Err((block, a, b));
-        }
-    }
-    Ok(())
-}
-
-/// det of the diagonal block `block` of a square J_cp: its rows and columns
-/// gathered in order into the top-left corner of an identity. A block with
-/// more rows than columns (an inconsistent `passive`) gathers only as many.
-fn block_determinant<T: Real, const NP: usize, const R: usize>(
-    j: &Matrix<T, R, NP>,
-    passive: &PassiveJoints<NP, R>,
-    block: usize,
-) -> T {
-    let mut a = zeros::<T, NP, NP>();
-    for (k, row) in a.iter_mut().enumerate() {
-        row[k] = T::ONE;
-    }
-    let mut dst_row = 0;
-    for (src, &rb) in j.iter().zip(passive.row_block.iter()) {
-        if rb != block {
-            continue;
-        }
-        let Some(dst) = a.get_mut(dst_row) else {
-            break;
-        };
-        let mut dst_col = 0;
-        for (&v, &cb) in src.iter().zip(passive.column_block.iter()) {
-            if cb == block {
-                if let Some(d) = dst.get_mut(dst_col) {
-                    *d = v;
-                }
-                dst_col += 1;
-            }
-        }
-        dst_row += 1;
-    }
-    determinant(&a)
-}
-
-/// det(aᵀ b) for `R`×`NP` matrices.
-fn gram_determinant<T: Real, const NP: usize, const R: usize>(
-    a: &Matrix<T, R, NP>,
-    b: &Matrix<T, R, NP>,
-) -> T {
-    let mut g = zeros::<T, NP, NP>();
-    for (ra, rb) in a.iter().zip(b.iter()) {
-        for (gi, &ai) in g.iter_mut().zip(ra.iter()) {
-            for (gij, &bj) in gi.iter_mut().zip(rb.iter()) {
-                *gij += ai * bj;
-            }
-        }
-    }
-    determinant(&g)
-}
-
-/// `theta` with its revolute entries wrapped to within π of `reference`.
-fn wrapped<T: Real, const NP: usize>(
-    mut theta: [T; NP],
-    reference: &[T; NP],
-    revolute: &[bool; NP],
-) -> [T; NP] {
-    for ((t, &w), &rev) in theta.iter_mut().zip(reference.iter()).zip(revolute.iter()) {
-        let d = *t - w;
-        if rev && d.abs() > T::PI {
-            let (s, c) = d.sin_cos();
-            *t = w + s.atan2(c);
-        }
-    }
-    theta
-}
-
-/// `delta` scaled so that no entry exceeds `max_step` in magnitude.
-fn clamped<T: Real, const NP: usize>(mut delta: [T; NP], max_step: T) -> [T; NP] {
-    let largest = vec_max_abs(&delta);
-    if largest > max_step {
-        let scale = max_step / largest;
-        for d in delta.iter_mut() {
-            *d *= scale;
-        }
-    }
-    delta
+    let mut square = zeros::<T, NP, NP>();
+    same_branch_slice(
+        start.as_flattened(),
+        end.as_flattened(),
+        NP,
+        R,
+        passive.slices(),
+        square.as_flattened_mut(),
+    )
 }
 
 /// [`solve_closure`] with the Newton step `Δ` (`J_cp Δ = −c`, least squares
@@ -380,111 +310,60 @@ where
             "solve_closure needs NP <= R (no more passive joints than residuals)"
         )
     }
-    if !vec_max_abs(warm_start).is_finite() {
-        return Err(SolveError::NonFinite);
-    }
-    let tol = options.tolerance;
     let mut theta = *warm_start;
-    let (mut c, mut jac) = residual_and_jacobian(&theta);
-    let mut res = norm(&c);
-    if !res.is_finite() || !all_finite(&jac) {
-        return Err(SolveError::NonFinite);
-    }
-    let start_jac = jac;
-    if NP == 0 {
-        return if res <= tol {
-            Ok(ClosureSolution {
-                passive: theta,
-                residual: res,
-                iterations: 0,
-            })
-        } else {
-            Err(SolveError::NoConvergence {
-                residual: res,
-                iterations: 0,
-            })
-        };
-    }
-
-    let solved = |theta: [T; NP], jac: &Matrix<T, R, NP>, res: T, iterations: u32| {
-        if iterations == 0 {
-            return Ok(ClosureSolution {
-                passive: theta,
-                residual: res,
-                iterations,
-            });
-        }
-        match same_branch(&start_jac, jac, passive) {
-            Ok(()) => Ok(ClosureSolution {
-                passive: theta,
-                residual: res,
-                iterations,
-            }),
-            Err((block, at_start, at_solution)) => Err(SolveError::BranchChanged {
-                residual: res,
-                iterations,
-                block,
-                at_start,
-                at_solution,
-            }),
-        }
+    let (mut c, mut jac, mut reference) = ([T::ZERO; R], zeros::<T, R, NP>(), zeros::<T, R, NP>());
+    let (mut trial, mut trial_c, mut trial_jac) =
+        ([T::ZERO; NP], [T::ZERO; R], zeros::<T, R, NP>());
+    let (mut delta, mut warm, mut square) = ([T::ZERO; NP], [T::ZERO; NP], zeros::<T, NP, NP>());
+    let work = NewtonWork {
+        residual: &mut c,
+        jacobian: jac.as_flattened_mut(),
+        reference: reference.as_flattened_mut(),
+        trial: &mut trial,
+        trial_residual: &mut trial_c,
+        trial_jacobian: trial_jac.as_flattened_mut(),
+        step: &mut delta,
+        warm_start: &mut warm,
+        square: square.as_flattened_mut(),
     };
-    for iteration in 0..options.max_iterations {
-        if res <= tol {
-            return solved(theta, &jac, res, iteration);
-        }
-        let delta = match step(&jac, &c) {
-            Ok(s) => clamped(s, options.max_step),
-            Err(e) if e.is_non_finite() => return Err(SolveError::NonFinite),
-            Err(e) => {
-                return Err(SolveError::Singular {
-                    iteration,
-                    pivot: e.pivot,
-                    magnitude: e.magnitude,
-                })
-            }
-        };
-        let mut lambda = T::ONE;
-        let mut accepted = false;
-        let mut any_finite = false;
-        for _ in 0..=MAX_BACKTRACKS {
-            let mut trial = theta;
-            for (t, &s) in trial.iter_mut().zip(delta.iter()) {
-                *t += lambda * s;
-            }
-            let trial = wrapped(trial, warm_start, &passive.revolute);
-            let (ct, jt) = residual_and_jacobian(&trial);
-            let rt = norm(&ct);
-            if rt.is_finite() && all_finite(&jt) && vec_max_abs(&trial).is_finite() {
-                any_finite = true;
-                if rt < res {
-                    theta = trial;
-                    c = ct;
-                    jac = jt;
-                    res = rt;
-                    accepted = true;
-                    break;
-                }
-            }
-            lambda /= T::TWO;
-        }
-        if !accepted {
-            return Err(if !any_finite {
-                SolveError::NonFinite
-            } else {
-                SolveError::NoConvergence {
-                    residual: res,
-                    iterations: iteration,
-                }
-            });
-        }
-    }
-    if res <= tol {
-        solved(theta, &jac, res, options.max_iterations)
-    } else {
-        Err(SolveError::NoConvergence {
-            residual: res,
-            iterations: options.max_iterations,
-        })
+    // The slice core at this monomorphisation's sizes: the copies between
+    // slices and arrays are of equal lengths.
+    let evaluate = |theta: &[T], c: &mut [T], j: &mut [T]| {
+        let mut at = [T::ZERO; NP];
+        copy(&mut at, theta);
+        let (ci, ji) = residual_and_jacobian(&at);
+        copy(c, &ci);
+        copy(j, ji.as_flattened());
+    };
+    let newton_step = |j: &[T], c: &[T], delta: &mut [T]| {
+        let (mut jm, mut cv) = (zeros::<T, R, NP>(), [T::ZERO; R]);
+        copy(jm.as_flattened_mut(), j);
+        copy(&mut cv, c);
+        copy(delta, &step(&jm, &cv)?);
+        Ok(())
+    };
+    let solved = solve_closure_slice(
+        evaluate,
+        newton_step,
+        &mut theta,
+        NP,
+        R,
+        passive.slices(),
+        Reference::WarmStart,
+        options,
+        work,
+    )?;
+    Ok(ClosureSolution {
+        passive: theta,
+        residual: solved.residual,
+        iterations: solved.iterations,
+    })
+}
+
+/// `dst ← src`, entry by entry.
+#[inline(always)]
+fn copy<T: Copy>(dst: &mut [T], src: &[T]) {
+    for (d, &s) in dst.iter_mut().zip(src.iter()) {
+        *d = s;
     }
 }

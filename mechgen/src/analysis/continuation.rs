@@ -2,8 +2,9 @@
 //! continuation: reaching a far configuration from a solved one (home) by
 //! path-following in the active joints, never by one jump.
 //!
-//! The corrector is the runtime's Newton (`mechgen_runtime::newton`) on
-//! dynamic sizes: steps of at most [`MAX_STEP`] per joint, revolute joints
+//! The corrector is the runtime's Newton, the one closure solver
+//! (`mechgen_runtime::solve_closure_slice`, which the generated
+//! `solve_closure` calls too) on the interpreter's residual and J_cp: steps of at most [`MAX_STEP`] per joint, revolute joints
 //! wrapped to within π of the warm start, and the branch invariant after
 //! the solve against J_ref, J_cp at the configuration the step starts from:
 //! for n_p = r the sign of the determinant of every diagonal block of J_cp's
@@ -18,6 +19,7 @@
 use super::dense::Dense;
 use super::evaluate::{columns, Evaluator};
 use crate::model::{JointKind, Mechanism};
+use mechgen_runtime::{NewtonWork, PassiveSlices, Reference, Singular, SolveError, SolveOptions};
 
 /// The most a joint moves in one Newton step (radians or metres).
 pub const MAX_STEP: f64 = 0.5;
@@ -32,7 +34,6 @@ pub const MAX_ITERATIONS: usize = 50;
 /// Newton steps of the corrector after the tangent predictor: it converges
 /// quadratically from there, so more steps mean the path step is too long.
 const CORRECTOR_ITERATIONS: usize = 8;
-const MAX_BACKTRACKS: usize = 8;
 /// The most path steps (the halving bound makes the count finite anyway).
 const MAX_PATH_STEPS: usize = 200_000;
 
@@ -104,26 +105,32 @@ impl Passive {
         }
     }
 
-    /// The branch invariant between J_cp at a reference and at a solution:
-    /// the smallest over the blocks of det(B_ref) · det(B), or
-    /// det(J_refᵀ J_cp) when n_p < r; positive on the reference's mode.
-    pub fn invariant(&self, reference: &Dense, jcp: &Dense) -> f64 {
-        let n = jcp.ncols();
-        if n == 0 {
-            return 1.0;
+    /// Whether J_cp at a solution is on the mode of J_cp at a reference:
+    /// the runtime's branch invariant ([`mechgen_runtime::same_branch_slice`]),
+    /// per diagonal block of J_cp, or det(J_refᵀ J_cp) when n_p < r.
+    pub fn same_mode(&self, reference: &Dense, jcp: &Dense) -> bool {
+        let (r, np) = (jcp.nrows(), jcp.ncols());
+        let revolute = vec![false; np];
+        let mut square = vec![0.0; np * np];
+        mechgen_runtime::same_branch_slice(
+            reference.as_slice(),
+            jcp.as_slice(),
+            np,
+            r,
+            self.slices(&revolute),
+            &mut square,
+        )
+        .is_ok()
+    }
+
+    /// The runtime's description of the passive joints, with `revolute` one
+    /// entry per passive joint.
+    fn slices<'a>(&'a self, revolute: &'a [bool]) -> PassiveSlices<'a> {
+        PassiveSlices {
+            revolute,
+            column_block: &self.column_block,
+            row_block: &self.row_block,
         }
-        if jcp.nrows() != n {
-            return (&reference.transpose() * jcp).determinant();
-        }
-        let block = |j: &Dense, b: usize| -> f64 {
-            let rows: Vec<usize> = (0..n).filter(|&i| self.row_block[i] == b).collect();
-            let cols: Vec<usize> = (0..n).filter(|&k| self.column_block[k] == b).collect();
-            Dense::from_fn(rows.len(), cols.len(), |i, k| j[(rows[i], cols[k])]).determinant()
-        };
-        (0..n)
-            .filter(|b| self.column_block.contains(b))
-            .map(|b| block(reference, b) * block(jcp, b))
-            .fold(f64::INFINITY, f64::min)
     }
 }
 
@@ -133,7 +140,9 @@ pub fn passive_jacobian(ev: &Evaluator, q: &[f64]) -> Dense {
 }
 
 /// The passive joints of `warm` solved for its active ones, on the mode of
-/// `reference` (a J_cp; `None`: the warm start's own).
+/// `reference` (a J_cp; `None`: the warm start's own), by the runtime's
+/// closure solver ([`mechgen_runtime::solve_closure_slice`]) with a
+/// residual and J_cp evaluated by the interpreter.
 pub fn solve_on_branch(
     ev: &Evaluator,
     joints: &Passive,
@@ -142,84 +151,92 @@ pub fn solve_on_branch(
     max_iterations: usize,
 ) -> Result<(Vec<f64>, f64), Failure> {
     let passive = &ev.passive;
+    let (np, r) = (passive.len(), ev.kinematics.residual.len());
     let own;
     let reference = match reference {
-        Some(r) => r,
+        Some(j) => j,
         None => {
             own = passive_jacobian(ev, warm);
             &own
         }
     };
-    let mut q = warm.to_vec();
-    let mut c = ev.residual(&q);
-    let mut res = c.norm();
-    for _ in 0..max_iterations {
-        if res <= TOLERANCE || !res.is_finite() {
-            break;
+    let with_passive = |theta: &[f64]| {
+        let mut q = warm.to_vec();
+        for (&p, &t) in passive.iter().zip(theta) {
+            q[p] = t;
         }
-        let j = passive_jacobian(ev, &q);
-        let Some(mut delta) = newton_step(&j, &c) else {
-            break;
-        };
-        let largest = delta.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-        if largest > MAX_STEP {
-            delta.iter_mut().for_each(|v| *v *= MAX_STEP / largest);
+        q
+    };
+    let evaluate = |theta: &[f64], c: &mut [f64], j: &mut [f64]| {
+        let q = with_passive(theta);
+        c.copy_from_slice(ev.residual(&q).as_slice());
+        j.copy_from_slice(passive_jacobian(ev, &q).as_slice());
+    };
+    let revolute: Vec<bool> = passive.iter().map(|&p| joints.revolute[p]).collect();
+    let mut theta: Vec<f64> = passive.iter().map(|&p| warm[p]).collect();
+    let [mut c, mut trial_c] = [(); 2].map(|()| vec![0.0; r]);
+    let [mut jac, mut ref_jac, mut trial_jac] = [(); 3].map(|()| vec![0.0; r * np]);
+    let [mut trial, mut delta, mut warm_p] = [(); 3].map(|()| vec![0.0; np]);
+    let mut square = vec![0.0; np * np];
+    let options = SolveOptions {
+        max_iterations: u32::try_from(max_iterations).unwrap_or(u32::MAX),
+        tolerance: TOLERANCE,
+        max_step: MAX_STEP,
+    };
+    let solved = mechgen_runtime::solve_closure_slice(
+        evaluate,
+        dense_step,
+        &mut theta,
+        np,
+        r,
+        joints.slices(&revolute),
+        Reference::Given(reference.as_slice()),
+        &options,
+        NewtonWork {
+            residual: &mut c,
+            jacobian: &mut jac,
+            reference: &mut ref_jac,
+            trial: &mut trial,
+            trial_residual: &mut trial_c,
+            trial_jacobian: &mut trial_jac,
+            step: &mut delta,
+            warm_start: &mut warm_p,
+            square: &mut square,
+        },
+    );
+    let q = with_passive(&theta);
+    match solved {
+        Ok(s) => Ok((q, s.residual)),
+        Err(SolveError::BranchChanged { residual, .. }) => {
+            Err(Failure::BranchChanged { q, residual })
         }
-        let mut lambda = 1.0;
-        let mut accepted = false;
-        for _ in 0..=MAX_BACKTRACKS {
-            let mut trial = q.clone();
-            for (k, &p) in passive.iter().enumerate() {
-                trial[p] = wrap_near(trial[p] + lambda * delta[k], warm[p], joints.revolute[p]);
-            }
-            let ct = ev.residual(&trial);
-            let rt = ct.norm();
-            if rt < res {
-                (q, c, res) = (trial, ct, rt);
-                accepted = true;
-                break;
-            }
-            lambda /= 2.0;
+        Err(_) => {
+            let residual = ev.residual(&q).norm();
+            Err(Failure::NoConvergence { q, residual })
         }
-        if !accepted {
-            break;
-        }
-    }
-    if res > TOLERANCE || !res.is_finite() {
-        return Err(Failure::NoConvergence { q, residual: res });
-    }
-    if joints.invariant(reference, &passive_jacobian(ev, &q)) > 0.0 {
-        Ok((q, res))
-    } else {
-        Err(Failure::BranchChanged { q, residual: res })
     }
 }
 
+/// The runtime solver's step Δ with J_cp Δ = −c, by [`newton_step`].
+fn dense_step(j: &[f64], c: &[f64], delta: &mut [f64]) -> Result<(), Singular<f64>> {
+    let (np, r) = (delta.len(), c.len());
+    let j = Dense::from_fn(r, np, |i, k| j[i * np + k]);
+    delta.copy_from_slice(&newton_step(&j, &Dense::column(c.to_vec()))?);
+    Ok(())
+}
+
 /// Δ with J_cp Δ = −c (least squares when n_p < r), as the runtime's
-/// `solve_closure` steps: LU when square, Householder QR when tall; `None`
+/// `solve_closure` steps: LU when square, Householder QR when tall; an error
 /// when their pivot test finds J_cp singular (`|p| ≤ r·ε·scale`,
 /// [`mechgen_runtime::rank_tolerance`]).
-fn newton_step(j: &Dense, c: &Dense) -> Option<Vec<f64>> {
-    if j.ncols() == 0 || j.ncols() > j.nrows() {
-        return None;
-    }
+fn newton_step(j: &Dense, c: &Dense) -> Result<Vec<f64>, Singular<f64>> {
     let minus_c = Dense::column(c.iter().map(|v| -v).collect());
     let step = if j.is_square() {
         j.lu_solve(&minus_c)
     } else {
         j.qr_solve(&minus_c)
     };
-    step.ok().map(|x| x.as_slice().to_vec())
-}
-
-/// `v` moved by a multiple of 2π to within π of `reference` when `revolute`.
-fn wrap_near(v: f64, reference: f64, revolute: bool) -> f64 {
-    let d = v - reference;
-    if revolute && d.abs() > std::f64::consts::PI {
-        reference + d.sin().atan2(d.cos())
-    } else {
-        v
-    }
+    step.map(|x| x.as_slice().to_vec())
 }
 
 /// A configuration reached by continuation.
@@ -347,7 +364,7 @@ fn predict(ev: &Evaluator, q: &[f64], jc: &Dense, jcp: &Dense, active: &[f64]) -
     }
     // J_cp Δθ_p = −J_ca Δθ_a: the Newton step of the residual J_ca Δθ_a.
     let jca_da = Dense::column(columns(jc, &ev.active).mul_vec(&da));
-    if let Some(dp) = newton_step(jcp, &jca_da) {
+    if let Ok(dp) = newton_step(jcp, &jca_da) {
         if dp.iter().all(|v| v.is_finite()) {
             for (k, &p) in ev.passive.iter().enumerate() {
                 out[p] += dp[k];
@@ -379,11 +396,11 @@ pub fn home_moved(
         .iter()
         .map(|&p| (p, (polished[p] - written[p]).abs()))
         .fold((ev.passive[0], 0.0), |a, b| if b.1 > a.1 { b } else { a });
-    let invariant = Passive::of(m, ev).invariant(
+    let same_mode = Passive::of(m, ev).same_mode(
         &passive_jacobian(ev, written),
         &passive_jacobian(ev, polished),
     );
-    if invariant <= 0.0 {
+    if !same_mode {
         Some(format!(
             "polishing moved home to another assembly mode (det J_cp changed sign; `{}` moved by {moved:.3e}): the written `home` values are closer to a singularity than to an assembled configuration; write the passive values of the mode you mean",
             m.joints[worst].name
