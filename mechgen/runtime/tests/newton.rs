@@ -644,3 +644,130 @@ fn two_loops_flipping_together_are_seen_per_block() {
         Err((1, ..))
     ));
 }
+
+/// The slice core on the 2-link closure of `p`: `theta` in, the result and
+/// `theta` (solution or best iterate) out, with a dense LU step.
+fn two_link_by_slices(
+    p: [f64; 2],
+    theta: &mut [f64],
+    reference: mechgen_runtime::Reference<'_, f64>,
+) -> Result<mechgen_runtime::SliceSolution<f64>, SolveError<f64>> {
+    let f = two_link(p);
+    let evaluate = |q: &[f64], c: &mut [f64], j: &mut [f64]| {
+        let (ci, ji) = f(&[q[0], q[1]]);
+        c.copy_from_slice(&ci);
+        j.copy_from_slice(ji.as_flattened());
+    };
+    let step = |j: &[f64], c: &[f64], delta: &mut [f64]| {
+        let mut a = j.to_vec();
+        for (d, &ci) in delta.iter_mut().zip(c) {
+            *d = -ci;
+        }
+        mechgen_runtime::lu_solve_slice(&mut a, delta, 2, 1)
+    };
+    let [mut c, mut tc, mut trial, mut delta, mut warm] = [[0.0; 2]; 5];
+    let [mut j, mut jr, mut tj, mut square] = [[0.0; 4]; 4];
+    let passive = all_revolute::<2, 2>();
+    mechgen_runtime::solve_closure_slice(
+        evaluate,
+        step,
+        theta,
+        2,
+        2,
+        passive.slices(),
+        reference,
+        &SolveOptions::default(),
+        mechgen_runtime::NewtonWork {
+            residual: &mut c,
+            jacobian: &mut j,
+            reference: &mut jr,
+            trial: &mut trial,
+            trial_residual: &mut tc,
+            trial_jacobian: &mut tj,
+            step: &mut delta,
+            warm_start: &mut warm,
+            square: &mut square,
+        },
+    )
+}
+
+#[test]
+fn slice_core_is_the_const_generic_solver() {
+    // The same iterates, bit for bit, from warm starts over the torus: the
+    // const-generic solve is the slice core at fixed sizes.
+    let p = [1.2, 0.5];
+    let mut compared = [0; 2];
+    for i in 0..12 {
+        for k in 0..12 {
+            let w = [-PI + 0.52 * i as f64, -PI + 0.52 * k as f64 + 0.005];
+            let by_arrays = solve_closure(two_link(p), &w, &all_revolute(), &Default::default());
+            let mut theta = w;
+            let by_slices =
+                two_link_by_slices(p, &mut theta, mechgen_runtime::Reference::WarmStart);
+            match (by_arrays, by_slices) {
+                (Ok(a), Ok(s)) => {
+                    assert_eq!(a.passive, theta, "{w:?}");
+                    assert_eq!((a.residual, a.iterations), (s.residual, s.iterations));
+                    compared[0] += 1;
+                }
+                (Err(a), Err(s)) => {
+                    assert_eq!(a, s, "{w:?}");
+                    compared[1] += 1;
+                }
+                (a, s) => panic!("{w:?}: arrays {a:?}, slices {s:?}"),
+            }
+        }
+    }
+    assert!(compared[0] > 0 && compared[1] > 0, "{compared:?}");
+}
+
+#[test]
+fn given_reference_is_checked_without_a_step() {
+    // Warm start exactly on the elbow-up solution: no step is taken, yet a
+    // given reference J_cp on the elbow-down mode is another mode.
+    let q: [f64; 2] = [0.3, 0.9];
+    let p = [
+        L1 * q[0].cos() + L2 * (q[0] + q[1]).cos(),
+        L1 * q[0].sin() + L2 * (q[0] + q[1]).sin(),
+    ];
+    let mut theta = q;
+    let own = two_link_by_slices(p, &mut theta, mechgen_runtime::Reference::WarmStart);
+    assert_eq!(own.map(|s| s.iterations), Ok(0));
+    let (_, mirror) = two_link(p)(&[0.3, -0.9]);
+    let mirror = mirror.as_flattened();
+    match two_link_by_slices(p, &mut theta, mechgen_runtime::Reference::Given(mirror)) {
+        Err(SolveError::BranchChanged {
+            iterations,
+            at_start,
+            at_solution,
+            ..
+        }) => {
+            assert_eq!(iterations, 0);
+            assert!(at_start * at_solution < 0.0, "{at_start} {at_solution}");
+        }
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(theta, q);
+}
+
+#[test]
+fn slice_core_refuses_wrong_lengths() {
+    let mut short = [0.3];
+    assert_eq!(
+        two_link_by_slices(
+            [1.2, 0.5],
+            &mut short,
+            mechgen_runtime::Reference::WarmStart
+        ),
+        Err(SolveError::NonFinite)
+    );
+    let mut theta = [0.3, 0.9];
+    assert_eq!(
+        two_link_by_slices(
+            [1.2, 0.5],
+            &mut theta,
+            mechgen_runtime::Reference::Given(&[1.0])
+        ),
+        Err(SolveError::NonFinite)
+    );
+}

@@ -335,8 +335,10 @@ fn block_determinant<T: Real>(
     passive: PassiveSlices<'_>,
     block: usize,
 ) -> T {
-    for (k, v) in square.iter_mut().enumerate() {
-        *v = if k % (np + 1) == 0 { T::ONE } else { T::ZERO };
+    for (row, i) in square.chunks_exact_mut(np.max(1)).zip(0..np) {
+        for (v, k) in row.iter_mut().zip(0..np) {
+            *v = if i == k { T::ONE } else { T::ZERO };
+        }
     }
     let mut dst_rows = square.chunks_exact_mut(np.max(1));
     for (src, &rb) in j.chunks_exact(np.max(1)).zip(passive.row_block.iter()) {
@@ -346,13 +348,12 @@ fn block_determinant<T: Real>(
         let Some(dst) = dst_rows.next() else {
             break;
         };
-        let mut dst_col = 0;
+        let mut dst_cols = dst.iter_mut();
         for (&v, &cb) in src.iter().zip(passive.column_block.iter()) {
             if cb == block {
-                if let Some(d) = dst.get_mut(dst_col) {
+                if let Some(d) = dst_cols.next() {
                     *d = v;
                 }
-                dst_col += 1;
             }
         }
     }
