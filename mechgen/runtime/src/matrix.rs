@@ -171,7 +171,13 @@ pub fn max_abs<T: Real, const R: usize, const C: usize>(a: &Matrix<T, R, C>) -> 
 /// The Euclidean norm `‖v‖₂` of a vector, scaled so that it neither overflows nor
 /// underflows for finite entries. NaN if any entry is NaN, +∞ if any is infinite.
 pub fn norm<T: Real, const N: usize>(v: &[T; N]) -> T {
-    let m = vec_max_abs(v);
+    slice_norm(v)
+}
+
+/// [`norm`] of a slice.
+#[inline(always)]
+pub(crate) fn slice_norm<T: Real>(v: &[T]) -> T {
+    let m = crate::lu::slice_max_abs(v);
     if !m.is_finite() || m == T::ZERO {
         return m;
     }

@@ -6,6 +6,7 @@
 
 use super::{SolveError, MAX_BACKTRACKS};
 use crate::lu::{determinant_slice, slice_max_abs, Singular};
+use crate::matrix::slice_norm;
 use crate::Real;
 
 /// [`PassiveJoints`](super::PassiveJoints) at run-time sizes: `revolute` and
@@ -85,16 +86,6 @@ fn copy<T: Copy>(dst: &mut [T], src: &[T]) {
     for (d, &s) in dst.iter_mut().zip(src.iter()) {
         *d = s;
     }
-}
-
-/// The Euclidean norm of a slice.
-#[inline(always)]
-fn slice_norm<T: Real>(v: &[T]) -> T {
-    let mut s = T::ZERO;
-    for &x in v {
-        s += x * x;
-    }
-    s.sqrt()
 }
 
 /// The loop-closure solve of [`solve_closure_with`](super::solve_closure_with)
@@ -288,7 +279,11 @@ fn clamp<T: Real>(delta: &mut [T], max_step: T) {
 
 /// [`same_branch`](super::same_branch) at run-time sizes: `start` and `end`
 /// are `r×np` row-major, `square` (`np·np`) is scratch. Buffers of the wrong
-/// length fail the test (with NaN values).
+/// length fail the test (with NaN values). Inlined, so that the
+/// const-generic [`same_branch`](super::same_branch) and
+/// [`solve_closure`](super::solve_closure) take determinants at sizes known
+/// at compile time.
+#[inline(always)]
 pub fn same_branch_slice<T: Real>(
     start: &[T],
     end: &[T],
@@ -328,6 +323,7 @@ pub fn same_branch_slice<T: Real>(
 /// rows and columns gathered in order into the top-left corner of an
 /// identity in `square`. A block with more rows than columns (an
 /// inconsistent `passive`) gathers only as many.
+#[inline(always)]
 fn block_determinant<T: Real>(
     square: &mut [T],
     j: &[T],
@@ -361,6 +357,7 @@ fn block_determinant<T: Real>(
 }
 
 /// `g ← aᵀ b` for row-major `r×np` matrices `a`, `b` (`g` is `np×np`).
+#[inline(always)]
 fn gram<T: Real>(g: &mut [T], a: &[T], b: &[T], np: usize) {
     for v in g.iter_mut() {
         *v = T::ZERO;
