@@ -166,30 +166,15 @@ where
         };
     }
 
-    let mut solved = |jacobian: &[T], res: T, iterations: u32| {
-        if iterations == 0 && given.is_none() {
-            return Ok(SliceSolution {
-                residual: res,
-                iterations,
-            });
-        }
-        match same_branch_slice(reference, jacobian, np, r, passive, square) {
-            Ok(()) => Ok(SliceSolution {
-                residual: res,
-                iterations,
-            }),
-            Err((block, at_start, at_solution)) => Err(SolveError::BranchChanged {
-                residual: res,
-                iterations,
-                block,
-                at_start,
-                at_solution,
-            }),
-        }
-    };
+    // A function, not a closure: inlined at both uses, with `np` and `r`
+    // constant in the const-generic solve.
+    let check = given.is_some();
+    let sizes = (np, r);
     for iteration in 0..options.max_iterations {
         if res <= tol {
-            return solved(jacobian, res, iteration);
+            return solved(
+                reference, jacobian, sizes, passive, square, check, res, iteration,
+            );
         }
         match step(jacobian, residual, delta) {
             Ok(()) => clamp(delta, options.max_step),
@@ -244,12 +229,57 @@ where
         }
     }
     if res <= tol {
-        solved(jacobian, res, options.max_iterations)
+        solved(
+            reference,
+            jacobian,
+            sizes,
+            passive,
+            square,
+            check,
+            res,
+            options.max_iterations,
+        )
     } else {
         Err(SolveError::NoConvergence {
             residual: res,
             iterations: options.max_iterations,
         })
+    }
+}
+
+/// The result of a solve that reached the tolerance after `iterations`
+/// steps: a success on the reference's mode, else [`SolveError::BranchChanged`].
+/// The test is skipped when no step was taken unless `check` (a given reference).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn solved<T: Real>(
+    reference: &[T],
+    jacobian: &[T],
+    (np, r): (usize, usize),
+    passive: PassiveSlices<'_>,
+    square: &mut [T],
+    check: bool,
+    res: T,
+    iterations: u32,
+) -> Result<SliceSolution<T>, SolveError<T>> {
+    if iterations == 0 && !check {
+        return Ok(SliceSolution {
+            residual: res,
+            iterations,
+        });
+    }
+    match same_branch_slice(reference, jacobian, np, r, passive, square) {
+        Ok(()) => Ok(SliceSolution {
+            residual: res,
+            iterations,
+        }),
+        Err((block, at_start, at_solution)) => Err(SolveError::BranchChanged {
+            residual: res,
+            iterations,
+            block,
+            at_start,
+            at_solution,
+        }),
     }
 }
 
