@@ -256,6 +256,16 @@ pub fn determinant<T: Real, const N: usize>(a: &Matrix<T, N, N>) -> T {
 /// overwritten; NaN for a slice of the wrong length).
 #[inline(always)]
 pub fn determinant_slice<T: Real>(a: &mut [T], n: usize) -> T {
+    eliminate_determinant(a, n, false)
+}
+
+/// The elimination of [`determinant_slice`]. With `skip_zero_rows` (for
+/// matrices whose entries are all finite only: else a NaN or ±∞ in a
+/// skipped row would not spread) the rows whose entry in the pivot column
+/// is zero are left alone: the same value bit for bit (such a row changes
+/// only in the sign of its zeros), in fewer operations for a sparse matrix.
+#[inline(always)]
+pub(crate) fn eliminate_determinant<T: Real>(a: &mut [T], n: usize, skip_zero_rows: bool) -> T {
     if a.len() != n * n {
         return T::NAN;
     }
@@ -291,6 +301,9 @@ pub fn determinant_slice<T: Real>(a: &mut [T], n: usize) -> T {
             let Some((lk, tail)) = row.get_mut(k..).and_then(|r| r.split_first_mut()) else {
                 continue;
             };
+            if skip_zero_rows && *lk == T::ZERO {
+                continue;
+            }
             let l = *lk / akk;
             for (v, &akj) in tail.iter_mut().zip(pivot_tail) {
                 *v -= l * akj;

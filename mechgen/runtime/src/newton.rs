@@ -326,20 +326,27 @@ where
         warm_start: &mut warm,
         square: square.as_flattened_mut(),
     };
-    // The slice core at this monomorphisation's sizes: the copies between
-    // slices and arrays are of equal lengths.
+    // The slice core at this monomorphisation's sizes: its buffers have the
+    // lengths of these arrays (the core checks them), so they are viewed as
+    // arrays, not copied.
     let evaluate = |theta: &[T], c: &mut [T], j: &mut [T]| {
-        let mut at = [T::ZERO; NP];
-        copy(&mut at, theta);
-        let (ci, ji) = residual_and_jacobian(&at);
-        copy(c, &ci);
+        let (Ok(at), Ok(ca)) = (
+            <&[T; NP]>::try_from(theta),
+            <&mut [T; R]>::try_from(&mut *c),
+        ) else {
+            // Never (the core checks the lengths); a NaN residual stops it.
+            c.fill(T::NAN);
+            return;
+        };
+        let (ci, ji) = residual_and_jacobian(at);
+        *ca = ci;
         copy(j, ji.as_flattened());
     };
     let newton_step = |j: &[T], c: &[T], delta: &mut [T]| {
-        let (mut jm, mut cv) = (zeros::<T, R, NP>(), [T::ZERO; R]);
-        copy(jm.as_flattened_mut(), j);
-        copy(&mut cv, c);
-        copy(delta, &step(&jm, &cv)?);
+        let (Some(j), Ok(c)) = (as_matrix(j), <&[T; R]>::try_from(c)) else {
+            return Err(Singular::non_finite());
+        };
+        copy(delta, &step(j, c)?);
         Ok(())
     };
     let solved = solve_closure_slice(
@@ -365,5 +372,18 @@ where
 fn copy<T: Copy>(dst: &mut [T], src: &[T]) {
     for (d, &s) in dst.iter_mut().zip(src.iter()) {
         *d = s;
+    }
+}
+
+/// A row-major slice of `R·C` entries as an `R`×`C` matrix, in place
+/// (`None` for another length; a matrix without columns is never needed).
+#[inline(always)]
+fn as_matrix<T, const R: usize, const C: usize>(v: &[T]) -> Option<&Matrix<T, R, C>> {
+    if C == 0 {
+        return None;
+    }
+    match v.as_chunks::<C>() {
+        (rows, []) => rows.try_into().ok(),
+        _ => None,
     }
 }

@@ -771,3 +771,70 @@ fn slice_core_refuses_wrong_lengths() {
         Err(SolveError::NonFinite)
     );
 }
+
+#[test]
+fn block_invariants_are_the_determinants_of_the_gathered_blocks() {
+    // J_cp of two interleaved loops (block 0: rows 0, 2, 4 and columns 1, 3, 4;
+    // block 1: rows 1, 3 and columns 0, 2), block lower triangular after the
+    // permutation: entries outside the blocks (row 1, column 4) do not count.
+    let start: Matrix<f64, 5, 5> = [
+        [0.0, 2.0, 0.0, -1.0, 0.5],
+        [3.0, 0.0, 1.0, 0.0, 7.0],
+        [0.0, 1.0, 0.0, 4.0, -2.0],
+        [-1.0, 0.0, 2.0, 0.0, 0.0],
+        [0.0, 0.5, 0.0, 1.0, 3.0],
+    ];
+    let mut end = start;
+    end[1][0] = -3.0; // block 1's det 7 -> -5: only block 1 changes sign
+    let passive = PassiveJoints {
+        revolute: [false; 5],
+        column_block: [1, 0, 1, 0, 0],
+        row_block: [0, 1, 0, 1, 0],
+    };
+    let det3 = |m: &Matrix<f64, 5, 5>| {
+        let b = [
+            [m[0][1], m[0][3], m[0][4]],
+            [m[2][1], m[2][3], m[2][4]],
+            [m[4][1], m[4][3], m[4][4]],
+        ];
+        mechgen_runtime::determinant(&b)
+    };
+    let det2 = |m: &Matrix<f64, 5, 5>| m[1][0] * m[3][2] - m[1][2] * m[3][0];
+    assert_eq!(det2(&start), 7.0);
+    assert_eq!(det2(&end), -5.0);
+    assert!(det3(&start) > 0.0 && det3(&end) == det3(&start));
+    match mechgen_runtime::same_branch(&start, &end, &passive) {
+        Err((1, a, b)) => {
+            assert!((a - det2(&start)).abs() < 1e-12, "{a}");
+            assert!((b - det2(&end)).abs() < 1e-12, "{b}");
+        }
+        other => panic!("{other:?}"),
+    }
+    let mut flipped = start;
+    flipped[0][1] = -flipped[0][1];
+    flipped[2][1] = -flipped[2][1];
+    flipped[4][1] = -flipped[4][1];
+    match mechgen_runtime::same_branch(&start, &flipped, &passive) {
+        Err((0, a, b)) => {
+            assert_eq!(a, det3(&start));
+            assert_eq!(b, det3(&flipped));
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn non_finite_matrices_fail_the_branch_test() {
+    // A NaN where elimination by sparsity would not look (row 1 has a zero in
+    // the pivot column): the public test still sees it.
+    let good: Matrix<f64, 2, 2> = [[2.0, 0.0], [0.0, 1.0]];
+    let bad: Matrix<f64, 2, 2> = [[2.0, f64::NAN], [0.0, 1.0]];
+    let one = PassiveJoints::<2, 2>::revolute([true; 2]);
+    assert!(mechgen_runtime::same_branch(&good, &good, &one).is_ok());
+    match mechgen_runtime::same_branch(&good, &bad, &one) {
+        Err((0, a, b)) => assert!(a == 2.0 && b.is_nan(), "{a} {b}"),
+        other => panic!("{other:?}"),
+    }
+    let bad_below: Matrix<f64, 2, 2> = [[2.0, 1.0], [0.0, f64::NAN]];
+    assert!(mechgen_runtime::same_branch(&bad_below, &good, &one).is_err());
+}

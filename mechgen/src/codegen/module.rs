@@ -511,7 +511,7 @@ pub(crate) fn count_of(functions: &[Function], name: &str) -> OpCount {
 pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
     let (m, k) = (inputs.mechanism, inputs.kinematics);
     let gen = Gen::new(inputs);
-    let plan = ModulePlan::new(m, k, inputs.trig);
+    let plan = ModulePlan::new(m, k, inputs.trig, inputs.per_leg_schur);
     let mut functions = Vec::new();
     for f in pose_functions(&gen, &plan)
         .into_iter()
@@ -590,65 +590,31 @@ fn module_tokens(
     }
 }
 
+/// The constants and helpers at the top of a module: sizes, joints, home and
+/// limits, task and chains, the partitions' type, and the packing of θ.
 fn constants(m: &Mechanism, k: &Kinematics, home: &[f64]) -> TokenStream {
-    let (active, passive) = (m.active(), m.passive());
+    let items = [
+        size_constants(m, k),
+        joint_constants(m),
+        configuration_constants(m, home),
+        task_constants(m, k),
+        partitions_type(),
+        packing_functions(m),
+    ];
+    quote! { #(#items)* }
+}
+
+/// `SPACE` and the sizes n, n_a, n_p, r, n_t, the twist rows and the chains.
+fn size_constants(m: &Mechanism, k: &Kinematics) -> TokenStream {
     let (n, na, np, r) = (
         lit(m.joints.len()),
-        lit(active.len()),
-        lit(passive.len()),
+        lit(m.active().len()),
+        lit(m.passive().len()),
         lit(k.residual.len()),
     );
     let tw = lit(m.space.twist_dim());
     let nt = lit(m.task.len());
     let nch = lit(k.chains.len());
-    let names = m.joints.iter().map(|j| j.name.as_str());
-    let upper: Vec<Ident> = m
-        .joints
-        .iter()
-        .map(|j| format_ident!("{}", j.name.to_uppercase()))
-        .collect();
-    let indices = (0..m.joints.len()).map(lit);
-    // Straight-line (un)packing of θ: constant indices, no bounds checks left.
-    let assemble: Vec<TokenStream> = (0..m.joints.len())
-        .map(|i| match active.iter().position(|&a| a == i) {
-            Some(k) => {
-                let k = lit(k);
-                quote! { active[#k] }
-            }
-            None => {
-                let k = lit(passive.iter().position(|&p| p == i).unwrap_or(0));
-                quote! { passive[#k] }
-            }
-        })
-        .collect();
-    let unused = |name: &str, empty: bool| format_ident!("{}{name}", if empty { "_" } else { "" });
-    let (active_arg, passive_arg) = (
-        unused("active", active.is_empty()),
-        unused("passive", passive.is_empty()),
-    );
-    let act_idx: Vec<Literal> = active.iter().map(|&i| lit(i)).collect();
-    let pas_idx: Vec<Literal> = passive.iter().map(|&i| lit(i)).collect();
-    let act = active.iter().map(|&i| &upper[i]);
-    let pas = passive.iter().map(|&i| &upper[i]);
-    let home = home.iter().map(|&v| signed(v));
-    let limits = m.joints.iter().map(|j| match j.limits {
-        Some((lo, hi)) => {
-            let (lo, hi) = (signed(lo), signed(hi));
-            quote! { Some((#lo, #hi)) }
-        }
-        None => quote! { None },
-    });
-    let task = m.task.iter().map(|&t| lit(t));
-    let task_names = m.task.iter().map(|&t| m.space.task_names()[t]);
-    let rows = k.constraint_rows.iter();
-    let chain_names = k.chains.iter().map(|c| c.name.as_str());
-    let chain_joints: Vec<Vec<Literal>> = k
-        .chains
-        .iter()
-        .map(|c| c.joints.iter().map(|&j| lit(j)).collect())
-        .collect();
-    let chain_joints = chain_joints.iter().map(|js| quote! { #(#js),* });
-    let ee = lit(k.end_effector);
     let space = match m.space {
         Space::Planar => quote! { ::mechgen_runtime::Space::Planar },
         Space::Spatial => quote! { ::mechgen_runtime::Space::Spatial },
@@ -670,6 +636,25 @@ fn constants(m: &Mechanism, k: &Kinematics, home: &[f64]) -> TokenStream {
         pub const TWIST: usize = #tw;
         /// Chains.
         pub const N_CHAINS: usize = #nch;
+    }
+}
+
+/// The joints' constant names (`joint::NAME`), upper-cased.
+fn joint_idents(m: &Mechanism) -> Vec<Ident> {
+    m.joints
+        .iter()
+        .map(|j| format_ident!("{}", j.name.to_uppercase()))
+        .collect()
+}
+
+/// `JOINT_NAMES`, the index of each joint (`joint::NAME`), `ACTIVE` and `PASSIVE`.
+fn joint_constants(m: &Mechanism) -> TokenStream {
+    let names = m.joints.iter().map(|j| j.name.as_str());
+    let upper = joint_idents(m);
+    let indices = (0..m.joints.len()).map(lit);
+    let act = m.active().into_iter().map(|i| &upper[i]);
+    let pas = m.passive().into_iter().map(|i| &upper[i]);
+    quote! {
         /// Joint names, in the order of θ.
         pub const JOINT_NAMES: [&str; N] = [#(#names),*];
         /// The index of each joint in θ.
@@ -680,6 +665,20 @@ fn constants(m: &Mechanism, k: &Kinematics, home: &[f64]) -> TokenStream {
         pub const ACTIVE: [usize; N_ACTIVE] = [#(joint::#act),*];
         /// Indices of θ_p in θ.
         pub const PASSIVE: [usize; N_PASSIVE] = [#(joint::#pas),*];
+    }
+}
+
+/// `HOME` (assembled) and `LIMITS`.
+fn configuration_constants(m: &Mechanism, home: &[f64]) -> TokenStream {
+    let home = home.iter().map(|&v| signed(v));
+    let limits = m.joints.iter().map(|j| match j.limits {
+        Some((lo, hi)) => {
+            let (lo, hi) = (signed(lo), signed(hi));
+            quote! { Some((#lo, #hi)) }
+        }
+        None => quote! { None },
+    });
+    quote! {
         /// The home configuration, assembled (the passive values polished;
         /// the active ones as written, so a rounded π/2 stays rounded).
         #[allow(clippy::approx_constant)]
@@ -688,6 +687,24 @@ fn constants(m: &Mechanism, k: &Kinematics, home: &[f64]) -> TokenStream {
         /// rounded π stays rounded).
         #[allow(clippy::approx_constant)]
         pub const LIMITS: [Option<(f64, f64)>; N] = [#(#limits),*];
+    }
+}
+
+/// The task rows and names, the chains and their joints, the end effector
+/// and the labels of the constraint rows.
+fn task_constants(m: &Mechanism, k: &Kinematics) -> TokenStream {
+    let task = m.task.iter().map(|&t| lit(t));
+    let task_names = m.task.iter().map(|&t| m.space.task_names()[t]);
+    let rows = k.constraint_rows.iter();
+    let chain_names = k.chains.iter().map(|c| c.name.as_str());
+    let chain_joints: Vec<Vec<Literal>> = k
+        .chains
+        .iter()
+        .map(|c| c.joints.iter().map(|&j| lit(j)).collect())
+        .collect();
+    let chain_joints = chain_joints.iter().map(|js| quote! { #(#js),* });
+    let ee = lit(k.end_effector);
+    quote! {
         /// The controlled twist rows.
         pub const TASK: [usize; N_TASK] = [#(#task),*];
         /// Names of the controlled components.
@@ -700,7 +717,12 @@ fn constants(m: &Mechanism, k: &Kinematics, home: &[f64]) -> TokenStream {
         pub const END_EFFECTOR: usize = #ee;
         /// Labels of the rows of c(θ) and J_c.
         pub const CONSTRAINT_ROWS: [&str; N_CONSTRAINTS] = [#(#rows),*];
+    }
+}
 
+/// The type of the partitions of J_c and J_m.
+fn partitions_type() -> TokenStream {
+    quote! {
         /// The active/passive partitions of J_c and J_m (eq. 5–6).
         #[derive(Clone, Copy, Debug, PartialEq)]
         pub struct Partitions<T> {
@@ -709,7 +731,33 @@ fn constants(m: &Mechanism, k: &Kinematics, home: &[f64]) -> TokenStream {
             pub jma: Matrix<T, TWIST, N_ACTIVE>,
             pub jmp: Matrix<T, TWIST, N_PASSIVE>,
         }
+    }
+}
 
+/// `joints` (θ from θ_a and θ_p), `split` and `home`.
+fn packing_functions(m: &Mechanism) -> TokenStream {
+    let (active, passive) = (m.active(), m.passive());
+    // Straight-line (un)packing of θ: constant indices, no bounds checks left.
+    let assemble: Vec<TokenStream> = (0..m.joints.len())
+        .map(|i| match active.iter().position(|&a| a == i) {
+            Some(k) => {
+                let k = lit(k);
+                quote! { active[#k] }
+            }
+            None => {
+                let k = lit(passive.iter().position(|&p| p == i).unwrap_or(0));
+                quote! { passive[#k] }
+            }
+        })
+        .collect();
+    let unused = |name: &str, empty: bool| format_ident!("{}{name}", if empty { "_" } else { "" });
+    let (active_arg, passive_arg) = (
+        unused("active", active.is_empty()),
+        unused("passive", passive.is_empty()),
+    );
+    let act_idx: Vec<Literal> = active.iter().map(|&i| lit(i)).collect();
+    let pas_idx: Vec<Literal> = passive.iter().map(|&i| lit(i)).collect();
+    quote! {
         /// θ from θ_a and θ_p.
         #[inline]
         pub fn joints<T: Real>(#active_arg: &[T; N_ACTIVE], #passive_arg: &[T; N_PASSIVE]) -> [T; N] {
@@ -733,36 +781,13 @@ fn constants(m: &Mechanism, k: &Kinematics, home: &[f64]) -> TokenStream {
 /// `Model`: this module as a `mechgen_runtime::Mechanism`, so that control
 /// laws and simulators are written once for every mechanism.
 fn model_impl(m: &Mechanism) -> TokenStream {
-    let has_params = !m.runtime_parameters().is_empty();
-    let (def, ty, pass) = if has_params {
-        (
-            quote! {
-                /// This mechanism as a [`::mechgen_runtime::Mechanism`], with its
-                /// runtime parameters.
-                #[derive(Clone, Copy, Debug, PartialEq)]
-                pub struct Model<T> {
-                    pub params: Params<T>,
-                }
-            },
-            quote! { Model<T> },
-            quote! { , &self.params },
-        )
-    } else {
-        (
-            quote! {
-                /// This mechanism as a [`::mechgen_runtime::Mechanism`].
-                #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-                pub struct Model;
-            },
-            quote! { Model },
-            quote! {},
-        )
-    };
+    let (def, ty, pass) = model_type(m);
     let pose = match m.space {
         Space::Planar => quote! { ::mechgen_runtime::Pose2<T> },
         Space::Spatial => quote! { ::mechgen_runtime::Pose3<T> },
     };
     let name = &m.name;
+    let methods = model_methods(&pass);
     quote! {
         #def
 
@@ -776,38 +801,74 @@ fn model_impl(m: &Mechanism) -> TokenStream {
             const TASK: [usize; N_TASK] = TASK;
             const LIMITS: [Option<(f64, f64)>; N] = LIMITS;
 
-            fn joints(&self, active: &[T; N_ACTIVE], passive: &[T; N_PASSIVE]) -> [T; N] {
-                joints(active, passive)
+            #methods
+        }
+    }
+}
+
+/// The definition of `Model` (with the runtime parameters, if any), its
+/// type and the argument that passes them on (`, &self.params`).
+fn model_type(m: &Mechanism) -> (TokenStream, TokenStream, TokenStream) {
+    if m.runtime_parameters().is_empty() {
+        return (
+            quote! {
+                /// This mechanism as a [`::mechgen_runtime::Mechanism`].
+                #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+                pub struct Model;
+            },
+            quote! { Model },
+            quote! {},
+        );
+    }
+    (
+        quote! {
+            /// This mechanism as a [`::mechgen_runtime::Mechanism`], with its
+            /// runtime parameters.
+            #[derive(Clone, Copy, Debug, PartialEq)]
+            pub struct Model<T> {
+                pub params: Params<T>,
             }
-            fn split(&self, q: &[T; N]) -> ([T; N_ACTIVE], [T; N_PASSIVE]) {
-                split(q)
-            }
-            fn home(&self) -> [T; N] {
-                home()
-            }
-            fn task_pose(&self, q: &[T; N]) -> Self::Pose {
-                task_pose(q #pass)
-            }
-            fn constraint_residual(&self, q: &[T; N]) -> [T; N_CONSTRAINTS] {
-                constraint_residual(q #pass)
-            }
-            fn reduced_jacobian(&self, q: &[T; N]) -> Result<Matrix<T, TWIST, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
-                reduced_jacobian(q #pass)
-            }
-            fn consistency(&self, q: &[T; N]) -> Result<Matrix<T, N_CONSTRAINTS, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
-                consistency(q #pass)
-            }
-            fn passive_constraint_jacobian(&self, q: &[T; N]) -> Matrix<T, N_CONSTRAINTS, N_PASSIVE> {
-                residual_and_passive_jacobian(q #pass).1
-            }
-            fn solve_closure(
-                &self,
-                active: &[T; N_ACTIVE],
-                warm_start: &[T; N_PASSIVE],
-                options: &::mechgen_runtime::SolveOptions<T>,
-            ) -> Result<::mechgen_runtime::ClosureSolution<T, N_PASSIVE>, ::mechgen_runtime::SolveError<T>> {
-                solve_closure(active, warm_start, options #pass)
-            }
+        },
+        quote! { Model<T> },
+        quote! { , &self.params },
+    )
+}
+
+/// The methods of `Model`'s `Mechanism` impl: calls of the module's
+/// functions, with `pass` after their arguments.
+fn model_methods(pass: &TokenStream) -> TokenStream {
+    quote! {
+        fn joints(&self, active: &[T; N_ACTIVE], passive: &[T; N_PASSIVE]) -> [T; N] {
+            joints(active, passive)
+        }
+        fn split(&self, q: &[T; N]) -> ([T; N_ACTIVE], [T; N_PASSIVE]) {
+            split(q)
+        }
+        fn home(&self) -> [T; N] {
+            home()
+        }
+        fn task_pose(&self, q: &[T; N]) -> Self::Pose {
+            task_pose(q #pass)
+        }
+        fn constraint_residual(&self, q: &[T; N]) -> [T; N_CONSTRAINTS] {
+            constraint_residual(q #pass)
+        }
+        fn reduced_jacobian(&self, q: &[T; N]) -> Result<Matrix<T, TWIST, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
+            reduced_jacobian(q #pass)
+        }
+        fn consistency(&self, q: &[T; N]) -> Result<Matrix<T, N_CONSTRAINTS, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
+            consistency(q #pass)
+        }
+        fn passive_constraint_jacobian(&self, q: &[T; N]) -> Matrix<T, N_CONSTRAINTS, N_PASSIVE> {
+            residual_and_passive_jacobian(q #pass).1
+        }
+        fn solve_closure(
+            &self,
+            active: &[T; N_ACTIVE],
+            warm_start: &[T; N_PASSIVE],
+            options: &::mechgen_runtime::SolveOptions<T>,
+        ) -> Result<::mechgen_runtime::ClosureSolution<T, N_PASSIVE>, ::mechgen_runtime::SolveError<T>> {
+            solve_closure(active, warm_start, options #pass)
         }
     }
 }

@@ -5,11 +5,13 @@
 //! `reduced.rs`) only read it.
 //!
 //! Other strategies plug in as variants of [`JcpStrategy`] (chosen in
-//! [`JcpStrategy::choose`], emitted in `reduced.rs::solve_tokens`).
+//! [`JcpStrategy::choose`] and, for L-leg platforms, `or_per_leg`; emitted
+//! in `reduced.rs`).
 
 use super::composite;
 use super::elimination::{self, flops, Plan as Elimination, Solve};
 use super::module::flat;
+use super::platform_schur::{self, Chosen};
 use super::Trig;
 use crate::ir::opcount::OpCount;
 use crate::ir::{Graph, Id, Kinematics, NodeMatrix};
@@ -45,6 +47,14 @@ pub enum JcpStrategy {
     DenseLu { rejected: Option<Elimination> },
     /// The runtime's `lstsq` (n_p < r), likewise.
     LeastSquares { rejected: Option<Elimination> },
+    /// An L-leg platform (`analysis::legs`): J̄ by the per-leg Schur
+    /// complement through the platform twist (`platform_schur.rs`), where it
+    /// needs fewer operations than `otherwise`, which still gives X where C
+    /// needs it (n_p < r).
+    PerLeg {
+        legs: Box<Chosen>,
+        otherwise: Box<JcpStrategy>,
+    },
 }
 
 /// How the Newton step of `solve_closure` solves J_cp Δ = −c.
@@ -98,7 +108,7 @@ fn select_columns(m: &NodeMatrix, cols: &[usize]) -> NodeMatrix {
 }
 
 impl ModulePlan {
-    pub fn new(m: &Mechanism, k: &Kinematics, trig: Trig) -> ModulePlan {
+    pub fn new(m: &Mechanism, k: &Kinematics, trig: Trig, per_leg_schur: bool) -> ModulePlan {
         let (active, passive) = (m.active(), m.passive());
         let sizes = Sizes {
             n: m.joints.len(),
@@ -114,6 +124,11 @@ impl ModulePlan {
             jmp: select_columns(&k.manipulator_jacobian, &passive),
         };
         let jcp = JcpStrategy::choose(&k.graph, &partitions, sizes);
+        let jcp = if per_leg_schur {
+            jcp.or_per_leg(m, k, &partitions, sizes)
+        } else {
+            jcp
+        };
         let newton = NewtonStrategy::choose(k, &partitions, sizes);
         ModulePlan {
             sizes,
@@ -194,9 +209,38 @@ impl JcpStrategy {
         }
     }
 
+    /// `self`, or the per-leg Schur complement where `m` is an L-leg
+    /// platform and J̄ needs fewer operations that way
+    /// ([`platform_schur::choose`], against J̄'s count by `self` after the
+    /// partitions and the selects of its pivoting).
+    fn or_per_leg(self, m: &Mechanism, k: &Kinematics, p: &Partitions, s: Sizes) -> JcpStrategy {
+        let (current, note) = self.reduced_count(s, OpCount::default());
+        let selects = match &self {
+            JcpStrategy::Structured(e) => e.selects,
+            _ => 0,
+        };
+        let jcp = [&p.jcp, &p.jca, &p.jma, &p.jmp];
+        match platform_schur::choose(m, k, jcp, current, selects, &note) {
+            Some(legs) => JcpStrategy::PerLeg {
+                legs: Box::new(legs),
+                otherwise: Box::new(self),
+            },
+            None => self,
+        }
+    }
+
+    /// The strategy that solves for X: `otherwise` of the per-leg one.
+    pub fn general(&self) -> &JcpStrategy {
+        match self {
+            JcpStrategy::PerLeg { otherwise, .. } => otherwise,
+            _ => self,
+        }
+    }
+
     /// The operations of the solve alone (with J_mp·X for the structured one).
     pub fn solve_cost(&self, s: Sizes) -> OpCount {
         match self {
+            JcpStrategy::PerLeg { otherwise, .. } => otherwise.solve_cost(s),
             JcpStrategy::NoPassive => OpCount::default(),
             JcpStrategy::Structured(e) => e.structured,
             JcpStrategy::DenseLu { .. } => OpCount::lu_solve(s.np, s.na),
@@ -209,6 +253,7 @@ impl JcpStrategy {
         let Sizes { np, na, r, .. } = s;
         match self {
             JcpStrategy::NoPassive => None,
+            JcpStrategy::PerLeg { otherwise, .. } => otherwise.note(s),
             JcpStrategy::Structured(e) => Some(format!(
                 "solve_jcp, the structured elimination of J_cp {r}×{np} with {na} right-hand sides ({} ops with J_mp·X over its nonzero terms; the dense {} and J_mp·X: {} ops),",
                 flops(e.structured),
@@ -236,6 +281,9 @@ impl JcpStrategy {
 
     /// The count and note of J̄ = J_ma − J_mp X (eq. 8), over `partitions`.
     pub fn reduced_count(&self, s: Sizes, partitions: OpCount) -> (OpCount, Option<String>) {
+        if let JcpStrategy::PerLeg { legs, .. } = self {
+            return (partitions.plus(legs.count), Some(legs.note.clone()));
+        }
         let Some(note) = self.note(s) else {
             return (partitions, None);
         };
@@ -251,6 +299,9 @@ impl JcpStrategy {
 
     /// The count and note of C = J_ca − J_cp X, over `partitions`.
     pub fn consistency_count(&self, s: Sizes, partitions: OpCount) -> (OpCount, Option<String>) {
+        if let JcpStrategy::PerLeg { otherwise, .. } = self {
+            return otherwise.consistency_count(s, partitions);
+        }
         if s.np == s.r && s.np > 0 {
             return (
                 OpCount::default(),

@@ -19,62 +19,39 @@ pub(crate) fn functions(
     let partitions = count_of(before, "partitions");
     let pose_extra = count_of(before, "task_pose_and_partitions").saturating_sub(partitions);
     let (count, note) = plan.jcp.reduced_count(plan.sizes, partitions);
+    // The strategy that solves for X (all but the per-leg J̄).
+    let general = plan.jcp.general();
     let solve = Solve::of(&plan.jcp);
     let (pass, param_arg) = (&gen.param_pass, &gen.param_arg);
     let pose_ty = pose_type(gen.inputs.mechanism.space);
-    let solve_fn = match &plan.jcp {
+    let solve_fn = match general {
         JcpStrategy::Structured(e) => e.function.clone(),
         _ => quote! {},
     };
-    // The per-leg Schur complement of L-leg platforms (platform_schur.rs),
-    // where it needs fewer operations than the strategy of the plan.
-    let per_leg = gen.inputs.per_leg_schur.then(|| {
-        let (inputs, p) = (gen.inputs, &plan.partitions);
-        let selects = match &plan.jcp {
-            JcpStrategy::Structured(e) => e.selects,
-            _ => 0,
-        };
-        super::platform_schur::choose(
-            inputs.mechanism,
-            inputs.kinematics,
-            [&p.jcp, &p.jca, &p.jma, &p.jmp],
-            count.saturating_sub(partitions),
-            selects,
-            &note,
-        )
-    });
     let all = quote! { Partitions { jca, jcp, jma, jmp } };
-    let per_leg = per_leg.flatten();
-    // J̄ as the value of `reduced_jacobian`: the per-leg function's result as is.
-    let reduced_value = match &per_leg {
-        Some(_) => quote! { reduced_jacobian_by_legs(&jcp, &jca, &jma, &jmp) },
-        None => {
-            let jbar = &solve.jbar;
-            quote! { Ok(#jbar) }
-        }
-    };
-    let (used, x, jbar, count, note, solve_fn) = match per_leg {
-        Some(p) => {
-            // C (n_p < r) still needs X from solve_jcp.
+    let (used, x, jbar, reduced_value, solve_fn) = match &plan.jcp {
+        // The per-leg Schur complement of L-leg platforms (platform_schur.rs);
+        // C (n_p < r) still needs X from solve_jcp.
+        JcpStrategy::PerLeg { legs, .. } => {
             let x_fn = if plan.sizes.np < plan.sizes.r {
                 solve_fn
             } else {
                 quote! {}
             };
-            let f = p.function;
+            let f = &legs.function;
             (
                 all,
                 quote! {},
-                p.jbar,
-                partitions.plus(p.count),
-                Some(p.note),
+                legs.jbar.clone(),
+                // J̄ as the value of `reduced_jacobian`: the per-leg function's result as is.
+                quote! { reduced_jacobian_by_legs(&jcp, &jca, &jma, &jmp) },
                 quote! { #x_fn #f },
             )
         }
-        None => {
+        _ => {
             // The partitions J̄ reads: J_ma alone without passive joints; with
             // J_mp structurally zero, J̄ = J_ma, but J_cp is still checked.
-            let (used, x) = match &plan.jcp {
+            let (used, x) = match general {
                 JcpStrategy::NoPassive => (quote! { Partitions { jma, .. } }, solve.x.clone()),
                 JcpStrategy::Structured(e) if !e.jbar_reads_x => (
                     quote! { Partitions { jca, jcp, jma, .. } },
@@ -82,7 +59,8 @@ pub(crate) fn functions(
                 ),
                 _ => (all, solve.x.clone()),
             };
-            (used, x, solve.jbar.clone(), count, note, solve_fn)
+            let jbar = &solve.jbar;
+            (used, x, jbar.clone(), quote! { Ok(#jbar) }, solve_fn)
         }
     };
     let mut functions = vec![
@@ -169,6 +147,8 @@ impl Solve {
             JcpStrategy::LeastSquares { .. } => {
                 dense(quote! { let x = ::mechgen_runtime::lstsq(&jcp, &jca)?; })
             }
+            // X (for C) as the general strategy solves it.
+            JcpStrategy::PerLeg { otherwise, .. } => Solve::of(otherwise),
         }
     }
 }
@@ -205,7 +185,7 @@ fn consistency(
     let (count, note) = plan.jcp.consistency_count(plan.sizes, partitions);
     let (pass, param_arg) = (&gen.param_pass, &gen.param_arg);
     let Solve { x, c, .. } = solve;
-    let used = match &plan.jcp {
+    let used = match plan.jcp.general() {
         JcpStrategy::NoPassive => quote! { Partitions { jca, .. } },
         _ => quote! { Partitions { jca, jcp, .. } },
     };

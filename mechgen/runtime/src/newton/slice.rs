@@ -5,7 +5,7 @@
 //! slices of explicit sizes; no allocation, no panic.
 
 use super::{SolveError, MAX_BACKTRACKS};
-use crate::lu::{determinant_slice, slice_max_abs, Singular};
+use crate::lu::{eliminate_determinant, slice_max_abs, Singular};
 use crate::matrix::slice_norm;
 use crate::Real;
 
@@ -168,12 +168,22 @@ where
 
     // A function, not a closure: inlined at both uses, with `np` and `r`
     // constant in the const-generic solve.
+    // A given reference is tested even without a step; every J_cp the
+    // solve keeps is finite, the given one is checked here.
     let check = given.is_some();
+    let finite = given.is_none_or(|j| slice_max_abs(j).is_finite());
     let sizes = (np, r);
     for iteration in 0..options.max_iterations {
         if res <= tol {
             return solved(
-                reference, jacobian, sizes, passive, square, check, res, iteration,
+                reference,
+                jacobian,
+                sizes,
+                passive,
+                square,
+                (check, finite),
+                res,
+                iteration,
             );
         }
         match step(jacobian, residual, delta) {
@@ -235,7 +245,7 @@ where
             sizes,
             passive,
             square,
-            check,
+            (check, finite),
             res,
             options.max_iterations,
         )
@@ -249,7 +259,8 @@ where
 
 /// The result of a solve that reached the tolerance after `iterations`
 /// steps: a success on the reference's mode, else [`SolveError::BranchChanged`].
-/// The test is skipped when no step was taken unless `check` (a given reference).
+/// The test is skipped when no step was taken unless `check` (a given
+/// reference); `finite`: the reference's entries are all finite.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn solved<T: Real>(
@@ -258,7 +269,7 @@ fn solved<T: Real>(
     (np, r): (usize, usize),
     passive: PassiveSlices<'_>,
     square: &mut [T],
-    check: bool,
+    (check, finite): (bool, bool),
     res: T,
     iterations: u32,
 ) -> Result<SliceSolution<T>, SolveError<T>> {
@@ -268,7 +279,7 @@ fn solved<T: Real>(
             iterations,
         });
     }
-    match same_branch_slice(reference, jacobian, np, r, passive, square) {
+    match branch_invariant(reference, jacobian, (np, r), passive, square, finite) {
         Ok(()) => Ok(SliceSolution {
             residual: res,
             iterations,
@@ -310,9 +321,8 @@ fn clamp<T: Real>(delta: &mut [T], max_step: T) {
 /// [`same_branch`](super::same_branch) at run-time sizes: `start` and `end`
 /// are `r×np` row-major, `square` (`np·np`) is scratch. Buffers of the wrong
 /// length fail the test (with NaN values). Inlined, so that the
-/// const-generic [`same_branch`](super::same_branch) and
-/// [`solve_closure`](super::solve_closure) take determinants at sizes known
-/// at compile time.
+/// const-generic [`same_branch`](super::same_branch) takes determinants at
+/// sizes known at compile time.
 #[inline(always)]
 pub fn same_branch_slice<T: Real>(
     start: &[T],
@@ -322,6 +332,22 @@ pub fn same_branch_slice<T: Real>(
     passive: PassiveSlices<'_>,
     square: &mut [T],
 ) -> Result<(), (usize, T, T)> {
+    let finite = slice_max_abs(start).is_finite() && slice_max_abs(end).is_finite();
+    branch_invariant(start, end, (np, r), passive, square, finite)
+}
+
+/// [`same_branch_slice`], told whether every entry of `start` and `end` is
+/// finite (the solve has checked every J_cp it keeps): then the
+/// determinants skip the rows with a zero in the pivot column.
+#[inline(always)]
+fn branch_invariant<T: Real>(
+    start: &[T],
+    end: &[T],
+    (np, r): (usize, usize),
+    passive: PassiveSlices<'_>,
+    square: &mut [T],
+    finite: bool,
+) -> Result<(), (usize, T, T)> {
     let differ = |a: T, b: T| !((a > T::ZERO && b > T::ZERO) || (a < T::ZERO && b < T::ZERO));
     if start.len() != r * np || end.len() != r * np || square.len() != np * np {
         return Err((0, T::NAN, T::NAN));
@@ -330,18 +356,19 @@ pub fn same_branch_slice<T: Real>(
         return Ok(());
     }
     if np < r {
+        // The Gram matrices are dense (and may overflow): no rows to skip.
         gram(square, start, start, np);
-        let a = determinant_slice(square, np);
+        let a = eliminate_determinant(square, np, false);
         gram(square, start, end, np);
-        let b = determinant_slice(square, np);
+        let b = eliminate_determinant(square, np, false);
         return if differ(a, b) { Err((0, a, b)) } else { Ok(()) };
     }
     for block in 0..np {
         if !passive.column_block.contains(&block) {
             continue;
         }
-        let a = block_determinant(square, start, np, passive, block);
-        let b = block_determinant(square, end, np, passive, block);
+        let a = block_determinant(square, start, np, passive, block, finite);
+        let b = block_determinant(square, end, np, passive, block, finite);
         if differ(a, b) {
             return Err((block, a, b));
         }
@@ -350,9 +377,11 @@ pub fn same_branch_slice<T: Real>(
 }
 
 /// det of the diagonal block `block` of a square J_cp `j` (`np×np`): its
-/// rows and columns gathered in order into the top-left corner of an
-/// identity in `square`. A block with more rows than columns (an
-/// inconsistent `passive`) gathers only as many.
+/// `k` columns and (up to `k`) rows gathered in order into a `k×k` matrix at
+/// the start of `square`, rows it lacks (an inconsistent `passive`) left as
+/// identity rows. The same value as the block in the corner of an `np×np`
+/// identity, at `k³/3` instead of `np³/3` multiply–adds; a J_cp of one
+/// block is copied whole.
 #[inline(always)]
 fn block_determinant<T: Real>(
     square: &mut [T],
@@ -360,13 +389,26 @@ fn block_determinant<T: Real>(
     np: usize,
     passive: PassiveSlices<'_>,
     block: usize,
+    finite: bool,
 ) -> T {
-    for (row, i) in square.chunks_exact_mut(np.max(1)).zip(0..np) {
-        for (v, k) in row.iter_mut().zip(0..np) {
-            *v = if i == k { T::ONE } else { T::ZERO };
+    let k = passive
+        .column_block
+        .iter()
+        .fold(0usize, |k, &cb| k.wrapping_add(usize::from(cb == block)));
+    if k == np && passive.row_block.iter().all(|&rb| rb == block) {
+        // J_cp is this one block: its own determinant, at the solve's size.
+        copy(square, j);
+        return eliminate_determinant(square, np, finite);
+    }
+    let Some(b) = square.get_mut(..k.wrapping_mul(k)) else {
+        return T::NAN;
+    };
+    for (row, i) in b.chunks_exact_mut(k.max(1)).zip(0..k) {
+        for (v, c) in row.iter_mut().zip(0..k) {
+            *v = if i == c { T::ONE } else { T::ZERO };
         }
     }
-    let mut dst_rows = square.chunks_exact_mut(np.max(1));
+    let mut dst_rows = b.chunks_exact_mut(k.max(1));
     for (src, &rb) in j.chunks_exact(np.max(1)).zip(passive.row_block.iter()) {
         if rb != block {
             continue;
@@ -383,7 +425,7 @@ fn block_determinant<T: Real>(
             }
         }
     }
-    determinant_slice(square, np)
+    eliminate_determinant(b, k, finite)
 }
 
 /// `g ← aᵀ b` for row-major `r×np` matrices `a`, `b` (`g` is `np×np`).
