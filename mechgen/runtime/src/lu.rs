@@ -236,7 +236,11 @@ fn swap_rows<T: Real>(a: &mut [T], cols: usize, i: usize, j: usize) {
             top.get_mut(i * cols..(i + 1) * cols),
             bottom.get_mut(..cols),
         ) {
-            ri.swap_with_slice(rj);
+            // Entry by entry: `swap_with_slice` asserts equal lengths, which
+            // the optimiser cannot always prove at run-time sizes.
+            for (a, b) in ri.iter_mut().zip(rj.iter_mut()) {
+                core::mem::swap(a, b);
+            }
         }
     }
 }
