@@ -166,25 +166,15 @@ where
         };
     }
 
-    // A function, not a closure: inlined at both uses, with `np` and `r`
-    // constant in the const-generic solve.
     // A given reference is tested even without a step; every J_cp the
     // solve keeps is finite, the given one is checked here.
     let check = given.is_some();
     let finite = given.is_none_or(|j| slice_max_abs(j).is_finite());
-    let sizes = (np, r);
+    let mut iterations = options.max_iterations;
     for iteration in 0..options.max_iterations {
         if res <= tol {
-            return solved(
-                reference,
-                jacobian,
-                sizes,
-                passive,
-                square,
-                (check, finite),
-                res,
-                iteration,
-            );
+            iterations = iteration;
+            break;
         }
         match step(jacobian, residual, delta) {
             Ok(()) => clamp(delta, options.max_step),
@@ -239,20 +229,23 @@ where
         }
     }
     if res <= tol {
+        // A function, not a closure: inlined, with `np` and `r` constant in
+        // the const-generic solve.
         solved(
             reference,
             jacobian,
-            sizes,
+            (np, r),
             passive,
             square,
             (check, finite),
             res,
-            options.max_iterations,
+            iterations,
         )
     } else {
+        // Also a NaN tolerance, which is never met.
         Err(SolveError::NoConvergence {
             residual: res,
-            iterations: options.max_iterations,
+            iterations,
         })
     }
 }
