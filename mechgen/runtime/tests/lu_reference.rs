@@ -164,3 +164,46 @@ fn singular_and_non_finite_cases_match_the_reference() {
         );
     }
 }
+
+#[test]
+fn largest_entry_and_non_finite_detection_at_every_length() {
+    // max|a| sets the tolerance and a non-finite entry must be seen wherever
+    // it is (the scan runs four maxima and a tail): lengths 1..=11, the
+    // largest entry and a NaN or ∞ at every position.
+    for n in 1..=11usize {
+        for at in 0..n {
+            let mut a = vec![0.5f64; n * n];
+            for (i, v) in a.iter_mut().enumerate() {
+                *v = if i % (n + 1) == 0 { 2.0 } else { 0.25 };
+            }
+            let mut b = vec![1.0f64; n];
+            let k = at * n + (at + 1) % n;
+            if k % (n + 1) != 0 {
+                a[k] = -1.5;
+            }
+            let mut x = b.clone();
+            assert!(
+                lu_solve_slice(&mut a.clone(), &mut x, n, 1).is_ok(),
+                "n {n}"
+            );
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                let mut ab = a.clone();
+                ab[k] = bad;
+                let mut x = b.clone();
+                assert_eq!(
+                    lu_solve_slice(&mut ab, &mut x, n, 1),
+                    Err(Singular::non_finite()),
+                    "n {n}, entry {k} = {bad}"
+                );
+                b[at] = bad;
+                let mut x = b.clone();
+                assert_eq!(
+                    lu_solve_slice(&mut a.clone(), &mut x, n, 1),
+                    Err(Singular::non_finite()),
+                    "n {n}, b[{at}] = {bad}"
+                );
+                b[at] = 1.0;
+            }
+        }
+    }
+}
