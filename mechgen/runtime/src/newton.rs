@@ -31,8 +31,15 @@
 //!   det J_cp test when `n_p = r`. A converged solve that fails it returns
 //!   [`SolveError::BranchChanged`], never a silent success.
 
-use crate::lu::{determinant, lu_solve, Singular};
-use crate::matrix::{all_finite, norm, vec_max_abs, zeros, Matrix};
+mod slice;
+
+use slice::{branch_invariant, solve_closure_slice_by};
+pub use slice::{
+    same_branch_slice, solve_closure_slice, NewtonWork, PassiveSlices, Reference, SliceSolution,
+};
+
+use crate::lu::{lu_solve_slice, Singular};
+use crate::matrix::{zeros, Matrix};
 use crate::qr::lstsq;
 use crate::Real;
 
@@ -87,6 +94,15 @@ pub struct PassiveJoints<const NP: usize, const R: usize> {
 }
 
 impl<const NP: usize, const R: usize> PassiveJoints<NP, R> {
+    /// The same description at run-time sizes, for [`solve_closure_slice`].
+    pub fn slices(&self) -> PassiveSlices<'_> {
+        PassiveSlices {
+            revolute: &self.revolute,
+            column_block: &self.column_block,
+            row_block: &self.row_block,
+        }
+    }
+
     /// J_cp taken as one block, with the given revolute mask.
     pub const fn revolute(revolute: [bool; NP]) -> Self {
         PassiveJoints {
@@ -196,29 +212,25 @@ fn newton_step<T: Real, const NP: usize, const R: usize>(
     j: &Matrix<T, R, NP>,
     c: &[T; R],
 ) -> Result<[T; NP], Singular<T>> {
-    let mut rhs = [[T::ZERO; 1]; R];
-    for (r, &ci) in rhs.iter_mut().zip(c.iter()) {
-        r[0] = -ci;
-    }
-    let x: Matrix<T, NP, 1> = if NP == R {
-        // Square: the same matrix as NP×NP (the copies are exact when NP == R).
+    let mut delta = [T::ZERO; NP];
+    if NP == R {
+        // Square: J and −c copied once into the factorisation's buffers
+        // (of equal lengths, NP == R).
         let mut a = zeros::<T, NP, NP>();
-        for (dst, src) in a.iter_mut().zip(j.iter()) {
-            *dst = *src;
+        for (dst, &src) in a.as_flattened_mut().iter_mut().zip(j.as_flattened()) {
+            *dst = src;
         }
-        let mut b = [[T::ZERO; 1]; NP];
-        for (dst, src) in b.iter_mut().zip(rhs.iter()) {
-            *dst = *src;
+        for (dst, &ci) in delta.iter_mut().zip(c.iter()) {
+            *dst = -ci;
         }
-        lu_solve(&a, &b)?
+        lu_solve_slice(a.as_flattened_mut(), &mut delta, NP, 1)?;
     } else {
-        lstsq(j, &rhs)?
-    };
-    let mut out = [T::ZERO; NP];
-    for (o, xi) in out.iter_mut().zip(x.iter()) {
-        *o = xi[0];
+        let x = lstsq(j, &c.map(|ci| [-ci]))?;
+        for (o, xi) in delta.iter_mut().zip(x.iter()) {
+            *o = xi[0];
+        }
     }
-    Ok(out)
+    Ok(delta)
 }
 
 /// Solves the loop closure `c(θ_p) = 0` (`R` residuals, `NP ≤ R` passive joints,
@@ -267,100 +279,15 @@ pub fn same_branch<T: Real, const NP: usize, const R: usize>(
     end: &Matrix<T, R, NP>,
     passive: &PassiveJoints<NP, R>,
 ) -> Result<(), (usize, T, T)> {
-    let differ = |a: T, b: T| !((a > T::ZERO && b > T::ZERO) || (a < T::ZERO && b < T::ZERO));
-    if NP < R {
-        let (a, b) = (gram_determinant(start, start), gram_determinant(start, end));
-        return if differ(a, b) { Err((0, a, b)) } else { Ok(()) };
-    }
-    for block in 0..NP {
-        if !passive.column_block.contains(&block) {
-            continue;
-        }
-        let a = block_determinant(start, passive, block);
-        let b = block_determinant(end, passive, block);
-        if differ(a, b) {
-            return Err((block, a, b));
-        }
-    }
-    Ok(())
-}
-
-/// det of the diagonal block `block` of a square J_cp: its rows and columns
-/// gathered in order into the top-left corner of an identity. A block with
-/// more rows than columns (an inconsistent `passive`) gathers only as many.
-fn block_determinant<T: Real, const NP: usize, const R: usize>(
-    j: &Matrix<T, R, NP>,
-    passive: &PassiveJoints<NP, R>,
-    block: usize,
-) -> T {
-    let mut a = zeros::<T, NP, NP>();
-    for (k, row) in a.iter_mut().enumerate() {
-        row[k] = T::ONE;
-    }
-    let mut dst_row = 0;
-    for (src, &rb) in j.iter().zip(passive.row_block.iter()) {
-        if rb != block {
-            continue;
-        }
-        let Some(dst) = a.get_mut(dst_row) else {
-            break;
-        };
-        let mut dst_col = 0;
-        for (&v, &cb) in src.iter().zip(passive.column_block.iter()) {
-            if cb == block {
-                if let Some(d) = dst.get_mut(dst_col) {
-                    *d = v;
-                }
-                dst_col += 1;
-            }
-        }
-        dst_row += 1;
-    }
-    determinant(&a)
-}
-
-/// det(aᵀ b) for `R`×`NP` matrices.
-fn gram_determinant<T: Real, const NP: usize, const R: usize>(
-    a: &Matrix<T, R, NP>,
-    b: &Matrix<T, R, NP>,
-) -> T {
-    let mut g = zeros::<T, NP, NP>();
-    for (ra, rb) in a.iter().zip(b.iter()) {
-        for (gi, &ai) in g.iter_mut().zip(ra.iter()) {
-            for (gij, &bj) in gi.iter_mut().zip(rb.iter()) {
-                *gij += ai * bj;
-            }
-        }
-    }
-    determinant(&g)
-}
-
-/// `theta` with its revolute entries wrapped to within π of `reference`.
-fn wrapped<T: Real, const NP: usize>(
-    mut theta: [T; NP],
-    reference: &[T; NP],
-    revolute: &[bool; NP],
-) -> [T; NP] {
-    for ((t, &w), &rev) in theta.iter_mut().zip(reference.iter()).zip(revolute.iter()) {
-        let d = *t - w;
-        if rev && d.abs() > T::PI {
-            let (s, c) = d.sin_cos();
-            *t = w + s.atan2(c);
-        }
-    }
-    theta
-}
-
-/// `delta` scaled so that no entry exceeds `max_step` in magnitude.
-fn clamped<T: Real, const NP: usize>(mut delta: [T; NP], max_step: T) -> [T; NP] {
-    let largest = vec_max_abs(&delta);
-    if largest > max_step {
-        let scale = max_step / largest;
-        for d in delta.iter_mut() {
-            *d *= scale;
-        }
-    }
-    delta
+    let mut square = zeros::<T, NP, NP>();
+    same_branch_slice(
+        start.as_flattened(),
+        end.as_flattened(),
+        NP,
+        R,
+        passive.slices(),
+        square.as_flattened_mut(),
+    )
 }
 
 /// [`solve_closure`] with the Newton step `Δ` (`J_cp Δ = −c`, least squares
@@ -378,10 +305,13 @@ where
     F: FnMut(&[T; NP]) -> ([T; R], Matrix<T, R, NP>),
     S: FnMut(&Matrix<T, R, NP>, &[T; R]) -> Result<[T; NP], Singular<T>>,
 {
-    solve_closure_with_invariant(
+    let blocks = passive.slices();
+    solve_closure_fixed(
         residual_and_jacobian,
         step,
-        |start: &Matrix<T, R, NP>, end: &Matrix<T, R, NP>| same_branch(start, end, passive),
+        |start: &[T], end: &[T], square: &mut [T], finite: bool| {
+            branch_invariant(start, end, (NP, R), blocks, square, finite)
+        },
         warm_start,
         passive,
         options,
@@ -394,8 +324,8 @@ where
 /// when the mode changed): the generator passes the sign of det J_cp by the
 /// legs of a platform, which needs no dense determinant.
 pub fn solve_closure_with_invariant<T: Real, const NP: usize, const R: usize, F, S, B>(
-    mut residual_and_jacobian: F,
-    mut step: S,
+    residual_and_jacobian: F,
+    step: S,
     branch: B,
     warm_start: &[T; NP],
     passive: &PassiveJoints<NP, R>,
@@ -406,117 +336,117 @@ where
     S: FnMut(&Matrix<T, R, NP>, &[T; R]) -> Result<[T; NP], Singular<T>>,
     B: Fn(&Matrix<T, R, NP>, &Matrix<T, R, NP>) -> Result<(), (usize, T, T)>,
 {
+    solve_closure_fixed(
+        residual_and_jacobian,
+        step,
+        |start: &[T], end: &[T], _: &mut [T], _: bool| match (as_matrix(start), as_matrix(end)) {
+            (Some(start), Some(end)) => branch(start, end),
+            _ => Err((0, T::NAN, T::NAN)),
+        },
+        warm_start,
+        passive,
+        options,
+    )
+}
+
+/// The slice core at compile-time sizes, with the branch invariant
+/// `branch(reference, J_cp, square scratch, all finite)`: the body of
+/// [`solve_closure_with`] and [`solve_closure_with_invariant`].
+#[inline(always)]
+fn solve_closure_fixed<T: Real, const NP: usize, const R: usize, F, S, B>(
+    mut residual_and_jacobian: F,
+    mut step: S,
+    branch: B,
+    warm_start: &[T; NP],
+    passive: &PassiveJoints<NP, R>,
+    options: &SolveOptions<T>,
+) -> Result<ClosureSolution<T, NP>, SolveError<T>>
+where
+    F: FnMut(&[T; NP]) -> ([T; R], Matrix<T, R, NP>),
+    S: FnMut(&Matrix<T, R, NP>, &[T; R]) -> Result<[T; NP], Singular<T>>,
+    B: FnMut(&[T], &[T], &mut [T], bool) -> Result<(), (usize, T, T)>,
+{
     const {
         assert!(
             NP <= R,
             "solve_closure needs NP <= R (no more passive joints than residuals)"
         )
     }
-    if !vec_max_abs(warm_start).is_finite() {
-        return Err(SolveError::NonFinite);
-    }
-    let tol = options.tolerance;
     let mut theta = *warm_start;
-    let (mut c, mut jac) = residual_and_jacobian(&theta);
-    let mut res = norm(&c);
-    if !res.is_finite() || !all_finite(&jac) {
-        return Err(SolveError::NonFinite);
-    }
-    let start_jac = jac;
-    if NP == 0 {
-        return if res <= tol {
-            Ok(ClosureSolution {
-                passive: theta,
-                residual: res,
-                iterations: 0,
-            })
-        } else {
-            Err(SolveError::NoConvergence {
-                residual: res,
-                iterations: 0,
-            })
-        };
-    }
-
-    let solved = |theta: [T; NP], jac: &Matrix<T, R, NP>, res: T, iterations: u32| {
-        if iterations == 0 {
-            return Ok(ClosureSolution {
-                passive: theta,
-                residual: res,
-                iterations,
-            });
-        }
-        match branch(&start_jac, jac) {
-            Ok(()) => Ok(ClosureSolution {
-                passive: theta,
-                residual: res,
-                iterations,
-            }),
-            Err((block, at_start, at_solution)) => Err(SolveError::BranchChanged {
-                residual: res,
-                iterations,
-                block,
-                at_start,
-                at_solution,
-            }),
-        }
+    let (mut c, mut jac, mut reference) = ([T::ZERO; R], zeros::<T, R, NP>(), zeros::<T, R, NP>());
+    let (mut trial, mut trial_c, mut trial_jac) =
+        ([T::ZERO; NP], [T::ZERO; R], zeros::<T, R, NP>());
+    let (mut delta, mut warm, mut square) = ([T::ZERO; NP], [T::ZERO; NP], zeros::<T, NP, NP>());
+    let work = NewtonWork {
+        residual: &mut c,
+        jacobian: jac.as_flattened_mut(),
+        reference: reference.as_flattened_mut(),
+        trial: &mut trial,
+        trial_residual: &mut trial_c,
+        trial_jacobian: trial_jac.as_flattened_mut(),
+        step: &mut delta,
+        warm_start: &mut warm,
+        square: square.as_flattened_mut(),
     };
-    for iteration in 0..options.max_iterations {
-        if res <= tol {
-            return solved(theta, &jac, res, iteration);
-        }
-        let delta = match step(&jac, &c) {
-            Ok(s) => clamped(s, options.max_step),
-            Err(e) if e.is_non_finite() => return Err(SolveError::NonFinite),
-            Err(e) => {
-                return Err(SolveError::Singular {
-                    iteration,
-                    pivot: e.pivot,
-                    magnitude: e.magnitude,
-                })
-            }
+    // The slice core at this monomorphisation's sizes: its buffers have the
+    // lengths of these arrays (the core checks them), so they are viewed as
+    // arrays, not copied.
+    let evaluate = |theta: &[T], c: &mut [T], j: &mut [T]| {
+        let (Ok(at), Ok(ca)) = (
+            <&[T; NP]>::try_from(theta),
+            <&mut [T; R]>::try_from(&mut *c),
+        ) else {
+            // Never (the core checks the lengths); a NaN residual stops it.
+            c.fill(T::NAN);
+            return;
         };
-        let mut lambda = T::ONE;
-        let mut accepted = false;
-        let mut any_finite = false;
-        for _ in 0..=MAX_BACKTRACKS {
-            let mut trial = theta;
-            for (t, &s) in trial.iter_mut().zip(delta.iter()) {
-                *t += lambda * s;
-            }
-            let trial = wrapped(trial, warm_start, &passive.revolute);
-            let (ct, jt) = residual_and_jacobian(&trial);
-            let rt = norm(&ct);
-            if rt.is_finite() && all_finite(&jt) && vec_max_abs(&trial).is_finite() {
-                any_finite = true;
-                if rt < res {
-                    theta = trial;
-                    c = ct;
-                    jac = jt;
-                    res = rt;
-                    accepted = true;
-                    break;
-                }
-            }
-            lambda /= T::TWO;
-        }
-        if !accepted {
-            return Err(if !any_finite {
-                SolveError::NonFinite
-            } else {
-                SolveError::NoConvergence {
-                    residual: res,
-                    iterations: iteration,
-                }
-            });
-        }
+        let (ci, ji) = residual_and_jacobian(at);
+        *ca = ci;
+        copy(j, ji.as_flattened());
+    };
+    let newton_step = |j: &[T], c: &[T], delta: &mut [T]| {
+        let (Some(j), Ok(c)) = (as_matrix(j), <&[T; R]>::try_from(c)) else {
+            return Err(Singular::non_finite());
+        };
+        copy(delta, &step(j, c)?);
+        Ok(())
+    };
+    let solved = solve_closure_slice_by(
+        evaluate,
+        newton_step,
+        branch,
+        &mut theta,
+        NP,
+        R,
+        passive.slices(),
+        Reference::WarmStart,
+        options,
+        work,
+    )?;
+    Ok(ClosureSolution {
+        passive: theta,
+        residual: solved.residual,
+        iterations: solved.iterations,
+    })
+}
+
+/// `dst ← src`, entry by entry.
+#[inline(always)]
+fn copy<T: Copy>(dst: &mut [T], src: &[T]) {
+    for (d, &s) in dst.iter_mut().zip(src.iter()) {
+        *d = s;
     }
-    if res <= tol {
-        solved(theta, &jac, res, options.max_iterations)
-    } else {
-        Err(SolveError::NoConvergence {
-            residual: res,
-            iterations: options.max_iterations,
-        })
+}
+
+/// A row-major slice of `R·C` entries as an `R`×`C` matrix, in place
+/// (`None` for another length; a matrix without columns is never needed).
+#[inline(always)]
+fn as_matrix<T, const R: usize, const C: usize>(v: &[T]) -> Option<&Matrix<T, R, C>> {
+    if C == 0 {
+        return None;
+    }
+    match v.as_chunks::<C>() {
+        (rows, []) => rows.try_into().ok(),
+        _ => None,
     }
 }
