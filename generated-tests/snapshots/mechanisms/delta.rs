@@ -6835,6 +6835,15 @@ pub mod delta {
         ) -> Result<Matrix<T, TWIST, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
             reduced_jacobian(q)
         }
+        fn task_pose_and_reduced_jacobian(
+            &self,
+            q: &[T; N],
+        ) -> Result<
+            (Self::Pose, Matrix<T, TWIST, N_ACTIVE>),
+            ::mechgen_runtime::Singular<T>,
+        > {
+            task_pose_and_reduced_jacobian(q)
+        }
         fn consistency(
             &self,
             q: &[T; N],

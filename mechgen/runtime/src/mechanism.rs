@@ -125,6 +125,15 @@ pub trait Mechanism<
     fn constraint_residual(&self, q: &[T; N]) -> [T; R];
     /// J̄ (eq. 8, or the general case).
     fn reduced_jacobian(&self, q: &[T; N]) -> Result<Matrix<T, TW, NA>, Singular<T>>;
+    /// The task pose and J̄ together (eq. 1 and 8), sharing their terms: what
+    /// a control step needs. The default calls the two functions.
+    #[allow(clippy::type_complexity)]
+    fn task_pose_and_reduced_jacobian(
+        &self,
+        q: &[T; N],
+    ) -> Result<(Self::Pose, Matrix<T, TW, NA>), Singular<T>> {
+        Ok((self.task_pose(q), self.reduced_jacobian(q)?))
+    }
     /// C = (I − J_cp J_cp⁺) J_ca (zero when n_p = r).
     fn consistency(&self, q: &[T; N]) -> Result<Matrix<T, R, NA>, Singular<T>>;
     /// J_cp (for the actuator-singularity margin).

@@ -108,7 +108,7 @@ pub trait Real:
 
 macro_rules! impl_real {
     ($t:ty, $tol:expr, $batch:path, $sin:ident, $cos:ident, $sincos:ident, $tan:ident, $sqrt:ident,
-     $atan2:ident, $asin:ident, $acos:ident, $fabs:ident, $fmax:ident, $fmin:ident,
+     $atan2:ident, $asin:ident, $acos:ident, $fabs:ident,
      $hypot:ident, $copysign:ident) => {
         impl Real for $t {
             const ZERO: Self = 0.0;
@@ -178,11 +178,12 @@ macro_rules! impl_real {
             }
             #[inline]
             fn max(self, other: Self) -> Self {
-                libm::$fmax(self, other)
+                // core's max is C's fmax, inlined (libm's is a call).
+                <$t>::max(self, other)
             }
             #[inline]
             fn min(self, other: Self) -> Self {
-                libm::$fmin(self, other)
+                <$t>::min(self, other)
             }
             #[inline]
             fn hypot(self, other: Self) -> Self {
@@ -264,8 +265,6 @@ impl_real!(
     asin,
     acos,
     fabs,
-    fmax,
-    fmin,
     hypot,
     copysign
 );
@@ -282,8 +281,6 @@ impl_real!(
     asinf,
     acosf,
     fabsf,
-    fmaxf,
-    fminf,
     hypotf,
     copysignf
 );

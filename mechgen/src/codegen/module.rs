@@ -794,6 +794,9 @@ fn model_impl(m: &Mechanism) -> TokenStream {
             fn reduced_jacobian(&self, q: &[T; N]) -> Result<Matrix<T, TWIST, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
                 reduced_jacobian(q #pass)
             }
+            fn task_pose_and_reduced_jacobian(&self, q: &[T; N]) -> Result<(Self::Pose, Matrix<T, TWIST, N_ACTIVE>), ::mechgen_runtime::Singular<T>> {
+                task_pose_and_reduced_jacobian(q #pass)
+            }
             fn consistency(&self, q: &[T; N]) -> Result<Matrix<T, N_CONSTRAINTS, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
                 consistency(q #pass)
             }

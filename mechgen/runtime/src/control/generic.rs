@@ -2,7 +2,8 @@
 //! a thin wrapper that takes the numbers from a [`Mechanism`] and calls the
 //! slice core [`constrained_step`] with stack storage.
 
-use super::law::{constrained_step_warm, limit_scale, DlsParams, Status, Work, VECTORS};
+use super::fixed::direct_step as direct_fixed;
+use super::law::{constrained_step_warm, limit_scale, saturate, DlsParams, Status, Work, VECTORS};
 use super::objective::{obstacle_distance, ubar as ubar_eq61, UbarTerms, UbarWork};
 use super::sigma::SigmaWarm;
 use crate::mechanism::{Mechanism, Posture};
@@ -164,7 +165,7 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
         const TW: usize,
     >(
         &self,
-        warm: Option<&mut SigmaWarm<T, NT>>,
+        mut warm: Option<&mut SigmaWarm<T, NT>>,
         m: &M,
         q: &[T; N],
         desired: &M::Pose,
@@ -175,7 +176,7 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
         M: Mechanism<T, N, NA, NP, R, TW, NT>,
         M::Pose: Origin<T>,
     {
-        let pose = m.task_pose(q);
+        let (pose, jbar) = m.task_pose_and_reduced_jacobian(q)?;
         let e_full = pose.error_to(desired);
         let mut error = [T::ZERO; NT];
         let mut rhs = [T::ZERO; NT];
@@ -184,7 +185,6 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
             error[i] = if row < TW { e_full[row] } else { T::ZERO };
             rhs[i] = feedforward[i] + self.gains[i] * error[i];
         }
-        let jbar = m.reduced_jacobian(q)?;
         // C is structurally zero when n_p = r: not evaluated, not passed.
         let c_rank = R.saturating_sub(NP);
         let c = if c_rank > 0 {
@@ -204,13 +204,6 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
             }
         }
         let (qa, qp) = m.split(q);
-
-        let mut basis = [[T::ZERO; NA]; NA];
-        let mut g = [[T::ZERO; NA]; NA];
-        let mut v = [[T::ZERO; NA]; NA];
-        let mut w = [[T::ZERO; NA]; NA];
-        let mut a = [[T::ZERO; NA]; NT];
-        let mut vecs = [[T::ZERO; NA]; VECTORS];
 
         let o = &self.objectives;
         let mut lo = [T::NAN; NA];
@@ -264,27 +257,64 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
             }
             Some(f)
         };
-        let (mut buf, mut grad) = ([T::ZERO; NA], [T::ZERO; NA]);
-        let ubar_work = UbarWork {
-            basis: basis.as_flattened_mut(),
-            gram: g.as_flattened_mut(),
-            v: v.as_flattened_mut(),
-            buf: &mut buf,
-            grad: &mut grad,
-        };
         let mut ubar = [T::ZERO; NA];
-        let use_ubar = ubar_eq61(
-            &terms,
-            c_flat,
-            rc,
-            NA,
-            c_rank,
-            self.dls.rank_tolerance,
-            ubar_work,
-            smooth,
-            &mut ubar,
-        );
+        // The work of eq. (61) only where an objective is on.
+        let use_ubar = (terms.joint_limits != T::ZERO || terms.smooth) && {
+            let mut basis = [[T::ZERO; NA]; NA];
+            let mut g = [[T::ZERO; NA]; NA];
+            let mut v = [[T::ZERO; NA]; NA];
+            let (mut buf, mut grad) = ([T::ZERO; NA], [T::ZERO; NA]);
+            let ubar_work = UbarWork {
+                basis: basis.as_flattened_mut(),
+                gram: g.as_flattened_mut(),
+                v: v.as_flattened_mut(),
+                buf: &mut buf,
+                grad: &mut grad,
+            };
+            ubar_eq61(
+                &terms,
+                c_flat,
+                rc,
+                NA,
+                c_rank,
+                self.dls.rank_tolerance,
+                ubar_work,
+                smooth,
+                &mut ubar,
+            )
+        };
 
+        // C = 0 (n_p = r), n_t ≤ n_a: the direct step with constant sizes
+        // (no decomposition, σ_min warm-started); else, or where it says
+        // "take the full decomposition", the slice core.
+        let first = warm.as_ref().is_some_and(|w| !w.valid);
+        let finite = jt.iter().flatten().all(|x| x.is_finite())
+            && rhs.iter().all(|x| x.is_finite())
+            && ubar.iter().all(|x| x.is_finite());
+        if c_rank == 0 && NT > 0 && NT <= NA && !first && finite {
+            let ub = if use_ubar { Some(&ubar) } else { None };
+            let vector = warm.as_mut().map(|w| &mut w.vector);
+            if let Some((mut rates, status, used)) = direct_fixed(&jt, &rhs, ub, &self.dls, vector)
+            {
+                if let Some(w) = warm {
+                    w.counts.estimates = w.counts.estimates.wrapping_add(1);
+                    w.counts.iterations = w.counts.iterations.wrapping_add(used as u32);
+                }
+                let status = saturate(&mut rates, NA, &self.dls, status);
+                return Ok(Output {
+                    rates,
+                    error,
+                    status,
+                });
+            }
+        }
+
+        let mut basis = [[T::ZERO; NA]; NA];
+        let mut g = [[T::ZERO; NA]; NA];
+        let mut v = [[T::ZERO; NA]; NA];
+        let mut w = [[T::ZERO; NA]; NA];
+        let mut a = [[T::ZERO; NA]; NT];
+        let mut vecs = [[T::ZERO; NA]; VECTORS];
         let mut work = Work {
             basis: basis.as_flattened_mut(),
             gram: g.as_flattened_mut(),

@@ -268,7 +268,10 @@ pub fn constrained_step<T: Real>(
 /// previous step (`warm`, `n_t` values; [`super::sigma`]): a first step
 /// (`valid = false`) takes the full decomposition and leaves its vector
 /// there; `None` is a cold start every time (as [`constrained_step`]).
-#[inline]
+/// Inlined, so that a caller with sizes known at compile time (the
+/// const-generic [`super::Controller`]) gets the direct and projected paths
+/// with constant sizes: unrolled loops, no bounds checks.
+#[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub fn constrained_step_warm<T: Real>(
     j: &[T],
@@ -504,7 +507,12 @@ fn general_step<T: Real>(
 }
 
 /// Rate saturation (module docs): scales `u` down to `max_rate` if needed.
-fn saturate<T: Real>(u: &mut [T], na: usize, p: &DlsParams<T>, status: Status<T>) -> Status<T> {
+pub(crate) fn saturate<T: Real>(
+    u: &mut [T],
+    na: usize,
+    p: &DlsParams<T>,
+    status: Status<T>,
+) -> Status<T> {
     let peak = u.iter().take(na).fold(T::ZERO, |peak, x| peak.max(x.abs()));
     let mut scale = T::ONE;
     if peak > p.max_rate {

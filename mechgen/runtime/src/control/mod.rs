@@ -11,7 +11,8 @@
 //!   [`Mechanism`](crate::Mechanism) (embedded use, `f32` or `f64`);
 //! * [`linalg`]: the slice linear algebra (symmetric Jacobi eigen-solver);
 //! * `direct`, `projected`: the step without eigen-decompositions (`C = 0`;
-//!   `C ≠ 0` through a QR of `Cᵀ`);
+//!   `C ≠ 0` through a QR of `Cᵀ`); `fixed`: the direct step with const-generic
+//!   sizes (what [`Controller`] takes when `C = 0`);
 //! * [`sigma`]: σ_min by warm-started inverse iteration, and the state kept
 //!   between steps ([`SigmaWarm`]);
 //! * [`tracking`]: nonholonomic robots (Sec. 5): input–output linearisation
@@ -21,6 +22,7 @@
 //! same [`law::constrained_step`].
 
 mod direct;
+mod fixed;
 pub mod generic;
 pub mod law;
 pub mod linalg;
