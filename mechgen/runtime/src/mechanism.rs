@@ -20,8 +20,28 @@ pub trait Posture<T: Real, const TW: usize>: Copy {
 
 impl<T: Real> Posture<T, 3> for Pose2<T> {
     fn error_to(&self, d: &Self) -> [T; 3] {
-        let e = d.phi - self.phi;
-        [d.x - self.x, d.y - self.y, e.sin().atan2(e.cos())]
+        [d.x - self.x, d.y - self.y, wrap_angle(d.phi - self.phi)]
+    }
+}
+
+/// `e` on the circle, in (−π, π]: `e − 2π·round(e/2π)` (the round exact by
+/// the shift 1.5/ε, no trigonometry); for `|e/2π| ≥ 0.375/ε` (where that
+/// shift no longer rounds to an integer) and NaN, `atan2(sin e, cos e)`.
+#[inline]
+fn wrap_angle<T: Real>(e: T) -> T {
+    let tau = T::PI + T::PI;
+    let shift = T::from_f64(1.5) / T::EPSILON;
+    let turns = e / tau;
+    if turns.abs().partial_cmp(&(shift * T::from_f64(0.25))) != Some(core::cmp::Ordering::Less) {
+        return e.sin().atan2(e.cos());
+    }
+    let w = e - ((turns + shift) - shift) * tau;
+    if w > T::PI {
+        w - tau
+    } else if w <= -T::PI {
+        w + tau
+    } else {
+        w
     }
 }
 

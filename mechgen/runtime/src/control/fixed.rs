@@ -1,46 +1,214 @@
-//! The direct step of [`super::direct`] (`C = 0`, `n_t ≤ n_a`; eq. 9, 26, 46
-//! with damping) with the sizes as const generics, for the generated
-//! mechanisms ([`super::Controller`]): `[[T; NA]; NT]` storage, loops of
-//! constant length that LLVM unrolls, no bounds checks, the reciprocal of each
-//! pivot computed once. The same steps as the slice version (which stays the
-//! core for sizes known at run time, the interpreter): `F = J̄⁻¹` (square) or
-//! `F = L⁻¹` of `J̄ J̄ᵀ = L Lᵀ`, the bound `σ_min² ≥ 1/‖F‖_F²`, σ_min by
-//! warm-started power iteration on `FᵀF` ([`super::sigma`]) where the damping
-//! needs it, `None` (take the full decomposition) where it is not certified.
-//! Results agree with the slice version to rounding.
+//! The direct step of [`super::direct`] and [`super::projected`] (eq. 9, 26,
+//! 46 with damping and the consistency rows) with the sizes as const
+//! generics, for the generated mechanisms ([`super::Controller`]):
+//! `[[T; NA]; NT]` storage, loops of constant length that LLVM unrolls, no
+//! bounds checks, the reciprocal of each pivot computed once. The same steps
+//! as the slice versions (which stay the core for sizes known at run time,
+//! the interpreter): `F = J̄⁻¹` (square) or `F = L⁻¹` of `A Aᵀ = L Lᵀ`, the
+//! bound `σ_min² ≥ 1/‖F‖_F²`, σ_min by warm-started power iteration on `FᵀF`
+//! ([`super::sigma`]) where the damping needs it, `None` (take the full
+//! decomposition) where it is not certified.
+//!
+//! With consistency rows (`C ≠ 0`, rank `c = r − n_p`) the task map is
+//! `A = J̄ N`, `N` an orthonormal basis of `null C`; nothing here needs `N`
+//! itself, only the projector `P = N Nᵀ = I − C_Sᵀ (C_S C_Sᵀ)⁻¹ C_S` (`C_S`: `c`
+//! independent rows of `C`, chosen by a pivoted Cholesky of `C Cᵀ`, which is
+//! the column-pivoted QR of `Cᵀ` of the slice version in exact arithmetic):
+//! `A Aᵀ = J̄ J̄ᵀ − Wᵀ W` with `W = L_c⁻¹ C_S J̄ᵀ`, and the rates
+//! `θ̇_a = P J̄ᵀ y + P ū`, `y = (A Aᵀ + λ² I)⁻¹ (rhs − J̄ P ū)`. Results agree
+//! with the slice versions to rounding.
 
 use super::law::{damping_squared, DlsParams, Status};
 use super::sigma::{COLD_ITERATIONS, COLD_REPORT_ITERATIONS, WARM_ITERATIONS};
 use crate::real::Real;
 use core::cmp::Ordering::Greater;
 
+/// The projector on `null C` (module docs): `rank` rows of `C` in pivot
+/// order and the Cholesky factor of their Gram matrix.
+struct NullProjector<T, const RC: usize, const NA: usize> {
+    rows: [[T; NA]; RC],
+    l: [[T; RC]; RC],
+    inv: [T; RC],
+    rank: usize,
+}
+
+impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
+    /// `None` when `C` is numerically of lower rank than `rank` (a pivot not
+    /// above `(tol·max(max|c_ij|, 1))²`) or of higher rank (a remainder above
+    /// it, with the rounding of the squared scale).
+    #[inline(always)]
+    fn new(c: &[[T; NA]; RC], rank: usize, tolerance: T) -> Option<Self> {
+        if rank == 0 || rank > RC || rank > NA {
+            return None;
+        }
+        let mut top = T::ZERO;
+        for row in c {
+            for &e in row {
+                top = top.max(e.abs());
+            }
+        }
+        let thresh = tolerance * top.max(T::ONE);
+        let thresh2 = thresh * thresh;
+        let mut rows = *c;
+        let mut g = row_gram(&rows, T::ZERO);
+        let mut d = [T::ZERO; RC];
+        let mut scale = T::ZERO;
+        for (i, di) in d.iter_mut().enumerate() {
+            *di = g[i][i];
+            scale = scale.max(*di);
+        }
+        let mut l = [[T::ZERO; RC]; RC];
+        let mut inv = [T::ZERO; RC];
+        for s in 0..rank {
+            let mut best = s;
+            for i in s + 1..RC {
+                if d[i] > d[best] {
+                    best = i;
+                }
+            }
+            if d[best].partial_cmp(&thresh2) != Some(Greater) {
+                return None;
+            }
+            if best != s && best < RC {
+                rows.swap(s, best);
+                g.swap(s, best);
+                for row in g.iter_mut() {
+                    row.swap(s, best);
+                }
+                l.swap(s, best);
+                d.swap(s, best);
+            }
+            let pivot = d[s].sqrt();
+            l[s][s] = pivot;
+            inv[s] = T::ONE / pivot;
+            for i in s + 1..RC {
+                let mut acc = g[i][s];
+                for k in 0..s {
+                    acc -= l[i][k] * l[s][k];
+                }
+                let e = acc * inv[s];
+                l[i][s] = e;
+                d[i] -= e * e;
+            }
+        }
+        // The rest of C lies in the span of the chosen rows (the squared
+        // remainders carry the rounding of the Gram matrix, ~ε·max‖c_i‖²).
+        let slack = thresh2 + T::from_f64(8.0 * RC as f64) * T::EPSILON * scale;
+        if d[rank..]
+            .iter()
+            .any(|&x| x.partial_cmp(&slack) == Some(Greater))
+        {
+            return None;
+        }
+        Some(NullProjector { rows, l, inv, rank })
+    }
+
+    /// `(L_c Lᵀ_c)⁻¹ b` on the first `rank` entries.
+    #[inline(always)]
+    fn gram_solve(&self, b: &[T; RC]) -> [T; RC] {
+        let mut s = [T::ZERO; RC];
+        for i in 0..self.rank {
+            let mut acc = b[i];
+            for k in 0..i {
+                acc -= self.l[i][k] * s[k];
+            }
+            s[i] = acc * self.inv[i];
+        }
+        let mut x = [T::ZERO; RC];
+        for i in (0..self.rank).rev() {
+            let mut acc = s[i];
+            for k in i + 1..self.rank {
+                acc -= self.l[k][i] * x[k];
+            }
+            x[i] = acc * self.inv[i];
+        }
+        x
+    }
+
+    /// `P v = v − C_Sᵀ (C_S C_Sᵀ)⁻¹ C_S v`.
+    #[inline(always)]
+    fn apply(&self, v: &[T; NA]) -> [T; NA] {
+        let mut w = [T::ZERO; RC];
+        for (wr, row) in w.iter_mut().zip(&self.rows).take(self.rank) {
+            *wr = dot(row, v);
+        }
+        let x = self.gram_solve(&w);
+        let mut out = *v;
+        for (row, &xr) in self.rows.iter().zip(&x).take(self.rank) {
+            for (o, &e) in out.iter_mut().zip(row) {
+                *o -= e * xr;
+            }
+        }
+        out
+    }
+
+    /// `J̄ J̄ᵀ + shift·I − Wᵀ W`, `W = L_c⁻¹ C_S J̄ᵀ` (`= A Aᵀ + shift·I`).
+    #[inline(always)]
+    fn task_gram<const NT: usize>(&self, j: &[[T; NA]; NT], shift: T) -> [[T; NT]; NT] {
+        let mut w = [[T::ZERO; NT]; RC];
+        for r in 0..self.rank {
+            for i in 0..NT {
+                let mut acc = dot(&self.rows[r], &j[i]);
+                for k in 0..r {
+                    acc -= self.l[r][k] * w[k][i];
+                }
+                w[r][i] = acc * self.inv[r];
+            }
+        }
+        let mut out = row_gram(j, shift);
+        for i in 0..NT {
+            for k in 0..NT {
+                let mut acc = T::ZERO;
+                for wr in w.iter().take(self.rank) {
+                    acc += wr[i] * wr[k];
+                }
+                out[i][k] -= acc;
+            }
+        }
+        out
+    }
+}
+
 /// The direct step: `u` (`NA` rates) and the status with the iterations of
-/// the σ_min estimate, or `None` for "take the full decomposition". `ubar`:
-/// the null-space term ū (`None`: none); `warm`: the previous step's vector
-/// (`None`: cold start). The inputs are finite (checked by the caller).
+/// the σ_min estimate, or `None` for "take the full decomposition". `c`: the
+/// consistency rows with their structural rank (`None` when `C = 0`);
+/// `ubar`: the null-space term ū (`None`: none); `warm`: the previous step's
+/// vector (`None`: cold start). The inputs are finite (checked by the caller).
 #[inline(always)]
-pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize>(
+pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: usize>(
     j: &[[T; NA]; NT],
+    c: Option<(&[[T; NA]; RC], usize)>,
     rhs: &[T; NT],
     ubar: Option<&[T; NA]>,
     p: &DlsParams<T>,
     warm: Option<&mut [T; NT]>,
 ) -> Option<([T; NA], Status<T>, usize)> {
-    let mut frobenius2 = T::ZERO;
-    for row in j {
-        for &e in row {
-            frobenius2 += e * e;
+    let projector = match c {
+        Some((c, rank)) => Some(NullProjector::new(c, rank, p.rank_tolerance)?),
+        None => None,
+    };
+    let square = NT == NA && projector.is_none();
+    // |pivot| > tol·max(‖A‖_F, 1), compared squared.
+    let tiny = |frobenius2: T| p.rank_tolerance * p.rank_tolerance * frobenius2.max(T::ONE);
+    let (f, tiny2) = if square {
+        let mut frobenius2 = T::ZERO;
+        for row in j {
+            for &e in row {
+                frobenius2 += e * e;
+            }
         }
-    }
-    // |pivot| > tol·max(‖J̄‖_F, 1), compared squared.
-    let tiny2 = p.rank_tolerance * p.rank_tolerance * frobenius2.max(T::ONE);
-    let f = if NT == NA {
-        inverse(j, tiny2)?
+        let tiny2 = tiny(frobenius2);
+        (inverse(j, tiny2)?, tiny2)
     } else {
-        let mut l = row_gram(j, T::ZERO);
-        // The pivots of J̄J̄ᵀ are on the scale of the squared pivots of J̄.
+        let mut l = task_gram(projector.as_ref(), j, T::ZERO);
+        let mut frobenius2 = T::ZERO; // ‖A‖_F² = trace A Aᵀ
+        for (i, row) in l.iter().enumerate() {
+            frobenius2 += row[i];
+        }
+        // The pivots of A Aᵀ are on the scale of the squared pivots of A.
+        let tiny2 = tiny(frobenius2);
         let d = cholesky(&mut l, tiny2)?;
-        lower_inverse(&l, &d)
+        (lower_inverse(&l, &d), tiny2)
     };
     let mut trace = T::ZERO;
     for row in &f {
@@ -50,7 +218,7 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize>(
     }
     // σ_min² ≥ 1/‖F‖_F²: undamped with certainty above ε².
     let lower2 = T::ONE / trace;
-    let floor2 = T::TWO * T::TWO * tiny2;
+    let floor2 = T::TWO * T::TWO * tiny2; // (2·tol·max(‖A‖_F, 1))²
     let undamped = lower2.is_finite() && lower2 >= p.epsilon * p.epsilon && lower2 > floor2;
     let mut cold = [T::ONE; NT];
     let (x, iterations) = match warm {
@@ -75,15 +243,20 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize>(
     };
 
     let mut u = [T::ZERO; NA];
-    if lambda2 == T::ZERO && NT == NA {
+    if lambda2 == T::ZERO && square {
         // u = J̄⁻¹ rhs (the null-space term vanishes).
         for (uk, vk) in u.iter_mut().zip(mat_vec(&f, rhs)) {
             *uk = vk;
         }
     } else {
-        // t = rhs − J̄ ū; y = (J̄J̄ᵀ + λ²I)⁻¹ t: by F = L⁻¹ when undamped.
+        // ū projected on null C; t = rhs − J̄ P ū; y = (A Aᵀ + λ²I)⁻¹ t (by
+        // F = L⁻¹ when undamped); u = P (J̄ᵀ y) + P ū.
+        let ub = ubar.map(|ub| match &projector {
+            Some(pr) => pr.apply(ub),
+            None => *ub,
+        });
         let mut t = *rhs;
-        if let Some(ub) = ubar {
+        if let Some(ub) = &ub {
             for (ti, row) in t.iter_mut().zip(j) {
                 *ti -= dot(row, ub);
             }
@@ -91,16 +264,21 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize>(
         let y = if lambda2 == T::ZERO {
             mat_t_vec(&f, &mat_vec(&f, &t))
         } else {
-            let mut l = row_gram(j, lambda2);
+            let mut l = task_gram(projector.as_ref(), j, lambda2);
             let d = cholesky(&mut l, T::ZERO)?;
             cholesky_solve(&l, &d, &t)
         };
-        if let Some(ub) = ubar {
-            u = *ub;
-        }
         for (row, &yi) in j.iter().zip(&y) {
             for (uk, &e) in u.iter_mut().zip(row) {
                 *uk += e * yi;
+            }
+        }
+        if let Some(pr) = &projector {
+            u = pr.apply(&u);
+        }
+        if let Some(ub) = &ub {
+            for (uk, &e) in u.iter_mut().zip(ub) {
+                *uk += e;
             }
         }
     }
@@ -108,13 +286,26 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize>(
         sigma_min: sigma2.sqrt(),
         lambda: lambda2.sqrt(),
         damping: lambda2 > T::ZERO,
-        constraint_rank: 0,
+        constraint_rank: projector.as_ref().map_or(0, |pr| pr.rank),
         task_rank: NT,
         saturated: false,
         scale: T::ONE,
         ok: true,
     };
     Some((u, status, used))
+}
+
+/// `A Aᵀ + shift·I`: `J̄ J̄ᵀ + shift·I` without consistency rows.
+#[inline(always)]
+fn task_gram<T: Real, const NT: usize, const NA: usize, const RC: usize>(
+    projector: Option<&NullProjector<T, RC, NA>>,
+    j: &[[T; NA]; NT],
+    shift: T,
+) -> [[T; NT]; NT] {
+    match projector {
+        Some(pr) => pr.task_gram(j, shift),
+        None => row_gram(j, shift),
+    }
 }
 
 #[inline(always)]
@@ -129,7 +320,11 @@ fn dot<T: Real, const N: usize>(a: &[T; N], b: &[T; N]) -> T {
 /// `M v`.
 #[inline(always)]
 fn mat_vec<T: Real, const N: usize>(m: &[[T; N]; N], v: &[T; N]) -> [T; N] {
-    m.map(|row| dot(&row, v))
+    let mut out = [T::ZERO; N];
+    for (o, row) in out.iter_mut().zip(m) {
+        *o = dot(row, v);
+    }
+    out
 }
 
 /// `Mᵀ v`.

@@ -284,17 +284,20 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
             )
         };
 
-        // C = 0 (n_p = r), n_t ≤ n_a: the direct step with constant sizes
-        // (no decomposition, σ_min warm-started); else, or where it says
-        // "take the full decomposition", the slice core.
+        // n_t + rank C ≤ n_a: the direct step with constant sizes (no
+        // decomposition, σ_min warm-started; C = 0 when n_p = r); else, or
+        // where it says "take the full decomposition", the slice core.
         let first = warm.as_ref().is_some_and(|w| !w.valid);
         let finite = jt.iter().flatten().all(|x| x.is_finite())
             && rhs.iter().all(|x| x.is_finite())
             && ubar.iter().all(|x| x.is_finite());
-        if c_rank == 0 && NT > 0 && NT <= NA && !first && finite {
+        let c_finite = c.iter().flatten().flatten().all(|x| x.is_finite());
+        if NT > 0 && NT + c_rank <= NA && !first && finite && c_finite {
             let ub = if use_ubar { Some(&ubar) } else { None };
             let vector = warm.as_mut().map(|w| &mut w.vector);
-            if let Some((mut rates, status, used)) = direct_fixed(&jt, &rhs, ub, &self.dls, vector)
+            let rows = c.as_ref().map(|c| (c, c_rank));
+            if let Some((mut rates, status, used)) =
+                direct_fixed(&jt, rows, &rhs, ub, &self.dls, vector)
             {
                 if let Some(w) = warm {
                     w.counts.estimates = w.counts.estimates.wrapping_add(1);

@@ -507,6 +507,7 @@ fn general_step<T: Real>(
 }
 
 /// Rate saturation (module docs): scales `u` down to `max_rate` if needed.
+#[inline]
 pub(crate) fn saturate<T: Real>(
     u: &mut [T],
     na: usize,

@@ -11,8 +11,8 @@
 //!   [`Mechanism`](crate::Mechanism) (embedded use, `f32` or `f64`);
 //! * [`linalg`]: the slice linear algebra (symmetric Jacobi eigen-solver);
 //! * `direct`, `projected`: the step without eigen-decompositions (`C = 0`;
-//!   `C ≠ 0` through a QR of `Cᵀ`); `fixed`: the direct step with const-generic
-//!   sizes (what [`Controller`] takes when `C = 0`);
+//!   `C ≠ 0` through a QR of `Cᵀ`); `fixed`: both with const-generic sizes
+//!   and the projector on `null C` instead of a QR (what [`Controller`] takes);
 //! * [`sigma`]: σ_min by warm-started inverse iteration, and the state kept
 //!   between steps ([`SigmaWarm`]);
 //! * [`tracking`]: nonholonomic robots (Sec. 5): input–output linearisation
