@@ -60,10 +60,13 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
         let mut l = [[T::ZERO; RC]; RC];
         let mut inv = [T::ZERO; RC];
         for s in 0..rank {
+            // Pivoting picks rows only where some are left out (rank < RC).
             let mut best = s;
-            for i in s + 1..RC {
-                if d[i] > d[best] {
-                    best = i;
+            if rank < RC {
+                for i in s + 1..RC {
+                    if d[i] > d[best] {
+                        best = i;
+                    }
                 }
             }
             if d[best].partial_cmp(&thresh2) != Some(Greater) {
@@ -234,10 +237,11 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: u
     };
     let (mu, certified, used) = largest_eigenvalue(&f, trace, x, iterations);
     let sigma2 = T::ONE / mu;
+    let sigma_min = sigma2.sqrt();
     let lambda2 = if undamped {
         T::ZERO
     } else if certified && sigma2 > floor2 {
-        damping_squared(sigma2.sqrt(), p)
+        damping_squared(sigma_min, p)
     } else {
         return None;
     };
@@ -283,7 +287,7 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: u
         }
     }
     let status = Status {
-        sigma_min: sigma2.sqrt(),
+        sigma_min,
         lambda: lambda2.sqrt(),
         damping: lambda2 > T::ZERO,
         constraint_rank: projector.as_ref().map_or(0, |pr| pr.rank),
@@ -502,10 +506,13 @@ fn largest_eigenvalue<T: Real, const N: usize>(
             rr += d * d;
             peak = peak.max(zk.abs());
         }
-        let r2 = rr / xx;
         used = it + 1;
         let gap = mu + mu - trace;
-        certified = mu.is_finite() && gap > T::ZERO && r2 < gap * gap && r2 <= T::EPSILON * mu * mu;
+        // ‖r‖² = rr/xx against gap² and ε μ², multiplied out (no division).
+        certified = mu.is_finite()
+            && gap > T::ZERO
+            && rr < gap * gap * xx
+            && rr <= T::EPSILON * mu * mu * xx;
         if peak.partial_cmp(&T::ZERO) != Some(Greater) || !peak.is_finite() {
             break;
         }
