@@ -7,7 +7,7 @@
 //! relative and the same σ_min and damping, undamped (the default ε) and
 //! damped (ε = 10, above every σ_min: λ > 0 at every sample).
 
-use generated_tests::{configurations, interpreter};
+use generated_tests::configuration_arrays;
 use mechgen_runtime::control::{constrained_step, scratch_len, Controller, SigmaWarm, Work};
 use mechgen_runtime::{Mechanism, Posture};
 
@@ -17,11 +17,7 @@ macro_rules! fixed_check {
     ($m:ident, seed = $seed:expr) => {{
         use mechanisms::$m as g;
         use mechgen_runtime::control::DlsParams;
-        let (m, ev) = interpreter(stringify!($m));
-        let qs: Vec<[f64; g::N]> = configurations(&m, &ev, SAMPLES, $seed)
-            .into_iter()
-            .map(|q| q.try_into().expect("N joints"))
-            .collect();
+        let qs: Vec<[f64; g::N]> = configuration_arrays(stringify!($m), SAMPLES, $seed);
         let model = g::Model;
         let gains: [f64; g::N_TASK] = core::array::from_fn(|i| 1.0 + i as f64);
         for epsilon in [DlsParams::<f64>::default().epsilon, 10.0] {
