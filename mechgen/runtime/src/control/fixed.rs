@@ -4,7 +4,7 @@
 //! `[[T; NA]; NT]` storage, loops of constant length that LLVM unrolls, no
 //! bounds checks, the reciprocal of each pivot computed once. The same steps
 //! as the slice versions (which stay the core for sizes known at run time,
-//! the interpreter): `F = J̄⁻¹` (square) or `F = L⁻¹` of `A Aᵀ = L Lᵀ`, the
+//! the interpreter): `F = J̄⁻¹` (square) or `F = L⁻¹` of `A Aᵀ = L Lᵀ` (from `L D Lᵀ`), the
 //! bound `σ_min² ≥ 1/‖F‖_F²`, σ_min by warm-started power iteration on `FᵀF`
 //! ([`super::sigma`]) where the damping needs it, `None` (take the full
 //! decomposition) where it is not certified.
@@ -210,8 +210,8 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: u
         }
         // The pivots of A Aᵀ are on the scale of the squared pivots of A.
         let tiny2 = tiny(frobenius2);
-        let d = cholesky(&mut l, tiny2)?;
-        (lower_inverse(&l, &d), tiny2)
+        let d = ldl(&mut l, tiny2)?;
+        (cholesky_inverse(&l, &d), tiny2)
     };
     let mut trace = T::ZERO;
     for row in &f {
@@ -269,8 +269,8 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: u
             mat_t_vec(&f, &mat_vec(&f, &t))
         } else {
             let mut l = task_gram(projector.as_ref(), j, lambda2);
-            let d = cholesky(&mut l, T::ZERO)?;
-            cholesky_solve(&l, &d, &t)
+            let d = ldl(&mut l, T::ZERO)?;
+            ldl_solve(&l, &d, &t)
         };
         for (row, &yi) in j.iter().zip(&y) {
             for (uk, &e) in u.iter_mut().zip(row) {
@@ -360,60 +360,75 @@ fn row_gram<T: Real, const NT: usize, const NA: usize>(
     out
 }
 
-/// In-place Cholesky `A = L Lᵀ` (lower triangle; the upper one is left as
-/// it is and never read), returning the reciprocals `1/L_ii`; `None` when a
-/// pivot `L_ii²` is not above `tiny` (or NaN).
+/// In-place `A = L D Lᵀ` (`L` unit lower triangular, in the strict lower
+/// triangle of `a`; the rest is left as it is and never read), returning the
+/// reciprocals `1/D_ii`; `None` when a pivot `D_ii` (the square of the
+/// Cholesky factor's `L_ii`) is not above `tiny` (or NaN). One division per
+/// pivot and no square root on the chain of dependent pivots.
 #[inline(always)]
-fn cholesky<T: Real, const N: usize>(a: &mut [[T; N]; N], tiny: T) -> Option<[T; N]> {
+fn ldl<T: Real, const N: usize>(a: &mut [[T; N]; N], tiny: T) -> Option<[T; N]> {
     let mut inv = [T::ZERO; N];
     for i in 0..N {
-        for k in 0..=i {
+        // w_k = (L D)_ik, then L_ik = w_k / D_kk and D_ii = A_ii − Σ L_ik w_k.
+        let mut w = [T::ZERO; N];
+        for k in 0..i {
             let mut acc = a[i][k];
             for c in 0..k {
-                acc -= a[i][c] * a[k][c];
+                acc -= w[c] * a[k][c];
             }
-            if i == k {
-                if acc.partial_cmp(&tiny) != Some(Greater) {
-                    return None;
-                }
-                let d = acc.sqrt();
-                a[i][i] = d;
-                inv[i] = T::ONE / d;
-            } else {
-                a[i][k] = acc * inv[k];
-            }
+            w[k] = acc;
         }
+        let mut d = a[i][i];
+        for k in 0..i {
+            let l = w[k] * inv[k];
+            a[i][k] = l;
+            d -= l * w[k];
+        }
+        if d.partial_cmp(&tiny) != Some(Greater) {
+            return None;
+        }
+        inv[i] = T::ONE / d;
     }
     Some(inv)
 }
 
-/// `L⁻¹` of the lower triangle of `l`, `inv` the reciprocals of its diagonal.
+/// `F = L⁻¹` of the Cholesky factor `L = L_u D^{1/2}` of [`ldl`]'s result:
+/// `D^{-1/2} L_u⁻¹` (the square roots off the chain of the inverse).
 #[inline(always)]
-fn lower_inverse<T: Real, const N: usize>(l: &[[T; N]; N], inv: &[T; N]) -> [[T; N]; N] {
+fn cholesky_inverse<T: Real, const N: usize>(l: &[[T; N]; N], inv: &[T; N]) -> [[T; N]; N] {
     let mut f = [[T::ZERO; N]; N];
     for c in 0..N {
-        f[c][c] = inv[c];
+        f[c][c] = T::ONE;
         for i in c + 1..N {
             let mut acc = T::ZERO;
             for k in c..i {
                 acc += l[i][k] * f[k][c];
             }
-            f[i][c] = -acc * inv[i];
+            f[i][c] = -acc;
+        }
+    }
+    for (row, &d) in f.iter_mut().zip(inv) {
+        let scale = d.sqrt();
+        for e in row.iter_mut() {
+            *e *= scale;
         }
     }
     f
 }
 
-/// `x = (L Lᵀ)⁻¹ b` by forward and back substitution.
+/// `x = (L D Lᵀ)⁻¹ b` by forward substitution, scaling and back substitution.
 #[inline(always)]
-fn cholesky_solve<T: Real, const N: usize>(l: &[[T; N]; N], inv: &[T; N], b: &[T; N]) -> [T; N] {
+fn ldl_solve<T: Real, const N: usize>(l: &[[T; N]; N], inv: &[T; N], b: &[T; N]) -> [T; N] {
     let mut s = [T::ZERO; N];
     for i in 0..N {
         let mut acc = b[i];
         for k in 0..i {
             acc -= l[i][k] * s[k];
         }
-        s[i] = acc * inv[i];
+        s[i] = acc;
+    }
+    for (e, &d) in s.iter_mut().zip(inv) {
+        *e *= d;
     }
     let mut x = [T::ZERO; N];
     for i in (0..N).rev() {
@@ -421,7 +436,7 @@ fn cholesky_solve<T: Real, const N: usize>(l: &[[T; N]; N], inv: &[T; N], b: &[T
         for k in i + 1..N {
             acc -= l[k][i] * x[k];
         }
-        x[i] = acc * inv[i];
+        x[i] = acc;
     }
     x
 }
