@@ -235,7 +235,7 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: u
             },
         ),
     };
-    let (mu, certified, used) = largest_eigenvalue(&f, trace, x, iterations);
+    let (mu, certified, used) = largest_eigenvalue(&f, !square, trace, x, iterations);
     let sigma2 = T::ONE / mu;
     let sigma_min = sigma2.sqrt();
     let lambda2 = if undamped {
@@ -249,7 +249,7 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: u
     let mut u = [T::ZERO; NA];
     if lambda2 == T::ZERO && square {
         // u = J̄⁻¹ rhs (the null-space term vanishes).
-        for (uk, vk) in u.iter_mut().zip(mat_vec(&f, rhs)) {
+        for (uk, vk) in u.iter_mut().zip(mat_vec(&f, rhs, false)) {
             *uk = vk;
         }
     } else {
@@ -266,7 +266,7 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: u
             }
         }
         let y = if lambda2 == T::ZERO {
-            mat_t_vec(&f, &mat_vec(&f, &t))
+            mat_t_vec(&f, &mat_vec(&f, &t, !square), !square)
         } else {
             let mut l = task_gram(projector.as_ref(), j, lambda2);
             let d = ldl(&mut l, T::ZERO)?;
@@ -321,22 +321,26 @@ fn dot<T: Real, const N: usize>(a: &[T; N], b: &[T; N]) -> T {
     acc
 }
 
-/// `M v`.
+/// `M v`; `lower`: `M` is lower triangular (its zeros are not multiplied).
 #[inline(always)]
-fn mat_vec<T: Real, const N: usize>(m: &[[T; N]; N], v: &[T; N]) -> [T; N] {
+fn mat_vec<T: Real, const N: usize>(m: &[[T; N]; N], v: &[T; N], lower: bool) -> [T; N] {
     let mut out = [T::ZERO; N];
-    for (o, row) in out.iter_mut().zip(m) {
-        *o = dot(row, v);
+    for (i, (o, row)) in out.iter_mut().zip(m).enumerate() {
+        let mut acc = T::ZERO;
+        for (&e, &x) in row.iter().zip(v).take(if lower { i + 1 } else { N }) {
+            acc += e * x;
+        }
+        *o = acc;
     }
     out
 }
 
-/// `Mᵀ v`.
+/// `Mᵀ v`; `lower` as in [`mat_vec`].
 #[inline(always)]
-fn mat_t_vec<T: Real, const N: usize>(m: &[[T; N]; N], v: &[T; N]) -> [T; N] {
+fn mat_t_vec<T: Real, const N: usize>(m: &[[T; N]; N], v: &[T; N], lower: bool) -> [T; N] {
     let mut out = [T::ZERO; N];
-    for (row, &vi) in m.iter().zip(v) {
-        for (o, &e) in out.iter_mut().zip(row) {
+    for (i, (row, &vi)) in m.iter().zip(v).enumerate() {
+        for (o, &e) in out.iter_mut().zip(row).take(if lower { i + 1 } else { N }) {
             *o += e * vi;
         }
     }
@@ -491,11 +495,12 @@ fn inverse<T: Real, const NT: usize, const NA: usize>(
 }
 
 /// Power iteration on `FᵀF` from `x` ([`super::sigma`]'s estimate, with its
-/// reliability test): `(μ, certified, products used)`; `x` is left as the
+/// reliability test; `lower`: `F` is lower triangular): `(μ, certified, products used)`; `x` is left as the
 /// last iterate scaled to a largest entry of 1.
 #[inline(always)]
 fn largest_eigenvalue<T: Real, const N: usize>(
     f: &[[T; N]; N],
+    lower: bool,
     trace: T,
     x: &mut [T; N],
     max_iterations: usize,
@@ -511,9 +516,9 @@ fn largest_eigenvalue<T: Real, const N: usize>(
                 xx += T::ONE;
             }
         }
-        let y = mat_vec(f, x);
+        let y = mat_vec(f, x, lower);
         mu = dot(&y, &y) / xx;
-        let z = mat_t_vec(f, &y);
+        let z = mat_t_vec(f, &y, lower);
         let mut rr = T::ZERO;
         let mut peak = T::ZERO;
         for (&zk, &xk) in z.iter().zip(x.iter()) {
