@@ -69,10 +69,11 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
                     }
                 }
             }
+            let best = best.min(RC - 1); // in range (see `inverse`)
             if d[best].partial_cmp(&thresh2) != Some(Greater) {
                 return None;
             }
-            if best != s && best < RC {
+            if best != s {
                 rows.swap(s, best);
                 g.swap(s, best);
                 for row in g.iter_mut() {
@@ -106,11 +107,19 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
         Some(NullProjector { rows, l, inv, rank })
     }
 
+    /// The rank, at most `RC` (as constructed; the clamp lets the
+    /// optimiser drop the bounds checks of the loops up to it).
+    #[inline(always)]
+    fn rank(&self) -> usize {
+        self.rank.min(RC)
+    }
+
     /// `(L_c Lᵀ_c)⁻¹ b` on the first `rank` entries.
     #[inline(always)]
     fn gram_solve(&self, b: &[T; RC]) -> [T; RC] {
+        let rank = self.rank();
         let mut s = [T::ZERO; RC];
-        for i in 0..self.rank {
+        for i in 0..rank {
             let mut acc = b[i];
             for k in 0..i {
                 acc -= self.l[i][k] * s[k];
@@ -118,9 +127,9 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
             s[i] = acc * self.inv[i];
         }
         let mut x = [T::ZERO; RC];
-        for i in (0..self.rank).rev() {
+        for i in (0..rank).rev() {
             let mut acc = s[i];
-            for k in i + 1..self.rank {
+            for k in i + 1..rank {
                 acc -= self.l[k][i] * x[k];
             }
             x[i] = acc * self.inv[i];
@@ -132,12 +141,12 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
     #[inline(always)]
     fn apply(&self, v: &[T; NA]) -> [T; NA] {
         let mut w = [T::ZERO; RC];
-        for (wr, row) in w.iter_mut().zip(&self.rows).take(self.rank) {
+        for (wr, row) in w.iter_mut().zip(&self.rows).take(self.rank()) {
             *wr = dot(row, v);
         }
         let x = self.gram_solve(&w);
         let mut out = *v;
-        for (row, &xr) in self.rows.iter().zip(&x).take(self.rank) {
+        for (row, &xr) in self.rows.iter().zip(&x).take(self.rank()) {
             for (o, &e) in out.iter_mut().zip(row) {
                 *o -= e * xr;
             }
@@ -148,8 +157,9 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
     /// `J̄ J̄ᵀ + shift·I − Wᵀ W`, `W = L_c⁻¹ C_S J̄ᵀ` (`= A Aᵀ + shift·I`).
     #[inline(always)]
     fn task_gram<const NT: usize>(&self, j: &[[T; NA]; NT], shift: T) -> [[T; NT]; NT] {
+        let rank = self.rank();
         let mut w = [[T::ZERO; NT]; RC];
-        for r in 0..self.rank {
+        for r in 0..rank {
             for i in 0..NT {
                 let mut acc = dot(&self.rows[r], &j[i]);
                 for k in 0..r {
@@ -162,7 +172,7 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
         for i in 0..NT {
             for k in 0..NT {
                 let mut acc = T::ZERO;
-                for wr in w.iter().take(self.rank) {
+                for wr in w.iter().take(rank) {
                     acc += wr[i] * wr[k];
                 }
                 out[i][k] -= acc;
@@ -464,6 +474,9 @@ fn inverse<T: Real, const NT: usize, const NA: usize>(
                 pivot_row = r;
             }
         }
+        // In range already; the clamp says so to the optimiser (no bounds
+        // check, no panic path where the loops are not unrolled).
+        let pivot_row = pivot_row.min(NT - 1);
         let pivot = a[pivot_row][col];
         if pivot.is_nan() || pivot * pivot <= tiny2 {
             return None;
