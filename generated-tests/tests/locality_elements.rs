@@ -107,11 +107,14 @@ fn items(source: &str) -> BTreeMap<String, syn::Item> {
     let mut by_key = BTreeMap::new();
     for (i, mut item) in items.into_iter().enumerate() {
         // `Model::inverse_jacobian` calls a loop solver (the platform's
-        // inverse kinematics) and comes and goes with it.
+        // inverse kinematics) and comes and goes with it, as does the
+        // `INVERSE_JACOBIAN` flag that says it is there.
         if let syn::Item::Impl(im) = &mut item {
-            im.items.retain(
-                |m| !matches!(m, syn::ImplItem::Fn(f) if f.sig.ident == "inverse_jacobian"),
-            );
+            im.items.retain(|m| match m {
+                syn::ImplItem::Fn(f) => f.sig.ident != "inverse_jacobian",
+                syn::ImplItem::Const(c) => c.ident != "INVERSE_JACOBIAN",
+                _ => true,
+            });
         }
         let key = match &item {
             syn::Item::Fn(f) => format!("fn {}", f.sig.ident),

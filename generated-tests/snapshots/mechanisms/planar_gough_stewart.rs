@@ -1546,6 +1546,15 @@ pub mod planar_gough_stewart {
         ) -> Result<Matrix<T, TWIST, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
             reduced_jacobian(q)
         }
+        fn task_pose_and_reduced_jacobian(
+            &self,
+            q: &[T; N],
+        ) -> Result<
+            (Self::Pose, Matrix<T, TWIST, N_ACTIVE>),
+            ::mechgen_runtime::Singular<T>,
+        > {
+            task_pose_and_reduced_jacobian(q)
+        }
         fn consistency(
             &self,
             q: &[T; N],
@@ -1569,6 +1578,7 @@ pub mod planar_gough_stewart {
         > {
             solve_closure(active, warm_start, options)
         }
+        const INVERSE_JACOBIAN: bool = true;
         fn inverse_jacobian(
             &self,
             pose: &Self::Pose,

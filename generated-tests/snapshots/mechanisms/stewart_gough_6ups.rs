@@ -13432,6 +13432,15 @@ pub mod stewart_gough_6ups {
         ) -> Result<Matrix<T, TWIST, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
             reduced_jacobian(q)
         }
+        fn task_pose_and_reduced_jacobian(
+            &self,
+            q: &[T; N],
+        ) -> Result<
+            (Self::Pose, Matrix<T, TWIST, N_ACTIVE>),
+            ::mechgen_runtime::Singular<T>,
+        > {
+            task_pose_and_reduced_jacobian(q)
+        }
         fn consistency(
             &self,
             q: &[T; N],
@@ -13455,6 +13464,7 @@ pub mod stewart_gough_6ups {
         > {
             solve_closure(active, warm_start, options)
         }
+        const INVERSE_JACOBIAN: bool = true;
         fn inverse_jacobian(
             &self,
             pose: &Self::Pose,

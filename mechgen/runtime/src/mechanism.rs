@@ -20,8 +20,28 @@ pub trait Posture<T: Real, const TW: usize>: Copy {
 
 impl<T: Real> Posture<T, 3> for Pose2<T> {
     fn error_to(&self, d: &Self) -> [T; 3] {
-        let e = d.phi - self.phi;
-        [d.x - self.x, d.y - self.y, e.sin().atan2(e.cos())]
+        [d.x - self.x, d.y - self.y, wrap_angle(d.phi - self.phi)]
+    }
+}
+
+/// `e` on the circle, in (−π, π]: `e − 2π·round(e/2π)` (the round exact by
+/// the shift 1.5/ε, no trigonometry); for `|e/2π| ≥ 0.375/ε` (where that
+/// shift no longer rounds to an integer) and NaN, `atan2(sin e, cos e)`.
+#[inline]
+fn wrap_angle<T: Real>(e: T) -> T {
+    let tau = T::PI + T::PI;
+    let shift = T::from_f64(1.5) / T::EPSILON;
+    let turns = e / tau;
+    if turns.abs().partial_cmp(&(shift * T::from_f64(0.25))) != Some(core::cmp::Ordering::Less) {
+        return e.sin().atan2(e.cos());
+    }
+    let w = e - ((turns + shift) - shift) * tau;
+    if w > T::PI {
+        w - tau
+    } else if w <= -T::PI {
+        w + tau
+    } else {
+        w
     }
 }
 
@@ -112,6 +132,10 @@ pub trait Mechanism<
     const TASK: [usize; NT];
     /// Joint limits, where the file gives them.
     const LIMITS: [Option<(f64, f64)>; N];
+    /// Whether [`Self::inverse_jacobian`] is provided (a closed-form J̄⁻¹
+    /// from the task pose): the control step then evaluates the pose alone
+    /// first and J̄ only if it needs it.
+    const INVERSE_JACOBIAN: bool = false;
 
     /// θ from θ_a and θ_p.
     fn joints(&self, active: &[T; NA], passive: &[T; NP]) -> [T; N];
@@ -125,6 +149,15 @@ pub trait Mechanism<
     fn constraint_residual(&self, q: &[T; N]) -> [T; R];
     /// J̄ (eq. 8, or the general case).
     fn reduced_jacobian(&self, q: &[T; N]) -> Result<Matrix<T, TW, NA>, Singular<T>>;
+    /// The task pose and J̄ together (eq. 1 and 8), sharing their terms: what
+    /// a control step needs. The default calls the two functions.
+    #[allow(clippy::type_complexity)]
+    fn task_pose_and_reduced_jacobian(
+        &self,
+        q: &[T; N],
+    ) -> Result<(Self::Pose, Matrix<T, TW, NA>), Singular<T>> {
+        Ok((self.task_pose(q), self.reduced_jacobian(q)?))
+    }
     /// C = (I − J_cp J_cp⁺) J_ca (zero when n_p = r).
     fn consistency(&self, q: &[T; N]) -> Result<Matrix<T, R, NA>, Singular<T>>;
     /// J_cp (for the actuator-singularity margin).
@@ -133,7 +166,8 @@ pub trait Mechanism<
     /// from the task pose in closed form, where the generated module has it
     /// (a parallel platform with one prismatic actuator per leg: rows
     /// `[u_iᵀ, ((R a_i) × u_i)ᵀ]`); `None` otherwise. The control law uses
-    /// it instead of J̄ for a square platform.
+    /// it instead of J̄ for a square platform ([`Self::INVERSE_JACOBIAN`]
+    /// says whether it is provided).
     fn inverse_jacobian(&self, pose: &Self::Pose) -> Option<Matrix<T, NA, TW>> {
         let _ = pose;
         None

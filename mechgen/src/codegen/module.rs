@@ -794,6 +794,7 @@ fn model_impl(m: &Mechanism) -> TokenStream {
     let has_params = !m.runtime_parameters().is_empty();
     let inverse = (!has_params && crate::analysis::platform::recognise(m).is_some()).then(|| {
         quote! {
+            const INVERSE_JACOBIAN: bool = true;
             fn inverse_jacobian(&self, pose: &Self::Pose) -> Option<Matrix<T, N_ACTIVE, TWIST>> {
                 Some(inverse_kinematics_and_jacobian(pose).1)
             }
@@ -867,6 +868,9 @@ fn model_methods(pass: &TokenStream) -> TokenStream {
         }
         fn reduced_jacobian(&self, q: &[T; N]) -> Result<Matrix<T, TWIST, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
             reduced_jacobian(q #pass)
+        }
+        fn task_pose_and_reduced_jacobian(&self, q: &[T; N]) -> Result<(Self::Pose, Matrix<T, TWIST, N_ACTIVE>), ::mechgen_runtime::Singular<T>> {
+            task_pose_and_reduced_jacobian(q #pass)
         }
         fn consistency(&self, q: &[T; N]) -> Result<Matrix<T, N_CONSTRAINTS, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
             consistency(q #pass)

@@ -2,7 +2,8 @@
 //! a thin wrapper that takes the numbers from a [`Mechanism`] and calls the
 //! slice core [`constrained_step`] with stack storage.
 
-use super::law::{constrained_step_warm, limit_scale, DlsParams, Status, Work, VECTORS};
+use super::fixed::direct_step as direct_fixed;
+use super::law::{constrained_step_warm, limit_scale, saturate, DlsParams, Status, Work, VECTORS};
 use super::objective::{obstacle_distance, ubar as ubar_eq61, UbarTerms, UbarWork};
 use super::sigma::SigmaWarm;
 use crate::mechanism::{Mechanism, Posture};
@@ -175,7 +176,14 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
         M: Mechanism<T, N, NA, NP, R, TW, NT>,
         M::Pose: Origin<T>,
     {
-        let pose = m.task_pose(q);
+        // The pose alone where a closed-form J̄⁻¹ may make J̄ unnecessary,
+        // else the pose and J̄ together (sharing their terms).
+        let (pose, fused_jbar) = if M::INVERSE_JACOBIAN {
+            (m.task_pose(q), None)
+        } else {
+            let (pose, jbar) = m.task_pose_and_reduced_jacobian(q)?;
+            (pose, Some(jbar))
+        };
         let e_full = pose.error_to(desired);
         let mut error = [T::ZERO; NT];
         let mut rhs = [T::ZERO; NT];
@@ -194,7 +202,10 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
                 status,
             });
         }
-        let jbar = m.reduced_jacobian(q)?;
+        let jbar = match fused_jbar {
+            Some(jbar) => jbar,
+            None => m.reduced_jacobian(q)?,
+        };
         // C is structurally zero when n_p = r: not evaluated, not passed.
         let c_rank = R.saturating_sub(NP);
         let c = if c_rank > 0 {
@@ -214,13 +225,6 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
             }
         }
         let (qa, qp) = m.split(q);
-
-        let mut basis = [[T::ZERO; NA]; NA];
-        let mut g = [[T::ZERO; NA]; NA];
-        let mut v = [[T::ZERO; NA]; NA];
-        let mut w = [[T::ZERO; NA]; NA];
-        let mut a = [[T::ZERO; NA]; NT];
-        let mut vecs = [[T::ZERO; NA]; VECTORS];
 
         let o = &self.objectives;
         let mut lo = [T::NAN; NA];
@@ -274,27 +278,67 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
             }
             Some(f)
         };
-        let (mut buf, mut grad) = ([T::ZERO; NA], [T::ZERO; NA]);
-        let ubar_work = UbarWork {
-            basis: basis.as_flattened_mut(),
-            gram: g.as_flattened_mut(),
-            v: v.as_flattened_mut(),
-            buf: &mut buf,
-            grad: &mut grad,
-        };
         let mut ubar = [T::ZERO; NA];
-        let use_ubar = ubar_eq61(
-            &terms,
-            c_flat,
-            rc,
-            NA,
-            c_rank,
-            self.dls.rank_tolerance,
-            ubar_work,
-            smooth,
-            &mut ubar,
-        );
+        // The work of eq. (61) only where an objective is on.
+        let use_ubar = (terms.joint_limits != T::ZERO || terms.smooth) && {
+            let mut basis = [[T::ZERO; NA]; NA];
+            let mut g = [[T::ZERO; NA]; NA];
+            let mut v = [[T::ZERO; NA]; NA];
+            let (mut buf, mut grad) = ([T::ZERO; NA], [T::ZERO; NA]);
+            let ubar_work = UbarWork {
+                basis: basis.as_flattened_mut(),
+                gram: g.as_flattened_mut(),
+                v: v.as_flattened_mut(),
+                buf: &mut buf,
+                grad: &mut grad,
+            };
+            ubar_eq61(
+                &terms,
+                c_flat,
+                rc,
+                NA,
+                c_rank,
+                self.dls.rank_tolerance,
+                ubar_work,
+                smooth,
+                &mut ubar,
+            )
+        };
 
+        // n_t + rank C ≤ n_a: the direct step with constant sizes (no
+        // decomposition, σ_min warm-started; C = 0 when n_p = r); else, or
+        // where it says "take the full decomposition", the slice core.
+        let first = warm.as_ref().is_some_and(|w| !w.valid);
+        let finite = jt.iter().flatten().all(|x| x.is_finite())
+            && rhs.iter().all(|x| x.is_finite())
+            && ubar.iter().all(|x| x.is_finite());
+        let c_finite = c.iter().flatten().flatten().all(|x| x.is_finite());
+        if NT > 0 && NT + c_rank <= NA && !first && finite && c_finite {
+            let ub = if use_ubar { Some(&ubar) } else { None };
+            let vector = warm.as_mut().map(|w| &mut w.vector);
+            let rows = c.as_ref().map(|c| (c, c_rank));
+            if let Some((mut rates, status, used)) =
+                direct_fixed(&jt, rows, &rhs, ub, &self.dls, vector)
+            {
+                if let Some(w) = warm {
+                    w.counts.estimates = w.counts.estimates.wrapping_add(1);
+                    w.counts.iterations = w.counts.iterations.wrapping_add(used as u32);
+                }
+                let status = saturate(&mut rates, NA, &self.dls, status);
+                return Ok(Output {
+                    rates,
+                    error,
+                    status,
+                });
+            }
+        }
+
+        let mut basis = [[T::ZERO; NA]; NA];
+        let mut g = [[T::ZERO; NA]; NA];
+        let mut v = [[T::ZERO; NA]; NA];
+        let mut w = [[T::ZERO; NA]; NA];
+        let mut a = [[T::ZERO; NA]; NT];
+        let mut vecs = [[T::ZERO; NA]; VECTORS];
         let mut work = Work {
             basis: basis.as_flattened_mut(),
             gram: g.as_flattened_mut(),

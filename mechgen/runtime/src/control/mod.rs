@@ -11,8 +11,10 @@
 //!   [`Mechanism`](crate::Mechanism) (embedded use, `f32` or `f64`);
 //! * [`linalg`]: the slice linear algebra (symmetric Jacobi eigen-solver);
 //! * `direct`, `projected`: the step without eigen-decompositions (`C = 0`;
-//!   `C ≠ 0` through a QR of `Cᵀ`); `inverse`: a square parallel robot's
-//!   step from its closed-form inverse Jacobian;
+//!   `C ≠ 0` through a QR of `Cᵀ`); `fixed`: both with const-generic sizes
+//!   and the projector on `null C` instead of a QR (what [`Controller`] takes);
+//!   `inverse`: a square parallel robot's step from its closed-form inverse
+//!   Jacobian;
 //! * [`sigma`]: σ_min by warm-started inverse iteration, and the state kept
 //!   between steps ([`SigmaWarm`]);
 //! * [`tracking`]: nonholonomic robots (Sec. 5): input–output linearisation
@@ -22,6 +24,7 @@
 //! same [`law::constrained_step`].
 
 mod direct;
+mod fixed;
 pub mod generic;
 mod inverse;
 pub mod law;

@@ -1,0 +1,561 @@
+//! The direct step of [`super::direct`] and [`super::projected`] (eq. 9, 26,
+//! 46 with damping and the consistency rows) with the sizes as const
+//! generics, for the generated mechanisms ([`super::Controller`]):
+//! `[[T; NA]; NT]` storage, loops of constant length that LLVM unrolls, no
+//! bounds checks, the reciprocal of each pivot computed once. The same steps
+//! as the slice versions (which stay the core for sizes known at run time,
+//! the interpreter): `F = J̄⁻¹` (square) or `F = L⁻¹` of `A Aᵀ = L Lᵀ` (from `L D Lᵀ`), the
+//! bound `σ_min² ≥ 1/‖F‖_F²`, σ_min by warm-started power iteration on `FᵀF`
+//! ([`super::sigma`]) where the damping needs it, `None` (take the full
+//! decomposition) where it is not certified.
+//!
+//! With consistency rows (`C ≠ 0`, rank `c = r − n_p`) the task map is
+//! `A = J̄ N`, `N` an orthonormal basis of `null C`; nothing here needs `N`
+//! itself, only the projector `P = N Nᵀ = I − C_Sᵀ (C_S C_Sᵀ)⁻¹ C_S` (`C_S`: `c`
+//! independent rows of `C`, chosen by a pivoted Cholesky of `C Cᵀ`, which is
+//! the column-pivoted QR of `Cᵀ` of the slice version in exact arithmetic):
+//! `A Aᵀ = J̄ J̄ᵀ − Wᵀ W` with `W = L_c⁻¹ C_S J̄ᵀ`, and the rates
+//! `θ̇_a = P J̄ᵀ y + P ū`, `y = (A Aᵀ + λ² I)⁻¹ (rhs − J̄ P ū)`. Results agree
+//! with the slice versions to rounding.
+
+use super::law::{damping_squared, DlsParams, Status};
+use super::sigma::{COLD_ITERATIONS, COLD_REPORT_ITERATIONS, WARM_ITERATIONS};
+use crate::real::Real;
+use core::cmp::Ordering::Greater;
+
+/// The projector on `null C` (module docs): `rank` rows of `C` in pivot
+/// order and the Cholesky factor of their Gram matrix.
+struct NullProjector<T, const RC: usize, const NA: usize> {
+    rows: [[T; NA]; RC],
+    l: [[T; RC]; RC],
+    inv: [T; RC],
+    rank: usize,
+}
+
+impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
+    /// `None` when `C` is numerically of lower rank than `rank` (a pivot not
+    /// above `(tol·max(max|c_ij|, 1))²`) or of higher rank (a remainder above
+    /// it, with the rounding of the squared scale).
+    #[inline(always)]
+    fn new(c: &[[T; NA]; RC], rank: usize, tolerance: T) -> Option<Self> {
+        if rank == 0 || rank > RC || rank > NA {
+            return None;
+        }
+        let mut top = T::ZERO;
+        for row in c {
+            for &e in row {
+                top = top.max(e.abs());
+            }
+        }
+        let thresh = tolerance * top.max(T::ONE);
+        let thresh2 = thresh * thresh;
+        let mut rows = *c;
+        let mut g = row_gram(&rows, T::ZERO);
+        let mut d = [T::ZERO; RC];
+        let mut scale = T::ZERO;
+        for (i, di) in d.iter_mut().enumerate() {
+            *di = g[i][i];
+            scale = scale.max(*di);
+        }
+        let mut l = [[T::ZERO; RC]; RC];
+        let mut inv = [T::ZERO; RC];
+        for s in 0..rank {
+            // Pivoting picks rows only where some are left out (rank < RC).
+            let mut best = s;
+            if rank < RC {
+                for i in s + 1..RC {
+                    if d[i] > d[best] {
+                        best = i;
+                    }
+                }
+            }
+            let best = best.min(RC - 1); // in range (see `inverse`)
+            if d[best].partial_cmp(&thresh2) != Some(Greater) {
+                return None;
+            }
+            if best != s {
+                rows.swap(s, best);
+                g.swap(s, best);
+                for row in g.iter_mut() {
+                    row.swap(s, best);
+                }
+                l.swap(s, best);
+                d.swap(s, best);
+            }
+            let pivot = d[s].sqrt();
+            l[s][s] = pivot;
+            inv[s] = T::ONE / pivot;
+            for i in s + 1..RC {
+                let mut acc = g[i][s];
+                for k in 0..s {
+                    acc -= l[i][k] * l[s][k];
+                }
+                let e = acc * inv[s];
+                l[i][s] = e;
+                d[i] -= e * e;
+            }
+        }
+        // The rest of C lies in the span of the chosen rows (the squared
+        // remainders carry the rounding of the Gram matrix, ~ε·max‖c_i‖²).
+        let slack = thresh2 + T::from_f64(8.0 * RC as f64) * T::EPSILON * scale;
+        if d[rank..]
+            .iter()
+            .any(|&x| x.partial_cmp(&slack) == Some(Greater))
+        {
+            return None;
+        }
+        Some(NullProjector { rows, l, inv, rank })
+    }
+
+    /// The rank, at most `RC` (as constructed; the clamp lets the
+    /// optimiser drop the bounds checks of the loops up to it).
+    #[inline(always)]
+    fn rank(&self) -> usize {
+        self.rank.min(RC)
+    }
+
+    /// `(L_c Lᵀ_c)⁻¹ b` on the first `rank` entries.
+    #[inline(always)]
+    fn gram_solve(&self, b: &[T; RC]) -> [T; RC] {
+        let rank = self.rank();
+        let mut s = [T::ZERO; RC];
+        for i in 0..rank {
+            let mut acc = b[i];
+            for k in 0..i {
+                acc -= self.l[i][k] * s[k];
+            }
+            s[i] = acc * self.inv[i];
+        }
+        let mut x = [T::ZERO; RC];
+        for i in (0..rank).rev() {
+            let mut acc = s[i];
+            for k in i + 1..rank {
+                acc -= self.l[k][i] * x[k];
+            }
+            x[i] = acc * self.inv[i];
+        }
+        x
+    }
+
+    /// `P v = v − C_Sᵀ (C_S C_Sᵀ)⁻¹ C_S v`.
+    #[inline(always)]
+    fn apply(&self, v: &[T; NA]) -> [T; NA] {
+        let mut w = [T::ZERO; RC];
+        for (wr, row) in w.iter_mut().zip(&self.rows).take(self.rank()) {
+            *wr = dot(row, v);
+        }
+        let x = self.gram_solve(&w);
+        let mut out = *v;
+        for (row, &xr) in self.rows.iter().zip(&x).take(self.rank()) {
+            for (o, &e) in out.iter_mut().zip(row) {
+                *o -= e * xr;
+            }
+        }
+        out
+    }
+
+    /// `J̄ J̄ᵀ + shift·I − Wᵀ W`, `W = L_c⁻¹ C_S J̄ᵀ` (`= A Aᵀ + shift·I`).
+    #[inline(always)]
+    fn task_gram<const NT: usize>(&self, j: &[[T; NA]; NT], shift: T) -> [[T; NT]; NT] {
+        let rank = self.rank();
+        let mut w = [[T::ZERO; NT]; RC];
+        for r in 0..rank {
+            for i in 0..NT {
+                let mut acc = dot(&self.rows[r], &j[i]);
+                for k in 0..r {
+                    acc -= self.l[r][k] * w[k][i];
+                }
+                w[r][i] = acc * self.inv[r];
+            }
+        }
+        let mut out = row_gram(j, shift);
+        for i in 0..NT {
+            for k in 0..NT {
+                let mut acc = T::ZERO;
+                for wr in w.iter().take(rank) {
+                    acc += wr[i] * wr[k];
+                }
+                out[i][k] -= acc;
+            }
+        }
+        out
+    }
+}
+
+/// The direct step: `u` (`NA` rates) and the status with the iterations of
+/// the σ_min estimate, or `None` for "take the full decomposition". `c`: the
+/// consistency rows with their structural rank (`None` when `C = 0`);
+/// `ubar`: the null-space term ū (`None`: none); `warm`: the previous step's
+/// vector (`None`: cold start). The inputs are finite (checked by the caller).
+#[inline(always)]
+pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: usize>(
+    j: &[[T; NA]; NT],
+    c: Option<(&[[T; NA]; RC], usize)>,
+    rhs: &[T; NT],
+    ubar: Option<&[T; NA]>,
+    p: &DlsParams<T>,
+    warm: Option<&mut [T; NT]>,
+) -> Option<([T; NA], Status<T>, usize)> {
+    let projector = match c {
+        Some((c, rank)) => Some(NullProjector::new(c, rank, p.rank_tolerance)?),
+        None => None,
+    };
+    let square = NT == NA && projector.is_none();
+    // |pivot| > tol·max(‖A‖_F, 1), compared squared.
+    let tiny = |frobenius2: T| p.rank_tolerance * p.rank_tolerance * frobenius2.max(T::ONE);
+    let (f, tiny2) = if square {
+        let mut frobenius2 = T::ZERO;
+        for row in j {
+            for &e in row {
+                frobenius2 += e * e;
+            }
+        }
+        let tiny2 = tiny(frobenius2);
+        (inverse(j, tiny2)?, tiny2)
+    } else {
+        let mut l = task_gram(projector.as_ref(), j, T::ZERO);
+        let mut frobenius2 = T::ZERO; // ‖A‖_F² = trace A Aᵀ
+        for (i, row) in l.iter().enumerate() {
+            frobenius2 += row[i];
+        }
+        // The pivots of A Aᵀ are on the scale of the squared pivots of A.
+        let tiny2 = tiny(frobenius2);
+        let d = ldl(&mut l, tiny2)?;
+        (cholesky_inverse(&l, &d), tiny2)
+    };
+    let mut trace = T::ZERO;
+    for row in &f {
+        for &e in row {
+            trace += e * e;
+        }
+    }
+    // σ_min² ≥ 1/‖F‖_F²: undamped with certainty above ε².
+    let lower2 = T::ONE / trace;
+    let floor2 = T::TWO * T::TWO * tiny2; // (2·tol·max(‖A‖_F, 1))²
+    let undamped = lower2.is_finite() && lower2 >= p.epsilon * p.epsilon && lower2 > floor2;
+    let mut cold = [T::ONE; NT];
+    let (x, iterations) = match warm {
+        Some(v) => (v, if undamped { 1 } else { WARM_ITERATIONS }),
+        None => (
+            &mut cold,
+            if undamped {
+                COLD_REPORT_ITERATIONS
+            } else {
+                COLD_ITERATIONS
+            },
+        ),
+    };
+    let (mu, certified, used) = largest_eigenvalue(&f, !square, trace, x, iterations);
+    let sigma2 = T::ONE / mu;
+    let sigma_min = sigma2.sqrt();
+    let lambda2 = if undamped {
+        T::ZERO
+    } else if certified && sigma2 > floor2 {
+        damping_squared(sigma_min, p)
+    } else {
+        return None;
+    };
+
+    let mut u = [T::ZERO; NA];
+    if lambda2 == T::ZERO && square {
+        // u = J̄⁻¹ rhs (the null-space term vanishes).
+        for (uk, vk) in u.iter_mut().zip(mat_vec(&f, rhs, false)) {
+            *uk = vk;
+        }
+    } else {
+        // ū projected on null C; t = rhs − J̄ P ū; y = (A Aᵀ + λ²I)⁻¹ t (by
+        // F = L⁻¹ when undamped); u = P (J̄ᵀ y) + P ū.
+        let ub = ubar.map(|ub| match &projector {
+            Some(pr) => pr.apply(ub),
+            None => *ub,
+        });
+        let mut t = *rhs;
+        if let Some(ub) = &ub {
+            for (ti, row) in t.iter_mut().zip(j) {
+                *ti -= dot(row, ub);
+            }
+        }
+        let y = if lambda2 == T::ZERO {
+            mat_t_vec(&f, &mat_vec(&f, &t, !square), !square)
+        } else {
+            let mut l = task_gram(projector.as_ref(), j, lambda2);
+            let d = ldl(&mut l, T::ZERO)?;
+            ldl_solve(&l, &d, &t)
+        };
+        for (row, &yi) in j.iter().zip(&y) {
+            for (uk, &e) in u.iter_mut().zip(row) {
+                *uk += e * yi;
+            }
+        }
+        if let Some(pr) = &projector {
+            u = pr.apply(&u);
+        }
+        if let Some(ub) = &ub {
+            for (uk, &e) in u.iter_mut().zip(ub) {
+                *uk += e;
+            }
+        }
+    }
+    let status = Status {
+        sigma_min,
+        lambda: lambda2.sqrt(),
+        damping: lambda2 > T::ZERO,
+        constraint_rank: projector.as_ref().map_or(0, |pr| pr.rank),
+        task_rank: NT,
+        saturated: false,
+        scale: T::ONE,
+        ok: true,
+    };
+    Some((u, status, used))
+}
+
+/// `A Aᵀ + shift·I`: `J̄ J̄ᵀ + shift·I` without consistency rows.
+#[inline(always)]
+fn task_gram<T: Real, const NT: usize, const NA: usize, const RC: usize>(
+    projector: Option<&NullProjector<T, RC, NA>>,
+    j: &[[T; NA]; NT],
+    shift: T,
+) -> [[T; NT]; NT] {
+    match projector {
+        Some(pr) => pr.task_gram(j, shift),
+        None => row_gram(j, shift),
+    }
+}
+
+#[inline(always)]
+fn dot<T: Real, const N: usize>(a: &[T; N], b: &[T; N]) -> T {
+    let mut acc = T::ZERO;
+    for (&x, &y) in a.iter().zip(b) {
+        acc += x * y;
+    }
+    acc
+}
+
+/// `M v`; `lower`: `M` is lower triangular (its zeros are not multiplied).
+#[inline(always)]
+fn mat_vec<T: Real, const N: usize>(m: &[[T; N]; N], v: &[T; N], lower: bool) -> [T; N] {
+    let mut out = [T::ZERO; N];
+    for (i, (o, row)) in out.iter_mut().zip(m).enumerate() {
+        let mut acc = T::ZERO;
+        for (&e, &x) in row.iter().zip(v).take(if lower { i + 1 } else { N }) {
+            acc += e * x;
+        }
+        *o = acc;
+    }
+    out
+}
+
+/// `Mᵀ v`; `lower` as in [`mat_vec`].
+#[inline(always)]
+fn mat_t_vec<T: Real, const N: usize>(m: &[[T; N]; N], v: &[T; N], lower: bool) -> [T; N] {
+    let mut out = [T::ZERO; N];
+    for (i, (row, &vi)) in m.iter().zip(v).enumerate() {
+        for (o, &e) in out.iter_mut().zip(row).take(if lower { i + 1 } else { N }) {
+            *o += e * vi;
+        }
+    }
+    out
+}
+
+/// `J Jᵀ + shift·I`.
+#[inline(always)]
+fn row_gram<T: Real, const NT: usize, const NA: usize>(
+    j: &[[T; NA]; NT],
+    shift: T,
+) -> [[T; NT]; NT] {
+    let mut out = [[T::ZERO; NT]; NT];
+    for i in 0..NT {
+        for k in 0..=i {
+            let acc = dot(&j[i], &j[k]) + if i == k { shift } else { T::ZERO };
+            out[i][k] = acc;
+            out[k][i] = acc;
+        }
+    }
+    out
+}
+
+/// In-place `A = L D Lᵀ` (`L` unit lower triangular, in the strict lower
+/// triangle of `a`; the rest is left as it is and never read), returning the
+/// reciprocals `1/D_ii`; `None` when a pivot `D_ii` (the square of the
+/// Cholesky factor's `L_ii`) is not above `tiny` (or NaN). One division per
+/// pivot and no square root on the chain of dependent pivots.
+#[inline(always)]
+fn ldl<T: Real, const N: usize>(a: &mut [[T; N]; N], tiny: T) -> Option<[T; N]> {
+    let mut inv = [T::ZERO; N];
+    for i in 0..N {
+        // w_k = (L D)_ik, then L_ik = w_k / D_kk and D_ii = A_ii − Σ L_ik w_k.
+        let mut w = [T::ZERO; N];
+        for k in 0..i {
+            let mut acc = a[i][k];
+            for c in 0..k {
+                acc -= w[c] * a[k][c];
+            }
+            w[k] = acc;
+        }
+        let mut d = a[i][i];
+        for k in 0..i {
+            let l = w[k] * inv[k];
+            a[i][k] = l;
+            d -= l * w[k];
+        }
+        if d.partial_cmp(&tiny) != Some(Greater) {
+            return None;
+        }
+        inv[i] = T::ONE / d;
+    }
+    Some(inv)
+}
+
+/// `F = L⁻¹` of the Cholesky factor `L = L_u D^{1/2}` of [`ldl`]'s result:
+/// `D^{-1/2} L_u⁻¹` (the square roots off the chain of the inverse).
+#[inline(always)]
+fn cholesky_inverse<T: Real, const N: usize>(l: &[[T; N]; N], inv: &[T; N]) -> [[T; N]; N] {
+    let mut f = [[T::ZERO; N]; N];
+    for c in 0..N {
+        f[c][c] = T::ONE;
+        for i in c + 1..N {
+            let mut acc = T::ZERO;
+            for k in c..i {
+                acc += l[i][k] * f[k][c];
+            }
+            f[i][c] = -acc;
+        }
+    }
+    for (row, &d) in f.iter_mut().zip(inv) {
+        let scale = d.sqrt();
+        for e in row.iter_mut() {
+            *e *= scale;
+        }
+    }
+    f
+}
+
+/// `x = (L D Lᵀ)⁻¹ b` by forward substitution, scaling and back substitution.
+#[inline(always)]
+fn ldl_solve<T: Real, const N: usize>(l: &[[T; N]; N], inv: &[T; N], b: &[T; N]) -> [T; N] {
+    let mut s = [T::ZERO; N];
+    for i in 0..N {
+        let mut acc = b[i];
+        for k in 0..i {
+            acc -= l[i][k] * s[k];
+        }
+        s[i] = acc;
+    }
+    for (e, &d) in s.iter_mut().zip(inv) {
+        *e *= d;
+    }
+    let mut x = [T::ZERO; N];
+    for i in (0..N).rev() {
+        let mut acc = s[i];
+        for k in i + 1..N {
+            acc -= l[k][i] * x[k];
+        }
+        x[i] = acc;
+    }
+    x
+}
+
+/// `J⁻¹` of a square `J` (`NT = NA`) by Gauss–Jordan with partial pivoting;
+/// `None` at a pivot with `pivot² ≤ tiny2` (or NaN).
+#[inline(always)]
+fn inverse<T: Real, const NT: usize, const NA: usize>(
+    j: &[[T; NA]; NT],
+    tiny2: T,
+) -> Option<[[T; NT]; NT]> {
+    let mut a = *j;
+    let mut f = [[T::ZERO; NT]; NT];
+    for (i, row) in f.iter_mut().enumerate() {
+        row[i] = T::ONE;
+    }
+    for col in 0..NT.min(NA) {
+        let mut pivot_row = col;
+        for r in col + 1..NT {
+            if a[r][col].abs() > a[pivot_row][col].abs() {
+                pivot_row = r;
+            }
+        }
+        // In range already; the clamp says so to the optimiser (no bounds
+        // check, no panic path where the loops are not unrolled).
+        let pivot_row = pivot_row.min(NT - 1);
+        let pivot = a[pivot_row][col];
+        if pivot.is_nan() || pivot * pivot <= tiny2 {
+            return None;
+        }
+        a.swap(col, pivot_row);
+        f.swap(col, pivot_row);
+        let scale = T::ONE / pivot;
+        for e in a[col].iter_mut() {
+            *e *= scale;
+        }
+        for e in f[col].iter_mut() {
+            *e *= scale;
+        }
+        let (pa, pf) = (a[col], f[col]);
+        for r in 0..NT {
+            let g = a[r][col];
+            if r == col || g == T::ZERO {
+                continue;
+            }
+            for (e, &x) in a[r].iter_mut().zip(&pa) {
+                *e -= g * x;
+            }
+            for (e, &x) in f[r].iter_mut().zip(&pf) {
+                *e -= g * x;
+            }
+        }
+    }
+    Some(f)
+}
+
+/// Power iteration on `FᵀF` from `x` ([`super::sigma`]'s estimate, with its
+/// reliability test; `lower`: `F` is lower triangular): `(μ, certified, products used)`; `x` is left as the
+/// last iterate scaled to a largest entry of 1.
+#[inline(always)]
+fn largest_eigenvalue<T: Real, const N: usize>(
+    f: &[[T; N]; N],
+    lower: bool,
+    trace: T,
+    x: &mut [T; N],
+    max_iterations: usize,
+) -> (T, bool, usize) {
+    let (mut mu, mut certified, mut used) = (T::ZERO, false, 0);
+    for it in 0..max_iterations {
+        let mut xx = dot(x, x);
+        if xx.partial_cmp(&T::ZERO) != Some(Greater) || !xx.is_finite() {
+            // Restart from the all-ones vector (counted, not converted).
+            xx = T::ZERO;
+            for e in x.iter_mut() {
+                *e = T::ONE;
+                xx += T::ONE;
+            }
+        }
+        let y = mat_vec(f, x, lower);
+        mu = dot(&y, &y) / xx;
+        let z = mat_t_vec(f, &y, lower);
+        let mut rr = T::ZERO;
+        let mut peak = T::ZERO;
+        for (&zk, &xk) in z.iter().zip(x.iter()) {
+            let d = zk - mu * xk;
+            rr += d * d;
+            peak = peak.max(zk.abs());
+        }
+        used = it + 1;
+        let gap = mu + mu - trace;
+        // ‖r‖² = rr/xx against gap² and ε μ², multiplied out (no division).
+        certified = mu.is_finite()
+            && gap > T::ZERO
+            && rr < gap * gap * xx
+            && rr <= T::EPSILON * mu * mu * xx;
+        if peak.partial_cmp(&T::ZERO) != Some(Greater) || !peak.is_finite() {
+            break;
+        }
+        let scale = T::ONE / peak;
+        for (e, &zk) in x.iter_mut().zip(&z) {
+            *e = zk * scale;
+        }
+        if certified {
+            break;
+        }
+    }
+    (mu, certified, used)
+}
