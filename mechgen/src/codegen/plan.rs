@@ -63,6 +63,9 @@ pub enum NewtonStrategy {
     Structured(Box<Elimination>),
     /// The runtime's dense solve inside `solve_closure`.
     Dense,
+    /// An L-leg platform's step and branch invariant by its legs
+    /// (`platform_newton.rs`), where `Settings::per_leg_schur` allows it.
+    PerLeg(Box<super::platform_newton::LegsNewton>),
 }
 
 /// How a function over several chains is written.
@@ -129,7 +132,13 @@ impl ModulePlan {
         } else {
             jcp
         };
-        let newton = NewtonStrategy::choose(k, &partitions, sizes);
+        let by_legs = per_leg_schur
+            .then(|| super::platform_newton::choose(m, k, &partitions.jcp))
+            .flatten();
+        let newton = match by_legs {
+            Some(legs) => NewtonStrategy::PerLeg(Box::new(legs)),
+            None => NewtonStrategy::choose(k, &partitions, sizes),
+        };
         ModulePlan {
             sizes,
             partitions,
@@ -355,6 +364,7 @@ impl NewtonStrategy {
                 "once: nothing to solve without passive joints".to_string()
             }
             NewtonStrategy::Dense => format!("per Newton step, plus {dense} {}×{}", s.r, s.np),
+            NewtonStrategy::PerLeg(legs) => legs.note.clone(),
         }
     }
 }

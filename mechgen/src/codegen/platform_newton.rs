@@ -368,19 +368,44 @@ pub fn plan(g: &Graph, legs: &Legs, jcp: &NodeMatrix, tw: usize) -> Option<Plan>
     })
 }
 
-/// The solver expression of `solve_closure` by the legs (the runtime's
-/// Newton with this step and this invariant), with the generated functions
-/// and the note for the header; `None` where it does not apply.
-pub fn solver(
+/// The Newton step by the legs of a platform, chosen by the module plan
+/// ([`super::plan::NewtonStrategy::PerLeg`]): the generated functions and the
+/// header's note; `None` where it does not apply.
+pub fn choose(
     m: &crate::model::Mechanism,
     k: &crate::ir::Kinematics,
     jcp: &NodeMatrix,
-    residual: &TokenStream,
-) -> Option<(TokenStream, TokenStream, String)> {
+) -> Option<LegsNewton> {
     let legs = crate::analysis::legs::recognise(m, k)?;
     let tw = m.space.twist_dim();
     let p = plan(&k.graph, &legs, jcp, tw)?;
-    let solver = quote! {
+    let note = format!(
+        "per Newton step, plus newton_step_by_legs: {} ops ({} legs: one {n}×{n} lu_solve and {} Gram–Schmidt least squares {tw}×{n}; det J_cp for the branch invariant as ± one {n}×{n} determinant)",
+        super::elimination::flops(p.step),
+        legs.legs.len(),
+        legs.legs.len() - 1,
+        n = tw - 1,
+    );
+    Some(LegsNewton {
+        functions: p.functions,
+        note,
+    })
+}
+
+/// [`choose`]'s result: what `solve_closure` emits by the legs.
+pub struct LegsNewton {
+    /// `reciprocal_screws_by_legs`, `newton_step_by_legs` and
+    /// `passive_determinant_by_legs`.
+    pub functions: TokenStream,
+    /// The header's note on one Newton step.
+    pub note: String,
+}
+
+/// The solver expression of `solve_closure` by the legs: the runtime's
+/// Newton with [`LegsNewton`]'s step and, as the branch invariant, the sign
+/// of det J_cp by the legs.
+pub fn solver(residual: &TokenStream) -> TokenStream {
+    quote! {
         ::mechgen_runtime::solve_closure_with_invariant(
             #residual,
             newton_step_by_legs,
@@ -396,13 +421,5 @@ pub fn solver(
             &PASSIVE_JOINTS,
             options,
         )
-    };
-    let note = format!(
-        "per Newton step, plus newton_step_by_legs: {} ops ({} legs: one {n}×{n} lu_solve and {} Gram–Schmidt least squares {tw}×{n}; det J_cp for the branch invariant as ± one {n}×{n} determinant)",
-        super::elimination::flops(p.step),
-        legs.legs.len(),
-        legs.legs.len() - 1,
-        n = tw - 1,
-    );
-    Some((solver, p.functions, note))
+    }
 }

@@ -234,15 +234,13 @@ fn solve_closure(
     let residual = quote! {
         |passive: &[T; N_PASSIVE]| residual_and_passive_jacobian(&joints(active, passive) #pass)
     };
-    // L-leg platforms: the Newton step and the det J_cp sign by the legs.
-    let by_legs = gen
-        .inputs
-        .per_leg_schur
-        .then(|| super::platform_newton::solver(m, k, &plan.partitions.jcp, &residual))
-        .flatten();
-    let (solver, newton_fn, note) = match (by_legs, &plan.newton) {
-        (Some((solver, functions, note)), _) => (solver, functions, note),
-        (None, NewtonStrategy::Structured(e)) => (
+    let (solver, newton_fn) = match &plan.newton {
+        // L-leg platforms: the Newton step and the det J_cp sign by the legs.
+        NewtonStrategy::PerLeg(legs) => (
+            super::platform_newton::solver(&residual),
+            legs.functions.clone(),
+        ),
+        NewtonStrategy::Structured(e) => (
             quote! {
                 ::mechgen_runtime::solve_closure_with(
                     #residual,
@@ -255,9 +253,8 @@ fn solve_closure(
                 )
             },
             e.function.clone(),
-            plan.newton.note(plan.sizes),
         ),
-        (None, NewtonStrategy::Dense) => (
+        NewtonStrategy::Dense => (
             quote! {
                 ::mechgen_runtime::solve_closure(
                     #residual,
@@ -267,9 +264,9 @@ fn solve_closure(
                 )
             },
             quote! {},
-            plan.newton.note(plan.sizes),
         ),
     };
+    let note = plan.newton.note(plan.sizes);
     let inputs = gen.inputs;
     let (solver, mut functions) =
         super::closed_form::branch_guard(m, inputs.home, inputs.trig, inputs.constants, solver)?;
