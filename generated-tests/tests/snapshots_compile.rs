@@ -43,6 +43,7 @@ pub mod fixtures {
         clavel_delta,
         four_bar_calibrated,
         four_bar_far_home,
+        four_bar_triad,
         jansen_leg,
         rssr_linkage,
         rssr_short_coupler,

@@ -127,11 +127,12 @@ impl ClosedForm {
 }
 
 /// What the recogniser found: a method per loop, and the closed form when every
-/// loop has one.
+/// loop has one, or the part of it that the dyads give when only some have.
 #[derive(Clone, Debug)]
 pub struct Recognition {
     pub loops: Vec<LoopMethod>,
     pub closed_form: Option<ClosedForm>,
+    pub mixed: Option<super::mixed::Mixed>,
 }
 
 /// Whether a dyad's margin is inside the workspace: ≥ 0 (> 0 for a line–line
@@ -257,6 +258,7 @@ pub fn recognise(m: &Mechanism, home: &[f64]) -> Recognition {
             .map(|c| LoopMethod::Newton(platform_reason(m, c.chains.len()).unwrap_or(why.into())))
             .collect(),
         closed_form: None,
+        mixed: None,
     };
     if !m.runtime_parameters().is_empty() {
         return newton("runtime parameters: the closed form is generated for constant geometry");
@@ -357,17 +359,31 @@ pub fn recognise(m: &Mechanism, home: &[f64]) -> Recognition {
             l.unwrap_or_else(|| LoopMethod::Newton(newton_reason(&mut g, m, ci, &known)))
         })
         .collect();
-    let all = passive.iter().all(|&p| known[p].is_some())
+    let solved: Vec<usize> = passive
+        .iter()
+        .copied()
+        .filter(|&p| known[p].is_some())
+        .collect();
+    let all = solved.len() == passive.len()
         && loops.iter().all(|l| matches!(l, LoopMethod::ClosedForm(_)));
-    let closed_form = all.then(|| ClosedForm {
-        passive: passive.iter().filter_map(|&p| known[p]).collect(),
+    let cf = ClosedForm {
+        passive: solved.iter().filter_map(|&p| known[p]).collect(),
         graph: g,
         dyads,
         margins,
         branch_graph: bg,
         indicators,
-    });
-    Recognition { loops, closed_form }
+    };
+    let (closed_form, mixed) = if all {
+        (Some(cf), None)
+    } else {
+        (None, super::mixed::split(m, &loops, solved, cf))
+    };
+    Recognition {
+        loops,
+        closed_form,
+        mixed,
+    }
 }
 
 /// The distance of x from h: on the circle for a revolute joint.

@@ -2,7 +2,7 @@
 //! code closes it with (closed form of Remark 2, a dyad with home's branch,
 //! or Newton) and why.
 
-use super::assur::LoopMethod;
+use super::assur::{ClosedForm, LoopMethod};
 use crate::model::Mechanism;
 use std::fmt::Write;
 
@@ -16,39 +16,30 @@ pub fn loops_text(m: &Mechanism, q: &[f64]) -> String {
             .iter()
             .map(|&c| m.chains[c].name.as_str())
             .collect();
-        let what = match (method, &r.closed_form) {
-            (LoopMethod::ClosedForm(_), Some(cf)) => {
-                // Every step of this loop (a spatial loop has two).
-                let steps: Vec<String> = cf
-                    .dyads
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, d)| d.closure == i)
-                    .map(|(k, dyad)| {
-                        let joints: Vec<&str> =
-                            dyad.joints.iter().map(|&j| m.joints[j].name.as_str()).collect();
-                        let branch = match (dyad.kind.has_branch(), dyad.home_plus) {
-                            (false, _) => "one solution, no branch",
-                            (true, true) => "home on branch Plus",
-                            (true, false) => "home on branch Minus",
-                        };
-                        format!(
-                            "dyad {} ({}: {}), {branch}",
-                            k + 1,
-                            dyad.kind.describe(),
-                            joints.join(", ")
-                        )
-                    })
-                    .collect();
-                format!(
-                    "closed form, {} (solve_closure_closed_form, with the pose and J_bar in closed_form_pose_and_reduced_jacobian; Newton in solve_closure beside it, checked against BRANCH)",
-                    steps.join(", then ")
-                )
-            }
-            (LoopMethod::ClosedForm(_), None) => {
-                "Newton: this loop has a closed form, but another has not (the closed form is generated when every loop has one)".into()
-            }
-            (LoopMethod::Newton(why), _) => format!("Newton: {why}"),
+        let names = |joints: &[usize]| -> String {
+            let names: Vec<&str> = joints.iter().map(|&j| m.joints[j].name.as_str()).collect();
+            names.join(", ")
+        };
+        let what = match (method, &r.closed_form, &r.mixed) {
+            (LoopMethod::ClosedForm(_), Some(cf), _) => format!(
+                "closed form, {} (solve_closure_closed_form, with the pose and J_bar in closed_form_pose_and_reduced_jacobian; Newton in solve_closure beside it, checked against BRANCH)",
+                steps(m, cf, i)
+            ),
+            (LoopMethod::ClosedForm(_), None, Some(mixed)) => format!(
+                "closed form, {} (solve_closure_mixed, then Newton over {} for the other loops; Newton over every passive joint in solve_closure beside it)",
+                steps(m, &mixed.closed_form, i),
+                names(&mixed.newton)
+            ),
+            (LoopMethod::ClosedForm(_), None, None) => format!(
+                "Newton: this loop has a closed form, but {}",
+                super::mixed::why_not(m, &r.loops, &r.mixed).unwrap_or_default()
+            ),
+            (LoopMethod::Newton(why), _, Some(mixed)) => format!(
+                "Newton over {} in solve_closure_mixed, the closed form's {} substituted (home's sign of det J_cp of these rows and joints: NEWTON_BRANCH): {why}",
+                names(&mixed.newton),
+                names(&mixed.solved)
+            ),
+            (LoopMethod::Newton(why), _, None) => format!("Newton: {why}"),
         };
         let label = if i == 0 {
             "  loops     "
@@ -75,4 +66,34 @@ pub fn loops_text(m: &Mechanism, q: &[f64]) -> String {
         );
     }
     s
+}
+
+/// The dyads of closed form `cf` that close loop `i` (a spatial loop has two
+/// steps), each with its kind, joints and home's branch.
+fn steps(m: &Mechanism, cf: &ClosedForm, i: usize) -> String {
+    let steps: Vec<String> = cf
+        .dyads
+        .iter()
+        .enumerate()
+        .filter(|(_, d)| d.closure == i)
+        .map(|(k, dyad)| {
+            let joints: Vec<&str> = dyad
+                .joints
+                .iter()
+                .map(|&j| m.joints[j].name.as_str())
+                .collect();
+            let branch = match (dyad.kind.has_branch(), dyad.home_plus) {
+                (false, _) => "one solution, no branch",
+                (true, true) => "home on branch Plus",
+                (true, false) => "home on branch Minus",
+            };
+            format!(
+                "dyad {} ({}: {}), {branch}",
+                k + 1,
+                dyad.kind.describe(),
+                joints.join(", ")
+            )
+        })
+        .collect();
+    steps.join(", then ")
 }

@@ -9,6 +9,7 @@ pub(crate) mod evaluate;
 pub(crate) mod legs;
 pub(crate) mod lints;
 pub(crate) mod loops;
+pub(crate) mod mixed;
 pub(crate) mod nonholonomic;
 pub(crate) mod paden_kahan;
 pub(crate) mod platform;

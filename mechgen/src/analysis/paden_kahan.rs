@@ -583,7 +583,11 @@ pub fn recognise(m: &Mechanism, home: &[f64]) -> Recognition {
         branch_graph: bg,
         indicators: indicator_ids,
     });
-    Recognition { loops, closed_form }
+    Recognition {
+        loops,
+        closed_form,
+        mixed: None,
+    }
 }
 
 #[cfg(test)]

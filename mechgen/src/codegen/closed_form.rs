@@ -120,51 +120,10 @@ fn tokens(
     trig: super::Trig,
     constants: &Constants,
 ) -> Result<Function, NonFiniteConstant> {
-    let active = m.active();
-    let nd = cf.dyads.len();
-    let mut names: Vec<String> = active.iter().map(|&a| m.joints[a].name.clone()).collect();
-    names.extend((1..=nd).map(|k| format!("branch{k}")));
-    let mut outputs = cf.margins.clone();
-    outputs.extend(&cf.passive);
-    let body = emit(
-        &cf.graph,
-        &outputs,
-        &Names::of_inputs(&names, trig, constants),
-    )?;
-    let statements = &body.statements;
-    let (margins, passive) = body.outputs.split_at(nd);
-    let (inputs, checks) = inputs_and_checks(active.len(), &cf.dyads, margins, false);
-    let ndl = Literal::usize_unsuffixed(nd);
-    let labels = cf.dyads.iter().map(|d| {
-        let chains = &m.closures[d.closure].chains;
-        let joints: Vec<&str> = d
-            .joints
-            .iter()
-            .map(|&j| m.joints[j].name.as_str())
-            .collect();
-        format!(
-            "{}-{}: {} ({})",
-            m.chains[chains[0]].name,
-            m.chains[chains[1]].name,
-            d.kind.describe(),
-            joints.join(", ")
-        )
-    });
-    let branches = cf.dyads.iter().map(|d| {
-        if d.home_plus {
-            quote! { ::mechgen_runtime::Branch::Plus }
-        } else {
-            quote! { ::mechgen_runtime::Branch::Minus }
-        }
-    });
+    let (prelude, passive) = body(m, cf, trig, constants, false)?;
+    let dyad_constants = dyad_constants(m, &cf.dyads);
     let tokens = quote! {
-        /// Dyads of the closed-form closure (Remark 2), in solving order.
-        pub const N_DYADS: usize = #ndl;
-        /// Each dyad: its loop, kind and the passive joints it gives.
-        pub const DYADS: [&str; N_DYADS] = [#(#labels),*];
-        /// The branch (sign of the square root) of each dyad that home is on:
-        /// its assembly mode.
-        pub const BRANCH: [::mechgen_runtime::Branch; N_DYADS] = [#(#branches),*];
+        #dyad_constants
 
         /// The passive joints from the active ones in closed form (Remark 2):
         /// the dyads of [`DYADS`] solved in order by circle–circle,
@@ -182,18 +141,92 @@ fn tokens(
             active: &[T; N_ACTIVE],
             branch: &[::mechgen_runtime::Branch; N_DYADS],
         ) -> Result<[T; N_PASSIVE], ::mechgen_runtime::OutsideWorkspace<T>> {
-            let q = [#(#inputs),*];
-            #(#statements)*
-            #(#checks)*
+            #prelude
             Ok([#(#passive),*])
         }
     };
     Ok(Function {
         name: "solve_closure_closed_form".into(),
-        count: OpCount::of(&cf.graph, &outputs),
+        count: OpCount::of(
+            &cf.graph,
+            &cf.margins
+                .iter()
+                .chain(&cf.passive)
+                .copied()
+                .collect::<Vec<_>>(),
+        ),
         plus: None,
         tokens,
     })
+}
+
+/// `N_DYADS`, `DYADS` (each dyad's loop, kind and joints) and `BRANCH` (the
+/// branch home is on) of a closed form's dyads.
+pub(super) fn dyad_constants(m: &Mechanism, dyads: &[Dyad]) -> TokenStream {
+    let ndl = Literal::usize_unsuffixed(dyads.len());
+    let labels = dyads.iter().map(|d| {
+        let chains = &m.closures[d.closure].chains;
+        let joints: Vec<&str> = d
+            .joints
+            .iter()
+            .map(|&j| m.joints[j].name.as_str())
+            .collect();
+        format!(
+            "{}-{}: {} ({})",
+            m.chains[chains[0]].name,
+            m.chains[chains[1]].name,
+            d.kind.describe(),
+            joints.join(", ")
+        )
+    });
+    let branches = dyads.iter().map(|d| {
+        if d.home_plus {
+            quote! { ::mechgen_runtime::Branch::Plus }
+        } else {
+            quote! { ::mechgen_runtime::Branch::Minus }
+        }
+    });
+    quote! {
+        /// Dyads of the closed-form closure (Remark 2), in solving order.
+        pub const N_DYADS: usize = #ndl;
+        /// Each dyad: its loop, kind and the passive joints it gives.
+        pub const DYADS: [&str; N_DYADS] = [#(#labels),*];
+        /// The branch (sign of the square root) of each dyad that home is on:
+        /// its assembly mode.
+        pub const BRANCH: [::mechgen_runtime::Branch; N_DYADS] = [#(#branches),*];
+    }
+}
+
+/// The body of a closed form over `active` and `branch`: the statements up
+/// to the `OutsideWorkspace` checks (`into`: converted into the function's
+/// error type), and the expressions of `cf.passive`.
+pub(super) fn body(
+    m: &Mechanism,
+    cf: &ClosedForm,
+    trig: super::Trig,
+    constants: &Constants,
+    into: bool,
+) -> Result<(TokenStream, Vec<TokenStream>), NonFiniteConstant> {
+    let active = m.active();
+    let nd = cf.dyads.len();
+    let mut names: Vec<String> = active.iter().map(|&a| m.joints[a].name.clone()).collect();
+    names.extend((1..=nd).map(|k| format!("branch{k}")));
+    let mut outputs = cf.margins.clone();
+    outputs.extend(&cf.passive);
+    let body = emit(
+        &cf.graph,
+        &outputs,
+        &Names::of_inputs(&names, trig, constants),
+    )?;
+    let statements = &body.statements;
+    let (margins, passive) = body.outputs.split_at(nd);
+    let (inputs, checks) = inputs_and_checks(active.len(), &cf.dyads, margins, into);
+    let prelude = quote! {
+        let q = [#(#inputs),*];
+        #(#statements)*
+        #(#checks)*
+    };
+    Ok((prelude, passive.to_vec()))
 }
 
 /// The inputs `q = [θ_a…, σ…]` of a closed form's body (the active joints,

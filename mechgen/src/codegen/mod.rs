@@ -9,6 +9,7 @@ pub(crate) mod constants;
 pub(crate) mod declare;
 pub(crate) mod elimination;
 pub(crate) mod emit;
+mod mixed_closure;
 pub(crate) mod module;
 pub(crate) mod nonholonomic;
 pub(crate) mod plan;

@@ -538,6 +538,8 @@ pub fn module(inputs: &Inputs) -> Result<ModuleParts, NonFiniteConstant> {
     )?);
     // Its passive joints, pose and J̄ in one body (closed_form_pose.rs).
     functions.extend(super::closed_form_pose::function(&gen, &plan)?);
+    // Where only some loops have one: closed form, then Newton (mixed_closure.rs).
+    functions.extend(super::mixed_closure::functions(&gen)?);
     // The closed-form inverse kinematics of a parallel platform.
     functions.extend(super::platform::functions(
         m,
