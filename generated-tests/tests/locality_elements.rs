@@ -27,8 +27,9 @@ use std::path::PathBuf;
 /// Functions of θ_a (or of the platform pose) built from the geometry of
 /// every chain of their closures: they involve every chain, without reading
 /// its joints.
-const LOOP_FUNCTIONS: [&str; 5] = [
+const LOOP_FUNCTIONS: [&str; 6] = [
     "solve_closure_closed_form",
+    "solve_closure_mixed",
     "closed_form_pose_and_reduced_jacobian",
     "branch_indicators",
     "inverse_kinematics",

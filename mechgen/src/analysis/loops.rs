@@ -32,7 +32,7 @@ pub fn loops_text(m: &Mechanism, q: &[f64]) -> String {
             ),
             (LoopMethod::ClosedForm(_), None, None) => format!(
                 "Newton: this loop has a closed form, but {}",
-                super::mixed::why_not(m, &r.loops, &r.mixed).unwrap_or_default()
+                super::mixed::why_not(m, &r).unwrap_or_default()
             ),
             (LoopMethod::Newton(why), _, Some(mixed)) => format!(
                 "Newton over {} in solve_closure_mixed, the closed form's {} substituted (home's sign of det J_cp of these rows and joints: NEWTON_BRANCH): {why}",

@@ -8,7 +8,7 @@
 //! triangular, det J_cp = det J_cp,cf · det J_cp,N, and the Newton block is
 //! a square system of its own once the dyads' joints are substituted.
 
-use super::assur::{ClosedForm, LoopMethod};
+use super::assur::{ClosedForm, LoopMethod, Recognition};
 use crate::model::Mechanism;
 
 /// The partial closed form and what is left to Newton.
@@ -55,14 +55,65 @@ pub(super) fn split(
 }
 
 /// Why a mechanism with some closed-form loops keeps Newton for all of them,
-/// or None when [`split`] applies.
-pub fn why_not(m: &Mechanism, loops: &[LoopMethod], mixed: &Option<Mixed>) -> Option<String> {
+/// or None when it does not (every loop in closed form, none, or [`split`]).
+pub fn why_not(m: &Mechanism, r: &Recognition) -> Option<String> {
+    let loops = &r.loops;
     let some = loops.iter().any(|l| matches!(l, LoopMethod::ClosedForm(_)));
-    (some && mixed.is_none()).then(|| {
+    (some && r.closed_form.is_none() && r.mixed.is_none()).then(|| {
         let rows = super::closure_of_rows(m)
             .into_iter()
             .filter(|&ci| matches!(loops[ci], LoopMethod::Newton(_)))
             .count();
         format!("the loops left to Newton have {rows} rows, not one per joint left: the closed form is not split off")
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::assur::recognise;
+    use super::*;
+
+    fn load(path: &std::path::Path) -> (Mechanism, Vec<f64>) {
+        let m = crate::frontend::load_mechanism(path).unwrap_or_else(|d| panic!("{d}"));
+        let ev = crate::analysis::Evaluator::new(&m).unwrap();
+        let rows = crate::analysis::closure_of_rows(&m);
+        let home = crate::analysis::assemble(&ev, &m.home(), &rows).unwrap().q;
+        (m, home)
+    }
+
+    #[test]
+    fn a_four_bar_driving_a_triad_splits_into_its_dyad_and_newton() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../generated-tests/fixtures/four_bar_triad.yaml");
+        let (m, home) = load(&path);
+        let r = recognise(&m, &home);
+        assert!(r.closed_form.is_none());
+        assert!(matches!(r.loops[0], LoopMethod::ClosedForm(0)));
+        assert!(matches!(r.loops[1], LoopMethod::Newton(_)));
+        assert!(matches!(r.loops[2], LoopMethod::Newton(_)));
+        let mixed = r.mixed.clone().expect("split");
+        let name = |js: &[usize]| -> Vec<String> {
+            js.iter().map(|&j| m.joints[j].name.clone()).collect()
+        };
+        assert_eq!(name(&mixed.solved), ["tb", "t2"]);
+        assert_eq!(name(&mixed.newton), ["te", "tg1", "jt", "tg2"]);
+        assert_eq!(mixed.rows, [2, 3, 4, 5]);
+        // The partial closed form gives home's tb, t2 on home's branch.
+        let cf = &mixed.closed_form;
+        let p = cf.eval(&[home[0]], &cf.home_branch()).expect("inside");
+        for (k, &j) in mixed.solved.iter().enumerate() {
+            assert!((p[k] - home[j]).abs() < 1e-12, "{} {}", p[k], home[j]);
+        }
+        assert_eq!(why_not(&m, &r), None);
+    }
+
+    #[test]
+    fn whole_closed_forms_and_platforms_do_not_split() {
+        for name in ["four_bar", "six_bar_watt", "planar_gough_stewart"] {
+            let (m, home) = load(&mechgen_test_support::yaml_path(name));
+            let r = recognise(&m, &home);
+            assert!(r.mixed.is_none(), "{name}");
+            assert_eq!(why_not(&m, &r), None, "{name}");
+        }
+    }
 }
