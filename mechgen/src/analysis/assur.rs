@@ -352,11 +352,18 @@ pub fn recognise(m: &Mechanism, home: &[f64]) -> Recognition {
             progress = true;
         }
     }
+    let unsolved: Vec<usize> = (0..loops.len()).filter(|&ci| loops[ci].is_none()).collect();
     let loops: Vec<LoopMethod> = loops
         .into_iter()
         .enumerate()
         .map(|(ci, l)| {
-            l.unwrap_or_else(|| LoopMethod::Newton(newton_reason(&mut g, m, ci, &known)))
+            l.unwrap_or_else(|| {
+                let why = newton_reason(&mut g, m, ci, &known);
+                LoopMethod::Newton(match dyad_after_newton(m, ci, &known, &unsolved) {
+                    true => format!("{why}; it would have 3 if the other loops left to Newton were solved first, but a closed form fed by Newton's joints is not generated"),
+                    false => why,
+                })
+            })
         })
         .collect();
     let solved: Vec<usize> = passive
@@ -423,6 +430,28 @@ fn newton_reason(g: &mut Graph, m: &Mechanism, ci: usize, known: &[Option<Id>]) 
         ),
         Some(_) => "degenerate dyad at home (coincident joints or three sliders)".into(),
     }
+}
+
+/// Whether loop `ci` of two chains, which no dyad closes, would be one once
+/// the joints of the other loops left to Newton (`unsolved`) were known.
+fn dyad_after_newton(m: &Mechanism, ci: usize, known: &[Option<Id>], unsolved: &[usize]) -> bool {
+    // A scratch graph: only the count of unknowns is wanted.
+    let mut g = Graph::new();
+    let mut after: Vec<Option<Id>> = (0..known.len())
+        .map(|j| known[j].map(|_| g.joint(j)))
+        .collect();
+    for &other in unsolved.iter().filter(|&&o| o != ci) {
+        let Some(c) = cycle(&mut g, m, other, &after.clone()) else {
+            continue;
+        };
+        for (u, _) in c.links {
+            if let Some(j) = u.joint {
+                after[j] = Some(g.joint(j));
+            }
+        }
+    }
+    m.closures[ci].chains.len() == 2
+        && cycle(&mut g, m, ci, &after).is_some_and(|c| c.links.len() == 3)
 }
 
 /// The loop of closure `ci` (two chains, their common prefix dropped) as a

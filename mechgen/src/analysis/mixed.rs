@@ -116,4 +116,38 @@ mod tests {
             assert_eq!(why_not(&m, &r), None, "{name}");
         }
     }
+
+    /// A dyad driven by the triad (Newton first, then a loop that would be a
+    /// dyad) keeps Newton, and the loops line says why; the split still holds.
+    #[test]
+    fn a_dyad_after_newton_is_named_and_keeps_newton() {
+        let dir =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../generated-tests/fixtures");
+        let text = std::fs::read_to_string(dir.join("four_bar_triad.yaml")).unwrap();
+        let text = text
+            .replace(
+                "chains:\n",
+                "  tx: { type: revolute, home: 0.5 }\n  ty: { type: revolute, home: 2.0 }\nchains:\n",
+            )
+            .replace(
+                "closures:\n",
+                "  out1:\n    - translate: [g1x, g1y]\n    - joint: tg1\n    - translate: [l2, 0]\n    - joint: jt\n    - translate: [hx, hy]\n    - joint: tx\n    - translate: [1.0, 0]\n  out2:\n    - translate: [5.5, 3.0]\n    - joint: ty\n    - translate: [1.0, 0]\nclosures:\n  - chains: [out1, out2]\n    constrain: position\n",
+            );
+        let m = crate::frontend::parse_mechanism("triad_and_dyad.yaml", &text)
+            .unwrap_or_else(|d| panic!("{d}"));
+        let r = recognise(&m, &m.home());
+        let after = "it would have 3 if the other loops left to Newton were solved first";
+        match &r.loops[0] {
+            LoopMethod::Newton(why) => assert!(why.contains(after), "{why}"),
+            l => panic!("{l:?}"),
+        }
+        for l in &r.loops[2..] {
+            assert!(
+                matches!(l, LoopMethod::Newton(w) if !w.contains(after)),
+                "{l:?}"
+            );
+        }
+        assert!(matches!(r.loops[1], LoopMethod::ClosedForm(0)));
+        assert_eq!(r.mixed.expect("split").newton.len(), 6);
+    }
 }
