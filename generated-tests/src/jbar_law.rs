@@ -50,6 +50,8 @@ where
     const PASSIVE: [usize; NP] = M::PASSIVE;
     const TASK: [usize; NT] = M::TASK;
     const LIMITS: [Option<(f64, f64)>; N] = M::LIMITS;
+    // As the model's, so that the step takes the same path with `inverse_jacobian` hidden.
+    const INVERSE_JACOBIAN: bool = M::INVERSE_JACOBIAN;
     fn joints(&self, a: &[T; NA], p: &[T; NP]) -> [T; N] {
         self.model.joints(a, p)
     }
