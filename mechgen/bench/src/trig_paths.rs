@@ -4,7 +4,8 @@
 //! checked to agree (1e-12) before timing. Method `"libm"` in `bench-summary`.
 //! And the routines themselves on the Panda's seven angles ([`routines`]):
 //! `Real::sin_cos_batch` (method `"generated"`, what generated code calls)
-//! against the runtime's batched kernel, `libm` per lane and `std` per lane,
+//! against the runtime's batched kernel, its inlined one-angle `f64` routine
+//! (`trig::sin_cos_inline_f64`, method `"inline"`), `libm` per lane and `std` per lane,
 //! in `f64` and `f32`: the measurements behind the default per scalar type.
 
 use crate::{check, job, Job, CONFIGS, TOLERANCE};
@@ -59,6 +60,10 @@ fn routines(jobs: &mut Vec<Job>) {
         for (name, (s, c)) in [
             ("Real::sin_cos_batch", <f64 as Real>::sin_cos_batch(*q)),
             ("trig::sin_cos_f64", trig::sin_cos_f64(*q)),
+            (
+                "trig::sin_cos_inline_f64",
+                unzip(q.map(trig::sin_cos_inline_f64)),
+            ),
             ("libm::sincos", unzip(q.map(libm::sincos))),
         ] {
             for i in 0..7 {
@@ -103,6 +108,8 @@ fn routines(jobs: &mut Vec<Job>) {
         <f64 as Real>::sin_cos_batch::<7>
     );
     time!(qs, "sin_cos[7]", "batched", trig::sin_cos_f64::<7>);
+    time!(qs, "sin_cos[7]", "inline", |q: [f64; 7]| q
+        .map(trig::sin_cos_inline_f64));
     time!(qs, "sin_cos[7]", "libm", |q: [f64; 7]| q.map(libm::sincos));
     time!(qs, "sin_cos[7]", "std", |q: [f64; 7]| q.map(f64::sin_cos));
     time!(

@@ -204,8 +204,9 @@ use libm::{cos, sin, sincos};
 // `T::sin_cos_batch` (or `T::sin_cos`) in one text, and each type picks what
 // is fastest where it runs, within 2 ulp everywhere.
 // - f64: libm's `sincos` per lane on every target; the batched kernel
-//   `trig::sin_cos_f64` stays available (and tested) but is slower than libm
-//   at the x86-64 baseline (SSE2).
+//   `trig::sin_cos_f64` and the inlined one-angle `trig::sin_cos_inline_f64`
+//   stay available (and tested) but are slower than libm at the x86-64
+//   baseline (SSE2), the inlined one also inside the Panda's FK + J.
 // - f32 on bare-metal targets (`target_os = "none"`, e.g. a Cortex-M4F with a
 //   single-precision FPU): the f32-native kernel of `crate::trig`, no double
 //   arithmetic (libm's `sinf`/`cosf` compute in f64, soft-float there).

@@ -33,6 +33,8 @@
 //!   glibc's `sinf`; no `f64` arithmetic), accurate to 2 ulp as well (measured worst:
 //!   1.47 ulp on 100,000 log-uniform angles up to `f32::MAX`).
 //! * `±∞` and NaN give NaN for both the sine and the cosine (as C's `sin`/`cos`).
+//! * One `f64` angle inlined, [`sin_cos_inline_f64`]: a two-part reduction up to
+//!   2¹⁰·π/2, ≤ 2 ulp (measured worst 1.47 ulp), libm beyond and for non-finite.
 //! * `sin(−0) = −0`, and every result lies in `[−1, 1]`.
 
 // The polynomial and π/2 constants are quoted digit for digit from fdlibm and Cephes.
@@ -75,15 +77,15 @@ fn sin_kernel_f64(x: f64, y: f64) -> f64 {
     x - ((z * (0.5 * y - v * r) - y) - v * S1)
 }
 
-/// `cos(x + y)` for `|x + y| ≤ π/4` (fdlibm `__cos`).
+/// `cos(x + y)` for `|x + y| ≤ π/4` (fdlibm `__cos`), given `xy = x·y`.
 #[inline(always)]
-fn cos_kernel_f64(x: f64, y: f64) -> f64 {
+fn cos_kernel_f64(x: f64, xy: f64) -> f64 {
     let z = x * x;
     let w = z * z;
     let r = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
     let hz = 0.5 * z;
     let one_minus = 1.0 - hz;
-    one_minus + (((1.0 - one_minus) - hz) + (z * r - x * y))
+    one_minus + (((1.0 - one_minus) - hz) + (z * r - xy))
 }
 
 /// One lane of the vector path: valid for `|x| ≤ BOUND_F64` (garbage, never a
@@ -102,7 +104,7 @@ fn sin_cos_lane_f64(x: f64) -> (f64, f64) {
     let hi = r3 - minus_tail;
     let lo = (r3 - hi) - minus_tail;
     let s = sin_kernel_f64(hi, lo);
-    let c = cos_kernel_f64(hi, lo);
+    let c = cos_kernel_f64(hi, hi * lo);
     quadrant_f64(n, s, c)
 }
 
@@ -142,6 +144,63 @@ pub fn sin_cos_f64<const K: usize>(x: [f64; K]) -> ([f64; K], [f64; K]) {
         }
     }
     (s, c)
+}
+
+// ------------------------------------------------- f64, one angle inline ----
+
+/// π/2 − `PIO2_1` − `PIO2_2` to 53 bits (fdlibm's `pio2_2t`).
+const PIO2_2T: f64 = 2.02226624879595063154e-21;
+/// The inline path's bound, 2¹⁰·π/2 (≈ 1608 rad, far beyond any joint angle):
+/// below it the two-part reduction keeps `sin_cos_inline_f64` within 2 ulp (tested
+/// next to every multiple of π/2 up to it).
+pub const INLINE_BOUND_F64: f64 = 1608.4954386379741;
+
+/// `(sin(r + n·π/2), cos(r + n·π/2))` from `(sin r, cos r)`: `(A s + B c, A c − B s)`
+/// with `(A, B)` per `n mod 4`. `B = −0` in quadrant 0 keeps `sin(−0) = −0`.
+const QUADRANT_F64: [[f64; 2]; 4] = [[1.0, -0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]];
+
+/// `(sin x, cos x)` of one `f64` angle, inlined where it is called: no libm call on
+/// the path of every `|x| ≤ INLINE_BOUND_F64`.
+///
+/// Cody–Waite reduction `r = x − n·π/2` (`n` rounded by the `1.5·2⁵²` trick) with
+/// π/2 in two 33-bit parts and a 53-bit tail (fdlibm's second level): `n·PIO2_1`
+/// and `n·PIO2_2` are exact, `x − n·PIO2_1` is exact, the error of the next
+/// subtraction is kept (Fast2Sum; exact as well where it cancels), and only the
+/// tail product rounds. The fdlibm kernels `__sin`/`__cos` on `[−π/4, π/4]`
+/// without a tail argument (`r` rounded to one `f64`), and the quadrant by a
+/// table of `(A, B)` (no branch). Measured worst error 1.47 ulp
+/// (`tests/trig.rs`: ≤ 2 ulp against a double-double reference on random
+/// angles and next to each `k·π/2` up to the bound; `sin(±0) = ±0`).
+///
+/// Beyond the bound, and for ±∞ and NaN, one rarely taken branch calls
+/// `libm::sincos` (its Payne–Hanek reduction; NaN for ±∞ and NaN).
+///
+/// Not `Real`'s default: at the x86-64 baseline (SSE2, no FMA) libm's `sincos`
+/// is faster, alone and inside the Panda's FK + J (BENCHMARKS.md, issue 14).
+#[inline(always)]
+pub fn sin_cos_inline_f64(x: f64) -> (f64, f64) {
+    if !(x.abs() <= INLINE_BOUND_F64) {
+        return sin_cos_beyond_bound_f64(x);
+    }
+    let shifted = x * INV_PIO2 + TOINT;
+    let n = shifted.to_bits(); // low bits: round(x·2/π) in two's complement
+    let f = shifted - TOINT;
+    let r1 = x - f * PIO2_1; // exact
+    let w = f * PIO2_2; // exact
+    let d = r1 - w;
+    let e = (r1 - d) - w; // r1 − w = d + e exactly
+    let r = d - (f * PIO2_2T - e);
+    let s = sin_kernel_f64(r, 0.0);
+    let c = cos_kernel_f64(r, 0.0);
+    let [a, b] = QUADRANT_F64[(n & 3) as usize];
+    (s * a + c * b, c * a - s * b)
+}
+
+/// The fallback of [`sin_cos_inline_f64`]: libm, out of line.
+#[cold]
+#[inline(never)]
+fn sin_cos_beyond_bound_f64(x: f64) -> (f64, f64) {
+    libm::sincos(x)
 }
 
 // ---------------------------------------------------------------- f32 ----

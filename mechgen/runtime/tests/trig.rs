@@ -8,7 +8,7 @@
 mod common;
 
 use common::{RandomMatrices, Rng};
-use mechgen_runtime::trig::{sin_cos_f32, sin_cos_f64};
+use mechgen_runtime::trig::{sin_cos_f32, sin_cos_f64, sin_cos_inline_f64, INLINE_BOUND_F64};
 use mechgen_runtime::Real;
 
 // ------------------------------------------------ double-double reference ----
@@ -111,12 +111,18 @@ fn ulp_error(y: f64, reference: Dd, bits: i32) -> f64 {
     ((y - reference.0) - reference.1).abs() / ulp
 }
 
-/// The largest error of `f` over `xs` (sine and cosine), with the worst argument.
+/// The largest error of the batched kernel over `xs` (sine and cosine), with the
+/// worst argument.
 fn worst_f64(xs: &[f64]) -> (f64, f64) {
+    worst_f64_by(xs, sin_cos_f64)
+}
+
+/// The same for any `f64` routine over 8 lanes.
+fn worst_f64_by(xs: &[f64], f: impl Fn([f64; 8]) -> ([f64; 8], [f64; 8])) -> (f64, f64) {
     let mut worst = (0.0, 0.0);
     for chunk in xs.chunks_exact(8) {
         let lanes: [f64; 8] = chunk.try_into().unwrap();
-        let (s, c) = sin_cos_f64(lanes);
+        let (s, c) = f(lanes);
         for i in 0..8 {
             let (rs, rc) = reference(lanes[i]);
             let e = ulp_error(s[i], rs, 53).max(ulp_error(c[i], rc, 53));
@@ -309,5 +315,84 @@ fn the_trait_routes_batches_and_f32_scalars_by_type_and_target() {
         assert_eq!(Real::sin(x32[i]), s[i]);
         assert_eq!(Real::cos(x32[i]), c[i]);
         assert_eq!(Real::sin_cos(x32[i]), (s[i], c[i]));
+    }
+}
+
+// ------------------------------------------- f64, one angle inline ----
+
+/// `sin_cos_inline_f64` over 8 lanes, for `worst_f64_by`.
+fn inline_lanes(x: [f64; 8]) -> ([f64; 8], [f64; 8]) {
+    let v = x.map(sin_cos_inline_f64);
+    (v.map(|p| p.0), v.map(|p| p.1))
+}
+
+#[test]
+fn inline_f64_within_2_ulp_up_to_its_bound() {
+    let mut rng = Rng::new(13);
+    let mut xs = Vec::new();
+    for scale in [0.8, 3.2, 10.0, 100.0, INLINE_BOUND_F64] {
+        for _ in 0..100_000 {
+            xs.push((rng.uniform() - 0.5) * 2.0 * scale);
+        }
+    }
+    for e in -300..0 {
+        xs.push(1.37 * 10f64.powi(e));
+        xs.push(-0.71 * 10f64.powi(e));
+    }
+    // Subnormals, the bound itself and its neighbours below.
+    xs.extend([5e-324, -5e-324, 2.2e-308, -1.1e-310]);
+    for d in 0..4u64 {
+        let x = f64::from_bits(INLINE_BOUND_F64.to_bits() - d);
+        xs.extend([x, -x]);
+    }
+    xs.resize(xs.len().div_ceil(8) * 8, 0.25);
+    let (e, x) = worst_f64_by(&xs, inline_lanes);
+    println!("inline f64 random: max error {e:.3} ulp at {x:e}");
+    assert!(e <= 2.0, "{e} ulp at {x:e}");
+    // Next to every k·π/2 below the bound (k ≤ 1024).
+    let (e, x) = worst_f64_by(&near_multiples_f64(1 << 10, 1), inline_lanes);
+    println!("inline f64 near k·π/2: max error {e:.3} ulp at {x:e}");
+    assert!(e <= 2.0, "{e} ulp at {x:e}");
+}
+
+#[test]
+fn inline_f64_is_its_own_routine() {
+    // Not libm in disguise: the two round differently somewhere in 1000 angles.
+    let differs = (0..1000).any(|k| {
+        let x = k as f64 * 0.0137;
+        sin_cos_inline_f64(x) != libm::sincos(x)
+    });
+    assert!(differs);
+}
+
+#[test]
+fn inline_f64_beyond_its_bound_is_libm_and_nan_for_non_finite() {
+    let above = f64::from_bits(INLINE_BOUND_F64.to_bits() + 1);
+    for x in [above, -above, 1.7e6, -3.3e7, 1e22, -1e300, f64::MAX] {
+        let (s, c) = sin_cos_inline_f64(x);
+        let (ls, lc) = libm::sincos(x);
+        assert_eq!(
+            (s.to_bits(), c.to_bits()),
+            (ls.to_bits(), lc.to_bits()),
+            "{x}"
+        );
+    }
+    for x in [f64::NAN, -f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let (s, c) = sin_cos_inline_f64(x);
+        assert!(s.is_nan() && c.is_nan(), "{x}");
+    }
+    let (s, c) = sin_cos_inline_f64(-0.0);
+    assert_eq!((s.to_bits(), c), ((-0.0f64).to_bits(), 1.0));
+    let (s, c) = sin_cos_inline_f64(0.0);
+    assert_eq!((s.to_bits(), c), (0.0f64.to_bits(), 1.0));
+    // sin x = x below 2^-27 (the kernel's first term), the sign of a subnormal kept.
+    for x in [5e-324, -5e-324, 1e-20, -3e-9] {
+        assert_eq!(sin_cos_inline_f64(x), (x, 1.0), "{x}");
+    }
+    let mut rng = Rng::new(17);
+    for _ in 0..20_000 {
+        let x = (rng.uniform() - 0.5) * 2.0 * INLINE_BOUND_F64;
+        let (s, c) = sin_cos_inline_f64(x);
+        assert!(s.abs() <= 1.0 && c.abs() <= 1.0, "{x}");
     }
 }
