@@ -7,7 +7,7 @@ use generated_tests::{
     configurations, flat_matrix, interpreter, max_diff, twist_between, FlatPose,
 };
 use mechgen::analysis;
-use mechgen_runtime::SolveOptions;
+use mechgen_runtime::{Mechanism, SolveOptions};
 use nalgebra::DMatrix;
 
 /// Numbers of the interpreter as a flat row-major list.
@@ -65,6 +65,14 @@ macro_rules! mechanism_tests {
                     assert_eq!(jbar2, jbar, "the fused function computes the same J_bar");
                     let c = g::consistency(q).expect("regular");
                     assert!(max_diff(&flat_matrix(&c), &flat_dm(&reduced.consistency)) < 1e-12 * scale, "C");
+                    // Pose, J̄ and C in one body (generated where n_p < r, else the
+                    // trait's default): the same values.
+                    let (pose3, jbar3, c3) =
+                        g::Model.task_pose_reduced_jacobian_and_consistency(q).expect("regular");
+                    assert_eq!(pose3, pose);
+                    assert_eq!(jbar3, jbar, "the fused function computes the same J_bar");
+                    assert!(max_diff(&flat_matrix(&c3), &flat_matrix(&c)) < 1e-12 * scale, "fused C");
+                    assert!(max_diff(&flat_matrix(&c3), &flat_dm(&reduced.consistency)) < 1e-12 * scale);
                 }
             }
 

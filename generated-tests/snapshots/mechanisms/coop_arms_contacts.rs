@@ -18,6 +18,7 @@
 //   task_pose_and_reduced_jacobian: 86 add, 140 mul, 5 div, 8 sin_cos, 3 sqrt, 0 atan2 (including solve_jcp, the structured elimination of J_cp 3×2 with 6 right-hand sides (203 ops with J_mp·X over its nonzero terms; the dense lstsq and J_mp·X: 242 ops), and J_ma − J_mp·X)
 //   reduced_jacobian: 85 add, 140 mul, 5 div, 8 sin_cos, 3 sqrt, 0 atan2 (including solve_jcp, the structured elimination of J_cp 3×2 with 6 right-hand sides (203 ops with J_mp·X over its nonzero terms; the dense lstsq and J_mp·X: 242 ops), and J_ma − J_mp·X)
 //   consistency: 103 add, 158 mul, 5 div, 8 sin_cos, 3 sqrt, 0 atan2 (including solve_jcp, the structured elimination of J_cp 3×2 with 6 right-hand sides (203 ops with J_mp·X over its nonzero terms; the dense lstsq and J_mp·X: 242 ops), and J_ca − J_cp·X)
+//   task_pose_reduced_jacobian_and_consistency: 122 add, 176 mul, 5 div, 8 sin_cos, 3 sqrt, 0 atan2 (including solve_jcp, the structured elimination of J_cp 3×2 with 6 right-hand sides (203 ops with J_mp·X over its nonzero terms; the dense lstsq and J_mp·X: 242 ops), and J_ma − J_mp·X, J_ca − J_cp·X)
 //   solve_closure: 25 add, 16 mul, 0 div, 9 sin_cos, 0 sqrt, 1 atan2 (per Newton step, plus lstsq 3×2)
 
 /// Two planar 3R arms holding a bar through point contacts with friction (paper Sec. 4, H = [0 0 1]^T): a passive revolute contact joint at each hand; n = 8, n_p = 2, r = 3.
@@ -1253,6 +1254,66 @@ pub mod coop_arms_contacts {
             c
         })
     }
+    /// The task-frame pose, J̄ and the consistency matrix C together
+    /// (eq. 1, 8 and the general case), sharing the forward kinematics
+    /// and the J_cp solve: what a control step with consistency rows needs.
+    #[inline]
+    #[allow(clippy::type_complexity)]
+    pub fn task_pose_reduced_jacobian_and_consistency<T: Real>(
+        q: &[T; N],
+    ) -> Result<
+        (
+            ::mechgen_runtime::Pose2<T>,
+            Matrix<T, TWIST, N_ACTIVE>,
+            Matrix<T, N_CONSTRAINTS, N_ACTIVE>,
+        ),
+        ::mechgen_runtime::Singular<T>,
+    > {
+        let (pose, Partitions { jca, jcp, jma, jmp }) = task_pose_and_partitions(q);
+        let x = solve_jcp(&jcp, &jca)?;
+        Ok((
+            pose,
+            {
+                let jbar: Matrix<T, TWIST, N_ACTIVE> = [
+                    [
+                        jma[0][0] - jmp[0][0] * x[0][0],
+                        jma[0][1] - jmp[0][0] * x[0][1],
+                        jma[0][2] - jmp[0][0] * x[0][2],
+                        jma[0][3] - jmp[0][0] * x[0][3],
+                        jma[0][4] - jmp[0][0] * x[0][4],
+                        jma[0][5] - jmp[0][0] * x[0][5],
+                    ],
+                    [
+                        jma[1][0] - jmp[1][0] * x[0][0],
+                        jma[1][1] - jmp[1][0] * x[0][1],
+                        jma[1][2] - jmp[1][0] * x[0][2],
+                        jma[1][3] - jmp[1][0] * x[0][3],
+                        jma[1][4] - jmp[1][0] * x[0][4],
+                        jma[1][5] - jmp[1][0] * x[0][5],
+                    ],
+                    [
+                        jma[2][0] - jmp[2][0] * x[0][0],
+                        jma[2][1] - jmp[2][0] * x[0][1],
+                        jma[2][2] - jmp[2][0] * x[0][2],
+                        jma[2][3] - jmp[2][0] * x[0][3],
+                        jma[2][4] - jmp[2][0] * x[0][4],
+                        jma[2][5] - jmp[2][0] * x[0][5],
+                    ],
+                ];
+                if !::mechgen_runtime::all_finite(&jbar) {
+                    return Err(::mechgen_runtime::Singular::non_finite());
+                }
+                jbar
+            },
+            {
+                let c = ::mechgen_runtime::mat_sub_mul(&jca, &jcp, &x);
+                if !::mechgen_runtime::all_finite(&c) {
+                    return Err(::mechgen_runtime::Singular::non_finite());
+                }
+                c
+            },
+        ))
+    }
     /// What [`solve_closure`] knows of the passive joints: which are
     /// angles (kept within π of the warm start), and the diagonal
     /// blocks of J_cp (loops solved in sequence), each of which keeps
@@ -1365,6 +1426,15 @@ pub mod coop_arms_contacts {
             ::mechgen_runtime::SolveError<T>,
         > {
             solve_closure(active, warm_start, options)
+        }
+        fn task_pose_reduced_jacobian_and_consistency(
+            &self,
+            q: &[T; N],
+        ) -> Result<
+            (Self::Pose, Matrix<T, TWIST, N_ACTIVE>, Matrix<T, N_CONSTRAINTS, N_ACTIVE>),
+            ::mechgen_runtime::Singular<T>,
+        > {
+            task_pose_reduced_jacobian_and_consistency(q)
         }
     }
 }

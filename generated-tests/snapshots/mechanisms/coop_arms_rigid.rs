@@ -18,6 +18,7 @@
 //   task_pose_and_reduced_jacobian: 17 add, 12 mul, 0 div, 6 sin_cos, 0 sqrt, 0 atan2
 //   reduced_jacobian: 16 add, 12 mul, 0 div, 6 sin_cos, 0 sqrt, 0 atan2
 //   consistency: 16 add, 12 mul, 0 div, 6 sin_cos, 0 sqrt, 0 atan2
+//   task_pose_reduced_jacobian_and_consistency: 17 add, 12 mul, 0 div, 6 sin_cos, 0 sqrt, 0 atan2
 //   solve_closure: 23 add, 16 mul, 0 div, 7 sin_cos, 0 sqrt, 1 atan2 (once: nothing to solve without passive joints)
 
 /// Two planar 3R arms holding a bar with a rigid grasp (paper Sec. 4, H = 0): all six joints active, no passive joint, r = 3.
@@ -825,6 +826,38 @@ pub mod coop_arms_rigid {
             jca
         })
     }
+    /// The task-frame pose, J̄ and the consistency matrix C together
+    /// (eq. 1, 8 and the general case), sharing the forward kinematics
+    /// and the J_cp solve: what a control step with consistency rows needs.
+    #[inline]
+    #[allow(clippy::type_complexity)]
+    pub fn task_pose_reduced_jacobian_and_consistency<T: Real>(
+        q: &[T; N],
+    ) -> Result<
+        (
+            ::mechgen_runtime::Pose2<T>,
+            Matrix<T, TWIST, N_ACTIVE>,
+            Matrix<T, N_CONSTRAINTS, N_ACTIVE>,
+        ),
+        ::mechgen_runtime::Singular<T>,
+    > {
+        let (pose, Partitions { jca, jma, .. }) = task_pose_and_partitions(q);
+        Ok((
+            pose,
+            {
+                if !::mechgen_runtime::all_finite(&jma) {
+                    return Err(::mechgen_runtime::Singular::non_finite());
+                }
+                jma
+            },
+            {
+                if !::mechgen_runtime::all_finite(&jca) {
+                    return Err(::mechgen_runtime::Singular::non_finite());
+                }
+                jca
+            },
+        ))
+    }
     /// What [`solve_closure`] knows of the passive joints: which are
     /// angles (kept within π of the warm start), and the diagonal
     /// blocks of J_cp (loops solved in sequence), each of which keeps
@@ -937,6 +970,15 @@ pub mod coop_arms_rigid {
             ::mechgen_runtime::SolveError<T>,
         > {
             solve_closure(active, warm_start, options)
+        }
+        fn task_pose_reduced_jacobian_and_consistency(
+            &self,
+            q: &[T; N],
+        ) -> Result<
+            (Self::Pose, Matrix<T, TWIST, N_ACTIVE>, Matrix<T, N_CONSTRAINTS, N_ACTIVE>),
+            ::mechgen_runtime::Singular<T>,
+        > {
+            task_pose_reduced_jacobian_and_consistency(q)
         }
     }
 }

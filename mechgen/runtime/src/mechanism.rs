@@ -160,6 +160,19 @@ pub trait Mechanism<
     }
     /// C = (I − J_cp J_cp⁺) J_ca (zero when n_p = r).
     fn consistency(&self, q: &[T; N]) -> Result<Matrix<T, R, NA>, Singular<T>>;
+    /// The task pose, J̄ and C together (eq. 1, 8 and the general case),
+    /// sharing the forward kinematics and the J_cp solve: what a control
+    /// step with consistency rows needs (generated where n_p < r). The
+    /// default calls [`Self::task_pose_and_reduced_jacobian`] and
+    /// [`Self::consistency`].
+    #[allow(clippy::type_complexity)]
+    fn task_pose_reduced_jacobian_and_consistency(
+        &self,
+        q: &[T; N],
+    ) -> Result<(Self::Pose, Matrix<T, TW, NA>, Matrix<T, R, NA>), Singular<T>> {
+        let (pose, jbar) = self.task_pose_and_reduced_jacobian(q)?;
+        Ok((pose, jbar, self.consistency(q)?))
+    }
     /// J_cp (for the actuator-singularity margin).
     fn passive_constraint_jacobian(&self, q: &[T; N]) -> Matrix<T, R, NP>;
     /// The actuator rates per platform twist (`NA`×`TW`; J̄⁻¹ when square)

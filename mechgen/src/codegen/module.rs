@@ -568,7 +568,7 @@ fn module_tokens(
 ) -> TokenStream {
     let items = constants(m, k, home);
     let params = params_struct(m);
-    let model = model_impl(m);
+    let model = model_impl(m, functions);
     let doc = m
         .description
         .clone()
@@ -782,8 +782,18 @@ fn packing_functions(m: &Mechanism) -> TokenStream {
 
 /// `Model`: this module as a `mechgen_runtime::Mechanism`, so that control
 /// laws and simulators are written once for every mechanism.
-fn model_impl(m: &Mechanism) -> TokenStream {
+fn model_impl(m: &Mechanism, functions: &[Function]) -> TokenStream {
     let (def, ty, pass) = model_type(m);
+    let pose_jbar_and_c = functions
+        .iter()
+        .any(|f| f.name == super::reduced::POSE_JBAR_AND_C)
+        .then(|| {
+            quote! {
+                fn task_pose_reduced_jacobian_and_consistency(&self, q: &[T; N]) -> Result<(Self::Pose, Matrix<T, TWIST, N_ACTIVE>, Matrix<T, N_CONSTRAINTS, N_ACTIVE>), ::mechgen_runtime::Singular<T>> {
+                    task_pose_reduced_jacobian_and_consistency(q #pass)
+                }
+            }
+        });
     let pose = match m.space {
         Space::Planar => quote! { ::mechgen_runtime::Pose2<T> },
         Space::Spatial => quote! { ::mechgen_runtime::Pose3<T> },
@@ -814,6 +824,7 @@ fn model_impl(m: &Mechanism) -> TokenStream {
             const LIMITS: [Option<(f64, f64)>; N] = LIMITS;
 
             #methods
+            #pose_jbar_and_c
             #inverse
         }
     }

@@ -19,6 +19,7 @@ pub(crate) fn functions(
     let partitions = count_of(before, "partitions");
     let pose_extra = count_of(before, "task_pose_and_partitions").saturating_sub(partitions);
     let (count, note) = plan.jcp.reduced_count(plan.sizes, partitions);
+    let fused_note = note.clone();
     // The strategy that solves for X (all but the per-leg J̄).
     let general = plan.jcp.general();
     let solve = Solve::of(&plan.jcp);
@@ -100,6 +101,12 @@ pub(crate) fn functions(
         },
         consistency(gen, plan, &solve, partitions),
     ];
+    functions.extend(pose_jbar_and_consistency(
+        gen,
+        plan,
+        &solve,
+        (count.plus(pose_extra), fused_note),
+    ));
     let step = count_of(before, "residual_and_passive_jacobian");
     functions.extend(solve_closure(gen, plan, step)?);
     Ok(functions)
@@ -219,6 +226,61 @@ fn consistency(
             }
         },
     }
+}
+
+/// The name of the function of [`pose_jbar_and_consistency`] (and of the
+/// `Mechanism` method `Model` forwards to it).
+pub(crate) const POSE_JBAR_AND_C: &str = "task_pose_reduced_jacobian_and_consistency";
+
+/// The task pose, J̄ and C in one body (eq. 1, 8 and the general case's C),
+/// where C is not zero by construction (n_p < r): one forward kinematics and
+/// one J_cp solve for a control step with consistency rows. `None` for
+/// n_p = r and for the per-leg platforms.
+fn pose_jbar_and_consistency(
+    gen: &Gen,
+    plan: &ModulePlan,
+    solve: &Solve,
+    (pose_and_jbar, note): (crate::ir::opcount::OpCount, Option<String>),
+) -> Option<Function> {
+    let s = plan.sizes;
+    if s.np >= s.r || matches!(plan.jcp, JcpStrategy::PerLeg { .. }) {
+        return None;
+    }
+    let (pass, param_arg) = (&gen.param_pass, &gen.param_arg);
+    let pose_ty = pose_type(gen.inputs.mechanism.space);
+    let Solve { x, jbar, c } = solve;
+    // The partitions J̄ and C read (C: J_ca, and J_cp with X).
+    let (used, c_count) = match &plan.jcp {
+        JcpStrategy::NoPassive => (
+            quote! { Partitions { jca, jma, .. } },
+            crate::ir::opcount::OpCount::default(),
+        ),
+        JcpStrategy::Structured(e) if !e.jbar_reads_x => (
+            quote! { Partitions { jca, jcp, jma, .. } },
+            crate::ir::opcount::OpCount::sub_mul(s.r, s.np, s.na),
+        ),
+        _ => (
+            quote! { Partitions { jca, jcp, jma, jmp } },
+            crate::ir::opcount::OpCount::sub_mul(s.r, s.np, s.na),
+        ),
+    };
+    Some(Function {
+        name: POSE_JBAR_AND_C.into(),
+        count: pose_and_jbar.plus(c_count),
+        plus: note.map(|n| format!("{n}, J_ca − J_cp·X")),
+        tokens: quote! {
+            /// The task-frame pose, J̄ and the consistency matrix C together
+            /// (eq. 1, 8 and the general case), sharing the forward kinematics
+            /// and the J_cp solve: what a control step with consistency rows needs.
+            #[inline]
+            #[allow(clippy::type_complexity)]
+            pub fn task_pose_reduced_jacobian_and_consistency<T: Real>(q: &[T; N] #param_arg) -> Result<(#pose_ty, Matrix<T, TWIST, N_ACTIVE>, Matrix<T, N_CONSTRAINTS, N_ACTIVE>), ::mechgen_runtime::Singular<T>> {
+                let (pose, #used) = task_pose_and_partitions(q #pass);
+                #x
+                Ok((pose, #jbar, #c))
+            }
+        },
+    })
 }
 
 /// `PASSIVE_JOINTS` and `solve_closure` (with `solve_newton` when structured),

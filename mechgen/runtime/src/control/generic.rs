@@ -178,11 +178,15 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
     {
         // The pose alone where a closed-form J̄⁻¹ may make J̄ unnecessary,
         // else the pose and J̄ together (sharing their terms).
-        let (pose, fused_jbar) = if M::INVERSE_JACOBIAN {
-            (m.task_pose(q), None)
+        // With consistency rows (n_p < r), C from the same body.
+        let (pose, fused_jbar, fused_c) = if M::INVERSE_JACOBIAN {
+            (m.task_pose(q), None, None)
+        } else if R > NP {
+            let (pose, jbar, c) = m.task_pose_reduced_jacobian_and_consistency(q)?;
+            (pose, Some(jbar), Some(c))
         } else {
             let (pose, jbar) = m.task_pose_and_reduced_jacobian(q)?;
-            (pose, Some(jbar))
+            (pose, Some(jbar), None)
         };
         let e_full = pose.error_to(desired);
         let mut error = [T::ZERO; NT];
@@ -209,7 +213,10 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
         // C is structurally zero when n_p = r: not evaluated, not passed.
         let c_rank = R.saturating_sub(NP);
         let c = if c_rank > 0 {
-            Some(m.consistency(q)?)
+            Some(match fused_c {
+                Some(c) => c,
+                None => m.consistency(q)?,
+            })
         } else {
             None
         };
