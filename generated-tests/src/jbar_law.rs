@@ -50,6 +50,7 @@ where
     const PASSIVE: [usize; NP] = M::PASSIVE;
     const TASK: [usize; NT] = M::TASK;
     const LIMITS: [Option<(f64, f64)>; N] = M::LIMITS;
+    const INVERSE_JACOBIAN: bool = M::INVERSE_JACOBIAN;
     fn joints(&self, a: &[T; NA], p: &[T; NP]) -> [T; N] {
         self.model.joints(a, p)
     }

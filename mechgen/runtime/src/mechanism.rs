@@ -57,8 +57,22 @@ impl<T: Real> Posture<T, 6> for Pose3<T> {
             }
         }
         let v = [m[2][1] - m[1][2], m[0][2] - m[2][0], m[1][0] - m[0][1]];
-        let s = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt() / T::TWO; // sin θ
+        let s2 = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) / T::from_f64(4.0); // sin² θ
         let c = (m[0][0] + m[1][1] + m[2][2] - T::ONE) / T::TWO; // cos θ
+                                                                 // θ ≤ asin 0.1 (a tracking error): θ/(2 sin θ) = asin(s)/(2s) by its
+                                                                 // series in s², no square root, atan2 or division.
+        if c > T::ZERO && s2 <= T::from_f64(0.01) {
+            let k = half_asin_ratio(s2);
+            return [
+                d.position[0] - self.position[0],
+                d.position[1] - self.position[1],
+                d.position[2] - self.position[2],
+                k * v[0],
+                k * v[1],
+                k * v[2],
+            ];
+        }
+        let s = s2.sqrt(); // sin θ
         let theta = s.atan2(c);
         // θ / (2 sin θ) → 1/2 as θ → 0; near π the axis comes from M + I.
         let k = if s > T::from_f64(1e-6) {
@@ -77,6 +91,27 @@ impl<T: Real> Posture<T, 6> for Pose3<T> {
             k * v[2],
         ]
     }
+}
+
+/// `asin(s)/(2s)` from `u = s²`, `u ≤ 0.01`: the Maclaurin series
+/// `Σ (2k)!/(4ᵏ (k!)² (2k+1)) uᵏ` to `u⁶`, halved (the rest is below
+/// `2·10⁻¹⁶` relative at `u = 0.01`).
+#[inline]
+fn half_asin_ratio<T: Real>(u: T) -> T {
+    const A: [f64; 7] = [
+        0.5,
+        1.0 / 12.0,
+        3.0 / 80.0,
+        5.0 / 224.0,
+        35.0 / 2304.0,
+        63.0 / 5632.0,
+        231.0 / 26624.0,
+    ];
+    let mut k = T::from_f64(A[6]);
+    for a in A[..6].iter().rev() {
+        k = k * u + T::from_f64(*a);
+    }
+    k
 }
 
 /// The rotation vector of M (θ ≈ π): the axis is the largest column of M + I.
