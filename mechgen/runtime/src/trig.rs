@@ -179,7 +179,8 @@ const QUADRANT_F64: [[f64; 2]; 4] = [[1.0, -0.0], [0.0, 1.0], [-1.0, 0.0], [0.0,
 /// is faster, alone and inside the Panda's FK + J (BENCHMARKS.md, issue 14).
 #[inline(always)]
 pub fn sin_cos_inline_f64(x: f64) -> (f64, f64) {
-    if !(x.abs() <= INLINE_BOUND_F64) {
+    // Beyond the bound, ±∞ and NaN.
+    if x.is_nan() || x.abs() > INLINE_BOUND_F64 {
         return sin_cos_beyond_bound_f64(x);
     }
     let shifted = x * INV_PIO2 + TOINT;

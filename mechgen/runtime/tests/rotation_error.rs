@@ -4,6 +4,8 @@
 //! series below sin θ = 0.1 and the atan2 path above), and against the
 //! atan2 formula it replaced on the series' range (1e-12).
 
+#![allow(clippy::needless_range_loop)]
+
 mod common;
 
 use common::{RandomMatrices, Rng};
