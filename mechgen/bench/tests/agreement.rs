@@ -37,8 +37,8 @@ fn every_method_agrees_with_the_generated_code() {
     );
     assert_eq!(
         jobs.iter().filter(|j| j.mechanism == "trig").count(),
-        8,
-        "the sin_cos routines (4 in f64, 4 in f32) were checked"
+        9,
+        "the sin_cos routines (5 in f64 with the inlined one, 4 in f32) were checked"
     );
     assert_eq!(
         jobs.iter().filter(|j| j.method == "hand-written").count(),
