@@ -129,6 +129,12 @@ fn pose_angles(planar: bool, chains: usize) -> Vec<usize> {
     }
 }
 
+/// The warm start of the `solve_closure` rows: the solution's passive joints
+/// moved by ±1e-3 (alternating).
+pub fn warm_start<const NP: usize>(passive: &[f64; NP]) -> [f64; NP] {
+    core::array::from_fn(|k| passive[k] + if k % 2 == 0 { 1e-3 } else { -1e-3 })
+}
+
 /// The jobs of one generated module `$m`: checks first, then the closures.
 macro_rules! dense_solve {
     (lu, $p:expr) => {
@@ -156,14 +162,8 @@ macro_rules! suite {
         let mut it = interp::Interpreter::new(&mech);
         let model = g::Model;
         let angles = pose_angles(planar, g::N_CHAINS);
-        // Warm starts: the solution's passive joints moved by ±1e-3.
-        let warm: Vec<[f64; g::N_PASSIVE]> = qs
-            .iter()
-            .map(|q| {
-                let (_, p) = g::split(q);
-                core::array::from_fn(|k| p[k] + if k % 2 == 0 { 1e-3 } else { -1e-3 })
-            })
-            .collect();
+        let warm: Vec<[f64; g::N_PASSIVE]> =
+            qs.iter().map(|q| warm_start(&g::split(q).1)).collect();
         let targets: Vec<_> = (0..CONFIGS).map(|i| g::task_pose(&qs[(i + 1) % CONFIGS])).collect();
 
         // --- agreement, 1e-9 ---

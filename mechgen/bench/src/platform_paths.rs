@@ -9,7 +9,7 @@
 //! dense determinant), and method `"with J̄"` of `control_step` (the law with
 //! J̄, against the closed-form inverse Jacobian of the "generated" row).
 
-use crate::{check, job, Job, CONFIGS};
+use crate::{check, job, warm_start, Job, CONFIGS};
 use std::hint::black_box as bb;
 
 /// `reduced_jacobian` and `solve_closure` of the 3-RPR and the 6-UPS by the
@@ -46,13 +46,8 @@ pub fn jobs(jobs: &mut Vec<Job>) {
             // The closure solve by the structured elimination and the dense
             // det J_cp branch invariant (the "generated" row: by the legs,
             // platform_newton.rs), from the warm starts of lib.rs's row.
-            let warm: Vec<[f64; g::N_PASSIVE]> = qs
-                .iter()
-                .map(|q| {
-                    let (_, p) = g::split(q);
-                    core::array::from_fn(|k| p[k] + if k % 2 == 0 { 1e-3 } else { -1e-3 })
-                })
-                .collect();
+            let warm: Vec<[f64; g::N_PASSIVE]> =
+                qs.iter().map(|q| warm_start(&g::split(q).1)).collect();
             let opts = mechgen_runtime::SolveOptions::<f64>::default();
             for (q, w) in qs.iter().zip(&warm) {
                 let a = g::split(q).0;
