@@ -788,7 +788,11 @@ pub mod coop_arms_rigid {
         Ok((
             pose,
             {
-                if !::mechgen_runtime::all_finite(&jma) {
+                if !::mechgen_runtime::all_finite_in([
+                    q[0],
+                    q[0] + q[1],
+                    q[0] + q[1] + q[2],
+                ]) {
                     return Err(::mechgen_runtime::Singular::non_finite());
                 }
                 jma
@@ -805,7 +809,11 @@ pub mod coop_arms_rigid {
     ) -> Result<Matrix<T, TWIST, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
         let Partitions { jma, .. } = partitions(q);
         Ok({
-            if !::mechgen_runtime::all_finite(&jma) {
+            if !::mechgen_runtime::all_finite_in([
+                q[0],
+                q[0] + q[1],
+                q[0] + q[1] + q[2],
+            ]) {
                 return Err(::mechgen_runtime::Singular::non_finite());
             }
             jma
@@ -820,7 +828,14 @@ pub mod coop_arms_rigid {
     ) -> Result<Matrix<T, N_CONSTRAINTS, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
         let Partitions { jca, .. } = partitions(q);
         Ok({
-            if !::mechgen_runtime::all_finite(&jca) {
+            if !::mechgen_runtime::all_finite_in([
+                q[0],
+                q[0] + q[1],
+                q[0] + q[1] + q[2],
+                q[3],
+                q[3] + q[4],
+                q[3] + q[4] + q[5],
+            ]) {
                 return Err(::mechgen_runtime::Singular::non_finite());
             }
             jca
@@ -845,13 +860,24 @@ pub mod coop_arms_rigid {
         Ok((
             pose,
             {
-                if !::mechgen_runtime::all_finite(&jma) {
+                if !::mechgen_runtime::all_finite_in([
+                    q[0],
+                    q[0] + q[1],
+                    q[0] + q[1] + q[2],
+                ]) {
                     return Err(::mechgen_runtime::Singular::non_finite());
                 }
                 jma
             },
             {
-                if !::mechgen_runtime::all_finite(&jca) {
+                if !::mechgen_runtime::all_finite_in([
+                    q[0],
+                    q[0] + q[1],
+                    q[0] + q[1] + q[2],
+                    q[3],
+                    q[3] + q[4],
+                    q[3] + q[4] + q[5],
+                ]) {
                     return Err(::mechgen_runtime::Singular::non_finite());
                 }
                 jca

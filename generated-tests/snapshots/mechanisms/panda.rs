@@ -754,7 +754,14 @@ pub mod panda {
         Ok((
             pose,
             {
-                if !::mechgen_runtime::all_finite(&jma) {
+                if !::mechgen_runtime::all_finite_in([
+                    q[0],
+                    q[1],
+                    q[2],
+                    q[3],
+                    q[4],
+                    q[5],
+                ]) {
                     return Err(::mechgen_runtime::Singular::non_finite());
                 }
                 jma
@@ -771,7 +778,7 @@ pub mod panda {
     ) -> Result<Matrix<T, TWIST, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
         let Partitions { jma, .. } = partitions(q);
         Ok({
-            if !::mechgen_runtime::all_finite(&jma) {
+            if !::mechgen_runtime::all_finite_in([q[0], q[1], q[2], q[3], q[4], q[5]]) {
                 return Err(::mechgen_runtime::Singular::non_finite());
             }
             jma

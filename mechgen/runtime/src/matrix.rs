@@ -194,6 +194,20 @@ pub fn all_finite<T: Real, const R: usize, const C: usize>(a: &Matrix<T, R, C>) 
     a.iter().all(|row| row.iter().all(|x| x.is_finite()))
 }
 
+/// `true` if every value is finite. What generated code tests instead of
+/// [`all_finite`] on a result that the generator proved finite exactly when
+/// these values are (the Jacobians of revolute chains: sines and cosines of
+/// these angles, and bounded sums and products of them). Every test is made
+/// (`&`, not `&&`): straight-line code.
+#[inline]
+pub fn all_finite_in<T: Real, const K: usize>(values: [T; K]) -> bool {
+    let mut finite = true;
+    for x in values {
+        finite &= x.is_finite();
+    }
+    finite
+}
+
 /// A vector as a one-column matrix.
 pub fn column<T: Real, const N: usize>(v: &[T; N]) -> Matrix<T, N, 1> {
     let mut out = [[T::ZERO; 1]; N];

@@ -276,7 +276,7 @@ fn batch_by_depth(graph: &Graph, order: &mut [Id]) -> Vec<Vec<Id>> {
 }
 
 /// `T::ZERO`, `T::ONE` or `T::from_f64(v)`.
-fn constant(v: f64) -> TokenStream {
+pub(super) fn constant(v: f64) -> TokenStream {
     if v == 0.0 {
         quote! { T::ZERO }
     } else if v == 1.0 {

@@ -2,9 +2,12 @@
 //! without the task pose (eq. 8), the consistency matrix C of the general
 //! case, and the closure solve (eq. 2, 5, 7).
 
+use super::emit::constant;
 use super::emit::NonFiniteConstant;
-use super::module::{count_of, lit, pose_type, Function, Gen};
-use super::plan::{JcpStrategy, ModulePlan, NewtonStrategy, Sizes};
+use super::module::{count_of, flat, lit, pose_type, Function, Gen};
+use super::plan::{JcpStrategy, ModulePlan, NewtonStrategy, Partitions, Sizes};
+use crate::ir::bounds::finite_when_angles_are;
+use crate::ir::{Graph, Id, NodeMatrix, Op};
 use crate::model::JointKind;
 use proc_macro2::TokenStream;
 use quote::quote;
@@ -22,7 +25,7 @@ pub(crate) fn functions(
     let fused_note = note.clone();
     // The strategy that solves for X (all but the per-leg J̄).
     let general = plan.jcp.general();
-    let solve = Solve::of(&plan.jcp);
+    let solve = Solve::of(&plan.jcp, &gen.inputs.kinematics.graph, &plan.partitions);
     let (pass, param_arg) = (&gen.param_pass, &gen.param_arg);
     let pose_ty = pose_type(gen.inputs.mechanism.space);
     let solve_fn = match general {
@@ -121,7 +124,7 @@ struct Solve {
 }
 
 impl Solve {
-    fn of(strategy: &JcpStrategy) -> Solve {
+    fn of(strategy: &JcpStrategy, g: &Graph, p: &Partitions) -> Solve {
         let dense = |x| Solve {
             x,
             jbar: quote! { ::mechgen_runtime::mat_sub_mul(&jma, &jmp, &x) },
@@ -145,8 +148,8 @@ impl Solve {
             // results so that a NaN input is an error here too.
             JcpStrategy::NoPassive => Solve {
                 x: quote! {},
-                jbar: checked(quote! { jma }),
-                c: checked(quote! { jca }),
+                jbar: checked(quote! { jma }, g, &p.jma),
+                c: checked(quote! { jca }, g, &p.jca),
             },
             JcpStrategy::DenseLu { .. } => {
                 dense(quote! { let x = ::mechgen_runtime::lu_solve(&jcp, &jca)?; })
@@ -155,7 +158,7 @@ impl Solve {
                 dense(quote! { let x = ::mechgen_runtime::lstsq(&jcp, &jca)?; })
             }
             // X (for C) as the general strategy solves it.
-            JcpStrategy::PerLeg { otherwise, .. } => Solve::of(otherwise),
+            JcpStrategy::PerLeg { otherwise, .. } => Solve::of(otherwise, g, p),
         }
     }
 }
@@ -171,14 +174,57 @@ fn finite(bind: TokenStream, value: &TokenStream, v: TokenStream) -> TokenStream
     }}
 }
 
-/// `{ if !all_finite(&m) { return Err(…) } m }`.
-fn checked(m: TokenStream) -> TokenStream {
+/// `{ if !all_finite(&m) { return Err(…) } m }`, or the same test on the
+/// angles that decide whether `m` is finite where the graph shows which
+/// ([`finite_when_angles_are`]): the same answer from a few values.
+fn checked(m: TokenStream, g: &Graph, nodes: &NodeMatrix) -> TokenStream {
+    let test = match finite_when_angles_are(g, &flat(nodes)) {
+        Some(angles) => {
+            let angles = angles.iter().map(|&a| angle_sum(g, a));
+            quote! { ::mechgen_runtime::all_finite_in([#(#angles),*]) }
+        }
+        None => quote! { ::mechgen_runtime::all_finite(&#m) },
+    };
     quote! {{
-        if !::mechgen_runtime::all_finite(&#m) {
+        if !#test {
             return Err(::mechgen_runtime::Singular::non_finite());
         }
         #m
     }}
+}
+
+/// An angle of [`crate::ir::bounds::is_angle_sum`] written over `q`, as the body computes it
+/// (the same operations in the same order, so the same value).
+fn angle_sum(g: &Graph, id: Id) -> TokenStream {
+    // The right operand of − and + and the operand of negation in parentheses
+    // where it is itself a sum.
+    let operand = |a: Id| {
+        let e = angle_sum(g, a);
+        match g.op(a) {
+            Op::Add(..) | Op::Sub(..) => quote! { (#e) },
+            _ => e,
+        }
+    };
+    match g.op(id) {
+        Op::Joint(i) => {
+            let i = lit(i as usize);
+            quote! { q[#i] }
+        }
+        Op::Const(bits) => constant(f64::from_bits(bits)),
+        Op::Add(a, b) => {
+            let (a, b) = (angle_sum(g, a), operand(b));
+            quote! { #a + #b }
+        }
+        Op::Sub(a, b) => {
+            let (a, b) = (angle_sum(g, a), operand(b));
+            quote! { #a - #b }
+        }
+        Op::Neg(a) => {
+            let a = operand(a);
+            quote! { -#a }
+        }
+        op => unreachable!("{op:?} is not an angle sum (bounds::is_angle_sum)"),
+    }
 }
 
 /// C = (I − J_cp J_cp⁺) J_ca; zero by construction when n_p = r.

@@ -3,6 +3,7 @@
 //! ([`Kinematics`]), and its numeric interpreter ([`Tape`]). Public are the
 //! types the interpreter's users hold; building and lowering stay inside.
 
+pub(crate) mod bounds;
 pub(crate) mod derivative;
 pub(crate) mod frames;
 pub(crate) mod graph;
