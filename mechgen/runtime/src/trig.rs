@@ -2,11 +2,12 @@
 //!
 //! Generated kinematics need the sine and cosine of every joint angle (and of sums
 //! of them, eq. 1). They are all known before any is used, so the generated code
-//! collects them into one array and calls [`crate::Real::sin_cos_batch`], which for
-//! `f32` on bare-metal targets lands here (for `f64`, and `f32` on hosted targets,
-//! libm per lane measured faster at the x86-64 baseline; see `real.rs`). Each lane is the same branch-free sequence, so LLVM
-//! vectorises the loop on the host (SSE2/AVX), and in `f32` only `f32` arithmetic is
-//! used (a Cortex-M4F never calls the soft-float `__aeabi_d*` helpers).
+//! collects them into one array and calls [`crate::Real::sin_cos_batch`], which lands
+//! here for `f32` on bare-metal targets and for `f64` where the build enables AVX2
+//! (elsewhere libm per lane measured faster: the x86-64 baseline has 2 lanes; see
+//! `real.rs`). Each lane is the same branch-free sequence, one loop per stage, so
+//! LLVM vectorises the stages on the host (SSE2/AVX2), and in `f32` only `f32`
+//! arithmetic is used (a Cortex-M4F never calls the soft-float `__aeabi_d*` helpers).
 //!
 //! # Method
 //!
@@ -88,26 +89,6 @@ fn cos_kernel_f64(x: f64, xy: f64) -> f64 {
     one_minus + (((1.0 - one_minus) - hz) + (z * r - xy))
 }
 
-/// One lane of the vector path: valid for `|x| ≤ BOUND_F64` (garbage, never a
-/// panic, outside; the caller fixes those lanes).
-#[inline(always)]
-fn sin_cos_lane_f64(x: f64) -> (f64, f64) {
-    let shifted = x * INV_PIO2 + TOINT;
-    let n = shifted.to_bits(); // low bits: round(x·2/π) in two's complement
-    let f = shifted - TOINT;
-    // Cody–Waite: every product with f is exact, each subtraction keeps its error.
-    let r1 = x - f * PIO2_1; // exact
-    let (r2, e2) = two_diff_f64(r1, f * PIO2_2);
-    let (r3, e3) = two_diff_f64(r2, f * PIO2_3);
-    // The tail negated, so that x = −0 keeps its sign (−0 − +0 = −0).
-    let minus_tail = f * PIO2_3T - (e2 + e3);
-    let hi = r3 - minus_tail;
-    let lo = (r3 - hi) - minus_tail;
-    let s = sin_kernel_f64(hi, lo);
-    let c = cos_kernel_f64(hi, hi * lo);
-    quadrant_f64(n, s, c)
-}
-
 /// `a − b = d + e` exactly (Knuth's TwoSum).
 #[inline(always)]
 fn two_diff_f64(a: f64, b: f64) -> (f64, f64) {
@@ -116,26 +97,55 @@ fn two_diff_f64(a: f64, b: f64) -> (f64, f64) {
     (d, (a - (d + bb)) + (bb - b))
 }
 
-/// Rotate `(sin r, cos r)` by `n·π/2`.
+/// Rotate `(sin r, cos r)` by `n·π/2`: swap where `n` is odd, and flip the
+/// signs by bit 1 of `n` and of `n + 1`. Bit operations only (no compare),
+/// so that the loop over lanes vectorises at SSE2 as well.
 #[inline(always)]
 fn quadrant_f64(n: u64, s: f64, c: f64) -> (f64, f64) {
-    let swap = n & 1 == 1;
-    let (a, b) = if swap { (c, s) } else { (s, c) };
+    let odd = 0u64.wrapping_sub(n & 1);
+    let (sb, cb) = (s.to_bits(), c.to_bits());
+    let a = (cb & odd) | (sb & !odd);
+    let b = (sb & odd) | (cb & !odd);
     let sign_s = (n & 2) << 62;
     let sign_c = (n.wrapping_add(1) & 2) << 62;
-    (
-        f64::from_bits(a.to_bits() ^ sign_s),
-        f64::from_bits(b.to_bits() ^ sign_c),
-    )
+    (f64::from_bits(a ^ sign_s), f64::from_bits(b ^ sign_c))
 }
 
 /// `(sin x, cos x)` of every lane, `f64` (accuracy: see the module documentation).
+///
+/// Written as one loop per stage over the lanes (reduction, kernels,
+/// quadrant), each the same branch-free sequence per lane, so that LLVM
+/// vectorises every stage (2 lanes at SSE2, 4 with AVX2); the lanes valid for
+/// `|x| ≤ BOUND_F64` (garbage, never a panic, outside) are then fixed by a
+/// scalar pass.
 #[inline]
 pub fn sin_cos_f64<const K: usize>(x: [f64; K]) -> ([f64; K], [f64; K]) {
+    // Cody–Waite: n = round(x·2/π) by the 1.5·2⁵² shift (its low bits hold n
+    // in two's complement); every product with f is exact, each subtraction
+    // keeps its error; r = hi + lo.
+    let mut n = [0u64; K];
+    let mut hi = [0.0; K];
+    let mut lo = [0.0; K];
+    for i in 0..K {
+        let shifted = x[i] * INV_PIO2 + TOINT;
+        n[i] = shifted.to_bits();
+        let f = shifted - TOINT;
+        let r1 = x[i] - f * PIO2_1; // exact
+        let (r2, e2) = two_diff_f64(r1, f * PIO2_2);
+        let (r3, e3) = two_diff_f64(r2, f * PIO2_3);
+        // The tail negated, so that x = −0 keeps its sign (−0 − +0 = −0).
+        let minus_tail = f * PIO2_3T - (e2 + e3);
+        hi[i] = r3 - minus_tail;
+        lo[i] = (r3 - hi[i]) - minus_tail;
+    }
     let mut s = [0.0; K];
     let mut c = [0.0; K];
     for i in 0..K {
-        (s[i], c[i]) = sin_cos_lane_f64(x[i]);
+        s[i] = sin_kernel_f64(hi[i], lo[i]);
+        c[i] = cos_kernel_f64(hi[i], hi[i] * lo[i]);
+    }
+    for i in 0..K {
+        (s[i], c[i]) = quadrant_f64(n[i], s[i], c[i]);
     }
     for i in 0..K {
         // Huge, ±∞ or NaN: libm (NaN for ±∞ and NaN).
