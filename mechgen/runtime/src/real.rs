@@ -5,10 +5,9 @@
 //! transcendental goes through [`libm`], so the trait works in `no_std`, except the
 //! `f32` sine and cosine on bare-metal targets (`target_os = "none"`), which use the
 //! `f32`-native kernel of [`crate::trig`] (libm's `sinf`/`cosf` compute in `f64`,
-//! soft-float on a single-precision FPU). [`Real::sin_cos_batch`] takes the fastest
-//! measured routine per type and target: for `f64` the vector kernel of
-//! [`crate::trig`] where the build enables AVX2, else libm per lane; for `f32` libm
-//! per lane on hosted targets, the `f32` kernel on bare metal (BENCHMARKS.md).
+//! soft-float on a single-precision FPU). [`Real::sin_cos_batch`] takes the same
+//! routine per type: libm per lane for `f64` and for `f32` on hosted targets (faster
+//! there than the batched kernels, see BENCHMARKS.md), the `f32` kernel on bare metal.
 //!
 //! The trait is not sealed: a user may implement it for their own scalar (a dual
 //! number for automatic differentiation, a fixed-point type), as long as every
@@ -70,9 +69,8 @@ pub trait Real:
     fn sin_cos(self) -> (Self, Self);
     /// `(sin, cos)` of every lane of `x` at once: what generated code calls for all
     /// the angles of a function. This default calls [`Real::sin_cos`] per lane;
-    /// `f64` uses the vector kernel of [`crate::trig`] with AVX2 and libm per lane
-    /// elsewhere, `f32` the `f32`-native kernel on bare metal and libm per lane on
-    /// hosted targets (the fastest measured).
+    /// `f64` uses libm per lane, `f32` the `f32`-native kernel of [`crate::trig`]
+    /// on bare metal and libm per lane on hosted targets (the fastest measured).
     #[inline]
     fn sin_cos_batch<const K: usize>(x: [Self; K]) -> ([Self; K], [Self; K]) {
         let mut s = [Self::ZERO; K];
@@ -205,29 +203,21 @@ use libm::{cos, sin, sincos};
 // BENCHMARKS.md, "Trigonometry per scalar type"): generated code calls
 // `T::sin_cos_batch` (or `T::sin_cos`) in one text, and each type picks what
 // is fastest where it runs, within 2 ulp everywhere.
-// - f64 where the build enables AVX2 (`-C target-cpu=x86-64-v3` or `native`
-//   on a recent x86-64): the batched kernel `trig::sin_cos_f64`, 4 lanes per
-//   instruction; elsewhere (the x86-64 baseline, SSE2: 2 lanes, slower than
-//   libm inside the Panda's FK + J) libm's `sincos` per lane. The inlined
-//   one-angle `trig::sin_cos_inline_f64` stays available (and tested).
+// - f64: libm's `sincos` per lane on every target; the batched kernel
+//   `trig::sin_cos_f64` and the inlined one-angle `trig::sin_cos_inline_f64`
+//   stay available (and tested) but are slower than libm at the x86-64
+//   baseline (SSE2), the inlined one also inside the Panda's FK + J.
 // - f32 on bare-metal targets (`target_os = "none"`, e.g. a Cortex-M4F with a
 //   single-precision FPU): the f32-native kernel of `crate::trig`, no double
 //   arithmetic (libm's `sinf`/`cosf` compute in f64, soft-float there).
 // - f32 on hosted targets (an FPU with f64): libm's `sincosf` per lane, faster
 //   there than the f32-native kernel.
 
-/// The f64 batch: the vector kernel with AVX2, libm per lane elsewhere.
+/// `sin_cos` of every lane through libm (the f64 batch).
 #[inline]
 fn sin_cos_lanes_f64<const K: usize>(x: [f64; K]) -> ([f64; K], [f64; K]) {
-    #[cfg(all(target_arch = "x86_64", target_feature = "avx2"))]
-    {
-        crate::trig::sin_cos_f64(x)
-    }
-    #[cfg(not(all(target_arch = "x86_64", target_feature = "avx2")))]
-    {
-        let v = x.map(sincos);
-        (v.map(|p| p.0), v.map(|p| p.1))
-    }
+    let v = x.map(sincos);
+    (v.map(|p| p.0), v.map(|p| p.1))
 }
 
 /// The f32 batch: the f32-native kernel on bare metal, libm per lane elsewhere.

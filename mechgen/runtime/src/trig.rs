@@ -2,12 +2,13 @@
 //!
 //! Generated kinematics need the sine and cosine of every joint angle (and of sums
 //! of them, eq. 1). They are all known before any is used, so the generated code
-//! collects them into one array and calls [`crate::Real::sin_cos_batch`], which lands
-//! here for `f32` on bare-metal targets and for `f64` where the build enables AVX2
-//! (elsewhere libm per lane measured faster: the x86-64 baseline has 2 lanes; see
-//! `real.rs`). Each lane is the same branch-free sequence, one loop per stage, so
-//! LLVM vectorises the stages on the host (SSE2/AVX2), and in `f32` only `f32`
-//! arithmetic is used (a Cortex-M4F never calls the soft-float `__aeabi_d*` helpers).
+//! collects them into one array and calls [`crate::Real::sin_cos_batch`], which for
+//! `f32` on bare-metal targets lands here (for `f64`, and `f32` on hosted targets,
+//! libm per lane measured faster, at the x86-64 baseline and with AVX2 alike; see
+//! `real.rs`). Each lane is the same branch-free sequence; the `f64` kernel is one
+//! loop per stage, which LLVM vectorises on the host (SSE2/AVX2), and in `f32` only
+//! `f32` arithmetic is used (a Cortex-M4F never calls the soft-float `__aeabi_d*`
+//! helpers).
 //!
 //! # Method
 //!
@@ -115,7 +116,9 @@ fn quadrant_f64(n: u64, s: f64, c: f64) -> (f64, f64) {
 ///
 /// Written as one loop per stage over the lanes (reduction, kernels,
 /// quadrant), each the same branch-free sequence per lane, so that LLVM
-/// vectorises every stage (2 lanes at SSE2, 4 with AVX2); the lanes valid for
+/// vectorises every stage (2 lanes at SSE2, 4 with AVX2: 7 angles measured
+/// 62 ns at SSE2 instead of 81 ns as one loop of whole lanes, still slower than
+/// libm per lane there and with AVX2, BENCHMARKS.md); the lanes valid for
 /// `|x| ≤ BOUND_F64` (garbage, never a panic, outside) are then fixed by a
 /// scalar pass.
 #[inline]

@@ -302,13 +302,9 @@ fn every_result_lies_in_the_unit_interval() {
 fn the_trait_routes_batches_and_f32_scalars_by_type_and_target() {
     let x = [0.3, -2.0, 7.5];
     let (s, c) = <f64 as Real>::sin_cos_batch(x);
-    // f64: the vector kernel where the build enables AVX2, else libm per lane.
-    let expected = if cfg!(all(target_arch = "x86_64", target_feature = "avx2")) {
-        sin_cos_f64(x)
-    } else {
-        (x.map(|v| libm::sincos(v).0), x.map(|v| libm::sincos(v).1))
-    };
-    assert_eq!((s, c), expected);
+    for i in 0..3 {
+        assert_eq!((s[i], c[i]), libm::sincos(x[i]));
+    }
     let x32 = [0.3f32, -2.0, 7.5];
     // This test runs on a hosted target: libm per lane (the f32 kernel on bare metal).
     let (s, c) = <f32 as Real>::sin_cos_batch(x32);
