@@ -52,7 +52,7 @@ macro_rules! branch_jobs {
         $jobs.push(job(stringify!($m), FUNCTION, "generated", move |iters| {
             for i in 0..iters as usize {
                 let (a, w) = &solve_inputs[i % CONFIGS];
-                let _ = bb(g::solve_closure(bb(a), bb(w), &options));
+                let _ = bb(&g::solve_closure(bb(a), bb(w), &options));
             }
         }));
         $jobs.push(job(

@@ -73,18 +73,18 @@ pub fn jobs(jobs: &mut Vec<Job>) {
     let ts = t1s.clone();
     jobs.push(job("four_bar", function, "generated", move |iters| {
         for i in 0..iters as usize {
-            bb(generated(bb(ts[i % CONFIGS])));
+            bb(&generated(bb(ts[i % CONFIGS])));
         }
     }));
     let ts = t1s.clone();
     jobs.push(job("four_bar", function, "generated fused", move |iters| {
         for i in 0..iters as usize {
-            bb(fused(bb(ts[i % CONFIGS])));
+            bb(&fused(bb(ts[i % CONFIGS])));
         }
     }));
     jobs.push(job("four_bar", function, "hand-written", move |iters| {
         for i in 0..iters as usize {
-            bb(four_bar_by_hand(bb(t1s[i % CONFIGS]), sigma));
+            bb(&four_bar_by_hand(bb(t1s[i % CONFIGS]), sigma));
         }
     }));
 }
@@ -119,9 +119,9 @@ fn six_ups_inverse_kinematics(jobs: &mut Vec<Job>) {
         "generated",
         move |iters| {
             for i in 0..iters as usize {
-                bb(ups::inverse_kinematics_and_jacobian(
-                    bb(&poses[i % CONFIGS]),
-                ));
+                bb(&ups::inverse_kinematics_and_jacobian(bb(
+                    &poses[i % CONFIGS]
+                )));
             }
         },
     ));

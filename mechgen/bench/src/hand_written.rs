@@ -230,7 +230,7 @@ pub fn jobs(jobs: &mut Vec<Job>) {
         "hand-written",
         move |iters| {
             for k in 0..iters as usize {
-                bb(four_bar_pose_and_jbar(bb(&qs[k % n])));
+                bb(&four_bar_pose_and_jbar(bb(&qs[k % n])));
             }
         },
     ));
@@ -250,7 +250,7 @@ pub fn jobs(jobs: &mut Vec<Job>) {
     }
     jobs.push(job("panda", "fk+jacobian", "hand-written", move |iters| {
         for k in 0..iters as usize {
-            bb(panda_fk_and_jacobian(bb(&qs[k % n])));
+            bb(&panda_fk_and_jacobian(bb(&qs[k % n])));
         }
     }));
 }

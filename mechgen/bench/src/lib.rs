@@ -201,61 +201,61 @@ macro_rules! suite {
         {
             let qs = qs.clone();
             $jobs.push(job(name, "chain_poses", "generated", move |iters| {
-                for k in 0..iters { bb(g::chain_poses(bb(&qs[(k % n) as usize]))); }
+                for k in 0..iters { bb(&g::chain_poses(bb(&qs[(k % n) as usize]))); }
             }));
             let qs = qs32.clone();
             $jobs.push(job(name, "chain_poses_f32", "generated", move |iters| {
-                for k in 0..iters { bb(g::chain_poses(bb(&qs[(k % n) as usize]))); }
+                for k in 0..iters { bb(&g::chain_poses(bb(&qs[(k % n) as usize]))); }
             }));
             let (qs, mut it) = (qs_clone(&configs), interp::Interpreter::new(&mech));
             $jobs.push(job(name, "chain_poses", "interpreter", move |iters| {
-                for k in 0..iters { bb(it.chain_poses(bb(&qs[(k % n) as usize]))); }
+                for k in 0..iters { bb(&it.chain_poses(bb(&qs[(k % n) as usize]))); }
             }));
             let (qs, dm) = (qs_clone(&configs), dm.clone());
             $jobs.push(job(name, "chain_poses", "dynamic", move |iters| {
-                for k in 0..iters { bb(dm.chain_poses(bb(&qs[(k % n) as usize]))); }
+                for k in 0..iters { bb(&dm.chain_poses(bb(&qs[(k % n) as usize]))); }
             }));
         }
         {
             let qs = qs.clone();
             $jobs.push(job(name, "stacked_jacobian", "generated", move |iters| {
-                for k in 0..iters { bb(g::stacked_jacobian(bb(&qs[(k % n) as usize]))); }
+                for k in 0..iters { bb(&g::stacked_jacobian(bb(&qs[(k % n) as usize]))); }
             }));
             let qs = qs32.clone();
             $jobs.push(job(name, "stacked_jacobian_f32", "generated", move |iters| {
-                for k in 0..iters { bb(g::stacked_jacobian(bb(&qs[(k % n) as usize]))); }
+                for k in 0..iters { bb(&g::stacked_jacobian(bb(&qs[(k % n) as usize]))); }
             }));
             let (qs, mut it) = (qs_clone(&configs), interp::Interpreter::new(&mech));
             $jobs.push(job(name, "stacked_jacobian", "interpreter", move |iters| {
-                for k in 0..iters { bb(it.stacked_jacobian(bb(&qs[(k % n) as usize]))); }
+                for k in 0..iters { bb(&it.stacked_jacobian(bb(&qs[(k % n) as usize]))); }
             }));
             let (qs, dm) = (qs_clone(&configs), dm.clone());
             $jobs.push(job(name, "stacked_jacobian", "dynamic", move |iters| {
-                for k in 0..iters { bb(dm.stacked_jacobian(bb(&qs[(k % n) as usize]))); }
+                for k in 0..iters { bb(&dm.stacked_jacobian(bb(&qs[(k % n) as usize]))); }
             }));
         }
         {
             let qs = qs.clone();
             $jobs.push(job(name, "reduced_jacobian", "generated", move |iters| {
-                for k in 0..iters { let _ = bb(g::reduced_jacobian(bb(&qs[(k % n) as usize]))); }
+                for k in 0..iters { let _ = bb(&g::reduced_jacobian(bb(&qs[(k % n) as usize]))); }
             }));
             let qs = qs32.clone();
             $jobs.push(job(name, "reduced_jacobian_f32", "generated", move |iters| {
-                for k in 0..iters { let _ = bb(g::reduced_jacobian(bb(&qs[(k % n) as usize]))); }
+                for k in 0..iters { let _ = bb(&g::reduced_jacobian(bb(&qs[(k % n) as usize]))); }
             }));
             let (qs, mut it) = (qs_clone(&configs), interp::Interpreter::new(&mech));
             $jobs.push(job(name, "reduced_jacobian", "interpreter", move |iters| {
-                for k in 0..iters { bb(it.reduced_jacobian(bb(&qs[(k % n) as usize]))); }
+                for k in 0..iters { bb(&it.reduced_jacobian(bb(&qs[(k % n) as usize]))); }
             }));
             let (qs, dm) = (qs_clone(&configs), dm.clone());
             $jobs.push(job(name, "reduced_jacobian", "dynamic", move |iters| {
-                for k in 0..iters { bb(dm.reduced_jacobian(bb(&qs[(k % n) as usize]))); }
+                for k in 0..iters { bb(&dm.reduced_jacobian(bb(&qs[(k % n) as usize]))); }
             }));
         }
         {
             let qs = qs.clone();
             $jobs.push(job(name, "partitions", "generated", move |iters| {
-                for k in 0..iters { bb(g::partitions(bb(&qs[(k % n) as usize]))); }
+                for k in 0..iters { bb(&g::partitions(bb(&qs[(k % n) as usize]))); }
             }));
         }
         $(
@@ -279,7 +279,7 @@ macro_rules! suite {
                 for k in 0..iters {
                     let p = g::partitions(bb(&qs[(k % n) as usize]));
                     if let Ok(x) = dense_solve!($dense, p) {
-                        bb(::mechgen_runtime::mat_sub_mul(&p.jma, &p.jmp, &x));
+                        bb(&::mechgen_runtime::mat_sub_mul(&p.jma, &p.jmp, &x));
                     }
                 }
             }));
@@ -290,22 +290,22 @@ macro_rules! suite {
             $jobs.push(job(name, "task_pose+reduced_jacobian", "generated", move |iters| {
                 for k in 0..iters {
                     let q = bb(&qs[(k % n) as usize]);
-                    let _ = bb(g::task_pose_and_reduced_jacobian(q));
+                    let _ = bb(&g::task_pose_and_reduced_jacobian(q));
                 }
             }));
             let qs = qs32.clone();
             $jobs.push(job(name, "task_pose+reduced_jacobian_f32", "generated", move |iters| {
                 for k in 0..iters {
                     let q = bb(&qs[(k % n) as usize]);
-                    let _ = bb(g::task_pose_and_reduced_jacobian(q));
+                    let _ = bb(&g::task_pose_and_reduced_jacobian(q));
                 }
             }));
             let (qs, dm) = (qs_clone(&configs), dm.clone());
             $jobs.push(job(name, "task_pose+reduced_jacobian", "dynamic", move |iters| {
                 for k in 0..iters {
                     let q = bb(&qs[(k % n) as usize]);
-                    bb(dm.walk(g::END_EFFECTOR, q).end);
-                    bb(dm.reduced_jacobian(q));
+                    bb(&dm.walk(g::END_EFFECTOR, q).end);
+                    bb(&dm.reduced_jacobian(q));
                 }
             }));
         }
@@ -316,7 +316,7 @@ macro_rules! suite {
                 for k in 0..iters {
                     let i = (k % n) as usize;
                     let (a, _) = g::split(&qg[i]);
-                    let _ = bb(g::solve_closure(bb(&a), bb(&warm_g[i]), &opts));
+                    let _ = bb(&g::solve_closure(bb(&a), bb(&warm_g[i]), &opts));
                 }
             }));
             let qs32c = qs32.clone();
@@ -326,7 +326,7 @@ macro_rules! suite {
                 for k in 0..iters {
                     let i = (k % n) as usize;
                     let (a, _) = g::split(&qs32c[i]);
-                    let _ = bb(g::solve_closure(bb(&a), bb(&warm32[i]), &opts32));
+                    let _ = bb(&g::solve_closure(bb(&a), bb(&warm32[i]), &opts32));
                 }
             }));
             let starts: Vec<Vec<f64>> = qs
@@ -336,11 +336,11 @@ macro_rules! suite {
                 .collect();
             let (st, mut it) = (starts.clone(), interp::Interpreter::new(&mech));
             $jobs.push(job(name, "solve_closure", "interpreter", move |iters| {
-                for k in 0..iters { bb(it.solve_closure(bb(&st[(k % n) as usize]), 1e-12, 50)); }
+                for k in 0..iters { bb(&it.solve_closure(bb(&st[(k % n) as usize]), 1e-12, 50)); }
             }));
             let (st, dm) = (starts, dm.clone());
             $jobs.push(job(name, "solve_closure", "dynamic", move |iters| {
-                for k in 0..iters { bb(dm.solve_closure(bb(&st[(k % n) as usize]), 1e-12, 50)); }
+                for k in 0..iters { bb(&dm.solve_closure(bb(&st[(k % n) as usize]), 1e-12, 50)); }
             }));
         }
         {
@@ -356,7 +356,7 @@ macro_rules! suite {
             $jobs.push(job(name, "control_step", "generated", move |iters| {
                 for k in 0..iters {
                     let i = (k % n) as usize;
-                    let _ = bb(ctl.step(&model, bb(&qc[i]), &tg[i], &ff, &[]));
+                    let _ = bb(&ctl.step(&model, bb(&qc[i]), &tg[i], &ff, &[]));
                 }
             }));
             // The same with σ_min warm-started from the previous call's vector
@@ -366,7 +366,7 @@ macro_rules! suite {
             $jobs.push(job(name, "control_step(warm)", "generated", move |iters| {
                 for k in 0..iters {
                     let i = (k % n) as usize;
-                    let _ = bb(ctl.step_warm(&mut warm, &model, bb(&qc[i]), &tg[i], &ff, &[]));
+                    let _ = bb(&ctl.step_warm(&mut warm, &model, bb(&qc[i]), &tg[i], &ff, &[]));
                 }
             }));
             let q32 = qs32.clone();
@@ -376,7 +376,7 @@ macro_rules! suite {
             $jobs.push(job(name, "control_step_f32", "generated", move |iters| {
                 for k in 0..iters {
                     let i = (k % n) as usize;
-                    let _ = bb(ctl32.step(&model, bb(&q32[i]), &t32[i], &ff32, &[]));
+                    let _ = bb(&ctl32.step(&model, bb(&q32[i]), &t32[i], &ff32, &[]));
                 }
             }));
         }
@@ -426,7 +426,7 @@ fn panda_k_jobs(jobs: &mut Vec<Job>) {
         for k in 0..iters {
             let q = bb(&q1[(k % n) as usize]);
             // One body: the pose and J̄ = J_m share the arm's trigonometry.
-            let _ = bb(g::task_pose_and_reduced_jacobian(q));
+            let _ = bb(&g::task_pose_and_reduced_jacobian(q));
         }
     }));
     let q2: Vec<[f32; 7]> = qs.iter().map(|q| q.map(|v| v as f32)).collect();
@@ -434,13 +434,13 @@ fn panda_k_jobs(jobs: &mut Vec<Job>) {
         for k in 0..iters {
             let q = bb(&q2[(k % n) as usize]);
             // One body: the pose and J̄ = J_m share the arm's trigonometry.
-            let _ = bb(g::task_pose_and_reduced_jacobian(q));
+            let _ = bb(&g::task_pose_and_reduced_jacobian(q));
         }
     }));
     let q3 = qs.clone();
     jobs.push(job("panda", "fk+jacobian", "k", move |iters| {
         for k in 0..iters {
-            bb(pk.fk_and_jacobian(bb(&q3[(k % n) as usize])));
+            bb(&pk.fk_and_jacobian(bb(&q3[(k % n) as usize])));
         }
     }));
     let dm = dynamic::DynamicModel::new(&mech);
@@ -448,8 +448,8 @@ fn panda_k_jobs(jobs: &mut Vec<Job>) {
     jobs.push(job("panda", "fk+jacobian", "dynamic", move |iters| {
         for k in 0..iters {
             let q = bb(&q4[(k % n) as usize]);
-            bb(dm.walk(0, q).end);
-            bb(dm.stacked_jacobian(q));
+            bb(&dm.walk(0, q).end);
+            bb(&dm.stacked_jacobian(q));
         }
     }));
     let mut it = interp::Interpreter::new(&mech);
@@ -457,8 +457,8 @@ fn panda_k_jobs(jobs: &mut Vec<Job>) {
     jobs.push(job("panda", "fk+jacobian", "interpreter", move |iters| {
         for k in 0..iters {
             let q = bb(&q5[(k % n) as usize]);
-            bb(it.chain_poses(q)[0]);
-            bb(it.stacked_jacobian(q)[0]);
+            bb(&it.chain_poses(q)[0]);
+            bb(&it.stacked_jacobian(q)[0]);
         }
     }));
 }

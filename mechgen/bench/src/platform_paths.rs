@@ -39,7 +39,7 @@ pub fn jobs(jobs: &mut Vec<Job>) {
                 "structured",
                 move |iters| {
                     for k in 0..iters {
-                        let _ = bb(s::reduced_jacobian(bb(&qs2[(k % n) as usize])));
+                        let _ = bb(&s::reduced_jacobian(bb(&qs2[(k % n) as usize])));
                     }
                 },
             ));
@@ -69,7 +69,7 @@ pub fn jobs(jobs: &mut Vec<Job>) {
                     for k in 0..iters {
                         let i = (k % n) as usize;
                         let (a, _) = s::split(&qs2[i]);
-                        let _ = bb(s::solve_closure(bb(&a), bb(&warm[i]), &opts));
+                        let _ = bb(&s::solve_closure(bb(&a), bb(&warm[i]), &opts));
                     }
                 },
             ));
@@ -99,7 +99,7 @@ pub fn jobs(jobs: &mut Vec<Job>) {
                 move |iters| {
                     for k in 0..iters {
                         let i = (k % n) as usize;
-                        let _ = bb(ctl.step(&law, bb(&qs[i]), &targets[i], &ff, &[]));
+                        let _ = bb(&ctl.step(&law, bb(&qs[i]), &targets[i], &ff, &[]));
                     }
                 },
             ));

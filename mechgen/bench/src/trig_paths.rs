@@ -39,7 +39,9 @@ pub fn jobs(jobs: &mut Vec<Job>) {
             let n = CONFIGS as u64;
             jobs.push(job(stringify!($m), $function, "libm", move |iters| {
                 for k in 0..iters {
-                    let _ = bb(l::task_pose_and_reduced_jacobian(bb(&qs[(k % n) as usize])));
+                    let _ = bb(&l::task_pose_and_reduced_jacobian(
+                        bb(&qs[(k % n) as usize]),
+                    ));
                 }
             }));
         }};
