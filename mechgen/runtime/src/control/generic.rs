@@ -177,60 +177,114 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
         M::Pose: Origin<T>,
     {
         // The pose alone where a closed-form J̄⁻¹ may make J̄ unnecessary,
-        // else the pose and J̄ together (sharing their terms).
-        // With consistency rows (n_p < r), C from the same body.
-        let (pose, fused_jbar, fused_c) = if M::INVERSE_JACOBIAN {
-            (m.task_pose(q), None, None)
-        } else if R > NP {
-            let (pose, jbar, c) = m.task_pose_reduced_jacobian_and_consistency(q)?;
-            (pose, Some(jbar), Some(c))
+        // else the pose and J̄ together (sharing their terms); with
+        // consistency rows (n_p < r), C from the same body. The results are
+        // borrowed where they were returned (no copy of J̄ or the pose).
+        if M::INVERSE_JACOBIAN {
+            let pose = m.task_pose(q);
+            let (error, rhs) = self.task_error(&pose, desired, feedforward, &M::TASK);
+            // A square parallel robot with a closed-form J̄⁻¹: no J̄ where undamped.
+            if let Some((rates, status)) =
+                super::inverse::step(m, &pose, &rhs, &self.dls, warm.as_deref_mut())
+            {
+                return Ok(Output {
+                    rates,
+                    error,
+                    status,
+                });
+            }
+            let jbar = m.reduced_jacobian(q)?;
+            let c = if R > NP {
+                Some(m.consistency(q)?)
+            } else {
+                None
+            };
+            return self.law(warm, m, q, &jbar, c.as_ref(), error, rhs, obstacles);
+        }
+        if R > NP {
+            let fused = m.task_pose_reduced_jacobian_and_consistency(q);
+            let (pose, jbar, c) = match &fused {
+                Ok(k) => k,
+                Err(e) => return Err((*e).into()),
+            };
+            let (error, rhs) = self.task_error(pose, desired, feedforward, &M::TASK);
+            self.law(warm, m, q, jbar, Some(c), error, rhs, obstacles)
         } else {
-            let (pose, jbar) = m.task_pose_and_reduced_jacobian(q)?;
-            (pose, Some(jbar), None)
-        };
+            let fused = m.task_pose_and_reduced_jacobian(q);
+            let (pose, jbar) = match &fused {
+                Ok(k) => k,
+                Err(e) => return Err((*e).into()),
+            };
+            let (error, rhs) = self.task_error(pose, desired, feedforward, &M::TASK);
+            self.law(warm, m, q, jbar, None, error, rhs, obstacles)
+        }
+    }
+
+    /// The task error `e` (task components of `desired ⊖ pose`) and the
+    /// right-hand side `ẋ_d + K e`.
+    #[inline(always)]
+    fn task_error<P: Posture<T, TW>, const TW: usize>(
+        &self,
+        pose: &P,
+        desired: &P,
+        feedforward: &[T; NT],
+        rows: &[usize; NT],
+    ) -> ([T; NT], [T; NT]) {
         let e_full = pose.error_to(desired);
         let mut error = [T::ZERO; NT];
         let mut rhs = [T::ZERO; NT];
         for i in 0..NT {
-            let row = M::TASK[i];
+            let row = rows[i];
             error[i] = if row < TW { e_full[row] } else { T::ZERO };
             rhs[i] = feedforward[i] + self.gains[i] * error[i];
         }
-        // A square parallel robot with a closed-form J̄⁻¹: no J̄ where undamped.
-        if let Some((rates, status)) =
-            super::inverse::step(m, &pose, &rhs, &self.dls, warm.as_deref_mut())
-        {
-            return Ok(Output {
-                rates,
-                error,
-                status,
-            });
-        }
-        let jbar = match fused_jbar {
-            Some(jbar) => jbar,
-            None => m.reduced_jacobian(q)?,
-        };
+        (error, rhs)
+    }
+
+    /// The law (eq. 9, 26, 46, 61) at `q` with its J̄ and C (`None` when
+    /// `n_p = r`), borrowed from where the generated functions returned them.
+    #[allow(clippy::type_complexity, clippy::too_many_arguments)]
+    #[inline]
+    fn law<M, const N: usize, const NA: usize, const NP: usize, const R: usize, const TW: usize>(
+        &self,
+        mut warm: Option<&mut SigmaWarm<T, NT>>,
+        m: &M,
+        q: &[T; N],
+        jbar: &[[T; NA]; TW],
+        c: Option<&[[T; NA]; R]>,
+        error: [T; NT],
+        rhs: [T; NT],
+        obstacles: &[[T; 3]],
+    ) -> Result<Output<T, NA, NT>, ControlError<T>>
+    where
+        M: Mechanism<T, N, NA, NP, R, TW, NT>,
+        M::Pose: Origin<T>,
+    {
         // C is structurally zero when n_p = r: not evaluated, not passed.
         let c_rank = R.saturating_sub(NP);
-        let c = if c_rank > 0 {
-            Some(match fused_c {
-                Some(c) => c,
-                None => m.consistency(q)?,
-            })
-        } else {
-            None
-        };
-        let (c_flat, rc): (&[T], usize) = match &c {
+        let c = if c_rank > 0 { c } else { None };
+        let (c_flat, rc): (&[T], usize) = match c {
             Some(c) => (c.as_flattened(), R),
             None => (&[], 0),
         };
-        let mut jt = [[T::ZERO; NA]; NT];
-        for i in 0..NT {
-            let row = M::TASK[i];
-            if row < TW {
-                jt[i] = jbar[row];
+        // J̄_task: J̄ itself where the task rows are all the twist rows in
+        // order, else its task rows copied.
+        let identity = NT == TW && (0..NT).all(|i| M::TASK[i] == i);
+        let copied: [[T; NA]; NT];
+        let jt: &[[T; NA]; NT] = match <&[[T; NA]; NT]>::try_from(&jbar[..]) {
+            Ok(j) if identity => j,
+            _ => {
+                copied = core::array::from_fn(|i| {
+                    let row = M::TASK[i];
+                    if row < TW {
+                        jbar[row]
+                    } else {
+                        [T::ZERO; NA]
+                    }
+                });
+                &copied
             }
-        }
+        };
         let (qa, qp) = m.split(q);
 
         let o = &self.objectives;
@@ -319,13 +373,13 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
         let finite = jt.iter().flatten().all(|x| x.is_finite())
             && rhs.iter().all(|x| x.is_finite())
             && ubar.iter().all(|x| x.is_finite());
-        let c_finite = c.iter().flatten().flatten().all(|x| x.is_finite());
+        let c_finite = c.into_iter().flatten().flatten().all(|x| x.is_finite());
         if NT > 0 && NT + c_rank <= NA && !first && finite && c_finite {
             let ub = if use_ubar { Some(&ubar) } else { None };
             let vector = warm.as_mut().map(|w| &mut w.vector);
-            let rows = c.as_ref().map(|c| (c, c_rank));
+            let rows = c.map(|c| (c, c_rank));
             if let Some((mut rates, status, used)) =
-                direct_fixed(&jt, rows, &rhs, ub, &self.dls, vector)
+                direct_fixed(jt, rows, &rhs, ub, &self.dls, vector)
             {
                 if let Some(w) = warm {
                     w.counts.estimates = w.counts.estimates.wrapping_add(1);
