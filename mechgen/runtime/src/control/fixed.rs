@@ -59,7 +59,9 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
         }
         let mut l = [[T::ZERO; RC]; RC];
         let mut inv = [T::ZERO; RC];
-        for s in 0..rank {
+        // Loops to the constant RC with `rank` (a constant where inlined) as a
+        // condition: unrolled, and the same arithmetic as loops to `rank`.
+        for s in (0..RC).filter(|&s| s < rank) {
             // Pivoting picks rows only where some are left out (rank < RC).
             let mut best = s;
             if rank < RC {
@@ -98,11 +100,10 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
         // The rest of C lies in the span of the chosen rows (the squared
         // remainders carry the rounding of the Gram matrix, ~ε·max‖c_i‖²).
         let slack = thresh2 + T::from_f64(8.0 * RC as f64) * T::EPSILON * scale;
-        if d[rank..]
-            .iter()
-            .any(|&x| x.partial_cmp(&slack) == Some(Greater))
-        {
-            return None;
+        for (i, &x) in d.iter().enumerate() {
+            if i >= rank && x.partial_cmp(&slack) == Some(Greater) {
+                return None;
+            }
         }
         Some(NullProjector { rows, l, inv, rank })
     }
@@ -119,7 +120,7 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
     fn gram_solve(&self, b: &[T; RC]) -> [T; RC] {
         let rank = self.rank();
         let mut s = [T::ZERO; RC];
-        for i in 0..rank {
+        for i in (0..RC).filter(|&i| i < rank) {
             let mut acc = b[i];
             for k in 0..i {
                 acc -= self.l[i][k] * s[k];
@@ -127,9 +128,9 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
             s[i] = acc * self.inv[i];
         }
         let mut x = [T::ZERO; RC];
-        for i in (0..rank).rev() {
+        for i in (0..RC).rev().filter(|&i| i < rank) {
             let mut acc = s[i];
-            for k in i + 1..rank {
+            for k in (i + 1..RC).filter(|&k| k < rank) {
                 acc -= self.l[k][i] * x[k];
             }
             x[i] = acc * self.inv[i];
@@ -141,14 +142,19 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
     #[inline(always)]
     fn apply(&self, v: &[T; NA]) -> [T; NA] {
         let mut w = [T::ZERO; RC];
-        for (wr, row) in w.iter_mut().zip(&self.rows).take(self.rank()) {
-            *wr = dot(row, v);
+        let rank = self.rank();
+        for (r, (wr, row)) in w.iter_mut().zip(&self.rows).enumerate() {
+            if r < rank {
+                *wr = dot(row, v);
+            }
         }
         let x = self.gram_solve(&w);
         let mut out = *v;
-        for (row, &xr) in self.rows.iter().zip(&x).take(self.rank()) {
-            for (o, &e) in out.iter_mut().zip(row) {
-                *o -= e * xr;
+        for (r, (row, &xr)) in self.rows.iter().zip(&x).enumerate() {
+            if r < rank {
+                for (o, &e) in out.iter_mut().zip(row) {
+                    *o -= e * xr;
+                }
             }
         }
         out
@@ -159,7 +165,7 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
     fn task_gram<const NT: usize>(&self, j: &[[T; NA]; NT], shift: T) -> [[T; NT]; NT] {
         let rank = self.rank();
         let mut w = [[T::ZERO; NT]; RC];
-        for r in 0..rank {
+        for r in (0..RC).filter(|&r| r < rank) {
             for i in 0..NT {
                 let mut acc = dot(&self.rows[r], &j[i]);
                 for k in 0..r {
@@ -172,8 +178,10 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
         for i in 0..NT {
             for k in 0..NT {
                 let mut acc = T::ZERO;
-                for wr in w.iter().take(rank) {
-                    acc += wr[i] * wr[k];
+                for (r, wr) in w.iter().enumerate() {
+                    if r < rank {
+                        acc += wr[i] * wr[k];
+                    }
                 }
                 out[i][k] -= acc;
             }
@@ -203,7 +211,10 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: u
     let square = NT == NA && projector.is_none();
     // |pivot| > tol·max(‖A‖_F, 1), compared squared.
     let tiny = |frobenius2: T| p.rank_tolerance * p.rank_tolerance * frobenius2.max(T::ONE);
-    let (f, tiny2) = if square {
+    // F = W^{1/2} E with E = J̄⁻¹, W = I (square), or E = L_u⁻¹, W = D⁻¹
+    // (A Aᵀ = L_u D L_uᵀ): FᵀF = (A Aᵀ)⁻¹ and ‖F‖_F² are taken through E
+    // and W, so no square root of a pivot is needed.
+    let (f, w, tiny2) = if square {
         let mut frobenius2 = T::ZERO;
         for row in j {
             for &e in row {
@@ -211,7 +222,7 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: u
             }
         }
         let tiny2 = tiny(frobenius2);
-        (inverse(j, tiny2)?, tiny2)
+        (inverse(j, tiny2)?, [T::ONE; NT], tiny2)
     } else {
         let mut l = task_gram(projector.as_ref(), j, T::ZERO);
         let mut frobenius2 = T::ZERO; // ‖A‖_F² = trace A Aᵀ
@@ -221,13 +232,17 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: u
         // The pivots of A Aᵀ are on the scale of the squared pivots of A.
         let tiny2 = tiny(frobenius2);
         let d = ldl(&mut l, tiny2)?;
-        (cholesky_inverse(&l, &d), tiny2)
+        (unit_lower_inverse(&l), d, tiny2)
     };
+    // ‖F‖_F² = Σ_i w_i ‖row i of E‖² (the zeros of a lower-triangular E
+    // skipped).
     let mut trace = T::ZERO;
-    for row in &f {
-        for &e in row {
-            trace += e * e;
+    for (i, (row, &wi)) in f.iter().zip(&w).enumerate() {
+        let mut acc = T::ZERO;
+        for &e in row.iter().take(if square { NT } else { i + 1 }) {
+            acc += e * e;
         }
+        trace += wi * acc;
     }
     // σ_min² ≥ 1/‖F‖_F²: undamped with certainty above ε².
     let lower2 = T::ONE / trace;
@@ -245,7 +260,7 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: u
             },
         ),
     };
-    let (mu, certified, used) = largest_eigenvalue(&f, !square, trace, x, iterations);
+    let (mu, certified, used) = largest_eigenvalue(&f, &w, !square, trace, x, iterations);
     let sigma2 = T::ONE / mu;
     let sigma_min = sigma2.sqrt();
     let lambda2 = if undamped {
@@ -276,7 +291,7 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: u
             }
         }
         let y = if lambda2 == T::ZERO {
-            mat_t_vec(&f, &mat_vec(&f, &t, !square), !square)
+            mat_t_vec(&f, &weighted(&w, mat_vec(&f, &t, !square)), !square)
         } else {
             let mut l = task_gram(projector.as_ref(), j, lambda2);
             let d = ldl(&mut l, T::ZERO)?;
@@ -406,10 +421,10 @@ fn ldl<T: Real, const N: usize>(a: &mut [[T; N]; N], tiny: T) -> Option<[T; N]> 
     Some(inv)
 }
 
-/// `F = L⁻¹` of the Cholesky factor `L = L_u D^{1/2}` of [`ldl`]'s result:
-/// `D^{-1/2} L_u⁻¹` (the square roots off the chain of the inverse).
+/// `E = L_u⁻¹` of [`ldl`]'s unit lower-triangular factor (the Cholesky
+/// factor's inverse is `F = D^{-1/2} E`).
 #[inline(always)]
-fn cholesky_inverse<T: Real, const N: usize>(l: &[[T; N]; N], inv: &[T; N]) -> [[T; N]; N] {
+fn unit_lower_inverse<T: Real, const N: usize>(l: &[[T; N]; N]) -> [[T; N]; N] {
     let mut f = [[T::ZERO; N]; N];
     for c in 0..N {
         f[c][c] = T::ONE;
@@ -421,13 +436,16 @@ fn cholesky_inverse<T: Real, const N: usize>(l: &[[T; N]; N], inv: &[T; N]) -> [
             f[i][c] = -acc;
         }
     }
-    for (row, &d) in f.iter_mut().zip(inv) {
-        let scale = d.sqrt();
-        for e in row.iter_mut() {
-            *e *= scale;
-        }
-    }
     f
+}
+
+/// `W v` for the diagonal `W = diag(w)`.
+#[inline(always)]
+fn weighted<T: Real, const N: usize>(w: &[T; N], mut v: [T; N]) -> [T; N] {
+    for (e, &wi) in v.iter_mut().zip(w) {
+        *e *= wi;
+    }
+    v
 }
 
 /// `x = (L D Lᵀ)⁻¹ b` by forward substitution, scaling and back substitution.
@@ -507,12 +525,14 @@ fn inverse<T: Real, const NT: usize, const NA: usize>(
     Some(f)
 }
 
-/// Power iteration on `FᵀF` from `x` ([`super::sigma`]'s estimate, with its
-/// reliability test; `lower`: `F` is lower triangular): `(μ, certified, products used)`; `x` is left as the
+/// Power iteration on `FᵀF = Eᵀ W E` (`F = W^{1/2} E`, `W = diag(w)`) from
+/// `x` ([`super::sigma`]'s estimate, with its reliability test; `lower`: `E`
+/// is lower triangular): `(μ, certified, products used)`; `x` is left as the
 /// last iterate scaled to a largest entry of 1.
 #[inline(always)]
 fn largest_eigenvalue<T: Real, const N: usize>(
     f: &[[T; N]; N],
+    w: &[T; N],
     lower: bool,
     trace: T,
     x: &mut [T; N],
@@ -529,8 +549,10 @@ fn largest_eigenvalue<T: Real, const N: usize>(
                 xx += T::ONE;
             }
         }
-        let y = mat_vec(f, x, lower);
-        mu = dot(&y, &y) / xx;
+        // ‖F x‖² = Σ w_i (E x)_i², FᵀF x = Eᵀ (W E x).
+        let e = mat_vec(f, x, lower);
+        let y = weighted(w, e);
+        mu = dot(&e, &y) / xx;
         let z = mat_t_vec(f, &y, lower);
         let mut rr = T::ZERO;
         let mut peak = T::ZERO;

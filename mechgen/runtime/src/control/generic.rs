@@ -370,11 +370,11 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
         // decomposition, σ_min warm-started; C = 0 when n_p = r); else, or
         // where it says "take the full decomposition", the slice core.
         let first = warm.as_ref().is_some_and(|w| !w.valid);
-        let finite = jt.iter().flatten().all(|x| x.is_finite())
-            && rhs.iter().all(|x| x.is_finite())
-            && ubar.iter().all(|x| x.is_finite());
-        let c_finite = c.into_iter().flatten().flatten().all(|x| x.is_finite());
-        if NT > 0 && NT + c_rank <= NA && !first && finite && c_finite {
+        let finite = all_finite(jt)
+            & all_finite(&[rhs])
+            & (!use_ubar || all_finite(&[ubar]))
+            & c.is_none_or(|c| all_finite(c));
+        if NT > 0 && NT + c_rank <= NA && !first && finite {
             let ub = if use_ubar { Some(&ubar) } else { None };
             let vector = warm.as_mut().map(|w| &mut w.vector);
             let rows = c.map(|c| (c, c_rank));
@@ -432,6 +432,22 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
             status,
         })
     }
+}
+
+/// Whether every entry is finite, without a branch per entry: `x − x` is 0
+/// for a finite `x` and NaN for ±∞ and NaN, summed per row (rows in
+/// parallel).
+#[inline(always)]
+fn all_finite<T: Real, const C: usize>(rows: &[[T; C]]) -> bool {
+    let mut acc = T::ZERO;
+    for row in rows {
+        let mut r = T::ZERO;
+        for &x in row {
+            r += x - x;
+        }
+        acc += r;
+    }
+    acc == T::ZERO
 }
 
 fn manipulability_slices<T: Real, const NA: usize, const NT: usize>(
