@@ -244,7 +244,7 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
     /// The law (eq. 9, 26, 46, 61) at `q` with its J̄ and C (`None` when
     /// `n_p = r`), borrowed from where the generated functions returned them.
     #[allow(clippy::type_complexity, clippy::too_many_arguments)]
-    #[inline]
+    #[inline(always)]
     fn law<M, const N: usize, const NA: usize, const NP: usize, const R: usize, const TW: usize>(
         &self,
         mut warm: Option<&mut SigmaWarm<T, NT>>,
