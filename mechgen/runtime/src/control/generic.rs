@@ -434,7 +434,7 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
     }
 }
 
-/// Whether every entry is finite, without a branch per entry: `x − x` is 0
+/// Whether every entry is finite, without a branch per entry: `0·x` is ±0
 /// for a finite `x` and NaN for ±∞ and NaN, summed per row (rows in
 /// parallel).
 #[inline(always)]
@@ -443,7 +443,7 @@ fn all_finite<T: Real, const C: usize>(rows: &[[T; C]]) -> bool {
     for row in rows {
         let mut r = T::ZERO;
         for &x in row {
-            r += x - x;
+            r += x * T::ZERO;
         }
         acc += r;
     }
