@@ -214,7 +214,7 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: u
     // F = W^{1/2} E with E = J̄⁻¹, W = I (square), or E = L_u⁻¹, W = D⁻¹
     // (A Aᵀ = L_u D L_uᵀ): FᵀF = (A Aᵀ)⁻¹ and ‖F‖_F² are taken through E
     // and W, so no square root of a pivot is needed.
-    let (f, w, tiny2) = if square {
+    let (f, w, tiny2, factor) = if square {
         let mut frobenius2 = T::ZERO;
         for row in j {
             for &e in row {
@@ -222,7 +222,7 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: u
             }
         }
         let tiny2 = tiny(frobenius2);
-        (inverse(j, tiny2)?, [T::ONE; NT], tiny2)
+        (inverse(j, tiny2)?, [T::ONE; NT], tiny2, None)
     } else {
         let mut l = task_gram(projector.as_ref(), j, T::ZERO);
         let mut frobenius2 = T::ZERO; // ‖A‖_F² = trace A Aᵀ
@@ -232,7 +232,7 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: u
         // The pivots of A Aᵀ are on the scale of the squared pivots of A.
         let tiny2 = tiny(frobenius2);
         let d = ldl(&mut l, tiny2)?;
-        (unit_lower_inverse(&l), d, tiny2)
+        (unit_lower_inverse(&l), d, tiny2, Some(l))
     };
     // ‖F‖_F² = Σ_i w_i ‖row i of E‖² (the zeros of a lower-triangular E
     // skipped).
@@ -290,7 +290,10 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: u
                 *ti -= dot(row, ub);
             }
         }
-        let y = if lambda2 == T::ZERO {
+        // Undamped: (A Aᵀ)⁻¹ t from the factor itself (off the chain of E).
+        let y = if let (true, Some(l)) = (lambda2 == T::ZERO, &factor) {
+            ldl_solve(l, &w, &t)
+        } else if lambda2 == T::ZERO {
             mat_t_vec(&f, &weighted(&w, mat_vec(&f, &t, !square)), !square)
         } else {
             let mut l = task_gram(projector.as_ref(), j, lambda2);
