@@ -15,7 +15,7 @@
 //   residual_and_passive_jacobian: 0 add, 0 mul, 0 div, 0 sin_cos, 0 sqrt, 0 atan2
 //   task_pose_and_reduced_jacobian: 61 add, 114 mul, 0 div, 7 sin_cos, 0 sqrt, 0 atan2
 //   reduced_jacobian: 54 add, 102 mul, 0 div, 6 sin_cos, 0 sqrt, 0 atan2
-//   consistency: 54 add, 102 mul, 0 div, 6 sin_cos, 0 sqrt, 0 atan2
+//   consistency: 0 add, 0 mul, 0 div, 0 sin_cos, 0 sqrt, 0 atan2 (empty: no constraints)
 //   solve_closure: 0 add, 0 mul, 0 div, 0 sin_cos, 0 sqrt, 0 atan2 (once: nothing to solve without passive joints)
 
 /// Franka Emika Panda, a serial 7-joint arm: one chain and no closure. Joint origins from the franka_description URDF (translate, then rotate rpy); the end frame is the flange.
@@ -789,15 +789,9 @@ pub mod panda {
     /// n_p = r (then J_cp J_cp⁻¹ = I).
     #[inline]
     pub fn consistency<T: Real>(
-        q: &[T; N],
+        _q: &[T; N],
     ) -> Result<Matrix<T, N_CONSTRAINTS, N_ACTIVE>, ::mechgen_runtime::Singular<T>> {
-        let Partitions { jca, .. } = partitions(q);
-        Ok({
-            if !::mechgen_runtime::all_finite(&jca) {
-                return Err(::mechgen_runtime::Singular::non_finite());
-            }
-            jca
-        })
+        Ok([[T::ZERO; N_ACTIVE]; N_CONSTRAINTS])
     }
     /// What [`solve_closure`] knows of the passive joints: which are
     /// angles (kept within π of the warm start), and the diagonal

@@ -311,7 +311,13 @@ impl JcpStrategy {
         if let JcpStrategy::PerLeg { otherwise, .. } = self {
             return otherwise.consistency_count(s, partitions);
         }
-        if s.np == s.r && s.np > 0 {
+        if s.r == 0 {
+            return (
+                OpCount::default(),
+                Some("empty: no constraints".to_string()),
+            );
+        }
+        if s.np == s.r {
             return (
                 OpCount::default(),
                 Some("zero by construction: n_p = r".to_string()),

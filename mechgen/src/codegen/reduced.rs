@@ -242,8 +242,9 @@ fn consistency(
         JcpStrategy::NoPassive => quote! { Partitions { jca, .. } },
         _ => quote! { Partitions { jca, jcp, .. } },
     };
-    // I − J_cp J_cp⁻¹ = 0 when n_p = r: nothing to compute, nothing read.
-    let zero = np == r && np > 0;
+    // I − J_cp J_cp⁻¹ = 0 when n_p = r (C has no rows at all when r = 0):
+    // nothing to compute, nothing read.
+    let zero = np == r;
     let (q, param_arg) = if zero {
         (quote! { _q }, gen.param_arg_unused.clone())
     } else {
