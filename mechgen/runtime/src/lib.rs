@@ -74,8 +74,8 @@ pub use closed_form::{on_branch, Branch, OutsideWorkspace};
 pub use error::MechanismError;
 pub use lu::{determinant, determinant_slice, lu_solve, lu_solve_slice, rank_tolerance, Singular};
 pub use matrix::{
-    all_finite, all_finite_in, column, dot, identity, mat_add, mat_mul, mat_scale, mat_sub,
-    mat_sub_mul, mat_vec, max_abs, norm, transpose, vec_max_abs, zeros, Matrix,
+    all_finite, all_finite_in, all_finite_rows, column, dot, identity, mat_add, mat_mul, mat_scale,
+    mat_sub, mat_sub_mul, mat_vec, max_abs, norm, transpose, vec_max_abs, zeros, Matrix,
 };
 pub use mechanism::{Mechanism, Posture};
 pub use newton::{

@@ -191,7 +191,25 @@ pub(crate) fn slice_norm<T: Real>(v: &[T]) -> T {
 
 /// `true` if every entry of the matrix is finite (no NaN, no ±∞).
 pub fn all_finite<T: Real, const R: usize, const C: usize>(a: &Matrix<T, R, C>) -> bool {
-    a.iter().all(|row| row.iter().all(|x| x.is_finite()))
+    all_finite_rows(a)
+}
+
+/// `true` if every entry of the rows is finite: the sum of `0·x` over them is
+/// 0 exactly then (`0·±∞` and `0·NaN` are NaN, which the sum keeps). One sum
+/// per row and no branch per entry, so it is straight-line code after the
+/// last entry (measured fewer instructions than a test and branch per entry
+/// in the control step, BENCHMARKS.md, h14-control).
+#[inline(always)]
+pub fn all_finite_rows<T: Real, const C: usize>(rows: &[[T; C]]) -> bool {
+    let mut acc = T::ZERO;
+    for row in rows {
+        let mut r = T::ZERO;
+        for &x in row {
+            r += x * T::ZERO;
+        }
+        acc += r;
+    }
+    acc == T::ZERO
 }
 
 /// `true` if every value is finite. What generated code tests instead of

@@ -6,6 +6,7 @@ use super::fixed::direct_step as direct_fixed;
 use super::law::{constrained_step_warm, limit_scale, saturate, DlsParams, Status, Work, VECTORS};
 use super::objective::{obstacle_distance, ubar as ubar_eq61, UbarTerms, UbarWork};
 use super::sigma::SigmaWarm;
+use crate::matrix::all_finite_rows;
 use crate::mechanism::{Mechanism, Posture};
 use crate::newton::SolveOptions;
 use crate::pose::{Pose2, Pose3};
@@ -370,10 +371,10 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
         // decomposition, σ_min warm-started; C = 0 when n_p = r); else, or
         // where it says "take the full decomposition", the slice core.
         let first = warm.as_ref().is_some_and(|w| !w.valid);
-        let finite = all_finite(jt)
-            & all_finite(&[rhs])
-            & (!use_ubar || all_finite(&[ubar]))
-            & c.is_none_or(|c| all_finite(c));
+        let finite = all_finite_rows(jt)
+            & all_finite_rows(&[rhs])
+            & (!use_ubar || all_finite_rows(&[ubar]))
+            & c.is_none_or(|c| all_finite_rows(c));
         if NT > 0 && NT + c_rank <= NA && !first && finite {
             let ub = if use_ubar { Some(&ubar) } else { None };
             let vector = warm.as_mut().map(|w| &mut w.vector);
@@ -432,22 +433,6 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
             status,
         })
     }
-}
-
-/// Whether every entry is finite, without a branch per entry: `0·x` is ±0
-/// for a finite `x` and NaN for ±∞ and NaN, summed per row (rows in
-/// parallel).
-#[inline(always)]
-fn all_finite<T: Real, const C: usize>(rows: &[[T; C]]) -> bool {
-    let mut acc = T::ZERO;
-    for row in rows {
-        let mut r = T::ZERO;
-        for &x in row {
-            r += x * T::ZERO;
-        }
-        acc += r;
-    }
-    acc == T::ZERO
 }
 
 fn manipulability_slices<T: Real, const NA: usize, const NT: usize>(
