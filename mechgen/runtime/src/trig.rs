@@ -116,10 +116,10 @@ fn quadrant_f64(n: u64, s: f64, c: f64) -> (f64, f64) {
 ///
 /// Written as one loop per stage over the lanes (reduction, kernels,
 /// quadrant), each the same branch-free sequence per lane, so that LLVM
-/// vectorises every stage (2 lanes at SSE2, 4 with AVX2: 7 angles measured
-/// 60–83 ns (median 63 of six runs) at SSE2 instead of 81 ns as one loop of
-/// whole lanes, still slower than
-/// libm per lane there and with AVX2, BENCHMARKS.md); the lanes valid for
+/// vectorises every stage (2 lanes at SSE2, 4 with AVX2). Seven angles at
+/// SSE2: 60–83 ns (median 63 of six runs) instead of 81 ns as one loop of
+/// whole lanes, still slower than libm per lane there and with AVX2
+/// (BENCHMARKS.md). The lanes valid for
 /// `|x| ≤ BOUND_F64` (garbage, never a panic, outside) are then fixed by a
 /// scalar pass.
 #[inline]
