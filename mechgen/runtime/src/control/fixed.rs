@@ -24,30 +24,28 @@ use crate::real::Real;
 use core::cmp::Ordering::Greater;
 
 /// The projector on `null C` (module docs): `rank` rows of `C` in pivot
-/// order and the Cholesky factor of their Gram matrix.
+/// order and the `L D Lᵀ` factor of their Gram matrix (no square root).
+/// `rank` is not stored: every method takes it from the caller, where it is
+/// the constant `r − n_p`, so that the loops to it unroll.
 struct NullProjector<T, const RC: usize, const NA: usize> {
     rows: [[T; NA]; RC],
+    /// The unit lower-triangular factor (strict lower triangle).
     l: [[T; RC]; RC],
+    /// `1/D_ii`.
     inv: [T; RC],
-    rank: usize,
 }
 
 impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
-    /// `None` when `C` is numerically of lower rank than `rank` (a pivot not
-    /// above `(tol·max(max|c_ij|, 1))²`) or of higher rank (a remainder above
-    /// it, with the rounding of the squared scale).
+    /// `None` when `C` is numerically of lower rank than `rank` (a pivot `D_ii`,
+    /// the square of the Cholesky pivot, not above `(tol·max(max|c_ij|, 1))²`)
+    /// or of higher rank (a remainder above it, with the rounding of the
+    /// squared scale). `c` is finite (checked by the caller).
     #[inline(always)]
     fn new(c: &[[T; NA]; RC], rank: usize, tolerance: T) -> Option<Self> {
         if rank == 0 || rank > RC || rank > NA {
             return None;
         }
-        let mut top = T::ZERO;
-        for row in c {
-            for &e in row {
-                top = top.max(e.abs());
-            }
-        }
-        let thresh = tolerance * top.max(T::ONE);
+        let thresh = tolerance * larger(max_abs(c), T::ONE);
         let thresh2 = thresh * thresh;
         let mut rows = *c;
         let mut g = row_gram(&rows, T::ZERO);
@@ -55,7 +53,7 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
         let mut scale = T::ZERO;
         for (i, di) in d.iter_mut().enumerate() {
             *di = g[i][i];
-            scale = scale.max(*di);
+            scale = larger(scale, *di);
         }
         let mut l = [[T::ZERO; RC]; RC];
         let mut inv = [T::ZERO; RC];
@@ -84,17 +82,16 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
                 l.swap(s, best);
                 d.swap(s, best);
             }
-            let pivot = d[s].sqrt();
-            l[s][s] = pivot;
-            inv[s] = T::ONE / pivot;
+            inv[s] = T::ONE / d[s];
+            // w = (L D)_is, L_is = w / D_ss, d_i −= L_is w.
             for i in s + 1..RC {
-                let mut acc = g[i][s];
+                let mut w = g[i][s];
                 for k in 0..s {
-                    acc -= l[i][k] * l[s][k];
+                    w -= l[i][k] * l[s][k] * d[k];
                 }
-                let e = acc * inv[s];
+                let e = w * inv[s];
                 l[i][s] = e;
-                d[i] -= e * e;
+                d[i] -= e * w;
             }
         }
         // The rest of C lies in the span of the chosen rows (the squared
@@ -105,50 +102,48 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
                 return None;
             }
         }
-        Some(NullProjector { rows, l, inv, rank })
+        Some(NullProjector { rows, l, inv })
     }
 
-    /// The rank, at most `RC` (as constructed; the clamp lets the
-    /// optimiser drop the bounds checks of the loops up to it).
+    /// `L⁻¹ b` on the first `rank` entries (`L` unit lower triangular).
     #[inline(always)]
-    fn rank(&self) -> usize {
-        self.rank.min(RC)
-    }
-
-    /// `(L_c Lᵀ_c)⁻¹ b` on the first `rank` entries.
-    #[inline(always)]
-    fn gram_solve(&self, b: &[T; RC]) -> [T; RC] {
-        let rank = self.rank();
+    fn forward(&self, b: &[T; RC], rank: usize) -> [T; RC] {
         let mut s = [T::ZERO; RC];
         for i in (0..RC).filter(|&i| i < rank) {
             let mut acc = b[i];
             for k in 0..i {
                 acc -= self.l[i][k] * s[k];
             }
-            s[i] = acc * self.inv[i];
+            s[i] = acc;
         }
+        s
+    }
+
+    /// `(L D Lᵀ)⁻¹ b` on the first `rank` entries.
+    #[inline(always)]
+    fn gram_solve(&self, b: &[T; RC], rank: usize) -> [T; RC] {
+        let s = weighted(&self.inv, self.forward(b, rank));
         let mut x = [T::ZERO; RC];
         for i in (0..RC).rev().filter(|&i| i < rank) {
             let mut acc = s[i];
             for k in (i + 1..RC).filter(|&k| k < rank) {
                 acc -= self.l[k][i] * x[k];
             }
-            x[i] = acc * self.inv[i];
+            x[i] = acc;
         }
         x
     }
 
     /// `P v = v − C_Sᵀ (C_S C_Sᵀ)⁻¹ C_S v`.
     #[inline(always)]
-    fn apply(&self, v: &[T; NA]) -> [T; NA] {
+    fn apply(&self, v: &[T; NA], rank: usize) -> [T; NA] {
         let mut w = [T::ZERO; RC];
-        let rank = self.rank();
         for (r, (wr, row)) in w.iter_mut().zip(&self.rows).enumerate() {
             if r < rank {
                 *wr = dot(row, v);
             }
         }
-        let x = self.gram_solve(&w);
+        let x = self.gram_solve(&w, rank);
         let mut out = *v;
         for (r, (row, &xr)) in self.rows.iter().zip(&x).enumerate() {
             if r < rank {
@@ -160,34 +155,65 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
         out
     }
 
-    /// `J̄ J̄ᵀ + shift·I − Wᵀ W`, `W = L_c⁻¹ C_S J̄ᵀ` (`= A Aᵀ + shift·I`).
+    /// `J̄ J̄ᵀ + shift·I − Vᵀ D⁻¹ V`, `V = L⁻¹ C_S J̄ᵀ` (`= A Aᵀ + shift·I`).
     #[inline(always)]
-    fn task_gram<const NT: usize>(&self, j: &[[T; NA]; NT], shift: T) -> [[T; NT]; NT] {
-        let rank = self.rank();
-        let mut w = [[T::ZERO; NT]; RC];
+    fn task_gram<const NT: usize>(
+        &self,
+        j: &[[T; NA]; NT],
+        shift: T,
+        rank: usize,
+    ) -> [[T; NT]; NT] {
+        let mut v = [[T::ZERO; NT]; RC];
         for r in (0..RC).filter(|&r| r < rank) {
             for i in 0..NT {
                 let mut acc = dot(&self.rows[r], &j[i]);
                 for k in 0..r {
-                    acc -= self.l[r][k] * w[k][i];
+                    acc -= self.l[r][k] * v[k][i];
                 }
-                w[r][i] = acc * self.inv[r];
+                v[r][i] = acc;
             }
         }
         let mut out = row_gram(j, shift);
         for i in 0..NT {
-            for k in 0..NT {
+            for k in 0..=i {
                 let mut acc = T::ZERO;
-                for (r, wr) in w.iter().enumerate() {
+                for (r, vr) in v.iter().enumerate() {
                     if r < rank {
-                        acc += wr[i] * wr[k];
+                        acc += vr[i] * vr[k] * self.inv[r];
                     }
                 }
                 out[i][k] -= acc;
+                if k != i {
+                    out[k][i] = out[i][k];
+                }
             }
         }
         out
     }
+}
+
+/// The larger of two numbers that are not NaN (one `maxsd`; `Real::max`
+/// also orders NaN, which costs a serial chain of compares in a loop).
+#[inline(always)]
+fn larger<T: Real>(a: T, b: T) -> T {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
+/// `max |m_ij|` of a finite matrix: column by column over the rows (the
+/// columns independent, so the compares pipeline), then across.
+#[inline(always)]
+fn max_abs<T: Real, const R: usize, const C: usize>(m: &[[T; C]; R]) -> T {
+    let mut top = [T::ZERO; C];
+    for row in m {
+        for (t, &e) in top.iter_mut().zip(row) {
+            *t = larger(*t, e.abs());
+        }
+    }
+    top.iter().fold(T::ZERO, |a, &b| larger(a, b))
 }
 
 /// The direct step: `u` (`NA` rates) and the status with the iterations of
@@ -205,7 +231,7 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: u
     warm: Option<&mut [T; NT]>,
 ) -> Option<([T; NA], Status<T>, usize)> {
     let projector = match c {
-        Some((c, rank)) => Some(NullProjector::new(c, rank, p.rank_tolerance)?),
+        Some((c, rank)) => Some((NullProjector::new(c, rank, p.rank_tolerance)?, rank)),
         None => None,
     };
     let square = NT == NA && projector.is_none();
@@ -281,7 +307,7 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: u
         // ū projected on null C; t = rhs − J̄ P ū; y = (A Aᵀ + λ²I)⁻¹ t (by
         // F = L⁻¹ when undamped); u = P (J̄ᵀ y) + P ū.
         let ub = ubar.map(|ub| match &projector {
-            Some(pr) => pr.apply(ub),
+            Some((pr, rank)) => pr.apply(ub, *rank),
             None => *ub,
         });
         let mut t = *rhs;
@@ -305,8 +331,8 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: u
                 *uk += e * yi;
             }
         }
-        if let Some(pr) = &projector {
-            u = pr.apply(&u);
+        if let Some((pr, rank)) = &projector {
+            u = pr.apply(&u, *rank);
         }
         if let Some(ub) = &ub {
             for (uk, &e) in u.iter_mut().zip(ub) {
@@ -318,7 +344,7 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: u
         sigma_min,
         lambda: lambda2.sqrt(),
         damping: lambda2 > T::ZERO,
-        constraint_rank: projector.as_ref().map_or(0, |pr| pr.rank),
+        constraint_rank: projector.as_ref().map_or(0, |(_, rank)| *rank),
         task_rank: NT,
         saturated: false,
         scale: T::ONE,
@@ -330,12 +356,12 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: u
 /// `A Aᵀ + shift·I`: `J̄ J̄ᵀ + shift·I` without consistency rows.
 #[inline(always)]
 fn task_gram<T: Real, const NT: usize, const NA: usize, const RC: usize>(
-    projector: Option<&NullProjector<T, RC, NA>>,
+    projector: Option<&(NullProjector<T, RC, NA>, usize)>,
     j: &[[T; NA]; NT],
     shift: T,
 ) -> [[T; NT]; NT] {
     match projector {
-        Some(pr) => pr.task_gram(j, shift),
+        Some((pr, rank)) => pr.task_gram(j, shift, *rank),
         None => row_gram(j, shift),
     }
 }
@@ -558,12 +584,14 @@ fn largest_eigenvalue<T: Real, const N: usize>(
         mu = dot(&e, &y) / xx;
         let z = mat_t_vec(f, &y, lower);
         let mut rr = T::ZERO;
-        let mut peak = T::ZERO;
-        for (&zk, &xk) in z.iter().zip(x.iter()) {
+        // Two running maxima (NaN ignored, as by `max`: the same peak).
+        let mut peaks = [T::ZERO; 2];
+        for (k, (&zk, &xk)) in z.iter().zip(x.iter()).enumerate() {
             let d = zk - mu * xk;
             rr += d * d;
-            peak = peak.max(zk.abs());
+            peaks[k % 2] = peaks[k % 2].max(zk.abs());
         }
+        let peak = peaks[0].max(peaks[1]);
         used = it + 1;
         let gap = mu + mu - trace;
         // ‖r‖² = rr/xx against gap² and ε μ², multiplied out (no division).

@@ -514,7 +514,13 @@ pub(crate) fn saturate<T: Real>(
     p: &DlsParams<T>,
     status: Status<T>,
 ) -> Status<T> {
-    let peak = u.iter().take(na).fold(T::ZERO, |peak, x| peak.max(x.abs()));
+    // Four running maxima (NaN ignored, as by `max`; the same peak as one
+    // running maximum, in a quarter of the chain of dependent compares).
+    let mut lanes = [T::ZERO; 4];
+    for (i, x) in u.iter().take(na).enumerate() {
+        lanes[i % 4] = lanes[i % 4].max(x.abs());
+    }
+    let peak = lanes[0].max(lanes[1]).max(lanes[2].max(lanes[3]));
     let mut scale = T::ONE;
     if peak > p.max_rate {
         scale = p.max_rate / peak;
