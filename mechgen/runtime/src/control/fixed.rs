@@ -221,6 +221,10 @@ fn max_abs<T: Real, const R: usize, const C: usize>(m: &[[T; C]; R]) -> T {
 /// consistency rows with their structural rank (`None` when `C = 0`);
 /// `ubar`: the null-space term ū (`None`: none); `warm`: the previous step's
 /// vector (`None`: cold start). The inputs are finite (checked by the caller).
+///
+/// `F = W^{1/2} E` with `E = J̄⁻¹`, `W = I` (square, no C), or `E = L_u⁻¹`,
+/// `W = D⁻¹` (`A Aᵀ = L_u D L_uᵀ`): `FᵀF = (A Aᵀ)⁻¹` and `‖F‖_F²` are taken
+/// through `E` and `W`, so no square root of a pivot is needed.
 #[inline(always)]
 pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: usize>(
     j: &[[T; NA]; NT],
@@ -234,59 +238,100 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: u
         Some((c, rank)) => Some((NullProjector::new(c, rank, p.rank_tolerance)?, rank)),
         None => None,
     };
-    let square = NT == NA && projector.is_none();
+    let rank = projector.as_ref().map_or(0, |(_, rank)| *rank);
     // |pivot| > tol·max(‖A‖_F, 1), compared squared.
     let tiny = |frobenius2: T| p.rank_tolerance * p.rank_tolerance * frobenius2.max(T::ONE);
-    // F = W^{1/2} E with E = J̄⁻¹, W = I (square), or E = L_u⁻¹, W = D⁻¹
-    // (A Aᵀ = L_u D L_uᵀ): FᵀF = (A Aᵀ)⁻¹ and ‖F‖_F² are taken through E
-    // and W, so no square root of a pivot is needed.
-    let (f, w, tiny2, factor) = if square {
+    if NT == NA && projector.is_none() {
         let mut frobenius2 = T::ZERO;
         for row in j {
-            for &e in row {
-                frobenius2 += e * e;
-            }
+            frobenius2 += dot(row, row);
         }
         let tiny2 = tiny(frobenius2);
-        (inverse(j, tiny2)?, [T::ONE; NT], tiny2, None)
-    } else {
-        let mut l = task_gram(projector.as_ref(), j, T::ZERO);
-        let mut frobenius2 = T::ZERO; // ‖A‖_F² = trace A Aᵀ
-        for (i, row) in l.iter().enumerate() {
-            frobenius2 += row[i];
-        }
-        // The pivots of A Aᵀ are on the scale of the squared pivots of A.
-        let tiny2 = tiny(frobenius2);
-        let d = ldl(&mut l, tiny2)?;
-        (unit_lower_inverse(&l), d, tiny2, Some(l))
-    };
+        let f = inverse(j, tiny2)?;
+        let w = [T::ONE; NT];
+        let (lambda2, sigma_min, used) = damping(&f, &w, false, tiny2, p, warm)?;
+        let u = if lambda2 == T::ZERO {
+            // u = J̄⁻¹ rhs (the null-space term vanishes).
+            let v = mat_vec(&f, rhs, false);
+            core::array::from_fn(|k| v[k.min(NT - 1)])
+        } else {
+            rates::<T, NT, NA, RC>(j, None, rhs, ubar, lambda2, None)?
+        };
+        return Some((u, step_status(sigma_min, lambda2, rank, NT), used));
+    }
+    let mut l = task_gram(projector.as_ref(), j, T::ZERO);
+    let mut frobenius2 = T::ZERO; // ‖A‖_F² = trace A Aᵀ
+    for (i, row) in l.iter().enumerate() {
+        frobenius2 += row[i];
+    }
+    // The pivots of A Aᵀ are on the scale of the squared pivots of A.
+    let tiny2 = tiny(frobenius2);
+    let d = ldl(&mut l, tiny2)?;
+    let e = unit_lower_inverse(&l);
+    let (lambda2, sigma_min, used) = damping(&e, &d, true, tiny2, p, warm)?;
+    // Undamped: (A Aᵀ)⁻¹ t from the factor itself (off the chain of E).
+    let factor = (lambda2 == T::ZERO).then_some((&l, &d));
+    let u = rates(j, projector.as_ref(), rhs, ubar, lambda2, factor)?;
+    Some((u, step_status(sigma_min, lambda2, rank, NT), used))
+}
+
+/// The status of a direct step of task rank `task_rank`.
+#[inline(always)]
+fn step_status<T: Real>(sigma_min: T, lambda2: T, rank: usize, task_rank: usize) -> Status<T> {
+    Status {
+        sigma_min,
+        lambda: lambda2.sqrt(),
+        damping: lambda2 > T::ZERO,
+        constraint_rank: rank,
+        task_rank,
+        saturated: false,
+        scale: T::ONE,
+        ok: true,
+    }
+}
+
+/// The damping from σ_min (`F` lower triangular where `lower`):
+/// `σ_min² ≥ 1/‖F‖_F²` certifies "undamped" above ε²; else σ_min by power
+/// iteration on `FᵀF`, warm from the previous step's vector or cold.
+/// `(λ², σ_min, products used)`, `None` where the damping is needed but the
+/// estimate is not certified.
+#[inline(always)]
+fn damping<T: Real, const N: usize>(
+    f: &[[T; N]; N],
+    w: &[T; N],
+    lower: bool,
+    tiny2: T,
+    p: &DlsParams<T>,
+    warm: Option<&mut [T; N]>,
+) -> Option<(T, T, usize)> {
     // ‖F‖_F² = Σ_i w_i ‖row i of E‖² (the zeros of a lower-triangular E
     // skipped).
     let mut trace = T::ZERO;
-    for (i, (row, &wi)) in f.iter().zip(&w).enumerate() {
+    for (i, (row, &wi)) in f.iter().zip(w).enumerate() {
         let mut acc = T::ZERO;
-        for &e in row.iter().take(if square { NT } else { i + 1 }) {
+        for &e in row.iter().take(if lower { i + 1 } else { N }) {
             acc += e * e;
         }
         trace += wi * acc;
     }
-    // σ_min² ≥ 1/‖F‖_F²: undamped with certainty above ε².
     let lower2 = T::ONE / trace;
     let floor2 = T::TWO * T::TWO * tiny2; // (2·tol·max(‖A‖_F, 1))²
     let undamped = lower2.is_finite() && lower2 >= p.epsilon * p.epsilon && lower2 > floor2;
-    let mut cold = [T::ONE; NT];
-    let (x, iterations) = match warm {
-        Some(v) => (v, if undamped { 1 } else { WARM_ITERATIONS }),
-        None => (
-            &mut cold,
-            if undamped {
-                COLD_REPORT_ITERATIONS
-            } else {
-                COLD_ITERATIONS
-            },
-        ),
+    let mut cold = [T::ONE; N];
+    let (mu, certified, used) = match warm {
+        // Undamped and warm: one product, for the σ_min reported and the
+        // next step's vector (its reliability is not needed).
+        Some(x) if undamped => {
+            let (mu, z, _) = power_product(f, w, lower, x);
+            advance(x, &z);
+            (mu, true, 1)
+        }
+        Some(x) => largest_eigenvalue(f, w, lower, trace, x, WARM_ITERATIONS),
+        None if undamped => {
+            largest_eigenvalue(f, w, lower, trace, &mut cold, COLD_REPORT_ITERATIONS)
+        }
+        None => largest_eigenvalue(f, w, lower, trace, &mut cold, COLD_ITERATIONS),
     };
-    let (mu, certified, used) = largest_eigenvalue(&f, &w, !square, trace, x, iterations);
     let sigma2 = T::ONE / mu;
     let sigma_min = sigma2.sqrt();
     let lambda2 = if undamped {
@@ -296,61 +341,54 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: u
     } else {
         return None;
     };
+    Some((lambda2, sigma_min, used))
+}
 
-    let mut u = [T::ZERO; NA];
-    if lambda2 == T::ZERO && square {
-        // u = J̄⁻¹ rhs (the null-space term vanishes).
-        for (uk, vk) in u.iter_mut().zip(mat_vec(&f, rhs, false)) {
-            *uk = vk;
-        }
-    } else {
-        // ū projected on null C; t = rhs − J̄ P ū; y = (A Aᵀ + λ²I)⁻¹ t (by
-        // F = L⁻¹ when undamped); u = P (J̄ᵀ y) + P ū.
-        let ub = ubar.map(|ub| match &projector {
-            Some((pr, rank)) => pr.apply(ub, *rank),
-            None => *ub,
-        });
-        let mut t = *rhs;
-        if let Some(ub) = &ub {
-            for (ti, row) in t.iter_mut().zip(j) {
-                *ti -= dot(row, ub);
-            }
-        }
-        // Undamped: (A Aᵀ)⁻¹ t from the factor itself (off the chain of E).
-        let y = if let (true, Some(l)) = (lambda2 == T::ZERO, &factor) {
-            ldl_solve(l, &w, &t)
-        } else if lambda2 == T::ZERO {
-            mat_t_vec(&f, &weighted(&w, mat_vec(&f, &t, !square)), !square)
-        } else {
-            let mut l = task_gram(projector.as_ref(), j, lambda2);
-            let d = ldl(&mut l, T::ZERO)?;
-            ldl_solve(&l, &d, &t)
-        };
-        for (row, &yi) in j.iter().zip(&y) {
-            for (uk, &e) in u.iter_mut().zip(row) {
-                *uk += e * yi;
-            }
-        }
-        if let Some((pr, rank)) = &projector {
-            u = pr.apply(&u, *rank);
-        }
-        if let Some(ub) = &ub {
-            for (uk, &e) in u.iter_mut().zip(ub) {
-                *uk += e;
-            }
+/// The rates `u = P (J̄ᵀ y) + P ū` with ū projected on `null C`,
+/// `t = rhs − J̄ P ū` and `y = (A Aᵀ + λ²I)⁻¹ t`, by `factor` (the
+/// `L D Lᵀ` of `A Aᵀ`, undamped) or a new factor of `A Aᵀ + λ²I`.
+#[inline(always)]
+fn rates<T: Real, const NT: usize, const NA: usize, const RC: usize>(
+    j: &[[T; NA]; NT],
+    projector: Option<&(NullProjector<T, RC, NA>, usize)>,
+    rhs: &[T; NT],
+    ubar: Option<&[T; NA]>,
+    lambda2: T,
+    factor: Option<(&[[T; NT]; NT], &[T; NT])>,
+) -> Option<[T; NA]> {
+    let ub = ubar.map(|ub| match projector {
+        Some((pr, rank)) => pr.apply(ub, *rank),
+        None => *ub,
+    });
+    let mut t = *rhs;
+    if let Some(ub) = &ub {
+        for (ti, row) in t.iter_mut().zip(j) {
+            *ti -= dot(row, ub);
         }
     }
-    let status = Status {
-        sigma_min,
-        lambda: lambda2.sqrt(),
-        damping: lambda2 > T::ZERO,
-        constraint_rank: projector.as_ref().map_or(0, |(_, rank)| *rank),
-        task_rank: NT,
-        saturated: false,
-        scale: T::ONE,
-        ok: true,
+    let y = match factor {
+        Some((l, d)) => ldl_solve(l, d, &t),
+        None => {
+            let mut l = task_gram(projector, j, lambda2);
+            let d = ldl(&mut l, T::ZERO)?;
+            ldl_solve(&l, &d, &t)
+        }
     };
-    Some((u, status, used))
+    let mut u = [T::ZERO; NA];
+    for (row, &yi) in j.iter().zip(&y) {
+        for (uk, &e) in u.iter_mut().zip(row) {
+            *uk += e * yi;
+        }
+    }
+    if let Some((pr, rank)) = projector {
+        u = pr.apply(&u, *rank);
+    }
+    if let Some(ub) = &ub {
+        for (uk, &e) in u.iter_mut().zip(ub) {
+            *uk += e;
+        }
+    }
+    Some(u)
 }
 
 /// `A Aᵀ + shift·I`: `J̄ J̄ᵀ + shift·I` without consistency rows.
@@ -569,29 +607,13 @@ fn largest_eigenvalue<T: Real, const N: usize>(
 ) -> (T, bool, usize) {
     let (mut mu, mut certified, mut used) = (T::ZERO, false, 0);
     for it in 0..max_iterations {
-        let mut xx = dot(x, x);
-        if xx.partial_cmp(&T::ZERO) != Some(Greater) || !xx.is_finite() {
-            // Restart from the all-ones vector (counted, not converted).
-            xx = T::ZERO;
-            for e in x.iter_mut() {
-                *e = T::ONE;
-                xx += T::ONE;
-            }
-        }
-        // ‖F x‖² = Σ w_i (E x)_i², FᵀF x = Eᵀ (W E x).
-        let e = mat_vec(f, x, lower);
-        let y = weighted(w, e);
-        mu = dot(&e, &y) / xx;
-        let z = mat_t_vec(f, &y, lower);
+        let (m, z, xx) = power_product(f, w, lower, x);
+        mu = m;
         let mut rr = T::ZERO;
-        // Two running maxima (NaN ignored, as by `max`: the same peak).
-        let mut peaks = [T::ZERO; 2];
-        for (k, (&zk, &xk)) in z.iter().zip(x.iter()).enumerate() {
+        for (&zk, &xk) in z.iter().zip(x.iter()) {
             let d = zk - mu * xk;
             rr += d * d;
-            peaks[k % 2] = peaks[k % 2].max(zk.abs());
         }
-        let peak = peaks[0].max(peaks[1]);
         used = it + 1;
         let gap = mu + mu - trace;
         // ‖r‖² = rr/xx against gap² and ε μ², multiplied out (no division).
@@ -599,16 +621,54 @@ fn largest_eigenvalue<T: Real, const N: usize>(
             && gap > T::ZERO
             && rr < gap * gap * xx
             && rr <= T::EPSILON * mu * mu * xx;
-        if peak.partial_cmp(&T::ZERO) != Some(Greater) || !peak.is_finite() {
-            break;
-        }
-        let scale = T::ONE / peak;
-        for (e, &zk) in x.iter_mut().zip(&z) {
-            *e = zk * scale;
-        }
-        if certified {
+        if !advance(x, &z) || certified {
             break;
         }
     }
     (mu, certified, used)
+}
+
+/// One product with `FᵀF` at `x` (restarted from the all-ones vector where
+/// `x` is zero or not finite): `(μ = ‖F x‖²/‖x‖², FᵀF x, ‖x‖²)`.
+#[inline(always)]
+fn power_product<T: Real, const N: usize>(
+    f: &[[T; N]; N],
+    w: &[T; N],
+    lower: bool,
+    x: &mut [T; N],
+) -> (T, [T; N], T) {
+    let mut xx = dot(x, x);
+    if xx.partial_cmp(&T::ZERO) != Some(Greater) || !xx.is_finite() {
+        // Restart from the all-ones vector (counted, not converted).
+        xx = T::ZERO;
+        for e in x.iter_mut() {
+            *e = T::ONE;
+            xx += T::ONE;
+        }
+    }
+    // ‖F x‖² = Σ w_i (E x)_i², FᵀF x = Eᵀ (W E x).
+    let e = mat_vec(f, x, lower);
+    let y = weighted(w, e);
+    let mu = dot(&e, &y) / xx;
+    (mu, mat_t_vec(f, &y, lower), xx)
+}
+
+/// `x = z / max|z_k|` where that peak is finite and nonzero (else `false`,
+/// `x` unchanged).
+#[inline(always)]
+fn advance<T: Real, const N: usize>(x: &mut [T; N], z: &[T; N]) -> bool {
+    // Two running maxima (NaN ignored, as by `max`: the same peak).
+    let mut peaks = [T::ZERO; 2];
+    for (k, &zk) in z.iter().enumerate() {
+        peaks[k % 2] = peaks[k % 2].max(zk.abs());
+    }
+    let peak = peaks[0].max(peaks[1]);
+    if peak.partial_cmp(&T::ZERO) != Some(Greater) || !peak.is_finite() {
+        return false;
+    }
+    let scale = T::ONE / peak;
+    for (e, &zk) in x.iter_mut().zip(z) {
+        *e = zk * scale;
+    }
+    true
 }
