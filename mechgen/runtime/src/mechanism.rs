@@ -107,11 +107,14 @@ fn half_asin_ratio<T: Real>(u: T) -> T {
         63.0 / 5632.0,
         231.0 / 26624.0,
     ];
-    let mut k = T::from_f64(A[6]);
-    for a in A[..6].iter().rev() {
-        k = k * u + T::from_f64(*a);
-    }
-    k
+    // Estrin's scheme: three levels of independent products instead of a
+    // chain of six (the error is on the control step's critical path).
+    let a = |i: usize| T::from_f64(A[i]);
+    let u2 = u * u;
+    let u4 = u2 * u2;
+    let low = (a(0) + a(1) * u) + u2 * (a(2) + a(3) * u);
+    let high = (a(4) + a(5) * u) + u2 * a(6);
+    low + u4 * high
 }
 
 /// The rotation vector of M (θ ≈ π): the axis is the largest column of M + I.

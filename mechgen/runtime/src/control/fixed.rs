@@ -155,14 +155,16 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
         out
     }
 
-    /// `J̄ J̄ᵀ + shift·I − Vᵀ D⁻¹ V`, `V = L⁻¹ C_S J̄ᵀ` (`= A Aᵀ + shift·I`).
+    /// `J̄ J̄ᵀ + shift·I − Vᵀ D⁻¹ V`, `V = L⁻¹ C_S J̄ᵀ` (`= A Aᵀ + shift·I`),
+    /// and `Y = (C_S C_Sᵀ)⁻¹ C_S J̄ᵀ = L⁻ᵀ D⁻¹ V`, with which
+    /// `P J̄ᵀ y = J̄ᵀ y − C_Sᵀ (Y y)` ([`NullProjector::project_rates`]).
     #[inline(always)]
     fn task_gram<const NT: usize>(
         &self,
         j: &[[T; NA]; NT],
         shift: T,
         rank: usize,
-    ) -> [[T; NT]; NT] {
+    ) -> ([[T; NT]; NT], [[T; NT]; RC]) {
         let mut v = [[T::ZERO; NT]; RC];
         for r in (0..RC).filter(|&r| r < rank) {
             for i in 0..NT {
@@ -188,7 +190,39 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
                 }
             }
         }
-        out
+        let mut map = [[T::ZERO; NT]; RC];
+        for r in (0..RC).rev().filter(|&r| r < rank) {
+            for i in 0..NT {
+                let mut acc = v[r][i] * self.inv[r];
+                for k in (r + 1..RC).filter(|&k| k < rank) {
+                    acc -= self.l[k][r] * map[k][i];
+                }
+                map[r][i] = acc;
+            }
+        }
+        (out, map)
+    }
+
+    /// `P J̄ᵀ y = J̄ᵀ y − C_Sᵀ (Y y)` from `u = J̄ᵀ y` and `Y` of
+    /// [`NullProjector::task_gram`] (the same as `P u`, with no solve after
+    /// `y`: `Y` is ready before it).
+    #[inline(always)]
+    fn project_rates<const NT: usize>(
+        &self,
+        mut u: [T; NA],
+        map: &[[T; NT]; RC],
+        y: &[T; NT],
+        rank: usize,
+    ) -> [T; NA] {
+        for (r, (row, m)) in self.rows.iter().zip(map).enumerate() {
+            if r < rank {
+                let s = dot(m, y);
+                for (o, &e) in u.iter_mut().zip(row) {
+                    *o -= e * s;
+                }
+            }
+        }
+        u
     }
 }
 
@@ -249,17 +283,17 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: u
         let tiny2 = tiny(frobenius2);
         let f = inverse(j, tiny2)?;
         let w = [T::ONE; NT];
-        let (lambda2, sigma_min, used) = damping(&f, &w, false, tiny2, p, warm)?;
+        let (lambda2, sigma_min, used) = damping(&f, &w, false, None, tiny2, p, warm)?;
         let u = if lambda2 == T::ZERO {
             // u = J̄⁻¹ rhs (the null-space term vanishes).
             let v = mat_vec(&f, rhs, false);
             core::array::from_fn(|k| v[k.min(NT - 1)])
         } else {
-            rates::<T, NT, NA, RC>(j, None, rhs, ubar, lambda2, None)?
+            rates::<T, NT, NA, RC>(j, None, &[[T::ZERO; NT]; RC], rhs, ubar, lambda2, None)?
         };
         return Some((u, step_status(sigma_min, lambda2, rank, NT), used));
     }
-    let mut l = task_gram(projector.as_ref(), j, T::ZERO);
+    let (mut l, map) = task_gram(projector.as_ref(), j, T::ZERO);
     let mut frobenius2 = T::ZERO; // ‖A‖_F² = trace A Aᵀ
     for (i, row) in l.iter().enumerate() {
         frobenius2 += row[i];
@@ -268,10 +302,10 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: u
     let tiny2 = tiny(frobenius2);
     let d = ldl(&mut l, tiny2)?;
     let e = unit_lower_inverse(&l);
-    let (lambda2, sigma_min, used) = damping(&e, &d, true, tiny2, p, warm)?;
+    let (lambda2, sigma_min, used) = damping(&e, &d, true, Some((&l, &d)), tiny2, p, warm)?;
     // Undamped: (A Aᵀ)⁻¹ t from the factor itself (off the chain of E).
     let factor = (lambda2 == T::ZERO).then_some((&l, &d));
-    let u = rates(j, projector.as_ref(), rhs, ubar, lambda2, factor)?;
+    let u = rates(j, projector.as_ref(), &map, rhs, ubar, lambda2, factor)?;
     Some((u, step_status(sigma_min, lambda2, rank, NT), used))
 }
 
@@ -292,7 +326,9 @@ fn step_status<T: Real>(sigma_min: T, lambda2: T, rank: usize, task_rank: usize)
 
 /// The damping from σ_min (`F` lower triangular where `lower`):
 /// `σ_min² ≥ 1/‖F‖_F²` certifies "undamped" above ε²; else σ_min by power
-/// iteration on `FᵀF`, warm from the previous step's vector or cold.
+/// iteration on `FᵀF`, warm from the previous step's vector or cold (its
+/// products by substitution with `factor`, the `L D Lᵀ` of `A Aᵀ`, where
+/// given: they need not wait for `E = L⁻¹`).
 /// `(λ², σ_min, products used)`, `None` where the damping is needed but the
 /// estimate is not certified.
 #[inline(always)]
@@ -300,10 +336,17 @@ fn damping<T: Real, const N: usize>(
     f: &[[T; N]; N],
     w: &[T; N],
     lower: bool,
+    factor: Option<(&[[T; N]; N], &[T; N])>,
     tiny2: T,
     p: &DlsParams<T>,
     warm: Option<&mut [T; N]>,
 ) -> Option<(T, T, usize)> {
+    let op = Product {
+        f,
+        w,
+        lower,
+        factor,
+    };
     // ‖F‖_F² = Σ_i w_i ‖row i of E‖² (the zeros of a lower-triangular E
     // skipped).
     let mut trace = T::ZERO;
@@ -322,15 +365,13 @@ fn damping<T: Real, const N: usize>(
         // Undamped and warm: one product, for the σ_min reported and the
         // next step's vector (its reliability is not needed).
         Some(x) if undamped => {
-            let (mu, z, _) = power_product(f, w, lower, x);
+            let (mu, z, _) = op.apply(x);
             advance(x, &z);
             (mu, true, 1)
         }
-        Some(x) => largest_eigenvalue(f, w, lower, trace, x, WARM_ITERATIONS),
-        None if undamped => {
-            largest_eigenvalue(f, w, lower, trace, &mut cold, COLD_REPORT_ITERATIONS)
-        }
-        None => largest_eigenvalue(f, w, lower, trace, &mut cold, COLD_ITERATIONS),
+        Some(x) => largest_eigenvalue(&op, trace, x, WARM_ITERATIONS),
+        None if undamped => largest_eigenvalue(&op, trace, &mut cold, COLD_REPORT_ITERATIONS),
+        None => largest_eigenvalue(&op, trace, &mut cold, COLD_ITERATIONS),
     };
     let sigma2 = T::ONE / mu;
     let sigma_min = sigma2.sqrt();
@@ -346,11 +387,13 @@ fn damping<T: Real, const N: usize>(
 
 /// The rates `u = P (J̄ᵀ y) + P ū` with ū projected on `null C`,
 /// `t = rhs − J̄ P ū` and `y = (A Aᵀ + λ²I)⁻¹ t`, by `factor` (the
-/// `L D Lᵀ` of `A Aᵀ`, undamped) or a new factor of `A Aᵀ + λ²I`.
+/// `L D Lᵀ` of `A Aᵀ`, undamped) or a new factor of `A Aᵀ + λ²I`; `map`:
+/// the `Y` of [`NullProjector::task_gram`] where there is a projector.
 #[inline(always)]
 fn rates<T: Real, const NT: usize, const NA: usize, const RC: usize>(
     j: &[[T; NA]; NT],
     projector: Option<&(NullProjector<T, RC, NA>, usize)>,
+    map: &[[T; NT]; RC],
     rhs: &[T; NT],
     ubar: Option<&[T; NA]>,
     lambda2: T,
@@ -369,7 +412,7 @@ fn rates<T: Real, const NT: usize, const NA: usize, const RC: usize>(
     let y = match factor {
         Some((l, d)) => ldl_solve(l, d, &t),
         None => {
-            let mut l = task_gram(projector, j, lambda2);
+            let (mut l, _) = task_gram(projector, j, lambda2);
             let d = ldl(&mut l, T::ZERO)?;
             ldl_solve(&l, &d, &t)
         }
@@ -381,7 +424,7 @@ fn rates<T: Real, const NT: usize, const NA: usize, const RC: usize>(
         }
     }
     if let Some((pr, rank)) = projector {
-        u = pr.apply(&u, *rank);
+        u = pr.project_rates(u, map, &y, *rank);
     }
     if let Some(ub) = &ub {
         for (uk, &e) in u.iter_mut().zip(ub) {
@@ -397,10 +440,10 @@ fn task_gram<T: Real, const NT: usize, const NA: usize, const RC: usize>(
     projector: Option<&(NullProjector<T, RC, NA>, usize)>,
     j: &[[T; NA]; NT],
     shift: T,
-) -> [[T; NT]; NT] {
+) -> ([[T; NT]; NT], [[T; NT]; RC]) {
     match projector {
         Some((pr, rank)) => pr.task_gram(j, shift, *rank),
-        None => row_gram(j, shift),
+        None => (row_gram(j, shift), [[T::ZERO; NT]; RC]),
     }
 }
 
@@ -592,22 +635,19 @@ fn inverse<T: Real, const NT: usize, const NA: usize>(
     Some(f)
 }
 
-/// Power iteration on `FᵀF = Eᵀ W E` (`F = W^{1/2} E`, `W = diag(w)`) from
-/// `x` ([`super::sigma`]'s estimate, with its reliability test; `lower`: `E`
-/// is lower triangular): `(μ, certified, products used)`; `x` is left as the
+/// Power iteration on `FᵀF` from `x` ([`super::sigma`]'s estimate, with its
+/// reliability test): `(μ, certified, products used)`; `x` is left as the
 /// last iterate scaled to a largest entry of 1.
 #[inline(always)]
 fn largest_eigenvalue<T: Real, const N: usize>(
-    f: &[[T; N]; N],
-    w: &[T; N],
-    lower: bool,
+    op: &Product<'_, T, N>,
     trace: T,
     x: &mut [T; N],
     max_iterations: usize,
 ) -> (T, bool, usize) {
     let (mut mu, mut certified, mut used) = (T::ZERO, false, 0);
     for it in 0..max_iterations {
-        let (m, z, xx) = power_product(f, w, lower, x);
+        let (m, z, xx) = op.apply(x);
         mu = m;
         let mut rr = T::ZERO;
         for (&zk, &xk) in z.iter().zip(x.iter()) {
@@ -628,29 +668,40 @@ fn largest_eigenvalue<T: Real, const N: usize>(
     (mu, certified, used)
 }
 
-/// One product with `FᵀF` at `x` (restarted from the all-ones vector where
-/// `x` is zero or not finite): `(μ = ‖F x‖²/‖x‖², FᵀF x, ‖x‖²)`.
-#[inline(always)]
-fn power_product<T: Real, const N: usize>(
-    f: &[[T; N]; N],
-    w: &[T; N],
+/// The products with `FᵀF = (A Aᵀ)⁻¹` of the power iteration: through
+/// `F = W^{1/2} E` (`W = diag(w)`; `lower`: `E` is lower triangular), or by
+/// substitution with `factor`, the `L D Lᵀ` of `A Aᵀ`, where given.
+struct Product<'a, T, const N: usize> {
+    f: &'a [[T; N]; N],
+    w: &'a [T; N],
     lower: bool,
-    x: &mut [T; N],
-) -> (T, [T; N], T) {
-    let mut xx = dot(x, x);
-    if xx.partial_cmp(&T::ZERO) != Some(Greater) || !xx.is_finite() {
-        // Restart from the all-ones vector (counted, not converted).
-        xx = T::ZERO;
-        for e in x.iter_mut() {
-            *e = T::ONE;
-            xx += T::ONE;
+    factor: Option<(&'a [[T; N]; N], &'a [T; N])>,
+}
+
+impl<T: Real, const N: usize> Product<'_, T, N> {
+    /// One product at `x` (restarted from the all-ones vector where `x` is
+    /// zero or not finite): `(μ = xᵀ FᵀF x / ‖x‖², FᵀF x, ‖x‖²)`.
+    #[inline(always)]
+    fn apply(&self, x: &mut [T; N]) -> (T, [T; N], T) {
+        let mut xx = dot(x, x);
+        if xx.partial_cmp(&T::ZERO) != Some(Greater) || !xx.is_finite() {
+            // Restart from the all-ones vector (counted, not converted).
+            xx = T::ZERO;
+            for e in x.iter_mut() {
+                *e = T::ONE;
+                xx += T::ONE;
+            }
         }
+        if let Some((l, d)) = self.factor {
+            let z = ldl_solve(l, d, x);
+            return (dot(x, &z) / xx, z, xx);
+        }
+        // ‖F x‖² = Σ w_i (E x)_i², FᵀF x = Eᵀ (W E x).
+        let e = mat_vec(self.f, x, self.lower);
+        let y = weighted(self.w, e);
+        let mu = dot(&e, &y) / xx;
+        (mu, mat_t_vec(self.f, &y, self.lower), xx)
     }
-    // ‖F x‖² = Σ w_i (E x)_i², FᵀF x = Eᵀ (W E x).
-    let e = mat_vec(f, x, lower);
-    let y = weighted(w, e);
-    let mu = dot(&e, &y) / xx;
-    (mu, mat_t_vec(f, &y, lower), xx)
 }
 
 /// `x = z / max|z_k|` where that peak is finite and nonzero (else `false`,
