@@ -3,8 +3,9 @@
 //! generated headers, the cost of the primitives (sin_cos, atan2, sqrt, div)
 //! measured here, and the floor they imply.
 
-use crate::timing::{median_batched, ms};
+use crate::timing::{batched, median, median_batched, ms, Timing};
 use std::hint::black_box as bb;
+use std::time::Duration;
 
 /// The synthetic families, generated at build time.
 #[allow(clippy::all, clippy::pedantic, missing_docs, unused)]
@@ -227,7 +228,9 @@ pub fn print_floor_table(rows: &[(String, String, &'static str, f64)]) {
     }
 }
 
-/// One size of a family: what `bench-growth` reports.
+/// One size of a family: what `bench-growth` reports. The times are per
+/// call, over the interleaved rounds of [`run`]: `*_ns` the median of the
+/// rounds' medians, `*_fastest_ns` the fastest batch of any round.
 #[derive(Clone, Debug)]
 pub struct Point {
     pub family: &'static str,
@@ -240,6 +243,9 @@ pub struct Point {
     pub fk_ns: f64,
     pub j_ns: f64,
     pub jbar_ns: f64,
+    pub fk_fastest_ns: f64,
+    pub j_fastest_ns: f64,
+    pub jbar_fastest_ns: f64,
 }
 
 /// Median time (thread CPU time, see `timing::now_ns`) of parse + generate
@@ -257,49 +263,64 @@ pub fn time_generation(name: &str, text: &str, runs: usize) -> (f64, String) {
     (crate::timing::median(&mut times), source)
 }
 
-/// Evaluation times of one synthetic module: FK (chain_poses), J (stacked),
-/// J̄ (reduced_jacobian), at home with small perturbations.
-macro_rules! eval_times {
-    ($m:ident, $budget:expr) => {{
+/// FK, J and J̄ timings of one size in one round.
+type Times = [Timing; 3];
+
+/// Times one size for a budget per function.
+type Timer = Box<dyn FnMut(Duration) -> Times>;
+
+/// A timer of one synthetic module: FK (chain_poses), J (stacked), J̄
+/// (reduced_jacobian), at home with small perturbations, each for `budget`.
+macro_rules! eval_timer {
+    ($m:ident) => {{
         use synthetic::$m as g;
         let home: [f64; g::N] = g::home();
         let qs: Vec<[f64; g::N]> = (0..16)
             .map(|k| core::array::from_fn(|i| home[i] + 1e-3 * ((k * 7 + i) % 5) as f64))
             .collect();
-        let n = qs.len() as u64;
-        let fk = median_batched(
-            &mut |iters| {
-                for k in 0..iters {
-                    bb(g::chain_poses(bb(&qs[(k % n) as usize])));
-                }
-            },
-            $budget,
-        );
-        let j = median_batched(
-            &mut |iters| {
-                for k in 0..iters {
-                    bb(g::stacked_jacobian(bb(&qs[(k % n) as usize])));
-                }
-            },
-            $budget,
-        );
-        let jbar = median_batched(
-            &mut |iters| {
-                for k in 0..iters {
-                    let _ = bb(g::reduced_jacobian(bb(&qs[(k % n) as usize])));
-                }
-            },
-            $budget,
-        );
         assert!(g::reduced_jacobian(&qs[0]).is_ok(), "J̄ at home");
-        (fk, j, jbar)
+        let n = qs.len() as u64;
+        Box::new(move |budget: Duration| -> Times {
+            let fk = batched(
+                &mut |iters| {
+                    for k in 0..iters {
+                        bb(g::chain_poses(bb(&qs[(k % n) as usize])));
+                    }
+                },
+                budget,
+            );
+            let j = batched(
+                &mut |iters| {
+                    for k in 0..iters {
+                        bb(g::stacked_jacobian(bb(&qs[(k % n) as usize])));
+                    }
+                },
+                budget,
+            );
+            let jbar = batched(
+                &mut |iters| {
+                    for k in 0..iters {
+                        let _ = bb(g::reduced_jacobian(bb(&qs[(k % n) as usize])));
+                    }
+                },
+                budget,
+            );
+            [fk, j, jbar]
+        }) as Timer
     }};
 }
 
-fn point(family: &'static str, size: usize, text: &str, times: (f64, f64, f64)) -> Point {
+fn point(family: &'static str, size: usize, text: &str, rounds: &[Times]) -> Point {
     let name = format!("{family}_{size}");
     let (generate_ms, source) = time_generation(&name, text, 3);
     let ops = |f: &str| header_ops(&source, f).unwrap_or_default();
+    let med = |k: usize| median(&mut rounds.iter().map(|t| t[k].median).collect::<Vec<_>>());
+    let fastest = |k: usize| {
+        rounds
+            .iter()
+            .map(|t| t[k].fastest)
+            .fold(f64::INFINITY, f64::min)
+    };
     Point {
         family,
         size,
@@ -308,47 +329,50 @@ fn point(family: &'static str, size: usize, text: &str, times: (f64, f64, f64)) 
         fk_ops: ops("chain_poses"),
         j_ops: ops("stacked_jacobian"),
         jbar_ops: ops("reduced_jacobian"),
-        fk_ns: times.0,
-        j_ns: times.1,
-        jbar_ns: times.2,
+        fk_ns: med(0),
+        j_ns: med(1),
+        jbar_ns: med(2),
+        fk_fastest_ns: fastest(0),
+        j_fastest_ns: fastest(1),
+        jbar_fastest_ns: fastest(2),
     }
 }
 
-/// Every size of both families.
-pub fn run(budget_ms: u64) -> Vec<Point> {
+/// Every size of both families, timed in `rounds` interleaved rounds (each
+/// round times every size once, for `budget_ms / rounds` per function), so
+/// that a slow spell of the shared machine falls on every size alike
+/// instead of bending the fitted exponent.
+pub fn run(budget_ms: u64, rounds: usize) -> Vec<Point> {
     use crate::families::{platform_yaml, serial_yaml};
-    let b = ms(budget_ms);
-    vec![
-        point("serial", 2, &serial_yaml(2), eval_times!(serial_2, b)),
-        point("serial", 4, &serial_yaml(4), eval_times!(serial_4, b)),
-        point("serial", 8, &serial_yaml(8), eval_times!(serial_8, b)),
-        point("serial", 16, &serial_yaml(16), eval_times!(serial_16, b)),
-        point("serial", 32, &serial_yaml(32), eval_times!(serial_32, b)),
-        point("serial", 64, &serial_yaml(64), eval_times!(serial_64, b)),
-        point("platform", 3, &platform_yaml(3), eval_times!(platform_3, b)),
-        point("platform", 4, &platform_yaml(4), eval_times!(platform_4, b)),
-        point("platform", 5, &platform_yaml(5), eval_times!(platform_5, b)),
-        point("platform", 6, &platform_yaml(6), eval_times!(platform_6, b)),
-        point("platform", 7, &platform_yaml(7), eval_times!(platform_7, b)),
-        point("platform", 8, &platform_yaml(8), eval_times!(platform_8, b)),
-        point("platform", 9, &platform_yaml(9), eval_times!(platform_9, b)),
-        point(
-            "platform",
-            10,
-            &platform_yaml(10),
-            eval_times!(platform_10, b),
-        ),
-        point(
-            "platform",
-            11,
-            &platform_yaml(11),
-            eval_times!(platform_11, b),
-        ),
-        point(
-            "platform",
-            12,
-            &platform_yaml(12),
-            eval_times!(platform_12, b),
-        ),
-    ]
+    let rounds = rounds.max(1);
+    let b = ms((budget_ms / rounds as u64).max(1));
+    let mut sizes: Vec<(&'static str, usize, String, Timer)> = vec![
+        ("serial", 2, serial_yaml(2), eval_timer!(serial_2)),
+        ("serial", 4, serial_yaml(4), eval_timer!(serial_4)),
+        ("serial", 8, serial_yaml(8), eval_timer!(serial_8)),
+        ("serial", 16, serial_yaml(16), eval_timer!(serial_16)),
+        ("serial", 32, serial_yaml(32), eval_timer!(serial_32)),
+        ("serial", 64, serial_yaml(64), eval_timer!(serial_64)),
+        ("platform", 3, platform_yaml(3), eval_timer!(platform_3)),
+        ("platform", 4, platform_yaml(4), eval_timer!(platform_4)),
+        ("platform", 5, platform_yaml(5), eval_timer!(platform_5)),
+        ("platform", 6, platform_yaml(6), eval_timer!(platform_6)),
+        ("platform", 7, platform_yaml(7), eval_timer!(platform_7)),
+        ("platform", 8, platform_yaml(8), eval_timer!(platform_8)),
+        ("platform", 9, platform_yaml(9), eval_timer!(platform_9)),
+        ("platform", 10, platform_yaml(10), eval_timer!(platform_10)),
+        ("platform", 11, platform_yaml(11), eval_timer!(platform_11)),
+        ("platform", 12, platform_yaml(12), eval_timer!(platform_12)),
+    ];
+    let mut times: Vec<Vec<Times>> = sizes.iter().map(|_| Vec::new()).collect();
+    for _ in 0..rounds {
+        for (timer, t) in sizes.iter_mut().map(|s| &mut s.3).zip(&mut times) {
+            t.push(timer(b));
+        }
+    }
+    sizes
+        .iter()
+        .zip(&times)
+        .map(|((family, size, text, _), t)| point(family, *size, text, t))
+        .collect()
 }

@@ -49,6 +49,20 @@ pub const SAMPLES: usize = 15;
 /// `iters` calls), spending about `budget`: calibrate the batch size, then
 /// [`SAMPLES`] batches.
 pub fn median_batched(run: &mut dyn FnMut(u64), budget: Duration) -> f64 {
+    batched(run, budget).median
+}
+
+/// Nanoseconds per call over [`SAMPLES`] batches: the median, and the
+/// fastest batch (the least disturbed by other jobs on the machine, which
+/// only ever add time).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Timing {
+    pub median: f64,
+    pub fastest: f64,
+}
+
+/// [`median_batched`] with the fastest batch too.
+pub fn batched(run: &mut dyn FnMut(u64), budget: Duration) -> Timing {
     let batch_target = budget.as_secs_f64() * 1e9 / SAMPLES as f64;
     let mut iters: u64 = 1;
     loop {
@@ -67,7 +81,11 @@ pub fn median_batched(run: &mut dyn FnMut(u64), budget: Duration) -> f64 {
         run(iters);
         samples.push((now_ns() - t) / iters as f64);
     }
-    median(&mut samples)
+    let fastest = samples.iter().copied().fold(f64::INFINITY, f64::min);
+    Timing {
+        median: median(&mut samples),
+        fastest,
+    }
 }
 
 /// The median of a list (sorted in place).
