@@ -28,6 +28,7 @@ def main(jsonl, err):
             m, f, ops, peak, scalar, _, rp, rs = cells
             floors[(m, f)] = (ops, f"{float(peak):.1f} / {float(scalar):.1f}", f"{rp}, {rs}")
     ns = {(r["mechanism"], r["function"], r["method"]): r["median_ns"] for r in rows}
+    fast = {(r["mechanism"], r["function"], r["method"]): r.get("fastest_ns") for r in rows}
     mechanisms, functions = [], {}
     for r in rows:
         m, f = r["mechanism"], r["function"]
@@ -61,17 +62,29 @@ def main(jsonl, err):
             print(f"| {f} | " + " | ".join(cells) + " |")
         print()
     print("#### The control step against the pose + J̄ it uses (same run)\n")
-    print("| mechanism | pose + J̄ | control_step | control_step(warm) | ratio (warm) "
+    print("Medians, and the ratio of the fastest batches. Where n_p < r the step takes C "
+          "from the same body as the pose and J̄ (`+ C`), and its ratio to that is "
+          "given too.\n")
+    print("| mechanism | pose + J̄ | pose + J̄ + C | control_step | control_step(warm) "
+          "| ratio (warm) | ratio (warm, fastest) | tracking | ratio (tracking) "
           "| f32: pose + J̄ | control_step_f32 | ratio |")
-    print("|---|---:|---:|---:|---:|---:|---:|---:|")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for m in mechanisms:
-        base = ns.get((m, "task_pose+reduced_jacobian", "generated"))
-        cold = ns.get((m, "control_step", "generated"))
-        warm = ns.get((m, "control_step(warm)", "generated"))
-        b32 = ns.get((m, "task_pose+reduced_jacobian_f32", "generated"))
-        c32 = ns.get((m, "control_step_f32", "generated"))
+        key = lambda f: (m, f, "generated")
+        base = ns.get(key("task_pose+reduced_jacobian"))
+        with_c = ns.get(key("task_pose+reduced_jacobian+consistency"))
+        cold = ns.get(key("control_step"))
+        warm = ns.get(key("control_step(warm)"))
+        b32 = ns.get(key("task_pose+reduced_jacobian_f32"))
+        c32 = ns.get(key("control_step_f32"))
+        track = ns.get(key("control_step(warm, tracking)"))
         if base and cold and warm and b32 and c32:
-            print(f"| {m} | {fmt(base)} | {fmt(cold)} | {fmt(warm)} | {warm / base:.2f}× "
+            ratio = f"{warm / base:.2f}×" + (f" ({warm / with_c:.2f}× of + C)" if with_c else "")
+            fb, fw = fast.get(key("task_pose+reduced_jacobian")), fast.get(key("control_step(warm)"))
+            fr = f"{fw / fb:.2f}×" if fb and fw else ""
+            tr = f"{track / base:.2f}×" if track else ""
+            print(f"| {m} | {fmt(base)} | {fmt(with_c) if with_c else ''} | {fmt(cold)} | {fmt(warm)} "
+                  f"| {ratio} | {fr} | {fmt(track) if track else ''} | {tr} "
                   f"| {fmt(b32)} | {fmt(c32)} | {c32 / b32:.2f}× |")
     print()
 

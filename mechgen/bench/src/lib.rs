@@ -286,6 +286,18 @@ macro_rules! suite {
         }
         )?
         {
+            if g::N_CONSTRAINTS > g::N_PASSIVE {
+                // What the control step takes where n_p < r: C from the
+                // same body (the step's ratio is reported against both).
+                let qs = qs.clone();
+                $jobs.push(job(name, "task_pose+reduced_jacobian+consistency", "generated", move |iters| {
+                    use mechgen_runtime::Mechanism;
+                    for k in 0..iters {
+                        let q = bb(&qs[(k % n) as usize]);
+                        let _ = bb(&model.task_pose_reduced_jacobian_and_consistency(q));
+                    }
+                }));
+            }
             let qs = qs.clone();
             $jobs.push(job(name, "task_pose+reduced_jacobian", "generated", move |iters| {
                 for k in 0..iters {
@@ -367,6 +379,20 @@ macro_rules! suite {
                 for k in 0..iters {
                     let i = (k % n) as usize;
                     let _ = bb(&ctl.step_warm(&mut warm, &model, bb(&qc[i]), &tg[i], &ff, &[]));
+                }
+            }));
+            // Tracking: the desired pose 1e-3 rad (or m) per joint away, as
+            // a controller following a trajectory sees it (the rows above
+            // jump between samples: rotation errors of up to π).
+            let (qc, mut warm) = (qs.clone(), mechgen_runtime::control::SigmaWarm::default());
+            let near: Vec<_> = qc
+                .iter()
+                .map(|q| g::task_pose(&core::array::from_fn(|i| q[i] + if i % 2 == 0 { 1e-3 } else { -1e-3 })))
+                .collect();
+            $jobs.push(job(name, "control_step(warm, tracking)", "generated", move |iters| {
+                for k in 0..iters {
+                    let i = (k % n) as usize;
+                    let _ = bb(&ctl.step_warm(&mut warm, &model, bb(&qc[i]), &near[i], &ff, &[]));
                 }
             }));
             let q32 = qs32.clone();

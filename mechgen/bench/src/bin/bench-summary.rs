@@ -1,8 +1,10 @@
 //! `cargo run --release -p mechgen-bench --bin bench-summary`: a short run of
 //! every benchmark (about a minute), one JSON line per (mechanism, function,
 //! method) on stdout:
-//! `{"mechanism":…,"function":…,"method":…,"median_ns":…,"ratio":…}` with
-//! `ratio` = this method's median / the generated code's. Functions ending in
+//! `{"mechanism":…,"function":…,"method":…,"median_ns":…,"ratio":…,"fastest_ns":…}`
+//! with `ratio` = this method's median / the generated code's and
+//! `fastest_ns` the fastest of the batches (the least disturbed by other jobs
+//! on the shared machine). Functions ending in
 //! `_f32` are the generated code in f32 (ratio 1). Medians of 15 batches of
 //! the thread's CPU time (`timing::now_ns`; `MECHGEN_BENCH_WALL=1` for wall
 //! time); the machine is shared, so read them as ±10–20 %. `MECHGEN_BENCH_MS` sets the
@@ -12,7 +14,7 @@
 //! `mechanism/function` contains one of the comma-separated strings.
 //! The floor table (op counts, the cost of sin_cos etc.) goes to stderr.
 
-use mechgen_bench::timing::{budget, median_batched};
+use mechgen_bench::timing::{batched, budget};
 use mechgen_bench::{all_jobs, growth};
 
 fn main() {
@@ -30,18 +32,20 @@ fn main() {
         b
     );
     let mut rows: Vec<(String, String, &'static str, f64)> = Vec::new();
+    let mut fastest = Vec::new();
     for j in &mut jobs {
-        let ns = median_batched(&mut j.run, b);
-        rows.push((j.mechanism.clone(), j.function.clone(), j.method, ns));
+        let t = batched(&mut j.run, b);
+        rows.push((j.mechanism.clone(), j.function.clone(), j.method, t.median));
+        fastest.push(t.fastest);
     }
-    for (m, f, method, ns) in &rows {
+    for ((m, f, method, ns), fast) in rows.iter().zip(&fastest) {
         let base = rows
             .iter()
             .find(|(m2, f2, me, _)| m2 == m && f2 == f && *me == "generated")
             .map(|r| r.3)
             .unwrap_or(f64::NAN);
         println!(
-            "{{\"mechanism\":\"{m}\",\"function\":\"{f}\",\"method\":\"{method}\",\"median_ns\":{ns:.1},\"ratio\":{:.2}}}",
+            "{{\"mechanism\":\"{m}\",\"function\":\"{f}\",\"method\":\"{method}\",\"median_ns\":{ns:.1},\"ratio\":{:.2},\"fastest_ns\":{fast:.1}}}",
             ns / base
         );
     }
