@@ -286,86 +286,13 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
                 &copied
             }
         };
-        let (qa, qp) = m.split(q);
-
+        // ū of eq. (61) only where an objective is on (none of its set-up
+        // on the path of a plain step).
         let o = &self.objectives;
-        let mut lo = [T::NAN; NA];
-        let mut hi = [T::NAN; NA];
-        for i in 0..NA {
-            if let Some((l, h)) = M::LIMITS[M::ACTIVE[i] % N] {
-                lo[i] = T::from_f64(l);
-                hi[i] = T::from_f64(h);
-            }
-        }
         let use_obstacles = o.obstacles != T::ZERO && !obstacles.is_empty();
-        let terms = UbarTerms {
-            active: &qa,
-            lo: &lo,
-            hi: &hi,
-            joint_limits: o.joint_limits,
-            smooth: o.manipulability != T::ZERO || use_obstacles,
-            step: o.step,
-        };
-        // A perturbation along null(C) leaves the manifold by O(h²) when
-        // n_p < r: the closure is solved to 100 h² there (the error this
-        // brings into f is O(h²), into the central difference O(h)).
-        let grad_opts = SolveOptions {
-            tolerance: self
-                .solve
-                .tolerance
-                .max(T::from_f64(100.0) * o.step * o.step),
-            ..self.solve
-        };
-        // The weighted smooth objectives at the active joints `x` (NA values).
-        let smooth = |x: &[T]| -> Option<T> {
-            let act = <[T; NA]>::try_from(x).ok()?;
-            let sol = m.solve_closure(&act, &qp, &grad_opts).ok()?;
-            let qq = m.joints(&act, &sol.passive);
-            let mut f = T::ZERO;
-            if o.manipulability != T::ZERO {
-                let jb = m.reduced_jacobian(&qq).ok()?;
-                let mut jtt = [[T::ZERO; NA]; NT];
-                for i in 0..NT {
-                    if M::TASK[i] < TW {
-                        jtt[i] = jb[M::TASK[i]];
-                    }
-                }
-                let mut work = [[T::ZERO; NA]; NA];
-                let mut work2 = [[T::ZERO; NA]; NA];
-                let mut sv = [T::ZERO; NA];
-                f += o.manipulability * manipulability_slices(&jtt, &mut sv, &mut work, &mut work2);
-            }
-            if use_obstacles {
-                f += o.obstacles * obstacle_distance(&[m.task_pose(&qq).origin()], obstacles);
-            }
-            Some(f)
-        };
         let mut ubar = [T::ZERO; NA];
-        // The work of eq. (61) only where an objective is on.
-        let use_ubar = (terms.joint_limits != T::ZERO || terms.smooth) && {
-            let mut basis = [[T::ZERO; NA]; NA];
-            let mut g = [[T::ZERO; NA]; NA];
-            let mut v = [[T::ZERO; NA]; NA];
-            let (mut buf, mut grad) = ([T::ZERO; NA], [T::ZERO; NA]);
-            let ubar_work = UbarWork {
-                basis: basis.as_flattened_mut(),
-                gram: g.as_flattened_mut(),
-                v: v.as_flattened_mut(),
-                buf: &mut buf,
-                grad: &mut grad,
-            };
-            ubar_eq61(
-                &terms,
-                c_flat,
-                rc,
-                NA,
-                c_rank,
-                self.dls.rank_tolerance,
-                ubar_work,
-                smooth,
-                &mut ubar,
-            )
-        };
+        let use_ubar = (o.joint_limits != T::ZERO || o.manipulability != T::ZERO || use_obstacles)
+            && self.nullspace_term(m, q, (c_flat, rc, c_rank), obstacles, &mut ubar);
 
         // n_t + rank C ≤ n_a: the direct step with constant sizes (no
         // decomposition, σ_min warm-started; C = 0 when n_p = r); else, or
@@ -432,6 +359,108 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
             error,
             status,
         })
+    }
+
+    /// ū of eq. (61) into `ubar` at `q` (`c`: C row-major with its `rc` rows,
+    /// empty when `C = 0`, and its rank): `false` where no objective gives
+    /// one.
+    #[allow(clippy::type_complexity)]
+    fn nullspace_term<
+        M,
+        const N: usize,
+        const NA: usize,
+        const NP: usize,
+        const R: usize,
+        const TW: usize,
+    >(
+        &self,
+        m: &M,
+        q: &[T; N],
+        (c_flat, rc, c_rank): (&[T], usize, usize),
+        obstacles: &[[T; 3]],
+        ubar: &mut [T; NA],
+    ) -> bool
+    where
+        M: Mechanism<T, N, NA, NP, R, TW, NT>,
+        M::Pose: Origin<T>,
+    {
+        let (qa, qp) = m.split(q);
+        let o = &self.objectives;
+        let mut lo = [T::NAN; NA];
+        let mut hi = [T::NAN; NA];
+        for i in 0..NA {
+            if let Some((l, h)) = M::LIMITS[M::ACTIVE[i] % N] {
+                lo[i] = T::from_f64(l);
+                hi[i] = T::from_f64(h);
+            }
+        }
+        let use_obstacles = o.obstacles != T::ZERO && !obstacles.is_empty();
+        let terms = UbarTerms {
+            active: &qa,
+            lo: &lo,
+            hi: &hi,
+            joint_limits: o.joint_limits,
+            smooth: o.manipulability != T::ZERO || use_obstacles,
+            step: o.step,
+        };
+        // A perturbation along null(C) leaves the manifold by O(h²) when
+        // n_p < r: the closure is solved to 100 h² there (the error this
+        // brings into f is O(h²), into the central difference O(h)).
+        let grad_opts = SolveOptions {
+            tolerance: self
+                .solve
+                .tolerance
+                .max(T::from_f64(100.0) * o.step * o.step),
+            ..self.solve
+        };
+        // The weighted smooth objectives at the active joints `x` (NA values).
+        let smooth = |x: &[T]| -> Option<T> {
+            let act = <[T; NA]>::try_from(x).ok()?;
+            let sol = m.solve_closure(&act, &qp, &grad_opts).ok()?;
+            let qq = m.joints(&act, &sol.passive);
+            let mut f = T::ZERO;
+            if o.manipulability != T::ZERO {
+                let jb = m.reduced_jacobian(&qq).ok()?;
+                let mut jtt = [[T::ZERO; NA]; NT];
+                for i in 0..NT {
+                    if M::TASK[i] < TW {
+                        jtt[i] = jb[M::TASK[i]];
+                    }
+                }
+                let mut work = [[T::ZERO; NA]; NA];
+                let mut work2 = [[T::ZERO; NA]; NA];
+                let mut sv = [T::ZERO; NA];
+                f += o.manipulability * manipulability_slices(&jtt, &mut sv, &mut work, &mut work2);
+            }
+            if use_obstacles {
+                f += o.obstacles * obstacle_distance(&[m.task_pose(&qq).origin()], obstacles);
+            }
+            Some(f)
+        };
+        (terms.joint_limits != T::ZERO || terms.smooth) && {
+            let mut basis = [[T::ZERO; NA]; NA];
+            let mut g = [[T::ZERO; NA]; NA];
+            let mut v = [[T::ZERO; NA]; NA];
+            let (mut buf, mut grad) = ([T::ZERO; NA], [T::ZERO; NA]);
+            let ubar_work = UbarWork {
+                basis: basis.as_flattened_mut(),
+                gram: g.as_flattened_mut(),
+                v: v.as_flattened_mut(),
+                buf: &mut buf,
+                grad: &mut grad,
+            };
+            ubar_eq61(
+                &terms,
+                c_flat,
+                rc,
+                NA,
+                c_rank,
+                self.dls.rank_tolerance,
+                ubar_work,
+                smooth,
+                ubar,
+            )
+        }
     }
 }
 
