@@ -482,13 +482,31 @@ fn mat_t_vec<T: Real, const N: usize>(m: &[[T; N]; N], v: &[T; N], lower: bool) 
     out
 }
 
-/// `J Jᵀ + shift·I`.
+/// `J Jᵀ + shift·I`. Each entry is the sum over the columns in order, either
+/// as a dot product of two rows or, for `NT ≤ 3` (the plane), as the columns'
+/// outer products added into whole rows of the result: the same numbers;
+/// the second measured faster for the planar arms (rigid grasp 148 -> 143
+/// ns a step), slower for the Panda's 6 × 7 (225 -> 229 ns).
 #[inline(always)]
 fn row_gram<T: Real, const NT: usize, const NA: usize>(
     j: &[[T; NA]; NT],
     shift: T,
 ) -> [[T; NT]; NT] {
     let mut out = [[T::ZERO; NT]; NT];
+    if NT <= 3 {
+        for c in 0..NA {
+            let col: [T; NT] = core::array::from_fn(|i| j[i][c]);
+            for (row, &ci) in out.iter_mut().zip(&col) {
+                for (o, &ck) in row.iter_mut().zip(&col) {
+                    *o += ci * ck;
+                }
+            }
+        }
+        for (i, row) in out.iter_mut().enumerate() {
+            row[i] += shift;
+        }
+        return out;
+    }
     for i in 0..NT {
         for k in 0..=i {
             let acc = dot(&j[i], &j[k]) + if i == k { shift } else { T::ZERO };
