@@ -108,6 +108,7 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
     /// `L⁻¹ b` on the first `rank` entries (`L` unit lower triangular).
     #[inline(always)]
     fn forward(&self, b: &[T; RC], rank: usize) -> [T; RC] {
+        let rank = rank.min(RC); // in range: lets the optimiser drop bounds checks
         let mut s = [T::ZERO; RC];
         for i in (0..RC).filter(|&i| i < rank) {
             let mut acc = b[i];
@@ -122,6 +123,7 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
     /// `(L D Lᵀ)⁻¹ b` on the first `rank` entries.
     #[inline(always)]
     fn gram_solve(&self, b: &[T; RC], rank: usize) -> [T; RC] {
+        let rank = rank.min(RC); // in range: lets the optimiser drop bounds checks
         let s = weighted(&self.inv, self.forward(b, rank));
         let mut x = [T::ZERO; RC];
         for i in (0..RC).rev().filter(|&i| i < rank) {
@@ -137,6 +139,7 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
     /// `P v = v − C_Sᵀ (C_S C_Sᵀ)⁻¹ C_S v`.
     #[inline(always)]
     fn apply(&self, v: &[T; NA], rank: usize) -> [T; NA] {
+        let rank = rank.min(RC); // in range: lets the optimiser drop bounds checks
         let mut w = [T::ZERO; RC];
         for (r, (wr, row)) in w.iter_mut().zip(&self.rows).enumerate() {
             if r < rank {
@@ -165,6 +168,7 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
         shift: T,
         rank: usize,
     ) -> ([[T; NT]; NT], [[T; NT]; RC]) {
+        let rank = rank.min(RC); // in range: lets the optimiser drop bounds checks
         let mut v = [[T::ZERO; NT]; RC];
         for r in (0..RC).filter(|&r| r < rank) {
             for i in 0..NT {
@@ -214,6 +218,7 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
         y: &[T; NT],
         rank: usize,
     ) -> [T; NA] {
+        let rank = rank.min(RC); // in range: lets the optimiser drop bounds checks
         for (r, (row, m)) in self.rows.iter().zip(map).enumerate() {
             if r < rank {
                 let s = dot(m, y);
