@@ -52,6 +52,8 @@ where
     const LIMITS: [Option<(f64, f64)>; N] = M::LIMITS;
     // As the model's, so that the step takes the same path with `inverse_jacobian` hidden.
     const INVERSE_JACOBIAN: bool = M::INVERSE_JACOBIAN;
+    // J̄ and C are the model's, unchanged.
+    const FINITE_JACOBIANS: bool = M::FINITE_JACOBIANS;
     fn joints(&self, a: &[T; NA], p: &[T; NP]) -> [T; N] {
         self.model.joints(a, p)
     }

@@ -6,6 +6,10 @@
 //! itself, for every such mechanism, in `f64` and `f32`. The inputs mix
 //! ordinary angles with NaN, ±∞ and huge finite values (whose sums overflow:
 //! the planar arms' absolute angles), so both answers occur.
+//!
+//! For every mechanism, with or without passive joints, an `Ok` J̄ or C is
+//! finite (`Mechanism::FINITE_JACOBIANS`, on which the control step relies
+//! to skip its own tests of them).
 
 use mechgen_runtime::{all_finite, Real};
 
@@ -75,6 +79,69 @@ macro_rules! finite_results {
                     }
                 }
                 (ok, err)
+            }
+
+            /// (`Ok` results checked, `Err` results) over the four functions
+            /// that return J̄ or C.
+            fn ok_is_finite<T: Real>(seed: u64) -> (usize, usize) {
+                use mechgen_runtime::Mechanism;
+                let mut inputs = Inputs(seed);
+                let (mut ok, mut err) = (0, 0);
+                let mut count = |finite: Option<bool>, what: &str, q: &[T; g::N]| match finite {
+                    Some(f) => {
+                        assert!(f, "{what}: an Ok result with a non-finite entry at {q:?}");
+                        ok += 1;
+                    }
+                    None => err += 1,
+                };
+                // Random inputs, then home with one joint at a time moved to
+                // a value whose products overflow (a long prismatic joint's
+                // lever arm: J finite, J̄ = J_ma − J_mp X not).
+                let home = g::home::<T>();
+                let big = [1e154, -1e154, 1e200, 1e300, 3.0e19, -3.0e19, 1e38];
+                let moved = (0..g::N).flat_map(|i| big.iter().map(move |&b| (i, b)));
+                for case in (0..2000).map(|_| None).chain(moved.map(Some)) {
+                    let q: [T; g::N] = match case {
+                        None => core::array::from_fn(|_| inputs.value()),
+                        Some((i, b)) => {
+                            core::array::from_fn(|k| if k == i { T::from_f64(b) } else { home[k] })
+                        }
+                    };
+                    count(
+                        g::reduced_jacobian(&q).ok().map(|j| all_finite(&j)),
+                        "J̄",
+                        &q,
+                    );
+                    count(g::consistency(&q).ok().map(|c| all_finite(&c)), "C", &q);
+                    let fused = g::task_pose_and_reduced_jacobian(&q);
+                    count(fused.ok().map(|(_, j)| all_finite(&j)), "pose + J̄", &q);
+                    let with_c = g::Model.task_pose_reduced_jacobian_and_consistency(&q);
+                    let finite = with_c.ok().map(|(_, j, c)| all_finite(&j) & all_finite(&c));
+                    count(finite, "pose + J̄ + C", &q);
+                }
+                (ok, err)
+            }
+
+            #[test]
+            fn ok_jacobians_are_finite() {
+                use mechgen_runtime::Mechanism;
+                assert!(
+                    <g::Model as Mechanism<
+                        f64,
+                        { g::N },
+                        { g::N_ACTIVE },
+                        { g::N_PASSIVE },
+                        { g::N_CONSTRAINTS },
+                        { g::TWIST },
+                        { g::N_TASK },
+                    >>::FINITE_JACOBIANS
+                );
+                for seed in [4, 5] {
+                    let (ok, err) = ok_is_finite::<f64>(seed);
+                    assert!(ok > 100 && err > 100, "f64: {ok} Ok, {err} Err");
+                    let (ok, err) = ok_is_finite::<f32>(seed);
+                    assert!(ok > 100 && err > 100, "f32: {ok} Ok, {err} Err");
+                }
             }
 
             #[test]

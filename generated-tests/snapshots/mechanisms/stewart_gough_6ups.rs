@@ -13411,6 +13411,7 @@ pub mod stewart_gough_6ups {
         const PASSIVE: [usize; N_PASSIVE] = PASSIVE;
         const TASK: [usize; N_TASK] = TASK;
         const LIMITS: [Option<(f64, f64)>; N] = LIMITS;
+        const FINITE_JACOBIANS: bool = true;
         fn joints(&self, active: &[T; N_ACTIVE], passive: &[T; N_PASSIVE]) -> [T; N] {
             joints(active, passive)
         }

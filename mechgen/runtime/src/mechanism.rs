@@ -174,6 +174,13 @@ pub trait Mechanism<
     /// from the task pose): the control step then evaluates the pose alone
     /// first and J̄ only if it needs it.
     const INVERSE_JACOBIAN: bool = false;
+    /// Whether every J̄ and C this implementation returns in `Ok`
+    /// ([`Self::reduced_jacobian`], [`Self::consistency`] and the fused
+    /// functions) has only finite entries, a non-finite one being
+    /// `Err(Singular::non_finite())` instead: true of the generated code
+    /// (generated-tests/tests/finite_results.rs). The control step then does
+    /// not test them again; `false` (the default) makes it test them.
+    const FINITE_JACOBIANS: bool = false;
 
     /// θ from θ_a and θ_p.
     fn joints(&self, active: &[T; NA], passive: &[T; NP]) -> [T; N];

@@ -824,6 +824,7 @@ fn model_impl(m: &Mechanism, functions: &[Function]) -> TokenStream {
             const PASSIVE: [usize; N_PASSIVE] = PASSIVE;
             const TASK: [usize; N_TASK] = TASK;
             const LIMITS: [Option<(f64, f64)>; N] = LIMITS;
+            const FINITE_JACOBIANS: bool = true;
 
             #methods
             #pose_jbar_and_c

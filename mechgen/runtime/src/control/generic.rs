@@ -298,10 +298,11 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
         // decomposition, σ_min warm-started; C = 0 when n_p = r); else, or
         // where it says "take the full decomposition", the slice core.
         let first = warm.as_ref().is_some_and(|w| !w.valid);
-        let finite = all_finite_rows(jt)
-            & all_finite_rows(&[rhs])
-            & (!use_ubar || all_finite_rows(&[ubar]))
-            & c.is_none_or(|c| all_finite_rows(c));
+        // J̄ and C only where the mechanism does not promise them finite.
+        let kinematics_finite =
+            M::FINITE_JACOBIANS || (all_finite_rows(jt) & c.is_none_or(|c| all_finite_rows(c)));
+        let finite =
+            kinematics_finite & all_finite_rows(&[rhs]) & (!use_ubar || all_finite_rows(&[ubar]));
         if NT > 0 && NT + c_rank <= NA && !first && finite {
             let ub = if use_ubar { Some(&ubar) } else { None };
             let vector = warm.as_mut().map(|w| &mut w.vector);
