@@ -1271,8 +1271,7 @@ pub mod coop_arms_contacts {
     > {
         let (pose, Partitions { jca, jcp, jma, jmp }) = task_pose_and_partitions(q);
         let x = solve_jcp(&jcp, &jca)?;
-        Ok((
-            pose,
+        let (jbar, c) = (
             {
                 let jbar: Matrix<T, TWIST, N_ACTIVE> = [
                     [
@@ -1312,7 +1311,8 @@ pub mod coop_arms_contacts {
                 }
                 c
             },
-        ))
+        );
+        Ok((pose, jbar, c))
     }
     /// What [`solve_closure`] knows of the passive joints: which are
     /// angles (kept within π of the warm start), and the diagonal

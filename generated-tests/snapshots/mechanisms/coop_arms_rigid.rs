@@ -857,32 +857,20 @@ pub mod coop_arms_rigid {
         ::mechgen_runtime::Singular<T>,
     > {
         let (pose, Partitions { jca, jma, .. }) = task_pose_and_partitions(q);
-        Ok((
-            pose,
-            {
-                if !::mechgen_runtime::all_finite_in([
-                    q[0],
-                    q[0] + q[1],
-                    q[0] + q[1] + q[2],
-                ]) {
-                    return Err(::mechgen_runtime::Singular::non_finite());
-                }
-                jma
-            },
-            {
-                if !::mechgen_runtime::all_finite_in([
-                    q[0],
-                    q[0] + q[1],
-                    q[0] + q[1] + q[2],
-                    q[3],
-                    q[3] + q[4],
-                    q[3] + q[4] + q[5],
-                ]) {
-                    return Err(::mechgen_runtime::Singular::non_finite());
-                }
-                jca
-            },
-        ))
+        let (jbar, c) = {
+            if !::mechgen_runtime::all_finite_in([
+                q[0],
+                q[0] + q[1],
+                q[0] + q[1] + q[2],
+                q[3],
+                q[3] + q[4],
+                q[3] + q[4] + q[5],
+            ]) {
+                return Err(::mechgen_runtime::Singular::non_finite());
+            }
+            (jma, jca)
+        };
+        Ok((pose, jbar, c))
     }
     /// What [`solve_closure`] knows of the passive joints: which are
     /// angles (kept within π of the warm start), and the diagonal

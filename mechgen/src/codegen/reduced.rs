@@ -7,7 +7,7 @@ use super::emit::NonFiniteConstant;
 use super::module::{count_of, flat, lit, pose_type, Function, Gen};
 use super::plan::{JcpStrategy, ModulePlan, NewtonStrategy, Partitions, Sizes};
 use crate::ir::bounds::finite_when_angles_are;
-use crate::ir::{Graph, Id, NodeMatrix, Op};
+use crate::ir::{Graph, Id, Op};
 use crate::model::JointKind;
 use proc_macro2::TokenStream;
 use quote::quote;
@@ -116,41 +116,51 @@ pub(crate) fn functions(
 }
 
 /// The tokens of one J_cp strategy: `let x = …;` and the values of J̄ and C
-/// over `jca`, `jcp`, `jma`, `jmp` and `x`.
+/// over `jca`, `jcp`, `jma`, `jmp` and `x`, and of the pair `(J̄, C)` (one
+/// finiteness test for both where one suffices).
 struct Solve {
     x: TokenStream,
     jbar: TokenStream,
     c: TokenStream,
+    jbar_and_c: TokenStream,
 }
 
 impl Solve {
     fn of(strategy: &JcpStrategy, g: &Graph, p: &Partitions) -> Solve {
-        let dense = |x| Solve {
-            x,
-            jbar: quote! { ::mechgen_runtime::mat_sub_mul(&jma, &jmp, &x) },
-            c: quote! { ::mechgen_runtime::mat_sub_mul(&jca, &jcp, &x) },
+        let dense = |x| {
+            Solve::pair(
+                x,
+                quote! { ::mechgen_runtime::mat_sub_mul(&jma, &jmp, &x) },
+                quote! { ::mechgen_runtime::mat_sub_mul(&jca, &jcp, &x) },
+            )
         };
         match strategy {
-            JcpStrategy::Structured(e) => Solve {
-                x: quote! { let x = solve_jcp(&jcp, &jca)?; },
-                jbar: finite(
+            JcpStrategy::Structured(e) => Solve::pair(
+                quote! { let x = solve_jcp(&jcp, &jca)?; },
+                finite(
                     quote! { let jbar: Matrix<T, TWIST, N_ACTIVE> = },
                     &e.jbar,
                     quote! { jbar },
                 ),
-                c: finite(
+                finite(
                     quote! { let c = },
                     &quote! { ::mechgen_runtime::mat_sub_mul(&jca, &jcp, &x) },
                     quote! { c },
                 ),
-            },
+            ),
             // Nothing to solve: J̄ = J_ma and C = J_ca, checked like the solves'
-            // results so that a NaN input is an error here too.
-            JcpStrategy::NoPassive => Solve {
-                x: quote! {},
-                jbar: checked(quote! { jma }, g, &p.jma),
-                c: checked(quote! { jca }, g, &p.jca),
-            },
+            // results so that a NaN input is an error here too; the pair by
+            // one test (J_ma's angles are among J_ca's where both are tested
+            // by angles).
+            JcpStrategy::NoPassive => {
+                let both = [flat(&p.jma), flat(&p.jca)].concat();
+                Solve {
+                    x: quote! {},
+                    jbar: checked(&[quote! { jma }], g, &flat(&p.jma)),
+                    c: checked(&[quote! { jca }], g, &flat(&p.jca)),
+                    jbar_and_c: checked(&[quote! { jma }, quote! { jca }], g, &both),
+                }
+            }
             JcpStrategy::DenseLu { .. } => {
                 dense(quote! { let x = ::mechgen_runtime::lu_solve(&jcp, &jca)?; })
             }
@@ -159,6 +169,17 @@ impl Solve {
             }
             // X (for C) as the general strategy solves it.
             JcpStrategy::PerLeg { otherwise, .. } => Solve::of(otherwise, g, p),
+        }
+    }
+
+    /// J̄ and C tested each on its own, the pair as the two.
+    fn pair(x: TokenStream, jbar: TokenStream, c: TokenStream) -> Solve {
+        let jbar_and_c = quote! { (#jbar, #c) };
+        Solve {
+            x,
+            jbar,
+            c,
+            jbar_and_c,
         }
     }
 }
@@ -174,16 +195,22 @@ fn finite(bind: TokenStream, value: &TokenStream, v: TokenStream) -> TokenStream
     }}
 }
 
-/// `{ if !all_finite(&m) { return Err(…) } m }`, or the same test on the
-/// angles that decide whether `m` is finite where the graph shows which
-/// ([`finite_when_angles_are`]): the same answer from a few values.
-fn checked(m: TokenStream, g: &Graph, nodes: &NodeMatrix) -> TokenStream {
-    let test = match finite_when_angles_are(g, &flat(nodes)) {
+/// `{ if !all_finite(&m) { return Err(…) } m }` for the matrices named
+/// `names` (their entries `outputs`; the value is the matrix, or the tuple
+/// of them), or the same test on the angles that decide whether they are
+/// finite where the graph shows which ([`finite_when_angles_are`]): the same
+/// answer from a few values.
+fn checked(names: &[TokenStream], g: &Graph, outputs: &[Id]) -> TokenStream {
+    let test = match finite_when_angles_are(g, outputs) {
         Some(angles) => {
             let angles = angles.iter().map(|&a| angle_sum(g, a));
             quote! { ::mechgen_runtime::all_finite_in([#(#angles),*]) }
         }
-        None => quote! { ::mechgen_runtime::all_finite(&#m) },
+        None => quote! { #(::mechgen_runtime::all_finite(&#names))&* },
+    };
+    let m = match names {
+        [one] => one.clone(),
+        _ => quote! { (#(#names),*) },
     };
     quote! {{
         if !#test {
@@ -295,7 +322,7 @@ fn pose_jbar_and_consistency(
     }
     let (pass, param_arg) = (&gen.param_pass, &gen.param_arg);
     let pose_ty = pose_type(gen.inputs.mechanism.space);
-    let Solve { x, jbar, c } = solve;
+    let Solve { x, jbar_and_c, .. } = solve;
     // The partitions J̄ and C read (C: J_ca, and J_cp with X).
     let (used, c_count) = match &plan.jcp {
         JcpStrategy::NoPassive => (
@@ -324,7 +351,8 @@ fn pose_jbar_and_consistency(
             pub fn task_pose_reduced_jacobian_and_consistency<T: Real>(q: &[T; N] #param_arg) -> Result<(#pose_ty, Matrix<T, TWIST, N_ACTIVE>, Matrix<T, N_CONSTRAINTS, N_ACTIVE>), ::mechgen_runtime::Singular<T>> {
                 let (pose, #used) = task_pose_and_partitions(q #pass);
                 #x
-                Ok((pose, #jbar, #c))
+                let (jbar, c) = #jbar_and_c;
+                Ok((pose, jbar, c))
             }
         },
     })
