@@ -7,7 +7,9 @@
 //!
 //! `MECH`: `panda`, `rigid` (coop_arms_rigid, the default), `contacts`,
 //! `four_bar`. `MODE`: empty for `Controller::step_warm`, `kin` for the fused
-//! pose + J̄, `kinc` for pose + J̄ + C. The 16 configurations are home moved by
+//! pose + J̄, `kinc` for pose + J̄ + C, `pose` for the task pose alone and
+//! `err` for the pose and its error against the desired one (the step's
+//! `Posture::error_to`). The 16 configurations are home moved by
 //! ±1e-3 per joint; the desired poses are those of configurations `FAR` rad
 //! (or m) per joint further away (0.3 by default: the rotation error's atan2
 //! path; 0.001: its series). `N` steps (10⁷) in batches of 2,000; it prints
@@ -47,6 +49,17 @@ macro_rules! run {
                 match $mode {
                     "kin" => {
                         let _ = bb(&g::task_pose_and_reduced_jacobian(q));
+                    }
+                    "err" => {
+                        use mechgen_runtime::Posture;
+                        let p = g::task_pose(q);
+                        let e = p.error_to(bb(&targets[k % 16]));
+                        checksum += e[0];
+                        bb(&e);
+                    }
+                    "pose" => {
+                        let p = g::task_pose(q);
+                        bb(&p);
                     }
                     "kinc" => {
                         let _ = bb(&model.task_pose_reduced_jacobian_and_consistency(q));

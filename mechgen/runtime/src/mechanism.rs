@@ -73,10 +73,13 @@ impl<T: Real> Posture<T, 6> for Pose3<T> {
             ];
         }
         let s = s2.sqrt(); // sin θ
-        let theta = s.atan2(c);
+                           // 1/(2 sin θ) computed beside the angle, not after it (the step's
+                           // latency: the two divisions overlap).
+        let half_inverse = T::from_f64(0.5) / s;
+        let theta = crate::atan::atan2_upper(s, c);
         // θ / (2 sin θ) → 1/2 as θ → 0; near π the axis comes from M + I.
         let k = if s > T::from_f64(1e-6) {
-            theta / (T::TWO * s)
+            theta * half_inverse
         } else if c > T::ZERO {
             T::from_f64(0.5)
         } else {

@@ -1,8 +1,9 @@
 //! The spatial pose error's orientation part (`Posture::error_to` of
 //! `Pose3`): the rotation vector θ·n of R_d Rᵀ, against R_d = Rot(n, θ)·R
 //! built in closed form (Rodrigues), over θ from 1e-9 to 3.1 (the small-angle
-//! series below sin θ = 0.1 and the atan2 path above), and against the
-//! atan2 formula it replaced on the series' range (1e-12).
+//! series below sin θ = 0.1 and the branch-free `atan2` path above), and
+//! against the libm `atan2` formula both replaced, over the whole range
+//! (1e-12).
 
 #![allow(clippy::needless_range_loop)]
 

@@ -37,7 +37,8 @@ struct NullProjector<T, const RC: usize, const NA: usize> {
 
 impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
     /// `None` when `C` is numerically of lower rank than `rank` (a pivot `D_ii`,
-    /// the square of the Cholesky pivot, not above `(tol·max(max|c_ij|, 1))²`)
+    /// the square of the Cholesky pivot, not above `tol²·max(max_i ‖c_i‖², 1)`,
+    /// the scale of [`super::projected`]'s QR)
     /// or of higher rank (a remainder above it, with the rounding of the
     /// squared scale). `c` is finite (checked by the caller).
     #[inline(always)]
@@ -45,16 +46,15 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
         if rank == 0 || rank > RC || rank > NA {
             return None;
         }
-        let thresh = tolerance * larger(max_abs(c), T::ONE);
-        let thresh2 = thresh * thresh;
         let mut rows = *c;
         let mut g = row_gram(&rows, T::ZERO);
         let mut d = [T::ZERO; RC];
-        let mut scale = T::ZERO;
+        let mut scale = T::ZERO; // max ‖c_i‖²
         for (i, di) in d.iter_mut().enumerate() {
             *di = g[i][i];
             scale = larger(scale, *di);
         }
+        let thresh2 = tolerance * tolerance * larger(scale, T::ONE);
         let mut l = [[T::ZERO; RC]; RC];
         let mut inv = [T::ZERO; RC];
         // Loops to the constant RC with `rank` (a constant where inlined) as a
@@ -240,19 +240,6 @@ fn larger<T: Real>(a: T, b: T) -> T {
     } else {
         b
     }
-}
-
-/// `max |m_ij|` of a finite matrix: column by column over the rows (the
-/// columns independent, so the compares pipeline), then across.
-#[inline(always)]
-fn max_abs<T: Real, const R: usize, const C: usize>(m: &[[T; C]; R]) -> T {
-    let mut top = [T::ZERO; C];
-    for row in m {
-        for (t, &e) in top.iter_mut().zip(row) {
-            *t = larger(*t, e.abs());
-        }
-    }
-    top.iter().fold(T::ZERO, |a, &b| larger(a, b))
 }
 
 /// The direct step: `u` (`NA` rates) and the status with the iterations of

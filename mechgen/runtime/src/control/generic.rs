@@ -323,34 +323,13 @@ impl<T: Real, const NT: usize> Controller<T, NT> {
             }
         }
 
-        let mut basis = [[T::ZERO; NA]; NA];
-        let mut g = [[T::ZERO; NA]; NA];
-        let mut v = [[T::ZERO; NA]; NA];
-        let mut w = [[T::ZERO; NA]; NA];
-        let mut a = [[T::ZERO; NA]; NT];
-        let mut vecs = [[T::ZERO; NA]; VECTORS];
-        let mut work = Work {
-            basis: basis.as_flattened_mut(),
-            gram: g.as_flattened_mut(),
-            v: v.as_flattened_mut(),
-            w: w.as_flattened_mut(),
-            a: a.as_flattened_mut(),
-            vecs: vecs.as_flattened_mut(),
-        };
-        let mut rates = [T::ZERO; NA];
-        let status = constrained_step_warm(
-            jt.as_flattened(),
-            NT,
-            NA,
-            c_flat,
-            rc,
-            c_rank,
+        let (rates, status) = full_decomposition_step(
+            jt,
+            (c_flat, rc, c_rank),
             &rhs,
             if use_ubar { &ubar[..] } else { &[] },
             &self.dls,
-            &mut work,
-            warm.map(SigmaWarm::as_slices),
-            &mut rates,
+            warm,
         );
         if !status.ok {
             return Err(ControlError::NotFinite);
@@ -524,4 +503,50 @@ where
     }
     let sol = m.solve_closure(&next, &qp, solve).ok()?;
     Some((m.joints(&next, &sol.passive), s))
+}
+
+/// The slice core with the full decomposition ([`constrained_step_warm`]):
+/// where the direct step does not apply or asks for it. Out of line and
+/// cold: its work matrices (four `n_a`×`n_a`) and code stay off the
+/// frame and the instruction stream of the direct step.
+#[cold]
+#[inline(never)]
+fn full_decomposition_step<T: Real, const NT: usize, const NA: usize>(
+    jt: &[[T; NA]; NT],
+    (c_flat, rc, c_rank): (&[T], usize, usize),
+    rhs: &[T; NT],
+    ubar: &[T],
+    dls: &DlsParams<T>,
+    warm: Option<&mut SigmaWarm<T, NT>>,
+) -> ([T; NA], Status<T>) {
+    let mut basis = [[T::ZERO; NA]; NA];
+    let mut g = [[T::ZERO; NA]; NA];
+    let mut v = [[T::ZERO; NA]; NA];
+    let mut w = [[T::ZERO; NA]; NA];
+    let mut a = [[T::ZERO; NA]; NT];
+    let mut vecs = [[T::ZERO; NA]; VECTORS];
+    let mut work = Work {
+        basis: basis.as_flattened_mut(),
+        gram: g.as_flattened_mut(),
+        v: v.as_flattened_mut(),
+        w: w.as_flattened_mut(),
+        a: a.as_flattened_mut(),
+        vecs: vecs.as_flattened_mut(),
+    };
+    let mut rates = [T::ZERO; NA];
+    let status = constrained_step_warm(
+        jt.as_flattened(),
+        NT,
+        NA,
+        c_flat,
+        rc,
+        c_rank,
+        rhs,
+        ubar,
+        dls,
+        &mut work,
+        warm.map(SigmaWarm::as_slices),
+        &mut rates,
+    );
+    (rates, status)
 }

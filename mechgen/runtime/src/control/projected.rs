@@ -55,15 +55,11 @@ pub(crate) fn projected_step<T: Real>(
     let (ub, full) = rest.split_at_mut_checked(na)?;
 
     // H = Cᵀ (na × rc, stride rc), reduced in place.
-    let mut top = T::ZERO;
     for i in 0..na {
         for col in 0..rc {
-            let e = at(c, col * na + i);
-            top = top.max(e.abs());
-            put(h, i * rc + col, e);
+            put(h, i * rc + col, at(c, col * na + i));
         }
     }
-    let thresh = p.rank_tolerance * top.max(T::ONE);
     let col_norm2 = |h: &[T], col: usize, from: usize| {
         let mut acc = T::ZERO;
         for i in from..na {
@@ -71,6 +67,9 @@ pub(crate) fn projected_step<T: Real>(
         }
         acc
     };
+    // The scale of C: its largest row norm (a column of H), at least 1.
+    let top2 = (0..rc).fold(T::ZERO, |m, col| m.max(col_norm2(h, col, 0)));
+    let thresh2 = p.rank_tolerance * p.rank_tolerance * top2.max(T::ONE);
     for step in 0..c_rank {
         // Column pivoting: the largest remaining column first.
         let mut best = step;
@@ -82,7 +81,7 @@ pub(crate) fn projected_step<T: Real>(
                 best_norm2 = n2;
             }
         }
-        if best_norm2.partial_cmp(&(thresh * thresh)) != Some(Greater) {
+        if best_norm2.partial_cmp(&thresh2) != Some(Greater) {
             return None;
         }
         if best != step {
@@ -118,7 +117,7 @@ pub(crate) fn projected_step<T: Real>(
     // The rank is exactly c_rank: what is left of Cᵀ vanishes.
     for col in c_rank..rc {
         if !matches!(
-            col_norm2(h, col, c_rank).partial_cmp(&(thresh * thresh)),
+            col_norm2(h, col, c_rank).partial_cmp(&thresh2),
             Some(Less | Equal)
         ) {
             return None;
