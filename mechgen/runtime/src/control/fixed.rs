@@ -718,12 +718,13 @@ impl<T: Real, const N: usize> Product<'_, T, N> {
 /// `x` unchanged).
 #[inline(always)]
 fn advance<T: Real, const N: usize>(x: &mut [T; N], z: &[T; N]) -> bool {
-    // Two running maxima (NaN ignored, as by `max`: the same peak).
+    // Two running maxima by `larger` (one compare each; a NaN entry may be
+    // dropped or kept, and a kept one fails the test below, leaving `x`).
     let mut peaks = [T::ZERO; 2];
     for (k, &zk) in z.iter().enumerate() {
-        peaks[k % 2] = peaks[k % 2].max(zk.abs());
+        peaks[k % 2] = larger(peaks[k % 2], zk.abs());
     }
-    let peak = peaks[0].max(peaks[1]);
+    let peak = larger(peaks[0], peaks[1]);
     if peak.partial_cmp(&T::ZERO) != Some(Greater) || !peak.is_finite() {
         return false;
     }

@@ -514,6 +514,15 @@ pub(crate) fn saturate<T: Real>(
     p: &DlsParams<T>,
     status: Status<T>,
 ) -> Status<T> {
+    // No limit (the default, `max_rate = ∞`): nothing to compare; the same
+    // status as below, where no peak exceeds ∞.
+    if p.max_rate == T::INFINITY {
+        return Status {
+            saturated: false,
+            scale: T::ONE,
+            ..status
+        };
+    }
     // Four running maxima (NaN ignored, as by `max`; the same peak as one
     // running maximum, in a quarter of the chain of dependent compares).
     let mut lanes = [T::ZERO; 4];
