@@ -24,30 +24,33 @@ use crate::real::Real;
 use core::cmp::Ordering::Greater;
 
 /// The projector on `null C` (module docs): `rank` rows of `C` in pivot
-/// order and the `L D Lᵀ` factor of their Gram matrix (no square root).
+/// order (borrowed, with their order: no copy of `C`) and the `L D Lᵀ`
+/// factor of their Gram matrix (no square root).
 /// `rank` is not stored: every method takes it from the caller, where it is
 /// the constant `r − n_p`, so that the loops to it unroll.
-struct NullProjector<T, const RC: usize, const NA: usize> {
-    rows: [[T; NA]; RC],
+struct NullProjector<'c, T, const RC: usize, const NA: usize> {
+    c: &'c [[T; NA]; RC],
+    /// Row `r` of `C_S` is `c[order[r]]` (the identity without pivoting).
+    order: [usize; RC],
     /// The unit lower-triangular factor (strict lower triangle).
     l: [[T; RC]; RC],
     /// `1/D_ii`.
     inv: [T; RC],
 }
 
-impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
+impl<'c, T: Real, const RC: usize, const NA: usize> NullProjector<'c, T, RC, NA> {
     /// `None` when `C` is numerically of lower rank than `rank` (a pivot `D_ii`,
     /// the square of the Cholesky pivot, not above `tol²·max(max_i ‖c_i‖², 1)`,
     /// the scale of [`super::projected`]'s QR)
     /// or of higher rank (a remainder above it, with the rounding of the
     /// squared scale). `c` is finite (checked by the caller).
     #[inline(always)]
-    fn new(c: &[[T; NA]; RC], rank: usize, tolerance: T) -> Option<Self> {
+    fn new(c: &'c [[T; NA]; RC], rank: usize, tolerance: T) -> Option<Self> {
         if rank == 0 || rank > RC || rank > NA {
             return None;
         }
-        let mut rows = *c;
-        let mut g = row_gram(&rows, T::ZERO);
+        let mut order: [usize; RC] = core::array::from_fn(|i| i);
+        let mut g = row_gram(c, T::ZERO);
         let mut d = [T::ZERO; RC];
         let mut scale = T::ZERO; // max ‖c_i‖²
         for (i, di) in d.iter_mut().enumerate() {
@@ -74,7 +77,7 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
                 return None;
             }
             if best != s {
-                rows.swap(s, best);
+                order.swap(s, best);
                 g.swap(s, best);
                 for row in g.iter_mut() {
                     row.swap(s, best);
@@ -102,7 +105,13 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
                 return None;
             }
         }
-        Some(NullProjector { rows, l, inv })
+        Some(NullProjector { c, order, l, inv })
+    }
+
+    /// Row `r` of `C_S`.
+    #[inline(always)]
+    fn row(&self, r: usize) -> &[T; NA] {
+        &self.c[self.order[r.min(RC - 1)].min(RC - 1)]
     }
 
     /// `L⁻¹ b` on the first `rank` entries (`L` unit lower triangular).
@@ -141,16 +150,16 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
     fn apply(&self, v: &[T; NA], rank: usize) -> [T; NA] {
         let rank = rank.min(RC); // in range: lets the optimiser drop bounds checks
         let mut w = [T::ZERO; RC];
-        for (r, (wr, row)) in w.iter_mut().zip(&self.rows).enumerate() {
+        for (r, wr) in w.iter_mut().enumerate() {
             if r < rank {
-                *wr = dot(row, v);
+                *wr = dot(self.row(r), v);
             }
         }
         let x = self.gram_solve(&w, rank);
         let mut out = *v;
-        for (r, (row, &xr)) in self.rows.iter().zip(&x).enumerate() {
+        for (r, &xr) in x.iter().enumerate() {
             if r < rank {
-                for (o, &e) in out.iter_mut().zip(row) {
+                for (o, &e) in out.iter_mut().zip(self.row(r)) {
                     *o -= e * xr;
                 }
             }
@@ -172,7 +181,7 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
         let mut v = [[T::ZERO; NT]; RC];
         for r in (0..RC).filter(|&r| r < rank) {
             for i in 0..NT {
-                let mut acc = dot(&self.rows[r], &j[i]);
+                let mut acc = dot(self.row(r), &j[i]);
                 for k in 0..r {
                     acc -= self.l[r][k] * v[k][i];
                 }
@@ -219,10 +228,10 @@ impl<T: Real, const RC: usize, const NA: usize> NullProjector<T, RC, NA> {
         rank: usize,
     ) -> [T; NA] {
         let rank = rank.min(RC); // in range: lets the optimiser drop bounds checks
-        for (r, (row, m)) in self.rows.iter().zip(map).enumerate() {
+        for (r, m) in map.iter().enumerate() {
             if r < rank {
                 let s = dot(m, y);
-                for (o, &e) in u.iter_mut().zip(row) {
+                for (o, &e) in u.iter_mut().zip(self.row(r)) {
                     *o -= e * s;
                 }
             }
