@@ -51,42 +51,42 @@ fn points() -> Vec<(f64, f64)> {
     pts
 }
 
-#[test]
-fn f64_within_2_ulp_of_libm() {
+/// The largest ulp error over [`points`] of `error(y, x)` (`None`: skipped),
+/// printed with its point.
+fn worst(label: &str, error: impl Fn(f64, f64) -> Option<f64>) -> f64 {
     let mut worst = (0.0, 0.0, 0.0);
     for (y, x) in points() {
-        let e = ulp_error(atan2_upper(y, x), libm::atan2(y, x), 53);
-        if e > worst.0 {
+        if let Some(e) = error(y, x).filter(|&e| e > worst.0) {
             worst = (e, y, x);
         }
     }
     println!(
-        "f64 worst {:.3} ulp at ({:e}, {:e})",
+        "{label} worst {:.3} ulp at ({:e}, {:e})",
         worst.0, worst.1, worst.2
     );
-    assert!(worst.0 <= 2.0, "{worst:?}");
+    worst.0
+}
+
+#[test]
+fn f64_within_2_ulp_of_libm() {
+    let e = worst("f64", |y, x| {
+        Some(ulp_error(atan2_upper(y, x), libm::atan2(y, x), 53))
+    });
+    assert!(e <= 2.0, "{e}");
 }
 
 #[test]
 fn f32_within_2_ulp_of_the_true_angle() {
-    let mut worst = (0.0, 0.0f32, 0.0f32);
-    for (y, x) in points() {
+    let e = worst("f32", |y, x| {
         let (y, x) = (y as f32, x as f32);
         // Underflowed to (0, ±0): the origin, below (no signed zeros here).
         if !y.is_finite() || !x.is_finite() || (y == 0.0 && x == 0.0) {
-            continue;
+            return None;
         }
         let reference = libm::atan2(y as f64, x as f64);
-        let e = ulp_error(atan2_upper(y, x) as f64, reference, 24);
-        if e > worst.0 {
-            worst = (e, y, x);
-        }
-    }
-    println!(
-        "f32 worst {:.3} ulp at ({:e}, {:e})",
-        worst.0, worst.1, worst.2
-    );
-    assert!(worst.0 <= 2.0, "{worst:?}");
+        Some(ulp_error(atan2_upper(y, x) as f64, reference, 24))
+    });
+    assert!(e <= 2.0, "{e}");
 }
 
 #[test]
