@@ -60,10 +60,11 @@ impl<T: Real> Posture<T, 6> for Pose3<T> {
             }
         }
         let v = [m[2][1] - m[1][2], m[0][2] - m[2][0], m[1][0] - m[0][1]];
-        let s2 = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) / T::from_f64(4.0); // sin² θ
-        let c = (m[0][0] + m[1][1] + m[2][2] - T::ONE) / T::TWO; // cos θ
-                                                                 // θ ≤ asin 0.1 (a tracking error): θ/(2 sin θ) = asin(s)/(2s) by its
-                                                                 // series in s², no square root, atan2 or division.
+        // sin² θ and cos θ.
+        let s2 = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) / T::from_f64(4.0);
+        let c = (m[0][0] + m[1][1] + m[2][2] - T::ONE) / T::TWO;
+        // θ ≤ asin 0.1 (a tracking error): θ/(2 sin θ) = asin(s)/(2s) by its
+        // series in s², no square root, atan2 or division.
         if c > T::ZERO && s2 <= T::from_f64(0.01) {
             let k = half_asin_ratio(s2);
             return [
@@ -75,9 +76,9 @@ impl<T: Real> Posture<T, 6> for Pose3<T> {
                 k * v[2],
             ];
         }
-        let s = s2.sqrt(); // sin θ
-                           // 1/(2 sin θ) computed beside the angle, not after it (the step's
-                           // latency: the two divisions overlap).
+        // sin θ, and 1/(2 sin θ) computed beside the angle, not after it
+        // (the step's latency: the two divisions overlap).
+        let s = s2.sqrt();
         let half_inverse = T::from_f64(0.5) / s;
         let theta = crate::atan::atan2_upper(s, c);
         // θ / (2 sin θ) → 1/2 as θ → 0; near π the axis comes from M + I.
