@@ -15,7 +15,10 @@
 //!   warm start's assembly mode ([`same_branch`]);
 //! * [`reduced_jacobian`], [`reduced_jacobian_lstsq`]: `J̄` (eq. 8).
 //!
-//! No allocation, no `unsafe`, and no panic on any input: every index comes from a
+//! No allocation, no `unsafe` but the square root's SSE intrinsics on x86 (`real.rs`,
+//! under the statically enabled feature they need: they keep the encoding of AVX
+//! builds, where libm's inline `sqrtsd` made them 3× slower), and no panic on any
+//! input: every index comes from a
 //! loop bounded by an array length, every division is guarded, every loop is bounded,
 //! and NaN input gives an error (or, for the plain helpers, NaN), never a hang.
 //! Size mismatches (`P > R` in QR, `K ≠ R − P`, `K ≠ min(R, C)` in the SVD,
@@ -50,7 +53,7 @@
 //! ```
 
 #![no_std]
-#![forbid(unsafe_code)]
+#![deny(unsafe_code)]
 #![warn(missing_docs)]
 // Index loops `for i in 0..N` over const-generic arrays are the point: the bounds are
 // provable, and the code mirrors the equations.

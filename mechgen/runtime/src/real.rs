@@ -150,7 +150,7 @@ macro_rules! impl_real {
             }
             #[inline]
             fn sqrt(self) -> Self {
-                libm::$sqrt(self)
+                $sqrt(self)
             }
             #[inline]
             fn atan2(self, x: Self) -> Self {
@@ -213,6 +213,55 @@ use libm::{cos, sin, sincos};
 // - f32 on hosted targets (an FPU with f64): libm's `sincosf` per lane, faster
 //   there than the f32-native kernel.
 
+// The square root by the target's instruction. On x86 through the SSE2
+// intrinsics, which the compiler encodes for the target's features (VEX
+// where AVX is on): libm's x86 `sqrt` is an inline `sqrtsd`, legacy SSE,
+// and legacy SSE inside AVX code pays for every transition (measured: a
+// control step built with `-C target-cpu=x86-64-v3` 3× slower than at the
+// baseline; BENCHMARKS.md, "Session 7"). Elsewhere libm's (on a Cortex-M4F
+// its portable `sqrtf`, about 50 instructions: `vsqrt.f32` would need inline
+// assembly in a register class that stable Rust gates on a feature it does
+// not report for thumbv7em-none-eabihf).
+
+/// `√x` (f64).
+#[inline]
+fn sqrt_f64(x: f64) -> f64 {
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    {
+        use core::arch::x86_64::{_mm_cvtsd_f64, _mm_set_sd, _mm_sqrt_sd};
+        // SAFETY: SSE2 is enabled for the whole build (the cfg above); the
+        // intrinsics only compute on registers.
+        #[allow(unsafe_code)]
+        unsafe {
+            let v = _mm_set_sd(x);
+            _mm_cvtsd_f64(_mm_sqrt_sd(v, v))
+        }
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+    {
+        libm::sqrt(x)
+    }
+}
+
+/// `√x` (f32).
+#[inline]
+fn sqrt_f32(x: f32) -> f32 {
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse"))]
+    {
+        use core::arch::x86_64::{_mm_cvtss_f32, _mm_set_ss, _mm_sqrt_ss};
+        // SAFETY: SSE is enabled for the whole build (the cfg above); the
+        // intrinsics only compute on registers.
+        #[allow(unsafe_code)]
+        unsafe {
+            _mm_cvtss_f32(_mm_sqrt_ss(_mm_set_ss(x)))
+        }
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse")))]
+    {
+        libm::sqrtf(x)
+    }
+}
+
 /// `sin_cos` of every lane through libm (the f64 batch).
 #[inline]
 fn sin_cos_lanes_f64<const K: usize>(x: [f64; K]) -> ([f64; K], [f64; K]) {
@@ -261,7 +310,7 @@ impl_real!(
     cos,
     sincos,
     tan,
-    sqrt,
+    sqrt_f64,
     atan2,
     asin,
     acos,
@@ -277,7 +326,7 @@ impl_real!(
     cos_f32,
     sin_cos_f32,
     tanf,
-    sqrtf,
+    sqrt_f32,
     atan2f,
     asinf,
     acosf,
