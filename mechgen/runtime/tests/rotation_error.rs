@@ -116,3 +116,22 @@ fn identity_gives_zero_and_random_rotations_stay_finite() {
         );
     }
 }
+
+#[test]
+fn near_half_turn_the_branch_free_angle_agrees_with_libm() {
+    // θ from 3.1 to π − 2e-6 (above the θ ≈ π path's sin θ ≤ 1e-6): the
+    // angle from atan2 with sin θ ≪ |cos θ|, cos θ < 0. Both formulas take
+    // the same vee(M − Mᵀ); only θ/(2 sin θ) can differ.
+    let mut rng = Rng::new(31);
+    for _ in 0..20_000 {
+        let theta = rng.range(3.1, std::f64::consts::PI - 2e-6);
+        let r = rot(unit(&mut rng), rng.range(0.0, 4.0));
+        let rd = mul(&rot(unit(&mut rng), theta), &r);
+        let e = pose(r).error_to(&pose(rd));
+        let reference = by_atan2(&r, &rd);
+        for k in 0..3 {
+            let d = (e[3 + k] - reference[k]).abs();
+            assert!(d <= 1e-12 * theta, "θ = {theta}: {e:?} vs {reference:?}");
+        }
+    }
+}
