@@ -22,8 +22,9 @@
 //!
 //! # Accuracy (tested in `tests/atan.rs`)
 //!
-//! Within 2 ulp of libm's `atan2` for every finite `y ≥ 0`, `x` (measured
-//! worst: see the test). `atan2_upper(0, ±0) = 0` (libm: π for `−0`: the
+//! f64: within 2 ulp of libm's `atan2` (itself within 1 ulp) for every
+//! finite `y ≥ 0`, `x` (measured worst: 1.0 ulp); f32: within 2 ulp of the
+//! true angle (measured worst: 1.41 ulp). `atan2_upper(0, ±0) = 0` (libm: π for `−0`: the
 //! sign of a zero is not read); NaN in, NaN out; both
 //! infinite: NaN (libm: π/4 or 3π/4). `y < 0` is outside the contract.
 
@@ -91,8 +92,18 @@ pub fn atan2_upper<T: Real>(y: T, x: T) -> T {
     let swap = y > ax;
     let (a, b) = if swap { (ax, y) } else { (y, ax) };
     // Near overflow, both scaled by a power of two (exact; the ratio kept).
-    let huge = b > T::from_f64(if single { 1e30 } else { 1e300 });
-    let scale = T::from_f64(if huge { 1.0 / 256.0 } else { 1.0 });
+    // (Each constant converted where it is written: no conversion from f64
+    // at run time, which is soft-float on a Cortex-M4F.)
+    let limit = if single {
+        T::from_f64(1e30)
+    } else {
+        T::from_f64(1e300)
+    };
+    let scale = if b > limit {
+        T::from_f64(1.0 / 256.0)
+    } else {
+        T::ONE
+    };
     let (a, b) = (a * scale, b * scale);
     // t = a/b against 7/16 and 11/16, multiplied out (no division yet).
     let mid = a > T::from_f64(7.0 / 16.0) * b;
