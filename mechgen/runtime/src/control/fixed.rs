@@ -5,7 +5,8 @@
 //! bounds checks, the reciprocal of each pivot computed once. The same steps
 //! as the slice versions (which stay the core for sizes known at run time,
 //! the interpreter): `F = J̄⁻¹` (square) or `F = L⁻¹` of `A Aᵀ = L Lᵀ` (from `L D Lᵀ`), the
-//! bound `σ_min² ≥ 1/‖F‖_F²`, σ_min by warm-started power iteration on `FᵀF`
+//! bound `σ_min² ≥ 1/‖F‖_F²` (warm: first `σ_min² ≥ 1/U`, `U ≥ ‖F‖_F²` from
+//! the factor, the same decision where it holds), σ_min by warm-started power iteration on `FᵀF`
 //! ([`super::sigma`]) where the damping needs it, `None` (take the full
 //! decomposition) where it is not certified.
 //!
@@ -257,9 +258,11 @@ fn larger<T: Real>(a: T, b: T) -> T {
 /// `ubar`: the null-space term ū (`None`: none); `warm`: the previous step's
 /// vector (`None`: cold start). The inputs are finite (checked by the caller).
 ///
-/// `F = W^{1/2} E` with `E = J̄⁻¹`, `W = I` (square, no C), or `E = L_u⁻¹`,
-/// `W = D⁻¹` (`A Aᵀ = L_u D L_uᵀ`): `FᵀF = (A Aᵀ)⁻¹` and `‖F‖_F²` are taken
-/// through `E` and `W`, so no square root of a pivot is needed.
+/// `F = J̄⁻¹` (square, no C), or `F = D^{-1/2} L_u⁻¹` of `A Aᵀ = L_u D L_uᵀ`,
+/// never formed: its products by substitution with the factor, `‖F‖_F²`
+/// through `L_u⁻¹` and `D` (no square root of a pivot), and where warm
+/// first the cheaper bound [`trace_bound`] `≥ ‖F‖_F²` (no `L_u⁻¹` where it
+/// already says "undamped").
 #[inline(always)]
 pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: usize>(
     j: &[[T; NA]; NT],
@@ -283,11 +286,10 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: u
         }
         let tiny2 = tiny(frobenius2);
         let f = inverse(j, tiny2)?;
-        let w = [T::ONE; NT];
-        let (lambda2, sigma_min, used) = damping(&f, &w, false, None, tiny2, p, warm)?;
+        let (lambda2, sigma_min, used) = damping(&Product::Inverse(&f), tiny2, p, warm)?;
         let u = if lambda2 == T::ZERO {
             // u = J̄⁻¹ rhs (the null-space term vanishes).
-            let v = mat_vec(&f, rhs, false);
+            let v = mat_vec(&f, rhs);
             core::array::from_fn(|k| v[k.min(NT - 1)])
         } else {
             rates::<T, NT, NA, RC>(j, None, &[[T::ZERO; NT]; RC], rhs, ubar, lambda2, None)?
@@ -302,8 +304,14 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: u
     // The pivots of A Aᵀ are on the scale of the squared pivots of A.
     let tiny2 = tiny(frobenius2);
     let d = ldl(&mut l, tiny2)?;
-    let e = unit_lower_inverse(&l);
-    let (lambda2, sigma_min, used) = damping(&e, &d, true, Some((&l, &d)), tiny2, p, warm)?;
+    let op = Product::Factor(&l, &d);
+    let (lambda2, sigma_min, used) = match warm {
+        // Warm, and a bound above ‖F‖_F² from the factor already says
+        // "undamped": the report's one product, and no `E = L⁻¹` (which
+        // only the exact ‖F‖_F² needs). The same decision as from ‖F‖_F².
+        Some(x) if undamped(T::ONE / trace_bound(&l, &d), tiny2, p) => report_warm(&op, x),
+        warm => damping(&op, tiny2, p, warm)?,
+    };
     // Undamped: (A Aᵀ)⁻¹ t from the factor itself (off the chain of E).
     let factor = (lambda2 == T::ZERO).then_some((&l, &d));
     let u = rates(j, projector.as_ref(), &map, rhs, ubar, lambda2, factor)?;
@@ -325,57 +333,30 @@ fn step_status<T: Real>(sigma_min: T, lambda2: T, rank: usize, task_rank: usize)
     }
 }
 
-/// The damping from σ_min (`F` lower triangular where `lower`):
-/// `σ_min² ≥ 1/‖F‖_F²` certifies "undamped" above ε²; else σ_min by power
-/// iteration on `FᵀF`, warm from the previous step's vector or cold (its
-/// products by substitution with `factor`, the `L D Lᵀ` of `A Aᵀ`, where
-/// given: they need not wait for `E = L⁻¹`).
+/// The damping from σ_min: `σ_min² ≥ 1/‖F‖_F²` certifies "undamped" above
+/// ε²; else σ_min by power iteration on `FᵀF`, warm from the previous step's
+/// vector or cold (by `op`'s products).
 /// `(λ², σ_min, products used)`, `None` where the damping is needed but the
 /// estimate is not certified.
 #[inline(always)]
 fn damping<T: Real, const N: usize>(
-    f: &[[T; N]; N],
-    w: &[T; N],
-    lower: bool,
-    factor: Option<(&[[T; N]; N], &[T; N])>,
+    op: &Product<'_, T, N>,
     tiny2: T,
     p: &DlsParams<T>,
     warm: Option<&mut [T; N]>,
 ) -> Option<(T, T, usize)> {
-    let op = Product {
-        f,
-        w,
-        lower,
-        factor,
-    };
-    // ‖F‖_F² = Σ_i w_i ‖row i of E‖² (the zeros of a lower-triangular E
-    // skipped).
-    let mut trace = T::ZERO;
-    for (i, (row, &wi)) in f.iter().zip(w).enumerate() {
-        let mut acc = T::ZERO;
-        for &e in row.iter().take(if lower { i + 1 } else { N }) {
-            acc += e * e;
-        }
-        trace += wi * acc;
-    }
-    let lower2 = T::ONE / trace;
-    let floor2 = T::TWO * T::TWO * tiny2; // (2·tol·max(‖A‖_F, 1))²
-    let undamped = lower2.is_finite() && lower2 >= p.epsilon * p.epsilon && lower2 > floor2;
+    let trace = op.frobenius2();
+    let undamped = undamped(T::ONE / trace, tiny2, p);
     let mut cold = [T::ONE; N];
     let (mu, certified, used) = match warm {
-        // Undamped and warm: one product, for the σ_min reported and the
-        // next step's vector (its reliability is not needed).
-        Some(x) if undamped => {
-            let (mu, z, _) = op.apply(x);
-            advance(x, &z);
-            (mu, true, 1)
-        }
-        Some(x) => largest_eigenvalue(&op, trace, x, WARM_ITERATIONS),
-        None if undamped => largest_eigenvalue(&op, trace, &mut cold, COLD_REPORT_ITERATIONS),
-        None => largest_eigenvalue(&op, trace, &mut cold, COLD_ITERATIONS),
+        Some(x) if undamped => return Some(report_warm(op, x)),
+        Some(x) => largest_eigenvalue(op, trace, x, WARM_ITERATIONS),
+        None if undamped => largest_eigenvalue(op, trace, &mut cold, COLD_REPORT_ITERATIONS),
+        None => largest_eigenvalue(op, trace, &mut cold, COLD_ITERATIONS),
     };
     let sigma2 = T::ONE / mu;
     let sigma_min = sigma2.sqrt();
+    let floor2 = T::TWO * T::TWO * tiny2; // (2·tol·max(‖A‖_F, 1))²
     let lambda2 = if undamped {
         T::ZERO
     } else if certified && sigma2 > floor2 {
@@ -384,6 +365,44 @@ fn damping<T: Real, const N: usize>(
         return None;
     };
     Some((lambda2, sigma_min, used))
+}
+
+/// `σ_min² ≥ lower2` certifies "undamped": `lower2` is finite, at least ε²
+/// and above the rank floor `(2·tol·max(‖A‖_F, 1))²`.
+#[inline(always)]
+fn undamped<T: Real>(lower2: T, tiny2: T, p: &DlsParams<T>) -> bool {
+    let floor2 = T::TWO * T::TWO * tiny2;
+    lower2.is_finite() && lower2 >= p.epsilon * p.epsilon && lower2 > floor2
+}
+
+/// Undamped and warm: one product, for the σ_min reported and the next
+/// step's vector (its reliability is not needed): `(0, σ_min, 1)`.
+#[inline(always)]
+fn report_warm<T: Real, const N: usize>(op: &Product<'_, T, N>, x: &mut [T; N]) -> (T, T, usize) {
+    let (mu, z, _) = op.apply(x);
+    advance(x, &z);
+    (T::ZERO, (T::ONE / mu).sqrt(), 1)
+}
+
+/// A bound `U ≥ ‖F‖_F² = trace (L D Lᵀ)⁻¹ = Σ_i ‖row i of L⁻¹‖² / D_ii` from
+/// the factor alone (no `L⁻¹`): the rows of `|L⁻¹|` are bounded entrywise
+/// by those of `M⁻¹`, `M` the comparison matrix of the unit lower-triangular
+/// `L` (1 on the diagonal, `−|L_ik|` below), whose row sums `y = M⁻¹ 𝟙`
+/// (`y_i = 1 + Σ_{k<i} |L_ik| y_k`) bound each row's 1-norm, hence its
+/// 2-norm: `U = Σ_i y_i² / D_ii`. `inv`: `1/D_ii`.
+#[inline(always)]
+fn trace_bound<T: Real, const N: usize>(l: &[[T; N]; N], inv: &[T; N]) -> T {
+    let mut y = [T::ONE; N];
+    let mut bound = T::ZERO;
+    for i in 0..N {
+        let mut acc = T::ONE;
+        for k in 0..i {
+            acc += l[i][k].abs() * y[k];
+        }
+        y[i] = acc;
+        bound += acc * acc * inv[i];
+    }
+    bound
 }
 
 /// The rates `u = P (J̄ᵀ y) + P ū` with ū projected on `null C`,
@@ -457,26 +476,22 @@ fn dot<T: Real, const N: usize>(a: &[T; N], b: &[T; N]) -> T {
     acc
 }
 
-/// `M v`; `lower`: `M` is lower triangular (its zeros are not multiplied).
+/// `M v`.
 #[inline(always)]
-fn mat_vec<T: Real, const N: usize>(m: &[[T; N]; N], v: &[T; N], lower: bool) -> [T; N] {
+fn mat_vec<T: Real, const N: usize>(m: &[[T; N]; N], v: &[T; N]) -> [T; N] {
     let mut out = [T::ZERO; N];
-    for (i, (o, row)) in out.iter_mut().zip(m).enumerate() {
-        let mut acc = T::ZERO;
-        for (&e, &x) in row.iter().zip(v).take(if lower { i + 1 } else { N }) {
-            acc += e * x;
-        }
-        *o = acc;
+    for (o, row) in out.iter_mut().zip(m) {
+        *o = dot(row, v);
     }
     out
 }
 
-/// `Mᵀ v`; `lower` as in [`mat_vec`].
+/// `Mᵀ v`.
 #[inline(always)]
-fn mat_t_vec<T: Real, const N: usize>(m: &[[T; N]; N], v: &[T; N], lower: bool) -> [T; N] {
+fn mat_t_vec<T: Real, const N: usize>(m: &[[T; N]; N], v: &[T; N]) -> [T; N] {
     let mut out = [T::ZERO; N];
-    for (i, (row, &vi)) in m.iter().zip(v).enumerate() {
-        for (o, &e) in out.iter_mut().zip(row).take(if lower { i + 1 } else { N }) {
+    for (row, &vi) in m.iter().zip(v) {
+        for (o, &e) in out.iter_mut().zip(row) {
             *o += e * vi;
         }
     }
@@ -687,17 +702,41 @@ fn largest_eigenvalue<T: Real, const N: usize>(
     (mu, certified, used)
 }
 
-/// The products with `FᵀF = (A Aᵀ)⁻¹` of the power iteration: through
-/// `F = W^{1/2} E` (`W = diag(w)`; `lower`: `E` is lower triangular), or by
-/// substitution with `factor`, the `L D Lᵀ` of `A Aᵀ`, where given.
-struct Product<'a, T, const N: usize> {
-    f: &'a [[T; N]; N],
-    w: &'a [T; N],
-    lower: bool,
-    factor: Option<(&'a [[T; N]; N], &'a [T; N])>,
+/// `FᵀF = (A Aᵀ)⁻¹` of the power iteration, and `‖F‖_F²`.
+enum Product<'a, T, const N: usize> {
+    /// `F = J̄⁻¹` itself (square, no consistency rows).
+    Inverse(&'a [[T; N]; N]),
+    /// The `L D Lᵀ` of `A Aᵀ` ([`ldl`]'s `L` and `1/D_ii`): `F = D^{-1/2} L⁻¹`,
+    /// its products by substitution (no `L⁻¹`).
+    Factor(&'a [[T; N]; N], &'a [T; N]),
 }
 
 impl<T: Real, const N: usize> Product<'_, T, N> {
+    /// `‖F‖_F² = Σ σ_i⁻²`; for the factor `Σ_i ‖row i of E‖² / D_ii` with
+    /// `E = L⁻¹` (its zeros above the diagonal skipped).
+    #[inline(always)]
+    fn frobenius2(&self) -> T {
+        let mut trace = T::ZERO;
+        match self {
+            Product::Inverse(f) => {
+                for row in f.iter() {
+                    trace += dot(row, row);
+                }
+            }
+            Product::Factor(l, inv) => {
+                let e = unit_lower_inverse(l);
+                for (i, (row, &wi)) in e.iter().zip(inv.iter()).enumerate() {
+                    let mut acc = T::ZERO;
+                    for &x in row.iter().take(i + 1) {
+                        acc += x * x;
+                    }
+                    trace += wi * acc;
+                }
+            }
+        }
+        trace
+    }
+
     /// One product at `x` (restarted from the all-ones vector where `x` is
     /// zero or not finite): `(μ = xᵀ FᵀF x / ‖x‖², FᵀF x, ‖x‖²)`.
     #[inline(always)]
@@ -711,15 +750,17 @@ impl<T: Real, const N: usize> Product<'_, T, N> {
                 xx += T::ONE;
             }
         }
-        if let Some((l, d)) = self.factor {
-            let z = ldl_solve(l, d, x);
-            return (dot(x, &z) / xx, z, xx);
+        match self {
+            Product::Factor(l, inv) => {
+                let z = ldl_solve(l, inv, x);
+                (dot(x, &z) / xx, z, xx)
+            }
+            // ‖F x‖², FᵀF x = Fᵀ (F x).
+            Product::Inverse(f) => {
+                let e = mat_vec(f, x);
+                (dot(&e, &e) / xx, mat_t_vec(f, &e), xx)
+            }
         }
-        // ‖F x‖² = Σ w_i (E x)_i², FᵀF x = Eᵀ (W E x).
-        let e = mat_vec(self.f, x, self.lower);
-        let y = weighted(self.w, e);
-        let mu = dot(&e, &y) / xx;
-        (mu, mat_t_vec(self.f, &y, self.lower), xx)
     }
 }
 
@@ -742,4 +783,55 @@ fn advance<T: Real, const N: usize>(x: &mut [T; N], z: &[T; N]) -> bool {
         *e = zk * scale;
     }
     true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `J Jᵀ` of a pseudo-random 6×7 `J` (entries in [−1, 1], row `k` scaled
+    /// by `scale^k`: conditioning from 1 to `scale^-5`).
+    fn gram(seed: u64, scale: f64) -> [[f64; 6]; 6] {
+        let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+        let mut j = [[0.0; 7]; 6];
+        for (k, row) in j.iter_mut().enumerate() {
+            for e in row.iter_mut() {
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                *e =
+                    ((state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0) * scale.powi(k as i32);
+            }
+        }
+        row_gram(&j, 0.0)
+    }
+
+    #[test]
+    fn the_trace_bound_is_above_the_trace_and_exact_for_a_diagonal() {
+        let mut worst = f64::INFINITY;
+        for seed in 0..2000 {
+            for scale in [1.0, 0.3, 0.05] {
+                let mut l = gram(seed, scale);
+                let inv = ldl(&mut l, 0.0).expect("positive definite");
+                let exact = Product::Factor(&l, &inv).frobenius2();
+                let bound = trace_bound(&l, &inv);
+                assert!(
+                    bound >= exact * (1.0 - 1e-14),
+                    "seed {seed}: {bound} < {exact}"
+                );
+                worst = worst.min(exact / bound);
+            }
+        }
+        // Not vacuous: the bound is within a small factor of the trace.
+        assert!(worst > 1e-3, "the bound is {} times the trace", 1.0 / worst);
+        let mut d = [[0.0; 6]; 6];
+        for (i, row) in d.iter_mut().enumerate() {
+            row[i] = 0.5 + i as f64;
+        }
+        let inv = ldl(&mut d, 0.0).expect("positive definite");
+        assert_eq!(
+            trace_bound(&d, &inv),
+            Product::Factor(&d, &inv).frobenius2()
+        );
+    }
 }
