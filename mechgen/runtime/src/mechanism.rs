@@ -76,18 +76,27 @@ impl<T: Real> Posture<T, 6> for Pose3<T> {
                 k * v[2],
             ];
         }
-        // sin θ, and 1/(2 sin θ) computed beside the angle, not after it
-        // (the step's latency: the two divisions overlap).
+        // θ/(2 sin θ) from z = tan²(θ/2) = sin²θ/(1 + cos θ)² for c ≥ 0, and
+        // z = tan²((π − θ)/2) = sin²θ/(1 − cos θ)² for c < 0, both in [0, 1]
+        // (clamped: a matrix that is not a rotation gives a finite number):
+        // with a = atan(√z)/√z, k = a/(1 + c), or π/(2 sin θ) − a/(1 − c).
+        // No atan2, one division on the chain, and the square root only for
+        // the second, beside it.
         let s = s2.sqrt();
-        let half_inverse = T::from_f64(0.5) / s;
-        let theta = crate::atan::atan2_upper(s, c);
+        let r = T::ONE / (T::ONE + c.abs());
+        let z = s2 * r * r;
+        let ar = crate::atan::atan_ratio(if z > T::ONE { T::ONE } else { z }) * r;
         // θ / (2 sin θ) → 1/2 as θ → 0; near π the axis comes from M + I.
         let k = if s > T::from_f64(1e-6) {
-            theta * half_inverse
+            if c >= T::ZERO {
+                ar
+            } else {
+                T::PI / (s + s) - ar
+            }
         } else if c > T::ZERO {
             T::from_f64(0.5)
         } else {
-            return near_pi(&m, theta, self, d);
+            return near_pi(&m, s, c, self, d);
         };
         [
             d.position[0] - self.position[0],
@@ -127,7 +136,8 @@ fn half_asin_ratio<T: Real>(u: T) -> T {
 /// The rotation vector of M (θ ≈ π): the axis is the largest column of M + I.
 #[cold]
 #[inline(never)]
-fn near_pi<T: Real>(m: &Matrix<T, 3, 3>, theta: T, p: &Pose3<T>, d: &Pose3<T>) -> [T; 6] {
+fn near_pi<T: Real>(m: &Matrix<T, 3, 3>, s: T, c: T, p: &Pose3<T>, d: &Pose3<T>) -> [T; 6] {
+    let theta = s.atan2(c);
     let mut best = 0;
     for i in 1..3 {
         if m[i][i] > m[best][best] {

@@ -1,9 +1,9 @@
 //! The spatial pose error's orientation part (`Posture::error_to` of
 //! `Pose3`): the rotation vector θ·n of R_d Rᵀ, against R_d = Rot(n, θ)·R
 //! built in closed form (Rodrigues), over θ from 1e-9 to 3.1 (the small-angle
-//! series below sin θ = 0.1 and the branch-free `atan2` path above), and
+//! series below sin θ = 0.1 and the `tan²(θ/2)` polynomial above), and
 //! against the libm `atan2` formula both replaced, over the whole range
-//! (1e-12).
+//! (1e-12), and beyond the series to π − 2e-6 within 8 ε.
 
 #![allow(clippy::needless_range_loop)]
 
@@ -118,20 +118,28 @@ fn identity_gives_zero_and_random_rotations_stay_finite() {
 }
 
 #[test]
-fn near_half_turn_the_branch_free_angle_agrees_with_libm() {
-    // θ from 3.1 to π − 2e-6 (above the θ ≈ π path's sin θ ≤ 1e-6): the
-    // angle from atan2 with sin θ ≪ |cos θ|, cos θ < 0. Both formulas take
-    // the same vee(M − Mᵀ); only θ/(2 sin θ) can differ.
+fn beyond_the_series_the_angle_agrees_with_libm_atan2() {
+    // θ from asin 0.1 to π − 2e-6 (above the θ ≈ π path's sin θ ≤ 1e-6),
+    // half of them above 3.1 (sin θ ≪ |cos θ|, cos θ < 0): θ/(2 sin θ) from
+    // tan² of θ/2 or (π − θ)/2 against atan2(sin θ, cos θ)/(2 sin θ). Both
+    // take the same vee(M − Mᵀ); only that factor can differ.
     let mut rng = Rng::new(31);
-    for _ in 0..20_000 {
-        let theta = rng.range(3.1, std::f64::consts::PI - 2e-6);
+    let mut worst = (0.0f64, 0.0f64);
+    for i in 0..40_000 {
+        let low = if i % 2 == 0 { 0.1002 } else { 3.1 };
+        let theta = rng.range(low, std::f64::consts::PI - 2e-6);
         let r = rot(unit(&mut rng), rng.range(0.0, 4.0));
         let rd = mul(&rot(unit(&mut rng), theta), &r);
         let e = pose(r).error_to(&pose(rd));
         let reference = by_atan2(&r, &rd);
+        let norm = reference.iter().map(|x| x * x).sum::<f64>().sqrt();
         for k in 0..3 {
-            let d = (e[3 + k] - reference[k]).abs();
-            assert!(d <= 1e-12 * theta, "θ = {theta}: {e:?} vs {reference:?}");
+            let d = (e[3 + k] - reference[k]).abs() / norm / f64::EPSILON;
+            if d > worst.0 {
+                worst = (d, theta);
+            }
         }
     }
+    println!("worst {:.2} ε (of |θ n|) at θ = {}", worst.0, worst.1);
+    assert!(worst.0 <= 8.0, "{worst:?}");
 }
