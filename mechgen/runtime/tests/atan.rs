@@ -6,6 +6,8 @@
 //! reference; the fit's bound is 1.40 ε), at both ends, on a dense grid and
 //! at random points; NaN in, NaN out.
 
+#![allow(clippy::needless_range_loop)] // (in the shared helpers)
+
 mod common;
 
 use common::Rng;
