@@ -536,10 +536,20 @@ fn row_gram<T: Real, const NT: usize, const NA: usize>(
 /// In-place `A = L D Lᵀ` (`L` unit lower triangular, in the strict lower
 /// triangle of `a`; the rest is left as it is and never read), returning the
 /// reciprocals `1/D_ii`; `None` when a pivot `D_ii` (the square of the
-/// Cholesky factor's `L_ii`) is not above `tiny` (or NaN). One division per
-/// pivot and no square root on the chain of dependent pivots.
+/// Cholesky factor's `L_ii`) is not above `tiny` (or NaN). No square root.
+/// 3×3 by [`ldl3`], else by rows ([`ldl_by_rows`]).
 #[inline(always)]
 fn ldl<T: Real, const N: usize>(a: &mut [[T; N]; N], tiny: T) -> Option<[T; N]> {
+    if let Ok(a3) = <&mut [T; 9]>::try_from(a.as_flattened_mut()) {
+        let inv = ldl3(a3, tiny)?;
+        return Some(core::array::from_fn(|i| inv[i.min(2)]));
+    }
+    ldl_by_rows(a, tiny)
+}
+
+/// [`ldl`] row by row: one division per pivot, on the chain of pivots.
+#[inline(always)]
+fn ldl_by_rows<T: Real, const N: usize>(a: &mut [[T; N]; N], tiny: T) -> Option<[T; N]> {
     let mut inv = [T::ZERO; N];
     for i in 0..N {
         // w_k = (L D)_ik, then L_ik = w_k / D_kk and D_ii = A_ii − Σ L_ik w_k.
@@ -563,6 +573,30 @@ fn ldl<T: Real, const N: usize>(a: &mut [[T; N]; N], tiny: T) -> Option<[T; N]> 
         inv[i] = T::ONE / d;
     }
     Some(inv)
+}
+
+/// [`ldl`] of a 3×3 `a` (row-major; the plane's task Grams) from its
+/// leading minors `m₁, m₂, m₃`: `D = (m₁, m₂/m₁, m₃/m₂)`,
+/// `L₂₁ = (a₀₀a₂₁ − a₁₀a₂₀)/m₂`, so that the three reciprocals are
+/// independent of each other instead of one chain of three (the same
+/// factor to rounding). `None` as there.
+#[inline(always)]
+fn ldl3<T: Real>(a: &mut [T; 9], tiny: T) -> Option<[T; 3]> {
+    let (a00, a10, a11, a20, a21, a22) = (a[0], a[3], a[4], a[6], a[7], a[8]);
+    let m1 = a00;
+    let m2 = a00 * a11 - a10 * a10;
+    let m3 = a00 * (a11 * a22 - a21 * a21) - a10 * (a10 * a22 - a21 * a20)
+        + a20 * (a10 * a21 - a11 * a20);
+    let (r1, r2, r3) = (T::ONE / m1, T::ONE / m2, T::ONE / m3);
+    for d in [m1, m2 * r1, m3 * r2] {
+        if d.partial_cmp(&tiny) != Some(Greater) {
+            return None;
+        }
+    }
+    a[3] = a10 * r1;
+    a[6] = a20 * r1;
+    a[7] = (a00 * a21 - a10 * a20) * r2;
+    Some([r1, m1 * r2, m2 * r3])
 }
 
 /// `E = L_u⁻¹` of [`ldl`]'s unit lower-triangular factor (the Cholesky
@@ -804,6 +838,40 @@ mod tests {
             }
         }
         row_gram(&j, 0.0)
+    }
+
+    #[test]
+    fn the_three_by_three_factor_from_minors_is_the_factor_by_rows() {
+        for seed in 0..3000 {
+            for scale in [1.0, 0.3, 0.05] {
+                let g6 = gram(seed, scale);
+                // The leading 3×3 of a 6×6 Gram is the Gram of three rows.
+                let g: [[f64; 3]; 3] = core::array::from_fn(|i| core::array::from_fn(|k| g6[i][k]));
+                let (mut by_minors, mut by_rows) = (g, g);
+                let inv = ldl(&mut by_minors, 0.0).expect("positive definite");
+                let want = ldl_by_rows(&mut by_rows, 0.0).expect("positive definite");
+                for i in 0..3 {
+                    assert!(
+                        (inv[i] - want[i]).abs() <= 1e-11 * want[i],
+                        "seed {seed}: {inv:?} {want:?}"
+                    );
+                    for k in 0..i {
+                        let (x, y) = (by_minors[i][k], by_rows[i][k]);
+                        assert!(
+                            (x - y).abs() <= 1e-11 * (1.0 + y.abs()),
+                            "seed {seed}: {x} {y}"
+                        );
+                    }
+                }
+            }
+        }
+        // Singular (the third row the sum of the others) or indefinite: None.
+        let s = [[2.0, 1.0, 3.0], [1.0, 2.0, 3.0], [3.0, 3.0, 6.0]];
+        assert!(ldl(&mut s.clone(), 1e-12).is_none());
+        assert!(ldl_by_rows(&mut s.clone(), 1e-12).is_none());
+        let indefinite = [[1.0, 2.0, 0.0], [2.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        assert!(ldl(&mut indefinite.clone(), 0.0).is_none());
+        assert!(ldl(&mut [[f64::NAN; 3]; 3], 0.0).is_none());
     }
 
     #[test]
