@@ -6,7 +6,7 @@
 //!
 //! * [`Real`]: the scalar trait (`f32`, `f64`), transcendentals through `libm`;
 //! * [`trig`]: batched, vectorisable `sin_cos` over `[T; K]` (f32 in f32 arithmetic);
-//! * [`atan`]: a branch-free `atan2` on the upper half plane (the rotation error's angle);
+//! * [`atan`]: `atan(√z)/√z` on `[0, 1]` by one polynomial (the rotation error's angle);
 //! * [`matrix`]: `Matrix<T, R, C> = [[T; C]; R]` (row-major) and small helpers;
 //! * [`lu_solve`]: `J_cp⁻¹ J_ca` for `n_p = r` (eq. 7–8);
 //! * [`lstsq_with_null`]: `J_cp⁺ J_ca` and `C = Q₂ᵀ J_ca` for `n_p < r`;

@@ -312,7 +312,7 @@ pub(crate) fn direct_step<T: Real, const NT: usize, const NA: usize, const RC: u
         Some(x) if undamped(T::ONE / trace_bound(&l, &d), tiny2, p) => report_warm(&op, x),
         warm => damping(&op, tiny2, p, warm)?,
     };
-    // Undamped: (A Aᵀ)⁻¹ t from the factor itself (off the chain of E).
+    // Undamped: (A Aᵀ)⁻¹ t from the factor itself.
     let factor = (lambda2 == T::ZERO).then_some((&l, &d));
     let u = rates(j, projector.as_ref(), &map, rhs, ubar, lambda2, factor)?;
     Some((u, step_status(sigma_min, lambda2, rank, NT), used))
@@ -356,10 +356,9 @@ fn damping<T: Real, const N: usize>(
     };
     let sigma2 = T::ONE / mu;
     let sigma_min = sigma2.sqrt();
-    let floor2 = T::TWO * T::TWO * tiny2; // (2·tol·max(‖A‖_F, 1))²
     let lambda2 = if undamped {
         T::ZERO
-    } else if certified && sigma2 > floor2 {
+    } else if certified && sigma2 > rank_floor2(tiny2) {
         damping_squared(sigma_min, p)
     } else {
         return None;
@@ -368,11 +367,17 @@ fn damping<T: Real, const N: usize>(
 }
 
 /// `σ_min² ≥ lower2` certifies "undamped": `lower2` is finite, at least ε²
-/// and above the rank floor `(2·tol·max(‖A‖_F, 1))²`.
+/// and above the [`rank_floor2`].
 #[inline(always)]
 fn undamped<T: Real>(lower2: T, tiny2: T, p: &DlsParams<T>) -> bool {
-    let floor2 = T::TWO * T::TWO * tiny2;
-    lower2.is_finite() && lower2 >= p.epsilon * p.epsilon && lower2 > floor2
+    lower2.is_finite() && lower2 >= p.epsilon * p.epsilon && lower2 > rank_floor2(tiny2)
+}
+
+/// The rank floor `(2·tol·max(‖A‖_F, 1))²` of σ_min² from the pivot
+/// threshold `tiny2 = (tol·max(‖A‖_F, 1))²`.
+#[inline(always)]
+fn rank_floor2<T: Real>(tiny2: T) -> T {
+    T::TWO * T::TWO * tiny2
 }
 
 /// Undamped and warm: one product, for the σ_min reported and the next
