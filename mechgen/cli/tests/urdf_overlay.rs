@@ -183,3 +183,84 @@ fn a_broken_import_is_reported_in_its_own_file() {
         "{err}"
     );
 }
+
+/// Every `check` warning about a joint points at a line of `text` that
+/// writes that joint (its declaration or its override); returns the count.
+fn warnings_point_at_their_joints(err: &str, file: &str, text: &str) -> usize {
+    let lines: Vec<&str> = text.lines().collect();
+    let mut checked = 0;
+    for w in err.split("warning: ").skip(1) {
+        let Some(joint) = w.split('`').nth(1) else {
+            continue;
+        };
+        let at = w
+            .split(&format!("{file}:"))
+            .nth(1)
+            .and_then(|s| s.split(':').next())
+            .and_then(|l| l.parse::<usize>().ok())
+            .unwrap_or_else(|| panic!("a position in {w}"));
+        let line = lines[at - 1].trim_start();
+        assert!(
+            line.starts_with(&format!("{joint}:")),
+            "the warning about `{joint}` points at line {at}, `{line}`: {err}"
+        );
+        checked += 1;
+    }
+    checked
+}
+
+#[test]
+fn a_lint_on_an_overridden_joint_points_at_its_override() {
+    // q1 and q2 are declared on lines 5 and 6 of arm.yaml; the overrides
+    // below stand on lines 7 to 8 of the overlay, one entry apart: a span of
+    // the imported file shown against the overlay would miss by one line
+    let overlay = "format: 1
+name: five_bar
+space: planar
+imports:
+  - file: arm.yaml
+overrides:
+  q1: { actuated: true }
+  q2: { actuated: false }
+joints:
+  p1: { type: revolute, actuated: true, home: 2.6 }
+  p2: { type: revolute, home: -0.3 }
+chains:
+  other:
+    - translate: [1, 0]
+    - joint: p1
+    - translate: [1, 0]
+    - joint: p2
+    - translate: [1, 0]
+closures:
+  - chains: [arm, other]
+    constrain: position
+end_effector: arm
+task: [x, y]
+";
+    let (ok, _, err) = check_files(
+        "override_lint",
+        &[("five_bar.yaml", overlay), ("arm.yaml", ARM)],
+    );
+    assert!(ok, "{err}");
+    assert!(err.contains("five_bar.yaml:8:3"), "q2's override: {err}");
+    assert_eq!(
+        warnings_point_at_their_joints(&err, "five_bar.yaml", overlay),
+        2
+    );
+    // an override that writes the home is blamed at that value
+    let with_home = overlay.replace(
+        "q2: { actuated: false }",
+        "q2: { actuated: false, home: 0.4 }",
+    );
+    let (ok, _, err) = check_files(
+        "override_lint_home",
+        &[("five_bar.yaml", &with_home), ("arm.yaml", ARM)],
+    );
+    assert!(ok, "{err}");
+    assert!(err.contains("five_bar.yaml:8:32"), "q2's home: {err}");
+    assert_eq!(
+        warnings_point_at_their_joints(&err, "five_bar.yaml", &with_home),
+        2
+    );
+}

@@ -97,6 +97,12 @@ struct FileView<'a, 'n> {
     angles: Vec<Value<'n>>,
     translations: Vec<Value<'n>>,
     scopes: Vec<Scope<'n>>,
+    /// The file's `overrides:` mapping (frontend/imports.rs): where an
+    /// imported joint's `home` is written in this file, if anywhere.
+    overrides: Option<&'n Node>,
+    /// The file's `imports:` list: where a joint or chain declared in an
+    /// imported file, and not overridden here, is blamed.
+    imports: Option<&'n Node>,
 }
 
 fn field<'n>(node: &'n Node, name: &str) -> Option<&'n Node> {
@@ -159,6 +165,8 @@ impl<'a, 'n> FileView<'a, 'n> {
             angles: Vec::new(),
             translations: Vec::new(),
             scopes: Vec::new(),
+            overrides: field(root, "overrides"),
+            imports: field(root, "imports"),
         };
         // a parameter refers only to those above it: one pass in order
         for i in 0..view.params.len() {
@@ -365,16 +373,33 @@ impl<'a, 'n> FileView<'a, 'n> {
         })
     }
 
-    /// The YAML node of joint `j`'s declaration.
-    fn joint_node(&self, j: usize) -> Option<&'n Node> {
-        let span = self.m.joints[j].span;
-        self.scopes.iter().find_map(|s| {
-            s.joints?
+    /// The key and the YAML node of joint `j`'s declaration in this file,
+    /// or of its entry under `overrides:`. A joint declared in an imported
+    /// file has a span in that file, so the key must also name the joint.
+    fn joint_node(&self, j: usize) -> Option<(Span, &'n Node)> {
+        let joint = &self.m.joints[j];
+        let declared = self.scopes.iter().find_map(|s| {
+            s.joints?.as_map()?.iter().find(|(k, _)| {
+                k.span == joint.span
+                    && names_joint(
+                        &substitute(k.text().unwrap_or(""), s.copy.as_ref()),
+                        &joint.name,
+                    )
+            })
+        });
+        let overridden = || {
+            self.overrides?
                 .as_map()?
                 .iter()
-                .find(|(k, _)| k.span == span)
-                .map(|(_, v)| v)
-        })
+                .find(|(k, _)| k.text().is_some_and(|k| names_joint(k, &joint.name)))
+        };
+        declared.or_else(overridden).map(|(k, v)| (k.span, v))
+    }
+
+    /// Where to blame something declared in another file and not written
+    /// here: the `imports:` list (the span `fallback` otherwise).
+    fn imported(&self, fallback: Span) -> Span {
+        self.imports.map_or(fallback, |n| n.span)
     }
 
     /// Joints in two chains, not in a common prefix of both.
@@ -401,7 +426,12 @@ impl<'a, 'n> FileView<'a, 'n> {
                     }
                     reported.push(j);
                     let name = &self.m.joints[j].name;
-                    let span = self.joint_element(b, name).unwrap_or(chains[b].span);
+                    let span =
+                        self.joint_element(b, name)
+                            .unwrap_or_else(|| match self.chain_node(b) {
+                                Some(_) => chains[b].span,
+                                None => self.imported(chains[b].span),
+                            });
                     out.push(self.warn(
                         span,
                         format!(
@@ -425,11 +455,7 @@ impl<'a, 'n> FileView<'a, 'n> {
         chain.as_seq()?.iter().find_map(|el| {
             let j = field(el, "joint")?;
             let written = substitute(j.text()?, copy);
-            let same = written == name
-                || name
-                    .strip_prefix(written.as_str())
-                    .is_some_and(|r| ["_x", "_y", "_z"].contains(&r));
-            same.then_some(j.span)
+            names_joint(&written, name).then_some(j.span)
         })
     }
 
@@ -446,14 +472,16 @@ impl<'a, 'n> FileView<'a, 'n> {
                 continue;
             }
             let decl = self.joint_node(i);
-            let home = decl.and_then(|d| field(d, "home"));
+            let home = decl.and_then(|(_, d)| field(d, "home"));
             let index = ["_x", "_y", "_z"]
                 .iter()
                 .position(|s| joint.name.ends_with(s))
                 .unwrap_or(0);
             let span = home
                 .and_then(|h| h.as_seq().map_or(Some(h), |v| v.get(index)))
-                .map_or(joint.span, |n| n.span);
+                .map(|n| n.span)
+                .or(decl.map(|(key, _)| key))
+                .unwrap_or_else(|| self.imported(joint.span));
             out.push(self.warn(
                 span,
                 format!(
@@ -470,6 +498,15 @@ impl<'a, 'n> FileView<'a, 'n> {
             ));
         }
     }
+}
+
+/// The joint written `written` is the joint `name`: the same, or one axis
+/// (`_x`, `_y`, `_z`) of a universal or spherical joint written once.
+fn names_joint(written: &str, name: &str) -> bool {
+    written == name
+        || name
+            .strip_prefix(written)
+            .is_some_and(|r| ["_x", "_y", "_z"].contains(&r))
 }
 
 /// The parameter names an expression uses.

@@ -319,7 +319,7 @@ fn apply_overrides(
             .iter()
             .filter_map(|(k, _)| k.text().map(str::to_string))
             .collect();
-        let Some((_, joint)) = joints.iter_mut().find(|(k, _)| k.text() == Some(name)) else {
+        let Some((key, joint)) = joints.iter_mut().find(|(k, _)| k.text() == Some(name)) else {
             let hint = suggest::did_you_mean(name, names.iter().map(String::as_str))
                 .unwrap_or_else(|| {
                     "overrides name joints of the file or of its imports".to_string()
@@ -337,6 +337,10 @@ fn apply_overrides(
                 "write `{ actuated: false, home: 0.3 }`".to_string(),
             ));
         };
+        // the joint is now located at its override, in this file: later
+        // messages about it (lints, the prepare stage) point there, not at a
+        // line of the imported file shown against this one
+        key.span = name_node.span;
         for (k, v) in new {
             let key = k.text().unwrap_or_default();
             if !["actuated", "home", "limits"].contains(&key) {
