@@ -12,7 +12,11 @@
 //!   both (the same variable in two unrelated places);
 //! - **assembly mode**: the polished home (paper Sec. 2, c(θ) = 0 solved for
 //!   θ_p) more than [`HOME_MOVE`] from the written home: the loop may have
-//!   closed in another assembly mode.
+//!   closed in another assembly mode;
+//! - **singular home**: the task rows of J̄ rank-deficient at the assembled
+//!   home, or more task components than the mechanism can move
+//!   ([`home_singularity`]), blamed at the `home` of the joint that best
+//!   restores the rank, else at `task:`.
 //!
 //! The positions come from the file's YAML tree, read again; values through
 //! the front end's own expression reader, in every `repeat` copy.
@@ -29,6 +33,7 @@ use crate::frontend::repeat::read_repeat;
 use crate::frontend::yaml::{parse_yaml, Node};
 use crate::model::{Element, JointKind, Mechanism};
 
+use super::singular_home::{home_singularity, HomeSingularity, TRIAL_STEP};
 use super::{assemble, closure_of_rows, Evaluator};
 
 /// Largest ratio of the longest to the shortest non-zero translation.
@@ -65,6 +70,9 @@ pub fn lints(
     file.shared_joints(&mut out);
     if let Some(q) = assembled {
         file.assembly_mode(q, &mut out);
+        if let Ok(ev) = Evaluator::new(m) {
+            file.singular_home(&ev, q, &mut out);
+        }
     }
     out.sort_by_key(|d| (d.span.line, d.span.col));
     out
@@ -103,6 +111,9 @@ struct FileView<'a, 'n> {
     /// The file's `imports:` list: where a joint or chain declared in an
     /// imported file, and not overridden here, is blamed.
     imports: Option<&'n Node>,
+    /// The file's `task:` list and `end_effector:` value.
+    task: Option<&'n Node>,
+    end_effector: Option<&'n Node>,
 }
 
 fn field<'n>(node: &'n Node, name: &str) -> Option<&'n Node> {
@@ -167,6 +178,8 @@ impl<'a, 'n> FileView<'a, 'n> {
             scopes: Vec::new(),
             overrides: field(root, "overrides"),
             imports: field(root, "imports"),
+            task: field(root, "task"),
+            end_effector: field(root, "end_effector"),
         };
         // a parameter refers only to those above it: one pass in order
         for i in 0..view.params.len() {
@@ -459,6 +472,92 @@ impl<'a, 'n> FileView<'a, 'n> {
         })
     }
 
+    /// Where the home of joint `j` is written: its `home` value (the
+    /// element of a universal or spherical joint's list), its declaration or
+    /// override, or the `imports:` that brought it.
+    fn home_span(&self, j: usize) -> Span {
+        let joint = &self.m.joints[j];
+        let decl = self.joint_node(j);
+        let home = decl.and_then(|(_, d)| field(d, "home"));
+        let index = ["_x", "_y", "_z"]
+            .iter()
+            .position(|s| joint.name.ends_with(s))
+            .unwrap_or(0);
+        home.and_then(|h| h.as_seq().map_or(Some(h), |v| v.get(index)))
+            .map(|n| n.span)
+            .or(decl.map(|(key, _)| key))
+            .unwrap_or_else(|| self.imported(joint.span))
+    }
+
+    /// A home where the task rows of J̄ lose rank, or a task the mechanism
+    /// cannot follow in every component.
+    fn singular_home(&self, ev: &Evaluator, q: &[f64], out: &mut Vec<Diagnostic>) {
+        let m = self.m;
+        let Some(found) = home_singularity(ev, m, q, self.scale()) else {
+            return;
+        };
+        let names = m.space.task_names();
+        let task: Vec<String> = m.task.iter().map(|&r| format!("`{}`", names[r])).collect();
+        // the `task:` list, else (all components, by default) the end
+        // effector, else the first joint's home
+        let at_task = match self.task.or(self.end_effector) {
+            Some(t) => t.span,
+            None if !m.joints.is_empty() => self.home_span(0),
+            None => self.imported(Span::start()),
+        };
+        let n_t = m.task.len();
+        let (span, message, hint) = match found {
+            // the default task (every component) of a smaller mechanism is no
+            // mistake of the file's: only a written `task:` is warned
+            HomeSingularity::TooManyComponents { .. } if self.task.is_none() => return,
+            HomeSingularity::TooManyComponents { dof } => (
+                at_task,
+                format!(
+                    "the task has {n_t} components ({}) but the mechanism moves in only {dof} independent ways at home: not every task component can be reached",
+                    task.join(", ")
+                ),
+                format!("keep at most {dof} components in `task:`, or give the mechanism more joints"),
+            ),
+            HomeSingularity::Singular {
+                rank,
+                sigma_min,
+                sigma_max,
+                frozen,
+                remedy,
+            } => {
+                let frozen: Vec<&str> = frozen.iter().map(|&k| task[k].as_str()).collect();
+                let still = match frozen.len() {
+                    0 => String::new(),
+                    1 => format!("; {} does not move at all", frozen[0]),
+                    _ => format!("; {} do not move at all", frozen.join(", ")),
+                };
+                let message = format!(
+                    "the home is singular for the task: the task rows of J_bar have rank {rank} of {n_t} (sigma_min {}, sigma_max {}){still}, so the control law cannot move the end effector in every task direction there",
+                    sig(sigma_min),
+                    sig(sigma_max)
+                );
+                match remedy {
+                    Some((joints, s)) => (
+                        self.home_span(joints[0]),
+                        message,
+                        format!(
+                            "move the home of {} (by {TRIAL_STEP} {} sigma_min {}), or start from a regular configuration",
+                            quoted(joints.iter().map(|&j| m.joints[j].name.as_str())),
+                            if joints.len() == 1 { "it gives" } else { "each, they give" },
+                            sig(s)
+                        ),
+                    ),
+                    None => (
+                        at_task,
+                        message,
+                        "choose a home away from the singularity, or fewer task components".into(),
+                    ),
+                }
+            }
+        };
+        out.push(self.warn(span, message, hint));
+    }
+
     /// Homes that assembly moved far: another assembly mode, perhaps.
     fn assembly_mode(&self, q: &[f64], out: &mut Vec<Diagnostic>) {
         for (i, joint) in self.m.joints.iter().enumerate() {
@@ -471,17 +570,7 @@ impl<'a, 'n> FileView<'a, 'n> {
             if distance.abs() <= tolerance || !distance.is_finite() {
                 continue;
             }
-            let decl = self.joint_node(i);
-            let home = decl.and_then(|(_, d)| field(d, "home"));
-            let index = ["_x", "_y", "_z"]
-                .iter()
-                .position(|s| joint.name.ends_with(s))
-                .unwrap_or(0);
-            let span = home
-                .and_then(|h| h.as_seq().map_or(Some(h), |v| v.get(index)))
-                .map(|n| n.span)
-                .or(decl.map(|(key, _)| key))
-                .unwrap_or_else(|| self.imported(joint.span));
+            let span = self.home_span(i);
             out.push(self.warn(
                 span,
                 format!(
@@ -497,6 +586,15 @@ impl<'a, 'n> FileView<'a, 'n> {
                 ),
             ));
         }
+    }
+}
+
+/// `a`, `a` and `b`, `a`, `b` and `c`: names in backquotes.
+fn quoted<'s>(names: impl Iterator<Item = &'s str>) -> String {
+    let names: Vec<String> = names.map(|n| format!("`{n}`")).collect();
+    match names.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} and {last}", rest.join(", ")),
+        _ => names.concat(),
     }
 }
 

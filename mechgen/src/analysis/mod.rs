@@ -15,6 +15,7 @@ pub(crate) mod paden_kahan;
 pub(crate) mod platform;
 pub(crate) mod reduced;
 pub(crate) mod revolute_legs;
+pub(crate) mod singular_home;
 pub(crate) mod singularity;
 
 pub use assembly::{assemble, close_all_joints, solve_passive, Assembly, AssemblyError, ASSEMBLED};
@@ -28,6 +29,7 @@ pub use legs::{recognise as platform_legs, Leg, Legs};
 pub use lints::{lints, warnings};
 pub use loops::loops_text;
 pub use reduced::{reduced_jacobian, Reduced, SingularJcp};
+pub use singular_home::{home_singularity, HomeSingularity, SINGULAR_HOME};
 pub use singularity::{margins, singular_values, task_rows, Margins};
 
 use crate::model::Mechanism;

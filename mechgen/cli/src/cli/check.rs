@@ -2,6 +2,7 @@
 //! singularity margins there, as text or JSON.
 
 use super::json::Json;
+use super::number::{list, short};
 use mechgen::model::{JointKind, Mechanism};
 use std::fmt::Write;
 
@@ -44,15 +45,14 @@ fn kind(k: JointKind) -> &'static str {
     }
 }
 
-fn list(v: &[f64]) -> String {
-    let items: Vec<String> = v.iter().map(|x| format!("{x:.6}")).collect();
-    format!("[{}]", items.join(", "))
+/// "1 more component", "2 more components".
+fn more_components(k: isize) -> String {
+    format!("{k} more component{}", if k == 1 { "" } else { "s" })
 }
 
 impl Report {
     pub fn text(&self) -> String {
         let m = &self.mechanism;
-        let mo = &self.mobility;
         let mut s = String::new();
         let verdict = if self.home_warning.is_some() {
             "ok, with a warning"
@@ -79,6 +79,21 @@ impl Report {
             })
             .collect();
         let _ = writeln!(s, "  joints    {}", joints.join(", "));
+        if m.closures.is_empty() {
+            self.open_chain_text(&mut s);
+        } else {
+            self.closed_text(&mut s);
+        }
+        let a = &self.assembly;
+        s.push_str(&mechgen::analysis::loops_text(m, &a.q));
+        s
+    }
+
+    /// The counts, class, mobility, home and margins of a mechanism with
+    /// closures.
+    fn closed_text(&self, s: &mut String) {
+        let m = &self.mechanism;
+        let mo = &self.mobility;
         let _ = writeln!(
             s,
             "  counts    n = {}, n_a = {}, n_p = {}, r = {}, n_e = {}, n_t = {}",
@@ -93,16 +108,26 @@ impl Report {
             )
         };
         let _ = writeln!(s, "  class     {}; {assumption}", mo.class());
+        let redundancy = if mo.redundancy >= 0 {
+            format!("redundancy left to the null space: {}", mo.redundancy)
+        } else {
+            format!(
+                "the task has {} than the mechanism can move",
+                more_components(-mo.redundancy)
+            )
+        };
         let _ = writeln!(
             s,
-            "  mobility  Gruebler-Kutzbach {} ({} moving links); n - rank J_c at home = {}; redundancy left to the null space: {}",
-            mo.gruebler, mo.links, self.instantaneous_mobility, mo.redundancy
+            "  mobility  Gruebler-Kutzbach {} ({} moving links); n - rank J_c at home = {}; {redundancy}",
+            mo.gruebler, mo.links, self.instantaneous_mobility
         );
         let a = &self.assembly;
         let _ = writeln!(
             s,
-            "  home      residual {:.3e} as written, {:.3e} assembled ({} iterations)",
-            a.residual_before, a.residual_after, a.iterations
+            "  home      residual {} as written, {} assembled ({} iterations)",
+            short(a.residual_before),
+            short(a.residual_after),
+            a.iterations
         );
         for (i, j) in m.joints.iter().enumerate() {
             if (a.q[i] - j.home).abs() > 1e-12 {
@@ -125,25 +150,68 @@ impl Report {
                 .collect();
             let _ = writeln!(
                 s,
-                "            note: the passive joints alone cannot close this home; active joints {} moved by at most {largest:.3e} (the smallest change that closes the loops)",
-                names.join(", ")
+                "            note: the passive joints alone cannot close this home; active joints {} moved by at most {} (the smallest change that closes the loops)",
+                names.join(", "),
+                short(largest)
             );
         }
         let mg = &self.home.margins;
         let jcp = match mg.jcp_sigma_min {
-            Some(v) => format!("{v:.6}"),
+            Some(v) => short(v),
             None => "none (no passive joints)".into(),
         };
         let _ = writeln!(
             s,
-            "  margins   rank J_c = {}, sigma_min(J_cp) = {jcp}, sigma(J_bar task) = {}, manipulability = {:.6}, condition = {:.4}",
+            "  margins   rank J_c = {}, sigma_min(J_cp) = {jcp}, {}",
             mg.constraint_rank,
-            list(&mg.jbar_singular_values),
-            mg.manipulability,
-            mg.condition
+            self.task_margins()
         );
-        s.push_str(&mechgen::analysis::loops_text(m, &a.q));
-        s
+    }
+
+    /// What holds for an open chain or a tree (no closures, so r = 0, every
+    /// joint active, n_e = n and J_bar = J_m): the counts, the task's
+    /// redundancy n - n_t, and the margins of the task Jacobian.
+    fn open_chain_text(&self, s: &mut String) {
+        let mo = &self.mobility;
+        let _ = writeln!(
+            s,
+            "  counts    n = {}, n_t = {}; an open chain (no closures): r = 0, every joint active, n_e = n = {}",
+            mo.n, mo.n_t, mo.n
+        );
+        let spare = mo.n as isize - mo.n_t as isize;
+        let class = match spare {
+            0 => "non-redundant (Definition 1): n = n_t".to_string(),
+            d if d > 0 => format!("redundant (Definition 1): n - n_t = {d} left to the null space"),
+            d => format!(
+                "the task has {} than joints (n_t > n): not every task velocity is reachable",
+                more_components(-d)
+            ),
+        };
+        let _ = writeln!(
+            s,
+            "  class     {class}; J_bar = J_m (eq. 8 without passive joints)"
+        );
+        let _ = writeln!(s, "  home      as written (no loops to close)");
+        let _ = writeln!(s, "  margins   {}", self.task_margins());
+    }
+
+    /// The singular values of the task rows of J_bar at home, the
+    /// manipulability and the condition number (marked singular below
+    /// [`SINGULAR_HOME`](mechgen::analysis::SINGULAR_HOME)).
+    fn task_margins(&self) -> String {
+        let mg = &self.home.margins;
+        let sv = &mg.jbar_singular_values;
+        let singular = match (sv.first(), sv.last()) {
+            (Some(&max), Some(&min)) => min <= mechgen::analysis::SINGULAR_HOME * max,
+            _ => false,
+        };
+        format!(
+            "sigma(J_bar task) = {}, manipulability = {}, condition = {}{}",
+            list(sv),
+            short(mg.manipulability),
+            short(mg.condition),
+            if singular { " (singular)" } else { "" }
+        )
     }
 
     /// The report as JSON, with the file's lint `warnings` (a JSON array).

@@ -53,6 +53,8 @@ impl fmt::Display for Json {
             Json::Bool(b) => write!(f, "{b}"),
             // Non-finite numbers have no JSON form.
             Json::Num(v) if !v.is_finite() => f.write_str("null"),
+            // −0 (an empty residual's norm, a rounded angle) is written 0.0
+            Json::Num(v) if *v == 0.0 => f.write_str("0.0"),
             Json::Num(v) => write!(f, "{v:?}"),
             Json::Str(s) => escape(s, f),
             Json::Arr(items) => {
@@ -91,10 +93,11 @@ mod tests {
             ("a", Json::str("x\"y")),
             ("n", Json::Num(f64::NAN)),
             ("l", Json::nums([1.0, 2.0])),
+            ("z", Json::Num(-0.0)),
         ]);
         assert_eq!(
             j.to_string(),
-            r#"{"b": 1.5, "a": "x\"y", "n": null, "l": [1.0, 2.0]}"#
+            r#"{"b": 1.5, "a": "x\"y", "n": null, "l": [1.0, 2.0], "z": 0.0}"#
         );
     }
 }

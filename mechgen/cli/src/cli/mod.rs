@@ -8,6 +8,7 @@ pub mod format_help;
 pub mod import;
 pub mod json;
 pub mod mobile;
+pub mod number;
 pub mod set_value;
 pub mod simulate;
 pub mod warnings;
