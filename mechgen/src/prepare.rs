@@ -4,7 +4,7 @@
 //! the singularity margins there. `generate`, `check`, `eval` and `simulate`
 //! all start here, so they agree on what is refused and why.
 
-use crate::analysis::{self, Assembly, Configuration, Evaluator};
+use crate::analysis::{self, Assembly, AssemblyError, Configuration, Evaluator};
 use crate::frontend::diagnostic::{Diagnostic, Span};
 use crate::model::mobility::Mobility;
 use crate::model::Mechanism;
@@ -55,30 +55,9 @@ pub fn prepare(m: &Mechanism) -> Result<Prepared, Diagnostic> {
     }
     let evaluator =
         Evaluator::new(m).map_err(|e| Diagnostic::new(&m.source, Span::start(), e.0))?;
-    let assembly = analysis::assemble(&evaluator, &m.home(), &analysis::closure_of_rows(m))
-        .map_err(|e| {
-            let closure = &m.closures[e.closure.min(m.closures.len().saturating_sub(1))];
-            let chains: Vec<&str> = closure
-                .chains
-                .iter()
-                .map(|&c| m.chains[c].name.as_str())
-                .collect();
-            Diagnostic::new(
-                &m.source,
-                closure.span,
-                format!(
-                    "the mechanism cannot be assembled near its home: closure of [{}] misses in `{}` by {:.3e} (residual {:.3e} at home, {:.3e} after polishing)",
-                    chains.join(", "),
-                    e.worst_row,
-                    e.worst_value,
-                    e.residual_before,
-                    e.residual_after
-                ),
-            )
-            .with_hint(
-                "correct the `home` values (they choose the assembly mode), or check the lengths of the chains",
-            )
-        })?;
+    let rows = analysis::closure_of_rows(m);
+    let assembly = analysis::assemble(&evaluator, &m.home(), &rows)
+        .map_err(|e| refusal(m, &evaluator, &rows, &e))?;
     let home = analysis::configuration(&evaluator, m, &assembly.q);
     let instantaneous_mobility = m.joints.len() as isize - home.margins.constraint_rank as isize;
     let home_warning = analysis::continuation::home_moved(&evaluator, m, &m.home(), &assembly.q);
@@ -91,4 +70,47 @@ pub fn prepare(m: &Mechanism) -> Result<Prepared, Diagnostic> {
         home,
         instantaneous_mobility,
     })
+}
+
+/// Why the home cannot be assembled, positioned at the closure that misses
+/// most: over-actuated for exact assembly when some active joints, made
+/// passive, would let the passive solve close it
+/// ([`joints_to_free`](analysis::joints_to_free)), else the home or the
+/// lengths are off.
+fn refusal(m: &Mechanism, ev: &Evaluator, rows: &[usize], e: &AssemblyError) -> Diagnostic {
+    let closure = &m.closures[e.closure.min(m.closures.len().saturating_sub(1))];
+    let chains: Vec<&str> = closure
+        .chains
+        .iter()
+        .map(|&c| m.chains[c].name.as_str())
+        .collect();
+    let misses = format!(
+        "closure of [{}] misses in `{}` by {:.3e} (residual {:.3e} at home, {:.3e} after polishing)",
+        chains.join(", "),
+        e.worst_row,
+        e.worst_value,
+        e.residual_before,
+        e.residual_after
+    );
+    let diagnostic = |message: String, hint: String| {
+        Diagnostic::new(&m.source, closure.span, message).with_hint(hint)
+    };
+    match analysis::joints_to_free(m, ev, &m.home(), rows) {
+        Some(free) => {
+            let names: Vec<String> = free.iter().map(|&j| format!("`{}`", m.joints[j].name)).collect();
+            diagnostic(
+                format!(
+                    "the mechanism is over-actuated for exact assembly: the passive joints cannot move the rows that miss, so only active joints could close them; {misses}"
+                ),
+                format!(
+                    "make {} passive (`actuated: false`): then the passive solve closes the loops at this home (checked); or write active `home` values that close them exactly",
+                    names.join(", ")
+                ),
+            )
+        }
+        None => diagnostic(
+            format!("the mechanism cannot be assembled near its home: {misses}"),
+            "correct the `home` values (they choose the assembly mode), or check the lengths of the chains".into(),
+        ),
+    }
 }

@@ -151,7 +151,7 @@ pub fn solve_passive(ev: &Evaluator, q: &[f64]) -> Result<(Vec<f64>, f64, usize)
 }
 
 /// Bounded Levenberg–Marquardt over the joints `vars`; returns the iterations.
-fn levenberg_marquardt(ev: &Evaluator, q: &mut [f64], vars: &[usize]) -> usize {
+pub(crate) fn levenberg_marquardt(ev: &Evaluator, q: &mut [f64], vars: &[usize]) -> usize {
     let mut mu = 1e-3;
     let mut c = ev.residual(q);
     let mut cost = c.norm_squared();
