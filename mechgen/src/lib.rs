@@ -46,4 +46,4 @@ pub use frontend::diagnostic::{source_lines, Diagnostic, Diagnostics, Span, Warn
 pub use frontend::{load_mechanism, parse_mechanism};
 pub use import::{import_urdf, UrdfOptions};
 pub use prepare::{prepare, Prepared};
-pub use value::{did_you_mean, read_value, ValueError};
+pub use value::{did_you_mean, read_value, read_value_over, ValueError};

@@ -3,7 +3,7 @@
 //! the file's scalar parameters), read by the front end's expression reader.
 
 use crate::frontend::expr::{self, Env, ParamSlot, ParamValue};
-use crate::model::{Expr, Mechanism};
+use crate::model::{Expr, Mechanism, Parameter};
 
 pub use crate::frontend::suggest::did_you_mean;
 
@@ -24,8 +24,13 @@ pub struct ValueError {
 /// The value of `text`, an expression over the scalar parameters of `m`
 /// (their values as the file gives them). NaN if it names a runtime quantity.
 pub fn read_value(m: &Mechanism, text: &str) -> Result<f64, ValueError> {
-    let slots: Vec<ParamSlot> = m
-        .parameters
+    read_value_over(&m.parameters, text)
+}
+
+/// The value of `text`, an expression over `parameters` (none for a wheeled
+/// robot without an arm: numbers, `pi`, `deg(…)`).
+pub fn read_value_over(parameters: &[Parameter], text: &str) -> Result<f64, ValueError> {
+    let slots: Vec<ParamSlot> = parameters
         .iter()
         .map(|p| ParamSlot {
             name: p.name.clone(),

@@ -12,7 +12,8 @@ pub struct Evaluation {
     pub solved: bool,
 }
 
-fn matrix(rows: Vec<String>, cols: Vec<String>, m: &Dense) -> Json {
+/// A labelled matrix of the contract: `{"rows", "cols", "data"}`.
+pub fn matrix(rows: Vec<String>, cols: Vec<String>, m: &Dense) -> Json {
     Json::obj(vec![
         ("rows", Json::strs(rows)),
         ("cols", Json::strs(cols)),
@@ -25,6 +26,31 @@ fn matrix(rows: Vec<String>, cols: Vec<String>, m: &Dense) -> Json {
             ),
         ),
     ])
+}
+
+/// A frame of the contract: planar `{x, y, phi}`, spatial `{position,
+/// rotation}` (rows of R), from a flat pose (planar x, y, φ; spatial the
+/// position then R row by row).
+fn pose_json(space: Space, pose: &[f64]) -> Json {
+    match space {
+        Space::Planar => Json::obj(vec![
+            ("x", Json::Num(pose[0])),
+            ("y", Json::Num(pose[1])),
+            ("phi", Json::Num(pose[2])),
+        ]),
+        Space::Spatial => Json::obj(vec![
+            ("position", Json::nums(pose[..3].iter().copied())),
+            (
+                "rotation",
+                Json::Arr(
+                    pose[3..12]
+                        .chunks(3)
+                        .map(|r| Json::nums(r.iter().copied()))
+                        .collect(),
+                ),
+            ),
+        ]),
+    }
 }
 
 /// Parse `NAME=VALUE` settings against the joint names; the values are
@@ -92,26 +118,14 @@ pub fn evaluate_from(
         .iter()
         .map(|s| s.to_string())
         .collect();
-    let task = &c.numbers.poses[m.end_effector];
-    let pose = match m.space {
-        Space::Planar => Json::obj(vec![
-            ("x", Json::Num(task[0])),
-            ("y", Json::Num(task[1])),
-            ("phi", Json::Num(task[2])),
-        ]),
-        Space::Spatial => Json::obj(vec![
-            ("position", Json::nums(task[..3].iter().copied())),
-            (
-                "rotation",
-                Json::Arr(
-                    task[3..12]
-                        .chunks(3)
-                        .map(|r| Json::nums(r.iter().copied()))
-                        .collect(),
-                ),
-            ),
-        ]),
-    };
+    let pose = pose_json(m.space, &c.numbers.poses[m.end_effector]);
+    let chain_poses = Json::Obj(
+        m.chains
+            .iter()
+            .zip(&c.numbers.poses)
+            .map(|(ch, p)| (ch.name.clone(), pose_json(m.space, p)))
+            .collect(),
+    );
     let stacked_rows: Vec<String> = m
         .chains
         .iter()
@@ -140,6 +154,7 @@ pub fn evaluate_from(
         pairs.push(("error", Json::str(e)));
     }
     pairs.push(("pose", pose));
+    pairs.push(("chain_poses", chain_poses));
     pairs.push((
         "stacked_jacobian",
         matrix(stacked_rows, names.clone(), &c.numbers.stacked_jacobian),

@@ -1,15 +1,21 @@
 //! The commands on a file with a `mobile_base` (docs/nonholonomic.md):
 //! `check` prints the nonholonomic analysis, `generate` the module,
-//! `simulate` tracks a reference with the input–output linearising law.
+//! `simulate` tracks a reference with the input–output linearising law,
+//! `eval` gives the posture, frames and velocity maps at a configuration
+//! (docs/eval-json.md, "A wheeled robot") and `draw` draws it there.
 
+use super::eval::matrix;
 use super::json::Json;
+use super::set_value::{read_setting_over, Coordinate};
 use super::simulate::SimulateArgs;
 use crate::sim::mobile::{
-    fit_rate, simulate_mobile, write_mobile_outputs, MobileCase, MobileSim, PathShape,
+    draw_posture, fit_rate, simulate_mobile, write_mobile_outputs, MobileCase, MobileSim, PathShape,
 };
-use mechgen::mobile::build;
+use mechgen::analysis::Dense;
+use mechgen::ir::Id;
 use mechgen::mobile::generate_mobile;
 use mechgen::mobile::report;
+use mechgen::mobile::{build, values, MobileModel};
 use mechgen::mobile::{is_mobile_file, parse_file, Parsed};
 use mechgen::model::MobileRobot;
 use std::path::Path;
@@ -123,4 +129,111 @@ pub fn simulate(sim: &MobileSim, a: &SimulateArgs) -> Result<(), String> {
         Some(f) => Err(f.clone()),
         None => Ok(()),
     }
+}
+
+/// θ of a wheeled robot: home with the `--set NAME=VALUE` coordinates (any
+/// of θ: the posture x, y, phi, steering angles, arm joints; no constraint
+/// ties them, the wheels constrain velocities only). Values outside limits
+/// are warned about on standard error.
+pub fn configuration(robot: &MobileRobot, sets: &[String]) -> Result<Vec<f64>, String> {
+    let coordinates: Vec<Coordinate> = robot
+        .variables
+        .iter()
+        .map(|v| Coordinate {
+            name: &v.name,
+            limits: v.limits,
+        })
+        .collect();
+    let parameters = robot.arm.as_ref().map_or(&[][..], |a| &a.parameters[..]);
+    let mut q = robot.home();
+    for arg in sets {
+        let set = read_setting_over(&coordinates, "coordinate", parameters, arg)?;
+        if let Some(w) = &set.warning {
+            eprintln!("warning: {w}");
+        }
+        q[set.joint] = set.value;
+    }
+    Ok(q)
+}
+
+/// `mechgen eval` of a wheeled robot: `None` if the file is not one, else
+/// the JSON object of docs/eval-json.md ("A wheeled robot") or the error.
+pub fn eval(path: &Path, sets: &[String]) -> Option<Result<Json, String>> {
+    let Ok(robot) = load_mobile(path)? else {
+        return Some(Err(format!("{}: not a valid file", path.display())));
+    };
+    Some(build(&robot).map_err(|e| e.0).and_then(|model| {
+        let q = configuration(&robot, sets)?;
+        Ok(eval_json(&robot, &model, &q))
+    }))
+}
+
+/// The posture, tracking point, task frame and velocity maps of `robot` at θ = `q`.
+fn eval_json(robot: &MobileRobot, model: &MobileModel, q: &[f64]) -> Json {
+    let g = &model.graph;
+    let at = |nodes: &[Id]| values(g, nodes, q);
+    let flat = |m: &[Vec<Id>]| -> Vec<Id> { m.iter().flatten().copied().collect() };
+    let labelled = |rows: Vec<String>, nodes: &[Vec<Id>]| {
+        let dense = Dense::from_row_slice(nodes.len(), model.n_inputs(), &at(&flat(nodes)));
+        matrix(rows, model.inputs.clone(), &dense)
+    };
+    let strings = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    let point = at(&model.point);
+    let pose = at(&model.task_pose);
+    Json::obj(vec![
+        ("name", Json::str(&robot.name)),
+        ("space", Json::str("planar")),
+        ("kind", Json::str("mobile")),
+        (
+            "coordinates",
+            Json::Obj(
+                model
+                    .names
+                    .iter()
+                    .zip(q)
+                    .map(|(n, &v)| (n.clone(), Json::Num(v)))
+                    .collect(),
+            ),
+        ),
+        ("inputs", Json::strs(&model.inputs)),
+        ("tracking_point", Json::nums(point)),
+        (
+            "pose",
+            Json::obj(vec![
+                ("x", Json::Num(pose[0])),
+                ("y", Json::Num(pose[1])),
+                ("phi", Json::Num(pose[2])),
+            ]),
+        ),
+        (
+            "annihilator",
+            labelled(model.names.clone(), &model.annihilator),
+        ),
+        (
+            "point_jacobian",
+            labelled(strings(&["x", "y"]), &model.point_jacobian),
+        ),
+        (
+            "task_jacobian",
+            labelled(strings(&["x", "y", "phi"]), &model.task_jacobian),
+        ),
+    ])
+}
+
+/// `mechgen draw` of a wheeled robot: `None` if the file is not one.
+pub fn draw(path: &Path, sets: &[String], out: &Path) -> Option<Result<(), String>> {
+    let sim = match MobileSim::load(path)? {
+        Ok(sim) => sim,
+        Err(e) => return Some(Err(e)),
+    };
+    Some(configuration(&sim.robot, sets).and_then(|q| {
+        let label = if sets.is_empty() {
+            "home".to_string()
+        } else {
+            sets.join(", ")
+        };
+        draw_posture(&sim, &q, &label, out)?;
+        println!("wrote {}", out.display());
+        Ok(())
+    }))
 }

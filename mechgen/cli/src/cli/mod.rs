@@ -52,7 +52,7 @@ pub enum Command {
     /// Evaluate the kinematics at one configuration (eval-json.md).
     Eval {
         file: PathBuf,
-        /// Set a joint: NAME=VALUE (repeatable).
+        /// Set a joint: NAME=VALUE (repeatable; for a wheeled robot any coordinate: x, y, phi, ...).
         #[arg(long = "set", value_name = "NAME=VALUE")]
         sets: Vec<String>,
         /// Start from here instead of home: NAME=VALUE (repeatable; any joints, the
@@ -79,7 +79,7 @@ pub enum Command {
     /// Draw a mechanism at a configuration (SVG; spatial ones in orthographic projection).
     Draw {
         file: PathBuf,
-        /// Set an active joint: NAME=VALUE (repeatable).
+        /// Set an active joint: NAME=VALUE (repeatable; for a wheeled robot any coordinate: x, y, phi, ...).
         #[arg(long = "set", value_name = "NAME=VALUE")]
         sets: Vec<String>,
         /// The projection of a spatial mechanism: three views (top, front, side) or one isometric view.
@@ -140,7 +140,10 @@ pub fn run(cli: Cli) -> ExitCode {
             sets,
             out,
             view,
-        } => done(simulate::run_draw(&file, &sets, &out, view)),
+        } => match mobile::draw(&file, &sets, &out) {
+            Some(r) => done(r),
+            None => done(simulate::run_draw(&file, &sets, &out, view)),
+        },
         Command::Paper { out, mechanisms } => {
             done(simulate::run_paper(mechanisms.as_deref(), &out))
         }
@@ -204,6 +207,21 @@ pub fn run(cli: Cli) -> ExitCode {
             from,
             json: _,
         } => {
+            if let Some(r) = mobile::eval(&file, &sets) {
+                if !from.is_empty() {
+                    return done(Err(
+                        "--from: a wheeled robot has no loops to close; --set its coordinates"
+                            .into(),
+                    ));
+                }
+                return match r {
+                    Ok(json) => {
+                        println!("{json}");
+                        ExitCode::SUCCESS
+                    }
+                    Err(e) => done(Err(e)),
+                };
+            }
             let Some(m) = load(&file) else {
                 return ExitCode::FAILURE;
             };

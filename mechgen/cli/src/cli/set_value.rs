@@ -4,8 +4,15 @@
 //! is shown with a caret under the problem; a value outside the joint's
 //! `limits` is accepted with a warning.
 
-use mechgen::model::Mechanism;
+use mechgen::model::{Mechanism, Parameter};
 use mechgen::{Diagnostic, Diagnostics, Span};
+
+/// What `--set` can name: a joint (or a coordinate of a wheeled robot), with
+/// its limits.
+pub struct Coordinate<'a> {
+    pub name: &'a str,
+    pub limits: Option<(f64, f64)>,
+}
 
 /// One `--set`: the joint, its value, and a warning for the user if any.
 #[derive(Clone, Debug, PartialEq)]
@@ -34,22 +41,40 @@ fn positioned(arg: &str, col: usize, len: usize, message: String, hint: Option<S
 
 /// Reads `NAME=VALUE` against the joints and the parameters of `m`.
 pub fn read_setting(m: &Mechanism, arg: &str) -> Result<Setting, String> {
+    let joints: Vec<Coordinate> = m
+        .joints
+        .iter()
+        .map(|j| Coordinate {
+            name: &j.name,
+            limits: j.limits,
+        })
+        .collect();
+    read_setting_over(&joints, "joint", &m.parameters, arg)
+}
+
+/// Reads `NAME=VALUE` against `coordinates` (called `what` in messages:
+/// "joint", "coordinate") with the values over `parameters`.
+pub fn read_setting_over(
+    coordinates: &[Coordinate],
+    what: &str,
+    parameters: &[Parameter],
+    arg: &str,
+) -> Result<Setting, String> {
     let Some((name, value)) = arg.split_once('=') else {
         return Err(format!(
-            "--set {arg}: expected NAME=VALUE (a joint and a number or expression)"
+            "--set {arg}: expected NAME=VALUE (a {what} and a number or expression)"
         ));
     };
-    let joint = m
-        .joints
+    let joint = coordinates
         .iter()
         .position(|j| j.name == name.trim())
         .ok_or_else(|| {
-            let names: Vec<&str> = m.joints.iter().map(|j| j.name.as_str()).collect();
+            let names: Vec<&str> = coordinates.iter().map(|j| j.name).collect();
             let near = mechgen::did_you_mean(name.trim(), names.iter().copied())
                 .map(|h| format!(" ({h})"))
                 .unwrap_or_default();
             format!(
-                "--set {arg}: no joint `{}`{near}; the joints are {}",
+                "--set {arg}: no {what} `{}`{near}; the {what}s are {}",
                 name.trim(),
                 names.join(", ")
             )
@@ -58,7 +83,7 @@ pub fn read_setting(m: &Mechanism, arg: &str) -> Result<Setting, String> {
     let start =
         name.chars().count() + 1 + (value.chars().count() - value.trim_start().chars().count());
     let text = value.trim();
-    let v = mechgen::read_value(m, text)
+    let v = mechgen::read_value_over(parameters, text)
         .map_err(|e| positioned(arg, start + e.offset + 1, e.len, e.message, e.hint))?;
     if !v.is_finite() {
         return Err(positioned(
@@ -69,7 +94,7 @@ pub fn read_setting(m: &Mechanism, arg: &str) -> Result<Setting, String> {
             None,
         ));
     }
-    let j = &m.joints[joint];
+    let j = &coordinates[joint];
     let warning = j.limits.and_then(|(lo, hi)| {
         (v < lo || v > hi).then(|| {
             format!(

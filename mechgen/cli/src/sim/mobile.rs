@@ -338,15 +338,76 @@ fn robot_lines(sim: &MobileSim, q: &[f64]) -> (Polyline, Vec<Polyline>) {
     (outline, wheels)
 }
 
+/// The robot at one configuration `q` (`mechgen draw`): its body, wheels
+/// and tracked point, captioned with `label`.
+pub fn draw_posture(sim: &MobileSim, q: &[f64], label: &str, out: &Path) -> Result<(), String> {
+    let (p, _) = sim.output(q);
+    let at = Sample {
+        t: 0.0,
+        desired: p.to_vec(),
+        actual: p.to_vec(),
+        error: vec![0.0, 0.0],
+        q: q.to_vec(),
+        u: vec![0.0; sim.model.n_inputs()],
+        residual: 0.0,
+        sigma_min: f64::NAN,
+        lambda: 0.0,
+        damping: false,
+        saturated: false,
+        manipulability: f64::NAN,
+        jcp_sigma_min: f64::NAN,
+    };
+    let run = Run {
+        name: sim.robot.name.clone(),
+        planar: true,
+        task_names: vec!["px".into(), "py".into()],
+        joint_names: sim.model.names.clone(),
+        active_names: sim.model.inputs.clone(),
+        samples: vec![at],
+        failure: None,
+        method: Method::Rk4,
+        max_residual: 0.0,
+        scaled_steps: 0,
+        damped_steps: 0,
+    };
+    draw_robot(sim, &run, out, 1, &format!("{} at {label}", run.name))
+}
+
 /// The path in the plane: reference, the tracked point, the body, and the
 /// robot drawn at `instants` times.
 pub fn draw_path(sim: &MobileSim, run: &Run, out: &Path, instants: usize) -> Result<(), String> {
+    draw_robot(
+        sim,
+        run,
+        out,
+        instants,
+        &format!("{}: path in the plane", run.name),
+    )
+}
+
+/// The robot at `instants` samples of `run`, under `caption`; with more
+/// than one sample also the reference, the tracked point and the body's path.
+fn draw_robot(
+    sim: &MobileSim,
+    run: &Run,
+    out: &Path,
+    instants: usize,
+    caption: &str,
+) -> Result<(), String> {
     let e = |e: &dyn std::fmt::Display| e.to_string();
     let mut pts: Vec<(f64, f64)> = Vec::new();
     for s in &run.samples {
         pts.push((s.desired[0], s.desired[1]));
         pts.push((s.actual[0], s.actual[1]));
         pts.push((s.q[0], s.q[1]));
+    }
+    // the robot drawn at the instants fits too (one posture has no path)
+    let n = run.samples.len();
+    let drawn: Vec<&Sample> = (0..instants.min(n))
+        .map(|k| &run.samples[(k * (n - 1)) / (instants - 1).max(1)])
+        .collect();
+    for s in &drawn {
+        pts.extend(robot_lines(sim, &s.q).0);
     }
     let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
     for (x, y) in &pts {
@@ -360,10 +421,7 @@ pub fn draw_path(sim: &MobileSim, run: &Run, out: &Path, instants: usize) -> Res
     let root = SVGBackend::new(out, (800, 800)).into_drawing_area();
     root.fill(&WHITE).map_err(|x| e(&x))?;
     let mut chart = ChartBuilder::on(&root)
-        .caption(
-            format!("{}: path in the plane", run.name),
-            ("sans-serif", 22),
-        )
+        .caption(caption, ("sans-serif", 22))
         .margin(15)
         .x_label_area_size(40)
         .y_label_area_size(50)
@@ -375,34 +433,35 @@ pub fn draw_path(sim: &MobileSim, run: &Run, out: &Path, instants: usize) -> Res
         .y_desc("y [m]")
         .draw()
         .map_err(|x| e(&x))?;
-    let series = |f: &dyn Fn(&Sample) -> (f64, f64)| run.samples.iter().map(f).collect::<Vec<_>>();
-    chart
-        .draw_series(LineSeries::new(
-            series(&|s| (s.desired[0], s.desired[1])),
-            BLACK.stroke_width(2),
-        ))
-        .map_err(|x| e(&x))?
-        .label("reference p_d(t)")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
-    chart
-        .draw_series(LineSeries::new(
-            series(&|s| (s.actual[0], s.actual[1])),
-            BLUE,
-        ))
-        .map_err(|x| e(&x))?
-        .label("tracked point P(θ)")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
-    chart
-        .draw_series(LineSeries::new(
-            series(&|s| (s.q[0], s.q[1])),
-            RGBColor(150, 150, 150),
-        ))
-        .map_err(|x| e(&x))?
-        .label("body origin (x, y)")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RGBColor(150, 150, 150)));
-    let n = run.samples.len();
-    for k in 0..instants.min(n) {
-        let s = &run.samples[(k * (n - 1)) / (instants - 1).max(1)];
+    if run.samples.len() > 1 {
+        let series =
+            |f: &dyn Fn(&Sample) -> (f64, f64)| run.samples.iter().map(f).collect::<Vec<_>>();
+        chart
+            .draw_series(LineSeries::new(
+                series(&|s| (s.desired[0], s.desired[1])),
+                BLACK.stroke_width(2),
+            ))
+            .map_err(|x| e(&x))?
+            .label("reference p_d(t)")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+        chart
+            .draw_series(LineSeries::new(
+                series(&|s| (s.actual[0], s.actual[1])),
+                BLUE,
+            ))
+            .map_err(|x| e(&x))?
+            .label("tracked point P(θ)")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
+        chart
+            .draw_series(LineSeries::new(
+                series(&|s| (s.q[0], s.q[1])),
+                RGBColor(150, 150, 150),
+            ))
+            .map_err(|x| e(&x))?
+            .label("body origin (x, y)")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RGBColor(150, 150, 150)));
+    }
+    for s in drawn {
         let (outline, wheels) = robot_lines(sim, &s.q);
         chart
             .draw_series(std::iter::once(PathElement::new(
@@ -426,12 +485,14 @@ pub fn draw_path(sim: &MobileSim, run: &Run, out: &Path, instants: usize) -> Res
             )))
             .map_err(|x| e(&x))?;
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
-        .map_err(|x| e(&x))?;
+    if run.samples.len() > 1 {
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|x| e(&x))?;
+    }
     root.present().map_err(|x| e(&x))?;
     Ok(())
 }
