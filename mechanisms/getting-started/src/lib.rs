@@ -6,6 +6,7 @@
 
 use mechgen_runtime::{Matrix, MechanismError, Real};
 
+pub mod control_loop;
 pub mod docs_snippets;
 
 // src/lib.rs

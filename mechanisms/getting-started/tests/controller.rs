@@ -96,3 +96,20 @@ fn the_proc_macro_form_is_the_same_module() {
         four_bar::reduced_jacobian(&q)
     );
 }
+
+#[test]
+fn the_runtime_controller_drives_the_coupler_at_its_gain() {
+    // the README's `Controller::step` loop (src/control_loop.rs)
+    let (k, dt, steps) = (5.0, 1e-3, 200);
+    let home = four_bar::home::<f64>();
+    let phi0 = four_bar::task_pose(&home).phi;
+    let phi_d = phi0 + 0.05;
+    let q = mechgen_getting_started::control_loop::drive_coupler(phi_d, k, dt, steps)
+        .expect("regular on the way");
+    let e = phi_d - four_bar::task_pose(&q).phi;
+    // Explicit Euler on ė = −k e, as the hand-written step above
+    let expected = 0.05 * (1.0_f64 - k * dt).powi(steps as i32);
+    assert!((e - expected).abs() < 1e-3 * 0.05, "{e} against {expected}");
+    // the loops are closed at the end, and the error went down by e^-1 or so
+    assert!(e > 0.0 && e < 0.05 * 0.4, "{e}");
+}
