@@ -92,3 +92,50 @@ fn deny_warnings_refuses_a_file_that_check_warns_about() {
     assert!(text.contains("lint_lengths.yaml:18:18"), "{text}");
     assert!(text.contains("span a factor of"), "{text}");
 }
+
+/// Set in the child process of
+/// [`a_urdf_named_only_in_imports_is_watched_by_cargo`]: run the Builder
+/// with its `cargo:` lines on standard output, into this folder.
+const CHILD: &str = "MECHGEN_BUILDER_CARGO_LINES";
+
+#[test]
+fn a_urdf_named_only_in_imports_is_watched_by_cargo() {
+    let grasp = mechanisms().join("urdf/baxter_grasp.yaml");
+    if let Some(out) = std::env::var_os(CHILD) {
+        mechgen::Builder::new()
+            .mechanism(&grasp)
+            .out_dir(out)
+            .compile()
+            .expect("builds");
+        return;
+    }
+    // the Builder prints `cargo:` lines only outside `quiet()`: run this test
+    // again in a child process and read what a build script would print
+    let out = temp("cargo_lines");
+    let child = std::process::Command::new(std::env::current_exe().unwrap())
+        .args([
+            "--exact",
+            "a_urdf_named_only_in_imports_is_watched_by_cargo",
+            "--nocapture",
+            "--test-threads=1",
+        ])
+        .env(CHILD, &out)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&child.stdout);
+    assert!(child.status.success(), "{stdout}");
+    let watched: Vec<PathBuf> = stdout
+        .lines()
+        // (the harness's `test NAME ... ` may stand before the first line)
+        .filter_map(|l| l.split_once("cargo:rerun-if-changed=").map(|(_, p)| p))
+        .map(|p| std::fs::canonicalize(p).unwrap_or_else(|_| p.into()))
+        .collect();
+    // the file itself, and the URDF that only its `imports:` names (the
+    // Builder is not told about it)
+    let urdf = std::fs::canonicalize(mechanisms().join("urdf/baxter.urdf")).unwrap();
+    assert!(
+        watched.contains(&std::fs::canonicalize(&grasp).unwrap()),
+        "{stdout}"
+    );
+    assert!(watched.contains(&urdf), "{stdout}");
+}
