@@ -4,7 +4,7 @@
 //! and the singular-home lint positioned at a `home`.
 
 mod common;
-use common::{mechgen, scratch};
+use common::{import_baxter_tree, mechgen, scratch};
 
 /// Every number of `text`: the tokens between spaces and `,()[]=;` that
 /// read as one.
@@ -141,4 +141,24 @@ fn a_task_with_more_components_than_joints_is_warned_at_the_task() {
         &text,
     );
     assert!(line.starts_with("task:"), "{line}");
+}
+
+#[test]
+fn a_tree_says_which_joints_move_its_task_frame() {
+    let file = scratch("check_baxter_tree").join("baxter.yaml");
+    import_baxter_tree(&file);
+    let (ok, out, err) = check(&file);
+    assert!(ok, "{err}");
+    assert!(out.contains("n = 14, n_t = 6; an open chain"), "{out}");
+    assert!(
+        out.contains("the task frame (chain `left_gripper`) is moved by 7 of the 14 joints"),
+        "{out}"
+    );
+    assert!(
+        !out.contains("J_cp") && !out.contains("null space: -"),
+        "{out}"
+    );
+    // a serial arm has no such line
+    let (_, _, out, _) = pendulum("pendulum_no_tree", "0.7", "[x, y]");
+    assert!(!out.contains("  tree "), "{out}");
 }

@@ -191,6 +191,22 @@ impl Report {
             s,
             "  class     {class}; J_bar = J_m (eq. 8 without passive joints)"
         );
+        // a tree: the task frame's chain holds only some of the joints
+        let m = &self.mechanism;
+        let tip = &m.chains[m.end_effector];
+        let mut moving = tip.joints();
+        moving.sort_unstable();
+        moving.dedup();
+        if moving.len() < mo.n {
+            let _ = writeln!(
+                s,
+                "  tree      the task frame (chain `{}`) is moved by {} of the {} joints; the other {} move other tips only (`eval` lists every chain's pose in chain_poses)",
+                tip.name,
+                moving.len(),
+                mo.n,
+                mo.n - moving.len()
+            );
+        }
         let _ = writeln!(s, "  home      as written (no loops to close)");
         let _ = writeln!(s, "  margins   {}", self.task_margins());
     }
