@@ -4,7 +4,7 @@
 //! and the singular-home lint positioned at a `home`.
 
 mod common;
-use common::{import_baxter_tree, mechgen, scratch};
+use common::{import_baxter_tree, import_urdf, line_of, mechgen, scratch};
 
 /// Every number of `text`: the tokens between spaces and `,()[]=;` that
 /// read as one.
@@ -24,12 +24,7 @@ fn warned_line<'t>(err: &str, what: &str, file: &str, text: &'t str) -> &'t str 
         .split("warning: ")
         .find(|w| w.contains(what))
         .unwrap_or_else(|| panic!("a warning `{what}` in {err}"));
-    let line: usize = w
-        .split(&format!("{file}:"))
-        .nth(1)
-        .and_then(|s| s.split(':').next())
-        .and_then(|l| l.parse().ok())
-        .unwrap_or_else(|| panic!("a position in {w}"));
+    let line = line_of(w, file);
     text.lines().nth(line - 1).unwrap()
 }
 
@@ -37,16 +32,7 @@ fn warned_line<'t>(err: &str, what: &str, file: &str, text: &'t str) -> &'t str 
 fn an_imported_ur5_at_its_zero_home_is_checked_as_an_open_chain_and_warned_singular() {
     let dir = scratch("check_ur5");
     let file = dir.join("ur5.yaml");
-    let (ok, _, err) = mechgen(&[
-        "import",
-        "urdf",
-        "mechanisms/urdf/ur5_robot.urdf",
-        "--tip",
-        "ee_link",
-        "-o",
-        file.to_str().unwrap(),
-    ]);
-    assert!(ok, "{err}");
+    import_urdf("mechanisms/urdf/ur5_robot.urdf", &["ee_link"], &file);
     let (ok, out, err) = check(&file);
     assert!(ok, "{err}");
     assert!(

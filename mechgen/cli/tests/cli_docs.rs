@@ -6,7 +6,7 @@
 use serde_json::Value;
 
 mod common;
-use common::{mechgen, root};
+use common::{mechgen, root, table_keys};
 
 #[test]
 fn format_and_help_format_point_to_the_reference() {
@@ -39,17 +39,7 @@ fn the_summary_example_is_a_valid_file() {
 
 /// The keys of the table of `docs/eval-json.md` (first column), in order.
 fn documented_keys() -> Vec<String> {
-    let doc = std::fs::read_to_string(root().join("docs/eval-json.md")).unwrap();
-    doc.lines()
-        .filter_map(|l| l.strip_prefix("| `"))
-        .flat_map(|l| {
-            let cell = l.split(" |").next().unwrap_or("");
-            format!("`{cell}")
-                .split(", ")
-                .map(|k| k.trim_matches('`').to_string())
-                .collect::<Vec<_>>()
-        })
-        .collect()
+    table_keys(&std::fs::read_to_string(root().join("docs/eval-json.md")).unwrap())
 }
 
 /// The keys of the outermost object of a JSON text, in the printed order

@@ -5,7 +5,7 @@
 use serde_json::Value;
 
 mod common;
-use common::{import_baxter_tree, mechgen, root, scratch};
+use common::{import_baxter_tree, mechgen, root, scratch, table_keys};
 
 fn eval(args: &[&str]) -> Value {
     let (ok, out, err) = mechgen(&[&["eval"][..], args].concat());
@@ -87,17 +87,7 @@ fn wheeled_keys() -> Vec<String> {
         .split("| key (wheeled robot) |")
         .nth(1)
         .expect("the wheeled table");
-    table
-        .lines()
-        .filter_map(|l| l.strip_prefix("| `"))
-        .flat_map(|l| {
-            let cell = l.split(" |").next().unwrap_or("");
-            format!("`{cell}")
-                .split(", ")
-                .map(|k| k.trim_matches('`').to_string())
-                .collect::<Vec<_>>()
-        })
-        .collect()
+    table_keys(table)
 }
 
 #[test]

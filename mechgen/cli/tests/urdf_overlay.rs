@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{mechgen, scratch};
+use common::{line_of, mechgen, scratch};
 
 const GRASP: &str = "mechanisms/urdf/baxter_grasp.yaml";
 
@@ -103,19 +103,18 @@ chains:
 end_effector: arm
 ";
 
-#[test]
-fn a_file_import_gives_its_chains_to_the_overlay() {
-    // a second arm and a closure: a planar five-bar made of two imported arms, one joint passive each
-    let overlay = "format: 1
+/// A planar five-bar: the imported arm, its `OVERRIDES` (lines from line 7
+/// on), and a second arm whose passive joint `p2` starts at `P2_HOME`.
+const FIVE_BAR: &str = "format: 1
 name: five_bar
 space: planar
 imports:
   - file: arm.yaml
 overrides:
-  q2: { actuated: false, home: 1.2 }
+OVERRIDES
 joints:
   p1: { type: revolute, actuated: true, home: 2.6 }
-  p2: { type: revolute, home: -1.2 }
+  p2: { type: revolute, home: P2_HOME }
 chains:
   other:
     - translate: [1, 0]
@@ -129,6 +128,14 @@ closures:
 end_effector: arm
 task: [x, y]
 ";
+
+#[test]
+fn a_file_import_gives_its_chains_to_the_overlay() {
+    // a second arm and a closure: a planar five-bar made of two imported arms, one joint passive each
+    let overlay = FIVE_BAR
+        .replace("OVERRIDES", "  q2: { actuated: false, home: 1.2 }")
+        .replace("P2_HOME", "-1.2");
+    let overlay = overlay.as_str();
     let (ok, out, err) = check_files(
         "file_import",
         &[("five_bar.yaml", overlay), ("arm.yaml", ARM)],
@@ -193,12 +200,7 @@ fn warnings_point_at_their_joints(err: &str, file: &str, text: &str) -> usize {
         let Some(joint) = w.split('`').nth(1) else {
             continue;
         };
-        let at = w
-            .split(&format!("{file}:"))
-            .nth(1)
-            .and_then(|s| s.split(':').next())
-            .and_then(|l| l.parse::<usize>().ok())
-            .unwrap_or_else(|| panic!("a position in {w}"));
+        let at = line_of(w, file);
         let line = lines[at - 1].trim_start();
         assert!(
             line.starts_with(&format!("{joint}:")),
@@ -214,30 +216,13 @@ fn a_lint_on_an_overridden_joint_points_at_its_override() {
     // q1 and q2 are declared on lines 5 and 6 of arm.yaml; the overrides
     // below stand on lines 7 to 8 of the overlay, one entry apart: a span of
     // the imported file shown against the overlay would miss by one line
-    let overlay = "format: 1
-name: five_bar
-space: planar
-imports:
-  - file: arm.yaml
-overrides:
-  q1: { actuated: true }
-  q2: { actuated: false }
-joints:
-  p1: { type: revolute, actuated: true, home: 2.6 }
-  p2: { type: revolute, home: -0.3 }
-chains:
-  other:
-    - translate: [1, 0]
-    - joint: p1
-    - translate: [1, 0]
-    - joint: p2
-    - translate: [1, 0]
-closures:
-  - chains: [arm, other]
-    constrain: position
-end_effector: arm
-task: [x, y]
-";
+    let overlay = FIVE_BAR
+        .replace(
+            "OVERRIDES",
+            "  q1: { actuated: true }\n  q2: { actuated: false }",
+        )
+        .replace("P2_HOME", "-0.3");
+    let overlay = overlay.as_str();
     let (ok, _, err) = check_files(
         "override_lint",
         &[("five_bar.yaml", overlay), ("arm.yaml", ARM)],

@@ -48,14 +48,46 @@ pub fn refused(args: &[&str], expected: &[&str]) {
 
 /// `mechgen import urdf` of the vendored Baxter, both grippers (a tree), into `out`.
 pub fn import_baxter_tree(out: &Path) {
-    let tips = ["--tip", "left_gripper", "--tip", "right_gripper"];
-    let (ok, _, err) = mechgen(
-        &[
-            &["import", "urdf", "mechanisms/urdf/baxter.urdf"][..],
-            &tips,
-            &["-o", out.to_str().unwrap()],
-        ]
-        .concat(),
+    import_urdf(
+        "mechanisms/urdf/baxter.urdf",
+        &["left_gripper", "right_gripper"],
+        out,
     );
+}
+
+/// `mechgen import urdf URDF --tip T... -o OUT` (the URDF from the root), which must succeed.
+pub fn import_urdf(urdf: &str, tips: &[&str], out: &Path) {
+    let mut args = vec!["import", "urdf", urdf];
+    for t in tips {
+        args.extend(["--tip", t]);
+    }
+    args.extend(["-o", out.to_str().unwrap()]);
+    let (ok, _, err) = mechgen(&args);
     assert!(ok, "{err}");
+}
+
+/// The keys of the tables of a Markdown text: the first column of every
+/// `| \`key\` |` row, `\`a\`, \`b\`` cells split, in order.
+pub fn table_keys(markdown: &str) -> Vec<String> {
+    markdown
+        .lines()
+        .filter_map(|l| l.strip_prefix("| `"))
+        .flat_map(|l| {
+            let cell = l.split(" |").next().unwrap_or("");
+            format!("`{cell}")
+                .split(", ")
+                .map(|k| k.trim_matches('`').to_string())
+                .collect::<Vec<_>>()
+        })
+        .collect()
+}
+
+/// The line of `file:LINE:COL` in one printed warning (or error).
+pub fn line_of(warning: &str, file: &str) -> usize {
+    warning
+        .split(&format!("{file}:"))
+        .nth(1)
+        .and_then(|s| s.split(':').next())
+        .and_then(|l| l.parse().ok())
+        .unwrap_or_else(|| panic!("a position in {file} in {warning}"))
 }
