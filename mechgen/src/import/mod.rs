@@ -16,6 +16,7 @@
 //! coupled joint by hand or choose another tip). The output depends only on
 //! the URDF text and the options, so importing twice gives the same bytes.
 
+pub(crate) mod mjcf;
 pub(crate) mod tree;
 pub(crate) mod urdf;
 
@@ -24,6 +25,8 @@ use crate::frontend::suggest;
 use std::collections::BTreeMap;
 use std::fmt::Write;
 use urdf::{Joint, JointType};
+
+pub use mjcf::{import_mjcf, MjcfOptions};
 
 /// What to import.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -146,10 +149,13 @@ fn unique(name: String, used: &mut Vec<String>) -> String {
     candidate
 }
 
-/// Shortest round-trip decimal, without `-0`.
+/// Shortest round-trip decimal, without `-0`; in exponent form below 1e-4
+/// and from 1e15 on (`1.5e-7`, not `0.00000015`), so at most 24 characters.
 fn num(x: f64) -> String {
     if x == 0.0 {
         "0".to_string()
+    } else if x.abs() < 1e-4 || x.abs() >= 1e15 {
+        format!("{x:e}")
     } else {
         format!("{x}")
     }
@@ -171,30 +177,6 @@ fn axis(a: [f64; 3]) -> String {
     }
 }
 
-/// The links where the paths to two tips part, and the tips: each ends a chain.
-fn chain_ends<'a>(paths: &'a [(&'a str, Vec<&'a Joint>)]) -> Vec<&'a str> {
-    let mut ends: Vec<&str> = Vec::new();
-    for (i, (tip, p)) in paths.iter().enumerate() {
-        for (_, q) in &paths[..i] {
-            let shared = p
-                .iter()
-                .zip(q)
-                .take_while(|(a, b)| a.name == b.name)
-                .count();
-            if shared > 0 && (shared < p.len() || shared < q.len()) {
-                let link = p[shared - 1].child.as_str();
-                if !ends.contains(&link) {
-                    ends.push(link);
-                }
-            }
-        }
-        if !ends.contains(tip) {
-            ends.push(tip);
-        }
-    }
-    ends
-}
-
 fn write_yaml(
     file: &str,
     robot: &str,
@@ -207,7 +189,11 @@ fn write_yaml(
         .file_name()
         .map(|f| f.to_string_lossy().into_owned())
         .unwrap_or_else(|| file.to_string());
-    let ends = chain_ends(paths);
+    let keys: Vec<(&str, Vec<&str>)> = paths
+        .iter()
+        .map(|(tip, p)| (*tip, p.iter().map(|j| j.child.as_str()).collect()))
+        .collect();
+    let ends = tree::chain_ends(&keys);
     let mut used = Vec::new();
     let chain_names: BTreeMap<&str, String> = ends
         .iter()

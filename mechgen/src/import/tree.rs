@@ -1,6 +1,7 @@
 //! The kinematic tree of a URDF robot: the parent joint of every link, the
 //! root, the path of joints from the base to each tip, and the links where the
-//! paths to several tips part (the ends of their shared prefixes).
+//! paths to several tips part (the ends of their shared prefixes, also used
+//! by the MJCF importer: [`chain_ends`]).
 
 use super::urdf::{Joint, JointType, Robot};
 use crate::frontend::diagnostic::{Diagnostic, Span};
@@ -192,4 +193,27 @@ fn missing_link(file: &str, robot: &Robot, link: &str, option: &str) -> Diagnost
         ),
         &hint,
     )
+}
+
+/// The ends of the chains of a tree: the places where the paths to two tips
+/// part, and the tips. Each path is the list of the links (URDF) or bodies
+/// (MJCF) it reaches, from the base, and ends at its tip; where two paths
+/// share a prefix, its last link ends a chain that the others include.
+pub fn chain_ends<'a>(paths: &[(&'a str, Vec<&'a str>)]) -> Vec<&'a str> {
+    let mut ends: Vec<&str> = Vec::new();
+    for (i, (tip, p)) in paths.iter().enumerate() {
+        for (_, q) in &paths[..i] {
+            let shared = p.iter().zip(q).take_while(|(a, b)| a == b).count();
+            if shared > 0 && (shared < p.len() || shared < q.len()) {
+                let link = p[shared - 1];
+                if !ends.contains(&link) {
+                    ends.push(link);
+                }
+            }
+        }
+        if !ends.contains(tip) {
+            ends.push(tip);
+        }
+    }
+    ends
 }

@@ -1,7 +1,8 @@
-//! `mechgen import urdf ROBOT.urdf --tip LINK [--tip LINK …] [--base LINK] [--home NAME=VALUE …] [-o FILE.yaml]`.
+//! `mechgen import urdf ROBOT.urdf --tip LINK [--tip LINK …] [--base LINK] [--home NAME=VALUE …] [-o FILE.yaml]`
+//! and `mechgen import mjcf MODEL.xml --tip BODY|SITE [--tip …] [--active J]… [--passive J]… [--lock J]… [-o FILE.yaml]`.
 
 use clap::{Args, Subcommand};
-use mechgen::{import_urdf, UrdfOptions};
+use mechgen::{import_mjcf, import_urdf, MjcfOptions, UrdfOptions};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -15,6 +16,28 @@ pub struct ImportArgs {
 pub enum ImportFormat {
     /// A URDF robot: one chain per tip link, fixed joints folded into origins.
     Urdf(UrdfArgs),
+    /// A MuJoCo MJCF model: one chain per tip body or site, `<equality>` loops as closures.
+    Mjcf(MjcfArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct MjcfArgs {
+    pub file: PathBuf,
+    /// An end body or site (repeatable): one chain from the world to it.
+    #[arg(long = "tip", value_name = "BODY|SITE", required = true)]
+    pub tips: Vec<String>,
+    /// Exactly these joints are active (repeatable; default: the joints the actuators drive).
+    #[arg(long = "active", value_name = "JOINT")]
+    pub active: Vec<String>,
+    /// Make this joint passive even if an actuator drives it (repeatable).
+    #[arg(long = "passive", value_name = "JOINT")]
+    pub passive: Vec<String>,
+    /// Hold this joint at its qpos0 (repeatable), e.g. a stiff spring.
+    #[arg(long = "lock", value_name = "JOINT")]
+    pub lock: Vec<String>,
+    /// Write the YAML to this file (only when it changed) instead of standard output.
+    #[arg(short, long)]
+    pub out: Option<PathBuf>,
 }
 
 #[derive(Args, Debug)]
@@ -46,7 +69,38 @@ pub fn run_import(args: &ImportArgs) -> ExitCode {
 }
 
 fn import(args: &ImportArgs) -> Result<(), String> {
-    let ImportFormat::Urdf(a) = &args.format;
+    let (yaml, out) = match &args.format {
+        ImportFormat::Urdf(a) => (import_urdf_file(a)?, &a.out),
+        ImportFormat::Mjcf(a) => {
+            let options = MjcfOptions {
+                tips: a.tips.clone(),
+                active: a.active.clone(),
+                passive: a.passive.clone(),
+                lock: a.lock.clone(),
+            };
+            let (source, text) = read(&a.file)?;
+            let yaml = import_mjcf(&source, &text, &options).map_err(|d| d.to_string())?;
+            (yaml, &a.out)
+        }
+    };
+    match out {
+        Some(path) => mechgen::write_if_changed(path, &yaml).map_err(|e| e.to_string()),
+        None => {
+            print!("{yaml}");
+            Ok(())
+        }
+    }
+}
+
+/// The file as messages name it, and its text.
+fn read(file: &std::path::Path) -> Result<(String, String), String> {
+    let source = file.display().to_string();
+    let text = std::fs::read_to_string(file)
+        .map_err(|e| format!("error: cannot read `{source}`: {e}"))?;
+    Ok((source, text))
+}
+
+fn import_urdf_file(a: &UrdfArgs) -> Result<String, String> {
     let mut home = Vec::new();
     for h in &a.home {
         let parsed = h
@@ -66,15 +120,6 @@ fn import(args: &ImportArgs) -> Result<(), String> {
         base: a.base.clone(),
         home,
     };
-    let source = a.file.display().to_string();
-    let text = std::fs::read_to_string(&a.file)
-        .map_err(|e| format!("error: cannot read `{source}`: {e}"))?;
-    let yaml = import_urdf(&source, &text, &options).map_err(|d| d.to_string())?;
-    match &a.out {
-        Some(path) => mechgen::write_if_changed(path, &yaml).map_err(|e| e.to_string()),
-        None => {
-            print!("{yaml}");
-            Ok(())
-        }
-    }
+    let (source, text) = read(&a.file)?;
+    import_urdf(&source, &text, &options).map_err(|d| d.to_string())
 }

@@ -87,7 +87,7 @@ pub enum Command {
         #[arg(short, long)]
         out: PathBuf,
     },
-    /// Import a robot description (URDF) as a mechanism file.
+    /// Import a robot description (URDF or MJCF) as a mechanism file.
     Import(import::ImportArgs),
     /// Reproduce the paper's Section 6 (Fig. 4, 5, 6) and the 6-UPS run: figures, CSVs and index.md.
     Paper {
