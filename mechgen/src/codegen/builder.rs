@@ -16,16 +16,16 @@
 //! `for_each_mechanism!(m)` (→ `m!(four_bar); m!(panda); …`) and
 //! `for_each_mobile_robot!(m)`, for tests and benches that cover every file.
 //!
-//! A URDF robot is generated without a committed YAML file by
-//! [`Builder::urdf`] (the module is named after the robot), or, with closures
-//! and overrides, by a small mechanism file that imports it
-//! (`imports: [{ urdf: robot.urdf, tips: [...] }]`, see
+//! A URDF robot (or an MJCF model) is generated without a committed YAML
+//! file by [`Builder::urdf`] ([`Builder::mjcf`]; the module is named after the
+//! robot), or, with closures and overrides, by a small mechanism file that
+//! imports it (`imports: [{ urdf: robot.urdf, tips: [...] }]`, see
 //! [`crate::frontend::imports`]).
 
 use super::{generate_with, GenerateError, Settings, Trig};
 use crate::analysis::lints;
 use crate::frontend::{self, diagnostic::Diagnostics, wheels::Parsed};
-use crate::import::{import_urdf, UrdfOptions};
+use crate::import::{import_mjcf, import_urdf, MjcfOptions, UrdfOptions};
 use crate::model::Mechanism;
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -34,12 +34,28 @@ use std::path::{Path, PathBuf};
 #[derive(Default, Debug, Clone)]
 pub struct Builder {
     files: Vec<PathBuf>,
-    urdfs: Vec<(PathBuf, UrdfOptions)>,
+    imports: Vec<(PathBuf, Import)>,
     out_dir: Option<PathBuf>,
     index: Option<String>,
     cargo: bool,
     settings: Settings,
     deny_warnings: bool,
+}
+
+/// A robot description imported as a mechanism.
+#[derive(Debug, Clone)]
+enum Import {
+    Urdf(UrdfOptions),
+    Mjcf(MjcfOptions),
+}
+
+impl Import {
+    fn yaml(&self, file: &str, text: &str) -> Result<String, Diagnostics> {
+        match self {
+            Import::Urdf(o) => import_urdf(file, text, o),
+            Import::Mjcf(o) => import_mjcf(file, text, o),
+        }
+    }
 }
 
 /// Everything that went wrong, for all files at once.
@@ -113,7 +129,16 @@ impl Builder {
 
     /// Add a URDF robot, imported as by `mechgen import urdf` (one chain per tip).
     pub fn urdf(mut self, path: impl AsRef<Path>, options: UrdfOptions) -> Self {
-        self.urdfs.push((path.as_ref().to_path_buf(), options));
+        self.imports
+            .push((path.as_ref().to_path_buf(), Import::Urdf(options)));
+        self
+    }
+
+    /// Add an MJCF model, imported as by `mechgen import mjcf` (one chain per
+    /// tip, its `<equality>` loops as closures; docs/mjcf.md).
+    pub fn mjcf(mut self, path: impl AsRef<Path>, options: MjcfOptions) -> Self {
+        self.imports
+            .push((path.as_ref().to_path_buf(), Import::Mjcf(options)));
         self
     }
 
@@ -193,8 +218,8 @@ impl Builder {
             .files
             .iter()
             .map(|p| (p, None))
-            .chain(self.urdfs.iter().map(|(p, o)| (p, Some(o))));
-        for (path, urdf) in sources {
+            .chain(self.imports.iter().map(|(p, o)| (p, Some(o))));
+        for (path, imported) in sources {
             if self.cargo {
                 println!("cargo:rerun-if-changed={}", path.display());
             }
@@ -209,21 +234,21 @@ impl Builder {
                 }
             };
             let dir = path.parent().unwrap_or(Path::new(""));
-            if self.cargo && urdf.is_none() {
+            if self.cargo && imported.is_none() {
                 for dependency in frontend::imports::dependencies(&text, dir) {
                     println!("cargo:rerun-if-changed={}", dependency.display());
                 }
             }
-            let parsed = match urdf {
+            let parsed = match imported {
                 None => frontend::wheels::parse_file_in(&shown, &text, dir),
-                Some(options) => import_urdf(&shown, &text, options).and_then(|yaml| {
+                Some(import) => import.yaml(&shown, &text).and_then(|yaml| {
                     frontend::parse_mechanism_in(&format!("{shown} (imported)"), &yaml, dir)
                         .map(Parsed::Mechanism)
                 }),
             };
             match parsed {
                 Ok(Parsed::Mechanism(m)) => {
-                    if urdf.is_none() {
+                    if imported.is_none() {
                         self.warnings(&shown, &text, &m, &mut problems);
                     }
                     mechanisms.push(Ok(m))

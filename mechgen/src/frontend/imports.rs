@@ -8,6 +8,9 @@
 //!     tips: [left_gripper, right_gripper]  # required for `urdf`
 //!     base: torso                          # optional
 //!     home: { left_s0: 0.3 }               # optional
+//!   - mjcf: ../mjcf/cassie.xml             # or a MuJoCo model, imported as by `mechgen import mjcf`
+//!     tips: [left-foot]                    # required for `mjcf`: bodies or sites
+//!     lock: [left-shin]                    # optional, as are `active` and `passive`
 //! overrides:                               # per imported (or own) joint: actuated, home, limits
 //!   right_w2: { actuated: false, home: 0.1 }
 //! ```
@@ -17,12 +20,14 @@
 //! `joints`, `chains` and `repeat` then come before the importing file's own,
 //! in import order, so that the importing file's chains can `include` the
 //! imported chains and its closures can name them. Its `name`, `space` (which
-//! must match), `closures`, `end_effector` and `task` are not taken.
+//! must match), `end_effector` and `task` are not taken, nor its `closures`,
+//! except from an `mjcf` import: the model's loops (`<equality>`) are part of
+//! its kinematics, and come before the file's own closures.
 
 use super::diagnostic::{Diagnostic, Diagnostics, Span};
 use super::suggest;
 use super::yaml::{Node, NodeKind};
-use crate::import::{import_urdf, UrdfOptions};
+use crate::import::{import_mjcf, import_urdf, MjcfOptions, UrdfOptions};
 use std::path::Path;
 
 /// Imports nested deeper than this are refused (a cycle of imports ends here).
@@ -62,7 +67,7 @@ pub fn resolve(
     let mut problems = Diagnostics::new();
     for item in imports.map(|(_, v)| list(v)).unwrap_or_default() {
         match import_one(file, text, dir, item, depth) {
-            Ok(imported) => {
+            Ok((imported, loops)) => {
                 if let (Some(theirs), Some(ours)) =
                     (field(&imported, "space").and_then(Node::text), &own_space)
                 {
@@ -75,7 +80,9 @@ pub fn resolve(
                         continue;
                     }
                 }
-                for section in ["parameters", "joints", "chains", "repeat"] {
+                let closures = loops.then_some("closures");
+                let sections = ["parameters", "joints", "chains", "repeat"];
+                for section in sections.into_iter().chain(closures) {
                     if let Some(v) = field(&imported, section) {
                         merge_section(&mut merged, section, v);
                     }
@@ -91,7 +98,7 @@ pub fn resolve(
     for (k, v) in entries {
         match k.text() {
             Some("imports" | "overrides") => {}
-            Some(s @ ("parameters" | "joints" | "chains" | "repeat")) => {
+            Some(s @ ("parameters" | "joints" | "chains" | "repeat" | "closures")) => {
                 merge_section(&mut merged, s, v)
             }
             _ => out.push((k.clone(), v.clone())),
@@ -164,14 +171,15 @@ fn merge_section(merged: &mut Vec<(Node, Node)>, name: &str, value: &Node) {
     }
 }
 
-/// Reads, checks and resolves one `imports` entry; returns its top-level entries.
+/// Reads, checks and resolves one `imports` entry; returns its top-level
+/// entries, and whether its closures are taken (an MJCF model's loops are).
 fn import_one(
     file: &str,
     text: &str,
     dir: &Path,
     item: &Node,
     depth: usize,
-) -> Result<Vec<(Node, Node)>, Diagnostics> {
+) -> Result<(Vec<(Node, Node)>, bool), Diagnostics> {
     let fail = |span: Span, message: String, hint: &str| {
         Diagnostics::from_items(
             file,
@@ -186,7 +194,9 @@ fn import_one(
             "write `- file: arms.yaml` or `- urdf: robot.urdf` with `tips: [LINK]`",
         ));
     };
-    let known = ["file", "urdf", "tips", "base", "home"];
+    let known = [
+        "file", "urdf", "mjcf", "tips", "base", "home", "active", "passive", "lock",
+    ];
     for (k, _) in entries {
         let key = k.text().unwrap_or_default();
         if !known.contains(&key) {
@@ -199,16 +209,17 @@ fn import_one(
             ));
         }
     }
-    let (path_node, is_urdf) = match (field(entries, "file"), field(entries, "urdf")) {
-        (Some(p), None) => (p, false),
-        (None, Some(p)) => (p, true),
-        _ => {
-            return Err(fail(
-                item.span,
-                "an import names one `file` or one `urdf`".to_string(),
-                "write `- file: arms.yaml` or `- urdf: robot.urdf`",
-            ))
-        }
+    let sources = ["file", "urdf", "mjcf"];
+    let given: Vec<(&str, &Node)> = sources
+        .iter()
+        .filter_map(|&s| field(entries, s).map(|p| (s, p)))
+        .collect();
+    let [(kind, path_node)] = given[..] else {
+        return Err(fail(
+            item.span,
+            "an import names one `file`, one `urdf` or one `mjcf`".to_string(),
+            "write `- file: arms.yaml`, `- urdf: robot.urdf` or `- mjcf: model.xml`",
+        ));
     };
     let rel = path_node.text().unwrap_or_default();
     let path = dir.join(rel);
@@ -220,55 +231,67 @@ fn import_one(
             "paths are relative to the importing file",
         )
     })?;
-    let (shown, source) = if is_urdf {
-        let texts = |key: &str| {
-            field(entries, key)
-                .map(list)
-                .unwrap_or_default()
-                .into_iter()
-                .filter_map(Node::text)
-                .map(str::to_string)
-                .collect::<Vec<_>>()
-        };
-        let mut options = UrdfOptions {
-            tips: texts("tips"),
-            base: texts("base").into_iter().next(),
-            ..Default::default()
-        };
-        for (k, v) in field(entries, "home")
-            .and_then(Node::as_map)
+    let texts = |key: &str| {
+        field(entries, key)
+            .map(list)
             .unwrap_or_default()
-        {
-            let value = v.text().and_then(|t| t.parse::<f64>().ok());
-            match (k.text(), value) {
-                (Some(name), Some(value)) => options.home.push((name.to_string(), value)),
-                _ => {
-                    return Err(fail(
-                        v.span,
-                        "a `home` of an import is a number".to_string(),
-                        "write `home: { joint: 0.5 }`",
-                    ))
+            .into_iter()
+            .filter_map(Node::text)
+            .map(str::to_string)
+            .collect::<Vec<_>>()
+    };
+    if kind != "file" && texts("tips").is_empty() {
+        return Err(fail(
+            item.span,
+            format!("the {} import `{rel}` has no `tips`", kind.to_uppercase()),
+            "write `tips: [NAME, ...]`: one chain per tip",
+        ));
+    }
+    let (shown, source) = match kind {
+        "urdf" => {
+            let mut options = UrdfOptions {
+                tips: texts("tips"),
+                base: texts("base").into_iter().next(),
+                ..Default::default()
+            };
+            for (k, v) in field(entries, "home")
+                .and_then(Node::as_map)
+                .unwrap_or_default()
+            {
+                let value = v.text().and_then(|t| t.parse::<f64>().ok());
+                match (k.text(), value) {
+                    (Some(name), Some(value)) => options.home.push((name.to_string(), value)),
+                    _ => {
+                        return Err(fail(
+                            v.span,
+                            "a `home` of an import is a number".to_string(),
+                            "write `home: { joint: 0.5 }`",
+                        ))
+                    }
                 }
             }
+            let yaml = import_urdf(&shown, &source, &options)?;
+            (format!("{shown} (imported)"), yaml)
         }
-        if options.tips.is_empty() {
-            return Err(fail(
-                item.span,
-                format!("the URDF import `{rel}` has no `tips`"),
-                "write `tips: [LINK, ...]`: one chain per tip link",
-            ));
+        "mjcf" => {
+            let options = MjcfOptions {
+                tips: texts("tips"),
+                active: texts("active"),
+                passive: texts("passive"),
+                lock: texts("lock"),
+            };
+            let yaml = import_mjcf(&shown, &source, &options)?;
+            (format!("{shown} (imported)"), yaml)
         }
-        let yaml = import_urdf(&shown, &source, &options)?;
-        (format!("{shown} (imported)"), yaml)
-    } else {
-        (shown, source)
+        _ => (shown, source),
     };
     let sub = path.parent().unwrap_or(dir);
     let root = super::read_tree(&shown, &source, sub, depth + 1)?;
     // checked on its own, so that its problems are reported in it
     super::lower::lower(&shown, &root)
         .map_err(|items| Diagnostics::from_items(&shown, &source, items))?;
-    Ok(root.as_map().map(<[_]>::to_vec).unwrap_or_default())
+    let entries = root.as_map().map(<[_]>::to_vec).unwrap_or_default();
+    Ok((entries, kind == "mjcf"))
 }
 
 /// The import's path as messages show it: beside the importing file's name.
@@ -376,10 +399,12 @@ fn collect_dependencies(text: &str, dir: &Path, depth: usize, found: &mut Vec<st
         let Some(entries) = item.as_map() else {
             continue;
         };
-        let (rel, is_urdf) = match (field(entries, "file"), field(entries, "urdf")) {
-            (Some(p), _) => (p, false),
-            (None, Some(p)) => (p, true),
-            (None, None) => continue,
+        let (rel, is_model) = match field(entries, "file") {
+            Some(p) => (p, false),
+            None => match field(entries, "urdf").or(field(entries, "mjcf")) {
+                Some(p) => (p, true),
+                None => continue,
+            },
         };
         let Some(rel) = rel.text() else {
             continue;
@@ -391,7 +416,7 @@ fn collect_dependencies(text: &str, dir: &Path, depth: usize, found: &mut Vec<st
             continue;
         }
         found.push(path.clone());
-        if !is_urdf && depth + 1 < MAX_DEPTH {
+        if !is_model && depth + 1 < MAX_DEPTH {
             if let Ok(text) = std::fs::read_to_string(&path) {
                 let inner = path.parent().unwrap_or(Path::new(""));
                 collect_dependencies(&text, inner, depth + 1, found);
