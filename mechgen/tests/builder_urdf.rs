@@ -1,8 +1,9 @@
-//! `Builder::urdf`: a module straight from a URDF (no YAML written), and a
-//! broken URDF as one `BuildError::Invalid` with its line.
+//! `Builder::urdf` and `Builder::mjcf`: a module straight from a URDF or an
+//! MJCF model (no YAML written), and a broken one as one `BuildError::Invalid`
+//! with its line.
 
 use mechgen::BuildError;
-use mechgen::UrdfOptions;
+use mechgen::{MjcfOptions, UrdfOptions};
 use std::path::{Path, PathBuf};
 
 fn scratch(name: &str) -> PathBuf {
@@ -81,6 +82,55 @@ fn a_broken_urdf_is_one_error_with_its_line() {
                 "{shown}"
             );
             assert!(shown.contains("broken.urdf:19:3"), "{shown}");
+        }
+        other => panic!("expected Invalid, got {other:?}"),
+    }
+}
+
+/// A two-hinge arm with a slide, in MJCF (degrees, a `ref`, a site tip).
+const MJCF_ARM: &str = r#"<mujoco model="mj arm">
+  <worldbody>
+    <body name="upper" pos="0 0 0.3">
+      <joint name="shoulder" axis="0 1 0" range="-90 90"/>
+      <body name="fore" pos="0.4 0 0" euler="0 0 30">
+        <joint name="elbow" axis="0 0 1" ref="10"/>
+        <body name="tip" pos="0.3 0 0">
+          <joint name="reach" type="slide" axis="1 0 0" range="0 0.1"/>
+          <site name="tool" pos="0.05 0 0"/>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+  <actuator><motor joint="shoulder"/><motor joint="elbow"/><motor joint="reach"/></actuator>
+</mujoco>
+"#;
+
+#[test]
+fn a_module_is_generated_from_an_mjcf_model_and_a_broken_one_is_refused() {
+    let dir = scratch("builder_mjcf");
+    let path = dir.join("arm.xml");
+    std::fs::write(&path, MJCF_ARM).unwrap();
+    let options = MjcfOptions {
+        tips: vec!["tool".into()],
+        ..Default::default()
+    };
+    let written = mechgen::Builder::new()
+        .quiet()
+        .mjcf(&path, options.clone())
+        .out_dir(&dir)
+        .compile()
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(written, vec![dir.join("mj_arm.rs")]);
+    let code = std::fs::read_to_string(&written[0]).unwrap();
+    assert!(code.contains(
+        "pub const JOINT_NAMES: [&str; N] = [\"shoulder\", \"elbow\", \"reach\"];"
+    ));
+    std::fs::write(&path, MJCF_ARM.replace("type=\"slide\"", "type=\"slider\"")).unwrap();
+    match mechgen::Builder::new().quiet().mjcf(&path, options).out_dir(&dir).compile() {
+        Err(BuildError::Invalid(d)) => {
+            let shown = d.to_string();
+            assert!(shown.contains("joint `reach` has an unknown type `slider`"), "{shown}");
+            assert!(shown.contains("arm.xml:8:11"), "{shown}");
         }
         other => panic!("expected Invalid, got {other:?}"),
     }

@@ -264,3 +264,24 @@ fn the_held_out_model_imports_every_form_with_classes_and_a_weld() {
     assert!(yaml.contains("  to_ground_on_world:"), "{yaml}");
     assert!(yaml.contains("end_effector: tool\n"), "{yaml}");
 }
+
+#[test]
+fn a_mechanism_file_imports_the_cassie_leg_with_its_loops() {
+    let (ok, out, err) = mechgen(&["check", "mechanisms/mjcf/cassie_leg.yaml"]);
+    assert!(ok, "{err}");
+    // the model's two loops come with the import: r = 6 point-closure rows
+    assert!(out.contains("n = 11, n_a = 5, n_p = 6, r = 6"), "{out}");
+    assert!(out.contains("connect2_on_left_achilles_rod-connect2_on_left_heel_spring"), "{out}");
+    // an unknown import field is refused where it stands, with a suggestion
+    let dir = scratch("mjcf_import_field");
+    let yaml = std::fs::read_to_string(root().join("mechanisms/mjcf/cassie_leg.yaml"))
+        .unwrap()
+        .replace("    lock:", "    lokc:")
+        .replace("mjcf: cassie.xml", &format!("mjcf: {}", root().join(CASSIE).display()));
+    let path = dir.join("leg.yaml");
+    std::fs::write(&path, yaml).unwrap();
+    refused(
+        &["check", path.to_str().unwrap()],
+        &["unknown field `lokc` in an import", "did you mean `lock`?", "leg.yaml:19:5"],
+    );
+}
