@@ -122,14 +122,22 @@ fn a_module_is_generated_from_an_mjcf_model_and_a_broken_one_is_refused() {
         .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(written, vec![dir.join("mj_arm.rs")]);
     let code = std::fs::read_to_string(&written[0]).unwrap();
-    assert!(code.contains(
-        "pub const JOINT_NAMES: [&str; N] = [\"shoulder\", \"elbow\", \"reach\"];"
-    ));
+    assert!(
+        code.contains("pub const JOINT_NAMES: [&str; N] = [\"shoulder\", \"elbow\", \"reach\"];")
+    );
     std::fs::write(&path, MJCF_ARM.replace("type=\"slide\"", "type=\"slider\"")).unwrap();
-    match mechgen::Builder::new().quiet().mjcf(&path, options).out_dir(&dir).compile() {
+    match mechgen::Builder::new()
+        .quiet()
+        .mjcf(&path, options)
+        .out_dir(&dir)
+        .compile()
+    {
         Err(BuildError::Invalid(d)) => {
             let shown = d.to_string();
-            assert!(shown.contains("joint `reach` has an unknown type `slider`"), "{shown}");
+            assert!(
+                shown.contains("joint `reach` has an unknown type `slider`"),
+                "{shown}"
+            );
             assert!(shown.contains("arm.xml:8:11"), "{shown}");
         }
         other => panic!("expected Invalid, got {other:?}"),

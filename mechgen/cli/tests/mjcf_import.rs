@@ -94,15 +94,26 @@ fn cassies_leg_has_its_two_rod_loops_five_actuators_and_the_springs_locked() {
     // only the left leg: the right leg's loops do not close on its path
     assert!(!yaml.contains("right"), "{yaml}");
     let m = mechgen::parse_mechanism("cassie.yaml", &yaml).unwrap_or_else(|d| panic!("{d}"));
-    let active: Vec<&str> = m.active().iter().map(|&i| m.joints[i].name.as_str()).collect();
+    let active: Vec<&str> = m
+        .active()
+        .iter()
+        .map(|&i| m.joints[i].name.as_str())
+        .collect();
     assert_eq!(
         active,
-        ["left_hip_roll", "left_hip_yaw", "left_hip_pitch", "left_knee", "left_foot"]
+        [
+            "left_hip_roll",
+            "left_hip_yaw",
+            "left_hip_pitch",
+            "left_knee",
+            "left_foot"
+        ]
     );
     // the achilles rod: a ball joint and a point closure; the plantar rod: a point closure
     assert!(yaml.contains("  left_achilles_rod: { type: spherical, home: [0, 0, 0] }"));
     assert_eq!(m.closures.len(), 2);
-    assert!(yaml.contains("# free joint `cassie-pelvis_joint`: the floating root, held at its qpos0 pose"));
+    assert!(yaml
+        .contains("# free joint `cassie-pelvis_joint`: the floating root, held at its qpos0 pose"));
     assert!(yaml.contains("# hinge joint `left-shin`: locked (--lock)"));
     // the knee's ref (-45 degrees) is its home, and the zero of its motion
     assert!(yaml.contains("home: -0.7853981633974483 }"), "{yaml}");
@@ -146,15 +157,24 @@ fn a_coupling_with_slope_and_offset_is_inverted_when_its_first_joint_is_active()
     };
     // right = 0.1 + 2 left: with left active, right follows it
     let yaml = import_mjcf("g.xml", &xml, &options(&["left_driver_joint"])).unwrap();
-    assert!(yaml.contains("mimic: { joint: left_driver_joint, multiplier: 2, offset: 0.1 }"), "{yaml}");
+    assert!(
+        yaml.contains("mimic: { joint: left_driver_joint, multiplier: 2, offset: 0.1 }"),
+        "{yaml}"
+    );
     // with right active: left = (right - 0.1) / 2
     let yaml = import_mjcf("g.xml", &xml, &options(&["right_driver_joint"])).unwrap();
-    assert!(yaml.contains("mimic: { joint: right_driver_joint, multiplier: 0.5, offset: -0.05 }"), "{yaml}");
+    assert!(
+        yaml.contains("mimic: { joint: right_driver_joint, multiplier: 0.5, offset: -0.05 }"),
+        "{yaml}"
+    );
     let both = options(&["right_driver_joint", "left_driver_joint"]);
     let err = import_mjcf("g.xml", &xml, &both).unwrap_err().to_string();
     let line = xml.lines().position(|l| l.contains("polycoef")).unwrap() + 1;
     let place = format!("g.xml:{line}:5");
-    assert!(err.contains("are coupled and both active") && err.contains(&place), "{err}");
+    assert!(
+        err.contains("are coupled and both active") && err.contains(&place),
+        "{err}"
+    );
 }
 
 #[test]
@@ -162,7 +182,15 @@ fn importing_twice_gives_the_same_bytes() {
     let dir = scratch("mjcf_twice");
     let (a, b) = (dir.join("a.yaml"), dir.join("b.yaml"));
     for out in [&a, &b] {
-        import(&[FORMS, "--tip", "tool", "--tip", "strut_end", "-o", out.to_str().unwrap()]);
+        import(&[
+            FORMS,
+            "--tip",
+            "tool",
+            "--tip",
+            "strut_end",
+            "-o",
+            out.to_str().unwrap(),
+        ]);
     }
     let (a, b) = (std::fs::read(a).unwrap(), std::fs::read(b).unwrap());
     assert!(a.len() > 2000);
@@ -177,7 +205,10 @@ fn broken(name: &str, (from, to): (&str, &str), tip: &str, expected: &[&str]) {
     assert!(text.contains(from), "{from}");
     let path = scratch(name).join("model.xml");
     std::fs::write(&path, text.replacen(from, to, 1)).unwrap();
-    refused(&["import", "mjcf", path.to_str().unwrap(), "--tip", tip], expected);
+    refused(
+        &["import", "mjcf", path.to_str().unwrap(), "--tip", tip],
+        expected,
+    );
 }
 
 /// `model.xml:LINE:COL` of the first line of the test model with `what`.
@@ -193,25 +224,45 @@ fn malformed_mjcf_is_refused_with_positions() {
         "bad_xml",
         ("<body name=\"strut\"", "<body name=\"strut\" <"),
         "tool",
-        &["malformed XML", at("name=\"strut\"", 1).rsplit_once(':').unwrap().0],
+        &[
+            "malformed XML",
+            at("name=\"strut\"", 1).rsplit_once(':').unwrap().0,
+        ],
     );
     broken(
         "unknown_type",
         ("type=\"slide\"", "type=\"slid\""),
         "tool",
-        &["joint `extend` has an unknown type `slid`", "did you mean `slide`?", &at("name=\"extend\"", 13)],
+        &[
+            "joint `extend` has an unknown type `slid`",
+            "did you mean `slide`?",
+            &at("name=\"extend\"", 13),
+        ],
     );
     broken(
         "higher_order",
-        ("<connect", "<joint joint1=\"twist\" joint2=\"roll\" polycoef=\"0 1 0.5 0 0\"/>\n    <connect"),
+        (
+            "<connect",
+            "<joint joint1=\"twist\" joint2=\"roll\" polycoef=\"0 1 0.5 0 0\"/>\n    <connect",
+        ),
         "tool",
-        &["the coupling of `twist` has higher-order terms", "polycoef", "model.xml:"],
+        &[
+            "the coupling of `twist` has higher-order terms",
+            "polycoef",
+            "model.xml:",
+        ],
     );
     broken(
         "frame",
-        ("<body name=\"strut\"", "<frame pos=\"0 0 1\"/><body name=\"strut\""),
+        (
+            "<body name=\"strut\"",
+            "<frame pos=\"0 0 1\"/><body name=\"strut\"",
+        ),
         "tool",
-        &["<frame> changes the kinematics and is not imported", &at("name=\"strut\"", 7)],
+        &[
+            "<frame> changes the kinematics and is not imported",
+            &at("name=\"strut\"", 7),
+        ],
     );
     broken(
         "include",
@@ -223,11 +274,18 @@ fn malformed_mjcf_is_refused_with_positions() {
         "missing_body",
         ("body1=\"strut_end\"", "body1=\"strut_edn\""),
         "tool",
-        &["names a missing body `strut_edn` as its body1", "did you mean `strut_end`?", &at("name=\"to_ground\"", 5)],
+        &[
+            "names a missing body `strut_edn` as its body1",
+            "did you mean `strut_end`?",
+            &at("name=\"to_ground\"", 5),
+        ],
     );
     broken(
         "two_orientations",
-        ("quat=\"0.5 0.5 -0.5 0.5\"", "quat=\"0.5 0.5 -0.5 0.5\" euler=\"0 0 1\""),
+        (
+            "quat=\"0.5 0.5 -0.5 0.5\"",
+            "quat=\"0.5 0.5 -0.5 0.5\" euler=\"0 0 1\"",
+        ),
         "tool",
         &["has 2 orientations (quat, euler)", &at("name=\"hand\"", 13)],
     );
@@ -238,13 +296,32 @@ fn malformed_mjcf_is_refused_with_positions() {
         &["<equality><tendon> is not imported"],
     );
     let tip = ("<mujoco", "<mujoco");
-    broken("missing_tip", tip, "tol", &["--tip `tol`: the model has no body or site", "did you mean `tool`?"]);
-    refused(
-        &["import", "mjcf", FORMS, "--tip", "tool", "--lock", "elbo"],
-        &["--lock `elbo`: the model has no joint of that name", "did you mean `elbow`?"],
+    broken(
+        "missing_tip",
+        tip,
+        "tol",
+        &[
+            "--tip `tol`: the model has no body or site",
+            "did you mean `tool`?",
+        ],
     );
     refused(
-        &["import", "mjcf", CASSIE, "--tip", "left-foot", "--active", "right-knee"],
+        &["import", "mjcf", FORMS, "--tip", "tool", "--lock", "elbo"],
+        &[
+            "--lock `elbo`: the model has no joint of that name",
+            "did you mean `elbow`?",
+        ],
+    );
+    refused(
+        &[
+            "import",
+            "mjcf",
+            CASSIE,
+            "--tip",
+            "left-foot",
+            "--active",
+            "right-knee",
+        ],
         &["joint `right-knee` is not on the paths to the tips"],
     );
 }
@@ -255,12 +332,21 @@ fn the_held_out_model_imports_every_form_with_classes_and_a_weld() {
     // the nested class `wrist` (in `arm`, by childclass) gives roll its pos and axis
     assert!(yaml.contains("  roll: { type: revolute, axis: [0.7071067811865475, 0.7071067811865475, 0], limits: [0, 1.0471975511965976], home: 0 }"), "{yaml}");
     // limited="false" drops the range; degrees are converted
-    assert!(yaml.contains("  twist: { type: revolute, axis: x, home: 0 }"), "{yaml}");
+    assert!(
+        yaml.contains("  twist: { type: revolute, axis: x, home: 0 }"),
+        "{yaml}"
+    );
     assert!(yaml.contains("  shoulder: { type: revolute, actuated: true, axis: y, limits: [-1.5707963267948966, 1.5707963267948966], home: 0.2617993877991494 }"), "{yaml}");
     // the slide's ref shifts its zero
-    assert!(yaml.contains("    - joint: extend\n    - translate: [0, 0, -0.05]\n"), "{yaml}");
+    assert!(
+        yaml.contains("    - joint: extend\n    - translate: [0, 0, -0.05]\n"),
+        "{yaml}"
+    );
     // the weld keeps relpose; the connect to the world has a world-frame side
-    assert!(yaml.contains("  - chains: [grip_on_hand, grip_on_strut_end]\n    constrain: pose"), "{yaml}");
+    assert!(
+        yaml.contains("  - chains: [grip_on_hand, grip_on_strut_end]\n    constrain: pose"),
+        "{yaml}"
+    );
     assert!(yaml.contains("  to_ground_on_world:"), "{yaml}");
     assert!(yaml.contains("end_effector: tool\n"), "{yaml}");
 }
@@ -271,17 +357,27 @@ fn a_mechanism_file_imports_the_cassie_leg_with_its_loops() {
     assert!(ok, "{err}");
     // the model's two loops come with the import: r = 6 point-closure rows
     assert!(out.contains("n = 11, n_a = 5, n_p = 6, r = 6"), "{out}");
-    assert!(out.contains("connect2_on_left_achilles_rod-connect2_on_left_heel_spring"), "{out}");
+    assert!(
+        out.contains("connect2_on_left_achilles_rod-connect2_on_left_heel_spring"),
+        "{out}"
+    );
     // an unknown import field is refused where it stands, with a suggestion
     let dir = scratch("mjcf_import_field");
     let yaml = std::fs::read_to_string(root().join("mechanisms/mjcf/cassie_leg.yaml"))
         .unwrap()
         .replace("    lock:", "    lokc:")
-        .replace("mjcf: cassie.xml", &format!("mjcf: {}", root().join(CASSIE).display()));
+        .replace(
+            "mjcf: cassie.xml",
+            &format!("mjcf: {}", root().join(CASSIE).display()),
+        );
     let path = dir.join("leg.yaml");
     std::fs::write(&path, yaml).unwrap();
     refused(
         &["check", path.to_str().unwrap()],
-        &["unknown field `lokc` in an import", "did you mean `lock`?", "leg.yaml:19:5"],
+        &[
+            "unknown field `lokc` in an import",
+            "did you mean `lock`?",
+            "leg.yaml:19:5",
+        ],
     );
 }

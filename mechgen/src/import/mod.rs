@@ -20,7 +20,7 @@ pub(crate) mod mjcf;
 pub(crate) mod tree;
 pub(crate) mod urdf;
 
-use crate::frontend::diagnostic::{Diagnostic, Diagnostics};
+use crate::frontend::diagnostic::{Diagnostic, Diagnostics, Span};
 use crate::frontend::suggest;
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -114,6 +114,31 @@ impl Names {
             .or_else(|| self.joints.values().find(|v| *v == name))
             .map(String::as_str)
     }
+}
+
+/// The XML document of a URDF or MJCF file (`format`), or the position where
+/// the XML reader stopped.
+fn xml_document<'t>(
+    file: &str,
+    text: &'t str,
+    format: &str,
+) -> Result<roxmltree::Document<'t>, Vec<Diagnostic>> {
+    roxmltree::Document::parse(text).map_err(|e| {
+        let pos = e.pos();
+        let span = Span::new(pos.row as usize, pos.col as usize, 1);
+        vec![
+            Diagnostic::new(file, span, format!("malformed XML: {e}")).with_hint(format!(
+                "{format} files are XML: check the tags around this position"
+            )),
+        ]
+    })
+}
+
+/// The position of an element's tag (`<name`).
+fn element_span(doc: &roxmltree::Document, node: roxmltree::Node) -> Span {
+    let pos = doc.text_pos_at(node.range().start);
+    let len = node.tag_name().name().chars().count() + 1;
+    Span::new(pos.row as usize, pos.col as usize, len)
 }
 
 /// A valid, non-keyword identifier from a URDF name (`left-s0` → `left_s0`, `1a` → `j_1a`).

@@ -87,9 +87,7 @@ struct Reader<'a> {
 
 impl Reader<'_> {
     fn span(&self, node: roxmltree::Node) -> Span {
-        let pos = self.doc.text_pos_at(node.range().start);
-        let len = node.tag_name().name().chars().count() + 1;
-        Span::new(pos.row as usize, pos.col as usize, len)
+        super::element_span(self.doc, node)
     }
 
     fn err(&mut self, span: Span, message: String, hint: &str) {
@@ -247,19 +245,7 @@ impl Reader<'_> {
 
 /// Reads the URDF text; `file` is the name used in messages.
 pub fn read_robot(file: &str, text: &str) -> Result<Robot, Vec<Diagnostic>> {
-    let doc = match roxmltree::Document::parse(text) {
-        Ok(d) => d,
-        Err(e) => {
-            let pos = e.pos();
-            let span = Span::new(pos.row as usize, pos.col as usize, 1);
-            return Err(vec![Diagnostic::new(
-                file,
-                span,
-                format!("malformed XML: {e}"),
-            )
-            .with_hint("a URDF file is XML: check the tags around this position")]);
-        }
-    };
+    let doc = super::xml_document(file, text, "URDF")?;
     let mut r = Reader {
         file,
         doc: &doc,

@@ -95,8 +95,8 @@ fn import(args: &ImportArgs) -> Result<(), String> {
 /// The file as messages name it, and its text.
 fn read(file: &std::path::Path) -> Result<(String, String), String> {
     let source = file.display().to_string();
-    let text = std::fs::read_to_string(file)
-        .map_err(|e| format!("error: cannot read `{source}`: {e}"))?;
+    let text =
+        std::fs::read_to_string(file).map_err(|e| format!("error: cannot read `{source}`: {e}"))?;
     Ok((source, text))
 }
 

@@ -327,7 +327,9 @@ impl Plan {
                             .iter()
                             .filter(|b| !p2.contains(b))
                             .chain(p2.iter().filter(|b| !p1.contains(b)));
-                        let touches = in_loop.filter(|b| has_joint(b)).any(|b| imported.contains(b));
+                        let touches = in_loop
+                            .filter(|b| has_joint(b))
+                            .any(|b| imported.contains(b));
                         if !touches {
                             continue;
                         }
@@ -340,7 +342,9 @@ impl Plan {
                                 Some((b, _)) => bodies.push(b),
                                 None => {
                                     let hint = suggest::did_you_mean(j, model.joint_names())
-                                        .unwrap_or_else(|| "name a <joint> of the model".to_string());
+                                        .unwrap_or_else(|| {
+                                            "name a <joint> of the model".to_string()
+                                        });
                                     return Err(vec![error(
                                         file,
                                         eq.span,
@@ -390,16 +394,27 @@ fn couple(
         return Ok(());
     };
     let refused = |message: String, hint: &str| error(file, eq.span, message, hint.to_string());
-    let (_, j1) = model.joint(joint1).expect("checked when the loops were closed");
+    let (_, j1) = model
+        .joint(joint1)
+        .expect("checked when the loops were closed");
     let Some(joint2) = joint2 else {
-        roles.insert(joint1.clone(), Role::Held(j1.reference + c0, "fixed by a joint equality"));
+        roles.insert(
+            joint1.clone(),
+            Role::Held(j1.reference + c0, "fixed by a joint equality"),
+        );
         return Ok(());
     };
-    let (_, j2) = model.joint(joint2).expect("checked when the loops were closed");
+    let (_, j2) = model
+        .joint(joint2)
+        .expect("checked when the loops were closed");
     for j in [j1, j2] {
         if !matches!(j.kind, JointKind::Hinge | JointKind::Slide) {
             return Err(refused(
-                format!("the coupled joint `{}` is a {} joint", j.name, j.kind.name()),
+                format!(
+                    "the coupled joint `{}` is a {} joint",
+                    j.name,
+                    j.kind.name()
+                ),
                 "mechgen couples hinge and slide joints",
             ));
         }
@@ -424,7 +439,9 @@ fn couple(
     };
     match (&roles[slave], &roles[master]) {
         (Role::Mimic { .. } | Role::Held(..), _) | (_, Role::Mimic { .. }) => Err(refused(
-            format!("`{slave}` is coupled to `{master}`, but one of them is already coupled or held"),
+            format!(
+                "`{slave}` is coupled to `{master}`, but one of them is already coupled or held"
+            ),
             "mechgen couples a joint to one free joint: check the equalities and --lock",
         )),
         (_, Role::Held(v, _)) => {

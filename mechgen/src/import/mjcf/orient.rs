@@ -118,16 +118,36 @@ fn from_columns(x: [f64; 3], y: [f64; 3], z: [f64; 3]) -> Quat {
     let trace = m00 + m11 + m22;
     let q = if trace > 0.0 {
         let s = 2.0 * (1.0 + trace).sqrt();
-        [0.25 * s, (y[2] - z[1]) / s, (z[0] - x[2]) / s, (x[1] - y[0]) / s]
+        [
+            0.25 * s,
+            (y[2] - z[1]) / s,
+            (z[0] - x[2]) / s,
+            (x[1] - y[0]) / s,
+        ]
     } else if m00 > m11 && m00 > m22 {
         let s = 2.0 * (1.0 + m00 - m11 - m22).sqrt();
-        [(y[2] - z[1]) / s, 0.25 * s, (y[0] + x[1]) / s, (z[0] + x[2]) / s]
+        [
+            (y[2] - z[1]) / s,
+            0.25 * s,
+            (y[0] + x[1]) / s,
+            (z[0] + x[2]) / s,
+        ]
     } else if m11 > m22 {
         let s = 2.0 * (1.0 + m11 - m00 - m22).sqrt();
-        [(z[0] - x[2]) / s, (y[0] + x[1]) / s, 0.25 * s, (z[1] + y[2]) / s]
+        [
+            (z[0] - x[2]) / s,
+            (y[0] + x[1]) / s,
+            0.25 * s,
+            (z[1] + y[2]) / s,
+        ]
     } else {
         let s = 2.0 * (1.0 + m22 - m00 - m11).sqrt();
-        [(x[1] - y[0]) / s, (z[0] + x[2]) / s, (z[1] + y[2]) / s, 0.25 * s]
+        [
+            (x[1] - y[0]) / s,
+            (z[0] + x[2]) / s,
+            (z[1] + y[2]) / s,
+            0.25 * s,
+        ]
     };
     normalized(q).unwrap_or(IDENTITY)
 }
@@ -268,11 +288,11 @@ mod tests {
 
     #[test]
     fn xyaxes_are_the_columns_and_zaxis_turns_z_onto_the_vector() {
-        // y not orthogonal to x: made so
+        // y not orthogonal to x: made so; z = x × y
         let q = xy_axes([0.0, 0.0, -1.0], [0.3, 1.0, 0.0]).unwrap();
         let m = matrix(q);
         let y = unit([0.3, 1.0, 0.0]).unwrap();
-        assert_close(m, [[0.0, y[0], -y[1]], [0.0, y[1], y[0]], [-1.0, 0.0, 0.0]]);
+        assert_close(m, [[0.0, y[0], y[1]], [0.0, y[1], -y[0]], [-1.0, 0.0, 0.0]]);
         for z in [[1.0, 2.0, -0.5], [0.0, 0.0, -3.0], [0.0, 0.0, 2.0]] {
             let q = z_axis(z).unwrap();
             let u = unit(z).unwrap();

@@ -124,12 +124,10 @@ pub struct Model {
 impl Model {
     /// The body and index of the joint named `name`.
     pub fn joint(&self, name: &str) -> Option<(usize, &Joint)> {
-        self.bodies.iter().enumerate().find_map(|(b, body)| {
-            body.joints
-                .iter()
-                .find(|j| j.name == name)
-                .map(|j| (b, j))
-        })
+        self.bodies
+            .iter()
+            .enumerate()
+            .find_map(|(b, body)| body.joints.iter().find(|j| j.name == name).map(|j| (b, j)))
     }
 
     /// The body named `name` (`world` is body 0).
@@ -154,8 +152,14 @@ struct Class {
 
 /// Elements that change the kinematics and are not imported.
 const UNSUPPORTED: [(&str, &str); 8] = [
-    ("include", "merge the included file into this one (mechgen reads one file)"),
-    ("frame", "write the frame's pos and orientation into its bodies"),
+    (
+        "include",
+        "merge the included file into this one (mechgen reads one file)",
+    ),
+    (
+        "frame",
+        "write the frame's pos and orientation into its bodies",
+    ),
     ("replicate", "write the replicated bodies out"),
     ("attach", "write the attached model's bodies out"),
     ("composite", "composite objects are not imported"),
@@ -176,16 +180,9 @@ struct Reader<'a> {
     sites: Vec<Site>,
 }
 
-/// The position of an element's tag.
-pub fn span_of(doc: &roxmltree::Document, node: roxmltree::Node) -> Span {
-    let pos = doc.text_pos_at(node.range().start);
-    let len = node.tag_name().name().chars().count() + 1;
-    Span::new(pos.row as usize, pos.col as usize, len)
-}
-
 impl<'a> Reader<'a> {
     fn span(&self, node: roxmltree::Node) -> Span {
-        span_of(self.doc, node)
+        crate::import::element_span(self.doc, node)
     }
 
     fn err(&mut self, node: roxmltree::Node, message: String, hint: &str) {
@@ -292,7 +289,9 @@ impl<'a> Reader<'a> {
             Some("xyaxes") => self
                 .numbers::<6>(node, class, "xyaxes")
                 .and_then(|v| orient::xy_axes([v[0], v[1], v[2]], [v[3], v[4], v[5]])),
-            Some(_) => self.numbers::<3>(node, class, "zaxis").and_then(orient::z_axis),
+            Some(_) => self
+                .numbers::<3>(node, class, "zaxis")
+                .and_then(orient::z_axis),
         };
         let quat: Quat = quat.unwrap_or_else(|| {
             if let Some(form) = given.first() {
@@ -347,7 +346,9 @@ impl<'a> Reader<'a> {
             if c.tag_name().name() == "default" {
                 self.default(c, Some(&name));
             } else {
-                let t = templates.entry(c.tag_name().name().to_string()).or_default();
+                let t = templates
+                    .entry(c.tag_name().name().to_string())
+                    .or_default();
                 for a in c.attributes() {
                     t.insert(a.name().to_string(), a.value().to_string());
                 }
@@ -397,8 +398,16 @@ impl<'a> Reader<'a> {
                 ),
                 "joint" | "freejoint" => {
                     if let Some(j) = self.joint(c, &class, index) {
-                        if self.bodies.iter().any(|b| b.joints.iter().any(|o| o.name == j.name)) {
-                            self.err(c, format!("joint `{}` is defined twice", j.name), "joint names are unique");
+                        if self
+                            .bodies
+                            .iter()
+                            .any(|b| b.joints.iter().any(|o| o.name == j.name))
+                        {
+                            self.err(
+                                c,
+                                format!("joint `{}` is defined twice", j.name),
+                                "joint names are unique",
+                            );
                         }
                         self.bodies[index].joints.push(j);
                     }
@@ -437,22 +446,30 @@ impl<'a> Reader<'a> {
     fn joint(&mut self, node: roxmltree::Node<'a, 'a>, class: &str, body: usize) -> Option<Joint> {
         let class = self.class_of(node, class);
         let count = self.bodies[body].joints.len();
-        let name = node.attribute("name").map(str::to_string).unwrap_or_else(|| {
-            let b = &self.bodies[body].name;
-            if count == 0 {
-                format!("{b}_joint")
-            } else {
-                format!("{b}_joint{}", count + 1)
-            }
-        });
+        let name = node
+            .attribute("name")
+            .map(str::to_string)
+            .unwrap_or_else(|| {
+                let b = &self.bodies[body].name;
+                if count == 0 {
+                    format!("{b}_joint")
+                } else {
+                    format!("{b}_joint{}", count + 1)
+                }
+            });
         let kind = if node.tag_name().name() == "freejoint" {
             JointKind::Free
         } else {
-            let text = self.get(node, &class, "type").unwrap_or_else(|| "hinge".to_string());
+            let text = self
+                .get(node, &class, "type")
+                .unwrap_or_else(|| "hinge".to_string());
             let Some(kind) = JointKind::parse(&text) else {
                 let hint = suggest::did_you_mean(&text, JointKind::NAMES.iter().copied())
                     .unwrap_or_else(|| {
-                        format!("MJCF joint types are {}", suggest::one_of(&JointKind::NAMES))
+                        format!(
+                            "MJCF joint types are {}",
+                            suggest::one_of(&JointKind::NAMES)
+                        )
                     });
                 self.err(
                     node,
@@ -464,7 +481,9 @@ impl<'a> Reader<'a> {
             kind
         };
         let pos = self.numbers::<3>(node, &class, "pos").unwrap_or([0.0; 3]);
-        let axis_raw = self.numbers::<3>(node, &class, "axis").unwrap_or([0.0, 0.0, 1.0]);
+        let axis_raw = self
+            .numbers::<3>(node, &class, "axis")
+            .unwrap_or([0.0, 0.0, 1.0]);
         let axis = match orient::unit(axis_raw) {
             Some(a) => a,
             None => {
@@ -493,7 +512,15 @@ impl<'a> Reader<'a> {
         };
         let range = range
             .filter(|r| limited && (r[0] != 0.0 || r[1] != 0.0))
-            .map(|r| r.map(|x| if kind == JointKind::Ball { self.angle(x) } else { scale(self, x) }));
+            .map(|r| {
+                r.map(|x| {
+                    if kind == JointKind::Ball {
+                        self.angle(x)
+                    } else {
+                        scale(self, x)
+                    }
+                })
+            });
         Some(Joint {
             name,
             kind,
@@ -519,11 +546,15 @@ impl<'a> Reader<'a> {
             Some(name) => match self.bodies.iter().position(|b| b.name == name) {
                 Some(i) => Some(i),
                 None => {
-                    let hint = suggest::did_you_mean(name, self.bodies.iter().map(|b| b.name.as_str()))
-                        .unwrap_or_else(|| "name a <body> of the model".to_string());
+                    let hint =
+                        suggest::did_you_mean(name, self.bodies.iter().map(|b| b.name.as_str()))
+                            .unwrap_or_else(|| "name a <body> of the model".to_string());
                     self.err(
                         node,
-                        format!("{} names a missing body `{name}` as its {attr}", describe(node)),
+                        format!(
+                            "{} names a missing body `{name}` as its {attr}",
+                            describe(node)
+                        ),
                         &hint,
                     );
                     None
@@ -552,7 +583,9 @@ impl<'a> Reader<'a> {
             "connect" => {
                 let body1 = self.body_ref(node, "body1", true);
                 let body2 = self.body_ref(node, "body2", false);
-                let anchor = self.numbers::<3>(node, &class, "anchor").unwrap_or([0.0; 3]);
+                let anchor = self
+                    .numbers::<3>(node, &class, "anchor")
+                    .unwrap_or([0.0; 3]);
                 EqualityKind::Connect {
                     body1: body1?,
                     body2: body2?,
@@ -578,7 +611,11 @@ impl<'a> Reader<'a> {
             "joint" => {
                 let joint1 = node.attribute("joint1").map(str::to_string);
                 if joint1.is_none() {
-                    self.err(node, "a joint equality has no `joint1`".to_string(), "write `joint1=\"JOINT\"`");
+                    self.err(
+                        node,
+                        "a joint equality has no `joint1`".to_string(),
+                        "write `joint1=\"JOINT\"`",
+                    );
                 }
                 let joint2 = node.attribute("joint2").map(str::to_string);
                 let c = self
@@ -634,15 +671,7 @@ fn describe(node: roxmltree::Node) -> String {
 
 /// Reads the MJCF text; `file` is the name used in messages.
 pub fn read_model(file: &str, text: &str) -> Result<Model, Vec<Diagnostic>> {
-    let doc = roxmltree::Document::parse(text).map_err(|e| {
-        let pos = e.pos();
-        vec![Diagnostic::new(
-            file,
-            Span::new(pos.row as usize, pos.col as usize, 1),
-            format!("malformed XML: {e}"),
-        )
-        .with_hint("an MJCF file is XML: check the tags around this position")]
-    })?;
+    let doc = crate::import::xml_document(file, text, "MJCF")?;
     let mut r = Reader {
         file,
         doc: &doc,
@@ -659,7 +688,10 @@ pub fn read_model(file: &str, text: &str) -> Result<Model, Vec<Diagnostic>> {
     if root.tag_name().name() != "mujoco" {
         r.err(
             root,
-            format!("the root element is <{}>, not <mujoco>", root.tag_name().name()),
+            format!(
+                "the root element is <{}>, not <mujoco>",
+                root.tag_name().name()
+            ),
             "an MJCF file is one <mujoco model=\"...\"> element",
         );
         return Err(r.errors);
@@ -732,7 +764,10 @@ pub fn read_model(file: &str, text: &str) -> Result<Model, Vec<Diagnostic>> {
                 None if spatial_tendons.iter().any(|s| s == t) => {
                     r.err(
                         a,
-                        format!("{} drives the spatial tendon `{t}`, which mechgen does not import", describe(a)),
+                        format!(
+                            "{} drives the spatial tendon `{t}`, which mechgen does not import",
+                            describe(a)
+                        ),
                         "name the joint it drives with --active JOINT",
                     );
                     None
@@ -750,12 +785,23 @@ pub fn read_model(file: &str, text: &str) -> Result<Model, Vec<Diagnostic>> {
             None // site, body or slider-crank transmissions choose no joint
         };
         if let Some(j) = joint {
-            let known = r.bodies.iter().any(|b| b.joints.iter().any(|o| o.name == j));
+            let known = r
+                .bodies
+                .iter()
+                .any(|b| b.joints.iter().any(|o| o.name == j));
             if !known {
-                let names: Vec<&str> = r.bodies.iter().flat_map(|b| b.joints.iter().map(|o| o.name.as_str())).collect();
+                let names: Vec<&str> = r
+                    .bodies
+                    .iter()
+                    .flat_map(|b| b.joints.iter().map(|o| o.name.as_str()))
+                    .collect();
                 let hint = suggest::did_you_mean(&j, names.iter().copied())
                     .unwrap_or_else(|| "name a <joint> of the model".to_string());
-                r.err(a, format!("{} drives a missing joint `{j}`", describe(a)), &hint);
+                r.err(
+                    a,
+                    format!("{} drives a missing joint `{j}`", describe(a)),
+                    &hint,
+                );
             } else if !actuated.contains(&j) {
                 actuated.push(j);
             }

@@ -44,9 +44,15 @@ fn joint_elements(out: &mut String, j: &Joint, role: &Role, id: &str) {
     };
     let moving = !matches!(role, Role::Held(..));
     let pivot = matches!(j.kind, JointKind::Hinge | JointKind::Ball) && j.pos != [0.0; 3];
-    let turns = j.kind == JointKind::Ball && moving || j.kind == JointKind::Hinge && (moving || delta != 0.0);
+    let turns = j.kind == JointKind::Ball && moving
+        || j.kind == JointKind::Hinge && (moving || delta != 0.0);
     if pivot && turns {
-        let _ = writeln!(out, "    - translate: {}   # the axis of `{}`", list(&j.pos), j.name);
+        let _ = writeln!(
+            out,
+            "    - translate: {}   # the axis of `{}`",
+            list(&j.pos),
+            j.name
+        );
     }
     if moving {
         let _ = writeln!(out, "    - joint: {id}");
@@ -55,7 +61,11 @@ fn joint_elements(out: &mut String, j: &Joint, role: &Role, id: &str) {
     if shift != 0.0 {
         match j.kind {
             JointKind::Hinge => {
-                let why = if moving { "qpos − ref" } else { "the held value" };
+                let why = if moving {
+                    "qpos − ref"
+                } else {
+                    "the held value"
+                };
                 let _ = writeln!(
                     out,
                     "    - rotate: {{ axis: {}, angle: {} }}   # {why}",
@@ -75,10 +85,20 @@ fn joint_elements(out: &mut String, j: &Joint, role: &Role, id: &str) {
 }
 
 /// The line declaring one imported joint.
-fn joint_line(out: &mut String, j: &Joint, body: &str, role: &Role, ids: &BTreeMap<String, String>) {
+fn joint_line(
+    out: &mut String,
+    j: &Joint,
+    body: &str,
+    role: &Role,
+    ids: &BTreeMap<String, String>,
+) {
     let id = &ids[&j.name];
     let renamed = if *id != j.name { ", renamed" } else { "" };
-    let note = format!("# MJCF {} joint `{}` of body `{body}`{renamed}", j.kind.name(), j.name);
+    let note = format!(
+        "# MJCF {} joint `{}` of body `{body}`{renamed}",
+        j.kind.name(),
+        j.name
+    );
     let kind = match j.kind {
         JointKind::Hinge => "revolute",
         JointKind::Slide => "prismatic",
@@ -110,14 +130,20 @@ fn joint_line(out: &mut String, j: &Joint, body: &str, role: &Role, ids: &BTreeM
         ""
     };
     let (home, limits, dropped) = if j.kind == JointKind::Ball {
-        let cone = if j.range.is_some() { "; its cone range is not imported" } else { "" };
+        let cone = if j.range.is_some() {
+            "; its cone range is not imported"
+        } else {
+            ""
+        };
         ("[0, 0, 0]".to_string(), String::new(), cone.to_string())
     } else {
         let home = j.reference;
         match j.range {
-            Some([lo, hi]) if lo <= home && home <= hi => {
-                (num(home), format!(", limits: {}", list(&[lo, hi])), String::new())
-            }
+            Some([lo, hi]) if lo <= home && home <= hi => (
+                num(home),
+                format!(", limits: {}", list(&[lo, hi])),
+                String::new(),
+            ),
             Some(r) => (
                 num(home),
                 String::new(),
@@ -139,7 +165,9 @@ fn body_chains(model: &Model, plan: &Plan, used: &mut Vec<String>) -> Vec<(usize
         .ends
         .iter()
         .map(|&e| {
-            let names = path(model, e).into_iter().map(|b| model.bodies[b].name.as_str());
+            let names = path(model, e)
+                .into_iter()
+                .map(|b| model.bodies[b].name.as_str());
             (model.bodies[e].name.as_str(), names.collect())
         })
         .collect();
@@ -166,7 +194,12 @@ pub fn yaml(file: &str, model: &Model, plan: &Plan) -> String {
     }
     let mut used = Vec::new();
     let bodies = body_chains(model, plan, &mut used);
-    let chain_of = |b: usize| bodies.iter().find(|(e, _)| *e == b).map(|(_, n)| n.as_str());
+    let chain_of = |b: usize| {
+        bodies
+            .iter()
+            .find(|(e, _)| *e == b)
+            .map(|(_, n)| n.as_str())
+    };
 
     let mut out = String::new();
     let tips: Vec<String> = plan.tips.iter().map(|t| format!("`{}`", t.name)).collect();
@@ -198,7 +231,9 @@ pub fn yaml(file: &str, model: &Model, plan: &Plan) -> String {
     for (end, chain) in &bodies {
         let p = path(model, *end);
         let from = (0..p.len() - 1).rev().find(|&k| chain_of(p[k]).is_some());
-        let start = from.map(|k| model.bodies[p[k]].name.as_str()).unwrap_or("world");
+        let start = from
+            .map(|k| model.bodies[p[k]].name.as_str())
+            .unwrap_or("world");
         let _ = writeln!(
             out,
             "  {chain}:   # MJCF body `{}`, from `{start}`",
@@ -214,7 +249,12 @@ pub fn yaml(file: &str, model: &Model, plan: &Plan) -> String {
             elements |= body.frame != Frame::IDENTITY;
             for j in &body.joints {
                 let role = &plan.roles[&j.name];
-                joint_elements(&mut out, j, role, ids.get(&j.name).map_or("", String::as_str));
+                joint_elements(
+                    &mut out,
+                    j,
+                    role,
+                    ids.get(&j.name).map_or("", String::as_str),
+                );
                 elements |= !matches!(role, Role::Held(..));
             }
         }
@@ -244,7 +284,10 @@ pub fn yaml(file: &str, model: &Model, plan: &Plan) -> String {
                     body: site.body,
                     offset: site.frame,
                 };
-                let note = format!("MJCF site `{}` of body `{}`", site.name, model.bodies[site.body].name);
+                let note = format!(
+                    "MJCF site `{}` of body `{}`",
+                    site.name, model.bodies[site.body].name
+                );
                 attached(&mut out, site.name.clone(), &side, note)
             }
             None => chain_of(t.body).expect("tip bodies end chains").to_string(),
@@ -263,19 +306,32 @@ pub fn yaml(file: &str, model: &Model, plan: &Plan) -> String {
         for (k, side) in c.sides.iter().enumerate() {
             let body = &model.bodies[side.body].name;
             let role = if k == 0 { "body1" } else { "body2" };
-            let note = format!("<equality><{kind}> at line {}: its {role} `{body}`", eq.span.line);
+            let note = format!(
+                "<equality><{kind}> at line {}: its {role} `{body}`",
+                eq.span.line
+            );
             names.push(attached(&mut out, format!("{base}_on_{body}"), side, note));
         }
         let what = match &eq.kind {
-            EqualityKind::Connect { .. } => "position   # connect: the anchor of body1, on body2 (placed at qpos0)",
+            EqualityKind::Connect { .. } => {
+                "position   # connect: the anchor of body1, on body2 (placed at qpos0)"
+            }
             _ => "pose   # weld: body2 at relpose in body1",
         };
-        let _ = writeln!(closures, "  - chains: [{}]\n    constrain: {what}", names.join(", "));
+        let _ = writeln!(
+            closures,
+            "  - chains: [{}]\n    constrain: {what}",
+            names.join(", ")
+        );
     }
     if !closures.is_empty() {
         out.push_str("closures:\n");
         out.push_str(&closures);
     }
-    let _ = writeln!(out, "end_effector: {}", end_effector.expect("at least one tip"));
+    let _ = writeln!(
+        out,
+        "end_effector: {}",
+        end_effector.expect("at least one tip")
+    );
     out
 }
