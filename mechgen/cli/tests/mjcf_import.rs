@@ -34,7 +34,14 @@ fn chain_poses_equal_mujocos_mj_kinematics_at_qpos0_and_at_random_qpos() {
             lock: strings(&model["lock"]),
             ..Default::default()
         };
-        let xml = std::fs::read_to_string(root().join(file)).unwrap();
+        let mut xml = std::fs::read_to_string(root().join(file)).unwrap();
+        if model["uncoupled"].as_bool() == Some(true) {
+            // the 2F-85 without its drivers' coupling (a mimic joint, not in the format
+            // yet): its frames are checked with both drivers free
+            let start = xml.find("<joint joint1=").unwrap();
+            let end = start + xml[start..].find("/>").unwrap() + 2;
+            xml.replace_range(start..end, "");
+        }
         let yaml = import_mjcf(file, &xml, &options).unwrap_or_else(|d| panic!("{d}"));
         let m = mechgen::parse_mechanism("imported.yaml", &yaml).unwrap_or_else(|d| panic!("{d}"));
         let evaluator = Evaluator::new(&m).unwrap();
@@ -71,7 +78,7 @@ fn chain_poses_equal_mujocos_mj_kinematics_at_qpos0_and_at_random_qpos() {
             compared += bodies;
         }
     }
-    assert!(compared >= 40, "{compared} poses compared");
+    assert!(compared >= 70, "{compared} poses compared");
 }
 
 fn import(args: &[&str]) -> String {

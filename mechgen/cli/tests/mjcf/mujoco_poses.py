@@ -20,6 +20,10 @@ MODELS = [
     {"file": "mechanisms/mjcf/cassie.xml", "tips": ["left-foot"],
      "lock": ["left-shin", "left-heel-spring"]},
     {"file": "mechgen/tests/mjcf/every_form.xml", "tips": ["tool", "strut_end"], "lock": []},
+    # the drivers' coupling is dropped on the Rust side (mimic joints are not
+    # in the format yet); here both drivers take independent values
+    {"file": "mechanisms/mjcf/2f85.xml", "tips": ["right_pad", "left_pad"], "lock": [],
+     "uncoupled": True},
 ]
 
 
