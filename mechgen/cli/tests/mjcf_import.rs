@@ -136,7 +136,7 @@ fn the_2f85_couples_its_second_driver_and_closes_both_four_bars() {
     let yaml = import(&[GRIPPER, "--tip", "right_pad", "--tip", "left_pad"]);
     // the tendon actuator drives its first joint; the equality couples the other to it
     assert!(yaml.contains("  right_driver_joint: { type: revolute, actuated: true, axis: x, limits: [0, 0.8], home: 0 }"), "{yaml}");
-    assert!(yaml.contains("  left_driver_joint: { type: revolute, axis: x, mimic: { joint: right_driver_joint, multiplier: 1, offset: 0 } }"), "{yaml}");
+    assert!(yaml.contains("  left_driver_joint: { type: revolute, axis: x, limits: [0, 0.8], mimic: { joint: right_driver_joint, multiplier: 1, offset: 0 } }"), "{yaml}");
     // the follower's joint sits at its class's pos: it turns about that axis
     assert!(yaml.contains("    - translate: [0, -0.018, 0.0065]   # the axis of `right_follower_joint`\n    - joint: right_follower_joint\n    - translate: [0, 0.018, -0.0065]\n"), "{yaml}");
     assert_eq!(yaml.matches("constrain: position").count(), 2);
@@ -150,7 +150,7 @@ fn the_2f85_couples_its_second_driver_and_closes_both_four_bars() {
         "--active",
         "left_driver_joint",
     ]);
-    assert!(yaml.contains("  right_driver_joint: { type: revolute, axis: x, mimic: { joint: left_driver_joint, multiplier: 1, offset: 0 } }"), "{yaml}");
+    assert!(yaml.contains("  right_driver_joint: { type: revolute, axis: x, limits: [0, 0.8], mimic: { joint: left_driver_joint, multiplier: 1, offset: 0 } }"), "{yaml}");
 }
 
 #[test]
@@ -386,5 +386,43 @@ fn a_mechanism_file_imports_the_cassie_leg_with_its_loops() {
             "did you mean `lock`?",
             "leg.yaml:19:5",
         ],
+    );
+}
+
+#[test]
+fn a_locked_or_missing_master_holds_its_follower() {
+    let xml = std::fs::read_to_string(root().join(GRIPPER)).unwrap();
+    let options = |lock: &[&str]| MjcfOptions {
+        tips: vec!["right_pad".into(), "left_pad".into()],
+        lock: lock.iter().map(|s| s.to_string()).collect(),
+        ..Default::default()
+    };
+    // the right driver locked at qpos0: the left one (its follower, inverted) is held too
+    let with = xml.replace("polycoef=\"0 1 0 0 0\"", "polycoef=\"0.1 2 0 0 0\"");
+    let yaml = import_mjcf("g.xml", &with, &options(&["right_driver_joint"])).unwrap();
+    assert!(
+        yaml.contains("# hinge joint `right_driver_joint`: locked (--lock)"),
+        "{yaml}"
+    );
+    // right = 0.1 + 2 left, right = 0: left = -0.05, a fixed turn in its chain
+    assert!(yaml.contains("# hinge joint `left_driver_joint`: coupled to a held joint\n    - rotate: { axis: x, angle: -0.05 }   # the held value\n"), "{yaml}");
+    assert!(
+        !yaml.contains("  left_driver_joint:"),
+        "not a joint: {yaml}"
+    );
+    // without joint2, joint1 is held at its qpos0 + c0
+    let alone = xml.replace(
+        "joint2=\"left_driver_joint\" polycoef=\"0 1 0 0 0\"",
+        "polycoef=\"0.3 0 0 0 0\"",
+    );
+    let yaml = import_mjcf("g.xml", &alone, &options(&[])).unwrap();
+    assert!(yaml.contains("# hinge joint `right_driver_joint`: fixed by a joint equality\n    - rotate: { axis: x, angle: 0.3 }   # the held value\n"), "{yaml}");
+    // both ends of a coupling fixed: refused
+    let err = import_mjcf("g.xml", &xml, &options(&["left_driver_joint"]))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("are coupled and both active (or locked)"),
+        "{err}"
     );
 }

@@ -420,29 +420,27 @@ fn couple(
         }
     }
     let offset = j1.reference + c0 - c1 * j2.reference;
-    let (r1, r2) = (&roles[joint1], &roles[joint2]);
-    let (slave, master, multiplier, offset) = match (r1, r2) {
-        (Role::Active, Role::Active) => {
-            return Err(refused(
-                format!("`{joint1}` and `{joint2}` are coupled and both active"),
-                "make one of them passive (--passive JOINT): it then follows the other",
-            ))
-        }
-        (Role::Active, _) if *c1 == 0.0 => {
+    // the follower is joint1, unless joint1 is fixed (active or held) and joint2 is not
+    let fixed = |r: &Role| matches!(r, Role::Active | Role::Held(..));
+    let (slave, master, multiplier, offset) = match (fixed(&roles[joint1]), fixed(&roles[joint2])) {
+        (true, true) => return Err(refused(
+            format!("`{joint1}` and `{joint2}` are coupled and both active (or locked)"),
+            "make one of them passive (--passive JOINT) and not locked: it then follows the other",
+        )),
+        (true, false) if *c1 == 0.0 => {
             return Err(refused(
                 format!("`{joint2}` cannot follow `{joint1}`: the coupling's slope is 0"),
                 "make the other joint the active one",
             ))
         }
-        (Role::Active, _) => (joint2, joint1, 1.0 / c1, -offset / c1),
-        _ => (joint1, joint2, *c1, offset),
+        (true, false) => (joint2, joint1, 1.0 / c1, -offset / c1),
+        (false, _) => (joint1, joint2, *c1, offset),
     };
+    // a master that is itself coupled is followed by the format (docs/format.md)
     match (&roles[slave], &roles[master]) {
-        (Role::Mimic { .. } | Role::Held(..), _) | (_, Role::Mimic { .. }) => Err(refused(
-            format!(
-                "`{slave}` is coupled to `{master}`, but one of them is already coupled or held"
-            ),
-            "mechgen couples a joint to one free joint: check the equalities and --lock",
+        (Role::Mimic { .. }, _) => Err(refused(
+            format!("`{slave}` would follow both `{master}` and another joint"),
+            "a joint follows one other joint: check the joint equalities",
         )),
         (_, Role::Held(v, _)) => {
             let value = multiplier * v + offset;

@@ -109,25 +109,23 @@ fn joint_line(
     } else {
         format!(", axis: {}", axis(j.axis))
     };
-    if let Role::Mimic {
-        master,
-        multiplier,
-        offset,
-    } = role
-    {
-        let _ = writeln!(
-            out,
-            "  {id}: {{ type: {kind}{axis_text}, mimic: {{ joint: {}, multiplier: {}, offset: {} }} }}   {note}, coupled by <equality><joint>",
-            ids[master],
-            num(*multiplier),
-            num(*offset)
-        );
-        return;
-    }
-    let actuated = if *role == Role::Active {
-        ", actuated: true"
-    } else {
-        ""
+    // a coupled joint takes its value from its master: no `actuated`, no `home`
+    let (actuated, coupling) = match role {
+        Role::Active => (", actuated: true", String::new()),
+        Role::Mimic {
+            master,
+            multiplier,
+            offset,
+        } => (
+            "",
+            format!(
+                ", mimic: {{ joint: {}, multiplier: {}, offset: {} }}",
+                ids[master],
+                num(*multiplier),
+                num(*offset)
+            ),
+        ),
+        _ => ("", String::new()),
     };
     let (home, limits, dropped) = if j.kind == JointKind::Ball {
         let cone = if j.range.is_some() {
@@ -152,10 +150,17 @@ fn joint_line(
             None => (num(home), String::new(), String::new()),
         }
     };
-    let _ = writeln!(
-        out,
-        "  {id}: {{ type: {kind}{actuated}{axis_text}{limits}, home: {home} }}   {note}{dropped}"
-    );
+    if coupling.is_empty() {
+        let _ = writeln!(
+            out,
+            "  {id}: {{ type: {kind}{actuated}{axis_text}{limits}, home: {home} }}   {note}{dropped}"
+        );
+    } else {
+        let _ = writeln!(
+            out,
+            "  {id}: {{ type: {kind}{axis_text}{limits}{coupling} }}   {note}, coupled by <equality><joint>{dropped}"
+        );
+    }
 }
 
 /// The body chain of every chain end, named after the body, in file order
