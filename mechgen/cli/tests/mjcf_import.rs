@@ -426,3 +426,57 @@ fn a_locked_or_missing_master_holds_its_follower() {
         "{err}"
     );
 }
+
+#[test]
+fn a_site_of_the_world_is_a_tip_and_an_inactive_equality_is_not_a_loop() {
+    let xml = std::fs::read_to_string(root().join(FORMS)).unwrap()
+        .replace("<worldbody>", "<worldbody>\n    <site name=\"mark\" pos=\"1 2 3\"/>")
+        .replace("<default>", "<default>\n    <equality active=\"false\"/>\n    <default class=\"on\"><equality active=\"true\"/></default>")
+        .replace("<connect name=\"to_ground\"", "<connect class=\"on\" name=\"to_ground\"");
+    let options = MjcfOptions {
+        tips: vec!["mark".into(), "strut_end".into()],
+        ..Default::default()
+    };
+    let yaml = import_mjcf("m.xml", &xml, &options).unwrap_or_else(|d| panic!("{d}"));
+    assert!(
+        yaml.contains("  mark:   # MJCF site `mark` of body `world`\n    - translate: [1, 2, 3]"),
+        "{yaml}"
+    );
+    // the weld is inactive by the main class; the connect active by its own class
+    assert!(
+        yaml.contains("to_ground_on_world") && !yaml.contains("grip_on"),
+        "{yaml}"
+    );
+}
+
+#[test]
+fn no_line_removed_or_doubled_makes_the_importer_panic() {
+    for (file, tips) in [
+        (FORMS, vec!["tool", "strut_end"]),
+        (GRIPPER, vec!["right_pad", "left_pad"]),
+    ] {
+        let xml = std::fs::read_to_string(root().join(file)).unwrap();
+        let lines: Vec<&str> = xml.lines().collect();
+        let options = MjcfOptions {
+            tips: tips.iter().map(|s| s.to_string()).collect(),
+            ..Default::default()
+        };
+        let mut refused = 0;
+        for i in 0..lines.len() {
+            for doubled in [false, true] {
+                let mut edited = lines.clone();
+                if doubled {
+                    edited.insert(i, lines[i]);
+                } else {
+                    edited.remove(i);
+                }
+                // an answer either way, never a panic; a refusal has a position
+                if let Err(d) = import_mjcf("m.xml", &edited.join("\n"), &options) {
+                    assert!(d.to_string().contains("m.xml:"), "{d}");
+                    refused += 1;
+                }
+            }
+        }
+        assert!(refused > lines.len() / 2, "{file}: {refused} refusals");
+    }
+}

@@ -179,7 +179,7 @@ impl Plan {
             return Err(errors);
         }
         let mut ends: Vec<usize> = Vec::new();
-        for t in &tips {
+        for t in tips.iter().filter(|t| t.body > 0) {
             if !ends.contains(&t.body) {
                 ends.push(t.body);
             }

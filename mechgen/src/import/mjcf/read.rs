@@ -193,10 +193,14 @@ impl<'a> Reader<'a> {
 
     /// `attr` of `node`, else of its class's template for its tag, else of the parent classes'.
     fn get(&self, node: roxmltree::Node<'a, 'a>, class: &str, attr: &str) -> Option<String> {
+        self.get_as(node, node.tag_name().name(), class, attr)
+    }
+
+    /// [`Reader::get`] with the template of `tag` (an equality's is `<equality>`).
+    fn get_as(&self, node: roxmltree::Node, tag: &str, class: &str, attr: &str) -> Option<String> {
         if let Some(v) = node.attribute(attr) {
             return Some(v.to_string());
         }
-        let tag = node.tag_name().name();
         let mut at = Some(class.to_string());
         while let Some(c) = at {
             let class = self.classes.get(&c)?;
@@ -566,7 +570,7 @@ impl<'a> Reader<'a> {
     fn equality(&mut self, node: roxmltree::Node<'a, 'a>) -> Option<Equality> {
         let tag = node.tag_name().name();
         let class = self.class_of(node, "main");
-        if self.get(node, &class, "active").as_deref() == Some("false") {
+        if self.get_as(node, "equality", &class, "active").as_deref() == Some("false") {
             return None;
         }
         if (tag == "connect" || tag == "weld")
