@@ -116,14 +116,17 @@ impl Names {
     }
 }
 
-/// The XML document of a URDF or MJCF file (`format`), or the position where
-/// the XML reader stopped.
+/// The XML document of a URDF or MJCF file (`format`) whose root element is
+/// `<root …>` (`example` shows it), or the position where the XML reader
+/// stopped, or the root element.
 fn xml_document<'t>(
     file: &str,
     text: &'t str,
     format: &str,
+    root: &str,
+    example: &str,
 ) -> Result<roxmltree::Document<'t>, Vec<Diagnostic>> {
-    roxmltree::Document::parse(text).map_err(|e| {
+    let doc = roxmltree::Document::parse(text).map_err(|e| {
         let pos = e.pos();
         let span = Span::new(pos.row as usize, pos.col as usize, 1);
         vec![
@@ -131,7 +134,18 @@ fn xml_document<'t>(
                 "{format} files are XML: check the tags around this position"
             )),
         ]
-    })
+    })?;
+    let found = doc.root_element();
+    if found.tag_name().name() != root {
+        let span = element_span(&doc, found);
+        let message = format!(
+            "the root element is <{}>, not <{root}>",
+            found.tag_name().name()
+        );
+        return Err(vec![Diagnostic::new(file, span, message)
+            .with_hint(format!("a {format} file is one {example} element"))]);
+    }
+    Ok(doc)
 }
 
 /// The position of an element's tag (`<name`).

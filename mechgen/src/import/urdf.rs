@@ -245,7 +245,7 @@ impl Reader<'_> {
 
 /// Reads the URDF text; `file` is the name used in messages.
 pub fn read_robot(file: &str, text: &str) -> Result<Robot, Vec<Diagnostic>> {
-    let doc = super::xml_document(file, text, "URDF")?;
+    let doc = super::xml_document(file, text, "URDF", "robot", "<robot name=\"...\">")?;
     let mut r = Reader {
         file,
         doc: &doc,
@@ -253,17 +253,6 @@ pub fn read_robot(file: &str, text: &str) -> Result<Robot, Vec<Diagnostic>> {
     };
     let root = doc.root_element();
     let root_span = r.span(root);
-    if root.tag_name().name() != "robot" {
-        r.err(
-            root_span,
-            format!(
-                "the root element is <{}>, not <robot>",
-                root.tag_name().name()
-            ),
-            "a URDF file is one <robot name=\"...\"> element",
-        );
-        return Err(r.errors);
-    }
     let name = r.attr(root, "the <robot>", "name").unwrap_or_default();
     let mut links = BTreeMap::new();
     let mut joints: Vec<Joint> = Vec::new();

@@ -675,7 +675,7 @@ fn describe(node: roxmltree::Node) -> String {
 
 /// Reads the MJCF text; `file` is the name used in messages.
 pub fn read_model(file: &str, text: &str) -> Result<Model, Vec<Diagnostic>> {
-    let doc = crate::import::xml_document(file, text, "MJCF")?;
+    let doc = crate::import::xml_document(file, text, "MJCF", "mujoco", "<mujoco model=\"...\">")?;
     let mut r = Reader {
         file,
         doc: &doc,
@@ -689,17 +689,6 @@ pub fn read_model(file: &str, text: &str) -> Result<Model, Vec<Diagnostic>> {
     };
     let root = doc.root_element();
     let span = r.span(root);
-    if root.tag_name().name() != "mujoco" {
-        r.err(
-            root,
-            format!(
-                "the root element is <{}>, not <mujoco>",
-                root.tag_name().name()
-            ),
-            "an MJCF file is one <mujoco model=\"...\"> element",
-        );
-        return Err(r.errors);
-    }
     let elements: Vec<roxmltree::Node> = root.children().filter(|c| c.is_element()).collect();
     // the compiler settings and the classes apply to the whole file, wherever they stand
     for &c in &elements {
