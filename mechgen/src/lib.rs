@@ -44,6 +44,6 @@ pub use codegen::{
 };
 pub use frontend::diagnostic::{source_lines, Diagnostic, Diagnostics, Span, Warnings};
 pub use frontend::{load_mechanism, parse_mechanism};
-pub use import::{import_urdf, UrdfOptions};
+pub use import::{import_urdf, import_urdf_with_notes, Imported, UrdfOptions};
 pub use prepare::{prepare, Prepared};
 pub use value::{did_you_mean, read_value, ValueError};

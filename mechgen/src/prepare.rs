@@ -25,7 +25,9 @@ pub struct Prepared {
     /// n − rank J_c at home: the instantaneous mobility.
     pub instantaneous_mobility: isize,
     /// Set when polishing moved home to another assembly mode, or far
-    /// ([`analysis::continuation::home_moved`]): a warning, not a refusal.
+    /// ([`analysis::continuation::home_moved`]), or when home had to be
+    /// mounted with every joint free ([`analysis::mount`], the report of
+    /// the branch and the moves): a warning, not a refusal.
     pub home_warning: Option<String>,
 }
 
@@ -55,8 +57,10 @@ pub fn prepare(m: &Mechanism) -> Result<Prepared, Diagnostic> {
     }
     let evaluator =
         Evaluator::new(m).map_err(|e| Diagnostic::new(&m.source, Span::start(), e.0))?;
+    let mut mounted = None;
     let assembly = analysis::assemble(&evaluator, &m.home(), &analysis::closure_of_rows(m))
-        .map_err(|e| {
+        .or_else(|e| mount_instead(&evaluator, m, e, &mut mounted))
+        .map_err(|(e, mount)| {
             let closure = &m.closures[e.closure.min(m.closures.len().saturating_sub(1))];
             let chains: Vec<&str> = closure
                 .chains
@@ -67,12 +71,14 @@ pub fn prepare(m: &Mechanism) -> Result<Prepared, Diagnostic> {
                 &m.source,
                 closure.span,
                 format!(
-                    "the mechanism cannot be assembled near its home: closure of [{}] misses in `{}` by {:.3e} (residual {:.3e} at home, {:.3e} after polishing)",
+                    "the mechanism cannot be assembled near its home: closure of [{}] misses in `{}` by {:.3e} (residual {:.3e} at home, {:.3e} after polishing; mounting with every joint free reached {:.3e} in `{}`)",
                     chains.join(", "),
                     e.worst_row,
                     e.worst_value,
                     e.residual_before,
-                    e.residual_after
+                    e.residual_after,
+                    mount.residual,
+                    mount.worst_row,
                 ),
             )
             .with_hint(
@@ -81,7 +87,8 @@ pub fn prepare(m: &Mechanism) -> Result<Prepared, Diagnostic> {
         })?;
     let home = analysis::configuration(&evaluator, m, &assembly.q);
     let instantaneous_mobility = m.joints.len() as isize - home.margins.constraint_rank as isize;
-    let home_warning = analysis::continuation::home_moved(&evaluator, m, &m.home(), &assembly.q);
+    let home_warning = mounted
+        .or_else(|| analysis::continuation::home_moved(&evaluator, m, &m.home(), &assembly.q));
     Ok(Prepared {
         home_warning,
         mechanism: m.clone(),
@@ -90,5 +97,30 @@ pub fn prepare(m: &Mechanism) -> Result<Prepared, Diagnostic> {
         assembly,
         home,
         instantaneous_mobility,
+    })
+}
+
+/// Where the passive joints cannot close home, the mounting (every joint
+/// free, [`analysis::mount`]): its report becomes the home warning, so that
+/// the generated `HOME` is the mounted configuration and says so.
+fn mount_instead(
+    ev: &Evaluator,
+    m: &Mechanism,
+    e: analysis::AssemblyError,
+    report: &mut Option<String>,
+) -> Result<Assembly, (analysis::AssemblyError, analysis::MountError)> {
+    let mounted = analysis::mount(ev, m, &m.home()).map_err(|f| (e, f))?;
+    *report = Some(mounted.report(m));
+    Ok(Assembly {
+        residual_before: mounted.residual_before,
+        residual_after: mounted.residual,
+        iterations: 0,
+        corrected_active: ev
+            .active
+            .iter()
+            .map(|&a| (a, mounted.moves[a].1, mounted.moves[a].2))
+            .filter(|(_, from, to)| from != to)
+            .collect(),
+        q: mounted.q,
     })
 }

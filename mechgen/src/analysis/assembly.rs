@@ -68,7 +68,7 @@ pub fn assemble(
     let before = ev.residual(&q).norm();
     let mut iterations = 0;
     if !ev.passive.is_empty() {
-        iterations = levenberg_marquardt(ev, &mut q, &ev.passive.clone());
+        iterations = levenberg_marquardt(ev, &mut q, &ev.passive.clone(), &[]);
     }
     let mut corrected_active = Vec::new();
     let mut after = ev.residual(&q).norm();
@@ -124,7 +124,7 @@ pub fn assemble(
 pub fn close_all_joints(ev: &Evaluator, q: &[f64]) -> Result<Vec<f64>, f64> {
     let mut q = q.to_vec();
     if !ev.passive.is_empty() {
-        levenberg_marquardt(ev, &mut q, &ev.passive.clone());
+        levenberg_marquardt(ev, &mut q, &ev.passive.clone(), &[]);
     }
     let all: Vec<usize> = (0..q.len()).collect();
     gauss_newton_min_norm(ev, &mut q, &all);
@@ -141,7 +141,7 @@ pub fn close_all_joints(ev: &Evaluator, q: &[f64]) -> Result<Vec<f64>, f64> {
 /// and iterations, or the residual it got stuck at.
 pub fn solve_passive(ev: &Evaluator, q: &[f64]) -> Result<(Vec<f64>, f64, usize), f64> {
     let mut q = q.to_vec();
-    let iterations = levenberg_marquardt(ev, &mut q, &ev.passive.clone());
+    let iterations = levenberg_marquardt(ev, &mut q, &ev.passive.clone(), &[]);
     let residual = ev.residual(&q).norm();
     if residual <= ASSEMBLED {
         Ok((q, residual, iterations))
@@ -150,8 +150,15 @@ pub fn solve_passive(ev: &Evaluator, q: &[f64]) -> Result<(Vec<f64>, f64, usize)
     }
 }
 
-/// Bounded Levenberg–Marquardt over the joints `vars`; returns the iterations.
-fn levenberg_marquardt(ev: &Evaluator, q: &mut [f64], vars: &[usize]) -> usize {
+/// Bounded Levenberg–Marquardt over the joints `vars`; returns the
+/// iterations. `limits` (empty, or one entry per joint) keeps every trial
+/// step inside the joints' limits (the mounting's search, `mounting.rs`).
+pub(crate) fn levenberg_marquardt(
+    ev: &Evaluator,
+    q: &mut [f64],
+    vars: &[usize],
+    limits: &[Option<(f64, f64)>],
+) -> usize {
     let mut mu = 1e-3;
     let mut c = ev.residual(q);
     let mut cost = c.norm_squared();
@@ -177,7 +184,8 @@ fn levenberg_marquardt(ev: &Evaluator, q: &mut [f64], vars: &[usize]) -> usize {
                 continue;
             };
             let step = step.as_slice();
-            let trial = moved(q, vars, step);
+            let mut trial = moved(q, vars, step);
+            clamp(&mut trial, limits);
             let ct = ev.residual(&trial);
             let trial_cost = ct.norm_squared();
             if trial_cost < cost {
@@ -198,7 +206,7 @@ fn levenberg_marquardt(ev: &Evaluator, q: &mut [f64], vars: &[usize]) -> usize {
 }
 
 /// θ ← θ − J_c⁺ c over `vars`, a few steps: the smallest change that closes.
-fn gauss_newton_min_norm(ev: &Evaluator, q: &mut [f64], vars: &[usize]) -> usize {
+pub(crate) fn gauss_newton_min_norm(ev: &Evaluator, q: &mut [f64], vars: &[usize]) -> usize {
     for it in 0..20 {
         let c = ev.residual(q);
         if c.norm() <= ASSEMBLED * 1e-3 {
@@ -214,6 +222,15 @@ fn gauss_newton_min_norm(ev: &Evaluator, q: &mut [f64], vars: &[usize]) -> usize
         q.copy_from_slice(&trial);
     }
     20
+}
+
+/// Each joint with limits (when `limits` has one entry per joint) held inside them.
+pub(crate) fn clamp(q: &mut [f64], limits: &[Option<(f64, f64)>]) {
+    for (v, l) in q.iter_mut().zip(limits) {
+        if let Some((lo, hi)) = *l {
+            *v = v.clamp(lo, hi);
+        }
+    }
 }
 
 fn moved(q: &[f64], vars: &[usize], step: &[f64]) -> Vec<f64> {

@@ -10,6 +10,7 @@ pub(crate) mod legs;
 pub(crate) mod lints;
 pub(crate) mod loops;
 pub(crate) mod mixed;
+pub(crate) mod mounting;
 pub(crate) mod nonholonomic;
 pub(crate) mod paden_kahan;
 pub(crate) mod platform;
@@ -27,6 +28,7 @@ pub use evaluate::{columns, Evaluator, Numbers, Partitions};
 pub use legs::{recognise as platform_legs, Leg, Legs};
 pub use lints::{lints, warnings};
 pub use loops::loops_text;
+pub use mounting::{mount, MountError, Mounted};
 pub use reduced::{reduced_jacobian, Reduced, SingularJcp};
 pub use singularity::{margins, singular_values, task_rows, Margins};
 

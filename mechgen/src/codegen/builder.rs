@@ -197,6 +197,9 @@ impl Builder {
         for (path, urdf) in sources {
             if self.cargo {
                 println!("cargo:rerun-if-changed={}", path.display());
+                if let Some(loops) = urdf.and_then(|o| o.loops.as_ref()) {
+                    println!("cargo:rerun-if-changed={}", loops.display());
+                }
             }
             let shown = display_name(path);
             let text = match std::fs::read_to_string(path) {

@@ -8,6 +8,7 @@
 //!     tips: [left_gripper, right_gripper]  # required for `urdf`
 //!     base: torso                          # optional
 //!     home: { left_s0: 0.3 }               # optional
+//!     loops: robot.yaml                    # optional: an Extended-URDF loops file
 //! overrides:                               # per imported (or own) joint: actuated, home, limits
 //!   right_w2: { actuated: false, home: 0.1 }
 //! ```
@@ -186,7 +187,7 @@ fn import_one(
             "write `- file: arms.yaml` or `- urdf: robot.urdf` with `tips: [LINK]`",
         ));
     };
-    let known = ["file", "urdf", "tips", "base", "home"];
+    let known = ["file", "urdf", "tips", "base", "home", "loops"];
     for (k, _) in entries {
         let key = k.text().unwrap_or_default();
         if !known.contains(&key) {
@@ -233,6 +234,7 @@ fn import_one(
         let mut options = UrdfOptions {
             tips: texts("tips"),
             base: texts("base").into_iter().next(),
+            loops: texts("loops").into_iter().next().map(|l| dir.join(l)),
             ..Default::default()
         };
         for (k, v) in field(entries, "home")
@@ -391,6 +393,10 @@ fn collect_dependencies(text: &str, dir: &Path, depth: usize, found: &mut Vec<st
             continue;
         }
         found.push(path.clone());
+        if let Some(loops) = field(entries, "loops").and_then(Node::text) {
+            let loops = dir.join(loops);
+            found.push(std::fs::canonicalize(&loops).unwrap_or(loops));
+        }
         if !is_urdf && depth + 1 < MAX_DEPTH {
             if let Ok(text) = std::fs::read_to_string(&path) {
                 let inner = path.parent().unwrap_or(Path::new(""));

@@ -10,20 +10,37 @@
 //! joints are the same joints). Comments carry the URDF names; a name that is
 //! not a valid identifier is made one, and says so.
 //!
+//! Loops (issue 23): with `loops` (an Extended-URDF YAML, [`loops`]) or
+//! onshape-to-robot's `closing_<x>_1`/`_2` frames in the URDF, each frame of
+//! a cut becomes a chain's end (shared prefixes by `include` as for tips),
+//! each cut a closure (`3d` → `constrain: position`, `6d` → pose), the
+//! `name_mot` joints active and every other joint passive; where the
+//! neutral configuration does not close the loops, the mounted one
+//! ([`crate::analysis::mount`]) is written as `home`, each line saying the
+//! neutral value. Limits with |limit| ≥ [`NO_LIMIT`] and `lower = upper = 0`
+//! are imported as none, and a robot name that is not an identifier is made
+//! one, each with a note (in the file's header and [`Imported::notes`]).
+//!
 //! Refused, naming the joint and its line: `floating` and `planar` joints and
 //! `mimic` joints on the path to a tip (a mimic joint is a coupling
 //! `multiplier · other + offset` that format 1 does not express; write the
 //! coupled joint by hand or choose another tip). The output depends only on
 //! the URDF text and the options, so importing twice gives the same bytes.
 
+pub(crate) mod loops;
 pub(crate) mod tree;
 pub(crate) mod urdf;
 
 use crate::frontend::diagnostic::{Diagnostic, Diagnostics};
 use crate::frontend::suggest;
+use loops::{Cut, Loops, Meet};
 use std::collections::BTreeMap;
 use std::fmt::Write;
+use std::path::PathBuf;
 use urdf::{Joint, JointType};
+
+/// A limit this large (in magnitude) is no limit: exporters write ±1e16 for "none".
+pub const NO_LIMIT: f64 = 1e6;
 
 /// What to import.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -34,11 +51,33 @@ pub struct UrdfOptions {
     pub base: Option<String>,
     /// `home` of joints by URDF (or imported) name.
     pub home: Vec<(String, f64)>,
+    /// An Extended-URDF loops file (`closed_loop`, `type`, `name_mot`), as a
+    /// path the importer reads (relative to the current folder).
+    pub loops: Option<PathBuf>,
+}
+
+/// An imported robot: the mechanism file, and what the import decided that
+/// the user should know (also in the file's header comments).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Imported {
+    /// The format-1 mechanism file.
+    pub yaml: String,
+    /// Notes: renamed robot, limits read as none, mounting's branch and moves.
+    pub notes: Vec<String>,
 }
 
 /// Imports a URDF text; `file` is the name used in messages and in the
 /// header comment (give a relative path or a file name).
 pub fn import_urdf(file: &str, text: &str, options: &UrdfOptions) -> Result<String, Diagnostics> {
+    import_urdf_with_notes(file, text, options).map(|i| i.yaml)
+}
+
+/// [`import_urdf`], with the notes of what the import decided.
+pub fn import_urdf_with_notes(
+    file: &str,
+    text: &str,
+    options: &UrdfOptions,
+) -> Result<Imported, Diagnostics> {
     let fail = |items: Vec<Diagnostic>| Diagnostics::from_items(file, text, items);
     let robot = urdf::read_robot(file, text).map_err(fail)?;
     let tree = tree::Tree::new(file, &robot, options.base.as_deref()).map_err(fail)?;
@@ -50,16 +89,42 @@ pub fn import_urdf(file: &str, text: &str, options: &UrdfOptions) -> Result<Stri
         )
         .with_hint("name the end link of each chain with --tip LINK")]));
     }
+    let (loops, loops_source) = read_loops(file, text, &robot, options)?;
+    let mut tips: Vec<&str> = options.tips.iter().map(String::as_str).collect();
+    for cut in &loops.cuts {
+        for link in &cut.links {
+            if !tips.contains(&link.as_str()) {
+                tips.push(link);
+            }
+        }
+    }
     let mut paths = Vec::new();
     let mut errors = Vec::new();
-    for tip in &options.tips {
+    for tip in &tips {
         match tree.path(file, tip) {
-            Ok(p) => paths.push((tip.as_str(), p)),
+            Ok(p) => paths.push((*tip, p)),
             Err(e) => errors.push(e),
         }
     }
     if !errors.is_empty() {
         return Err(fail(errors));
+    }
+    if paths
+        .iter()
+        .all(|(_, p)| p.iter().all(|j| j.kind == JointType::Fixed))
+    {
+        let tip = tips[0];
+        return Err(fail(vec![Diagnostic::new(
+            file,
+            robot.links[tip],
+            format!(
+                "the path from `{}` to `{tip}` has no movable joint (only fixed joints)",
+                tree.base
+            ),
+        )
+        .with_hint(
+            "choose a tip below a revolute, continuous or prismatic joint",
+        )]));
     }
     let names = Names::new(&paths);
     for (name, _) in &options.home {
@@ -75,14 +140,222 @@ pub fn import_urdf(file: &str, text: &str, options: &UrdfOptions) -> Result<Stri
             .with_hint(hint)]));
         }
     }
-    Ok(write_yaml(
-        file,
-        &robot.name,
-        &tree.base,
-        &paths,
-        &names,
-        options,
-    ))
+    let mut notes = Vec::new();
+    let name = robot_name(&robot.name, &mut notes);
+    let mut lines = joint_lines(&paths, &names, options, &loops, &mut notes);
+    let write = |lines: &[JointLine], notes: &[String]| {
+        write_yaml(
+            file,
+            &robot.name,
+            &name,
+            &tree.base,
+            &paths,
+            &lines,
+            notes,
+            &loops.cuts,
+        )
+    };
+    if !loops.cuts.is_empty() {
+        let yaml = write(&lines, &notes);
+        mount_home(file, &yaml, &mut lines, &mut notes).map_err(|(cut, message)| {
+            cut_error(file, text, &loops.cuts[cut], &loops_source, message)
+        })?;
+    }
+    Ok(Imported {
+        yaml: write(&lines, &notes),
+        notes,
+    })
+}
+
+/// The loops of the robot: from the loops file when given (its problems
+/// reported in it), else onshape-to-robot's closing frames; with the loops
+/// file's name and text, for errors at its cuts.
+fn read_loops(
+    file: &str,
+    text: &str,
+    robot: &urdf::Robot,
+    options: &UrdfOptions,
+) -> Result<(Loops, Option<(String, String)>), Diagnostics> {
+    let Some(path) = &options.loops else {
+        let cuts = loops::closing_frames(file, robot)
+            .map_err(|e| Diagnostics::from_items(file, text, e))?;
+        return Ok((Loops { cuts, active: None }, None));
+    };
+    let shown = path.display().to_string();
+    let source = std::fs::read_to_string(path).map_err(|e| {
+        Diagnostics::from_items(
+            file,
+            text,
+            vec![Diagnostic::new(
+                file,
+                robot.span,
+                format!("cannot read the loops file `{shown}`: {e}"),
+            )
+            .with_hint("give the Extended-URDF YAML (closed_loop, type, name_mot) of this robot")],
+        )
+    })?;
+    let loops = loops::read_loops(&shown, &source, robot)
+        .map_err(|e| Diagnostics::from_items(&shown, &source, e))?;
+    Ok((loops, Some((shown, source))))
+}
+
+/// The error of a cut that cannot be closed, at the cut.
+fn cut_error(
+    file: &str,
+    text: &str,
+    cut: &Cut,
+    loops_source: &Option<(String, String)>,
+    message: String,
+) -> Diagnostics {
+    let hint = "check the frame names of the pair and the joint limits; give --home values near a closed configuration";
+    match loops_source {
+        Some((name, source)) if cut.in_loops_file => Diagnostics::from_items(
+            name,
+            source,
+            vec![Diagnostic::new(name, cut.span, message).with_hint(hint)],
+        ),
+        _ => Diagnostics::from_items(
+            file,
+            text,
+            vec![Diagnostic::new(file, cut.span, message).with_hint(hint)],
+        ),
+    }
+}
+
+/// Where the written homes do not close the loops, the mounted ones
+/// replace them (each line keeping the neutral value); the failure names
+/// the cut (its index) that does not close.
+fn mount_home(
+    file: &str,
+    yaml: &str,
+    lines: &mut [JointLine],
+    notes: &mut Vec<String>,
+) -> Result<(), (usize, String)> {
+    let internal = |e: String| {
+        (
+            0,
+            format!("the imported loops do not make a valid mechanism: {e}"),
+        )
+    };
+    let m = crate::parse_mechanism(file, yaml).map_err(|d| internal(d.to_string()))?;
+    let ev = crate::analysis::Evaluator::new(&m).map_err(|e| internal(e.0))?;
+    if ev.residual(&m.home()).amax() <= crate::analysis::ASSEMBLED {
+        return Ok(());
+    }
+    let mounted = crate::analysis::mount(&ev, &m, &m.home()).map_err(|e| {
+        let cut = crate::analysis::closure_of_rows(&m)
+            .get(e.row)
+            .copied()
+            .unwrap_or(0);
+        (
+            cut,
+            format!(
+                "the loops cannot be closed within the joint limits: the best of {} starts misses in `{}` (max |c| = {:.3e})",
+                crate::analysis::mounting::STARTS,
+                e.worst_row,
+                e.residual
+            ),
+        )
+    })?;
+    for line in lines.iter_mut() {
+        if let Some(j) = m.joints.iter().position(|j| j.name == line.id) {
+            if mounted.q[j] != line.home {
+                line.neutral = Some(line.home);
+                line.home = mounted.q[j];
+            }
+        }
+    }
+    notes.push(mounted.report(&m));
+    Ok(())
+}
+
+/// A snake-case identifier for the robot's name (`2dof_planar` → `robot_2dof_planar`, with a note).
+fn robot_name(robot: &str, notes: &mut Vec<String>) -> String {
+    if let Some(n) = suggest::to_snake_case(robot) {
+        return n;
+    }
+    let made = suggest::to_snake_case(&format!("robot_{robot}"))
+        .unwrap_or_else(|| "imported_robot".to_string());
+    notes.push(format!(
+        "the robot name `{robot}` is not an identifier: the mechanism is named `{made}`"
+    ));
+    made
+}
+
+/// One imported joint: its identifier, URDF joint, flags and home.
+struct JointLine<'j> {
+    id: String,
+    joint: &'j Joint,
+    actuated: bool,
+    limits: Option<[f64; 2]>,
+    home: f64,
+    /// The neutral value, where mounting moved `home` from it.
+    neutral: Option<f64>,
+}
+
+/// The moving joints on the paths, in order of first appearance, with their
+/// limits decided (notes for those read as none) and their homes.
+fn joint_lines<'j>(
+    paths: &[(&str, Vec<&'j Joint>)],
+    names: &Names,
+    options: &UrdfOptions,
+    loops: &Loops,
+    notes: &mut Vec<String>,
+) -> Vec<JointLine<'j>> {
+    let mut lines: Vec<JointLine> = Vec::new();
+    let (mut huge, mut zero) = (Vec::new(), Vec::new());
+    for (_, p) in paths {
+        for &j in p.iter().filter(|j| j.kind != JointType::Fixed) {
+            if lines.iter().any(|l| l.joint.name == j.name) {
+                continue;
+            }
+            let id = names.joints[&j.name].clone();
+            let limits = match j.limits.filter(|_| j.kind != JointType::Continuous) {
+                Some([lo, hi]) if lo.abs() >= NO_LIMIT || hi.abs() >= NO_LIMIT => {
+                    huge.push(format!("`{}` [{}, {}]", j.name, num(lo), num(hi)));
+                    None
+                }
+                Some([lo, hi]) if lo == 0.0 && hi == 0.0 => {
+                    zero.push(format!("`{}`", j.name));
+                    None
+                }
+                l => l,
+            };
+            let home = options
+                .home
+                .iter()
+                .find(|(n, _)| n == &j.name || *n == id)
+                .map(|(_, v)| *v)
+                .or(limits.map(|[lo, hi]| 0.5 * (lo + hi)))
+                .unwrap_or(0.0);
+            let actuated = loops.active.as_ref().is_none_or(|a| a.contains(&j.name));
+            lines.push(JointLine {
+                id,
+                joint: j,
+                actuated,
+                limits,
+                home,
+                neutral: None,
+            });
+        }
+    }
+    if !huge.is_empty() {
+        notes.push(format!(
+            "limits of magnitude {} or more are read as no limits: {}",
+            num(NO_LIMIT),
+            huge.join(", ")
+        ));
+    }
+    if !zero.is_empty() {
+        notes.push(format!(
+            "`<limit lower=\"0\" upper=\"0\">` is read as no limits (URDF's defaults, as exporters write for an unset range; a joint that must not move is a `fixed` joint): {}",
+            zero.join(", ")
+        ));
+    }
+    if loops.active.is_none() && !loops.cuts.is_empty() {
+        notes.push("the URDF's closing frames say nothing of actuation: every joint is written `actuated: true`; make the passive ones `actuated: false` with `overrides:` in a file that imports this one".to_string());
+    }
+    lines
 }
 
 /// The identifiers of the imported joints and chains.
@@ -146,12 +419,18 @@ fn unique(name: String, used: &mut Vec<String>) -> String {
     candidate
 }
 
-/// Shortest round-trip decimal, without `-0`.
+/// The shorter of the shortest round-trip decimal and exponent forms
+/// (`6.187604470370445e-78`, not 80 digits), without `-0`: at most 24
+/// characters, and it reads back to the same `f64`.
 fn num(x: f64) -> String {
     if x == 0.0 {
-        "0".to_string()
+        return "0".to_string();
+    }
+    let (plain, exponent) = (format!("{x}"), format!("{x:e}"));
+    if exponent.len() < plain.len() {
+        exponent
     } else {
-        format!("{x}")
+        plain
     }
 }
 
@@ -195,13 +474,16 @@ fn chain_ends<'a>(paths: &'a [(&'a str, Vec<&'a Joint>)]) -> Vec<&'a str> {
     ends
 }
 
+#[allow(clippy::too_many_arguments)]
 fn write_yaml(
     file: &str,
     robot: &str,
+    name: &str,
     base: &str,
     paths: &[(&str, Vec<&Joint>)],
-    names: &Names,
-    options: &UrdfOptions,
+    lines: &[JointLine],
+    notes: &[String],
+    cuts: &[Cut],
 ) -> String {
     let shown = std::path::Path::new(file)
         .file_name()
@@ -214,6 +496,10 @@ fn write_yaml(
         .map(|l| (*l, unique(identifier(l), &mut used)))
         .collect();
     let tips: Vec<&str> = paths.iter().map(|(t, _)| *t).collect();
+    let ids: BTreeMap<&str, &str> = lines
+        .iter()
+        .map(|l| (l.joint.name.as_str(), l.id.as_str()))
+        .collect();
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -221,48 +507,42 @@ fn write_yaml(
         tips.iter().map(|t| format!("`{t}`")).collect::<Vec<_>>().join(", ")
     );
     out.push_str("# Re-import rather than edit; add closures and overrides in a file that imports this one.\n");
+    for note in notes {
+        let _ = writeln!(out, "# Note: {note}");
+    }
     out.push_str("format: 1\n");
-    let name = suggest::to_snake_case(robot).unwrap_or_else(|| "imported_robot".to_string());
     let _ = writeln!(out, "name: {name}");
     let _ = writeln!(
         out,
         "description: The URDF robot `{robot}` ({shown}), imported by mechgen"
     );
     out.push_str("space: spatial\njoints:\n");
-    let mut declared: Vec<&str> = Vec::new();
-    for (_, p) in paths {
-        for j in p.iter().filter(|j| j.kind != JointType::Fixed) {
-            if declared.contains(&j.name.as_str()) {
-                continue;
-            }
-            declared.push(&j.name);
-            let id = &names.joints[&j.name];
-            let kind = if j.kind == JointType::Prismatic {
-                "prismatic"
-            } else {
-                "revolute"
-            };
-            let limits = j.limits.filter(|_| j.kind != JointType::Continuous);
-            let home = options
-                .home
-                .iter()
-                .find(|(n, _)| n == &j.name || n == id)
-                .map(|(_, v)| *v)
-                .or(limits.map(|[lo, hi]| 0.5 * (lo + hi)))
-                .unwrap_or(0.0);
-            let limits_text = limits
-                .map(|l| format!(", limits: {}", list(&l)))
-                .unwrap_or_default();
-            let renamed = if *id != j.name { ", renamed" } else { "" };
-            let _ = writeln!(
-                out,
-                "  {id}: {{ type: {kind}, actuated: true, axis: {}{limits_text}, home: {} }}   # URDF {} joint `{}`{renamed}",
-                axis(j.axis),
-                num(home),
-                j.kind.name(),
-                j.name
-            );
-        }
+    for l in lines {
+        let j = l.joint;
+        let kind = if j.kind == JointType::Prismatic {
+            "prismatic"
+        } else {
+            "revolute"
+        };
+        let limits_text = l
+            .limits
+            .map(|l| format!(", limits: {}", list(&l)))
+            .unwrap_or_default();
+        let renamed = if l.id != j.name { ", renamed" } else { "" };
+        let neutral = l
+            .neutral
+            .map(|v| format!("; home mounted (neutral: {})", num(v)))
+            .unwrap_or_default();
+        let _ = writeln!(
+            out,
+            "  {}: {{ type: {kind}, actuated: {}, axis: {}{limits_text}, home: {} }}   # URDF {} joint `{}`{renamed}{neutral}",
+            l.id,
+            l.actuated,
+            axis(j.axis),
+            num(l.home),
+            j.kind.name(),
+            j.name
+        );
     }
     out.push_str("chains:\n");
     for end in &ends {
@@ -310,12 +590,30 @@ fn write_yaml(
                 let _ = writeln!(out, "    {note} (no offset)");
             }
             if j.kind != JointType::Fixed {
-                let _ = writeln!(out, "    - joint: {}", names.joints[&j.name]);
+                let _ = writeln!(out, "    - joint: {}", ids[j.name.as_str()]);
                 elements += 1;
             }
         }
         if elements == 0 {
             out.push_str("    - translate: [0, 0, 0]   # the tip frame is the base frame\n");
+        }
+    }
+    if !cuts.is_empty() {
+        out.push_str("closures:\n");
+        for cut in cuts {
+            let [a, b] = &cut.links;
+            let (constrain, kind) = match cut.meet {
+                Meet::Point => ("position", "3d"),
+                Meet::Pose => ("pose", "6d"),
+            };
+            let _ = writeln!(
+                out,
+                "  - chains: [{}, {}]   # frames `{}` and `{}` ({kind})\n    constrain: {constrain}",
+                chain_names[a.as_str()],
+                chain_names[b.as_str()],
+                cut.frames[0],
+                cut.frames[1]
+            );
         }
     }
     let _ = writeln!(out, "end_effector: {}", chain_names[tips[0]]);

@@ -63,7 +63,8 @@ pub struct Joint {
     pub rpy: [f64; 3],
     /// Default `1 0 0` (URDF).
     pub axis: [f64; 3],
-    /// `<limit lower upper>`, when given and not both zero.
+    /// `<limit lower upper>` as written, when either is given (a missing one
+    /// is 0, URDF's default); what is imported is decided in `mod.rs`.
     pub limits: Option<[f64; 2]>,
     pub mimic: Option<Mimic>,
     pub span: Span,
@@ -190,9 +191,8 @@ impl Reader<'_> {
                 "limit" => {
                     let lo = self.number(c, "lower", &format!("the limit of {what}"));
                     let hi = self.number(c, "upper", &format!("the limit of {what}"));
-                    let (lo, hi) = (lo.unwrap_or(0.0), hi.unwrap_or(0.0));
-                    if lo != 0.0 || hi != 0.0 {
-                        limits = Some([lo, hi]);
+                    if lo.is_some() || hi.is_some() {
+                        limits = Some([lo.unwrap_or(0.0), hi.unwrap_or(0.0)]);
                     }
                 }
                 "mimic" => {

@@ -1,7 +1,8 @@
-//! `mechgen import urdf ROBOT.urdf --tip LINK [--tip LINK …] [--base LINK] [--home NAME=VALUE …] [-o FILE.yaml]`.
+//! `mechgen import urdf ROBOT.urdf --tip LINK [--tip LINK …] [--base LINK] [--home NAME=VALUE …] [--loops ROBOT.yaml] [-o FILE.yaml]`;
+//! the import's notes (docs/urdf.md) go to standard error.
 
 use clap::{Args, Subcommand};
-use mechgen::{import_urdf, UrdfOptions};
+use mechgen::{import_urdf_with_notes, UrdfOptions};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -29,6 +30,9 @@ pub struct UrdfArgs {
     /// The home value of a joint, by URDF name (repeatable; default: the middle of its limits, else 0).
     #[arg(long = "home", value_name = "NAME=VALUE")]
     pub home: Vec<String>,
+    /// An Extended-URDF loops file (`closed_loop`, `type`, `name_mot`): closures, active joints, mounted home.
+    #[arg(long, value_name = "ROBOT.yaml")]
+    pub loops: Option<PathBuf>,
     /// Write the YAML to this file (only when it changed) instead of standard output.
     #[arg(short, long)]
     pub out: Option<PathBuf>,
@@ -65,11 +69,16 @@ fn import(args: &ImportArgs) -> Result<(), String> {
         tips: a.tips.clone(),
         base: a.base.clone(),
         home,
+        loops: a.loops.clone(),
     };
     let source = a.file.display().to_string();
     let text = std::fs::read_to_string(&a.file)
         .map_err(|e| format!("error: cannot read `{source}`: {e}"))?;
-    let yaml = import_urdf(&source, &text, &options).map_err(|d| d.to_string())?;
+    let imported = import_urdf_with_notes(&source, &text, &options).map_err(|d| d.to_string())?;
+    for note in &imported.notes {
+        eprintln!("note: {note}");
+    }
+    let yaml = imported.yaml;
     match &a.out {
         Some(path) => mechgen::write_if_changed(path, &yaml).map_err(|e| e.to_string()),
         None => {
