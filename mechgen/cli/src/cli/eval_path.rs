@@ -72,6 +72,10 @@ pub fn reach(
     for &(i, v) in sets {
         target_q[i] = v;
     }
+    if ev.kinematics.residual.is_empty() {
+        // no loops (a serial arm, a tree): every active value is a configuration
+        return Ok(target_q);
+    }
     let target: Vec<f64> = ev.active.iter().map(|&a| target_q[a]).collect();
     let joints = analysis::Passive::of(m, ev);
     if ev.passive.len() < ev.kinematics.residual.len() {
