@@ -195,3 +195,154 @@ fn a_home_for_an_unknown_joint_is_refused() {
     ];
     refused(&args, &["--home `elbw`", "did you mean `elbow`?"]);
 }
+
+/// A held-out robot for the importer's edge cases (issue 25 point 10): a name
+/// that is not an identifier, a revolute with `lower="0" upper="0"`, limits
+/// of ±1e16, a joint origin of 6.2e-78, and a link below fixed joints only.
+const EDGE_ROBOT: &str = r#"<robot name="2dof_planar">
+  <link name="base"/>
+  <link name="l1"/>
+  <link name="l2"/>
+  <link name="rotor"/>
+  <link name="camera"/>
+  <joint name="j1" type="revolute">
+    <parent link="base"/>
+    <child link="l1"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="0" upper="0" effort="1" velocity="1"/>
+  </joint>
+  <joint name="j2" type="revolute">
+    <origin xyz="0.5 0 6.1876044703704446752e-78" rpy="0 0 0"/>
+    <parent link="l1"/>
+    <child link="l2"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1e16" upper="1e16" effort="1" velocity="1"/>
+  </joint>
+  <joint name="rotor_joint" type="continuous">
+    <origin xyz="0.3 0 0" rpy="0 0 0"/>
+    <parent link="l2"/>
+    <child link="rotor"/>
+    <axis xyz="0 0 1"/>
+  </joint>
+  <joint name="camera_joint" type="fixed">
+    <origin xyz="0 0 0.1" rpy="0 0 0"/>
+    <parent link="base"/>
+    <child link="camera"/>
+  </joint>
+</robot>
+"#;
+
+/// `mechgen import urdf` of [`EDGE_ROBOT`] to `tip`: (ok, YAML, standard error, the URDF's path).
+fn import_edge_robot(name: &str, tip: &str) -> (bool, String, String, std::path::PathBuf) {
+    let path = scratch(name).join("robot.urdf");
+    std::fs::write(&path, EDGE_ROBOT).unwrap();
+    let (ok, yaml, err) = mechgen(&["import", "urdf", path.to_str().unwrap(), "--tip", tip]);
+    (ok, yaml, err, path)
+}
+
+#[test]
+fn a_robot_name_that_is_not_an_identifier_is_made_one_with_a_note() {
+    let (ok, yaml, err, _) = import_edge_robot("edge_name", "rotor");
+    assert!(ok, "{err}");
+    assert!(yaml.contains("name: robot_2dof_planar\n"), "{yaml}");
+    let note = "the robot name `2dof_planar` is not an identifier: the mechanism is named `robot_2dof_planar`";
+    assert!(err.contains(&format!("note: {note}")), "{err}");
+    assert!(yaml.contains(&format!("# Note: {note}")), "{yaml}");
+}
+
+#[test]
+fn zero_and_huge_limits_are_read_as_none_with_a_note() {
+    let (ok, yaml, err, _) = import_edge_robot("edge_limits", "rotor");
+    assert!(ok, "{err}");
+    assert!(
+        yaml.contains("  j1: { type: revolute, actuated: true, axis: z, home: 0 }"),
+        "{yaml}"
+    );
+    assert!(
+        yaml.contains("  j2: { type: revolute, actuated: true, axis: z, home: 0 }"),
+        "{yaml}"
+    );
+    assert!(err.contains("note: `<limit lower=\"0\" upper=\"0\">` is read as no limits"), "{err}");
+    assert!(err.contains("`j1`"), "{err}");
+    assert!(
+        err.contains("note: limits of magnitude 1e6 or more are read as no limits: `j2` [-1e16, 1e16]"),
+        "{err}"
+    );
+    // and `check` of the file has no "degrees?" lint about them
+    let file = scratch("edge_limits").join("robot.yaml");
+    std::fs::write(&file, &yaml).unwrap();
+    let (_, out, err) = mechgen(&["check", file.to_str().unwrap()]);
+    assert!(!out.contains("degrees") && !err.contains("degrees"), "{out}{err}");
+}
+
+#[test]
+fn a_tip_below_fixed_joints_only_is_refused_at_its_link() {
+    let (ok, yaml, err, path) = import_edge_robot("edge_fixed", "camera");
+    assert!(!ok, "{yaml}");
+    let line = EDGE_ROBOT
+        .lines()
+        .position(|l| l.contains("<link name=\"camera\"/>"))
+        .unwrap()
+        + 1;
+    assert!(
+        err.contains(&format!("{}:{line}:", path.display())),
+        "{err}"
+    );
+    assert!(
+        err.contains("the path from `base` to `camera` has no movable joint (only fixed joints)"),
+        "{err}"
+    );
+}
+
+#[test]
+fn every_number_written_is_short_and_reads_back() {
+    let (ok, yaml, err, _) = import_edge_robot("edge_numbers", "rotor");
+    assert!(ok, "{err}");
+    assert!(yaml.contains("xyz: [0.5, 0, 6.187604470370445e-78]"), "{yaml}");
+    // the vendored Gepetto 5-bar: origins of 1e-30 … 1e-78 as exported by onshape-to-robot
+    let (ok, five_bar, err) = mechgen(&[
+        "import",
+        "urdf",
+        "mechanisms/gepetto/robots/5bar_linkage.urdf",
+        "--tip",
+        "effector",
+    ]);
+    assert!(ok, "{err}");
+    // every number of an origin is at most 24 characters and is one of the URDF's numbers, to the bit
+    let urdf = std::fs::read_to_string(root().join("mechanisms/gepetto/robots/5bar_linkage.urdf")).unwrap();
+    let written: Vec<f64> = [EDGE_ROBOT, urdf.as_str()]
+        .iter()
+        .flat_map(|u| u.split('"'))
+        .flat_map(str::split_whitespace)
+        .filter_map(|t| t.parse::<f64>().ok())
+        .collect();
+    let mut numbers = 0;
+    for text in [&yaml, &five_bar] {
+        for line in text.lines().filter(|l| l.contains("- origin:")) {
+            let code = line.split("   #").next().unwrap();
+            for token in code.split(|c: char| matches!(c, '[' | ']' | ',' | ' ' | '{' | '}')) {
+                if let Ok(x) = token.parse::<f64>() {
+                    numbers += 1;
+                    assert!(token.len() <= 24, "{token}");
+                    let same = x == 0.0 || written.iter().any(|w| w.to_bits() == x.to_bits());
+                    assert!(same, "{token} is not a number of the URDF");
+                }
+            }
+        }
+    }
+    assert!(numbers >= 30, "{numbers}");
+}
+
+#[test]
+fn eval_of_a_robot_without_loops_sets_any_value() {
+    let (ok, yaml, err, _) = import_edge_robot("edge_eval", "rotor");
+    assert!(ok, "{err}");
+    let file = scratch("edge_eval").join("robot.yaml");
+    std::fs::write(&file, &yaml).unwrap();
+    let (ok, out, err) = mechgen(&["eval", file.to_str().unwrap(), "--set", "rotor_joint=20000"]);
+    assert!(ok, "{out}{err}");
+    assert!(!err.contains("do not close"), "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["joints"]["rotor_joint"].as_f64(), Some(20000.0), "{out}");
+    assert_eq!(v["solved"].as_bool(), Some(true), "{out}");
+}
