@@ -85,3 +85,35 @@ fn a_broken_urdf_is_one_error_with_its_line() {
         other => panic!("expected Invalid, got {other:?}"),
     }
 }
+
+#[test]
+fn a_urdf_with_loops_is_generated_with_its_mounted_home() {
+    let out = scratch("builder_urdf_loops");
+    let gepetto = Path::new(env!("CARGO_MANIFEST_DIR")).join("../mechanisms/gepetto/robots");
+    let options = UrdfOptions {
+        tips: vec!["effector".into()],
+        loops: Some(gepetto.join("5bar_linkage.yaml")),
+        ..Default::default()
+    };
+    let written = mechgen::Builder::new()
+        .quiet()
+        .urdf(gepetto.join("5bar_linkage.urdf"), options.clone())
+        .out_dir(&out)
+        .compile()
+        .unwrap_or_else(|e| panic!("{e}"));
+    let code = std::fs::read_to_string(&written[0]).unwrap();
+    // HOME is the mounted configuration that the import wrote (not the URDF's neutral zeros)
+    let text = std::fs::read_to_string(gepetto.join("5bar_linkage.urdf")).unwrap();
+    let imported = mechgen::import_urdf_with_notes("5bar_linkage.urdf", &text, &options).unwrap();
+    let m = mechgen::parse_mechanism("x.yaml", &imported.yaml).unwrap();
+    let mot1 = m.joints.iter().find(|j| j.name == "mot1").unwrap().home;
+    assert!(mot1.abs() > 1e-3, "{mot1}");
+    let at = code.find("pub const HOME").expect("HOME");
+    let home = &code[at..at + code[at..].find("];").unwrap()];
+    assert!(home.contains(&format!("{mot1:?},")), "{home} has {mot1:?}");
+    assert!(
+        imported.notes.iter().any(|n| n.contains("moved: `")),
+        "{:?}",
+        imported.notes
+    );
+}

@@ -262,17 +262,25 @@ fn zero_and_huge_limits_are_read_as_none_with_a_note() {
         yaml.contains("  j2: { type: revolute, actuated: true, axis: z, home: 0 }"),
         "{yaml}"
     );
-    assert!(err.contains("note: `<limit lower=\"0\" upper=\"0\">` is read as no limits"), "{err}");
+    assert!(
+        err.contains("note: `<limit lower=\"0\" upper=\"0\">` is read as no limits"),
+        "{err}"
+    );
     assert!(err.contains("`j1`"), "{err}");
     assert!(
-        err.contains("note: limits of magnitude 1e6 or more are read as no limits: `j2` [-1e16, 1e16]"),
+        err.contains(
+            "note: limits of magnitude 1e6 or more are read as no limits: `j2` [-1e16, 1e16]"
+        ),
         "{err}"
     );
     // and `check` of the file has no "degrees?" lint about them
     let file = scratch("edge_limits").join("robot.yaml");
     std::fs::write(&file, &yaml).unwrap();
     let (_, out, err) = mechgen(&["check", file.to_str().unwrap()]);
-    assert!(!out.contains("degrees") && !err.contains("degrees"), "{out}{err}");
+    assert!(
+        !out.contains("degrees") && !err.contains("degrees"),
+        "{out}{err}"
+    );
 }
 
 #[test]
@@ -298,7 +306,10 @@ fn a_tip_below_fixed_joints_only_is_refused_at_its_link() {
 fn every_number_written_is_short_and_reads_back() {
     let (ok, yaml, err, _) = import_edge_robot("edge_numbers", "rotor");
     assert!(ok, "{err}");
-    assert!(yaml.contains("xyz: [0.5, 0, 6.187604470370445e-78]"), "{yaml}");
+    assert!(
+        yaml.contains("xyz: [0.5, 0, 6.187604470370445e-78]"),
+        "{yaml}"
+    );
     // the vendored Gepetto 5-bar: origins of 1e-30 … 1e-78 as exported by onshape-to-robot
     let (ok, five_bar, err) = mechgen(&[
         "import",
@@ -309,7 +320,8 @@ fn every_number_written_is_short_and_reads_back() {
     ]);
     assert!(ok, "{err}");
     // every number of an origin is at most 24 characters and is one of the URDF's numbers, to the bit
-    let urdf = std::fs::read_to_string(root().join("mechanisms/gepetto/robots/5bar_linkage.urdf")).unwrap();
+    let urdf = std::fs::read_to_string(root().join("mechanisms/gepetto/robots/5bar_linkage.urdf"))
+        .unwrap();
     let written: Vec<f64> = [EDGE_ROBOT, urdf.as_str()]
         .iter()
         .flat_map(|u| u.split('"'))

@@ -317,3 +317,71 @@ fn loops_that_cannot_close_are_refused_at_the_pair() {
     );
     assert!(err.contains("max |c| = "), "{err}");
 }
+
+/// What loads today of the Gepetto mechanism files (`imports:` with
+/// `loops:`): the 5-bar and the Delta pass `check` with their mounted home
+/// closed, the Cassie-like leg is refused by the count of its rows. Their
+/// 6-D welds on planar loops have dependent rows and the Cassie rods idle
+/// spins (issue 23 parts 1–2, another branch): until that lands the counts
+/// are not the robots' (the 5-bar shows r = 6, not 3) and the files are not
+/// in the `mechanisms` crate's build.
+#[test]
+fn the_gepetto_mechanism_files_load_as_far_as_rows_allow() {
+    for (file, closures) in [("five_bar_gepetto", 1), ("delta_gepetto", 3)] {
+        let path = format!("mechanisms/gepetto/{file}.yaml");
+        let (ok, out, err) = mechgen(&["check", &path]);
+        assert!(ok, "{out}{err}");
+        let m =
+            mechgen::load_mechanism(&common::root().join(&path)).unwrap_or_else(|d| panic!("{d}"));
+        assert_eq!(
+            m.closures.len(),
+            closures,
+            "the URDF's loops are taken by `imports`"
+        );
+        let ev = Evaluator::new(&m).unwrap();
+        let residual = ev.residual(&m.home()).amax();
+        assert!(residual <= 1e-12, "{file}: {residual:e}");
+    }
+    let (ok, _, err) = mechgen(&["check", "mechanisms/gepetto/cassie_gepetto.yaml"]);
+    assert!(!ok);
+    assert!(
+        err.contains("14 passive joints but only 12 constraint equations"),
+        "{err}"
+    );
+}
+
+#[test]
+fn prepare_mounts_a_home_that_the_passive_joints_cannot_close() {
+    // the onshape four-bar imported with every joint active, its home set back to the neutral zeros
+    let dir = scratch("prepare_mounts");
+    std::fs::copy(
+        common::root().join("mechanisms/onshape/four_bar_closing.urdf"),
+        dir.join("four_bar_closing.urdf"),
+    )
+    .unwrap();
+    let file = dir.join("neutral.yaml");
+    std::fs::write(
+        &file,
+        "format: 1\nname: neutral\nspace: spatial\nimports:\n  - urdf: four_bar_closing.urdf\n    tips: [tool]\noverrides:\n  crank: { home: 0 }\n  coupler: { home: 0 }\n  rocker: { home: 0 }\nend_effector: tool\ntask: [x, y]\n",
+    )
+    .unwrap();
+    let m = mechgen::load_mechanism(&file).unwrap_or_else(|d| panic!("{d}"));
+    assert_eq!(m.home(), vec![0.0; 3]);
+    let p = mechgen::prepare(&m).unwrap_or_else(|d| panic!("{d}"));
+    let ev = Evaluator::new(&m).unwrap();
+    assert!(ev.residual(&p.assembly.q).amax() <= 1e-12);
+    let warning = p.home_warning.expect("mounting is reported");
+    assert!(warning.contains("mounted at the nearest of"), "{warning}");
+    for joint in ["crank", "coupler", "rocker"] {
+        assert!(warning.contains(&format!("`{joint}` ")), "{warning}");
+    }
+    // every active joint that moved is listed with its move
+    assert_eq!(
+        p.assembly.corrected_active.len(),
+        3,
+        "{:?}",
+        p.assembly.corrected_active
+    );
+    // deterministic: the same mounted home twice
+    assert_eq!(mechgen::prepare(&m).unwrap().assembly.q, p.assembly.q);
+}

@@ -18,7 +18,9 @@
 //! `joints`, `chains` and `repeat` then come before the importing file's own,
 //! in import order, so that the importing file's chains can `include` the
 //! imported chains and its closures can name them. Its `name`, `space` (which
-//! must match), `closures`, `end_effector` and `task` are not taken.
+//! must match), `closures`, `end_effector` and `task` are not taken, except
+//! that a URDF's closures (its loops: `loops:` or onshape-to-robot closing
+//! frames) come before the file's own.
 
 use super::diagnostic::{Diagnostic, Diagnostics, Span};
 use super::suggest;
@@ -63,7 +65,7 @@ pub fn resolve(
     let mut problems = Diagnostics::new();
     for item in imports.map(|(_, v)| list(v)).unwrap_or_default() {
         match import_one(file, text, dir, item, depth) {
-            Ok(imported) => {
+            Ok((imported, is_urdf)) => {
                 if let (Some(theirs), Some(ours)) =
                     (field(&imported, "space").and_then(Node::text), &own_space)
                 {
@@ -76,7 +78,10 @@ pub fn resolve(
                         continue;
                     }
                 }
-                for section in ["parameters", "joints", "chains", "repeat"] {
+                // a URDF's closures are its loops (`loops:`, closing frames): taken
+                let closures = if is_urdf { Some("closures") } else { None };
+                let sections = ["parameters", "joints", "chains", "repeat"];
+                for section in sections.into_iter().chain(closures) {
                     if let Some(v) = field(&imported, section) {
                         merge_section(&mut merged, section, v);
                     }
@@ -92,7 +97,7 @@ pub fn resolve(
     for (k, v) in entries {
         match k.text() {
             Some("imports" | "overrides") => {}
-            Some(s @ ("parameters" | "joints" | "chains" | "repeat")) => {
+            Some(s @ ("parameters" | "joints" | "chains" | "repeat" | "closures")) => {
                 merge_section(&mut merged, s, v)
             }
             _ => out.push((k.clone(), v.clone())),
@@ -165,14 +170,15 @@ fn merge_section(merged: &mut Vec<(Node, Node)>, name: &str, value: &Node) {
     }
 }
 
-/// Reads, checks and resolves one `imports` entry; returns its top-level entries.
+/// Reads, checks and resolves one `imports` entry; returns its top-level
+/// entries and whether it is a URDF.
 fn import_one(
     file: &str,
     text: &str,
     dir: &Path,
     item: &Node,
     depth: usize,
-) -> Result<Vec<(Node, Node)>, Diagnostics> {
+) -> Result<(Vec<(Node, Node)>, bool), Diagnostics> {
     let fail = |span: Span, message: String, hint: &str| {
         Diagnostics::from_items(
             file,
@@ -270,7 +276,10 @@ fn import_one(
     // checked on its own, so that its problems are reported in it
     super::lower::lower(&shown, &root)
         .map_err(|items| Diagnostics::from_items(&shown, &source, items))?;
-    Ok(root.as_map().map(<[_]>::to_vec).unwrap_or_default())
+    Ok((
+        root.as_map().map(<[_]>::to_vec).unwrap_or_default(),
+        is_urdf,
+    ))
 }
 
 /// The import's path as messages show it: beside the importing file's name.
