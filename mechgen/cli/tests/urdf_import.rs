@@ -332,7 +332,7 @@ fn every_number_written_is_short_and_reads_back() {
     for text in [&yaml, &five_bar] {
         for line in text.lines().filter(|l| l.contains("- origin:")) {
             let code = line.split("   #").next().unwrap();
-            for token in code.split(|c: char| matches!(c, '[' | ']' | ',' | ' ' | '{' | '}')) {
+            for token in code.split(['[', ']', ',', ' ', '{', '}']) {
                 if let Ok(x) = token.parse::<f64>() {
                     numbers += 1;
                     assert!(token.len() <= 24, "{token}");

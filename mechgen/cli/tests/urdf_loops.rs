@@ -175,7 +175,7 @@ fn an_onshape_closing_frame_pair_is_a_mounted_point_closure() {
     );
     assert!(err.contains("say nothing of actuation"), "{err}");
     let (m, ev) = evaluator(&yaml);
-    assert!(ev.residual(&vec![0.0; 3]).amax() > 0.1);
+    assert!(ev.residual(&[0.0; 3]).amax() > 0.1);
     let home = m.home();
     assert!(ev.residual(&home).amax() <= 1e-12, "{yaml}");
     // independently: the pins meet, by planar geometry of the four-bar as written

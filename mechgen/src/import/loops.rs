@@ -205,7 +205,7 @@ pub fn read_loops(file: &str, text: &str, robot: &Robot) -> Result<Loops, Vec<Di
     let active = field("name_mot").map(|(_, v)| {
         items(v)
             .into_iter()
-            .filter_map(|n| {
+            .map(|n| {
                 let name = n.text().unwrap_or_default();
                 let movable = robot
                     .joints
@@ -227,7 +227,7 @@ pub fn read_loops(file: &str, text: &str, robot: &Robot) -> Result<Loops, Vec<Di
                         hint,
                     ));
                 }
-                Some(name.to_string())
+                name.to_string()
             })
             .collect()
     });

@@ -150,7 +150,7 @@ pub fn import_urdf_with_notes(
             &name,
             &tree.base,
             &paths,
-            &lines,
+            lines,
             notes,
             &loops.cuts,
         )
