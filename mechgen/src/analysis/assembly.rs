@@ -92,30 +92,37 @@ pub fn assemble(
             corrected_active,
         })
     } else {
-        let c = ev.residual(&q);
-        let (worst, value) = c
-            .iter()
-            .enumerate()
-            .fold((0, 0.0_f64), |(bi, bv), (i, &v)| {
-                if v.abs() > bv.abs() || v.is_nan() {
-                    (i, v)
-                } else {
-                    (bi, bv)
-                }
-            });
+        let (worst, value, worst_row) = worst_row(ev, &q);
         Err(AssemblyError {
             residual_before: before,
             residual_after: after,
-            worst_row: ev
-                .kinematics
-                .constraint_rows
-                .get(worst)
-                .cloned()
-                .unwrap_or_default(),
+            worst_row,
             worst_value: value,
             closure: closure_of_row.get(worst).copied().unwrap_or(0),
         })
     }
+}
+
+/// The constraint row of c(q) that misses most (a NaN first): its index, value and name (`chain1-chain2.x`).
+pub(crate) fn worst_row(ev: &Evaluator, q: &[f64]) -> (usize, f64, String) {
+    let c = ev.residual(q);
+    let (worst, value) = c
+        .iter()
+        .enumerate()
+        .fold((0, 0.0_f64), |(bi, bv), (i, &v)| {
+            if v.abs() > bv.abs() || v.is_nan() {
+                (i, v)
+            } else {
+                (bi, bv)
+            }
+        });
+    let name = ev
+        .kinematics
+        .constraint_rows
+        .get(worst)
+        .cloned()
+        .unwrap_or_default();
+    (worst, value, name)
 }
 
 /// Close the loops from `q` by moving every joint as little as possible

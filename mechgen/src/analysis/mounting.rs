@@ -18,7 +18,7 @@
 //! revolute joint without limits measured modulo 2π) is the mounted one; the
 //! branch report says how many others were found and how far the next is.
 
-use super::assembly::{clamp, gauss_newton_min_norm, levenberg_marquardt, ASSEMBLED};
+use super::assembly::{clamp, gauss_newton_min_norm, levenberg_marquardt, worst_row, ASSEMBLED};
 use super::evaluate::Evaluator;
 use crate::model::{JointKind, Mechanism};
 use std::f64::consts::PI;
@@ -26,13 +26,17 @@ use std::f64::consts::PI;
 /// Starts of the multi-start search (the reference is the first).
 pub const STARTS: usize = 24;
 /// Two closed configurations closer than this (max |Δθ|) are the same one.
-const SAME: f64 = 1e-6;
+const SAME: f64 = 1e-4;
 /// Steps of the move towards the reference along the constraint manifold.
 const NEAREST_STEPS: usize = 50;
 /// Singular values below this fraction of σ_max are dropped from J_c⁺.
 const CUTOFF: f64 = 1e-10;
 /// The closed results of the starts, nearest first, that are moved to the nearest point.
 const REFINED: usize = 4;
+/// The move towards the reference stops when a step gains less than this
+/// (relative): the mounted home must close exactly, not be the nearest to
+/// the last digit.
+const NEAR_ENOUGH: f64 = 1e-9;
 /// Halvings of a step towards the reference before giving up.
 const HALVINGS: usize = 12;
 
@@ -153,19 +157,11 @@ pub fn mount(ev: &Evaluator, m: &Mechanism, reference: &[f64]) -> Result<Mounted
     found.sort_by(|a, b| a.0.total_cmp(&b.0));
     let Some((distance, q)) = found.first().cloned() else {
         let (residual, q) = best.expect("at least one start");
-        let c = ev.residual(&q);
-        let worst = (0..c.nrows())
-            .max_by(|&a, &b| c.as_slice()[a].abs().total_cmp(&c.as_slice()[b].abs()))
-            .unwrap_or(0);
+        let (row, _, worst_row) = worst_row(ev, &q);
         return Err(MountError {
             residual,
-            worst_row: ev
-                .kinematics
-                .constraint_rows
-                .get(worst)
-                .cloned()
-                .unwrap_or_default(),
-            row: worst,
+            worst_row,
+            row,
         });
     };
     Ok(Mounted {
@@ -205,8 +201,9 @@ fn start(m: &Mechanism, reference: &[f64], k: usize, limits: &[Option<(f64, f64)
 }
 
 /// Moves a closed `q` towards `reference` along the constraint manifold:
-/// the step α d − J_c⁺(c + α J_c d), α halved until the step, closed again
-/// by θ ← θ − J_c⁺ c, still closes and is nearer.
+/// the step α d − J_c⁺(c + α J_c d), closed again by θ ← θ − J_c⁺ c, is
+/// taken where it still closes and is nearer; α starts at twice the last
+/// accepted one (at most 1) and is halved until then.
 fn toward(
     ev: &Evaluator,
     m: &Mechanism,
@@ -215,6 +212,7 @@ fn toward(
     limits: &[Option<(f64, f64)>],
 ) {
     let all: Vec<usize> = (0..q.len()).collect();
+    let mut alpha: f64 = 1.0;
     for _ in 0..NEAREST_STEPS {
         let d: Vec<f64> = (0..q.len())
             .map(|j| wrapped(m, j, reference[j] - q[j]))
@@ -222,7 +220,6 @@ fn toward(
         let j = ev.constraint_jacobian(q);
         let c = ev.residual(q);
         let now = distance(m, q, reference);
-        let mut alpha = 1.0;
         let mut accepted = None;
         for _ in 0..HALVINGS {
             let ad: Vec<f64> = d.iter().map(|v| alpha * v).collect();
@@ -243,9 +240,10 @@ fn toward(
             return;
         };
         q.copy_from_slice(&trial);
-        if now - nearer < 1e-12 {
+        if now - nearer < NEAR_ENOUGH * now.max(1.0) {
             return;
         }
+        alpha = (2.0 * alpha).min(1.0);
     }
 }
 
