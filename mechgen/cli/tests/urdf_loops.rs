@@ -385,3 +385,68 @@ fn prepare_mounts_a_home_that_the_passive_joints_cannot_close() {
     // deterministic: the same mounted home twice
     assert_eq!(mechgen::prepare(&m).unwrap().assembly.q, p.assembly.q);
 }
+
+#[test]
+fn joint_types_of_the_loops_file_replace_revolutes_as_the_loader_does() {
+    let dir = scratch("loops_joint_types");
+    let loops = dir.join("robot.yaml");
+    std::fs::write(
+        &loops,
+        "closed_loop: [['closedloop1_A', 'closedloop1_B']]\ntype: ['6d']\nname_mot: ['mot1', 'mot2']\njoint_name: ['free1', 'free2', 'closedloop1_B']\njoint_type: ['SPHERICAL', 'UJOINT_ZX', 'FIXED']\n",
+    )
+    .unwrap();
+    let urdf = format!("{GEPETTO}/5bar_linkage.urdf");
+    let (ok, yaml, err) = mechgen(&[
+        "import",
+        "urdf",
+        &urdf,
+        "--loops",
+        loops.to_str().unwrap(),
+        "--tip",
+        "effector",
+    ]);
+    assert!(ok, "{err}");
+    let (m, ev) = evaluator(&yaml);
+    let names: Vec<&str> = m.joints.iter().map(|j| j.name.as_str()).collect();
+    for expected in ["free1_x", "free1_y", "free1_z", "free2_z", "free2_x"] {
+        assert!(names.contains(&expected), "{expected} in {names:?}");
+    }
+    assert!(
+        !names.contains(&"closedloop1_B") && !names.contains(&"free1"),
+        "{names:?}"
+    );
+    // with only the rotation about the URDF axis (z) turned, the chains are the
+    // plain import's with the revolute at that angle (and the FIXED joint at 0)
+    let (plain, _) = import_gepetto("5bar_linkage", "effector");
+    let (pm, pev) = evaluator(&plain);
+    let value = |name: &str| match name {
+        "mot1" => 0.1,
+        "mot2" => -0.2,
+        "free1" | "free1_z" => 0.3,
+        "free2" | "free2_z" => -0.4,
+        "closedloop1_A" => 0.5,
+        _ => 0.0,
+    };
+    let q: Vec<f64> = m.joints.iter().map(|j| value(&j.name)).collect();
+    let pq: Vec<f64> = pm.joints.iter().map(|j| value(&j.name)).collect();
+    let (poses, plain_poses) = (ev.at(&q).poses, pev.at(&pq).poses);
+    for (i, chain) in m.chains.iter().enumerate() {
+        let j = pm.chains.iter().position(|c| c.name == chain.name).unwrap();
+        for (a, b) in poses[i].iter().zip(&plain_poses[j]) {
+            assert!((a - b).abs() < 1e-14, "{}: {a} vs {b}", chain.name);
+        }
+    }
+    // and the mounted home closes
+    assert!(ev.residual(&m.home()).amax() <= 1e-12);
+
+    let err = refused_loops(
+        "loops_joint_type_bad",
+        "closed_loop: [['closedloop1_A', 'closedloop1_B']]\ntype: ['6d']\nname_mot: ['mot1', 'mot2']\njoint_name: ['free1', 'fre2']\njoint_type: ['UJOINT_XX', 'SPHERICAL']\n",
+    );
+    assert_at(
+        &err,
+        "robot.yaml:4:23",
+        "`joint_name`: the robot has no revolute joint `fre2`",
+    );
+    assert_at(&err, "robot.yaml:5:14", "joint type `UJOINT_XX`");
+}

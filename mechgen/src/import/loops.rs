@@ -8,9 +8,12 @@
 //!   a link name or a joint name, and a joint's frame is its child link's
 //!   frame (the placement after the joint's motion), so `closedloop1_A`, a
 //!   revolute joint of the 5-bar, is the frame of the link it carries.
-//!   `joint_name`/`joint_type` (a revolute replaced by a spherical or
-//!   universal joint) are refused with their position: no vendored robot
-//!   uses them and mechgen does not rewrite the joints yet.
+//!   `joint_name`/`joint_type` replace URDF joints as the loader does:
+//!   `SPHERICAL` → three revolutes about x, y, z of the joint's frame
+//!   (`NAME_x`, `NAME_y`, `NAME_z`, mechgen's spherical joint), `UJOINT_ab`
+//!   (a, b among X, Y, Z) → two revolutes about a then b (`NAME_a`,
+//!   `NAME_b`, Pinocchio's names), `FIXED` → the joint held at 0 (only its
+//!   origin stays).
 //! - **onshape-to-robot**: frames (links, or the fixed joints that carry
 //!   them) named `closing_<x>_1` and `closing_<x>_2` are a point closure
 //!   each, found in the URDF itself.
@@ -48,13 +51,43 @@ pub struct Cut {
     pub in_loops_file: bool,
 }
 
-/// The loops and, from a loops file, the active joints.
+/// A URDF joint replaced by the loops file's `joint_type`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Replacement {
+    /// Revolutes about these axes of the joint's frame, in order (`X`, `Y`, `Z`).
+    Rotations(Vec<char>),
+    /// Held at 0.
+    Fixed,
+}
+
+impl Replacement {
+    /// The rotations that replace the joint (none for `FIXED`).
+    pub fn rotations(&self) -> &[char] {
+        match self {
+            Replacement::Rotations(r) => r,
+            Replacement::Fixed => &[],
+        }
+    }
+}
+
+/// The unit axis named `X`, `Y` or `Z`.
+pub fn unit_axis(name: char) -> [f64; 3] {
+    match name {
+        'X' => [1.0, 0.0, 0.0],
+        'Y' => [0.0, 1.0, 0.0],
+        _ => [0.0, 0.0, 1.0],
+    }
+}
+
+/// The loops and, from a loops file, the active and the replaced joints.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Loops {
     /// The cuts, in order.
     pub cuts: Vec<Cut>,
     /// `name_mot`: the URDF names of the active joints (`None`: not given).
     pub active: Option<Vec<String>>,
+    /// `joint_name`/`joint_type`: URDF joint name → its replacement.
+    pub replaced: BTreeMap<String, Replacement>,
 }
 
 fn error(file: &str, span: Span, message: String, hint: impl Into<String>) -> Diagnostic {
@@ -113,16 +146,7 @@ pub fn read_loops(file: &str, text: &str, robot: &Robot) -> Result<Loops, Vec<Di
             errors.push(error(file, k.span, format!("unknown field `{key}`"), hint));
         }
     }
-    for replaced in ["joint_name", "joint_type"] {
-        if let Some((k, _)) = field(replaced) {
-            errors.push(error(
-                file,
-                k.span,
-                format!("`{replaced}` (revolute joints replaced by spherical or universal joints) is not imported yet"),
-                "write the spherical or universal joints in a mechgen file, or remove the field",
-            ));
-        }
-    }
+    let replaced = replacements(file, robot, &field, &mut errors);
     let names = frames(robot);
     let mut cuts = Vec::new();
     let pairs = field("closed_loop")
@@ -232,10 +256,97 @@ pub fn read_loops(file: &str, text: &str, robot: &Robot) -> Result<Loops, Vec<Di
             .collect()
     });
     if errors.is_empty() {
-        Ok(Loops { cuts, active })
+        Ok(Loops {
+            cuts,
+            active,
+            replaced,
+        })
     } else {
         Err(errors)
     }
+}
+
+/// `joint_name` and `joint_type`: which revolute joints become spherical,
+/// universal or fixed.
+fn replacements<'n>(
+    file: &str,
+    robot: &Robot,
+    field: &dyn Fn(&str) -> Option<&'n (Node, Node)>,
+    errors: &mut Vec<Diagnostic>,
+) -> BTreeMap<String, Replacement> {
+    let mut replaced = BTreeMap::new();
+    let names = field("joint_name")
+        .map(|(_, v)| items(v))
+        .unwrap_or_default();
+    let types = field("joint_type")
+        .map(|(_, v)| items(v))
+        .unwrap_or_default();
+    if names.len() != types.len() {
+        let span = field("joint_type")
+            .or_else(|| field("joint_name"))
+            .map(|(k, _)| k.span)
+            .unwrap_or_default();
+        errors.push(error(
+            file,
+            span,
+            format!(
+                "{} names in `joint_name` but {} entries in `joint_type`",
+                names.len(),
+                types.len()
+            ),
+            "give one type (SPHERICAL, UJOINT_XY, …, FIXED) per joint, in the same order",
+        ));
+    }
+    for (n, t) in names.iter().zip(&types) {
+        let name = n.text().unwrap_or_default();
+        let revolute = robot.joints.iter().any(|j| {
+            j.name == name && matches!(j.kind, JointType::Revolute | JointType::Continuous)
+        });
+        if !revolute {
+            let joints = robot
+                .joints
+                .iter()
+                .filter(|j| matches!(j.kind, JointType::Revolute | JointType::Continuous))
+                .map(|j| j.name.as_str());
+            let hint = suggest::did_you_mean(name, joints)
+                .unwrap_or_else(|| "`joint_name` lists revolute joints of the URDF".to_string());
+            errors.push(error(
+                file,
+                n.span,
+                format!("`joint_name`: the robot has no revolute joint `{name}`"),
+                hint,
+            ));
+            continue;
+        }
+        let kind = t.text().unwrap_or_default();
+        let replacement = match kind {
+            "SPHERICAL" => Replacement::Rotations(vec!['X', 'Y', 'Z']),
+            "FIXED" => Replacement::Fixed,
+            _ => match kind
+                .strip_prefix("UJOINT_")
+                .map(|a| a.chars().collect::<Vec<_>>())
+            {
+                Some(axes)
+                    if axes.len() == 2
+                        && axes[0] != axes[1]
+                        && axes.iter().all(|a| "XYZ".contains(*a)) =>
+                {
+                    Replacement::Rotations(axes)
+                }
+                _ => {
+                    errors.push(error(
+                        file,
+                        t.span,
+                        format!("joint type `{kind}`"),
+                        "the joint types are SPHERICAL, UJOINT_ab (a, b two of X, Y, Z) and FIXED",
+                    ));
+                    continue;
+                }
+            },
+        };
+        replaced.insert(name.to_string(), replacement);
+    }
+    replaced
 }
 
 /// The items of a sequence (a scalar is one item).

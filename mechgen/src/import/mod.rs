@@ -179,7 +179,13 @@ fn read_loops(
     let Some(path) = &options.loops else {
         let cuts = loops::closing_frames(file, robot)
             .map_err(|e| Diagnostics::from_items(file, text, e))?;
-        return Ok((Loops { cuts, active: None }, None));
+        return Ok((
+            Loops {
+                cuts,
+                ..Default::default()
+            },
+            None,
+        ));
     };
     let shown = path.display().to_string();
     let source = std::fs::read_to_string(path).map_err(|e| {
@@ -282,10 +288,12 @@ fn robot_name(robot: &str, notes: &mut Vec<String>) -> String {
     made
 }
 
-/// One imported joint: its identifier, URDF joint, flags and home.
+/// One imported joint: its identifier, URDF joint, axis, flags and home.
 struct JointLine<'j> {
     id: String,
     joint: &'j Joint,
+    /// The URDF axis, or one rotation of a spherical or universal joint that replaces it.
+    axis: [f64; 3],
     actuated: bool,
     limits: Option<[f64; 2]>,
     home: f64,
@@ -304,12 +312,29 @@ fn joint_lines<'j>(
 ) -> Vec<JointLine<'j>> {
     let mut lines: Vec<JointLine> = Vec::new();
     let (mut huge, mut zero) = (Vec::new(), Vec::new());
+    let mut seen: Vec<&str> = Vec::new();
     for (_, p) in paths {
         for &j in p.iter().filter(|j| j.kind != JointType::Fixed) {
-            if lines.iter().any(|l| l.joint.name == j.name) {
+            if seen.contains(&j.name.as_str()) {
                 continue;
             }
+            seen.push(&j.name);
             let id = names.joints[&j.name].clone();
+            if let Some(replacement) = loops.replaced.get(&j.name) {
+                let actuated = loops.active.as_ref().is_none_or(|a| a.contains(&j.name));
+                for &rotation in replacement.rotations() {
+                    lines.push(JointLine {
+                        id: format!("{id}_{}", rotation.to_ascii_lowercase()),
+                        joint: j,
+                        axis: loops::unit_axis(rotation),
+                        actuated,
+                        limits: None,
+                        home: 0.0,
+                        neutral: None,
+                    });
+                }
+                continue;
+            }
             let limits = match j.limits.filter(|_| j.kind != JointType::Continuous) {
                 Some([lo, hi]) if lo.abs() >= NO_LIMIT || hi.abs() >= NO_LIMIT => {
                     huge.push(format!("`{}` [{}, {}]", j.name, num(lo), num(hi)));
@@ -332,6 +357,7 @@ fn joint_lines<'j>(
             lines.push(JointLine {
                 id,
                 joint: j,
+                axis: j.axis,
                 actuated,
                 limits,
                 home,
@@ -496,10 +522,10 @@ fn write_yaml(
         .map(|l| (*l, unique(identifier(l), &mut used)))
         .collect();
     let tips: Vec<&str> = paths.iter().map(|(t, _)| *t).collect();
-    let ids: BTreeMap<&str, &str> = lines
-        .iter()
-        .map(|l| (l.joint.name.as_str(), l.id.as_str()))
-        .collect();
+    let mut ids: BTreeMap<&str, Vec<&str>> = BTreeMap::new();
+    for l in lines {
+        ids.entry(l.joint.name.as_str()).or_default().push(&l.id);
+    }
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -538,7 +564,7 @@ fn write_yaml(
             "  {}: {{ type: {kind}, actuated: {}, axis: {}{limits_text}, home: {} }}   # URDF {} joint `{}`{renamed}{neutral}",
             l.id,
             l.actuated,
-            axis(j.axis),
+            axis(l.axis),
             num(l.home),
             j.kind.name(),
             j.name
@@ -589,8 +615,9 @@ fn write_yaml(
             } else if j.kind == JointType::Fixed {
                 let _ = writeln!(out, "    {note} (no offset)");
             }
-            if j.kind != JointType::Fixed {
-                let _ = writeln!(out, "    - joint: {}", ids[j.name.as_str()]);
+            // a joint made FIXED by the loops file has no lines: held at 0, only its origin
+            for id in ids.get(j.name.as_str()).into_iter().flatten() {
+                let _ = writeln!(out, "    - joint: {id}");
                 elements += 1;
             }
         }
