@@ -333,15 +333,11 @@ fn check_diff(m: &Mechanism, index: usize, base: &str, changed: &str) -> Result<
 
 /// The files where no compile-time parameter can be changed within the scope
 /// of the test: every length of the five-bar and `l0` of the calibrated
-/// four-bar are 1 (folded: they decide sparsity), and the closures of the
-/// two cooperating arms (n_p < r, n_p = 0) do not assemble once one length
-/// changes.
-const NONE_IN_SCOPE: [&str; 4] = [
-    "coop_arms_contacts",
-    "coop_arms_rigid",
-    "five_bar",
-    "four_bar_calibrated",
-];
+/// four-bar are 1 (folded: they decide sparsity). (The two cooperating arms,
+/// n_p < r and n_p = 0, are tested: where their passive joints cannot close
+/// the changed home, `prepare` mounts it with every joint free,
+/// `mechgen/src/analysis/mounting.rs`, and only constants and home change.)
+const NONE_IN_SCOPE: [&str; 2] = ["five_bar", "four_bar_calibrated"];
 
 #[test]
 fn a_parameter_change_changes_only_its_constants_and_home() {
