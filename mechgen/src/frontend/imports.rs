@@ -444,6 +444,20 @@ mod tests {
     }
 
     #[test]
+    fn a_urdf_import_with_loops_depends_on_its_loops_file() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../mechanisms/gepetto");
+        let text = std::fs::read_to_string(dir.join("five_bar_gepetto.yaml")).unwrap();
+        let robots = std::fs::canonicalize(dir.join("robots")).unwrap();
+        assert_eq!(
+            dependencies(&text, &dir),
+            [
+                robots.join("5bar_linkage.urdf"),
+                robots.join("5bar_linkage.yaml")
+            ]
+        );
+    }
+
+    #[test]
     fn the_vendored_grasp_depends_on_its_urdf() {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../mechanisms/urdf");
         let text = std::fs::read_to_string(dir.join("baxter_grasp.yaml")).unwrap();
