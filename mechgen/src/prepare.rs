@@ -25,7 +25,9 @@ pub struct Prepared {
     /// n − rank J_c at home: the instantaneous mobility.
     pub instantaneous_mobility: isize,
     /// Set when polishing moved home to another assembly mode, or far
-    /// ([`analysis::continuation::home_moved`]): a warning, not a refusal.
+    /// ([`analysis::continuation::home_moved`]), or when home had to be
+    /// mounted with every joint free ([`analysis::mount`], the report of
+    /// the branch and the moves): a warning, not a refusal.
     pub home_warning: Option<String>,
 }
 
@@ -56,11 +58,14 @@ pub fn prepare(m: &Mechanism) -> Result<Prepared, Diagnostic> {
     let evaluator =
         Evaluator::new(m).map_err(|e| Diagnostic::new(&m.source, Span::start(), e.0))?;
     let rows = analysis::closure_of_rows(m);
+    let mut mounted = None;
     let assembly = analysis::assemble(&evaluator, &m.home(), &rows)
-        .map_err(|e| refusal(m, &evaluator, &rows, &e))?;
+        .or_else(|e| mount_instead(&evaluator, m, &rows, e, &mut mounted))
+        .map_err(|(e, mount)| refusal(m, &evaluator, &rows, &e, &mount))?;
     let home = analysis::configuration(&evaluator, m, &assembly.q);
     let instantaneous_mobility = m.joints.len() as isize - home.margins.constraint_rank as isize;
-    let home_warning = analysis::continuation::home_moved(&evaluator, m, &m.home(), &assembly.q);
+    let home_warning = mounted
+        .or_else(|| analysis::continuation::home_moved(&evaluator, m, &m.home(), &assembly.q));
     Ok(Prepared {
         home_warning,
         mechanism: m.clone(),
@@ -76,8 +81,14 @@ pub fn prepare(m: &Mechanism) -> Result<Prepared, Diagnostic> {
 /// most: over-actuated for exact assembly when some active joints, made
 /// passive, would let the passive solve close it
 /// ([`joints_to_free`](analysis::joints_to_free)), else the home or the
-/// lengths are off.
-fn refusal(m: &Mechanism, ev: &Evaluator, rows: &[usize], e: &AssemblyError) -> Diagnostic {
+/// lengths are off; with what mounting (every joint free) reached.
+fn refusal(
+    m: &Mechanism,
+    ev: &Evaluator,
+    rows: &[usize],
+    e: &AssemblyError,
+    mount: &analysis::MountError,
+) -> Diagnostic {
     let closure = &m.closures[e.closure.min(m.closures.len().saturating_sub(1))];
     let chains: Vec<&str> = closure
         .chains
@@ -85,32 +96,75 @@ fn refusal(m: &Mechanism, ev: &Evaluator, rows: &[usize], e: &AssemblyError) -> 
         .map(|&c| m.chains[c].name.as_str())
         .collect();
     let misses = format!(
-        "closure of [{}] misses in `{}` by {:.3e} (residual {:.3e} at home, {:.3e} after polishing)",
+        "closure of [{}] misses in `{}` by {:.3e} (residual {:.3e} at home, {:.3e} after polishing; mounting with every joint free reached {:.3e} in `{}`)",
         chains.join(", "),
         e.worst_row,
         e.worst_value,
         e.residual_before,
-        e.residual_after
+        e.residual_after,
+        mount.residual,
+        mount.worst_row,
     );
     let diagnostic = |message: String, hint: String| {
         Diagnostic::new(&m.source, closure.span, message).with_hint(hint)
     };
-    match analysis::joints_to_free(m, ev, &m.home(), rows) {
-        Some(free) => {
-            let names: Vec<String> = free.iter().map(|&j| format!("`{}`", m.joints[j].name)).collect();
-            diagnostic(
-                format!(
-                    "the mechanism is over-actuated for exact assembly: the passive joints cannot move the rows that miss, so only active joints could close them; {misses}"
-                ),
-                format!(
-                    "make {} passive (`actuated: false`): then the passive solve closes the loops at this home (checked); or write active `home` values that close them exactly",
-                    names.join(", ")
-                ),
-            )
-        }
+    match over_actuated(m, ev, rows) {
+        Some(names) => diagnostic(
+            format!(
+                "the mechanism is over-actuated for exact assembly: the passive joints cannot move the rows that miss, so only active joints could close them; {misses}"
+            ),
+            format!(
+                "make {names} passive (`actuated: false`): then the passive solve closes the loops at this home (checked); or write active `home` values that close them exactly"
+            ),
+        ),
         None => diagnostic(
             format!("the mechanism cannot be assembled near its home: {misses}"),
             "correct the `home` values (they choose the assembly mode), or check the lengths of the chains".into(),
         ),
     }
+}
+
+/// The active joints that, made passive, let the passive solve close home
+/// (issue 25.7: a redundant actuator), as a list of names.
+fn over_actuated(m: &Mechanism, ev: &Evaluator, rows: &[usize]) -> Option<String> {
+    let free = analysis::joints_to_free(m, ev, &m.home(), rows)?;
+    let names: Vec<String> = free
+        .iter()
+        .map(|&j| format!("`{}`", m.joints[j].name))
+        .collect();
+    Some(names.join(", "))
+}
+
+/// Where the passive joints cannot close home, the mounting (every joint
+/// free, [`analysis::mount`]): its report becomes the home warning, so that
+/// the generated `HOME` is the mounted configuration and says so; where
+/// active joints had to move because the mechanism is over-actuated for
+/// exact assembly, the warning names the joints to make passive.
+fn mount_instead(
+    ev: &Evaluator,
+    m: &Mechanism,
+    rows: &[usize],
+    e: analysis::AssemblyError,
+    report: &mut Option<String>,
+) -> Result<Assembly, (analysis::AssemblyError, analysis::MountError)> {
+    let mounted = analysis::mount(ev, m, &m.home()).map_err(|f| (e, f))?;
+    let mut text = mounted.report(m);
+    if let Some(names) = over_actuated(m, ev, rows) {
+        text.push_str(&format!(
+            "; the mechanism is over-actuated for exact assembly: make {names} passive (`actuated: false`) to keep the active home values as written"
+        ));
+    }
+    *report = Some(text);
+    Ok(Assembly {
+        residual_before: mounted.residual_before,
+        residual_after: mounted.residual,
+        iterations: 0,
+        corrected_active: ev
+            .active
+            .iter()
+            .map(|&a| (a, mounted.moves[a].1, mounted.moves[a].2))
+            .filter(|(_, from, to)| from != to)
+            .collect(),
+        q: mounted.q,
+    })
 }

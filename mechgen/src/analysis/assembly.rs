@@ -68,7 +68,7 @@ pub fn assemble(
     let before = ev.residual(&q).norm();
     let mut iterations = 0;
     if !ev.passive.is_empty() {
-        iterations = levenberg_marquardt(ev, &mut q, &ev.passive.clone());
+        iterations = levenberg_marquardt(ev, &mut q, &ev.passive.clone(), &[]);
     }
     let mut corrected_active = Vec::new();
     let mut after = ev.residual(&q).norm();
@@ -92,30 +92,37 @@ pub fn assemble(
             corrected_active,
         })
     } else {
-        let c = ev.residual(&q);
-        let (worst, value) = c
-            .iter()
-            .enumerate()
-            .fold((0, 0.0_f64), |(bi, bv), (i, &v)| {
-                if v.abs() > bv.abs() || v.is_nan() {
-                    (i, v)
-                } else {
-                    (bi, bv)
-                }
-            });
+        let (worst, value, worst_row) = worst_row(ev, &q);
         Err(AssemblyError {
             residual_before: before,
             residual_after: after,
-            worst_row: ev
-                .kinematics
-                .constraint_rows
-                .get(worst)
-                .cloned()
-                .unwrap_or_default(),
+            worst_row,
             worst_value: value,
             closure: closure_of_row.get(worst).copied().unwrap_or(0),
         })
     }
+}
+
+/// The constraint row of c(q) that misses most (a NaN first): its index, value and name (`chain1-chain2.x`).
+pub(crate) fn worst_row(ev: &Evaluator, q: &[f64]) -> (usize, f64, String) {
+    let c = ev.residual(q);
+    let (worst, value) = c
+        .iter()
+        .enumerate()
+        .fold((0, 0.0_f64), |(bi, bv), (i, &v)| {
+            if v.abs() > bv.abs() || v.is_nan() {
+                (i, v)
+            } else {
+                (bi, bv)
+            }
+        });
+    let name = ev
+        .kinematics
+        .constraint_rows
+        .get(worst)
+        .cloned()
+        .unwrap_or_default();
+    (worst, value, name)
 }
 
 /// Close the loops from `q` by moving every joint as little as possible
@@ -124,7 +131,7 @@ pub fn assemble(
 pub fn close_all_joints(ev: &Evaluator, q: &[f64]) -> Result<Vec<f64>, f64> {
     let mut q = q.to_vec();
     if !ev.passive.is_empty() {
-        levenberg_marquardt(ev, &mut q, &ev.passive.clone());
+        levenberg_marquardt(ev, &mut q, &ev.passive.clone(), &[]);
     }
     let all: Vec<usize> = (0..q.len()).collect();
     gauss_newton_min_norm(ev, &mut q, &all);
@@ -141,7 +148,7 @@ pub fn close_all_joints(ev: &Evaluator, q: &[f64]) -> Result<Vec<f64>, f64> {
 /// and iterations, or the residual it got stuck at.
 pub fn solve_passive(ev: &Evaluator, q: &[f64]) -> Result<(Vec<f64>, f64, usize), f64> {
     let mut q = q.to_vec();
-    let iterations = levenberg_marquardt(ev, &mut q, &ev.passive.clone());
+    let iterations = levenberg_marquardt(ev, &mut q, &ev.passive.clone(), &[]);
     let residual = ev.residual(&q).norm();
     if residual <= ASSEMBLED {
         Ok((q, residual, iterations))
@@ -150,8 +157,15 @@ pub fn solve_passive(ev: &Evaluator, q: &[f64]) -> Result<(Vec<f64>, f64, usize)
     }
 }
 
-/// Bounded Levenberg–Marquardt over the joints `vars`; returns the iterations.
-pub(crate) fn levenberg_marquardt(ev: &Evaluator, q: &mut [f64], vars: &[usize]) -> usize {
+/// Bounded Levenberg–Marquardt over the joints `vars`; returns the
+/// iterations. `limits` (empty, or one entry per joint) keeps every trial
+/// step inside the joints' limits (the mounting's search, `mounting.rs`).
+pub(crate) fn levenberg_marquardt(
+    ev: &Evaluator,
+    q: &mut [f64],
+    vars: &[usize],
+    limits: &[Option<(f64, f64)>],
+) -> usize {
     let mut mu = 1e-3;
     let mut c = ev.residual(q);
     let mut cost = c.norm_squared();
@@ -177,7 +191,8 @@ pub(crate) fn levenberg_marquardt(ev: &Evaluator, q: &mut [f64], vars: &[usize])
                 continue;
             };
             let step = step.as_slice();
-            let trial = moved(q, vars, step);
+            let mut trial = moved(q, vars, step);
+            clamp(&mut trial, limits);
             let ct = ev.residual(&trial);
             let trial_cost = ct.norm_squared();
             if trial_cost < cost {
@@ -198,7 +213,7 @@ pub(crate) fn levenberg_marquardt(ev: &Evaluator, q: &mut [f64], vars: &[usize])
 }
 
 /// θ ← θ − J_c⁺ c over `vars`, a few steps: the smallest change that closes.
-fn gauss_newton_min_norm(ev: &Evaluator, q: &mut [f64], vars: &[usize]) -> usize {
+pub(crate) fn gauss_newton_min_norm(ev: &Evaluator, q: &mut [f64], vars: &[usize]) -> usize {
     for it in 0..20 {
         let c = ev.residual(q);
         if c.norm() <= ASSEMBLED * 1e-3 {
@@ -214,6 +229,15 @@ fn gauss_newton_min_norm(ev: &Evaluator, q: &mut [f64], vars: &[usize]) -> usize
         q.copy_from_slice(&trial);
     }
     20
+}
+
+/// Each joint with limits (when `limits` has one entry per joint) held inside them.
+pub(crate) fn clamp(q: &mut [f64], limits: &[Option<(f64, f64)>]) {
+    for (v, l) in q.iter_mut().zip(limits) {
+        if let Some((lo, hi)) = *l {
+            *v = v.clamp(lo, hi);
+        }
+    }
 }
 
 fn moved(q: &[f64], vars: &[usize], step: &[f64]) -> Vec<f64> {

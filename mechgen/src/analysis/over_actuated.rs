@@ -23,7 +23,7 @@ pub fn joints_to_free(
 ) -> Option<Vec<usize>> {
     let mut q = home.to_vec();
     if !ev.passive.is_empty() {
-        levenberg_marquardt(ev, &mut q, &ev.passive.clone());
+        levenberg_marquardt(ev, &mut q, &ev.passive.clone(), &[]);
     }
     let c = ev.residual(&q);
     let jc = ev.constraint_jacobian(&q);

@@ -8,6 +8,7 @@
 //!     tips: [left_gripper, right_gripper]  # required for `urdf`
 //!     base: torso                          # optional
 //!     home: { left_s0: 0.3 }               # optional
+//!     loops: robot.yaml                    # optional: an Extended-URDF loops file
 //!   - mjcf: ../mjcf/cassie.xml             # or a MuJoCo model, imported as by `mechgen import mjcf`
 //!     tips: [left-foot]                    # required for `mjcf`: bodies or sites
 //!     lock: [left-shin]                    # optional, as are `active` and `passive`
@@ -21,7 +22,8 @@
 //! in import order, so that the importing file's chains can `include` the
 //! imported chains and its closures can name them. Its `name`, `space` (which
 //! must match), `end_effector` and `task` are not taken, nor its `closures`,
-//! except from an `mjcf` import: the model's loops (`<equality>`) are part of
+//! except from a model: an `mjcf` import's loops (`<equality>`) and a `urdf`
+//! import's loops (`loops:` or onshape-to-robot closing frames) are part of
 //! its kinematics, and come before the file's own closures.
 
 use super::diagnostic::{Diagnostic, Diagnostics, Span};
@@ -172,7 +174,8 @@ fn merge_section(merged: &mut Vec<(Node, Node)>, name: &str, value: &Node) {
 }
 
 /// Reads, checks and resolves one `imports` entry; returns its top-level
-/// entries, and whether its closures are taken (an MJCF model's loops are).
+/// entries, and whether its closures are taken (a model's loops are: MJCF
+/// `<equality>`, URDF `loops:` and closing frames).
 fn import_one(
     file: &str,
     text: &str,
@@ -195,7 +198,7 @@ fn import_one(
         ));
     };
     let known = [
-        "file", "urdf", "mjcf", "tips", "base", "home", "active", "passive", "lock",
+        "file", "urdf", "mjcf", "tips", "base", "home", "loops", "active", "passive", "lock",
     ];
     for (k, _) in entries {
         let key = k.text().unwrap_or_default();
@@ -252,6 +255,7 @@ fn import_one(
             let mut options = UrdfOptions {
                 tips: texts("tips"),
                 base: texts("base").into_iter().next(),
+                loops: texts("loops").into_iter().next().map(|l| dir.join(l)),
                 ..Default::default()
             };
             for (k, v) in field(entries, "home")
@@ -291,7 +295,7 @@ fn import_one(
     super::lower::lower(&shown, &root)
         .map_err(|items| Diagnostics::from_items(&shown, &source, items))?;
     let entries = root.as_map().map(<[_]>::to_vec).unwrap_or_default();
-    Ok((entries, kind == "mjcf"))
+    Ok((entries, kind != "file"))
 }
 
 /// The import's path as messages show it: beside the importing file's name.
@@ -420,6 +424,10 @@ fn collect_dependencies(text: &str, dir: &Path, depth: usize, found: &mut Vec<st
             continue;
         }
         found.push(path.clone());
+        if let Some(loops) = field(entries, "loops").and_then(Node::text) {
+            let loops = dir.join(loops);
+            found.push(std::fs::canonicalize(&loops).unwrap_or(loops));
+        }
         if !is_model && depth + 1 < MAX_DEPTH {
             if let Ok(text) = std::fs::read_to_string(&path) {
                 let inner = path.parent().unwrap_or(Path::new(""));
@@ -455,6 +463,20 @@ mod tests {
         ];
         std::fs::remove_dir_all(&dir).unwrap();
         assert_eq!(found, expected);
+    }
+
+    #[test]
+    fn a_urdf_import_with_loops_depends_on_its_loops_file() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../mechanisms/gepetto");
+        let text = std::fs::read_to_string(dir.join("five_bar_gepetto.yaml")).unwrap();
+        let robots = std::fs::canonicalize(dir.join("robots")).unwrap();
+        assert_eq!(
+            dependencies(&text, &dir),
+            [
+                robots.join("5bar_linkage.urdf"),
+                robots.join("5bar_linkage.yaml")
+            ]
+        );
     }
 
     #[test]

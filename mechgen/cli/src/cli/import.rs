@@ -1,8 +1,8 @@
-//! `mechgen import urdf ROBOT.urdf --tip LINK [--tip LINK …] [--base LINK] [--home NAME=VALUE …] [-o FILE.yaml]`
+//! `mechgen import urdf ROBOT.urdf --tip LINK [--tip LINK …] [--base LINK] [--home NAME=VALUE …] [--loops ROBOT.yaml] [-o FILE.yaml]`
 //! and `mechgen import mjcf MODEL.xml --tip BODY|SITE [--tip …] [--active J]… [--passive J]… [--lock J]… [-o FILE.yaml]`.
 
 use clap::{Args, Subcommand};
-use mechgen::{import_mjcf, import_urdf, MjcfOptions, UrdfOptions};
+use mechgen::{import_mjcf, import_urdf_with_notes, MjcfOptions, UrdfOptions};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -52,6 +52,9 @@ pub struct UrdfArgs {
     /// The home value of a joint, by URDF name (repeatable; default: the middle of its limits, else 0).
     #[arg(long = "home", value_name = "NAME=VALUE")]
     pub home: Vec<String>,
+    /// An Extended-URDF loops file (`closed_loop`, `type`, `name_mot`): closures, active joints, mounted home.
+    #[arg(long, value_name = "ROBOT.yaml")]
+    pub loops: Option<PathBuf>,
     /// Write the YAML to this file (only when it changed) instead of standard output.
     #[arg(short, long)]
     pub out: Option<PathBuf>,
@@ -119,7 +122,12 @@ fn import_urdf_file(a: &UrdfArgs) -> Result<String, String> {
         tips: a.tips.clone(),
         base: a.base.clone(),
         home,
+        loops: a.loops.clone(),
     };
     let (source, text) = read(&a.file)?;
-    import_urdf(&source, &text, &options).map_err(|d| d.to_string())
+    let imported = import_urdf_with_notes(&source, &text, &options).map_err(|d| d.to_string())?;
+    for note in &imported.notes {
+        eprintln!("note: {note}");
+    }
+    Ok(imported.yaml)
 }
