@@ -186,7 +186,7 @@ fn singularities_command_finds_the_toggles() {
         mechanism("four_bar").to_str().unwrap(),
         "--scan",
         "theta1=0.5:2.5:41",
-        "--plot",
+        "-o",
         plot.to_str().unwrap(),
     ]);
     assert!(ok, "{stdout}\n{stderr}");
@@ -230,11 +230,59 @@ fn two_joint_scan_runs() {
         "d2=1.6:2.2:4",
         "--scan",
         "d5=1.0:3.0:21",
-        "--plot",
-        plot.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
     ]);
     assert!(ok, "{stdout}\n{stderr}");
+    // A folder: the plot is NAME_singularities.svg in it.
+    let plot = dir.join("planar_gough_stewart_singularities.svg");
+    assert!(
+        stdout.contains(&format!("wrote {}", plot.display())),
+        "{stdout}"
+    );
     assert!(std::fs::read_to_string(&plot).unwrap().contains("d5"));
+}
+
+/// Without `--out` / `-o` the scan prints its findings and writes nothing
+/// (issue 25, point 2): the current folder stays as it was.
+#[test]
+fn singularities_without_out_writes_nothing() {
+    let dir = out_dir("scan-no-out");
+    std::fs::write(dir.join("keep.txt"), "here before").unwrap();
+    let listing = |d: &Path| -> Vec<PathBuf> {
+        let mut v: Vec<PathBuf> = std::fs::read_dir(d)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .collect();
+        v.sort();
+        v
+    };
+    let before = listing(&dir);
+    for (file, scans) in [
+        ("four_bar", &["--scan", "theta1=0.5:2.5:21"][..]),
+        (
+            "planar_gough_stewart",
+            &["--scan", "d2=1.6:2.2:3", "--scan", "d5=1.0:3.0:5"][..],
+        ),
+    ] {
+        let o = Command::new(env!("CARGO_BIN_EXE_mechgen"))
+            .arg("singularities")
+            .arg(mechanism(file))
+            .args(scans)
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        let stdout = String::from_utf8_lossy(&o.stdout);
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{scans:?}: {stdout}\n{stderr}");
+        assert!(stdout.contains("scanned"), "{stdout}");
+        assert!(
+            stdout.contains("no plot written: add --out DIR or -o FILE.svg"),
+            "{stdout}"
+        );
+        assert!(!stdout.contains("wrote"), "{stdout}");
+    }
+    assert_eq!(listing(&dir), before);
 }
 
 #[test]

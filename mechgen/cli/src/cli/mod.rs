@@ -71,9 +71,10 @@ pub enum Command {
         /// JOINT=LO:HI:N (once or twice).
         #[arg(long = "scan", value_name = "JOINT=LO:HI:N", required = true)]
         scans: Vec<String>,
-        /// The SVG of the margins (default NAME_singularities.svg).
-        #[arg(long)]
-        plot: Option<PathBuf>,
+        /// Write the plot of the margins: a file `*.svg`, or a folder that gets
+        /// NAME_singularities.svg. Without it nothing is written.
+        #[arg(short, long, visible_alias = "plot", value_name = "FILE.svg|DIR")]
+        out: Option<PathBuf>,
     },
     /// Draw a mechanism at a configuration (SVG; spatial ones in orthographic projection).
     Draw {
@@ -131,8 +132,8 @@ pub fn run(cli: Cli) -> ExitCode {
         }
         Command::Import(a) => import::run_import(&a),
         Command::Simulate(a) => done(simulate::run_simulate(&a)),
-        Command::Singularities { file, scans, plot } => {
-            done(simulate::run_singularities(&file, &scans, plot.as_deref()))
+        Command::Singularities { file, scans, out } => {
+            done(simulate::run_singularities(&file, &scans, out.as_deref()))
         }
         Command::Draw {
             file,

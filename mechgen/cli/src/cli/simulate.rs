@@ -159,14 +159,28 @@ pub fn run_simulate(a: &SimulateArgs) -> Result<(), String> {
     }
 }
 
-pub fn run_singularities(file: &Path, scans: &[String], plot: Option<&Path>) -> Result<(), String> {
+/// Where `singularities --out PATH` writes its plot: `PATH` itself when it
+/// names an SVG file, else `PATH/NAME_singularities.svg` (the folder created).
+fn scan_plot_path(out: &Path, name: &str) -> Result<PathBuf, String> {
+    if out
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("svg"))
+    {
+        return Ok(out.to_path_buf());
+    }
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    Ok(out.join(format!("{name}_singularities.svg")))
+}
+
+/// `mechgen singularities`: the scan's findings on standard output; the plot
+/// of the margins only where `out` asks for it.
+pub fn run_singularities(file: &Path, scans: &[String], out: Option<&Path>) -> Result<(), String> {
     let model = SimModel::load(file)?;
     let axes: Vec<Axis> = scans
         .iter()
         .map(|s| Axis::parse(&model, s))
         .collect::<Result<_, _>>()?;
-    let default_plot = PathBuf::from(format!("{}_singularities.svg", model.m.name));
-    let plot = plot.map(Path::to_path_buf).unwrap_or(default_plot);
+    let plot = out.map(|o| scan_plot_path(o, &model.m.name)).transpose()?;
     match axes.as_slice() {
         [a] => {
             let (points, found) = scan_1d(&model, a, &model.home);
@@ -189,7 +203,9 @@ pub fn run_singularities(file: &Path, scans: &[String], plot: Option<&Path>) -> 
                     f.jbar_sigma_min
                 );
             }
-            plot_1d(&plot, &model.m.name, a, &points, &found)?;
+            if let Some(plot) = &plot {
+                plot_1d(plot, &model.m.name, a, &points, &found)?;
+            }
         }
         [a1, a2] => {
             let found = scan_2d(&model, a1, a2, &model.home);
@@ -208,11 +224,18 @@ pub fn run_singularities(file: &Path, scans: &[String], plot: Option<&Path>) -> 
                     f.how
                 );
             }
-            plot_2d(&plot, &model.m.name, a1, a2, &found)?;
+            if let Some(plot) = &plot {
+                plot_2d(plot, &model.m.name, a1, a2, &found)?;
+            }
         }
         _ => return Err("give one or two --scan JOINT=LO:HI:N".into()),
     }
-    println!("  wrote {}", plot.display());
+    match plot {
+        Some(plot) => println!("  wrote {}", plot.display()),
+        None => println!(
+            "  (no plot written: add --out DIR or -o FILE.svg for the plot of the margins)"
+        ),
+    }
     Ok(())
 }
 

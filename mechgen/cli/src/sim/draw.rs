@@ -64,8 +64,9 @@ pub fn draw(
         .y_label_area_size(60)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(err)?;
-    chart
-        .configure_mesh()
+    let ticks = super::plot::Ticks::new((x0, x1), (y0, y1), false);
+    ticks
+        .apply(&mut chart.configure_mesh())
         .x_desc("x [m]")
         .y_desc("y [m]")
         .draw()

@@ -369,8 +369,9 @@ pub fn draw_path(sim: &MobileSim, run: &Run, out: &Path, instants: usize) -> Res
         .y_label_area_size(50)
         .build_cartesian_2d(cx - span..cx + span, cy - span..cy + span)
         .map_err(|x| e(&x))?;
-    chart
-        .configure_mesh()
+    let ticks = super::plot::Ticks::new((cx - span, cx + span), (cy - span, cy + span), false);
+    ticks
+        .apply(&mut chart.configure_mesh())
         .x_desc("x [m]")
         .y_desc("y [m]")
         .draw()

@@ -95,6 +95,7 @@ pub fn write_panels(
                 .flat_map(|s| s.points.iter().map(|p| p.1)),
             panel.log_y,
         );
+        let ticks = Ticks::new((x0, x1), (y0, y1), panel.log_y);
         let mut b = ChartBuilder::on(area);
         b.caption(&panel.title, ("sans-serif", 16))
             .margin(10)
@@ -103,11 +104,10 @@ pub fn write_panels(
         macro_rules! draw {
             ($chart:expr) => {{
                 let mut chart = $chart;
-                chart
-                    .configure_mesh()
+                ticks
+                    .apply(&mut chart.configure_mesh())
                     .x_desc(x_label)
                     .y_desc(panel.y_label.as_str())
-                    .y_label_formatter(&|v| format_tick(*v, panel.log_y))
                     .draw()
                     .map_err(err)?;
                 let mut colour = 0;
@@ -149,16 +149,126 @@ pub fn write_panels(
     Ok(())
 }
 
-fn format_tick(v: f64, log: bool) -> String {
-    if log {
-        format!("{v:.0e}")
-    } else if v.abs() < 1e-12 {
-        "0".into()
-    } else if v.abs() < 1e-3 || v.abs() >= 1e4 {
-        format!("{v:.0e}")
-    } else {
-        let s = format!("{v:.4}");
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
+/// At most this many labelled ticks per axis (which [`TickFormat`] relies on).
+pub const TICKS: usize = 10;
+
+/// The tick labels of one axis, chosen from its range so that every label
+/// shows enough digits to differ from its neighbours (issue 25, point 4):
+/// plain decimals with as many places as the tick step needs; exponents
+/// for magnitudes ≥ 1e4 or < 1e-3; an offset (`6.5562+2e-9`) when the span
+/// is too small beside the values for ten significant digits; log axes with
+/// up to three significant digits.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TickFormat {
+    /// `v` with this many decimals.
+    Fixed(usize),
+    /// `v` in exponent form with this many decimals of the mantissa.
+    Exponent(usize),
+    /// `offset` then `v − offset` in exponent form (this many decimals).
+    Offset(f64, usize),
+    /// A log axis.
+    Log,
+}
+
+impl TickFormat {
+    /// The format of an axis over `lo..hi` with at most [`TICKS`] ticks.
+    pub fn new(lo: f64, hi: f64, log: bool) -> TickFormat {
+        let span = hi - lo;
+        if log || !(span > 0.0 && span.is_finite()) {
+            return TickFormat::Log;
+        }
+        // plotters' step is 1, 2 or 5 times a power of ten, with at most
+        // TICKS ticks inside the range: at least span / (TICKS + 1). Every
+        // tick is a multiple of the decade `quantum` of the smallest such step.
+        let raw = span / (TICKS + 1) as f64;
+        let decade = raw.log10().floor() as i32;
+        let quantum = if raw / 10f64.powi(decade) > 5.0 {
+            decade + 1
+        } else {
+            decade
+        };
+        let magnitude = lo.abs().max(hi.abs()).log10().floor() as i32;
+        let digits = (magnitude - quantum).max(0) as usize;
+        if digits > 9 {
+            let scale = 10f64.powi(span.log10().ceil() as i32);
+            let offset = (lo / scale).floor() * scale;
+            let delta = (span.log10().ceil() as i32 - quantum).max(0) as usize;
+            return TickFormat::Offset(offset, delta);
+        }
+        if !(-3..4).contains(&magnitude) {
+            return TickFormat::Exponent(digits);
+        }
+        TickFormat::Fixed((-quantum).max(0) as usize)
+    }
+
+    /// The label of the tick at `v`.
+    pub fn format(&self, v: f64) -> String {
+        let zero_free = |s: String| {
+            // `-0`, `-0.00` are 0.
+            if s.trim_start_matches('-')
+                .chars()
+                .all(|c| c == '0' || c == '.')
+            {
+                s.trim_start_matches('-').to_string()
+            } else {
+                s
+            }
+        };
+        match *self {
+            TickFormat::Fixed(d) => zero_free(format!("{v:.d$}")),
+            TickFormat::Exponent(d) => format!("{v:.d$e}"),
+            TickFormat::Offset(offset, d) => {
+                format!("{}{:+.d$e}", TickFormat::Log.format(offset), v - offset)
+            }
+            TickFormat::Log => {
+                let s = format!("{v:.2e}");
+                match s.split_once('e') {
+                    Some((m, e)) if m.contains('.') => {
+                        format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.'))
+                    }
+                    _ => s,
+                }
+            }
+        }
+    }
+}
+
+/// A tick label formatter, as the mesh takes it.
+type Label = Box<dyn Fn(&f64) -> String>;
+
+/// The tick labels of a chart's two axes; [`Ticks::apply`] sets them on its mesh.
+pub struct Ticks {
+    x: Label,
+    y: Label,
+}
+
+impl Ticks {
+    /// The labels of a chart over `x` and `y` (`log_y`: a log y axis).
+    pub fn new(x: (f64, f64), y: (f64, f64), log_y: bool) -> Ticks {
+        let (fx, fy) = (
+            TickFormat::new(x.0, x.1, false),
+            TickFormat::new(y.0, y.1, log_y),
+        );
+        Ticks {
+            x: Box::new(move |v| fx.format(*v)),
+            y: Box::new(move |v| fy.format(*v)),
+        }
+    }
+
+    /// At most [`TICKS`] labels per axis, formatted by [`TickFormat`].
+    pub fn apply<'a, 'b, 'c, X, Y, DB>(
+        &'b self,
+        mesh: &'a mut plotters::chart::MeshStyle<'c, 'b, X, Y, DB>,
+    ) -> &'a mut plotters::chart::MeshStyle<'c, 'b, X, Y, DB>
+    where
+        X: plotters::coord::ranged1d::Ranged<ValueType = f64>,
+        Y: plotters::coord::ranged1d::Ranged<ValueType = f64>,
+        DB: DrawingBackend,
+    {
+        mesh.x_labels(TICKS)
+            .y_labels(TICKS)
+            .x_label_formatter(&*self.x)
+            .y_label_formatter(&*self.y)
     }
 }
 

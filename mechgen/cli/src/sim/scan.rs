@@ -558,7 +558,8 @@ pub fn scan_2d(model: &SimModel, a1: &Axis, a2: &Axis, base: &[f64]) -> Vec<Foun
     out
 }
 
-/// The singular points of a 2-D scan in the plane of the two joints.
+/// The singular points of a 2-D scan in the plane of the two joints. The
+/// legend stands in a strip right of the plot area, so it covers no point.
 pub fn plot_2d(
     path: &Path,
     name: &str,
@@ -568,9 +569,10 @@ pub fn plot_2d(
 ) -> Result<(), String> {
     use plotters::prelude::*;
     let e = |x: &dyn std::fmt::Display| x.to_string();
-    let root = SVGBackend::new(path, (800, 700)).into_drawing_area();
+    let root = SVGBackend::new(path, (960, 700)).into_drawing_area();
     root.fill(&WHITE).map_err(|x| e(&x))?;
-    let mut chart = ChartBuilder::on(&root)
+    let (plot_area, legend_area) = root.split_horizontally(780);
+    let mut chart = ChartBuilder::on(&plot_area)
         .caption(
             format!("{name}: singularities over ({}, {})", a1.name, a2.name),
             ("sans-serif", 20),
@@ -580,12 +582,14 @@ pub fn plot_2d(
         .y_label_area_size(60)
         .build_cartesian_2d(a1.lo..a1.hi, a2.lo..a2.hi)
         .map_err(|x| e(&x))?;
-    chart
-        .configure_mesh()
+    let ticks = super::plot::Ticks::new((a1.lo, a1.hi), (a2.lo, a2.hi), false);
+    ticks
+        .apply(&mut chart.configure_mesh())
         .x_desc(a1.name.as_str())
         .y_desc(a2.name.as_str())
         .draw()
         .map_err(|x| e(&x))?;
+    let font = ("sans-serif", 14).into_font();
     for (k, kind) in [Kind::Actuator, Kind::EndEffector, Kind::Structural]
         .into_iter()
         .enumerate()
@@ -598,16 +602,19 @@ pub fn plot_2d(
             .collect();
         chart
             .draw_series(pts.iter().map(|&p| Circle::new(p, 3, colour.filled())))
-            .map_err(|x| e(&x))?
-            .label(kind.as_str())
-            .legend(move |(x, y)| Circle::new((x, y), 3, colour.filled()));
+            .map_err(|x| e(&x))?;
+        let y = 60 + 24 * k as i32;
+        legend_area
+            .draw(&Circle::new((14, y), 4, colour.filled()))
+            .map_err(|x| e(&x))?;
+        legend_area
+            .draw(&Text::new(
+                format!("{} ({})", kind.as_str(), pts.len()),
+                (26, y - 7),
+                font.clone(),
+            ))
+            .map_err(|x| e(&x))?;
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
-        .map_err(|x| e(&x))?;
     root.present().map_err(|x| e(&x))?;
     Ok(())
 }

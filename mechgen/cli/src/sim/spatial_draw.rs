@@ -182,8 +182,13 @@ pub fn draw_spatial(
                 cy - span / 2.0..cy + span / 2.0,
             )
             .map_err(err)?;
-        chart
-            .configure_mesh()
+        let (xs, ys) = (
+            (cx - span / 2.0, cx + span / 2.0),
+            (cy - span / 2.0, cy + span / 2.0),
+        );
+        let ticks = super::plot::Ticks::new(xs, ys, false);
+        ticks
+            .apply(&mut chart.configure_mesh())
             .x_desc(panel.axes.0)
             .y_desc(panel.axes.1)
             .draw()
