@@ -89,7 +89,7 @@ fn simulate_four_bar_writes_csv_and_figures() {
         "simulate",
         mechanism("four_bar").to_str().unwrap(),
         "--reference",
-        "phi=sine(6.8,0.6,0.5)",
+        "phi=sine(0.24,0.6,0.5)",
         "--gain",
         "50",
         "--duration",
@@ -308,4 +308,110 @@ fn draw_command() {
     ]);
     assert!(ok, "{stdout}\n{stderr}");
     check_svg(&out, &["top (x, y)", "front (x, z)", "side (y, z)"]);
+}
+
+/// The column `name` of a CSV's rows.
+fn column(header: &[String], rows: &[Vec<f64>], name: &str) -> Vec<f64> {
+    let c = header
+        .iter()
+        .position(|h| h == name)
+        .unwrap_or_else(|| panic!("{name}"));
+    rows.iter().map(|r| r[c]).collect()
+}
+
+/// Every reference is relative to home (issue 25, point 3): a step of φ and a
+/// circle of (x, y) in one run of the two arms, whose home is (x, y) ≈ (0, 1.5).
+#[test]
+fn step_and_circle_are_relative_to_home() {
+    let dir = out_dir("relative");
+    let (ok, stdout, stderr) = mechgen(&[
+        "simulate",
+        mechanism("coop_arms_contacts").to_str().unwrap(),
+        "--reference",
+        "circle(0.1,0.5); phi=step(0, 0.01, 0.5)",
+        "--gain",
+        "50,50,50",
+        "--duration",
+        "1",
+        "--dt",
+        "0.005",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stdout}\n{stderr}");
+    let (header, rows) = read_csv(&dir.join("coop_arms_contacts.csv"));
+    let col = |n: &str| column(&header, &rows, n);
+    let (x, y, phi) = (col("x"), col("y"), col("phi"));
+    let (xd, yd, phid) = (col("x_d"), col("y_d"), col("phi_d"));
+    // Row 0 is home.
+    assert!((y[0] - 1.5).abs() < 1e-6, "home y {}", y[0]);
+    assert!((xd[0] - (x[0] + 0.1)).abs() < 1e-12, "{} {}", xd[0], x[0]);
+    assert!((yd[0] - y[0]).abs() < 1e-12, "{} {}", yd[0], y[0]);
+    assert!((phid[0] - phi[0]).abs() < 1e-12, "{} {}", phid[0], phi[0]);
+    let last = rows.len() - 1;
+    assert!((phid[last] - (phi[0] + 0.01)).abs() < 1e-12);
+    assert!(
+        (phi[last] - (phi[0] + 0.01)).abs() < 1e-6,
+        "{} vs home {}",
+        phi[last],
+        phi[0]
+    );
+}
+
+/// The summary counts the saturated steps and names the joints (issue 25,
+/// point 3): a step of φ asking 50 × 0.3 rad/s of a crank limited to
+/// 0.5 rad/s saturates; the same run without a limit does not.
+#[test]
+fn the_summary_reports_saturation() {
+    let dir = out_dir("saturation");
+    let run = |extra: &[&str]| -> String {
+        let (ok, stdout, stderr) = mechgen(
+            &[
+                &[
+                    "simulate",
+                    mechanism("four_bar").to_str().unwrap(),
+                    "--reference",
+                    "phi=const(0.3)",
+                    "--duration",
+                    "0.5",
+                    "--dt",
+                    "0.005",
+                    "--out",
+                    dir.to_str().unwrap(),
+                ][..],
+                extra,
+            ]
+            .concat(),
+        );
+        assert!(ok, "{stdout}\n{stderr}");
+        stdout
+    };
+    let count = |out: &str| -> (usize, usize) {
+        let s = out
+            .split("saturated steps ")
+            .nth(1)
+            .unwrap_or_else(|| panic!("{out}"));
+        let mut w = s.split_whitespace();
+        let n = w.next().unwrap().parse().unwrap();
+        assert_eq!(w.next(), Some("of"));
+        (n, w.next().unwrap().trim_end_matches(';').parse().unwrap())
+    };
+    let free = run(&[]);
+    assert_eq!(count(&free), (0, 101), "{free}");
+    let limited = run(&["--max-rate", "0.5"]);
+    let (n, of) = count(&limited);
+    assert_eq!(of, 101);
+    assert!(n > 50, "{limited}");
+    assert!(
+        limited.contains("rates scaled to --max-rate at"),
+        "{limited}"
+    );
+    assert!(limited.contains("joints theta1"), "{limited}");
+    let peak: f64 = limited
+        .split("peak requested/allowed ")
+        .nth(1)
+        .and_then(|s| s.split(',').next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("{limited}"));
+    assert!(peak > 5.0, "{limited}");
 }

@@ -38,7 +38,7 @@ fn the_two_arm_grasp_is_simulated() {
         "simulate",
         GRASP,
         "--reference",
-        "x=step(0,0.05,0.05)",
+        "x=const(0.05)",
         "--duration",
         "0.4",
         "--dt",

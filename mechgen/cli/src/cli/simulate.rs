@@ -12,9 +12,11 @@ use std::path::{Path, PathBuf};
 #[derive(clap::Args, Debug, Clone)]
 pub struct SimulateArgs {
     pub file: PathBuf,
-    /// The reference: `;`-separated items over the home pose, e.g.
-    /// `phi=triangle(6.0,7.5,0.3)`, `phi=sine(6.8,0.6,0.5)`, `x=step(0,0.1,0.5)`,
-    /// `circle(0.2,0.5)`, `axis(1,1,1); angle=sine(0,0.1,1)` (spatial), `csv:FILE`.
+    /// The reference: `;`-separated items, every value relative to home (the
+    /// reference is home plus the signal), e.g. `phi=triangle(-0.5,1,0.3)`,
+    /// `phi=sine(0.2,0.6,0.5)`, `x=step(0,0.1,0.5)` (home, then home + 0.1 from
+    /// t = 0.5 s), `circle(0.2,0.5)` (around home), `axis(1,1,1); angle=sine(0,0.1,1)`
+    /// (spatial), `csv:FILE` (rows t,x,y,phi or t,x,y,z,angle of offsets from home).
     /// Default: hold home.
     #[arg(long, default_value = "hold")]
     pub reference: String,
@@ -84,6 +86,35 @@ fn parse_point(s: &str) -> Result<[f64; 3], String> {
     }
 }
 
+/// The summary's saturation line: how many steps saturated, which joints,
+/// by how much (issue 25, point 3).
+fn saturation_summary(run: &crate::sim::Run) -> String {
+    let sat = &run.saturation;
+    let saturated = run.samples.iter().filter(|s| s.saturated).count();
+    let names = |set: &std::collections::BTreeSet<usize>| -> String {
+        let v: Vec<&str> = set.iter().map(|&i| run.active_names[i].as_str()).collect();
+        v.join(", ")
+    };
+    let mut line = format!("saturated steps {saturated} of {}", run.samples.len());
+    if sat.rate_steps > 0 {
+        line += &format!(
+            "; rates scaled to --max-rate at {} steps (peak requested/allowed {:.3}, joints {})",
+            sat.rate_steps,
+            sat.peak_ratio,
+            names(&sat.rate_joints)
+        );
+    }
+    if run.scaled_steps > 0 {
+        line += &format!("; steps shortened at {}", run.scaled_steps);
+        line += &if sat.limit_joints.is_empty() {
+            " (by the closure)".to_string()
+        } else {
+            format!(" (at a limit: {})", names(&sat.limit_joints))
+        };
+    }
+    line
+}
+
 pub fn run_simulate(a: &SimulateArgs) -> Result<(), String> {
     if let Some(sim) = crate::sim::mobile::MobileSim::load(&a.file) {
         return super::mobile::simulate(&sim?, a);
@@ -140,7 +171,7 @@ pub fn run_simulate(a: &SimulateArgs) -> Result<(), String> {
         tr.iter().copied().fold(0.0, f64::max)
     );
     println!(
-        "  max closure residual {:.3e}{}; damped steps {}, scaled steps {}",
+        "  max closure residual {:.3e}{}; damped steps {}",
         run.max_residual,
         if run.method == Method::Eq7 {
             " (eq. 7 drift)"
@@ -148,8 +179,8 @@ pub fn run_simulate(a: &SimulateArgs) -> Result<(), String> {
             ""
         },
         run.damped_steps,
-        run.scaled_steps
     );
+    println!("  {}", saturation_summary(&run));
     for f in &files {
         println!("  wrote {}", a.out.join(f).display());
     }

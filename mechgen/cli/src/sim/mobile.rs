@@ -271,6 +271,7 @@ pub fn simulate_mobile(sim: &MobileSim, case: &MobileCase) -> Run {
         method: Method::Rk4,
         max_residual,
         scaled_steps: 0,
+        saturation: Default::default(),
         damped_steps: 0,
     }
 }

@@ -30,9 +30,9 @@ pub fn cases() -> Vec<Case> {
         Case {
             key: "fig4_ramps",
             figure: "Fig. 4(a, b)",
-            title: "Four-bar linkage, train of ramps for φ (6.0 ↔ 7.5 at 0.3 rad/s), k_φ = 50",
+            title: "Four-bar linkage, train of ramps for φ (6.0 ↔ 7.5 at 0.3 rad/s; home φ = 6.556159829956429), k_φ = 50",
             mechanism: "four_bar",
-            reference: "phi=triangle(6.0,7.5,0.3)",
+            reference: "phi=triangle(-0.556159829956429,0.943840170043571,0.3)",
             gains: vec![50.0],
             duration: 20.0,
             dt: 2e-3,
@@ -40,9 +40,9 @@ pub fn cases() -> Vec<Case> {
         Case {
             key: "fig4_sine",
             figure: "Fig. 4(c, d)",
-            title: "Four-bar linkage, φ_d = 6.8 + 0.6 sin(0.5 t), k_φ = 50",
+            title: "Four-bar linkage, φ_d = 6.8 + 0.6 sin(0.5 t) (home φ = 6.556159829956429), k_φ = 50",
             mechanism: "four_bar",
-            reference: "phi=sine(6.8,0.6,0.5)",
+            reference: "phi=sine(0.243840170043571,0.6,0.5)",
             gains: vec![50.0],
             duration: 20.0,
             dt: 2e-3,
@@ -50,7 +50,7 @@ pub fn cases() -> Vec<Case> {
         Case {
             key: "fig5_3rpr",
             figure: "Fig. 5",
-            title: "Planar Gough–Stewart (3-RPR): circle of radius 0.2 around home, φ_d = 0.1 cos(0.5 t), K = diag(50, 50, 1)",
+            title: "Planar Gough–Stewart (3-RPR): circle of radius 0.2 around home, φ_d = home + 0.1 cos(0.5 t), K = diag(50, 50, 1)",
             mechanism: "planar_gough_stewart",
             reference: "circle(0.2,0.5,0.7853981633974483); phi=sine(0,0.1,0.5,1.5707963267948966)",
             gains: vec![50.0, 50.0, 1.0],
@@ -60,7 +60,7 @@ pub fn cases() -> Vec<Case> {
         Case {
             key: "fig6_contacts",
             figure: "Fig. 6",
-            title: "Two cooperating arms, point contacts (n_p = 2 < r = 3): object on a circle of radius 0.1 around home, φ_d = 0.1 cos(0.5 t), K = diag(50, 50, 1)",
+            title: "Two cooperating arms, point contacts (n_p = 2 < r = 3): object on a circle of radius 0.1 around home, φ_d = home + 0.1 cos(0.5 t), K = diag(50, 50, 1)",
             mechanism: "coop_arms_contacts",
             reference: "circle(0.1,0.5,0.7853981633974483); phi=sine(0,0.1,0.5,1.5707963267948966)",
             gains: vec![50.0, 50.0, 1.0],
@@ -80,9 +80,9 @@ pub fn cases() -> Vec<Case> {
         Case {
             key: "ups6_spatial",
             figure: "spatial",
-            title: "6-UPS Stewart–Gough platform: 6-D trajectory (circle in x-y, z oscillation, rotation about (1,2,3)), K = 50 I",
+            title: "6-UPS Stewart–Gough platform: 6-D trajectory around home (circle in x-y, z oscillation, rotation about (1,2,3)), K = 50 I",
             mechanism: "stewart_gough_6ups",
-            reference: "x=sine(0,0.1,1,1.5707963267948966); y=sine(0,0.1,1,0.7853981633974483); z=sine(1,0.05,2,0.7853981633974483); axis(1,2,3); angle=sine(0,0.1,1,1.5707963267948966)",
+            reference: "x=sine(0,0.1,1,1.5707963267948966); y=sine(0,0.1,1,0.7853981633974483); z=sine(0,0.05,2,0.7853981633974483); axis(1,2,3); angle=sine(0,0.1,1,1.5707963267948966)",
             gains: vec![50.0; 6],
             duration: std::f64::consts::TAU,
             dt: 5e-3,

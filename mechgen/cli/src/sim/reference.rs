@@ -72,6 +72,37 @@ impl Signal {
         }
     }
 
+    /// The signal moved by `by` (a value relative to home made absolute).
+    pub fn shifted(self, by: f64) -> Signal {
+        match self {
+            Signal::Const(v) => Signal::Const(v + by),
+            Signal::Step { from, to, at } => Signal::Step {
+                from: from + by,
+                to: to + by,
+                at,
+            },
+            Signal::Triangle { lo, hi, rate } => Signal::Triangle {
+                lo: lo + by,
+                hi: hi + by,
+                rate,
+            },
+            Signal::Sine {
+                offset,
+                amp,
+                omega,
+                phase,
+            } => Signal::Sine {
+                offset: offset + by,
+                amp,
+                omega,
+                phase,
+            },
+            Signal::Table(pts) => {
+                Signal::Table(pts.into_iter().map(|(t, v)| (t, v + by)).collect())
+            }
+        }
+    }
+
     /// Whether the signal is smooth (C¹): the tracking error then goes to zero.
     pub fn smooth(&self) -> bool {
         matches!(self, Signal::Const(_) | Signal::Sine { .. })
@@ -137,13 +168,14 @@ impl Reference {
         self.position.iter().all(Signal::smooth) && self.angle.smooth()
     }
 
-    /// Parse `--reference`: `;`-separated items, over the given home pose:
+    /// Parse `--reference`: `;`-separated items, every value relative to the
+    /// given home pose (the reference is home plus the signal):
     /// `COMP=const(v)`, `COMP=step(from,to,at)`, `COMP=triangle(lo,hi,rate)`,
     /// `COMP=sine(offset,amp,omega[,phase])`, `circle(radius,omega[,start])` (x, y
     /// around home, from the angle `start`, default 0), `axis(ax,ay,az)` (spatial rotation
     /// axis; the component `angle` is the rotation about it from home),
-    /// `csv:FILE`. Components: planar `x`, `y`, `phi`; spatial `x`, `y`, `z`,
-    /// `angle`. Unnamed components hold their home value.
+    /// `csv:FILE` (rows of offsets from home). Components: planar `x`, `y`, `phi`;
+    /// spatial `x`, `y`, `z`, `angle`. Unnamed components hold their home value.
     pub fn parse(spec: &str, planar: bool, home: &[f64]) -> Result<Reference, String> {
         let mut r = Reference::hold(planar, home);
         for item in spec.split(';').map(str::trim).filter(|s| !s.is_empty()) {
@@ -190,10 +222,12 @@ impl Reference {
             let signal = parse_signal(f.trim())?;
             let comp = comp.trim();
             match (planar, comp) {
-                (true, "x") | (false, "x") => r.position[0] = signal,
-                (true, "y") | (false, "y") => r.position[1] = signal,
-                (false, "z") => r.position[2] = signal,
-                (true, "phi") | (false, "angle") => r.angle = signal,
+                (true, "x") | (false, "x") => r.position[0] = signal.shifted(home[0]),
+                (true, "y") | (false, "y") => r.position[1] = signal.shifted(home[1]),
+                (false, "z") => r.position[2] = signal.shifted(home[2]),
+                (true, "phi") => r.angle = signal.shifted(home[2]),
+                // The rotation about `axis` from home's orientation.
+                (false, "angle") => r.angle = signal,
                 _ => {
                     return Err(format!(
                         "reference component `{comp}`: expected {}",
@@ -209,9 +243,10 @@ impl Reference {
         Ok(r)
     }
 
-    /// A CSV of time-stamped postures: a header, then rows `t,x,y,phi`
-    /// (planar) or `t,x,y,z,angle` (spatial, rotation about the reference axis
-    /// from home); linear interpolation, held outside.
+    /// A CSV of time-stamped postures relative to home: a header, then rows
+    /// `t,x,y,phi` (planar) or `t,x,y,z,angle` (spatial, rotation about the
+    /// reference axis from home), each value added to home's; linear
+    /// interpolation, held outside.
     pub fn from_csv(text: &str, planar: bool, home: &[f64]) -> Result<Reference, String> {
         let cols = if planar { 4 } else { 5 };
         let mut table: Vec<Vec<(f64, f64)>> = vec![Vec::new(); cols - 1];
@@ -247,9 +282,17 @@ impl Reference {
             return Err("reference CSV: no rows".into());
         }
         let mut r = Reference::hold(planar, home);
-        let angle = table.pop().unwrap_or_default();
-        r.position = table.into_iter().map(Signal::Table).collect();
-        r.angle = Signal::Table(angle);
+        let angle = Signal::Table(table.pop().unwrap_or_default());
+        r.position = table
+            .into_iter()
+            .zip(home)
+            .map(|(t, h)| Signal::Table(t).shifted(*h))
+            .collect();
+        r.angle = if planar {
+            angle.shifted(home[2])
+        } else {
+            angle
+        };
         Ok(r)
     }
 }

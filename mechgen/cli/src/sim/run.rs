@@ -76,6 +76,47 @@ pub struct Run {
     /// Steps whose increment was scaled by the joint limits or the closure.
     pub scaled_steps: usize,
     pub damped_steps: usize,
+    /// Where and how much the rates or the steps saturated.
+    pub saturation: Saturation,
+}
+
+/// The saturation of a run: the rates scaled down to `max_rate` (the
+/// runtime's rate saturation) and the steps shortened at a joint limit.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Saturation {
+    /// Steps whose rates were scaled down to `max_rate`.
+    pub rate_steps: usize,
+    /// The largest requested peak rate over `max_rate` (≤ 1: never above).
+    pub peak_ratio: f64,
+    /// The active joints (indices into `active_names`) whose rate set the peak.
+    pub rate_joints: std::collections::BTreeSet<usize>,
+    /// The active joints found at a limit after a shortened step.
+    pub limit_joints: std::collections::BTreeSet<usize>,
+}
+
+impl Saturation {
+    /// Records the rates `u` of a step, scaled by `scale` (1: not scaled) to
+    /// `max_rate`.
+    fn rates(&mut self, u: &[f64], scale: f64, max_rate: f64) {
+        if !(scale < 1.0) {
+            return;
+        }
+        self.rate_steps += 1;
+        self.peak_ratio = self.peak_ratio.max(1.0 / scale);
+        let peak = u.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let at_peak = u
+            .iter()
+            .enumerate()
+            .filter(|(_, x)| x.abs() >= peak.min(max_rate) * (1.0 - 1e-9));
+        self.rate_joints.extend(at_peak.map(|(i, _)| i));
+    }
+
+    /// Records the active joints of `qa` at a limit (`lo`, `hi`).
+    fn limits(&mut self, qa: &[f64], lo: &[f64], hi: &[f64]) {
+        let at = |v: f64, l: f64| (v - l).abs() <= 1e-9 * l.abs().max(1.0);
+        self.limit_joints
+            .extend((0..qa.len()).filter(|&i| at(qa[i], lo[i]) || at(qa[i], hi[i])));
+    }
 }
 
 /// Largest jump of any passive joint accepted in one step (rad or m):
@@ -151,6 +192,7 @@ pub fn simulate(model: &SimModel, reference: &Reference, cfg: &SimConfig, q0: &[
         max_residual: 0.0,
         scaled_steps: 0,
         damped_steps: 0,
+        saturation: Saturation::default(),
     };
     let steps = (cfg.duration / cfg.dt).round() as usize;
     let r0 = reference.base_rotation;
@@ -176,6 +218,8 @@ pub fn simulate(model: &SimModel, reference: &Reference, cfg: &SimConfig, q0: &[
         if out.status.damping {
             run.damped_steps += 1;
         }
+        run.saturation
+            .rates(&out.u, out.status.scale, cfg.control.dls.max_rate);
         let desired = model.display(&pd, &r0);
         let mut actual = model.display(&model.pose(&q), &r0);
         if model.planar() {
@@ -265,6 +309,8 @@ pub fn simulate(model: &SimModel, reference: &Reference, cfg: &SimConfig, q0: &[
                 if s < 1.0 {
                     run.scaled_steps += 1;
                     sample.saturated = true;
+                    run.saturation
+                        .limits(&model.active_of(&qq), &model.lo, &model.hi);
                 }
                 q = qq;
             }
