@@ -94,7 +94,9 @@ pub enum Command {
     Paper {
         #[arg(long)]
         out: PathBuf,
-        /// The folder of the mechanism files (default ./mechanisms).
+        /// The folder of the mechanism files (default ./mechanisms, else the
+        /// mechanisms/ of the source tree the binary was built from; the folder
+        /// used is printed on stderr).
         #[arg(long)]
         mechanisms: Option<PathBuf>,
     },

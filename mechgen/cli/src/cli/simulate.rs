@@ -312,9 +312,8 @@ pub fn run_draw(
 }
 
 pub fn run_paper(mechanisms: Option<&Path>, out: &Path) -> Result<(), String> {
-    let dir = mechanisms
-        .map(Path::to_path_buf)
-        .unwrap_or_else(paper::default_mechanisms);
+    let (dir, why) = paper::mechanisms_folder(mechanisms)?;
+    eprintln!("{why}");
     let outcomes = paper::paper(&dir, out)?;
     for o in &outcomes {
         let rates: Vec<String> = o

@@ -190,14 +190,42 @@ pub fn run_case(case: &Case, mechanisms: &Path, out: &Path) -> Result<Outcome, S
     })
 }
 
-/// The default mechanism folder: `./mechanisms`, else the one of this source tree.
-pub fn default_mechanisms() -> PathBuf {
-    let local = PathBuf::from("mechanisms");
-    if local.join("four_bar.yaml").exists() {
-        local
-    } else {
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../mechanisms")
+/// The folder of the paper's mechanism files and why it was chosen (the line
+/// `mechgen paper` prints on stderr): `given` (`--mechanisms`), else
+/// `./mechanisms`, else the `mechanisms` folder of the source tree this binary
+/// was built from; an error with the hint when the chosen one lacks the files.
+pub fn mechanisms_folder(given: Option<&Path>) -> Result<(PathBuf, String), String> {
+    let has_files = |d: &Path| d.join("four_bar.yaml").is_file();
+    let hint = "give the folder of the mechanism files with --mechanisms DIR \
+                (the repository's mechanisms/)";
+    if let Some(d) = given {
+        return if has_files(d) {
+            Ok((
+                d.to_path_buf(),
+                format!("mechanism files from {}", d.display()),
+            ))
+        } else {
+            Err(format!(
+                "--mechanisms {}: no four_bar.yaml there; {hint}",
+                d.display()
+            ))
+        };
     }
+    let local = PathBuf::from("mechanisms");
+    if has_files(&local) {
+        return Ok((local, "mechanism files from ./mechanisms".into()));
+    }
+    let built = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../mechanisms");
+    if has_files(&built) {
+        let shown = built.canonicalize().unwrap_or(built.clone());
+        let why = format!(
+            "no ./mechanisms here: mechanism files from {}, the source tree this binary was built from \
+             (--mechanisms DIR chooses another)",
+            shown.display()
+        );
+        return Ok((built, why));
+    }
+    Err(format!("no ./mechanisms here; {hint}"))
 }
 
 /// All runs, the four-bar singularity scan, and `index.md`.
