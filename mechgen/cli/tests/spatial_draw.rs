@@ -157,3 +157,50 @@ fn draw_writes_the_imported_tree() {
     assert_eq!(joint_count(&file), 14);
     check_svg(&svg, 14, 3, &["top (x, y)", "front (x, z)", "side (y, z)"]);
 }
+
+/// A spherical mechanism (every joint at the centre) is drawn on its sphere
+/// (issue 25, point 4): the five joints where their axes pierce the unit
+/// sphere, apart in every view, not one dot at the centre.
+#[test]
+fn a_spherical_five_bar_is_drawn_on_its_sphere() {
+    let file = common::root().join("mechgen/cli/tests/fixtures/spherical_5r.yaml");
+    let model = SimModel::load(&file).unwrap();
+    // Every joint is at the centre: as points, the drawing would be one dot.
+    for chain in spatial_points(&model, &model.home) {
+        assert!(chain.iter().flatten().all(|v| v.abs() < 1e-12), "{chain:?}");
+    }
+    let svg = scratch("draw_spherical").join("s5r.svg");
+    mechgen(&["draw", file.to_str().unwrap(), "-o", svg.to_str().unwrap()]);
+    let views = ["top (x, y)", "front (x, z)", "side (y, z)"];
+    check_svg(&svg, 5, 2, &views);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let circles: Vec<(f64, f64)> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("circle"))
+        .map(|n| {
+            let at = |a| n.attribute(a).unwrap().parse::<f64>().unwrap();
+            (at("cx"), at("cy"))
+        })
+        .collect();
+    // One view after the other, five joints each (a view is 460 px wide).
+    for (v, joints) in circles.chunks(5).enumerate() {
+        assert!(
+            joints.iter().all(|c| (c.0 / 460.0).floor() as usize == v),
+            "{joints:?}"
+        );
+        let apart = |a: &(f64, f64), b: &(f64, f64)| (a.0 - b.0).hypot(a.1 - b.1) > 3.0;
+        let distinct = joints
+            .iter()
+            .enumerate()
+            .filter(|(i, a)| joints[..*i].iter().all(|b| apart(a, b)))
+            .count();
+        // The side view sees the two symmetric halves on top of each other.
+        assert!(distinct >= 3, "{}: {joints:?}", views[v]);
+        let spread = joints
+            .iter()
+            .flat_map(|a| joints.iter().map(move |b| (a.0 - b.0).hypot(a.1 - b.1)))
+            .fold(0.0, f64::max);
+        assert!(spread > 60.0, "{}: {joints:?}", views[v]);
+    }
+}

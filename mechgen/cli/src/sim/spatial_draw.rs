@@ -89,8 +89,16 @@ fn rotation(rot: &Rotation, params: &[f64]) -> Matrix3<f64> {
     }
 }
 
-/// Per chain: the base-frame origin, every joint's position and the end-frame origin, at θ.
-pub fn spatial_points(model: &SimModel, q: &[f64]) -> Vec<Vec<[f64; 3]>> {
+/// One chain at θ: the base-frame origin, every joint's position and the
+/// end-frame origin; the joints' axes and the end frame's orientation, in
+/// the base frame.
+struct ChainPose {
+    points: Vec<[f64; 3]>,
+    axes: Vec<(JointKind, Vector3<f64>)>,
+    end_rotation: Matrix3<f64>,
+}
+
+fn chain_poses(model: &SimModel, q: &[f64]) -> Vec<ChainPose> {
     let params = &model.ev.params;
     model
         .m
@@ -98,7 +106,8 @@ pub fn spatial_points(model: &SimModel, q: &[f64]) -> Vec<Vec<[f64; 3]>> {
         .iter()
         .map(|ch| {
             let (mut r, mut p) = (Matrix3::identity(), Vector3::zeros());
-            let mut pts = vec![[0.0; 3]];
+            let mut points = vec![[0.0; 3]];
+            let mut axes = Vec::new();
             for e in &ch.elements {
                 match e {
                     Element::Translate(t) => p += r * vec3(t, params),
@@ -106,7 +115,8 @@ pub fn spatial_points(model: &SimModel, q: &[f64]) -> Vec<Vec<[f64; 3]>> {
                     Element::Joint(j) => {
                         let joint = &model.m.joints[*j];
                         let axis = Vector3::from(joint.axis);
-                        pts.push([p[0], p[1], p[2]]);
+                        points.push([p[0], p[1], p[2]]);
+                        axes.push((joint.kind, (r * axis).normalize()));
                         match joint.kind {
                             JointKind::Revolute => {
                                 r *= Rotation3::from_axis_angle(&Unit::new_normalize(axis), q[*j])
@@ -117,8 +127,112 @@ pub fn spatial_points(model: &SimModel, q: &[f64]) -> Vec<Vec<[f64; 3]>> {
                     }
                 }
             }
-            pts.push([p[0], p[1], p[2]]);
-            pts
+            points.push([p[0], p[1], p[2]]);
+            ChainPose {
+                points,
+                axes,
+                end_rotation: r,
+            }
+        })
+        .collect()
+}
+
+/// Per chain: the base-frame origin, every joint's position and the end-frame origin, at θ.
+pub fn spatial_points(model: &SimModel, q: &[f64]) -> Vec<Vec<[f64; 3]>> {
+    chain_poses(model, q)
+        .into_iter()
+        .map(|c| c.points)
+        .collect()
+}
+
+/// The centre and radius of the sphere of a spherical mechanism: every joint
+/// revolute and at one point (the centre). Drawn as points, such a mechanism
+/// is one dot; it is drawn on this sphere instead. The radius is the largest
+/// distance of a base or end frame from the centre, 1 when they are at it.
+fn sphere_of(chains: &[ChainPose]) -> Option<([f64; 3], f64)> {
+    let joints = || chains.iter().flat_map(|c| &c.points[1..c.points.len() - 1]);
+    let centre = *joints().next()?;
+    let dist = |p: &[f64; 3]| {
+        ((p[0] - centre[0]).powi(2) + (p[1] - centre[1]).powi(2) + (p[2] - centre[2]).powi(2))
+            .sqrt()
+    };
+    let scale = centre.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+    let revolute = chains
+        .iter()
+        .flat_map(|c| &c.axes)
+        .all(|(k, _)| *k == JointKind::Revolute);
+    if !revolute || joints().count() < 3 || joints().any(|p| dist(p) > 1e-9 * scale) {
+        return None;
+    }
+    let ends = chains
+        .iter()
+        .flat_map(|c| [&c.points[0], &c.points[c.points.len() - 1]]);
+    let radius = ends.map(dist).fold(0.0, f64::max);
+    Some((centre, if radius > 1e-9 * scale { radius } else { 1.0 }))
+}
+
+/// The great-circle arc from `a` to `b` on the sphere (`centre`, `radius`),
+/// both directions of unit length, as points.
+fn arc(centre: [f64; 3], radius: f64, a: Vector3<f64>, b: Vector3<f64>) -> Vec<[f64; 3]> {
+    let angle = a.angle(&b);
+    let steps = ((angle / 0.05).ceil() as usize).max(1);
+    (0..=steps)
+        .map(|i| {
+            let t = i as f64 / steps as f64;
+            let d = if angle < 1e-12 {
+                a
+            } else {
+                (a * ((1.0 - t) * angle).sin() + b * (t * angle).sin()) / angle.sin()
+            };
+            [
+                centre[0] + radius * d[0],
+                centre[1] + radius * d[1],
+                centre[2] + radius * d[2],
+            ]
+        })
+        .collect()
+}
+
+/// What is drawn of one chain: its polyline and its joints.
+struct Drawn {
+    line: Vec<[f64; 3]>,
+    joints: Vec<[f64; 3]>,
+}
+
+/// The chains as drawn: through the joints' positions; for a spherical
+/// mechanism (`sphere`) through the points where the joints' axes pierce the
+/// sphere, by great-circle arcs (the links), to the end frame's z axis.
+fn drawn(chains: &[ChainPose], sphere: Option<([f64; 3], f64)>) -> Vec<Drawn> {
+    chains
+        .iter()
+        .map(|c| match sphere {
+            None => Drawn {
+                line: c.points.clone(),
+                joints: c.points[1..c.points.len() - 1].to_vec(),
+            },
+            Some((centre, radius)) => {
+                let mut dirs: Vec<Vector3<f64>> = c.axes.iter().map(|(_, a)| *a).collect();
+                let joints = arc_points(centre, radius, &dirs);
+                dirs.push(c.end_rotation * Vector3::z());
+                let line = dirs
+                    .windows(2)
+                    .flat_map(|w| arc(centre, radius, w[0], w[1]))
+                    .collect();
+                Drawn { line, joints }
+            }
+        })
+        .collect()
+}
+
+/// The points `centre + radius · d` of the directions `dirs`.
+fn arc_points(centre: [f64; 3], radius: f64, dirs: &[Vector3<f64>]) -> Vec<[f64; 3]> {
+    dirs.iter()
+        .map(|d| {
+            [
+                centre[0] + radius * d[0],
+                centre[1] + radius * d[1],
+                centre[2] + radius * d[2],
+            ]
         })
         .collect()
 }
@@ -133,8 +247,24 @@ pub fn draw_spatial(
     title: &str,
     view: View,
 ) -> Result<(), String> {
-    let shapes: Vec<Vec<Vec<[f64; 3]>>> =
-        qs.iter().map(|(_, q)| spatial_points(model, q)).collect();
+    let poses: Vec<Vec<ChainPose>> = qs.iter().map(|(_, q)| chain_poses(model, q)).collect();
+    let sphere = poses.first().and_then(|c| sphere_of(c));
+    let shapes: Vec<Vec<Drawn>> = poses.iter().map(|c| drawn(c, sphere)).collect();
+    // The sphere's outline: its great circles in the three coordinate planes.
+    let outline: Vec<Vec<[f64; 3]>> = sphere
+        .map(|(c, r)| {
+            let (x, y, z) = (Vector3::x(), Vector3::y(), Vector3::z());
+            [(x, y), (y, z), (z, x)]
+                .iter()
+                .map(|&(a, b)| {
+                    [a, b, -a, -b, a]
+                        .windows(2)
+                        .flat_map(|w| arc(c, r, w[0], w[1]))
+                        .collect()
+                })
+                .collect()
+        })
+        .unwrap_or_default();
     let frames: Vec<[f64; 3]> = qs
         .iter()
         .map(|(_, q)| {
@@ -145,7 +275,8 @@ pub fn draw_spatial(
     let all: Vec<[f64; 3]> = shapes
         .iter()
         .flatten()
-        .flatten()
+        .flat_map(|d| &d.line)
+        .chain(outline.iter().flatten())
         .chain(path)
         .copied()
         .collect();
@@ -199,6 +330,22 @@ pub fn draw_spatial(
                 .draw_series(LineSeries::new(path.iter().map(panel.project), style))
                 .map_err(err)?;
         }
+        let grey = ShapeStyle::from(&RGBColor(180, 180, 180)).stroke_width(1);
+        for circle in &outline {
+            chart
+                .draw_series(LineSeries::new(circle.iter().map(panel.project), grey))
+                .map_err(err)?;
+        }
+        if let Some((c, _)) = sphere {
+            // The joints' axes, from the centre.
+            for d in shapes.iter().flatten() {
+                for j in &d.joints {
+                    chart
+                        .draw_series(LineSeries::new([c, *j].iter().map(panel.project), grey))
+                        .map_err(err)?;
+                }
+            }
+        }
         chart
             .draw_series(std::iter::once(TriangleMarker::new(
                 (panel.project)(&[0.0; 3]),
@@ -214,19 +361,18 @@ pub fn draw_spatial(
                 RGBColor(30, 30, 30).to_rgba()
             };
             let style = ShapeStyle::from(&colour).stroke_width(2);
-            for pts in chains {
-                let line: Vec<(f64, f64)> = pts.iter().map(panel.project).collect();
+            for d in chains {
                 chart
-                    .draw_series(LineSeries::new(line.clone(), style))
+                    .draw_series(LineSeries::new(d.line.iter().map(panel.project), style))
                     .map_err(err)?;
-                // the joints (not the base origin nor the end frame)
-                let joints = &line[1..line.len() - 1];
                 chart
-                    .draw_series(
-                        joints
-                            .iter()
-                            .map(|&p| Circle::new(p, 3, ShapeStyle::from(&colour).stroke_width(1))),
-                    )
+                    .draw_series(d.joints.iter().map(|p| {
+                        Circle::new(
+                            (panel.project)(p),
+                            3,
+                            ShapeStyle::from(&colour).stroke_width(1),
+                        )
+                    }))
                     .map_err(err)?;
             }
             chart
