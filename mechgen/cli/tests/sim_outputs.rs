@@ -222,7 +222,6 @@ fn singularities_command_finds_the_toggles() {
 #[test]
 fn two_joint_scan_runs() {
     let dir = out_dir("scan2");
-    let plot = dir.join("rpr.svg");
     let (ok, stdout, stderr) = mechgen(&[
         "singularities",
         mechanism("planar_gough_stewart").to_str().unwrap(),

@@ -98,7 +98,7 @@ impl Saturation {
     /// Records the rates `u` of a step, scaled by `scale` (1: not scaled) to
     /// `max_rate`.
     fn rates(&mut self, u: &[f64], scale: f64, max_rate: f64) {
-        if !(scale < 1.0) {
+        if scale >= 1.0 || scale.is_nan() {
             return;
         }
         self.rate_steps += 1;
