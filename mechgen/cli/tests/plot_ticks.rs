@@ -6,9 +6,8 @@
 use mechgen_cli::sim::mobile::{
     paper_cases as mobile_cases, simulate_mobile, write_mobile_outputs, MobileSim,
 };
-use mechgen_cli::sim::paper::{cases, run_case};
+use mechgen_cli::sim::paper::{cases, four_bar_scan, run_case};
 use mechgen_cli::sim::plot::{write_panels, Panel, Series};
-use mechgen_cli::sim::scan::{plot_1d, scan_1d, Axis};
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -77,17 +76,7 @@ fn every_paper_figure_has_distinct_tick_labels() {
         let o = run_case(&case, &mechanisms, &out).unwrap();
         figures.extend(o.files.into_iter().filter(|f| f.ends_with(".svg")));
     }
-    let fb = common::model("four_bar");
-    let axis = Axis::parse(&fb, "theta1=0.5:2.5:81").unwrap();
-    let (points, found) = scan_1d(&fb, &axis, &fb.home);
-    plot_1d(
-        &out.join("four_bar_singularities.svg"),
-        "four_bar",
-        &axis,
-        &points,
-        &found,
-    )
-    .unwrap();
+    four_bar_scan(&mechanisms, &out).unwrap();
     figures.push("four_bar_singularities.svg".into());
     for mut c in mobile_cases() {
         c.case.duration = c.case.duration.min(2.0);

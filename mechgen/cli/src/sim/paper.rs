@@ -7,7 +7,7 @@ use super::model::{ControlConfig, SimModel};
 use super::plot::run_figures;
 use super::reference::Reference;
 use super::run::{simulate, Method, Run, Sample, SimConfig};
-use super::scan::{plot_1d, scan_1d, Axis};
+use super::scan::{plot_1d, scan_1d, Axis, Found};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
@@ -228,6 +228,22 @@ pub fn mechanisms_folder(given: Option<&Path>) -> Result<(PathBuf, String), Stri
     Err(format!("no ./mechanisms here; {hint}"))
 }
 
+/// The four-bar's toggles: the scan of θ1 over 0.5..2.5 and its plot
+/// `four_bar_singularities.svg` in `out`.
+pub fn four_bar_scan(mechanisms: &Path, out: &Path) -> Result<Vec<Found>, String> {
+    let fb = SimModel::load(&mechanisms.join("four_bar.yaml"))?;
+    let axis = Axis::parse(&fb, "theta1=0.5:2.5:81")?;
+    let (points, found) = scan_1d(&fb, &axis, &fb.home);
+    plot_1d(
+        &out.join("four_bar_singularities.svg"),
+        "four_bar",
+        &axis,
+        &points,
+        &found,
+    )?;
+    Ok(found)
+}
+
 /// All runs, the four-bar singularity scan, and `index.md`.
 pub fn paper(mechanisms: &Path, out: &Path) -> Result<Vec<Outcome>, String> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
@@ -242,17 +258,7 @@ pub fn paper(mechanisms: &Path, out: &Path) -> Result<Vec<Outcome>, String> {
         );
         outcomes.push(o);
     }
-    // The four-bar toggles.
-    let fb = SimModel::load(&mechanisms.join("four_bar.yaml"))?;
-    let axis = Axis::parse(&fb, "theta1=0.5:2.5:81")?;
-    let (points, found) = scan_1d(&fb, &axis, &fb.home);
-    plot_1d(
-        &out.join("four_bar_singularities.svg"),
-        "four_bar",
-        &axis,
-        &points,
-        &found,
-    )?;
+    let found = four_bar_scan(mechanisms, out)?;
 
     let mut md = String::new();
     let _ = writeln!(
