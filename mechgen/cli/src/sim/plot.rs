@@ -68,6 +68,45 @@ fn range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
     }
 }
 
+/// The corner of a panel whose legend box covers the fewest data points
+/// (upper right on a tie): the box is taken as a quarter of the width and
+/// 18 px per entry of the panel's 250 px plot height (log y: in log space).
+fn free_corner(panel: &Panel, x: (f64, f64), y: (f64, f64)) -> SeriesLabelPosition {
+    let fy = |v: f64| {
+        if panel.log_y {
+            v.max(1e-300).log10()
+        } else {
+            v
+        }
+    };
+    let (y0, y1) = (fy(y.0), fy(y.1));
+    let w = 0.25 * (x.1 - x.0);
+    let h = ((18 * panel.series.len() + 10) as f64 / 250.0).min(1.0) * (y1 - y0);
+    let covered = |left: bool, top: bool| {
+        let xs = if left { (x.0, x.0 + w) } else { (x.1 - w, x.1) };
+        let ys = if top { (y1 - h, y1) } else { (y0, y0 + h) };
+        panel
+            .series
+            .iter()
+            .flat_map(|s| &s.points)
+            .filter(|p| {
+                let py = fy(p.1);
+                p.0 >= xs.0 && p.0 <= xs.1 && py >= ys.0 && py <= ys.1
+            })
+            .count()
+    };
+    [
+        (false, true, SeriesLabelPosition::UpperRight),
+        (true, true, SeriesLabelPosition::UpperLeft),
+        (false, false, SeriesLabelPosition::LowerRight),
+        (true, false, SeriesLabelPosition::LowerLeft),
+    ]
+    .into_iter()
+    .min_by_key(|(l, t, _)| covered(*l, *t))
+    .map(|(_, _, p)| p)
+    .unwrap_or(SeriesLabelPosition::UpperRight)
+}
+
 /// Panels stacked vertically in one SVG, sharing the x label.
 pub fn write_panels(
     path: &Path,
@@ -130,7 +169,7 @@ pub fn write_panels(
                 }
                 chart
                     .configure_series_labels()
-                    .position(SeriesLabelPosition::UpperRight)
+                    .position(free_corner(panel, (x0, x1), (y0, y1)))
                     .background_style(WHITE.mix(0.8))
                     .border_style(BLACK)
                     .draw()
