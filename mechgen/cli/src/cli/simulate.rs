@@ -12,9 +12,11 @@ use std::path::{Path, PathBuf};
 #[derive(clap::Args, Debug, Clone)]
 pub struct SimulateArgs {
     pub file: PathBuf,
-    /// The reference: `;`-separated items over the home pose, e.g.
-    /// `phi=triangle(6.0,7.5,0.3)`, `phi=sine(6.8,0.6,0.5)`, `x=step(0,0.1,0.5)`,
-    /// `circle(0.2,0.5)`, `axis(1,1,1); angle=sine(0,0.1,1)` (spatial), `csv:FILE`.
+    /// The reference: `;`-separated items, every value relative to home (the
+    /// reference is home plus the signal), e.g. `phi=triangle(-0.5,1,0.3)`,
+    /// `phi=sine(0.2,0.6,0.5)`, `x=step(0,0.1,0.5)` (home, then home + 0.1 from
+    /// t = 0.5 s), `circle(0.2,0.5)` (around home), `axis(1,1,1); angle=sine(0,0.1,1)`
+    /// (spatial), `csv:FILE` (rows t,x,y,phi or t,x,y,z,angle of offsets from home).
     /// Default: hold home.
     #[arg(long, default_value = "hold")]
     pub reference: String,
@@ -84,6 +86,35 @@ fn parse_point(s: &str) -> Result<[f64; 3], String> {
     }
 }
 
+/// The summary's saturation line: how many steps saturated, which joints,
+/// by how much (issue 25, point 3).
+fn saturation_summary(run: &crate::sim::Run) -> String {
+    let sat = &run.saturation;
+    let saturated = run.samples.iter().filter(|s| s.saturated).count();
+    let names = |set: &std::collections::BTreeSet<usize>| -> String {
+        let v: Vec<&str> = set.iter().map(|&i| run.active_names[i].as_str()).collect();
+        v.join(", ")
+    };
+    let mut line = format!("saturated steps {saturated} of {}", run.samples.len());
+    if sat.rate_steps > 0 {
+        line += &format!(
+            "; rates scaled to --max-rate at {} steps (peak requested/allowed {:.3}, joints {})",
+            sat.rate_steps,
+            sat.peak_ratio,
+            names(&sat.rate_joints)
+        );
+    }
+    if run.scaled_steps > 0 {
+        line += &format!("; steps shortened at {}", run.scaled_steps);
+        line += &if sat.limit_joints.is_empty() {
+            " (by the closure)".to_string()
+        } else {
+            format!(" (at a limit: {})", names(&sat.limit_joints))
+        };
+    }
+    line
+}
+
 pub fn run_simulate(a: &SimulateArgs) -> Result<(), String> {
     if let Some(sim) = crate::sim::mobile::MobileSim::load(&a.file) {
         return super::mobile::simulate(&sim?, a);
@@ -140,7 +171,7 @@ pub fn run_simulate(a: &SimulateArgs) -> Result<(), String> {
         tr.iter().copied().fold(0.0, f64::max)
     );
     println!(
-        "  max closure residual {:.3e}{}; damped steps {}, scaled steps {}",
+        "  max closure residual {:.3e}{}; damped steps {}",
         run.max_residual,
         if run.method == Method::Eq7 {
             " (eq. 7 drift)"
@@ -148,8 +179,8 @@ pub fn run_simulate(a: &SimulateArgs) -> Result<(), String> {
             ""
         },
         run.damped_steps,
-        run.scaled_steps
     );
+    println!("  {}", saturation_summary(&run));
     for f in &files {
         println!("  wrote {}", a.out.join(f).display());
     }
@@ -159,14 +190,28 @@ pub fn run_simulate(a: &SimulateArgs) -> Result<(), String> {
     }
 }
 
-pub fn run_singularities(file: &Path, scans: &[String], plot: Option<&Path>) -> Result<(), String> {
+/// Where `singularities --out PATH` writes its plot: `PATH` itself when it
+/// names an SVG file, else `PATH/NAME_singularities.svg` (the folder created).
+fn scan_plot_path(out: &Path, name: &str) -> Result<PathBuf, String> {
+    if out
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("svg"))
+    {
+        return Ok(out.to_path_buf());
+    }
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    Ok(out.join(format!("{name}_singularities.svg")))
+}
+
+/// `mechgen singularities`: the scan's findings on standard output; the plot
+/// of the margins only where `out` asks for it.
+pub fn run_singularities(file: &Path, scans: &[String], out: Option<&Path>) -> Result<(), String> {
     let model = SimModel::load(file)?;
     let axes: Vec<Axis> = scans
         .iter()
         .map(|s| Axis::parse(&model, s))
         .collect::<Result<_, _>>()?;
-    let default_plot = PathBuf::from(format!("{}_singularities.svg", model.m.name));
-    let plot = plot.map(Path::to_path_buf).unwrap_or(default_plot);
+    let plot = out.map(|o| scan_plot_path(o, &model.m.name)).transpose()?;
     match axes.as_slice() {
         [a] => {
             let (points, found) = scan_1d(&model, a, &model.home);
@@ -189,7 +234,9 @@ pub fn run_singularities(file: &Path, scans: &[String], plot: Option<&Path>) -> 
                     f.jbar_sigma_min
                 );
             }
-            plot_1d(&plot, &model.m.name, a, &points, &found)?;
+            if let Some(plot) = &plot {
+                plot_1d(plot, &model.m.name, a, &points, &found)?;
+            }
         }
         [a1, a2] => {
             let found = scan_2d(&model, a1, a2, &model.home);
@@ -208,11 +255,18 @@ pub fn run_singularities(file: &Path, scans: &[String], plot: Option<&Path>) -> 
                     f.how
                 );
             }
-            plot_2d(&plot, &model.m.name, a1, a2, &found)?;
+            if let Some(plot) = &plot {
+                plot_2d(plot, &model.m.name, a1, a2, &found)?;
+            }
         }
         _ => return Err("give one or two --scan JOINT=LO:HI:N".into()),
     }
-    println!("  wrote {}", plot.display());
+    match plot {
+        Some(plot) => println!("  wrote {}", plot.display()),
+        None => println!(
+            "  (no plot written: add --out DIR or -o FILE.svg for the plot of the margins)"
+        ),
+    }
     Ok(())
 }
 
@@ -258,9 +312,8 @@ pub fn run_draw(
 }
 
 pub fn run_paper(mechanisms: Option<&Path>, out: &Path) -> Result<(), String> {
-    let dir = mechanisms
-        .map(Path::to_path_buf)
-        .unwrap_or_else(paper::default_mechanisms);
+    let (dir, why) = paper::mechanisms_folder(mechanisms)?;
+    eprintln!("{why}");
     let outcomes = paper::paper(&dir, out)?;
     for o in &outcomes {
         let rates: Vec<String> = o

@@ -271,6 +271,7 @@ pub fn simulate_mobile(sim: &MobileSim, case: &MobileCase) -> Run {
         method: Method::Rk4,
         max_residual,
         scaled_steps: 0,
+        saturation: Default::default(),
         damped_steps: 0,
     }
 }
@@ -427,8 +428,9 @@ fn draw_robot(
         .y_label_area_size(50)
         .build_cartesian_2d(cx - span..cx + span, cy - span..cy + span)
         .map_err(|x| e(&x))?;
-    chart
-        .configure_mesh()
+    let ticks = super::plot::Ticks::new((cx - span, cx + span), (cy - span, cy + span), false);
+    ticks
+        .apply(&mut chart.configure_mesh())
         .x_desc("x [m]")
         .y_desc("y [m]")
         .draw()

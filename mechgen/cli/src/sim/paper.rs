@@ -7,7 +7,7 @@ use super::model::{ControlConfig, SimModel};
 use super::plot::run_figures;
 use super::reference::Reference;
 use super::run::{simulate, Method, Run, Sample, SimConfig};
-use super::scan::{plot_1d, scan_1d, Axis};
+use super::scan::{plot_1d, scan_1d, Axis, Found};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
@@ -30,9 +30,9 @@ pub fn cases() -> Vec<Case> {
         Case {
             key: "fig4_ramps",
             figure: "Fig. 4(a, b)",
-            title: "Four-bar linkage, train of ramps for φ (6.0 ↔ 7.5 at 0.3 rad/s), k_φ = 50",
+            title: "Four-bar linkage, train of ramps for φ (6.0 ↔ 7.5 at 0.3 rad/s; home φ = 6.556159829956429), k_φ = 50",
             mechanism: "four_bar",
-            reference: "phi=triangle(6.0,7.5,0.3)",
+            reference: "phi=triangle(-0.556159829956429,0.943840170043571,0.3)",
             gains: vec![50.0],
             duration: 20.0,
             dt: 2e-3,
@@ -40,9 +40,9 @@ pub fn cases() -> Vec<Case> {
         Case {
             key: "fig4_sine",
             figure: "Fig. 4(c, d)",
-            title: "Four-bar linkage, φ_d = 6.8 + 0.6 sin(0.5 t), k_φ = 50",
+            title: "Four-bar linkage, φ_d = 6.8 + 0.6 sin(0.5 t) (home φ = 6.556159829956429), k_φ = 50",
             mechanism: "four_bar",
-            reference: "phi=sine(6.8,0.6,0.5)",
+            reference: "phi=sine(0.243840170043571,0.6,0.5)",
             gains: vec![50.0],
             duration: 20.0,
             dt: 2e-3,
@@ -50,7 +50,7 @@ pub fn cases() -> Vec<Case> {
         Case {
             key: "fig5_3rpr",
             figure: "Fig. 5",
-            title: "Planar Gough–Stewart (3-RPR): circle of radius 0.2 around home, φ_d = 0.1 cos(0.5 t), K = diag(50, 50, 1)",
+            title: "Planar Gough–Stewart (3-RPR): circle of radius 0.2 around home, φ_d = home + 0.1 cos(0.5 t), K = diag(50, 50, 1)",
             mechanism: "planar_gough_stewart",
             reference: "circle(0.2,0.5,0.7853981633974483); phi=sine(0,0.1,0.5,1.5707963267948966)",
             gains: vec![50.0, 50.0, 1.0],
@@ -60,7 +60,7 @@ pub fn cases() -> Vec<Case> {
         Case {
             key: "fig6_contacts",
             figure: "Fig. 6",
-            title: "Two cooperating arms, point contacts (n_p = 2 < r = 3): object on a circle of radius 0.1 around home, φ_d = 0.1 cos(0.5 t), K = diag(50, 50, 1)",
+            title: "Two cooperating arms, point contacts (n_p = 2 < r = 3): object on a circle of radius 0.1 around home, φ_d = home + 0.1 cos(0.5 t), K = diag(50, 50, 1)",
             mechanism: "coop_arms_contacts",
             reference: "circle(0.1,0.5,0.7853981633974483); phi=sine(0,0.1,0.5,1.5707963267948966)",
             gains: vec![50.0, 50.0, 1.0],
@@ -80,9 +80,9 @@ pub fn cases() -> Vec<Case> {
         Case {
             key: "ups6_spatial",
             figure: "spatial",
-            title: "6-UPS Stewart–Gough platform: 6-D trajectory (circle in x-y, z oscillation, rotation about (1,2,3)), K = 50 I",
+            title: "6-UPS Stewart–Gough platform: 6-D trajectory around home (circle in x-y, z oscillation, rotation about (1,2,3)), K = 50 I",
             mechanism: "stewart_gough_6ups",
-            reference: "x=sine(0,0.1,1,1.5707963267948966); y=sine(0,0.1,1,0.7853981633974483); z=sine(1,0.05,2,0.7853981633974483); axis(1,2,3); angle=sine(0,0.1,1,1.5707963267948966)",
+            reference: "x=sine(0,0.1,1,1.5707963267948966); y=sine(0,0.1,1,0.7853981633974483); z=sine(0,0.05,2,0.7853981633974483); axis(1,2,3); angle=sine(0,0.1,1,1.5707963267948966)",
             gains: vec![50.0; 6],
             duration: std::f64::consts::TAU,
             dt: 5e-3,
@@ -190,14 +190,58 @@ pub fn run_case(case: &Case, mechanisms: &Path, out: &Path) -> Result<Outcome, S
     })
 }
 
-/// The default mechanism folder: `./mechanisms`, else the one of this source tree.
-pub fn default_mechanisms() -> PathBuf {
-    let local = PathBuf::from("mechanisms");
-    if local.join("four_bar.yaml").exists() {
-        local
-    } else {
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../mechanisms")
+/// The folder of the paper's mechanism files and why it was chosen (the line
+/// `mechgen paper` prints on stderr): `given` (`--mechanisms`), else
+/// `./mechanisms`, else the `mechanisms` folder of the source tree this binary
+/// was built from; an error with the hint when the chosen one lacks the files.
+pub fn mechanisms_folder(given: Option<&Path>) -> Result<(PathBuf, String), String> {
+    let has_files = |d: &Path| d.join("four_bar.yaml").is_file();
+    let hint = "give the folder of the mechanism files with --mechanisms DIR \
+                (the repository's mechanisms/)";
+    if let Some(d) = given {
+        return if has_files(d) {
+            Ok((
+                d.to_path_buf(),
+                format!("mechanism files from {}", d.display()),
+            ))
+        } else {
+            Err(format!(
+                "--mechanisms {}: no four_bar.yaml there; {hint}",
+                d.display()
+            ))
+        };
     }
+    let local = PathBuf::from("mechanisms");
+    if has_files(&local) {
+        return Ok((local, "mechanism files from ./mechanisms".into()));
+    }
+    let built = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../mechanisms");
+    if has_files(&built) {
+        let shown = built.canonicalize().unwrap_or(built.clone());
+        let why = format!(
+            "no ./mechanisms here: mechanism files from {}, the source tree this binary was built from \
+             (--mechanisms DIR chooses another)",
+            shown.display()
+        );
+        return Ok((built, why));
+    }
+    Err(format!("no ./mechanisms here; {hint}"))
+}
+
+/// The four-bar's toggles: the scan of θ1 over 0.5..2.5 and its plot
+/// `four_bar_singularities.svg` in `out`.
+pub fn four_bar_scan(mechanisms: &Path, out: &Path) -> Result<Vec<Found>, String> {
+    let fb = SimModel::load(&mechanisms.join("four_bar.yaml"))?;
+    let axis = Axis::parse(&fb, "theta1=0.5:2.5:81")?;
+    let (points, found) = scan_1d(&fb, &axis, &fb.home);
+    plot_1d(
+        &out.join("four_bar_singularities.svg"),
+        "four_bar",
+        &axis,
+        &points,
+        &found,
+    )?;
+    Ok(found)
 }
 
 /// All runs, the four-bar singularity scan, and `index.md`.
@@ -214,17 +258,7 @@ pub fn paper(mechanisms: &Path, out: &Path) -> Result<Vec<Outcome>, String> {
         );
         outcomes.push(o);
     }
-    // The four-bar toggles.
-    let fb = SimModel::load(&mechanisms.join("four_bar.yaml"))?;
-    let axis = Axis::parse(&fb, "theta1=0.5:2.5:81")?;
-    let (points, found) = scan_1d(&fb, &axis, &fb.home);
-    plot_1d(
-        &out.join("four_bar_singularities.svg"),
-        "four_bar",
-        &axis,
-        &points,
-        &found,
-    )?;
+    let found = four_bar_scan(mechanisms, out)?;
 
     let mut md = String::new();
     let _ = writeln!(
