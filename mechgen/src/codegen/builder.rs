@@ -222,7 +222,10 @@ impl Builder {
         for (path, imported) in sources {
             if self.cargo {
                 println!("cargo:rerun-if-changed={}", path.display());
-                if let Some(loops) = urdf.and_then(|o| o.loops.as_ref()) {
+                if let Some(Import::Urdf(UrdfOptions {
+                    loops: Some(loops), ..
+                })) = imported
+                {
                     println!("cargo:rerun-if-changed={}", loops.display());
                 }
             }
