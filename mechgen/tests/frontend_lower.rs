@@ -19,7 +19,7 @@ fn values(e: &Element) -> Vec<Option<f64>> {
         Element::Rotate(Rotation::AxisAngle { axis, angle }) => {
             axis.iter().chain([angle]).map(Expr::as_const).collect()
         }
-        Element::Joint(_) => Vec::new(),
+        Element::Joint(_) | Element::Coupled(_) => Vec::new(),
     }
 }
 
@@ -118,6 +118,13 @@ fn ev(e: &Expr, m: &Mechanism) -> f64 {
     e.eval(&params)
 }
 
+fn joint_step(kind: JointKind, axis: [f64; 3], v: f64) -> M4 {
+    match kind {
+        JointKind::Revolute => rot(axis_angle(axis, v)),
+        JointKind::Prismatic => trans([axis[0] * v, axis[1] * v, axis[2] * v]),
+    }
+}
+
 fn chain_end(m: &Mechanism, chain: usize, q: &[f64]) -> M4 {
     let mut t = eye();
     for el in &m.chains[chain].elements {
@@ -146,12 +153,12 @@ fn chain_end(m: &Mechanism, chain: usize, q: &[f64]) -> M4 {
             }
             Element::Joint(j) => {
                 let jt = &m.joints[*j];
-                match jt.kind {
-                    JointKind::Revolute => rot(axis_angle(jt.axis, q[*j])),
-                    JointKind::Prismatic => {
-                        trans([jt.axis[0] * q[*j], jt.axis[1] * q[*j], jt.axis[2] * q[*j]])
-                    }
-                }
+                joint_step(jt.kind, jt.axis, q[*j])
+            }
+            Element::Coupled(c) => {
+                let cj = &m.coupled[*c];
+                let v = ev(&cj.multiplier, m) * q[cj.master] + ev(&cj.offset, m);
+                joint_step(cj.kind, cj.axis, v)
             }
         };
         t = mul(&t, &step);

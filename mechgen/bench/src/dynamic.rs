@@ -121,6 +121,10 @@ impl DynamicModel {
                         });
                         joints.push(*j);
                     }
+                    // the benchmarked mechanisms have none
+                    Element::Coupled(_) => {
+                        unimplemented!("the dynamic baseline has no coupled joints (`mimic:`)")
+                    }
                 }
             }
             if pending {

@@ -263,6 +263,9 @@ pub fn recognise(m: &Mechanism, home: &[f64]) -> Recognition {
     if !m.runtime_parameters().is_empty() {
         return newton("runtime parameters: the closed form is generated for constant geometry");
     }
+    if m.has_coupled() {
+        return newton("a chain has a coupled joint (`mimic:`): the closed forms take joints of θ only");
+    }
     if m.space != Space::Planar {
         return super::paden_kahan::recognise(m, home);
     }
@@ -527,7 +530,8 @@ fn item(
             angle: lower_expr(g, a).ok()?,
             t: [z, z],
         },
-        Element::Rotate(_) => return None,
+        // refused before: `Mechanism::has_coupled`
+        Element::Rotate(_) | Element::Coupled(_) => return None,
         Element::Joint(j) => {
             let joint = &m.joints[*j];
             let axis = [g.constant(joint.axis[0]), g.constant(joint.axis[1])];

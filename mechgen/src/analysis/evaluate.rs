@@ -22,6 +22,7 @@ pub struct Evaluator {
     stacked: Tape,
     constraint: Tape,
     manipulator: Tape,
+    coupled: Tape,
 }
 
 /// The kinematic quantities at one θ.
@@ -60,6 +61,7 @@ impl Evaluator {
             stacked: Tape::new(g, &flat(&kinematics.stacked_jacobian)),
             constraint: Tape::new(g, &flat(&kinematics.constraint_jacobian)),
             manipulator: Tape::new(g, &flat(&kinematics.manipulator_jacobian)),
+            coupled: Tape::new(g, &kinematics.coupled),
             kinematics,
         })
     }
@@ -81,6 +83,12 @@ impl Evaluator {
             self.joint_count(),
             &self.constraint.eval(q, &self.params),
         )
+    }
+
+    /// The values of the coupled joints (`mimic:`) at θ = `q`, in the order
+    /// of `Mechanism::coupled`.
+    pub fn coupled(&self, q: &[f64]) -> Vec<f64> {
+        self.coupled.eval(q, &self.params)
     }
 
     /// Every quantity at θ = `q`.

@@ -39,6 +39,9 @@ pub fn recognise(m: &Mechanism, k: &Kinematics) -> Option<Legs> {
     let [closure] = m.closures.as_slice() else {
         return None;
     };
+    if m.has_coupled() {
+        return None;
+    }
     if closure.constrain != Constrain::Pose
         || closure.chains.len() < 3
         || closure.chains.len() != m.chains.len()

@@ -63,6 +63,7 @@ pub fn lints(
     file.degrees(&mut out);
     file.lengths(&mut out);
     file.shared_joints(&mut out);
+    file.coupled_limits(&mut out);
     if let Some(q) = assembled {
         file.assembly_mode(q, &mut out);
     }
@@ -367,7 +368,11 @@ impl<'a, 'n> FileView<'a, 'n> {
 
     /// The YAML node of joint `j`'s declaration.
     fn joint_node(&self, j: usize) -> Option<&'n Node> {
-        let span = self.m.joints[j].span;
+        self.declaration(self.m.joints[j].span)
+    }
+
+    /// The YAML node of the joint declared at `span` (of θ or coupled).
+    fn declaration(&self, span: Span) -> Option<&'n Node> {
         self.scopes.iter().find_map(|s| {
             s.joints?
                 .as_map()?
@@ -431,6 +436,46 @@ impl<'a, 'n> FileView<'a, 'n> {
                     .is_some_and(|r| ["_x", "_y", "_z"].contains(&r));
             same.then_some(j.span)
         })
+    }
+
+    /// Coupled joints whose `limits` the master's range maps outside of:
+    /// k [lo, hi] + c of the master's limits (format.md, "Coupled joints").
+    fn coupled_limits(&self, out: &mut Vec<Diagnostic>) {
+        for c in &self.m.coupled {
+            let master = &self.m.joints[c.master];
+            let (Some((lo, hi)), Some((mlo, mhi))) = (c.limits, master.limits) else {
+                continue;
+            };
+            let (k, offset) = (c.multiplier.eval(&[]), c.offset.eval(&[]));
+            let (a, b) = (k * mlo + offset, k * mhi + offset);
+            let (from, to) = (a.min(b), a.max(b));
+            let slack = 1e-9 * (1.0 + lo.abs().max(hi.abs()));
+            if from >= lo - slack && to <= hi + slack {
+                continue;
+            }
+            let span = self
+                .declaration(c.span)
+                .and_then(|d| field(d, "limits"))
+                .map_or(c.span, |n| n.span);
+            out.push(self.warn(
+                span,
+                format!(
+                    "coupled joint `{}` moves over [{}, {}] as `{}` moves over its limits [{}, {}], outside its own limits [{}, {}]",
+                    c.name,
+                    sig(from),
+                    sig(to),
+                    master.name,
+                    sig(mlo),
+                    sig(mhi),
+                    sig(lo),
+                    sig(hi)
+                ),
+                format!(
+                    "narrow the limits of `{}`, or widen those of `{}`, or check `multiplier` and `offset`",
+                    master.name, c.name
+                ),
+            ));
+        }
     }
 
     /// Homes that assembly moved far: another assembly mode, perhaps.

@@ -113,7 +113,7 @@ fn element(g: &mut Graph, m: &Mechanism, e: &Element, known: &[Option<Id>]) -> O
             // The constant rotation, through the frames of the IR (its entries
             // literals or named constants of the file's parameters).
             let mut f = Frame::identity(g, false);
-            f.apply(g, e, &m.joints, &mut Vec::new()).ok()?;
+            f.apply(g, e, m, &mut Vec::new()).ok()?;
             let Orientation::Spatial(r) = f.orientation else {
                 return None;
             };
@@ -133,6 +133,8 @@ fn element(g: &mut Graph, m: &Mechanism, e: &Element, known: &[Option<Id>]) -> O
                 }
             }
         }
+        // refused before: `Mechanism::has_coupled`
+        Element::Coupled(_) => return None,
     }
     Some(tf)
 }

@@ -33,7 +33,7 @@ pub struct PlatformIk {
 
 /// The inverse kinematics of `m` when it is such a platform.
 pub fn recognise(m: &Mechanism) -> Option<PlatformIk> {
-    if m.closures.len() != 1 || !m.runtime_parameters().is_empty() {
+    if m.closures.len() != 1 || !m.runtime_parameters().is_empty() || m.has_coupled() {
         return None;
     }
     let closure = &m.closures[0];
@@ -144,7 +144,7 @@ fn leg(g: &mut Graph, m: &Mechanism, ci: usize) -> Option<(usize, Vec3, Vec3)> {
     let fixed = |g: &mut Graph, part: &[Element]| -> Option<Frame> {
         let mut f = Frame::identity(g, planar);
         for e in part {
-            f.apply(g, e, &m.joints, &mut Vec::new()).ok()?;
+            f.apply(g, e, m, &mut Vec::new()).ok()?;
         }
         Some(f)
     };

@@ -112,7 +112,11 @@ fn leg(m: &Mechanism, ci: usize) -> Option<Leg> {
 /// The inverse kinematics of `m` when it is such a platform, with the
 /// assembled `home`.
 pub fn recognise(m: &Mechanism, home: &[f64]) -> Option<RevoluteLegsIk> {
-    if m.space != Space::Spatial || m.closures.len() != 1 || !m.runtime_parameters().is_empty() {
+    if m.space != Space::Spatial
+        || m.closures.len() != 1
+        || !m.runtime_parameters().is_empty()
+        || m.has_coupled()
+    {
         return None;
     }
     let closure = &m.closures[0];

@@ -38,6 +38,11 @@ pub struct Constants {
     params: Vec<String>,
     /// Names of the joints, for the constants at `HOME` ([`ConstDef::Home`]).
     joints: Vec<String>,
+    /// Names of the coupled joints' multipliers and offsets
+    /// ([`ConstDef::Coupling`]): `RIGHT_MULTIPLIER`, `RIGHT_OFFSET`.
+    coupled: Vec<[String; 2]>,
+    /// The coupled joints' names, as in the file.
+    coupled_names: Vec<String>,
     /// Which of them are runtime parameters (never constants).
     runtime: Vec<bool>,
     /// The definitions of the parameters, as written (resolved).
@@ -53,6 +58,12 @@ impl Constants {
         Constants {
             params: m.parameters.iter().map(|p| p.name.clone()).collect(),
             joints: m.joints.iter().map(|j| j.name.clone()).collect(),
+            coupled: m
+                .coupled
+                .iter()
+                .map(|c| ["MULTIPLIER", "OFFSET"].map(|w| format!("{}_{w}", ident_of(&c.name))))
+                .collect(),
+            coupled_names: m.coupled.iter().map(|c| c.name.clone()).collect(),
             runtime: m.parameters.iter().map(|p| p.runtime).collect(),
             definitions: m.parameters.iter().map(|p| p.definition.clone()).collect(),
             values: m.parameters.iter().map(|p| p.value).collect(),
@@ -70,6 +81,7 @@ impl Constants {
                 ConstDef::Param(i) => self.params[i as usize].clone(),
                 ConstDef::Centre(d, k) => centre_ident(d, k),
                 ConstDef::Home(j) => format!("HOME[{j}]"),
+                ConstDef::Coupling(j, w) => self.coupled[j as usize][w as usize].clone(),
             };
             self.folded
                 .borrow_mut()
@@ -79,7 +91,7 @@ impl Constants {
 
     /// The expression of `op`, or the parameters it depends on when long.
     fn describe(&self, graph: &Graph, op: Op, c: &NamedConst) -> String {
-        match render(graph, &self.params, op, COMMENT_BUDGET) {
+        match render(graph, &self.params, &self.coupled, op, COMMENT_BUDGET) {
             Some(text) => text,
             None => {
                 let mut deps: Vec<&str> = c
@@ -102,6 +114,7 @@ impl Constants {
             ConstDef::Param(i) => self.param_ident(i as usize),
             ConstDef::Centre(d, k) => centre_ident(d, k),
             ConstDef::Home(j) => format!("HOME_{}", self.joints[j as usize].to_uppercase()),
+            ConstDef::Coupling(j, w) => self.coupled[j as usize][w as usize].clone(),
             ConstDef::Derived(_) => self.derived_ident(graph, k),
         }
     }
@@ -121,6 +134,11 @@ impl Constants {
             ConstDef::Home(j) => Some(format!(
                 "{} at HOME, where the closed form centres it",
                 self.joints[j as usize]
+            )),
+            ConstDef::Coupling(j, w) => Some(format!(
+                "{} of coupled joint {1}: θ_{1} = k θ_master + c",
+                ["k", "c"][w as usize],
+                self.coupled_names[j as usize]
             )),
             ConstDef::Derived(_) => Some(self.describe(graph, Op::Named(k), c)),
         };
@@ -232,6 +250,11 @@ fn structural_hash(graph: &Graph, params: &[String], op: Op, memo: &mut HashMap<
                 bytes.push(b'q');
                 bytes.extend_from_slice(&j.to_le_bytes());
             }
+            ConstDef::Coupling(j, w) => {
+                bytes.push(b'k');
+                bytes.extend_from_slice(&j.to_le_bytes());
+                bytes.extend_from_slice(&w.to_le_bytes());
+            }
             ConstDef::Derived(d) => return structural_hash(graph, params, d, memo),
         },
         _ => {
@@ -276,15 +299,27 @@ fn op_tag(op: Op) -> u8 {
 
 /// The expression of a constant node in the file's terms (`rb * cos(b[1])`),
 /// or `None` when longer than `budget` characters.
-fn render(graph: &Graph, params: &[String], op: Op, budget: usize) -> Option<String> {
-    let (text, _) = render_prec(graph, params, op, budget)?;
+fn render(
+    graph: &Graph,
+    params: &[String],
+    coupled: &[[String; 2]],
+    op: Op,
+    budget: usize,
+) -> Option<String> {
+    let (text, _) = render_prec(graph, params, coupled, op, budget)?;
     (text.len() <= budget).then_some(text)
 }
 
 // precedence: 1 sums, 2 products, 3 unary minus, 4 atoms
-fn render_prec(graph: &Graph, params: &[String], op: Op, budget: usize) -> Option<(String, u8)> {
+fn render_prec(
+    graph: &Graph,
+    params: &[String],
+    coupled: &[[String; 2]],
+    op: Op,
+    budget: usize,
+) -> Option<(String, u8)> {
     let sub = |id, min: u8, budget| -> Option<String> {
-        let (t, p) = render_prec(graph, params, graph.op(id), budget)?;
+        let (t, p) = render_prec(graph, params, coupled, graph.op(id), budget)?;
         Some(if p < min { format!("({t})") } else { t })
     };
     let out = match op {
@@ -296,7 +331,8 @@ fn render_prec(graph: &Graph, params: &[String], op: Op, budget: usize) -> Optio
             ConstDef::Param(i) => (params[i as usize].clone(), 4),
             ConstDef::Centre(d, k) => (centre_ident(d, k), 4),
             ConstDef::Home(j) => (format!("HOME[{j}]"), 4),
-            ConstDef::Derived(d) => return render_prec(graph, params, d, budget),
+            ConstDef::Coupling(j, w) => (coupled[j as usize][w as usize].clone(), 4),
+            ConstDef::Derived(d) => return render_prec(graph, params, coupled, d, budget),
         },
         Op::Add(a, b) => (
             format!("{} + {}", sub(a, 1, budget)?, sub(b, 2, budget)?),

@@ -310,6 +310,10 @@ fn read_entry(
             let name = super::fields::substitute(&raw, d.copy.as_ref());
             if let Some(&e) = joints.by_name.get(&name) {
                 t.used.insert(e);
+                if let Some(c) = joints.entries.get(e).and_then(|x| x.coupled) {
+                    out.push(Raw::Elem(Element::Coupled(c), v.span));
+                    return;
+                }
                 let parts = joints
                     .entries
                     .get(e)
@@ -598,33 +602,42 @@ fn flatten(
         }
     }
 
-    // a joint appears at most once per chain
-    let owner: HashMap<usize, &str> = joints
+    // a joint appears at most once per chain; joints keyed as (coupled?, index)
+    let owner: HashMap<(bool, usize), &str> = joints
         .entries
         .iter()
-        .flat_map(|e| e.parts.iter().map(move |&p| (p, e.name.as_str())))
+        .flat_map(|e| {
+            let coupled = e.coupled.map(|c| ((true, c), e.name.as_str()));
+            e.parts
+                .iter()
+                .map(move |&p| ((false, p), e.name.as_str()))
+                .chain(coupled)
+        })
         .collect();
     for (c, elems) in done.iter().enumerate() {
-        let mut first: HashMap<usize, Span> = HashMap::new();
+        let mut first: HashMap<(bool, usize), Span> = HashMap::new();
         for (e, s) in elems {
-            if let Element::Joint(j) = e {
-                match first.get(j) {
-                    Some(f) if f != s => {
-                        let jn = owner.get(j).copied().unwrap_or("?");
-                        let cn = t.chains.get(c).map_or("", |x| x.name.as_str()).to_string();
-                        ctx.copy = decls.get(c).and_then(|d| d.copy.clone());
-                        ctx.err(
-                            *s,
-                            format!("joint `{jn}` appears twice in chain `{cn}`"),
-                            Some(format!("it is already in the chain at line {}; a chain passes through each joint once", f.line)),
-                        );
-                        ctx.copy = None;
-                        t.broken.insert(c);
-                    }
-                    Some(_) => {}
-                    None => {
-                        first.insert(*j, *s);
-                    }
+            let key = match e {
+                Element::Joint(j) => (false, *j),
+                Element::Coupled(j) => (true, *j),
+                _ => continue,
+            };
+            match first.get(&key) {
+                Some(f) if f != s => {
+                    let jn = owner.get(&key).copied().unwrap_or("?");
+                    let cn = t.chains.get(c).map_or("", |x| x.name.as_str()).to_string();
+                    ctx.copy = decls.get(c).and_then(|d| d.copy.clone());
+                    ctx.err(
+                        *s,
+                        format!("joint `{jn}` appears twice in chain `{cn}`"),
+                        Some(format!("it is already in the chain at line {}; a chain passes through each joint once", f.line)),
+                    );
+                    ctx.copy = None;
+                    t.broken.insert(c);
+                }
+                Some(_) => {}
+                None => {
+                    first.insert(key, *s);
                 }
             }
         }

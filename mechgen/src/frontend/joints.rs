@@ -1,17 +1,18 @@
 //! `joints:`: revolute and prismatic joints, and the `universal` (two revolutes
 //! about x then y) and `spherical` (three about x, y, z) shorthands, expanded into
-//! `NAME_x`, `NAME_y`, `NAME_z`.
+//! `NAME_x`, `NAME_y`, `NAME_z`; and coupled joints (`mimic:`, format.md
+//! "Coupled joints"), which are not joints of θ (see [`super::mimic`]).
 
 use std::collections::HashMap;
 
-use crate::model::{Expr, Joint, JointKind, Space};
+use crate::model::{CoupledJoint, Expr, Joint, JointKind, Space};
 
 use super::diagnostic::Span;
 use super::fields::{check_name, format_number, placeholder_ok, Copy, Ctx};
 use super::suggest;
 use super::yaml::Node;
 
-const JOINT_FIELDS: &[&str] = &["type", "actuated", "axis", "limits", "home"];
+const JOINT_FIELDS: &[&str] = &["type", "actuated", "axis", "limits", "home", "mimic"];
 const JOINT_TYPES: &[&str] = &["revolute", "prismatic", "universal", "spherical"];
 
 /// A joint as declared (possibly several model joints).
@@ -19,8 +20,11 @@ const JOINT_TYPES: &[&str] = &["revolute", "prismatic", "universal", "spherical"
 pub struct JointEntry {
     pub name: String,
     pub type_name: &'static str,
-    /// Indices into the model's joints; empty when the declaration was in error.
+    /// Indices into the model's joints; empty when the declaration was in
+    /// error or the joint is coupled.
     pub parts: Vec<usize>,
+    /// A coupled joint (`mimic:`): its index into [`JointTable::coupled`].
+    pub coupled: Option<usize>,
     pub span: Span,
 }
 
@@ -40,6 +44,11 @@ pub struct JointTable {
     pub by_name: HashMap<String, usize>,
     /// Name of an expanded part (`u1_x`) → the entry of its universal/spherical joint.
     pub part_of: HashMap<String, usize>,
+    /// The coupled joints; their masters are resolved once every joint is
+    /// read ([`super::mimic::resolve`]).
+    pub coupled: Vec<CoupledJoint>,
+    /// Per coupled joint, its `mimic:` as written.
+    pub mimics: Vec<super::mimic::Mimic>,
 }
 
 impl JointTable {
@@ -160,6 +169,7 @@ pub fn read_joints(ctx: &mut Ctx, decls: Vec<Decl>) -> JointTable {
         read_one(ctx, &d, &mut t, &mut taken);
     }
     ctx.copy = None;
+    super::mimic::resolve(ctx, &mut t);
     t
 }
 
@@ -194,6 +204,7 @@ fn read_one(
             name: name.clone(),
             type_name: "",
             parts: Vec::new(),
+            coupled: None,
             span,
         });
         t.by_name.insert(name.clone(), entry);
@@ -245,6 +256,16 @@ fn read_one(
     if let Some(e) = t.entries.get_mut(entry) {
         e.type_name = type_name;
     }
+    let mimic = match f.get("mimic") {
+        Some(node) => {
+            let key = f.key("mimic").unwrap_or(node);
+            match super::mimic::read(ctx, &f, key, node, &name, type_name) {
+                Some(m) => Some(m),
+                None => return,
+            }
+        }
+        None => None,
+    };
     let actuated = match f.get("actuated") {
         Some(n) => ctx
             .boolean(n, &format!("`actuated` of joint `{name}`"))
@@ -331,6 +352,8 @@ fn read_one(
     // home
     let mut home = vec![0.0; count];
     match f.get("home") {
+        // a coupled joint has no home of its own ([`super::mimic::read`])
+        _ if mimic.is_some() => {}
         // misspelt: reported as an unknown field already
         None if f.suggested.iter().any(|s| s == "home") => ok = false,
         None => {
@@ -461,6 +484,24 @@ fn read_one(
         }
     }
     if !ok {
+        return;
+    }
+    if let Some(mimic) = mimic {
+        if let Some(e) = t.entries.get_mut(entry) {
+            e.coupled = Some(t.coupled.len());
+        }
+        t.coupled.push(CoupledJoint {
+            name,
+            kind,
+            axis,
+            axis_definition,
+            limits,
+            master: 0,
+            multiplier: mimic.multiplier.clone(),
+            offset: mimic.offset.clone(),
+            span,
+        });
+        t.mimics.push(mimic);
         return;
     }
     let unit = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];

@@ -228,6 +228,7 @@ fn lower_in(ctx: &mut Ctx, root: &Node) -> Option<Mechanism> {
         space: space?,
         parameters,
         joints: joints.joints,
+        coupled: joints.coupled,
         chains: chains.chains,
         closures,
         end_effector: end_effector?,

@@ -38,6 +38,7 @@ pub(crate) mod fields;
 pub(crate) mod imports;
 pub(crate) mod joints;
 pub(crate) mod lower;
+pub(crate) mod mimic;
 pub(crate) mod params;
 pub(crate) mod repeat;
 pub(crate) mod suggest;

@@ -3,7 +3,7 @@
 
 use super::graph::{Graph, Id};
 use super::lower::{lower_expr, LowerError};
-use crate::model::{Element, Expr, Joint, JointKind, Rotation};
+use crate::model::{Element, Expr, JointKind, Mechanism, Rotation};
 
 pub type Vec3 = [Id; 3];
 pub type Mat3 = [[Id; 3]; 3];
@@ -44,9 +44,14 @@ impl Angle {
 
 /// Where a joint sits, recorded while its chain is propagated: the geometric
 /// Jacobian's column for it needs p_E − p_j and its axis in the base frame.
+/// A coupled joint is recorded under its master, with its multiplier k: its
+/// column times k adds into the master's.
 #[derive(Clone, Debug)]
 pub struct JointFrame {
+    /// The joint of θ whose column this is (the master of a coupled joint).
     pub joint: usize,
+    /// ∂θ_here/∂θ_joint: `None` for the joint itself, k for a coupled joint.
+    pub multiplier: Option<Id>,
     pub kind: JointKind,
     /// How many translation steps of the chain come before the joint, so that
     /// p_E − p_j is the sum of the steps after it (a suffix sum, shared by
@@ -122,12 +127,12 @@ impl Frame {
         }
     }
 
-    /// Apply one chain element; joints are recorded in `joint_frames`.
+    /// Apply one chain element of `m`; joints are recorded in `joint_frames`.
     pub fn apply(
         &mut self,
         g: &mut Graph,
         element: &Element,
-        joints: &[Joint],
+        m: &Mechanism,
         joint_frames: &mut Vec<JointFrame>,
     ) -> Result<(), LowerError> {
         match element {
@@ -151,42 +156,97 @@ impl Frame {
                 }
             },
             Element::Joint(j) => {
-                let joint = &joints[*j];
+                let joint = &m.joints[*j];
                 let q = g.joint(*j);
-                let local: Vec3 = match &joint.axis_definition {
-                    Some(d) => {
-                        let d = lower3(g, d)?;
-                        normalise(g, d)
-                    }
-                    None => joint.axis.map(|a| g.rotation_entry(a)),
-                };
-                let axis = self.rotate(g, local);
-                joint_frames.push(JointFrame {
-                    joint: *j,
+                let axis = JointAxis {
                     kind: joint.kind,
-                    step: self.steps.len(),
-                    axis,
-                });
-                match joint.kind {
-                    JointKind::Prismatic => {
-                        let t = local.map(|a| g.mul(a, q));
-                        self.translate(g, t);
-                    }
-                    JointKind::Revolute => match &mut self.orientation {
-                        Orientation::Planar(angle) => angle.add_term(g, q),
-                        Orientation::Spatial(r) => {
-                            let e = match joint.axis_definition {
-                                Some(_) => rodrigues(g, local, q),
-                                None => axis_rotation(g, joint.axis, q),
-                            };
-                            *r = mat_mul(g, r, &e);
-                        }
-                    },
-                }
+                    axis: joint.axis,
+                    definition: joint.axis_definition.as_ref(),
+                };
+                self.move_joint(g, &axis, q, (*j, None), joint_frames)?;
+            }
+            Element::Coupled(c) => {
+                let coupled = &m.coupled[*c];
+                let (k, q) = coupled_value(g, m, *c)?;
+                let axis = JointAxis {
+                    kind: coupled.kind,
+                    axis: coupled.axis,
+                    definition: coupled.axis_definition.as_ref(),
+                };
+                self.move_joint(g, &axis, q, (coupled.master, Some(k)), joint_frames)?;
             }
         }
         Ok(())
     }
+
+    /// Moves the frame by the joint value `q` about or along `joint`'s axis,
+    /// recording the joint's place for the Jacobian column of `column`
+    /// (the joint of θ, and the multiplier of a coupled joint).
+    fn move_joint(
+        &mut self,
+        g: &mut Graph,
+        joint: &JointAxis,
+        q: Id,
+        (column, multiplier): (usize, Option<Id>),
+        joint_frames: &mut Vec<JointFrame>,
+    ) -> Result<(), LowerError> {
+        let local: Vec3 = match joint.definition {
+            Some(d) => {
+                let d = lower3(g, d)?;
+                normalise(g, d)
+            }
+            None => joint.axis.map(|a| g.rotation_entry(a)),
+        };
+        let axis = self.rotate(g, local);
+        joint_frames.push(JointFrame {
+            joint: column,
+            multiplier,
+            kind: joint.kind,
+            step: self.steps.len(),
+            axis,
+        });
+        match joint.kind {
+            JointKind::Prismatic => {
+                let t = local.map(|a| g.mul(a, q));
+                self.translate(g, t);
+            }
+            JointKind::Revolute => match &mut self.orientation {
+                Orientation::Planar(angle) => angle.add_term(g, q),
+                Orientation::Spatial(r) => {
+                    let e = match joint.definition {
+                        Some(_) => rodrigues(g, local, q),
+                        None => axis_rotation(g, joint.axis, q),
+                    };
+                    *r = mat_mul(g, r, &e);
+                }
+            },
+        }
+        Ok(())
+    }
+}
+
+/// What moving a frame needs of a joint, of θ or coupled.
+struct JointAxis<'a> {
+    kind: JointKind,
+    axis: [f64; 3],
+    definition: Option<&'a [Expr; 3]>,
+}
+
+/// The multiplier k and the value k θ_master + c of coupled joint `c` of `m`
+/// as nodes. k and c written as numbers are named constants of the generated
+/// code (`RIGHT_MULTIPLIER`, folded when 0 or ±1); expressions of parameters
+/// are lowered as written.
+pub fn coupled_value(g: &mut Graph, m: &Mechanism, c: usize) -> Result<(Id, Id), LowerError> {
+    let coupled = &m.coupled[c];
+    let mut node = |which: u32, e: &Expr| match e {
+        Expr::Num(v) => Ok(g.coupling(c, which, *v)),
+        e => lower_expr(g, e),
+    };
+    let k = node(0, &coupled.multiplier)?;
+    let offset = node(1, &coupled.offset)?;
+    let master = g.joint(coupled.master);
+    let scaled = g.mul(k, master);
+    Ok((k, g.add(scaled, offset)))
 }
 
 fn lower3(g: &mut Graph, v: &[Expr; 3]) -> Result<Vec3, LowerError> {

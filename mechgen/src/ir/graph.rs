@@ -79,6 +79,9 @@ pub enum ConstDef {
     /// The assembled home value of joint `.0` (`HOME[.0]`), where a closed
     /// form of a platform centres that joint's angle.
     Home(u32),
+    /// The multiplier k (`.1` = 0) or offset c (`.1` = 1) of coupled joint
+    /// `.0` (`Mechanism::coupled`), written as a number.
+    Coupling(u32, u32),
     /// An operation on constants, at least one of them named.
     Derived(Op),
 }
@@ -219,6 +222,18 @@ impl Graph {
     /// The assembled home value `v` of joint `joint`, as a named constant.
     pub fn home_value(&mut self, joint: usize, v: f64) -> Id {
         self.intern_named(ConstDef::Home(joint as u32), v, Vec::new(), true)
+    }
+
+    /// The multiplier (`which` = 0) or offset (1) `v` of coupled joint `c`:
+    /// a named constant, or its literal when it is 0 or ±1.
+    pub fn coupling(&mut self, c: usize, which: u32, v: f64) -> Id {
+        let c = NamedConst {
+            def: ConstDef::Coupling(c as u32, which),
+            value: v,
+            depends_on: Vec::new(),
+            home: false,
+        };
+        self.named_or_trivial(c, false)
     }
 
     /// The centre `v` of variable `k` of closed-form dyad `dyad`.

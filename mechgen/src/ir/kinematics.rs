@@ -2,7 +2,7 @@
 //! stacked Jacobians, the constraint residual and the constraint and
 //! manipulator Jacobians (paper eq. 1–4, 16–24, 39–44, 52–56).
 
-use super::frames::{cross, Frame, JointFrame, Mat3, Orientation, Vec3};
+use super::frames::{coupled_value, cross, Frame, JointFrame, Mat3, Orientation, Vec3};
 use super::graph::{Graph, Id};
 use super::lower::LowerError;
 use crate::model::{Constrain, JointKind, Mechanism, Space};
@@ -51,7 +51,8 @@ impl Pose {
 pub struct ChainKinematics {
     /// The chain's name.
     pub name: String,
-    /// Its joints in element order.
+    /// The joints of θ it depends on, in element order of first appearance
+    /// (a coupled joint's master among them).
     pub joints: Vec<usize>,
     /// The pose of its end frame.
     pub pose: Pose,
@@ -80,6 +81,8 @@ pub struct Kinematics {
     pub constraint_jacobian: NodeMatrix,
     /// J_m = A† J (eq. 24): the end-effector chain's rows.
     pub manipulator_jacobian: NodeMatrix,
+    /// The values k θ_master + c of the coupled joints (`Mechanism::coupled`).
+    pub coupled: Vec<Id>,
 }
 
 impl Kinematics {
@@ -94,10 +97,10 @@ impl Kinematics {
             let mut frame = Frame::identity(&mut g, planar);
             let mut joint_frames = Vec::new();
             for element in &chain.elements {
-                frame.apply(&mut g, element, &m.joints, &mut joint_frames)?;
+                frame.apply(&mut g, element, m, &mut joint_frames)?;
             }
             let suffix = frame.suffix_sums(&mut g);
-            let jacobian = chain_jacobian(&mut g, &suffix, &joint_frames, planar);
+            let (chain_joints, jacobian) = chain_jacobian(&mut g, &suffix, &joint_frames, planar);
             let position = suffix[0];
             let pose = match &frame.orientation {
                 Orientation::Planar(angle) => Pose::Planar {
@@ -116,7 +119,7 @@ impl Kinematics {
             });
             chains.push(ChainKinematics {
                 name: chain.name.clone(),
-                joints: joint_frames.iter().map(|f| f.joint).collect(),
+                joints: chain_joints,
                 pose,
                 jacobian,
             });
@@ -161,6 +164,9 @@ impl Kinematics {
         }
         let ee = m.end_effector;
         let manipulator_jacobian = stacked[ee * tw..(ee + 1) * tw].to_vec();
+        let coupled = (0..m.coupled.len())
+            .map(|c| coupled_value(&mut g, m, c).map(|(_, q)| q))
+            .collect::<Result<_, _>>()?;
         Ok(Kinematics {
             graph: g,
             space: m.space,
@@ -171,6 +177,7 @@ impl Kinematics {
             stacked_jacobian: stacked,
             constraint_jacobian,
             manipulator_jacobian,
+            coupled,
         })
     }
 
@@ -188,18 +195,28 @@ struct End {
 
 /// Columns of the geometric Jacobian: revolute `[ω × (p_E − p_j); ω]`,
 /// prismatic `[u; 0]` (eq. 16–17, 39–41), reduced by S (eq. 15) in the plane.
-/// p_E − p_j is the suffix sum of the chain's steps after the joint.
+/// p_E − p_j is the suffix sum of the chain's steps after the joint. A
+/// coupled joint's column, times its multiplier k, adds into its master's
+/// (the chain rule through θ_coupled = k θ_master + c): the columns are
+/// those of the distinct joints of θ, returned in order of first appearance.
 fn chain_jacobian(
     g: &mut Graph,
     suffix: &[Vec3],
     joints: &[JointFrame],
     planar: bool,
-) -> NodeMatrix {
+) -> (Vec<usize>, NodeMatrix) {
     let tw = if planar { 3 } else { 6 };
     let zero = g.zero();
     let one = g.one();
-    let mut jac = vec![vec![zero; joints.len()]; tw];
-    for (col, jf) in joints.iter().enumerate() {
+    let mut order: Vec<usize> = Vec::new();
+    for jf in joints {
+        if !order.contains(&jf.joint) {
+            order.push(jf.joint);
+        }
+    }
+    let mut jac = vec![vec![zero; order.len()]; tw];
+    for jf in joints {
+        let col = order.iter().position(|&j| j == jf.joint).unwrap_or(0);
         let d = suffix[jf.step];
         let column: Vec<Id> = match jf.kind {
             JointKind::Revolute => {
@@ -219,10 +236,14 @@ fn chain_jacobian(
             }
         };
         for (row, v) in column.into_iter().enumerate() {
-            jac[row][col] = v;
+            let v = match jf.multiplier {
+                Some(k) => g.mul(k, v),
+                None => v,
+            };
+            jac[row][col] = g.add(jac[row][col], v);
         }
     }
-    jac
+    (order, jac)
 }
 
 /// Reference frame minus frame k: position differences, and for a pose the

@@ -300,6 +300,11 @@ impl Builder<'_> {
                         "the arm of a mobile base rotates about z only (planar)".into(),
                     ))
                 }
+                Element::Coupled(_) => {
+                    return Err(LowerError(
+                        "the arm of a mobile base has no coupled joints (`mimic:`)".into(),
+                    ))
+                }
                 Element::Joint(j) => {
                     let joint = &arm.joints[*j];
                     let q = self.g.joint(self.robot.arm_offset + j);

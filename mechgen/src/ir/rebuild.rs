@@ -97,6 +97,7 @@ impl<'a> Rebuild<'a> {
             ConstDef::Param(i) => dst.named_param(i as usize, c.value),
             ConstDef::Centre(d, v) => dst.centre(d as usize, v as usize, c.value),
             ConstDef::Home(j) => dst.home_value(j as usize, c.value),
+            ConstDef::Coupling(j, which) => dst.coupling(j as usize, which, c.value),
             ConstDef::Derived(op) => {
                 let (a, b) = {
                     let mut it = op.operands();

@@ -1,7 +1,7 @@
 //! Structural analysis: the joint partition, r, n_e = n − r, n_t, the class of
 //! Definition 1 and the general case, and a Gruebler–Kutzbach count.
 
-use super::{Constrain, Mechanism, Space};
+use super::{Constrain, Element, Mechanism, Space};
 
 /// How the actuators compare with the effective degrees of freedom.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -101,15 +101,18 @@ impl Mobility {
     }
 }
 
-/// Bodies: the ground (0) and the body after each joint (j + 1); a chain ends
-/// on the body after its last joint. Pose closures merge end bodies.
+/// Bodies: the ground (0), the body after each joint of θ (j + 1) and after
+/// each coupled joint (n + 1 + c); a chain ends on the body after its last
+/// joint. Pose closures merge end bodies. A coupled joint is a joint with one
+/// freedom and its coupling one constraint: no extra freedom.
 fn gruebler(m: &Mechanism) -> (isize, usize) {
     let lambda: isize = match m.space {
         Space::Planar => 3,
         Space::Spatial => 6,
     };
     let n = m.joints.len();
-    let mut parent: Vec<usize> = (0..=n).collect();
+    let bodies_after = n + m.coupled.len();
+    let mut parent: Vec<usize> = (0..=bodies_after).collect();
     fn find(p: &mut [usize], mut x: usize) -> usize {
         while p[x] != x {
             p[x] = p[p[x]];
@@ -117,8 +120,15 @@ fn gruebler(m: &Mechanism) -> (isize, usize) {
         }
         x
     }
-    let end_body = |c: usize| m.chains[c].joints().last().map_or(0, |j| j + 1);
-    let mut joints = n as isize;
+    let end_body = |c: usize| {
+        let last = m.chains[c].elements.iter().rev().find_map(|e| match e {
+            Element::Joint(j) => Some(j + 1),
+            Element::Coupled(k) => Some(n + 1 + k),
+            Element::Translate(_) | Element::Rotate(_) => None,
+        });
+        last.unwrap_or(0)
+    };
+    let mut joints = bodies_after as isize;
     let mut freedoms = n as isize;
     for closure in &m.closures {
         let first = end_body(closure.chains[0]);
@@ -135,7 +145,9 @@ fn gruebler(m: &Mechanism) -> (isize, usize) {
             }
         }
     }
-    let bodies = (0..=n).filter(|&b| find(&mut parent, b) == b).count();
+    let bodies = (0..=bodies_after)
+        .filter(|&b| find(&mut parent, b) == b)
+        .count();
     let moving = bodies - 1;
     (lambda * (moving as isize - joints) + freedoms, moving)
 }

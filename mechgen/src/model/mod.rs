@@ -120,6 +120,40 @@ pub struct Joint {
     pub span: Span,
 }
 
+/// A coupled joint (format.md, "Coupled joints"): a revolute or prismatic
+/// joint of its own type and axis whose value is not a variable of θ but
+/// θ_coupled = k θ_master + c, so that its Jacobian column, times k, adds
+/// into the master's (a URDF `<mimic>`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct CoupledJoint {
+    /// The joint's name.
+    pub name: String,
+    /// Revolute or prismatic.
+    pub kind: JointKind,
+    /// Unit axis in the joint's own frame.
+    pub axis: [f64; 3],
+    /// The axis as written, when it names a parameter (see [`Joint`]).
+    pub axis_definition: Option<[Expr; 3]>,
+    /// `limits`, if given (checked against the master's range by `check`).
+    pub limits: Option<(f64, f64)>,
+    /// The master: a joint of θ (a chain of couplings is resolved to its
+    /// end, with k and c composed).
+    pub master: usize,
+    /// k, compile-time (`multiplier`, default 1).
+    pub multiplier: Expr,
+    /// c, compile-time (`offset`, default 0).
+    pub offset: Expr,
+    /// Where it is declared.
+    pub span: Span,
+}
+
+impl CoupledJoint {
+    /// θ_coupled = k θ_master + c for the joint vector `q`.
+    pub fn value(&self, q: &[f64]) -> f64 {
+        self.multiplier.eval(&[]) * q[self.master] + self.offset.eval(&[])
+    }
+}
+
 /// A rotation element of a chain, kept in the form the user wrote so that the
 /// symbolic IR can keep the zero/one structure of principal-axis rotations.
 #[derive(Clone, Debug, PartialEq)]
@@ -149,6 +183,9 @@ pub enum Element {
     Rotate(Rotation),
     /// A rotation about, or translation along, the joint's axis by θ_i.
     Joint(usize),
+    /// A coupled joint, by index into [`Mechanism::coupled`]: moved by
+    /// k θ_master + c, not a column of its own.
+    Coupled(usize),
 }
 
 /// A chain from the base frame to its end frame, `include`s flattened.
@@ -231,6 +268,8 @@ pub struct Mechanism {
     pub parameters: Vec<Parameter>,
     /// In declaration order: the joint vector θ.
     pub joints: Vec<Joint>,
+    /// The coupled joints (`mimic:`), in declaration order: not part of θ.
+    pub coupled: Vec<CoupledJoint>,
     /// The chains, in declaration order.
     pub chains: Vec<Chain>,
     /// The loop closures, in declaration order.
@@ -264,6 +303,48 @@ impl Mechanism {
     /// Runtime parameters, in declaration order (the generated `Params` struct).
     pub fn runtime_parameters(&self) -> Vec<&Parameter> {
         self.parameters.iter().filter(|p| p.runtime).collect()
+    }
+
+    /// Whether a chain passes through a coupled joint. The closed-form
+    /// recognisers (analysis/assur.rs, paden_kahan.rs, platform.rs, legs.rs,
+    /// revolute_legs.rs, mixed.rs) refuse a mechanism with one: its loops are
+    /// solved by Newton.
+    pub fn has_coupled(&self) -> bool {
+        self.chains
+            .iter()
+            .flat_map(|c| &c.elements)
+            .any(|e| matches!(e, Element::Coupled(_)))
+    }
+
+    /// The kind, unit axis and value at the joint vector `q` of the joint
+    /// that element `e` places (a joint of θ or a coupled joint); None for a
+    /// `translate` or `rotate`.
+    pub fn moving(&self, e: &Element, q: &[f64]) -> Option<(JointKind, [f64; 3], f64)> {
+        match e {
+            Element::Joint(j) => Some((self.joints[*j].kind, self.joints[*j].axis, q[*j])),
+            Element::Coupled(c) => {
+                let c = &self.coupled[*c];
+                Some((c.kind, c.axis, c.value(q)))
+            }
+            Element::Translate(_) | Element::Rotate(_) => None,
+        }
+    }
+
+    /// The coupling of each coupled joint as text, `right = -1 * left + 0.01`,
+    /// for `check` and the generated module's documentation.
+    pub fn couplings(&self) -> Vec<String> {
+        self.coupled
+            .iter()
+            .map(|c| {
+                format!(
+                    "{} = {} * {} + {}",
+                    c.name,
+                    c.multiplier.eval(&[]),
+                    self.joints[c.master].name,
+                    c.offset.eval(&[])
+                )
+            })
+            .collect()
     }
 
     /// Home values of the joint vector, as written.

@@ -79,6 +79,9 @@ impl Report {
             })
             .collect();
         let _ = writeln!(s, "  joints    {}", joints.join(", "));
+        if !m.coupled.is_empty() {
+            let _ = writeln!(s, "  coupled   {}", m.couplings().join(", "));
+        }
         let _ = writeln!(
             s,
             "  counts    n = {}, n_a = {}, n_p = {}, r = {}, n_e = {}, n_t = {}",

@@ -133,9 +133,22 @@ pub fn evaluate_from(
         ),
         ("active", Json::strs(pick(&ev.active))),
         ("passive", Json::strs(pick(&ev.passive))),
-        ("solved", Json::Bool(error.is_none())),
-        ("residual", Json::Num(residual)),
     ];
+    if !m.coupled.is_empty() {
+        let values = ev.coupled(&q);
+        pairs.push((
+            "coupled",
+            Json::Obj(
+                m.coupled
+                    .iter()
+                    .map(|c| c.name.clone())
+                    .zip(values.into_iter().map(Json::Num))
+                    .collect(),
+            ),
+        ));
+    }
+    pairs.push(("solved", Json::Bool(error.is_none())));
+    pairs.push(("residual", Json::Num(residual)));
     if let Some(e) = &error {
         pairs.push(("error", Json::str(e)));
     }

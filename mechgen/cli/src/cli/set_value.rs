@@ -44,6 +44,12 @@ pub fn read_setting(m: &Mechanism, arg: &str) -> Result<Setting, String> {
         .iter()
         .position(|j| j.name == name.trim())
         .ok_or_else(|| {
+            if let Some(c) = m.coupled.iter().find(|c| c.name == name.trim()) {
+                return format!(
+                    "--set {arg}: `{}` is a coupled joint (`mimic`); its value follows `{}`: set that one",
+                    c.name, m.joints[c.master].name
+                );
+            }
             let names: Vec<&str> = m.joints.iter().map(|j| j.name.as_str()).collect();
             let near = mechgen::did_you_mean(name.trim(), names.iter().copied())
                 .map(|h| format!(" ({h})"))

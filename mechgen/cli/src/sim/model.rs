@@ -275,18 +275,17 @@ impl SimModel {
                         }
                         Element::Rotate(Rotation::Planar(a)) => phi += a.eval(params),
                         Element::Rotate(_) => {}
-                        Element::Joint(j) => {
-                            let jt = &self.m.joints[*j];
-                            match jt.kind {
-                                JointKind::Revolute => {
-                                    pts.push([x, y]);
-                                    phi += q[*j];
-                                }
+                        Element::Joint(_) | Element::Coupled(_) => {
+                            let Some((kind, axis, v)) = self.m.moving(e, q) else {
+                                continue;
+                            };
+                            pts.push([x, y]);
+                            match kind {
+                                JointKind::Revolute => phi += v,
                                 JointKind::Prismatic => {
-                                    pts.push([x, y]);
-                                    let (ax, ay) = (jt.axis[0], jt.axis[1]);
-                                    x += (phi.cos() * ax - phi.sin() * ay) * q[*j];
-                                    y += (phi.sin() * ax + phi.cos() * ay) * q[*j];
+                                    let (ax, ay) = (axis[0], axis[1]);
+                                    x += (phi.cos() * ax - phi.sin() * ay) * v;
+                                    y += (phi.sin() * ax + phi.cos() * ay) * v;
                                     pts.push([x, y]);
                                 }
                             }

@@ -103,16 +103,18 @@ pub fn spatial_points(model: &SimModel, q: &[f64]) -> Vec<Vec<[f64; 3]>> {
                 match e {
                     Element::Translate(t) => p += r * vec3(t, params),
                     Element::Rotate(rot) => r *= rotation(rot, params),
-                    Element::Joint(j) => {
-                        let joint = &model.m.joints[*j];
-                        let axis = Vector3::from(joint.axis);
+                    Element::Joint(_) | Element::Coupled(_) => {
+                        let Some((kind, axis, v)) = model.m.moving(e, q) else {
+                            continue;
+                        };
+                        let axis = Vector3::from(axis);
                         pts.push([p[0], p[1], p[2]]);
-                        match joint.kind {
+                        match kind {
                             JointKind::Revolute => {
-                                r *= Rotation3::from_axis_angle(&Unit::new_normalize(axis), q[*j])
+                                r *= Rotation3::from_axis_angle(&Unit::new_normalize(axis), v)
                                     .matrix()
                             }
-                            JointKind::Prismatic => p += r * axis * q[*j],
+                            JointKind::Prismatic => p += r * axis * v,
                         }
                     }
                 }
