@@ -195,8 +195,9 @@ fn lower_in(ctx: &mut Ctx, root: &Node) -> Option<Mechanism> {
     let joints = read_joints(ctx, jdecls);
     let chains = read_chains(ctx, cdecls, &joints);
 
+    let used = super::mimic::with_masters(&joints, &chains.used);
     for (i, e) in joints.entries.iter().enumerate() {
-        if !chains.used.contains(&i) {
+        if !used.contains(&i) {
             ctx.err(
                 e.span,
                 format!("joint `{}` is declared but not used in any chain", e.name),

@@ -4,6 +4,8 @@
 //! universal or spherical joint too); a master that is itself coupled is
 //! followed to a joint of θ, k and c composed on the way.
 
+use std::collections::HashSet;
+
 use crate::model::{BinOp, Expr};
 
 use super::diagnostic::Span;
@@ -216,6 +218,27 @@ fn lookup(ctx: &mut Ctx, t: &JointTable, at: usize, own: bool) -> Lookup {
         );
     }
     Lookup::Failed
+}
+
+/// The joint entries `used` by chains and, through the `mimic`s of the used
+/// coupled joints, their masters (transitively): a master in no chain is
+/// still used, it gives its coupled joints their values.
+pub fn with_masters(t: &JointTable, used: &HashSet<usize>) -> HashSet<usize> {
+    let mut out = used.clone();
+    let mut todo: Vec<usize> = used.iter().copied().collect();
+    while let Some(e) = todo.pop() {
+        let Some(c) = t.entries.get(e).and_then(|x| x.coupled) else {
+            continue;
+        };
+        let name = t.mimics[c].master.as_str();
+        let master = t.by_name.get(name).or_else(|| t.part_of.get(name));
+        if let Some(&m) = master {
+            if out.insert(m) {
+                todo.push(m);
+            }
+        }
+    }
+    out
 }
 
 /// a · b, folded when both are numbers (so that k stays a plain number).

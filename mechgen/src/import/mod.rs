@@ -10,11 +10,18 @@
 //! joints are the same joints). Comments carry the URDF names; a name that is
 //! not a valid identifier is made one, and says so.
 //!
-//! Refused, naming the joint and its line: `floating` and `planar` joints and
-//! `mimic` joints on the path to a tip (a mimic joint is a coupling
-//! `multiplier · other + offset` that format 1 does not express; write the
-//! coupled joint by hand or choose another tip). The output depends only on
-//! the URDF text and the options, so importing twice gives the same bytes.
+//! A moving joint with `<mimic joint= multiplier= offset=>` becomes a coupled
+//! joint (`mimic:`, docs/format.md "Coupled joints"): not a joint of θ, its
+//! value `multiplier · master + offset`. A master that is not on the paths to
+//! the tips is declared anyway, as an active joint of θ in no chain (so that
+//! the coupled joint has a value), with a comment saying so; a mimicked
+//! master that mimics another is followed. A `fixed` joint carrying a stray
+//! `<mimic>` stays fixed (its mimic is noted in a comment and ignored).
+//!
+//! Refused, naming the joint and its line: `floating` and `planar` joints on
+//! the path to a tip, and a `<mimic>` naming no moving joint of the robot.
+//! The output depends only on the URDF text and the options, so importing
+//! twice gives the same bytes.
 
 pub(crate) mod tree;
 pub(crate) mod urdf;
@@ -61,7 +68,8 @@ pub fn import_urdf(file: &str, text: &str, options: &UrdfOptions) -> Result<Stri
     if !errors.is_empty() {
         return Err(fail(errors));
     }
-    let names = Names::new(&paths);
+    let masters = masters(file, &robot, &paths).map_err(|e| fail(vec![e]))?;
+    let names = Names::new(&paths, &masters);
     for (name, _) in &options.home {
         if names.joint(name).is_none() {
             let known: Vec<&str> = names.joints.keys().map(String::as_str).collect();
@@ -80,9 +88,56 @@ pub fn import_urdf(file: &str, text: &str, options: &UrdfOptions) -> Result<Stri
         &robot.name,
         &tree.base,
         &paths,
+        &masters,
         &names,
         options,
     ))
+}
+
+/// The joints that moving joints on `paths` mimic, directly or through other
+/// mimicked joints, and that are not on the paths themselves (in the order
+/// met); a `<mimic>` naming a joint that is missing or does not move is an
+/// error at the `<mimic>`.
+fn masters<'r>(
+    file: &str,
+    robot: &'r urdf::Robot,
+    paths: &[(&str, Vec<&'r Joint>)],
+) -> Result<Vec<&'r Joint>, Diagnostic> {
+    let on_paths = |name: &str| paths.iter().any(|(_, p)| p.iter().any(|j| j.name == name));
+    let mut out: Vec<&Joint> = Vec::new();
+    let mut todo: Vec<&Joint> = paths.iter().flat_map(|(_, p)| p.iter().copied()).collect();
+    while let Some(j) = todo.first().copied() {
+        todo.remove(0);
+        let Some(m) = j.mimic.as_ref().filter(|_| j.kind != JointType::Fixed) else {
+            continue;
+        };
+        let master = robot.joints.iter().find(|x| x.name == m.joint);
+        let Some(master) = master.filter(|x| moves(x.kind)) else {
+            let what = match master {
+                Some(x) => format!("a {} joint", x.kind.name()),
+                None => "not a joint of the robot".to_string(),
+            };
+            return Err(Diagnostic::new(
+                file,
+                m.span,
+                format!("joint `{}` mimics `{}`, which is {what}", j.name, m.joint),
+                )
+                .with_hint("a <mimic> names a revolute, continuous or prismatic joint of the robot"));
+        };
+        if !on_paths(&master.name) && !out.iter().any(|x| x.name == master.name) {
+            out.push(master);
+            todo.push(master);
+        }
+    }
+    Ok(out)
+}
+
+/// Revolute, continuous and prismatic joints (the ones imported as joints).
+fn moves(kind: JointType) -> bool {
+    matches!(
+        kind,
+        JointType::Revolute | JointType::Continuous | JointType::Prismatic
+    )
 }
 
 /// The identifiers of the imported joints and chains.
@@ -92,14 +147,13 @@ struct Names {
 }
 
 impl Names {
-    fn new(paths: &[(&str, Vec<&Joint>)]) -> Names {
+    fn new(paths: &[(&str, Vec<&Joint>)], masters: &[&Joint]) -> Names {
         let mut joints = BTreeMap::new();
         let mut used = Vec::new();
-        for (_, p) in paths {
-            for j in p.iter().filter(|j| j.kind != JointType::Fixed) {
-                if !joints.contains_key(&j.name) {
-                    joints.insert(j.name.clone(), unique(identifier(&j.name), &mut used));
-                }
+        let on_paths = paths.iter().flat_map(|(_, p)| p.iter());
+        for j in on_paths.chain(masters).filter(|j| j.kind != JointType::Fixed) {
+            if !joints.contains_key(&j.name) {
+                joints.insert(j.name.clone(), unique(identifier(&j.name), &mut used));
             }
         }
         Names { joints }
@@ -195,11 +249,59 @@ fn chain_ends<'a>(paths: &'a [(&'a str, Vec<&'a Joint>)]) -> Vec<&'a str> {
     ends
 }
 
+/// One line of `joints:`: a joint of θ, or a coupled joint for a `<mimic>`
+/// (no `actuated`, no `home`: its value follows its master). `off_path`: a
+/// master declared only because it is mimicked.
+fn write_joint(out: &mut String, j: &Joint, off_path: bool, names: &Names, options: &UrdfOptions) {
+    let id = &names.joints[&j.name];
+    let kind = if j.kind == JointType::Prismatic {
+        "prismatic"
+    } else {
+        "revolute"
+    };
+    let limits = j.limits.filter(|_| j.kind != JointType::Continuous);
+    let limits_text = limits
+        .map(|l| format!(", limits: {}", list(&l)))
+        .unwrap_or_default();
+    let renamed = if *id != j.name { ", renamed" } else { "" };
+    let note = format!("# URDF {} joint `{}`{renamed}", j.kind.name(), j.name);
+    let axis = axis(j.axis);
+    if let Some(m) = &j.mimic {
+        let _ = writeln!(
+            out,
+            "  {id}: {{ type: {kind}, axis: {axis}{limits_text}, mimic: {{ joint: {}, multiplier: {}, offset: {} }} }}   {note}, mimics `{}`",
+            names.joints[&m.joint],
+            num(m.multiplier),
+            num(m.offset),
+            m.joint
+        );
+        return;
+    }
+    let home = options
+        .home
+        .iter()
+        .find(|(n, _)| n == &j.name || n == id)
+        .map(|(_, v)| *v)
+        .or(limits.map(|[lo, hi]| 0.5 * (lo + hi)))
+        .unwrap_or(0.0);
+    let why = if off_path {
+        ": not on the paths to the tips, declared as the master of a <mimic>"
+    } else {
+        ""
+    };
+    let _ = writeln!(
+        out,
+        "  {id}: {{ type: {kind}, actuated: true, axis: {axis}{limits_text}, home: {} }}   {note}{why}",
+        num(home),
+    );
+}
+
 fn write_yaml(
     file: &str,
     robot: &str,
     base: &str,
     paths: &[(&str, Vec<&Joint>)],
+    masters: &[&Joint],
     names: &Names,
     options: &UrdfOptions,
 ) -> String {
@@ -230,39 +332,16 @@ fn write_yaml(
     );
     out.push_str("space: spatial\njoints:\n");
     let mut declared: Vec<&str> = Vec::new();
-    for (_, p) in paths {
-        for j in p.iter().filter(|j| j.kind != JointType::Fixed) {
-            if declared.contains(&j.name.as_str()) {
-                continue;
-            }
-            declared.push(&j.name);
-            let id = &names.joints[&j.name];
-            let kind = if j.kind == JointType::Prismatic {
-                "prismatic"
-            } else {
-                "revolute"
-            };
-            let limits = j.limits.filter(|_| j.kind != JointType::Continuous);
-            let home = options
-                .home
-                .iter()
-                .find(|(n, _)| n == &j.name || n == id)
-                .map(|(_, v)| *v)
-                .or(limits.map(|[lo, hi]| 0.5 * (lo + hi)))
-                .unwrap_or(0.0);
-            let limits_text = limits
-                .map(|l| format!(", limits: {}", list(&l)))
-                .unwrap_or_default();
-            let renamed = if *id != j.name { ", renamed" } else { "" };
-            let _ = writeln!(
-                out,
-                "  {id}: {{ type: {kind}, actuated: true, axis: {}{limits_text}, home: {} }}   # URDF {} joint `{}`{renamed}",
-                axis(j.axis),
-                num(home),
-                j.kind.name(),
-                j.name
-            );
+    let on_paths = paths
+        .iter()
+        .flat_map(|(_, p)| p.iter().map(|j| (*j, false)));
+    let off_paths = masters.iter().map(|j| (*j, true));
+    for (j, off_path) in on_paths.chain(off_paths) {
+        if j.kind == JointType::Fixed || declared.contains(&j.name.as_str()) {
+            continue;
         }
+        declared.push(&j.name);
+        write_joint(&mut out, j, off_path, names, options);
     }
     out.push_str("chains:\n");
     for end in &ends {
@@ -291,8 +370,15 @@ fn write_yaml(
             elements += 1;
         }
         for j in &p[from.unwrap_or(0)..upto] {
+            let stray = match (&j.mimic, j.kind) {
+                (Some(m), JointType::Fixed) => format!(
+                    "; its <mimic> of `{}` is ignored: a fixed joint does not move",
+                    m.joint
+                ),
+                _ => String::new(),
+            };
             let note = format!(
-                "# {} joint `{}`: `{}` -> `{}`",
+                "# {} joint `{}`: `{}` -> `{}`{stray}",
                 j.kind.name(),
                 j.name,
                 j.parent,

@@ -157,23 +157,18 @@ impl<'r> Tree<'r> {
         }
         path.reverse();
         for j in &path {
-            let refusal = match (j.kind, &j.mimic) {
-                (JointType::Floating | JointType::Planar, _) => format!(
+            if !matches!(j.kind, JointType::Floating | JointType::Planar) {
+                continue;
+            }
+            return Err(error(
+                file,
+                j.span,
+                format!(
                     "joint `{}` on the path to `{tip}` is a {} joint, which mechgen does not import",
                     j.name,
                     j.kind.name()
                 ),
-                (_, Some(m)) => format!(
-                    "joint `{}` on the path to `{tip}` mimics `{}`; mechgen does not import mimic joints",
-                    j.name, m.joint
-                ),
-                _ => continue,
-            };
-            return Err(error(
-                file,
-                j.span,
-                refusal,
-                "choose a tip whose path has only revolute, continuous, prismatic and fixed joints (mimic joints: write the coupled joint by hand)",
+                "choose a tip whose path has only revolute, continuous, prismatic and fixed joints",
             ));
         }
         Ok(path)

@@ -47,10 +47,15 @@ impl JointType {
     }
 }
 
-/// `<mimic joint=".." multiplier=".." offset=".."/>`.
+/// `<mimic joint=".." multiplier=".." offset=".."/>`: this joint's value is
+/// `multiplier · joint + offset` (defaults 1 and 0, URDF).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Mimic {
     pub joint: String,
+    pub multiplier: f64,
+    pub offset: f64,
+    /// The `<mimic>` element.
+    pub span: Span,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -196,9 +201,13 @@ impl Reader<'_> {
                     }
                 }
                 "mimic" => {
-                    mimic = self
-                        .attr(c, &format!("the <mimic> of {what}"), "joint")
-                        .map(|joint| Mimic { joint })
+                    let of = format!("the <mimic> of {what}");
+                    mimic = self.attr(c, &of, "joint").map(|joint| Mimic {
+                        joint,
+                        multiplier: self.number(c, "multiplier", &of).unwrap_or(1.0),
+                        offset: self.number(c, "offset", &of).unwrap_or(0.0),
+                        span: self.span(c),
+                    })
                 }
                 _ => {}
             }
