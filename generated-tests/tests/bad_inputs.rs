@@ -388,6 +388,15 @@ bad_inputs!(
     }
 );
 bad_inputs!(
+    geared_five_bar,
+    unassemblable = |_| {
+        // With theta2 = 3.1 - theta1 the crank tips are 0.145 to 2.8 apart
+        // (sampled over a turn), the distal links reach 0.1 to 2.9: every
+        // crank angle is assembled.
+        false
+    }
+);
+bad_inputs!(
     slider_crank,
     unassemblable = |_| {
         // r + e < l: the crank turns fully, every angle is assembled.

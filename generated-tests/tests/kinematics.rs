@@ -252,6 +252,11 @@ mechanism_tests!(
 mechanism_tests!(panda, seed = 6, chains = [jacobian_arm]);
 mechanism_tests!(five_bar, seed = 7, chains = [jacobian_left, jacobian_right]);
 mechanism_tests!(
+    geared_five_bar,
+    seed = 11,
+    chains = [jacobian_left, jacobian_right]
+);
+mechanism_tests!(
     slider_crank,
     seed = 8,
     chains = [jacobian_crank, jacobian_slider]

@@ -189,6 +189,12 @@ zero_alloc!(
     chains = [jacobian_left, jacobian_right]
 );
 zero_alloc!(
+    geared_five_bar,
+    seed = 21,
+    poses = [pose_left, pose_right],
+    chains = [jacobian_left, jacobian_right]
+);
+zero_alloc!(
     slider_crank,
     seed = 18,
     poses = [pose_crank, pose_slider],
