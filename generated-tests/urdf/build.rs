@@ -10,7 +10,8 @@ pub const ROBOTS: &[(&str, &[&str])] = &[
     ("ur5_robot.urdf", &["tool0"]),
     ("tiago.urdf", &["arm_tool_link"]),
     ("baxter.urdf", &["left_gripper", "right_gripper"]),
-    ("panda.urdf", &["panda_hand", "panda_leftfinger"]),
+    // the right finger mimics the left one's joint (a coupled joint)
+    ("panda.urdf", &["panda_hand", "panda_leftfinger", "panda_rightfinger"]),
 ];
 
 fn main() {
