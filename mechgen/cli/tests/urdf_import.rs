@@ -175,17 +175,81 @@ fn a_floating_joint_on_the_path_is_refused() {
     );
 }
 
+const MIMIC_ROBOT: &str = "mechgen/tests/urdf/mimic_gripper.urdf";
+
 #[test]
-fn a_mimic_joint_on_the_path_is_refused_by_name() {
-    let panda = "mechanisms/urdf/panda.urdf";
-    let message = "joint `panda_finger_joint2` on the path to `panda_rightfinger` mimics `panda_finger_joint1`";
-    refused(
-        &["import", "urdf", panda, "--tip", "panda_rightfinger"],
-        &[message, "panda.urdf:"],
-    );
-    // the other finger, not a mimic joint, is imported
-    let (ok, _, err) = mechgen(&["import", "urdf", panda, "--tip", "panda_leftfinger"]);
+fn a_mimic_joint_imports_as_a_coupled_joint() {
+    let (ok, yaml, err) = mechgen(&[
+        "import", "urdf", MIMIC_ROBOT, "--tip", "camera", "--tip", "knuckle",
+    ]);
     assert!(ok, "{err}");
+    // multiplier −1 and an offset; no `actuated`, no `home`
+    assert!(yaml.contains("  right_slide: { type: prismatic, axis: y, limits: [-0.04, 0.01], mimic: { joint: left_slide, multiplier: -1, offset: 0.01 } }   # URDF prismatic joint `right_slide`, mimics `left_slide`\n"), "{yaml}");
+    // the masters off the paths are joints of θ anyway, and say why
+    assert!(yaml.contains("  left_slide: { type: prismatic, actuated: true, axis: y, limits: [0, 0.04], home: 0.02 }   # URDF prismatic joint `left_slide`: not on the paths to the tips, declared as the master of a <mimic>\n"), "{yaml}");
+    assert!(yaml.contains("  drive: { type: revolute, actuated: true, axis: x, home: 0 }   # URDF continuous joint `drive`: not on the paths"), "{yaml}");
+    // a fixed joint's stray <mimic> leaves it fixed
+    assert!(yaml.contains("# fixed joint `camera_mount`: `right` -> `camera`; its <mimic> of `left_slide` is ignored: a fixed joint does not move\n"), "{yaml}");
+    let m = mechgen::parse_mechanism("imported.yaml", &yaml).unwrap_or_else(|d| panic!("{d}"));
+    let names: Vec<&str> = m.joints.iter().map(|j| j.name.as_str()).collect();
+    assert_eq!(names, ["wrist", "left_slide", "drive"]);
+    let coupled: Vec<&str> = m.coupled.iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(coupled, ["right_slide", "knuckle_joint"]);
+    // the camera frame, by hand: Rz(w) ((0, 0, 0.2) + (0, −0.01 + s, 0.08)),
+    // s = −left + 0.01
+    let ev = mechgen::analysis::Evaluator::new(&m).expect("lowers");
+    let q = [0.4, 0.03, 1.1];
+    let pose = &ev.at(&q).poses[m.end_effector];
+    let s = -q[1] + 0.01;
+    let (sw, cw) = q[0].sin_cos();
+    let y = -0.01 + s;
+    let expected = [-sw * y, cw * y, 0.28];
+    for (k, e) in expected.iter().enumerate() {
+        assert!((pose[k] - e).abs() < 1e-15, "{pose:?} vs {expected:?}");
+    }
+    assert_eq!(ev.coupled(&q), [s, 0.5 * q[2] - 0.2]);
+}
+
+#[test]
+fn the_pandas_right_finger_imports_coupled_to_the_left() {
+    let panda = "mechanisms/urdf/panda.urdf";
+    let (ok, yaml, err) = mechgen(&["import", "urdf", panda, "--tip", "panda_rightfinger"]);
+    assert!(ok, "{err}");
+    assert!(yaml.contains("  panda_finger_joint2: { type: prismatic, axis: [0, -1, 0], limits: [0, 0.04], mimic: { joint: panda_finger_joint1, multiplier: 1, offset: 0 } }"), "{yaml}");
+    let m = mechgen::parse_mechanism("imported.yaml", &yaml).unwrap_or_else(|d| panic!("{d}"));
+    assert_eq!(m.joints.len(), 8, "seven arm joints and the master finger");
+    assert_eq!(m.coupled.len(), 1);
+}
+
+/// The mimic robot with `from` replaced by `to`, imported to both tips: it is
+/// refused with every one of `expected`.
+fn broken_mimic(name: &str, (from, to): (&str, &str), expected: &[&str]) {
+    let text = std::fs::read_to_string(root().join(MIMIC_ROBOT)).unwrap();
+    assert!(text.contains(from), "{from}");
+    let path = scratch(name).join("robot.urdf");
+    std::fs::write(&path, text.replacen(from, to, 1)).unwrap();
+    let tips = ["--tip", "camera", "--tip", "knuckle"];
+    let args = [&["import", "urdf", path.to_str().unwrap()][..], &tips].concat();
+    refused(&args, expected);
+}
+
+#[test]
+fn a_mimic_of_no_moving_joint_is_refused_at_the_mimic() {
+    let line = |what: &str| {
+        let text = std::fs::read_to_string(root().join(MIMIC_ROBOT)).unwrap();
+        text.lines().position(|l| l.contains(what)).unwrap() + 1
+    };
+    let at = format!("robot.urdf:{}:5", line("<mimic joint=\"drive\""));
+    broken_mimic(
+        "mimic_missing",
+        ("<mimic joint=\"drive\"", "<mimic joint=\"drve\""),
+        &["joint `knuckle_joint` mimics `drve`, which is not a joint of the robot", &at],
+    );
+    broken_mimic(
+        "mimic_fixed",
+        ("<mimic joint=\"drive\"", "<mimic joint=\"camera_mount\""),
+        &["joint `knuckle_joint` mimics `camera_mount`, which is a fixed joint", &at],
+    );
 }
 
 #[test]
