@@ -81,6 +81,7 @@ fn the_examples_use_every_construct() {
         "axis: [",
         "limits:",
         "constrain: position",
+        "mimic: { joint:",
         "constrain: pose",
         "runtime: true",
         "end_effector:",

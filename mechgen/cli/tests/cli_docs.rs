@@ -94,7 +94,17 @@ fn eval_json_documents_every_key_in_order() {
     assert!(ok);
     let (ok, failed, _) = mechgen(&["eval", "mechanisms/four_bar.yaml", "--set", "theta1=0"]);
     assert!(!ok, "theta1 = 0 cannot be assembled");
-    for out in [solved, failed] {
+    // with a coupled joint: the `coupled` key, theta2 = -theta1 + 3.1
+    let (ok, geared, err) = mechgen(&[
+        "eval",
+        "mechanisms/geared_five_bar.yaml",
+        "--set",
+        "theta1=1.8",
+    ]);
+    assert!(ok, "{err}");
+    let v: Value = serde_json::from_str(&geared).unwrap();
+    assert!((v["coupled"]["theta2"].as_f64().unwrap() - 1.3).abs() < 1e-15);
+    for out in [solved, failed, geared] {
         let v: Value = serde_json::from_str(&out).unwrap();
         let printed = printed_keys(&out);
         assert_eq!(printed.len(), v.as_object().unwrap().len(), "{printed:?}");

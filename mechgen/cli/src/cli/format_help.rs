@@ -27,7 +27,9 @@ equation numbers: docs/method.md; `mechgen eval` output: docs/eval-json.md.
 joints     type: revolute | prismatic | universal (NAME_x, NAME_y) |
            spherical (NAME_x, NAME_y, NAME_z); actuated: true | false (default);
            axis: x | y | z | [ax, ay, az] (revolute z, prismatic x by default);
-           limits: [lo, hi]; home (required for passive joints)
+           limits: [lo, hi]; home (required for passive joints);
+           mimic: { joint: MASTER, multiplier: k, offset: c } (a coupled
+           joint, k * MASTER + c, not in the joint vector; no actuated/home)
 elements   translate: [x, y] | [x, y, z]; rotate: angle (planar) |
            { rpy: [r, p, y] } (R = Rz(y) Ry(p) Rx(r)) | { axis: A, angle: a } |
            { z_along: [dx, dy, dz] }; origin: { xyz: [...], rpy: [...] };
