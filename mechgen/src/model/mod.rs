@@ -200,7 +200,9 @@ pub struct Chain {
 }
 
 impl Chain {
-    /// The joints of this chain in element order (the columns of `S J_i`).
+    /// The joints of θ this chain places itself, in element order (its
+    /// coupled joints not included: the columns of `S J_i` are those of
+    /// `ir::ChainKinematics::joints`, masters included).
     pub fn joints(&self) -> Vec<usize> {
         self.elements
             .iter()
