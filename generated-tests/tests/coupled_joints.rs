@@ -24,7 +24,13 @@ fn interpreter() -> (mechgen::model::Mechanism, Evaluator) {
 fn samples() -> Vec<[f64; g::N]> {
     let mut rng = Rng::new(23);
     (0..20)
-        .map(|_| [rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(0.0, 0.04)])
+        .map(|_| {
+            [
+                rng.range(-1.0, 1.0),
+                rng.range(-1.0, 1.0),
+                rng.range(0.0, 0.04),
+            ]
+        })
         .collect()
 }
 

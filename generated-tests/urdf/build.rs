@@ -11,7 +11,10 @@ pub const ROBOTS: &[(&str, &[&str])] = &[
     ("tiago.urdf", &["arm_tool_link"]),
     ("baxter.urdf", &["left_gripper", "right_gripper"]),
     // the right finger mimics the left one's joint (a coupled joint)
-    ("panda.urdf", &["panda_hand", "panda_leftfinger", "panda_rightfinger"]),
+    (
+        "panda.urdf",
+        &["panda_hand", "panda_leftfinger", "panda_rightfinger"],
+    ),
 ];
 
 fn main() {

@@ -229,13 +229,14 @@ fn reduced_jacobian_of_a_geared_five_bar_matches_the_solved_pose() {
             );
         }
         // the right crank is where the gear puts it
-        let right_crank = [
-            0.5 + 0.8 * (3.1 - theta1).cos(),
-            0.8 * (3.1 - theta1).sin(),
-        ];
+        let right_crank = [0.5 + 0.8 * (3.1 - theta1).cos(), 0.8 * (3.1 - theta1).sin()];
         let tool = &c.numbers.poses[1];
-        let reach = ((tool[0] - right_crank[0]).powi(2) + (tool[1] - right_crank[1]).powi(2)).sqrt();
-        assert!((reach - 1.5).abs() < 1e-12, "distal link l4 = 1.5, got {reach}");
+        let reach =
+            ((tool[0] - right_crank[0]).powi(2) + (tool[1] - right_crank[1]).powi(2)).sqrt();
+        assert!(
+            (reach - 1.5).abs() < 1e-12,
+            "distal link l4 = 1.5, got {reach}"
+        );
     }
 }
 

@@ -180,7 +180,13 @@ const MIMIC_ROBOT: &str = "mechgen/tests/urdf/mimic_gripper.urdf";
 #[test]
 fn a_mimic_joint_imports_as_a_coupled_joint() {
     let (ok, yaml, err) = mechgen(&[
-        "import", "urdf", MIMIC_ROBOT, "--tip", "camera", "--tip", "knuckle",
+        "import",
+        "urdf",
+        MIMIC_ROBOT,
+        "--tip",
+        "camera",
+        "--tip",
+        "knuckle",
     ]);
     assert!(ok, "{err}");
     // multiplier −1 and an offset; no `actuated`, no `home`
@@ -243,12 +249,18 @@ fn a_mimic_of_no_moving_joint_is_refused_at_the_mimic() {
     broken_mimic(
         "mimic_missing",
         ("<mimic joint=\"drive\"", "<mimic joint=\"drve\""),
-        &["joint `knuckle_joint` mimics `drve`, which is not a joint of the robot", &at],
+        &[
+            "joint `knuckle_joint` mimics `drve`, which is not a joint of the robot",
+            &at,
+        ],
     );
     broken_mimic(
         "mimic_fixed",
         ("<mimic joint=\"drive\"", "<mimic joint=\"camera_mount\""),
-        &["joint `knuckle_joint` mimics `camera_mount`, which is a fixed joint", &at],
+        &[
+            "joint `knuckle_joint` mimics `camera_mount`, which is a fixed joint",
+            &at,
+        ],
     );
 }
 

@@ -264,7 +264,9 @@ pub fn recognise(m: &Mechanism, home: &[f64]) -> Recognition {
         return newton("runtime parameters: the closed form is generated for constant geometry");
     }
     if m.has_coupled() {
-        return newton("a chain has a coupled joint (`mimic:`): the closed forms take joints of θ only");
+        return newton(
+            "a chain has a coupled joint (`mimic:`): the closed forms take joints of θ only",
+        );
     }
     if m.space != Space::Planar {
         return super::paden_kahan::recognise(m, home);

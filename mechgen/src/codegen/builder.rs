@@ -218,7 +218,7 @@ impl Builder {
                 None => frontend::wheels::parse_file_in(&shown, &text, dir),
                 Some(options) => import_urdf(&shown, &text, options).and_then(|yaml| {
                     frontend::parse_mechanism_in(&format!("{shown} (imported)"), &yaml, dir)
-                        .map(Parsed::Mechanism)
+                        .map(|m| Parsed::Mechanism(Box::new(m)))
                 }),
             };
             match parsed {
@@ -226,7 +226,7 @@ impl Builder {
                     if urdf.is_none() {
                         self.warnings(&shown, &text, &m, &mut problems);
                     }
-                    mechanisms.push(Ok(m))
+                    mechanisms.push(Ok(*m))
                 }
                 Ok(Parsed::Mobile(r)) => mechanisms.push(Err(r)),
                 Err(d) => problems.extend(d),

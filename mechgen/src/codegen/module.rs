@@ -366,9 +366,7 @@ fn coupled_function(gen: &Gen) -> Option<GraphFn> {
         return None;
     }
     let list = m.couplings().join(", ");
-    let doc = format!(
-        " The coupled joints (`mimic`), in the order of `COUPLED_NAMES`: {list}."
-    );
+    let doc = format!(" The coupled joints (`mimic`), in the order of `COUPLED_NAMES`: {list}.");
     Some(GraphFn::new(
         "coupled_joints",
         &[&doc],

@@ -75,7 +75,9 @@ pub fn read(
                 ctx.err(
                     node.span,
                     format!("{context} names no `joint`"),
-                    Some("write `mimic: { joint: MASTER }`, MASTER the joint it follows".to_string()),
+                    Some(
+                        "write `mimic: { joint: MASTER }`, MASTER the joint it follows".to_string(),
+                    ),
                 );
             }
             None

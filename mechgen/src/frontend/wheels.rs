@@ -42,7 +42,7 @@ const WHEEL_FIELDS: &[&str] = &[
 #[derive(Clone, Debug, PartialEq)]
 pub enum Parsed {
     /// Holonomic: chains and closures.
-    Mechanism(Mechanism),
+    Mechanism(Box<Mechanism>),
     /// With a `mobile_base`.
     Mobile(Box<MobileRobot>),
 }
@@ -68,7 +68,7 @@ pub fn parse_file_in(
         Ok(root) if is_mobile(&root) => lower_mobile(source, &root)
             .map(|r| Parsed::Mobile(Box::new(r)))
             .map_err(|items| Diagnostics::from_items(source, text, items)),
-        _ => super::parse_mechanism_in(source, text, dir).map(Parsed::Mechanism),
+        _ => super::parse_mechanism_in(source, text, dir).map(|m| Parsed::Mechanism(Box::new(m))),
     }
 }
 

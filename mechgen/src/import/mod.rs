@@ -121,8 +121,8 @@ fn masters<'r>(
                 file,
                 m.span,
                 format!("joint `{}` mimics `{}`, which is {what}", j.name, m.joint),
-                )
-                .with_hint("a <mimic> names a revolute, continuous or prismatic joint of the robot"));
+            )
+            .with_hint("a <mimic> names a revolute, continuous or prismatic joint of the robot"));
         };
         if !on_paths(&master.name) && !out.iter().any(|x| x.name == master.name) {
             out.push(master);
@@ -151,7 +151,10 @@ impl Names {
         let mut joints = BTreeMap::new();
         let mut used = Vec::new();
         let on_paths = paths.iter().flat_map(|(_, p)| p.iter());
-        for j in on_paths.chain(masters).filter(|j| j.kind != JointType::Fixed) {
+        for j in on_paths
+            .chain(masters)
+            .filter(|j| j.kind != JointType::Fixed)
+        {
             if !joints.contains_key(&j.name) {
                 joints.insert(j.name.clone(), unique(identifier(&j.name), &mut used));
             }
