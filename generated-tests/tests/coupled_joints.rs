@@ -1,10 +1,11 @@
 //! The generated code of a mechanism with coupled joints (`mimic:`,
 //! fixtures/parallel_gripper.yaml: a finger at k = −1 with an offset, a tilt
 //! coupled to a part of a universal joint) against the interpreter, which
-//! reads the same IR, and against central differences of its own poses; and
+//! reads the same IR (the interpreter's Jacobian against central differences
+//! and its poses against a hand formula: mechgen/tests/coupled_joints.rs), and
 //! `coupled_joints` against k θ_master + c written out.
 
-use generated_tests::{flat_matrix, max_diff, twist_between, FlatPose};
+use generated_tests::{flat_matrix, max_diff, FlatPose};
 use mechgen::analysis::Evaluator;
 use mechgen_test_support::Rng;
 
@@ -51,31 +52,5 @@ fn generated_matches_the_interpreter() {
         // right = −left + 0.05, tilt = 0.5 wrist_y
         assert!(max_diff(&coupled, &[-q[2] + 0.05, 0.5 * q[1]]) < 1e-15);
         assert_eq!(m.coupled.len(), g::N_COUPLED);
-    }
-}
-
-#[test]
-fn jacobians_match_central_differences_of_the_poses() {
-    let h = 1e-6;
-    for q in samples() {
-        let j = g::stacked_jacobian(&q);
-        let mid = g::chain_poses(&q);
-        for col in 0..g::N {
-            let (mut qp, mut qm) = (q, q);
-            qp[col] += h;
-            qm[col] -= h;
-            let (pp, pm) = (g::chain_poses(&qp), g::chain_poses(&qm));
-            for c in 0..g::N_CHAINS {
-                let fd = twist_between(&pm[c].flat(), &pp[c].flat(), &mid[c].flat(), 2.0 * h);
-                for row in 0..g::TWIST {
-                    let exact = j[c * g::TWIST + row][col];
-                    assert!(
-                        (fd[row] - exact).abs() < 1e-8,
-                        "chain {c} row {row} joint {col}: FD {} vs J {exact}",
-                        fd[row]
-                    );
-                }
-            }
-        }
     }
 }

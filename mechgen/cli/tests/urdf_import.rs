@@ -88,15 +88,28 @@ fn two_tips_share_their_prefix_through_include() {
 
 /// Imports the test robot with `from` replaced by `to` (to tip `tool`): it
 /// is refused, and the message has every one of `expected`.
-fn broken(name: &str, (from, to): (&str, &str), expected: &[&str]) {
-    let text = std::fs::read_to_string(root().join(TEST_ROBOT)).unwrap();
+fn broken(name: &str, edit: (&str, &str), expected: &[&str]) {
+    broken_robot(TEST_ROBOT, &["tool"], name, edit, expected);
+}
+
+/// Imports `robot` with `from` replaced by `to` (to `tips`): it is refused,
+/// and the message has every one of `expected`.
+fn broken_robot(
+    robot: &str,
+    tips: &[&str],
+    name: &str,
+    (from, to): (&str, &str),
+    expected: &[&str],
+) {
+    let text = std::fs::read_to_string(root().join(robot)).unwrap();
     assert!(text.contains(from), "{from}");
     let path = scratch(name).join("robot.urdf");
     std::fs::write(&path, text.replacen(from, to, 1)).unwrap();
-    refused(
-        &["import", "urdf", path.to_str().unwrap(), "--tip", "tool"],
-        expected,
-    );
+    let mut args = vec!["import", "urdf", path.to_str().unwrap()];
+    for tip in tips {
+        args.extend(["--tip", tip]);
+    }
+    refused(&args, expected);
 }
 
 /// `robot.urdf:LINE:COL` of the first line of the test robot with `what`.
@@ -227,18 +240,6 @@ fn the_pandas_right_finger_imports_coupled_to_the_left() {
     assert_eq!(m.coupled.len(), 1);
 }
 
-/// The mimic robot with `from` replaced by `to`, imported to both tips: it is
-/// refused with every one of `expected`.
-fn broken_mimic(name: &str, (from, to): (&str, &str), expected: &[&str]) {
-    let text = std::fs::read_to_string(root().join(MIMIC_ROBOT)).unwrap();
-    assert!(text.contains(from), "{from}");
-    let path = scratch(name).join("robot.urdf");
-    std::fs::write(&path, text.replacen(from, to, 1)).unwrap();
-    let tips = ["--tip", "camera", "--tip", "knuckle"];
-    let args = [&["import", "urdf", path.to_str().unwrap()][..], &tips].concat();
-    refused(&args, expected);
-}
-
 #[test]
 fn a_mimic_of_no_moving_joint_is_refused_at_the_mimic() {
     let line = |what: &str| {
@@ -246,6 +247,9 @@ fn a_mimic_of_no_moving_joint_is_refused_at_the_mimic() {
         text.lines().position(|l| l.contains(what)).unwrap() + 1
     };
     let at = format!("robot.urdf:{}:5", line("<mimic joint=\"drive\""));
+    let broken_mimic = |name, edit, expected: &[&str]| {
+        broken_robot(MIMIC_ROBOT, &["camera", "knuckle"], name, edit, expected)
+    };
     broken_mimic(
         "mimic_missing",
         ("<mimic joint=\"drive\"", "<mimic joint=\"drve\""),
