@@ -269,3 +269,70 @@ chains:
         w[0].message
     );
 }
+
+/// The four-bar of `mechanisms/` with a pointer on a third chain, coupled to
+/// the passive rocker `theta2` (k = 2, c = −1): J̄ reaches the pointer only
+/// through J_mp J_cp⁻¹ J_ca, the master's column carrying the coupled one.
+#[test]
+fn a_passive_master_moves_its_coupled_joint_with_the_loop() {
+    let four_bar =
+        std::fs::read_to_string(mechgen_test_support::mechanisms_dir().join("four_bar.yaml"))
+            .expect("four_bar.yaml");
+    let edits = [
+        (
+            "  theta4: { type: revolute, home: 4.7420 }\n",
+            "  theta4: { type: revolute, home: 4.7420 }\n  needle: { type: revolute, mimic: { joint: theta2, multiplier: 2, offset: -1 } }\n",
+        ),
+        (
+            "closures:",
+            "  pointer:\n    - translate: [0, -0.5]\n    - joint: needle\n    - translate: [0.3, 0]\nclosures:",
+        ),
+        ("end_effector: chain1 ", "end_effector: pointer "),
+        ("task: [phi] ", "task: [x, y] "),
+    ];
+    let mut text = four_bar.clone();
+    for (from, to) in edits {
+        assert!(text.contains(from), "{from}");
+        text = text.replacen(from, to, 1);
+    }
+    let m = parse(&text);
+    let p = mechgen::prepare(&m).unwrap_or_else(|d| panic!("{d}"));
+    let ev = &p.evaluator;
+    let h = 1e-6;
+    let mut q = p.assembly.q.clone();
+    for theta1 in [1.0, 1.5, 2.0] {
+        q[0] = theta1;
+        q = analysis::solve_passive(ev, &q).expect("assembles").0;
+        let jbar = analysis::configuration(ev, &m, &q)
+            .reduced
+            .expect("J_cp regular")
+            .jbar;
+        // the pointer by hand: (0.3 cos φ, −0.5 + 0.3 sin φ), φ = 2 θ2 − 1
+        let pointer = |q: &[f64]| {
+            let phi = 2.0 * q[1] - 1.0;
+            [0.3 * phi.cos(), -0.5 + 0.3 * phi.sin()]
+        };
+        let pose = &ev.at(&q).poses[m.end_effector];
+        assert!(
+            (pose[0] - pointer(&q)[0]).abs() < 1e-15 && (pose[1] - pointer(&q)[1]).abs() < 1e-15
+        );
+        let solved = |t: f64| {
+            let mut qq = q.clone();
+            qq[0] = t;
+            pointer(&analysis::solve_passive(ev, &qq).expect("assembles").0)
+        };
+        let (plus, minus) = (solved(theta1 + h), solved(theta1 - h));
+        for row in 0..2 {
+            let fd = (plus[row] - minus[row]) / (2.0 * h);
+            assert!(
+                (fd - jbar[(row, 0)]).abs() < 1e-7,
+                "row {row} at theta1 = {theta1}: FD {fd} vs J_bar {}",
+                jbar[(row, 0)]
+            );
+        }
+        assert!(
+            jbar[(0, 0)].abs() > 1e-3,
+            "the pointer moves with the crank"
+        );
+    }
+}
