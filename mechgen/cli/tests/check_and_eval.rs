@@ -307,3 +307,28 @@ fn eval_spatial_pose_and_unreachable_values() {
     assert!(v["residual"].as_f64().unwrap() > 1e-3);
     assert_eq!(v["joints"]["theta2"], 1.8);
 }
+
+#[test]
+fn check_lists_the_coupled_joints() {
+    let file = "mechanisms/geared_five_bar.yaml";
+    let (ok, out, err) = mechgen(&["check", file]);
+    assert!(ok, "{err}");
+    assert!(
+        out.contains("\n  coupled   theta2 = -1 * theta1 + 3.1\n"),
+        "{out}"
+    );
+    assert!(out.contains("joints    theta1 (revolute, active), theta3 (revolute, passive), theta4 (revolute, passive)\n"), "{out}");
+    let (ok, out, _) = mechgen(&["check", "--json", file]);
+    assert!(ok);
+    let v: Value = serde_json::from_str(&out).expect("valid JSON");
+    let c = &v[0]["coupled"][0];
+    assert_eq!(
+        (&c["name"], &c["master"]),
+        (&Value::from("theta2"), &Value::from("theta1"))
+    );
+    assert_eq!(
+        (c["multiplier"].as_f64(), c["offset"].as_f64()),
+        (Some(-1.0), Some(3.1))
+    );
+    assert_eq!(v[0]["coupled"].as_array().map(Vec::len), Some(1));
+}

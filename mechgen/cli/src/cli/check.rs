@@ -174,6 +174,23 @@ impl Report {
                         .collect(),
                 ),
             ),
+            (
+                "coupled",
+                Json::Arr(
+                    m.coupled
+                        .iter()
+                        .map(|c| {
+                            Json::obj(vec![
+                                ("name", Json::str(&c.name)),
+                                ("type", Json::str(kind(c.kind))),
+                                ("master", Json::str(&m.joints[c.master].name)),
+                                ("multiplier", Json::Num(c.multiplier.eval(&[]))),
+                                ("offset", Json::Num(c.offset.eval(&[]))),
+                            ])
+                        })
+                        .collect(),
+                ),
+            ),
             ("n", Json::Num(mo.n as f64)),
             ("n_a", Json::Num(mo.n_active as f64)),
             ("n_p", Json::Num(mo.n_passive as f64)),
