@@ -336,3 +336,29 @@ fn a_passive_master_moves_its_coupled_joint_with_the_loop() {
         );
     }
 }
+
+/// In a `repeat` block, `{i}` in a `mimic`'s master is each copy's value.
+#[test]
+fn repeat_copies_couple_to_their_own_master() {
+    let m = parse(
+        "
+format: 1
+name: fingers
+space: planar
+repeat:
+  - for: { i: 1..2 }
+    joints:
+      a{i}: { type: revolute, actuated: true }
+      b{i}: { type: revolute, mimic: { joint: \"a{i}\", multiplier: 0.5 } }
+    chains:
+      f{i}: [{ translate: [i, 0] }, { joint: \"a{i}\" }, { translate: [1, 0] }, { joint: \"b{i}\" }]
+end_effector: f1
+",
+    );
+    let masters: Vec<(&str, &str)> = m
+        .coupled
+        .iter()
+        .map(|c| (c.name.as_str(), m.joints[c.master].name.as_str()))
+        .collect();
+    assert_eq!(masters, [("b1", "a1"), ("b2", "a2")]);
+}

@@ -67,9 +67,10 @@ pub fn read(
         }
     }
     let master = match f.get("joint") {
+        // in a `repeat` copy, `{i}` in the name is the copy's value
         Some(n) => ctx
             .scalar_text(n, &format!("`joint` of {context}"), "a joint name")
-            .map(|t| (t, n.span)),
+            .map(|t| (super::fields::substitute(&t, ctx.copy.as_ref()), n.span)),
         None => {
             if !f.suggested.iter().any(|s| s == "joint") {
                 ctx.err(
