@@ -24,6 +24,8 @@ fn counts_agree_with_the_paper() {
         ("stewart_gough_6ups", 36, 6, 30, 30, 6, 6, true),
         ("panda", 7, 7, 0, 0, 7, 6, true),
         ("five_bar", 4, 2, 2, 2, 2, 2, true),
+        // theta2 coupled to theta1: not in θ, no freedom of its own
+        ("geared_five_bar", 3, 1, 2, 2, 1, 2, true),
         ("slider_crank", 3, 1, 2, 2, 1, 1, true),
         ("six_bar_watt", 5, 1, 4, 4, 1, 1, true),
         ("delta", 15, 3, 12, 12, 3, 3, true),
@@ -304,4 +306,29 @@ fn eval_spatial_pose_and_unreachable_values() {
     let v: Value = serde_json::from_str(&out).unwrap();
     assert!(v["residual"].as_f64().unwrap() > 1e-3);
     assert_eq!(v["joints"]["theta2"], 1.8);
+}
+
+#[test]
+fn check_lists_the_coupled_joints() {
+    let file = "mechanisms/geared_five_bar.yaml";
+    let (ok, out, err) = mechgen(&["check", file]);
+    assert!(ok, "{err}");
+    assert!(
+        out.contains("\n  coupled   theta2 = -1 * theta1 + 3.1\n"),
+        "{out}"
+    );
+    assert!(out.contains("joints    theta1 (revolute, active), theta3 (revolute, passive), theta4 (revolute, passive)\n"), "{out}");
+    let (ok, out, _) = mechgen(&["check", "--json", file]);
+    assert!(ok);
+    let v: Value = serde_json::from_str(&out).expect("valid JSON");
+    let c = &v[0]["coupled"][0];
+    assert_eq!(
+        (&c["name"], &c["master"]),
+        (&Value::from("theta2"), &Value::from("theta1"))
+    );
+    assert_eq!(
+        (c["multiplier"].as_f64(), c["offset"].as_f64()),
+        (Some(-1.0), Some(3.1))
+    );
+    assert_eq!(v[0]["coupled"].as_array().map(Vec::len), Some(1));
 }

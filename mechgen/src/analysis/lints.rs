@@ -68,6 +68,7 @@ pub fn lints(
     file.degrees(&mut out);
     file.lengths(&mut out);
     file.shared_joints(&mut out);
+    file.coupled_limits(&mut out);
     if let Some(q) = assembled {
         file.assembly_mode(q, &mut out);
         if let Ok(ev) = Evaluator::new(m) {
@@ -391,20 +392,23 @@ impl<'a, 'n> FileView<'a, 'n> {
     /// file has a span in that file, so the key must also name the joint.
     fn joint_node(&self, j: usize) -> Option<(Span, &'n Node)> {
         let joint = &self.m.joints[j];
+        self.declaration(joint.span, &joint.name)
+    }
+
+    /// The key and the YAML node of the joint (of θ or coupled) `name`
+    /// declared at `span`, or of its entry under `overrides:`.
+    fn declaration(&self, span: Span, name: &str) -> Option<(Span, &'n Node)> {
         let declared = self.scopes.iter().find_map(|s| {
             s.joints?.as_map()?.iter().find(|(k, _)| {
-                k.span == joint.span
-                    && names_joint(
-                        &substitute(k.text().unwrap_or(""), s.copy.as_ref()),
-                        &joint.name,
-                    )
+                k.span == span
+                    && names_joint(&substitute(k.text().unwrap_or(""), s.copy.as_ref()), name)
             })
         });
         let overridden = || {
             self.overrides?
                 .as_map()?
                 .iter()
-                .find(|(k, _)| k.text().is_some_and(|k| names_joint(k, &joint.name)))
+                .find(|(k, _)| k.text().is_some_and(|k| names_joint(k, name)))
         };
         declared.or_else(overridden).map(|(k, v)| (k.span, v))
     }
@@ -413,6 +417,46 @@ impl<'a, 'n> FileView<'a, 'n> {
     /// here: the `imports:` list (the span `fallback` otherwise).
     fn imported(&self, fallback: Span) -> Span {
         self.imports.map_or(fallback, |n| n.span)
+    }
+
+    /// Coupled joints whose `limits` the master's range maps outside of:
+    /// k [lo, hi] + c of the master's limits (format.md, "Coupled joints").
+    fn coupled_limits(&self, out: &mut Vec<Diagnostic>) {
+        for c in &self.m.coupled {
+            let master = &self.m.joints[c.master];
+            let (Some((lo, hi)), Some((mlo, mhi))) = (c.limits, master.limits) else {
+                continue;
+            };
+            let (k, offset) = (c.multiplier.eval(&[]), c.offset.eval(&[]));
+            let (a, b) = (k * mlo + offset, k * mhi + offset);
+            let (from, to) = (a.min(b), a.max(b));
+            let slack = 1e-9 * (1.0 + lo.abs().max(hi.abs()));
+            if from >= lo - slack && to <= hi + slack {
+                continue;
+            }
+            let span = self
+                .declaration(c.span, &c.name)
+                .and_then(|(_, d)| field(d, "limits"))
+                .map_or(c.span, |n| n.span);
+            out.push(self.warn(
+                span,
+                format!(
+                    "coupled joint `{}` moves over [{}, {}] as `{}` moves over its limits [{}, {}], outside its own limits [{}, {}]",
+                    c.name,
+                    sig(from),
+                    sig(to),
+                    master.name,
+                    sig(mlo),
+                    sig(mhi),
+                    sig(lo),
+                    sig(hi)
+                ),
+                format!(
+                    "narrow the limits of `{}`, or widen those of `{}`, or check `multiplier` and `offset`",
+                    master.name, c.name
+                ),
+            ));
+        }
     }
 
     /// Joints in two chains, not in a common prefix of both.

@@ -249,7 +249,7 @@ impl Builder {
                 None => frontend::wheels::parse_file_in(&shown, &text, dir),
                 Some(import) => import.yaml(&shown, &text).and_then(|yaml| {
                     frontend::parse_mechanism_in(&format!("{shown} (imported)"), &yaml, dir)
-                        .map(Parsed::Mechanism)
+                        .map(|m| Parsed::Mechanism(Box::new(m)))
                 }),
             };
             match parsed {
@@ -257,7 +257,7 @@ impl Builder {
                     if imported.is_none() {
                         self.warnings(&shown, &text, &m, &mut problems);
                     }
-                    mechanisms.push(Ok(m))
+                    mechanisms.push(Ok(*m))
                 }
                 Ok(Parsed::Mobile(r)) => mechanisms.push(Err(r)),
                 Err(d) => problems.extend(d),

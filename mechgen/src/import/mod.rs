@@ -21,11 +21,18 @@
 //! are imported as none, and a robot name that is not an identifier is made
 //! one, each with a note (in the file's header and [`Imported::notes`]).
 //!
-//! Refused, naming the joint and its line: `floating` and `planar` joints and
-//! `mimic` joints on the path to a tip (a mimic joint is a coupling
-//! `multiplier · other + offset` that format 1 does not express; write the
-//! coupled joint by hand or choose another tip). The output depends only on
-//! the URDF text and the options, so importing twice gives the same bytes.
+//! A moving joint with `<mimic joint= multiplier= offset=>` becomes a coupled
+//! joint (`mimic:`, docs/format.md "Coupled joints"): not a joint of θ, its
+//! value `multiplier · master + offset`. A master that is not on the paths to
+//! the tips is declared anyway, as an active joint of θ in no chain (so that
+//! the coupled joint has a value), with a comment saying so; a mimicked
+//! master that mimics another is followed. A `fixed` joint carrying a stray
+//! `<mimic>` stays fixed (its mimic is noted in a comment and ignored).
+//!
+//! Refused, naming the joint and its line: `floating` and `planar` joints on
+//! the path to a tip, and a `<mimic>` naming no moving joint of the robot.
+//! The output depends only on the URDF text and the options, so importing
+//! twice gives the same bytes.
 
 pub(crate) mod mjcf;
 pub(crate) mod loops;
@@ -128,7 +135,8 @@ pub fn import_urdf_with_notes(
             "choose a tip below a revolute, continuous or prismatic joint",
         )]));
     }
-    let names = Names::new(&paths);
+    let masters = masters(file, &robot, &paths).map_err(|e| fail(vec![e]))?;
+    let names = Names::new(&paths, &masters);
     for (name, _) in &options.home {
         if names.joint(name).is_none() {
             let known: Vec<&str> = names.joints.keys().map(String::as_str).collect();
@@ -144,7 +152,7 @@ pub fn import_urdf_with_notes(
     }
     let mut notes = Vec::new();
     let name = robot_name(&robot.name, &mut notes);
-    let mut lines = joint_lines(&paths, &names, options, &loops, &mut notes);
+    let mut lines = joint_lines(&paths, &masters, &names, options, &loops, &mut notes);
     let write = |lines: &[JointLine], notes: &[String]| {
         write_yaml(
             file,
@@ -152,6 +160,7 @@ pub fn import_urdf_with_notes(
             &name,
             &tree.base,
             &paths,
+            &names,
             lines,
             notes,
             &loops.cuts,
@@ -301,12 +310,15 @@ struct JointLine<'j> {
     home: f64,
     /// The neutral value, where mounting moved `home` from it.
     neutral: Option<f64>,
+    /// Declared only as the master of a `<mimic>`: on no path to a tip.
+    off_path: bool,
 }
 
 /// The moving joints on the paths, in order of first appearance, with their
 /// limits decided (notes for those read as none) and their homes.
 fn joint_lines<'j>(
     paths: &[(&str, Vec<&'j Joint>)],
+    masters: &[&'j Joint],
     names: &Names,
     options: &UrdfOptions,
     loops: &Loops,
@@ -315,9 +327,13 @@ fn joint_lines<'j>(
     let mut lines: Vec<JointLine> = Vec::new();
     let (mut huge, mut zero) = (Vec::new(), Vec::new());
     let mut seen: Vec<&str> = Vec::new();
-    for (_, p) in paths {
-        for &j in p.iter().filter(|j| j.kind != JointType::Fixed) {
-            if seen.contains(&j.name.as_str()) {
+    let on_paths = paths
+        .iter()
+        .flat_map(|(_, p)| p.iter().map(|&j| (j, false)));
+    let off_paths = masters.iter().map(|&j| (j, true));
+    {
+        for (j, off_path) in on_paths.chain(off_paths) {
+            if j.kind == JointType::Fixed || seen.contains(&j.name.as_str()) {
                 continue;
             }
             seen.push(&j.name);
@@ -333,6 +349,7 @@ fn joint_lines<'j>(
                         limits: None,
                         home: 0.0,
                         neutral: None,
+                        off_path,
                     });
                 }
                 continue;
@@ -364,6 +381,7 @@ fn joint_lines<'j>(
                 limits,
                 home,
                 neutral: None,
+                off_path,
             });
         }
     }
@@ -386,6 +404,52 @@ fn joint_lines<'j>(
     lines
 }
 
+/// The joints that moving joints on `paths` mimic, directly or through other
+/// mimicked joints, and that are not on the paths themselves (in the order
+/// met); a `<mimic>` naming a joint that is missing or does not move is an
+/// error at the `<mimic>`.
+fn masters<'r>(
+    file: &str,
+    robot: &'r urdf::Robot,
+    paths: &[(&str, Vec<&'r Joint>)],
+) -> Result<Vec<&'r Joint>, Diagnostic> {
+    let on_paths = |name: &str| paths.iter().any(|(_, p)| p.iter().any(|j| j.name == name));
+    let mut out: Vec<&Joint> = Vec::new();
+    let mut todo: Vec<&Joint> = paths.iter().flat_map(|(_, p)| p.iter().copied()).collect();
+    while let Some(j) = todo.first().copied() {
+        todo.remove(0);
+        let Some(m) = j.mimic.as_ref().filter(|_| j.kind != JointType::Fixed) else {
+            continue;
+        };
+        let master = robot.joints.iter().find(|x| x.name == m.joint);
+        let Some(master) = master.filter(|x| moves(x.kind)) else {
+            let what = match master {
+                Some(x) => format!("a {} joint", x.kind.name()),
+                None => "not a joint of the robot".to_string(),
+            };
+            return Err(Diagnostic::new(
+                file,
+                m.span,
+                format!("joint `{}` mimics `{}`, which is {what}", j.name, m.joint),
+            )
+            .with_hint("a <mimic> names a revolute, continuous or prismatic joint of the robot"));
+        };
+        if !on_paths(&master.name) && !out.iter().any(|x| x.name == master.name) {
+            out.push(master);
+            todo.push(master);
+        }
+    }
+    Ok(out)
+}
+
+/// Revolute, continuous and prismatic joints (the ones imported as joints).
+fn moves(kind: JointType) -> bool {
+    matches!(
+        kind,
+        JointType::Revolute | JointType::Continuous | JointType::Prismatic
+    )
+}
+
 /// The identifiers of the imported joints and chains.
 struct Names {
     /// URDF joint name → identifier, for moving joints.
@@ -393,14 +457,16 @@ struct Names {
 }
 
 impl Names {
-    fn new(paths: &[(&str, Vec<&Joint>)]) -> Names {
+    fn new(paths: &[(&str, Vec<&Joint>)], masters: &[&Joint]) -> Names {
         let mut joints = BTreeMap::new();
         let mut used = Vec::new();
-        for (_, p) in paths {
-            for j in p.iter().filter(|j| j.kind != JointType::Fixed) {
-                if !joints.contains_key(&j.name) {
-                    joints.insert(j.name.clone(), unique(identifier(&j.name), &mut used));
-                }
+        let on_paths = paths.iter().flat_map(|(_, p)| p.iter());
+        for j in on_paths
+            .chain(masters)
+            .filter(|j| j.kind != JointType::Fixed)
+        {
+            if !joints.contains_key(&j.name) {
+                joints.insert(j.name.clone(), unique(identifier(&j.name), &mut used));
             }
         }
         Names { joints }
@@ -524,6 +590,7 @@ fn write_yaml(
     name: &str,
     base: &str,
     paths: &[(&str, Vec<&Joint>)],
+    names: &Names,
     lines: &[JointLine],
     notes: &[String],
     cuts: &[Cut],
@@ -580,9 +647,29 @@ fn write_yaml(
             .neutral
             .map(|v| format!("; home mounted (neutral: {})", num(v)))
             .unwrap_or_default();
+        if let Some(m) = &j.mimic {
+            let _ = writeln!(
+                out,
+                "  {}: {{ type: {kind}, axis: {}{limits_text}, mimic: {{ joint: {}, multiplier: {}, offset: {} }} }}   # URDF {} joint `{}`{renamed}, mimics `{}`",
+                l.id,
+                axis(l.axis),
+                names.joints[&m.joint],
+                num(m.multiplier),
+                num(m.offset),
+                j.kind.name(),
+                j.name,
+                m.joint
+            );
+            continue;
+        }
+        let why = if l.off_path {
+            ": not on the paths to the tips, declared as the master of a <mimic>"
+        } else {
+            ""
+        };
         let _ = writeln!(
             out,
-            "  {}: {{ type: {kind}, actuated: {}, axis: {}{limits_text}, home: {} }}   # URDF {} joint `{}`{renamed}{neutral}",
+            "  {}: {{ type: {kind}, actuated: {}, axis: {}{limits_text}, home: {} }}   # URDF {} joint `{}`{renamed}{why}{neutral}",
             l.id,
             l.actuated,
             axis(l.axis),
@@ -618,8 +705,15 @@ fn write_yaml(
             elements += 1;
         }
         for j in &p[from.unwrap_or(0)..upto] {
+            let stray = match (&j.mimic, j.kind) {
+                (Some(m), JointType::Fixed) => format!(
+                    "; its <mimic> of `{}` is ignored: a fixed joint does not move",
+                    m.joint
+                ),
+                _ => String::new(),
+            };
             let note = format!(
-                "# {} joint `{}`: `{}` -> `{}`",
+                "# {} joint `{}`: `{}` -> `{}`{stray}",
                 j.kind.name(),
                 j.name,
                 j.parent,

@@ -79,6 +79,9 @@ impl Report {
             })
             .collect();
         let _ = writeln!(s, "  joints    {}", joints.join(", "));
+        if !m.coupled.is_empty() {
+            let _ = writeln!(s, "  coupled   {}", m.couplings().join(", "));
+        }
         if m.closures.is_empty() {
             self.open_chain_text(&mut s);
         } else {
@@ -250,6 +253,23 @@ impl Report {
                                 ("name", Json::str(&j.name)),
                                 ("type", Json::str(kind(j.kind))),
                                 ("actuated", Json::Bool(j.actuated)),
+                            ])
+                        })
+                        .collect(),
+                ),
+            ),
+            (
+                "coupled",
+                Json::Arr(
+                    m.coupled
+                        .iter()
+                        .map(|c| {
+                            Json::obj(vec![
+                                ("name", Json::str(&c.name)),
+                                ("type", Json::str(kind(c.kind))),
+                                ("master", Json::str(&m.joints[c.master].name)),
+                                ("multiplier", Json::Num(c.multiplier.eval(&[]))),
+                                ("offset", Json::Num(c.offset.eval(&[]))),
                             ])
                         })
                         .collect(),

@@ -41,6 +41,14 @@ fn positioned(arg: &str, col: usize, len: usize, message: String, hint: Option<S
 
 /// Reads `NAME=VALUE` against the joints and the parameters of `m`.
 pub fn read_setting(m: &Mechanism, arg: &str) -> Result<Setting, String> {
+    if let Some((name, _)) = arg.split_once('=') {
+        if let Some(c) = m.coupled.iter().find(|c| c.name == name.trim()) {
+            return Err(format!(
+                "--set {arg}: `{}` is a coupled joint (`mimic`); its value follows `{}`: set that one",
+                c.name, m.joints[c.master].name
+            ));
+        }
+    }
     let joints: Vec<Coordinate> = m
         .joints
         .iter()

@@ -370,6 +370,7 @@ pub fn draw_posture(sim: &MobileSim, q: &[f64], label: &str, out: &Path) -> Resu
         max_residual: 0.0,
         scaled_steps: 0,
         damped_steps: 0,
+        saturation: Default::default(),
     };
     draw_robot(sim, &run, out, 1, &format!("{} at {label}", run.name))
 }

@@ -112,17 +112,19 @@ fn chain_poses(model: &SimModel, q: &[f64]) -> Vec<ChainPose> {
                 match e {
                     Element::Translate(t) => p += r * vec3(t, params),
                     Element::Rotate(rot) => r *= rotation(rot, params),
-                    Element::Joint(j) => {
-                        let joint = &model.m.joints[*j];
-                        let axis = Vector3::from(joint.axis);
+                    Element::Joint(_) | Element::Coupled(_) => {
+                        let Some((kind, axis, v)) = model.m.moving(e, q) else {
+                            continue;
+                        };
+                        let axis = Vector3::from(axis);
                         points.push([p[0], p[1], p[2]]);
-                        axes.push((joint.kind, (r * axis).normalize()));
-                        match joint.kind {
+                        axes.push((kind, (r * axis).normalize()));
+                        match kind {
                             JointKind::Revolute => {
-                                r *= Rotation3::from_axis_angle(&Unit::new_normalize(axis), q[*j])
+                                r *= Rotation3::from_axis_angle(&Unit::new_normalize(axis), v)
                                     .matrix()
                             }
-                            JointKind::Prismatic => p += r * axis * q[*j],
+                            JointKind::Prismatic => p += r * axis * v,
                         }
                     }
                 }
