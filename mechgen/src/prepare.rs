@@ -12,7 +12,9 @@ use crate::model::Mechanism;
 /// A mechanism ready for code generation, analysis or simulation.
 #[derive(Clone, Debug)]
 pub struct Prepared {
-    /// The checked mechanism, as the front end read it.
+    /// The checked mechanism, as the front end read it, with its dependent
+    /// closure rows dropped and its idle motions removed (docs/method.md):
+    /// its joints are θ of the evaluator and of the generated code.
     pub mechanism: Mechanism,
     /// Joint and constraint counts and the class of the mechanism.
     pub mobility: Mobility,
@@ -27,36 +29,23 @@ pub struct Prepared {
     /// Set when polishing moved home to another assembly mode, or far
     /// ([`analysis::continuation::home_moved`]): a warning, not a refusal.
     pub home_warning: Option<String>,
+    /// How the independent closure rows were decided (generic rank, samples);
+    /// the kept rows are in `mechanism.closures[..].selection`, the joints
+    /// locked to remove idle motions in `mechanism.locked`.
+    pub rows: analysis::RowReport,
 }
 
 /// Mobility, IR, assembled home and margins of a checked mechanism, or the
 /// positioned reason it cannot be used.
 pub fn prepare(m: &Mechanism) -> Result<Prepared, Diagnostic> {
-    let mobility = Mobility::of(m);
-    if mobility.n_passive > mobility.r {
-        let first = m
-            .joints
-            .iter()
-            .find(|j| !j.actuated)
-            .map(|j| j.span)
-            .unwrap_or_default();
-        return Err(Diagnostic::new(
-            &m.source,
-            first,
-            format!(
-                "{} passive joints but only {} constraint equations: the active joints do not determine the passive ones (n_a = {} < n_e = {})",
-                mobility.n_passive, mobility.r, mobility.n_active, mobility.n_e
-            ),
-        )
-        .with_hint(format!(
-            "make {} more joints active (`actuated: true`), or close more loops",
-            mobility.n_passive - mobility.r
-        )));
-    }
+    let written = Mobility::of(m);
     let evaluator =
         Evaluator::new(m).map_err(|e| Diagnostic::new(&m.source, Span::start(), e.0))?;
     let assembly = analysis::assemble(&evaluator, &m.home(), &analysis::closure_of_rows(m))
         .map_err(|e| {
+            if written.n_passive > written.r {
+                return under_actuated(m, &written, &[]);
+            }
             let closure = &m.closures[e.closure.min(m.closures.len().saturating_sub(1))];
             let chains: Vec<&str> = closure
                 .chains
@@ -79,6 +68,19 @@ pub fn prepare(m: &Mechanism) -> Result<Prepared, Diagnostic> {
                 "correct the `home` values (they choose the assembly mode), or check the lengths of the chains",
             )
         })?;
+    // Dependent rows dropped, idle motions removed (docs/method.md).
+    let structure = analysis::structure::reduce(evaluator, m, assembly)
+        .map_err(|e| Diagnostic::new(&m.source, Span::start(), e.0))?;
+    let (m, evaluator, assembly) = (
+        &structure.mechanism,
+        structure.evaluator,
+        structure.assembly,
+    );
+    let mobility = Mobility::of(m);
+    if mobility.n_passive > mobility.r {
+        let free = analysis::idle::free_motion(&evaluator, m, &assembly.q);
+        return Err(under_actuated(m, &mobility, &free));
+    }
     let home = analysis::configuration(&evaluator, m, &assembly.q);
     let instantaneous_mobility = m.joints.len() as isize - home.margins.constraint_rank as isize;
     let home_warning = analysis::continuation::home_moved(&evaluator, m, &m.home(), &assembly.q);
@@ -90,5 +92,34 @@ pub fn prepare(m: &Mechanism) -> Result<Prepared, Diagnostic> {
         assembly,
         home,
         instantaneous_mobility,
+        rows: structure.rows,
     })
+}
+
+/// More passive joints than constraint equations: the active joints do not
+/// determine the passive ones; `free` names the joints of the free motion.
+fn under_actuated(m: &Mechanism, mobility: &Mobility, free: &[String]) -> Diagnostic {
+    let first = m
+        .joints
+        .iter()
+        .find(|j| !j.actuated)
+        .map(|j| j.span)
+        .unwrap_or_default();
+    let moving = if free.is_empty() {
+        String::new()
+    } else {
+        format!("; the free motion moves {}", free.join(", "))
+    };
+    Diagnostic::new(
+        &m.source,
+        first,
+        format!(
+            "{} passive joints but only {} constraint equations: the active joints do not determine the passive ones (n_a = {} < n_e = {}){moving}",
+            mobility.n_passive, mobility.r, mobility.n_active, mobility.n_e
+        ),
+    )
+    .with_hint(format!(
+        "make {} more joints active (`actuated: true`), or close more loops",
+        mobility.n_passive - mobility.r
+    ))
 }

@@ -6,6 +6,7 @@ pub(crate) mod assur;
 pub(crate) mod continuation;
 pub(crate) mod dense;
 pub(crate) mod evaluate;
+pub(crate) mod idle;
 pub(crate) mod legs;
 pub(crate) mod lints;
 pub(crate) mod loops;
@@ -15,7 +16,9 @@ pub(crate) mod paden_kahan;
 pub(crate) mod platform;
 pub(crate) mod reduced;
 pub(crate) mod revolute_legs;
+pub(crate) mod rows;
 pub(crate) mod singularity;
+pub(crate) mod structure;
 
 pub use assembly::{assemble, close_all_joints, solve_passive, Assembly, AssemblyError, ASSEMBLED};
 pub use continuation::{
@@ -28,6 +31,7 @@ pub use legs::{recognise as platform_legs, Leg, Legs};
 pub use lints::{lints, warnings};
 pub use loops::loops_text;
 pub use reduced::{reduced_jacobian, Reduced, SingularJcp};
+pub use rows::{closure_rows, ClosureRows, LoopShape, RowReport};
 pub use singularity::{margins, singular_values, task_rows, Margins};
 
 use crate::model::Mechanism;

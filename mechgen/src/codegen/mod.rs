@@ -112,6 +112,7 @@ type Counts = Vec<plan::CountLine>;
 
 fn generate_file(m: &Mechanism, settings: &Settings) -> Result<(syn::File, Counts), GenerateError> {
     let prepared = crate::prepare(m).map_err(GenerateError::Prepare)?;
+    let m = &prepared.mechanism;
     let parts = module::module(&module::Inputs {
         mechanism: m,
         kinematics: &prepared.evaluator.kinematics,

@@ -232,6 +232,7 @@ fn lower_in(ctx: &mut Ctx, root: &Node) -> Option<Mechanism> {
         closures,
         end_effector: end_effector?,
         task: task?,
+        locked: Vec::new(),
     })
 }
 
@@ -404,6 +405,7 @@ fn read_closures(ctx: &mut Ctx, node: Option<&Node>, chains: &ChainTable) -> Vec
                 chains: ids,
                 constrain,
                 span: item.span,
+                selection: None,
             });
         }
     }

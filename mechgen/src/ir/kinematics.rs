@@ -5,7 +5,7 @@
 use super::frames::{cross, Frame, JointFrame, Mat3, Orientation, Vec3};
 use super::graph::{Graph, Id};
 use super::lower::LowerError;
-use crate::model::{Constrain, JointKind, Mechanism, Space};
+use crate::model::{Constrain, JointKind, Mechanism, RowFrame, Space};
 
 /// A matrix of nodes, as a list of rows.
 pub type NodeMatrix = Vec<Vec<Id>>;
@@ -137,25 +137,45 @@ impl Kinematics {
         let mut constraint_jacobian = Vec::new();
         for closure in &m.closures {
             let reference = closure.chains[0];
-            for &k in &closure.chains[1..] {
+            let local = closure.row_frame() == RowFrame::Reference;
+            for (ki, &k) in closure.chains[1..].iter().enumerate() {
                 let rows = closure.rows(m.space);
-                let c = closure_residual(&mut g, &ends[reference], &ends[k], closure.constrain);
-                for (&row, value) in rows.iter().zip(c) {
-                    residual.push(value);
+                let mut c = closure_residual(&mut g, &ends[reference], &ends[k], closure.constrain);
+                let mut jc: NodeMatrix = rows
+                    .iter()
+                    .map(|&row| {
+                        (0..n)
+                            .map(|j| {
+                                let a = stacked[reference * tw + row][j];
+                                let b = stacked[k * tw + row][j];
+                                g.sub(a, b)
+                            })
+                            .collect()
+                    })
+                    .collect();
+                if let (true, Orientation::Spatial(r)) = (local, &ends[reference].orientation) {
+                    let column: NodeMatrix = c.iter().map(|&v| vec![v]).collect();
+                    c = in_frame(&mut g, r, &column).into_iter().flatten().collect();
+                    jc = in_frame(&mut g, r, &jc);
+                }
+                let kept = closure.kept_rows(ki, m.space);
+                for (i, &row) in rows.iter().enumerate() {
+                    if !kept.contains(&row) {
+                        continue;
+                    }
+                    residual.push(c[i]);
                     constraint_rows.push(format!(
-                        "{}-{}.{}",
+                        "{}-{}.{}{}",
                         chains[reference].name,
                         chains[k].name,
-                        m.space.twist_names()[row]
+                        m.space.twist_names()[row],
+                        if local {
+                            format!("@{}", chains[reference].name)
+                        } else {
+                            String::new()
+                        }
                     ));
-                    let jr: Vec<Id> = (0..n)
-                        .map(|j| {
-                            let a = stacked[reference * tw + row][j];
-                            let b = stacked[k * tw + row][j];
-                            g.sub(a, b)
-                        })
-                        .collect();
-                    constraint_jacobian.push(jr);
+                    constraint_jacobian.push(jc[i].clone());
                 }
             }
         }
@@ -178,6 +198,27 @@ impl Kinematics {
     pub fn task_pose(&self) -> &Pose {
         &self.chains[self.end_effector].pose
     }
+}
+
+/// Rows of a closure (blocks of three: position, then rotation) written in the
+/// frame with rotation `r`: row i of each block becomes Σ_j R_ji row_j
+/// (R_refᵀ applied, [`RowFrame::Reference`]).
+fn in_frame(g: &mut Graph, r: &Mat3, rows: &NodeMatrix) -> NodeMatrix {
+    let mut out = Vec::with_capacity(rows.len());
+    for block in rows.chunks(3) {
+        for i in 0..block.len() {
+            let row = (0..block[0].len())
+                .map(|col| {
+                    let terms: Vec<Id> = (0..block.len())
+                        .map(|j| g.mul(r[j][i], block[j][col]))
+                        .collect();
+                    terms.into_iter().reduce(|a, b| g.add(a, b)).unwrap_or(g.zero())
+                })
+                .collect();
+            out.push(row);
+        }
+    }
+    out
 }
 
 /// The end frame of a chain, for the closure residual.

@@ -193,26 +193,65 @@ pub struct Closure {
     pub constrain: Constrain,
     /// Where it is declared.
     pub span: Span,
+    /// The independent rows, where some of the written ones are dependent
+    /// (decided by [`crate::prepare`], docs/method.md "Dependent closure
+    /// rows"); `None`: every row of [`Closure::rows`], in the base frame.
+    pub selection: Option<RowSelection>,
+}
+
+/// The frame the rows of a closure are written in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RowFrame {
+    /// The base frame: c = reference minus chain k, as eq. (24).
+    Base,
+    /// The reference chain's end frame: c_local = R_refᵀ c per 3-row block,
+    /// J_c,local = R_refᵀ J_c (exact on the constraint manifold, where c = 0).
+    /// Used where the dependent direction turns with the reference chain
+    /// (the radial row of a spherical loop's position closure).
+    Reference,
+}
+
+/// The rows of a closure that are kept, and why the others are dropped.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RowSelection {
+    /// The frame the kept rows are written in.
+    pub frame: RowFrame,
+    /// Per extra chain (the chains after the reference), the kept twist rows,
+    /// ascending (indices into [`Space::twist_names`]).
+    pub kept: Vec<Vec<usize>>,
+    /// Why the other rows are dependent, for `check` and the module's doc.
+    pub reason: String,
 }
 
 impl Closure {
     /// Number of constraint equations this closure contributes to r.
     pub fn equations(&self, space: Space) -> usize {
-        let per_chain = match (self.constrain, space) {
-            (Constrain::Pose, s) => s.twist_dim(),
-            (Constrain::Position, Space::Planar) => 2,
-            (Constrain::Position, Space::Spatial) => 3,
-        };
-        per_chain * (self.chains.len().saturating_sub(1))
+        (0..self.chains.len().saturating_sub(1))
+            .map(|k| self.kept_rows(k, space).len())
+            .sum()
     }
 
-    /// Twist rows constrained per extra chain.
+    /// Twist rows constrained per extra chain, as written.
     pub fn rows(&self, space: Space) -> Vec<usize> {
         match (self.constrain, space) {
             (Constrain::Pose, s) => (0..s.twist_dim()).collect(),
             (Constrain::Position, Space::Planar) => vec![0, 1],
             (Constrain::Position, Space::Spatial) => vec![0, 1, 2],
         }
+    }
+
+    /// The twist rows this closure contributes for its `k`-th extra chain
+    /// (0 for the chain after the reference): the kept ones.
+    pub fn kept_rows(&self, k: usize, space: Space) -> Vec<usize> {
+        match &self.selection {
+            Some(s) => s.kept.get(k).cloned().unwrap_or_default(),
+            None => self.rows(space),
+        }
+    }
+
+    /// The frame of this closure's rows.
+    pub fn row_frame(&self) -> RowFrame {
+        self.selection.as_ref().map_or(RowFrame::Base, |s| s.frame)
     }
 }
 
@@ -239,6 +278,24 @@ pub struct Mechanism {
     pub end_effector: usize,
     /// Controlled twist rows (indices into [`Space::twist_names`]), ascending.
     pub task: Vec<usize>,
+    /// Joints of the file held at their assembled home value to remove an
+    /// idle motion (docs/method.md "Idle motions"); their chain element is a
+    /// constant rotation or translation and they are not in `joints`.
+    pub locked: Vec<LockedJoint>,
+}
+
+/// A joint of the file taken out of θ because it only drives an idle motion
+/// (a rod's spin between two spherical pairs, a coaxial revolute pair).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LockedJoint {
+    /// The joint's name, as in the file (after expansion).
+    pub name: String,
+    /// The value it is held at: its assembled home value.
+    pub value: f64,
+    /// The idle motion it removes, in words.
+    pub reason: String,
+    /// Where the joint is declared.
+    pub span: Span,
 }
 
 impl Mechanism {

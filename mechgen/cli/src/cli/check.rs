@@ -98,6 +98,36 @@ impl Report {
             "  mobility  Gruebler-Kutzbach {} ({} moving links); n - rank J_c at home = {}; redundancy left to the null space: {}",
             mo.gruebler, mo.links, self.instantaneous_mobility, mo.redundancy
         );
+        for c in mechgen::analysis::closure_rows(m) {
+            let _ = match &c.reason {
+                None => writeln!(s, "  rows      {}: every row kept ({})", c.chains, c.kept.len()),
+                Some(why) => writeln!(
+                    s,
+                    "  rows      {}: kept {}; dropped {}: {why}",
+                    c.chains,
+                    c.kept.join(", "),
+                    c.dropped.join(", ")
+                ),
+            };
+        }
+        let rows = &self.rows;
+        if rows.generic_rank < rows.written {
+            let _ = writeln!(
+                s,
+                "            generic rank of J_c {} of {} written rows, over {} closed configurations near home",
+                rows.generic_rank, rows.written, rows.samples
+            );
+        }
+        if let Some(w) = &rows.warning {
+            let _ = writeln!(s, "            warning: {w}");
+        }
+        for l in &m.locked {
+            let _ = writeln!(
+                s,
+                "  idle      {} locked at {:.9} (left out of theta): {}",
+                l.name, l.value, l.reason
+            );
+        }
         let a = &self.assembly;
         let _ = writeln!(
             s,
@@ -200,6 +230,46 @@ impl Report {
             (
                 "home_warning",
                 self.home_warning.as_ref().map_or(Json::Null, Json::str),
+            ),
+            (
+                "closure_rows",
+                Json::Arr(
+                    mechgen::analysis::closure_rows(m)
+                        .into_iter()
+                        .map(|c| {
+                            Json::obj(vec![
+                                ("chains", Json::str(&c.chains)),
+                                ("kept", Json::strs(&c.kept)),
+                                (
+                                    "dropped",
+                                    Json::strs(&c.dropped),
+                                ),
+                                ("reason", c.reason.as_ref().map_or(Json::Null, Json::str)),
+                            ])
+                        })
+                        .collect(),
+                ),
+            ),
+            ("generic_constraint_rank", Json::Num(self.rows.generic_rank as f64)),
+            ("written_constraint_rows", Json::Num(self.rows.written as f64)),
+            (
+                "rows_warning",
+                self.rows.warning.as_ref().map_or(Json::Null, Json::str),
+            ),
+            (
+                "locked",
+                Json::Arr(
+                    m.locked
+                        .iter()
+                        .map(|l| {
+                            Json::obj(vec![
+                                ("joint", Json::str(&l.name)),
+                                ("value", Json::Num(l.value)),
+                                ("reason", Json::str(&l.reason)),
+                            ])
+                        })
+                        .collect(),
+                ),
             ),
             ("margins", margins_json(mg)),
             ("warnings", warnings),
