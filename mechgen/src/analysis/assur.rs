@@ -284,7 +284,9 @@ pub fn recognise(m: &Mechanism, home: &[f64]) -> Recognition {
     while progress {
         progress = false;
         for (ci, closure) in m.closures.iter().enumerate() {
-            if loops[ci].is_some() || closure.chains.len() != 2 {
+            // A closure with dependent rows dropped keeps Newton: the dyad
+            // forms solve every written row.
+            if loops[ci].is_some() || closure.chains.len() != 2 || closure.selection.is_some() {
                 continue;
             }
             let Some(cycle) = cycle(&mut g, m, ci, &known) else {

@@ -307,6 +307,9 @@ fn rssr_loop(m: &Mechanism, ci: usize, known: &[Option<Id>]) -> Result<RssrLoop,
     if closure.chains.len() != 2 {
         return Err(format!("a closure of {} chains", closure.chains.len()));
     }
+    if closure.selection.is_some() {
+        return Err("some of its rows are dependent (dropped): the closed forms solve every written row".into());
+    }
     let (a, b) = (closure.chains[0], closure.chains[1]);
     let (ea, eb) = (&m.chains[a].elements, &m.chains[b].elements);
     let common = ea.iter().zip(eb).take_while(|(x, y)| x == y).count();

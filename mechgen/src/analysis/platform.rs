@@ -43,6 +43,7 @@ pub fn recognise(m: &Mechanism) -> Option<PlatformIk> {
     // 3-RPS: three legs, six pose components of which three are dependent)
     // give fewer rows, J⁻¹ J̄ = I still.
     if closure.constrain != Constrain::Pose
+        || closure.selection.is_some()
         || closure.chains.len() != active.len()
         || active.len() > tw
         || active.len() < 2

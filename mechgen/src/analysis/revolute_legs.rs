@@ -118,6 +118,7 @@ pub fn recognise(m: &Mechanism, home: &[f64]) -> Option<RevoluteLegsIk> {
     let closure = &m.closures[0];
     let active = m.active();
     if closure.chains.len() != active.len()
+        || closure.selection.is_some()
         || closure.chains.len() < 2
         || !closure.chains.contains(&m.end_effector)
     {

@@ -170,7 +170,8 @@ pub(crate) fn select(ev: &Evaluator, m: &Mechanism, samples: &[Vec<f64>]) -> (Me
     }
     let mut out = m.clone();
     for (ci, closure) in out.closures.iter_mut().enumerate() {
-        if !dropped_any(m, &kept, ci) && frames[ci] == RowFrame::Base {
+        // Every row kept: the base frame's rows span the same space.
+        if !dropped_any(m, &kept, ci) {
             continue;
         }
         let extra = closure.chains.len() - 1;
@@ -438,21 +439,13 @@ pub struct ClosureRows {
 pub fn closure_rows(m: &Mechanism) -> Vec<ClosureRows> {
     m.closures
         .iter()
-        .map(|c| {
-            let reference = &m.chains[c.chains[0]].name;
-            let frame = match c.row_frame() {
-                RowFrame::Base => String::new(),
-                RowFrame::Reference => format!("@{reference}"),
-            };
+        .enumerate()
+        .map(|(ci, c)| {
             let (mut kept, mut dropped) = (Vec::new(), Vec::new());
-            for (k, &other) in c.chains[1..].iter().enumerate() {
+            for k in 0..c.chains.len() - 1 {
                 let keep = c.kept_rows(k, m.space);
                 for t in c.rows(m.space) {
-                    let label = format!(
-                        "{reference}-{}.{}{frame}",
-                        m.chains[other].name,
-                        m.space.twist_names()[t]
-                    );
+                    let label = m.constraint_row_label(ci, k, t);
                     if keep.contains(&t) {
                         kept.push(label);
                     } else {

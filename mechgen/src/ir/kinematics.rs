@@ -135,7 +135,7 @@ impl Kinematics {
         let mut residual = Vec::new();
         let mut constraint_rows = Vec::new();
         let mut constraint_jacobian = Vec::new();
-        for closure in &m.closures {
+        for (ci, closure) in m.closures.iter().enumerate() {
             let reference = closure.chains[0];
             let local = closure.row_frame() == RowFrame::Reference;
             for (ki, &k) in closure.chains[1..].iter().enumerate() {
@@ -164,17 +164,7 @@ impl Kinematics {
                         continue;
                     }
                     residual.push(c[i]);
-                    constraint_rows.push(format!(
-                        "{}-{}.{}{}",
-                        chains[reference].name,
-                        chains[k].name,
-                        m.space.twist_names()[row],
-                        if local {
-                            format!("@{}", chains[reference].name)
-                        } else {
-                            String::new()
-                        }
-                    ));
+                    constraint_rows.push(m.constraint_row_label(ci, ki, row));
                     constraint_jacobian.push(jc[i].clone());
                 }
             }

@@ -323,6 +323,23 @@ impl Mechanism {
         self.parameters.iter().filter(|p| p.runtime).collect()
     }
 
+    /// The label of row `t` (a twist row) of closure `ci` for its `k`-th
+    /// extra chain, as the constraint rows are named: `chain1-chain2.vx`,
+    /// with `@chain1` where the rows are in the reference chain's end frame.
+    pub fn constraint_row_label(&self, ci: usize, k: usize, t: usize) -> String {
+        let c = &self.closures[ci];
+        let reference = &self.chains[c.chains[0]].name;
+        let frame = match c.row_frame() {
+            RowFrame::Base => String::new(),
+            RowFrame::Reference => format!("@{reference}"),
+        };
+        format!(
+            "{reference}-{}.{}{frame}",
+            self.chains[c.chains[k + 1]].name,
+            self.space.twist_names()[t]
+        )
+    }
+
     /// Home values of the joint vector, as written.
     pub fn home(&self) -> Vec<f64> {
         self.joints.iter().map(|j| j.home).collect()

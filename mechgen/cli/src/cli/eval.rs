@@ -55,6 +55,12 @@ pub fn evaluate_from(
     from: &[(usize, f64)],
 ) -> Result<Evaluation, String> {
     let prepared = mechgen::prepare(m).map_err(|d| d.located())?;
+    // Joints locked to remove an idle motion leave θ (docs/method.md).
+    let (sets, from) = (
+        super::set_value::renumbered(m, &prepared.mechanism, sets)?,
+        super::set_value::renumbered(m, &prepared.mechanism, from)?,
+    );
+    let (sets, from, m) = (&sets[..], &from[..], &prepared.mechanism);
     let ev = &prepared.evaluator;
     let home = prepared.assembly.q.clone();
     let set_passive = sets.iter().filter(|(i, _)| !m.joints[*i].actuated).count();

@@ -85,6 +85,27 @@ pub fn read_setting(m: &Mechanism, arg: &str) -> Result<Setting, String> {
     })
 }
 
+/// `(joint, value)` pairs of `written` renumbered to the joints of
+/// `reduced` (the prepared mechanism, some joints locked), or the locked
+/// joint that was set.
+pub fn renumbered(
+    written: &Mechanism,
+    reduced: &Mechanism,
+    sets: &[(usize, f64)],
+) -> Result<Vec<(usize, f64)>, String> {
+    sets.iter()
+        .map(|&(i, v)| {
+            let name = &written.joints[i].name;
+            match reduced.joints.iter().position(|j| &j.name == name) {
+                Some(k) => Ok((k, v)),
+                None => Err(format!(
+                    "joint `{name}` is locked at its home value: it only drives an idle motion (see `mechgen check`)"
+                )),
+            }
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -89,6 +89,8 @@ impl SimModel {
 
     pub fn new(m: Mechanism) -> Result<SimModel, String> {
         let prepared = mechgen::prepare(&m).map_err(|d| d.located())?;
+        // θ of the prepared mechanism (joints locked for idle motions out).
+        let m = prepared.mechanism;
         let home = prepared.assembly.q;
         let ev = prepared.evaluator;
         let (mut lo, mut hi) = (Vec::new(), Vec::new());
