@@ -38,7 +38,7 @@ macro_rules! check_jbar {
             );
             for row in 0..3 {
                 let fd = (pu[row] - pd[row]) / (2.0 * h);
-                let got = jbar[(row, col)];
+                let got = jbar[row][col];
                 assert!((fd - got).abs() < 1e-7, "J_bar[{row}, {col}] = {got} vs {fd}");
             }
         }

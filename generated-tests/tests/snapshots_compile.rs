@@ -41,13 +41,17 @@ pub mod mechanisms {
 pub mod fixtures {
     snapshots!("fixtures":
         clavel_delta,
+        five_bar_spatial,
+        five_bar_tilted,
         four_bar_calibrated,
         four_bar_far_home,
         four_bar_triad,
         jansen_leg,
+        rssr_ball_ball,
         rssr_linkage,
         rssr_short_coupler,
         scotch_yoke,
+        spherical_5r,
         three_rps,
         watt_ii_six_bar,
     );
