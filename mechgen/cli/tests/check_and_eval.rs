@@ -305,3 +305,37 @@ fn eval_spatial_pose_and_unreachable_values() {
     assert!(v["residual"].as_f64().unwrap() > 1e-3);
     assert_eq!(v["joints"]["theta2"], 1.8);
 }
+
+#[test]
+fn check_names_dropped_rows_and_locked_joints_and_eval_solves_the_spatial_five_bar() {
+    let file = "generated-tests/fixtures/five_bar_spatial.yaml";
+    let (ok, out, err) = mechgen(&["check", file]);
+    assert!(ok, "{err}");
+    assert!(
+        out.contains("  rows      left-right: kept left-right.vy, left-right.vz, left-right.wx; dropped left-right.vx, left-right.wy, left-right.wz: planar loop"),
+        "{out}"
+    );
+    assert!(out.contains("  idle      cut_b locked at 0.362675799"), "{out}");
+    assert!(out.contains("n = 5, n_a = 2, n_p = 3, r = 3, n_e = 2"), "{out}");
+    let (ok, out, err) = mechgen(&["check", "--json", file]);
+    assert!(ok, "{err}");
+    let v: Value = serde_json::from_str(&out).expect("JSON");
+    let v = if v.is_array() { &v[0] } else { &v };
+    assert_eq!(v["generic_constraint_rank"], 3.0);
+    assert_eq!(v["written_constraint_rows"], 6.0);
+    assert_eq!(v["closure_rows"][0]["dropped"].as_array().unwrap().len(), 3);
+    assert_eq!(v["locked"][0]["joint"], "cut_b");
+    assert_eq!(v["class"], "non-redundant, exact");
+    // home + (0.05, -0.04), as the issue's `eval --set mot1=0.05 --set mot2=-0.04` from its home.
+    let (ok, out, err) = mechgen(&["eval", file, "--set", "mot1=0.55", "--set", "mot2=-0.54"]);
+    assert!(ok, "{err}");
+    let v: Value = serde_json::from_str(&out).expect("JSON");
+    assert_eq!(v["solved"], true);
+    assert!(v["residual"].as_f64().unwrap() < 1e-12);
+    let (ok, _, err) = mechgen(&["eval", file, "--set", "cut_b=0.3", "--set", "mot1=0.5"]);
+    assert!(!ok && err.contains("`cut_b` is locked"), "{err}");
+    // Every file of mechanisms/ keeps every row.
+    let (ok, out, err) = mechgen(&["check", "mechanisms/four_bar.yaml"]);
+    assert!(ok, "{err}");
+    assert!(out.contains("  rows      chain1-chain2: every row kept (3)"), "{out}");
+}
