@@ -39,7 +39,10 @@ macro_rules! check_jbar {
             for row in 0..3 {
                 let fd = (pu[row] - pd[row]) / (2.0 * h);
                 let got = jbar[row][col];
-                assert!((fd - got).abs() < 1e-7, "J_bar[{row}, {col}] = {got} vs {fd}");
+                assert!(
+                    (fd - got).abs() < 1e-7,
+                    "J_bar[{row}, {col}] = {got} vs {fd}"
+                );
             }
         }
         q
@@ -55,7 +58,10 @@ fn spatial_five_bar_solves_away_from_home_with_three_rows_and_one_joint_locked()
         ["left-right.vy", "left-right.vz", "left-right.wx"]
     );
     let home = g::home::<f64>();
-    let q = check_jbar!(five_bar_spatial, [home[g::joint::MOT1] + 0.05, home[g::joint::MOT2] - 0.04]);
+    let q = check_jbar!(
+        five_bar_spatial,
+        [home[g::joint::MOT1] + 0.05, home[g::joint::MOT2] - 0.04]
+    );
     // The loop as written closes: both end frames coincide, every axis.
     let (a, b) = (g::pose_left(&q), g::pose_right(&q));
     for i in 0..3 {
@@ -70,11 +76,20 @@ fn spatial_five_bar_solves_away_from_home_with_three_rows_and_one_joint_locked()
 fn spherical_five_bar_solves_with_its_rows_in_the_reference_end_frame() {
     use spherical_5r as g;
     assert_eq!((g::N, g::N_CONSTRAINTS), (4, 2));
-    assert_eq!(g::CONSTRAINT_ROWS, ["left-right.vx@left", "left-right.vy@left"]);
+    assert_eq!(
+        g::CONSTRAINT_ROWS,
+        ["left-right.vx@left", "left-right.vy@left"]
+    );
     let home = g::home::<f64>();
-    let q = check_jbar!(spherical_5r, [home[g::joint::A1] + 0.1, home[g::joint::B1] - 0.15]);
+    let q = check_jbar!(
+        spherical_5r,
+        [home[g::joint::A1] + 0.1, home[g::joint::B1] - 0.15]
+    );
     let (a, b) = (g::pose_left(&q), g::pose_right(&q));
     for i in 0..3 {
-        assert!((a.position[i] - b.position[i]).abs() < 1e-12, "the point closure as written");
+        assert!(
+            (a.position[i] - b.position[i]).abs() < 1e-12,
+            "the point closure as written"
+        );
     }
 }

@@ -105,11 +105,15 @@ fn under_actuated(m: &Mechanism, mobility: &Mobility, free: &[String]) -> Diagno
         .find(|j| !j.actuated)
         .map(|j| j.span)
         .unwrap_or_default();
-    let moving = if free.is_empty() {
+    let mut moving = if free.is_empty() {
         String::new()
     } else {
         format!("; the free motion moves {}", free.join(", "))
     };
+    if !m.locked.is_empty() {
+        let locked: Vec<&str> = m.locked.iter().map(|l| l.name.as_str()).collect();
+        moving += &format!(" (counted with {} locked: idle motions)", locked.join(", "));
+    }
     Diagnostic::new(
         &m.source,
         first,

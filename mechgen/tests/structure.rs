@@ -70,13 +70,19 @@ fn spherical_five_bar_is_exact_with_two_dof_whatever_its_home_residual() {
         assert_eq!((mo.n, mo.r, mo.n_e), (4, 2, 2), "{mo:?}");
         assert_eq!(mo.actuation, Actuation::Exact);
         assert_eq!(p.home.margins.constraint_rank, 2);
-        let sel = p.mechanism.closures[0].selection.as_ref().expect("a row dropped");
+        let sel = p.mechanism.closures[0]
+            .selection
+            .as_ref()
+            .expect("a row dropped");
         assert_eq!(sel.frame, mechgen::model::RowFrame::Reference);
         assert!(sel.reason.contains("spherical loop"), "{}", sel.reason);
         assert_eq!(p.rows.generic_rank, 2);
         residuals.push(p.assembly.residual_before);
     }
-    assert!(residuals[0] < 1e-15 && residuals[1] > 5e-15, "{residuals:?}");
+    assert!(
+        residuals[0] < 1e-15 && residuals[1] > 5e-15,
+        "{residuals:?}"
+    );
 }
 
 /// The task pose as the flat task components (position rows of the task).
@@ -160,17 +166,29 @@ fn unreduced(written: &Mechanism, reduced: &Mechanism, q: &[f64]) -> Vec<f64> {
     written
         .joints
         .iter()
-        .map(|j| match reduced.joints.iter().position(|r| r.name == j.name) {
-            Some(i) => q[i],
-            None => reduced.locked.iter().find(|l| l.name == j.name).unwrap().value,
-        })
+        .map(
+            |j| match reduced.joints.iter().position(|r| r.name == j.name) {
+                Some(i) => q[i],
+                None => {
+                    reduced
+                        .locked
+                        .iter()
+                        .find(|l| l.name == j.name)
+                        .unwrap()
+                        .value
+                }
+            },
+        )
         .collect()
 }
 
 #[test]
 fn locking_changes_neither_the_task_pose_nor_jbar() {
     for (name, offsets) in [
-        ("five_bar_spatial", vec![[0.05, -0.04], [-0.1, 0.08], [0.12, 0.1]]),
+        (
+            "five_bar_spatial",
+            vec![[0.05, -0.04], [-0.1, 0.08], [0.12, 0.1]],
+        ),
         ("rssr_ball_ball", vec![[0.4, 0.0], [-0.5, 0.0], [1.2, 0.0]]),
     ] {
         let written = fixture(name);
@@ -186,15 +204,23 @@ fn locking_changes_neither_the_task_pose_nor_jbar() {
             }
             let q = newton(ev, &q);
             let qf = unreduced(&written, m, &q);
-            assert!(full.residual(&qf).amax() < 1e-12, "{name}: closed as written too");
-            assert_eq!(task_position(ev, m, &q), task_position(&full, &written, &qf));
+            assert!(
+                full.residual(&qf).amax() < 1e-12,
+                "{name}: closed as written too"
+            );
+            assert_eq!(
+                task_position(ev, m, &q),
+                task_position(&full, &written, &qf)
+            );
             // J̄ = J_ma − J_mp J_cp⁺ J_ca of the unreduced model: well
             // defined on the task rows, J_mp k = 0 along the idle motion.
             let n = full.at(&qf);
             let parts = n.partitions(&full.active, &full.passive);
             let jbar = analysis::configuration(ev, m, &q).reduced.unwrap().jbar;
             for (col, _) in full.active.iter().enumerate() {
-                let jca: Vec<f64> = (0..parts.jca.nrows()).map(|i| parts.jca[(i, col)]).collect();
+                let jca: Vec<f64> = (0..parts.jca.nrows())
+                    .map(|i| parts.jca[(i, col)])
+                    .collect();
                 let x = parts.jcp.min_norm_solve(&jca, 1e-10);
                 let jmp_x = parts.jmp.mul_vec(&x);
                 for &t in &written.task {
@@ -237,4 +263,106 @@ fn existing_mechanisms_keep_every_row_and_every_joint() {
         assert_eq!(p.mobility.r, m.constraint_count(), "{}", f.display());
         assert_eq!(p.rows.generic_rank, p.rows.written, "{}", f.display());
     }
+}
+
+/// A fixture's text edited: each `(from, to)` replaced once.
+fn edited(name: &str, edits: &[(&str, &str)]) -> Mechanism {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join(format!("../generated-tests/fixtures/{name}.yaml"));
+    let mut text = std::fs::read_to_string(path).unwrap();
+    for (from, to) in edits {
+        assert!(text.contains(from), "{from}");
+        text = text.replacen(from, to, 1);
+    }
+    mechgen::parse_mechanism(&format!("{name}_edited.yaml"), &text)
+        .unwrap_or_else(|d| panic!("{d}"))
+}
+
+#[test]
+fn a_pose_closure_on_a_spherical_loop_keeps_its_rotation_rows() {
+    // The spherical 5R with its fifth revolute (about the radial line through
+    // the closure point) written out, and a 6-D pose closure.
+    let m = edited(
+        "spherical_5r",
+        &[
+            (
+                "  b1: { type: revolute",
+                "  a3: { type: revolute, home: -2.502779845216342 }\n  b1: { type: revolute",
+            ),
+            (
+                "    - translate: [0, 0, 1]\n  right:",
+                "    - translate: [0, 0, 1]\n    - joint: a3\n  right:",
+            ),
+            ("    constrain: position\n", ""),
+        ],
+    );
+    let p = prepared(&m);
+    let mo = p.mobility;
+    assert_eq!(
+        (mo.n, mo.r, mo.n_e, mo.actuation),
+        (5, 3, 2, Actuation::Exact)
+    );
+    let rows = &analysis::closure_rows(&p.mechanism)[0];
+    assert_eq!(
+        rows.kept,
+        ["left-right.wx", "left-right.wy", "left-right.wz"]
+    );
+    assert!(rows
+        .reason
+        .as_deref()
+        .unwrap()
+        .contains("position rows follow from the rotation rows"));
+    assert!(p.mechanism.locked.is_empty());
+    assert_jbar_is_the_derivative(&p.mechanism, &p.evaluator, &p.assembly.q, &[0.1, -0.1]);
+}
+
+#[test]
+fn a_point_closure_on_a_planar_loop_in_space_keeps_two_rows() {
+    // The spatial five-bar without its cut joints, pinned at a point.
+    let m = edited(
+        "five_bar_tilted",
+        &[
+            ("  cut_a: { type: revolute, home: 0 }\n", ""),
+            ("  cut_b: { type: revolute, home: 0.3626 }\n", ""),
+            ("    - joint: cut_a\n", ""),
+            ("    - joint: cut_b\n", ""),
+            (
+                "  - chains: [left, right]\n",
+                "  - chains: [left, right]\n    constrain: position\n",
+            ),
+        ],
+    );
+    let p = prepared(&m);
+    let mo = p.mobility;
+    assert_eq!(
+        (mo.n, mo.r, mo.n_e, mo.actuation),
+        (4, 2, 2, Actuation::Exact)
+    );
+    let rows = &analysis::closure_rows(&p.mechanism)[0];
+    assert_eq!((rows.kept.len(), rows.dropped.len()), (2, 1));
+    assert!(rows
+        .reason
+        .as_deref()
+        .unwrap()
+        .contains("the translation along that axis vanishes"));
+    assert_jbar_is_the_derivative(&p.mechanism, &p.evaluator, &p.assembly.q, &[0.05, -0.04]);
+}
+
+#[test]
+fn a_real_under_actuation_names_the_joints_of_its_free_motion() {
+    // The ball-ball rod with its crank made passive: the crank and the
+    // linkage move freely, no pattern explains it.
+    let m = edited(
+        "rssr_ball_ball",
+        &[(
+            "t1: { type: revolute, actuated: true",
+            "t1: { type: revolute",
+        )],
+    );
+    let err = mechgen::prepare(&m).expect_err("under-actuated").located();
+    assert!(
+        err.contains("passive joints but only 3 constraint equations"),
+        "{err}"
+    );
+    assert!(err.contains("the free motion moves t1"), "{err}");
 }

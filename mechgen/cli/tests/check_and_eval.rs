@@ -315,8 +315,14 @@ fn check_names_dropped_rows_and_locked_joints_and_eval_solves_the_spatial_five_b
         out.contains("  rows      left-right: kept left-right.vy, left-right.vz, left-right.wx; dropped left-right.vx, left-right.wy, left-right.wz: planar loop"),
         "{out}"
     );
-    assert!(out.contains("  idle      cut_b locked at 0.362675799"), "{out}");
-    assert!(out.contains("n = 5, n_a = 2, n_p = 3, r = 3, n_e = 2"), "{out}");
+    assert!(
+        out.contains("  idle      cut_b locked at 0.362675799"),
+        "{out}"
+    );
+    assert!(
+        out.contains("n = 5, n_a = 2, n_p = 3, r = 3, n_e = 2"),
+        "{out}"
+    );
     let (ok, out, err) = mechgen(&["check", "--json", file]);
     assert!(ok, "{err}");
     let v: Value = serde_json::from_str(&out).expect("JSON");
@@ -337,5 +343,8 @@ fn check_names_dropped_rows_and_locked_joints_and_eval_solves_the_spatial_five_b
     // Every file of mechanisms/ keeps every row.
     let (ok, out, err) = mechgen(&["check", "mechanisms/four_bar.yaml"]);
     assert!(ok, "{err}");
-    assert!(out.contains("  rows      chain1-chain2: every row kept (3)"), "{out}");
+    assert!(
+        out.contains("  rows      chain1-chain2: every row kept (3)"),
+        "{out}"
+    );
 }

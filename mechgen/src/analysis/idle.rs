@@ -82,7 +82,11 @@ fn candidates(m: &Mechanism) -> Vec<Idle> {
     if m.space != Space::Spatial {
         return out;
     }
-    for closure in m.closures.iter().filter(|c| c.constrain == Constrain::Position) {
+    for closure in m
+        .closures
+        .iter()
+        .filter(|c| c.constrain == Constrain::Position)
+    {
         for &c in &closure.chains {
             if let Some(run) = spherical_run_before_rod(m, c) {
                 let names: Vec<&str> = run.iter().map(|&j| m.joints[j].name.as_str()).collect();
@@ -119,7 +123,9 @@ fn candidates(m: &Mechanism) -> Vec<Idle> {
 /// least one translation (the rod) to the chain's end.
 fn spherical_run_before_rod(m: &Mechanism, c: usize) -> Option<Vec<usize>> {
     let elements = &m.chains[c].elements;
-    let last_joint = elements.iter().rposition(|e| matches!(e, Element::Joint(_)))?;
+    let last_joint = elements
+        .iter()
+        .rposition(|e| matches!(e, Element::Joint(_)))?;
     let rod = elements[last_joint + 1..]
         .iter()
         .any(|e| matches!(e, Element::Translate(t) if t.iter().any(|x| x.eval(&[]) != 0.0)));
@@ -176,7 +182,12 @@ fn is_idle(m: &Mechanism, samples: &[Numbers], support: &[usize]) -> bool {
 
 /// The joint of `support` to lock: one that moves along the idle direction
 /// at every sample, keeping min σ_min(J_cp) over the samples largest.
-fn best_lock(ev: &Evaluator, m: &Mechanism, samples: &[Numbers], support: &[usize]) -> Option<usize> {
+fn best_lock(
+    ev: &Evaluator,
+    m: &Mechanism,
+    samples: &[Numbers],
+    support: &[usize],
+) -> Option<usize> {
     let moves = |j: usize| {
         samples.iter().all(|n| {
             let floor = floor_of(&n.constraint_jacobian);

@@ -308,7 +308,10 @@ fn rssr_loop(m: &Mechanism, ci: usize, known: &[Option<Id>]) -> Result<RssrLoop,
         return Err(format!("a closure of {} chains", closure.chains.len()));
     }
     if closure.selection.is_some() {
-        return Err("some of its rows are dependent (dropped): the closed forms solve every written row".into());
+        return Err(
+            "some of its rows are dependent (dropped): the closed forms solve every written row"
+                .into(),
+        );
     }
     let (a, b) = (closure.chains[0], closure.chains[1]);
     let (ea, eb) = (&m.chains[a].elements, &m.chains[b].elements);

@@ -115,9 +115,16 @@ pub struct RowReport {
 /// Select the independent rows of `m` (evaluated by `ev`, every row
 /// written, in the base frame) over `samples`: `m` with its closures'
 /// selections set, and the report.
-pub(crate) fn select(ev: &Evaluator, m: &Mechanism, samples: &[Vec<f64>]) -> (Mechanism, RowReport) {
+pub(crate) fn select(
+    ev: &Evaluator,
+    m: &Mechanism,
+    samples: &[Vec<f64>],
+) -> (Mechanism, RowReport) {
     let numbers: Vec<Numbers> = samples.iter().map(|q| ev.at(q)).collect();
-    let floors: Vec<f64> = numbers.iter().map(|n| floor_of(&n.constraint_jacobian)).collect();
+    let floors: Vec<f64> = numbers
+        .iter()
+        .map(|n| floor_of(&n.constraint_jacobian))
+        .collect();
     let generic_rank = numbers
         .iter()
         .zip(&floors)
@@ -264,7 +271,9 @@ fn framed_rows(m: &Mechanism, n: &Numbers, frames: &[RowFrame]) -> Vec<(RowId, V
                         (0..cols)
                             .map(|col| {
                                 (0..3)
-                                    .map(|j| pose[3 + 3 * j + within] * jc[(offset + block + j, col)])
+                                    .map(|j| {
+                                        pose[3 + 3 * j + within] * jc[(offset + block + j, col)]
+                                    })
                                     .sum()
                             })
                             .collect()
@@ -309,7 +318,10 @@ pub(crate) fn joint_axis(m: &Mechanism, n: &Numbers, j: usize) -> ([f64; 3], Opt
         JointKind::Revolute => {
             let (w, v) = ([col(3), col(4), col(5)], [col(0), col(1), col(2)]);
             let wxv = cross(w, v);
-            (w, Some([p_end[0] + wxv[0], p_end[1] + wxv[1], p_end[2] + wxv[2]]))
+            (
+                w,
+                Some([p_end[0] + wxv[0], p_end[1] + wxv[1], p_end[2] + wxv[2]]),
+            )
         }
     }
 }
@@ -354,7 +366,8 @@ fn loop_shape(m: &Mechanism, n: &Numbers, ci: usize) -> LoopShape {
         .iter()
         .all(|(w, _)| norm(cross(*w, w0)) < GEOMETRY_TOLERANCE);
     let perpendicular = axes.iter().all(|&(kind, u, _)| {
-        kind == JointKind::Revolute || (u[0] * w0[0] + u[1] * w0[1] + u[2] * w0[2]).abs() < GEOMETRY_TOLERANCE
+        kind == JointKind::Revolute
+            || (u[0] * w0[0] + u[1] * w0[1] + u[2] * w0[2]).abs() < GEOMETRY_TOLERANCE
     });
     if parallel && perpendicular {
         return LoopShape::Planar { normal: w0 };
@@ -378,10 +391,7 @@ fn loop_shape(m: &Mechanism, n: &Numbers, ci: usize) -> LoopShape {
         return LoopShape::General;
     };
     let centre = [c.as_slice()[0], c.as_slice()[1], c.as_slice()[2]];
-    let scale = revolutes
-        .iter()
-        .map(|(_, p)| norm(*p))
-        .fold(1.0, f64::max);
+    let scale = revolutes.iter().map(|(_, p)| norm(*p)).fold(1.0, f64::max);
     if revolutes
         .iter()
         .all(|(w, p)| off_line(centre, *p, *w) < GEOMETRY_TOLERANCE * scale)
@@ -394,7 +404,12 @@ fn loop_shape(m: &Mechanism, n: &Numbers, ci: usize) -> LoopShape {
 
 fn vector(v: [f64; 3]) -> String {
     let clean = |x: f64| if x.abs() < 1e-12 { 0.0 } else { x };
-    format!("[{:.6}, {:.6}, {:.6}]", clean(v[0]), clean(v[1]), clean(v[2]))
+    format!(
+        "[{:.6}, {:.6}, {:.6}]",
+        clean(v[0]),
+        clean(v[1]),
+        clean(v[2])
+    )
 }
 
 /// Why the dropped rows of a closure are dependent, in words.
@@ -453,7 +468,11 @@ pub fn closure_rows(m: &Mechanism) -> Vec<ClosureRows> {
                     }
                 }
             }
-            let names: Vec<&str> = c.chains.iter().map(|&i| m.chains[i].name.as_str()).collect();
+            let names: Vec<&str> = c
+                .chains
+                .iter()
+                .map(|&i| m.chains[i].name.as_str())
+                .collect();
             ClosureRows {
                 chains: names.join("-"),
                 kept,

@@ -67,12 +67,14 @@ pub(crate) fn reduce(
 }
 
 /// The assembly of `from` over the joints of `to` (some locked), at `q`.
-fn remapped(a: Assembly, from: &Mechanism, to: &Mechanism, ev: &Evaluator, q: Vec<f64>) -> Assembly {
-    let index = |i: usize| {
-        to.joints
-            .iter()
-            .position(|j| j.name == from.joints[i].name)
-    };
+fn remapped(
+    a: Assembly,
+    from: &Mechanism,
+    to: &Mechanism,
+    ev: &Evaluator,
+    q: Vec<f64>,
+) -> Assembly {
+    let index = |i: usize| to.joints.iter().position(|j| j.name == from.joints[i].name);
     Assembly {
         residual_after: ev.residual(&q).norm(),
         q,

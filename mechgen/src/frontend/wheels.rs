@@ -39,6 +39,9 @@ const WHEEL_FIELDS: &[&str] = &[
 ];
 
 /// A mechanism file read either way.
+// Read once per file and taken apart at once: boxing the mechanism would
+// only change every importer's `map(Parsed::Mechanism)`.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq)]
 pub enum Parsed {
     /// Holonomic: chains and closures.

@@ -195,14 +195,21 @@ impl Kinematics {
 /// (R_refᵀ applied, [`RowFrame::Reference`]).
 fn in_frame(g: &mut Graph, r: &Mat3, rows: &NodeMatrix) -> NodeMatrix {
     let mut out = Vec::with_capacity(rows.len());
+    // Column i of R: the weights of row i of the block in the new frame.
+    let columns: [Vec3; 3] = std::array::from_fn(|i| [r[0][i], r[1][i], r[2][i]]);
     for block in rows.chunks(3) {
-        for i in 0..block.len() {
+        for weights in &columns[..block.len()] {
             let row = (0..block[0].len())
                 .map(|col| {
-                    let terms: Vec<Id> = (0..block.len())
-                        .map(|j| g.mul(r[j][i], block[j][col]))
+                    let terms: Vec<Id> = weights
+                        .iter()
+                        .zip(block)
+                        .map(|(&w, row)| g.mul(w, row[col]))
                         .collect();
-                    terms.into_iter().reduce(|a, b| g.add(a, b)).unwrap_or(g.zero())
+                    terms
+                        .into_iter()
+                        .reduce(|a, b| g.add(a, b))
+                        .unwrap_or(g.zero())
                 })
                 .collect();
             out.push(row);

@@ -100,7 +100,12 @@ impl Report {
         );
         for c in mechgen::analysis::closure_rows(m) {
             let _ = match &c.reason {
-                None => writeln!(s, "  rows      {}: every row kept ({})", c.chains, c.kept.len()),
+                None => writeln!(
+                    s,
+                    "  rows      {}: every row kept ({})",
+                    c.chains,
+                    c.kept.len()
+                ),
                 Some(why) => writeln!(
                     s,
                     "  rows      {}: kept {}; dropped {}: {why}",
@@ -240,18 +245,21 @@ impl Report {
                             Json::obj(vec![
                                 ("chains", Json::str(&c.chains)),
                                 ("kept", Json::strs(&c.kept)),
-                                (
-                                    "dropped",
-                                    Json::strs(&c.dropped),
-                                ),
+                                ("dropped", Json::strs(&c.dropped)),
                                 ("reason", c.reason.as_ref().map_or(Json::Null, Json::str)),
                             ])
                         })
                         .collect(),
                 ),
             ),
-            ("generic_constraint_rank", Json::Num(self.rows.generic_rank as f64)),
-            ("written_constraint_rows", Json::Num(self.rows.written as f64)),
+            (
+                "generic_constraint_rank",
+                Json::Num(self.rows.generic_rank as f64),
+            ),
+            (
+                "written_constraint_rows",
+                Json::Num(self.rows.written as f64),
+            ),
             (
                 "rows_warning",
                 self.rows.warning.as_ref().map_or(Json::Null, Json::str),
