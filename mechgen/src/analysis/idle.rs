@@ -33,16 +33,22 @@ struct Idle {
 }
 
 /// Remove the idle motions of `m` (rows already selected; `ev` its
-/// evaluator, `home` its assembled home): the reduced mechanism and its
-/// home, or `None` where there is none.
-pub(crate) fn remove(ev: &Evaluator, m: &Mechanism, home: &[f64]) -> Option<(Mechanism, Vec<f64>)> {
+/// evaluator, `home` its assembled home, `samples` closed configurations
+/// near it): the reduced mechanism and its home, or `None` where there is
+/// none. After each lock the samples are drawn again, of the locked model.
+pub(crate) fn remove(
+    ev: &Evaluator,
+    m: &Mechanism,
+    home: &[f64],
+    samples: &[Vec<f64>],
+) -> Option<(Mechanism, Vec<f64>)> {
     let mut current: Option<(Mechanism, Evaluator, Vec<f64>)> = None;
     loop {
-        let (mm, ee, q) = match &current {
-            Some((mm, ee, q)) => (mm, ee, q.as_slice()),
-            None => (m, ev, home),
+        let (mm, ee, q, drawn) = match &current {
+            Some((mm, ee, q)) => (mm, ee, q.as_slice(), closed_samples(ee, q)),
+            None => (m, ev, home, samples.to_vec()),
         };
-        let samples: Vec<Numbers> = closed_samples(ee, q).iter().map(|s| ee.at(s)).collect();
+        let samples: Vec<Numbers> = drawn.iter().map(|s| ee.at(s)).collect();
         if jcp_full_rank(ee, &samples) {
             break;
         }

@@ -50,7 +50,9 @@ pub(crate) fn reduce(
     } else {
         Evaluator::new(&selected)?
     };
-    let (mechanism, evaluator, q) = match super::idle::remove(&ev, &selected, &assembly.q) {
+    // Closed for every written row, the samples are closed for the kept ones.
+    let (mechanism, evaluator, q) = match super::idle::remove(&ev, &selected, &assembly.q, &samples)
+    {
         Some((reduced, q)) => {
             let ev = Evaluator::new(&reduced)?;
             (reduced, ev, q)
