@@ -1,7 +1,9 @@
 //! The one middle stage between the front end and every back end: mobility
 //! (Sec. 2, Definition 1, Assumption 3), the IR and its interpreter, the home
-//! configuration assembled (the passive `home` values polished, eq. 5), and
-//! the singularity margins there. `generate`, `check`, `eval` and `simulate`
+//! configuration assembled (the passive `home` values polished, eq. 5), the
+//! constraint structure done exactly on closed configurations near it (the
+//! dependent closure rows dropped, idle motions removed by locking a joint:
+//! docs/method.md, `analysis::structure`), and the singularity margins there. `generate`, `check`, `eval` and `simulate`
 //! all start here, so they agree on what is refused and why.
 
 use crate::analysis::{self, Assembly, Configuration, Evaluator};

@@ -17,14 +17,18 @@
 //! among the joints that move along the idle direction, the one whose
 //! removal keeps min over the samples of σ_min(J_cp) largest (for a ball:
 //! the revolute most aligned with the rod, so the ball becomes a universal
-//! joint; for a coaxial pair: either). Anything else in the kernel of J_cp
+//! joint; for a coaxial pair: either, equal scores going to the joint
+//! declared last). Anything else in the kernel of J_cp
 //! stays a real under-actuation, reported by [`free_motion`].
 
 use super::dense::Dense;
 use super::evaluate::{Evaluator, Numbers};
 use super::rows::{closed_samples, floor_of, joint_axis, norm, off_line, rank_above};
+use crate::model::{BinOp, Expr, Parameter, Space};
 use crate::model::{Constrain, Element, JointKind, LockedJoint, Mechanism, Rotation};
-use crate::model::{Expr, Space};
+
+/// Scores of two candidate locks this close (relatively) are equal.
+const TIE: f64 = 1e-6;
 
 /// An idle motion found: its joints and what it is, in words.
 struct Idle {
@@ -59,7 +63,10 @@ pub(crate) fn remove(
         else {
             break;
         };
-        let next = locked(mm, lock, q[lock], &idle.what);
+        // A home value within 1e-12 of 0 is held at 0, so that rounding
+        // noise of the assembly does not decide the code's sparsity.
+        let value = if q[lock].abs() < 1e-12 { 0.0 } else { q[lock] };
+        let next = locked(mm, lock, value, &idle.what);
         let next_home: Vec<f64> = q
             .iter()
             .enumerate()
@@ -218,8 +225,10 @@ fn best_lock(
         .copied()
         .filter(|&j| moves(j))
         .map(|j| (j, score(j)))
+        // Equal scores (a coaxial pair is symmetric) within TIE go to the
+        // joint declared last: the choice must not follow rounding.
         .fold(None, |best: Option<(usize, f64)>, (j, s)| match best {
-            Some((_, b)) if b >= s => best,
+            Some((_, b)) if s < b * (1.0 - TIE) => best,
             _ => Some((j, s)),
         })
         .map(|(j, _)| j)
@@ -227,17 +236,30 @@ fn best_lock(
 
 /// `m` with joint `j` held at `value`: its element a constant rotation or
 /// translation along its axis, the joint out of θ and named in `locked`.
+/// The value is a compile-time parameter `HOME_<joint>` ([`locked_parameter`]),
+/// so that the generated code names it and a change of home changes only
+/// constants.
 pub(crate) fn locked(m: &Mechanism, j: usize, value: f64, why: &str) -> Mechanism {
     let mut out = m.clone();
     let joint = out.joints.remove(j);
     let axis = joint.axis;
+    out.parameters.push(Parameter {
+        name: locked_parameter(&joint.name),
+        value,
+        runtime: false,
+        span: joint.span,
+        definition: Expr::Num(value),
+    });
+    let held = Expr::Named(out.parameters.len() - 1, value);
     let constant = match (joint.kind, m.space) {
-        (JointKind::Revolute, Space::Planar) => Element::Rotate(Rotation::Planar(Expr::Num(value))),
+        (JointKind::Revolute, Space::Planar) => Element::Rotate(Rotation::Planar(held)),
         (JointKind::Revolute, Space::Spatial) => Element::Rotate(Rotation::AxisAngle {
             axis: axis.map(Expr::Num),
-            angle: Expr::Num(value),
+            angle: held,
         }),
-        (JointKind::Prismatic, _) => Element::Translate(axis.map(|a| Expr::Num(a * value))),
+        (JointKind::Prismatic, _) => Element::Translate(
+            axis.map(|a| Expr::Bin(BinOp::Mul, Box::new(Expr::Num(a)), Box::new(held.clone()))),
+        ),
     };
     for chain in &mut out.chains {
         for e in &mut chain.elements {
@@ -257,6 +279,11 @@ pub(crate) fn locked(m: &Mechanism, j: usize, value: f64, why: &str) -> Mechanis
         span: joint.span,
     });
     out
+}
+
+/// The name of the compile-time parameter holding locked joint `joint`.
+pub(crate) fn locked_parameter(joint: &str) -> String {
+    format!("HOME_{joint}")
 }
 
 /// The joints that move in the kernel of J_cp at `q` (a real

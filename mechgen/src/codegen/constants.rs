@@ -40,6 +40,8 @@ pub struct Constants {
     joints: Vec<String>,
     /// Which of them are runtime parameters (never constants).
     runtime: Vec<bool>,
+    /// Which of them hold a joint locked at home (an idle motion), by joint name.
+    locked: Vec<Option<String>>,
     /// The definitions of the parameters, as written (resolved).
     definitions: Vec<Expr>,
     values: Vec<f64>,
@@ -54,6 +56,16 @@ impl Constants {
             params: m.parameters.iter().map(|p| p.name.clone()).collect(),
             joints: m.joints.iter().map(|j| j.name.clone()).collect(),
             runtime: m.parameters.iter().map(|p| p.runtime).collect(),
+            locked: m
+                .parameters
+                .iter()
+                .map(|p| {
+                    m.locked
+                        .iter()
+                        .find(|l| crate::analysis::idle::locked_parameter(&l.name) == p.name)
+                        .map(|l| l.name.clone())
+                })
+                .collect(),
             definitions: m.parameters.iter().map(|p| p.definition.clone()).collect(),
             values: m.parameters.iter().map(|p| p.value).collect(),
             used: RefCell::default(),
@@ -162,9 +174,12 @@ impl Constants {
             }
             let ident = Ident::new(&self.param_ident(i), Span::call_site());
             let value = super::module::signed(self.values[i]);
-            let doc = match &self.definitions[i] {
-                Expr::Num(_) => format!(" `{name}` of the file."),
-                e => format!(" `{name}` of the file: `{}`.", render_expr(e, &self.params)),
+            let doc = match (&self.definitions[i], &self.locked[i]) {
+                (_, Some(joint)) => format!(
+                    " `{name}`: joint `{joint}` locked at its assembled HOME value (an idle motion, docs/method.md)."
+                ),
+                (Expr::Num(_), None) => format!(" `{name}` of the file."),
+                (e, None) => format!(" `{name}` of the file: `{}`.", render_expr(e, &self.params)),
             };
             items.push(quote! { #[doc = #doc] pub const #ident: f64 = #value; });
         }

@@ -611,9 +611,10 @@ fn structure_doc(m: &Mechanism, k: &Kinematics) -> Vec<String> {
         row += count;
     }
     for l in &m.locked {
+        let constant = crate::analysis::idle::locked_parameter(&l.name).to_uppercase();
         lines.push(format!(
-            " Joint `{}` is locked at {} (not in θ): {}.",
-            l.name, l.value, l.reason
+            " Joint `{}` is locked at its assembled home value, `consts::{constant}` (not in θ): {}.",
+            l.name, l.reason
         ));
     }
     if !lines.is_empty() {
