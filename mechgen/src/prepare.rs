@@ -1,7 +1,9 @@
 //! The one middle stage between the front end and every back end: mobility
 //! (Sec. 2, Definition 1, Assumption 3), the IR and its interpreter, the home
-//! configuration assembled (the passive `home` values polished, eq. 5), and
-//! the singularity margins there. `generate`, `check`, `eval` and `simulate`
+//! configuration assembled (the passive `home` values polished, eq. 5), the
+//! constraint structure done exactly on closed configurations near it (the
+//! dependent closure rows dropped, idle motions removed by locking a joint:
+//! docs/method.md, `analysis::structure`), and the singularity margins there. `generate`, `check`, `eval` and `simulate`
 //! all start here, so they agree on what is refused and why.
 
 use crate::analysis::{self, Assembly, AssemblyError, Configuration, Evaluator};
@@ -12,7 +14,9 @@ use crate::model::Mechanism;
 /// A mechanism ready for code generation, analysis or simulation.
 #[derive(Clone, Debug)]
 pub struct Prepared {
-    /// The checked mechanism, as the front end read it.
+    /// The checked mechanism, as the front end read it, with its dependent
+    /// closure rows dropped and its idle motions removed (docs/method.md):
+    /// its joints are θ of the evaluator and of the generated code.
     pub mechanism: Mechanism,
     /// Joint and constraint counts and the class of the mechanism.
     pub mobility: Mobility,
@@ -29,39 +33,41 @@ pub struct Prepared {
     /// mounted with every joint free ([`analysis::mount`], the report of
     /// the branch and the moves): a warning, not a refusal.
     pub home_warning: Option<String>,
+    /// How the independent closure rows were decided (generic rank, samples);
+    /// the kept rows are in `mechanism.closures[..].selection`, the joints
+    /// locked to remove idle motions in `mechanism.locked`.
+    pub rows: analysis::RowReport,
 }
 
 /// Mobility, IR, assembled home and margins of a checked mechanism, or the
 /// positioned reason it cannot be used.
 pub fn prepare(m: &Mechanism) -> Result<Prepared, Diagnostic> {
-    let mobility = Mobility::of(m);
-    if mobility.n_passive > mobility.r {
-        let first = m
-            .joints
-            .iter()
-            .find(|j| !j.actuated)
-            .map(|j| j.span)
-            .unwrap_or_default();
-        return Err(Diagnostic::new(
-            &m.source,
-            first,
-            format!(
-                "{} passive joints but only {} constraint equations: the active joints do not determine the passive ones (n_a = {} < n_e = {})",
-                mobility.n_passive, mobility.r, mobility.n_active, mobility.n_e
-            ),
-        )
-        .with_hint(format!(
-            "make {} more joints active (`actuated: true`), or close more loops",
-            mobility.n_passive - mobility.r
-        )));
-    }
+    let written = Mobility::of(m);
     let evaluator =
         Evaluator::new(m).map_err(|e| Diagnostic::new(&m.source, Span::start(), e.0))?;
     let rows = analysis::closure_of_rows(m);
     let mut mounted = None;
     let assembly = analysis::assemble(&evaluator, &m.home(), &rows)
         .or_else(|e| mount_instead(&evaluator, m, &rows, e, &mut mounted))
-        .map_err(|(e, mount)| refusal(m, &evaluator, &rows, &e, &mount))?;
+        .map_err(|(e, mount)| {
+            if written.n_passive > written.r {
+                return under_actuated(m, &written, &[]);
+            }
+            refusal(m, &evaluator, &rows, &e, &mount)
+        })?;
+    // Dependent rows dropped, idle motions removed (docs/method.md).
+    let structure = analysis::structure::reduce(evaluator, m, assembly)
+        .map_err(|e| Diagnostic::new(&m.source, Span::start(), e.0))?;
+    let (m, evaluator, assembly) = (
+        &structure.mechanism,
+        structure.evaluator,
+        structure.assembly,
+    );
+    let mobility = Mobility::of(m);
+    if mobility.n_passive > mobility.r {
+        let free = analysis::idle::free_motion(&evaluator, m, &assembly.q);
+        return Err(under_actuated(m, &mobility, &free));
+    }
     let home = analysis::configuration(&evaluator, m, &assembly.q);
     let instantaneous_mobility = m.joints.len() as isize - home.margins.constraint_rank as isize;
     let home_warning = mounted
@@ -74,6 +80,7 @@ pub fn prepare(m: &Mechanism) -> Result<Prepared, Diagnostic> {
         assembly,
         home,
         instantaneous_mobility,
+        rows: structure.rows,
     })
 }
 
@@ -167,4 +174,36 @@ fn mount_instead(
             .collect(),
         q: mounted.q,
     })
+}
+
+/// More passive joints than constraint equations: the active joints do not
+/// determine the passive ones; `free` names the joints of the free motion.
+fn under_actuated(m: &Mechanism, mobility: &Mobility, free: &[String]) -> Diagnostic {
+    let first = m
+        .joints
+        .iter()
+        .find(|j| !j.actuated)
+        .map(|j| j.span)
+        .unwrap_or_default();
+    let mut moving = if free.is_empty() {
+        String::new()
+    } else {
+        format!("; the free motion moves {}", free.join(", "))
+    };
+    if !m.locked.is_empty() {
+        let locked: Vec<&str> = m.locked.iter().map(|l| l.name.as_str()).collect();
+        moving += &format!(" (counted with {} locked: idle motions)", locked.join(", "));
+    }
+    Diagnostic::new(
+        &m.source,
+        first,
+        format!(
+            "{} passive joints but only {} constraint equations: the active joints do not determine the passive ones (n_a = {} < n_e = {}){moving}",
+            mobility.n_passive, mobility.r, mobility.n_active, mobility.n_e
+        ),
+    )
+    .with_hint(format!(
+        "make {} more joints active (`actuated: true`), or close more loops",
+        mobility.n_passive - mobility.r
+    ))
 }

@@ -6,6 +6,7 @@ pub(crate) mod assur;
 pub(crate) mod continuation;
 pub(crate) mod dense;
 pub(crate) mod evaluate;
+pub(crate) mod idle;
 pub(crate) mod legs;
 pub(crate) mod lints;
 pub(crate) mod loops;
@@ -18,7 +19,9 @@ pub(crate) mod platform;
 pub(crate) mod reduced;
 pub(crate) mod revolute_legs;
 pub(crate) mod singular_home;
+pub(crate) mod rows;
 pub(crate) mod singularity;
+pub(crate) mod structure;
 
 pub use assembly::{assemble, close_all_joints, solve_passive, Assembly, AssemblyError, ASSEMBLED};
 pub use continuation::{
@@ -34,6 +37,7 @@ pub use over_actuated::joints_to_free;
 pub use mounting::{mount, MountError, Mounted};
 pub use reduced::{reduced_jacobian, Reduced, SingularJcp};
 pub use singular_home::{home_singularity, HomeSingularity, SINGULAR_HOME};
+pub use rows::{closure_rows, ClosureRows, LoopShape, RowReport};
 pub use singularity::{margins, singular_values, task_rows, Margins};
 
 use crate::model::Mechanism;

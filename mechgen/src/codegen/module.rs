@@ -605,6 +605,7 @@ fn module_tokens(
         )
     });
     let coupled_doc = coupled_doc.iter();
+    let structure = structure_doc(m, k);
     let name = Ident::new(&m.name, Span::call_site());
     let fns = functions.iter().map(|f| &f.tokens);
     quote! {
@@ -612,6 +613,7 @@ fn module_tokens(
         #[doc = ""]
         #[doc = #src_doc]
         #(#[doc = ""] #[doc = #coupled_doc])*
+        #(#[doc = #structure])*
         pub mod #name {
             use ::mechgen_runtime::{Matrix, Real};
             #items
@@ -621,6 +623,33 @@ fn module_tokens(
             #model
         }
     }
+}
+
+/// The module doc's lines on the constraint structure (docs/method.md): the
+/// closure rows kept where some were dependent, and the joints locked to
+/// remove idle motions. None for a mechanism with neither.
+fn structure_doc(m: &Mechanism, k: &Kinematics) -> Vec<String> {
+    let mut lines = Vec::new();
+    let mut row = 0;
+    for c in &m.closures {
+        let count = c.equations(m.space);
+        if let Some(sel) = &c.selection {
+            let kept = k.constraint_rows[row..row + count].join(", ");
+            lines.push(format!(" Closure rows kept: {kept} ({}).", sel.reason));
+        }
+        row += count;
+    }
+    for l in &m.locked {
+        let constant = crate::analysis::idle::locked_parameter(&l.name).to_uppercase();
+        lines.push(format!(
+            " Joint `{}` is locked at its assembled home value, `consts::{constant}` (not in θ): {}.",
+            l.name, l.reason
+        ));
+    }
+    if !lines.is_empty() {
+        lines.insert(0, String::new());
+    }
+    lines
 }
 
 /// The constants and helpers at the top of a module: sizes, joints, home and
