@@ -34,4 +34,4 @@ closures:
   - chains: [left, right]
     constrain: position        # the two distal links are pinned at the tool point
 end_effector: left
-task: [x, y]
+task: [x]                      # one actuator: the tool point's x (its y follows on the coupler curve)

@@ -25,7 +25,7 @@ fn counts_agree_with_the_paper() {
         ("panda", 7, 7, 0, 0, 7, 6, true),
         ("five_bar", 4, 2, 2, 2, 2, 2, true),
         // theta2 coupled to theta1: not in θ, no freedom of its own
-        ("geared_five_bar", 3, 1, 2, 2, 1, 2, true),
+        ("geared_five_bar", 3, 1, 2, 2, 1, 1, true),
         ("slider_crank", 3, 1, 2, 2, 1, 1, true),
         ("six_bar_watt", 5, 1, 4, 4, 1, 1, true),
         ("delta", 15, 3, 12, 12, 3, 3, true),

@@ -59,7 +59,7 @@ pub(crate) fn remove(
         let Some((idle, lock)) = candidates(mm)
             .into_iter()
             .filter(|c| is_idle(mm, &samples, &c.support))
-            .find_map(|c| best_lock(ee, mm, &samples, &c.support).map(|j| (c, j)))
+            .find_map(|c| best_lock(mm, &samples, &c.support).map(|j| (c, j)))
         else {
             break;
         };
@@ -194,9 +194,9 @@ fn is_idle(m: &Mechanism, samples: &[Numbers], support: &[usize]) -> bool {
 }
 
 /// The joint of `support` to lock: one that moves along the idle direction
-/// at every sample, keeping min σ_min(J_cp) over the samples largest.
+/// at every sample, keeping the smallest singular value of the support's
+/// other columns (of [J_c; J_m,task]) over the samples largest.
 fn best_lock(
-    ev: &Evaluator,
     m: &Mechanism,
     samples: &[Numbers],
     support: &[usize],
@@ -210,12 +210,17 @@ fn best_lock(
             rank_above(&restricted(m, n, &rest), floor) == rest.len()
         })
     };
+    // The support's own columns without j, [J_c; J_m,task] (what the idle
+    // motion's joints still move): a loop elsewhere whose σ_min(J_cp) is
+    // smaller must not make every choice a tie (Cassie's achilles ball:
+    // locking the revolute nearest the rod's axis leaves a well-conditioned
+    // universal joint; the plantar loop's margin is the same either way).
     let score = |j: usize| {
-        let cols: Vec<usize> = ev.passive.iter().copied().filter(|&p| p != j).collect();
+        let rest: Vec<usize> = support.iter().copied().filter(|&s| s != j).collect();
         samples
             .iter()
             .map(|n| {
-                let sv = n.constraint_jacobian.columns(&cols).singular_values();
+                let sv = restricted(m, n, &rest).singular_values();
                 sv.last().copied().unwrap_or(0.0)
             })
             .fold(f64::INFINITY, f64::min)

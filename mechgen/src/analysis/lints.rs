@@ -557,10 +557,14 @@ impl<'a, 'n> FileView<'a, 'n> {
             HomeSingularity::TooManyComponents { dof } => (
                 at_task,
                 format!(
-                    "the task has {n_t} components ({}) but the mechanism moves in only {dof} independent ways at home: not every task component can be reached",
-                    task.join(", ")
+                    "the task has {n_t} components ({}) but the mechanism moves in only {dof} independent {} at home: not every task component can be reached",
+                    task.join(", "),
+                    if dof == 1 { "way" } else { "ways" }
                 ),
-                format!("keep at most {dof} components in `task:`, or give the mechanism more joints"),
+                format!(
+                    "keep at most {dof} component{} in `task:`, or give the mechanism more joints",
+                    if dof == 1 { "" } else { "s" }
+                ),
             ),
             HomeSingularity::Singular {
                 rank,
