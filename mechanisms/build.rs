@@ -1,4 +1,5 @@
-//! Compiles every `*.yaml` file of this folder and of `mobile/` into a module (mechgen's
+//! Compiles every `*.yaml` file of this folder and of `mobile/`, `mjcf/`,
+//! `gepetto/` and `onshape/` into a module (mechgen's
 //! build.rs facade), and an index that includes them all.
 
 fn main() {
@@ -6,6 +7,11 @@ fn main() {
     let result = mechgen::Builder::new()
         .mechanisms_in(&dir)
         .and_then(|b| b.mechanisms_in(format!("{dir}/mobile")))
+        // closed-loop robots as the field publishes them (issue 23): MJCF
+        // (MuJoCo Menagerie), Extended URDF (Gepetto), onshape-to-robot
+        .and_then(|b| b.mechanisms_in(format!("{dir}/mjcf")))
+        .and_then(|b| b.mechanisms_in(format!("{dir}/gepetto")))
+        .and_then(|b| b.mechanisms_in(format!("{dir}/onshape")))
         .and_then(|b| b.index("mechanisms.rs").compile());
     if let Err(e) = result {
         eprintln!("{e}");

@@ -6,6 +6,8 @@ use mechgen::analysis::{self, Evaluator};
 use mechgen::model::{JointKind, Mechanism};
 use mechgen_runtime::{Pose2, Pose3};
 use mechgen_test_support::{yaml_path, Rng};
+use std::collections::BTreeMap;
+use std::sync::Mutex;
 
 mod jbar_law;
 pub use jbar_law::JbarLaw;
@@ -32,12 +34,21 @@ pub mod platforms {
     include!(concat!(env!("OUT_DIR"), "/platforms.rs"));
 }
 
-/// The checked model and its interpreter.
+/// The prepared model (dependent closure rows dropped and idle motions
+/// locked, as the generated code has them: docs/method.md) and its
+/// interpreter, prepared once per test binary.
 pub fn interpreter(name: &str) -> (Mechanism, Evaluator) {
-    let path = yaml_path(name);
-    let m = mechgen::load_mechanism(&path).unwrap_or_else(|d| panic!("{d}"));
-    let ev = Evaluator::new(&m).expect("lowers");
-    (m, ev)
+    static PREPARED: Mutex<BTreeMap<String, (Mechanism, Evaluator)>> = Mutex::new(BTreeMap::new());
+    let mut prepared = PREPARED.lock().unwrap_or_else(|e| e.into_inner());
+    prepared
+        .entry(name.to_string())
+        .or_insert_with(|| {
+            let path = yaml_path(name);
+            let m = mechgen::load_mechanism(&path).unwrap_or_else(|d| panic!("{d}"));
+            let p = mechgen::prepare(&m).unwrap_or_else(|d| panic!("{d}"));
+            (p.mechanism, p.evaluator)
+        })
+        .clone()
 }
 
 /// [`configurations`] of the mechanism `name` of `mechanisms/`, as arrays of

@@ -388,6 +388,54 @@ bad_inputs!(
     }
 );
 bad_inputs!(
+    cassie_leg,
+    unassemblable = |_| {
+        // An imported robot: no active values known to leave its workspace
+        // (the NaN, infinite and huge inputs are tested all the same).
+        false
+    }
+);
+bad_inputs!(
+    robotiq_2f85,
+    unassemblable = |_| {
+        // An imported robot: no active values known to leave its workspace
+        // (the NaN, infinite and huge inputs are tested all the same).
+        false
+    }
+);
+bad_inputs!(
+    five_bar_gepetto,
+    unassemblable = |_| {
+        // An imported robot: no active values known to leave its workspace
+        // (the NaN, infinite and huge inputs are tested all the same).
+        false
+    }
+);
+bad_inputs!(
+    delta_gepetto,
+    unassemblable = |_| {
+        // An imported robot: no active values known to leave its workspace
+        // (the NaN, infinite and huge inputs are tested all the same).
+        false
+    }
+);
+bad_inputs!(
+    cassie_gepetto,
+    unassemblable = |_| {
+        // An imported robot: no active values known to leave its workspace
+        // (the NaN, infinite and huge inputs are tested all the same).
+        false
+    }
+);
+bad_inputs!(
+    four_bar_onshape,
+    unassemblable = |_| {
+        // An imported robot: no active values known to leave its workspace
+        // (the NaN, infinite and huge inputs are tested all the same).
+        false
+    }
+);
+bad_inputs!(
     geared_five_bar,
     unassemblable = |_| {
         // With theta2 = 3.1 - theta1 the crank tips are 0.145 to 2.8 apart

@@ -9,7 +9,7 @@
 //! snapshot). Generation twice gives identical bytes.
 
 use mechanisms::{MECHANISMS, MOBILE_ROBOTS as ROBOTS};
-use mechgen_test_support::yaml_path;
+use mechgen_test_support::{mechanisms_dir, yaml_path};
 use std::path::{Path, PathBuf};
 
 fn crate_dir() -> PathBuf {
@@ -20,12 +20,19 @@ fn crate_dir() -> PathBuf {
 /// file relative to the workspace.
 fn generate_file(path: &Path, source: &str) -> String {
     let text = std::fs::read_to_string(path).expect("readable");
-    let m = mechgen::parse_mechanism(source, &text).unwrap_or_else(|d| panic!("{d}"));
+    let dir = path.parent().expect("a file in a folder");
+    let m = mechgen::parse_mechanism_in(source, &text, dir).unwrap_or_else(|d| panic!("{d}"));
     mechgen::generate(&m).expect("generates").source
 }
 
 fn generate(name: &str) -> String {
-    generate_file(&yaml_path(name), &format!("mechanisms/{name}.yaml"))
+    let path = yaml_path(name);
+    let relative = path
+        .strip_prefix(mechanisms_dir())
+        .expect("in mechanisms/")
+        .display()
+        .to_string();
+    generate_file(&path, &format!("mechanisms/{relative}"))
 }
 
 /// The YAML files of `fixtures/`, by stem, sorted.

@@ -151,7 +151,14 @@ macro_rules! mechanism_tests {
                             let sol = g::solve_closure(&am, &p, &options).expect("re-solves");
                             g::task_pose(&g::joints(&am, &sol.passive)).flat()
                         };
-                        let v = twist_between(&moved(-1.0), &moved(1.0), &mid, 2.0 * h);
+                        // Central differences at h and h/2, extrapolated
+                        // (Richardson: the O(h²) terms cancel), so that an
+                        // ill-conditioned loop (σ_min(J_cp) ≈ 1e-3 in the
+                        // Gepetto robots: large higher derivatives) is
+                        // checked as tightly as a well-conditioned one.
+                        let wide = twist_between(&moved(-1.0), &moved(1.0), &mid, 2.0 * h);
+                        let narrow = twist_between(&moved(-0.5), &moved(0.5), &mid, h);
+                        let v: Vec<f64> = wide.iter().zip(&narrow).map(|(w, n)| (4.0 * n - w) / 3.0).collect();
                         for row in 0..g::TWIST {
                             let predicted: f64 = (0..g::N_ACTIVE).map(|k| jbar[row][k] * d[k]).sum();
                             assert!(
@@ -275,6 +282,92 @@ mechanism_tests!(
     delta,
     seed = 10,
     chains = [jacobian_leg1, jacobian_leg2, jacobian_leg3]
+);
+
+mechanism_tests!(
+    cassie_leg,
+    seed = 31,
+    chains = [
+        jacobian_left_hip_pitch,
+        jacobian_left_achilles_rod,
+        jacobian_left_tarsus,
+        jacobian_left_heel_spring,
+        jacobian_left_plantar_rod,
+        jacobian_left_foot,
+        jacobian_connect1_on_left_plantar_rod,
+        jacobian_connect1_on_left_foot,
+        jacobian_connect2_on_left_achilles_rod,
+        jacobian_connect2_on_left_heel_spring
+    ]
+);
+mechanism_tests!(
+    robotiq_2f85,
+    seed = 32,
+    chains = [
+        jacobian_base,
+        jacobian_right_driver,
+        jacobian_right_coupler,
+        jacobian_right_follower,
+        jacobian_right_pad,
+        jacobian_left_driver,
+        jacobian_left_coupler,
+        jacobian_left_follower,
+        jacobian_left_pad,
+        jacobian_connect1_on_right_follower,
+        jacobian_connect1_on_right_coupler,
+        jacobian_connect2_on_left_follower,
+        jacobian_connect2_on_left_coupler
+    ]
+);
+mechanism_tests!(
+    five_bar_gepetto,
+    seed = 33,
+    chains = [
+        jacobian_effector,
+        jacobian_sphere,
+        jacobian_end_rod,
+        jacobian_sphere_2
+    ]
+);
+mechanism_tests!(
+    delta_gepetto,
+    seed = 34,
+    chains = [
+        jacobian_eff,
+        jacobian_sphere_6,
+        jacobian_sphere_3,
+        jacobian_effector,
+        jacobian_sphere_2,
+        jacobian_connecting_rod2,
+        jacobian_sphere_4,
+        jacobian_transmission,
+        jacobian_sphere_5,
+        jacobian_sphere
+    ]
+);
+mechanism_tests!(
+    cassie_gepetto,
+    seed = 35,
+    chains = [
+        jacobian_foot,
+        jacobian_foot_2,
+        jacobian_closedloop1_B,
+        jacobian_tarsus,
+        jacobian_closedloop1_A,
+        jacobian_closedloop2_A,
+        jacobian_tigh,
+        jacobian_closedloop2_B
+    ]
+);
+mechanism_tests!(
+    four_bar_onshape,
+    seed = 36,
+    chains = [
+        jacobian_tool,
+        jacobian_coupler_link,
+        jacobian_closing_pin_1,
+        jacobian_closing_pin_2
+    ]
 );
 
 // Every mechanism of `mechanisms/` has its `mechanism_tests!` line above

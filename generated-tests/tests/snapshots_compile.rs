@@ -24,14 +24,20 @@ macro_rules! snapshots {
 /// The modules of `mechanisms/`.
 pub mod mechanisms {
     snapshots!("mechanisms":
+        cassie_gepetto,
+        cassie_leg,
         coop_arms_contacts,
         coop_arms_rigid,
         delta,
+        delta_gepetto,
         five_bar,
+        five_bar_gepetto,
         four_bar,
+        four_bar_onshape,
         geared_five_bar,
         panda,
         planar_gough_stewart,
+        robotiq_2f85,
         six_bar_watt,
         slider_crank,
         stewart_gough_6ups,

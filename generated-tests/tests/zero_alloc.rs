@@ -189,6 +189,147 @@ zero_alloc!(
     chains = [jacobian_left, jacobian_right]
 );
 zero_alloc!(
+    cassie_leg,
+    seed = 51,
+    poses = [
+        pose_left_hip_pitch,
+        pose_left_achilles_rod,
+        pose_left_tarsus,
+        pose_left_heel_spring,
+        pose_left_plantar_rod,
+        pose_left_foot,
+        pose_connect1_on_left_plantar_rod,
+        pose_connect1_on_left_foot,
+        pose_connect2_on_left_achilles_rod,
+        pose_connect2_on_left_heel_spring
+    ],
+    chains = [
+        jacobian_left_hip_pitch,
+        jacobian_left_achilles_rod,
+        jacobian_left_tarsus,
+        jacobian_left_heel_spring,
+        jacobian_left_plantar_rod,
+        jacobian_left_foot,
+        jacobian_connect1_on_left_plantar_rod,
+        jacobian_connect1_on_left_foot,
+        jacobian_connect2_on_left_achilles_rod,
+        jacobian_connect2_on_left_heel_spring
+    ]
+);
+zero_alloc!(
+    robotiq_2f85,
+    seed = 52,
+    poses = [
+        pose_base,
+        pose_right_driver,
+        pose_right_coupler,
+        pose_right_follower,
+        pose_right_pad,
+        pose_left_driver,
+        pose_left_coupler,
+        pose_left_follower,
+        pose_left_pad,
+        pose_connect1_on_right_follower,
+        pose_connect1_on_right_coupler,
+        pose_connect2_on_left_follower,
+        pose_connect2_on_left_coupler
+    ],
+    chains = [
+        jacobian_base,
+        jacobian_right_driver,
+        jacobian_right_coupler,
+        jacobian_right_follower,
+        jacobian_right_pad,
+        jacobian_left_driver,
+        jacobian_left_coupler,
+        jacobian_left_follower,
+        jacobian_left_pad,
+        jacobian_connect1_on_right_follower,
+        jacobian_connect1_on_right_coupler,
+        jacobian_connect2_on_left_follower,
+        jacobian_connect2_on_left_coupler
+    ]
+);
+zero_alloc!(
+    five_bar_gepetto,
+    seed = 53,
+    poses = [pose_effector, pose_sphere, pose_end_rod, pose_sphere_2],
+    chains = [
+        jacobian_effector,
+        jacobian_sphere,
+        jacobian_end_rod,
+        jacobian_sphere_2
+    ]
+);
+zero_alloc!(
+    delta_gepetto,
+    seed = 54,
+    poses = [
+        pose_eff,
+        pose_sphere_6,
+        pose_sphere_3,
+        pose_effector,
+        pose_sphere_2,
+        pose_connecting_rod2,
+        pose_sphere_4,
+        pose_transmission,
+        pose_sphere_5,
+        pose_sphere
+    ],
+    chains = [
+        jacobian_eff,
+        jacobian_sphere_6,
+        jacobian_sphere_3,
+        jacobian_effector,
+        jacobian_sphere_2,
+        jacobian_connecting_rod2,
+        jacobian_sphere_4,
+        jacobian_transmission,
+        jacobian_sphere_5,
+        jacobian_sphere
+    ]
+);
+zero_alloc!(
+    cassie_gepetto,
+    seed = 55,
+    poses = [
+        pose_foot,
+        pose_foot_2,
+        pose_closedloop1_B,
+        pose_tarsus,
+        pose_closedloop1_A,
+        pose_closedloop2_A,
+        pose_tigh,
+        pose_closedloop2_B
+    ],
+    chains = [
+        jacobian_foot,
+        jacobian_foot_2,
+        jacobian_closedloop1_B,
+        jacobian_tarsus,
+        jacobian_closedloop1_A,
+        jacobian_closedloop2_A,
+        jacobian_tigh,
+        jacobian_closedloop2_B
+    ]
+);
+zero_alloc!(
+    four_bar_onshape,
+    seed = 56,
+    poses = [
+        pose_tool,
+        pose_coupler_link,
+        pose_closing_pin_1,
+        pose_closing_pin_2
+    ],
+    chains = [
+        jacobian_tool,
+        jacobian_coupler_link,
+        jacobian_closing_pin_1,
+        jacobian_closing_pin_2
+    ]
+);
+zero_alloc!(
     geared_five_bar,
     seed = 21,
     poses = [pose_left, pose_right],

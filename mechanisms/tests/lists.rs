@@ -1,8 +1,9 @@
 //! The lists the index writes (`MECHANISMS`, `MOBILE_ROBOTS`,
 //! `for_each_mechanism!`, `for_each_mobile_robot!`) are the files of the
-//! folders: a YAML file added to `mechanisms/` is in them after the next build.
+//! folders (`mechanisms/`, `mjcf/`, `gepetto/`, `onshape/`; `mobile/`): a YAML
+//! file added to one is in them after the next build.
 
-use mechgen_test_support::yaml_stems;
+use mechgen_test_support::{yaml_stems, MECHANISM_FOLDERS};
 
 /// Collects the names `for_each_…!` passes into the vector named after them.
 macro_rules! push_name {
@@ -13,7 +14,12 @@ macro_rules! push_name {
 
 #[test]
 fn mechanisms_are_the_yaml_files_of_the_folder() {
-    assert_eq!(mechanisms::MECHANISMS, yaml_stems("").as_slice());
+    // the folders in the order build.rs names them, each sorted
+    let files: Vec<String> = MECHANISM_FOLDERS
+        .iter()
+        .flat_map(|f| yaml_stems(f))
+        .collect();
+    assert_eq!(mechanisms::MECHANISMS, files.as_slice());
 }
 
 #[test]

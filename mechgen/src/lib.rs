@@ -43,7 +43,7 @@ pub use codegen::{
     SettingsError, Trig,
 };
 pub use frontend::diagnostic::{source_lines, Diagnostic, Diagnostics, Span, Warnings};
-pub use frontend::{load_mechanism, parse_mechanism};
+pub use frontend::{load_mechanism, parse_mechanism, parse_mechanism_in};
 pub use import::{
     import_mjcf, import_urdf, import_urdf_with_notes, Imported, MjcfOptions, UrdfOptions,
 };

@@ -39,7 +39,7 @@ pub mod geared_five_bar {
     /// Constraint equations r.
     pub const N_CONSTRAINTS: usize = 2;
     /// Controlled task components n_t.
-    pub const N_TASK: usize = 2;
+    pub const N_TASK: usize = 1;
     /// Rows of a twist: 3 (planar `[xdot, ydot, phidot]`) or 6 (`[v; ω]`).
     pub const TWIST: usize = 3;
     /// Chains.
@@ -69,9 +69,9 @@ pub mod geared_five_bar {
     #[allow(clippy::approx_constant)]
     pub const LIMITS: [Option<(f64, f64)>; N] = [Some((1.6, 2.4)), None, None];
     /// The controlled twist rows.
-    pub const TASK: [usize; N_TASK] = [0, 1];
+    pub const TASK: [usize; N_TASK] = [0];
     /// Names of the controlled components.
-    pub const TASK_NAMES: [&str; N_TASK] = ["x", "y"];
+    pub const TASK_NAMES: [&str; N_TASK] = ["x"];
     /// Names of the chains, in order.
     pub const CHAIN_NAMES: [&str; N_CHAINS] = ["left", "right"];
     /// The joints of each chain, in element order: the columns of its `S J_i`.

@@ -1,6 +1,8 @@
 //! A home that only active joints can close (issue 25, point 7): `check`
-//! says the mechanism is over-actuated for exact assembly and which joints
-//! to make passive, and the advice works.
+//! mounts it (issue 23 part 6: every joint free, the nearest closed
+//! configuration), and says in the warning that the mechanism is
+//! over-actuated for exact assembly and which joints to make passive; the
+//! advice works. Where nothing closes it, the refusal says so at the closure.
 
 mod common;
 use common::{mechgen, root, scratch};
@@ -9,19 +11,20 @@ use common::{mechgen, root, scratch};
 fn an_over_actuated_home_names_the_joints_to_make_passive() {
     let fixture = root().join("mechgen/cli/tests/fixtures/over_actuated_slider.yaml");
     let text = std::fs::read_to_string(&fixture).unwrap();
-    let (ok, _, err) = mechgen(&["check", fixture.to_str().unwrap()]);
-    assert!(!ok, "refused");
-    let closure_line = text
+    let (ok, out, err) = mechgen(&["check", fixture.to_str().unwrap()]);
+    assert!(ok, "mounted: {err}");
+    let warning = out
         .lines()
-        .position(|l| l.contains("- chains: [arm, slider]"))
-        .unwrap()
-        + 1;
+        .find(|l| {
+            l.trim_start()
+                .starts_with("warning: the reference configuration does not close")
+        })
+        .unwrap_or_else(|| panic!("a mounting warning: {out}"));
     assert!(
-        err.contains(&format!("over_actuated_slider.yaml:{closure_line}:")),
-        "at the closure: {err}"
+        warning.contains("over-actuated for exact assembly"),
+        "{warning}"
     );
-    assert!(err.contains("over-actuated for exact assembly"), "{err}");
-    assert!(!err.contains("cannot be assembled"), "{err}");
+    let err = warning;
     // the hint names joints that are active in the file; following it closes the loop
     let named: Vec<&str> = ["q1", "d"]
         .into_iter()
@@ -42,6 +45,10 @@ fn an_over_actuated_home_names_the_joints_to_make_passive() {
     let (ok, out, err) = mechgen(&["check", path.to_str().unwrap()]);
     assert!(ok, "the advice closes the loop: {err}\n{freed}");
     assert!(out.contains("n_a = 1, n_p = 2, r = 2"), "{out}");
+    assert!(
+        !out.contains("does not close the loops"),
+        "no mounting: {out}"
+    );
 }
 
 #[test]

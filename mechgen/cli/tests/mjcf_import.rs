@@ -362,10 +362,26 @@ fn the_held_out_model_imports_every_form_with_classes_and_a_weld() {
 fn a_mechanism_file_imports_the_cassie_leg_with_its_loops() {
     let (ok, out, err) = mechgen(&["check", "mechanisms/mjcf/cassie_leg.yaml"]);
     assert!(ok, "{err}");
-    // the model's two loops come with the import: r = 6 point-closure rows
-    assert!(out.contains("n = 11, n_a = 5, n_p = 6, r = 6"), "{out}");
+    // the model's two loops come with the import (six point-closure rows);
+    // the plantar loop is planar (one row dropped) and the achilles rod's
+    // spin about its own axis is an idle motion: one revolute of the ball,
+    // the one along the rod, is locked (issue 23 parts 1-2)
     assert!(
-        out.contains("connect2_on_left_achilles_rod-connect2_on_left_heel_spring"),
+        out.contains("n = 10, n_a = 5, n_p = 5, r = 5, n_e = 5"),
+        "{out}"
+    );
+    assert!(out.contains("class     non-redundant, exact"), "{out}");
+    assert!(
+        out.contains("rows      connect2_on_left_achilles_rod-connect2_on_left_heel_spring: every row kept (3)"),
+        "{out}"
+    );
+    assert!(
+        out.contains("dropped connect1_on_left_plantar_rod-connect1_on_left_foot.vz: planar loop"),
+        "{out}"
+    );
+    assert!(
+        out.contains("  idle      left_achilles_rod_x locked at ")
+            && out.contains("spins about its own axis"),
         "{out}"
     );
     // an unknown import field is refused where it stands, with a suggestion

@@ -318,19 +318,43 @@ fn loops_that_cannot_close_are_refused_at_the_pair() {
     assert!(err.contains("max |c| = "), "{err}");
 }
 
-/// What loads today of the Gepetto mechanism files (`imports:` with
-/// `loops:`): the 5-bar and the Delta pass `check` with their mounted home
-/// closed, the Cassie-like leg is refused by the count of its rows. Their
-/// 6-D welds on planar loops have dependent rows and the Cassie rods idle
-/// spins (issue 23 parts 1–2, another branch): until that lands the counts
-/// are not the robots' (the 5-bar shows r = 6, not 3) and the files are not
-/// in the `mechanisms` crate's build.
+/// The Gepetto mechanism files (`imports:` with `loops:`) as `check` sees
+/// them: their 6-D welds on planar loops keep 3 rows, each pair of coaxial
+/// revolutes at a cut is an idle motion with one joint locked, and the robots
+/// get their real counts (issue 23 parts 1-2): the 5-bar a 2-DOF planar
+/// five-bar, the Delta 2 DOF, the Cassie-like leg 5 motors for 5 DOF.
 #[test]
-fn the_gepetto_mechanism_files_load_as_far_as_rows_allow() {
-    for (file, closures) in [("five_bar_gepetto", 1), ("delta_gepetto", 3)] {
+fn the_gepetto_mechanism_files_are_the_robots_they_describe() {
+    for (file, closures, counts, locked) in [
+        (
+            "five_bar_gepetto",
+            1,
+            "n = 5, n_a = 2, n_p = 3, r = 3, n_e = 2",
+            1,
+        ),
+        (
+            "delta_gepetto",
+            3,
+            "n = 11, n_a = 2, n_p = 9, r = 9, n_e = 2",
+            3,
+        ),
+        (
+            "cassie_gepetto",
+            2,
+            "n = 17, n_a = 5, n_p = 12, r = 12, n_e = 5",
+            2,
+        ),
+    ] {
         let path = format!("mechanisms/gepetto/{file}.yaml");
         let (ok, out, err) = mechgen(&["check", &path]);
         assert!(ok, "{out}{err}");
+        assert!(out.contains(counts), "{file}: {out}");
+        assert!(
+            out.contains("class     non-redundant, exact"),
+            "{file}: {out}"
+        );
+        let idle = out.lines().filter(|l| l.starts_with("  idle ")).count();
+        assert_eq!(idle, locked, "{file}: {out}");
         let m =
             mechgen::load_mechanism(&common::root().join(&path)).unwrap_or_else(|d| panic!("{d}"));
         assert_eq!(
@@ -342,12 +366,6 @@ fn the_gepetto_mechanism_files_load_as_far_as_rows_allow() {
         let residual = ev.residual(&m.home()).amax();
         assert!(residual <= 1e-12, "{file}: {residual:e}");
     }
-    let (ok, _, err) = mechgen(&["check", "mechanisms/gepetto/cassie_gepetto.yaml"]);
-    assert!(!ok);
-    assert!(
-        err.contains("14 passive joints but only 12 constraint equations"),
-        "{err}"
-    );
 }
 
 #[test]

@@ -606,6 +606,15 @@ fn module_tokens(
     });
     let coupled_doc = coupled_doc.iter();
     let structure = structure_doc(m, k);
+    // functions and locals are named after the chains and joints as written
+    // (`pose_<chain>`, `q_<joint>`; an imported frame or joint such as
+    // Gepetto's `closedloop1_B`): such names keep their case
+    let names = m.chains.iter().map(|c| &c.name);
+    let mut names = names
+        .chain(m.joints.iter().map(|j| &j.name))
+        .chain(m.coupled.iter().map(|c| &c.name));
+    let mixed_case = names.any(|n| n.chars().any(|ch| ch.is_ascii_uppercase()));
+    let allow = mixed_case.then(|| quote! { #[allow(non_snake_case)] });
     let name = Ident::new(&m.name, Span::call_site());
     let fns = functions.iter().map(|f| &f.tokens);
     quote! {
@@ -614,6 +623,7 @@ fn module_tokens(
         #[doc = #src_doc]
         #(#[doc = ""] #[doc = #coupled_doc])*
         #(#[doc = #structure])*
+        #allow
         pub mod #name {
             use ::mechgen_runtime::{Matrix, Real};
             #items

@@ -12,10 +12,20 @@ pub fn mechanisms_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../mechanisms")
 }
 
+/// The folders of `mechanisms/` whose files the `mechanisms` crate compiles
+/// as mechanisms, in the order of its build.rs (`mobile/` apart).
+pub const MECHANISM_FOLDERS: [&str; 4] = ["", "mjcf", "gepetto", "onshape"];
+
 /// The file `mechanisms/NAME.yaml` (`NAME` may name a subfolder:
-/// `mobile/unicycle`).
+/// `mobile/unicycle`), or a module's file in one of [`MECHANISM_FOLDERS`]
+/// (`cassie_leg` is `mjcf/cassie_leg.yaml`).
 pub fn yaml_path(name: &str) -> PathBuf {
-    mechanisms_dir().join(format!("{name}.yaml"))
+    let dir = mechanisms_dir();
+    MECHANISM_FOLDERS
+        .iter()
+        .map(|f| dir.join(f).join(format!("{name}.yaml")))
+        .find(|p| p.exists())
+        .unwrap_or_else(|| dir.join(format!("{name}.yaml")))
 }
 
 /// The text of `mechanisms/NAME.yaml`.
