@@ -38,7 +38,8 @@ const LOOP_FUNCTIONS: [&str; 6] = [
 
 fn load(path: &std::path::Path, source: &str) -> Mechanism {
     let text = std::fs::read_to_string(path).expect("readable");
-    mechgen::parse_mechanism(source, &text).unwrap_or_else(|d| panic!("{d}"))
+    let dir = path.parent().expect("a file in a folder");
+    mechgen::parse_mechanism_in(source, &text, dir).unwrap_or_else(|d| panic!("{d}"))
 }
 
 /// The mechanisms of `mechanisms/` and `fixtures/` with two chains or more.

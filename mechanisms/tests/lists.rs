@@ -14,11 +14,12 @@ macro_rules! push_name {
 
 #[test]
 fn mechanisms_are_the_yaml_files_of_the_folder() {
-    // the folders in the order build.rs names them, each sorted
-    let files: Vec<String> = MECHANISM_FOLDERS
+    // the files of the folders build.rs names, sorted by module name
+    let mut files: Vec<String> = MECHANISM_FOLDERS
         .iter()
         .flat_map(|f| yaml_stems(f))
         .collect();
+    files.sort();
     assert_eq!(mechanisms::MECHANISMS, files.as_slice());
 }
 

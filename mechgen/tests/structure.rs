@@ -238,9 +238,14 @@ fn locking_changes_neither_the_task_pose_nor_jbar() {
 
 #[test]
 fn existing_mechanisms_keep_every_row_and_every_joint() {
+    // the files written for mechgen (the imported robots of mjcf/, gepetto/
+    // and onshape/ drop rows and lock idle motions: tests/structure.rs's
+    // other tests and the CLI's check tests)
+    let top = mechgen_test_support::mechanisms_dir();
     let mut files: Vec<PathBuf> = mechanisms::MECHANISMS
         .iter()
         .map(|n| mechgen_test_support::yaml_path(n))
+        .filter(|p| p.parent() == Some(top.as_path()))
         .collect();
     let fixtures = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../generated-tests/fixtures");
     for e in std::fs::read_dir(&fixtures).unwrap() {

@@ -29,6 +29,14 @@ fn counts_agree_with_the_paper() {
         ("slider_crank", 3, 1, 2, 2, 1, 1, true),
         ("six_bar_watt", 5, 1, 4, 4, 1, 1, true),
         ("delta", 15, 3, 12, 12, 3, 3, true),
+        // imported robots (issue 23): counts after dependent rows are
+        // dropped and idle motions locked
+        ("cassie_leg", 10, 5, 5, 5, 5, 6, true),
+        ("robotiq_2f85", 5, 1, 4, 4, 1, 1, true),
+        ("five_bar_gepetto", 5, 2, 3, 3, 2, 2, true),
+        ("delta_gepetto", 11, 2, 9, 9, 2, 2, true),
+        ("cassie_gepetto", 17, 5, 12, 12, 5, 6, true),
+        ("four_bar_onshape", 3, 1, 2, 2, 1, 1, true),
     ];
     let mut names: Vec<&str> = expected.iter().map(|e| e.0).collect();
     names.sort_unstable();
