@@ -529,8 +529,11 @@ fn back_end(m: &Mechanism, text: &str, rng: &mut Rng) -> Result<Outcome, String>
                     .json(mechgen_cli::cli::json::Json::Arr(Vec::new()))
                     .to_string(),
             );
-            // every angle of these files is in radians, below 2π
-            let warnings = analysis::lints(SOURCE, text, m, Some(&report.assembly.q));
+            // every angle of these files is in radians, below 2π. The
+            // warnings as `mechgen check` computes them: over the written
+            // joints (`report.assembly.q` is over the prepared mechanism's,
+            // without the joints locked for idle motions).
+            let warnings = analysis::warnings(SOURCE, text, m);
             if let Some(d) = warnings.iter().find(|d| d.message.contains("degrees")) {
                 return Err(format!("a false degrees warning: {}", d.message));
             }

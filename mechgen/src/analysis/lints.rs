@@ -53,7 +53,10 @@ pub fn warnings(source: &str, text: &str, m: &Mechanism) -> Vec<Diagnostic> {
     lints(source, text, m, assembled.as_deref())
 }
 
-/// The warnings, given the polished home (from [`assemble`]) if there is one.
+/// The warnings, given the polished home (from [`assemble`]) if there is one:
+/// a configuration of `m` as written, one value per joint of `m.joints`
+/// (not [`Prepared::assembly`](crate::Prepared::assembly), which is over the
+/// prepared mechanism's joints, without those locked for idle motions).
 pub fn lints(
     source: &str,
     text: &str,
@@ -70,6 +73,11 @@ pub fn lints(
     file.shared_joints(&mut out);
     file.coupled_limits(&mut out);
     if let Some(q) = assembled {
+        debug_assert_eq!(
+            q.len(),
+            m.joints.len(),
+            "a home over other joints than `m`'s"
+        );
         file.assembly_mode(q, &mut out);
         if let Ok(ev) = Evaluator::new(m) {
             file.singular_home(&ev, q, &mut out);
