@@ -196,11 +196,7 @@ fn is_idle(m: &Mechanism, samples: &[Numbers], support: &[usize]) -> bool {
 /// The joint of `support` to lock: one that moves along the idle direction
 /// at every sample, keeping the smallest singular value of the support's
 /// other columns (of [J_c; J_m,task]) over the samples largest.
-fn best_lock(
-    m: &Mechanism,
-    samples: &[Numbers],
-    support: &[usize],
-) -> Option<usize> {
+fn best_lock(m: &Mechanism, samples: &[Numbers], support: &[usize]) -> Option<usize> {
     let moves = |j: usize| {
         samples.iter().all(|n| {
             let floor = floor_of(&n.constraint_jacobian);

@@ -18,8 +18,8 @@ pub(crate) mod paden_kahan;
 pub(crate) mod platform;
 pub(crate) mod reduced;
 pub(crate) mod revolute_legs;
-pub(crate) mod singular_home;
 pub(crate) mod rows;
+pub(crate) mod singular_home;
 pub(crate) mod singularity;
 pub(crate) mod structure;
 
@@ -33,11 +33,11 @@ pub use evaluate::{columns, Evaluator, Numbers, Partitions};
 pub use legs::{recognise as platform_legs, Leg, Legs};
 pub use lints::{lints, warnings};
 pub use loops::loops_text;
-pub use over_actuated::joints_to_free;
 pub use mounting::{mount, MountError, Mounted};
+pub use over_actuated::joints_to_free;
 pub use reduced::{reduced_jacobian, Reduced, SingularJcp};
-pub use singular_home::{home_singularity, HomeSingularity, SINGULAR_HOME};
 pub use rows::{closure_rows, ClosureRows, LoopShape, RowReport};
+pub use singular_home::{home_singularity, HomeSingularity, SINGULAR_HOME};
 pub use singularity::{margins, singular_values, task_rows, Margins};
 
 use crate::model::Mechanism;

@@ -34,8 +34,8 @@
 //! The output depends only on the URDF text and the options, so importing
 //! twice gives the same bytes.
 
-pub(crate) mod mjcf;
 pub(crate) mod loops;
+pub(crate) mod mjcf;
 pub(crate) mod tree;
 pub(crate) mod urdf;
 
