@@ -283,10 +283,19 @@ fn adding_an_element_to_one_chain_changes_only_what_involves_it() {
             // is constant, e.g. on a slider's axis).
             edits += 1;
             changed += usize::from(before != after);
+            // the chain's joints of θ, and its coupled joints with their
+            // masters (a coupled joint's value is read from its master)
             let joints: BTreeSet<String> = m.chains[k]
-                .joints()
-                .into_iter()
-                .map(|j| m.joints[j].name.clone())
+                .elements
+                .iter()
+                .flat_map(|e| match e {
+                    Element::Joint(j) => vec![m.joints[*j].name.clone()],
+                    Element::Coupled(c) => {
+                        let c = &m.coupled[*c];
+                        vec![c.name.clone(), m.joints[c.master].name.clone()]
+                    }
+                    _ => Vec::new(),
+                })
                 .collect();
             for p in non_local_changes(&before, &after, &joints) {
                 let place = if after_last { "last" } else { "first" };

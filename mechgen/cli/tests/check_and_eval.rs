@@ -50,7 +50,12 @@ fn counts_agree_with_the_paper() {
             "{name}"
         );
         assert_eq!(m.assumption3(), a3, "{name}");
-        assert_eq!(m.gruebler, ne, "{name}: Gruebler-Kutzbach");
+        // The spatial Gruebler-Kutzbach count is wrong where rows are
+        // dependent (a planar loop in space: the imported robots), which is
+        // why r comes from the generic rank (docs/method.md).
+        if rep.rows.generic_rank == rep.rows.written {
+            assert_eq!(m.gruebler, ne, "{name}: Gruebler-Kutzbach");
+        }
         assert_eq!(rep.instantaneous_mobility, ne, "{name}: n - rank J_c");
         assert!(rep.assembly.residual_after < 1e-12, "{name} assembles");
     }
