@@ -8,6 +8,7 @@ fn main() {
         .mechanism("../planar_gough_stewart.yaml")
         .mechanism("../stewart_gough_6ups.yaml")
         .mechanism("../panda.yaml")
+        .mechanism("../mjcf/cassie_leg.yaml")
         .compile();
     if let Err(e) = result {
         eprintln!("{e}");

@@ -27,7 +27,7 @@ from unicorn import (UC_ARCH_ARM, UC_HOOK_CODE, UC_MODE_MCLASS, UC_MODE_THUMB, U
 from unicorn.arm_const import (UC_ARM_REG_LR, UC_ARM_REG_R0, UC_ARM_REG_R1, UC_ARM_REG_R2,
                                UC_ARM_REG_R3, UC_ARM_REG_SP, UC_CPU_ARM_CORTEX_M4)
 
-MECHANISMS = ["four_bar", "planar_gough_stewart", "stewart_gough_6ups", "panda"]
+MECHANISMS = ["four_bar", "planar_gough_stewart", "stewart_gough_6ups", "panda", "cassie_leg"]
 FUNCTIONS = ["task_pose", "chain_poses", "constraint_residual", "stacked_jacobian",
              "constraint_jacobian", "manipulator_jacobian", "residual_and_passive_jacobian",
              "reduced_jacobian", "consistency", "solve_closure", "control_step"]

@@ -29,7 +29,7 @@ echo "== every function of more than 256 bytes (demangled, hash removed), bytes"
   sed -e 's/_\$LT\$/</g; s/\$LT\$/</g; s/\$GT\$/>/g; s/\$u20\$/ /g; s/\$C\$/, /g; s/\$u7b\$/{/g; s/\$u7d\$/}/g; s/\.\./::/g' |
   sort -rn
 echo "== per mechanism: the sum of its own functions (mg_* wrappers and module code; the shared runtime and libm not included), bytes"
-for m in four_bar planar_gough_stewart stewart_gough_6ups panda; do
+for m in four_bar planar_gough_stewart stewart_gough_6ups panda cassie_leg; do
   "$nm" -S --radix=d -C "$elf" | awk -v m="$m" '($3 == "t" || $3 == "T") && (index($0, "mg_" m "_") || index($0, "::" m "::") || index($0, "." m ".")) { s += $2 } END { printf "%7d %s\n", s, m }'
 done
 echo "== per exported function, with everything it calls (the call graph of the ELF's direct calls and tail calls: generated code, runtime, libm, compiler builtins), bytes"

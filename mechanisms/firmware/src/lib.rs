@@ -29,6 +29,7 @@ mechgen_runtime::include_mechanism!("four_bar");
 mechgen_runtime::include_mechanism!("planar_gough_stewart");
 mechgen_runtime::include_mechanism!("stewart_gough_6ups");
 mechgen_runtime::include_mechanism!("panda");
+mechgen_runtime::include_mechanism!("cassie_leg");
 
 pub mod control;
 
@@ -335,6 +336,24 @@ exports!(
     consistency = mg_panda_consistency_f32,
 );
 
+exports!(
+    cassie_leg,
+    flat = flat3,
+    unflat = pose3,
+    width = 12,
+    task_pose = mg_cassie_leg_task_pose_f32,
+    constraint_residual = mg_cassie_leg_constraint_residual_f32,
+    stacked_jacobian = mg_cassie_leg_stacked_jacobian_f32,
+    reduced_jacobian = mg_cassie_leg_reduced_jacobian_f32,
+    solve_closure = mg_cassie_leg_solve_closure_f32,
+    control_step = mg_cassie_leg_control_step_f32,
+    chain_poses = mg_cassie_leg_chain_poses_f32,
+    constraint_jacobian = mg_cassie_leg_constraint_jacobian_f32,
+    manipulator_jacobian = mg_cassie_leg_manipulator_jacobian_f32,
+    residual_and_passive_jacobian = mg_cassie_leg_residual_and_passive_jacobian_f32,
+    consistency = mg_cassie_leg_consistency_f32,
+);
+
 /// The negative control of `scripts/check-no-panic.sh`: an indexing panic path
 /// (`panic_bounds_check`), which the check must find. Never built by default.
 #[cfg(feature = "inject-panic")]
@@ -373,6 +392,21 @@ pub mod demo {
         let mut d = flat3(&stewart_gough_6ups::task_pose(&home));
         d[2] += 0.01;
         (a, p, d, [2.0; 6])
+    }
+
+    /// Cassie leg (MuJoCo Menagerie; 5 motors, the achilles and plantar rod
+    /// loops): `(active, passive, desired, gains)`, the foot 1 cm up.
+    pub fn cassie_leg_inputs() -> (
+        [f32; cassie_leg::N_ACTIVE],
+        [f32; cassie_leg::N_PASSIVE],
+        [f32; 12],
+        [f32; cassie_leg::N_TASK],
+    ) {
+        let home = cassie_leg::home::<f32>();
+        let (a, p) = cassie_leg::split(&home);
+        let mut d = flat3(&cassie_leg::task_pose(&home));
+        d[2] += 0.01;
+        (a, p, d, [2.0; cassie_leg::N_TASK])
     }
 
     /// Panda (serial, no passive joints): `(active, passive, desired, gains)`.

@@ -16,8 +16,8 @@ use mechgen_firmware_example as fw;
 /// from the optimiser (so nothing is folded away), through function pointers
 /// (so every exported function is kept as its own symbol). Returns the
 /// status codes.
-fn control_loop_once() -> [i32; 4] {
-    let mut status = [0; 4];
+fn control_loop_once() -> [i32; 5] {
+    let mut status = [0; 5];
 
     let (a, mut p, d, k) = black_box(fw::demo::four_bar_inputs());
     let mut u = [0.0f32; 1];
@@ -44,6 +44,12 @@ fn control_loop_once() -> [i32; 4] {
     let mut u = [0.0f32; 7];
     let step = black_box(fw::mg_panda_control_step_f32 as extern "C" fn(_, _, _, _, _) -> _);
     status[3] = step(&a, &mut p, &d, &k, &mut u);
+    black_box((p, u));
+
+    let (a, mut p, d, k) = black_box(fw::demo::cassie_leg_inputs());
+    let mut u = [0.0f32; fw::cassie_leg::N_ACTIVE];
+    let step = black_box(fw::mg_cassie_leg_control_step_f32 as extern "C" fn(_, _, _, _, _) -> _);
+    status[4] = step(&a, &mut p, &d, &k, &mut u);
     black_box((p, u));
 
     keep_the_other_exports();
@@ -139,6 +145,20 @@ fn keep_the_other_exports() {
         mg_panda_residual_and_passive_jacobian_f32,
         mg_panda_consistency_f32
     );
+    keep!(
+        cassie_leg,
+        12,
+        mg_cassie_leg_task_pose_f32,
+        mg_cassie_leg_constraint_residual_f32,
+        mg_cassie_leg_stacked_jacobian_f32,
+        mg_cassie_leg_reduced_jacobian_f32,
+        mg_cassie_leg_solve_closure_f32,
+        mg_cassie_leg_chain_poses_f32,
+        mg_cassie_leg_constraint_jacobian_f32,
+        mg_cassie_leg_manipulator_jacobian_f32,
+        mg_cassie_leg_residual_and_passive_jacobian_f32,
+        mg_cassie_leg_consistency_f32
+    );
     #[cfg(feature = "inject-panic")]
     black_box(black_box(
         fw::mg_injected_panic_f32 as extern "C" fn(_, _) -> _,
@@ -169,9 +189,9 @@ extern crate std;
 fn main() {
     let status = control_loop_once();
     std::println!(
-        "control step status (four_bar, planar_gough_stewart, stewart_gough_6ups, panda): {status:?}"
+        "control step status (four_bar, planar_gough_stewart, stewart_gough_6ups, panda, cassie_leg): {status:?}"
     );
-    if status != [0; 4] {
+    if status != [0; 5] {
         std::process::exit(1);
     }
 }
