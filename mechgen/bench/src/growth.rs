@@ -157,8 +157,9 @@ pub fn scalar_floor_ns(o: &Ops, p: &Primitives) -> f64 {
 pub fn mechanism_sources() -> Vec<(String, String)> {
     let mut out = Vec::new();
     for &name in mechanisms::MECHANISMS {
-        let text = mechgen_test_support::yaml_source(name);
-        let m = mechgen::parse_mechanism(&format!("mechanisms/{name}.yaml"), &text)
+        // From the file itself (its folder: mjcf/, gepetto/, ...), so that
+        // its imports resolve relative to it.
+        let m = mechgen::load_mechanism(&mechgen_test_support::yaml_path(name))
             .unwrap_or_else(|d| panic!("{d}"));
         out.push((
             name.to_string(),

@@ -410,6 +410,164 @@ macro_rules! suite {
     }};
 }
 
+/// The generated code alone of a closed-loop robot as published (issue 23):
+/// the passive solve from a warm start, the task pose with J̄, J̄ alone and
+/// the control step, f64 and f32. No interpreter or dynamic rows: the
+/// importer's reductions (a planar loop's dropped row, an idle lock) are in
+/// the prepared model the generated code is checked against under
+/// generated-tests, which the nalgebra baseline does not model. Checked
+/// before timing: the solve returns the sample's passive joints (1e-9), J̄
+/// is regular, the control step succeeds at every sample.
+macro_rules! generated_only {
+    ($jobs:ident, $m:ident) => {{
+        use mechanisms::$m as g;
+        use std::hint::black_box as bb;
+        let name = stringify!($m);
+        let (mech, ev) = generated_tests::interpreter(name);
+        let configs = generated_tests::configurations(&mech, &ev, CONFIGS, 7);
+        assert_eq!(configs.len(), CONFIGS, "{name}: assembled samples");
+        let qs: Vec<[f64; g::N]> = configs
+            .iter()
+            .map(|q| core::array::from_fn(|i| q[i]))
+            .collect();
+        let qs32: Vec<[f32; g::N]> = qs.iter().map(|q| q.map(|v| v as f32)).collect();
+        let model = g::Model;
+        let warm: Vec<[f64; g::N_PASSIVE]> =
+            qs.iter().map(|q| warm_start(&g::split(q).1)).collect();
+        let targets: Vec<_> = (0..CONFIGS)
+            .map(|i| g::task_pose(&qs[(i + 1) % CONFIGS]))
+            .collect();
+        for (i, q) in qs.iter().enumerate() {
+            let (a, p) = g::split(q);
+            let sol = g::solve_closure(&a, &warm[i], &Default::default()).expect("converges");
+            check(
+                &format!("{name} solve_closure generated"),
+                generated_tests::max_diff(&sol.passive, &p),
+            );
+            g::reduced_jacobian(q).expect("regular");
+        }
+        let n = CONFIGS as u64;
+        let qc = qs.clone();
+        $jobs.push(job(name, "reduced_jacobian", "generated", move |iters| {
+            for k in 0..iters {
+                let _ = bb(&g::reduced_jacobian(bb(&qc[(k % n) as usize])));
+            }
+        }));
+        let qc = qs32.clone();
+        $jobs.push(job(
+            name,
+            "reduced_jacobian_f32",
+            "generated",
+            move |iters| {
+                for k in 0..iters {
+                    let _ = bb(&g::reduced_jacobian(bb(&qc[(k % n) as usize])));
+                }
+            },
+        ));
+        let qc = qs.clone();
+        $jobs.push(job(
+            name,
+            "task_pose+reduced_jacobian",
+            "generated",
+            move |iters| {
+                for k in 0..iters {
+                    let _ = bb(&g::task_pose_and_reduced_jacobian(
+                        bb(&qc[(k % n) as usize]),
+                    ));
+                }
+            },
+        ));
+        let qc = qs32.clone();
+        $jobs.push(job(
+            name,
+            "task_pose+reduced_jacobian_f32",
+            "generated",
+            move |iters| {
+                for k in 0..iters {
+                    let _ = bb(&g::task_pose_and_reduced_jacobian(
+                        bb(&qc[(k % n) as usize]),
+                    ));
+                }
+            },
+        ));
+        let (qg, warm_g) = (qs.clone(), warm.clone());
+        let opts = mechgen_runtime::SolveOptions::<f64>::default();
+        $jobs.push(job(name, "solve_closure", "generated", move |iters| {
+            for k in 0..iters {
+                let i = (k % n) as usize;
+                let (a, _) = g::split(&qg[i]);
+                let _ = bb(&g::solve_closure(bb(&a), bb(&warm_g[i]), &opts));
+            }
+        }));
+        let qs32c = qs32.clone();
+        let warm32: Vec<[f32; g::N_PASSIVE]> = warm.iter().map(|w| w.map(|v| v as f32)).collect();
+        let opts32 = mechgen_runtime::SolveOptions::<f32>::default();
+        $jobs.push(job(name, "solve_closure_f32", "generated", move |iters| {
+            for k in 0..iters {
+                let i = (k % n) as usize;
+                let (a, _) = g::split(&qs32c[i]);
+                let _ = bb(&g::solve_closure(bb(&a), bb(&warm32[i]), &opts32));
+            }
+        }));
+        let (qc, tg) = (qs.clone(), targets.clone());
+        let ctl = mechgen_runtime::control::Controller::<f64, { g::N_TASK }>::new([1.0; g::N_TASK]);
+        let ff = [0.0; g::N_TASK];
+        for i in 0..CONFIGS {
+            ctl.step(&model, &qc[i], &tg[i], &ff, &[])
+                .expect("control step");
+        }
+        $jobs.push(job(name, "control_step", "generated", move |iters| {
+            for k in 0..iters {
+                let i = (k % n) as usize;
+                let _ = bb(&ctl.step(&model, bb(&qc[i]), &tg[i], &ff, &[]));
+            }
+        }));
+        let (qc, tg) = (qs.clone(), targets.clone());
+        let mut sw = mechgen_runtime::control::SigmaWarm::default();
+        $jobs.push(job(name, "control_step(warm)", "generated", move |iters| {
+            for k in 0..iters {
+                let i = (k % n) as usize;
+                let _ = bb(&ctl.step_warm(&mut sw, &model, bb(&qc[i]), &tg[i], &ff, &[]));
+            }
+        }));
+        // Tracking: the desired pose 1e-3 rad per joint away (the rows above
+        // jump between samples).
+        let (qc, mut sw) = (qs.clone(), mechgen_runtime::control::SigmaWarm::default());
+        let near: Vec<_> = qc
+            .iter()
+            .map(|q| {
+                g::task_pose(&core::array::from_fn(|i| {
+                    q[i] + if i % 2 == 0 { 1e-3 } else { -1e-3 }
+                }))
+            })
+            .collect();
+        $jobs.push(job(
+            name,
+            "control_step(warm, tracking)",
+            "generated",
+            move |iters| {
+                for k in 0..iters {
+                    let i = (k % n) as usize;
+                    let _ = bb(&ctl.step_warm(&mut sw, &model, bb(&qc[i]), &near[i], &ff, &[]));
+                }
+            },
+        ));
+        let q32 = qs32.clone();
+        let t32: Vec<_> = (0..CONFIGS)
+            .map(|i| g::task_pose(&q32[(i + 1) % CONFIGS]))
+            .collect();
+        let ctl32 =
+            mechgen_runtime::control::Controller::<f32, { g::N_TASK }>::new([1.0; g::N_TASK]);
+        let ff32 = [0.0f32; g::N_TASK];
+        $jobs.push(job(name, "control_step_f32", "generated", move |iters| {
+            for k in 0..iters {
+                let i = (k % n) as usize;
+                let _ = bb(&ctl32.step(&model, bb(&q32[i]), &t32[i], &ff32, &[]));
+            }
+        }));
+    }};
+}
+
 fn qs_clone(configs: &[Vec<f64>]) -> Vec<Vec<f64>> {
     configs.to_vec()
 }
@@ -499,6 +657,7 @@ pub fn all_jobs() -> Vec<Job> {
     suite!(jobs, coop_arms_contacts, pose2, lstsq);
     suite!(jobs, stewart_gough_6ups, pose3, lu);
     suite!(jobs, panda, pose3);
+    generated_only!(jobs, cassie_leg);
     panda_k_jobs(&mut jobs);
     trig_paths::jobs(&mut jobs);
     platform_paths::jobs(&mut jobs);
