@@ -32,6 +32,9 @@ use nalgebra::{DMatrix, Isometry3};
 pub const TOLERANCE: f64 = 1e-9;
 /// Configurations cycled through by every timed loop.
 pub const CONFIGS: usize = 16;
+/// The mechanisms timed by their generated code alone (no interpreter or
+/// dynamic rows; `generated_only!`): the closed-loop robots as published.
+pub const GENERATED_ONLY: &[&str] = &["cassie_leg"];
 
 /// One timed closure: runs the function `iters` times, cycling inputs.
 pub struct Job {

@@ -6,10 +6,19 @@
 fn every_method_agrees_with_the_generated_code() {
     let jobs = mechgen_bench::all_jobs();
     // Every mechanism of mechanisms/ the suite times is timed by all three
-    // methods (the paper's six at least).
+    // methods (the paper's six at least), except those timed by their
+    // generated code alone (GENERATED_ONLY: the Cassie leg), which are timed.
+    for m in mechgen_bench::GENERATED_ONLY {
+        assert!(
+            jobs.iter()
+                .any(|j| j.mechanism == *m && j.method == "generated"),
+            "{m}"
+        );
+    }
     let benched: Vec<&str> = mechanisms::MECHANISMS
         .iter()
         .copied()
+        .filter(|&m| !mechgen_bench::GENERATED_ONLY.contains(&m))
         .filter(|&m| {
             jobs.iter()
                 .any(|j| j.mechanism == m && j.method == "generated")
