@@ -393,14 +393,18 @@ fn a_mechanism_file_imports_the_cassie_leg_with_its_loops() {
             "mjcf: cassie.xml",
             &format!("mjcf: {}", root().join(CASSIE).display()),
         );
+    let line = 1 + yaml
+        .lines()
+        .position(|l| l.starts_with("    lokc:"))
+        .expect("the misspelt field");
     let path = dir.join("leg.yaml");
-    std::fs::write(&path, yaml).unwrap();
+    std::fs::write(&path, &yaml).unwrap();
     refused(
         &["check", path.to_str().unwrap()],
         &[
             "unknown field `lokc` in an import",
             "did you mean `lock`?",
-            "leg.yaml:19:5",
+            &format!("leg.yaml:{line}:5"),
         ],
     );
 }
