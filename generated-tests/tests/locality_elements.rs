@@ -19,7 +19,7 @@
 //! The header's op-count lines are comments and not compared.
 
 use mechgen::model::{Element, Expr, Mechanism};
-use mechgen_test_support::yaml_path;
+use mechgen_test_support::{mechanisms_dir, yaml_path};
 use quote::ToTokens;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::PathBuf;
@@ -45,7 +45,15 @@ fn load(path: &std::path::Path, source: &str) -> Mechanism {
 /// The mechanisms of `mechanisms/` and `fixtures/` with two chains or more.
 fn cases() -> Vec<(String, Mechanism)> {
     let mut cases = Vec::new();
+    // The files written for mechgen (the top folder): the imported robots of
+    // mjcf/, gepetto/ and onshape/ are regenerated from their models, not
+    // edited element by element, and generating them five times each would
+    // double this test's time.
+    let top = mechanisms_dir();
     for &name in mechanisms::MECHANISMS {
+        if yaml_path(name).parent() != Some(top.as_path()) {
+            continue;
+        }
         let source = format!("mechanisms/{name}.yaml");
         cases.push((name.to_string(), yaml_path(name), source));
     }
