@@ -7,7 +7,7 @@ fn main() {
     let result = mechgen::Builder::new()
         .mechanisms_in(&dir)
         .and_then(|b| b.mechanisms_in(format!("{dir}/mobile")))
-        // closed-loop robots as the field publishes them (issue 23): MJCF
+        // closed-loop robots as the field publishes them: MJCF
         // (MuJoCo Menagerie), Extended URDF (Gepetto), onshape-to-robot
         .and_then(|b| b.mechanisms_in(format!("{dir}/mjcf")))
         .and_then(|b| b.mechanisms_in(format!("{dir}/gepetto")))

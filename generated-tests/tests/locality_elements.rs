@@ -1,5 +1,5 @@
-//! Adding one element to one chain changes only what involves that chain
-//! (issue 10): for every mechanism with two chains or more, of `mechanisms/`
+//! Adding one element to one chain changes only what involves that chain:
+//! for every mechanism with two chains or more, of `mechanisms/`
 //! and of `fixtures/`, and for each of its first and last chains, two
 //! translations that cancel (`+0.1` then `−0.1` along x) go in right after
 //! the chain's first joint, and in another run after its last joint, the module is generated again, and both outputs

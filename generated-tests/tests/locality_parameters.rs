@@ -1,4 +1,4 @@
-//! A parameter change is a local diff (issue 10): for every mechanism of
+//! A parameter change is a local diff: for every mechanism of
 //! `mechanisms/` and every fixture of `generated-tests/fixtures/`, each
 //! compile-time parameter (and each element of a list parameter) is changed
 //! in the YAML text (×1.01, or +0.01 when it is 0: small enough that the

@@ -132,7 +132,7 @@ fn refusal(
 }
 
 /// The active joints that, made passive, let the passive solve close home
-/// (issue 25.7: a redundant actuator), as a list of names.
+/// (a redundant actuator), as a list of names.
 fn over_actuated(m: &Mechanism, ev: &Evaluator, rows: &[usize]) -> Option<String> {
     let free = analysis::joints_to_free(m, ev, &m.home(), rows)?;
     let names: Vec<String> = free

@@ -413,7 +413,7 @@ macro_rules! suite {
     }};
 }
 
-/// The generated code alone of a closed-loop robot as published (issue 23):
+/// The generated code alone of a closed-loop robot as published:
 /// the passive solve from a warm start, the task pose with J̄, J̄ alone and
 /// the control step, f64 and f32. No interpreter or dynamic rows: the
 /// importer's reductions (a planar loop's dropped row, an idle lock) are in

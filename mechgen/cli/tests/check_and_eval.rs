@@ -29,7 +29,7 @@ fn counts_agree_with_the_paper() {
         ("slider_crank", 3, 1, 2, 2, 1, 1, true),
         ("six_bar_watt", 5, 1, 4, 4, 1, 1, true),
         ("delta", 15, 3, 12, 12, 3, 3, true),
-        // imported robots (issue 23): counts after dependent rows are
+        // imported robots: counts after dependent rows are
         // dropped and idle motions locked
         ("cassie_leg", 10, 5, 5, 5, 5, 6, true),
         ("robotiq_2f85", 5, 1, 4, 4, 1, 1, true),

@@ -1,4 +1,4 @@
-//! `mechgen check` of serial arms and trees (issue 25, point 6): what holds
+//! `mechgen check` of serial arms and trees: what holds
 //! for an open chain (n_e = n, the task's redundancy n - n_t, no negative
 //! redundancy), short numbers (no `-0`, nothing longer than 12 characters),
 //! and the singular-home lint positioned at a `home`.

@@ -1,5 +1,5 @@
-//! A home that only active joints can close (issue 25, point 7): `check`
-//! mounts it (issue 23 part 6: every joint free, the nearest closed
+//! A home that only active joints can close: `check`
+//! mounts it (every joint free, the nearest closed
 //! configuration), and says in the warning that the mechanism is
 //! over-actuated for exact assembly and which joints to make passive; the
 //! advice works. Where nothing closes it, the refusal says so at the closure.

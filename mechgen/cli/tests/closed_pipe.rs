@@ -1,4 +1,4 @@
-//! A closed pipe ends every command quietly (issue 25, point 1): the reader
+//! A closed pipe ends every command quietly: the reader
 //! goes away before the command writes, and the command must end by SIGPIPE
 //! (status 141 in a shell) or with status 0, never with Rust's panic
 //! ("failed printing to stdout: Broken pipe", status 101).

@@ -1,4 +1,4 @@
-//! `mechgen eval` beyond the task frame (issue 25, point 9): every chain's
+//! `mechgen eval` beyond the task frame: every chain's
 //! end-frame pose (`chain_poses`), and wheeled-robot files for `eval` and
 //! `draw` (docs/eval-json.md, "A wheeled robot").
 

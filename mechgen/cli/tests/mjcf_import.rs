@@ -365,7 +365,7 @@ fn a_mechanism_file_imports_the_cassie_leg_with_its_loops() {
     // the model's two loops come with the import (six point-closure rows);
     // the plantar loop is planar (one row dropped) and the achilles rod's
     // spin about its own axis is an idle motion: one revolute of the ball,
-    // the one along the rod, is locked (issue 23 parts 1-2)
+    // the one along the rod, is locked
     assert!(
         out.contains("n = 10, n_a = 5, n_p = 5, r = 5, n_e = 5"),
         "{out}"

@@ -1,4 +1,4 @@
-//! `mechgen paper` says which mechanism folder it uses (issue 25, point 5):
+//! `mechgen paper` says which mechanism folder it uses:
 //! ./mechanisms, else the source tree's, named on stderr before any run; a
 //! folder without the files is refused with the hint.
 

@@ -1,5 +1,5 @@
-//! Tick labels are distinct strings on every axis of every figure (issue 25,
-//! point 4): the figures `mechgen paper` writes (its runs shortened, the same
+//! Tick labels are distinct strings on every axis of every figure:
+//! the figures `mechgen paper` writes (its runs shortened, the same
 //! plotting code) and panels over tiny, huge and offset ranges. The labels
 //! are read back from the SVG text.
 

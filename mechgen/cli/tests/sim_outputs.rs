@@ -243,7 +243,7 @@ fn two_joint_scan_runs() {
 }
 
 /// Without `--out` / `-o` the scan prints its findings and writes nothing
-/// (issue 25, point 2): the current folder stays as it was.
+///: the current folder stays as it was.
 #[test]
 fn singularities_without_out_writes_nothing() {
     let dir = out_dir("scan-no-out");
@@ -318,7 +318,7 @@ fn column(header: &[String], rows: &[Vec<f64>], name: &str) -> Vec<f64> {
     rows.iter().map(|r| r[c]).collect()
 }
 
-/// Every reference is relative to home (issue 25, point 3): a step of φ and a
+/// Every reference is relative to home: a step of φ and a
 /// circle of (x, y) in one run of the two arms, whose home is (x, y) ≈ (0, 1.5).
 #[test]
 fn step_and_circle_are_relative_to_home() {
@@ -357,8 +357,8 @@ fn step_and_circle_are_relative_to_home() {
     );
 }
 
-/// The summary counts the saturated steps and names the joints (issue 25,
-/// point 3): a step of φ asking 50 × 0.3 rad/s of a crank limited to
+/// The summary counts the saturated steps and names the joints:
+/// a step of φ asking 50 × 0.3 rad/s of a crank limited to
 /// 0.5 rad/s saturates; the same run without a limit does not.
 #[test]
 fn the_summary_reports_saturation() {

@@ -159,7 +159,7 @@ fn draw_writes_the_imported_tree() {
 }
 
 /// A spherical mechanism (every joint at the centre) is drawn on its sphere
-/// (issue 25, point 4): the five joints where their axes pierce the unit
+///: the five joints where their axes pierce the unit
 /// sphere, apart in every view, not one dot at the centre.
 #[test]
 fn a_spherical_five_bar_is_drawn_on_its_sphere() {

@@ -276,7 +276,7 @@ fn a_home_for_an_unknown_joint_is_refused() {
     refused(&args, &["--home `elbw`", "did you mean `elbow`?"]);
 }
 
-/// A held-out robot for the importer's edge cases (issue 25 point 10): a name
+/// A held-out robot for the importer's edge cases: a name
 /// that is not an identifier, a revolute with `lower="0" upper="0"`, limits
 /// of ±1e16, a joint origin of 6.2e-78, and a link below fixed joints only.
 const EDGE_ROBOT: &str = r#"<robot name="2dof_planar">

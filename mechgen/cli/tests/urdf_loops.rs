@@ -1,4 +1,4 @@
-//! `mechgen import urdf` of robots with loops (issue 23 parts 5–6): the
+//! `mechgen import urdf` of robots with loops: the
 //! Gepetto Extended-URDF robots (`--loops ROBOT.yaml`) and an
 //! onshape-to-robot URDF with closing frames; their chain poses against
 //! Pinocchio, the closure at the mounted home, the mounting's report, and
@@ -321,7 +321,7 @@ fn loops_that_cannot_close_are_refused_at_the_pair() {
 /// The Gepetto mechanism files (`imports:` with `loops:`) as `check` sees
 /// them: their 6-D welds on planar loops keep 3 rows, each pair of coaxial
 /// revolutes at a cut is an idle motion with one joint locked, and the robots
-/// get their real counts (issue 23 parts 1-2): the 5-bar a 2-DOF planar
+/// get their real counts: the 5-bar a 2-DOF planar
 /// five-bar, the Delta 2 DOF, the Cassie-like leg 5 motors for 5 DOF.
 #[test]
 fn the_gepetto_mechanism_files_are_the_robots_they_describe() {

@@ -1,5 +1,5 @@
 //! Mounting: the closed configuration nearest a reference that does not close
-//! (issue 23 part 6). A robot exported with its loops cut open (a URDF's
+//!. A robot exported with its loops cut open (a URDF's
 //! neutral configuration, an Extended-URDF's zero angles) has its cut frames
 //! apart — 4 mm to 0.9 m and up to π rad for the Gepetto robots — so the
 //! passive-only polish of [`super::assemble`] cannot close it: every joint,

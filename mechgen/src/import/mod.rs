@@ -10,7 +10,7 @@
 //! joints are the same joints). Comments carry the URDF names; a name that is
 //! not a valid identifier is made one, and says so.
 //!
-//! Loops (issue 23): with `loops` (an Extended-URDF YAML, [`loops`]) or
+//! Loops: with `loops` (an Extended-URDF YAML, [`loops`]) or
 //! onshape-to-robot's `closing_<x>_1`/`_2` frames in the URDF, each frame of
 //! a cut becomes a chain's end (shared prefixes by `include` as for tips),
 //! each cut a closure (`3d` → `constrain: position`, `6d` → pose), the

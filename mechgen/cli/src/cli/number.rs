@@ -1,5 +1,5 @@
 //! Numbers as `check` prints them: short, signed only when non-zero, never a
-//! long row of digits (issue 25: a condition number of 10²⁷ is `8.376e27`,
+//! long row of digits (a condition number of 10²⁷ is `8.376e27`,
 //! a residual of −0 is `0`).
 
 /// Six significant digits without trailing zeros for 10⁻³ ≤ |v| < 10⁶,

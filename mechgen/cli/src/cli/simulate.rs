@@ -87,7 +87,7 @@ fn parse_point(s: &str) -> Result<[f64; 3], String> {
 }
 
 /// The summary's saturation line: how many steps saturated, which joints,
-/// by how much (issue 25, point 3).
+/// by how much.
 fn saturation_summary(run: &crate::sim::Run) -> String {
     let sat = &run.saturation;
     let saturated = run.samples.iter().filter(|s| s.saturated).count();

@@ -192,7 +192,7 @@ pub fn write_panels(
 pub const TICKS: usize = 10;
 
 /// The tick labels of one axis, chosen from its range so that every label
-/// shows enough digits to differ from its neighbours (issue 25, point 4):
+/// shows enough digits to differ from its neighbours:
 /// plain decimals with as many places as the tick step needs; exponents
 /// for magnitudes ≥ 1e4 or < 1e-3; an offset (`6.5562+2e-9`) when the span
 /// is too small beside the values for ten significant digits; log axes with
